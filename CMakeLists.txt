@@ -1,0 +1,43 @@
+# upanel: unsteady multi-body 3-D panel method with headless rendering and HTML reports.
+cmake_minimum_required(VERSION 3.25)
+project(upanel VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(UPANEL_BUILD_TESTS "Build the test suite" ON)
+option(UPANEL_BUILD_BENCH "Build the benchmarks" ON)
+
+# Every dependency comes from Debian packages; nothing is downloaded.
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+
+# Warnings live in one interface target that every project target links.
+add_library(upanel_warnings INTERFACE)
+add_library(upanel::warnings ALIAS upanel_warnings)
+target_compile_options(upanel_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
+                                                 -Wno-deprecated-copy -Wno-maybe-uninitialized)
+
+execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE UPANEL_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+
+add_subdirectory(solver)
+add_subdirectory(render)
+add_subdirectory(report)
+add_subdirectory(app)
+
+if(UPANEL_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(UPANEL_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,11 @@
+# app: the upanel command line, the only composition root.
+add_executable(upanel
+  main.cpp
+  cmd_run.cpp
+  cmd_check.cpp
+  progress.cpp
+)
+target_compile_definitions(upanel PRIVATE UPANEL_VERSION="${PROJECT_VERSION}"
+                                          UPANEL_GIT_REVISION="${UPANEL_GIT_REVISION}")
+target_link_libraries(upanel PRIVATE upanel::solver upanel::render upanel::report CLI11::CLI11
+                                     upanel::warnings)

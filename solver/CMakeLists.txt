@@ -1,0 +1,45 @@
+# solver: numerics (std + Eigen + OpenMP), geometry generators, case parsing, snapshot I/O.
+# Split into module libraries so each test links (and each change rebuilds) only what it needs.
+
+add_library(upanel_common STATIC errors.cpp)
+add_library(upanel::common ALIAS upanel_common)
+target_include_directories(upanel_common PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(upanel_common PUBLIC Eigen3::Eigen PRIVATE upanel::warnings)
+
+# Panel meshes and their generators (CGAL stays in geometry/remesh_cgal.cpp, issue 6).
+add_library(upanel_geometry STATIC
+  geometry/mesh.cpp
+  geometry/airfoil.cpp
+  geometry/wing.cpp
+  geometry/revolution.cpp
+)
+add_library(upanel::geometry ALIAS upanel_geometry)
+target_link_libraries(upanel_geometry PUBLIC upanel::common PRIVATE upanel::warnings)
+
+# Influence kernels of source and doublet panels.
+add_library(upanel_kernels STATIC panels.cpp influence.cpp)
+add_library(upanel::kernels ALIAS upanel_kernels)
+target_link_libraries(upanel_kernels PUBLIC upanel::common OpenMP::OpenMP_CXX PRIVATE upanel::warnings)
+
+# Snapshot value types and run-directory files (.vtp, .pvd, loads.csv, manifest.json).
+add_library(upanel_snapshot STATIC snapshot/snapshot.cpp snapshot/vtp.cpp snapshot/run_dir.cpp)
+add_library(upanel::snapshot ALIAS upanel_snapshot)
+target_link_libraries(upanel_snapshot PUBLIC upanel::common PRIVATE nlohmann_json::nlohmann_json upanel::warnings)
+
+# Case files (YAML) -> CaseSpec.
+add_library(upanel_case STATIC case_parser.cpp)
+add_library(upanel::case ALIAS upanel_case)
+target_link_libraries(upanel_case PUBLIC upanel::geometry PRIVATE yaml-cpp upanel::warnings)
+
+# The solver proper: kinematics, assembly, solve, surface velocity, loads, simulation driver.
+add_library(upanel_solver STATIC
+  kinematics.cpp
+  surface_velocity.cpp
+  loads.cpp
+  simulation.cpp
+  geometry/build.cpp
+)
+add_library(upanel::solver ALIAS upanel_solver)
+target_link_libraries(upanel_solver
+  PUBLIC upanel::geometry upanel::kernels upanel::snapshot upanel::case OpenMP::OpenMP_CXX
+  PRIVATE upanel::warnings)

@@ -1,0 +1,38 @@
+# Test tiers (docs/architecture.md §6): unit, validation, golden, cases; slow ones are opt-in.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_library(upanel_test_support INTERFACE)
+target_include_directories(upanel_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(upanel_test_support INTERFACE
+  UPANEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  UPANEL_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
+  UPANEL_BINARY_DIR="${PROJECT_BINARY_DIR}")
+
+# One executable per module, each test case a ctest.
+# upanel_gtest(NAME LABEL TIMEOUT LIBRARY sources...)
+function(upanel_gtest name label timeout library)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE ${library} upanel_test_support GTest::gtest GTest::gtest_main
+                                        upanel::warnings)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+                       PROPERTIES LABELS ${label} TIMEOUT ${timeout}
+                                  ENVIRONMENT "OMP_NUM_THREADS=2")
+endfunction()
+
+upanel_gtest(influence_test unit 60 upanel::kernels unit/influence_test.cpp)
+upanel_gtest(geometry_test unit 60 upanel::geometry unit/geometry_test.cpp)
+upanel_gtest(snapshot_test unit 60 upanel::snapshot unit/snapshot_test.cpp)
+upanel_gtest(case_parser_test unit 60 upanel::case unit/case_parser_test.cpp)
+upanel_gtest(solver_unit_test unit 60 upanel::solver unit/surface_velocity_test.cpp unit/kinematics_test.cpp)
+upanel_gtest(steady_validation_test validation 300 upanel::solver validation/steady_validation_test.cpp)
+
+# Layering rules R1-R4 (architecture.md §3), checked by scanning #include lines.
+add_test(NAME layering
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/support/check_layering.cmake)
+set_tests_properties(layering PROPERTIES LABELS unit)
+
+# The CLI end to end: exit codes and messages for bad input, and every shipped case.
+add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cases/cli_test.sh $<TARGET_FILE:upanel>
+                          ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_runs)
+set_tests_properties(cli PROPERTIES LABELS cases TIMEOUT 300)
