@@ -1,1 +1,1430 @@
-// placeholder: being written
+// Case files: YAML text (plus --set overrides) -> validated CaseSpec and its resolved YAML echo.
+//
+// The schema is documented key by key in docs/case-format.md; keep the two in step. Reading
+// never stops at the first problem: every reader reports into Diagnostics and carries on with
+// a default, and parse_case throws one InputError with everything found.
+#include "solver/case_parser.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <numbers>
+#include <optional>
+#include <sstream>
+#include <utility>
+
+#include "solver/errors.hpp"
+
+namespace upanel {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kDeg = std::numbers::pi / 180.0;
+/// Shown values are cut to this many characters so one bad list does not flood the message.
+constexpr std::size_t kMaxShownValue = 48;
+/// Station chords given with `planform: elliptic` must match the ellipse to this fraction of
+/// the root chord: round-off of a printed value passes, a different number does not.
+constexpr double kEllipticChordTolerance = 1e-9;
+
+// ------------------------------------------------------------------------------------------
+// Paths, values and where problems are
+
+std::string join_key(const std::string& parent, const std::string& key) {
+  return parent.empty() ? key : parent + "." + key;
+}
+
+std::string join_index(const std::string& parent, std::size_t i) { return parent + "[" + std::to_string(i) + "]"; }
+
+/// True when `prefix` is `path` or one of its ancestors ("a.b" for "a.b", "a.b.c", "a.b[0]").
+bool is_path_prefix(const std::string& prefix, const std::string& path) {
+  if (path.size() < prefix.size() || path.compare(0, prefix.size(), prefix) != 0) return false;
+  return path.size() == prefix.size() || path[prefix.size()] == '.' || path[prefix.size()] == '[';
+}
+
+/// Compact one-line flow rendering of a node, for messages.
+void render_flow(const YAML::Node& n, std::string& out) {
+  switch (n.Type()) {
+    case YAML::NodeType::Scalar: out += n.Scalar(); break;
+    case YAML::NodeType::Sequence: {
+      out += "[";
+      bool first = true;
+      for (const YAML::Node& e : n) {
+        if (!first) out += ", ";
+        first = false;
+        render_flow(e, out);
+        if (out.size() > kMaxShownValue) break;
+      }
+      out += "]";
+      break;
+    }
+    case YAML::NodeType::Map: {
+      out += "{";
+      bool first = true;
+      for (auto it = n.begin(); it != n.end(); ++it) {
+        if (!first) out += ", ";
+        first = false;
+        render_flow(it->first, out);
+        out += ": ";
+        render_flow(it->second, out);
+        if (out.size() > kMaxShownValue) break;
+      }
+      out += "}";
+      break;
+    }
+    default: break;
+  }
+}
+
+std::string shorten(std::string s) {
+  if (s.size() > kMaxShownValue) s = s.substr(0, kMaxShownValue - 3) + "...";
+  return s;
+}
+
+/// How a found value is named in "got X, expected Y" messages.
+std::string describe(const YAML::Node& n) {
+  if (!n.IsDefined() || n.IsNull()) return "an empty value";
+  std::string flow;
+  render_flow(n, flow);
+  if (n.IsScalar()) return "'" + shorten(flow) + "'";
+  if (n.IsSequence()) return n.size() == 0 ? "an empty list" : "a list " + shorten(flow);
+  return n.size() == 0 ? "an empty map" : "a map " + shorten(flow);
+}
+
+std::string quote_list(const std::vector<std::string>& names) {
+  std::string s;
+  for (std::size_t i = 0; i < names.size(); ++i) s += (i ? ", " : "") + names[i];
+  return s;
+}
+
+std::string lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+/// Optimal-string-alignment distance (Levenshtein plus adjacent transpositions), case-insensitive:
+/// "raduis" is one edit from "radius".
+std::size_t edit_distance(const std::string& a_in, const std::string& b_in) {
+  const std::string a = lower(a_in), b = lower(b_in);
+  const std::size_t n = a.size(), m = b.size();
+  std::vector<std::vector<std::size_t>> d(n + 1, std::vector<std::size_t>(m + 1, 0));
+  for (std::size_t i = 0; i <= n; ++i) d[i][0] = i;
+  for (std::size_t j = 0; j <= m; ++j) d[0][j] = j;
+  for (std::size_t i = 1; i <= n; ++i)
+    for (std::size_t j = 1; j <= m; ++j) {
+      const std::size_t cost = a[i - 1] == b[j - 1] ? 0 : 1;
+      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+    }
+  return d[n][m];
+}
+
+/// The closest candidate within a length-dependent number of edits, or "".
+std::string closest(const std::string& word, const std::vector<std::string>& candidates) {
+  const std::size_t allowed = word.size() <= 3 ? 1 : word.size() <= 6 ? 2 : word.size() / 3;
+  std::string best;
+  std::size_t best_d = allowed + 1;
+  for (const std::string& c : candidates) {
+    std::size_t dist = edit_distance(word, c);
+    // A clipped or extended key ("far_field" for "far_field_ratio") is a near miss too.
+    const std::string& shorter = word.size() < c.size() ? word : c;
+    const std::string& longer = word.size() < c.size() ? c : word;
+    if (shorter.size() >= 4 && lower(longer).rfind(lower(shorter), 0) == 0) dist = std::min<std::size_t>(dist, 1);
+    if (dist < best_d) {
+      best_d = dist;
+      best = c;
+    }
+  }
+  return best;
+}
+
+/// One --set override, once applied: which field of the tree it replaced.
+struct AppliedOverride {
+  std::string text;   ///< as given on the command line
+  std::string field;  ///< canonical path, e.g. "bodies[0].motion.velocity"
+};
+
+/// Collects problems and decides where each one is: in the file (line:column from the YAML
+/// mark) or in a --set override (every field at or under an override's path comes from it).
+class Diagnostics {
+ public:
+  explicit Diagnostics(std::string file) : file_(std::move(file)) {}
+
+  void report(const YAML::Mark& mark, const std::string& field, std::string message) {
+    InputProblem p;
+    p.field = field;
+    p.message = std::move(message);
+    if (from_override(field, true)) {
+      p.file = "--set";
+    } else if (!mark.is_null()) {
+      p.file = file_;
+      p.line = mark.line + 1;
+      p.column = mark.column + 1;
+    } else if (from_override(field, false)) {
+      p.file = "--set";  // a map the override created on the way to its key
+    } else {
+      p.file = file_;
+    }
+    problems_.push_back(std::move(p));
+  }
+
+  void report_override(const std::string& override_text, std::string message) {
+    InputProblem p;
+    p.file = "--set";
+    p.field = override_text;
+    p.message = std::move(message);
+    problems_.push_back(std::move(p));
+  }
+
+  void add(InputProblem p) { problems_.push_back(std::move(p)); }
+  void add_override(AppliedOverride o) { overrides_.push_back(std::move(o)); }
+  [[nodiscard]] bool empty() const { return problems_.empty(); }
+  [[nodiscard]] std::size_t count() const { return problems_.size(); }
+  /// The problems in file order (line, column), then those of --set overrides in their order.
+  [[nodiscard]] std::vector<InputProblem> take() {
+    std::stable_sort(problems_.begin(), problems_.end(), [](const InputProblem& x, const InputProblem& y) {
+      const bool xs = x.file == "--set", ys = y.file == "--set";
+      if (xs != ys) return ys;
+      if (xs) return false;
+      return std::pair(x.line, x.column) < std::pair(y.line, y.column);
+    });
+    return std::move(problems_);
+  }
+
+ private:
+  /// under = true: `field` is at or below an override's path; false: above it.
+  [[nodiscard]] bool from_override(const std::string& field, bool under) const {
+    for (const AppliedOverride& o : overrides_)
+      if (under ? is_path_prefix(o.field, field) : is_path_prefix(field, o.field)) return true;
+    return false;
+  }
+
+  std::string file_;
+  std::vector<AppliedOverride> overrides_;
+  std::vector<InputProblem> problems_;
+};
+
+/// A value in the tree with its canonical field path and the mark to report it at.
+struct Item {
+  YAML::Node node;
+  YAML::Mark mark;
+  std::string field;
+};
+
+// ------------------------------------------------------------------------------------------
+// Typed readers: report and return nullopt on a problem
+
+/// Accepted interval of a number; the unit only decorates messages.
+struct Limits {
+  double lo = -kInf;
+  double hi = kInf;
+  bool lo_open = false;
+  bool hi_open = false;
+  const char* unit = "";
+
+  [[nodiscard]] bool contains(double v) const {
+    return (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
+  }
+};
+
+std::string format_number(double v) {
+  if (v == 0.0) v = 0.0;  // no "-0" in messages or output
+  char buf[32];
+  const auto res = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, res.ptr);
+}
+
+std::string describe_limits(const Limits& l) {
+  std::string s;
+  if (l.lo > -kInf && l.hi < kInf) {
+    s = "in " + std::string(l.lo_open ? "(" : "[") + format_number(l.lo) + ", " + format_number(l.hi) +
+        (l.hi_open ? ")" : "]");
+  } else if (l.lo > -kInf) {
+    s = std::string(l.lo_open ? "> " : ">= ") + format_number(l.lo);
+  } else if (l.hi < kInf) {
+    s = std::string(l.hi_open ? "< " : "<= ") + format_number(l.hi);
+  } else {
+    s = "a finite number";
+  }
+  if (*l.unit) s += std::string(" [") + l.unit + "]";
+  return s;
+}
+
+constexpr Limits kLength{0.0, kInf, true, false, "m"};          // > 0
+constexpr Limits kCoordinate{-kInf, kInf, false, false, "m"};
+constexpr Limits kAngle{-kInf, kInf, false, false, "deg"};
+constexpr Limits kHalfTurn{-90.0, 90.0, true, true, "deg"};      // sweep, dihedral, twist
+
+std::optional<double> read_number(Diagnostics& d, const Item& it, const Limits& limits) {
+  double v = 0.0;
+  if (!it.node.IsScalar() || !YAML::convert<double>::decode(it.node, v)) {
+    d.report(it.mark, it.field, "got " + describe(it.node) + ", expected a number");
+    return std::nullopt;
+  }
+  if (!std::isfinite(v)) {
+    d.report(it.mark, it.field, "got " + it.node.Scalar() + ", expected a finite number");
+    return std::nullopt;
+  }
+  if (!limits.contains(v)) {
+    d.report(it.mark, it.field, "got " + it.node.Scalar() + ", expected " + describe_limits(limits));
+    return std::nullopt;
+  }
+  return v;
+}
+
+std::optional<int> read_int(Diagnostics& d, const Item& it, int minimum) {
+  long long v = 0;
+  if (!it.node.IsScalar() || !YAML::convert<long long>::decode(it.node, v) ||
+      v > std::numeric_limits<int>::max() || v < std::numeric_limits<int>::min()) {
+    d.report(it.mark, it.field, "got " + describe(it.node) + ", expected an integer");
+    return std::nullopt;
+  }
+  if (v < minimum) {
+    d.report(it.mark, it.field, "got " + it.node.Scalar() + ", expected an integer >= " + std::to_string(minimum));
+    return std::nullopt;
+  }
+  return static_cast<int>(v);
+}
+
+std::optional<bool> read_bool(Diagnostics& d, const Item& it) {
+  bool v = false;
+  if (!it.node.IsScalar() || !YAML::convert<bool>::decode(it.node, v)) {
+    d.report(it.mark, it.field, "got " + describe(it.node) + ", expected true or false");
+    return std::nullopt;
+  }
+  return v;
+}
+
+std::optional<std::string> read_string(Diagnostics& d, const Item& it, const std::string& what = "a string") {
+  if (!it.node.IsScalar()) {
+    d.report(it.mark, it.field, "got " + describe(it.node) + ", expected " + what);
+    return std::nullopt;
+  }
+  return it.node.Scalar();
+}
+
+bool is_valid_name(const std::string& s) {
+  return !s.empty() && std::all_of(s.begin(), s.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-';
+  });
+}
+
+std::optional<std::string> read_name(Diagnostics& d, const Item& it) {
+  std::optional<std::string> s = read_string(d, it, "a name");
+  if (!s) return std::nullopt;
+  if (!is_valid_name(*s)) {
+    d.report(it.mark, it.field,
+             "got '" + shorten(*s) + "', expected a name of letters, digits, '_' and '-' (it is used in file names)");
+    return std::nullopt;
+  }
+  return s;
+}
+
+/// One of a fixed set of words; a near miss gets a suggestion.
+std::optional<std::string> read_choice(Diagnostics& d, const Item& it, const std::vector<std::string>& choices,
+                                       const char* what = "") {
+  std::optional<std::string> s = read_string(d, it, "one of: " + quote_list(choices));
+  if (!s) return std::nullopt;
+  if (std::find(choices.begin(), choices.end(), *s) != choices.end()) return s;
+  std::string msg = "got '" + shorten(*s) + "', expected " + (*what ? std::string(what) + " " : "") +
+                    "one of: " + quote_list(choices);
+  const std::string guess = closest(*s, choices);
+  if (!guess.empty()) msg += " (did you mean '" + guess + "'?)";
+  d.report(it.mark, it.field, msg);
+  return std::nullopt;
+}
+
+Item element(const Item& list, const YAML::Node& e, std::size_t i) {
+  return Item{e, e.Mark().is_null() ? list.mark : e.Mark(), join_index(list.field, i)};
+}
+
+std::optional<Eigen::Vector3d> read_vec3(Diagnostics& d, const Item& it, const Limits& limits) {
+  if (!it.node.IsSequence() || it.node.size() != 3) {
+    d.report(it.mark, it.field,
+             "got " + describe(it.node) + ", expected a list of 3 numbers" + (*limits.unit ? std::string(" [") + limits.unit + "]" : ""));
+    return std::nullopt;
+  }
+  Eigen::Vector3d v;
+  bool ok = true;
+  for (std::size_t i = 0; i < 3; ++i) {
+    const std::optional<double> c = read_number(d, element(it, it.node[i], i), limits);
+    ok = ok && c.has_value();
+    v(static_cast<Eigen::Index>(i)) = c.value_or(0.0);
+  }
+  if (!ok) return std::nullopt;
+  return v;
+}
+
+/// A map node with its keys checked: not a map, duplicate keys and unknown keys are reported.
+class MapView {
+ public:
+  /// An empty value (`reference:` with nothing after it) is read as an empty map.
+  MapView(Diagnostics& d, Item self) : d_(d), self_(std::move(self)) {
+    if (!self_.node.IsDefined() || self_.node.IsNull()) return;
+    if (!self_.node.IsMap()) {
+      d_.report(self_.mark, self_.field, "got " + describe(self_.node) + ", expected a map of keys");
+      valid_ = false;
+      return;
+    }
+    for (auto it = self_.node.begin(); it != self_.node.end(); ++it) {
+      const YAML::Node key = it->first;
+      const YAML::Node value = it->second;
+      if (!key.IsScalar()) {
+        d_.report(key.Mark().is_null() ? self_.mark : key.Mark(), self_.field,
+                  "got key " + describe(key) + ", expected a key name");
+        continue;
+      }
+      const std::string name = key.Scalar();
+      const std::string field = join_key(self_.field, name);
+      const YAML::Mark key_mark = key.Mark().is_null() ? self_.mark : key.Mark();
+      auto dup = std::find_if(entries_.begin(), entries_.end(), [&](const Entry& e) { return e.key == name; });
+      if (dup != entries_.end()) {
+        std::string where = dup->key_mark.is_null() ? "" : " (first given at line " + std::to_string(dup->key_mark.line + 1) + ")";
+        d_.report(key_mark, field, "duplicate key '" + name + "'" + where);
+        continue;
+      }
+      // An empty value points at its key: yaml-cpp marks it at the start of the next line.
+      const YAML::Mark value_mark = (value.IsNull() || value.Mark().is_null()) ? key_mark : value.Mark();
+      entries_.push_back(Entry{name, key_mark, Item{value, value_mark, field}});
+    }
+  }
+
+  /// Reports every key not in `allowed`; `what` names the map in the message ("for type 'sphere'").
+  void check_keys(const std::vector<std::string>& allowed, const std::string& what = "") {
+    for (const Entry& e : entries_) {
+      if (std::find(allowed.begin(), allowed.end(), e.key) != allowed.end()) continue;
+      std::string msg = "unknown key '" + e.key + "'" + (what.empty() ? "" : " " + what);
+      const std::string guess = closest(e.key, allowed);
+      if (!guess.empty())
+        msg += ", did you mean '" + guess + "'?";
+      else
+        msg += "; valid keys: " + quote_list(allowed);
+      d_.report(e.key_mark, e.value.field, msg);
+    }
+  }
+
+  [[nodiscard]] bool valid() const { return valid_; }
+  [[nodiscard]] bool has(const std::string& key) const { return find(key) != nullptr; }
+  [[nodiscard]] const Item& self() const { return self_; }
+  [[nodiscard]] std::string path(const std::string& key) const { return join_key(self_.field, key); }
+
+  [[nodiscard]] std::optional<Item> get(const std::string& key) const {
+    const Entry* e = find(key);
+    if (!e) return std::nullopt;
+    return e->value;
+  }
+
+  /// The value of a required key; reports it missing.
+  [[nodiscard]] std::optional<Item> require(const std::string& key, const std::string& hint = "") const {
+    std::optional<Item> it = get(key);
+    if (!it && valid_) d_.report(self_.mark, self_.field, "missing required key '" + key + "'" + hint);
+    return it;
+  }
+
+  [[nodiscard]] std::optional<double> number(const std::string& key, const Limits& limits) const {
+    const std::optional<Item> it = get(key);
+    return it ? read_number(d_, *it, limits) : std::nullopt;
+  }
+  [[nodiscard]] double number_or(const std::string& key, double fallback, const Limits& limits) const {
+    return number(key, limits).value_or(fallback);
+  }
+  [[nodiscard]] std::optional<double> required_number(const std::string& key, const Limits& limits) const {
+    const std::optional<Item> it = require(key);
+    return it ? read_number(d_, *it, limits) : std::nullopt;
+  }
+  [[nodiscard]] int int_or(const std::string& key, int fallback, int minimum) const {
+    const std::optional<Item> it = get(key);
+    return it ? read_int(d_, *it, minimum).value_or(fallback) : fallback;
+  }
+  [[nodiscard]] bool bool_or(const std::string& key, bool fallback) const {
+    const std::optional<Item> it = get(key);
+    return it ? read_bool(d_, *it).value_or(fallback) : fallback;
+  }
+  [[nodiscard]] Eigen::Vector3d vec3_or(const std::string& key, const Eigen::Vector3d& fallback,
+                                        const Limits& limits) const {
+    const std::optional<Item> it = get(key);
+    return it ? read_vec3(d_, *it, limits).value_or(fallback) : fallback;
+  }
+
+  [[nodiscard]] Diagnostics& diagnostics() const { return d_; }
+
+ private:
+  struct Entry {
+    std::string key;
+    YAML::Mark key_mark;
+    Item value;
+  };
+  [[nodiscard]] const Entry* find(const std::string& key) const {
+    for (const Entry& e : entries_)
+      if (e.key == key) return &e;
+    return nullptr;
+  }
+
+  Diagnostics& d_;
+  Item self_;
+  bool valid_ = true;
+  std::vector<Entry> entries_;
+};
+
+// ------------------------------------------------------------------------------------------
+// Airfoils
+
+std::string trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t\r\n");
+  if (b == std::string::npos) return "";
+  const auto e = s.find_last_not_of(" \t\r\n");
+  return s.substr(b, e - b + 1);
+}
+
+/// A reference is meant as a NACA designation when it starts with "naca" or is all digits.
+bool looks_like_naca(const std::string& ref) {
+  const std::string l = lower(trim(ref));
+  if (l.rfind("naca", 0) == 0) return true;
+  return !l.empty() && std::all_of(l.begin(), l.end(), [](char c) { return std::isdigit(static_cast<unsigned char>(c)); });
+}
+
+/// The digits of a valid NACA 4-digit (MPTT) or 5-digit (LPQTT) designation, or the reason it
+/// is not one. Accepted: 4-digit with TT >= 01 and P > 0 when M > 0; 5-digit with L >= 1,
+/// P in 1..5, Q in {0, 1} (reflex only for P >= 2, as tabulated by Abbott & von Doenhoff), TT >= 01.
+std::pair<std::string, std::string> naca_digits(const std::string& ref) {
+  std::string s = lower(trim(ref));
+  if (s.rfind("naca", 0) == 0) s = s.substr(4);
+  while (!s.empty() && (s[0] == ' ' || s[0] == '-' || s[0] == '_')) s.erase(0, 1);
+  if (s.empty() || !std::all_of(s.begin(), s.end(), [](char c) { return std::isdigit(static_cast<unsigned char>(c)); }))
+    return {"", "not 4 or 5 digits"};
+  auto digit = [&](std::size_t i) { return s[i] - '0'; };
+  if (s.size() == 4) {
+    if (s.substr(2) == "00") return {"", "thickness digits are 00"};
+    if (digit(0) > 0 && digit(1) == 0) return {"", "camber without a camber position (second digit 0)"};
+    return {s, ""};
+  }
+  if (s.size() == 5) {
+    if (digit(0) == 0) return {"", "design lift digit is 0"};
+    if (digit(1) < 1 || digit(1) > 5) return {"", "camber position digit must be 1 to 5"};
+    if (digit(2) > 1) return {"", "third digit must be 0 (normal) or 1 (reflex)"};
+    if (digit(2) == 1 && digit(1) < 2) return {"", "reflex camber needs a camber position digit of 2 to 5"};
+    if (s.substr(3) == "00") return {"", "thickness digits are 00"};
+    return {s, ""};
+  }
+  return {"", "not 4 or 5 digits"};
+}
+
+/// Validates an airfoil reference: returns the NACA digits ("0012") or the absolute path of an
+/// existing file (relative paths are resolved against the case file's directory).
+std::optional<std::string> read_airfoil(Diagnostics& d, const Item& it, const fs::path& base_dir) {
+  const std::optional<std::string> ref = read_string(d, it, "a NACA designation or an airfoil file path");
+  if (!ref) return std::nullopt;
+  if (looks_like_naca(*ref)) {
+    const auto [digits, reason] = naca_digits(*ref);
+    if (digits.empty()) {
+      d.report(it.mark, it.field,
+               "got '" + shorten(*ref) + "', expected a NACA 4-digit ('2412') or 5-digit ('23012') designation (" +
+                   reason + ")");
+      return std::nullopt;
+    }
+    return digits;
+  }
+  fs::path p(*ref);
+  if (p.is_relative()) p = base_dir / p;
+  p = p.lexically_normal();
+  std::error_code ec;
+  if (!fs::is_regular_file(p, ec)) {
+    d.report(it.mark, it.field,
+             "airfoil file '" + p.string() + "' not found (got '" + shorten(*ref) +
+                 "'; expected a NACA designation like '0012' or an airfoil file, relative to the case file's directory)");
+    return std::nullopt;
+  }
+  return p.string();
+}
+
+// ------------------------------------------------------------------------------------------
+// The parsed case, with what the resolved YAML needs beyond CaseSpec
+
+const std::vector<std::string> kGeometryTypes = {"wing", "sphere", "ellipsoid", "fuselage", "revolution"};
+const std::vector<std::string> kSpacings = {"cosine", "uniform"};
+
+struct ReferenceInput {
+  std::optional<double> area, chord, span, velocity, density;
+  std::optional<Eigen::Vector3d> moment_point;
+};
+
+struct ComponentInput {
+  ComponentSpec spec;
+  std::string type;          ///< geometry type as written: wing, sphere, ...
+  Placement user_placement;  ///< as written (spec.placement has the centring shift applied)
+  bool centered = false;     ///< sphere/ellipsoid: origin at the centre
+  bool valid = false;        ///< geometry read without problems
+  double radius = 0, a = 0, b = 0, length = 0, max_radius = 0, nose_fraction = 0, tail_fraction = 0;
+};
+
+struct BodyInput {
+  BodySpec spec;
+  YAML::Mark mark;       ///< of the body's map
+  YAML::Mark name_mark;  ///< of its name value
+  ReferenceInput reference;
+  std::vector<ComponentInput> components;
+};
+
+struct CaseInput {
+  CaseSpec spec;
+  ReferenceInput reference;  ///< case-level keys as given
+  std::vector<BodyInput> bodies;
+};
+
+Eigen::Matrix3d rotation(const Eigen::Vector3d& attitude_deg) {
+  return (Eigen::AngleAxisd(attitude_deg.z() * kDeg, Eigen::Vector3d::UnitZ()) *
+          Eigen::AngleAxisd(attitude_deg.y() * kDeg, Eigen::Vector3d::UnitY()) *
+          Eigen::AngleAxisd(attitude_deg.x() * kDeg, Eigen::Vector3d::UnitX()))
+      .toRotationMatrix();
+}
+
+Placement read_placement(Diagnostics& d, const std::optional<Item>& it) {
+  Placement p;
+  if (!it) return p;
+  MapView m(d, *it);
+  m.check_keys({"position", "attitude_deg"});
+  p.position = m.vec3_or("position", p.position, kCoordinate);
+  p.attitude_deg = m.vec3_or("attitude_deg", p.attitude_deg, kAngle);
+  return p;
+}
+
+ReferenceInput read_reference(Diagnostics& d, const std::optional<Item>& it) {
+  ReferenceInput r;
+  if (!it) return r;
+  MapView m(d, *it);
+  m.check_keys({"area", "chord", "span", "moment_point", "velocity", "density"});
+  r.area = m.number("area", {0.0, kInf, true, false, "m^2"});
+  r.chord = m.number("chord", kLength);
+  r.span = m.number("span", kLength);
+  if (const std::optional<Item> mp = m.get("moment_point")) r.moment_point = read_vec3(d, *mp, kCoordinate);
+  r.velocity = m.number("velocity", {0.0, kInf, false, false, "m/s"});
+  r.density = m.number("density", {0.0, kInf, true, false, "kg/m^3"});
+  return r;
+}
+
+Spacing spacing_of(const std::string& s) { return s == "uniform" ? Spacing::Uniform : Spacing::Cosine; }
+const char* spacing_name(Spacing s) { return s == Spacing::Uniform ? "uniform" : "cosine"; }
+
+Spacing read_spacing(const MapView& m, const std::string& key, Spacing fallback) {
+  const std::optional<Item> it = m.get(key);
+  if (!it) return fallback;
+  const std::optional<std::string> s = read_choice(m.diagnostics(), *it, kSpacings);
+  return s ? spacing_of(*s) : fallback;
+}
+
+// ---- wings
+
+const std::vector<std::string> kWingKeys = {
+    "type",           "airfoil",      "chordwise_panels", "chordwise_spacing", "spanwise_panels",
+    "spanwise_spacing", "mirror",     "close_tips",       "planform",          "span",
+    "chord",          "tip_chord",    "sweep_deg",        "dihedral_deg",      "twist_root_deg",
+    "twist_tip_deg",  "stations"};
+const std::vector<std::string> kPlanformKeys = {"span",         "chord",          "tip_chord",    "sweep_deg",
+                                                "dihedral_deg", "twist_root_deg", "twist_tip_deg"};
+const std::vector<std::string> kStationKeys = {"y", "chord", "twist_deg", "x_le", "z_le", "airfoil"};
+
+double elliptic_chord(double c_root, double y, double y_tip) {
+  const double t = y / y_tip;
+  return c_root * std::sqrt(std::max(0.0, 1.0 - t * t));
+}
+
+bool read_wing(const MapView& g, const fs::path& base_dir, ComponentInput& out) {
+  Diagnostics& d = g.diagnostics();
+  const std::size_t before = d.count();
+  WingSpec& w = out.spec.wing;
+  w = WingSpec{};
+  w.name = out.spec.name;
+
+  std::string default_airfoil = WingStation{}.airfoil;
+  if (const std::optional<Item> a = g.get("airfoil"))
+    default_airfoil = read_airfoil(d, *a, base_dir).value_or(default_airfoil);
+  w.mirror = g.bool_or("mirror", w.mirror);
+  w.close_tips = g.bool_or("close_tips", w.close_tips);
+  w.chordwise_panels = g.int_or("chordwise_panels", w.chordwise_panels, 2);
+  w.chordwise_spacing = read_spacing(g, "chordwise_spacing", w.chordwise_spacing);
+  w.spanwise_panels = g.int_or("spanwise_panels", w.spanwise_panels, 1);
+  w.spanwise_spacing = read_spacing(g, "spanwise_spacing", w.spanwise_spacing);
+  if (const std::optional<Item> p = g.get("planform"))
+    if (const std::optional<std::string> s = read_choice(d, *p, {"linear", "elliptic"}))
+      w.planform = *s == "elliptic" ? Planform::Elliptic : Planform::Stations;
+  const bool elliptic = w.planform == Planform::Elliptic;
+
+  if (const std::optional<Item> st = g.get("stations")) {
+    for (const std::string& k : kPlanformKeys)
+      if (g.has(k))
+        d.report(g.get(k)->mark, g.path(k),
+                 "'" + k + "' cannot be combined with 'stations' (give the planform either by span and chord or by stations)");
+    if (!st->node.IsSequence() || st->node.size() < 2) {
+      d.report(st->mark, st->field, "got " + describe(st->node) + ", expected a list of at least 2 stations (root to tip)");
+      return false;
+    }
+    std::vector<std::optional<Item>> given_chords;  // elliptic: checked against the ellipse below
+    for (std::size_t i = 0; i < st->node.size(); ++i) {
+      const Item si = element(*st, st->node[i], i);
+      MapView s(d, si);
+      s.check_keys(kStationKeys);
+      WingStation ws;
+      ws.airfoil = default_airfoil;
+      ws.y = s.required_number("y", kCoordinate).value_or(static_cast<double>(i));
+      ws.twist_deg = s.number_or("twist_deg", 0.0, kHalfTurn);
+      ws.x_le = s.number_or("x_le", 0.0, kCoordinate);
+      ws.z_le = s.number_or("z_le", 0.0, kCoordinate);
+      if (const std::optional<Item> a = s.get("airfoil")) ws.airfoil = read_airfoil(d, *a, base_dir).value_or(ws.airfoil);
+      const bool last = i + 1 == st->node.size();
+      const Limits chord_limits{0.0, kInf, !last, false, "m"};  // only the tip may be pointed
+      if (elliptic && i > 0) {
+        ws.chord = -1.0;  // computed below from the ellipse; checked against a given value
+        if (const std::optional<Item> c = s.get("chord")) ws.chord = read_number(d, *c, chord_limits).value_or(-1.0);
+        given_chords.resize(i + 1);
+        given_chords[i] = s.get("chord");
+      } else {
+        ws.chord = s.valid() ? s.required_number("chord", chord_limits).value_or(1.0) : 1.0;
+      }
+      if (i > 0 && s.has("y") && ws.y <= w.stations.back().y)
+        d.report(s.get("y")->mark, join_key(si.field, "y"),
+                 "got " + format_number(ws.y) + ", expected > " + format_number(w.stations.back().y) +
+                     " (the previous station's y; stations go from root to tip)");
+      if (i == 0 && (w.mirror || elliptic) && s.has("y") && ws.y != 0.0)
+        d.report(s.get("y")->mark, join_key(si.field, "y"),
+                 "got " + format_number(ws.y) + ", expected 0 (the root station of a " +
+                     (elliptic ? "elliptic" : "mirrored") + " wing lies on the symmetry plane y = 0)");
+      w.stations.push_back(ws);
+    }
+    if (elliptic && d.count() == before) {
+      const double c_root = w.stations.front().chord, y_tip = w.stations.back().y;
+      for (std::size_t i = 1; i < w.stations.size(); ++i) {
+        WingStation& ws = w.stations[i];
+        const double c = elliptic_chord(c_root, ws.y, y_tip);
+        if (ws.chord >= 0.0 && std::abs(ws.chord - c) > kEllipticChordTolerance * c_root) {
+          const Item& given = *given_chords[i];
+          d.report(given.mark, given.field,
+                   "got " + format_number(ws.chord) + ", expected " + format_number(c) +
+                       " (with planform: elliptic the chord follows the ellipse; omit it)");
+        }
+        ws.chord = c;
+      }
+    }
+  } else {
+    const std::optional<double> span = g.require("span", " (or give 'stations')") ? g.number("span", kLength) : std::nullopt;
+    const std::optional<double> chord = g.require("chord", " (the root chord)") ? g.number("chord", kLength) : std::nullopt;
+    double tip_chord = chord.value_or(1.0);
+    if (elliptic) {
+      if (g.has("tip_chord"))
+        d.report(g.get("tip_chord")->mark, g.path("tip_chord"),
+                 "not used with planform: elliptic (the chord follows the ellipse to 0 at the tip)");
+      tip_chord = 0.0;
+    } else {
+      tip_chord = g.number_or("tip_chord", tip_chord, {0.0, kInf, false, false, "m"});
+    }
+    const double sweep = g.number_or("sweep_deg", 0.0, kHalfTurn);
+    const double dihedral = g.number_or("dihedral_deg", 0.0, kHalfTurn);
+    const double y_tip = span.value_or(2.0) * (w.mirror ? 0.5 : 1.0);
+    WingStation root, tip;
+    root.airfoil = tip.airfoil = default_airfoil;
+    root.chord = chord.value_or(1.0);
+    root.twist_deg = g.number_or("twist_root_deg", 0.0, kHalfTurn);
+    tip.y = y_tip;
+    tip.chord = tip_chord;
+    tip.twist_deg = g.number_or("twist_tip_deg", 0.0, kHalfTurn);
+    tip.x_le = y_tip * std::tan(sweep * kDeg);
+    tip.z_le = y_tip * std::tan(dihedral * kDeg);
+    w.stations = {root, tip};
+  }
+  const bool pointed = elliptic || w.stations.back().chord == 0.0;
+  if (w.mirror && pointed && w.spanwise_panels < 2)
+    d.report(g.get("spanwise_panels")->mark, g.path("spanwise_panels"),
+             "got " + std::to_string(w.spanwise_panels) +
+                 ", expected an integer >= 2 (a mirrored wing with pointed tips needs a panel on each side)");
+  return d.count() == before;
+}
+
+// ---- bodies of revolution
+
+const std::vector<std::string> kRevolutionPanelKeys = {"axial_panels", "axial_spacing", "azimuthal_panels"};
+
+std::vector<std::string> revolution_keys(const std::string& type) {
+  std::vector<std::string> keys = {"type"};
+  if (type == "sphere") keys.insert(keys.end(), {"radius", "centered"});
+  if (type == "ellipsoid") keys.insert(keys.end(), {"a", "b", "centered"});
+  if (type == "fuselage") keys.insert(keys.end(), {"length", "max_radius", "nose_fraction", "tail_fraction"});
+  if (type == "revolution") keys.insert(keys.end(), {"profile"});
+  keys.insert(keys.end(), kRevolutionPanelKeys.begin(), kRevolutionPanelKeys.end());
+  return keys;
+}
+
+std::optional<Eigen::MatrixX2d> read_profile(Diagnostics& d, const Item& it) {
+  if (!it.node.IsSequence() || it.node.size() < 3) {
+    d.report(it.mark, it.field, "got " + describe(it.node) + ", expected a list of at least 3 [x, r] points [m]");
+    return std::nullopt;
+  }
+  const std::size_t n = it.node.size();
+  Eigen::MatrixX2d p(static_cast<Eigen::Index>(n), 2);
+  bool ok = true;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Item row = element(it, it.node[i], i);
+    if (!row.node.IsSequence() || row.node.size() != 2) {
+      d.report(row.mark, row.field, "got " + describe(row.node) + ", expected a point [x, r] [m]");
+      ok = false;
+      continue;
+    }
+    const std::optional<double> x = read_number(d, element(row, row.node[0], 0), kCoordinate);
+    const std::optional<double> r = read_number(d, element(row, row.node[1], 1), {0.0, kInf, false, false, "m"});
+    if (!x || !r) {
+      ok = false;
+      continue;
+    }
+    const auto ii = static_cast<Eigen::Index>(i);
+    p(ii, 0) = *x;
+    p(ii, 1) = *r;
+    if (i > 0 && *x <= p(ii - 1, 0)) {
+      d.report(row.mark, row.field,
+               "got x = " + format_number(*x) + ", expected > " + format_number(p(ii - 1, 0)) +
+                   " (x increases from nose to tail)");
+      ok = false;
+    }
+    const bool end = i == 0 || i + 1 == n;
+    if (end && *r != 0.0) {
+      d.report(row.mark, row.field, "got r = " + format_number(*r) + ", expected 0 (the profile is closed at nose and tail)");
+      ok = false;
+    } else if (!end && *r <= 0.0) {
+      d.report(row.mark, row.field, "got r = 0, expected > 0 between nose and tail");
+      ok = false;
+    }
+  }
+  if (!ok) return std::nullopt;
+  return p;
+}
+
+bool read_revolution(const MapView& g, ComponentInput& out) {
+  Diagnostics& d = g.diagnostics();
+  const std::size_t before = d.count();
+  RevolutionSpec& r = out.spec.revolution;
+  r = RevolutionSpec{};
+  r.name = out.spec.name;
+  r.axial_panels = g.int_or("axial_panels", r.axial_panels, 2);
+  r.axial_spacing = read_spacing(g, "axial_spacing", r.axial_spacing);
+  r.azimuthal_panels = g.int_or("azimuthal_panels", r.azimuthal_panels, 3);
+  const std::string& type = out.type;
+  if (type == "sphere") {
+    out.radius = g.required_number("radius", kLength).value_or(1.0);
+    out.centered = g.bool_or("centered", true);
+  } else if (type == "ellipsoid") {
+    out.a = g.required_number("a", kLength).value_or(1.0);
+    out.b = g.required_number("b", kLength).value_or(1.0);
+    out.centered = g.bool_or("centered", true);
+  } else if (type == "fuselage") {
+    const Limits fraction{0.0, 1.0, true, true, ""};
+    out.length = g.required_number("length", kLength).value_or(1.0);
+    out.max_radius = g.required_number("max_radius", kLength).value_or(0.1);
+    const std::optional<double> nose = g.required_number("nose_fraction", fraction);
+    const std::optional<double> tail = g.required_number("tail_fraction", fraction);
+    out.nose_fraction = nose.value_or(0.2);
+    out.tail_fraction = tail.value_or(0.2);
+    if (nose && tail && *nose + *tail > 1.0)
+      d.report(g.get("tail_fraction")->mark, g.path("tail_fraction"),
+               "got " + format_number(*tail) + ", expected nose_fraction + tail_fraction <= 1 (nose_fraction is " +
+                   format_number(*nose) + ")");
+  } else if (type == "revolution") {
+    if (const std::optional<Item> p = g.require("profile"))
+      if (std::optional<Eigen::MatrixX2d> prof = read_profile(d, *p)) r.profile = *prof;
+  }
+  if (d.count() != before) return false;
+  try {
+    if (type == "sphere") r.profile = sphere_profile(out.radius);
+    if (type == "ellipsoid") r.profile = ellipsoid_profile(out.a, out.b);
+    if (type == "fuselage")
+      r.profile = fuselage_profile(out.length, out.max_radius, out.nose_fraction, out.tail_fraction);
+  } catch (const InputError& e) {
+    // The generators check their own arguments; after the checks above this is a safety net.
+    for (const InputProblem& p : e.problems()) d.report(g.self().mark, g.path(p.field), p.message);
+    return false;
+  }
+  return true;
+}
+
+/// Reads a `geometry:` map into `out` (name and user placement already set).
+void read_geometry(Diagnostics& d, const Item& it, const fs::path& base_dir, ComponentInput& out) {
+  MapView g(d, it);
+  if (!g.valid()) return;
+  if (it.node.IsNull() || !it.node.IsDefined()) {
+    d.report(it.mark, it.field, "got an empty value, expected a geometry map with a 'type' (one of: " + quote_list(kGeometryTypes) + ")");
+    return;
+  }
+  const std::optional<Item> t = g.require("type", " (one of: " + quote_list(kGeometryTypes) + ")");
+  if (!t) return;
+  const std::optional<std::string> type = read_choice(d, *t, kGeometryTypes, "a geometry type,");
+  if (!type) return;
+  out.type = *type;
+  if (*type == "wing") {
+    g.check_keys(kWingKeys, "for type 'wing'");
+    out.spec.kind = ComponentSpec::Kind::Wing;
+    out.valid = read_wing(g, base_dir, out);
+  } else {
+    g.check_keys(revolution_keys(*type), "for type '" + *type + "'");
+    out.spec.kind = ComponentSpec::Kind::Revolution;
+    out.valid = read_revolution(g, out);
+  }
+  out.spec.placement = out.user_placement;
+  if (out.centered) {
+    // The mesh has its nose at x = 0; move it so the centre sits at the given position.
+    const double half_length = *type == "sphere" ? out.radius : out.a;
+    out.spec.placement.position -= rotation(out.user_placement.attitude_deg) * Eigen::Vector3d(half_length, 0.0, 0.0);
+  }
+}
+
+// ---- reference defaults
+
+struct RevolutionStats {
+  double length = 0.0, max_radius = 0.0, centroid_x = 0.0;
+};
+
+/// Length, largest radius and volume centroid (x) of a piecewise-linear profile (frusta).
+RevolutionStats profile_stats(const Eigen::MatrixX2d& p) {
+  RevolutionStats s;
+  if (p.rows() < 2) return s;
+  s.length = p(p.rows() - 1, 0) - p(0, 0);
+  s.max_radius = p.col(1).maxCoeff();
+  double volume = 0.0, moment = 0.0;
+  for (Eigen::Index i = 0; i + 1 < p.rows(); ++i) {
+    const double x0 = p(i, 0), h = p(i + 1, 0) - p(i, 0), r0 = p(i, 1), dr = p(i + 1, 1) - p(i, 1);
+    const double a = r0 * r0 + r0 * dr + dr * dr / 3.0;                  // int_0^1 r^2 dt
+    const double b = r0 * r0 / 2.0 + 2.0 * r0 * dr / 3.0 + dr * dr / 4.0;  // int_0^1 t r^2 dt
+    volume += h * a;
+    moment += h * (x0 * a + h * b);
+  }
+  s.centroid_x = volume > 0.0 ? moment / volume : 0.5 * (p(0, 0) + p(p.rows() - 1, 0));
+  return s;
+}
+
+/// Planform area (projected on the wing's x-y plane, both halves when mirrored) and tip-to-tip span.
+std::pair<double, double> wing_area_span(const WingSpec& w) {
+  const double y0 = w.stations.front().y, y1 = w.stations.back().y;
+  double half = 0.0;
+  if (w.planform == Planform::Elliptic) {
+    half = std::numbers::pi / 4.0 * w.stations.front().chord * y1;
+  } else {
+    for (std::size_t i = 0; i + 1 < w.stations.size(); ++i)
+      half += 0.5 * (w.stations[i].chord + w.stations[i + 1].chord) * (w.stations[i + 1].y - w.stations[i].y);
+  }
+  return w.mirror ? std::pair{2.0 * half, 2.0 * y1} : std::pair{half, y1 - y0};
+}
+
+ReferenceValues derive_reference(const BodyInput& body) {
+  ReferenceValues r;
+  const std::vector<ComponentInput>& comps = body.components;
+  const auto wing = std::find_if(comps.begin(), comps.end(),
+                                 [](const ComponentInput& c) { return c.spec.kind == ComponentSpec::Kind::Wing; });
+  if (wing != comps.end()) {
+    const auto [area, span] = wing_area_span(wing->spec.wing);
+    r.area = area;
+    r.span = span;
+    r.chord = area / span;
+    const WingStation& root = wing->spec.wing.stations.front();
+    const Eigen::Vector3d quarter_chord(root.x_le + 0.25 * root.chord, root.y, root.z_le);
+    r.moment_point = rotation(wing->spec.placement.attitude_deg) * quarter_chord + wing->spec.placement.position;
+  } else {
+    const ComponentInput& c = comps.front();
+    RevolutionStats s = profile_stats(c.spec.revolution.profile);
+    // Analytic values where the shape has them, so they do not depend on the profile sampling.
+    if (c.type == "sphere") s = {2.0 * c.radius, c.radius, c.radius};
+    if (c.type == "ellipsoid") s = {2.0 * c.a, c.b, c.a};
+    if (c.type == "fuselage") {
+      s.length = c.length;
+      s.max_radius = c.max_radius;
+    }
+    r.area = std::numbers::pi * s.max_radius * s.max_radius;
+    r.chord = r.span = s.length;
+    r.moment_point = rotation(c.spec.placement.attitude_deg) * Eigen::Vector3d(s.centroid_x, 0.0, 0.0) +
+                     c.spec.placement.position;
+  }
+  return r;
+}
+
+ReferenceValues merge_reference(const ReferenceInput& body, const ReferenceInput& case_level, const ReferenceValues& derived) {
+  ReferenceValues r = derived;
+  auto pick = [](const auto& b, const auto& c, const auto& fallback) { return b ? *b : c ? *c : fallback; };
+  r.area = pick(body.area, case_level.area, derived.area);
+  r.chord = pick(body.chord, case_level.chord, derived.chord);
+  r.span = pick(body.span, case_level.span, derived.span);
+  r.moment_point = pick(body.moment_point, case_level.moment_point, derived.moment_point);
+  r.velocity = pick(body.velocity, case_level.velocity, derived.velocity);
+  r.density = pick(body.density, case_level.density, derived.density);
+  return r;
+}
+
+// ---- the whole case
+
+const std::vector<std::string> kTopKeys = {"name", "description", "freestream", "reference", "bodies", "solver", "output"};
+const std::vector<std::string> kBodyKeys = {"name", "placement", "motion", "reference", "geometry", "components"};
+
+Eigen::Vector3d read_freestream(Diagnostics& d, const Item& it) {
+  if (it.node.IsMap()) {
+    MapView m(d, it);
+    m.check_keys({"speed", "alpha_deg", "beta_deg"});
+    const double speed = m.required_number("speed", {0.0, kInf, false, false, "m/s"}).value_or(0.0);
+    const double a = m.number_or("alpha_deg", 0.0, {-180.0, 180.0, false, false, "deg"}) * kDeg;
+    const double b = m.number_or("beta_deg", 0.0, {-90.0, 90.0, false, false, "deg"}) * kDeg;
+    return speed * Eigen::Vector3d(std::cos(a) * std::cos(b), -std::sin(b), std::sin(a) * std::cos(b));
+  }
+  if (it.node.IsSequence()) return read_vec3(d, it, {-kInf, kInf, false, false, "m/s"}).value_or(Eigen::Vector3d::Zero());
+  d.report(it.mark, it.field,
+           "got " + describe(it.node) + ", expected a velocity [vx, vy, vz] [m/s] or {speed, alpha_deg, beta_deg}");
+  return Eigen::Vector3d::Zero();
+}
+
+BodyInput read_body(Diagnostics& d, const Item& it, const fs::path& base_dir) {
+  BodyInput body;
+  body.mark = body.name_mark = it.mark;
+  MapView m(d, it);
+  m.check_keys(kBodyKeys);
+  if (!m.valid()) return body;
+  if (const std::optional<Item> n = m.require("name")) {
+    body.spec.name = read_name(d, *n).value_or("");
+    body.name_mark = n->mark;
+  }
+  body.spec.placement = read_placement(d, m.get("placement"));
+  if (const std::optional<Item> mo = m.get("motion")) {
+    MapView mm(d, *mo);
+    mm.check_keys({"velocity"});
+    body.spec.motion.velocity = mm.vec3_or("velocity", Eigen::Vector3d::Zero(), {-kInf, kInf, false, false, "m/s"});
+  }
+  body.reference = read_reference(d, m.get("reference"));
+
+  const std::optional<Item> geometry = m.get("geometry");
+  const std::optional<Item> components = m.get("components");
+  if (geometry && components) {
+    d.report(components->mark, components->field,
+             "give either 'geometry' (one component named after the body) or 'components', not both");
+  } else if (geometry) {
+    ComponentInput c;
+    c.spec.name = body.spec.name;
+    read_geometry(d, *geometry, base_dir, c);
+    body.components.push_back(std::move(c));
+  } else if (components) {
+    if (!components->node.IsSequence() || components->node.size() == 0) {
+      d.report(components->mark, components->field, "got " + describe(components->node) + ", expected a list of at least 1 component");
+    } else {
+      std::vector<std::pair<std::string, int>> seen;  // name, line
+      for (std::size_t i = 0; i < components->node.size(); ++i) {
+        const Item ci = element(*components, components->node[i], i);
+        MapView cm(d, ci);
+        cm.check_keys({"name", "placement", "geometry"});
+        if (!cm.valid()) continue;
+        ComponentInput c;
+        if (const std::optional<Item> n = cm.require("name")) {
+          if (std::optional<std::string> name = read_name(d, *n)) {
+            const auto dup = std::find_if(seen.begin(), seen.end(), [&](const auto& s) { return s.first == *name; });
+            if (dup != seen.end())
+              d.report(n->mark, n->field,
+                       "duplicate component name '" + *name + "' in body '" + body.spec.name + "'" +
+                           (dup->second > 0 ? " (first at line " + std::to_string(dup->second) + ")" : ""));
+            seen.emplace_back(*name, n->mark.is_null() ? 0 : n->mark.line + 1);
+            c.spec.name = *name;
+          }
+        }
+        c.user_placement = read_placement(d, cm.get("placement"));
+        if (const std::optional<Item> g = cm.require("geometry")) read_geometry(d, *g, base_dir, c);
+        body.components.push_back(std::move(c));
+      }
+    }
+  } else {
+    d.report(m.self().mark, m.self().field,
+             "missing required key 'geometry' (or 'components', a list of named geometries)");
+  }
+  return body;
+}
+
+CaseInput read_case(Diagnostics& d, const Item& root, const fs::path& base_dir) {
+  CaseInput in;
+  if (!root.node.IsDefined() || root.node.IsNull()) {
+    d.report(root.mark, "", "the case is empty; expected a map with at least 'name' and 'bodies'");
+    return in;
+  }
+  MapView m(d, root);
+  m.check_keys(kTopKeys);
+  if (!m.valid()) return in;
+  CaseSpec& spec = in.spec;
+  if (const std::optional<Item> n = m.require("name")) spec.name = read_name(d, *n).value_or("");
+  if (const std::optional<Item> desc = m.get("description")) spec.description = read_string(d, *desc).value_or("");
+  if (const std::optional<Item> fs_item = m.get("freestream")) spec.freestream = read_freestream(d, *fs_item);
+  in.reference = read_reference(d, m.get("reference"));
+
+  if (const std::optional<Item> s = m.get("solver")) {
+    MapView sm(d, *s);
+    sm.check_keys({"far_field_ratio", "steady_wake_length"});
+    spec.solver.far_field_ratio = sm.number_or("far_field_ratio", spec.solver.far_field_ratio, {1.0, kInf, false, false, ""});
+    spec.solver.steady_wake_length =
+        sm.number_or("steady_wake_length", spec.solver.steady_wake_length, {0.0, kInf, true, false, "reference spans"});
+  }
+  if (const std::optional<Item> o = m.get("output")) {
+    MapView om(d, *o);
+    om.check_keys({"directory"});
+    if (const std::optional<Item> dir = om.get("directory")) spec.output.directory = read_string(d, *dir, "a directory path").value_or("");
+  }
+
+  if (const std::optional<Item> b = m.require("bodies")) {
+    if (!b->node.IsSequence() || b->node.size() == 0) {
+      d.report(b->mark, b->field, "got " + describe(b->node) + ", expected a list of at least 1 body");
+    } else {
+      std::vector<std::pair<std::string, int>> seen;
+      for (std::size_t i = 0; i < b->node.size(); ++i) {
+        const Item bi = element(*b, b->node[i], i);
+        BodyInput body = read_body(d, bi, base_dir);
+        if (!body.spec.name.empty()) {
+          const auto dup = std::find_if(seen.begin(), seen.end(), [&](const auto& s) { return s.first == body.spec.name; });
+          if (dup != seen.end()) {
+            d.report(body.name_mark, join_key(bi.field, "name"),
+                     "duplicate body name '" + body.spec.name + "'" +
+                         (dup->second > 0 ? " (first at line " + std::to_string(dup->second) + ")" : ""));
+          }
+          seen.emplace_back(body.spec.name, body.name_mark.is_null() ? 0 : body.name_mark.line + 1);
+        }
+        in.bodies.push_back(std::move(body));
+      }
+    }
+  }
+
+  // Reference values need every component of a body; skip bodies with problems (already reported).
+  for (std::size_t i = 0; i < in.bodies.size(); ++i) {
+    BodyInput& body = in.bodies[i];
+    const bool complete = !body.components.empty() &&
+                          std::all_of(body.components.begin(), body.components.end(), [](const ComponentInput& c) { return c.valid; });
+    const ReferenceValues derived = complete ? derive_reference(body) : ReferenceValues{};
+    body.spec.reference = merge_reference(body.reference, in.reference, derived);
+    for (const ComponentInput& c : body.components) body.spec.components.push_back(c.spec);
+    const Eigen::Vector3d relative = body.spec.motion.velocity - spec.freestream;
+    if (complete && body.spec.reference.velocity == 0.0 && relative.norm() == 0.0)
+      d.report(body.mark, join_index("bodies", i),
+               "the body does not move relative to the fluid (freestream and motion.velocity are equal), so the "
+               "default reference velocity (its kinematic speed) is 0: give a freestream, a motion or reference.velocity");
+  }
+  for (BodyInput& body : in.bodies) spec.bodies.push_back(body.spec);
+  // Case-level reference: the keys given there, else the first body's values.
+  if (!in.bodies.empty()) {
+    spec.reference = merge_reference(in.reference, ReferenceInput{}, spec.bodies.front().reference);
+  }
+  return in;
+}
+
+// ------------------------------------------------------------------------------------------
+// --set overrides
+
+/// Splits "bodies.0.motion.velocity" (or "bodies[0].motion.velocity") into its keys and indices.
+std::optional<std::vector<std::string>> split_override_path(const std::string& path) {
+  std::string p;
+  for (char c : path) {
+    if (c == '[') p += '.';
+    else if (c != ']') p += c;
+  }
+  std::vector<std::string> parts;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t dot = p.find('.', start);
+    const std::string part = p.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    if (!is_valid_name(part)) return std::nullopt;
+    parts.push_back(part);
+    if (dot == std::string::npos) break;
+    start = dot + 1;
+  }
+  return parts;
+}
+
+bool is_index(const std::string& s) {
+  return !s.empty() && std::all_of(s.begin(), s.end(), [](char c) { return std::isdigit(static_cast<unsigned char>(c)); });
+}
+
+/// Applies each override to the tree; problems with the override itself are reported, and the
+/// fields that were set are registered so later problems under them are attributed to --set.
+void apply_overrides(Diagnostics& d, YAML::Node& root, const std::vector<std::string>& overrides) {
+  for (const std::string& text : overrides) {
+    const std::size_t eq = text.find('=');
+    const std::optional<std::vector<std::string>> parts =
+        eq == std::string::npos ? std::nullopt : split_override_path(trim(text.substr(0, eq)));
+    if (!parts) {
+      d.report_override(text, "expected path=value, e.g. bodies.0.motion.velocity=[-10,0,0] (keys separated by '.', "
+                              "list items by index)");
+      continue;
+    }
+    YAML::Node value;
+    try {
+      value = YAML::Load(text.substr(eq + 1));
+    } catch (const YAML::Exception& e) {
+      d.report_override(text, "the value is not valid YAML: " + e.msg);
+      continue;
+    }
+    if (!root.IsDefined() || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+    YAML::Node cur = root;
+    std::string field;
+    bool ok = true;
+    for (std::size_t i = 0; i < parts->size() && ok; ++i) {
+      const std::string& part = (*parts)[i];
+      const bool last = i + 1 == parts->size();
+      const std::string shown = field.empty() ? "the case" : "'" + field + "'";
+      if (cur.IsSequence()) {
+        if (!is_index(part) || part.size() > 9 || std::stoul(part) >= cur.size()) {
+          d.report_override(text, "unknown path: " + shown + " is a list of " + std::to_string(cur.size()) +
+                                      " items; address them by index 0.." + std::to_string(cur.size() - (cur.size() > 0)) +
+                                      " (got '" + part + "')");
+          ok = false;
+          break;
+        }
+        const std::size_t idx = std::stoul(part);
+        field = join_index(field, idx);
+        if (last) {
+          cur[idx] = value;
+        } else {
+          YAML::Node next = cur[idx];
+          cur.reset(next);
+        }
+      } else if (cur.IsMap() || cur.IsNull() || !cur.IsDefined()) {
+        if (is_index(part)) {
+          d.report_override(text, "unknown path: " + shown + " is not a list, so it has no item " + part +
+                                      " (lists cannot be created by --set; set the whole list instead)");
+          ok = false;
+          break;
+        }
+        field = join_key(field, part);
+        if (last) {
+          cur[part] = value;
+        } else {
+          YAML::Node next = cur[part];
+          cur.reset(next);
+        }
+      } else {
+        d.report_override(text, "unknown path: " + shown + " is a value (" + describe(cur) + "), so it has no key '" +
+                                    part + "'");
+        ok = false;
+      }
+    }
+    if (ok) d.add_override(AppliedOverride{text, field});
+  }
+}
+
+// ------------------------------------------------------------------------------------------
+// Resolved YAML: the case as it ran, in canonical form (components lists, wing stations)
+
+class Writer {
+ public:
+  Writer() { e_.SetIndent(2); }
+  YAML::Emitter& e() { return e_; }
+  void key(const char* k) { e_ << YAML::Key << k << YAML::Value; }
+  void num(const char* k, double v) { key(k);
+    e_ << format_number(v); }
+  void integer(const char* k, int v) { key(k);
+    e_ << v; }
+  void boolean(const char* k, bool v) { key(k);
+    e_ << YAML::TrueFalseBool << v; }
+  void str(const char* k, const std::string& v) { key(k);
+    e_ << YAML::DoubleQuoted << v; }
+  /// Names are plain unless YAML would read them as null.
+  void name(const char* k, const std::string& v) {
+    key(k);
+    if (v == "null" || v == "Null" || v == "NULL")
+      e_ << YAML::DoubleQuoted << v;
+    else
+      e_ << v;
+  }
+  void word(const char* k, const std::string& v) { key(k);
+    e_ << v; }
+  void vec3(const char* k, const Eigen::Vector3d& v) {
+    key(k);
+    e_ << YAML::Flow << YAML::BeginSeq << format_number(v.x()) << format_number(v.y()) << format_number(v.z())
+       << YAML::EndSeq;
+  }
+  void placement(const Placement& p) {
+    key("placement");
+    e_ << YAML::BeginMap;
+    vec3("position", p.position);
+    vec3("attitude_deg", p.attitude_deg);
+    e_ << YAML::EndMap;
+  }
+
+ private:
+  YAML::Emitter e_;
+};
+
+void emit_reference(Writer& w, const ReferenceInput& given) {
+  YAML::Emitter& e = w.e();
+  w.key("reference");
+  e << YAML::BeginMap;
+  if (given.area) w.num("area", *given.area);
+  if (given.chord) w.num("chord", *given.chord);
+  if (given.span) w.num("span", *given.span);
+  if (given.moment_point) w.vec3("moment_point", *given.moment_point);
+  if (given.velocity) w.num("velocity", *given.velocity);
+  if (given.density) w.num("density", *given.density);
+  e << YAML::EndMap;
+}
+
+ReferenceInput explicit_reference(const ReferenceValues& r) {
+  return ReferenceInput{r.area, r.chord, r.span, r.velocity, r.density, r.moment_point};
+}
+
+void emit_geometry(Writer& w, const ComponentInput& c) {
+  YAML::Emitter& e = w.e();
+  w.key("geometry");
+  e << YAML::BeginMap;
+  w.word("type", c.type);
+  if (c.spec.kind == ComponentSpec::Kind::Wing) {
+    const WingSpec& g = c.spec.wing;
+    w.boolean("mirror", g.mirror);
+    w.word("planform", g.planform == Planform::Elliptic ? "elliptic" : "linear");
+    w.integer("chordwise_panels", g.chordwise_panels);
+    w.word("chordwise_spacing", spacing_name(g.chordwise_spacing));
+    w.integer("spanwise_panels", g.spanwise_panels);
+    w.word("spanwise_spacing", spacing_name(g.spanwise_spacing));
+    w.boolean("close_tips", g.close_tips);
+    w.key("stations");
+    e << YAML::BeginSeq;
+    for (const WingStation& s : g.stations) {
+      e << YAML::Flow << YAML::BeginMap;
+      w.num("y", s.y);
+      w.num("chord", s.chord);
+      w.num("twist_deg", s.twist_deg);
+      w.num("x_le", s.x_le);
+      w.num("z_le", s.z_le);
+      w.str("airfoil", s.airfoil);
+      e << YAML::EndMap;
+    }
+    e << YAML::EndSeq;
+  } else {
+    const RevolutionSpec& r = c.spec.revolution;
+    if (c.type == "sphere") w.num("radius", c.radius);
+    if (c.type == "ellipsoid") {
+      w.num("a", c.a);
+      w.num("b", c.b);
+    }
+    if (c.type == "sphere" || c.type == "ellipsoid") w.boolean("centered", c.centered);
+    if (c.type == "fuselage") {
+      w.num("length", c.length);
+      w.num("max_radius", c.max_radius);
+      w.num("nose_fraction", c.nose_fraction);
+      w.num("tail_fraction", c.tail_fraction);
+    }
+    if (c.type == "revolution") {
+      w.key("profile");
+      e << YAML::BeginSeq;
+      for (Eigen::Index i = 0; i < r.profile.rows(); ++i)
+        e << YAML::Flow << YAML::BeginSeq << format_number(r.profile(i, 0)) << format_number(r.profile(i, 1)) << YAML::EndSeq;
+      e << YAML::EndSeq;
+    }
+    w.integer("axial_panels", r.axial_panels);
+    w.word("axial_spacing", spacing_name(r.axial_spacing));
+    w.integer("azimuthal_panels", r.azimuthal_panels);
+  }
+  e << YAML::EndMap;
+}
+
+std::string emit_resolved(const CaseInput& in) {
+  const CaseSpec& spec = in.spec;
+  Writer w;
+  YAML::Emitter& e = w.e();
+  e << YAML::BeginMap;
+  w.name("name", spec.name);
+  w.str("description", spec.description);
+  w.vec3("freestream", spec.freestream);
+  const ReferenceInput& r = in.reference;
+  if (r.area || r.chord || r.span || r.moment_point || r.velocity || r.density) emit_reference(w, r);
+  w.key("bodies");
+  e << YAML::BeginSeq;
+  for (const BodyInput& b : in.bodies) {
+    e << YAML::BeginMap;
+    w.name("name", b.spec.name);
+    w.placement(b.spec.placement);
+    w.key("motion");
+    e << YAML::BeginMap;
+    w.vec3("velocity", b.spec.motion.velocity);
+    e << YAML::EndMap;
+    emit_reference(w, explicit_reference(b.spec.reference));
+    w.key("components");
+    e << YAML::BeginSeq;
+    for (const ComponentInput& c : b.components) {
+      e << YAML::BeginMap;
+      w.name("name", c.spec.name);
+      w.placement(c.user_placement);
+      emit_geometry(w, c);
+      e << YAML::EndMap;
+    }
+    e << YAML::EndSeq;
+    e << YAML::EndMap;
+  }
+  e << YAML::EndSeq;
+  w.key("solver");
+  e << YAML::BeginMap;
+  w.num("far_field_ratio", spec.solver.far_field_ratio);
+  w.num("steady_wake_length", spec.solver.steady_wake_length);
+  e << YAML::EndMap;
+  w.key("output");
+  e << YAML::BeginMap;
+  w.str("directory", spec.output.directory);
+  e << YAML::EndMap;
+  e << YAML::EndMap;
+  return "# upanel case with every default filled in (docs/case-format.md); it parses back to the same case.\n" +
+         std::string(e.c_str()) + "\n";
+}
+
+}  // namespace
+
+CaseSpec parse_case(const std::string& yaml_text, const std::string& source_name, const std::string& base_dir,
+                    const std::vector<std::string>& overrides) {
+  Diagnostics d(source_name);
+  YAML::Node root;
+  try {
+    const std::vector<YAML::Node> docs = YAML::LoadAll(yaml_text);
+    if (docs.size() > 1)
+      d.report(YAML::Mark::null_mark(), "",
+               "the file holds " + std::to_string(docs.size()) + " YAML documents (separated by ---); expected one");
+    if (!docs.empty()) root = docs.front();
+  } catch (const YAML::Exception& e) {
+    InputProblem p;
+    p.file = source_name;
+    if (!e.mark.is_null()) {
+      p.line = e.mark.line + 1;
+      p.column = e.mark.column + 1;
+    }
+    p.message = "malformed YAML: " + e.msg;
+    d.add(std::move(p));
+    YAML::Node scratch;
+    apply_overrides(d, scratch, overrides);  // so their syntax problems come in the same report
+    throw InputError(d.take());
+  }
+
+  std::error_code ec;
+  fs::path base = fs::absolute(fs::path(base_dir.empty() ? "." : base_dir), ec);
+  if (ec) base = fs::path(base_dir);
+
+  CaseInput in;
+  try {
+    apply_overrides(d, root, overrides);
+    in = read_case(d, Item{root, root.Mark().is_null() ? YAML::Mark() : root.Mark(), ""}, base);
+  } catch (const YAML::Exception& e) {
+    // Readers avoid throwing conversions; this is a safety net that still names the place.
+    d.report(e.mark, "", std::string("could not read the case: ") + e.msg);
+  }
+  if (!d.empty()) throw InputError(d.take());
+  in.spec.resolved_yaml = emit_resolved(in);
+  return in.spec;
+}
+
+CaseSpec load_case(const std::string& path, const std::vector<std::string>& overrides) {
+  std::ifstream file(path, std::ios::binary);
+  std::error_code ec;
+  if (!file || fs::is_directory(path, ec))
+    throw IoError("cannot read case file '" + path + "': " + (fs::exists(path, ec) ? "not a readable file" : "no such file"));
+  std::ostringstream text;
+  text << file.rdbuf();
+  const fs::path dir = fs::absolute(fs::path(path), ec).parent_path();
+  CaseSpec spec = parse_case(text.str(), path, dir.string(), overrides);
+  spec.source_file = path;
+  return spec;
+}
+
+}  // namespace upanel

@@ -1,1 +1,867 @@
-// placeholder: being written
+// Case parser: every geometry type, reference defaults, overrides, resolved-YAML round trip and
+// the text and location of every class of input error.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+
+#include "solver/case_parser.hpp"
+#include "solver/errors.hpp"
+
+namespace upanel {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kFixtures = std::string(UPANEL_SOURCE_DIR) + "/tests/data/cases";
+/// Derived reference values come from closed formulas of a few operations: round-off only.
+constexpr double kFormulaTolerance = 1e-12;
+
+/// Test YAML is written as raw strings starting on the line after R"( ; drop that newline so
+/// line numbers in the text match the ones asserted.
+std::string yaml(const char* text) {
+  std::string s(text);
+  if (!s.empty() && s.front() == '\n') s.erase(0, 1);
+  return s;
+}
+
+CaseSpec parse(const std::string& text, const std::vector<std::string>& overrides = {}) {
+  return parse_case(text, "case.yaml", kFixtures, overrides);
+}
+
+/// The problems parse_case throws for `text`; fails the test when it does not throw.
+std::vector<InputProblem> problems_of(const std::string& text, const std::vector<std::string>& overrides = {}) {
+  try {
+    (void)parse(text, overrides);
+  } catch (const InputError& e) {
+    return e.problems();
+  }
+  ADD_FAILURE() << "expected an InputError for:\n" << text;
+  return {};
+}
+
+std::string dump(const std::vector<InputProblem>& problems) {
+  std::string s;
+  for (const InputProblem& p : problems) s += "  " + p.to_string() + "\n";
+  return s;
+}
+
+/// Asserts that exactly one problem has `field` and a message containing `text`, and returns it.
+InputProblem find_problem(const std::vector<InputProblem>& problems, const std::string& field, const std::string& text) {
+  int count = 0;
+  InputProblem found;
+  for (const InputProblem& p : problems)
+    if (p.field == field && p.message.find(text) != std::string::npos) {
+      ++count;
+      found = p;
+    }
+  EXPECT_EQ(count, 1) << "field '" << field << "' with message containing '" << text << "' among:\n" << dump(problems);
+  return found;
+}
+
+void expect_at(const InputProblem& p, int line, int column, const std::string& file = "case.yaml") {
+  EXPECT_EQ(p.file, file) << p.to_string();
+  EXPECT_EQ(p.line, line) << p.to_string();
+  EXPECT_EQ(p.column, column) << p.to_string();
+}
+
+// A sphere in a stream: the smallest valid case, extended by each test.
+const std::string kSphere = yaml(R"(
+name: ball
+freestream: [10, 0, 0]
+bodies:
+  - name: ball
+    geometry:
+      type: sphere
+      radius: 1
+)");
+
+// ---- equality of two parsed cases (for the resolved-YAML round trip)
+
+void expect_same(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, const std::string& what) {
+  ASSERT_EQ(a.rows(), b.rows()) << what;
+  ASSERT_EQ(a.cols(), b.cols()) << what;
+  EXPECT_TRUE(a == b) << what << ":\n" << a << "\nvs\n" << b;
+}
+
+void expect_same_reference(const ReferenceValues& a, const ReferenceValues& b, const std::string& what) {
+  EXPECT_EQ(a.area, b.area) << what;
+  EXPECT_EQ(a.chord, b.chord) << what;
+  EXPECT_EQ(a.span, b.span) << what;
+  expect_same(a.moment_point, b.moment_point, what + ".moment_point");
+  EXPECT_EQ(a.velocity, b.velocity) << what;
+  EXPECT_EQ(a.density, b.density) << what;
+}
+
+void expect_same_case(const CaseSpec& a, const CaseSpec& b) {
+  EXPECT_EQ(a.name, b.name);
+  EXPECT_EQ(a.description, b.description);
+  expect_same(a.freestream, b.freestream, "freestream");
+  expect_same_reference(a.reference, b.reference, "reference");
+  EXPECT_EQ(a.solver.far_field_ratio, b.solver.far_field_ratio);
+  EXPECT_EQ(a.solver.steady_wake_length, b.solver.steady_wake_length);
+  EXPECT_EQ(a.output.directory, b.output.directory);
+  ASSERT_EQ(a.bodies.size(), b.bodies.size());
+  for (std::size_t i = 0; i < a.bodies.size(); ++i) {
+    const BodySpec& x = a.bodies[i];
+    const BodySpec& y = b.bodies[i];
+    const std::string w = "bodies[" + std::to_string(i) + "]";
+    EXPECT_EQ(x.name, y.name) << w;
+    expect_same(x.placement.position, y.placement.position, w + ".position");
+    expect_same(x.placement.attitude_deg, y.placement.attitude_deg, w + ".attitude");
+    expect_same(x.motion.velocity, y.motion.velocity, w + ".velocity");
+    expect_same_reference(x.reference, y.reference, w + ".reference");
+    ASSERT_EQ(x.components.size(), y.components.size()) << w;
+    for (std::size_t j = 0; j < x.components.size(); ++j) {
+      const ComponentSpec& p = x.components[j];
+      const ComponentSpec& q = y.components[j];
+      const std::string c = w + ".components[" + std::to_string(j) + "]";
+      EXPECT_EQ(p.name, q.name) << c;
+      EXPECT_EQ(p.kind, q.kind) << c;
+      expect_same(p.placement.position, q.placement.position, c + ".position");
+      expect_same(p.placement.attitude_deg, q.placement.attitude_deg, c + ".attitude");
+      if (p.kind == ComponentSpec::Kind::Wing) {
+        const WingSpec& u = p.wing;
+        const WingSpec& v = q.wing;
+        EXPECT_EQ(u.name, v.name) << c;
+        EXPECT_EQ(u.mirror, v.mirror) << c;
+        EXPECT_EQ(u.planform, v.planform) << c;
+        EXPECT_EQ(u.chordwise_panels, v.chordwise_panels) << c;
+        EXPECT_EQ(u.chordwise_spacing, v.chordwise_spacing) << c;
+        EXPECT_EQ(u.spanwise_panels, v.spanwise_panels) << c;
+        EXPECT_EQ(u.spanwise_spacing, v.spanwise_spacing) << c;
+        EXPECT_EQ(u.close_tips, v.close_tips) << c;
+        ASSERT_EQ(u.stations.size(), v.stations.size()) << c;
+        for (std::size_t k = 0; k < u.stations.size(); ++k) {
+          EXPECT_EQ(u.stations[k].y, v.stations[k].y) << c << " station " << k;
+          EXPECT_EQ(u.stations[k].chord, v.stations[k].chord) << c << " station " << k;
+          EXPECT_EQ(u.stations[k].twist_deg, v.stations[k].twist_deg) << c << " station " << k;
+          EXPECT_EQ(u.stations[k].x_le, v.stations[k].x_le) << c << " station " << k;
+          EXPECT_EQ(u.stations[k].z_le, v.stations[k].z_le) << c << " station " << k;
+          EXPECT_EQ(u.stations[k].airfoil, v.stations[k].airfoil) << c << " station " << k;
+        }
+      } else {
+        const RevolutionSpec& u = p.revolution;
+        const RevolutionSpec& v = q.revolution;
+        EXPECT_EQ(u.name, v.name) << c;
+        expect_same(u.profile, v.profile, c + ".profile");
+        EXPECT_EQ(u.axial_panels, v.axial_panels) << c;
+        EXPECT_EQ(u.axial_spacing, v.axial_spacing) << c;
+        EXPECT_EQ(u.azimuthal_panels, v.azimuthal_panels) << c;
+      }
+    }
+  }
+}
+
+// ============================================================================ happy paths
+
+TEST(CaseParser, SphereDefaultsAndCentring) {
+  const CaseSpec spec = parse(kSphere);
+  EXPECT_EQ(spec.name, "ball");
+  EXPECT_EQ(spec.source_file, "");
+  EXPECT_TRUE(spec.freestream.isApprox(Eigen::Vector3d(10, 0, 0)));
+  ASSERT_EQ(spec.bodies.size(), 1u);
+  const BodySpec& b = spec.bodies[0];
+  ASSERT_EQ(b.components.size(), 1u);
+  const ComponentSpec& c = b.components[0];
+  EXPECT_EQ(c.name, "ball");  // the geometry shorthand names the component after the body
+  EXPECT_EQ(c.kind, ComponentSpec::Kind::Revolution);
+  EXPECT_EQ(c.revolution.axial_panels, 24);
+  EXPECT_EQ(c.revolution.azimuthal_panels, 32);
+  EXPECT_EQ(c.revolution.axial_spacing, Spacing::Cosine);
+  ASSERT_GE(c.revolution.profile.rows(), 3);
+  EXPECT_NEAR(c.revolution.profile.col(0).maxCoeff(), 2.0, kFormulaTolerance);
+  // centered (default): the mesh nose (x = 0) moves to -R so the centre is at the origin.
+  EXPECT_TRUE(c.placement.position.isApprox(Eigen::Vector3d(-1, 0, 0)));
+  EXPECT_NEAR(b.reference.area, std::numbers::pi, kFormulaTolerance);
+  EXPECT_NEAR(b.reference.chord, 2.0, kFormulaTolerance);
+  EXPECT_NEAR(b.reference.span, 2.0, kFormulaTolerance);
+  EXPECT_NEAR(b.reference.moment_point.norm(), 0.0, kFormulaTolerance);
+  EXPECT_EQ(b.reference.velocity, 0.0);
+  EXPECT_EQ(b.reference.density, 1.225);
+  EXPECT_EQ(spec.solver.far_field_ratio, 10.0);
+  EXPECT_EQ(spec.solver.steady_wake_length, 50.0);
+  EXPECT_EQ(spec.output.directory, "");
+  // The case-level reference shows the first body's values where the case gives none.
+  EXPECT_NEAR(spec.reference.area, std::numbers::pi, kFormulaTolerance);
+}
+
+TEST(CaseParser, SphereNotCenteredAndRotatedCentring) {
+  const CaseSpec plain = parse(kSphere + "      centered: false\n");
+  EXPECT_TRUE(plain.bodies[0].components[0].placement.position.isZero());
+  EXPECT_TRUE(plain.bodies[0].reference.moment_point.isApprox(Eigen::Vector3d(1, 0, 0)));
+
+  // A centred component yawed by 90 deg: its x axis is the body's y axis, so the shift is along -y.
+  const CaseSpec yawed = parse(yaml(R"(
+name: yawed
+freestream: [10, 0, 0]
+bodies:
+  - name: b
+    components:
+      - name: s
+        placement: {position: [1, 2, 3], attitude_deg: [0, 0, 90]}
+        geometry: {type: sphere, radius: 0.5}
+)"));
+  const ComponentSpec& c = yawed.bodies[0].components[0];
+  EXPECT_TRUE(c.placement.position.isApprox(Eigen::Vector3d(1, 1.5, 3))) << c.placement.position.transpose();
+  EXPECT_TRUE(c.placement.attitude_deg.isApprox(Eigen::Vector3d(0, 0, 90)));
+  EXPECT_TRUE(yawed.bodies[0].reference.moment_point.isApprox(Eigen::Vector3d(1, 2, 3)));
+}
+
+TEST(CaseParser, EllipsoidFuselageAndProfile) {
+  const CaseSpec spec = parse(yaml(R"(
+name: shapes
+freestream: [5, 0, 0]
+bodies:
+  - name: egg
+    geometry: {type: ellipsoid, a: 2, b: 0.5, axial_panels: 30, azimuthal_panels: 16, axial_spacing: uniform}
+  - name: fuse
+    geometry: {type: fuselage, length: 10, max_radius: 0.5, nose_fraction: 0.2, tail_fraction: 0.3}
+  - name: cone
+    geometry:
+      type: revolution
+      profile: [[0, 0], [1, 1], [2, 0]]
+)"));
+  ASSERT_EQ(spec.bodies.size(), 3u);
+  const BodySpec& egg = spec.bodies[0];
+  EXPECT_EQ(egg.components[0].revolution.axial_panels, 30);
+  EXPECT_EQ(egg.components[0].revolution.azimuthal_panels, 16);
+  EXPECT_EQ(egg.components[0].revolution.axial_spacing, Spacing::Uniform);
+  EXPECT_TRUE(egg.components[0].placement.position.isApprox(Eigen::Vector3d(-2, 0, 0)));
+  EXPECT_NEAR(egg.reference.area, std::numbers::pi * 0.25, kFormulaTolerance);
+  EXPECT_NEAR(egg.reference.chord, 4.0, kFormulaTolerance);
+  EXPECT_NEAR(egg.reference.span, 4.0, kFormulaTolerance);
+
+  const BodySpec& fuse = spec.bodies[1];
+  EXPECT_TRUE(fuse.components[0].placement.position.isZero());  // nose at the origin
+  EXPECT_NEAR(fuse.reference.area, std::numbers::pi * 0.25, kFormulaTolerance);
+  EXPECT_NEAR(fuse.reference.chord, 10.0, kFormulaTolerance);
+  EXPECT_GT(fuse.reference.moment_point.x(), 0.0);
+  EXPECT_LT(fuse.reference.moment_point.x(), 10.0);
+  EXPECT_GE(fuse.components[0].revolution.profile.rows(), 3);
+
+  const BodySpec& cone = spec.bodies[2];
+  Eigen::MatrixX2d expected(3, 2);
+  expected << 0, 0, 1, 1, 2, 0;
+  EXPECT_TRUE(cone.components[0].revolution.profile == expected);
+  EXPECT_NEAR(cone.reference.area, std::numbers::pi, kFormulaTolerance);
+  EXPECT_NEAR(cone.reference.chord, 2.0, kFormulaTolerance);
+  EXPECT_TRUE(cone.reference.moment_point.isApprox(Eigen::Vector3d(1, 0, 0)));  // symmetric double cone
+}
+
+TEST(CaseParser, TaperedWingFromSpanAndChord) {
+  const CaseSpec spec = parse(yaml(R"(
+name: tapered
+freestream: {speed: 10, alpha_deg: 5}
+bodies:
+  - name: wing
+    geometry:
+      type: wing
+      airfoil: NACA 2412
+      span: 6
+      chord: 1
+      tip_chord: 0.5
+      sweep_deg: 10
+      dihedral_deg: 5
+      twist_root_deg: 2
+      twist_tip_deg: -1
+      chordwise_panels: 12
+      spanwise_panels: 16
+      spanwise_spacing: cosine
+      close_tips: false
+)"));
+  const ComponentSpec& c = spec.bodies[0].components[0];
+  EXPECT_EQ(c.kind, ComponentSpec::Kind::Wing);
+  const WingSpec& w = c.wing;
+  EXPECT_EQ(w.name, "wing");
+  EXPECT_TRUE(w.mirror);
+  EXPECT_FALSE(w.close_tips);
+  EXPECT_EQ(w.planform, Planform::Stations);
+  EXPECT_EQ(w.chordwise_panels, 12);
+  EXPECT_EQ(w.chordwise_spacing, Spacing::Cosine);
+  EXPECT_EQ(w.spanwise_panels, 16);
+  EXPECT_EQ(w.spanwise_spacing, Spacing::Cosine);
+  ASSERT_EQ(w.stations.size(), 2u);
+  EXPECT_EQ(w.stations[0].y, 0.0);
+  EXPECT_EQ(w.stations[0].chord, 1.0);
+  EXPECT_EQ(w.stations[0].twist_deg, 2.0);
+  EXPECT_EQ(w.stations[0].airfoil, "2412");
+  EXPECT_EQ(w.stations[1].y, 3.0);  // span is tip to tip
+  EXPECT_EQ(w.stations[1].chord, 0.5);
+  EXPECT_EQ(w.stations[1].twist_deg, -1.0);
+  EXPECT_NEAR(w.stations[1].x_le, 3.0 * std::tan(10.0 * std::numbers::pi / 180.0), kFormulaTolerance);
+  EXPECT_NEAR(w.stations[1].z_le, 3.0 * std::tan(5.0 * std::numbers::pi / 180.0), kFormulaTolerance);
+  const ReferenceValues& r = spec.bodies[0].reference;
+  EXPECT_NEAR(r.area, 4.5, kFormulaTolerance);
+  EXPECT_NEAR(r.span, 6.0, kFormulaTolerance);
+  EXPECT_NEAR(r.chord, 0.75, kFormulaTolerance);
+  EXPECT_TRUE(r.moment_point.isApprox(Eigen::Vector3d(0.25, 0, 0)));
+  // Freestream from speed and angles: V = U (cos a cos b, -sin b, sin a cos b).
+  const double a = 5.0 * std::numbers::pi / 180.0;
+  EXPECT_TRUE(spec.freestream.isApprox(Eigen::Vector3d(10 * std::cos(a), 0, 10 * std::sin(a))));
+}
+
+TEST(CaseParser, EllipticWingBothForms) {
+  const CaseSpec spec = parse(yaml(R"(
+name: elliptic
+freestream: [10, 0, 0]
+bodies:
+  - name: short
+    geometry: {type: wing, planform: elliptic, span: 8, chord: 1}
+  - name: stations
+    geometry:
+      type: wing
+      planform: elliptic
+      stations:
+        - {y: 0, chord: 1}
+        - {y: 2}
+        - {y: 4, chord: 0}
+)"));
+  for (const BodySpec& b : spec.bodies) {
+    const WingSpec& w = b.components[0].wing;
+    EXPECT_EQ(w.planform, Planform::Elliptic) << b.name;
+    EXPECT_EQ(w.stations.back().chord, 0.0) << b.name;
+    EXPECT_NEAR(b.reference.area, std::numbers::pi / 4.0 * 8.0, kFormulaTolerance) << b.name;
+    EXPECT_NEAR(b.reference.span, 8.0, kFormulaTolerance) << b.name;
+  }
+  EXPECT_NEAR(spec.bodies[1].components[0].wing.stations[1].chord, std::sqrt(0.75), kFormulaTolerance);
+}
+
+TEST(CaseParser, WingStationsWithAirfoilFileRelativeToCase) {
+  const std::string path = kFixtures + "/wing_stations.yaml";
+  const CaseSpec spec = load_case(path);
+  EXPECT_EQ(spec.source_file, path);
+  const WingSpec& w = spec.bodies[0].components[0].wing;
+  ASSERT_EQ(w.stations.size(), 3u);
+  const std::string dat = (fs::path(kFixtures) / "test_section.dat").lexically_normal().string();
+  EXPECT_EQ(w.stations[0].airfoil, dat);
+  EXPECT_TRUE(fs::path(w.stations[0].airfoil).is_absolute());
+  EXPECT_EQ(w.stations[1].airfoil, dat);
+  EXPECT_EQ(w.stations[2].airfoil, "0009");
+  EXPECT_EQ(w.stations[1].x_le, 0.2);
+  EXPECT_EQ(w.stations[1].twist_deg, -2.0);
+  EXPECT_EQ(w.stations[2].z_le, 0.1);
+  // Area of the piecewise-linear half wing, doubled: (1.2+0.8)/2*2 + (0.8+0.4)/2*1 = 2.6.
+  EXPECT_NEAR(spec.bodies[0].reference.area, 5.2, kFormulaTolerance);
+  EXPECT_NEAR(spec.bodies[0].reference.span, 6.0, kFormulaTolerance);
+  EXPECT_TRUE(spec.bodies[0].reference.moment_point.isApprox(Eigen::Vector3d(0.3, 0, 0)));
+  EXPECT_NE(spec.resolved_yaml.find(dat), std::string::npos);
+}
+
+TEST(CaseParser, UnmirroredWingAndComponentPlacement) {
+  const CaseSpec spec = parse(yaml(R"(
+name: fin
+freestream: [10, 0, 0]
+bodies:
+  - name: plane
+    components:
+      - name: fin
+        placement: {position: [4, 0, 0.2], attitude_deg: [90, 0, 0]}
+        geometry: {type: wing, mirror: false, span: 1.5, chord: 0.8, spanwise_panels: 1}
+      - name: fuselage
+        geometry: {type: fuselage, length: 6, max_radius: 0.4, nose_fraction: 0.25, tail_fraction: 0.4}
+)"));
+  const BodySpec& b = spec.bodies[0];
+  ASSERT_EQ(b.components.size(), 2u);
+  EXPECT_EQ(b.components[0].name, "fin");
+  EXPECT_EQ(b.components[1].name, "fuselage");
+  EXPECT_FALSE(b.components[0].wing.mirror);
+  EXPECT_EQ(b.components[0].wing.stations[1].y, 1.5);  // not mirrored: span is root to tip
+  EXPECT_NEAR(b.reference.area, 1.2, kFormulaTolerance);
+  EXPECT_NEAR(b.reference.span, 1.5, kFormulaTolerance);
+  // Root quarter chord (0.2, 0, 0) of the fin, rolled 90 deg and moved: still on the roll axis.
+  EXPECT_TRUE(b.reference.moment_point.isApprox(Eigen::Vector3d(4.2, 0, 0.2))) << b.reference.moment_point.transpose();
+}
+
+TEST(CaseParser, ReferencePrecedenceBodyThenCaseThenDerived) {
+  const CaseSpec spec = parse(yaml(R"(
+name: refs
+freestream: [0, 0, 0]
+reference: {area: 2, density: 1000, velocity: 3}
+bodies:
+  - name: a
+    motion: {velocity: [-3, 0, 0]}
+    geometry: {type: sphere, radius: 1}
+  - name: b
+    placement: {position: [0, 5, 0]}
+    motion: {velocity: [-3, 0, 0]}
+    reference: {area: 7, chord: 0.5, moment_point: [1, 2, 3], velocity: 0}
+    geometry: {type: sphere, radius: 2}
+)"));
+  const ReferenceValues& a = spec.bodies[0].reference;
+  EXPECT_EQ(a.area, 2.0);       // case
+  EXPECT_NEAR(a.chord, 2.0, kFormulaTolerance);  // derived: 2R
+  EXPECT_EQ(a.density, 1000.0);  // case
+  EXPECT_EQ(a.velocity, 3.0);   // case
+  const ReferenceValues& b = spec.bodies[1].reference;
+  EXPECT_EQ(b.area, 7.0);  // body
+  EXPECT_EQ(b.chord, 0.5);  // body
+  EXPECT_NEAR(b.span, 4.0, kFormulaTolerance);  // derived
+  EXPECT_TRUE(b.moment_point.isApprox(Eigen::Vector3d(1, 2, 3)));
+  EXPECT_EQ(b.velocity, 0.0);  // body says kinematic
+  EXPECT_EQ(b.density, 1000.0);
+  EXPECT_TRUE(spec.bodies[1].placement.position.isApprox(Eigen::Vector3d(0, 5, 0)));
+  EXPECT_TRUE(spec.bodies[1].motion.velocity.isApprox(Eigen::Vector3d(-3, 0, 0)));
+  EXPECT_EQ(spec.reference.area, 2.0);
+  EXPECT_EQ(spec.reference.velocity, 3.0);
+  EXPECT_NEAR(spec.reference.span, 2.0, kFormulaTolerance);  // first body's derived value
+}
+
+TEST(CaseParser, FreestreamWithSideslip) {
+  const CaseSpec spec = parse(yaml(R"(
+name: slip
+freestream: {speed: 20, alpha_deg: 4, beta_deg: 3}
+bodies:
+  - name: ball
+    geometry: {type: sphere, radius: 1}
+)"));
+  const double a = 4.0 * std::numbers::pi / 180.0, b = 3.0 * std::numbers::pi / 180.0;
+  const Eigen::Vector3d expected = 20.0 * Eigen::Vector3d(std::cos(a) * std::cos(b), -std::sin(b), std::sin(a) * std::cos(b));
+  EXPECT_TRUE(spec.freestream.isApprox(expected)) << spec.freestream.transpose();
+  EXPECT_NEAR(spec.freestream.norm(), 20.0, 1e-12);
+}
+
+TEST(CaseParser, OverridesReplaceAndCreateValues) {
+  const CaseSpec spec = parse(kSphere, {"bodies.0.motion.velocity=[-10,0,0]", "freestream=[0, 0, 0]",
+                                        "solver.far_field_ratio=5", "reference.area=7", "bodies[0].geometry.radius=2",
+                                        "description=set from the command line", "output.directory=runs/x"});
+  EXPECT_TRUE(spec.bodies[0].motion.velocity.isApprox(Eigen::Vector3d(-10, 0, 0)));
+  EXPECT_TRUE(spec.freestream.isZero());
+  EXPECT_EQ(spec.solver.far_field_ratio, 5.0);
+  EXPECT_EQ(spec.bodies[0].reference.area, 7.0);  // 'reference' did not exist in the file
+  EXPECT_NEAR(spec.bodies[0].reference.span, 4.0, kFormulaTolerance);
+  EXPECT_EQ(spec.description, "set from the command line");
+  EXPECT_EQ(spec.output.directory, "runs/x");
+  // The override shows in the resolved YAML.
+  const CaseSpec again = parse(spec.resolved_yaml);
+  expect_same_case(spec, again);
+}
+
+TEST(CaseParser, ResolvedYamlRoundTripsEveryGeometry) {
+  const std::string text = yaml(R"(
+name: everything
+description: "all geometry types: round trip"
+freestream: {speed: 12.5, alpha_deg: 3.3, beta_deg: -1.1}
+reference: {density: 1.2, chord: 0.3}
+bodies:
+  - name: plane
+    placement: {position: [0.1, 0.2, 0.3], attitude_deg: [1, 2, 3]}
+    motion: {velocity: [-0.1, 0.2, 0]}
+    components:
+      - name: wing
+        placement: {position: [1.3, 0, -0.1], attitude_deg: [0, 2.5, 0]}
+        geometry: {type: wing, airfoil: "naca 23012", span: 7.3, chord: 1.1, tip_chord: 0.37, sweep_deg: 12.7,
+                   dihedral_deg: 3.1, twist_root_deg: 0.3, twist_tip_deg: -2.9, spanwise_panels: 9}
+      - name: tail
+        placement: {position: [5, 0, 0.4]}
+        geometry:
+          type: wing
+          mirror: true
+          chordwise_spacing: uniform
+          stations:
+            - {y: 0, chord: 0.6, airfoil: "0009"}
+            - {y: 1.1, chord: 0.3, x_le: 0.31, z_le: 0.07, twist_deg: -1.3, airfoil: test_section.dat}
+      - name: body
+        geometry: {type: fuselage, length: 7.7, max_radius: 0.43, nose_fraction: 0.21, tail_fraction: 0.33}
+  - name: pod
+    reference: {velocity: 30, moment_point: [0.1, 0, 0]}
+    components:
+      - name: egg
+        placement: {attitude_deg: [0, 0, 17]}
+        geometry: {type: ellipsoid, a: 1.7, b: 0.3}
+      - name: ball
+        placement: {position: [0, 1, 0]}
+        geometry: {type: sphere, radius: 0.7, centered: false, azimuthal_panels: 12}
+      - name: cone
+        geometry: {type: revolution, profile: [[0.1, 0], [0.5, 0.11], [1.3, 0]], axial_panels: 7}
+  - name: oval
+    geometry: {type: wing, planform: elliptic, span: 5, chord: 0.9, sweep_deg: 3, spanwise_spacing: cosine}
+solver: {far_field_ratio: 7.5, steady_wake_length: 33}
+output: {directory: runs/everything}
+)");
+  const CaseSpec first = parse(text);
+  ASSERT_FALSE(first.resolved_yaml.empty());
+  const CaseSpec second = parse(first.resolved_yaml);
+  expect_same_case(first, second);
+  // Canonical form: a second pass prints the same text.
+  EXPECT_EQ(first.resolved_yaml, second.resolved_yaml);
+  // Every default is written out, and the NACA digits stay a quoted string.
+  for (const char* key : {"chordwise_panels:", "spanwise_spacing:", "close_tips:", "axial_spacing:",
+                          "azimuthal_panels:", "centered:", "density:", "steady_wake_length:", "\"23012\""})
+    EXPECT_NE(first.resolved_yaml.find(key), std::string::npos) << key << " in\n" << first.resolved_yaml;
+}
+
+TEST(CaseParser, FullExampleInDocsParses) {
+  // The full example of docs/case-format.md must stay a valid case.
+  std::ifstream doc(std::string(UPANEL_SOURCE_DIR) + "/docs/case-format.md");
+  ASSERT_TRUE(doc.good());
+  std::stringstream ss;
+  ss << doc.rdbuf();
+  const std::string text = ss.str();
+  const std::size_t marker = text.find("<!-- full-example -->");
+  ASSERT_NE(marker, std::string::npos);
+  const std::size_t start = text.find("```yaml\n", marker);
+  ASSERT_NE(start, std::string::npos);
+  const std::size_t end = text.find("```", start + 8);
+  const std::string example = text.substr(start + 8, end - start - 8);
+  const CaseSpec spec = parse(example);
+  EXPECT_GE(spec.bodies.size(), 2u);
+  expect_same_case(spec, parse(spec.resolved_yaml));
+}
+
+// ============================================================================ errors
+
+TEST(CaseParserErrors, MalformedYamlHasLineAndColumn) {
+  const std::vector<InputProblem> p = problems_of(yaml(R"(
+name: broken
+bodies: [1, 2
+other: 3
+)"));
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_EQ(p[0].message.rfind("malformed YAML: ", 0), 0u) << p[0].message;
+  EXPECT_EQ(p[0].file, "case.yaml");
+  EXPECT_EQ(p[0].line, 3);
+  EXPECT_GT(p[0].column, 0);
+}
+
+TEST(CaseParserErrors, WrongType) {
+  const std::vector<InputProblem> p = problems_of(yaml(R"(
+name: s
+freestream: [10, 0, 0]
+bodies:
+  - name: ball
+    geometry:
+      type: sphere
+      radius: abc
+      centered: maybe
+      axial_panels: 2.5
+    motion: {velocity: [1, 2]}
+)"));
+  expect_at(find_problem(p, "bodies[0].geometry.radius", "got 'abc', expected a number"), 7, 15);
+  expect_at(find_problem(p, "bodies[0].geometry.centered", "got 'maybe', expected true or false"), 8, 17);
+  expect_at(find_problem(p, "bodies[0].geometry.axial_panels", "got '2.5', expected an integer"), 9, 21);
+  expect_at(find_problem(p, "bodies[0].motion.velocity", "got a list [1, 2], expected a list of 3 numbers [m/s]"), 10,
+            24);
+  EXPECT_EQ(p.size(), 4u) << dump(p);
+}
+
+TEST(CaseParserErrors, WrongTypeOfBlocks) {
+  const std::vector<InputProblem> p = problems_of(yaml(R"(
+name: s
+freestream: fast
+reference: [1, 2]
+bodies:
+  name: ball
+)"));
+  expect_at(find_problem(p, "freestream",
+                         "got 'fast', expected a velocity [vx, vy, vz] [m/s] or {speed, alpha_deg, beta_deg}"),
+            2, 13);
+  expect_at(find_problem(p, "reference", "got a list [1, 2], expected a map of keys"), 3, 12);
+  expect_at(find_problem(p, "bodies", "got a map {name: ball}, expected a list of at least 1 body"), 5, 3);
+  EXPECT_EQ(p.size(), 3u) << dump(p);
+}
+
+TEST(CaseParserErrors, MissingRequiredKeys) {
+  const std::vector<InputProblem> p = problems_of(yaml(R"(
+freestream: [1, 0, 0]
+bodies:
+  - geometry:
+      type: sphere
+  - name: nogeo
+  - name: w
+    geometry: {type: wing, chord: 1}
+)"));
+  expect_at(find_problem(p, "", "missing required key 'name'"), 1, 1);
+  expect_at(find_problem(p, "bodies[0]", "missing required key 'name'"), 3, 5);
+  expect_at(find_problem(p, "bodies[0].geometry", "missing required key 'radius'"), 4, 7);
+  expect_at(find_problem(p, "bodies[1]", "missing required key 'geometry' (or 'components'"), 5, 5);
+  expect_at(find_problem(p, "bodies[2].geometry", "missing required key 'span' (or give 'stations')"), 7, 15);
+  EXPECT_EQ(p.size(), 5u) << dump(p);
+}
+
+TEST(CaseParserErrors, UnknownKeysSuggestTheNearestOne) {
+  const std::vector<InputProblem> p = problems_of(yaml(R"(
+name: s
+freestrem: [10, 0, 0]
+bodies:
+  - name: ball
+    geometry:
+      type: sphere
+      raduis: 1
+      colour: red
+    refrence: {area: 1}
+solver: {far_field: 3}
+)"));
+  expect_at(find_problem(p, "freestrem", "unknown key 'freestrem', did you mean 'freestream'?"), 2, 1);
+  expect_at(find_problem(p, "bodies[0].geometry.raduis", "unknown key 'raduis' for type 'sphere', did you mean 'radius'?"),
+            7, 7);
+  expect_at(find_problem(p, "bodies[0].geometry.colour",
+                         "unknown key 'colour' for type 'sphere'; valid keys: type, radius, centered, axial_panels, "
+                         "axial_spacing, azimuthal_panels"),
+            8, 7);
+  expect_at(find_problem(p, "bodies[0].refrence", "did you mean 'reference'?"), 9, 5);
+  expect_at(find_problem(p, "solver.far_field", "did you mean 'far_field_ratio'?"), 10, 10);
+  // The sphere also lacks its radius: every problem comes at once.
+  find_problem(p, "bodies[0].geometry", "missing required key 'radius'");
+  EXPECT_EQ(p.size(), 6u) << dump(p);
+}
+
+TEST(CaseParserErrors, OutOfRange) {
+  const std::vector<InputProblem> p = problems_of(yaml(R"(
+name: s
+freestream: {speed: -1, alpha_deg: 200}
+bodies:
+  - name: ball
+    geometry: {type: sphere, radius: -1, axial_panels: 1, azimuthal_panels: 2}
+  - name: egg
+    geometry: {type: ellipsoid, a: .nan, b: .inf}
+  - name: w
+    reference: {area: 0, density: -1}
+    geometry: {type: wing, span: 0, chord: 1, chordwise_panels: 1, sweep_deg: 90, spanwise_panels: 0}
+solver: {far_field_ratio: 0.5, steady_wake_length: 0}
+)"));
+  expect_at(find_problem(p, "freestream.speed", "got -1, expected >= 0 [m/s]"), 2, 21);
+  find_problem(p, "freestream.alpha_deg", "got 200, expected in [-180, 180] [deg]");
+  expect_at(find_problem(p, "bodies[0].geometry.radius", "got -1, expected > 0 [m]"), 5, 38);
+  find_problem(p, "bodies[0].geometry.axial_panels", "got 1, expected an integer >= 2");
+  find_problem(p, "bodies[0].geometry.azimuthal_panels", "got 2, expected an integer >= 3");
+  find_problem(p, "bodies[1].geometry.a", "got .nan, expected a finite number");
+  find_problem(p, "bodies[1].geometry.b", "got .inf, expected a finite number");
+  find_problem(p, "bodies[2].reference.area", "got 0, expected > 0 [m^2]");
+  find_problem(p, "bodies[2].reference.density", "got -1, expected > 0 [kg/m^3]");
+  find_problem(p, "bodies[2].geometry.span", "got 0, expected > 0 [m]");
+  find_problem(p, "bodies[2].geometry.chordwise_panels", "got 1, expected an integer >= 2");
+  find_problem(p, "bodies[2].geometry.sweep_deg", "got 90, expected in (-90, 90) [deg]");
+  find_problem(p, "bodies[2].geometry.spanwise_panels", "got 0, expected an integer >= 1");
+  find_problem(p, "solver.far_field_ratio", "got 0.5, expected >= 1");
+  find_problem(p, "solver.steady_wake_length", "got 0, expected > 0 [reference spans]");
+  EXPECT_EQ(p.size(), 15u) << dump(p);
+}
+
+TEST(CaseParserErrors, UnknownGeometryTypeListsValidOnes) {
+  const std::vector<InputProblem> p = problems_of(yaml(R"(
+name: s
+freestream: [1, 0, 0]
+bodies:
+  - name: a
+    geometry: {type: cube, side: 1}
+  - name: b
+    geometry: {type: sphear, radius: 1}
+)"));
+  expect_at(find_problem(p, "bodies[0].geometry.type",
+                         "got 'cube', expected a geometry type, one of: wing, sphere, ellipsoid, fuselage, revolution"),
+            5, 22);
+  const InputProblem b = find_problem(p, "bodies[1].geometry.type", "got 'sphear'");
+  EXPECT_NE(b.message.find("(did you mean 'sphere'?)"), std::string::npos) << b.message;
+  EXPECT_EQ(p.size(), 2u) << dump(p);  // keys of an unknown type are not checked
+}
+
+TEST(CaseParserErrors, DuplicateNamesAndKeys) {
+  const std::vector<InputProblem> p = problems_of(yaml(R"(
+name: s
+freestream: [1, 0, 0]
+bodies:
+  - name: twin
+    components:
+      - name: part
+        geometry: {type: sphere, radius: 1}
+      - name: part
+        geometry: {type: sphere, radius: 1, radius: 2}
+  - name: twin
+    geometry: {type: sphere, radius: 1}
+)"));
+  expect_at(find_problem(p, "bodies[1].name", "duplicate body name 'twin' (first at line 4)"), 10, 11);
+  expect_at(find_problem(p, "bodies[0].components[1].name", "duplicate component name 'part' in body 'twin' (first at line 6)"),
+            8, 15);
+  expect_at(find_problem(p, "bodies[0].components[1].geometry.radius", "duplicate key 'radius' (first given at line 9)"),
+            9, 45);
+  EXPECT_EQ(p.size(), 3u) << dump(p);
+}
+
+TEST(CaseParserErrors, BadNameCharacters) {
+  const std::vector<InputProblem> p = problems_of(yaml(R"(
+name: my case
+freestream: [1, 0, 0]
+bodies:
+  - name: "wing/left"
+    geometry: {type: sphere, radius: 1}
+)"));
+  expect_at(find_problem(p, "name", "got 'my case', expected a name of letters, digits, '_' and '-'"), 1, 7);
+  expect_at(find_problem(p, "bodies[0].name", "got 'wing/left', expected a name of letters, digits, '_' and '-'"), 4, 11);
+  EXPECT_EQ(p.size(), 2u) << dump(p);
+}
+
+TEST(CaseParserErrors, MissingAirfoilFileAndBadNaca) {
+  const std::vector<InputProblem> p = problems_of(yaml(R"(
+name: s
+freestream: [1, 0, 0]
+bodies:
+  - name: w
+    geometry:
+      type: wing
+      airfoil: sections/missing.dat
+      stations:
+        - {y: 0, chord: 1, airfoil: NACA 0000}
+        - {y: 1, chord: 1, airfoil: "NACA 123"}
+        - {y: 2, chord: 1, airfoil: "21112"}
+)"));
+  const std::string missing = (fs::path(kFixtures) / "sections/missing.dat").lexically_normal().string();
+  expect_at(find_problem(p, "bodies[0].geometry.airfoil", "airfoil file '" + missing + "' not found"), 7, 16);
+  expect_at(find_problem(p, "bodies[0].geometry.stations[0].airfoil",
+                         "got 'NACA 0000', expected a NACA 4-digit ('2412') or 5-digit ('23012') designation "
+                         "(thickness digits are 00)"),
+            9, 37);
+  find_problem(p, "bodies[0].geometry.stations[1].airfoil", "(not 4 or 5 digits)");
+  find_problem(p, "bodies[0].geometry.stations[2].airfoil", "(reflex camber needs a camber position digit of 2 to 5)");
+  EXPECT_EQ(p.size(), 4u) << dump(p);
+}
+
+TEST(CaseParserErrors, WingPlanformConsistency) {
+  const std::vector<InputProblem> p = problems_of(yaml(R"(
+name: s
+freestream: [1, 0, 0]
+bodies:
+  - name: a
+    geometry:
+      type: wing
+      span: 4
+      stations:
+        - {y: 0.5, chord: 0}
+        - {y: 0.2, chord: 1}
+  - name: b
+    geometry: {type: wing, planform: elliptic, span: 4, chord: 1, tip_chord: 0.2}
+  - name: c
+    geometry:
+      type: wing
+      planform: elliptic
+      spanwise_panels: 1
+      stations: [{y: 0, chord: 1}, {y: 1, chord: 0.5}, {y: 2}]
+  - name: d
+    geometry: {type: wing, stations: [{y: 0, chord: 1}]}
+)"));
+  expect_at(find_problem(p, "bodies[0].geometry.span", "'span' cannot be combined with 'stations'"), 7, 13);
+  find_problem(p, "bodies[0].geometry.stations[0].y", "got 0.5, expected 0 (the root station of a mirrored wing");
+  find_problem(p, "bodies[0].geometry.stations[0].chord", "got 0, expected > 0 [m]");
+  find_problem(p, "bodies[0].geometry.stations[1].y", "got 0.2, expected > 0.5 (the previous station's y");
+  find_problem(p, "bodies[1].geometry.tip_chord", "not used with planform: elliptic");
+  find_problem(p, "bodies[2].geometry.stations[1].chord",
+               "got 0.5, expected 0.8660254037844386 (with planform: elliptic the chord follows the ellipse");
+  find_problem(p, "bodies[2].geometry.spanwise_panels", "got 1, expected an integer >= 2 (a mirrored wing with pointed tips");
+  find_problem(p, "bodies[3].geometry.stations", "expected a list of at least 2 stations");
+  EXPECT_EQ(p.size(), 8u) << dump(p);
+}
+
+TEST(CaseParserErrors, BodyStructure) {
+  const std::vector<InputProblem> p = problems_of(yaml(R"(
+name: s
+freestream: [1, 0, 0]
+bodies:
+  - name: both
+    geometry: {type: sphere, radius: 1}
+    components: []
+  - name: empty
+    components: []
+  - name: prof
+    geometry: {type: revolution, profile: [[0, 0.1], [1, 1], [0.5, 0]]}
+  - name: fuse
+    geometry: {type: fuselage, length: 3, max_radius: 0.2, nose_fraction: 0.6, tail_fraction: 0.5}
+)"));
+  expect_at(find_problem(p, "bodies[0].components", "give either 'geometry'"), 6, 17);
+  find_problem(p, "bodies[1].components", "got an empty list, expected a list of at least 1 component");
+  find_problem(p, "bodies[2].geometry.profile[0]", "got r = 0.1, expected 0 (the profile is closed at nose and tail)");
+  find_problem(p, "bodies[2].geometry.profile[2]", "got x = 0.5, expected > 1 (x increases from nose to tail)");
+  find_problem(p, "bodies[3].geometry.tail_fraction", "expected nose_fraction + tail_fraction <= 1");
+  EXPECT_EQ(p.size(), 5u) << dump(p);
+}
+
+TEST(CaseParserErrors, NothingMovesRelativeToTheFluid) {
+  const std::vector<InputProblem> p = problems_of(yaml(R"(
+name: still
+bodies:
+  - name: ball
+    geometry: {type: sphere, radius: 1}
+)"));
+  ASSERT_EQ(p.size(), 1u) << dump(p);
+  EXPECT_EQ(p[0].field, "bodies[0]");
+  EXPECT_NE(p[0].message.find("does not move relative to the fluid"), std::string::npos);
+  expect_at(p[0], 3, 5);
+  // A reference velocity makes it a valid (if quiet) case.
+  EXPECT_NO_THROW((void)parse(yaml(R"(
+name: still
+reference: {velocity: 1}
+bodies:
+  - name: ball
+    geometry: {type: sphere, radius: 1}
+)")));
+}
+
+TEST(CaseParserErrors, EmptyAndNonMapDocuments) {
+  std::vector<InputProblem> p = problems_of("");
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_NE(p[0].message.find("the case is empty"), std::string::npos);
+  p = problems_of("- a\n- b\n");
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_EQ(p[0].message, "got a list [a, b], expected a map of keys");
+  p = problems_of(kSphere + "---\nname: second\n");
+  find_problem(p, "", "the file holds 2 YAML documents");
+}
+
+TEST(CaseParserErrors, OverrideProblems) {
+  const std::vector<InputProblem> p =
+      problems_of(kSphere, {"nonsense", "=3", "bodies.3.name=x", "name.first=x", "bodies.name=x", "freestream.speed=1",
+                            "name=[1,", "bodies.0.geometry.radius=abc", "bodies.0.geometry.raduis=2",
+                            "bodies.0.motion.velocity=[-10,0,0]"});
+  auto set_problem = [&](const std::string& field, const std::string& text) {
+    const InputProblem q = find_problem(p, field, text);
+    expect_at(q, 0, 0, "--set");
+  };
+  set_problem("nonsense", "expected path=value, e.g. bodies.0.motion.velocity=[-10,0,0]");
+  set_problem("=3", "expected path=value");
+  set_problem("bodies.3.name=x", "unknown path: 'bodies' is a list of 1 items; address them by index 0..0 (got '3')");
+  set_problem("name.first=x", "unknown path: 'name' is a value ('ball'), so it has no key 'first'");
+  set_problem("bodies.name=x", "unknown path: 'bodies' is a list of 1 items");
+  set_problem("freestream.speed=1", "unknown path: 'freestream' is a list of 3 items");
+  set_problem("name=[1,", "the value is not valid YAML: ");
+  // Applied overrides are validated like the file, and their problems point at --set.
+  set_problem("bodies[0].geometry.radius", "got 'abc', expected a number");
+  set_problem("bodies[0].geometry.raduis", "unknown key 'raduis' for type 'sphere', did you mean 'radius'?");
+  EXPECT_EQ(p.size(), 9u) << dump(p);
+}
+
+TEST(CaseParserErrors, OverrideCreatingAMapReportsAtSet) {
+  // bodies.0.reference does not exist: the override creates it, so its problems point at --set.
+  const std::vector<InputProblem> p = problems_of(kSphere, {"bodies.0.reference.area=-2", "bodies.0.reference.spn=2"});
+  expect_at(find_problem(p, "bodies[0].reference.area", "got -2, expected > 0 [m^2]"), 0, 0, "--set");
+  expect_at(find_problem(p, "bodies[0].reference.spn", "did you mean 'span'?"), 0, 0, "--set");
+  EXPECT_EQ(p.size(), 2u) << dump(p);
+}
+
+TEST(CaseParserErrors, AllProblemsInOneErrorFromFile) {
+  const std::string path = kFixtures + "/bad_case.yaml";
+  try {
+    (void)load_case(path, {"solver.far_field_ratio=0"});
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    const std::vector<InputProblem>& p = e.problems();
+    expect_at(find_problem(p, "name", "got 'bad case'"), 2, 7, path);
+    expect_at(find_problem(p, "bodies[0].geometry.raduis", "did you mean 'radius'?"), 7, 7, path);
+    expect_at(find_problem(p, "bodies[0].geometry", "missing required key 'radius'"), 6, 7, path);
+    expect_at(find_problem(p, "bodies[0].geometry.azimuthal_panels", "got 2, expected an integer >= 3"), 8, 25, path);
+    expect_at(find_problem(p, "solver.far_field_ratio", "got 0, expected >= 1"), 0, 0, "--set");
+    EXPECT_EQ(p.size(), 5u) << dump(p);
+    // what() lists every problem as file:line:column: field: message.
+    const std::string what = e.what();
+    EXPECT_NE(what.find(path + ":7:7: bodies[0].geometry.raduis: unknown key 'raduis'"), std::string::npos) << what;
+    EXPECT_NE(what.find("--set: solver.far_field_ratio: got 0, expected >= 1"), std::string::npos) << what;
+  }
+}
+
+TEST(CaseParserErrors, MissingCaseFileIsAnIoError) {
+  EXPECT_THROW((void)load_case(kFixtures + "/no_such_case.yaml"), IoError);
+}
+
+}  // namespace
+}  // namespace upanel
