@@ -24,7 +24,7 @@ find_package(CLI11 REQUIRED)
 add_library(upanel_warnings INTERFACE)
 add_library(upanel::warnings ALIAS upanel_warnings)
 target_compile_options(upanel_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
-                                                 -Wno-deprecated-copy -Wno-maybe-uninitialized)
+                                                 -Wno-deprecated-copy -Wno-maybe-uninitialized -Wno-restrict)
 
 execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
                 OUTPUT_VARIABLE UPANEL_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)

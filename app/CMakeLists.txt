@@ -4,6 +4,7 @@ add_executable(upanel
   cmd_run.cpp
   cmd_check.cpp
   progress.cpp
+  run_info.cpp
 )
 target_compile_definitions(upanel PRIVATE UPANEL_VERSION="${PROJECT_VERSION}"
                                           UPANEL_GIT_REVISION="${UPANEL_GIT_REVISION}")

@@ -1,1 +1,35 @@
-// placeholder: being written
+// `upanel check`: validate a case and print what it describes, without solving.
+#include <cstdio>
+
+#include "app/commands.hpp"
+#include "app/exit_codes.hpp"
+#include "app/run_info.hpp"
+#include "solver/case_parser.hpp"
+#include "solver/simulation.hpp"
+
+namespace upanel::app {
+
+int cmd_check(const CheckOptions& options) {
+  const CaseSpec spec = load_case(options.case_file, options.overrides);
+  const Simulation sim(spec);
+  std::printf("case %s: OK\n", spec.name.c_str());
+  if (!spec.description.empty()) std::printf("  %s\n", spec.description.c_str());
+  std::printf("  freestream: (%g, %g, %g) m/s\n", spec.freestream.x(), spec.freestream.y(), spec.freestream.z());
+  for (std::size_t b = 0; b < sim.bodies().size(); ++b) {
+    const BodyInfo& info = sim.bodies()[b];
+    const BodySpec& body = spec.bodies[b];
+    std::printf("  body %s: %d panels, %d trailing-edge segments, area %.6g m^2, volume %.6g m^3\n", info.name.c_str(),
+                info.panels, info.trailing_edge_segments, info.surface_area, info.volume);
+    for (std::size_t c = 0; c < info.components.size(); ++c)
+      std::printf("    component %s: %d panels\n", info.components[c].c_str(), info.component_panels[c]);
+    std::printf("    velocity (%g, %g, %g) m/s, position (%g, %g, %g) m, attitude (%g, %g, %g) deg\n",
+                body.motion.velocity.x(), body.motion.velocity.y(), body.motion.velocity.z(),
+                body.placement.position.x(), body.placement.position.y(), body.placement.position.z(),
+                body.placement.attitude_deg.x(), body.placement.attitude_deg.y(), body.placement.attitude_deg.z());
+    std::printf("    reference: %s\n", describe_reference(info.reference).c_str());
+  }
+  std::printf("  total: %d panels\n", sim.total_panels());
+  return kExitOk;
+}
+
+}  // namespace upanel::app

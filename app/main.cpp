@@ -1,1 +1,65 @@
-int main() { return 0; }
+// upanel command line: parses arguments, dispatches subcommands, maps failures to exit codes.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <exception>
+#include <string>
+
+#include "app/commands.hpp"
+#include "app/exit_codes.hpp"
+#include "solver/errors.hpp"
+
+namespace {
+
+constexpr const char* kExitCodesHelp =
+    "Exit codes: 0 ok, 1 run ended abnormally (numerical failure; outputs so far kept),\n"
+    "            2 bad input (case file, mesh, airfoil file, arguments; nothing written),\n"
+    "            3 I/O error, 4 internal error.";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace upanel::app;
+  CLI::App cli{"upanel: unsteady multi-body 3-D potential-flow panel method", "upanel"};
+  cli.footer(kExitCodesHelp);
+  cli.set_version_flag("--version", version_string());
+  cli.require_subcommand(1);
+
+  RunOptions run;
+  CLI::App* run_cmd = cli.add_subcommand("run", "Solve a case and write its run directory");
+  run_cmd->add_option("case", run.case_file, "Case file (YAML), see docs/case-format.md")->required()->check(CLI::ExistingFile);
+  run_cmd->add_option("--out,-o", run.out_dir, "Run directory (default: output.directory of the case, else runs/<name>)");
+  run_cmd->add_option("--set", run.overrides, "Override a case value: path.to.key=value (repeatable)")
+      ->type_name("PATH=VALUE");
+  run_cmd->add_flag("--quiet,-q", run.quiet, "Print only errors and the run directory");
+
+  CheckOptions check;
+  CLI::App* check_cmd = cli.add_subcommand("check", "Validate a case and print its bodies, panels and references");
+  check_cmd->add_option("case", check.case_file, "Case file (YAML)")->required()->check(CLI::ExistingFile);
+  check_cmd->add_option("--set", check.overrides, "Override a case value: path.to.key=value (repeatable)")
+      ->type_name("PATH=VALUE");
+
+  try {
+    cli.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = cli.exit(e);
+    return code == 0 ? kExitOk : kExitBadInput;
+  }
+
+  try {
+    if (*run_cmd) return cmd_run(run);
+    if (*check_cmd) return cmd_check(check);
+  } catch (const upanel::InputError& e) {
+    std::fprintf(stderr, "upanel: error: bad input:\n%s\n", e.what());
+    return kExitBadInput;
+  } catch (const upanel::IoError& e) {
+    std::fprintf(stderr, "upanel: error: %s\n", e.what());
+    return kExitIoError;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "upanel: error: out of memory (reduce the panel count)\n");
+    return kExitRunFailed;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "upanel: internal error: %s\nPlease report this with the case file.\n", e.what());
+    return kExitInternalError;
+  }
+  return kExitOk;
+}

@@ -36,3 +36,20 @@ set_tests_properties(layering PROPERTIES LABELS unit)
 add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cases/cli_test.sh $<TARGET_FILE:upanel>
                           ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_runs)
 set_tests_properties(cli PROPERTIES LABELS cases TIMEOUT 300)
+
+# VTK's own reader (Debian python3-vtk9, for Debian's /usr/bin/python3) must read our .vtp/.pvd
+# files with the values we wrote, and read_vtp must read files VTK wrote. The script runs the
+# fixture writer itself; it fails, naming the package, when VTK's Python modules are missing.
+add_executable(vtk_fixture_writer support/vtk_fixture_writer.cpp)
+target_link_libraries(vtk_fixture_writer PRIVATE upanel::snapshot upanel::warnings)
+if(EXISTS /usr/bin/python3)
+  set(_upanel_vtk_python_default /usr/bin/python3)
+else()
+  set(_upanel_vtk_python_default python3)
+endif()
+set(UPANEL_VTK_PYTHON ${_upanel_vtk_python_default} CACHE FILEPATH
+    "Python interpreter that can import vtkmodules (Debian: python3-vtk9 for /usr/bin/python3)")
+add_test(NAME vtk_reader
+         COMMAND ${UPANEL_VTK_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/support/vtk_read_check.py
+                 --writer $<TARGET_FILE:vtk_fixture_writer> --workdir ${CMAKE_CURRENT_BINARY_DIR}/vtk_reader_run)
+set_tests_properties(vtk_reader PROPERTIES LABELS unit TIMEOUT 60)

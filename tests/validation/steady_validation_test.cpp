@@ -1,1 +1,191 @@
-// placeholder: being written
+// Steady solver against analytic flows: sphere Cp, elliptic-wing induced drag and lift slope,
+// Galilean invariance.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+
+#include "solver/loads.hpp"
+#include "solver/simulation.hpp"
+#include "support/test_cases.hpp"
+
+namespace upanel {
+namespace {
+
+/// Captures the single step of a steady run.
+struct Capture : StepObserver {
+  Snapshot snapshot;
+  std::vector<double> loads;
+  std::vector<std::string> names;
+  void on_start(const std::vector<std::string>& n, int) override { names = n; }
+  void on_step(const Snapshot& s, const std::vector<double>& l) override {
+    snapshot = s;
+    loads = l;
+  }
+  [[nodiscard]] double load(const std::string& name) const {
+    for (std::size_t i = 0; i < names.size(); ++i)
+      if (names[i] == name) return loads[i];
+    ADD_FAILURE() << "no load column " << name;
+    return NAN;
+  }
+};
+
+struct SphereError {
+  double max_error = 0.0;
+  double rms_error = 0.0;
+  int panels = 0;
+};
+
+/// Cp error of a sphere moving at `velocity` against 1 - 9/4 sin^2(theta), theta from the
+/// front stagnation point (Katz & Plotkin §3.12; shared/references/README.md).
+SphereError sphere_cp_error(int axial, int azimuthal, const Eigen::Vector3d& velocity,
+                            const Eigen::Vector3d& centre = Eigen::Vector3d::Zero(), Capture* out = nullptr) {
+  const double r = 1.0;
+  Simulation sim(testing::sphere_case(r, axial, azimuthal, velocity, centre));
+  Capture cap;
+  const RunSummary summary = sim.run({&cap});
+  EXPECT_EQ(summary.status, RunStatus::Completed);
+  const Eigen::Vector3d forward = velocity.normalized();  // front stagnation point direction
+  SphereError e;
+  double sum2 = 0.0;
+  for (int f = 0; f < cap.snapshot.num_faces(); ++f) {
+    if (cap.snapshot.kind(f) != static_cast<int>(PanelKind::Body)) continue;
+    Eigen::Vector3d c = Eigen::Vector3d::Zero();
+    int nc = 0;
+    for (int k = 0; k < 4; ++k)
+      if (cap.snapshot.faces(f, k) >= 0) {
+        c += cap.snapshot.vertices.row(cap.snapshot.faces(f, k)).transpose();
+        ++nc;
+      }
+    c = c / nc - centre;
+    const double cos_theta = c.normalized().dot(forward);
+    const double sin2 = 1.0 - cos_theta * cos_theta;
+    const double exact = 1.0 - 2.25 * sin2;
+    const double err = std::abs(cap.snapshot.cp(f) - exact);
+    e.max_error = std::max(e.max_error, err);
+    sum2 += err * err;
+    ++e.panels;
+  }
+  e.rms_error = std::sqrt(sum2 / e.panels);
+  if (out) *out = cap;
+  return e;
+}
+
+TEST(SphereValidation, CpMatchesExactPotentialFlowAt2000Panels) {
+  // Issue 2 acceptance: max |Cp - exact| <= 0.02 at about 2000 panels.
+  constexpr double kMaxCpError = 0.02;
+  Capture cap;
+  const SphereError e = sphere_cp_error(32, 64, Eigen::Vector3d(-1.0, 0.0, 0.0), Eigen::Vector3d::Zero(), &cap);
+  std::printf("sphere %d panels: max |Cp - exact| = %.5f (tolerance %.3f), rms %.5f\n", e.panels, e.max_error,
+              kMaxCpError, e.rms_error);
+  EXPECT_LE(e.max_error, kMaxCpError);
+  // d'Alembert: no force on a body in steady potential flow. The residual force comes from
+  // the surface-gradient discretisation; 2e-3 is ten times what 2000 panels give.
+  constexpr double kMaxForceCoefficient = 2e-3;
+  std::printf("sphere CD = %.2e, CL = %.2e (tolerance %.1e)\n", cap.load("sphere.CD"), cap.load("sphere.CL"),
+              kMaxForceCoefficient);
+  EXPECT_LE(std::abs(cap.load("sphere.CD")), kMaxForceCoefficient);
+  EXPECT_LE(std::abs(cap.load("sphere.CL")), kMaxForceCoefficient);
+}
+
+TEST(SphereValidation, CpErrorFallsWithRefinementAtExpectedOrder) {
+  // Three meshes, each with 1.5x the resolution in both directions. The constant-strength
+  // flat-panel method with a least-squares surface gradient is second order in the panel size
+  // h on smooth bodies; we require an observed order of at least 1.5 on the rms error (and the
+  // max error must fall too) so a first-order regression is caught.
+  constexpr double kMinObservedOrder = 1.5;
+  const int sizes[3][2] = {{12, 24}, {18, 36}, {27, 54}};
+  double rms[3], mx[3];
+  for (int k = 0; k < 3; ++k) {
+    const SphereError e = sphere_cp_error(sizes[k][0], sizes[k][1], Eigen::Vector3d(-1.0, 0.0, 0.0));
+    rms[k] = e.rms_error;
+    mx[k] = e.max_error;
+    std::printf("sphere %4d panels: rms %.5f max %.5f\n", e.panels, e.rms_error, e.max_error);
+  }
+  for (int k = 0; k < 2; ++k) {
+    const double order = std::log(rms[k] / rms[k + 1]) / std::log(1.5);
+    std::printf("observed order (rms) mesh %d->%d: %.2f (minimum %.2f)\n", k, k + 1, order, kMinObservedOrder);
+    EXPECT_GE(order, kMinObservedOrder);
+    EXPECT_LT(mx[k + 1], mx[k]);
+  }
+}
+
+TEST(GalileanInvariance, MovingBodyInStillFluidEqualsFixedBodyInStream) {
+  // Same flow seen from two frames: a wing moving at -U through still fluid far from the
+  // origin, and the same wing fixed at the origin in a stream +U. Only round-off may differ.
+  constexpr double kTolerance = 1e-9;
+  CaseSpec moving = testing::wing_case(6.0, 1.0, false, "0012", 5.0, 12, 16, Spacing::Cosine);
+  moving.bodies[0].placement.position = Eigen::Vector3d(250.0, -40.0, 10.0);
+  moving.bodies[0].motion.velocity = Eigen::Vector3d(-10.0, 0.0, 0.0);
+  CaseSpec fixed = moving;
+  fixed.bodies[0].placement.position = Eigen::Vector3d::Zero();
+  fixed.bodies[0].motion.velocity = Eigen::Vector3d::Zero();
+  fixed.freestream = Eigen::Vector3d(10.0, 0.0, 0.0);
+  Capture a, b;
+  Simulation(moving).run({&a});
+  Simulation(fixed).run({&b});
+  ASSERT_EQ(a.loads.size(), b.loads.size());
+  double max_cp = 0.0;
+  for (int f = 0; f < a.snapshot.num_faces(); ++f) max_cp = std::max(max_cp, std::abs(a.snapshot.cp(f) - b.snapshot.cp(f)));
+  std::printf("Galilean: max |dCp| = %.3e (tolerance %.1e)\n", max_cp, kTolerance);
+  EXPECT_LE(max_cp, kTolerance);
+  for (std::size_t i = 0; i < a.loads.size(); ++i) {
+    std::printf("  %-12s moving %.10f fixed %.10f\n", a.names[i].c_str(), a.loads[i], b.loads[i]);
+    EXPECT_NEAR(a.loads[i], b.loads[i], kTolerance) << a.names[i];
+  }
+}
+
+}  // namespace
+}  // namespace upanel
+
+namespace upanel {
+namespace {
+
+struct WingResult {
+  double cl = 0.0, cd = 0.0, cdi = 0.0;
+};
+
+WingResult elliptic_wing(double alpha_deg, double aspect_ratio) {
+  const double span = 8.0;
+  const double root_chord = 4.0 * span / (std::numbers::pi * aspect_ratio);
+  CaseSpec c = testing::wing_case(span, root_chord, true, "0012", alpha_deg, 16, 40, Spacing::Cosine);
+  Simulation sim(c);
+  Capture cap;
+  const RunSummary s = sim.run({&cap});
+  WingResult r;
+  r.cl = cap.load("wing.CL");
+  r.cd = cap.load("wing.CD");
+  r.cdi = s.diagnostics.at("wing.CDi_trefftz");
+  return r;
+}
+
+TEST(EllipticWing, InducedDragAndLiftSlopeMatchLiftingLine) {
+  // An untwisted elliptic planform carries an elliptic load, so lifting-line theory gives
+  // CDi = CL^2 / (pi AR) (e = 1) and CL_alpha = a0 / (1 + a0 / (pi AR)) (Katz & Plotkin §8.1).
+  // a0 is the 2-D lift slope of the 12 % thick section in potential flow, 2 pi (1 + 0.77 t/c)
+  // (Katz & Plotkin §5.6/§11.1, thickness raises the potential-flow slope).
+  // Tolerances: the span efficiency from the Trefftz plane within 3 % of 1 (the discrete wake
+  // and the rounded tips of a real paneled wing give e of 0.97-1.0); the lift slope within 5 %
+  // (lifting-line theory neglects chordwise loading effects of order 1/AR^2 at AR 8, and the
+  // thickness factor is itself an approximation to a few percent).
+  constexpr double kEfficiencyTolerance = 0.03;
+  constexpr double kLiftSlopeTolerance = 0.05;
+  const double ar = 8.0;
+  const double alpha = 4.0;
+  const WingResult r = elliptic_wing(alpha, ar);
+  const double e = r.cl * r.cl / (std::numbers::pi * ar * r.cdi);
+  const double a0 = 2.0 * std::numbers::pi * (1.0 + 0.77 * 0.12);
+  const double slope_ll = a0 / (1.0 + a0 / (std::numbers::pi * ar));
+  const double slope = r.cl / (alpha * std::numbers::pi / 180.0);
+  std::printf("elliptic AR %.0f alpha %.0f deg: CL %.5f, CD(pressure) %.6f, CDi(Trefftz) %.6f, "
+              "CL^2/(pi AR) %.6f, e %.4f (tolerance %.2f)\n",
+              ar, alpha, r.cl, r.cd, r.cdi, r.cl * r.cl / (std::numbers::pi * ar), e, kEfficiencyTolerance);
+  std::printf("lift slope %.4f /rad, lifting line %.4f /rad, error %.2f %% (tolerance %.0f %%)\n", slope, slope_ll,
+              100.0 * (slope / slope_ll - 1.0), 100.0 * kLiftSlopeTolerance);
+  EXPECT_NEAR(e, 1.0, kEfficiencyTolerance);
+  EXPECT_NEAR(slope / slope_ll, 1.0, kLiftSlopeTolerance);
+}
+
+}  // namespace
+}  // namespace upanel

@@ -1,0 +1,89 @@
+// Version, machine and body facts for manifest.json and `upanel check`.
+#include "app/run_info.hpp"
+
+#include <omp.h>
+#include <sys/utsname.h>
+
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+#include <thread>
+
+#include "app/commands.hpp"
+
+namespace upanel::app {
+
+std::string version_string() {
+  std::string v = std::string("upanel ") + UPANEL_VERSION;
+  const std::string rev = UPANEL_GIT_REVISION;
+  if (!rev.empty()) v += " (git " + rev + ")";
+  return v;
+}
+
+namespace {
+
+std::string fmt(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+std::string utc_now() {
+  const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+std::string machine() {
+  utsname u{};
+  std::string m = uname(&u) == 0 ? std::string(u.sysname) + " " + u.machine : "unknown";
+  m += ", " + std::to_string(std::thread::hardware_concurrency()) + " cores";
+  return m;
+}
+
+}  // namespace
+
+std::string describe_reference(const ReferenceValues& ref) {
+  std::string s = "S=" + fmt(ref.area) + " m^2, c=" + fmt(ref.chord) + " m, b=" + fmt(ref.span) + " m, moment point (" +
+                  fmt(ref.moment_point.x()) + ", " + fmt(ref.moment_point.y()) + ", " + fmt(ref.moment_point.z()) +
+                  ") m, V=" + (ref.velocity > 0 ? fmt(ref.velocity) + " m/s" : std::string("kinematic")) +
+                  ", rho=" + fmt(ref.density) + " kg/m^3";
+  return s;
+}
+
+RunInfo make_run_info(const Simulation& sim, const std::string& case_file) {
+  RunInfo info;
+  info.case_name = sim.spec().name;
+  info.case_description = sim.spec().description;
+  info.case_file = case_file;
+  info.case_yaml = sim.spec().resolved_yaml;
+  info.upanel_version = UPANEL_VERSION;
+  info.git_revision = UPANEL_GIT_REVISION;
+  info.started_utc = utc_now();
+  info.machine = machine();
+  info.threads = omp_get_max_threads();
+  for (const BodyInfo& b : sim.bodies()) {
+    std::vector<std::pair<std::string, std::string>> row;
+    row.emplace_back("name", b.name);
+    row.emplace_back("panels", std::to_string(b.panels));
+    row.emplace_back("trailing_edge_segments", std::to_string(b.trailing_edge_segments));
+    std::string comps;
+    for (std::size_t c = 0; c < b.components.size(); ++c)
+      comps += (c ? ", " : "") + b.components[c] + " (" + std::to_string(b.component_panels[c]) + ")";
+    row.emplace_back("components", comps);
+    row.emplace_back("reference_area", fmt(b.reference.area));
+    row.emplace_back("reference_chord", fmt(b.reference.chord));
+    row.emplace_back("reference_span", fmt(b.reference.span));
+    row.emplace_back("reference_velocity", b.reference.velocity > 0 ? fmt(b.reference.velocity) : "kinematic");
+    row.emplace_back("density", fmt(b.reference.density));
+    row.emplace_back("surface_area", fmt(b.surface_area));
+    row.emplace_back("volume", fmt(b.volume));
+    info.bodies.push_back(row);
+  }
+  return info;
+}
+
+}  // namespace upanel::app

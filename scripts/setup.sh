@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# One-command set-up on Debian 12 (as root): install missing packages, build, then either run
+# the default case (`setup.sh run`) or the default test suite (`setup.sh test`).
+set -euo pipefail
+
+mode="${1:-run}"
+case "$mode" in run|test) ;; *) echo "usage: $0 [run|test]" >&2; exit 2 ;; esac
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$root"
+
+# Debian packages the build, the tests and the default case need.
+packages=(
+  build-essential cmake pkg-config git ca-certificates
+  libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+  python3 python3-vtk9
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  echo "== installing ${#missing[@]} missing Debian packages: ${missing[*]}"
+  if [ "$(id -u)" -ne 0 ]; then echo "error: run as root to install packages (or install them yourself)" >&2; exit 1; fi
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq
+  apt-get install -y -qq --no-install-recommends "${missing[@]}"
+else
+  echo "== all ${#packages[@]} Debian packages present"
+fi
+
+echo "== configuring and building (Release, $(nproc) cores)"
+cmake --preset release >/dev/null
+cmake --build --preset release
+
+if [ "$mode" = test ]; then
+  echo "== running the default test suite (labels unit, validation, golden, cases; 'slow' excluded)"
+  ctest --preset release
+else
+  echo "== running the default case: cases/02_wing_steady"
+  ./build/release/app/upanel run cases/02_wing_steady/case.yaml --out runs/02_wing_steady
+  echo "== outputs of the default case are in: $root/runs/02_wing_steady"
+  echo "   (manifest.json, loads.csv, snapshots.pvd opens in ParaView)"
+fi

@@ -1,0 +1,17 @@
+// Body meshes from case specs: generate each component, place it in the body frame, check.
+#pragma once
+
+#include "solver/case_spec.hpp"
+#include "solver/geometry/mesh.hpp"
+
+namespace upanel {
+
+/// Mesh of one component in its own frame (before placement).
+[[nodiscard]] PanelMesh make_component_mesh(const ComponentSpec& component);
+
+/// All components of a body placed in the body frame and merged; component_names are the
+/// component names, trailing edges and strips kept (strips offset per component). Throws
+/// InputError naming the body and component when a mesh is invalid.
+[[nodiscard]] PanelMesh build_body_mesh(const BodySpec& body);
+
+}  // namespace upanel

@@ -1,0 +1,78 @@
+// Programmatic case specs shared by validation tests (independent of the YAML parser).
+#pragma once
+
+#include <cmath>
+#include <numbers>
+#include <string>
+
+#include "solver/case_spec.hpp"
+#include "solver/geometry/revolution.hpp"
+
+namespace upanel::testing {
+
+/// A sphere of radius r centred at `centre`, moving with `velocity`, lat-long paneled.
+inline CaseSpec sphere_case(double r, int axial, int azimuthal, const Eigen::Vector3d& velocity,
+                            const Eigen::Vector3d& centre = Eigen::Vector3d::Zero()) {
+  CaseSpec c;
+  c.name = "sphere";
+  BodySpec b;
+  b.name = "sphere";
+  ComponentSpec s;
+  s.name = "sphere";
+  s.kind = ComponentSpec::Kind::Revolution;
+  s.revolution.profile = sphere_profile(r);
+  s.revolution.axial_panels = axial;
+  s.revolution.azimuthal_panels = azimuthal;
+  s.placement.position = Eigen::Vector3d(-r, 0.0, 0.0);  // profile nose at x = 0, centre at x = r
+  b.components.push_back(s);
+  b.placement.position = centre;
+  b.motion.velocity = velocity;
+  b.reference.area = std::numbers::pi * r * r;
+  b.reference.chord = 2.0 * r;
+  b.reference.span = 2.0 * r;
+  b.reference.moment_point = Eigen::Vector3d::Zero();
+  c.bodies.push_back(b);
+  c.reference = b.reference;
+  return c;
+}
+
+/// A wing of the given planform (rectangular when `elliptic` is false), NACA section,
+/// pitched by alpha_deg, moving at `velocity` (or fixed in `freestream`).
+inline CaseSpec wing_case(double span, double root_chord, bool elliptic, const std::string& airfoil, double alpha_deg,
+                          int chordwise, int spanwise, Spacing spanwise_spacing) {
+  CaseSpec c;
+  c.name = "wing";
+  BodySpec b;
+  b.name = "wing";
+  ComponentSpec w;
+  w.name = "wing";
+  w.kind = ComponentSpec::Kind::Wing;
+  w.wing.mirror = true;
+  w.wing.planform = elliptic ? Planform::Elliptic : Planform::Stations;
+  WingStation root, tip;
+  root.y = 0.0;
+  root.chord = root_chord;
+  root.airfoil = airfoil;
+  tip = root;
+  tip.y = 0.5 * span;
+  tip.chord = elliptic ? 0.0 : root_chord;
+  // Elliptic planform: the leading edge follows x_le = c_root/4 - c/4 so the quarter-chord
+  // line is straight (unswept), as lifting-line theory assumes.
+  w.wing.stations = {root, tip};
+  w.wing.chordwise_panels = chordwise;
+  w.wing.spanwise_panels = spanwise;
+  w.wing.spanwise_spacing = spanwise_spacing;
+  b.components.push_back(w);
+  b.placement.attitude_deg = Eigen::Vector3d(0.0, alpha_deg, 0.0);
+  b.motion.velocity = Eigen::Vector3d(-1.0, 0.0, 0.0);
+  const double area = elliptic ? std::numbers::pi * span * root_chord / 4.0 : span * root_chord;
+  b.reference.area = area;
+  b.reference.span = span;
+  b.reference.chord = area / span;
+  b.reference.moment_point = Eigen::Vector3d(0.25 * root_chord, 0.0, 0.0);
+  c.bodies.push_back(b);
+  c.reference = b.reference;
+  return c;
+}
+
+}  // namespace upanel::testing
