@@ -57,16 +57,38 @@ struct MeshCheckReport {
 
 /// Checks closedness (every edge shared by exactly two faces, traversed in opposite
 /// directions), consistent outward orientation (positive enclosed volume) and degenerate panels.
+/// Works on a copy whose vertices closer than merge_tolerance x bounding-box diagonal are
+/// merged (a quad with one collapsed edge then counts as a triangle); vertex indices in the
+/// messages are the lowest original index of each merged cluster. Reports, in this order:
+/// array sizes (component and strip must have #F entries or be empty), component ids without a
+/// name, non-finite vertices, out-of-range indices, degenerate panels ("panel 12: area 0
+/// (degenerate, ...)"; also corners collapsing onto < 3 vertices), open edges ("edge (a, b) of
+/// panel f is open ..."), non-manifold edges ("edge (a, b) is non-manifold: shared by 3 panels
+/// (...)"), inconsistently oriented neighbours ("panels 3 and 5 are inconsistently oriented
+/// ..."), then per connected component with no edge problems: inside out (volume < 0) or no
+/// volume; and trailing-edge segments whose panels do not contain both edge vertices.
+/// volume sums all components (cone volumes about the bbox centre; a quad counts as the mean of
+/// its two diagonal splits); area is the sum of 0.5 |(v2 - v0) x (v3 - v1)|.
 [[nodiscard]] MeshCheckReport check_mesh(const PanelMesh& mesh, const MeshCheckOptions& options = {});
 
-/// Throws InputError naming `what` (e.g. "body 'wing'") and the first problems if check fails.
+/// Throws InputError naming `what` (e.g. "body 'wing'") and the first problems if check fails:
+/// one InputProblem with field = `what` and message "invalid panel mesh (N problems): p1; p2;
+/// ... and K more" (the first 8 are quoted).
 void require_valid_mesh(const PanelMesh& mesh, const std::string& what, const MeshCheckOptions& options = {});
 
 /// Merges vertices closer than `tolerance` [m] and renumbers faces (duplicate seam vertices).
+/// Each cluster keeps its lowest-index vertex (position included); surviving vertices keep
+/// their relative order. A quad with exactly one collapsed edge becomes a triangle (same
+/// orientation); faces are never removed, so per-face arrays and panel indices stay valid.
+/// trailing_edges vertices are renumbered. tolerance 0 merges exact duplicates only; a negative
+/// tolerance throws InputError.
 void merge_close_vertices(PanelMesh& mesh, double tolerance);
 
 /// Appends `part` (already placed in the common frame) to `mesh`, offsetting indices;
-/// component names of `part` are appended and its component ids shifted.
+/// component names of `part` are appended and its component ids shifted. Strip values are
+/// copied unchanged (renumber them before appending if strips must be unique), trailing-edge
+/// panels and vertices are offset. An empty component/strip array is treated as all 0 / all -1;
+/// a part without component names gets "component <k>".
 void append_mesh(PanelMesh& mesh, const PanelMesh& part);
 
 /// Applies x' = R x + t to all vertices.
