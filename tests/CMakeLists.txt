@@ -24,7 +24,8 @@ upanel_gtest(influence_test unit 60 upanel::kernels unit/influence_test.cpp)
 upanel_gtest(geometry_test unit 60 upanel::geometry unit/geometry_test.cpp)
 upanel_gtest(snapshot_test unit 60 upanel::snapshot unit/snapshot_test.cpp)
 upanel_gtest(case_parser_test unit 60 upanel::case unit/case_parser_test.cpp)
-upanel_gtest(solver_unit_test unit 60 upanel::solver unit/surface_velocity_test.cpp unit/kinematics_test.cpp)
+upanel_gtest(solver_unit_test unit 60 upanel::solver unit/surface_velocity_test.cpp unit/kinematics_test.cpp
+             unit/loads_test.cpp)
 upanel_gtest(steady_validation_test validation 300 upanel::solver validation/steady_validation_test.cpp)
 
 # Layering rules R1-R4 (architecture.md §3), checked by scanning #include lines.

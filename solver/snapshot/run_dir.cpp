@@ -1,1 +1,619 @@
-// placeholder: being written
+// Run directory files: atomic writes, loads.csv, manifest.json, and the writer/reader pair.
+#include "solver/snapshot/run_dir.hpp"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <stdexcept>
+#include <string_view>
+#include <system_error>
+
+#include "solver/errors.hpp"
+#include "solver/snapshot/vtp.hpp"
+
+namespace upanel {
+
+namespace fs = std::filesystem;
+using Json = nlohmann::ordered_json;  // keeps keys in the order written (bodies' pairs, products)
+
+namespace {
+
+constexpr const char* kManifestFile = "manifest.json";
+constexpr const char* kLoadsFile = "loads.csv";
+constexpr const char* kPvdFile = "snapshots.pvd";
+constexpr const char* kSnapshotDir = "snapshots";
+
+std::string os_reason(int error) { return std::error_code(error, std::generic_category()).message(); }
+
+std::string tmp_path_for(const std::string& path) {
+  static std::atomic<unsigned long> counter{0};
+  const fs::path p(path);
+  const std::string name = "." + p.filename().string() + ".tmp." + std::to_string(::getpid()) + "." +
+                           std::to_string(counter.fetch_add(1));
+  return (p.parent_path() / name).string();
+}
+
+/// ".NAME.tmp.PID.N": a temporary of write_file_atomic that a killed process left behind.
+bool is_stale_temporary(const std::string& name) {
+  if (name.size() < 2 || name[0] != '.') return false;
+  const std::size_t tmp = name.rfind(".tmp.");
+  if (tmp == std::string::npos || tmp == 0) return false;
+  const std::string_view rest = std::string_view(name).substr(tmp + 5);
+  const std::size_t dot = rest.find('.');
+  if (dot == std::string_view::npos || dot == 0 || dot + 1 == rest.size()) return false;
+  const auto digits = [](std::string_view s) {
+    return !s.empty() && s.find_first_not_of("0123456789") == std::string_view::npos;
+  };
+  return digits(rest.substr(0, dot)) && digits(rest.substr(dot + 1));
+}
+
+bool is_step_file(const std::string& name) {
+  constexpr std::string_view prefix = "step_";
+  constexpr std::string_view suffix = ".vtp";
+  if (name.size() <= prefix.size() + suffix.size()) return false;
+  if (name.compare(0, prefix.size(), prefix) != 0) return false;
+  if (name.compare(name.size() - suffix.size(), suffix.size(), suffix) != 0) return false;
+  const std::string digits = name.substr(prefix.size(), name.size() - prefix.size() - suffix.size());
+  return digits.find_first_not_of("0123456789") == std::string::npos;
+}
+
+void write_all(int fd, const char* data, std::size_t size, const std::string& path, const char* verb) {
+  while (size > 0) {
+    const ssize_t n = ::write(fd, data, size);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      throw IoError(std::string("cannot ") + verb + " " + path + ": " + os_reason(errno));
+    }
+    data += n;
+    size -= static_cast<std::size_t>(n);
+  }
+}
+
+/// Appends `content` with one write(2) (looping only on a short write) to an existing file.
+/// On failure the file is truncated back to its old size, so no partial line stays behind.
+void append_to_file(const std::string& path, const std::string& content) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
+  if (fd < 0) throw IoError("cannot append to " + path + ": " + os_reason(errno));
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) {
+    const int err = errno;
+    ::close(fd);
+    throw IoError("cannot append to " + path + ": " + os_reason(err));
+  }
+  try {
+    write_all(fd, content.data(), content.size(), path, "append to");
+  } catch (...) {
+    if (::ftruncate(fd, st.st_size) != 0) { /* the IoError below already says the file is bad */ }
+    ::close(fd);
+    throw;
+  }
+  if (::close(fd) != 0) throw IoError("cannot append to " + path + ": " + os_reason(errno));
+}
+
+// ---------------------------------------------------------------------------------------
+// loads.csv
+
+void append_number(std::string& out, double value) {
+  if (std::isnan(value)) {
+    out += "nan";  // not "-nan": one spelling for every reader
+    return;
+  }
+  char buf[32];
+  const auto res = std::to_chars(buf, buf + sizeof(buf), value);  // shortest text that round-trips
+  out.append(buf, res.ptr);
+}
+
+void append_csv_field(std::string& out, const std::string& field) {
+  const bool quote = field.find_first_of(",\"") != std::string::npos || field.empty() ||
+                     field.front() == ' ' || field.back() == ' ';
+  if (!quote) {
+    out += field;
+    return;
+  }
+  out += '"';
+  for (const char c : field) {
+    if (c == '"') out += '"';
+    out += c;
+  }
+  out += '"';
+}
+
+std::string csv_header(const std::vector<std::string>& names) {
+  std::string out = "time";
+  for (const std::string& name : names) {
+    out += ',';
+    append_csv_field(out, name);
+  }
+  out += '\n';
+  return out;
+}
+
+std::string csv_row(double time, const std::vector<double>& values) {
+  std::string out;
+  out.reserve(24 * (values.size() + 1));
+  append_number(out, time);
+  for (const double v : values) {
+    out += ',';
+    append_number(out, v);
+  }
+  out += '\n';
+  return out;
+}
+
+/// Splits one CSV line (RFC 4180 quoting, no line breaks inside fields). Returns false when
+/// a quoted field is not closed or is followed by something other than a comma.
+bool split_csv(std::string_view line, std::vector<std::string>& fields) {
+  fields.clear();
+  std::size_t i = 0;
+  for (;;) {
+    std::string field;
+    if (i < line.size() && line[i] == '"') {
+      ++i;
+      for (;;) {
+        if (i >= line.size()) return false;
+        if (line[i] == '"') {
+          if (i + 1 < line.size() && line[i + 1] == '"') {
+            field += '"';
+            i += 2;
+            continue;
+          }
+          ++i;
+          break;
+        }
+        field += line[i++];
+      }
+      if (i < line.size() && line[i] != ',') return false;
+    } else {
+      const std::size_t comma = line.find(',', i);
+      const std::size_t end = comma == std::string_view::npos ? line.size() : comma;
+      field.assign(line.substr(i, end - i));
+      i = end;
+    }
+    fields.push_back(std::move(field));
+    if (i >= line.size()) return true;
+    ++i;  // the comma
+  }
+}
+
+bool parse_double(std::string_view text, double& value) {
+  while (!text.empty() && (text.front() == ' ' || text.front() == '\t')) text.remove_prefix(1);
+  while (!text.empty() && (text.back() == ' ' || text.back() == '\t')) text.remove_suffix(1);
+  if (text.empty()) return false;
+  const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+  // from_chars reports out-of-range (e.g. 1e999) as an error; those are not our numbers.
+  return ec == std::errc() && ptr == text.data() + text.size();
+}
+
+// ---------------------------------------------------------------------------------------
+// manifest.json
+
+Json number_or_null(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
+
+Json number_map(const std::map<std::string, double>& m) {
+  Json j = Json::object();
+  for (const auto& [k, v] : m) j[k] = number_or_null(v);
+  return j;
+}
+
+/// Typed access to a parsed manifest with errors that name the file and the key.
+struct ManifestReader {
+  std::string path;
+
+  [[noreturn]] void fail(const std::string& key, const std::string& message) const {
+    throw IoError(path + ": " + key + ": " + message);
+  }
+
+  const Json& member(const Json& object, const std::string& parent, const char* key) const {
+    const std::string where = parent.empty() ? key : parent + "." + key;
+    if (!object.is_object()) fail(parent, "expected an object");
+    const auto it = object.find(key);
+    if (it == object.end()) fail(where, "missing");
+    return *it;
+  }
+  std::string string(const Json& object, const std::string& parent, const char* key) const {
+    const Json& j = member(object, parent, key);
+    if (!j.is_string()) fail(parent + "." + key, "expected a string, got " + j.dump());
+    return j.get<std::string>();
+  }
+  int integer(const Json& object, const std::string& parent, const char* key) const {
+    const Json& j = member(object, parent, key);
+    if (!j.is_number_integer() || j.get<long long>() < std::numeric_limits<int>::min() ||
+        j.get<long long>() > std::numeric_limits<int>::max())
+      fail(parent.empty() ? key : parent + "." + key, "expected an integer, got " + j.dump());
+    return j.get<int>();
+  }
+  double number(const Json& j, const std::string& where) const {
+    if (j.is_null()) return std::numeric_limits<double>::quiet_NaN();  // how non-finite values are stored
+    if (!j.is_number()) fail(where, "expected a number or null, got " + j.dump());
+    return j.get<double>();
+  }
+  double number(const Json& object, const std::string& parent, const char* key) const {
+    return number(member(object, parent, key), parent + "." + key);
+  }
+  std::map<std::string, double> number_map(const Json& object, const std::string& parent, const char* key) const {
+    const Json& j = member(object, parent, key);
+    const std::string where = parent + "." + key;
+    if (!j.is_object()) fail(where, "expected an object, got " + j.dump());
+    std::map<std::string, double> out;
+    for (const auto& [k, v] : j.items()) out[k] = number(v, where + "." + k);
+    return out;
+  }
+};
+
+Json parse_manifest(const std::string& path) {
+  const std::string text = read_file(path);
+  Json j;
+  try {
+    j = Json::parse(text);
+  } catch (const Json::parse_error& e) {
+    throw IoError(path + ": not valid JSON: " + e.what());
+  }
+  if (!j.is_object()) throw IoError(path + ": expected a JSON object at the top level");
+  const auto it = j.find("schema_version");
+  if (it == j.end() || !it->is_number_integer())
+    throw IoError(path + ": schema_version: missing or not an integer; is this an upanel run directory?");
+  const long long version = it->get<long long>();
+  if (version > kManifestSchemaVersion)
+    throw IoError(path + ": schema_version " + std::to_string(version) + " is newer than this upanel reads (" +
+                  std::to_string(kManifestSchemaVersion) + "); use the upanel version that wrote the run");
+  if (version < 1) throw IoError(path + ": schema_version " + std::to_string(version) + " is not valid (expected >= 1)");
+  return j;
+}
+
+std::string dump_manifest(const Json& j) {
+  // replace: a case file that is not valid UTF-8 must not make the manifest unwritable.
+  return j.dump(2, ' ', false, Json::error_handler_t::replace) + "\n";
+}
+
+}  // namespace
+
+// -----------------------------------------------------------------------------------------
+// Files
+
+void write_file_atomic(const std::string& path, const std::string& content) {
+  const std::string tmp = tmp_path_for(path);
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+  if (fd < 0) throw IoError("cannot write " + path + ": " + os_reason(errno));
+  try {
+    write_all(fd, content.data(), content.size(), path, "write");
+  } catch (...) {
+    ::close(fd);
+    ::unlink(tmp.c_str());
+    throw;
+  }
+  if (::close(fd) != 0) {
+    const int err = errno;
+    ::unlink(tmp.c_str());
+    throw IoError("cannot write " + path + ": " + os_reason(err));
+  }
+  if (::rename(tmp.c_str(), path.c_str()) != 0) {
+    const int err = errno;
+    ::unlink(tmp.c_str());
+    throw IoError("cannot write " + path + " (rename from " + tmp + "): " + os_reason(err));
+  }
+}
+
+std::string read_file(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) throw IoError("cannot read " + path + ": " + os_reason(errno));
+  std::string content;
+  struct stat st {};
+  if (::fstat(fd, &st) == 0 && st.st_size > 0) content.reserve(static_cast<std::size_t>(st.st_size));
+  char buf[1 << 16];
+  for (;;) {
+    const ssize_t n = ::read(fd, buf, sizeof(buf));
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      const int err = errno;
+      ::close(fd);
+      throw IoError("cannot read " + path + ": " + os_reason(err));
+    }
+    if (n == 0) break;
+    content.append(buf, static_cast<std::size_t>(n));
+  }
+  ::close(fd);
+  return content;
+}
+
+LoadsTable read_loads_csv(const std::string& path) {
+  const std::string text = read_file(path);
+  const auto fail = [&](std::size_t line, const std::string& message) -> void {
+    throw IoError(path + ":" + std::to_string(line) + ": " + message);
+  };
+  std::vector<std::string_view> lines;
+  std::size_t start = 0;
+  while (start < text.size()) {
+    std::size_t end = text.find('\n', start);
+    if (end == std::string::npos) end = text.size();
+    std::string_view line(text.data() + start, end - start);
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    lines.push_back(line);
+    start = end + 1;
+  }
+  const bool last_terminated = !text.empty() && text.back() == '\n';
+  while (!lines.empty() && lines.back().find_first_not_of(" \t") == std::string_view::npos) lines.pop_back();
+  if (lines.empty()) throw IoError(path + ": empty file, expected a header line \"time,...\"");
+
+  LoadsTable table;
+  std::vector<std::string> fields;
+  if (!split_csv(lines[0], fields)) fail(1, "malformed quoting in the header");
+  if (fields[0] != "time") fail(1, "first column is \"" + fields[0] + "\", expected \"time\"");
+  table.names.assign(fields.begin() + 1, fields.end());
+  {
+    std::set<std::string> seen;
+    for (const std::string& name : table.names)
+      if (!seen.insert(name).second) fail(1, "column \"" + name + "\" appears twice");
+  }
+  const std::size_t columns = table.names.size() + 1;
+  for (std::size_t i = 1; i < lines.size(); ++i) {
+    const std::size_t line_number = i + 1;
+    // The writer ends every row with '\n'; a malformed unterminated last line is an append
+    // cut short by a kill. Dropping it keeps an interrupted run readable.
+    const bool may_be_torn = i + 1 == lines.size() && !last_terminated;
+    try {
+      if (lines[i].find_first_not_of(" \t") == std::string_view::npos) fail(line_number, "blank line inside the table");
+      if (!split_csv(lines[i], fields)) fail(line_number, "malformed quoting");
+      if (fields.size() != columns)
+        fail(line_number, std::to_string(fields.size()) + " values, expected " + std::to_string(columns) +
+                              " (time and " + std::to_string(columns - 1) + " loads, as in the header)");
+      std::vector<double> row(columns - 1);
+      for (std::size_t c = 0; c < columns; ++c) {
+        double value = 0.0;
+        if (!parse_double(fields[c], value))
+          fail(line_number, "column " + std::to_string(c + 1) + " (" + (c == 0 ? std::string("time") : table.names[c - 1]) +
+                                "): \"" + fields[c] + "\" is not a number");
+        if (c == 0) {
+          table.time.push_back(value);
+        } else {
+          row[c - 1] = value;
+        }
+      }
+      table.rows.push_back(std::move(row));
+    } catch (const IoError&) {
+      if (may_be_torn) break;
+      throw;
+    }
+  }
+  return table;
+}
+
+// -----------------------------------------------------------------------------------------
+// Writer
+
+RunDirectoryWriter::RunDirectoryWriter(std::string directory, RunInfo info, std::vector<std::string> load_names)
+    : directory_(std::move(directory)), info_(std::move(info)), started_(std::chrono::steady_clock::now()) {
+  {
+    std::set<std::string> seen{"time"};
+    for (const std::string& name : load_names) {
+      if (name.find_first_of("\r\n") != std::string::npos)
+        throw std::invalid_argument("load name \"" + name + "\" contains a line break");
+      if (!seen.insert(name).second) throw std::invalid_argument("load name \"" + name + "\" appears twice (or is \"time\")");
+    }
+  }
+  for (const auto& [key, path] : info_.products)
+    if (key == "loads" || key == "snapshots")
+      throw std::invalid_argument("product key \"" + key + "\" is reserved for the run directory's own files");
+  loads_.names = std::move(load_names);
+
+  const fs::path dir(directory_);
+  const fs::path snapshots = dir / kSnapshotDir;
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw IoError("cannot create run directory " + directory_ + ": " + ec.message());
+  fs::create_directories(snapshots, ec);
+  if (ec) throw IoError("cannot create run directory " + directory_ + " (its snapshots/): " + ec.message());
+
+  // Files of an earlier run would be listed by nothing but still confuse anyone browsing.
+  for (const fs::path& folder : {dir, snapshots}) {
+    fs::directory_iterator it(folder, ec);
+    if (ec) throw IoError("cannot list " + folder.string() + ": " + ec.message());
+    std::vector<fs::path> stale;
+    for (const fs::directory_entry& entry : it) {
+      const std::string name = entry.path().filename().string();
+      if (is_stale_temporary(name) || (folder == snapshots && is_step_file(name))) stale.push_back(entry.path());
+    }
+    for (const fs::path& p : stale) {
+      fs::remove(p, ec);
+      if (ec) throw IoError("cannot remove stale " + p.string() + " of an earlier run: " + ec.message());
+    }
+  }
+
+  write_file_atomic((dir / kLoadsFile).string(), csv_header(loads_.names));
+  write_pvd((dir / kPvdFile).string(), pvd_entries_);
+  write_progress_manifest();
+}
+
+void RunDirectoryWriter::write_step(const Snapshot& snapshot, const std::vector<double>& loads) {
+  if (loads.size() != loads_.names.size())
+    throw std::invalid_argument("write_step: " + std::to_string(loads.size()) + " loads, expected " +
+                                std::to_string(loads_.names.size()) + " (one per load name)");
+  if (snapshot.step < 0) throw std::invalid_argument("write_step: negative step " + std::to_string(snapshot.step));
+  char name[32];
+  std::snprintf(name, sizeof(name), "step_%06d.vtp", snapshot.step);
+  const std::string relative = std::string(kSnapshotDir) + "/" + name;
+  write_vtp((fs::path(directory_) / relative).string(), snapshot);
+
+  bool replaced = false;
+  for (auto& entry : pvd_entries_)
+    if (entry.second == relative) {
+      entry.first = snapshot.time;
+      replaced = true;
+    }
+  if (!replaced) pvd_entries_.emplace_back(snapshot.time, relative);
+  write_pvd((fs::path(directory_) / kPvdFile).string(), pvd_entries_);
+
+  last_step_ = snapshot.step;
+  body_panels_ = 0;
+  wake_panels_ = 0;
+  for (Eigen::Index i = 0; i < snapshot.kind.size(); ++i)
+    (snapshot.kind(i) == static_cast<int>(PanelKind::Wake) ? wake_panels_ : body_panels_) += 1;
+  write_loads(snapshot.time, loads);
+}
+
+void RunDirectoryWriter::write_loads(double time, const std::vector<double>& loads) {
+  if (loads.size() != loads_.names.size())
+    throw std::invalid_argument("write_loads: " + std::to_string(loads.size()) + " loads, expected " +
+                                std::to_string(loads_.names.size()) + " (one per load name)");
+  append_to_file((fs::path(directory_) / kLoadsFile).string(), csv_row(time, loads));
+  loads_.time.push_back(time);
+  loads_.rows.push_back(loads);
+  last_time_ = time;
+  write_progress_manifest();
+}
+
+void RunDirectoryWriter::finish(const RunSummary& summary) { write_manifest(summary); }
+
+void RunDirectoryWriter::write_progress_manifest() {
+  RunSummary summary;
+  summary.status = RunStatus::Interrupted;
+  summary.steps_completed = static_cast<int>(loads_.time.size());
+  if (loads_.time.empty()) {
+    summary.message = "the run has not finished (or was killed) before its first step";
+  } else {
+    std::string time;
+    append_number(time, last_time_);
+    summary.message = "the run has not finished (or was killed); manifest last written after " +
+                      std::to_string(loads_.time.size()) + " loads row(s)" +
+                      (last_step_ >= 0 ? ", snapshot step " + std::to_string(last_step_) : std::string()) +
+                      ", t = " + time + " s";
+  }
+  summary.body_panels = body_panels_;
+  summary.wake_panels = wake_panels_;
+  summary.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
+  write_manifest(summary);
+}
+
+void RunDirectoryWriter::write_manifest(const RunSummary& summary) {
+  Json j = Json::object();
+  j["schema_version"] = kManifestSchemaVersion;
+  j["case"] = {{"name", info_.case_name},
+               {"description", info_.case_description},
+               {"file", info_.case_file},
+               {"yaml", info_.case_yaml}};
+  j["versions"] = {{"upanel", info_.upanel_version}, {"git_revision", info_.git_revision}};
+  j["run"] = {{"started_utc", info_.started_utc}, {"machine", info_.machine}, {"threads", info_.threads}};
+  Json bodies = Json::array();
+  for (const auto& pairs : info_.bodies) {
+    Json body = Json::object();
+    for (const auto& [key, value] : pairs) {
+      if (body.contains(key)) throw std::invalid_argument("RunInfo.bodies: key \"" + key + "\" appears twice in one body");
+      body[key] = value;
+    }
+    bodies.push_back(std::move(body));
+  }
+  j["bodies"] = std::move(bodies);
+  j["summary"] = {{"status", to_string(summary.status)},
+                  {"message", summary.message},
+                  {"steps_completed", summary.steps_completed},
+                  {"body_panels", summary.body_panels},
+                  {"wake_panels", summary.wake_panels},
+                  {"wall_seconds", number_or_null(summary.wall_seconds)},
+                  {"phase_seconds", number_map(summary.phase_seconds)},
+                  {"diagnostics", number_map(summary.diagnostics)}};
+  j["progress"] = {{"loads_rows", loads_.time.size()}, {"snapshots", pvd_entries_.size()}};
+  Json files = {{"loads", kLoadsFile}, {"snapshots", kPvdFile}};
+  for (const auto& [key, path] : info_.products) files[key] = path;
+  j["files"] = std::move(files);
+  write_file_atomic((fs::path(directory_) / kManifestFile).string(), dump_manifest(j));
+}
+
+// -----------------------------------------------------------------------------------------
+// Reader
+
+RunDirectory read_run_directory(const std::string& directory) {
+  const std::string manifest_path = (fs::path(directory) / kManifestFile).string();
+  const Json j = parse_manifest(manifest_path);
+  const ManifestReader m{manifest_path};
+
+  RunDirectory run;
+  run.directory = directory;
+  const Json& c = m.member(j, "", "case");
+  run.info.case_name = m.string(c, "case", "name");
+  run.info.case_description = m.string(c, "case", "description");
+  run.info.case_file = m.string(c, "case", "file");
+  run.info.case_yaml = m.string(c, "case", "yaml");
+  const Json& versions = m.member(j, "", "versions");
+  run.info.upanel_version = m.string(versions, "versions", "upanel");
+  run.info.git_revision = m.string(versions, "versions", "git_revision");
+  const Json& info = m.member(j, "", "run");
+  run.info.started_utc = m.string(info, "run", "started_utc");
+  run.info.machine = m.string(info, "run", "machine");
+  run.info.threads = m.integer(info, "run", "threads");
+  const Json& bodies = m.member(j, "", "bodies");
+  if (!bodies.is_array()) m.fail("bodies", "expected an array");
+  for (std::size_t i = 0; i < bodies.size(); ++i) {
+    const std::string where = "bodies[" + std::to_string(i) + "]";
+    if (!bodies[i].is_object()) m.fail(where, "expected an object");
+    std::vector<std::pair<std::string, std::string>> pairs;
+    for (const auto& [key, value] : bodies[i].items())
+      pairs.emplace_back(key, value.is_string() ? value.get<std::string>() : value.dump());
+    run.info.bodies.push_back(std::move(pairs));
+  }
+
+  const Json& s = m.member(j, "", "summary");
+  try {
+    run.summary.status = run_status_from_string(m.string(s, "summary", "status"));
+  } catch (const std::invalid_argument& e) {
+    m.fail("summary.status", e.what());
+  }
+  run.summary.message = m.string(s, "summary", "message");
+  run.summary.steps_completed = m.integer(s, "summary", "steps_completed");
+  run.summary.body_panels = m.integer(s, "summary", "body_panels");
+  run.summary.wake_panels = m.integer(s, "summary", "wake_panels");
+  run.summary.wall_seconds = m.number(s, "summary", "wall_seconds");
+  run.summary.phase_seconds = m.number_map(s, "summary", "phase_seconds");
+  run.summary.diagnostics = m.number_map(s, "summary", "diagnostics");
+
+  const Json& files = m.member(j, "", "files");
+  if (!files.is_object()) m.fail("files", "expected an object");
+  for (const auto& [key, value] : files.items()) {
+    if (!value.is_string()) m.fail("files." + key, "expected a path string, got " + value.dump());
+    if (key != "loads" && key != "snapshots") run.info.products.emplace_back(key, value.get<std::string>());
+  }
+  const std::string loads_file = m.string(files, "files", "loads");
+  const std::string pvd_file = m.string(files, "files", "snapshots");
+
+  run.loads = read_loads_csv((fs::path(directory) / loads_file).string());
+  if (run.summary.status == RunStatus::Interrupted) {
+    // Rows appended after the last manifest may be torn; the manifest knows the complete ones.
+    const auto progress = j.find("progress");
+    if (progress != j.end() && progress->is_object() && progress->contains("loads_rows") &&
+        (*progress)["loads_rows"].is_number_unsigned()) {
+      const std::size_t rows = (*progress)["loads_rows"].get<std::size_t>();
+      if (rows < run.loads.time.size()) {
+        run.loads.time.resize(rows);
+        run.loads.rows.resize(rows);
+      }
+    }
+  }
+
+  const fs::path pvd_dir = fs::path(pvd_file).parent_path();
+  for (const auto& [time, file] : read_pvd((fs::path(directory) / pvd_file).string()))
+    run.snapshots.emplace_back(time, (pvd_dir / file).lexically_normal().generic_string());
+  return run;
+}
+
+void record_products(const std::string& directory, const std::vector<std::pair<std::string, std::string>>& products) {
+  const std::string path = (fs::path(directory) / kManifestFile).string();
+  Json j = parse_manifest(path);
+  Json& files = j["files"];
+  if (!files.is_object()) throw IoError(path + ": files: expected an object");
+  for (const auto& [key, file] : products) {
+    if (key == "loads" || key == "snapshots")
+      throw std::invalid_argument("product key \"" + key + "\" is reserved for the run directory's own files");
+    files[key] = file;
+  }
+  write_file_atomic(path, dump_manifest(j));
+}
+
+}  // namespace upanel

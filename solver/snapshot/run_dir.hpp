@@ -1,6 +1,7 @@
 // The run directory: the only interface between the solver and rendering/reporting.
 #pragma once
 
+#include <chrono>
 #include <string>
 #include <utility>
 #include <vector>
@@ -29,19 +30,31 @@ struct RunInfo {
   std::vector<std::pair<std::string, std::string>> products;
 };
 
-/// Writes a run directory as the run proceeds. Layout (architecture.md §4):
+/// Writes a run directory as the run proceeds. Layout (architecture.md §4, docs/file-formats.md):
 ///   manifest.json, loads.csv, snapshots/step_NNNNNN.vtp, snapshots.pvd
-/// Every file is written to a temporary name and renamed; loads.csv is rewritten whole
-/// (atomically) after each step so a killed run leaves only complete rows.
+/// Every file except loads.csv is written to a temporary name and renamed. loads.csv gets its
+/// header that way and then one appended row per step (one write(2) each): rewriting it whole
+/// took ~49 s of I/O over 10k steps × 50 columns, appending 0.07 s. A row cut short by a kill
+/// is the file's last line, lacks its newline and is dropped by read_loads_csv; and
+/// manifest.json (rewritten after every row, status "interrupted" until finish) records how
+/// many rows were complete, which read_run_directory trusts for an interrupted run.
+/// Not thread-safe; call from one thread.
 class RunDirectoryWriter {
  public:
   /// Creates `directory` (and parents) and snapshots/; throws IoError when it cannot.
-  /// Existing snapshot files of an earlier run in the same directory are removed.
+  /// Existing snapshot files (step_*.vtp) and stale temporaries of an earlier run in the same
+  /// directory are removed; loads.csv, snapshots.pvd and manifest.json are written at once
+  /// (header only, empty, status "interrupted"), so the directory is readable from the start.
+  /// Throws std::invalid_argument for duplicate load names or names holding a line break.
   RunDirectoryWriter(std::string directory, RunInfo info, std::vector<std::string> load_names);
 
-  /// Writes snapshots/step_NNNNNN.vtp, appends it to snapshots.pvd, appends a loads row.
+  /// Writes snapshots/step_NNNNNN.vtp (NNNNNN = snapshot.step, 6 digits or more), lists it in
+  /// snapshots.pvd (replacing an entry for the same file), appends a loads row at
+  /// snapshot.time and rewrites manifest.json with status "interrupted". Throws IoError, and
+  /// std::invalid_argument when loads.size() differs from the number of load names.
   void write_step(const Snapshot& snapshot, const std::vector<double>& loads);
-  /// Appends a loads row without a snapshot (when snapshots are written every k steps).
+  /// Appends a loads row without a snapshot (when snapshots are written every k steps) and
+  /// rewrites manifest.json with status "interrupted". Throws as write_step.
   void write_loads(double time, const std::vector<double>& loads);
   /// Writes manifest.json with the summary; call at the end (and it is also written, with
   /// status "interrupted", after each step so a killed run has a manifest).
@@ -51,10 +64,16 @@ class RunDirectoryWriter {
 
  private:
   void write_manifest(const RunSummary& summary);
+  void write_progress_manifest();
   std::string directory_;
   RunInfo info_;
   LoadsTable loads_;
   std::vector<std::pair<double, std::string>> pvd_entries_;
+  std::chrono::steady_clock::time_point started_;  ///< for wall_seconds of an unfinished run
+  int last_step_ = -1;                             ///< step of the last snapshot, -1 before one
+  double last_time_ = 0.0;                         ///< [s] time of the last loads row
+  int body_panels_ = 0;                            ///< in the last snapshot
+  int wake_panels_ = 0;                            ///< in the last snapshot
 };
 
 /// Everything a reader (render, report) needs from a run directory.
@@ -66,13 +85,33 @@ struct RunDirectory {
   std::vector<std::pair<double, std::string>> snapshots;  ///< (time, path relative to directory)
 };
 
-/// Reads manifest.json, loads.csv and snapshots.pvd (not the .vtp files). Throws IoError.
+/// Reads manifest.json, loads.csv and snapshots.pvd (not the .vtp files), at the paths the
+/// manifest's "files" names. Non-finite numbers (stored as null) read back as NaN. For an
+/// interrupted run, loads rows beyond the manifest's progress.loads_rows (written after the
+/// last manifest, possibly torn) are dropped. Throws IoError naming the file and the key or
+/// line that is wrong, also for a schema_version newer than kManifestSchemaVersion.
 [[nodiscard]] RunDirectory read_run_directory(const std::string& directory);
 
-/// Reads loads.csv. Throws IoError naming file and line for malformed content.
+/// Reads loads.csv: header "time,NAME1,..." (RFC 4180 quoting allowed), one row per step.
+/// Accepts CRLF line ends and trailing blank lines. A malformed last line without a final
+/// newline is an append cut short by a kill and is dropped. Throws IoError naming file and
+/// line ("PATH:LINE: ...") for other malformed content.
 [[nodiscard]] LoadsTable read_loads_csv(const std::string& path);
 
-/// Writes `content` to `path` atomically (temporary file + rename). Throws IoError.
+/// Records products of a later stage (e.g. {"frames", "frames"}, {"animation", "animation.mp4"},
+/// paths relative to the directory) in the "files" object of DIRECTORY/manifest.json, keeping
+/// every other key as it is; rewrites it atomically. Throws IoError (missing or unreadable
+/// manifest, newer schema) and std::invalid_argument for the reserved keys "loads" and
+/// "snapshots".
+void record_products(const std::string& directory, const std::vector<std::pair<std::string, std::string>>& products);
+
+/// Writes `content` to `path` atomically: a hidden temporary ".NAME.tmp.PID.N" in the same
+/// directory, then rename(2), so readers see the old file or the new one, never a part. This
+/// protects against a killed process, not against power loss (no fsync: it would cost more
+/// than the step). Throws IoError naming the path and the OS reason; no temporary is left.
 void write_file_atomic(const std::string& path, const std::string& content);
+
+/// Reads a whole file. Throws IoError naming the path and the OS reason.
+[[nodiscard]] std::string read_file(const std::string& path);
 
 }  // namespace upanel

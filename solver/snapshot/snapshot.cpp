@@ -1,1 +1,26 @@
-// placeholder: being written
+// Text forms of the snapshot value types' enumerations (used in manifest.json).
+#include "solver/snapshot/snapshot.hpp"
+
+#include <stdexcept>
+
+namespace upanel {
+
+std::string to_string(RunStatus status) {
+  switch (status) {
+    case RunStatus::Completed: return "completed";
+    case RunStatus::NumericalFailure: return "numerical_failure";
+    case RunStatus::Interrupted: return "interrupted";
+  }
+  throw std::invalid_argument("to_string: RunStatus value " + std::to_string(static_cast<int>(status)) +
+                              " is not an enumerator");
+}
+
+RunStatus run_status_from_string(const std::string& text) {
+  if (text == "completed") return RunStatus::Completed;
+  if (text == "numerical_failure") return RunStatus::NumericalFailure;
+  if (text == "interrupted") return RunStatus::Interrupted;
+  throw std::invalid_argument("unknown run status '" + text +
+                              "' (expected completed, numerical_failure or interrupted)");
+}
+
+}  // namespace upanel
