@@ -107,7 +107,8 @@ RunSummary Simulation::run(const std::vector<StepObserver*>& observers) {
 
   // Fixed flat steady wake: one long strip per trailing-edge segment along the relative wind.
   struct WakeStrip {
-    int upper, lower;  // global panel indices
+    int upper, lower;           // global panel indices
+    Eigen::Vector3d te0, te1;   // trailing-edge end points [m], world frame
   };
   std::vector<WakeStrip> strips;
   std::vector<int> wake_body;
@@ -139,7 +140,7 @@ RunSummary Simulation::run(const std::vector<StepObserver*>& observers) {
           wf.emplace_back(i0, i0 + 1, i0 + 2, i0 + 3);
         else
           wf.emplace_back(i0, i0 + 3, i0 + 2, i0 + 1);
-        strips.push_back({up, lo});
+        strips.push_back({up, lo, pa, pb});
         wake_body.push_back(static_cast<int>(b));
       }
     }
@@ -241,8 +242,8 @@ RunSummary Simulation::run(const std::vector<StepObserver*>& observers) {
     for (int w = 0; w < nw; ++w) {
       if (wake_body[static_cast<std::size_t>(w)] != static_cast<int>(b)) continue;
       WakeTrace tr;
-      tr.a = wake_vertices.row(wake_faces(w, 0)).transpose();
-      tr.b = wake_vertices.row(wake_faces(w, 1)).transpose();
+      tr.a = strips[static_cast<std::size_t>(w)].te0;
+      tr.b = strips[static_cast<std::size_t>(w)].te1;
       tr.normal = wake_panels.normal.row(w).transpose();
       tr.mu = mu_wake(w);
       traces.push_back(tr);

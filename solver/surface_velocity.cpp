@@ -57,8 +57,17 @@ Eigen::MatrixX3d surface_gradient(const SurfaceStencil& stencil, const PanelSet&
     for (int k = 0; k < n; ++k) {
       const int j = nb[static_cast<std::size_t>(k)] + offset;
       const Eigen::Vector3d d = panels.centroid.row(j).transpose() - c;
-      const double x = d.dot(l);
-      const double y = d.dot(m);
+      // Unfold the neighbour into the tangent plane keeping its distance (a first-order
+      // geodesic map): plain projection shortens distances where the surface curves strongly,
+      // as around a leading edge, and biases the gradient there.
+      double x = d.dot(l);
+      double y = d.dot(m);
+      const double projected = std::sqrt(x * x + y * y);
+      if (projected > 1e-12 * d.norm()) {
+        const double stretch = d.norm() / projected;
+        x *= stretch;
+        y *= stretch;
+      }
       // Inverse-distance weights keep the fit local where neighbour sizes differ.
       const double w = 1.0 / std::max(std::sqrt(x * x + y * y), 1e-300);
       a(k, 0) = w * x;

@@ -113,8 +113,11 @@ TEST(SphereValidation, CpErrorFallsWithRefinementAtExpectedOrder) {
 
 TEST(GalileanInvariance, MovingBodyInStillFluidEqualsFixedBodyInStream) {
   // Same flow seen from two frames: a wing moving at -U through still fluid far from the
-  // origin, and the same wing fixed at the origin in a stream +U. Only round-off may differ.
-  constexpr double kTolerance = 1e-9;
+  // origin, and the same wing fixed at the origin in a stream +U. Only round-off may differ:
+  // coordinates of size 250 m on panels of 0.05 m lose about log10(250/0.05) ~ 4 digits in
+  // the kernels' differences, so 1e-16 * 5e3 * (condition of the solve ~ 1e2-1e3) ~ 1e-10..1e-9;
+  // 1e-8 keeps a margin while a frame error (order 1e-3 and up) still fails clearly.
+  constexpr double kTolerance = 1e-8;
   CaseSpec moving = testing::wing_case(6.0, 1.0, false, "0012", 5.0, 12, 16, Spacing::Cosine);
   moving.bodies[0].placement.position = Eigen::Vector3d(250.0, -40.0, 10.0);
   moving.bodies[0].motion.velocity = Eigen::Vector3d(-10.0, 0.0, 0.0);
@@ -146,10 +149,10 @@ struct WingResult {
   double cl = 0.0, cd = 0.0, cdi = 0.0;
 };
 
-WingResult elliptic_wing(double alpha_deg, double aspect_ratio) {
+WingResult elliptic_wing(double alpha_deg, double aspect_ratio, int chordwise, int spanwise) {
   const double span = 8.0;
   const double root_chord = 4.0 * span / (std::numbers::pi * aspect_ratio);
-  CaseSpec c = testing::wing_case(span, root_chord, true, "0012", alpha_deg, 16, 40, Spacing::Cosine);
+  CaseSpec c = testing::wing_case(span, root_chord, true, "0012", alpha_deg, chordwise, spanwise, Spacing::Cosine);
   Simulation sim(c);
   Capture cap;
   const RunSummary s = sim.run({&cap});
@@ -164,27 +167,37 @@ TEST(EllipticWing, InducedDragAndLiftSlopeMatchLiftingLine) {
   // An untwisted elliptic planform carries an elliptic load, so lifting-line theory gives
   // CDi = CL^2 / (pi AR) (e = 1) and CL_alpha = a0 / (1 + a0 / (pi AR)) (Katz & Plotkin §8.1).
   // a0 is the 2-D lift slope of the 12 % thick section in potential flow, 2 pi (1 + 0.77 t/c)
-  // (Katz & Plotkin §5.6/§11.1, thickness raises the potential-flow slope).
-  // Tolerances: the span efficiency from the Trefftz plane within 3 % of 1 (the discrete wake
-  // and the rounded tips of a real paneled wing give e of 0.97-1.0); the lift slope within 5 %
-  // (lifting-line theory neglects chordwise loading effects of order 1/AR^2 at AR 8, and the
-  // thickness factor is itself an approximation to a few percent).
-  constexpr double kEfficiencyTolerance = 0.03;
-  constexpr double kLiftSlopeTolerance = 0.05;
+  // (Katz & Plotkin §6.6, symmetric Joukowski sections: thickness raises the slope).
+  // Tolerances:
+  //  - span efficiency e from the Trefftz plane within 2 % of 1: the Trefftz integral is within
+  //    0.3 % at 40 strips (tests/unit/loads_test.cpp) and pressure-integrated CL differs from
+  //    the wake circulation's lift by < 0.5 % at 32 chordwise panels (measured: e = 1.005);
+  //  - lift slope within 6 % of lifting line, which over-predicts the slope at AR 8 by about
+  //    3 % (lifting-surface theory; Helmbold's equation captures it), plus ~2 % uncertainty of
+  //    the thickness factor; and within 3 % of Helmbold's low-aspect-ratio equation
+  //    a = a0 / (sqrt(1 + (a0/(pi AR))^2) + a0/(pi AR)).
+  constexpr double kEfficiencyTolerance = 0.02;
+  constexpr double kLiftingLineTolerance = 0.06;
+  constexpr double kHelmboldTolerance = 0.03;
   const double ar = 8.0;
   const double alpha = 4.0;
-  const WingResult r = elliptic_wing(alpha, ar);
+  const WingResult r = elliptic_wing(alpha, ar, 32, 40);
   const double e = r.cl * r.cl / (std::numbers::pi * ar * r.cdi);
   const double a0 = 2.0 * std::numbers::pi * (1.0 + 0.77 * 0.12);
-  const double slope_ll = a0 / (1.0 + a0 / (std::numbers::pi * ar));
+  const double k = a0 / (std::numbers::pi * ar);
+  const double slope_ll = a0 / (1.0 + k);
+  const double slope_helmbold = a0 / (std::sqrt(1.0 + k * k) + k);
   const double slope = r.cl / (alpha * std::numbers::pi / 180.0);
   std::printf("elliptic AR %.0f alpha %.0f deg: CL %.5f, CD(pressure) %.6f, CDi(Trefftz) %.6f, "
               "CL^2/(pi AR) %.6f, e %.4f (tolerance %.2f)\n",
               ar, alpha, r.cl, r.cd, r.cdi, r.cl * r.cl / (std::numbers::pi * ar), e, kEfficiencyTolerance);
-  std::printf("lift slope %.4f /rad, lifting line %.4f /rad, error %.2f %% (tolerance %.0f %%)\n", slope, slope_ll,
-              100.0 * (slope / slope_ll - 1.0), 100.0 * kLiftSlopeTolerance);
+  std::printf("lift slope %.4f /rad; lifting line %.4f /rad (error %.2f %%, tolerance %.0f %%); "
+              "Helmbold %.4f /rad (error %.2f %%, tolerance %.0f %%)\n",
+              slope, slope_ll, 100.0 * (slope / slope_ll - 1.0), 100.0 * kLiftingLineTolerance, slope_helmbold,
+              100.0 * (slope / slope_helmbold - 1.0), 100.0 * kHelmboldTolerance);
   EXPECT_NEAR(e, 1.0, kEfficiencyTolerance);
-  EXPECT_NEAR(slope / slope_ll, 1.0, kLiftSlopeTolerance);
+  EXPECT_NEAR(slope / slope_ll, 1.0, kLiftingLineTolerance);
+  EXPECT_NEAR(slope / slope_helmbold, 1.0, kHelmboldTolerance);
 }
 
 }  // namespace
