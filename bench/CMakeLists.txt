@@ -2,3 +2,8 @@
 find_package(benchmark REQUIRED)
 add_executable(bench_influence bench_influence.cpp)
 target_link_libraries(bench_influence PRIVATE upanel::kernels benchmark::benchmark upanel::warnings)
+
+# Rendering: a 1280x720 frame of a 3000-panel body with a 20 000-panel wake (issue 4 target: < 0.5 s).
+add_executable(bench_render bench_render.cpp ${PROJECT_SOURCE_DIR}/tests/golden/fixtures.cpp)
+target_include_directories(bench_render PRIVATE ${PROJECT_SOURCE_DIR}/tests/golden)
+target_link_libraries(bench_render PRIVATE upanel::render benchmark::benchmark upanel::warnings)

@@ -1,0 +1,64 @@
+// `upanel render` and `upanel diff`: options as parsed from the command line, and the commands.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace CLI {
+class App;
+}
+
+namespace upanel::app {
+
+/// `upanel render RUN_DIR ...` (docs/rendering.md documents every flag).
+struct RenderCliOptions {
+  std::string run_dir;
+  std::string field = "cp";          ///< cp, mu, sigma, velocity
+  std::string camera = "iso";        ///< iso, top, side, front
+  std::string size = "1280x720";     ///< WIDTHxHEIGHT [pixels]
+  int every = 1;                     ///< every k-th snapshot (and the last)
+  bool video = false;                ///< also write animation.mp4
+  double fps = 25.0;
+  std::string colour_map;            ///< "" = per-field default
+  std::string wake_colour_map = "viridis";
+  std::string range;                 ///< "LO:HI" body colour range; "" = over the run
+  std::string wake_range;            ///< "LO:HI" wake mu range; "" = over the run
+  std::string wake = "surface";      ///< surface, filaments, none
+  bool no_edges = false;             ///< hide body panel edges
+  bool smooth = false;               ///< interpolate the field across panels
+  std::string background = "white";  ///< white, dark
+  int msaa = 4;                      ///< MSAA samples (0 = off)
+  std::vector<double> eye;           ///< X,Y,Z [m]
+  std::vector<double> target;        ///< X,Y,Z [m]
+  std::vector<double> up;            ///< X,Y,Z
+  double fov = 30.0;                 ///< vertical field of view [deg]
+  std::string follow;                ///< body name the camera follows
+  double orbit = 0.0;                ///< azimuth swept over the animation [deg]
+  int turntable = 0;                 ///< frames of a 360° turntable of the last snapshot
+  std::string wake_extent;           ///< framing: wake within this many body sizes (<0: all); "" = auto
+  std::vector<std::string> loads;    ///< loads.csv columns in the annotation
+  bool no_annotation = false;
+  bool quiet = false;
+};
+
+/// `upanel diff A.png B.png ...`.
+struct DiffCliOptions {
+  std::string a;
+  std::string b;
+  std::string out;            ///< amplified difference image; "" = none
+  int threshold = 0;          ///< per-pixel channel difference that counts [0–255 levels]
+  double max_rms = -1.0;      ///< largest RMS difference allowed [levels]; < 0 = not checked
+  double max_fraction = 0.0;  ///< fraction of pixels allowed over the threshold
+  bool quiet = false;
+};
+
+/// Renders a run directory's snapshots; returns an exit code (app/exit_codes.hpp).
+int cmd_render(const RenderCliOptions& options);
+/// Compares two images; 0 when within the tolerance, 1 when they differ.
+int cmd_diff(const DiffCliOptions& options);
+
+/// Adds the `render` and `diff` subcommands to `cli`, bound to `render` and `diff`.
+void register_render_commands(CLI::App& cli, RenderCliOptions& render, DiffCliOptions& diff, CLI::App** render_cmd,
+                              CLI::App** diff_cmd);
+
+}  // namespace upanel::app

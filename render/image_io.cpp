@@ -1,0 +1,95 @@
+// OpenCV behind the Image type: PNG decoding/encoding and anti-aliased text.
+#include "render/image_io.hpp"
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "render/errors.hpp"
+
+namespace upanel::render {
+namespace {
+
+constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
+
+/// A cv::Mat header over the image's RGB bytes (no copy).
+cv::Mat wrap(Image& image) { return cv::Mat(image.height, image.width, CV_8UC3, image.pixels.data()); }
+
+double font_scale(double cap_height, int thickness) {
+  return cv::getFontScaleFromHeight(kFont, std::max(1, static_cast<int>(std::lround(cap_height))), thickness);
+}
+
+}  // namespace
+
+Image read_image(const std::string& path) {
+  if (!std::filesystem::exists(path)) throw ImageIoError("cannot read image '" + path + "': no such file");
+  cv::Mat m;
+  try {
+    m = cv::imread(path, cv::IMREAD_UNCHANGED);
+  } catch (const cv::Exception& e) {
+    throw ImageIoError("cannot read image '" + path + "': " + e.what());
+  }
+  if (m.empty()) throw ImageIoError("cannot read image '" + path + "': not an image format OpenCV can decode");
+  if (m.depth() == CV_16U) m.convertTo(m, CV_8U, 1.0 / 257.0);
+  if (m.depth() != CV_8U) throw ImageIoError("cannot read image '" + path + "': unsupported sample type");
+  cv::Mat rgb;
+  switch (m.channels()) {
+    case 1: cv::cvtColor(m, rgb, cv::COLOR_GRAY2RGB); break;
+    case 3: cv::cvtColor(m, rgb, cv::COLOR_BGR2RGB); break;
+    case 4: cv::cvtColor(m, rgb, cv::COLOR_BGRA2RGB); break;
+    default: throw ImageIoError("cannot read image '" + path + "': " + std::to_string(m.channels()) + " channels");
+  }
+  Image image(rgb.cols, rgb.rows);
+  for (int y = 0; y < rgb.rows; ++y) std::memcpy(image.at(0, y), rgb.ptr(y), static_cast<std::size_t>(rgb.cols) * 3);
+  return image;
+}
+
+std::vector<std::uint8_t> encode_png(const Image& image, int compression) {
+  if (image.empty()) throw ImageIoError("cannot encode an empty image as PNG");
+  Image copy = image;
+  cv::Mat bgr;
+  cv::cvtColor(wrap(copy), bgr, cv::COLOR_RGB2BGR);
+  std::vector<std::uint8_t> bytes;
+  const std::vector<int> params = {cv::IMWRITE_PNG_COMPRESSION, std::clamp(compression, 0, 9)};
+  if (!cv::imencode(".png", bgr, bytes, params)) throw ImageIoError("PNG encoding failed");
+  return bytes;
+}
+
+void write_png(const std::string& path, const Image& image, int compression) {
+  const std::vector<std::uint8_t> bytes = encode_png(image, compression);
+  const std::string tmp = path + ".tmp";
+  std::FILE* f = std::fopen(tmp.c_str(), "wb");
+  if (!f) throw ImageIoError("cannot write '" + tmp + "': " + std::strerror(errno));
+  const std::size_t written = std::fwrite(bytes.data(), 1, bytes.size(), f);
+  const bool closed = std::fclose(f) == 0;
+  if (written != bytes.size() || !closed) {
+    std::remove(tmp.c_str());
+    throw ImageIoError("cannot write '" + tmp + "': " + std::strerror(errno));
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::remove(tmp.c_str());
+    throw ImageIoError("cannot rename '" + tmp + "' to '" + path + "': " + ec.message());
+  }
+}
+
+TextExtent text_extent(const std::string& text, double cap_height, int thickness) {
+  int baseline = 0;
+  const cv::Size size = cv::getTextSize(text, kFont, font_scale(cap_height, thickness), thickness, &baseline);
+  return TextExtent{size.width, size.height, baseline};
+}
+
+void draw_text(Image& image, const std::string& text, int x, int baseline_y, double cap_height, const Rgb& colour,
+               int thickness) {
+  if (image.empty() || text.empty()) return;
+  cv::Mat m = wrap(image);
+  cv::putText(m, text, cv::Point(x, baseline_y), kFont, font_scale(cap_height, thickness),
+              cv::Scalar(colour[0], colour[1], colour[2]), thickness, cv::LINE_AA);
+}
+
+}  // namespace upanel::render

@@ -1,0 +1,49 @@
+// 2-D overlay drawn over a rendered frame: colour bars with labelled ranges and annotation text.
+#pragma once
+
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "render/colour_map.hpp"
+#include "render/image.hpp"
+
+namespace upanel::render {
+
+/// One vertical colour bar: the map from range.min (bottom) to range.max (top), titled with
+/// the field's name and unit, its two end values and round values in between.
+struct ColourBar {
+  std::string name;  ///< e.g. "Cp", "wake mu"
+  std::string unit;  ///< e.g. "m^2/s" ('^' raises the next character); "" for none
+  FieldRange range;
+  ColourMap colour_map = ColourMap::Coolwarm;
+  double centre = std::numeric_limits<double>::quiet_NaN();  ///< see colour_position
+  bool extends_low = false;   ///< values below range.min exist (drawn as a pointed end)
+  bool extends_high = false;  ///< values above range.max exist
+};
+
+/// Text drawn in the top-left corner: a title line (e.g. the case name), then smaller lines
+/// (e.g. "t = 0.250 s   step 25", "wing CL = 0.4123").
+struct FrameAnnotation {
+  std::string title;
+  std::vector<std::string> lines;
+};
+
+/// Round tick values strictly inside `range` (steps of 1, 2 or 5 × 10^k, 2–6 of them).
+[[nodiscard]] std::vector<double> nice_ticks(const FieldRange& range);
+
+/// Label text for `value` on a bar spanning `range`: enough decimals to tell the ticks apart,
+/// exponent form for very large or small magnitudes, never "-0".
+[[nodiscard]] std::string format_tick(double value, const FieldRange& range);
+
+/// Width of the strip on the right of a width×height image that the colour bars occupy
+/// [pixels]; the 3-D view is framed in the rest.
+[[nodiscard]] int colour_bar_strip_width(int width, int height);
+
+/// Draws the bars (stacked down the right edge) and the annotation (top left) over `image`,
+/// with text in a dark colour on a light background and vice versa. Sizes scale with the
+/// image height (720 px = 1).
+void draw_overlay(Image& image, const std::vector<ColourBar>& bars, const FrameAnnotation& annotation,
+                  bool dark_background);
+
+}  // namespace upanel::render

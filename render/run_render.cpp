@@ -1,0 +1,236 @@
+// Whole-run rendering: ranges and framing over all frames, then frames, PNGs and the video.
+#include "render/run_render.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include "render/errors.hpp"
+#include "render/image_io.hpp"
+#include "render/scene.hpp"
+#include "render/video_writer.hpp"
+#include "solver/snapshot/run_dir.hpp"
+#include "solver/snapshot/vtp.hpp"
+
+namespace upanel::render {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+constexpr int kMaxTurntableFrames = 100000;
+// Default wake framing, in body-box diagonals (AnimationOptions::wake_frame_extent).
+constexpr double kAnimationWakeExtent = 2.0;
+constexpr double kSteadyWakeExtent = 0.2;
+
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+std::string frame_name(bool turntable, int number) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof(buffer), turntable ? "turntable_%04d.png" : "step_%06d.png", number);
+  return buffer;
+}
+
+void remove_stale_frames(const fs::path& dir) {
+  std::error_code ec;
+  for (const fs::directory_entry& e : fs::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    const bool ours = (name.rfind("step_", 0) == 0 || name.rfind("turntable_", 0) == 0) && e.path().extension() == ".png";
+    if (ours) fs::remove(e.path(), ec);
+  }
+}
+
+FrameAnnotation default_annotation(const Snapshot& s) {
+  char line[128];
+  std::snprintf(line, sizeof(line), "t = %.3f s   step %d", s.time, s.step);
+  return FrameAnnotation{"", {line}};
+}
+
+int body_index(const Snapshot& s, const std::string& name) {
+  for (std::size_t i = 0; i < s.body_names.size(); ++i)
+    if (s.body_names[i] == name) return static_cast<int>(i);
+  std::string known;
+  for (const std::string& b : s.body_names) known += (known.empty() ? "" : ", ") + b;
+  throw RenderOptionError("follow: no body named '" + name + "' (bodies: " + known + ")");
+}
+
+}  // namespace
+
+void validate_animation_options(const AnimationOptions& o) {
+  validate_style(o.style);
+  if (o.every < 1) throw RenderOptionError("every: " + std::to_string(o.every) + " must be >= 1");
+  if (o.turntable_frames < 0 || o.turntable_frames > kMaxTurntableFrames)
+    throw RenderOptionError("turntable: " + std::to_string(o.turntable_frames) + " frames is outside 0..100000");
+  if (!(o.fps > 0.0 && o.fps <= 240.0)) throw RenderOptionError("fps: " + std::to_string(o.fps) + " is outside (0, 240]");
+  if (o.video && (o.style.width % 2 != 0 || o.style.height % 2 != 0))
+    throw RenderOptionError("size: " + std::to_string(o.style.width) + "x" + std::to_string(o.style.height) +
+                            " must be even in both directions for --video (H.264 yuv420p)");
+  if (o.wake_frame_extent && !std::isfinite(*o.wake_frame_extent))
+    throw RenderOptionError("wake extent: must be a finite number of body sizes");
+  for (const auto* r : {&o.body_range, &o.wake_range})
+    if (*r && !((*r)->min < (*r)->max)) throw RenderOptionError("range: LO must be below HI");
+  if (o.frames_dir.empty()) throw RenderOptionError("frames directory must not be empty");
+  // Catches a degenerate explicit camera before any frame is rendered.
+  Bounds unit;
+  unit.include(Eigen::Vector3d::Zero());
+  unit.include(Eigen::Vector3d::Ones());
+  (void)frame_camera(o.camera, unit, framing_aspect(o.style));
+}
+
+AnimationResult render_sequence(const SnapshotSequence& sequence, const std::string& output_dir,
+                                const AnimationOptions& o, const ProgressCallback& progress) {
+  validate_animation_options(o);
+  if (sequence.count <= 0 || !sequence.load) throw RenderOptionError("render: there are no snapshots to render");
+  const bool turntable = o.turntable_frames > 0;
+  std::vector<int> indices;
+  if (turntable) {
+    indices.push_back(sequence.count - 1);
+  } else {
+    for (int i = 0; i < sequence.count; i += o.every) indices.push_back(i);
+    if (indices.back() != sequence.count - 1) indices.push_back(sequence.count - 1);
+  }
+
+  // Pass 1: framing box (in the followed body's frame) and colour ranges over every frame.
+  const bool wake_shown = o.style.wake != WakeStyle::Hidden;
+  Bounds body_box;
+  Bounds wake_box;
+  FieldRange body_range;
+  FieldRange wake_range;
+  int follow_id = -1;
+  std::vector<Eigen::Vector3d> offsets;
+  Snapshot last;
+  for (std::size_t k = 0; k < indices.size(); ++k) {
+    Snapshot s = sequence.load(indices[k]);
+    validate_snapshot(s);
+    if (!o.follow_body.empty() && follow_id < 0) follow_id = body_index(s, o.follow_body);
+    const Eigen::Vector3d offset = follow_id >= 0 ? body_reference_point(s, follow_id) : Eigen::Vector3d::Zero();
+    offsets.push_back(offset);
+    body_box.include(panel_bounds(s, PanelKind::Body).shifted(offset));
+    if (wake_shown) wake_box.include(panel_bounds(s, PanelKind::Wake).shifted(offset));
+    body_range.include(field_range(s, o.style.field, PanelKind::Body, o.style.range_clip));
+    wake_range.include(field_range(s, Field::Mu, PanelKind::Wake, o.style.range_clip));
+    if (turntable) last = std::move(s);
+  }
+  const double extent = o.wake_frame_extent ? *o.wake_frame_extent
+                                             : (sequence.count == 1 ? kSteadyWakeExtent : kAnimationWakeExtent);
+  Bounds framed = body_box;
+  if (!wake_box.empty()) {
+    if (body_box.empty() || extent < 0.0)
+      framed.include(wake_box);
+    else
+      framed.include(wake_box.intersected(body_box.expanded(extent * body_box.diagonal())));
+  }
+  FrameRanges ranges;
+  ranges.body = o.body_range ? *o.body_range : body_range;
+  ranges.wake = o.wake_range ? *o.wake_range : wake_range;
+
+  // Pass 2: frames.
+  AnimationResult result;
+  result.body_range = ranges.body;
+  result.wake_range = ranges.wake;
+  const fs::path out(output_dir);
+  const fs::path frames_dir = out / o.frames_dir;
+  std::error_code ec;
+  fs::create_directories(frames_dir, ec);
+  if (ec) throw ImageIoError("cannot create '" + frames_dir.string() + "': " + ec.message());
+  remove_stale_frames(frames_dir);
+
+  Renderer renderer;
+  result.gl_version = renderer.gl_version();
+  result.gl_renderer = renderer.gl_renderer();
+  std::unique_ptr<VideoWriter> video;
+  if (o.video) video = std::make_unique<VideoWriter>((out / o.video_name).string(), o.style.width, o.style.height, o.fps);
+
+  const int total = turntable ? o.turntable_frames : static_cast<int>(indices.size());
+  const double aspect = framing_aspect(o.style);
+  CameraOptions camera = o.camera;
+  if (turntable) camera.orbit_deg = 360.0;
+  for (int f = 0; f < total; ++f) {
+    const Clock::time_point t0 = Clock::now();
+    const Snapshot s = turntable ? last : sequence.load(indices[static_cast<std::size_t>(f)]);
+    const Eigen::Vector3d offset = offsets[turntable ? 0 : static_cast<std::size_t>(f)];
+    const double angle = turntable ? 360.0 * f / total : (total > 1 ? camera.orbit_deg * f / (total - 1) : 0.0);
+    const Camera cam = frame_camera(camera, framed, aspect, angle, offset);
+    FrameAnnotation annotation;
+    if (o.annotate) annotation = sequence.annotate ? sequence.annotate(s) : default_annotation(s);
+    const Image image = renderer.render(s, cam, o.style, ranges, annotation);
+    const Clock::time_point t1 = Clock::now();
+    result.render_seconds += std::chrono::duration<double>(t1 - t0).count();
+    const std::string name = (fs::path(o.frames_dir) / frame_name(turntable, turntable ? f : s.step)).string();
+    write_png((out / name).string(), image);
+    result.frame_files.push_back(name);
+    if (video) video->write(image);
+    result.write_seconds += seconds_since(t1);
+    ++result.frames;
+    if (progress) progress(f + 1, total);
+  }
+  result.products.emplace_back("frames", o.frames_dir);
+  if (video) {
+    const Clock::time_point t1 = Clock::now();
+    const VideoInfo info = video->close();
+    result.write_seconds += seconds_since(t1);
+    result.video_file = fs::path(info.path).lexically_relative(out).string();
+    result.video_codec = info.codec;
+    if (!info.warning.empty()) result.warnings.push_back(info.warning);
+    result.products.emplace_back("animation", result.video_file);
+  }
+  return result;
+}
+
+AnimationResult render_run(const std::string& run_dir, const AnimationOptions& options, const ProgressCallback& progress) {
+  const RunDirectory run = read_run_directory(run_dir);
+  if (run.snapshots.empty()) throw RenderOptionError("render: run directory '" + run_dir + "' has no snapshots");
+
+  // Load columns to annotate: as asked, or every body-level lift coefficient.
+  std::vector<std::size_t> columns;
+  if (options.loads.empty()) {
+    for (std::size_t c = 0; c < run.loads.names.size(); ++c) {
+      const std::string& n = run.loads.names[c];
+      if (n.size() > 3 && n.compare(n.size() - 3, 3, ".CL") == 0 && std::count(n.begin(), n.end(), '.') == 1)
+        columns.push_back(c);
+    }
+  } else {
+    for (const std::string& want : options.loads) {
+      const auto it = std::find(run.loads.names.begin(), run.loads.names.end(), want);
+      if (it == run.loads.names.end()) {
+        std::string known;
+        for (const std::string& n : run.loads.names) known += (known.empty() ? "" : ", ") + n;
+        throw RenderOptionError("loads: '" + want + "' is not a column of loads.csv (columns: " + known + ")");
+      }
+      columns.push_back(static_cast<std::size_t>(it - run.loads.names.begin()));
+    }
+  }
+
+  SnapshotSequence sequence;
+  sequence.count = static_cast<int>(run.snapshots.size());
+  sequence.load = [&](int i) {
+    return read_vtp((fs::path(run.directory.empty() ? run_dir : run.directory) / run.snapshots[static_cast<std::size_t>(i)].second).string());
+  };
+  sequence.annotate = [&](const Snapshot& s) {
+    FrameAnnotation a = default_annotation(s);
+    a.title = run.info.case_name;
+    if (!run.loads.time.empty() && !columns.empty()) {
+      // The loads row nearest in time to the snapshot.
+      std::size_t row = 0;
+      for (std::size_t r = 1; r < run.loads.time.size(); ++r)
+        if (std::abs(run.loads.time[r] - s.time) < std::abs(run.loads.time[row] - s.time)) row = r;
+      for (std::size_t c : columns) {
+        if (c >= run.loads.rows[row].size()) continue;
+        char value[64];
+        std::snprintf(value, sizeof(value), "%.4f", run.loads.rows[row][c]);
+        std::string text = value;
+        if (text == "-0.0000") text = "0.0000";  // a zero load rounded from below
+        a.lines.push_back(run.loads.names[c] + " = " + text);
+      }
+    }
+    return a;
+  };
+  AnimationResult result = render_sequence(sequence, run_dir, options, progress);
+  // The report finds frames and video through the manifest (architecture.md R3).
+  record_products(run_dir, result.products);
+  return result;
+}
+
+}  // namespace upanel::render

@@ -1,0 +1,90 @@
+// Rendering a whole run: fixed colour ranges and framing over all frames, PNGs and a video.
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "render/camera.hpp"
+#include "render/colour_map.hpp"
+#include "render/overlay.hpp"
+#include "render/renderer.hpp"
+#include "solver/snapshot/snapshot.hpp"
+
+namespace upanel::render {
+
+/// Options of `upanel render` (docs/rendering.md lists them with the CLI flags).
+struct AnimationOptions {
+  RenderStyle style;
+  CameraOptions camera;
+  /// Name of the body the camera follows (translating with its mean vertex); "" = fixed camera.
+  std::string follow_body;
+  /// How much wake the automatic framing keeps in view: the bodies' box grown by this many
+  /// box diagonals, intersected with the wake's box. Negative: the whole wake. Absent: 2 for
+  /// an animation (the starting vortex stays in view over a few chords of travel), 0.2 for a
+  /// run with a single snapshot (a steady solve, whose fixed wake is tens of spans long and
+  /// would shrink the bodies to a dot).
+  std::optional<double> wake_frame_extent;
+  int every = 1;  ///< render every k-th snapshot (the last one always), k ≥ 1
+  /// > 0: instead of an animation over time, this many frames of the last snapshot with the
+  /// camera orbiting 360° (a turntable for steady runs).
+  int turntable_frames = 0;
+  bool video = false;   ///< also encode animation.mp4 from the frames
+  double fps = 25.0;    ///< video frame rate [1/s], (0, 240]
+  std::optional<FieldRange> body_range;  ///< fixed body colour range; absent: over all frames
+  std::optional<FieldRange> wake_range;  ///< fixed wake mu range; absent: over all frames
+  bool annotate = true;                  ///< case name, time, step and loads in the corner
+  /// loads.csv columns written in the annotation, e.g. "wing.CL". Empty: every BODY.CL column.
+  std::vector<std::string> loads;
+  std::string frames_dir = "frames";       ///< relative to the output directory
+  std::string video_name = "animation.mp4";  ///< relative to the output directory
+};
+
+/// Checks every option (and the style); throws RenderOptionError naming the offending one.
+void validate_animation_options(const AnimationOptions& options);
+
+/// Where the frames of an animation come from.
+struct SnapshotSequence {
+  int count = 0;                                 ///< number of snapshots
+  std::function<Snapshot(int)> load;             ///< the i-th snapshot, 0 ≤ i < count
+  /// Annotation lines of a frame; absent: title "" and "t = … s   step …".
+  std::function<FrameAnnotation(const Snapshot&)> annotate;
+};
+
+/// What was rendered.
+struct AnimationResult {
+  int frames = 0;
+  std::vector<std::string> frame_files;  ///< relative to the output directory, in order
+  std::string video_file;                ///< relative to the output directory; "" when none
+  std::string video_codec;               ///< "h264" or "mjpeg"
+  std::vector<std::string> warnings;     ///< for the app to print (e.g. the MJPEG fallback)
+  FieldRange body_range;                 ///< colour ranges used
+  FieldRange wake_range;
+  std::string gl_version;
+  std::string gl_renderer;
+  double render_seconds = 0.0;  ///< GL and overlay
+  double write_seconds = 0.0;   ///< PNG and video encoding
+  /// (name, relative path) pairs for the manifest: {"frames", "frames"}, {"animation", "animation.mp4"}.
+  std::vector<std::pair<std::string, std::string>> products;
+};
+
+/// Called after each frame with (frames done, frames in all).
+using ProgressCallback = std::function<void(int, int)>;
+
+/// Renders a sequence into `output_dir` (frames_dir/step_NNNNNN.png or turntable_NNNN.png,
+/// and the video). Two passes: the first computes colour ranges and the framing box over
+/// every selected snapshot, so neither changes between frames. Stale frames of an earlier
+/// render in frames_dir are removed. Throws RenderOptionError, RenderError, ImageIoError.
+[[nodiscard]] AnimationResult render_sequence(const SnapshotSequence& sequence, const std::string& output_dir,
+                                              const AnimationOptions& options, const ProgressCallback& progress = {});
+
+/// Renders a run directory (manifest.json, loads.csv, snapshots.pvd, snapshots/*.vtp) into
+/// itself and records the products in its manifest.json; annotations show the case name,
+/// time, step and the chosen loads. Throws IoError
+/// (snapshot module) for unreadable run files and what render_sequence throws.
+[[nodiscard]] AnimationResult render_run(const std::string& run_dir, const AnimationOptions& options,
+                                         const ProgressCallback& progress = {});
+
+}  // namespace upanel::render
