@@ -1,6 +1,7 @@
 // `upanel run`: solve a case, write its run directory, print the loads.
 #include <cstdio>
 #include <filesystem>
+#include <map>
 
 #include "app/commands.hpp"
 #include "app/exit_codes.hpp"
@@ -15,34 +16,61 @@ namespace upanel::app {
 
 namespace {
 
-/// Forwards every step to the run directory.
+/// Forwards every step to the run directory: snapshots (every k steps), loads, section
+/// loads and probe histories.
 class RunDirectoryObserver : public StepObserver {
  public:
-  explicit RunDirectoryObserver(RunDirectoryWriter& writer) : writer_(writer) {}
-  void on_step(const Snapshot& snapshot, const std::vector<double>& loads) override {
-    writer_.write_step(snapshot, loads);
-    last_loads_ = loads;
+  RunDirectoryObserver(RunDirectoryWriter& writer, const Simulation& sim) : writer_(writer), sim_(sim) {}
+  void on_step(const StepResult& r) override {
+    if (r.write_snapshot)
+      writer_.write_step(r.snapshot, r.loads);
+    else
+      writer_.write_loads(r.snapshot.time, r.loads);
+    const std::string step = std::to_string(r.snapshot.step);
+    const std::string time = format_number(r.snapshot.time);
+    if (!r.sections.empty()) {
+      std::vector<std::vector<std::string>> rows;
+      for (const SectionLoad& s : r.sections)
+        rows.push_back({step, time, sim_.spec().bodies[static_cast<std::size_t>(s.body)].name, std::to_string(s.strip),
+                        format_number(s.y), format_number(s.chord), format_number(s.cl), format_number(s.cd),
+                        format_number(s.cm)});
+      writer_.append_table("sections.csv", {"step", "time", "body", "strip", "y", "chord", "Cl", "Cd", "Cm"}, rows);
+    }
+    if (!r.probes.empty()) {
+      std::vector<std::string> header{"time"}, row{time};
+      for (std::size_t p = 0; p < r.probes.size(); ++p) {
+        header.push_back(sim_.spec().output.probes[p].name + ".Cp");
+        row.push_back(format_number(r.probes[p]));
+      }
+      writer_.append_table("probes.csv", header, {row});
+    }
+    last_loads_ = r.loads;
   }
   const std::vector<double>& last_loads() const { return last_loads_; }
 
  private:
   RunDirectoryWriter& writer_;
+  const Simulation& sim_;
   std::vector<double> last_loads_;
 };
 
 void print_loads(const Simulation& sim, const std::vector<double>& loads, const RunSummary& summary) {
   const std::vector<std::string>& names = sim.load_names();
-  const std::vector<std::string>& coefs = load_coefficient_names();
+  if (loads.size() != names.size()) return;
+  std::map<std::string, double> value;
+  for (std::size_t i = 0; i < names.size(); ++i) value[names[i]] = loads[i];
+  const std::vector<std::string> shown{"CL", "CD", "CY", "Croll", "CM", "Cn"};
   std::printf("\n%-24s", "loads (last step)");
-  for (std::size_t c = 0; c < 6; ++c) std::printf(" %10s", coefs[c].c_str());
+  for (const std::string& c : shown) std::printf(" %10s", c.c_str());
   std::printf(" %12s\n", "CDi_trefftz");
-  for (std::size_t i = 0; i + coefs.size() <= names.size() && i < loads.size(); i += coefs.size()) {
-    const std::string label = names[i].substr(0, names[i].size() - coefs[0].size() - 1);
+  for (const std::string& name : names) {
+    if (name.size() < 3 || name.compare(name.size() - 3, 3, ".CL") != 0) continue;
+    const std::string label = name.substr(0, name.size() - 3);
     std::printf("%-24s", label.c_str());
-    for (std::size_t c = 0; c < 6; ++c) std::printf(" %10.5f", loads[i + c]);
+    for (const std::string& c : shown) std::printf(" %10.5f", value[label + "." + c]);
     const auto it = summary.diagnostics.find(label + ".CDi_trefftz");
-    if (it != summary.diagnostics.end())
-      std::printf(" %12.6f", it->second);
+    if (it != summary.diagnostics.end()) std::printf(" %12.6f", it->second);
+    if (value.count(label + ".CT")) std::printf("   CT %.6f  CQ %.6f", value[label + ".CT"], value[label + ".CQ"]);
     std::printf("\n");
   }
 }
@@ -61,7 +89,7 @@ int cmd_run(const RunOptions& options) {
     std::fflush(stdout);
   }
   RunDirectoryWriter writer(dir, make_run_info(sim, options.case_file), sim.load_names());
-  RunDirectoryObserver to_disk(writer);
+  RunDirectoryObserver to_disk(writer, sim);
   ProgressObserver progress(spec.name);
   std::vector<StepObserver*> observers{&to_disk};
   if (!options.quiet) observers.push_back(&progress);

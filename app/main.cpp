@@ -6,6 +6,7 @@
 
 #include "app/commands.hpp"
 #include "app/exit_codes.hpp"
+#include "app/render_commands.hpp"
 #include "solver/errors.hpp"
 
 namespace {
@@ -38,6 +39,12 @@ int main(int argc, char** argv) {
   check_cmd->add_option("--set", check.overrides, "Override a case value: path.to.key=value (repeatable)")
       ->type_name("PATH=VALUE");
 
+  RenderCliOptions render;
+  DiffCliOptions diff;
+  CLI::App* render_cmd = nullptr;
+  CLI::App* diff_cmd = nullptr;
+  register_render_commands(cli, render, diff, &render_cmd, &diff_cmd);
+
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -48,6 +55,8 @@ int main(int argc, char** argv) {
   try {
     if (*run_cmd) return cmd_run(run);
     if (*check_cmd) return cmd_check(check);
+    if (*render_cmd) return cmd_render(render);
+    if (*diff_cmd) return cmd_diff(diff);
   } catch (const upanel::InputError& e) {
     std::fprintf(stderr, "upanel: error: bad input:\n%s\n", e.what());
     return kExitBadInput;

@@ -14,7 +14,7 @@ class ProgressObserver : public StepObserver {
   /// `label` is printed before the bar (e.g. the case name).
   explicit ProgressObserver(std::string label);
   void on_start(const std::vector<std::string>& load_names, int total_steps) override;
-  void on_step(const Snapshot& snapshot, const std::vector<double>& loads) override;
+  void on_step(const StepResult& result) override;
 
  private:
   std::string label_;

@@ -13,6 +13,7 @@ packages=(
   build-essential cmake pkg-config git ca-certificates
   libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  libosmesa6-dev libopencv-dev
   python3 python3-vtk9
 )
 missing=()

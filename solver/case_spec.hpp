@@ -19,6 +19,14 @@ struct ReferenceValues {
   double span = 1.0;                          ///< b [m] (rolling and yawing moments)
   Eigen::Vector3d moment_point{0.0, 0.0, 0.0};  ///< [m], body frame
   double velocity = 0.0;                      ///< V_ref [m/s]; 0 = kinematic speed of the body
+  /// How v_ref in Bernoulli (paper eq. 15-17) is chosen for each panel:
+  ///   Body  - one value per body: `velocity` if > 0, else the speed of the body origin
+  ///           relative to the fluid (forward-flight speed);
+  ///   Local - each panel's own kinematic speed |V0 + Omega x r - U_inf| (paper eq. 16; the
+  ///           local section speed of a rotor blade).
+  /// Forces do not depend on the choice (dF = -Cp q_ref dA n); Cp does.
+  enum class VrefMode { Body, Local };
+  VrefMode velocity_mode = VrefMode::Body;
   double density = 1.225;                     ///< rho [kg/m^3]
 };
 
@@ -30,9 +38,43 @@ struct Placement {
   Eigen::Vector3d attitude_deg{0.0, 0.0, 0.0};  ///< [deg] roll, pitch, yaw
 };
 
-/// Prescribed motion of a body frame in the inertial (still-fluid) frame.
+/// A sinusoidal motion component: x(t) = amplitude * sin(2 pi f t + phase).
+struct Oscillation {
+  enum class Kind {
+    Heave,  ///< translation along `direction` (parent frame), amplitude [m] (heave, plunge, surge)
+    Pitch,  ///< rotation about `direction` (body frame) through `point`, amplitude [deg]
+  };
+  Kind kind = Kind::Heave;
+  Eigen::Vector3d direction{0.0, 0.0, 1.0};  ///< unit vector: heave direction or rotation axis
+  Eigen::Vector3d point{0.0, 0.0, 0.0};      ///< [m] body frame, on the rotation axis (Pitch only)
+  double amplitude = 0.0;                    ///< [m] (Heave) or [deg] (Pitch)
+  double frequency_hz = 0.0;                 ///< f [Hz], > 0
+  double phase_deg = 0.0;                    ///< [deg]
+};
+
+/// One row of a prescribed path: where the frame is at `time` (relative to its parent).
+struct PathPoint {
+  double time = 0.0;                            ///< [s], strictly increasing along the path
+  Eigen::Vector3d position{0.0, 0.0, 0.0};      ///< [m] origin in the parent frame
+  Eigen::Vector3d attitude_deg{0.0, 0.0, 0.0};  ///< [deg] roll, pitch, yaw (see Placement)
+};
+
+/// Prescribed motion of a body frame relative to its parent (the still fluid for top-level
+/// bodies). The frame's pose at time t is
+///   Path(t) o Heave(t) o Pitch(t) o Spin(t)
+/// where Path(t) is the placement moved at constant `velocity`, or interpolated from `path`
+/// when that is given; Heave offsets it; Pitch and Spin rotate the body about axes through
+/// points fixed in its own (initial) frame. Paper eq. 3: V = V0 + Omega x r.
 struct MotionSpec {
-  Eigen::Vector3d velocity{0.0, 0.0, 0.0};  ///< translation velocity V0 [m/s], world frame
+  Eigen::Vector3d velocity{0.0, 0.0, 0.0};  ///< translation velocity V0 [m/s], parent frame
+  /// Piecewise-linear waypoints / tabulated history (>= 2 rows, time strictly increasing);
+  /// replaces placement + velocity when not empty. Outside the table the end rows are held.
+  std::vector<PathPoint> path;
+  std::string path_file;                       ///< CSV the path came from ("" = inline waypoints)
+  double rotation_rate_deg_s = 0.0;            ///< spin rate [deg/s], right-handed about the axis
+  Eigen::Vector3d rotation_axis{0.0, 0.0, 1.0};  ///< unit spin axis, body frame
+  Eigen::Vector3d rotation_point{0.0, 0.0, 0.0}; ///< [m] point on the spin axis, body frame
+  std::vector<Oscillation> oscillations;
 };
 
 /// One geometric component of a body (e.g. wing, tail, fuselage).
@@ -48,8 +90,9 @@ struct ComponentSpec {
 /// A rigid body: components moving together, one frame, one prescribed motion.
 struct BodySpec {
   std::string name;
+  std::string parent;                     ///< name of the body this one moves relative to; "" = world
   std::vector<ComponentSpec> components;  ///< >= 1
-  Placement placement;                    ///< initial placement in the world frame
+  Placement placement;                    ///< initial placement in the parent frame (world if no parent)
   MotionSpec motion;
   ReferenceValues reference;              ///< case reference unless overridden per body
 };
@@ -58,14 +101,54 @@ struct BodySpec {
 struct SolverOptions {
   /// Distance / panel radius beyond which point-singularity expansions replace the exact panel
   /// integrals. See solver/influence.hpp for the accuracy this gives.
-  double far_field_ratio = 10.0;
+  double far_field_ratio = 20.0;
   /// Length of the fixed flat wake of a steady solve, in reference spans of its body.
   double steady_wake_length = 50.0;
+};
+
+/// Time stepping (paper, "The time-dependent numerical solution ... proceeds as follows").
+struct TimeSpec {
+  bool unsteady = false;  ///< false: one steady solve with a fixed flat wake
+  double dt = 0.0;        ///< time step [s], > 0 when unsteady
+  int steps = 0;          ///< number of time steps, >= 1 when unsteady
+  /// Impulsive: bodies start from rest in still fluid, the first wake row is shed in step 1.
+  /// Steady: step 0 is the converged steady solution with a straight wake of `start_rows`
+  /// rows, each one step's travel long, which then moves freely (the paper's flyby start).
+  enum class Start { Impulsive, Steady };
+  Start start = Start::Impulsive;
+  int start_rows = 20;    ///< wake rows of the steady start (the last one extends to steady_wake_length)
+};
+
+/// Free-wake options (paper eqs. 8, 14 and the vortex core).
+struct WakeOptions {
+  /// Free: wake points move with the local velocity of all bodies and wakes (force-free
+  /// rollup, explicit Euler, eq. 14). Frozen: they move with the undisturbed fluid only.
+  enum class Rollup { Free, Frozen };
+  Rollup rollup = Rollup::Free;
+  /// Length of the newest wake row as a fraction of the trailing edge's travel in one step,
+  /// laid along the trailing-edge bisector (paper: 0.25, after Katz & Plotkin).
+  double shed_fraction = 0.25;
+  /// Cutoff: a vortex segment induces nothing within core_radius (paper). Smooth: a
+  /// Rosenhead-Moore regularised core of radius core_radius.
+  enum class Core { Cutoff, Smooth };
+  Core core = Core::Cutoff;
+  /// Vortex-core radius [m]; 0 = 0.001 x the reference chord of the first body (paper).
+  double core_radius = 0.0;
+};
+
+/// A named surface point whose Cp history is recorded (like the paper's transducers).
+struct ProbeSpec {
+  std::string name;
+  std::string body;
+  Eigen::Vector3d point{0.0, 0.0, 0.0};  ///< [m] body frame; the nearest panel centroid is used
 };
 
 /// What the run writes.
 struct OutputOptions {
   std::string directory;  ///< run directory; "" = runs/<case name> under the working directory
+  int snapshot_every = 1; ///< write a .vtp every k steps (the first and last always), >= 1
+  bool section_loads = true;  ///< write sections.csv (Cl, Cd, Cm per spanwise strip) for wings
+  std::vector<ProbeSpec> probes;  ///< Cp histories written to probes.csv
 };
 
 struct CaseSpec {
@@ -79,6 +162,8 @@ struct CaseSpec {
   ReferenceValues reference;  ///< case-level defaults
   std::vector<BodySpec> bodies;
   SolverOptions solver;
+  TimeSpec time;
+  WakeOptions wake;
   OutputOptions output;
   std::string resolved_yaml;  ///< the case with every default filled in, as YAML text
 };

@@ -4,6 +4,8 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include <vector>
+
 #include "solver/case_spec.hpp"
 
 namespace upanel {
@@ -38,7 +40,35 @@ struct FrameState {
   }
 };
 
-/// State of a body with the given placement and motion at time t [s].
-[[nodiscard]] FrameState body_state(const Placement& placement, const MotionSpec& motion, double t);
+/// State of a frame relative to its parent at time t [s]: pose, velocity of its origin and
+/// angular velocity, all in parent coordinates (see MotionSpec for the composition order).
+[[nodiscard]] FrameState relative_state(const Placement& placement, const MotionSpec& motion, double t);
+
+/// World state of a child frame from its parent's world state and its own state relative to
+/// the parent: R = Rp Rc, x = Rp xc + xp, Omega = Omega_p + Rp omega_c,
+/// V0 = Vp + Omega_p x (Rp xc) + Rp vc.
+[[nodiscard]] FrameState compose(const FrameState& parent, const FrameState& child_relative);
+
+/// Angular velocity [rad/s] in the parent frame of a frame whose Euler angles (roll, pitch,
+/// yaw, R = Rz Ry Rx) change at the given rates [rad/s].
+[[nodiscard]] Eigen::Vector3d euler_rates_to_angular_velocity(const Eigen::Vector3d& roll_pitch_yaw_rad,
+                                                              const Eigen::Vector3d& rates_rad_s);
+
+/// The kinematic tree of a case: every body's world state at any time, parents before
+/// children. Throws InputError for an unknown parent or a cycle.
+class KinematicTree {
+ public:
+  explicit KinematicTree(const std::vector<BodySpec>& bodies);
+  /// World states of all bodies (in the order of the case) at time t [s].
+  [[nodiscard]] std::vector<FrameState> states(double t) const;
+  /// Index of each body's parent, -1 for top-level bodies.
+  [[nodiscard]] const std::vector<int>& parents() const { return parent_; }
+
+ private:
+  std::vector<Placement> placement_;
+  std::vector<MotionSpec> motion_;
+  std::vector<int> parent_;
+  std::vector<int> order_;  ///< parents before children
+};
 
 }  // namespace upanel

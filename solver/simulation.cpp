@@ -1,15 +1,21 @@
-// Steady source-doublet solve in the inertial frame of the still fluid (paper eqs. 10-17).
+// Time stepping of the source-doublet panel method in the inertial frame of the still fluid
+// (paper, "Brief Description of the Fluid Dynamic Model", eqs. 1-17).
 #include "solver/simulation.hpp"
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
+#include <numbers>
 
 #include "solver/errors.hpp"
 #include "solver/geometry/build.hpp"
 #include "solver/influence.hpp"
 #include "solver/loads.hpp"
 #include "solver/panels.hpp"
+#include "solver/surface_velocity.hpp"
+#include "solver/wake.hpp"
 
 namespace upanel {
 
@@ -19,11 +25,66 @@ using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
+/// Old wake rows are summed into the right-hand side in blocks of this many panels, so the
+/// influence matrix of a long wake is never held whole (N x 2048 doubles at a time).
+constexpr int kWakeBlock = 2048;
+
+/// A wake point moving faster than this multiple of the largest kinematic speed in the run
+/// means the rollup has become unstable (a vortex core too small for the time step, or a
+/// wake point through a panel): the run stops with a numerical-failure status.
+constexpr double kRunawayFactor = 50.0;
+
+/// One spanwise strip of a wing, for section loads.
+struct Strip {
+  std::vector<int> panels;  ///< local panel indices
+  int segment = -1;         ///< its trailing-edge segment
+};
+
+struct BodyRuntime {
+  BodySpec spec;
+  PanelMesh mesh;            ///< body frame
+  SurfaceStencil stencil;
+  int offset = 0;            ///< first panel in the global list
+  int vertex_offset = 0;     ///< first vertex in the global list
+  int component_offset = 0;  ///< first component in the global component list
+  std::vector<Strip> strips;
+};
+
 }  // namespace
 
-Simulation::Simulation(CaseSpec spec) : spec_(std::move(spec)) {
+struct Simulation::State {
+  std::vector<BodyRuntime> bodies;
+  std::unique_ptr<KinematicTree> tree;
+  std::vector<WakeSheet> wakes;
+  std::vector<int> probe_panel;  ///< global panel index per probe
+  int total_vertices = 0;
+
+  // Geometry and solution of the current step.
+  std::vector<FrameState> states;
+  Eigen::MatrixX3d vertices;
+  Eigen::MatrixX4i faces;
+  PanelSet panels;
+  Eigen::MatrixX3d kinematic;  ///< W: kinematic velocity relative to the undisturbed fluid, per panel
+  Eigen::VectorXd sigma, mu, mu_prev;
+  bool have_prev = false;
+
+  // Reuse of the body influence and the factorisation while the configuration is rigid.
+  std::vector<double> body_key, fold_key;
+  Eigen::MatrixXd c_body, b_body;
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu;
+  bool have_body = false, have_lu = false;
+  int factorisations = 0;
+
+  // Velocity of every free wake point (rows >= 1) at the end of the last step, per sheet.
+  std::vector<Eigen::MatrixX3d> wake_velocity;
+};
+
+Simulation::Simulation(CaseSpec spec) : spec_(std::move(spec)), state_(std::make_unique<State>()) {
   if (spec_.bodies.empty()) throw InputError(InputProblem{spec_.source_file, 0, 0, "bodies", "no bodies defined"});
+  State& st = *state_;
+  st.tree = std::make_unique<KinematicTree>(spec_.bodies);
   std::vector<InputProblem> problems;
+  int component_offset = 0;
   for (const BodySpec& b : spec_.bodies) {
     BodyRuntime rt;
     rt.spec = b;
@@ -35,7 +96,21 @@ Simulation::Simulation(CaseSpec spec) : spec_(std::move(spec)) {
     }
     rt.stencil = make_surface_stencil(rt.mesh);
     rt.offset = total_panels_;
+    rt.vertex_offset = st.total_vertices;
+    rt.component_offset = component_offset;
     total_panels_ += rt.mesh.num_faces();
+    st.total_vertices += rt.mesh.num_vertices();
+    component_offset += static_cast<int>(rt.mesh.component_names.size());
+    // Strips for section loads, each tied to the trailing-edge segment of its upper TE panel.
+    int max_strip = -1;
+    for (Eigen::Index f = 0; f < rt.mesh.strip.size(); ++f) max_strip = std::max(max_strip, rt.mesh.strip(f));
+    rt.strips.resize(static_cast<std::size_t>(max_strip + 1));
+    for (Eigen::Index f = 0; f < rt.mesh.strip.size(); ++f)
+      if (rt.mesh.strip(f) >= 0) rt.strips[static_cast<std::size_t>(rt.mesh.strip(f))].panels.push_back(static_cast<int>(f));
+    for (std::size_t s = 0; s < rt.mesh.trailing_edges.size(); ++s) {
+      const int strip = rt.mesh.strip(rt.mesh.trailing_edges[s].upper_panel);
+      if (strip >= 0) rt.strips[static_cast<std::size_t>(strip)].segment = static_cast<int>(s);
+    }
     BodyInfo info;
     info.name = b.name;
     info.panels = rt.mesh.num_faces();
@@ -48,174 +123,414 @@ Simulation::Simulation(CaseSpec spec) : spec_(std::move(spec)) {
     info.surface_area = report.area;
     info.volume = report.volume;
     info_.push_back(info);
-    bodies_.push_back(std::move(rt));
+    st.bodies.push_back(std::move(rt));
   }
   if (!problems.empty()) throw InputError(problems);
-  for (const BodyRuntime& rt : bodies_) {
+
+  for (std::size_t b = 0; b < st.bodies.size(); ++b) {
+    const BodyRuntime& rt = st.bodies[b];
+    if (!rt.mesh.trailing_edges.empty())
+      st.wakes.push_back(make_wake_topology(rt.mesh, static_cast<int>(b), rt.offset, rt.component_offset));
     for (const std::string& c : load_coefficient_names()) load_names_.push_back(rt.spec.name + "." + c);
+    if (rt.spec.motion.rotation_rate_deg_s != 0.0) {
+      load_names_.push_back(rt.spec.name + ".CT");
+      load_names_.push_back(rt.spec.name + ".CQ");
+    }
     if (rt.mesh.component_names.size() > 1)
       for (const std::string& comp : rt.mesh.component_names)
         for (const std::string& c : load_coefficient_names()) load_names_.push_back(rt.spec.name + "." + comp + "." + c);
   }
+
+  // Probes: the panel whose centroid (body frame) is nearest the probe point.
+  for (std::size_t p = 0; p < spec_.output.probes.size(); ++p) {
+    const ProbeSpec& probe = spec_.output.probes[p];
+    int body = -1;
+    for (std::size_t b = 0; b < st.bodies.size(); ++b)
+      if (st.bodies[b].spec.name == probe.body) body = static_cast<int>(b);
+    if (body < 0)
+      throw InputError(InputProblem{spec_.source_file, 0, 0, "output.probes[" + std::to_string(p) + "].body",
+                                    "got '" + probe.body + "', expected the name of a body"});
+    const PanelMesh& m = st.bodies[static_cast<std::size_t>(body)].mesh;
+    int best = 0;
+    double best_d = std::numeric_limits<double>::infinity();
+    for (int f = 0; f < m.num_faces(); ++f) {
+      Eigen::Vector3d c = Eigen::Vector3d::Zero();
+      int nc = 0;
+      for (int k = 0; k < 4; ++k)
+        if (m.faces(f, k) >= 0) {
+          c += m.vertices.row(m.faces(f, k)).transpose();
+          ++nc;
+        }
+      const double d = (c / nc - probe.point).norm();
+      if (d < best_d) {
+        best_d = d;
+        best = f;
+      }
+    }
+    st.probe_panel.push_back(st.bodies[static_cast<std::size_t>(body)].offset + best);
+  }
 }
 
-RunSummary Simulation::run(const std::vector<StepObserver*>& observers) {
-  const Clock::time_point t_start = Clock::now();
-  RunSummary summary;
-  for (StepObserver* o : observers) o->on_start(load_names_, 1);
+Simulation::~Simulation() = default;
 
-  const double t = 0.0;
-  const int n = total_panels_;
-  KernelOptions kernel;
-  kernel.far_field_ratio = spec_.solver.far_field_ratio;
+int Simulation::total_steps() const {
+  if (!spec_.time.unsteady) return 1;
+  return spec_.time.steps + (spec_.time.start == TimeSpec::Start::Steady ? 1 : 0);
+}
 
-  // Body panels in the world frame, all bodies in one list.
-  Clock::time_point t0 = Clock::now();
-  std::vector<FrameState> states;
-  std::vector<int> vertex_offset;
-  int total_vertices = 0;
-  for (const BodyRuntime& rt : bodies_) {
-    states.push_back(body_state(rt.spec.placement, rt.spec.motion, t));
-    vertex_offset.push_back(total_vertices);
-    total_vertices += rt.mesh.num_vertices();
+namespace {
+
+/// The pieces of one step's work that do not depend on the State layout.
+class Stepper {
+ public:
+  Stepper(const CaseSpec& spec, Simulation::State& st, RunSummary& summary);
+  StepResult step(int k);
+  [[nodiscard]] bool failed() const { return failed_; }
+
+ private:
+  void place_bodies(double t);
+  void shed_new_row(double dt);
+  void build_steady_wake(bool unsteady_start);
+  void solve(int fold_rows);
+  void pressures_and_loads(StepResult& out, double dt);
+  void wake_velocities();
+  Snapshot snapshot(int k, double t) const;
+  void fail(const std::string& message);
+
+  const CaseSpec& spec_;
+  Simulation::State& st_;
+  RunSummary& summary_;
+  KernelOptions body_kernel_, wake_kernel_;
+  double speed_scale_ = 0.0;  ///< largest kinematic speed relative to the fluid seen so far [m/s]
+  bool failed_ = false;
+};
+
+}  // namespace
+
+// The Stepper needs the State definition, so its members follow here.
+namespace {
+
+Stepper::Stepper(const CaseSpec& spec, Simulation::State& st, RunSummary& summary)
+    : spec_(spec), st_(st), summary_(summary) {
+  body_kernel_.far_field_ratio = spec.solver.far_field_ratio;
+  wake_kernel_.far_field_ratio = spec.solver.far_field_ratio;
+  const double core = spec.wake.core_radius > 0.0 ? spec.wake.core_radius : 1e-3 * spec.bodies.front().reference.chord;
+  if (spec.wake.core == WakeOptions::Core::Smooth) {
+    wake_kernel_.core_radius = core;
+  } else {
+    wake_kernel_.cutoff = core;
   }
-  Eigen::MatrixX3d vertices(total_vertices, 3);
-  Eigen::MatrixX4i faces(n, 4);
-  for (std::size_t b = 0; b < bodies_.size(); ++b) {
-    const BodyRuntime& rt = bodies_[b];
+  summary_.diagnostics["wake.core_radius"] = core;
+}
+
+void Stepper::fail(const std::string& message) {
+  if (failed_) return;
+  failed_ = true;
+  summary_.status = RunStatus::NumericalFailure;
+  summary_.message = message;
+}
+
+void Stepper::place_bodies(double t) {
+  st_.states = st_.tree->states(t);
+  int total_faces = 0;
+  for (const BodyRuntime& rt : st_.bodies) total_faces += rt.mesh.num_faces();
+  st_.vertices.resize(st_.total_vertices, 3);
+  st_.faces.resize(total_faces, 4);
+  for (std::size_t b = 0; b < st_.bodies.size(); ++b) {
+    const BodyRuntime& rt = st_.bodies[b];
+    const Pose& pose = st_.states[b].pose;
     for (int v = 0; v < rt.mesh.num_vertices(); ++v)
-      vertices.row(vertex_offset[b] + v) = states[b].pose.apply(rt.mesh.vertices.row(v).transpose()).transpose();
+      st_.vertices.row(rt.vertex_offset + v) = pose.apply(rt.mesh.vertices.row(v).transpose()).transpose();
     for (int f = 0; f < rt.mesh.num_faces(); ++f)
       for (int c = 0; c < 4; ++c) {
         const int idx = rt.mesh.faces(f, c);
-        faces(rt.offset + f, c) = idx < 0 ? -1 : idx + vertex_offset[b];
+        st_.faces(rt.offset + f, c) = idx < 0 ? -1 : idx + rt.vertex_offset;
       }
   }
-  const PanelSet panels = make_panel_set(vertices, faces);
-
-  // Kinematic velocity of each collocation point relative to the undisturbed fluid
-  // (paper eq. 3 with the fluid frame shifted by the freestream), source strengths (eq. 12).
-  Eigen::MatrixX3d kinematic(n, 3);
-  Eigen::VectorXd sigma(n);
-  for (std::size_t b = 0; b < bodies_.size(); ++b)
-    for (int f = 0; f < bodies_[b].mesh.num_faces(); ++f) {
-      const int i = bodies_[b].offset + f;
-      const Eigen::Vector3d w = states[b].point_velocity(panels.centroid.row(i).transpose()) - spec_.freestream;
-      kinematic.row(i) = w.transpose();
-      sigma(i) = w.dot(panels.normal.row(i).transpose());
+  st_.panels = make_panel_set(st_.vertices, st_.faces);
+  // Kinematic velocity relative to the undisturbed fluid (paper eq. 3) and source strengths
+  // (eq. 12, with the transpiration velocity V_norm = 0).
+  st_.kinematic.resize(total_faces, 3);
+  st_.sigma.resize(total_faces);
+  for (std::size_t b = 0; b < st_.bodies.size(); ++b)
+    for (int f = 0; f < st_.bodies[b].mesh.num_faces(); ++f) {
+      const int i = st_.bodies[b].offset + f;
+      const Eigen::Vector3d w = st_.states[b].point_velocity(st_.panels.centroid.row(i).transpose()) - spec_.freestream;
+      st_.kinematic.row(i) = w.transpose();
+      st_.sigma(i) = w.dot(st_.panels.normal.row(i).transpose());
+      speed_scale_ = std::max(speed_scale_, w.norm());
     }
+}
 
-  // Fixed flat steady wake: one long strip per trailing-edge segment along the relative wind.
-  struct WakeStrip {
-    int upper, lower;           // global panel indices
-    Eigen::Vector3d te0, te1;   // trailing-edge end points [m], world frame
-  };
-  std::vector<WakeStrip> strips;
-  std::vector<int> wake_body;
-  Eigen::MatrixX3d wake_vertices(0, 3);
-  Eigen::MatrixX4i wake_faces(0, 4);
-  {
-    std::vector<Eigen::Vector3d> wv;
-    std::vector<Eigen::Vector4i> wf;
-    for (std::size_t b = 0; b < bodies_.size(); ++b) {
-      const BodyRuntime& rt = bodies_[b];
-      if (rt.mesh.trailing_edges.empty()) continue;
-      const Eigen::Vector3d w = states[b].velocity - spec_.freestream;
-      const Eigen::Vector3d downstream = w.norm() > 0 ? Eigen::Vector3d(-w.normalized()) : Eigen::Vector3d(states[b].pose.rotation.col(0));
-      const double length = spec_.solver.steady_wake_length * rt.spec.reference.span;
-      for (const TrailingEdgeSegment& te : rt.mesh.trailing_edges) {
-        const Eigen::Vector3d pa = vertices.row(vertex_offset[b] + te.v0).transpose();
-        const Eigen::Vector3d pb = vertices.row(vertex_offset[b] + te.v1).transpose();
-        const int i0 = static_cast<int>(wv.size());
-        wv.push_back(pa);
-        wv.push_back(pb);
-        wv.push_back(pb + length * downstream);
-        wv.push_back(pa + length * downstream);
-        // Orient so the strip's normal points to the upper side: the potential jump across it
-        // is then mu_upper - mu_lower (Kutta condition, paper eq. 7 and after).
-        const int up = rt.offset + te.upper_panel, lo = rt.offset + te.lower_panel;
-        const Eigen::Vector3d side = panels.normal.row(up).transpose() - panels.normal.row(lo).transpose();
-        const Eigen::Vector3d nq = (wv[i0 + 2] - wv[i0]).cross(wv[i0 + 3] - wv[i0 + 1]);
-        if (nq.dot(side) >= 0.0)
-          wf.emplace_back(i0, i0 + 1, i0 + 2, i0 + 3);
-        else
-          wf.emplace_back(i0, i0 + 3, i0 + 2, i0 + 1);
-        strips.push_back({up, lo, pa, pb});
-        wake_body.push_back(static_cast<int>(b));
+/// Trailing-edge node positions, the bisector direction and the kinematic velocity of each
+/// node, for one sheet, at the current body placement.
+struct TrailingEdgeNow {
+  Eigen::MatrixX3d position, bisector, velocity;
+};
+
+TrailingEdgeNow trailing_edge_now(const WakeSheet& w, const Simulation::State& st, const CaseSpec& spec) {
+  const BodyRuntime& rt = st.bodies[static_cast<std::size_t>(w.body)];
+  const FrameState& fs = st.states[static_cast<std::size_t>(w.body)];
+  TrailingEdgeNow te;
+  const int nn = w.num_nodes();
+  te.position.resize(nn, 3);
+  te.bisector = Eigen::MatrixX3d::Zero(nn, 3);
+  te.velocity.resize(nn, 3);
+  for (int n = 0; n < nn; ++n) {
+    const Eigen::Vector3d p = st.vertices.row(rt.vertex_offset + w.node_vertex[static_cast<std::size_t>(n)]).transpose();
+    te.position.row(n) = p.transpose();
+    te.velocity.row(n) = (fs.point_velocity(p) - spec.freestream).transpose();
+  }
+  // Bisector of the upper and lower surfaces at each segment (paper: "the latest wake
+  // element leaves along the bisector"), averaged onto the nodes.
+  for (int s = 0; s < w.num_segments(); ++s) {
+    const int a = w.segment_nodes[static_cast<std::size_t>(s)][0], b = w.segment_nodes[static_cast<std::size_t>(s)][1];
+    const Eigen::Vector3d mid = 0.5 * (te.position.row(a) + te.position.row(b)).transpose();
+    const Eigen::Vector3d tu = (mid - st.panels.centroid.row(w.upper[static_cast<std::size_t>(s)]).transpose()).normalized();
+    const Eigen::Vector3d tl = (mid - st.panels.centroid.row(w.lower[static_cast<std::size_t>(s)]).transpose()).normalized();
+    const Eigen::Vector3d bis = (tu + tl).normalized();
+    te.bisector.row(a) += bis.transpose();
+    te.bisector.row(b) += bis.transpose();
+  }
+  for (int n = 0; n < nn; ++n) te.bisector.row(n).normalize();
+  return te;
+}
+
+/// Sets each segment's corner order so the wake panel normal points to the upper surface:
+/// the potential jump across it is then mu_upper - mu_lower.
+void orient_segments(WakeSheet& w, const Simulation::State& st) {
+  for (int s = 0; s < w.num_segments(); ++s) {
+    const int a = w.segment_nodes[static_cast<std::size_t>(s)][0], b = w.segment_nodes[static_cast<std::size_t>(s)][1];
+    const Eigen::Vector3d p0 = w.rows[0].row(a).transpose(), p1 = w.rows[0].row(b).transpose();
+    const Eigen::Vector3d p2 = w.rows[1].row(b).transpose(), p3 = w.rows[1].row(a).transpose();
+    const Eigen::Vector3d n = (p2 - p0).cross(p3 - p1);
+    const Eigen::Vector3d side = st.panels.normal.row(w.upper[static_cast<std::size_t>(s)]).transpose() -
+                                 st.panels.normal.row(w.lower[static_cast<std::size_t>(s)]).transpose();
+    w.flip[static_cast<std::size_t>(s)] = n.dot(side) < 0.0 ? 1 : 0;
+  }
+}
+
+void Stepper::shed_new_row(double dt) {
+  for (WakeSheet& w : st_.wakes) {
+    const TrailingEdgeNow te = trailing_edge_now(w, st_, spec_);
+    Eigen::MatrixX3d fresh(w.num_nodes(), 3);
+    for (int n = 0; n < w.num_nodes(); ++n) {
+      const double travel = te.velocity.row(n).norm() * dt;
+      fresh.row(n) = te.position.row(n) + spec_.wake.shed_fraction * travel * te.bisector.row(n);
+    }
+    const bool first = w.rows.empty();
+    if (first) {
+      w.rows = {te.position, fresh};
+      w.mu = {Eigen::VectorXd::Zero(w.num_segments())};
+      orient_segments(w, st_);
+    } else {
+      w.rows[0] = te.position;
+      w.rows.insert(w.rows.begin() + 1, fresh);
+      w.mu.insert(w.mu.begin(), Eigen::VectorXd::Zero(w.num_segments()));
+    }
+  }
+}
+
+void Stepper::build_steady_wake(bool unsteady_start) {
+  for (WakeSheet& w : st_.wakes) {
+    const TrailingEdgeNow te = trailing_edge_now(w, st_, spec_);
+    const BodyRuntime& rt = st_.bodies[static_cast<std::size_t>(w.body)];
+    const double length = spec_.solver.steady_wake_length * rt.spec.reference.span;
+    w.rows.assign(1, te.position);
+    // Straight along the relative wind at each node (the steady, force-free wake of a
+    // translating body; Katz & Plotkin §12.3).
+    Eigen::MatrixX3d downstream(w.num_nodes(), 3);
+    for (int n = 0; n < w.num_nodes(); ++n) {
+      const Eigen::Vector3d v = te.velocity.row(n).transpose();
+      downstream.row(n) = v.norm() > 0.0 ? Eigen::RowVector3d(-v.normalized().transpose())
+                                         : Eigen::RowVector3d(st_.states[static_cast<std::size_t>(w.body)].pose.rotation.col(0).transpose());
+    }
+    if (unsteady_start) {
+      // As if the body had flown steadily: a newest row along the bisector, then rows one
+      // step's travel apart, then one long row to steady_wake_length (paper's flyby start).
+      const double dt = spec_.time.dt;
+      Eigen::MatrixX3d row(w.num_nodes(), 3);
+      for (int n = 0; n < w.num_nodes(); ++n)
+        row.row(n) = te.position.row(n) + spec_.wake.shed_fraction * te.velocity.row(n).norm() * dt * te.bisector.row(n);
+      w.rows.push_back(row);
+      for (int r = 1; r < spec_.time.start_rows; ++r) {
+        for (int n = 0; n < w.num_nodes(); ++n) row.row(n) += te.velocity.row(n).norm() * dt * downstream.row(n);
+        w.rows.push_back(row);
+      }
+      for (int n = 0; n < w.num_nodes(); ++n)
+        row.row(n) = te.position.row(n) + std::max(length, (row.row(n) - te.position.row(n)).norm() * 2.0) * downstream.row(n);
+      w.rows.push_back(row);
+    } else {
+      Eigen::MatrixX3d row(w.num_nodes(), 3);
+      for (int n = 0; n < w.num_nodes(); ++n) row.row(n) = te.position.row(n) + length * downstream.row(n);
+      w.rows.push_back(row);
+    }
+    w.mu.assign(w.rows.size() - 1, Eigen::VectorXd::Zero(w.num_segments()));
+    orient_segments(w, st_);
+  }
+}
+
+/// Relative-configuration key: body poses relative to body 0 and, when given, points in
+/// body 0's frame. Equal keys mean equal influence matrices.
+std::vector<double> configuration_key(const Simulation::State& st, const std::vector<Eigen::Vector3d>* points) {
+  std::vector<double> key;
+  const Pose inv0 = st.states.front().pose.inverse();
+  for (const FrameState& s : st.states) {
+    const Pose rel = inv0.compose(s.pose);
+    for (int i = 0; i < 9; ++i) key.push_back(rel.rotation(i));
+    for (int i = 0; i < 3; ++i) key.push_back(rel.translation(i));
+  }
+  if (points)
+    for (const Eigen::Vector3d& p : *points) {
+      const Eigen::Vector3d q = inv0.apply(p);
+      key.insert(key.end(), {q.x(), q.y(), q.z()});
+    }
+  return key;
+}
+
+bool same_key(const std::vector<double>& a, const std::vector<double>& b, double tolerance) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (std::abs(a[i] - b[i]) > tolerance) return false;
+  return true;
+}
+
+void Stepper::solve(int fold_rows) {
+  const int n = st_.panels.size();
+  Clock::time_point t0 = Clock::now();
+  // Tolerance of the rigid-configuration test: round-off of coordinates far from the origin.
+  double scale = 1.0;
+  for (const BodyRuntime& rt : st_.bodies) scale = std::max(scale, rt.spec.reference.span);
+  const double key_tolerance = 1e-11 * scale;
+
+  // Body-on-body influence (eq. 13: C_k, B_k), unchanged while the bodies move rigidly together.
+  const std::vector<double> body_key = configuration_key(st_, nullptr);
+  if (!st_.have_body || !same_key(body_key, st_.body_key, key_tolerance)) {
+    potential_influence(st_.panels, st_.panels.centroid, true, body_kernel_, st_.c_body, &st_.b_body);
+    st_.body_key = body_key;
+    st_.have_body = true;
+    st_.have_lu = false;
+  }
+  // Wake rows tied to the Kutta condition are folded into the trailing-edge columns.
+  std::vector<Eigen::Vector3d> fv;
+  std::vector<Eigen::Vector4i> ff;
+  std::vector<double> fmu;
+  std::vector<int> fseg, fsheet;
+  for (std::size_t k = 0; k < st_.wakes.size(); ++k) {
+    const std::size_t before = ff.size();
+    append_wake_panels(st_.wakes[k], 0, std::min(fold_rows, st_.wakes[k].num_panel_rows()), fv, ff, fmu, &fseg);
+    fsheet.insert(fsheet.end(), ff.size() - before, static_cast<int>(k));
+  }
+  const std::vector<double> fold_key = configuration_key(st_, &fv);
+  if (!st_.have_lu || !same_key(fold_key, st_.fold_key, key_tolerance)) {
+    Eigen::MatrixXd a = st_.c_body;
+    if (!ff.empty()) {
+      Eigen::MatrixX3d verts(static_cast<Eigen::Index>(fv.size()), 3);
+      for (std::size_t i = 0; i < fv.size(); ++i) verts.row(static_cast<Eigen::Index>(i)) = fv[i].transpose();
+      Eigen::MatrixX4i faces(static_cast<Eigen::Index>(ff.size()), 4);
+      for (std::size_t i = 0; i < ff.size(); ++i) faces.row(static_cast<Eigen::Index>(i)) = ff[i].transpose();
+      const PanelSet fold = make_panel_set(verts, faces);
+      Eigen::MatrixXd cw;
+      potential_influence(fold, st_.panels.centroid, false, wake_kernel_, cw, nullptr);
+      for (std::size_t f = 0; f < ff.size(); ++f) {
+        const WakeSheet& w = st_.wakes[static_cast<std::size_t>(fsheet[f])];
+        a.col(w.upper[static_cast<std::size_t>(fseg[f])]) += cw.col(static_cast<Eigen::Index>(f));
+        a.col(w.lower[static_cast<std::size_t>(fseg[f])]) -= cw.col(static_cast<Eigen::Index>(f));
       }
     }
-    wake_vertices.resize(static_cast<Eigen::Index>(wv.size()), 3);
-    for (std::size_t k = 0; k < wv.size(); ++k) wake_vertices.row(static_cast<Eigen::Index>(k)) = wv[k].transpose();
-    wake_faces.resize(static_cast<Eigen::Index>(wf.size()), 4);
-    for (std::size_t k = 0; k < wf.size(); ++k) wake_faces.row(static_cast<Eigen::Index>(k)) = wf[k].transpose();
+    summary_.phase_seconds["assembly"] += seconds_since(t0);
+    t0 = Clock::now();
+    st_.lu.compute(a);
+    st_.fold_key = fold_key;
+    st_.have_lu = true;
+    ++st_.factorisations;
+    summary_.phase_seconds["factorisation"] += seconds_since(t0);
+    t0 = Clock::now();
   }
-  const int nw = static_cast<int>(strips.size());
-  summary.phase_seconds["geometry"] = seconds_since(t0);
+  Eigen::VectorXd rhs = -(st_.b_body * st_.sigma);
+  summary_.phase_seconds["assembly"] += seconds_since(t0);
 
-  // Influence matrices (eq. 13): body doublets and sources at body collocation points, plus
-  // wake doublets folded into the trailing-edge columns through the Kutta condition.
+  // Older wake rows with frozen strengths (eq. 13: C_l mu_l) go to the right-hand side.
   t0 = Clock::now();
-  Eigen::MatrixXd a;
-  Eigen::MatrixXd bsrc;
-  potential_influence(panels, panels.centroid, true, kernel, a, &bsrc);
-  PanelSet wake_panels;
-  if (nw > 0) {
-    wake_panels = make_panel_set(wake_vertices, wake_faces);
-    Eigen::MatrixXd cw;
-    potential_influence(wake_panels, panels.centroid, false, kernel, cw, nullptr);
-    for (int w = 0; w < nw; ++w) {
-      a.col(strips[static_cast<std::size_t>(w)].upper) += cw.col(w);
-      a.col(strips[static_cast<std::size_t>(w)].lower) -= cw.col(w);
+  for (const WakeSheet& w : st_.wakes) {
+    for (int r0 = fold_rows; r0 < w.num_panel_rows();) {
+      const int rows_per_block = std::max(1, kWakeBlock / std::max(1, w.num_segments()));
+      const int r1 = std::min(w.num_panel_rows(), r0 + rows_per_block);
+      std::vector<Eigen::Vector3d> bv;
+      std::vector<Eigen::Vector4i> bf;
+      std::vector<double> bmu;
+      append_wake_panels(w, r0, r1, bv, bf, bmu, nullptr);
+      Eigen::MatrixX3d verts(static_cast<Eigen::Index>(bv.size()), 3);
+      for (std::size_t i = 0; i < bv.size(); ++i) verts.row(static_cast<Eigen::Index>(i)) = bv[i].transpose();
+      Eigen::MatrixX4i faces(static_cast<Eigen::Index>(bf.size()), 4);
+      for (std::size_t i = 0; i < bf.size(); ++i) faces.row(static_cast<Eigen::Index>(i)) = bf[i].transpose();
+      const PanelSet block = make_panel_set(verts, faces);
+      Eigen::MatrixXd cw;
+      potential_influence(block, st_.panels.centroid, false, wake_kernel_, cw, nullptr);
+      rhs -= cw * Eigen::Map<const Eigen::VectorXd>(bmu.data(), static_cast<Eigen::Index>(bmu.size()));
+      r0 = r1;
     }
   }
-  const Eigen::VectorXd rhs = -(bsrc * sigma);
-  summary.phase_seconds["assembly"] = seconds_since(t0);
+  summary_.phase_seconds["wake_influence"] += seconds_since(t0);
 
   t0 = Clock::now();
-  const Eigen::PartialPivLU<Eigen::MatrixXd> lu(a);
-  const Eigen::VectorXd mu = lu.solve(rhs);
-  const double residual = (a * mu - rhs).norm() / std::max(rhs.norm(), 1e-300);
-  summary.phase_seconds["solve"] = seconds_since(t0);
-  summary.diagnostics["solve.relative_residual"] = residual;
-  if (!mu.allFinite()) {
-    summary.status = RunStatus::NumericalFailure;
-    summary.message = "step 0: non-finite doublet strengths from the linear solve";
+  st_.mu = st_.lu.solve(rhs);
+  summary_.phase_seconds["solve"] += seconds_since(t0);
+  (void)n;
+  if (!st_.mu.allFinite()) {
+    fail("non-finite doublet strengths from the linear solve");
+    return;
   }
-  Eigen::VectorXd mu_wake(nw);
-  for (int w = 0; w < nw; ++w)
-    mu_wake(w) = mu(strips[static_cast<std::size_t>(w)].upper) - mu(strips[static_cast<std::size_t>(w)].lower);
+  // Kutta condition (paper, after eq. 13): the newest rows take mu_upper - mu_lower.
+  for (WakeSheet& w : st_.wakes)
+    for (int r = 0; r < std::min(fold_rows, w.num_panel_rows()); ++r)
+      for (int s = 0; s < w.num_segments(); ++s)
+        w.mu[static_cast<std::size_t>(r)](s) =
+            st_.mu(w.upper[static_cast<std::size_t>(s)]) - st_.mu(w.lower[static_cast<std::size_t>(s)]);
+}
 
-  // Surface velocity: tangential part from the doublet gradient, normal part from the source
-  // (Katz & Plotkin §12.2); Cp from unsteady Bernoulli (paper eq. 15) in the steady limit.
-  t0 = Clock::now();
+void Stepper::pressures_and_loads(StepResult& out, double dt) {
+  const Clock::time_point t0 = Clock::now();
+  const int n = st_.panels.size();
   Eigen::MatrixX3d relative(n, 3);
   Eigen::VectorXd cp(n), q_ref(n);
-  std::vector<double> loads;
-  for (std::size_t b = 0; b < bodies_.size(); ++b) {
-    const BodyRuntime& rt = bodies_[b];
+  for (std::size_t b = 0; b < st_.bodies.size(); ++b) {
+    const BodyRuntime& rt = st_.bodies[b];
+    const FrameState& fs = st_.states[b];
     const int nb = rt.mesh.num_faces();
-    const Eigen::VectorXd mu_b = mu.segment(rt.offset, nb);
-    const Eigen::MatrixX3d grad = surface_gradient(rt.stencil, panels, rt.offset, mu_b);
-    const Eigen::Vector3d w_body = states[b].velocity - spec_.freestream;
-    const double v_ref = rt.spec.reference.velocity > 0.0 ? rt.spec.reference.velocity : w_body.norm();
-    const double q = 0.5 * rt.spec.reference.density * v_ref * v_ref;
+    const Eigen::MatrixX3d grad = surface_gradient(rt.stencil, st_.panels, rt.offset, st_.mu.segment(rt.offset, nb));
+    const Eigen::Vector3d w_origin = fs.velocity - spec_.freestream;
+    double max_local = 0.0;
+    for (int f = 0; f < nb; ++f) max_local = std::max(max_local, st_.kinematic.row(rt.offset + f).norm());
+    // Coefficient velocity: the given one, else the body's speed through the fluid, else
+    // (a hovering rotor) its fastest panel.
+    const double v_body = rt.spec.reference.velocity > 0.0 ? rt.spec.reference.velocity
+                          : w_origin.norm() > 1e-12 * std::max(1.0, max_local) ? w_origin.norm()
+                                                                                : max_local;
+    const double q_body = 0.5 * rt.spec.reference.density * v_body * v_body;
     for (int f = 0; f < nb; ++f) {
       const int i = rt.offset + f;
-      const Eigen::Vector3d w = kinematic.row(i).transpose();
-      const Eigen::Vector3d v = grad.row(f).transpose() + sigma(i) * panels.normal.row(i).transpose();
+      const Eigen::Vector3d w = st_.kinematic.row(i).transpose();
+      // Perturbation velocity: tangential from the doublet gradient, normal from the source
+      // (Katz & Plotkin §12.2); relative to the moving surface it is v - W.
+      const Eigen::Vector3d v = grad.row(f).transpose() + st_.sigma(i) * st_.panels.normal.row(i).transpose();
       const Eigen::Vector3d rel = v - w;
       relative.row(i) = rel.transpose();
-      // General form with any v_ref: Cp = (|W|^2 - |v - W|^2) / v_ref^2 (paper eq. 15 with
-      // dPhi/dt = 0 in the body frame; W = kinematic velocity relative to the fluid).
-      cp(i) = v_ref > 0.0 ? (w.squaredNorm() - rel.squaredNorm()) / (v_ref * v_ref) : 0.0;
-      q_ref(i) = q;
+      double v_ref = v_body;
+      if (rt.spec.reference.velocity_mode == ReferenceValues::VrefMode::Local && w.norm() > 0.0) v_ref = w.norm();
+      // Unsteady Bernoulli (paper eq. 15) with dPhi/dt taken following the panel (body frame):
+      //   Cp = (|W|^2 - |v - W|^2) / v_ref^2 - 2 (dmu/dt) / v_ref^2,
+      // which is eq. 15 when v_ref is the local kinematic speed (eq. 16).
+      const double dmu_dt = st_.have_prev && dt > 0.0 ? (st_.mu(i) - st_.mu_prev(i)) / dt
+                            : dt > 0.0             ? st_.mu(i) / dt
+                                                   : 0.0;
+      cp(i) = v_ref > 0.0 ? (w.squaredNorm() - rel.squaredNorm() - 2.0 * dmu_dt) / (v_ref * v_ref) : 0.0;
+      q_ref(i) = 0.5 * rt.spec.reference.density * v_ref * v_ref;
     }
-    const Eigen::Vector3d mp = states[b].pose.apply(rt.spec.reference.moment_point);
-    const WindAxes axes = wind_axes(states[b].pose.rotation, -w_body);
-    auto coefficients_of = [&](int component) {
-      std::vector<int> sel;
-      for (int f = 0; f < nb; ++f)
-        if (component < 0 || rt.mesh.component(f) == component) sel.push_back(rt.offset + f);
+    const Eigen::Vector3d mp = fs.pose.apply(rt.spec.reference.moment_point);
+    const WindAxes axes = w_origin.norm() > 0.0 ? wind_axes(fs.pose.rotation, -w_origin)
+                                                : WindAxes{fs.pose.rotation.col(0), fs.pose.rotation.col(1), fs.pose.rotation.col(2)};
+    auto resultant_of = [&](const std::vector<int>& sel, const Eigen::Vector3d& about) {
       const Eigen::Index k = static_cast<Eigen::Index>(sel.size());
       Eigen::VectorXd cps(k), qs(k), as(k);
       Eigen::MatrixX3d ns(k, 3), cs(k, 3);
@@ -223,49 +538,185 @@ RunSummary Simulation::run(const std::vector<StepObserver*>& observers) {
         const int i = sel[static_cast<std::size_t>(j)];
         cps(j) = cp(i);
         qs(j) = q_ref(i);
-        as(j) = panels.area(i);
-        ns.row(j) = panels.normal.row(i);
-        cs.row(j) = panels.centroid.row(i);
+        as(j) = st_.panels.area(i);
+        ns.row(j) = st_.panels.normal.row(i);
+        cs.row(j) = st_.panels.centroid.row(i);
       }
-      const Resultant r = integrate_pressure(cps, qs, as, ns, cs, mp);
-      return load_coefficients(r, states[b].pose.rotation, axes, q, rt.spec.reference);
+      return integrate_pressure(cps, qs, as, ns, cs, about);
     };
-    const std::vector<double> total = coefficients_of(-1);
-    loads.insert(loads.end(), total.begin(), total.end());
-    if (rt.mesh.component_names.size() > 1)
-      for (int c = 0; c < static_cast<int>(rt.mesh.component_names.size()); ++c) {
-        const std::vector<double> part = coefficients_of(c);
-        loads.insert(loads.end(), part.begin(), part.end());
-      }
-    // Trefftz-plane induced drag of this body's wake, an independent check of CD.
-    std::vector<WakeTrace> traces;
-    for (int w = 0; w < nw; ++w) {
-      if (wake_body[static_cast<std::size_t>(w)] != static_cast<int>(b)) continue;
-      WakeTrace tr;
-      tr.a = strips[static_cast<std::size_t>(w)].te0;
-      tr.b = strips[static_cast<std::size_t>(w)].te1;
-      tr.normal = wake_panels.normal.row(w).transpose();
-      tr.mu = mu_wake(w);
-      traces.push_back(tr);
+    auto select = [&](int component) {
+      std::vector<int> sel;
+      for (int f = 0; f < nb; ++f)
+        if (component < 0 || rt.mesh.component(f) == component) sel.push_back(rt.offset + f);
+      return sel;
+    };
+    const Resultant total = resultant_of(select(-1), mp);
+    const std::vector<double> c = load_coefficients(total, fs.pose.rotation, axes, q_body, rt.spec.reference);
+    out.loads.insert(out.loads.end(), c.begin(), c.end());
+    if (rt.spec.motion.rotation_rate_deg_s != 0.0) {
+      // Rotor coefficients (paper nomenclature): C_T = T / (rho pi Omega^2 R^4), C_Q likewise
+      // with R^5, thrust along the spin axis, torque the moment opposing the spin about the hub.
+      const double omega = std::abs(rt.spec.motion.rotation_rate_deg_s) * std::numbers::pi / 180.0;
+      const double radius = 0.5 * rt.spec.reference.span;
+      const Eigen::Vector3d axis = fs.pose.rotation * rt.spec.motion.rotation_axis.normalized();
+      const Resultant hub = resultant_of(select(-1), fs.pose.apply(rt.spec.motion.rotation_point));
+      const double sense = rt.spec.motion.rotation_rate_deg_s > 0.0 ? 1.0 : -1.0;
+      const double rho = rt.spec.reference.density;
+      const double denom = rho * std::numbers::pi * omega * omega * std::pow(radius, 4);
+      out.loads.push_back(total.force.dot(axis) / denom);
+      out.loads.push_back(-sense * hub.moment.dot(axis) / (denom * radius));
     }
-    if (!traces.empty()) {
-      const double di = trefftz_induced_drag(traces, axes.drag, rt.spec.reference.density);
-      summary.diagnostics[rt.spec.name + ".CDi_trefftz"] = di / (q * rt.spec.reference.area);
+    if (rt.mesh.component_names.size() > 1)
+      for (int comp = 0; comp < static_cast<int>(rt.mesh.component_names.size()); ++comp) {
+        const std::vector<double> part =
+            load_coefficients(resultant_of(select(comp), mp), fs.pose.rotation, axes, q_body, rt.spec.reference);
+        out.loads.insert(out.loads.end(), part.begin(), part.end());
+      }
+
+    // Section loads per spanwise strip.
+    if (spec_.output.section_loads)
+      for (std::size_t s = 0; s < rt.strips.size(); ++s) {
+        const Strip& strip = rt.strips[s];
+        if (strip.segment < 0 || strip.panels.empty()) continue;
+        const TrailingEdgeSegment& te = rt.mesh.trailing_edges[static_cast<std::size_t>(strip.segment)];
+        const Eigen::Vector3d te0 = rt.mesh.vertices.row(te.v0).transpose(), te1 = rt.mesh.vertices.row(te.v1).transpose();
+        const Eigen::Vector3d te_mid = 0.5 * (te0 + te1);
+        Eigen::Vector3d le = te_mid;
+        for (int f : strip.panels)
+          for (int k = 0; k < 4; ++k) {
+            const int v = rt.mesh.faces(f, k);
+            if (v < 0) continue;
+            const Eigen::Vector3d p = rt.mesh.vertices.row(v).transpose();
+            if ((p - te_mid).norm() > (le - te_mid).norm()) le = p;
+          }
+        const Eigen::Vector3d chord_vec = te_mid - le;
+        const double chord = chord_vec.norm();
+        if (chord <= 0.0) continue;
+        const Eigen::Vector3d edge = te1 - te0;
+        const double width = (edge - edge.dot(chord_vec) / (chord * chord) * chord_vec).norm();
+        std::vector<int> sel;
+        for (int f : strip.panels) sel.push_back(rt.offset + f);
+        const Eigen::Vector3d quarter = fs.pose.apply(le + 0.25 * chord_vec);
+        const Resultant r = resultant_of(sel, quarter);
+        const double qc = q_body * chord * width;
+        SectionLoad sl;
+        sl.body = static_cast<int>(b);
+        sl.strip = static_cast<int>(s);
+        sl.y = te_mid.y();
+        sl.chord = chord;
+        sl.cl = r.force.dot(axes.lift) / qc;
+        sl.cd = r.force.dot(axes.drag) / qc;
+        sl.cm = r.moment.dot(fs.pose.rotation.col(1)) / (qc * chord);
+        out.sections.push_back(sl);
+      }
+
+    // Trefftz-plane induced drag of the body's wake, as if it trailed straight behind the
+    // trailing edge (exact for the steady solve; a quasi-steady estimate when unsteady).
+    if (q_body > 0.0)
+      for (const WakeSheet& w : st_.wakes) {
+        if (w.body != static_cast<int>(b) || w.mu.empty()) continue;
+        std::vector<WakeTrace> traces;
+        for (int s = 0; s < w.num_segments(); ++s) {
+          WakeTrace tr;
+          tr.a = w.rows[0].row(w.segment_nodes[static_cast<std::size_t>(s)][0]).transpose();
+          tr.b = w.rows[0].row(w.segment_nodes[static_cast<std::size_t>(s)][1]).transpose();
+          const Eigen::Vector3d side = st_.panels.normal.row(w.upper[static_cast<std::size_t>(s)]).transpose() -
+                                       st_.panels.normal.row(w.lower[static_cast<std::size_t>(s)]).transpose();
+          tr.normal = side.normalized();
+          tr.mu = w.mu[0](s);
+          traces.push_back(tr);
+        }
+        summary_.diagnostics[rt.spec.name + ".CDi_trefftz"] =
+            trefftz_induced_drag(traces, axes.drag, rt.spec.reference.density) / (q_body * rt.spec.reference.area);
+      }
+  }
+  for (int p : st_.probe_panel) out.probes.push_back(cp(p));
+  out.snapshot.cp = cp;
+  out.snapshot.velocity = relative;
+  summary_.phase_seconds["pressure"] += seconds_since(t0);
+}
+
+void Stepper::wake_velocities() {
+  const Clock::time_point t0 = Clock::now();
+  st_.wake_velocity.assign(st_.wakes.size(), Eigen::MatrixX3d());
+  // All free points (rows >= 1) of all sheets in one list.
+  std::vector<Eigen::Index> start(st_.wakes.size() + 1, 0);
+  for (std::size_t k = 0; k < st_.wakes.size(); ++k) {
+    const WakeSheet& w = st_.wakes[k];
+    start[k + 1] = start[k] + (static_cast<Eigen::Index>(w.rows.size()) - 1) * w.num_nodes();
+  }
+  Eigen::MatrixX3d points(start.back(), 3);
+  for (std::size_t k = 0; k < st_.wakes.size(); ++k) {
+    const WakeSheet& w = st_.wakes[k];
+    for (std::size_t r = 1; r < w.rows.size(); ++r)
+      points.block(start[k] + static_cast<Eigen::Index>(r - 1) * w.num_nodes(), 0, w.num_nodes(), 3) = w.rows[r];
+  }
+  Eigen::MatrixX3d v(points.rows(), 3);
+  v.rowwise() = spec_.freestream.transpose();
+  if (spec_.wake.rollup == WakeOptions::Rollup::Free && points.rows() > 0) {
+    // Force-free rollup (paper eqs. 8, 14): velocity induced by every body (sources and
+    // doublets) and every wake (doublets with the vortex core) at each wake point.
+    KernelOptions near_body = wake_kernel_;
+    v += induced_velocity(st_.panels, st_.mu, st_.sigma, points, near_body);
+    std::vector<Eigen::Vector3d> wv;
+    std::vector<Eigen::Vector4i> wf;
+    std::vector<double> wmu;
+    for (const WakeSheet& w : st_.wakes) append_wake_panels(w, 0, w.num_panel_rows(), wv, wf, wmu, nullptr);
+    if (!wf.empty()) {
+      Eigen::MatrixX3d verts(static_cast<Eigen::Index>(wv.size()), 3);
+      for (std::size_t i = 0; i < wv.size(); ++i) verts.row(static_cast<Eigen::Index>(i)) = wv[i].transpose();
+      Eigen::MatrixX4i faces(static_cast<Eigen::Index>(wf.size()), 4);
+      for (std::size_t i = 0; i < wf.size(); ++i) faces.row(static_cast<Eigen::Index>(i)) = wf[i].transpose();
+      const PanelSet wake = make_panel_set(verts, faces);
+      v += induced_velocity(wake, Eigen::Map<const Eigen::VectorXd>(wmu.data(), static_cast<Eigen::Index>(wmu.size())),
+                            Eigen::VectorXd(), points, wake_kernel_);
     }
   }
-  summary.phase_seconds["loads"] = seconds_since(t0);
+  const double limit = kRunawayFactor * std::max(speed_scale_, spec_.freestream.norm());
+  for (std::size_t k = 0; k < st_.wakes.size(); ++k) {
+    st_.wake_velocity[k] = v.middleRows(start[k], start[k + 1] - start[k]);
+    const Eigen::Index rows = st_.wake_velocity[k].rows();
+    for (Eigen::Index i = 0; i < rows; ++i) {
+      const double speed = st_.wake_velocity[k].row(i).norm();
+      if (!std::isfinite(speed) || (limit > 0.0 && speed > limit)) {
+        const BodyRuntime& rt = st_.bodies[static_cast<std::size_t>(st_.wakes[k].body)];
+        char buf[256];
+        std::snprintf(buf, sizeof buf, "wake of body '%s': speed %.3g m/s at a wake point exceeds %.0f x the largest "
+                      "kinematic speed (%.3g m/s); the rollup is unstable (enlarge wake.core_radius or reduce time.dt)",
+                      rt.spec.name.c_str(), speed, kRunawayFactor, speed_scale_);
+        fail(buf);
+        break;
+      }
+    }
+  }
+  summary_.phase_seconds["rollup"] += seconds_since(t0);
+}
 
-  // Snapshot: body panels then wake panels, one vertex list.
+Snapshot Stepper::snapshot(int k, double t) const {
   Snapshot snap;
-  snap.step = 0;
+  snap.step = k;
   snap.time = t;
-  snap.vertices.resize(total_vertices + wake_vertices.rows(), 3);
-  snap.vertices.topRows(total_vertices) = vertices;
-  snap.vertices.bottomRows(wake_vertices.rows()) = wake_vertices;
+  std::vector<Eigen::Vector3d> wv;
+  std::vector<Eigen::Vector4i> wf;
+  std::vector<double> wmu;
+  std::vector<int> wbody, wcomp;
+  for (const WakeSheet& w : st_.wakes) {
+    std::vector<int> seg;
+    append_wake_panels(w, 0, w.num_panel_rows(), wv, wf, wmu, &seg);
+    for (int s : seg) {
+      wbody.push_back(w.body);
+      wcomp.push_back(w.component[static_cast<std::size_t>(s)]);
+    }
+  }
+  const int n = st_.panels.size();
+  const int nw = static_cast<int>(wf.size());
+  const Eigen::Index nv = st_.vertices.rows();
+  snap.vertices.resize(nv + static_cast<Eigen::Index>(wv.size()), 3);
+  snap.vertices.topRows(nv) = st_.vertices;
+  for (std::size_t i = 0; i < wv.size(); ++i) snap.vertices.row(nv + static_cast<Eigen::Index>(i)) = wv[i].transpose();
   snap.faces.resize(n + nw, 4);
-  snap.faces.topRows(n) = faces;
-  for (int w = 0; w < nw; ++w)
-    for (int c = 0; c < 4; ++c) snap.faces(n + w, c) = wake_faces(w, c) + total_vertices;
+  snap.faces.topRows(n) = st_.faces;
+  for (int w = 0; w < nw; ++w) snap.faces.row(n + w) = (wf[static_cast<std::size_t>(w)].array() + static_cast<int>(nv)).transpose();
   snap.kind.resize(n + nw);
   snap.body_id.resize(n + nw);
   snap.component_id.resize(n + nw);
@@ -273,37 +724,121 @@ RunSummary Simulation::run(const std::vector<StepObserver*>& observers) {
   snap.sigma = Eigen::VectorXd::Zero(n + nw);
   snap.cp = Eigen::VectorXd::Zero(n + nw);
   snap.velocity = Eigen::MatrixX3d::Zero(n + nw, 3);
-  int component_base = 0;
-  for (std::size_t b = 0; b < bodies_.size(); ++b) {
-    const BodyRuntime& rt = bodies_[b];
+  for (std::size_t b = 0; b < st_.bodies.size(); ++b) {
+    const BodyRuntime& rt = st_.bodies[b];
     snap.body_names.push_back(rt.spec.name);
     for (const std::string& c : rt.mesh.component_names) snap.component_names.push_back(rt.spec.name + "." + c);
     for (int f = 0; f < rt.mesh.num_faces(); ++f) {
       const int i = rt.offset + f;
       snap.kind(i) = static_cast<int>(PanelKind::Body);
       snap.body_id(i) = static_cast<int>(b);
-      snap.component_id(i) = component_base + rt.mesh.component(f);
+      snap.component_id(i) = rt.component_offset + rt.mesh.component(f);
     }
-    component_base += static_cast<int>(rt.mesh.component_names.size());
   }
-  snap.mu.head(n) = mu;
-  snap.sigma.head(n) = sigma;
-  snap.cp.head(n) = cp;
-  snap.velocity.topRows(n) = relative;
+  snap.mu.head(n) = st_.mu;
+  snap.sigma.head(n) = st_.sigma;
   for (int w = 0; w < nw; ++w) {
     snap.kind(n + w) = static_cast<int>(PanelKind::Wake);
-    snap.body_id(n + w) = wake_body[static_cast<std::size_t>(w)];
-    snap.component_id(n + w) = snap.component_id(strips[static_cast<std::size_t>(w)].upper);
-    snap.mu(n + w) = mu_wake(w);
+    snap.body_id(n + w) = wbody[static_cast<std::size_t>(w)];
+    snap.component_id(n + w) = wcomp[static_cast<std::size_t>(w)];
+    snap.mu(n + w) = wmu[static_cast<std::size_t>(w)];
   }
+  return snap;
+}
 
+StepResult Stepper::step(int k) {
+  const bool unsteady = spec_.time.unsteady;
+  const double dt = unsteady ? spec_.time.dt : 0.0;
+  const double t = unsteady ? k * dt : 0.0;
+  const bool steady_solution = !unsteady || k == 0;
+  Clock::time_point t0 = Clock::now();
+
+  if (!steady_solution && k > 1 - (spec_.time.start == TimeSpec::Start::Steady ? 1 : 0)) {
+    // Explicit Euler convection of the free wake points (eq. 14) with last step's velocities.
+    for (std::size_t s = 0; s < st_.wakes.size(); ++s) {
+      WakeSheet& w = st_.wakes[s];
+      for (std::size_t r = 1; r < w.rows.size(); ++r)
+        w.rows[r] += dt * st_.wake_velocity[s].middleRows(static_cast<Eigen::Index>(r - 1) * w.num_nodes(), w.num_nodes());
+    }
+  }
+  place_bodies(t);
+  summary_.phase_seconds["geometry"] += seconds_since(t0);
+
+  int fold_rows = 1;
+  if (steady_solution) {
+    build_steady_wake(unsteady);
+    fold_rows = std::numeric_limits<int>::max();
+  } else {
+    shed_new_row(dt);
+  }
+  solve(fold_rows);
+
+  StepResult out;
+  out.write_snapshot = !unsteady || k % std::max(1, spec_.output.snapshot_every) == 0 || k == spec_.time.steps ||
+                       k == (spec_.time.start == TimeSpec::Start::Steady ? 0 : 1);
+  if (!failed_) {
+    pressures_and_loads(out, steady_solution ? 0.0 : dt);
+    // Kelvin (eq. 9): the circulation shed into each wake strip (the sum of its spanwise
+    // vortex lines, mu_0 - mu_1 + mu_1 - ... + mu_last) equals the bound circulation
+    // mu_upper - mu_lower, so the total of body plus wake stays zero.
+    double kelvin = 0.0;
+    for (const WakeSheet& w : st_.wakes)
+      for (int s = 0; s < w.num_segments(); ++s) {
+        double shed = 0.0;
+        for (int r = 0; r < w.num_panel_rows(); ++r) {
+          const double next = r + 1 < w.num_panel_rows() ? w.mu[static_cast<std::size_t>(r + 1)](s) : 0.0;
+          shed += w.mu[static_cast<std::size_t>(r)](s) - next;
+        }
+        const double bound = st_.mu(w.upper[static_cast<std::size_t>(s)]) - st_.mu(w.lower[static_cast<std::size_t>(s)]);
+        kelvin = std::max(kelvin, std::abs(bound - shed) / std::max(1e-300, std::abs(bound) + std::abs(shed)));
+      }
+    summary_.diagnostics["kelvin.max_relative_error"] = std::max(summary_.diagnostics["kelvin.max_relative_error"], kelvin);
+    if (unsteady) wake_velocities();
+  }
   t0 = Clock::now();
-  for (StepObserver* o : observers) o->on_step(snap, loads);
-  summary.phase_seconds["output"] = seconds_since(t0);
+  const Snapshot snap = snapshot(k, t);
+  out.snapshot.step = snap.step;
+  Eigen::VectorXd cp = std::move(out.snapshot.cp);
+  Eigen::MatrixX3d vel = std::move(out.snapshot.velocity);
+  out.snapshot = snap;
+  if (cp.size() > 0) {
+    out.snapshot.cp.head(cp.size()) = cp;
+    out.snapshot.velocity.topRows(vel.rows()) = vel;
+  }
+  st_.mu_prev = st_.mu;
+  st_.have_prev = true;
+  summary_.phase_seconds["snapshot"] += seconds_since(t0);
+  return out;
+}
 
-  summary.steps_completed = 1;
-  summary.body_panels = n;
-  summary.wake_panels = nw;
+}  // namespace
+
+RunSummary Simulation::run(const std::vector<StepObserver*>& observers) {
+  const Clock::time_point t_start = Clock::now();
+  RunSummary summary;
+  const int total = total_steps();
+  for (StepObserver* o : observers) o->on_start(load_names_, total);
+  Stepper stepper(spec_, *state_, summary);
+  const int first = !spec_.time.unsteady || spec_.time.start == TimeSpec::Start::Steady ? 0 : 1;
+  const int last = spec_.time.unsteady ? spec_.time.steps : 0;
+  for (int k = first; k <= last; ++k) {
+    StepResult result = stepper.step(k);
+    if (stepper.failed() && result.loads.empty()) {
+      summary.message = "step " + std::to_string(k) + ": " + summary.message;
+      break;
+    }
+    const Clock::time_point t0 = Clock::now();
+    for (StepObserver* o : observers) o->on_step(result);
+    summary.phase_seconds["output"] += seconds_since(t0);
+    ++summary.steps_completed;
+    summary.wake_panels = result.snapshot.num_faces() - total_panels_;
+    if (stepper.failed()) {
+      summary.message = "step " + std::to_string(k) + ": " + summary.message;
+      break;
+    }
+  }
+  summary.body_panels = total_panels_;
+  summary.diagnostics["solve.factorisations"] = state_->factorisations;
   summary.wall_seconds = seconds_since(t_start);
   return summary;
 }

@@ -1,6 +1,7 @@
-// The simulation driver: builds bodies from a case, solves, computes loads, feeds observers.
+// The simulation driver: builds bodies from a case, steps in time, feeds observers.
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -8,9 +9,28 @@
 #include "solver/geometry/mesh.hpp"
 #include "solver/kinematics.hpp"
 #include "solver/snapshot/snapshot.hpp"
-#include "solver/surface_velocity.hpp"
 
 namespace upanel {
+
+/// Loads on one spanwise strip of a wing (section loads), in the body's wind axes.
+struct SectionLoad {
+  int body = 0;
+  int strip = 0;
+  double y = 0.0;      ///< [m] strip centre, spanwise coordinate in the body frame
+  double chord = 0.0;  ///< [m] local chord
+  double cl = 0.0;     ///< section lift coefficient, per (q c dy)
+  double cd = 0.0;     ///< section pressure-drag coefficient
+  double cm = 0.0;     ///< section pitching moment about the local quarter chord, per (q c^2 dy), nose up +
+};
+
+/// Everything one solved time step produced.
+struct StepResult {
+  Snapshot snapshot;                  ///< bodies and wakes, world frame
+  std::vector<double> loads;          ///< in load_names() order
+  std::vector<SectionLoad> sections;  ///< when output.section_loads
+  std::vector<double> probes;         ///< Cp at each output.probes entry
+  bool write_snapshot = true;         ///< output.snapshot_every says this step's .vtp is wanted
+};
 
 /// Receives plain values as the run proceeds; the app wires run-directory writers and
 /// progress display to it. The solver itself never prints or writes files.
@@ -22,8 +42,8 @@ class StepObserver {
     (void)load_names;
     (void)total_steps;
   }
-  /// Called after every solved step with its snapshot and loads (load_names() order).
-  virtual void on_step(const Snapshot& snapshot, const std::vector<double>& loads) = 0;
+  /// Called after every solved step.
+  virtual void on_step(const StepResult& result) = 0;
 };
 
 /// What `upanel check` prints about a body.
@@ -42,28 +62,31 @@ class Simulation {
  public:
   /// Builds and checks every body mesh; throws InputError for invalid geometry.
   explicit Simulation(CaseSpec spec);
+  ~Simulation();
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
 
   [[nodiscard]] const CaseSpec& spec() const { return spec_; }
   [[nodiscard]] const std::vector<BodyInfo>& bodies() const { return info_; }
   [[nodiscard]] int total_panels() const { return total_panels_; }
-  /// Column names of the loads: "BODY.COEF", and "BODY.COMPONENT.COEF" for multi-component bodies.
+  /// Column names of the loads: "BODY.COEF", "BODY.COMPONENT.COEF" for multi-component
+  /// bodies, plus "BODY.CT", "BODY.CQ" for spinning bodies (rotors).
   [[nodiscard]] const std::vector<std::string>& load_names() const { return load_names_; }
+  /// Steps the run will report (1 for a steady solve; steps or steps + 1 with a steady start).
+  [[nodiscard]] int total_steps() const;
 
-  /// Runs the case (a steady solve: one step at t = 0) and reports to the observers.
+  /// Runs the case and reports every step to the observers. Numerical trouble ends the run
+  /// with a status in the summary; steps reported before it stay valid.
   RunSummary run(const std::vector<StepObserver*>& observers);
 
+  struct State;  ///< bodies, wakes and the solution between steps (defined in simulation.cpp)
+
  private:
-  struct BodyRuntime {
-    BodySpec spec;
-    PanelMesh mesh;           ///< body frame
-    SurfaceStencil stencil;
-    int offset = 0;           ///< index of the first panel in the global panel list
-  };
   CaseSpec spec_;
-  std::vector<BodyRuntime> bodies_;
   std::vector<BodyInfo> info_;
   std::vector<std::string> load_names_;
   int total_panels_ = 0;
+  std::unique_ptr<State> state_;
 };
 
 }  // namespace upanel

@@ -28,6 +28,9 @@ upanel_gtest(solver_unit_test unit 60 upanel::solver unit/surface_velocity_test.
              unit/loads_test.cpp)
 upanel_gtest(steady_validation_test validation 300 upanel::solver validation/steady_validation_test.cpp)
 
+# Rendering: unit tests of the render module and golden images (tests/golden/CMakeLists.txt).
+add_subdirectory(golden)
+
 # Layering rules R1-R4 (architecture.md §3), checked by scanning #include lines.
 add_test(NAME layering
          COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/support/check_layering.cmake)

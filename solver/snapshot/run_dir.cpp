@@ -5,6 +5,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <charconv>
@@ -469,6 +470,37 @@ void RunDirectoryWriter::write_loads(double time, const std::vector<double>& loa
   loads_.rows.push_back(loads);
   last_time_ = time;
   write_progress_manifest();
+}
+
+void RunDirectoryWriter::append_table(const std::string& file, const std::vector<std::string>& header,
+                                      const std::vector<std::vector<std::string>>& rows) {
+  const std::string path = (fs::path(directory_) / file).string();
+  std::string out;
+  auto append_row = [&](const std::vector<std::string>& cells) {
+    for (std::size_t i = 0; i < cells.size(); ++i) {
+      if (i) out += ',';
+      append_csv_field(out, cells[i]);
+    }
+    out += '\n';
+  };
+  if (std::find(tables_.begin(), tables_.end(), file) == tables_.end()) {
+    append_row(header);
+    write_file_atomic(path, out);
+    out.clear();
+    tables_.push_back(file);
+    const std::string stem = fs::path(file).stem().string();
+    bool listed = false;
+    for (const auto& [key, value] : info_.products) listed = listed || key == stem;
+    if (!listed) info_.products.emplace_back(stem, file);
+  }
+  for (const std::vector<std::string>& r : rows) append_row(r);
+  if (!out.empty()) append_to_file(path, out);
+}
+
+std::string format_number(double value) {
+  std::string out;
+  append_number(out, value);
+  return out;
 }
 
 void RunDirectoryWriter::finish(const RunSummary& summary) { write_manifest(summary); }

@@ -56,6 +56,13 @@ class RunDirectoryWriter {
   /// Appends a loads row without a snapshot (when snapshots are written every k steps) and
   /// rewrites manifest.json with status "interrupted". Throws as write_step.
   void write_loads(double time, const std::vector<double>& loads);
+  /// Appends rows to the CSV table `file` (a name in the run directory, e.g. "sections.csv"),
+  /// writing `header` first when this writer has not written the file yet (an older file of
+  /// that name is replaced). Cells are written as given, quoted when they need it; format
+  /// numbers with format_number. Each call is one append, so a killed run leaves whole rows.
+  /// The file is listed in manifest.json under its stem ("sections"). Throws IoError.
+  void append_table(const std::string& file, const std::vector<std::string>& header,
+                    const std::vector<std::vector<std::string>>& rows);
   /// Writes manifest.json with the summary; call at the end (and it is also written, with
   /// status "interrupted", after each step so a killed run has a manifest).
   void finish(const RunSummary& summary);
@@ -69,6 +76,7 @@ class RunDirectoryWriter {
   RunInfo info_;
   LoadsTable loads_;
   std::vector<std::pair<double, std::string>> pvd_entries_;
+  std::vector<std::string> tables_;                ///< files append_table has started
   std::chrono::steady_clock::time_point started_;  ///< for wall_seconds of an unfinished run
   int last_step_ = -1;                             ///< step of the last snapshot, -1 before one
   double last_time_ = 0.0;                         ///< [s] time of the last loads row
@@ -104,6 +112,9 @@ struct RunDirectory {
 /// manifest, newer schema) and std::invalid_argument for the reserved keys "loads" and
 /// "snapshots".
 void record_products(const std::string& directory, const std::vector<std::pair<std::string, std::string>>& products);
+
+/// Shortest text that reads back as the same double ("nan", "inf", "-inf" for non-finite).
+[[nodiscard]] std::string format_number(double value);
 
 /// Writes `content` to `path` atomically: a hidden temporary ".NAME.tmp.PID.N" in the same
 /// directory, then rename(2), so readers see the old file or the new one, never a part. This

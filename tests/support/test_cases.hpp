@@ -76,3 +76,20 @@ inline CaseSpec wing_case(double span, double root_chord, bool elliptic, const s
 }
 
 }  // namespace upanel::testing
+
+namespace upanel::testing {
+
+/// The paper's impulsive start (Fig. 2): a rectangular wing of aspect ratio `ar` started
+/// impulsively at speed U = 1 m/s at incidence alpha_deg, time step dt_c chords per step.
+inline CaseSpec wagner_case(double ar, const std::string& airfoil, int chordwise, int spanwise, double alpha_deg,
+                            double dt_c, int steps) {
+  CaseSpec c = wing_case(ar, 1.0, false, airfoil, alpha_deg, chordwise, spanwise, Spacing::Cosine);
+  c.name = "wagner";
+  c.time.unsteady = true;
+  c.time.dt = dt_c;  // U = 1 m/s, c = 1 m
+  c.time.steps = steps;
+  c.time.start = TimeSpec::Start::Impulsive;
+  return c;
+}
+
+}  // namespace upanel::testing

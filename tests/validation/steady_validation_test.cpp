@@ -8,28 +8,13 @@
 
 #include "solver/loads.hpp"
 #include "solver/simulation.hpp"
+#include "support/capture.hpp"
 #include "support/test_cases.hpp"
 
 namespace upanel {
 namespace {
 
-/// Captures the single step of a steady run.
-struct Capture : StepObserver {
-  Snapshot snapshot;
-  std::vector<double> loads;
-  std::vector<std::string> names;
-  void on_start(const std::vector<std::string>& n, int) override { names = n; }
-  void on_step(const Snapshot& s, const std::vector<double>& l) override {
-    snapshot = s;
-    loads = l;
-  }
-  [[nodiscard]] double load(const std::string& name) const {
-    for (std::size_t i = 0; i < names.size(); ++i)
-      if (names[i] == name) return loads[i];
-    ADD_FAILURE() << "no load column " << name;
-    return NAN;
-  }
-};
+using testing::Capture;
 
 struct SphereError {
   double max_error = 0.0;
@@ -144,6 +129,8 @@ TEST(GalileanInvariance, MovingBodyInStillFluidEqualsFixedBodyInStream) {
 
 namespace upanel {
 namespace {
+
+using testing::Capture;
 
 struct WingResult {
   double cl = 0.0, cd = 0.0, cdi = 0.0;

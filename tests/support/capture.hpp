@@ -1,0 +1,55 @@
+// A StepObserver that keeps what validation tests compare: loads of every step, the last snapshot.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "solver/simulation.hpp"
+
+namespace upanel::testing {
+
+struct Capture : StepObserver {
+  Snapshot snapshot;                      ///< the last step's
+  std::vector<double> loads;              ///< the last step's
+  std::vector<std::string> names;
+  std::vector<double> times;              ///< every step
+  std::vector<std::vector<double>> history;  ///< loads of every step
+  std::vector<std::vector<SectionLoad>> sections;
+  std::vector<std::vector<double>> probes;
+  bool keep_snapshots = false;
+  std::vector<Snapshot> snapshots;        ///< every step, when keep_snapshots
+
+  void on_start(const std::vector<std::string>& n, int) override { names = n; }
+  void on_step(const StepResult& r) override {
+    snapshot = r.snapshot;
+    loads = r.loads;
+    times.push_back(r.snapshot.time);
+    history.push_back(r.loads);
+    sections.push_back(r.sections);
+    probes.push_back(r.probes);
+    if (keep_snapshots) snapshots.push_back(r.snapshot);
+  }
+  [[nodiscard]] int column(const std::string& name) const {
+    for (std::size_t i = 0; i < names.size(); ++i)
+      if (names[i] == name) return static_cast<int>(i);
+    ADD_FAILURE() << "no load column " << name;
+    return -1;
+  }
+  /// The named load at the last step.
+  [[nodiscard]] double load(const std::string& name) const {
+    const int c = column(name);
+    return c < 0 ? NAN : loads[static_cast<std::size_t>(c)];
+  }
+  /// The named load over all steps.
+  [[nodiscard]] std::vector<double> series(const std::string& name) const {
+    std::vector<double> s;
+    const int c = column(name);
+    for (const std::vector<double>& row : history) s.push_back(c < 0 ? NAN : row[static_cast<std::size_t>(c)]);
+    return s;
+  }
+};
+
+}  // namespace upanel::testing
