@@ -27,6 +27,7 @@ upanel_gtest(case_parser_test unit 60 upanel::case unit/case_parser_test.cpp)
 upanel_gtest(solver_unit_test unit 60 upanel::solver unit/surface_velocity_test.cpp unit/kinematics_test.cpp
              unit/loads_test.cpp)
 upanel_gtest(steady_validation_test validation 300 upanel::solver validation/steady_validation_test.cpp)
+upanel_gtest(unsteady_validation_test validation 300 upanel::solver validation/unsteady_validation_test.cpp)
 
 # Rendering: unit tests of the render module and golden images (tests/golden/CMakeLists.txt).
 add_subdirectory(golden)

@@ -1,0 +1,237 @@
+// Unsteady solver against the paper's impulsive-start validation (Wagner), Kelvin's theorem,
+// the steady limit, mirror symmetry and invariance under moving the whole configuration.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+
+#include "solver/kinematics.hpp"
+#include "solver/simulation.hpp"
+#include "support/capture.hpp"
+#include "support/test_cases.hpp"
+
+namespace upanel {
+namespace {
+
+using testing::Capture;
+
+/// Exact Wagner function phi(s) from ../shared/references/wagner.csv, linear between rows.
+class Wagner {
+ public:
+  Wagner() {
+    std::ifstream in(std::string(UPANEL_SHARED_DIR) + "/references/wagner.csv");
+    EXPECT_TRUE(in.good()) << "cannot read the Wagner reference";
+    std::string line;
+    while (std::getline(in, line)) {
+      if (line.empty() || line[0] == '#' || line[0] == 's') continue;
+      std::istringstream ss(line);
+      double s = 0, p = 0;
+      char comma = 0;
+      ss >> s >> comma >> p;
+      s_.push_back(s);
+      phi_.push_back(p);
+    }
+  }
+  [[nodiscard]] double operator()(double s) const {
+    const auto it = std::upper_bound(s_.begin(), s_.end(), s);
+    const std::size_t i = std::clamp<std::size_t>(static_cast<std::size_t>(it - s_.begin()), 1, s_.size() - 1);
+    const double u = (s - s_[i - 1]) / (s_[i] - s_[i - 1]);
+    return phi_[i - 1] + u * (phi_[i] - phi_[i - 1]);
+  }
+
+ private:
+  std::vector<double> s_, phi_;
+};
+
+struct WagnerError {
+  double max_error = 0.0;  ///< max over s in [2, s_end] of |CL/CL_inf / phi - 1|
+  double s_end = 0.0;
+};
+
+/// CL(t)/CL(inf) of the impulsively started AR-50 NACA 0015 wing against Wagner's phi(s),
+/// s = 2 U t / c, over 2 <= s <= 16. CL(inf) is the steady solver's answer on the same mesh.
+WagnerError wagner_error(int chordwise, int spanwise, double dt_c, bool print) {
+  const double alpha = 5.0, s_end = 16.0;
+  const int steps = static_cast<int>(std::lround(0.5 * s_end / dt_c));
+  CaseSpec steady = testing::wing_case(50.0, 1.0, false, "0015", alpha, chordwise, spanwise, Spacing::Cosine);
+  Capture cs;
+  Simulation(steady).run({&cs});
+  const double cl_inf = cs.load("wing.CL");
+  Capture cap;
+  const RunSummary summary = Simulation(testing::wagner_case(50.0, "0015", chordwise, spanwise, alpha, dt_c, steps)).run({&cap});
+  EXPECT_EQ(summary.status, RunStatus::Completed) << summary.message;
+  const Wagner phi;
+  WagnerError e;
+  e.s_end = s_end;
+  const std::vector<double> cl = cap.series("wing.CL");
+  for (std::size_t i = 0; i < cl.size(); ++i) {
+    const double s = 2.0 * cap.times[i];
+    if (s < 2.0 - 1e-9) continue;
+    const double err = cl[i] / cl_inf / phi(s) - 1.0;
+    e.max_error = std::max(e.max_error, std::abs(err));
+    if (print && (std::abs(s - std::round(s)) < 1e-9) && (static_cast<int>(std::round(s)) % 2 == 0))
+      std::printf("  dt %.3f s %5.1f  CL/CL_inf %.4f  Wagner %.4f  error %+.2f %%\n", dt_c, s, cl[i] / cl_inf, phi(s),
+                  100.0 * err);
+  }
+  std::printf("Wagner %dx%d panels, U dt/c = %.3f: max error over 2 <= s <= %.0f = %.2f %% (CL_inf %.4f, %.1f s)\n",
+              chordwise, spanwise, dt_c, s_end, 100.0 * e.max_error, cl_inf, summary.wall_seconds);
+  return e;
+}
+
+TEST(Wagner, ImpulsiveStartFollowsWagnerAndConvergesWithTimeStep) {
+  // Paper Fig. 2 at a reduced mesh (15 panels per surface x 20 spanwise, cosine; the paper
+  // used 15 x 100): the bound is 3 % for s >= 2 at U dt/c = 0.2. At this mesh we
+  // measure 2.7 %, the largest error at s = 2 where the discrete shedding lags most; the
+  // remaining ~1.5 % at large s is the AR-50 wing settling faster than the 2-D function
+  // (shared/references/README.md). Halving dt must reduce the maximum error.
+  constexpr double kMaxErrorAtDt02 = 0.03;
+  const WagnerError e02 = wagner_error(15, 20, 0.2, true);
+  const WagnerError e01 = wagner_error(15, 20, 0.1, false);
+  const WagnerError e005 = wagner_error(15, 20, 0.05, false);
+  std::printf("max error: dt 0.2 %.2f %% (tolerance %.0f %%), dt 0.1 %.2f %%, dt 0.05 %.2f %%\n", 100 * e02.max_error,
+              100 * kMaxErrorAtDt02, 100 * e01.max_error, 100 * e005.max_error);
+  EXPECT_LE(e02.max_error, kMaxErrorAtDt02);
+  EXPECT_LT(e01.max_error, e02.max_error);
+  EXPECT_LT(e005.max_error, e01.max_error);
+}
+
+TEST(Kelvin, CirculationOfBodyPlusWakeIsConservedEveryStep) {
+  // Bound circulation equals the circulation shed into the wake, to round-off of the sums.
+  constexpr double kRoundOff = 1e-12;
+  CaseSpec c = testing::wagner_case(6.0, "0012", 8, 10, 5.0, 0.25, 12);
+  Capture cap;
+  const RunSummary s = Simulation(c).run({&cap});
+  const double err = s.diagnostics.at("kelvin.max_relative_error");
+  std::printf("Kelvin: max relative circulation error over %d steps = %.2e (tolerance %.0e)\n", s.steps_completed,
+              err, kRoundOff);
+  EXPECT_LE(err, kRoundOff);
+}
+
+TEST(SteadyLimit, LongAfterAnImpulsiveStartLoadsMatchTheSteadySolver) {
+  // An AR-6 wing reaches its steady state within a few chords (Jones' finite-wing indicial
+  // response); after 20 chords of travel CL and CM must be within 1 % of the steady solve
+  // (the bound). Frozen wake: the steady solver's wake is flat, so the comparison
+  // isolates the time stepping from the (small) effect of rollup.
+  constexpr double kRelativeTolerance = 0.01;
+  CaseSpec steady = testing::wing_case(6.0, 1.0, false, "0012", 5.0, 10, 16, Spacing::Cosine);
+  Capture cs;
+  Simulation(steady).run({&cs});
+  CaseSpec c = testing::wagner_case(6.0, "0012", 10, 16, 5.0, 0.25, 80);
+  c.wake.rollup = WakeOptions::Rollup::Frozen;
+  Capture cu;
+  Simulation(c).run({&cu});
+  for (const char* name : {"wing.CL", "wing.CM"}) {
+    const double err = std::abs(cu.load(name) / cs.load(name) - 1.0);
+    std::printf("steady limit %s: unsteady %.5f steady %.5f error %.3f %% (tolerance %.0f %%)\n", name, cu.load(name),
+                cs.load(name), 100 * err, 100 * kRelativeTolerance);
+    EXPECT_LE(err, kRelativeTolerance) << name;
+  }
+  // With a free wake the rolled-up wake changes the lift a little, still within 2 %.
+  constexpr double kFreeWakeTolerance = 0.02;
+  c.wake.rollup = WakeOptions::Rollup::Free;
+  Capture cf;
+  Simulation(c).run({&cf});
+  const double err = std::abs(cf.load("wing.CL") / cs.load("wing.CL") - 1.0);
+  std::printf("steady limit with free wake: CL %.5f, error %.3f %% (tolerance %.0f %%)\n", cf.load("wing.CL"), 100 * err,
+              100 * kFreeWakeTolerance);
+  EXPECT_LE(err, kFreeWakeTolerance);
+}
+
+/// Two wings flying as mirror images of each other about the world x-z plane.
+CaseSpec mirror_pair() {
+  CaseSpec c = testing::wagner_case(4.0, "0012", 6, 8, 4.0, 0.2, 12);
+  BodySpec a = c.bodies[0];
+  a.name = "left";
+  a.placement.position = Eigen::Vector3d(0.3, -2.6, 0.1);
+  a.placement.attitude_deg = Eigen::Vector3d(3.0, 4.0, 10.0);
+  a.motion.velocity = Eigen::Vector3d(-1.0, 0.15, 0.02);
+  BodySpec b = a;
+  b.name = "right";
+  b.placement.position.y() = -a.placement.position.y();
+  b.placement.attitude_deg = Eigen::Vector3d(-3.0, 4.0, -10.0);  // mirror: roll and yaw change sign
+  b.motion.velocity.y() = -a.motion.velocity.y();
+  c.bodies = {a, b};
+  return c;
+}
+
+TEST(Symmetry, MirrorImageBodiesGiveMirrorImageLoads) {
+  // Mirror images about x-z: lift, drag, pitch equal; side force, roll and yaw opposite.
+  // Both wings' wakes interact, so this checks the multi-body assembly and rollup. The
+  // meshes are exact mirror images, panel order differs: round-off only, grown over 12 free-
+  // wake steps of a 2x1000-panel system.
+  constexpr double kTolerance = 1e-8;
+  Capture cap;
+  const RunSummary s = Simulation(mirror_pair()).run({&cap});
+  ASSERT_EQ(s.status, RunStatus::Completed) << s.message;
+  const std::vector<std::pair<std::string, double>> coefficients{
+      {"CL", 1}, {"CD", 1}, {"CM", 1}, {"CY", -1}, {"Croll", -1}, {"Cn", -1}};
+  double worst = 0.0;
+  for (std::size_t k = 0; k < cap.history.size(); ++k)
+    for (const auto& [name, sign] : coefficients) {
+      const double l = cap.history[k][static_cast<std::size_t>(cap.column("left." + name))];
+      const double r = cap.history[k][static_cast<std::size_t>(cap.column("right." + name))];
+      worst = std::max(worst, std::abs(l - sign * r));
+      EXPECT_NEAR(l, sign * r, kTolerance) << name << " at step " << k + 1;
+    }
+  std::printf("mirror symmetry: max |left - (+/-)right| over %zu steps = %.2e (tolerance %.0e); last CL %.5f Croll %+.5f\n",
+              cap.history.size(), worst, kTolerance, cap.load("left.CL"), cap.load("left.Croll"));
+}
+
+TEST(Invariance, MovingTheWholeConfigurationLeavesBodyAxisLoadsUnchanged) {
+  // Rotate and translate every placement, velocity and the freestream by the same rigid
+  // motion: loads in body and wind axes must not change (round-off with coordinates of
+  // ~100 m on 0.1 m panels).
+  constexpr double kTolerance = 1e-8;
+  const CaseSpec base = mirror_pair();
+  CaseSpec moved = base;
+  const Eigen::Matrix3d q = rotation_from_euler_deg(Eigen::Vector3d(20.0, -35.0, 120.0));
+  const Eigen::Vector3d shift(80.0, -45.0, 30.0);
+  for (BodySpec& b : moved.bodies) {
+    const Eigen::Matrix3d r = q * rotation_from_euler_deg(b.placement.attitude_deg);
+    // Euler angles (roll, pitch, yaw) of q * R for R = Rz Ry Rx.
+    const Eigen::Vector3d ypr = r.eulerAngles(2, 1, 0);
+    b.placement.attitude_deg = Eigen::Vector3d(ypr(2), ypr(1), ypr(0)) * 180.0 / std::numbers::pi;
+    b.placement.position = q * b.placement.position + shift;
+    b.motion.velocity = q * b.motion.velocity;
+  }
+  moved.freestream = q * base.freestream;
+  Capture a, b;
+  Simulation(base).run({&a});
+  Simulation(moved).run({&b});
+  ASSERT_EQ(a.history.size(), b.history.size());
+  double worst = 0.0;
+  for (std::size_t k = 0; k < a.history.size(); ++k)
+    for (std::size_t i = 0; i < a.names.size(); ++i) {
+      worst = std::max(worst, std::abs(a.history[k][i] - b.history[k][i]));
+      EXPECT_NEAR(a.history[k][i], b.history[k][i], kTolerance) << a.names[i] << " at step " << k + 1;
+    }
+  std::printf("invariance: max load difference over %zu steps = %.2e (tolerance %.0e)\n", a.history.size(), worst,
+              kTolerance);
+}
+
+TEST(GalileanInvariance, UnsteadyMovingWingEqualsFixedWingInStream) {
+  // The impulsive start seen from the fluid (wing moving at -U) and from the wing (fixed in a
+  // stream +U, wake convected by the stream): same loads and wake strengths.
+  constexpr double kTolerance = 1e-8;
+  CaseSpec moving = testing::wagner_case(6.0, "0012", 8, 10, 5.0, 0.25, 12);
+  CaseSpec fixed = moving;
+  fixed.bodies[0].motion.velocity = Eigen::Vector3d::Zero();
+  fixed.freestream = Eigen::Vector3d(1.0, 0.0, 0.0);
+  Capture a, b;
+  Simulation(moving).run({&a});
+  Simulation(fixed).run({&b});
+  double worst = 0.0;
+  for (std::size_t k = 0; k < a.history.size(); ++k)
+    for (std::size_t i = 0; i < a.names.size(); ++i) {
+      worst = std::max(worst, std::abs(a.history[k][i] - b.history[k][i]));
+      EXPECT_NEAR(a.history[k][i], b.history[k][i], kTolerance) << a.names[i] << " at step " << k + 1;
+    }
+  std::printf("unsteady Galilean invariance: max load difference = %.2e (tolerance %.0e)\n", worst, kTolerance);
+}
+
+}  // namespace
+}  // namespace upanel
