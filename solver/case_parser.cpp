@@ -184,16 +184,30 @@ class Diagnostics {
     problems_.push_back(std::move(p));
   }
 
+  /// A problem inside another file the case refers to (a path table), at its own line:column.
+  void report_in(const std::string& file, int line, int column, const std::string& field, std::string message) {
+    InputProblem p;
+    p.file = file;
+    p.line = line;
+    p.column = column;
+    p.field = field;
+    p.message = std::move(message);
+    problems_.push_back(std::move(p));
+  }
+
   void add(InputProblem p) { problems_.push_back(std::move(p)); }
   void add_override(AppliedOverride o) { overrides_.push_back(std::move(o)); }
   [[nodiscard]] bool empty() const { return problems_.empty(); }
   [[nodiscard]] std::size_t count() const { return problems_.size(); }
-  /// The problems in file order (line, column), then those of --set overrides in their order.
+  /// The problems of the case file in file order (line, column), then those of files it refers
+  /// to (by file, then line), then those of --set overrides in their order.
   [[nodiscard]] std::vector<InputProblem> take() {
-    std::stable_sort(problems_.begin(), problems_.end(), [](const InputProblem& x, const InputProblem& y) {
-      const bool xs = x.file == "--set", ys = y.file == "--set";
-      if (xs != ys) return ys;
-      if (xs) return false;
+    auto rank = [this](const InputProblem& p) { return p.file == "--set" ? 2 : p.file == file_ ? 0 : 1; };
+    std::stable_sort(problems_.begin(), problems_.end(), [&](const InputProblem& x, const InputProblem& y) {
+      const int rx = rank(x), ry = rank(y);
+      if (rx != ry) return rx < ry;
+      if (rx == 2) return false;
+      if (rx == 1 && x.file != y.file) return x.file < y.file;
       return std::pair(x.line, x.column) < std::pair(y.line, y.column);
     });
     return std::move(problems_);
@@ -554,7 +568,11 @@ const std::vector<std::string> kSpacings = {"cosine", "uniform"};
 struct ReferenceInput {
   std::optional<double> area, chord, span, velocity, density;
   std::optional<Eigen::Vector3d> moment_point;
+  std::optional<ReferenceValues::VrefMode> velocity_mode;
 };
+
+const std::vector<std::string> kVelocityModes = {"body", "local"};
+const char* velocity_mode_name(ReferenceValues::VrefMode m) { return m == ReferenceValues::VrefMode::Local ? "local" : "body"; }
 
 struct ComponentInput {
   ComponentSpec spec;
@@ -571,12 +589,16 @@ struct BodyInput {
   YAML::Mark name_mark;  ///< of its name value
   ReferenceInput reference;
   std::vector<ComponentInput> components;
+  // Where the keys checked against other bodies and the time block are (when given).
+  std::optional<Item> parent, placement, path, rotation, oscillations;
+  bool has_path = false;  ///< 'path' or 'path_file' given (even if it had problems)
 };
 
 struct CaseInput {
   CaseSpec spec;
   ReferenceInput reference;  ///< case-level keys as given
   std::vector<BodyInput> bodies;
+  std::vector<std::optional<Item>> probe_bodies;  ///< output.probes[i].body, checked against the bodies
 };
 
 Eigen::Matrix3d rotation(const Eigen::Vector3d& attitude_deg) {
@@ -600,12 +622,15 @@ ReferenceInput read_reference(Diagnostics& d, const std::optional<Item>& it) {
   ReferenceInput r;
   if (!it) return r;
   MapView m(d, *it);
-  m.check_keys({"area", "chord", "span", "moment_point", "velocity", "density"});
+  m.check_keys({"area", "chord", "span", "moment_point", "velocity", "velocity_mode", "density"});
   r.area = m.number("area", {0.0, kInf, true, false, "m^2"});
   r.chord = m.number("chord", kLength);
   r.span = m.number("span", kLength);
   if (const std::optional<Item> mp = m.get("moment_point")) r.moment_point = read_vec3(d, *mp, kCoordinate);
   r.velocity = m.number("velocity", {0.0, kInf, false, false, "m/s"});
+  if (const std::optional<Item> vm = m.get("velocity_mode"))
+    if (const std::optional<std::string> s = read_choice(d, *vm, kVelocityModes))
+      r.velocity_mode = *s == "local" ? ReferenceValues::VrefMode::Local : ReferenceValues::VrefMode::Body;
   r.density = m.number("density", {0.0, kInf, true, false, "kg/m^3"});
   return r;
 }
@@ -957,13 +982,15 @@ ReferenceValues merge_reference(const ReferenceInput& body, const ReferenceInput
   r.moment_point = pick(body.moment_point, case_level.moment_point, derived.moment_point);
   r.velocity = pick(body.velocity, case_level.velocity, derived.velocity);
   r.density = pick(body.density, case_level.density, derived.density);
+  r.velocity_mode = pick(body.velocity_mode, case_level.velocity_mode, derived.velocity_mode);
   return r;
 }
 
 // ---- the whole case
 
-const std::vector<std::string> kTopKeys = {"name", "description", "freestream", "reference", "bodies", "solver", "output"};
-const std::vector<std::string> kBodyKeys = {"name", "placement", "motion", "reference", "geometry", "components"};
+const std::vector<std::string> kTopKeys = {"name",   "description", "freestream", "reference", "bodies",
+                                           "solver", "time",        "wake",       "output"};
+const std::vector<std::string> kBodyKeys = {"name", "parent", "placement", "motion", "reference", "geometry", "components"};
 
 Eigen::Vector3d read_freestream(Diagnostics& d, const Item& it) {
   if (it.node.IsMap()) {
@@ -980,6 +1007,349 @@ Eigen::Vector3d read_freestream(Diagnostics& d, const Item& it) {
   return Eigen::Vector3d::Zero();
 }
 
+// ---- motion
+
+const std::vector<std::string> kMotionKeys = {"velocity", "path", "path_file", "rotation", "oscillations"};
+const std::vector<std::string> kWaypointKeys = {"time", "position", "attitude_deg"};
+const std::vector<std::string> kRotationKeys = {"rate_deg_s", "rpm", "axis", "point"};
+const std::vector<std::string> kOscillationKinds = {"heave", "pitch"};
+const std::vector<std::string> kHeaveKeys = {"kind", "direction", "amplitude", "frequency_hz", "phase_deg"};
+const std::vector<std::string> kPitchKeys = {"kind", "axis", "point", "amplitude_deg", "frequency_hz", "phase_deg"};
+/// Columns of a path table: the first four are required, the angles optional (0 when absent).
+const std::vector<std::string> kPathColumns = {"time", "x", "y", "z", "roll_deg", "pitch_deg", "yaw_deg"};
+constexpr std::size_t kRequiredPathColumns = 4;
+/// Problems shown per path table; a file with more gets one line counting the rest.
+constexpr int kMaxTableProblems = 10;
+/// A direction whose length differs from 1 by less than this is kept as written (so the
+/// normalised value printed in the resolved case reads back bit for bit); others are scaled.
+constexpr double kUnitLengthTolerance = 1e-14;
+
+constexpr Limits kVelocity{-kInf, kInf, false, false, "m/s"};
+constexpr Limits kTime{-kInf, kInf, false, false, "s"};
+
+/// A direction: a non-zero vector, scaled to unit length.
+std::optional<Eigen::Vector3d> read_direction(Diagnostics& d, const Item& it) {
+  std::optional<Eigen::Vector3d> v = read_vec3(d, it, {-kInf, kInf, false, false, ""});
+  if (!v) return std::nullopt;
+  const double n = v->stableNorm();
+  if (n == 0.0 || !std::isfinite(n)) {
+    d.report(it.mark, it.field, "got " + describe(it.node) + ", expected a non-zero direction (it is scaled to unit length)");
+    return std::nullopt;
+  }
+  if (std::abs(n - 1.0) > kUnitLengthTolerance) *v /= n;
+  return v;
+}
+
+std::optional<std::vector<PathPoint>> read_waypoints(Diagnostics& d, const Item& it) {
+  if (!it.node.IsSequence() || it.node.size() < 2) {
+    d.report(it.mark, it.field,
+             "got " + describe(it.node) + ", expected a list of at least 2 waypoints {time, position, attitude_deg}");
+    return std::nullopt;
+  }
+  const std::size_t before = d.count();
+  std::vector<PathPoint> path;
+  std::optional<double> previous;  // time of the last waypoint that had a valid one
+  for (std::size_t i = 0; i < it.node.size(); ++i) {
+    const Item wi = element(it, it.node[i], i);
+    MapView w(d, wi);
+    w.check_keys(kWaypointKeys);
+    if (!w.valid()) continue;
+    PathPoint p;
+    const std::optional<double> t = w.required_number("time", kTime);
+    if (const std::optional<Item> pos = w.require("position")) p.position = read_vec3(d, *pos, kCoordinate).value_or(p.position);
+    p.attitude_deg = w.vec3_or("attitude_deg", p.attitude_deg, kAngle);
+    if (t && previous && *t <= *previous)
+      d.report(w.get("time")->mark, w.path("time"),
+               "got " + format_number(*t) + ", expected > " + format_number(*previous) +
+                   " (the previous waypoint's time; time is strictly increasing along a path)");
+    if (t) previous = t;
+    p.time = t.value_or(0.0);
+    path.push_back(p);
+  }
+  if (d.count() != before) return std::nullopt;
+  return path;
+}
+
+struct CsvField {
+  std::string text;  ///< trimmed
+  int column = 0;    ///< 1-based character column of its first non-blank character
+};
+
+std::vector<CsvField> split_csv(const std::string& line) {
+  std::vector<CsvField> out;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = line.find(',', start);
+    const std::string raw = line.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    const std::size_t lead = raw.find_first_not_of(" \t");
+    out.push_back(CsvField{trim(raw), static_cast<int>(start + (lead == std::string::npos ? 0 : lead)) + 1});
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return out;
+}
+
+/// Whole-field decimal number (a leading '+' allowed); nullopt if it is not one. "nan" and
+/// "inf" are read as numbers and rejected by the caller as not finite.
+std::optional<double> parse_decimal(const std::string& s) {
+  const char* b = s.data();
+  const char* e = b + s.size();
+  if (b != e && *b == '+') ++b;
+  double v = 0.0;
+  const auto [ptr, ec] = std::from_chars(b, e, v);
+  if (b == e || ptr != e) return std::nullopt;
+  if (ec == std::errc::result_out_of_range) return kInf;
+  if (ec != std::errc()) return std::nullopt;
+  return v;
+}
+
+/// Reads a path table (see docs/case-format.md, "path files"). Problems are reported in the
+/// table's own file:line:column, with `field` (the path_file key) as the field.
+std::optional<std::vector<PathPoint>> read_path_table(Diagnostics& d, const std::string& file, const std::string& field,
+                                                      const std::string& text) {
+  int shown = 0, hidden = 0, first_hidden_line = 0;
+  auto problem = [&](int line, int column, std::string message) {
+    if (shown < kMaxTableProblems) {
+      d.report_in(file, line, column, field, std::move(message));
+      ++shown;
+    } else if (hidden++ == 0) {
+      first_hidden_line = line;
+    }
+  };
+  std::vector<int> index(kPathColumns.size(), -1);  // column of each name in the table, -1 = absent
+  std::vector<std::string> names;                   // header as written
+  int header_line = 0;
+  bool bad = false;
+  std::vector<PathPoint> rows;
+  std::optional<double> previous;
+  int previous_line = 0;
+  std::istringstream in(text);
+  std::string line;
+  for (int number = 1; std::getline(in, line); ++number) {
+    if (number == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.replace(0, 3, "   ");  // UTF-8 byte order mark
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    const std::string content = trim(line);
+    if (content.empty() || content[0] == '#') continue;
+    const std::vector<CsvField> fields = split_csv(line);
+    if (header_line == 0) {
+      header_line = number;
+      if (parse_decimal(fields.front().text)) {
+        problem(number, fields.front().column,
+                "got '" + shorten(content) + "' as the first line, expected a header line: time,x,y,z (optionally "
+                "followed by roll_deg,pitch_deg,yaw_deg)");
+        bad = true;
+        break;
+      }
+      for (std::size_t j = 0; j < fields.size(); ++j) {
+        const CsvField& f = fields[j];
+        names.push_back(f.text);
+        const auto known = std::find(kPathColumns.begin(), kPathColumns.end(), f.text);
+        if (known == kPathColumns.end()) {
+          std::string msg = f.text.empty() ? std::string("empty column name") : "unknown column '" + shorten(f.text) + "'";
+          const std::string guess = f.text.empty() ? "" : closest(f.text, kPathColumns);
+          msg += guess.empty() ? "; valid columns: " + quote_list(kPathColumns) : ", did you mean '" + guess + "'?";
+          problem(number, f.column, msg);
+          bad = true;
+          continue;
+        }
+        int& slot = index[static_cast<std::size_t>(known - kPathColumns.begin())];
+        if (slot >= 0) {
+          problem(number, f.column, "duplicate column '" + f.text + "'");
+          bad = true;
+          continue;
+        }
+        slot = static_cast<int>(j);
+      }
+      for (std::size_t k = 0; k < kRequiredPathColumns; ++k)
+        if (index[k] < 0 && !bad) {
+          problem(number, 1, "missing column '" + kPathColumns[k] + "' (the header needs time, x, y, z)");
+          bad = true;
+        }
+      if (bad) break;  // the rows cannot be read without their columns
+      continue;
+    }
+    if (fields.size() != names.size()) {
+      problem(number, 1,
+              "got " + std::to_string(fields.size()) + " values, expected " + std::to_string(names.size()) +
+                  " (one per header column: " + quote_list(names) + ")");
+      bad = true;
+      continue;
+    }
+    double values[7] = {0, 0, 0, 0, 0, 0, 0};
+    bool row_ok = true;
+    for (std::size_t k = 0; k < kPathColumns.size(); ++k) {
+      if (index[k] < 0) continue;
+      const CsvField& f = fields[static_cast<std::size_t>(index[k])];
+      const std::optional<double> v = parse_decimal(f.text);
+      if (!v) {
+        problem(number, f.column,
+                (f.text.empty() ? std::string("got an empty value") : "got '" + shorten(f.text) + "'") + " in column '" +
+                    kPathColumns[k] + "', expected a number");
+        row_ok = false;
+      } else if (!std::isfinite(*v)) {
+        problem(number, f.column, "got '" + shorten(f.text) + "' in column '" + kPathColumns[k] + "', expected a finite number");
+        row_ok = false;
+      } else {
+        values[k] = *v;
+      }
+    }
+    if (!row_ok) {
+      bad = true;
+      continue;
+    }
+    if (previous && values[0] <= *previous) {
+      problem(number, fields[static_cast<std::size_t>(index[0])].column,
+              "got time " + format_number(values[0]) + ", expected > " + format_number(*previous) +
+                  " (the time of the row at line " + std::to_string(previous_line) + "; time is strictly increasing)");
+      bad = true;
+    }
+    previous = values[0];
+    previous_line = number;
+    PathPoint p;
+    p.time = values[0];
+    p.position = Eigen::Vector3d(values[1], values[2], values[3]);
+    p.attitude_deg = Eigen::Vector3d(values[4], values[5], values[6]);
+    rows.push_back(p);
+  }
+  if (header_line == 0) {
+    problem(0, 0, "the file has no header and no rows; expected a header line time,x,y,z and at least 2 rows");
+    bad = true;
+  } else if (!bad && rows.size() < 2) {
+    problem(header_line, 1,
+            "got " + std::to_string(rows.size()) + " data row" + (rows.size() == 1 ? "" : "s") +
+                ", expected at least 2 (a path needs a start and an end)");
+    bad = true;
+  }
+  if (hidden > 0)
+    d.report_in(file, first_hidden_line, 0, field,
+                std::to_string(hidden) + " more problem" + (hidden == 1 ? "" : "s") + " in this file not shown");
+  if (bad) return std::nullopt;
+  return rows;
+}
+
+/// Reads `path_file`: the absolute path goes to `resolved`, the rows are returned.
+std::optional<std::vector<PathPoint>> read_path_file(Diagnostics& d, const Item& it, const fs::path& base_dir,
+                                                     std::string& resolved) {
+  const std::optional<std::string> ref = read_string(d, it, "the path of a CSV file");
+  if (!ref) return std::nullopt;
+  fs::path p(*ref);
+  if (p.is_relative()) p = base_dir / p;
+  p = p.lexically_normal();
+  resolved = p.string();
+  std::error_code ec;
+  std::ifstream file(p, std::ios::binary);
+  if (ref->empty() || !file || !fs::is_regular_file(p, ec)) {
+    d.report(it.mark, it.field,
+             "path file '" + p.string() + "' " + (fs::exists(p, ec) ? "is not a readable file" : "not found") +
+                 " (got '" + shorten(*ref) + "'; expected a CSV file, relative to the case file's directory)");
+    return std::nullopt;
+  }
+  std::ostringstream text;
+  text << file.rdbuf();
+  return read_path_table(d, resolved, it.field, text.str());
+}
+
+/// Pose on a path at time t: the end rows are held, linear in position and angles between rows.
+Placement path_pose(const std::vector<PathPoint>& path, double t) {
+  const PathPoint& first = path.front();
+  const PathPoint& last = path.back();
+  if (t <= first.time) return Placement{first.position, first.attitude_deg};
+  if (t >= last.time) return Placement{last.position, last.attitude_deg};
+  std::size_t i = 0;
+  while (path[i + 1].time <= t) ++i;
+  const PathPoint& a = path[i];
+  const PathPoint& b = path[i + 1];
+  const double s = (t - a.time) / (b.time - a.time);
+  return Placement{a.position + s * (b.position - a.position), a.attitude_deg + s * (b.attitude_deg - a.attitude_deg)};
+}
+
+void read_rotation(Diagnostics& d, const Item& it, MotionSpec& motion) {
+  MapView r(d, it);
+  r.check_keys(kRotationKeys);
+  if (!r.valid()) return;
+  const std::optional<Item> rate = r.get("rate_deg_s");
+  const std::optional<Item> rpm = r.get("rpm");
+  if (rate && rpm) {
+    d.report(rpm->mark, rpm->field, "give either 'rate_deg_s' or 'rpm' (1 rpm = 6 deg/s), not both");
+  } else if (rate) {
+    motion.rotation_rate_deg_s = read_number(d, *rate, {-kInf, kInf, false, false, "deg/s"}).value_or(0.0);
+  } else if (rpm) {
+    motion.rotation_rate_deg_s = 6.0 * read_number(d, *rpm, {-kInf, kInf, false, false, "rev/min"}).value_or(0.0);
+  } else {
+    d.report(it.mark, it.field, "missing required key 'rate_deg_s' or 'rpm' (the spin rate)");
+  }
+  if (const std::optional<Item> a = r.get("axis")) motion.rotation_axis = read_direction(d, *a).value_or(motion.rotation_axis);
+  motion.rotation_point = r.vec3_or("point", motion.rotation_point, kCoordinate);
+}
+
+std::vector<Oscillation> read_oscillations(Diagnostics& d, const Item& it) {
+  std::vector<Oscillation> out;
+  if (!it.node.IsSequence()) {
+    d.report(it.mark, it.field, "got " + describe(it.node) + ", expected a list of oscillations {kind: heave or pitch, ...}");
+    return out;
+  }
+  for (std::size_t i = 0; i < it.node.size(); ++i) {
+    const Item oi = element(it, it.node[i], i);
+    MapView m(d, oi);
+    if (!m.valid()) continue;
+    const std::optional<Item> k = m.require("kind", " (one of: " + quote_list(kOscillationKinds) + ")");
+    if (!k) continue;
+    const std::optional<std::string> kind = read_choice(d, *k, kOscillationKinds, "an oscillation kind,");
+    if (!kind) continue;  // the other keys depend on the kind
+    Oscillation o;
+    if (*kind == "heave") {
+      m.check_keys(kHeaveKeys, "for kind 'heave'");
+      o.kind = Oscillation::Kind::Heave;
+      if (const std::optional<Item> dir = m.get("direction")) o.direction = read_direction(d, *dir).value_or(o.direction);
+      o.amplitude = m.required_number("amplitude", {0.0, kInf, false, false, "m"}).value_or(0.0);
+    } else {
+      m.check_keys(kPitchKeys, "for kind 'pitch'");
+      o.kind = Oscillation::Kind::Pitch;
+      o.direction = Eigen::Vector3d::UnitY();  // body y: spanwise, positive = nose up
+      if (const std::optional<Item> ax = m.get("axis")) o.direction = read_direction(d, *ax).value_or(o.direction);
+      o.point = m.vec3_or("point", o.point, kCoordinate);
+      o.amplitude = m.required_number("amplitude_deg", {0.0, 180.0, false, false, "deg"}).value_or(0.0);
+    }
+    o.frequency_hz = m.required_number("frequency_hz", {0.0, kInf, true, false, "Hz"}).value_or(1.0);
+    o.phase_deg = m.number_or("phase_deg", 0.0, kAngle);
+    out.push_back(o);
+  }
+  return out;
+}
+
+void read_motion(Diagnostics& d, const Item& it, const fs::path& base_dir, BodyInput& body) {
+  MapView m(d, it);
+  m.check_keys(kMotionKeys);
+  if (!m.valid()) return;
+  MotionSpec& motion = body.spec.motion;
+  motion.velocity = m.vec3_or("velocity", Eigen::Vector3d::Zero(), kVelocity);
+  const std::optional<Item> path = m.get("path");
+  const std::optional<Item> file = m.get("path_file");
+  if (path && file) {
+    d.report(file->mark, file->field, "give either 'path' (inline waypoints) or 'path_file' (a CSV table), not both");
+  } else if (path) {
+    body.path = path;
+    motion.path = read_waypoints(d, *path).value_or(std::vector<PathPoint>{});
+  } else if (file) {
+    body.path = file;
+    motion.path = read_path_file(d, *file, base_dir, motion.path_file).value_or(std::vector<PathPoint>{});
+  }
+  body.has_path = path || file;
+  if (body.has_path && m.has("velocity") && !motion.velocity.isZero(0.0))
+    d.report(m.get("velocity")->mark, m.path("velocity"),
+             "got " + describe(m.get("velocity")->node) + ", expected no velocity with '" + (path ? "path" : "path_file") +
+                 "': a path replaces placement and velocity (the body follows the path's positions and attitudes)");
+  if ((body.rotation = m.get("rotation"))) read_rotation(d, *body.rotation, motion);
+  if ((body.oscillations = m.get("oscillations"))) motion.oscillations = read_oscillations(d, *body.oscillations);
+}
+
+bool oscillates(const std::vector<Oscillation>& oscillations) {
+  return std::any_of(oscillations.begin(), oscillations.end(), [](const Oscillation& o) { return o.amplitude != 0.0; });
+}
+
+/// True when the motion turns or shakes the body frame (beyond the constant velocity).
+bool spins_or_oscillates(const MotionSpec& m) { return m.rotation_rate_deg_s != 0.0 || oscillates(m.oscillations); }
+
 BodyInput read_body(Diagnostics& d, const Item& it, const fs::path& base_dir) {
   BodyInput body;
   body.mark = body.name_mark = it.mark;
@@ -990,12 +1360,15 @@ BodyInput read_body(Diagnostics& d, const Item& it, const fs::path& base_dir) {
     body.spec.name = read_name(d, *n).value_or("");
     body.name_mark = n->mark;
   }
-  body.spec.placement = read_placement(d, m.get("placement"));
-  if (const std::optional<Item> mo = m.get("motion")) {
-    MapView mm(d, *mo);
-    mm.check_keys({"velocity"});
-    body.spec.motion.velocity = mm.vec3_or("velocity", Eigen::Vector3d::Zero(), {-kInf, kInf, false, false, "m/s"});
-  }
+  if ((body.parent = m.get("parent"))) body.spec.parent = read_name(d, *body.parent).value_or("");
+  body.placement = m.get("placement");
+  body.spec.placement = read_placement(d, body.placement);
+  if (const std::optional<Item> mo = m.get("motion")) read_motion(d, *mo, base_dir, body);
+  if (body.has_path && body.placement)
+    d.report(body.placement->mark, body.placement->field,
+             "a path replaces placement and velocity: the body's initial position and attitude are the path's at t = 0; "
+             "remove 'placement' (or the path)");
+  if (!body.spec.motion.path.empty()) body.spec.placement = path_pose(body.spec.motion.path, 0.0);
   body.reference = read_reference(d, m.get("reference"));
 
   const std::optional<Item> geometry = m.get("geometry");
@@ -1042,6 +1415,256 @@ BodyInput read_body(Diagnostics& d, const Item& it, const fs::path& base_dir) {
   return body;
 }
 
+/// `end_time` must be a whole number of steps to this fraction of end_time (round-off of a
+/// decimal dt such as 0.1 passes, half a step does not).
+constexpr double kWholeStepsTolerance = 1e-9;
+/// A body whose velocity relative to the fluid is below this fraction of the speeds that make it
+/// up (parents' velocities, freestream) stands still: the rest is round-off of rotated frames.
+constexpr double kStillTolerance = 1e-12;
+/// Default vortex-core radius as a fraction of the first body's reference chord (paper).
+constexpr double kDefaultCoreRadiusFraction = 1e-3;
+
+/// A number for messages, to 6 significant digits.
+std::string format_short(double v) {
+  char buf[32];
+  const auto res = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, 6);
+  return std::string(buf, res.ptr);
+}
+
+void read_time(Diagnostics& d, const Item& it, TimeSpec& t) {
+  t.unsteady = true;
+  MapView m(d, it);
+  m.check_keys({"dt", "steps", "end_time", "start", "start_rows"});
+  if (!m.valid()) return;
+  const std::optional<double> dt = m.required_number("dt", {0.0, kInf, true, false, "s"});
+  t.dt = dt.value_or(0.0);
+  const std::optional<Item> steps = m.get("steps");
+  const std::optional<Item> end = m.get("end_time");
+  if (steps && end) {
+    d.report(end->mark, end->field, "give either 'steps' or 'end_time' (= steps x dt), not both");
+  } else if (steps) {
+    t.steps = read_int(d, *steps, 1).value_or(0);
+  } else if (end) {
+    const std::optional<double> e = read_number(d, *end, {0.0, kInf, true, false, "s"});
+    if (e && dt) {
+      const double n = std::round(*e / *dt);
+      if (n < 1.0 || std::abs(n * *dt - *e) > kWholeStepsTolerance * *e) {
+        d.report(end->mark, end->field,
+                 "got " + end->node.Scalar() + ", expected a whole number of time steps of dt = " + format_number(*dt) +
+                     " s (it is " + format_short(*e / *dt) + " steps), or give 'steps'");
+      } else if (n > std::numeric_limits<int>::max()) {
+        d.report(end->mark, end->field, "got " + end->node.Scalar() + ", which is more than 2^31 - 1 steps of dt = " + format_number(*dt));
+      } else {
+        t.steps = static_cast<int>(n);
+      }
+    }
+  } else {
+    d.report(it.mark, it.field, "missing required key 'steps' (or 'end_time')");
+  }
+  if (const std::optional<Item> s = m.get("start"))
+    if (const std::optional<std::string> v = read_choice(d, *s, {"impulsive", "steady"}))
+      t.start = *v == "steady" ? TimeSpec::Start::Steady : TimeSpec::Start::Impulsive;
+  t.start_rows = m.int_or("start_rows", t.start_rows, 1);
+}
+
+void read_wake(Diagnostics& d, const Item& it, WakeOptions& w) {
+  MapView m(d, it);
+  m.check_keys({"rollup", "shed_fraction", "core", "core_radius"});
+  if (const std::optional<Item> r = m.get("rollup"))
+    if (const std::optional<std::string> v = read_choice(d, *r, {"free", "frozen"}))
+      w.rollup = *v == "frozen" ? WakeOptions::Rollup::Frozen : WakeOptions::Rollup::Free;
+  w.shed_fraction = m.number_or("shed_fraction", w.shed_fraction, {0.0, 1.0, true, false, ""});
+  if (const std::optional<Item> c = m.get("core"))
+    if (const std::optional<std::string> v = read_choice(d, *c, {"cutoff", "smooth"}))
+      w.core = *v == "smooth" ? WakeOptions::Core::Smooth : WakeOptions::Core::Cutoff;
+  w.core_radius = m.number_or("core_radius", w.core_radius, {0.0, kInf, false, false, "m"});
+}
+
+void read_output(Diagnostics& d, const Item& it, CaseInput& in) {
+  OutputOptions& out = in.spec.output;
+  MapView m(d, it);
+  m.check_keys({"directory", "snapshot_every", "section_loads", "probes"});
+  if (const std::optional<Item> dir = m.get("directory")) out.directory = read_string(d, *dir, "a directory path").value_or("");
+  out.snapshot_every = m.int_or("snapshot_every", out.snapshot_every, 1);
+  out.section_loads = m.bool_or("section_loads", out.section_loads);
+  const std::optional<Item> probes = m.get("probes");
+  if (!probes) return;
+  if (!probes->node.IsSequence()) {
+    d.report(probes->mark, probes->field, "got " + describe(probes->node) + ", expected a list of probes {name, body, point}");
+    return;
+  }
+  std::vector<std::pair<std::string, int>> seen;  // name, line
+  for (std::size_t i = 0; i < probes->node.size(); ++i) {
+    const Item pi = element(*probes, probes->node[i], i);
+    MapView pm(d, pi);
+    pm.check_keys({"name", "body", "point"});
+    if (!pm.valid()) continue;
+    ProbeSpec p;
+    if (const std::optional<Item> n = pm.require("name")) {
+      if (const std::optional<std::string> name = read_name(d, *n)) {
+        const auto dup = std::find_if(seen.begin(), seen.end(), [&](const auto& s) { return s.first == *name; });
+        if (dup != seen.end())
+          d.report(n->mark, n->field,
+                   "duplicate probe name '" + *name + "'" +
+                       (dup->second > 0 ? " (first at line " + std::to_string(dup->second) + ")" : ""));
+        seen.emplace_back(*name, n->mark.is_null() ? 0 : n->mark.line + 1);
+        p.name = *name;
+      }
+    }
+    const std::optional<Item> body = pm.require("body");
+    if (body) p.body = read_name(d, *body).value_or("");
+    in.probe_bodies.push_back(p.body.empty() ? std::nullopt : body);
+    if (const std::optional<Item> pt = pm.require("point")) p.point = read_vec3(d, *pt, kCoordinate).value_or(p.point);
+    out.probes.push_back(p);
+  }
+}
+
+/// The index of the body called `name`, or -1.
+int body_index(const std::vector<BodyInput>& bodies, const std::string& name) {
+  for (std::size_t i = 0; i < bodies.size(); ++i)
+    if (bodies[i].spec.name == name) return static_cast<int>(i);
+  return -1;
+}
+
+/// "got 'x', expected the name of a body: a, b (did you mean 'b'?)"
+std::string unknown_body_message(const std::vector<BodyInput>& bodies, const std::string& name, int exclude = -1) {
+  std::vector<std::string> names;
+  for (std::size_t i = 0; i < bodies.size(); ++i)
+    if (static_cast<int>(i) != exclude && !bodies[i].spec.name.empty()) names.push_back(bodies[i].spec.name);
+  std::string msg = "got '" + name + "', expected the name of " + (exclude >= 0 ? "another" : "a") + " body" +
+                    (names.empty() ? std::string(" (there is none)") : ": " + quote_list(names));
+  const std::string guess = closest(name, names);
+  if (!guess.empty()) msg += " (did you mean '" + guess + "'?)";
+  return msg;
+}
+
+/// Resolves `parent` names to indices; returns for each body its parent index (-1 = world) and
+/// whether its chain of parents is sound (every parent exists, no cycle). Problems are reported.
+std::vector<int> resolve_parents(Diagnostics& d, const std::vector<BodyInput>& bodies, std::vector<bool>& sound) {
+  const std::size_t n = bodies.size();
+  std::vector<int> parent(n, -1);
+  sound.assign(n, true);
+  for (std::size_t i = 0; i < n; ++i) {
+    const BodyInput& b = bodies[i];
+    if (!b.parent) continue;
+    if (b.spec.parent.empty()) {  // not a valid name: already reported
+      sound[i] = false;
+      continue;
+    }
+    const int j = body_index(bodies, b.spec.parent);
+    if (j == static_cast<int>(i)) {
+      d.report(b.parent->mark, b.parent->field, "got '" + b.spec.parent + "', the body itself; a body cannot be its own parent");
+      sound[i] = false;
+    } else if (j < 0) {
+      d.report(b.parent->mark, b.parent->field, unknown_body_message(bodies, b.spec.parent, static_cast<int>(i)));
+      sound[i] = false;
+    } else {
+      parent[i] = j;
+    }
+  }
+  // Each body has at most one parent, so following parents from any body ends at the world,
+  // at a broken link, or in a cycle. 0 = not visited, 1 = on the current walk, 2 = done.
+  std::vector<int> state(n, 0);
+  std::vector<bool> in_cycle(n, false);
+  for (std::size_t start = 0; start < n; ++start) {
+    std::vector<int> walk;
+    int k = static_cast<int>(start);
+    while (k >= 0 && state[static_cast<std::size_t>(k)] == 0) {
+      state[static_cast<std::size_t>(k)] = 1;
+      walk.push_back(k);
+      k = parent[static_cast<std::size_t>(k)];
+    }
+    if (k >= 0 && state[static_cast<std::size_t>(k)] == 1) {
+      // A new cycle: from k along the walk back to k. Report it once, at the first of its bodies in the file.
+      const std::vector<int> cycle(std::find(walk.begin(), walk.end(), k), walk.end());
+      const int first = *std::min_element(cycle.begin(), cycle.end());
+      std::string names = bodies[static_cast<std::size_t>(first)].spec.name;
+      int c = first;
+      do {
+        c = parent[static_cast<std::size_t>(c)];
+        names += " -> " + bodies[static_cast<std::size_t>(c)].spec.name;
+      } while (c != first);
+      const BodyInput& f = bodies[static_cast<std::size_t>(first)];
+      d.report(f.parent->mark, f.parent->field,
+               "the parents form a cycle: " + names +
+                   " (each body moves relative to its parent, so one of them must have no parent)");
+      for (int b : cycle) in_cycle[static_cast<std::size_t>(b)] = true;
+    }
+    for (int w : walk) state[static_cast<std::size_t>(w)] = 2;
+  }
+  // Sound: every body on the chain up to the world has a valid link and none is in a cycle.
+  std::vector<bool> link = sound;
+  for (std::size_t i = 0; i < n; ++i) {
+    std::size_t steps = 0;
+    for (int k = static_cast<int>(i); k >= 0 && sound[i]; k = parent[static_cast<std::size_t>(k)])
+      if (!link[static_cast<std::size_t>(k)] || in_cycle[static_cast<std::size_t>(k)] || ++steps > n) sound[i] = false;
+  }
+  return parent;
+}
+
+/// How a body frame moves relative to the fluid at t = 0, through its chain of parents.
+struct ChainMotion {
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  ///< body -> world at t = 0
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();      ///< world velocity of the origin from the constant velocities
+  double speeds = 0.0;  ///< sum of the speeds added into `velocity` (the scale of its round-off)
+  bool path = false;   ///< it or a parent follows a path
+  bool spins = false;  ///< it or a parent rotates or oscillates
+  bool done = false;
+};
+
+void chain_motion(const std::vector<BodyInput>& bodies, const std::vector<int>& parent, std::vector<ChainMotion>& chain,
+                  std::size_t i) {
+  if (chain[i].done) return;
+  ChainMotion c;
+  const BodySpec& b = bodies[i].spec;
+  if (parent[i] >= 0) {
+    const auto p = static_cast<std::size_t>(parent[i]);
+    chain_motion(bodies, parent, chain, p);
+    c = chain[p];
+  }
+  c.velocity += c.rotation * b.motion.velocity;
+  c.speeds += b.motion.velocity.norm();
+  c.rotation = c.rotation * rotation(b.placement.attitude_deg);
+  c.path = c.path || bodies[i].has_path;  // an unreadable path is reported already: do not add a second problem
+  c.spins = c.spins || spins_or_oscillates(b.motion);
+  c.done = true;
+  chain[i] = c;
+}
+
+/// The default reference velocity (0) must be defined: checks body i, whose chain is sound.
+void check_reference_velocity(Diagnostics& d, const BodyInput& body, std::size_t i, const ChainMotion& c,
+                              const Eigen::Vector3d& freestream) {
+  const ReferenceValues& r = body.spec.reference;
+  if (r.velocity != 0.0) return;
+  // Velocities that cancel through rotated parent frames leave round-off: that is standing still.
+  const double scale = c.speeds + freestream.norm();
+  const bool translates = c.path || (c.velocity - freestream).norm() > kStillTolerance * scale;
+  if (translates) return;
+  if (!c.spins) {
+    d.report(body.mark, join_index("bodies", i),
+             "the body does not move relative to the fluid (its velocity, with its parents', equals the freestream, and "
+             "nothing rotates, oscillates or follows a path), so the default reference velocity (its kinematic speed) "
+             "is 0: give a freestream, a motion or reference.velocity");
+  } else if (r.velocity_mode == ReferenceValues::VrefMode::Body) {
+    d.report(body.mark, join_index("bodies", i),
+             "the body only rotates or oscillates (motion.rotation or motion.oscillations, of it or a parent): its origin "
+             "does not translate relative to the fluid, so the default reference velocity (the speed of the body "
+             "origin, velocity_mode: body) is 0 or passes through 0: give reference.velocity (e.g. the blade tip "
+             "speed) or reference.velocity_mode: local");
+  }
+}
+
+/// A steady solve has one fixed placement and a constant velocity: other motions need 'time'.
+void check_steady_motion(Diagnostics& d, const BodyInput& body) {
+  const MotionSpec& m = body.spec.motion;
+  const std::string hint = " needs an unsteady run: add a 'time' map (dt and steps); a steady solve (no 'time') takes "
+                           "the placement and a constant velocity only";
+  if (body.has_path && body.path) d.report(body.path->mark, body.path->field, "a path" + hint);
+  if (body.rotation && m.rotation_rate_deg_s != 0.0) d.report(body.rotation->mark, body.rotation->field, "a rotation" + hint);
+  if (body.oscillations && oscillates(m.oscillations))
+    d.report(body.oscillations->mark, body.oscillations->field, "an oscillation" + hint);
+}
+
 CaseInput read_case(Diagnostics& d, const Item& root, const fs::path& base_dir) {
   CaseInput in;
   if (!root.node.IsDefined() || root.node.IsNull()) {
@@ -1064,11 +1687,9 @@ CaseInput read_case(Diagnostics& d, const Item& root, const fs::path& base_dir) 
     spec.solver.steady_wake_length =
         sm.number_or("steady_wake_length", spec.solver.steady_wake_length, {0.0, kInf, true, false, "reference spans"});
   }
-  if (const std::optional<Item> o = m.get("output")) {
-    MapView om(d, *o);
-    om.check_keys({"directory"});
-    if (const std::optional<Item> dir = om.get("directory")) spec.output.directory = read_string(d, *dir, "a directory path").value_or("");
-  }
+  if (const std::optional<Item> t = m.get("time")) read_time(d, *t, spec.time);
+  if (const std::optional<Item> w = m.get("wake")) read_wake(d, *w, spec.wake);
+  if (const std::optional<Item> o = m.get("output")) read_output(d, *o, in);
 
   if (const std::optional<Item> b = m.require("bodies")) {
     if (!b->node.IsSequence() || b->node.size() == 0) {
@@ -1092,6 +1713,9 @@ CaseInput read_case(Diagnostics& d, const Item& root, const fs::path& base_dir) 
     }
   }
 
+  std::vector<bool> sound;
+  const std::vector<int> parent = resolve_parents(d, in.bodies, sound);
+  std::vector<ChainMotion> chain(in.bodies.size());
   // Reference values need every component of a body; skip bodies with problems (already reported).
   for (std::size_t i = 0; i < in.bodies.size(); ++i) {
     BodyInput& body = in.bodies[i];
@@ -1100,16 +1724,22 @@ CaseInput read_case(Diagnostics& d, const Item& root, const fs::path& base_dir) 
     const ReferenceValues derived = complete ? derive_reference(body) : ReferenceValues{};
     body.spec.reference = merge_reference(body.reference, in.reference, derived);
     for (const ComponentInput& c : body.components) body.spec.components.push_back(c.spec);
-    const Eigen::Vector3d relative = body.spec.motion.velocity - spec.freestream;
-    if (complete && body.spec.reference.velocity == 0.0 && relative.norm() == 0.0)
-      d.report(body.mark, join_index("bodies", i),
-               "the body does not move relative to the fluid (freestream and motion.velocity are equal), so the "
-               "default reference velocity (its kinematic speed) is 0: give a freestream, a motion or reference.velocity");
+    if (!spec.time.unsteady) check_steady_motion(d, body);
+    if (complete && sound[i]) {
+      chain_motion(in.bodies, parent, chain, i);
+      check_reference_velocity(d, body, i, chain[i], spec.freestream);
+    }
+  }
+  for (std::size_t i = 0; i < in.probe_bodies.size(); ++i) {
+    const std::optional<Item>& pb = in.probe_bodies[i];
+    if (pb && body_index(in.bodies, spec.output.probes[i].body) < 0)
+      d.report(pb->mark, pb->field, unknown_body_message(in.bodies, spec.output.probes[i].body));
   }
   for (BodyInput& body : in.bodies) spec.bodies.push_back(body.spec);
   // Case-level reference: the keys given there, else the first body's values.
   if (!in.bodies.empty()) {
     spec.reference = merge_reference(in.reference, ReferenceInput{}, spec.bodies.front().reference);
+    if (spec.wake.core_radius == 0.0) spec.wake.core_radius = kDefaultCoreRadiusFraction * spec.bodies.front().reference.chord;
   }
   return in;
 }
@@ -1260,12 +1890,13 @@ void emit_reference(Writer& w, const ReferenceInput& given) {
   if (given.span) w.num("span", *given.span);
   if (given.moment_point) w.vec3("moment_point", *given.moment_point);
   if (given.velocity) w.num("velocity", *given.velocity);
+  if (given.velocity_mode) w.word("velocity_mode", velocity_mode_name(*given.velocity_mode));
   if (given.density) w.num("density", *given.density);
   e << YAML::EndMap;
 }
 
 ReferenceInput explicit_reference(const ReferenceValues& r) {
-  return ReferenceInput{r.area, r.chord, r.span, r.velocity, r.density, r.moment_point};
+  return ReferenceInput{r.area, r.chord, r.span, r.velocity, r.density, r.moment_point, r.velocity_mode};
 }
 
 void emit_geometry(Writer& w, const ComponentInput& c) {
@@ -1323,6 +1954,55 @@ void emit_geometry(Writer& w, const ComponentInput& c) {
   e << YAML::EndMap;
 }
 
+void emit_motion(Writer& w, const MotionSpec& m) {
+  YAML::Emitter& e = w.e();
+  w.key("motion");
+  e << YAML::BeginMap;
+  if (!m.path_file.empty()) {
+    w.str("path_file", m.path_file);
+  } else if (!m.path.empty()) {
+    w.key("path");
+    e << YAML::BeginSeq;
+    for (const PathPoint& p : m.path) {
+      e << YAML::Flow << YAML::BeginMap;
+      w.num("time", p.time);
+      w.vec3("position", p.position);
+      w.vec3("attitude_deg", p.attitude_deg);
+      e << YAML::EndMap;
+    }
+    e << YAML::EndSeq;
+  } else {
+    w.vec3("velocity", m.velocity);
+  }
+  w.key("rotation");
+  e << YAML::Flow << YAML::BeginMap;
+  w.num("rate_deg_s", m.rotation_rate_deg_s);
+  w.vec3("axis", m.rotation_axis);
+  w.vec3("point", m.rotation_point);
+  e << YAML::EndMap;
+  w.key("oscillations");
+  if (m.oscillations.empty()) e << YAML::Flow;
+  e << YAML::BeginSeq;
+  for (const Oscillation& o : m.oscillations) {
+    e << YAML::Flow << YAML::BeginMap;
+    if (o.kind == Oscillation::Kind::Heave) {
+      w.word("kind", "heave");
+      w.vec3("direction", o.direction);
+      w.num("amplitude", o.amplitude);
+    } else {
+      w.word("kind", "pitch");
+      w.vec3("axis", o.direction);
+      w.vec3("point", o.point);
+      w.num("amplitude_deg", o.amplitude);
+    }
+    w.num("frequency_hz", o.frequency_hz);
+    w.num("phase_deg", o.phase_deg);
+    e << YAML::EndMap;
+  }
+  e << YAML::EndSeq;
+  e << YAML::EndMap;
+}
+
 std::string emit_resolved(const CaseInput& in) {
   const CaseSpec& spec = in.spec;
   Writer w;
@@ -1332,17 +2012,15 @@ std::string emit_resolved(const CaseInput& in) {
   w.str("description", spec.description);
   w.vec3("freestream", spec.freestream);
   const ReferenceInput& r = in.reference;
-  if (r.area || r.chord || r.span || r.moment_point || r.velocity || r.density) emit_reference(w, r);
+  if (r.area || r.chord || r.span || r.moment_point || r.velocity || r.density || r.velocity_mode) emit_reference(w, r);
   w.key("bodies");
   e << YAML::BeginSeq;
   for (const BodyInput& b : in.bodies) {
     e << YAML::BeginMap;
     w.name("name", b.spec.name);
-    w.placement(b.spec.placement);
-    w.key("motion");
-    e << YAML::BeginMap;
-    w.vec3("velocity", b.spec.motion.velocity);
-    e << YAML::EndMap;
+    if (!b.spec.parent.empty()) w.name("parent", b.spec.parent);
+    if (b.spec.motion.path.empty()) w.placement(b.spec.placement);  // a path gives the placement
+    emit_motion(w, b.spec.motion);
     emit_reference(w, explicit_reference(b.spec.reference));
     w.key("components");
     e << YAML::BeginSeq;
@@ -1362,9 +2040,38 @@ std::string emit_resolved(const CaseInput& in) {
   w.num("far_field_ratio", spec.solver.far_field_ratio);
   w.num("steady_wake_length", spec.solver.steady_wake_length);
   e << YAML::EndMap;
+  if (spec.time.unsteady) {
+    w.key("time");
+    e << YAML::BeginMap;
+    w.num("dt", spec.time.dt);
+    w.integer("steps", spec.time.steps);
+    w.word("start", spec.time.start == TimeSpec::Start::Steady ? "steady" : "impulsive");
+    w.integer("start_rows", spec.time.start_rows);
+    e << YAML::EndMap;
+  }
+  w.key("wake");
+  e << YAML::BeginMap;
+  w.word("rollup", spec.wake.rollup == WakeOptions::Rollup::Frozen ? "frozen" : "free");
+  w.num("shed_fraction", spec.wake.shed_fraction);
+  w.word("core", spec.wake.core == WakeOptions::Core::Smooth ? "smooth" : "cutoff");
+  w.num("core_radius", spec.wake.core_radius);
+  e << YAML::EndMap;
   w.key("output");
   e << YAML::BeginMap;
   w.str("directory", spec.output.directory);
+  w.integer("snapshot_every", spec.output.snapshot_every);
+  w.boolean("section_loads", spec.output.section_loads);
+  w.key("probes");
+  if (spec.output.probes.empty()) e << YAML::Flow;
+  e << YAML::BeginSeq;
+  for (const ProbeSpec& p : spec.output.probes) {
+    e << YAML::Flow << YAML::BeginMap;
+    w.name("name", p.name);
+    w.name("body", p.body);
+    w.vec3("point", p.point);
+    e << YAML::EndMap;
+  }
+  e << YAML::EndSeq;
   e << YAML::EndMap;
   e << YAML::EndMap;
   return "# upanel case with every default filled in (docs/case-format.md); it parses back to the same case.\n" +

@@ -93,7 +93,33 @@ void expect_same_reference(const ReferenceValues& a, const ReferenceValues& b, c
   EXPECT_EQ(a.span, b.span) << what;
   expect_same(a.moment_point, b.moment_point, what + ".moment_point");
   EXPECT_EQ(a.velocity, b.velocity) << what;
+  EXPECT_EQ(a.velocity_mode, b.velocity_mode) << what;
   EXPECT_EQ(a.density, b.density) << what;
+}
+
+void expect_same_motion(const MotionSpec& a, const MotionSpec& b, const std::string& what) {
+  expect_same(a.velocity, b.velocity, what + ".velocity");
+  EXPECT_EQ(a.path_file, b.path_file) << what;
+  ASSERT_EQ(a.path.size(), b.path.size()) << what;
+  for (std::size_t k = 0; k < a.path.size(); ++k) {
+    EXPECT_EQ(a.path[k].time, b.path[k].time) << what << " path " << k;
+    expect_same(a.path[k].position, b.path[k].position, what + ".path.position");
+    expect_same(a.path[k].attitude_deg, b.path[k].attitude_deg, what + ".path.attitude_deg");
+  }
+  EXPECT_EQ(a.rotation_rate_deg_s, b.rotation_rate_deg_s) << what;
+  expect_same(a.rotation_axis, b.rotation_axis, what + ".rotation_axis");
+  expect_same(a.rotation_point, b.rotation_point, what + ".rotation_point");
+  ASSERT_EQ(a.oscillations.size(), b.oscillations.size()) << what;
+  for (std::size_t k = 0; k < a.oscillations.size(); ++k) {
+    const Oscillation& x = a.oscillations[k];
+    const Oscillation& y = b.oscillations[k];
+    EXPECT_EQ(x.kind, y.kind) << what << " oscillation " << k;
+    expect_same(x.direction, y.direction, what + ".oscillation.direction");
+    expect_same(x.point, y.point, what + ".oscillation.point");
+    EXPECT_EQ(x.amplitude, y.amplitude) << what << " oscillation " << k;
+    EXPECT_EQ(x.frequency_hz, y.frequency_hz) << what << " oscillation " << k;
+    EXPECT_EQ(x.phase_deg, y.phase_deg) << what << " oscillation " << k;
+  }
 }
 
 void expect_same_case(const CaseSpec& a, const CaseSpec& b) {
@@ -104,15 +130,33 @@ void expect_same_case(const CaseSpec& a, const CaseSpec& b) {
   EXPECT_EQ(a.solver.far_field_ratio, b.solver.far_field_ratio);
   EXPECT_EQ(a.solver.steady_wake_length, b.solver.steady_wake_length);
   EXPECT_EQ(a.output.directory, b.output.directory);
+  EXPECT_EQ(a.output.snapshot_every, b.output.snapshot_every);
+  EXPECT_EQ(a.output.section_loads, b.output.section_loads);
+  ASSERT_EQ(a.output.probes.size(), b.output.probes.size());
+  for (std::size_t i = 0; i < a.output.probes.size(); ++i) {
+    EXPECT_EQ(a.output.probes[i].name, b.output.probes[i].name);
+    EXPECT_EQ(a.output.probes[i].body, b.output.probes[i].body);
+    expect_same(a.output.probes[i].point, b.output.probes[i].point, "probe point");
+  }
+  EXPECT_EQ(a.time.unsteady, b.time.unsteady);
+  EXPECT_EQ(a.time.dt, b.time.dt);
+  EXPECT_EQ(a.time.steps, b.time.steps);
+  EXPECT_EQ(a.time.start, b.time.start);
+  EXPECT_EQ(a.time.start_rows, b.time.start_rows);
+  EXPECT_EQ(a.wake.rollup, b.wake.rollup);
+  EXPECT_EQ(a.wake.shed_fraction, b.wake.shed_fraction);
+  EXPECT_EQ(a.wake.core, b.wake.core);
+  EXPECT_EQ(a.wake.core_radius, b.wake.core_radius);
   ASSERT_EQ(a.bodies.size(), b.bodies.size());
   for (std::size_t i = 0; i < a.bodies.size(); ++i) {
     const BodySpec& x = a.bodies[i];
     const BodySpec& y = b.bodies[i];
     const std::string w = "bodies[" + std::to_string(i) + "]";
     EXPECT_EQ(x.name, y.name) << w;
+    EXPECT_EQ(x.parent, y.parent) << w;
     expect_same(x.placement.position, y.placement.position, w + ".position");
     expect_same(x.placement.attitude_deg, y.placement.attitude_deg, w + ".attitude");
-    expect_same(x.motion.velocity, y.motion.velocity, w + ".velocity");
+    expect_same_motion(x.motion, y.motion, w + ".motion");
     expect_same_reference(x.reference, y.reference, w + ".reference");
     ASSERT_EQ(x.components.size(), y.components.size()) << w;
     for (std::size_t j = 0; j < x.components.size(); ++j) {
@@ -182,9 +226,20 @@ TEST(CaseParser, SphereDefaultsAndCentring) {
   EXPECT_NEAR(b.reference.moment_point.norm(), 0.0, kFormulaTolerance);
   EXPECT_EQ(b.reference.velocity, 0.0);
   EXPECT_EQ(b.reference.density, 1.225);
-  EXPECT_EQ(spec.solver.far_field_ratio, 10.0);
+  EXPECT_EQ(spec.solver.far_field_ratio, 20.0);
   EXPECT_EQ(spec.solver.steady_wake_length, 50.0);
   EXPECT_EQ(spec.output.directory, "");
+  // A steady case: no time stepping, the unsteady options at their defaults.
+  EXPECT_FALSE(spec.time.unsteady);
+  EXPECT_EQ(b.reference.velocity_mode, ReferenceValues::VrefMode::Body);
+  EXPECT_EQ(spec.output.snapshot_every, 1);
+  EXPECT_TRUE(spec.output.section_loads);
+  EXPECT_TRUE(spec.output.probes.empty());
+  EXPECT_EQ(b.parent, "");
+  EXPECT_TRUE(b.motion.path.empty());
+  EXPECT_EQ(b.motion.rotation_rate_deg_s, 0.0);
+  EXPECT_TRUE(b.motion.oscillations.empty());
+  EXPECT_NEAR(spec.wake.core_radius, 0.002, kFormulaTolerance);  // 0.001 x chord 2R
   // The case-level reference shows the first body's values where the case gives none.
   EXPECT_NEAR(spec.reference.area, std::numbers::pi, kFormulaTolerance);
 }
@@ -494,22 +549,362 @@ output: {directory: runs/everything}
     EXPECT_NE(first.resolved_yaml.find(key), std::string::npos) << key << " in\n" << first.resolved_yaml;
 }
 
-TEST(CaseParser, FullExampleInDocsParses) {
-  // The full example of docs/case-format.md must stay a valid case.
+/// The YAML block after `marker` in docs/case-format.md.
+std::string doc_example(const std::string& marker) {
   std::ifstream doc(std::string(UPANEL_SOURCE_DIR) + "/docs/case-format.md");
-  ASSERT_TRUE(doc.good());
+  EXPECT_TRUE(doc.good());
   std::stringstream ss;
   ss << doc.rdbuf();
   const std::string text = ss.str();
-  const std::size_t marker = text.find("<!-- full-example -->");
-  ASSERT_NE(marker, std::string::npos);
-  const std::size_t start = text.find("```yaml\n", marker);
-  ASSERT_NE(start, std::string::npos);
+  const std::size_t at = text.find(marker);
+  EXPECT_NE(at, std::string::npos) << marker;
+  if (at == std::string::npos) return "";
+  const std::size_t start = text.find("```yaml\n", at);
+  EXPECT_NE(start, std::string::npos);
   const std::size_t end = text.find("```", start + 8);
-  const std::string example = text.substr(start + 8, end - start - 8);
-  const CaseSpec spec = parse(example);
+  return text.substr(start + 8, end - start - 8);
+}
+
+TEST(CaseParser, FullExampleInDocsParses) {
+  // The full example of docs/case-format.md must stay a valid case.
+  const CaseSpec spec = parse(doc_example("<!-- full-example -->"));
   EXPECT_GE(spec.bodies.size(), 2u);
+  EXPECT_FALSE(spec.time.unsteady);
   expect_same_case(spec, parse(spec.resolved_yaml));
+}
+
+TEST(CaseParser, UnsteadyExampleInDocsParses) {
+  const CaseSpec spec = parse(doc_example("<!-- full-example-unsteady -->"));
+  ASSERT_EQ(spec.bodies.size(), 4u);
+  EXPECT_TRUE(spec.time.unsteady);
+  EXPECT_EQ(spec.time.dt, 0.005);
+  EXPECT_EQ(spec.time.steps, 200);
+  const BodySpec& rotor = spec.bodies[0];
+  EXPECT_EQ(rotor.parent, "helicopter");
+  EXPECT_EQ(rotor.motion.rotation_rate_deg_s, 1800.0);
+  EXPECT_EQ(rotor.reference.velocity_mode, ReferenceValues::VrefMode::Local);
+  ASSERT_EQ(rotor.components.size(), 2u);  // the YAML alias repeats the blade
+  EXPECT_EQ(rotor.components[1].wing.stations[0].y, 0.3);
+  EXPECT_EQ(spec.bodies[2].motion.oscillations.size(), 2u);
+  EXPECT_EQ(spec.bodies[3].motion.path.size(), 2u);
+  EXPECT_EQ(spec.output.probes.size(), 2u);
+  EXPECT_EQ(spec.output.snapshot_every, 5);
+  EXPECT_NEAR(spec.wake.core_radius, 0.001 * rotor.reference.chord, kFormulaTolerance);
+  const CaseSpec again = parse(spec.resolved_yaml);
+  expect_same_case(spec, again);
+  EXPECT_EQ(spec.resolved_yaml, again.resolved_yaml);
+}
+
+// ---- unsteady keys
+
+TEST(CaseParser, ParentRotationAndUnsteadyDefaults) {
+  // The rotor comes before its parent: parents may be anywhere in the list.
+  const CaseSpec spec = parse(yaml(R"(
+name: heli
+bodies:
+  - name: rotor
+    parent: fuselage
+    placement: {position: [1, 0, 1]}
+    motion:
+      rotation: {rpm: 120, axis: [0, 0, 2], point: [0.1, 0, 0]}
+    geometry: {type: wing, mirror: false, span: 2, chord: 0.2}
+  - name: fuselage
+    motion: {velocity: [-5, 0, 0]}
+    geometry: {type: fuselage, length: 4, max_radius: 0.3, nose_fraction: 0.2, tail_fraction: 0.4}
+time: {dt: 0.01, steps: 50}
+)"));
+  ASSERT_EQ(spec.bodies.size(), 2u);
+  const BodySpec& rotor = spec.bodies[0];
+  EXPECT_EQ(rotor.parent, "fuselage");
+  EXPECT_EQ(spec.bodies[1].parent, "");
+  EXPECT_EQ(rotor.motion.rotation_rate_deg_s, 720.0);  // 120 rpm = 2 rev/s
+  EXPECT_TRUE(rotor.motion.rotation_axis == Eigen::Vector3d(0, 0, 1));  // normalised
+  EXPECT_TRUE(rotor.motion.rotation_point == Eigen::Vector3d(0.1, 0, 0));
+  EXPECT_TRUE(rotor.motion.velocity.isZero());
+  EXPECT_TRUE(rotor.placement.position == Eigen::Vector3d(1, 0, 1));
+  // time: defaults
+  EXPECT_TRUE(spec.time.unsteady);
+  EXPECT_EQ(spec.time.dt, 0.01);
+  EXPECT_EQ(spec.time.steps, 50);
+  EXPECT_EQ(spec.time.start, TimeSpec::Start::Impulsive);
+  EXPECT_EQ(spec.time.start_rows, 20);
+  // wake: defaults; the core radius is 0.001 x the first body's reference chord (0.2).
+  EXPECT_EQ(spec.wake.rollup, WakeOptions::Rollup::Free);
+  EXPECT_EQ(spec.wake.shed_fraction, 0.25);
+  EXPECT_EQ(spec.wake.core, WakeOptions::Core::Cutoff);
+  EXPECT_NEAR(spec.wake.core_radius, 2e-4, kFormulaTolerance);
+  EXPECT_EQ(spec.output.snapshot_every, 1);
+  EXPECT_TRUE(spec.output.section_loads);
+  // The rotor's origin is carried by its parent, so its default reference velocity is defined.
+  EXPECT_EQ(rotor.reference.velocity, 0.0);
+  EXPECT_EQ(rotor.reference.velocity_mode, ReferenceValues::VrefMode::Body);
+  for (const char* key : {"parent: fuselage", "rate_deg_s: 720", "axis: [0, 0, 1]", "oscillations: []", "time:",
+                          "steps: 50", "start: impulsive", "start_rows: 20", "rollup: free", "core_radius: ",
+                          "probes: []", "snapshot_every: 1", "section_loads: true", "velocity_mode: body"})
+    EXPECT_NE(spec.resolved_yaml.find(key), std::string::npos) << key << " in\n" << spec.resolved_yaml;
+  expect_same_case(spec, parse(spec.resolved_yaml));
+}
+
+TEST(CaseParser, RotationRateAndDirectionsKeptWhenAlreadyUnit) {
+  const CaseSpec spec = parse(yaml(R"(
+name: spin
+freestream: [5, 0, 0]
+bodies:
+  - name: prop
+    motion:
+      rotation: {rate_deg_s: -90, axis: [0.6, 0, 0.8]}
+    geometry: {type: sphere, radius: 1}
+time: {dt: 0.1, steps: 1}
+)"));
+  const MotionSpec& m = spec.bodies[0].motion;
+  EXPECT_EQ(m.rotation_rate_deg_s, -90.0);
+  EXPECT_TRUE(m.rotation_axis == Eigen::Vector3d(0.6, 0, 0.8));  // of unit length to round-off: as written
+  EXPECT_TRUE(m.rotation_point.isZero());
+  // A direction that needs scaling is scaled once; the printed value reads back unchanged.
+  const CaseSpec skew = parse(spec.resolved_yaml, {"bodies.0.motion.rotation.axis=[1, 1, 1]"});
+  EXPECT_NEAR(skew.bodies[0].motion.rotation_axis.norm(), 1.0, 1e-15);
+  EXPECT_NEAR(skew.bodies[0].motion.rotation_axis.x(), 1.0 / std::sqrt(3.0), 1e-15);
+  expect_same_case(skew, parse(skew.resolved_yaml));
+}
+
+TEST(CaseParser, HeaveAndPitchOscillations) {
+  const CaseSpec spec = parse(yaml(R"(
+name: flap
+freestream: [10, 0, 0]
+bodies:
+  - name: wing
+    motion:
+      oscillations:
+        - {kind: pitch, point: [0.25, 0, 0], amplitude_deg: 5, frequency_hz: 2}
+        - {kind: heave, amplitude: 0.1, frequency_hz: 2, phase_deg: 90}
+        - {kind: heave, direction: [3, 0, 4], amplitude: 0.01, frequency_hz: 0.5}
+        - {kind: pitch, axis: [1, 0, 0], amplitude_deg: 2, frequency_hz: 1, phase_deg: -30}
+    geometry: {type: wing, span: 4, chord: 1}
+time: {dt: 0.01, end_time: 0.5}
+)"));
+  const std::vector<Oscillation>& o = spec.bodies[0].motion.oscillations;
+  ASSERT_EQ(o.size(), 4u);
+  EXPECT_EQ(o[0].kind, Oscillation::Kind::Pitch);
+  EXPECT_TRUE(o[0].direction == Eigen::Vector3d(0, 1, 0));  // default pitch axis: body y (nose up)
+  EXPECT_TRUE(o[0].point == Eigen::Vector3d(0.25, 0, 0));
+  EXPECT_EQ(o[0].amplitude, 5.0);
+  EXPECT_EQ(o[0].frequency_hz, 2.0);
+  EXPECT_EQ(o[0].phase_deg, 0.0);
+  EXPECT_EQ(o[1].kind, Oscillation::Kind::Heave);
+  EXPECT_TRUE(o[1].direction == Eigen::Vector3d(0, 0, 1));  // default heave direction: up
+  EXPECT_EQ(o[1].amplitude, 0.1);
+  EXPECT_EQ(o[1].phase_deg, 90.0);
+  EXPECT_TRUE(o[2].direction.isApprox(Eigen::Vector3d(0.6, 0, 0.8)));
+  EXPECT_TRUE(o[3].direction == Eigen::Vector3d(1, 0, 0));
+  EXPECT_EQ(o[3].phase_deg, -30.0);
+  EXPECT_EQ(spec.time.steps, 50);  // end_time / dt
+  for (const char* key : {"kind: pitch", "amplitude_deg: 5", "kind: heave", "amplitude: 0.1", "direction: [0, 0, 1]"})
+    EXPECT_NE(spec.resolved_yaml.find(key), std::string::npos) << key << " in\n" << spec.resolved_yaml;
+  expect_same_case(spec, parse(spec.resolved_yaml));
+}
+
+TEST(CaseParser, InlinePathSetsTheInitialPlacement) {
+  const CaseSpec spec = parse(yaml(R"(
+name: flyby
+bodies:
+  - name: ball
+    motion:
+      path:
+        - {time: -1, position: [10, 0, 0], attitude_deg: [0, 10, 0]}
+        - {time: 1, position: [-10, 2, 0]}
+        - {time: 3, position: [-30, 2, 0]}
+    geometry: {type: sphere, radius: 1}
+time: {dt: 0.1, steps: 30}
+)"));
+  const BodySpec& b = spec.bodies[0];
+  ASSERT_EQ(b.motion.path.size(), 3u);
+  EXPECT_EQ(b.motion.path[0].time, -1.0);
+  EXPECT_TRUE(b.motion.path[0].attitude_deg == Eigen::Vector3d(0, 10, 0));
+  EXPECT_TRUE(b.motion.path[1].attitude_deg.isZero());  // default
+  EXPECT_TRUE(b.motion.path[2].position == Eigen::Vector3d(-30, 2, 0));
+  EXPECT_EQ(b.motion.path_file, "");
+  // The placement is the pose at t = 0, halfway between the first two waypoints.
+  EXPECT_TRUE(b.placement.position.isApprox(Eigen::Vector3d(0, 1, 0))) << b.placement.position.transpose();
+  EXPECT_TRUE(b.placement.attitude_deg.isApprox(Eigen::Vector3d(0, 5, 0)));
+  // A path is motion: no reference velocity is needed although there is no freestream.
+  EXPECT_EQ(b.reference.velocity, 0.0);
+  // The resolved case gives the path, without placement or velocity.
+  EXPECT_NE(spec.resolved_yaml.find("path:"), std::string::npos) << spec.resolved_yaml;
+  EXPECT_EQ(spec.resolved_yaml.find("placement: {position: [0, 1, 0]"), std::string::npos) << spec.resolved_yaml;
+  const CaseSpec again = parse(spec.resolved_yaml);
+  expect_same_case(spec, again);
+  EXPECT_EQ(spec.resolved_yaml, again.resolved_yaml);
+}
+
+TEST(CaseParser, PathFileRelativeToTheCaseFile) {
+  const std::string text = yaml(R"(
+name: flyby_file
+bodies:
+  - name: ball
+    motion:
+      path_file: path_flyby.csv
+    geometry: {type: sphere, radius: 1}
+  - name: other
+    motion: {path_file: path_xyz.csv}
+    geometry: {type: sphere, radius: 1}
+time: {dt: 0.1, steps: 30}
+)");
+  const CaseSpec spec = parse(text);
+  const std::string csv = (fs::path(kFixtures) / "path_flyby.csv").lexically_normal().string();
+  const MotionSpec& m = spec.bodies[0].motion;
+  EXPECT_EQ(m.path_file, csv);
+  ASSERT_EQ(m.path.size(), 3u);  // comments and blank lines skipped
+  EXPECT_EQ(m.path[1].time, 1.5);
+  EXPECT_TRUE(m.path[1].position == Eigen::Vector3d(5, 5, 0.5));
+  EXPECT_TRUE(m.path[1].attitude_deg == Eigen::Vector3d(1, 2.5, -1));
+  EXPECT_TRUE(spec.bodies[0].placement.position == Eigen::Vector3d(20, 5, 0));
+  EXPECT_TRUE(spec.bodies[0].placement.attitude_deg == Eigen::Vector3d(0, 2, 0));
+  // Columns in any order; the angles are optional.
+  const MotionSpec& o = spec.bodies[1].motion;
+  ASSERT_EQ(o.path.size(), 2u);
+  EXPECT_EQ(o.path[1].time, 2.0);
+  EXPECT_TRUE(o.path[1].position == Eigen::Vector3d(3, 4, 0.5));
+  EXPECT_TRUE(o.path[1].attitude_deg.isZero());
+  // The resolved case names the table by its absolute path.
+  EXPECT_NE(spec.resolved_yaml.find("path_file: \"" + csv + "\""), std::string::npos) << spec.resolved_yaml;
+  expect_same_case(spec, parse(spec.resolved_yaml));
+
+  // From a file on disk, the table is found next to the case file.
+  const fs::path dir = fs::temp_directory_path() / "upanel_case_parser_path_test";
+  fs::create_directories(dir);
+  fs::copy_file(kFixtures + "/path_flyby.csv", dir / "track.csv", fs::copy_options::overwrite_existing);
+  {
+    std::ofstream f(dir / "case.yaml");
+    f << "name: disk\nbodies:\n  - name: b\n    motion: {path_file: track.csv}\n"
+         "    geometry: {type: sphere, radius: 1}\ntime: {dt: 0.1, steps: 2}\n";
+  }
+  const CaseSpec disk = load_case((dir / "case.yaml").string());
+  EXPECT_EQ(fs::path(disk.bodies[0].motion.path_file), fs::absolute(dir / "track.csv").lexically_normal());
+  EXPECT_EQ(disk.bodies[0].motion.path.size(), 3u);
+  fs::remove_all(dir);
+}
+
+TEST(CaseParser, TimeWakeAndOutputOptions) {
+  const CaseSpec spec = parse(kSphere + yaml(R"(
+    reference: {velocity_mode: local}
+time: {dt: 0.1, end_time: 1, start: steady, start_rows: 7}
+wake: {rollup: frozen, shed_fraction: 1, core: smooth, core_radius: 0.05}
+output:
+  directory: runs/x
+  snapshot_every: 10
+  section_loads: false
+  probes:
+    - {name: nose, body: ball, point: [-1, 0, 0]}
+    - {name: top, body: ball, point: [0, 0, 1]}
+)"));
+  EXPECT_EQ(spec.time.steps, 10);  // 1 / 0.1 is 9.999999999999998: a whole number to round-off
+  EXPECT_EQ(spec.time.start, TimeSpec::Start::Steady);
+  EXPECT_EQ(spec.time.start_rows, 7);
+  EXPECT_EQ(spec.wake.rollup, WakeOptions::Rollup::Frozen);
+  EXPECT_EQ(spec.wake.shed_fraction, 1.0);
+  EXPECT_EQ(spec.wake.core, WakeOptions::Core::Smooth);
+  EXPECT_EQ(spec.wake.core_radius, 0.05);
+  EXPECT_EQ(spec.output.snapshot_every, 10);
+  EXPECT_FALSE(spec.output.section_loads);
+  ASSERT_EQ(spec.output.probes.size(), 2u);
+  EXPECT_EQ(spec.output.probes[1].name, "top");
+  EXPECT_EQ(spec.output.probes[1].body, "ball");
+  EXPECT_TRUE(spec.output.probes[1].point == Eigen::Vector3d(0, 0, 1));
+  EXPECT_EQ(spec.bodies[0].reference.velocity_mode, ReferenceValues::VrefMode::Local);
+  const CaseSpec again = parse(spec.resolved_yaml);
+  expect_same_case(spec, again);
+  EXPECT_EQ(spec.resolved_yaml, again.resolved_yaml);
+}
+
+TEST(CaseParser, WakeInASteadyCaseIsAllowed) {
+  const CaseSpec spec = parse(kSphere + "wake: {rollup: frozen}\n");
+  EXPECT_FALSE(spec.time.unsteady);
+  EXPECT_EQ(spec.wake.rollup, WakeOptions::Rollup::Frozen);
+  EXPECT_EQ(spec.resolved_yaml.find("time:"), std::string::npos);
+  expect_same_case(spec, parse(spec.resolved_yaml));
+}
+
+TEST(CaseParser, VelocityModePrecedence) {
+  const CaseSpec spec = parse(yaml(R"(
+name: modes
+freestream: [10, 0, 0]
+reference: {velocity_mode: local}
+bodies:
+  - name: a
+    geometry: {type: sphere, radius: 1}
+  - name: b
+    placement: {position: [0, 5, 0]}
+    reference: {velocity_mode: body}
+    geometry: {type: sphere, radius: 1}
+)"));
+  EXPECT_EQ(spec.reference.velocity_mode, ReferenceValues::VrefMode::Local);
+  EXPECT_EQ(spec.bodies[0].reference.velocity_mode, ReferenceValues::VrefMode::Local);
+  EXPECT_EQ(spec.bodies[1].reference.velocity_mode, ReferenceValues::VrefMode::Body);
+  expect_same_case(spec, parse(spec.resolved_yaml));
+}
+
+TEST(CaseParser, HoveringRotorNeedsAReferenceVelocityOrLocalMode) {
+  const std::string rotor = yaml(R"(
+name: hover
+bodies:
+  - name: rotor
+    motion:
+      rotation: {rpm: 300}
+    geometry: {type: wing, span: 4, chord: 0.2}
+time: {dt: 0.01, steps: 10}
+)");
+  const std::vector<InputProblem> p = problems_of(rotor);
+  ASSERT_EQ(p.size(), 1u) << dump(p);
+  EXPECT_EQ(p[0].field, "bodies[0]");
+  EXPECT_NE(p[0].message.find("the body only rotates or oscillates"), std::string::npos) << p[0].message;
+  EXPECT_NE(p[0].message.find("give reference.velocity (e.g. the blade tip speed) or reference.velocity_mode: local"),
+            std::string::npos)
+      << p[0].message;
+  expect_at(p[0], 3, 5);
+  EXPECT_NO_THROW((void)parse(rotor, {"bodies.0.reference.velocity_mode=local"}));
+  EXPECT_NO_THROW((void)parse(rotor, {"bodies.0.reference.velocity=62.8"}));
+  // A wing heaving in still air is the same: its origin speed passes through 0.
+  const std::vector<InputProblem> h =
+      problems_of(rotor, {"bodies.0.motion={oscillations: [{kind: heave, amplitude: 0.1, frequency_hz: 1}]}"});
+  ASSERT_EQ(h.size(), 1u) << dump(h);
+  EXPECT_NE(h[0].message.find("the body only rotates or oscillates"), std::string::npos) << h[0].message;
+}
+
+TEST(CaseParser, OverridesOnUnsteadyKeys) {
+  const std::string text = yaml(R"(
+name: heli
+bodies:
+  - name: fuselage
+    motion: {velocity: [-5, 0, 0]}
+    geometry: {type: sphere, radius: 1}
+  - name: rotor
+    parent: fuselage
+    placement: {position: [0, 0, 2]}
+    motion:
+      rotation: {rpm: 300}
+    geometry: {type: wing, span: 4, chord: 0.2}
+time: {dt: 0.01, steps: 10}
+)");
+  const CaseSpec spec = parse(text, {"time.dt=0.05", "bodies.1.motion.rotation.rpm=600", "wake.shed_fraction=0.5",
+                                     "output.probes=[{name: tip, body: rotor, point: [0, 2, 0]}]",
+                                     "bodies[1].reference.velocity_mode=local", "time.start=steady"});
+  EXPECT_EQ(spec.time.dt, 0.05);
+  EXPECT_EQ(spec.time.start, TimeSpec::Start::Steady);
+  EXPECT_EQ(spec.bodies[1].motion.rotation_rate_deg_s, 3600.0);
+  EXPECT_EQ(spec.wake.shed_fraction, 0.5);
+  ASSERT_EQ(spec.output.probes.size(), 1u);
+  EXPECT_EQ(spec.output.probes[0].body, "rotor");
+  EXPECT_EQ(spec.bodies[1].reference.velocity_mode, ReferenceValues::VrefMode::Local);
+  expect_same_case(spec, parse(spec.resolved_yaml));
+  // --set can make a steady case unsteady.
+  const CaseSpec unsteady = parse(kSphere, {"time={dt: 0.02, steps: 3}"});
+  EXPECT_TRUE(unsteady.time.unsteady);
+  EXPECT_EQ(unsteady.time.steps, 3);
+  // ... and its problems point at --set.
+  const std::vector<InputProblem> p = problems_of(text, {"time.dt=0", "bodies.1.motion.rotation.rate_deg_s=10"});
+  expect_at(find_problem(p, "time.dt", "got 0, expected > 0 [s]"), 0, 0, "--set");
+  find_problem(p, "bodies[1].motion.rotation.rpm", "give either 'rate_deg_s' or 'rpm'");
+  EXPECT_EQ(p.size(), 2u) << dump(p);
 }
 
 // ============================================================================ errors
@@ -857,6 +1252,370 @@ TEST(CaseParserErrors, AllProblemsInOneErrorFromFile) {
     EXPECT_NE(what.find(path + ":7:7: bodies[0].geometry.raduis: unknown key 'raduis'"), std::string::npos) << what;
     EXPECT_NE(what.find("--set: solver.far_field_ratio: got 0, expected >= 1"), std::string::npos) << what;
   }
+}
+
+// ---- unsteady keys
+
+TEST(CaseParserErrors, UnknownAndSelfParents) {
+  const std::vector<InputProblem> p = problems_of(yaml(R"(
+name: s
+freestream: [10, 0, 0]
+bodies:
+  - name: fuselage
+    geometry: {type: sphere, radius: 1}
+  - name: rotor
+    parent: fuselag
+    geometry: {type: sphere, radius: 1}
+  - name: tail
+    parent: tail
+    geometry: {type: sphere, radius: 1}
+  - name: fin
+    parent: [a]
+    geometry: {type: sphere, radius: 1}
+)"));
+  expect_at(find_problem(p, "bodies[1].parent",
+                         "got 'fuselag', expected the name of another body: fuselage, tail, fin (did you mean 'fuselage'?)"),
+            7, 13);
+  expect_at(find_problem(p, "bodies[2].parent", "got 'tail', the body itself; a body cannot be its own parent"), 10, 13);
+  expect_at(find_problem(p, "bodies[3].parent", "got a list [a], expected a name"), 13, 13);
+  EXPECT_EQ(p.size(), 3u) << dump(p);
+}
+
+TEST(CaseParserErrors, ParentCycleIsReportedOnce) {
+  const std::vector<InputProblem> p = problems_of(yaml(R"(
+name: s
+freestream: [10, 0, 0]
+bodies:
+  - name: root
+    geometry: {type: sphere, radius: 1}
+  - name: b
+    parent: c
+    geometry: {type: sphere, radius: 1}
+  - name: a
+    parent: b
+    geometry: {type: sphere, radius: 1}
+  - name: c
+    parent: a
+    geometry: {type: sphere, radius: 1}
+  - name: below
+    parent: a
+    geometry: {type: sphere, radius: 1}
+)"));
+  // Reported at the first body of the cycle in the file; the body hanging below it is not.
+  expect_at(find_problem(p, "bodies[1].parent",
+                         "the parents form a cycle: b -> c -> a -> b (each body moves relative to its parent, so one of "
+                         "them must have no parent)"),
+            7, 13);
+  EXPECT_EQ(p.size(), 1u) << dump(p);
+}
+
+TEST(CaseParserErrors, ChildStillInTheFluid) {
+  // The parent flies at -10 m/s yawed by 180 deg; the child moves at -10 m/s along the
+  // parent's x axis, which is the world's -x: +10 m/s in the world, so it stands still.
+  const std::vector<InputProblem> p = problems_of(yaml(R"(
+name: s
+bodies:
+  - name: carrier
+    placement: {attitude_deg: [0, 0, 180]}
+    motion: {velocity: [-10, 0, 0]}
+    geometry: {type: sphere, radius: 1}
+  - name: stillborn
+    parent: carrier
+    placement: {position: [0, 5, 0]}
+    motion: {velocity: [-10, 0, 0]}
+    geometry: {type: sphere, radius: 1}
+)"));
+  ASSERT_EQ(p.size(), 1u) << dump(p);
+  EXPECT_EQ(p[0].field, "bodies[1]");
+  EXPECT_NE(p[0].message.find("does not move relative to the fluid"), std::string::npos) << p[0].message;
+  expect_at(p[0], 7, 5);
+}
+
+TEST(CaseParserErrors, InlinePathProblems) {
+  const std::vector<InputProblem> p = problems_of(yaml(R"(
+name: s
+bodies:
+  - name: a
+    placement: {position: [1, 0, 0]}
+    motion:
+      velocity: [-1, 0, 0]
+      path:
+        - {time: 0, position: [0, 0, 0]}
+        - {time: 2, position: [1, 0, 0]}
+        - {time: 2, position: [2, 0, 0], atitude_deg: [0, 0, 0]}
+        - {time: 1}
+    geometry: {type: sphere, radius: 1}
+  - name: b
+    motion:
+      path: [{time: 0, position: [0, 0, 0]}]
+      path_file: path_flyby.csv
+    geometry: {type: sphere, radius: 1}
+time: {dt: 0.1, steps: 10}
+)"));
+  expect_at(find_problem(p, "bodies[0].placement",
+                         "a path replaces placement and velocity: the body's initial position and attitude are the "
+                         "path's at t = 0; remove 'placement' (or the path)"),
+            4, 16);
+  expect_at(find_problem(p, "bodies[0].motion.velocity",
+                         "got a list [-1, 0, 0], expected no velocity with 'path': a path replaces placement and velocity"),
+            6, 17);
+  expect_at(find_problem(p, "bodies[0].motion.path[2].time",
+                         "got 2, expected > 2 (the previous waypoint's time; time is strictly increasing along a path)"),
+            10, 18);
+  find_problem(p, "bodies[0].motion.path[2].atitude_deg", "did you mean 'attitude_deg'?");
+  find_problem(p, "bodies[0].motion.path[3].time", "got 1, expected > 2");
+  find_problem(p, "bodies[0].motion.path[3]", "missing required key 'position'");
+  expect_at(find_problem(p, "bodies[1].motion.path_file",
+                         "give either 'path' (inline waypoints) or 'path_file' (a CSV table), not both"),
+            16, 18);
+  EXPECT_EQ(p.size(), 7u) << dump(p);
+  // One waypoint is not a path.
+  const std::vector<InputProblem> q = problems_of(kSphere, {"bodies.0.motion.path=[{time: 0, position: [0, 0, 0]}]",
+                                                            "time={dt: 1, steps: 1}"});
+  find_problem(q, "bodies[0].motion.path", "expected a list of at least 2 waypoints {time, position, attitude_deg}");
+  EXPECT_EQ(q.size(), 1u) << dump(q);
+}
+
+/// The problems of a case whose only body follows the table `csv` (a fixture file).
+std::vector<InputProblem> path_file_problems(const std::string& csv) {
+  return problems_of(kSphere, {"bodies.0.motion.path_file=" + csv, "time={dt: 0.1, steps: 5}"});
+}
+
+std::string fixture(const std::string& name) { return (fs::path(kFixtures) / name).lexically_normal().string(); }
+
+TEST(CaseParserErrors, PathFileNonMonotonicTime) {
+  const std::vector<InputProblem> p = path_file_problems("path_nonmonotonic.csv");
+  const std::string file = fixture("path_nonmonotonic.csv");
+  const std::string field = "bodies[0].motion.path_file";
+  expect_at(find_problem(p, field, "got time 1, expected > 1 (the time of the row at line 3; time is strictly increasing)"),
+            4, 1, file);
+  expect_at(find_problem(p, field, "got time 0.5, expected > 1 (the time of the row at line 4;"), 5, 1, file);
+  EXPECT_EQ(p.size(), 2u) << dump(p);
+}
+
+TEST(CaseParserErrors, PathFileMalformedRows) {
+  const std::vector<InputProblem> p = path_file_problems("path_malformed.csv");
+  const std::string file = fixture("path_malformed.csv");
+  const std::string field = "bodies[0].motion.path_file";
+  expect_at(find_problem(p, field, "got 3 values, expected 4 (one per header column: time, x, y, z)"), 3, 1, file);
+  expect_at(find_problem(p, field, "got 'abc' in column 'x', expected a number"), 4, 3, file);
+  expect_at(find_problem(p, field, "got 'nan' in column 'y', expected a finite number"), 5, 5, file);
+  expect_at(find_problem(p, field, "got 5 values, expected 4"), 6, 1, file);
+  expect_at(find_problem(p, field, "got an empty value in column 'y', expected a number"), 7, 5, file);
+  EXPECT_EQ(p.size(), 5u) << dump(p);
+  // what() shows the table's own file:line:column.
+  try {
+    (void)parse(kSphere, {"bodies.0.motion.path_file=path_malformed.csv", "time={dt: 0.1, steps: 5}"});
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(file + ":4:3: " + field + ": got 'abc' in column 'x'"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(CaseParserErrors, PathFileHeaderAndSize) {
+  const std::string field = "bodies[0].motion.path_file";
+  std::vector<InputProblem> p = path_file_problems("path_bad_header.csv");
+  expect_at(find_problem(p, field, "unknown column 'tme', did you mean 'time'?"), 1, 1, fixture("path_bad_header.csv"));
+  expect_at(find_problem(p, field, "unknown column 'roll', did you mean 'roll_deg'?"), 1, 11,
+            fixture("path_bad_header.csv"));
+  EXPECT_EQ(p.size(), 2u) << dump(p);  // the rows are not read without a valid header
+
+  p = path_file_problems("path_one_row.csv");
+  expect_at(find_problem(p, field, "got 1 data row, expected at least 2 (a path needs a start and an end)"), 1, 1,
+            fixture("path_one_row.csv"));
+  EXPECT_EQ(p.size(), 1u) << dump(p);
+
+  p = path_file_problems("path_no_header.csv");
+  expect_at(find_problem(p, field, "got '0,0,0,0' as the first line, expected a header line: time,x,y,z"), 1, 1,
+            fixture("path_no_header.csv"));
+  EXPECT_EQ(p.size(), 1u) << dump(p);
+
+  p = path_file_problems("path_missing_column.csv");
+  expect_at(find_problem(p, field, "missing column 'y' (the header needs time, x, y, z)"), 1, 1,
+            fixture("path_missing_column.csv"));
+  EXPECT_EQ(p.size(), 1u) << dump(p);
+
+  p = path_file_problems("path_many_problems.csv");  // 15 bad rows: 10 shown, then a count
+  EXPECT_EQ(p.size(), 11u) << dump(p);
+  expect_at(find_problem(p, field, "5 more problems in this file not shown"), 12, 0, fixture("path_many_problems.csv"));
+
+  p = path_file_problems("no_such_path.csv");
+  expect_at(find_problem(p, field, "path file '" + fixture("no_such_path.csv") + "' not found (got 'no_such_path.csv';"),
+            0, 0, "--set");
+  EXPECT_EQ(p.size(), 1u) << dump(p);
+}
+
+TEST(CaseParserErrors, PathFileProblemsComeAfterTheCaseFile) {
+  const std::vector<InputProblem> p = problems_of(yaml(R"(
+name: s
+bodies:
+  - name: a
+    motion: {path_file: path_nonmonotonic.csv}
+    geometry: {type: sphere, radius: -1}
+time: {dt: 0.1, steps: 10}
+)"));
+  ASSERT_EQ(p.size(), 3u) << dump(p);
+  expect_at(p[0], 5, 38);  // the case file first, then the table, in line order
+  expect_at(p[1], 4, 1, fixture("path_nonmonotonic.csv"));
+  expect_at(p[2], 5, 1, fixture("path_nonmonotonic.csv"));
+}
+
+TEST(CaseParserErrors, RotationProblems) {
+  const std::vector<InputProblem> p = problems_of(yaml(R"(
+name: s
+freestream: [10, 0, 0]
+bodies:
+  - name: a
+    motion:
+      rotation: {rate_deg_s: 10, rpm: 100}
+    geometry: {type: sphere, radius: 1}
+  - name: b
+    motion:
+      rotation: {rpm: 100, axis: [0, 0, 0], pont: [0, 0, 0]}
+    geometry: {type: sphere, radius: 1}
+  - name: c
+    motion:
+      rotation: {axis: [1, 0, 0]}
+    geometry: {type: sphere, radius: 1}
+time: {dt: 0.1, steps: 10}
+)"));
+  expect_at(find_problem(p, "bodies[0].motion.rotation.rpm", "give either 'rate_deg_s' or 'rpm' (1 rpm = 6 deg/s), not both"),
+            6, 39);
+  expect_at(find_problem(p, "bodies[1].motion.rotation.axis",
+                         "got a list [0, 0, 0], expected a non-zero direction (it is scaled to unit length)"),
+            10, 34);
+  find_problem(p, "bodies[1].motion.rotation.pont", "did you mean 'point'?");
+  expect_at(find_problem(p, "bodies[2].motion.rotation", "missing required key 'rate_deg_s' or 'rpm' (the spin rate)"), 14,
+            17);
+  EXPECT_EQ(p.size(), 4u) << dump(p);
+}
+
+TEST(CaseParserErrors, OscillationProblems) {
+  const std::vector<InputProblem> p = problems_of(yaml(R"(
+name: s
+freestream: [10, 0, 0]
+bodies:
+  - name: a
+    motion:
+      oscillations:
+        - {kind: plunge, amplitude: 1, frequency_hz: 1}
+        - {kind: pich, amplitude_deg: 1, frequency_hz: 1}
+        - {kind: heave, amplitude: 0.1, frequency_hz: 0}
+        - {kind: pitch, amplitude: 3, frequency_hz: -2, axis: [0, 0, 0]}
+        - {amplitude: 1}
+    geometry: {type: sphere, radius: 1}
+  - name: b
+    motion: {oscillations: {kind: heave}}
+    geometry: {type: sphere, radius: 1}
+time: {dt: 0.1, steps: 10}
+)"));
+  expect_at(find_problem(p, "bodies[0].motion.oscillations[0].kind",
+                         "got 'plunge', expected an oscillation kind, one of: heave, pitch"),
+            7, 18);
+  find_problem(p, "bodies[0].motion.oscillations[1].kind", "(did you mean 'pitch'?)");
+  expect_at(find_problem(p, "bodies[0].motion.oscillations[2].frequency_hz", "got 0, expected > 0 [Hz]"), 9, 55);
+  find_problem(p, "bodies[0].motion.oscillations[3].frequency_hz", "got -2, expected > 0 [Hz]");
+  find_problem(p, "bodies[0].motion.oscillations[3].amplitude",
+               "unknown key 'amplitude' for kind 'pitch', did you mean 'amplitude_deg'?");
+  find_problem(p, "bodies[0].motion.oscillations[3]", "missing required key 'amplitude_deg'");
+  find_problem(p, "bodies[0].motion.oscillations[3].axis", "expected a non-zero direction");
+  find_problem(p, "bodies[0].motion.oscillations[4]", "missing required key 'kind' (one of: heave, pitch)");
+  expect_at(find_problem(p, "bodies[1].motion.oscillations", "got a map {kind: heave}, expected a list of oscillations"),
+            14, 28);
+  EXPECT_EQ(p.size(), 9u) << dump(p);
+}
+
+TEST(CaseParserErrors, MotionOfASteadyCase) {
+  const std::vector<InputProblem> p = problems_of(yaml(R"(
+name: s
+freestream: [10, 0, 0]
+bodies:
+  - name: a
+    motion:
+      rotation: {rpm: 100}
+      oscillations: [{kind: heave, amplitude: 0.1, frequency_hz: 1}]
+    geometry: {type: sphere, radius: 1}
+  - name: b
+    motion:
+      path: [{time: 0, position: [0, 5, 0]}, {time: 1, position: [1, 5, 0]}]
+      rotation: {rpm: 0}
+    geometry: {type: sphere, radius: 1}
+)"));
+  expect_at(find_problem(p, "bodies[0].motion.rotation", "a rotation needs an unsteady run: add a 'time' map (dt and steps)"),
+            6, 17);
+  expect_at(find_problem(p, "bodies[0].motion.oscillations", "an oscillation needs an unsteady run"), 7, 21);
+  expect_at(find_problem(p, "bodies[1].motion.path", "a path needs an unsteady run"), 11, 13);
+  EXPECT_EQ(p.size(), 3u) << dump(p);  // a zero rotation rate is no motion
+}
+
+TEST(CaseParserErrors, TimeProblems) {
+  auto time_problems = [](const std::string& time) { return problems_of(kSphere + "time: " + time + "\n"); };
+  std::vector<InputProblem> p = time_problems("{dt: 0, steps: 0}");
+  expect_at(find_problem(p, "time.dt", "got 0, expected > 0 [s]"), 8, 12);
+  expect_at(find_problem(p, "time.steps", "got 0, expected an integer >= 1"), 8, 22);
+  EXPECT_EQ(p.size(), 2u) << dump(p);
+  p = time_problems("{dt: -0.1, steps: 2.5, start: impulse, start_rows: 0}");
+  find_problem(p, "time.dt", "got -0.1, expected > 0 [s]");
+  find_problem(p, "time.steps", "got '2.5', expected an integer");
+  find_problem(p, "time.start", "got 'impulse', expected one of: impulsive, steady (did you mean 'impulsive'?)");
+  find_problem(p, "time.start_rows", "got 0, expected an integer >= 1");
+  EXPECT_EQ(p.size(), 4u) << dump(p);
+  p = time_problems("{dt: 0.1, end_time: 1.05}");
+  expect_at(find_problem(p, "time.end_time",
+                         "got 1.05, expected a whole number of time steps of dt = 0.1 s (it is 10.5 steps), or give 'steps'"),
+            8, 27);
+  EXPECT_EQ(p.size(), 1u) << dump(p);
+  p = time_problems("{dt: 0.1, end_time: 0.01}");
+  find_problem(p, "time.end_time", "(it is 0.1 steps)");
+  p = time_problems("{dt: 0.1, steps: 10, end_time: 1}");
+  find_problem(p, "time.end_time", "give either 'steps' or 'end_time' (= steps x dt), not both");
+  EXPECT_EQ(p.size(), 1u) << dump(p);
+  p = time_problems("{dt: 0.1, stesp: 10}");
+  find_problem(p, "time.stesp", "did you mean 'steps'?");
+  expect_at(find_problem(p, "time", "missing required key 'steps' (or 'end_time')"), 8, 7);
+  EXPECT_EQ(p.size(), 2u) << dump(p);
+  p = time_problems("");
+  expect_at(find_problem(p, "time", "missing required key 'dt'"), 8, 1);
+}
+
+TEST(CaseParserErrors, WakeProblems) {
+  const std::vector<InputProblem> p =
+      problems_of(kSphere + "wake: {rollup: fre, shed_fraction: 0, core: soft, core_radius: -1, cor: 1}\n");
+  find_problem(p, "wake.rollup", "got 'fre', expected one of: free, frozen (did you mean 'free'?)");
+  expect_at(find_problem(p, "wake.shed_fraction", "got 0, expected in (0, 1]"), 8, 36);
+  find_problem(p, "wake.core", "got 'soft', expected one of: cutoff, smooth");
+  find_problem(p, "wake.core_radius", "got -1, expected >= 0 [m]");
+  find_problem(p, "wake.cor", "did you mean 'core'?");
+  EXPECT_EQ(p.size(), 5u) << dump(p);
+  const std::vector<InputProblem> q = problems_of(kSphere, {"wake.shed_fraction=1.5"});
+  expect_at(find_problem(q, "wake.shed_fraction", "got 1.5, expected in (0, 1]"), 0, 0, "--set");
+}
+
+TEST(CaseParserErrors, OutputProblems) {
+  const std::vector<InputProblem> p = problems_of(kSphere + yaml(R"(
+output:
+  snapshot_every: 0
+  section_loads: sometimes
+  probes:
+    - {name: p1, body: bal, point: [0, 0, 1]}
+    - {name: p1, body: ball, point: [0, 0]}
+    - {name: "p 3", body: ball}
+)"));
+  expect_at(find_problem(p, "output.snapshot_every", "got 0, expected an integer >= 1"), 9, 19);
+  find_problem(p, "output.section_loads", "got 'sometimes', expected true or false");
+  expect_at(find_problem(p, "output.probes[0].body", "got 'bal', expected the name of a body: ball (did you mean 'ball'?)"),
+            12, 24);
+  expect_at(find_problem(p, "output.probes[1].name", "duplicate probe name 'p1' (first at line 12)"), 13, 14);
+  find_problem(p, "output.probes[1].point", "expected a list of 3 numbers [m]");
+  find_problem(p, "output.probes[2].name", "got 'p 3', expected a name of letters");
+  find_problem(p, "output.probes[2]", "missing required key 'point'");
+  EXPECT_EQ(p.size(), 7u) << dump(p);
+}
+
+TEST(CaseParserErrors, BadVelocityMode) {
+  const std::vector<InputProblem> p = problems_of(kSphere + "reference: {velocity_mode: panel}\n");
+  expect_at(find_problem(p, "reference.velocity_mode", "got 'panel', expected one of: body, local"), 8, 28);
+  EXPECT_EQ(p.size(), 1u) << dump(p);
 }
 
 TEST(CaseParserErrors, MissingCaseFileIsAnIoError) {
