@@ -2,6 +2,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <memory>
 
 #include "app/commands.hpp"
 #include "app/exit_codes.hpp"
@@ -10,7 +11,9 @@
 #include "solver/case_parser.hpp"
 #include "solver/loads.hpp"
 #include "solver/simulation.hpp"
+#include "solver/errors.hpp"
 #include "solver/snapshot/run_dir.hpp"
+#include "solver/snapshot/vtp.hpp"
 
 namespace upanel::app {
 
@@ -77,18 +80,67 @@ void print_loads(const Simulation& sim, const std::vector<double>& loads, const 
 
 }  // namespace
 
+namespace {
+
+/// The case, simulation and writer of a resumed run (upanel run --resume RUN_DIR).
+struct Resumed {
+  std::unique_ptr<Simulation> sim;
+  std::unique_ptr<RunDirectoryWriter> writer;
+  bool complete = false;
+};
+
+Resumed open_resumed(const std::string& dir, const std::vector<std::string>& overrides) {
+  Resumed r;
+  const RunDirectory old = read_run_directory(dir);
+  if (!overrides.empty())
+    throw InputError(InputProblem{"--set", 0, 0, "--resume", "a resumed run continues the case it started with; --set is not allowed"});
+  CaseSpec spec = parse_case(old.info.case_yaml, (std::filesystem::path(dir) / "manifest.json").string());
+  if (old.summary.status == RunStatus::Completed) {
+    r.complete = true;
+    return r;
+  }
+  if (old.snapshots.empty())
+    throw IoError("cannot resume " + dir + ": it has no complete snapshot (start the run again)");
+  const Snapshot last = read_vtp((std::filesystem::path(dir) / old.snapshots.back().second).string());
+  r.sim = std::make_unique<Simulation>(std::move(spec));
+  r.sim->restore(last);
+  RunInfo info = make_run_info(*r.sim, old.info.case_file);
+  r.writer = std::make_unique<RunDirectoryWriter>(dir, info, r.sim->load_names(),
+                                                  RunDirectoryWriter::ResumeFrom{last.step, last.time});
+  return r;
+}
+
+}  // namespace
+
 int cmd_run(const RunOptions& options) {
-  const CaseSpec spec = load_case(options.case_file, options.overrides);
-  Simulation sim(spec);
+  std::unique_ptr<Simulation> owned_sim;
+  std::unique_ptr<RunDirectoryWriter> owned_writer;
   std::string dir = options.out_dir;
-  if (dir.empty()) dir = spec.output.directory.empty() ? "runs/" + spec.name : spec.output.directory;
+  if (!options.resume_dir.empty()) {
+    dir = options.resume_dir;
+    Resumed r = open_resumed(dir, options.overrides);
+    if (r.complete) {
+      std::printf("run in %s is already complete; nothing to resume\n", dir.c_str());
+      return kExitOk;
+    }
+    owned_sim = std::move(r.sim);
+    owned_writer = std::move(r.writer);
+  } else {
+    const CaseSpec spec = load_case(options.case_file, options.overrides);
+    owned_sim = std::make_unique<Simulation>(spec);
+    if (dir.empty()) dir = spec.output.directory.empty() ? "runs/" + spec.name : spec.output.directory;
+  }
+  Simulation& sim = *owned_sim;
+  const CaseSpec& spec = sim.spec();
 
   if (!options.quiet) {
-    std::printf("%s\ncase %s: %zu bodies, %d panels\n", version_string().c_str(), spec.name.c_str(), spec.bodies.size(),
-                sim.total_panels());
+    std::printf("%s\ncase %s: %zu bodies, %d panels%s\n", version_string().c_str(), spec.name.c_str(), spec.bodies.size(),
+                sim.total_panels(), options.resume_dir.empty() ? "" : " (resumed)");
     std::fflush(stdout);
   }
-  RunDirectoryWriter writer(dir, make_run_info(sim, options.case_file), sim.load_names());
+  if (!owned_writer)
+    owned_writer = std::make_unique<RunDirectoryWriter>(dir, make_run_info(sim, options.case_file), sim.load_names());
+  RunDirectoryWriter& writer = *owned_writer;
   RunDirectoryObserver to_disk(writer, sim);
   ProgressObserver progress(spec.name);
   std::vector<StepObserver*> observers{&to_disk};

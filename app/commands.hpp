@@ -10,6 +10,7 @@ struct RunOptions {
   std::string case_file;
   std::string out_dir;                 ///< "" = case output.directory or runs/<name>
   std::vector<std::string> overrides;  ///< --set path=value
+  std::string resume_dir;              ///< --resume: continue this run directory
   bool quiet = false;
 };
 

@@ -27,7 +27,18 @@ int main(int argc, char** argv) {
 
   RunOptions run;
   CLI::App* run_cmd = cli.add_subcommand("run", "Solve a case and write its run directory");
-  run_cmd->add_option("case", run.case_file, "Case file (YAML), see docs/case-format.md")->required()->check(CLI::ExistingFile);
+  CLI::Option* case_opt =
+      run_cmd->add_option("case", run.case_file, "Case file (YAML), see docs/case-format.md")->check(CLI::ExistingFile);
+  CLI::Option* resume_opt =
+      run_cmd->add_option("--resume", run.resume_dir,
+                          "Continue an interrupted run in RUN_DIR from its last complete snapshot (no case file)")
+          ->type_name("RUN_DIR")
+          ->check(CLI::ExistingDirectory);
+  case_opt->excludes(resume_opt);
+  run_cmd->callback([&] {
+    if (run.case_file.empty() && run.resume_dir.empty())
+      throw CLI::RequiredError("a case file (or --resume RUN_DIR)");
+  });
   run_cmd->add_option("--out,-o", run.out_dir, "Run directory (default: output.directory of the case, else runs/<name>)");
   run_cmd->add_option("--set", run.overrides, "Override a case value: path.to.key=value (repeatable)")
       ->type_name("PATH=VALUE");

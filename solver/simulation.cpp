@@ -77,6 +77,9 @@ struct Simulation::State {
 
   // Velocity of every free wake point (rows >= 1) at the end of the last step, per sheet.
   std::vector<Eigen::MatrixX3d> wake_velocity;
+
+  // A snapshot to continue from (restore()).
+  std::unique_ptr<Snapshot> resume;
 };
 
 Simulation::Simulation(CaseSpec spec) : spec_(std::move(spec)), state_(std::make_unique<State>()) {
@@ -185,6 +188,7 @@ class Stepper {
  public:
   Stepper(const CaseSpec& spec, Simulation::State& st, RunSummary& summary);
   StepResult step(int k);
+  void restore(const Snapshot& last);
   [[nodiscard]] bool failed() const { return failed_; }
 
  private:
@@ -811,7 +815,53 @@ StepResult Stepper::step(int k) {
   return out;
 }
 
+void Stepper::restore(const Snapshot& last) {
+  auto bad = [&](const std::string& what) {
+    throw InputError(InputProblem{"", 0, 0, "resume", "snapshot of step " + std::to_string(last.step) + " " + what});
+  };
+  int body_panels = 0;
+  for (const BodyRuntime& rt : st_.bodies) body_panels += rt.mesh.num_faces();
+  if (last.num_faces() < body_panels) bad("has fewer panels than the case's bodies");
+  for (int i = 0; i < body_panels; ++i)
+    if (last.kind(i) != static_cast<int>(PanelKind::Body)) bad("does not start with the case's body panels");
+  // Wake panels follow, sheet by sheet, row by row, segment by segment (append_wake_panels).
+  int f = body_panels;
+  for (WakeSheet& w : st_.wakes) {
+    int count = 0;
+    while (f + count < last.num_faces() && last.body_id(f + count) == w.body) ++count;
+    if (count % w.num_segments() != 0) bad("has a wake that does not match the trailing edges");
+    const int rows = count / w.num_segments();
+    w.rows.clear();
+    w.mu.clear();
+    if (rows == 0) continue;
+    const int nodes = w.num_nodes();
+    const int a0 = w.segment_nodes[0][0];
+    const int base = last.faces(f, 0) - a0;
+    for (int r = 0; r <= rows; ++r) {
+      Eigen::MatrixX3d row(nodes, 3);
+      for (int k = 0; k < nodes; ++k) row.row(k) = last.vertices.row(base + r * nodes + k);
+      w.rows.push_back(row);
+    }
+    for (int s = 0; s < w.num_segments(); ++s)
+      w.flip[static_cast<std::size_t>(s)] = last.faces(f + s, 1) == base + nodes + w.segment_nodes[static_cast<std::size_t>(s)][0];
+    for (int r = 0; r < rows; ++r) {
+      Eigen::VectorXd m(w.num_segments());
+      for (int s = 0; s < w.num_segments(); ++s) m(s) = last.mu(f + r * w.num_segments() + s);
+      w.mu.push_back(m);
+    }
+    f += count;
+  }
+  if (f != last.num_faces()) bad("has wake panels of bodies that shed none");
+  place_bodies(last.time);
+  st_.mu = last.mu.head(body_panels);
+  st_.mu_prev = st_.mu;
+  st_.have_prev = true;
+  if (spec_.time.unsteady) wake_velocities();
+}
+
 }  // namespace
+
+void Simulation::restore(const Snapshot& last) { state_->resume = std::make_unique<Snapshot>(last); }
 
 RunSummary Simulation::run(const std::vector<StepObserver*>& observers) {
   const Clock::time_point t_start = Clock::now();
@@ -819,7 +869,14 @@ RunSummary Simulation::run(const std::vector<StepObserver*>& observers) {
   const int total = total_steps();
   for (StepObserver* o : observers) o->on_start(load_names_, total);
   Stepper stepper(spec_, *state_, summary);
-  const int first = !spec_.time.unsteady || spec_.time.start == TimeSpec::Start::Steady ? 0 : 1;
+  int first = !spec_.time.unsteady || spec_.time.start == TimeSpec::Start::Steady ? 0 : 1;
+  if (state_->resume) {
+    stepper.restore(*state_->resume);
+    // Steps already done before the interruption count as completed.
+    summary.steps_completed = state_->resume->step + 1 - first;
+    first = state_->resume->step + 1;
+    state_->resume.reset();
+  }
   const int last = spec_.time.unsteady ? spec_.time.steps : 0;
   for (int k = first; k <= last; ++k) {
     StepResult result = stepper.step(k);

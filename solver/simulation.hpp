@@ -79,6 +79,12 @@ class Simulation {
   /// with a status in the summary; steps reported before it stay valid.
   RunSummary run(const std::vector<StepObserver*>& observers);
 
+  /// Makes the next run() continue after `last`, a complete snapshot this case wrote (upanel
+  /// run --resume): body and wake strengths and the wake geometry are taken from it, so the
+  /// continuation computes what an uninterrupted run would. Throws InputError when the
+  /// snapshot does not fit this case (bodies, panel counts, wake layout).
+  void restore(const Snapshot& last);
+
   struct State;  ///< bodies, wakes and the solution between steps (defined in simulation.cpp)
 
  private:

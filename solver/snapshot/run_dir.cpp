@@ -434,6 +434,96 @@ RunDirectoryWriter::RunDirectoryWriter(std::string directory, RunInfo info, std:
   write_progress_manifest();
 }
 
+namespace {
+
+/// Keeps the header and the rows of a CSV table whose `time` column is <= t_max (a file
+/// without a time column is kept whole). Run tables hold names without commas or quotes.
+void truncate_table_after(const fs::path& path, double t_max) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) return;
+  const std::string text = read_file(path.string());
+  std::vector<std::string> lines;
+  std::size_t start = 0;
+  while (start < text.size()) {
+    const std::size_t end = text.find('\n', start);
+    if (end == std::string::npos) break;  // an unterminated last line is a torn row: drop it
+    lines.push_back(text.substr(start, end - start));
+    start = end + 1;
+  }
+  if (lines.empty()) return;
+  auto split = [](const std::string& line) {
+    std::vector<std::string> cells;
+    std::size_t a = 0;
+    while (true) {
+      const std::size_t b = line.find(',', a);
+      cells.push_back(line.substr(a, b == std::string::npos ? std::string::npos : b - a));
+      if (b == std::string::npos) break;
+      a = b + 1;
+    }
+    return cells;
+  };
+  const std::vector<std::string> header = split(lines.front());
+  const auto col = std::find(header.begin(), header.end(), "time");
+  if (col == header.end()) return;
+  const std::size_t c = static_cast<std::size_t>(col - header.begin());
+  std::string out = lines.front() + "\n";
+  // Times are written in shortest round-trip form, so equality is exact; the slack only
+  // guards against a time recomputed as k * dt.
+  const double slack = 1e-12 * std::max(1.0, std::abs(t_max));
+  for (std::size_t i = 1; i < lines.size(); ++i) {
+    const std::vector<std::string> cells = split(lines[i]);
+    if (cells.size() <= c) continue;
+    char* endp = nullptr;
+    const double t = std::strtod(cells[c].c_str(), &endp);
+    if (endp != cells[c].c_str() && t <= t_max + slack) out += lines[i] + "\n";
+  }
+  write_file_atomic(path.string(), out);
+}
+
+}  // namespace
+
+RunDirectoryWriter::RunDirectoryWriter(std::string directory, RunInfo info, std::vector<std::string> load_names,
+                                       ResumeFrom from)
+    : directory_(std::move(directory)), info_(std::move(info)), started_(std::chrono::steady_clock::now()) {
+  const fs::path dir(directory_);
+  const RunDirectory old = read_run_directory(directory_);
+  loads_.names = std::move(load_names);
+  if (old.loads.names != loads_.names)
+    throw IoError("cannot resume " + directory_ + ": its loads.csv columns differ from this case's");
+  const double slack = 1e-12 * std::max(1.0, std::abs(from.time));
+  for (std::size_t i = 0; i < old.loads.time.size(); ++i)
+    if (old.loads.time[i] <= from.time + slack) {
+      loads_.time.push_back(old.loads.time[i]);
+      loads_.rows.push_back(old.loads.rows[i]);
+    }
+  std::string csv = csv_header(loads_.names);
+  for (std::size_t i = 0; i < loads_.time.size(); ++i) csv += csv_row(loads_.time[i], loads_.rows[i]);
+  write_file_atomic((dir / kLoadsFile).string(), csv);
+  // Snapshots after the resume point are removed; the ones before stay listed.
+  std::error_code ec;
+  for (const auto& [t, file] : old.snapshots) {
+    const fs::path p = dir / file;
+    const std::string stem = p.stem().string();  // step_NNNNNN
+    const int step = stem.size() > 5 ? std::atoi(stem.c_str() + 5) : -1;
+    if (step <= from.step)
+      pvd_entries_.emplace_back(t, file);
+    else
+      fs::remove(p, ec);
+  }
+  write_pvd((dir / kPvdFile).string(), pvd_entries_);
+  for (const auto& [key, file] : old.info.products) {
+    if (fs::path(file).extension() != ".csv") continue;
+    truncate_table_after(dir / file, from.time);
+    tables_.push_back(file);
+    bool listed = false;
+    for (const auto& [k, v] : info_.products) listed = listed || k == key;
+    if (!listed) info_.products.emplace_back(key, file);
+  }
+  last_step_ = from.step;
+  last_time_ = from.time;
+  write_progress_manifest();
+}
+
 void RunDirectoryWriter::write_step(const Snapshot& snapshot, const std::vector<double>& loads) {
   if (loads.size() != loads_.names.size())
     throw std::invalid_argument("write_step: " + std::to_string(loads.size()) + " loads, expected " +

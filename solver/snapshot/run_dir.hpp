@@ -48,6 +48,17 @@ class RunDirectoryWriter {
   /// Throws std::invalid_argument for duplicate load names or names holding a line break.
   RunDirectoryWriter(std::string directory, RunInfo info, std::vector<std::string> load_names);
 
+  /// Where a resumed run continues: its last complete snapshot.
+  struct ResumeFrom {
+    int step = 0;
+    double time = 0.0;  ///< [s]
+  };
+  /// Reopens the run directory of an interrupted run to continue after `from`: rows of
+  /// loads.csv and of the other tables (sections.csv, probes.csv) later than from.time, and
+  /// snapshots after from.step, are removed, so the directory reads as if the run had stopped
+  /// right after that snapshot. Throws IoError when the directory is not a readable run.
+  RunDirectoryWriter(std::string directory, RunInfo info, std::vector<std::string> load_names, ResumeFrom from);
+
   /// Writes snapshots/step_NNNNNN.vtp (NNNNNN = snapshot.step, 6 digits or more), lists it in
   /// snapshots.pvd (replacing an entry for the same file), appends a loads row at
   /// snapshot.time and rewrites manifest.json with status "interrupted". Throws IoError, and

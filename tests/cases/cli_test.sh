@@ -32,11 +32,16 @@ for case_file in "$src"/cases/*/case.yaml; do
   expect 0 "check $name" -- "$upanel" check "$case_file"
   contains "check $name" "panels"
   dir="$work/$name"
-  expect 0 "run $name" -- "$upanel" run "$case_file" --out "$dir"
+  # Unsteady cases run a few steps here; their full runs are the 'slow' tests.
+  short=()
+  if grep -q '^time:' "$case_file"; then short=(--set time.steps=3); fi
+  expect 0 "run $name" -- "$upanel" run "$case_file" --out "$dir" "${short[@]}"
   contains "run $name" "run directory: "
-  for f in manifest.json loads.csv snapshots.pvd snapshots/step_000000.vtp; do
+  for f in manifest.json loads.csv snapshots.pvd; do
     if [ -s "$dir/$f" ]; then ok "$name writes $f"; else bad "$name: $f missing or empty"; fi
   done
+  first_vtp="$(sed -n 's/.*file="\([^"]*\)".*/\1/p' "$dir/snapshots.pvd" | head -1)"
+  if [ -n "$first_vtp" ] && [ -s "$dir/$first_vtp" ]; then ok "$name writes $first_vtp"; else bad "$name: no snapshot listed in snapshots.pvd"; fi
   if head -1 "$dir/loads.csv" | grep -q '^time,'; then ok "$name loads.csv starts with time"; else bad "$name: loads.csv header"; fi
   if grep -q '"status": *"completed"' "$dir/manifest.json"; then ok "$name manifest status completed"; else bad "$name: manifest status"; fi
   if [ -z "$(find "$dir" -name '*.tmp*')" ]; then ok "$name leaves no temporary files"; else bad "$name: temporary files left"; fi
@@ -73,6 +78,42 @@ if [ -e "$bad_dir" ]; then bad "bad input wrote $bad_dir"; else ok "bad input wr
 touch "$work/a_file"
 expect 3 "unwritable run directory" -- "$upanel" run "$sphere" --out "$work/a_file/run"
 contains "unwritable run directory" "a_file/run"
+
+# Crash safety: a run killed with SIGKILL mid-way resumes from its last complete snapshot
+# and ends with the same loads as an uninterrupted run (tolerance: round-off of the
+# re-factorised system, 1e-9 on coefficients of order 0.1-1).
+wagner="$src/cases/03_wagner/case.yaml"
+small=(--set bodies.0.geometry.spanwise_panels=16 --set bodies.0.geometry.chordwise_panels=8
+       --set time.steps=60 --set output.snapshot_every=4)
+expect 0 "uninterrupted reference run" -- "$upanel" run "$wagner" --out "$work/resume_ref" -q "${small[@]}"
+for attempt in 1 2; do
+  rdir="$work/resume_$attempt"
+  "$upanel" run "$wagner" --out "$rdir" -q "${small[@]}" >/dev/null 2>&1 &
+  pid=$!
+  # Kill once the run is well under way (a different point each attempt), with a 60 s guard.
+  target=$((12 + 17 * attempt))
+  for _ in $(seq 600); do
+    rows=$( (wc -l < "$rdir/loads.csv") 2>/dev/null || echo 0)
+    [ "$rows" -ge "$target" ] && break
+    sleep 0.1
+  done
+  kill -9 "$pid" 2>/dev/null; wait "$pid" 2>/dev/null
+  if grep -q '"status": *"interrupted"' "$rdir/manifest.json"; then ok "killed run $attempt is marked interrupted"; else bad "killed run $attempt: manifest status"; fi
+  expect 0 "resume $attempt" -- "$upanel" run --resume "$rdir" -q
+  if python3 - "$work/resume_ref/loads.csv" "$rdir/loads.csv" <<'PY'
+import csv, sys
+a = list(csv.reader(open(sys.argv[1]))); b = list(csv.reader(open(sys.argv[2])))
+assert a[0] == b[0], "headers differ"
+assert len(a) == len(b), f"{len(a)} rows vs {len(b)}"
+worst = max(abs(float(x) - float(y)) for ra, rb in zip(a[1:], b[1:]) for x, y in zip(ra, rb))
+print(f"resumed vs uninterrupted: {len(a) - 1} rows, max |difference| {worst:.2e} (tolerance 1e-9)")
+sys.exit(0 if worst <= 1e-9 else 1)
+PY
+  then ok "resume $attempt gives the uninterrupted loads"; else bad "resume $attempt differs"; fi
+done
+expect 2 "resume with --set" -- "$upanel" run --resume "$work/resume_1" --set time.dt=1
+expect 0 "resume of a complete run" -- "$upanel" run --resume "$work/resume_1"
+contains "resume of a complete run" "already complete"
 
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]
