@@ -7,3 +7,7 @@ target_link_libraries(bench_influence PRIVATE upanel::kernels benchmark::benchma
 add_executable(bench_render bench_render.cpp ${PROJECT_SOURCE_DIR}/tests/golden/fixtures.cpp)
 target_include_directories(bench_render PRIVATE ${PROJECT_SOURCE_DIR}/tests/golden)
 target_link_libraries(bench_render PRIVATE upanel::render benchmark::benchmark upanel::warnings)
+
+add_executable(bench_wagner bench_wagner.cpp)
+target_link_libraries(bench_wagner PRIVATE upanel::solver benchmark::benchmark upanel::warnings)
+target_compile_definitions(bench_wagner PRIVATE UPANEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

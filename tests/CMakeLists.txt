@@ -28,6 +28,9 @@ upanel_gtest(solver_unit_test unit 60 upanel::solver unit/surface_velocity_test.
              unit/loads_test.cpp)
 upanel_gtest(steady_validation_test validation 300 upanel::solver validation/steady_validation_test.cpp)
 upanel_gtest(unsteady_validation_test validation 300 upanel::solver validation/unsteady_validation_test.cpp)
+# The same file's full-size variants (the paper's meshes), only under the 'slow' label.
+upanel_gtest(unsteady_slow_test slow 3600 upanel::solver validation/unsteady_validation_test.cpp)
+target_compile_definitions(unsteady_slow_test PRIVATE UPANEL_SLOW_TESTS)
 
 # Rendering: unit tests of the render module and golden images (tests/golden/CMakeLists.txt).
 add_subdirectory(golden)

@@ -547,7 +547,12 @@ TEST(RunDirectory, DirectoryUnderARegularFileGivesIoErrorNamingThePath) {
 }
 
 TEST(RunDirectory, ReadOnlyDirectoryGivesIoErrorNamingThePath) {
-  if (::geteuid() == 0) GTEST_SKIP() << "running as root: a read-only directory is still writable";
+  if (::geteuid() == 0) {
+    // Root may write anywhere on disk, but not under /proc: that still exercises the error.
+    const std::string inside = "/proc/upanel_run_dir_test/run";
+    expect_io_error([&] { RunDirectoryWriter w(inside, RunInfo{}, {}); }, {inside});
+    return;
+  }
   const fs::path dir = scratch_dir("run_read_only");
   const fs::path ro = dir / "read_only";
   fs::create_directories(ro);

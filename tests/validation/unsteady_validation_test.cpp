@@ -54,8 +54,8 @@ struct WagnerError {
 
 /// CL(t)/CL(inf) of the impulsively started AR-50 NACA 0015 wing against Wagner's phi(s),
 /// s = 2 U t / c, over 2 <= s <= 16. CL(inf) is the steady solver's answer on the same mesh.
-WagnerError wagner_error(int chordwise, int spanwise, double dt_c, bool print) {
-  const double alpha = 5.0, s_end = 16.0;
+WagnerError wagner_error(int chordwise, int spanwise, double dt_c, bool print, double s_end = 16.0) {
+  const double alpha = 5.0;
   const int steps = static_cast<int>(std::lround(0.5 * s_end / dt_c));
   CaseSpec steady = testing::wing_case(50.0, 1.0, false, "0015", alpha, chordwise, spanwise, Spacing::Cosine);
   Capture cs;
@@ -73,7 +73,7 @@ WagnerError wagner_error(int chordwise, int spanwise, double dt_c, bool print) {
     if (s < 2.0 - 1e-9) continue;
     const double err = cl[i] / cl_inf / phi(s) - 1.0;
     e.max_error = std::max(e.max_error, std::abs(err));
-    if (print && (std::abs(s - std::round(s)) < 1e-9) && (static_cast<int>(std::round(s)) % 2 == 0))
+    if (print && (std::abs(s - std::round(s)) < 1e-9) && (static_cast<int>(std::round(s)) % 4 == 0))
       std::printf("  dt %.3f s %5.1f  CL/CL_inf %.4f  Wagner %.4f  error %+.2f %%\n", dt_c, s, cl[i] / cl_inf, phi(s),
                   100.0 * err);
   }
@@ -81,6 +81,8 @@ WagnerError wagner_error(int chordwise, int spanwise, double dt_c, bool print) {
               chordwise, spanwise, dt_c, s_end, 100.0 * e.max_error, cl_inf, summary.wall_seconds);
   return e;
 }
+
+#ifndef UPANEL_SLOW_TESTS
 
 TEST(Wagner, ImpulsiveStartFollowsWagnerAndConvergesWithTimeStep) {
   // Paper Fig. 2 at a reduced mesh (15 panels per surface x 20 spanwise, cosine; the paper
@@ -232,6 +234,24 @@ TEST(GalileanInvariance, UnsteadyMovingWingEqualsFixedWingInStream) {
     }
   std::printf("unsteady Galilean invariance: max load difference = %.2e (tolerance %.0e)\n", worst, kTolerance);
 }
+
+#else  // UPANEL_SLOW_TESTS: the paper's full-size cases
+
+TEST(WagnerPaper, ThreeTimeStepsOnThePaperMesh) {
+  // Paper Fig. 2 as published: 15 panels per surface (30 around) x 100 spanwise = 3000
+  // panels, U dt/c = 0.2, 0.1, 0.05, over 2 <= s <= 20. Issue bound: 3 % at dt 0.2 (measured
+  // 2.5 %), and the error must fall as dt falls (measured 2.5 %, 1.7 %, 1.6 %: the remaining
+  // 1.5 % is the AR-50 wing's own faster approach to its steady lift).
+  constexpr double kMaxErrorAtDt02 = 0.03;
+  const WagnerError e02 = wagner_error(15, 100, 0.2, true, 20.0);
+  const WagnerError e01 = wagner_error(15, 100, 0.1, true, 20.0);
+  const WagnerError e005 = wagner_error(15, 100, 0.05, true, 20.0);
+  EXPECT_LE(e02.max_error, kMaxErrorAtDt02);
+  EXPECT_LT(e01.max_error, e02.max_error);
+  EXPECT_LT(e005.max_error, e01.max_error);
+}
+
+#endif  // UPANEL_SLOW_TESTS
 
 }  // namespace
 }  // namespace upanel
