@@ -7,6 +7,7 @@
 #include "app/commands.hpp"
 #include "app/exit_codes.hpp"
 #include "app/progress.hpp"
+#include "app/render_commands.hpp"
 #include "app/run_info.hpp"
 #include "solver/case_parser.hpp"
 #include "solver/loads.hpp"
@@ -156,8 +157,23 @@ int cmd_run(const RunOptions& options) {
     std::printf("\n");
   }
   if (summary.status != RunStatus::Completed) std::fprintf(stderr, "upanel: run ended abnormally: %s\n", summary.message.c_str());
+  // Products of the run directory asked for by the case: frames and animation.
+  int product_status = kExitOk;
+  if (spec.output.render.enabled && summary.steps_completed > 0) {
+    RenderCliOptions render;
+    render.run_dir = dir;
+    render.camera = spec.output.render.camera;
+    render.field = spec.output.render.field;
+    render.size = std::to_string(spec.output.render.width) + "x" + std::to_string(spec.output.render.height);
+    render.every = spec.output.render.every;
+    render.video = spec.output.render.video && summary.steps_completed > 1;
+    render.quiet = options.quiet;
+    product_status = cmd_render(render);
+    if (product_status != kExitOk) std::fprintf(stderr, "upanel: warning: rendering failed; the run directory is complete\n");
+  }
   std::printf("run directory: %s\n", std::filesystem::absolute(dir).lexically_normal().c_str());
-  return summary.status == RunStatus::Completed ? kExitOk : kExitRunFailed;
+  if (summary.status != RunStatus::Completed) return kExitRunFailed;
+  return product_status;
 }
 
 }  // namespace upanel::app

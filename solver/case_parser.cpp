@@ -1483,10 +1483,41 @@ void read_wake(Diagnostics& d, const Item& it, WakeOptions& w) {
 void read_output(Diagnostics& d, const Item& it, CaseInput& in) {
   OutputOptions& out = in.spec.output;
   MapView m(d, it);
-  m.check_keys({"directory", "snapshot_every", "section_loads", "probes"});
+  m.check_keys({"directory", "snapshot_every", "section_loads", "probes", "render", "report"});
   if (const std::optional<Item> dir = m.get("directory")) out.directory = read_string(d, *dir, "a directory path").value_or("");
   out.snapshot_every = m.int_or("snapshot_every", out.snapshot_every, 1);
   out.section_loads = m.bool_or("section_loads", out.section_loads);
+  out.report = m.bool_or("report", out.report);
+  if (const std::optional<Item> r = m.get("render")) {
+    RenderRequest& rr = out.render;
+    if (r->node.IsScalar()) {
+      rr.enabled = read_bool(d, *r).value_or(false);
+    } else {
+      MapView rm(d, *r);
+      rm.check_keys({"camera", "field", "size", "every", "video"});
+      if (rm.valid()) {
+        rr.enabled = true;
+        if (const std::optional<Item> c = rm.get("camera"))
+          rr.camera = read_choice(d, *c, {"iso", "top", "side", "front"}).value_or(rr.camera);
+        if (const std::optional<Item> f = rm.get("field"))
+          rr.field = read_choice(d, *f, {"cp", "mu", "sigma", "velocity"}).value_or(rr.field);
+        if (const std::optional<Item> sz = rm.get("size")) {
+          if (sz->node.IsSequence() && sz->node.size() == 2) {
+            const std::optional<int> w = read_int(d, element(*sz, sz->node[0], 0), 16);
+            const std::optional<int> h = read_int(d, element(*sz, sz->node[1], 1), 16);
+            if (w && h) {
+              rr.width = *w;
+              rr.height = *h;
+            }
+          } else {
+            d.report(sz->mark, sz->field, "got " + describe(sz->node) + ", expected [width, height] in pixels");
+          }
+        }
+        rr.every = rm.int_or("every", rr.every, 1);
+        rr.video = rm.bool_or("video", rr.video);
+      }
+    }
+  }
   const std::optional<Item> probes = m.get("probes");
   if (!probes) return;
   if (!probes->node.IsSequence()) {
@@ -2061,6 +2092,20 @@ std::string emit_resolved(const CaseInput& in) {
   w.str("directory", spec.output.directory);
   w.integer("snapshot_every", spec.output.snapshot_every);
   w.boolean("section_loads", spec.output.section_loads);
+  w.boolean("report", spec.output.report);
+  w.key("render");
+  if (!spec.output.render.enabled) {
+    e << false;
+  } else {
+    e << YAML::BeginMap;
+    w.word("camera", spec.output.render.camera);
+    w.word("field", spec.output.render.field);
+    w.key("size");
+    e << YAML::Flow << YAML::BeginSeq << spec.output.render.width << spec.output.render.height << YAML::EndSeq;
+    w.integer("every", spec.output.render.every);
+    w.boolean("video", spec.output.render.video);
+    e << YAML::EndMap;
+  }
   w.key("probes");
   if (spec.output.probes.empty()) e << YAML::Flow;
   e << YAML::BeginSeq;

@@ -143,12 +143,26 @@ struct ProbeSpec {
   Eigen::Vector3d point{0.0, 0.0, 0.0};  ///< [m] body frame; the nearest panel centroid is used
 };
 
+/// Frames and an animation rendered at the end of `upanel run` (the same as running
+/// `upanel render` with these options; docs/rendering.md).
+struct RenderRequest {
+  bool enabled = false;        ///< render at the end of the run
+  std::string camera = "iso";  ///< iso, top, side, front
+  std::string field = "cp";    ///< cp, mu, sigma, velocity
+  int width = 1280;            ///< [pixels]
+  int height = 720;            ///< [pixels]
+  int every = 1;               ///< render every k-th snapshot (and the last)
+  bool video = true;           ///< also encode animation.mp4 (unsteady runs)
+};
+
 /// What the run writes.
 struct OutputOptions {
   std::string directory;  ///< run directory; "" = runs/<case name> under the working directory
   int snapshot_every = 1; ///< write a .vtp every k steps (the first and last always), >= 1
   bool section_loads = true;  ///< write sections.csv (Cl, Cd, Cm per spanwise strip) for wings
   std::vector<ProbeSpec> probes;  ///< Cp histories written to probes.csv
+  RenderRequest render;           ///< frames/animation at the end of the run
+  bool report = true;             ///< write report.html at the end of the run
 };
 
 struct CaseSpec {
