@@ -990,7 +990,8 @@ ReferenceValues merge_reference(const ReferenceInput& body, const ReferenceInput
 
 const std::vector<std::string> kTopKeys = {"name",   "description", "freestream", "reference", "bodies",
                                            "solver", "time",        "wake",       "output"};
-const std::vector<std::string> kBodyKeys = {"name", "parent", "placement", "motion", "reference", "geometry", "components"};
+const std::vector<std::string> kBodyKeys = {"name",      "parent",   "placement",    "motion",
+                                            "reference", "geometry", "components", "transpiration"};
 
 Eigen::Vector3d read_freestream(Diagnostics& d, const Item& it) {
   if (it.node.IsMap()) {
@@ -1361,6 +1362,7 @@ BodyInput read_body(Diagnostics& d, const Item& it, const fs::path& base_dir) {
     body.name_mark = n->mark;
   }
   if ((body.parent = m.get("parent"))) body.spec.parent = read_name(d, *body.parent).value_or("");
+  body.spec.transpiration = m.number_or("transpiration", 0.0, {-kInf, kInf, false, false, "m/s"});
   body.placement = m.get("placement");
   body.spec.placement = read_placement(d, body.placement);
   if (const std::optional<Item> mo = m.get("motion")) read_motion(d, *mo, base_dir, body);
@@ -2053,6 +2055,7 @@ std::string emit_resolved(const CaseInput& in) {
     if (b.spec.motion.path.empty()) w.placement(b.spec.placement);  // a path gives the placement
     emit_motion(w, b.spec.motion);
     emit_reference(w, explicit_reference(b.spec.reference));
+    if (b.spec.transpiration != 0.0) w.num("transpiration", b.spec.transpiration);
     w.key("components");
     e << YAML::BeginSeq;
     for (const ComponentInput& c : b.components) {

@@ -95,6 +95,10 @@ struct BodySpec {
   Placement placement;                    ///< initial placement in the parent frame (world if no parent)
   MotionSpec motion;
   ReferenceValues reference;              ///< case reference unless overridden per body
+  /// Uniform transpiration velocity V_norm [m/s] through the surface, positive out of the
+  /// body into the fluid (paper eq. 12: sigma = W.n + V_norm; jets, boundary-layer
+  /// displacement). 0 = solid wall.
+  double transpiration = 0.0;
 };
 
 /// Numerical options of the solver (documented with defaults in docs/case-format.md).

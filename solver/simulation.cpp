@@ -253,7 +253,7 @@ void Stepper::place_bodies(double t) {
   }
   st_.panels = make_panel_set(st_.vertices, st_.faces);
   // Kinematic velocity relative to the undisturbed fluid (paper eq. 3) and source strengths
-  // (eq. 12, with the transpiration velocity V_norm = 0).
+  // (eq. 12): the normal velocity of the fluid at the surface, W.n, plus transpiration.
   st_.kinematic.resize(total_faces, 3);
   st_.sigma.resize(total_faces);
   for (std::size_t b = 0; b < st_.bodies.size(); ++b)
@@ -261,7 +261,7 @@ void Stepper::place_bodies(double t) {
       const int i = st_.bodies[b].offset + f;
       const Eigen::Vector3d w = st_.states[b].point_velocity(st_.panels.centroid.row(i).transpose()) - spec_.freestream;
       st_.kinematic.row(i) = w.transpose();
-      st_.sigma(i) = w.dot(st_.panels.normal.row(i).transpose());
+      st_.sigma(i) = w.dot(st_.panels.normal.row(i).transpose()) + st_.bodies[b].spec.transpiration;
       speed_scale_ = std::max(speed_scale_, w.norm());
     }
 }
@@ -585,19 +585,25 @@ void Stepper::pressures_and_loads(StepResult& out, double dt) {
         const TrailingEdgeSegment& te = rt.mesh.trailing_edges[static_cast<std::size_t>(strip.segment)];
         const Eigen::Vector3d te0 = rt.mesh.vertices.row(te.v0).transpose(), te1 = rt.mesh.vertices.row(te.v1).transpose();
         const Eigen::Vector3d te_mid = 0.5 * (te0 + te1);
-        Eigen::Vector3d le = te_mid;
+        const Eigen::Vector3d edge = te1 - te0;
+        const double width = edge.norm();
+        if (width <= 0.0) continue;
+        const Eigen::Vector3d along = edge / width;
+        // The leading edge is the strip's point farthest from the trailing edge in the plane
+        // normal to it, so the chord is measured across the strip, not along a diagonal.
+        Eigen::Vector3d to_le = Eigen::Vector3d::Zero();
         for (int f : strip.panels)
           for (int k = 0; k < 4; ++k) {
             const int v = rt.mesh.faces(f, k);
             if (v < 0) continue;
-            const Eigen::Vector3d p = rt.mesh.vertices.row(v).transpose();
-            if ((p - te_mid).norm() > (le - te_mid).norm()) le = p;
+            Eigen::Vector3d d = rt.mesh.vertices.row(v).transpose() - te_mid;
+            d -= d.dot(along) * along;
+            if (d.norm() > to_le.norm()) to_le = d;
           }
-        const Eigen::Vector3d chord_vec = te_mid - le;
+        const Eigen::Vector3d le = te_mid + to_le;
+        const Eigen::Vector3d chord_vec = -to_le;
         const double chord = chord_vec.norm();
         if (chord <= 0.0) continue;
-        const Eigen::Vector3d edge = te1 - te0;
-        const double width = (edge - edge.dot(chord_vec) / (chord * chord) * chord_vec).norm();
         std::vector<int> sel;
         for (int f : strip.panels) sel.push_back(rt.offset + f);
         const Eigen::Vector3d quarter = fs.pose.apply(le + 0.25 * chord_vec);

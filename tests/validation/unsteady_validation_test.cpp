@@ -235,6 +235,95 @@ TEST(GalileanInvariance, UnsteadyMovingWingEqualsFixedWingInStream) {
   std::printf("unsteady Galilean invariance: max load difference = %.2e (tolerance %.0e)\n", worst, kTolerance);
 }
 
+TEST(SteadyStart, StartsFromTheSteadySolutionWithoutAStartingTransient) {
+  // The paper's flyby starts from the converged steady solution: step 0 must reproduce the
+  // steady solver (its wake differs only in the bisector-aligned first row and the row
+  // spacing: 0.5 %), and the following steps of the unchanged motion must not show the
+  // impulsive-start transient (which would start ~40 % low): within 1.5 % throughout.
+  constexpr double kStep0Tolerance = 0.005;
+  constexpr double kDriftTolerance = 0.015;
+  CaseSpec steady = testing::wing_case(6.0, 1.0, false, "0012", 5.0, 10, 16, Spacing::Cosine);
+  Capture cs;
+  Simulation(steady).run({&cs});
+  CaseSpec c = testing::wagner_case(6.0, "0012", 10, 16, 5.0, 0.25, 16);
+  c.time.start = TimeSpec::Start::Steady;
+  c.time.start_rows = 20;
+  Capture cu;
+  Simulation(c).run({&cu});
+  const std::vector<double> cl = cu.series("wing.CL");
+  ASSERT_EQ(cl.size(), 17u);  // step 0 and 16 steps
+  EXPECT_NEAR(cu.times.front(), 0.0, 0.0);
+  const double e0 = std::abs(cl.front() / cs.load("wing.CL") - 1.0);
+  double drift = 0.0;
+  for (double v : cl) drift = std::max(drift, std::abs(v / cl.front() - 1.0));
+  std::printf("steady start: step 0 CL %.5f vs steady %.5f (error %.3f %%, tolerance %.1f %%); max drift over 16 "
+              "steps %.3f %% (tolerance %.1f %%)\n",
+              cl.front(), cs.load("wing.CL"), 100 * e0, 100 * kStep0Tolerance, 100 * drift, 100 * kDriftTolerance);
+  EXPECT_LE(e0, kStep0Tolerance);
+  EXPECT_LE(drift, kDriftTolerance);
+}
+
+TEST(SectionLoads, StripsAddUpToTheWingLoads) {
+  // Sum over strips of Cl c dy equals CL S but for the tip caps, which carry almost no lift
+  // on a wing of aspect ratio 6 (0.5 % allowed); the mid-span section lift of the AR-6 wing
+  // must lie above the wing's CL (it carries more than the average, less than 2-D).
+  constexpr double kSumTolerance = 0.005;
+  CaseSpec c = testing::wagner_case(6.0, "0012", 10, 16, 5.0, 0.25, 8);
+  Capture cap;
+  Simulation(c).run({&cap});
+  const std::vector<SectionLoad>& sections = cap.sections.back();
+  ASSERT_EQ(sections.size(), 16u);
+  // Strip widths of the full-span cosine spacing: y_j = -(b/2) cos(pi j / n).
+  double sum = 0.0, area = 0.0;
+  for (std::size_t i = 0; i < sections.size(); ++i) {
+    const double dy = -3.0 * std::cos(std::numbers::pi * static_cast<double>(i + 1) / 16.0) +
+                      3.0 * std::cos(std::numbers::pi * static_cast<double>(i) / 16.0);
+    sum += sections[i].cl * sections[i].chord * dy;
+    area += sections[i].chord * dy;
+  }
+  const double cl_from_strips = sum / 6.0;
+  const double err = std::abs(cl_from_strips / cap.load("wing.CL") - 1.0);
+  std::printf("section loads: sum Cl c dy / S = %.5f, wing CL %.5f (error %.3f %%, tolerance %.1f %%); mid-span Cl %.4f\n",
+              cl_from_strips, cap.load("wing.CL"), 100 * err, 100 * kSumTolerance, sections[8].cl);
+  EXPECT_NEAR(area, 6.0, 1e-9);
+  EXPECT_LE(err, kSumTolerance);
+  EXPECT_GT(sections[8].cl, cap.load("wing.CL"));
+}
+
+TEST(Probes, ProbeAtTheStagnationPointReadsCpOfOne) {
+  // A probe on the nose of a sphere moving at -U: Cp = 1 at the stagnation point, and one on
+  // the equator: Cp = -1.25. The probe reads the panel nearest to the point: half a panel
+  // off the equator on this coarse 16 x 32 mesh, where the exact Cp is -1.23 and the panel
+  // method's discretisation error about 0.02; 0.05 catches a wrong panel or a wrong sign.
+  constexpr double kTolerance = 0.05;
+  CaseSpec c = testing::sphere_case(1.0, 16, 32, Eigen::Vector3d(-1.0, 0.0, 0.0));
+  c.output.probes.push_back({"nose", "sphere", Eigen::Vector3d(-1.0, 0.0, 0.0)});
+  c.output.probes.push_back({"equator", "sphere", Eigen::Vector3d(0.0, 0.0, 1.0)});
+  Capture cap;
+  Simulation(c).run({&cap});
+  ASSERT_EQ(cap.probes.back().size(), 2u);
+  std::printf("probes: nose Cp %.4f (exact 1), equator Cp %.4f (exact -1.25), tolerance %.2f\n", cap.probes.back()[0],
+              cap.probes.back()[1], kTolerance);
+  EXPECT_NEAR(cap.probes.back()[0], 1.0, kTolerance);
+  EXPECT_NEAR(cap.probes.back()[1], -1.25, kTolerance);
+}
+
+TEST(Transpiration, BlowingAddsTheSourceOfAMassFlow) {
+  // A sphere at rest in still fluid blowing V_n uniformly: the exact flow is a point source
+  // of strength Q = 4 pi R^2 V_n, so the surface velocity is radial V_n everywhere and
+  // Cp = -V_n^2 / V_ref^2 (Bernoulli with v_ref = V_n given). 1 % on the velocity.
+  constexpr double kTolerance = 0.01;
+  CaseSpec c = testing::sphere_case(1.0, 16, 32, Eigen::Vector3d::Zero());
+  c.bodies[0].transpiration = 0.5;
+  c.bodies[0].reference.velocity = 1.0;
+  Capture cap;
+  Simulation(c).run({&cap});
+  double worst = 0.0;
+  for (int f = 0; f < cap.snapshot.num_faces(); ++f) worst = std::max(worst, std::abs(cap.snapshot.velocity.row(f).norm() - 0.5));
+  std::printf("transpiration: max ||v| - V_n| = %.4f m/s for V_n = 0.5 m/s (tolerance %.3f)\n", worst, 0.5 * kTolerance);
+  EXPECT_LE(worst, 0.5 * kTolerance);
+}
+
 #else  // UPANEL_SLOW_TESTS: the paper's full-size cases
 
 TEST(WagnerPaper, ThreeTimeStepsOnThePaperMesh) {
