@@ -79,6 +79,16 @@ touch "$work/a_file"
 expect 3 "unwritable run directory" -- "$upanel" run "$sphere" --out "$work/a_file/run"
 contains "unwritable run directory" "a_file/run"
 
+# Rendering through the CLI: frames of a run, and image comparison exit codes.
+expect 0 "render 02_wing_steady" -- "$upanel" render "$work/02_wing_steady" --size 320x240 -q
+frame="$work/02_wing_steady/frames/step_000000.png"
+if [ -s "$frame" ]; then ok "render writes $frame"; else bad "render: no frame"; fi
+expect 0 "render 01_sphere" -- "$upanel" render "$work/01_sphere" --size 320x240 -q
+expect 0 "diff of identical images" -- "$upanel" diff "$frame" "$frame"
+expect 1 "diff of different images" -- "$upanel" diff "$frame" "$work/01_sphere/frames/step_000000.png" --out "$work/diff.png"
+if [ -s "$work/diff.png" ]; then ok "diff writes the difference image"; else bad "diff: no difference image"; fi
+expect 2 "render with a bad camera" -- "$upanel" render "$work/02_wing_steady" --camera sideways
+
 # Crash safety: a run killed with SIGKILL mid-way resumes from its last complete snapshot
 # and ends with the same loads as an uninterrupted run (tolerance: round-off of the
 # re-factorised system, 1e-9 on coefficients of order 0.1-1).
