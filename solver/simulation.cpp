@@ -34,6 +34,15 @@ constexpr int kWakeBlock = 2048;
 /// wake point through a panel): the run stops with a numerical-failure status.
 constexpr double kRunawayFactor = 50.0;
 
+/// A PanelSet of panels given as point and corner lists (as append_wake_panels builds them).
+PanelSet panel_set_of(const std::vector<Eigen::Vector3d>& points, const std::vector<Eigen::Vector4i>& corners) {
+  Eigen::MatrixX3d verts(static_cast<Eigen::Index>(points.size()), 3);
+  for (std::size_t i = 0; i < points.size(); ++i) verts.row(static_cast<Eigen::Index>(i)) = points[i].transpose();
+  Eigen::MatrixX4i faces(static_cast<Eigen::Index>(corners.size()), 4);
+  for (std::size_t i = 0; i < corners.size(); ++i) faces.row(static_cast<Eigen::Index>(i)) = corners[i].transpose();
+  return make_panel_set(verts, faces);
+}
+
 /// One spanwise strip of a wing, for section loads.
 struct Strip {
   std::vector<int> panels;  ///< local panel indices
@@ -208,11 +217,6 @@ class Stepper {
   double speed_scale_ = 0.0;  ///< largest kinematic speed relative to the fluid seen so far [m/s]
   bool failed_ = false;
 };
-
-}  // namespace
-
-// The Stepper needs the State definition, so its members follow here.
-namespace {
 
 Stepper::Stepper(const CaseSpec& spec, Simulation::State& st, RunSummary& summary)
     : spec_(spec), st_(st), summary_(summary) {
@@ -400,7 +404,6 @@ bool same_key(const std::vector<double>& a, const std::vector<double>& b, double
 }
 
 void Stepper::solve(int fold_rows) {
-  const int n = st_.panels.size();
   Clock::time_point t0 = Clock::now();
   // Tolerance of the rigid-configuration test: round-off of coordinates far from the origin.
   double scale = 1.0;
@@ -429,11 +432,7 @@ void Stepper::solve(int fold_rows) {
   if (!st_.have_lu || !same_key(fold_key, st_.fold_key, key_tolerance)) {
     Eigen::MatrixXd a = st_.c_body;
     if (!ff.empty()) {
-      Eigen::MatrixX3d verts(static_cast<Eigen::Index>(fv.size()), 3);
-      for (std::size_t i = 0; i < fv.size(); ++i) verts.row(static_cast<Eigen::Index>(i)) = fv[i].transpose();
-      Eigen::MatrixX4i faces(static_cast<Eigen::Index>(ff.size()), 4);
-      for (std::size_t i = 0; i < ff.size(); ++i) faces.row(static_cast<Eigen::Index>(i)) = ff[i].transpose();
-      const PanelSet fold = make_panel_set(verts, faces);
+      const PanelSet fold = panel_set_of(fv, ff);
       Eigen::MatrixXd cw;
       potential_influence(fold, st_.panels.centroid, false, wake_kernel_, cw, nullptr);
       for (std::size_t f = 0; f < ff.size(); ++f) {
@@ -464,11 +463,7 @@ void Stepper::solve(int fold_rows) {
       std::vector<Eigen::Vector4i> bf;
       std::vector<double> bmu;
       append_wake_panels(w, r0, r1, bv, bf, bmu, nullptr);
-      Eigen::MatrixX3d verts(static_cast<Eigen::Index>(bv.size()), 3);
-      for (std::size_t i = 0; i < bv.size(); ++i) verts.row(static_cast<Eigen::Index>(i)) = bv[i].transpose();
-      Eigen::MatrixX4i faces(static_cast<Eigen::Index>(bf.size()), 4);
-      for (std::size_t i = 0; i < bf.size(); ++i) faces.row(static_cast<Eigen::Index>(i)) = bf[i].transpose();
-      const PanelSet block = make_panel_set(verts, faces);
+      const PanelSet block = panel_set_of(bv, bf);
       Eigen::MatrixXd cw;
       potential_influence(block, st_.panels.centroid, false, wake_kernel_, cw, nullptr);
       rhs -= cw * Eigen::Map<const Eigen::VectorXd>(bmu.data(), static_cast<Eigen::Index>(bmu.size()));
@@ -480,7 +475,6 @@ void Stepper::solve(int fold_rows) {
   t0 = Clock::now();
   st_.mu = st_.lu.solve(rhs);
   summary_.phase_seconds["solve"] += seconds_since(t0);
-  (void)n;
   if (!st_.mu.allFinite()) {
     fail("non-finite doublet strengths from the linear solve");
     return;
@@ -666,18 +660,13 @@ void Stepper::wake_velocities() {
   if (spec_.wake.rollup == WakeOptions::Rollup::Free && points.rows() > 0) {
     // Force-free rollup (paper eqs. 8, 14): velocity induced by every body (sources and
     // doublets) and every wake (doublets with the vortex core) at each wake point.
-    KernelOptions near_body = wake_kernel_;
-    v += induced_velocity(st_.panels, st_.mu, st_.sigma, points, near_body);
+    v += induced_velocity(st_.panels, st_.mu, st_.sigma, points, wake_kernel_);
     std::vector<Eigen::Vector3d> wv;
     std::vector<Eigen::Vector4i> wf;
     std::vector<double> wmu;
     for (const WakeSheet& w : st_.wakes) append_wake_panels(w, 0, w.num_panel_rows(), wv, wf, wmu, nullptr);
     if (!wf.empty()) {
-      Eigen::MatrixX3d verts(static_cast<Eigen::Index>(wv.size()), 3);
-      for (std::size_t i = 0; i < wv.size(); ++i) verts.row(static_cast<Eigen::Index>(i)) = wv[i].transpose();
-      Eigen::MatrixX4i faces(static_cast<Eigen::Index>(wf.size()), 4);
-      for (std::size_t i = 0; i < wf.size(); ++i) faces.row(static_cast<Eigen::Index>(i)) = wf[i].transpose();
-      const PanelSet wake = make_panel_set(verts, faces);
+      const PanelSet wake = panel_set_of(wv, wf);
       v += induced_velocity(wake, Eigen::Map<const Eigen::VectorXd>(wmu.data(), static_cast<Eigen::Index>(wmu.size())),
                             Eigen::VectorXd(), points, wake_kernel_);
     }
