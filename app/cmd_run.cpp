@@ -1,4 +1,5 @@
 // `upanel run`: solve a case, write its run directory, print the loads.
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -15,6 +16,7 @@
 #include "solver/errors.hpp"
 #include "solver/snapshot/run_dir.hpp"
 #include "solver/snapshot/vtp.hpp"
+#include "solver/trim.hpp"
 
 namespace upanel::app {
 
@@ -111,6 +113,28 @@ Resumed open_resumed(const std::string& dir, const std::vector<std::string>& ove
   return r;
 }
 
+/// Applies the `trim` of every body that asks for one (solver/trim.hpp) and prints the pitch
+/// found; false (and nothing written) when a trim does not converge.
+bool trim_bodies(CaseSpec& spec, bool quiet) {
+  const bool any = std::any_of(spec.bodies.begin(), spec.bodies.end(), [](const BodySpec& b) { return b.trim.enabled; });
+  if (!any) return true;
+  const TrimOutcome trimmed = trim_case(spec);
+  for (const TrimResult& r : trimmed.bodies) {
+    if (r.converged) {
+      if (!quiet)
+        std::printf("trim %s: pitch %.4f deg gives CL %.6f (target %.6f) in %d steady solve(s)\n", r.body.c_str(),
+                    r.alpha_deg, r.cl, r.target_cl, r.solves);
+    } else {
+      std::fprintf(stderr, "upanel: trim of body '%s' failed: %s\n", r.body.c_str(), r.message.c_str());
+      for (const auto& [a, cl] : r.history) std::fprintf(stderr, "  pitch %.6f deg: CL %.6f\n", a, cl);
+    }
+  }
+  std::fflush(stdout);
+  if (!trimmed.converged()) return false;
+  spec = trimmed.spec;
+  return true;
+}
+
 }  // namespace
 
 int cmd_run(const RunOptions& options) {
@@ -127,7 +151,8 @@ int cmd_run(const RunOptions& options) {
     owned_sim = std::move(r.sim);
     owned_writer = std::move(r.writer);
   } else {
-    const CaseSpec spec = load_case(options.case_file, options.overrides);
+    CaseSpec spec = load_case(options.case_file, options.overrides);
+    if (!trim_bodies(spec, options.quiet)) return kExitRunFailed;
     owned_sim = std::make_unique<Simulation>(spec);
     if (dir.empty()) dir = spec.output.directory.empty() ? "runs/" + spec.name : spec.output.directory;
   }

@@ -7,6 +7,7 @@
 #include "app/commands.hpp"
 #include "app/exit_codes.hpp"
 #include "app/render_commands.hpp"
+#include "app/sweep_commands.hpp"
 #include "solver/errors.hpp"
 
 namespace {
@@ -55,6 +56,9 @@ int main(int argc, char** argv) {
   CLI::App* render_cmd = nullptr;
   CLI::App* diff_cmd = nullptr;
   register_render_commands(cli, render, diff, &render_cmd, &diff_cmd);
+  SweepCliOptions sweep;
+  CLI::App* sweep_cmd = nullptr;
+  register_sweep_commands(cli, sweep, &sweep_cmd);
 
   try {
     cli.parse(argc, argv);
@@ -68,6 +72,7 @@ int main(int argc, char** argv) {
     if (*check_cmd) return cmd_check(check);
     if (*render_cmd) return cmd_render(render);
     if (*diff_cmd) return cmd_diff(diff);
+    if (*sweep_cmd) return cmd_sweep(sweep);
   } catch (const upanel::InputError& e) {
     std::fprintf(stderr, "upanel: error: bad input:\n%s\n", e.what());
     return kExitBadInput;

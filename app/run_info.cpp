@@ -65,7 +65,8 @@ RunInfo make_run_info(const Simulation& sim, const std::string& case_file) {
   info.started_utc = utc_now();
   info.machine = machine();
   info.threads = omp_get_max_threads();
-  for (const BodyInfo& b : sim.bodies()) {
+  for (std::size_t i = 0; i < sim.bodies().size(); ++i) {
+    const BodyInfo& b = sim.bodies()[i];
     std::vector<std::pair<std::string, std::string>> row;
     row.emplace_back("name", b.name);
     row.emplace_back("panels", std::to_string(b.panels));
@@ -81,6 +82,13 @@ RunInfo make_run_info(const Simulation& sim, const std::string& case_file) {
     row.emplace_back("density", fmt(b.reference.density));
     row.emplace_back("surface_area", fmt(b.surface_area));
     row.emplace_back("volume", fmt(b.volume));
+    if (i < sim.spec().bodies.size() && sim.spec().bodies[i].trim.enabled) {
+      // The pitch the trim found is the placement's (solver/trim.hpp applied it before the run).
+      char alpha[32];
+      std::snprintf(alpha, sizeof alpha, "%.6f", sim.spec().bodies[i].placement.attitude_deg.y());
+      row.emplace_back("trim_target_cl", fmt(sim.spec().bodies[i].trim.target_cl));
+      row.emplace_back("trim_alpha_deg", alpha);
+    }
     info.bodies.push_back(row);
   }
   return info;

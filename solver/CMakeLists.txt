@@ -45,6 +45,7 @@ add_library(upanel_solver STATIC
   loads.cpp
   simulation.cpp
   wake.cpp
+  trim.cpp
   geometry/build.cpp
 )
 add_library(upanel::solver ALIAS upanel_solver)

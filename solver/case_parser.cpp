@@ -590,7 +590,7 @@ struct BodyInput {
   ReferenceInput reference;
   std::vector<ComponentInput> components;
   // Where the keys checked against other bodies and the time block are (when given).
-  std::optional<Item> parent, placement, path, rotation, oscillations;
+  std::optional<Item> parent, placement, path, rotation, oscillations, trim;
   bool has_path = false;  ///< 'path' or 'path_file' given (even if it had problems)
 };
 
@@ -991,7 +991,7 @@ ReferenceValues merge_reference(const ReferenceInput& body, const ReferenceInput
 const std::vector<std::string> kTopKeys = {"name",   "description", "freestream", "reference", "bodies",
                                            "solver", "time",        "wake",       "output"};
 const std::vector<std::string> kBodyKeys = {"name",      "parent",   "placement",    "motion",
-                                            "reference", "geometry", "components", "transpiration"};
+                                            "reference", "geometry", "components", "transpiration", "trim"};
 
 Eigen::Vector3d read_freestream(Diagnostics& d, const Item& it) {
   if (it.node.IsMap()) {
@@ -1351,6 +1351,36 @@ bool oscillates(const std::vector<Oscillation>& oscillations) {
 /// True when the motion turns or shakes the body frame (beyond the constant velocity).
 bool spins_or_oscillates(const MotionSpec& m) { return m.rotation_rate_deg_s != 0.0 || oscillates(m.oscillations); }
 
+/// `trim: {target_cl, tolerance, max_solves}` of a body whose parent and motion are read.
+/// Trim sets the pitch of placement.attitude_deg, so it needs a body in straight flight: a
+/// parent's frame, a path (its own attitudes), a spin or an oscillation would leave no single
+/// steady angle of attack to find (solver/trim.hpp).
+void read_trim(Diagnostics& d, BodyInput& body) {
+  const Item& it = *body.trim;
+  MapView m(d, it);
+  m.check_keys({"target_cl", "tolerance", "max_solves"});
+  if (!m.valid()) return;
+  TrimSpec& t = body.spec.trim;
+  const std::optional<double> cl = m.required_number("target_cl", {-kInf, kInf, false, false, ""});
+  t.tolerance = m.number_or("tolerance", t.tolerance, {0.0, kInf, true, false, ""});
+  t.max_solves = m.int_or("max_solves", t.max_solves, 2);
+  if (!cl) return;
+  t.target_cl = *cl;
+  t.enabled = true;
+  const std::string why = ": trim sets the pitch of the body's placement from a steady solve of the body alone, so it needs "
+                          "a top-level body in straight flight (placement and constant velocity)";
+  if (body.parent) {
+    d.report(it.mark, it.field, "a body with 'parent' cannot be trimmed" + why + "; trim the parent instead");
+    t.enabled = false;
+  } else if (body.has_path) {
+    d.report(it.mark, it.field, "a body with a path cannot be trimmed" + why + "; give the pitch in the path's attitude_deg");
+    t.enabled = false;
+  } else if (body.spec.motion.rotation_rate_deg_s != 0.0 || oscillates(body.spec.motion.oscillations)) {
+    d.report(it.mark, it.field, "a rotating or oscillating body cannot be trimmed" + why);
+    t.enabled = false;
+  }
+}
+
 BodyInput read_body(Diagnostics& d, const Item& it, const fs::path& base_dir) {
   BodyInput body;
   body.mark = body.name_mark = it.mark;
@@ -1371,6 +1401,7 @@ BodyInput read_body(Diagnostics& d, const Item& it, const fs::path& base_dir) {
              "a path replaces placement and velocity: the body's initial position and attitude are the path's at t = 0; "
              "remove 'placement' (or the path)");
   if (!body.spec.motion.path.empty()) body.spec.placement = path_pose(body.spec.motion.path, 0.0);
+  if ((body.trim = m.get("trim"))) read_trim(d, body);
   body.reference = read_reference(d, m.get("reference"));
 
   const std::optional<Item> geometry = m.get("geometry");
@@ -2056,6 +2087,14 @@ std::string emit_resolved(const CaseInput& in) {
     emit_motion(w, b.spec.motion);
     emit_reference(w, explicit_reference(b.spec.reference));
     if (b.spec.transpiration != 0.0) w.num("transpiration", b.spec.transpiration);
+    if (b.spec.trim.enabled) {
+      w.key("trim");
+      e << YAML::BeginMap;
+      w.num("target_cl", b.spec.trim.target_cl);
+      w.num("tolerance", b.spec.trim.tolerance);
+      w.integer("max_solves", b.spec.trim.max_solves);
+      e << YAML::EndMap;
+    }
     w.key("components");
     e << YAML::BeginSeq;
     for (const ComponentInput& c : b.components) {

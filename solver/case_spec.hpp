@@ -87,6 +87,17 @@ struct ComponentSpec {
   Placement placement;        ///< relative to the body frame
 };
 
+/// Trim to a target lift coefficient: the body's pitch attitude (placement.attitude_deg.y(),
+/// nose up positive) is chosen so that a steady solve of the body alone in the case's
+/// freestream gives CL = target_cl (solver/trim.hpp). Only for top-level bodies in straight
+/// flight (placement and constant velocity: no parent, path, rotation or oscillation).
+struct TrimSpec {
+  bool enabled = false;      ///< trim this body before the run
+  double target_cl = 0.0;    ///< CL wanted [-], finite
+  double tolerance = 1e-4;   ///< |CL - target_cl| accepted [-], > 0 (1e-4: well below panel-count effects)
+  int max_solves = 10;       ///< steady solves allowed, >= 2 (secant iteration; typically 3-4)
+};
+
 /// A rigid body: components moving together, one frame, one prescribed motion.
 struct BodySpec {
   std::string name;
@@ -99,6 +110,7 @@ struct BodySpec {
   /// body into the fluid (paper eq. 12: sigma = W.n + V_norm; jets, boundary-layer
   /// displacement). 0 = solid wall.
   double transpiration = 0.0;
+  TrimSpec trim;                          ///< pitch trim to a target CL (disabled by default)
 };
 
 /// Numerical options of the solver (documented with defaults in docs/case-format.md).

@@ -28,6 +28,9 @@ upanel_gtest(solver_unit_test unit 60 upanel::solver unit/surface_velocity_test.
              unit/loads_test.cpp)
 upanel_gtest(steady_validation_test validation 300 upanel::solver validation/steady_validation_test.cpp)
 upanel_gtest(unsteady_validation_test validation 300 upanel::solver validation/unsteady_validation_test.cpp)
+# Issue 7 (flyby): trim to a target CL, and a wing crossing another wing's tip vortex.
+upanel_gtest(flyby_trim_test validation 120 upanel::solver validation/flyby_trim_test.cpp)
+upanel_gtest(flyby_wake_crossing_test validation 120 upanel::solver validation/flyby_wake_crossing_test.cpp)
 # The same file's full-size variants (the paper's meshes), only under the 'slow' label.
 upanel_gtest(unsteady_slow_test slow 3600 upanel::solver validation/unsteady_validation_test.cpp)
 target_compile_definitions(unsteady_slow_test PRIVATE UPANEL_SLOW_TESTS)

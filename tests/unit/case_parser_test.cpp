@@ -1612,6 +1612,95 @@ output:
   EXPECT_EQ(p.size(), 7u) << dump(p);
 }
 
+TEST(CaseParser, TrimDefaultsAndResolvedRoundTrip) {
+  const CaseSpec spec = parse(yaml(R"(
+name: trimmed
+bodies:
+  - name: wing
+    placement: {attitude_deg: [0, 2, 0]}
+    motion: {velocity: [-10, 0, 0]}
+    trim: {target_cl: 0.38}
+    geometry: {type: wing, span: 6, chord: 1}
+  - name: other
+    motion: {velocity: [-10, 0, 0]}
+    placement: {position: [0, 20, 0]}
+    trim: {target_cl: -0.2, tolerance: 1e-5, max_solves: 6}
+    geometry: {type: wing, span: 6, chord: 1}
+  - name: free
+    motion: {velocity: [-10, 0, 0]}
+    placement: {position: [0, 40, 0]}
+    geometry: {type: wing, span: 6, chord: 1}
+)"));
+  ASSERT_EQ(spec.bodies.size(), 3u);
+  const TrimSpec& t0 = spec.bodies[0].trim;
+  EXPECT_TRUE(t0.enabled);
+  EXPECT_EQ(t0.target_cl, 0.38);
+  EXPECT_EQ(t0.tolerance, 1e-4);
+  EXPECT_EQ(t0.max_solves, 10);
+  const TrimSpec& t1 = spec.bodies[1].trim;
+  EXPECT_TRUE(t1.enabled);
+  EXPECT_EQ(t1.target_cl, -0.2);
+  EXPECT_EQ(t1.tolerance, 1e-5);
+  EXPECT_EQ(t1.max_solves, 6);
+  EXPECT_FALSE(spec.bodies[2].trim.enabled);
+  // The resolved case keeps every trim key and reads back to the same values.
+  const CaseSpec again = parse(spec.resolved_yaml);
+  for (std::size_t b = 0; b < 3; ++b) {
+    EXPECT_EQ(again.bodies[b].trim.enabled, spec.bodies[b].trim.enabled) << b;
+    EXPECT_EQ(again.bodies[b].trim.target_cl, spec.bodies[b].trim.target_cl) << b;
+    EXPECT_EQ(again.bodies[b].trim.tolerance, spec.bodies[b].trim.tolerance) << b;
+    EXPECT_EQ(again.bodies[b].trim.max_solves, spec.bodies[b].trim.max_solves) << b;
+  }
+  EXPECT_EQ(spec.resolved_yaml.find("trim", spec.resolved_yaml.find("name: free")), std::string::npos)
+      << "an untrimmed body writes no trim map:\n" << spec.resolved_yaml;
+  // --set reaches the trim keys like any other.
+  const CaseSpec set = parse(spec.resolved_yaml, {"bodies.0.trim.target_cl=0.5"});
+  EXPECT_EQ(set.bodies[0].trim.target_cl, 0.5);
+}
+
+TEST(CaseParserErrors, TrimProblems) {
+  const std::vector<InputProblem> p = problems_of(yaml(R"(
+name: t
+time: {dt: 0.1, steps: 2}
+bodies:
+  - name: a
+    motion: {velocity: [-10, 0, 0]}
+    trim: {target_cl: .nan, tolerance: 0, max_solves: 1, target: 2}
+    geometry: {type: wing, span: 6, chord: 1}
+  - name: b
+    parent: a
+    placement: {position: [0, 10, 0]}
+    trim: {target_cl: 0.3}
+    geometry: {type: wing, span: 6, chord: 1}
+  - name: c
+    motion:
+      path: [{time: 0, position: [0, 20, 0]}, {time: 1, position: [-10, 20, 0]}]
+    trim: {target_cl: 0.3}
+    geometry: {type: wing, span: 6, chord: 1}
+  - name: d
+    placement: {position: [0, 30, 0]}
+    motion:
+      velocity: [-10, 0, 0]
+      oscillations: [{kind: heave, amplitude: 0.1, frequency_hz: 1}]
+    trim: {target_cl: 0.3}
+    geometry: {type: wing, span: 6, chord: 1}
+  - name: e
+    placement: {position: [0, 40, 0]}
+    motion: {velocity: [-10, 0, 0]}
+    trim: {tolerance: 1e-3}
+    geometry: {type: wing, span: 6, chord: 1}
+)"));
+  expect_at(find_problem(p, "bodies[0].trim.target_cl", "got .nan, expected a finite number"), 6, 23);
+  find_problem(p, "bodies[0].trim.tolerance", "got 0, expected > 0");
+  find_problem(p, "bodies[0].trim.max_solves", "got 1, expected an integer >= 2");
+  find_problem(p, "bodies[0].trim.target", "unknown key 'target'");
+  expect_at(find_problem(p, "bodies[1].trim", "a body with 'parent' cannot be trimmed"), 11, 11);
+  find_problem(p, "bodies[2].trim", "a body with a path cannot be trimmed");
+  find_problem(p, "bodies[3].trim", "a rotating or oscillating body cannot be trimmed");
+  find_problem(p, "bodies[4].trim", "missing required key 'target_cl'");
+  EXPECT_EQ(p.size(), 8u) << dump(p);
+}
+
 TEST(CaseParserErrors, BadVelocityMode) {
   const std::vector<InputProblem> p = problems_of(kSphere + "reference: {velocity_mode: panel}\n");
   expect_at(find_problem(p, "reference.velocity_mode", "got 'panel', expected one of: body, local"), 8, 28);

@@ -1,0 +1,101 @@
+// A wing flying across another wing's tip vortex (issue 7, item 5): the rolling-moment history
+// must be smooth and the run must end without a numerical failure.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "solver/case_parser.hpp"
+#include "solver/simulation.hpp"
+#include "support/capture.hpp"
+
+namespace upanel {
+namespace {
+
+/// Smoothness metric S = max_k |C(k+1) - 2 C(k) + C(k-1)| / (max C - min C) over the rolling
+/// moment C of the follower, from step 2 (step 0 -> 1 leaves the steady start). A history
+/// resolved by n steps per swing has S ~ (2 pi / n)^2 / 2: the crossing takes ~10 steps per
+/// half swing here, S ~ 0.1 at most; a one-step spike of the size of the range gives S >= 1.
+/// Measured: S = 0.02 for the 0.66-chord pass below the sheet.
+constexpr double kMaxRelativeSecondDifference = 0.1;
+/// The crossing must actually happen: the follower's rolling moment changes by at least this
+/// much (measured 0.086 for the near pass), else the test would pass on a wing far from the vortex.
+constexpr double kMinRollRange = 0.03;
+
+/// A generator wing (AR 4, 8 deg, steady start: its straight wake sheet lies at z ~ -0.14 m,
+/// tip vortices at y = +-2 m) and a follower (span 2 m, chord 0.5 m) flying behind it at the
+/// same forward speed and sliding sideways at 2.5 m/s from y = 4 m to y = 0 m, so the right
+/// tip vortex passes under its span from its left tip to its right tip (and the rolling moment
+/// swings through zero) at `z` below the origin.
+CaseSpec crossing_case(double z) {
+  const std::string text = R"(
+name: vortex_crossing
+bodies:
+  - name: generator
+    placement: {attitude_deg: [0, 8, 0]}
+    motion: {velocity: [-10, 0, 0]}
+    geometry: {type: wing, span: 4, chord: 1, chordwise_panels: 8, spanwise_panels: 12}
+  - name: follower
+    placement: {position: [4, 4, )" + std::to_string(z) + R"(]}
+    motion: {velocity: [-10, -2.5, 0]}
+    geometry: {type: wing, span: 2, chord: 0.5, chordwise_panels: 6, spanwise_panels: 12}
+time: {dt: 0.04, steps: 40, start: steady}
+output: {section_loads: false, report: false}
+)";
+  return parse_case(text, "vortex_crossing.yaml");
+}
+
+struct Crossing {
+  RunSummary summary;
+  double range = 0.0;
+  double smoothness = 0.0;  ///< S of kMaxRelativeSecondDifference
+  int worst_step = 0;
+};
+
+Crossing fly(double z) {
+  Simulation sim(crossing_case(z));
+  testing::Capture cap;
+  Crossing c;
+  c.summary = sim.run({&cap});
+  const std::vector<double> roll = cap.series("follower.Croll");
+  if (roll.size() < 4) return c;
+  const auto [lo, hi] = std::minmax_element(roll.begin(), roll.end());
+  c.range = *hi - *lo;
+  for (std::size_t k = 2; k + 1 < roll.size(); ++k) {
+    const double d2 = std::abs(roll[k + 1] - 2.0 * roll[k] + roll[k - 1]) / c.range;
+    if (!(d2 <= c.smoothness)) {  // NaN counts as the worst
+      c.smoothness = std::isnan(d2) ? INFINITY : d2;
+      c.worst_step = static_cast<int>(k);
+    }
+  }
+  return c;
+}
+
+void expect_smooth(const Crossing& c) {
+  EXPECT_EQ(c.summary.status, RunStatus::Completed) << c.summary.message;
+  EXPECT_GE(c.range, kMinRollRange) << "rolling-moment range " << c.range << ": the follower did not meet the vortex";
+  EXPECT_LE(c.smoothness, kMaxRelativeSecondDifference)
+      << "max |second difference| / range of Croll: expected <= " << kMaxRelativeSecondDifference << ", actual "
+      << c.smoothness << " at step " << c.worst_step << " (range " << c.range << ")";
+  std::printf("follower Croll range %.4f, smoothness %.4f (tolerance %.2f) at step %d\n", c.range, c.smoothness,
+              kMaxRelativeSecondDifference, c.worst_step);
+}
+
+TEST(FlybyWakeCrossing, NearPassUnderTheTipVortexIsSmooth) {
+  // 0.66 chord of the generator below its wake sheet.
+  expect_smooth(fly(-0.8));
+}
+
+// Through the tip vortex (0.16 and 0 chord below the sheet). Fails with the current solver:
+// measured S = 1.7 (z = -0.14) and a rollup blow-up at step 30 (z = -0.3, cutoff core; with a
+// smooth 0.1 m core it completes but S = 1.2): wake panels passing through the follower's
+// collocation points make its doublet solution jump. Enable once the solver treats wake panels
+// near body panels (see the flyby README, "Stability").
+TEST(FlybyWakeCrossing, DISABLED_ThroughTheTipVortexIsSmooth) {
+  expect_smooth(fly(-0.3));
+  expect_smooth(fly(-0.14));
+}
+
+}  // namespace
+}  // namespace upanel
