@@ -4,6 +4,7 @@ add_executable(upanel
   cmd_run.cpp
   cmd_check.cpp
   cmd_render.cpp
+  cmd_report.cpp
   cmd_sweep.cpp
   progress.cpp
   run_info.cpp

@@ -9,6 +9,7 @@
 #include "app/exit_codes.hpp"
 #include "app/progress.hpp"
 #include "app/render_commands.hpp"
+#include "app/report_commands.hpp"
 #include "app/run_info.hpp"
 #include "solver/case_parser.hpp"
 #include "solver/loads.hpp"
@@ -196,6 +197,7 @@ int cmd_run(const RunOptions& options) {
     product_status = cmd_render(render);
     if (product_status != kExitOk) std::fprintf(stderr, "upanel: warning: rendering failed; the run directory is complete\n");
   }
+  if (spec.output.report && summary.steps_completed > 0) write_report_for_run(dir, options.quiet);
   std::printf("run directory: %s\n", std::filesystem::absolute(dir).lexically_normal().c_str());
   if (summary.status != RunStatus::Completed) return kExitRunFailed;
   return product_status;

@@ -7,6 +7,7 @@
 #include "app/commands.hpp"
 #include "app/exit_codes.hpp"
 #include "app/render_commands.hpp"
+#include "app/report_commands.hpp"
 #include "app/sweep_commands.hpp"
 #include "solver/errors.hpp"
 
@@ -59,6 +60,9 @@ int main(int argc, char** argv) {
   SweepCliOptions sweep;
   CLI::App* sweep_cmd = nullptr;
   register_sweep_commands(cli, sweep, &sweep_cmd);
+  ReportCliOptions report;
+  CLI::App* report_cmd = nullptr;
+  register_report_commands(cli, report, &report_cmd);
 
   try {
     cli.parse(argc, argv);
@@ -73,6 +77,7 @@ int main(int argc, char** argv) {
     if (*render_cmd) return cmd_render(render);
     if (*diff_cmd) return cmd_diff(diff);
     if (*sweep_cmd) return cmd_sweep(sweep);
+    if (*report_cmd) return cmd_report(report);
   } catch (const upanel::InputError& e) {
     std::fprintf(stderr, "upanel: error: bad input:\n%s\n", e.what());
     return kExitBadInput;

@@ -14,6 +14,7 @@ packages=(
   libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libosmesa6-dev libopencv-dev
+  libkainjow-mustache-dev libjs-dygraphs libjs-three chromium
   python3 python3-vtk9
 )
 missing=()

@@ -37,6 +37,8 @@ target_compile_definitions(unsteady_slow_test PRIVATE UPANEL_SLOW_TESTS)
 
 # Rendering: unit tests of the render module and golden images (tests/golden/CMakeLists.txt).
 add_subdirectory(golden)
+# Reports: golden HTML text and a headless-Chromium check (tests/report/CMakeLists.txt).
+add_subdirectory(report)
 
 # Layering rules R1-R4 (architecture.md §3), checked by scanning #include lines.
 add_test(NAME layering

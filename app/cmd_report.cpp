@@ -1,0 +1,87 @@
+// `upanel report` (self-contained HTML report of one or several run directories) and the
+// report `upanel run` writes at the end.
+#include <CLI/CLI.hpp>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <string>
+
+#include "app/commands.hpp"
+#include "app/exit_codes.hpp"
+#include "app/report_commands.hpp"
+#include "report/errors.hpp"
+#include "report/report.hpp"
+#include "solver/errors.hpp"
+
+namespace upanel::app {
+namespace {
+
+report::ReportOptions report_options(const ReportCliOptions& o) {
+  report::ReportOptions r;
+  r.templates_dir = o.templates;
+  r.javascript_dir = o.javascript_dir;
+  r.generator = version_string();
+  r.max_inline_video_bytes = static_cast<std::uintmax_t>(std::llround(o.max_video_mb * 1e6));
+  r.strip_frames = o.strip;
+  r.three_d_view = !o.no_3d;
+  return r;
+}
+
+/// Runs the report; maps failures to exit codes with a message naming what went wrong.
+int run_report(const std::vector<std::string>& run_dirs, const ReportCliOptions& options, const char* level) {
+  try {
+    const report::ReportResult r = report::write_report(run_dirs, options.out, report_options(options));
+    for (const std::string& w : r.warnings) std::fprintf(stderr, "upanel: warning: report: %s\n", w.c_str());
+    if (!options.quiet)
+      std::printf("%s: %s (%s)\n", r.comparison ? "comparison report" : "report", r.file.c_str(),
+                  (std::to_string((r.bytes + 500) / 1000) + " kB").c_str());
+    return kExitOk;
+  } catch (const report::TemplateError& e) {
+    std::fprintf(stderr, "upanel: %s: bad template: %s\n", level, e.what());
+    return kExitBadInput;
+  } catch (const report::ReportIoError& e) {
+    std::fprintf(stderr, "upanel: %s: report: %s\n", level, e.what());
+    return kExitIoError;
+  } catch (const upanel::IoError& e) {
+    std::fprintf(stderr, "upanel: %s: report: %s\n", level, e.what());
+    return kExitIoError;
+  }
+}
+
+}  // namespace
+
+int cmd_report(const ReportCliOptions& options) { return run_report(options.run_dirs, options, "error"); }
+
+int write_report_for_run(const std::string& run_dir, bool quiet) {
+  ReportCliOptions o;
+  o.quiet = quiet;
+  try {
+    return run_report({run_dir}, o, "warning");
+  } catch (const std::exception& e) {
+    // The run itself succeeded; its directory is complete without the report.
+    std::fprintf(stderr, "upanel: warning: no report written: %s (run `upanel report %s` to retry)\n", e.what(),
+                 run_dir.c_str());
+    return kExitInternalError;
+  }
+}
+
+void register_report_commands(CLI::App& cli, ReportCliOptions& o, CLI::App** cmd) {
+  CLI::App* rc = cli.add_subcommand("report", "Write a self-contained HTML report of one run, or compare several");
+  rc->footer("One run: RUN_DIR/report.html. Several: a comparison with their loads overlaid (comparison.html).\n"
+             "The page needs no network: CSS, scripts (libjs-dygraphs, libjs-three), images and the animation\n"
+             "are inside it. See docs/report.md.");
+  rc->add_option("run_dirs", o.run_dirs, "Run directories written by `upanel run`")->required()->check(CLI::ExistingDirectory);
+  rc->add_option("--out,-o", o.out, "Report file (default: RUN_DIR/report.html; comparison.html for several runs)");
+  rc->add_option("--templates", o.templates, "Directory with report.mustache, partials, report.css, report.js, viewer.js")
+      ->check(CLI::ExistingDirectory);
+  rc->add_option("--js-dir", o.javascript_dir, "Where Debian's JavaScript packages are")->capture_default_str();
+  rc->add_option("--max-video-mb", o.max_video_mb, "Embed animations up to this size in total [MB]; link larger ones")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  rc->add_option("--strip", o.strip, "Frames in the frame strip")->capture_default_str()->check(CLI::Range(0, 100));
+  rc->add_flag("--no-3d", o.no_3d, "Leave out the interactive 3-D view of the last snapshot");
+  rc->add_flag("--quiet,-q", o.quiet, "Print only errors and warnings");
+  *cmd = rc;
+}
+
+}  // namespace upanel::app

@@ -1,0 +1,1292 @@
+// Run data -> ReportView: what a report shows, in which order, and every number as text (R5).
+#include "report/build_view.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "report/encode.hpp"
+#include "report/errors.hpp"
+#include "report/format.hpp"
+#include "solver/snapshot/vtp.hpp"
+
+namespace upanel::report {
+namespace fs = std::filesystem;
+
+namespace {
+
+using Json = nlohmann::ordered_json;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+/// A coefficient whose largest |value| over a plot is below this fraction of the body's largest
+/// coefficient (or below kZeroAbsolute) is zero to round-off (CY of a symmetric wing is ~1e-17):
+/// autoscaling would blow that noise up to the full plot height, so the axis is fixed instead.
+constexpr double kZeroRelative = 1e-9;
+constexpr double kZeroAbsolute = 1e-12;
+/// Time steps within this relative spread count as one uniform dt.
+constexpr double kUniformDtTolerance = 1e-6;
+/// A run whose first loads row is within this fraction of its duration started at t = 0.
+constexpr double kStartFraction = 0.1;
+/// Draw markers on series with at most this many points (single points would be invisible).
+constexpr std::size_t kMarkerPoints = 40;
+/// Spanwise stations plotted per body in a single-run report (evenly spaced in steps, last included).
+constexpr int kSectionTimes = 5;
+/// Decimals of load coefficients in tables, as `upanel run` prints them.
+constexpr int kCoefficientDecimals = 5;
+/// Significant digits of general quantities (diagnostics, reference values).
+constexpr int kDigits = 4;
+
+// Okabe & Ito's colour-blind-safe palette (without yellow, unreadable on white).
+const std::vector<std::string> kPalette{"#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#000000"};
+const std::string kReferenceColour = "#222222";
+
+std::string palette(std::size_t i) { return kPalette[i % kPalette.size()]; }
+
+/// Blue ramp from light (early) to dark (late) for curves at successive times.
+std::string time_ramp(std::size_t i, std::size_t n) {
+  const double t = n <= 1 ? 1.0 : static_cast<double>(i) / static_cast<double>(n - 1);
+  const double a[3] = {158, 202, 225}, b[3] = {8, 48, 107};
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::string s = "#";
+  for (int k = 0; k < 3; ++k) {
+    const int v = static_cast<int>(std::lround((1.0 - t) * a[k] + t * b[k]));
+    s += kHex[v >> 4];
+    s += kHex[v & 15];
+  }
+  return s;
+}
+
+struct CoefInfo {
+  std::string name;
+  std::string meaning;
+};
+// Order in tables and plots: wind-axis forces, moments, body-axis forces, rotor coefficients
+// (solver/loads.hpp defines them).
+const std::vector<CoefInfo> kCoefficients{
+    {"CL", "lift coefficient"},        {"CD", "drag coefficient"},          {"CY", "side-force coefficient"},
+    {"Croll", "rolling moment (b/2)"}, {"CM", "pitching moment (c)"},       {"Cn", "yawing moment (b)"},
+    {"CFx", "body-axis force, x"},     {"CFy", "body-axis force, y"},       {"CFz", "body-axis force, z"},
+    {"CT", "thrust coefficient"},      {"CQ", "torque coefficient"},
+};
+
+int coefficient_rank(const std::string& c) {
+  for (std::size_t i = 0; i < kCoefficients.size(); ++i)
+    if (kCoefficients[i].name == c) return static_cast<int>(i);
+  return static_cast<int>(kCoefficients.size());
+}
+
+std::string coefficient_meaning(const std::string& c) {
+  for (const CoefInfo& i : kCoefficients)
+    if (i.name == c) return i.meaning;
+  return "";
+}
+
+bool coefficient_less(const std::string& a, const std::string& b) {
+  const int ra = coefficient_rank(a), rb = coefficient_rank(b);
+  return ra != rb ? ra < rb : a < b;
+}
+
+/// One loads.csv column split into owner and coefficient.
+struct LoadColumn {
+  std::string body;
+  std::string component;  ///< "" for the body total
+  std::string coef;
+  std::size_t index = 0;
+};
+
+std::vector<std::string> body_names(const RunData& r) {
+  std::vector<std::string> names;
+  for (const auto& body : r.run.info.bodies)
+    for (const auto& [k, v] : body)
+      if (k == "name") names.push_back(v);
+  return names;
+}
+
+std::vector<LoadColumn> load_columns(const RunData& r) {
+  const std::vector<std::string> bodies = body_names(r);
+  std::vector<LoadColumn> out;
+  for (std::size_t i = 0; i < r.run.loads.names.size(); ++i) {
+    const std::string& name = r.run.loads.names[i];
+    const std::size_t dot = name.rfind('.');
+    if (dot == std::string::npos) continue;
+    LoadColumn c;
+    c.coef = name.substr(dot + 1);
+    c.index = i;
+    const std::string owner = name.substr(0, dot);
+    std::string body;
+    for (const std::string& b : bodies)
+      if ((owner == b || owner.rfind(b + ".", 0) == 0) && b.size() > body.size()) body = b;
+    if (body.empty()) body = owner.substr(0, owner.find('.'));
+    c.body = body;
+    c.component = owner.size() > body.size() ? owner.substr(body.size() + 1) : "";
+    out.push_back(std::move(c));
+  }
+  return out;
+}
+
+std::vector<double> column_values(const LoadsTable& t, std::size_t index) {
+  std::vector<double> v;
+  v.reserve(t.rows.size());
+  for (const std::vector<double>& row : t.rows) v.push_back(index < row.size() ? row[index] : kNaN);
+  return v;
+}
+
+double max_abs(const std::vector<double>& v) {
+  double m = 0.0;
+  for (const double x : v)
+    if (std::isfinite(x)) m = std::max(m, std::abs(x));
+  return m;
+}
+
+std::string body_value(const RunData& r, const std::string& body, const std::string& key) {
+  for (const auto& b : r.run.info.bodies) {
+    bool match = false;
+    for (const auto& [k, v] : b) match = match || (k == "name" && v == body);
+    if (!match) continue;
+    for (const auto& [k, v] : b)
+      if (k == key) return v;
+  }
+  return "";
+}
+
+double to_double(const std::string& text) {
+  double v = kNaN;
+  const std::from_chars_result r = std::from_chars(text.data(), text.data() + text.size(), v);
+  return r.ec == std::errc() ? v : kNaN;
+}
+
+std::optional<double> diagnostic(const RunData& r, const std::string& key) {
+  const auto it = r.run.summary.diagnostics.find(key);
+  if (it == r.run.summary.diagnostics.end()) return std::nullopt;
+  return it->second;
+}
+
+std::string status_text(RunStatus s) {
+  switch (s) {
+    case RunStatus::Completed: return "completed";
+    case RunStatus::NumericalFailure: return "numerical failure";
+    case RunStatus::Interrupted: return "interrupted";
+  }
+  return "unknown";
+}
+
+std::string status_css(RunStatus s) {
+  switch (s) {
+    case RunStatus::Completed: return "ok";
+    case RunStatus::NumericalFailure: return "fail";
+    case RunStatus::Interrupted: return "warn";
+  }
+  return "warn";
+}
+
+/// "2026-12-14T18:39:33Z" -> "2026-12-14 18:39:33 UTC"; other text unchanged.
+std::string readable_utc(const std::string& iso) {
+  if (iso.size() == 20 && iso[10] == 'T' && iso[19] == 'Z') return iso.substr(0, 10) + " " + iso.substr(11, 8) + " UTC";
+  return iso.empty() ? "unknown" : iso;
+}
+
+std::string time_text(double t) { return format_significant(t, 6) + " s"; }
+
+/// Time step of a run as text: "0.1 s", "0.05–0.1 s (variable)", "steady solve".
+std::string dt_text(const RunData& r) {
+  const std::vector<double>& t = r.run.loads.time;
+  if (t.empty()) return "no steps written";
+  if (t.size() < 2) return "steady solve (one step)";
+  double lo = INFINITY, hi = -INFINITY;
+  for (std::size_t i = 1; i < t.size(); ++i) {
+    lo = std::min(lo, t[i] - t[i - 1]);
+    hi = std::max(hi, t[i] - t[i - 1]);
+  }
+  if (hi - lo <= kUniformDtTolerance * std::abs(hi)) return format_significant(0.5 * (lo + hi), 6) + " s";
+  return format_significant(lo, 4) + "\u2013" + format_significant(hi, 4) + " s (variable)";
+}
+
+std::string last_step_text(const RunData& r) {
+  const std::vector<double>& t = r.run.loads.time;
+  if (t.empty()) return "no loads written";
+  if (t.size() == 1) return "steady solve";
+  return "t = " + time_text(t.back()) + " (step " + std::to_string(r.run.summary.steps_completed) + ", the last)";
+}
+
+Cell run_cell(const std::string& label, std::size_t run_index) {
+  Cell c;
+  c.text = label;
+  c.swatch = palette(run_index);
+  return c;
+}
+
+Cell text_cell(std::string text, std::string css = "") {
+  Cell c;
+  c.text = std::move(text);
+  c.css = std::move(css);
+  return c;
+}
+Cell num_cell(std::string text, std::string css = "") {
+  Cell c = text_cell(std::move(text), std::move(css));
+  c.numeric = true;
+  return c;
+}
+
+std::string slug(const std::string& s) {
+  std::string out;
+  for (const char ch : s) {
+    if ((ch >= 'a' && ch <= 'z') || (ch >= '0' && ch <= '9'))
+      out += ch;
+    else if (ch >= 'A' && ch <= 'Z')
+      out += static_cast<char>(ch - 'A' + 'a');
+    else if (!out.empty() && out.back() != '-')
+      out += '-';
+  }
+  while (!out.empty() && out.back() == '-') out.pop_back();
+  return out.empty() ? "x" : out;
+}
+
+/// The path as one shell word (single-quoted when it holds anything but [A-Za-z0-9_./-]).
+std::string shell_quote(const std::string& s) {
+  const bool plain = !s.empty() && std::all_of(s.begin(), s.end(), [](char ch) {
+    return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '.' || ch == '/' || ch == '-';
+  });
+  if (plain) return s;
+  std::string q = "'";
+  for (const char ch : s) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+  return q + "'";
+}
+
+std::string file_slug(const std::string& s) {
+  std::string out;
+  for (const char ch : s) out += (std::isalnum(static_cast<unsigned char>(ch)) || ch == '.' || ch == '-') ? ch : '_';
+  return out;
+}
+
+/// One curve of a plot.
+struct Series {
+  std::string label;
+  std::vector<double> x;
+  std::vector<double> y;
+  std::string colour;
+  double width = 1.5;
+  bool dashed = false;
+  bool visible = true;
+};
+
+/// Collects plot specs and downloads for data_json.
+class PlotBook {
+ public:
+  /// Makes a plot of `series` against x (merged over all series, gaps left empty).
+  Plot add(const std::string& title, const std::string& x_label, const std::string& y_label,
+           const std::vector<Series>& series, const std::string& file_stem, const std::string& group,
+           std::optional<std::pair<double, double>> value_range = std::nullopt, const std::string& note = "") {
+    Plot p;
+    p.id = "plot-" + std::to_string(++count_);
+    p.title = title;
+    p.note = note;
+    p.file = file_slug(file_stem) + ".csv";
+
+    std::vector<double> xs;
+    for (const Series& s : series)
+      for (const double x : s.x)
+        if (std::isfinite(x)) xs.push_back(x);
+    std::sort(xs.begin(), xs.end());
+    xs.erase(std::unique(xs.begin(), xs.end()), xs.end());
+    std::vector<std::vector<double>> columns(series.size(), std::vector<double>(xs.size(), kNaN));
+    std::vector<std::vector<bool>> present(series.size(), std::vector<bool>(xs.size(), false));
+    std::vector<std::size_t> points_of(series.size(), 0);
+    double magnitude = 0.0;
+    for (std::size_t k = 0; k < series.size(); ++k) {
+      std::size_t points = 0;
+      for (std::size_t i = 0; i < series[k].x.size() && i < series[k].y.size(); ++i) {
+        if (!std::isfinite(series[k].x[i])) continue;
+        const auto at = static_cast<std::size_t>(std::lower_bound(xs.begin(), xs.end(), series[k].x[i]) - xs.begin());
+        columns[k][at] = series[k].y[i];
+        present[k][at] = true;
+        ++points;
+      }
+      points_of[k] = points;
+      if (series[k].visible) magnitude = std::max(magnitude, max_abs(series[k].y));
+    }
+    std::string csv = csv_field(x_label);
+    for (const Series& s : series) csv += "," + csv_field(s.label);
+    csv += "\n";
+    for (std::size_t i = 0; i < xs.size(); ++i) {
+      csv += format_number(xs[i]);
+      for (std::size_t k = 0; k < series.size(); ++k) csv += "," + (present[k][i] ? format_number(columns[k][i]) : "");
+      csv += "\n";
+    }
+    Json spec;
+    spec["csv"] = csv;
+    spec["x_label"] = x_label;
+    spec["y_label"] = y_label;
+    Json colours = Json::array(), visibility = Json::array(), widths = Json::array(), dashed = Json::array(),
+         markers = Json::array();
+    for (std::size_t k = 0; k < series.size(); ++k) {
+      colours.push_back(series[k].colour);
+      visibility.push_back(series[k].visible);
+      widths.push_back(series[k].width);
+      dashed.push_back(series[k].dashed);
+      // Marker radius [px]: a lone point (a steady run among unsteady ones) must stand out.
+      markers.push_back(points_of[k] <= 1 ? 4 : (points_of[k] <= kMarkerPoints ? 2 : 0));
+    }
+    spec["colours"] = colours;
+    spec["visibility"] = visibility;
+    spec["widths"] = widths;
+    spec["dashed"] = dashed;
+    spec["markers"] = markers;
+    spec["digits"] = decimals_for_magnitude(magnitude);
+    spec["range"] = value_range ? Json::array({value_range->first, value_range->second}) : Json(nullptr);
+    spec["group"] = group;
+    plots_[p.id] = std::move(spec);
+    return p;
+  }
+
+  /// Fixes the x axis of plot `id` to [lo, hi] (time histories start at t = 0).
+  void set_x_range(const std::string& id, double lo, double hi) { plots_[id]["x_range"] = Json::array({lo, hi}); }
+
+  /// Registers a table's CSV as a download; returns its id.
+  std::string add_download(const std::string& file, const std::string& csv) {
+    const std::string id = "download-" + std::to_string(++downloads_count_);
+    downloads_[id] = {{"file", file}, {"csv", csv}};
+    return id;
+  }
+
+  [[nodiscard]] std::string json() const {
+    Json j;
+    j["plots"] = plots_.empty() ? Json::object() : plots_;
+    j["downloads"] = downloads_.empty() ? Json::object() : downloads_;
+    return inline_json(j.dump());
+  }
+
+ private:
+  int count_ = 0;
+  int downloads_count_ = 0;
+  Json plots_ = Json::object();
+  Json downloads_ = Json::object();
+};
+
+/// CSV text of a table (header and cell texts; numeric cells hold their full-precision value
+/// when `raw` gives one).
+std::string table_csv(const std::vector<std::string>& header, const std::vector<std::vector<std::string>>& rows) {
+  std::string csv;
+  for (std::size_t i = 0; i < header.size(); ++i) csv += (i ? "," : "") + csv_field(header[i]);
+  csv += "\n";
+  for (const auto& row : rows) {
+    for (std::size_t i = 0; i < row.size(); ++i) csv += (i ? "," : "") + csv_field(row[i]);
+    csv += "\n";
+  }
+  return csv;
+}
+
+class Builder {
+ public:
+  Builder(const std::vector<RunData>& runs, const BuildOptions& options, std::vector<std::string>& warnings)
+      : runs_(runs), o_(options), warnings_(warnings) {}
+
+  ReportView build() {
+    v_.comparison = runs_.size() > 1;
+    v_.generator = o_.generator;
+    v_.generated = readable_utc(o_.generated_utc);
+    v_.steady = std::all_of(runs_.begin(), runs_.end(), [](const RunData& r) { return r.run.loads.time.size() <= 1; });
+    header();
+    key_results();
+    geometry();
+    loads();
+    sections();
+    probes();
+    validation();
+    run_sections();
+    view3d();
+    diagnostics();
+    v_.notes = warnings_;  // what the reader should know too (a reference column that is missing, ...)
+    v_.data_json = book_.json();
+    return std::move(v_);
+  }
+
+ private:
+  bool single() const { return runs_.size() == 1; }
+  void toc(const std::string& anchor, const std::string& title) { v_.toc.push_back({anchor, title}); }
+
+  void header() {
+    if (single()) {
+      const RunData& r = runs_[0];
+      v_.title = r.run.info.case_name.empty() ? fs::path(r.directory).filename().string() : r.run.info.case_name;
+      v_.description = r.run.info.case_description;
+      v_.status_text = status_text(r.run.summary.status);
+      v_.status_css = status_css(r.run.summary.status);
+      v_.status_message = r.run.summary.message;
+      const RunSummary& s = r.run.summary;
+      v_.facts = {
+          {"Run started", readable_utc(r.run.info.started_utc), ""},
+          {"Report generated", v_.generated, ""},
+          {"upanel", version_text(r), ""},
+          {"Machine", r.run.info.machine + ", " + std::to_string(r.run.info.threads) + " thread(s)", ""},
+          {"Wall time", format_duration(s.wall_seconds), ""},
+          {"Time steps", steps_text(r), ""},
+          {"Panels", std::to_string(s.body_panels) + " body, " + std::to_string(s.wake_panels) + " wake (last step)", ""},
+          {"Case file", r.run.info.case_file, "mono"},
+          {"Run directory", r.directory, "mono"},
+      };
+      if (s.status != RunStatus::Completed && v_.status_message.empty())
+        v_.status_message = s.status == RunStatus::Interrupted
+                                ? "The run did not finish (killed, still running, or ended by an error); the report shows the " +
+                                      std::to_string(r.run.loads.time.size()) + " step(s) written."
+                                : "The run ended abnormally.";
+      return;
+    }
+    std::vector<std::string> labels;
+    for (const RunData& r : runs_) labels.push_back(r.label);
+    std::string joined;
+    for (std::size_t i = 0; i < labels.size(); ++i) joined += (i ? (i + 1 == labels.size() ? " and " : ", ") : "") + labels[i];
+    v_.title = "Comparison of " + std::to_string(runs_.size()) + " runs";
+    v_.description = joined;
+    v_.facts = {{"Report generated", v_.generated, ""}};
+    Table& t = v_.runs_overview;
+    t.caption = "The runs compared; every plot below has one legend entry per run.";
+    t.header.push_back(text_cell(""));
+    for (std::size_t i = 0; i < runs_.size(); ++i) t.header.push_back(run_cell(runs_[i].label, i));
+    const auto row = [&](const std::string& label, auto&& value, std::string css = "") {
+      std::vector<Cell> cells{text_cell(label, "key")};
+      for (const RunData& r : runs_) cells.push_back(text_cell(value(r), css));
+      t.rows.push_back(std::move(cells));
+    };
+    row("Case", [](const RunData& r) { return r.run.info.case_name; });
+    row("Description", [](const RunData& r) { return r.run.info.case_description; });
+    {
+      std::vector<Cell> cells{text_cell("Status", "key")};
+      for (const RunData& r : runs_) {
+        std::string text = status_text(r.run.summary.status);
+        if (!r.run.summary.message.empty()) text += ": " + r.run.summary.message;
+        cells.push_back(text_cell(text, "status-" + status_css(r.run.summary.status)));
+      }
+      t.rows.push_back(std::move(cells));
+    }
+    row("Run started", [](const RunData& r) { return readable_utc(r.run.info.started_utc); });
+    row("upanel", [this](const RunData& r) { return version_text(r); });
+    row("Machine", [](const RunData& r) { return r.run.info.machine + ", " + std::to_string(r.run.info.threads) + " thread(s)"; });
+    row("Wall time", [](const RunData& r) { return format_duration(r.run.summary.wall_seconds); });
+    row("Time steps", [this](const RunData& r) { return steps_text(r); });
+    row("Body panels", [](const RunData& r) { return std::to_string(r.run.summary.body_panels); });
+    row("Wake panels (last step)", [](const RunData& r) { return std::to_string(r.run.summary.wake_panels); });
+    row("Run directory", [](const RunData& r) { return r.directory; }, "mono");
+    toc("runs", "Runs");
+  }
+
+  std::string version_text(const RunData& r) const {
+    std::string v = r.run.info.upanel_version.empty() ? "unknown" : r.run.info.upanel_version;
+    if (!r.run.info.git_revision.empty()) v += " (git " + r.run.info.git_revision + ")";
+    return v;
+  }
+
+  std::string steps_text(const RunData& r) const {
+    const std::vector<double>& t = r.run.loads.time;
+    if (t.empty()) return "no steps written";
+    if (t.size() == 1) return "steady solve (one step)";
+    return std::to_string(r.run.summary.steps_completed) + " \u00d7 \u0394t = " + dt_text(r) + ", t = " +
+           format_significant(t.front(), 6) + "\u2013" + time_text(t.back());
+  }
+
+  /// Body totals at the last step: the handful of numbers a reader looks for first.
+  void key_results() {
+    std::set<std::string, decltype(&coefficient_less)> coefs(&coefficient_less);
+    bool trefftz = false;
+    for (const RunData& r : runs_) {
+      for (const LoadColumn& c : load_columns(r))
+        if (c.component.empty() && (c.coef == "CL" || c.coef == "CD" || c.coef == "CM" || c.coef == "CT" || c.coef == "CQ"))
+          coefs.insert(c.coef);
+      for (const std::string& b : body_names(r)) trefftz = trefftz || diagnostic(r, b + ".CDi_trefftz").has_value();
+    }
+    if (coefs.empty()) return;
+    Table& t = v_.key_results;
+    if (!single()) t.header.push_back(text_cell("Run"));
+    t.header.push_back(text_cell("Body"));
+    for (const std::string& c : coefs) t.header.push_back(num_cell(c));
+    if (trefftz) t.header.push_back(num_cell("CDi (Trefftz)"));
+    for (std::size_t ri = 0; ri < runs_.size(); ++ri) {
+      const RunData& r = runs_[ri];
+      const std::vector<LoadColumn> cols = load_columns(r);
+      for (const std::string& b : body_names(r)) {
+        std::vector<Cell> row;
+        if (!single()) row.push_back(run_cell(r.label, ri));
+        row.push_back(text_cell(b, "key"));
+        for (const std::string& c : coefs) {
+          std::string text = "\u2013";
+          for (const LoadColumn& lc : cols)
+            if (lc.body == b && lc.component.empty() && lc.coef == c && !r.run.loads.rows.empty())
+              text = format_fixed(r.run.loads.rows.back()[lc.index], kCoefficientDecimals);
+          row.push_back(num_cell(text));
+        }
+        if (trefftz) {
+          const std::optional<double> d = diagnostic(r, b + ".CDi_trefftz");
+          row.push_back(num_cell(d ? format_fixed(*d, kCoefficientDecimals + 1) : "\u2013"));
+        }
+        t.rows.push_back(std::move(row));
+      }
+    }
+    t.caption = single() ? "Body totals, " + last_step_text(runs_[0]) + "." : "Body totals at each run's last step.";
+    t.note = trefftz ? "CDi (Trefftz): induced drag from the circulation of the wake in the Trefftz plane, a "
+                       "cross-check of the pressure-integrated CD."
+                     : "";
+  }
+
+  void geometry() {
+    struct Property {
+      std::string key;
+      std::string label;
+    };
+    const std::vector<Property> known{
+        {"panels", "Panels"},
+        {"components", "Components (panels)"},
+        {"trailing_edge_segments", "Trailing-edge segments"},
+        {"reference_area", "Reference area S [m\u00b2]"},
+        {"reference_chord", "Reference chord c [m]"},
+        {"reference_span", "Reference span b [m]"},
+        {"reference_velocity", "Reference velocity V [m/s]"},
+        {"density", "Density \u03c1 [kg/m\u00b3]"},
+        {"surface_area", "Wetted area [m\u00b2]"},
+        {"volume", "Volume [m\u00b3]"},
+    };
+    std::vector<std::string> keys;
+    for (const Property& p : known) keys.push_back(p.key);
+    std::vector<std::pair<const RunData*, std::size_t>> columns;
+    for (const RunData& r : runs_)
+      for (std::size_t b = 0; b < r.run.info.bodies.size(); ++b) {
+        columns.emplace_back(&r, b);
+        for (const auto& [k, value] : r.run.info.bodies[b])
+          if (k != "name" && std::find(keys.begin(), keys.end(), k) == keys.end()) keys.push_back(k);
+      }
+    if (columns.empty()) return;
+    Table& t = v_.geometry;
+    t.header.push_back(text_cell(""));
+    for (const auto& [r, b] : columns) {
+      std::string name;
+      for (const auto& [k, value] : r->run.info.bodies[b])
+        if (k == "name") name = value;
+      Cell c = num_cell(single() ? name : r->label + ": " + name);
+      if (!single()) c.swatch = palette(static_cast<std::size_t>(r - runs_.data()));
+      t.header.push_back(std::move(c));
+    }
+    for (const std::string& key : keys) {
+      std::string label = key;
+      for (const Property& p : known)
+        if (p.key == key) label = p.label;
+      std::vector<Cell> row{text_cell(label, "key")};
+      bool any = false;
+      for (const auto& [r, b] : columns) {
+        std::string value = "\u2013";
+        for (const auto& [k, text] : r->run.info.bodies[b])
+          if (k == key) {
+            value = text;
+            any = true;
+          }
+        row.push_back(num_cell(value));
+      }
+      if (any) t.rows.push_back(std::move(row));
+    }
+    t.caption = "Bodies, their panelling and the reference values the coefficients are made dimensionless with.";
+    toc("geometry", "Geometry");
+  }
+
+  // --- loads ---------------------------------------------------------------------------
+
+  void loads() {
+    loads_table();
+    if (std::all_of(runs_.begin(), runs_.end(), [](const RunData& r) { return r.run.loads.time.empty(); })) {
+      v_.loads_note = "No loads were written before the run stopped.";
+      toc("loads", "Loads");
+      return;
+    }
+    if (v_.steady) {
+      v_.loads_note = "A steady solve has one loads row: the table lists every coefficient; there are no time histories.";
+      toc("loads", "Loads");
+      return;
+    }
+    // Bodies in order of first appearance over the runs.
+    std::vector<std::string> bodies;
+    for (const RunData& r : runs_)
+      for (const LoadColumn& c : load_columns(r))
+        if (std::find(bodies.begin(), bodies.end(), c.body) == bodies.end()) bodies.push_back(c.body);
+    // Time span of the unsteady runs, over which steady ones are drawn as levels.
+    std::optional<std::pair<double, double>> span;
+    for (const RunData& r : runs_)
+      if (r.run.loads.time.size() > 1)
+        span = span ? std::make_pair(std::min(span->first, r.run.loads.time.front()), std::max(span->second, r.run.loads.time.back()))
+                    : std::make_pair(r.run.loads.time.front(), r.run.loads.time.back());
+    for (const std::string& body : bodies) {
+      PlotGroup g;
+      g.anchor = "loads-" + slug(body);
+      g.title = body;
+      std::set<std::string, decltype(&coefficient_less)> coefs(&coefficient_less);
+      bool components = false;
+      double body_scale = 0.0;
+      for (const RunData& r : runs_)
+        for (const LoadColumn& c : load_columns(r))
+          if (c.body == body) {
+            coefs.insert(c.coef);
+            components = components || !c.component.empty();
+            body_scale = std::max(body_scale, max_abs(column_values(r.run.loads, c.index)));
+          }
+      for (const std::string& coef : coefs) {
+        std::vector<Series> series;
+        for (std::size_t ri = 0; ri < runs_.size(); ++ri) {
+          const RunData& r = runs_[ri];
+          std::size_t component_index = 0;
+          for (const LoadColumn& c : load_columns(r)) {
+            if (c.body != body || c.coef != coef) continue;
+            if (!single() && !c.component.empty()) continue;  // comparisons overlay body totals
+            Series s;
+            s.x = r.run.loads.time;
+            s.y = column_values(r.run.loads, c.index);
+            if (single()) {
+              s.label = c.component.empty() ? body + " (total)" : c.component;
+              s.colour = c.component.empty() ? palette(0) : palette(++component_index);
+              s.width = c.component.empty() ? 2.0 : 1.25;
+              s.dashed = !c.component.empty();
+              if (!components) s.label = body;
+            } else {
+              s.label = r.label;
+              s.colour = palette(ri);
+              if (s.x.size() == 1 && span) {
+                // A steady run among unsteady ones: its value is the level they tend to.
+                s.label += " (steady)";
+                s.x = {span->first, span->second};
+                s.y = {s.y[0], s.y[0]};
+                s.dashed = true;
+              }
+            }
+            series.push_back(std::move(s));
+          }
+        }
+        double m = 0.0;
+        for (const Series& s : series) m = std::max(m, max_abs(s.y));
+        std::optional<std::pair<double, double>> range;
+        std::string note;
+        if (m < kZeroAbsolute || m < kZeroRelative * body_scale) {
+          const double half = std::max(1e-3, 0.01 * body_scale);
+          range = std::make_pair(-half, half);
+          note = "|" + coef + "| \u2264 " + format_significant(m, 2);
+        }
+        const std::string meaning = coefficient_meaning(coef);
+        Plot p = time_axis(book_.add(coef + (meaning.empty() ? "" : " \u2014 " + meaning), "t [s]", coef + " [\u2013]",
+                                     series, (single() ? runs_[0].label + "_" : std::string("comparison_")) + body + "_" + coef,
+                                     "loads", range, note));
+        (range ? g.minor_plots : g.plots).push_back(std::move(p));
+      }
+      if (components && single())
+        g.note = "Solid line: the whole body; dashed: its components.";
+      else if (components)
+        g.note = "Body totals; the components are in each run's loads.csv.";
+      v_.load_groups.push_back(std::move(g));
+    }
+    v_.loads_note =
+        "Coefficients of every body against time, with the body's reference values (Geometry). Drag to zoom "
+        "(all plots follow), double-click to reset, tick a legend entry to hide or show a series.";
+    toc("loads", "Loads");
+  }
+
+  /// Time axes start at t = 0 when the run does (an impulsive start's first row is at t = dt).
+  Plot time_axis(Plot p) {
+    double t0 = INFINITY, t1 = -INFINITY;
+    for (const RunData& r : runs_)
+      if (!r.run.loads.time.empty()) {
+        t0 = std::min(t0, r.run.loads.time.front());
+        t1 = std::max(t1, r.run.loads.time.back());
+      }
+    if (std::isfinite(t0) && t1 > 0.0 && t0 >= 0.0 && t0 <= kStartFraction * t1) book_.set_x_range(p.id, 0.0, t1);
+    return p;
+  }
+
+  void loads_table() {
+    std::set<std::string, decltype(&coefficient_less)> coefs(&coefficient_less);
+    for (const RunData& r : runs_)
+      for (const LoadColumn& c : load_columns(r)) coefs.insert(c.coef);
+    if (coefs.empty()) return;
+    Table& t = v_.loads_table;
+    std::vector<std::string> csv_header;
+    if (!single()) {
+      t.header.push_back(text_cell("Run"));
+      csv_header.push_back("run");
+    }
+    t.header.push_back(text_cell("Body / component"));
+    csv_header.push_back("body");
+    csv_header.push_back("component");
+    csv_header.push_back("time");
+    for (const std::string& c : coefs) {
+      t.header.push_back(num_cell(c));
+      csv_header.push_back(c);
+    }
+    std::vector<std::vector<std::string>> csv_rows;
+    for (std::size_t ri = 0; ri < runs_.size(); ++ri) {
+      const RunData& r = runs_[ri];
+      if (r.run.loads.rows.empty()) continue;
+      const std::vector<double>& last = r.run.loads.rows.back();
+      std::vector<std::pair<std::string, std::string>> owners;  // (body, component)
+      const std::vector<LoadColumn> cols = load_columns(r);
+      for (const LoadColumn& c : cols)
+        if (std::find(owners.begin(), owners.end(), std::make_pair(c.body, c.component)) == owners.end())
+          owners.emplace_back(c.body, c.component);
+      for (const auto& [body, component] : owners) {
+        std::vector<Cell> row;
+        std::vector<std::string> csv{};
+        if (!single()) {
+          row.push_back(run_cell(r.label, ri));
+          csv.push_back(r.label);
+        }
+        row.push_back(component.empty() ? text_cell(body, "key") : text_cell("\u2003" + component, "sub"));
+        csv.push_back(body);
+        csv.push_back(component);
+        csv.push_back(format_number(r.run.loads.time.back()));
+        for (const std::string& coef : coefs) {
+          std::string text = "\u2013", raw;
+          for (const LoadColumn& c : cols)
+            if (c.body == body && c.component == component && c.coef == coef) {
+              text = format_fixed(last[c.index], kCoefficientDecimals);
+              raw = format_number(last[c.index]);
+            }
+          row.push_back(num_cell(text, component.empty() ? "" : "sub"));
+          csv.push_back(raw);
+        }
+        t.rows.push_back(std::move(row));
+        csv_rows.push_back(std::move(csv));
+      }
+    }
+    t.caption = single() ? "Every load coefficient, " + last_step_text(runs_[0]) + "." : "Every load coefficient at each run's last step.";
+    t.note = "Wind axes: CL lift, CD drag, CY side force; moments Croll (about x, per b/2), CM (pitch, per c), Cn "
+             "(yaw, per b) about the moment point; CFx, CFy, CFz body-axis forces. Dimensionless; reference values "
+             "in the Geometry table.";
+    t.download_file = (single() ? file_slug(runs_[0].label) : std::string("comparison")) + "_loads_last_step.csv";
+    t.download_id = book_.add_download(t.download_file, table_csv(csv_header, csv_rows));
+  }
+
+  // --- section loads and probes ----------------------------------------------------------
+
+  void sections() {
+    std::vector<std::string> bodies;
+    for (const RunData& r : runs_)
+      for (const SectionRow& s : r.sections)
+        if (std::find(bodies.begin(), bodies.end(), s.body) == bodies.end()) bodies.push_back(s.body);
+    if (bodies.empty()) return;
+    for (const std::string& body : bodies) {
+      // Cl(y) at a few steps (single run) or at the last step of each run.
+      std::vector<Series> cl_series, load_series;
+      for (std::size_t ri = 0; ri < runs_.size(); ++ri) {
+        const RunData& r = runs_[ri];
+        std::vector<int> steps;
+        for (const SectionRow& s : r.sections)
+          if (s.body == body && (steps.empty() || steps.back() != s.step)) steps.push_back(s.step);
+        std::sort(steps.begin(), steps.end());
+        steps.erase(std::unique(steps.begin(), steps.end()), steps.end());
+        if (steps.empty()) continue;
+        std::vector<int> chosen{steps.back()};
+        if (single() && steps.size() > 1) {
+          chosen.clear();
+          const int n = std::min<int>(kSectionTimes, static_cast<int>(steps.size()));
+          for (int i = 0; i < n; ++i) {
+            const std::size_t k = static_cast<std::size_t>(std::lround(static_cast<double>(i + 1) * (steps.size() - 1) / n));
+            if (chosen.empty() || chosen.back() != steps[k]) chosen.push_back(steps[k]);
+          }
+        }
+        const double c_ref = [&] {
+          const double c = to_double(body_value(r, body, "reference_chord"));
+          return std::isfinite(c) && c > 0 ? c : 1.0;
+        }();
+        for (std::size_t ci = 0; ci < chosen.size(); ++ci) {
+          std::vector<const SectionRow*> rows;
+          for (const SectionRow& s : r.sections)
+            if (s.body == body && s.step == chosen[ci]) rows.push_back(&s);
+          std::sort(rows.begin(), rows.end(), [](const SectionRow* a, const SectionRow* b) { return a->y < b->y; });
+          Series cl;
+          cl.label = single() ? (steps.size() > 1 ? "t = " + time_text(rows.front()->time) : "Cl") : r.label;
+          cl.colour = single() ? (steps.size() > 1 ? time_ramp(ci, chosen.size()) : palette(0)) : palette(ri);
+          cl.width = ci + 1 == chosen.size() ? 2.0 : 1.25;
+          for (const SectionRow* s : rows) {
+            cl.x.push_back(s->y);
+            cl.y.push_back(s->cl);
+          }
+          cl_series.push_back(std::move(cl));
+          if (ci + 1 != chosen.size()) continue;
+          const std::string prefix = single() ? "" : r.label + " ";
+          Series load{single() ? "c\u00b7Cl/c_ref" : r.label, {}, {}, palette(single() ? 0 : ri), 2.0, false, true};
+          Series cd{prefix + "Cd", {}, {}, palette(single() ? 1 : ri), 1.25, true, single()};
+          Series cm{prefix + "Cm", {}, {}, palette(single() ? 2 : ri), 1.25, true, single()};
+          Series chord{prefix + "chord [m]", {}, {}, palette(single() ? 3 : ri), 1.0, true, false};
+          for (const SectionRow* s : rows) {
+            for (Series* x : {&load, &cd, &cm, &chord}) x->x.push_back(s->y);
+            load.y.push_back(s->chord * s->cl / c_ref);
+            cd.y.push_back(s->cd);
+            cm.y.push_back(s->cm);
+            chord.y.push_back(s->chord);
+          }
+          load_series.push_back(std::move(load));
+          if (single())  // comparisons overlay the spanwise load only; every column is in the runs' sections.csv
+            for (Series* x : {&cd, &cm, &chord}) load_series.push_back(std::move(*x));
+        }
+      }
+      const std::string stem = (single() ? runs_[0].label : std::string("comparison")) + "_" + body;
+      const std::string when = single() ? last_step_text(runs_[0]) : "each run's last step";
+      std::string cl_title = body + ": section lift coefficient Cl along the span";
+      v_.section_plots.push_back(
+          book_.add(cl_title, "y [m]", "Cl [\u2013]", cl_series, stem + "_section_Cl", "sections-" + slug(body), std::nullopt,
+                    single() && cl_series.size() > 1 ? "Earlier times light, the last step dark." : ""));
+      v_.section_plots.push_back(book_.add(body + ": spanwise loading, " + when, "y [m]",
+                                           single() ? "[\u2013]" : "c\u00b7Cl/c_ref [\u2013]", load_series,
+                                           stem + "_section_loads", "sections-" + slug(body), std::nullopt,
+                                           single() ? "Tick Cd, Cm or the chord to show them." : ""));
+    }
+    v_.sections_note =
+        "Strip loads along the span (y in the body frame), each on its local chord; c\u00b7Cl/c_ref is the spanwise "
+        "lift distribution (elliptic loading is the induced-drag optimum).";
+    toc("sections", "Section loads");
+  }
+
+  /// "root_upper.Cp" -> "root_upper".
+  static std::string probe_label(const std::string& n) {
+    return n.size() > 3 && n.compare(n.size() - 3, 3, ".Cp") == 0 ? n.substr(0, n.size() - 3) : n;
+  }
+
+  void probes() {
+    std::vector<std::string> names;
+    for (const RunData& r : runs_)
+      if (r.probes)
+        for (const std::string& n : r.probes->names)
+          if (std::find(names.begin(), names.end(), n) == names.end()) names.push_back(n);
+    if (names.empty()) return;
+    const bool steady = std::all_of(runs_.begin(), runs_.end(), [](const RunData& r) { return !r.probes || r.probes->time.size() <= 1; });
+    if (steady) {
+      Table& t = v_.probe_table;
+      t.header.push_back(text_cell("Probe"));
+      for (const RunData& r : runs_) t.header.push_back(num_cell(single() ? "Cp" : r.label + " Cp"));
+      for (const std::string& n : names) {
+        std::vector<Cell> row{text_cell(probe_label(n), "key")};
+        for (const RunData& r : runs_) {
+          std::string text = "\u2013";
+          if (r.probes && !r.probes->rows.empty())
+            for (std::size_t i = 0; i < r.probes->names.size(); ++i)
+              if (r.probes->names[i] == n) text = format_fixed(r.probes->rows.back()[i], 4);
+          row.push_back(num_cell(text));
+        }
+        t.rows.push_back(std::move(row));
+      }
+      t.caption = "Pressure coefficient at the probe points (nearest panel centroid).";
+    } else if (single()) {
+      std::vector<Series> series;
+      const LoadsTable& p = *runs_[0].probes;
+      for (std::size_t i = 0; i < p.names.size(); ++i) {
+        const std::string& n = p.names[i];
+        series.push_back({probe_label(n), p.time,
+                          column_values(p, i), palette(i), 1.5, false, true});
+      }
+      v_.probe_plots.push_back(time_axis(book_.add("Pressure coefficient at the probes", "t [s]", "Cp [\u2013]", series,
+                                                   runs_[0].label + "_probes", "probes")));
+    } else {
+      for (const std::string& n : names) {
+        std::vector<Series> series;
+        for (std::size_t ri = 0; ri < runs_.size(); ++ri) {
+          const RunData& r = runs_[ri];
+          if (!r.probes) continue;
+          for (std::size_t i = 0; i < r.probes->names.size(); ++i)
+            if (r.probes->names[i] == n)
+              series.push_back({r.label, r.probes->time, column_values(*r.probes, i), palette(ri), 1.5, false, true});
+        }
+        v_.probe_plots.push_back(
+            time_axis(book_.add("Probe " + probe_label(n), "t [s]", "Cp [\u2013]", series, "comparison_probe_" + n, "probes")));
+      }
+    }
+    toc("probes", "Probes");
+  }
+
+  // --- validation --------------------------------------------------------------------------
+
+  /// Values of column `name` of loads.csv or probes.csv, or nullopt.
+  static std::optional<std::pair<std::vector<double>, std::vector<double>>> measured(const RunData& r, const std::string& name) {
+    for (std::size_t i = 0; i < r.run.loads.names.size(); ++i)
+      if (r.run.loads.names[i] == name) return std::make_pair(r.run.loads.time, column_values(r.run.loads, i));
+    if (r.probes)
+      for (std::size_t i = 0; i < r.probes->names.size(); ++i)
+        if (r.probes->names[i] == name) return std::make_pair(r.probes->time, column_values(*r.probes, i));
+    return std::nullopt;
+  }
+
+  std::string error_text(const ValidationCheck& c, double e) const {
+    if (!std::isfinite(e)) return format_significant(e, 3);
+    if (c.error_kind == "relative") return format_percent(e, std::abs(e) < 0.001 ? 3 : 2);
+    return format_significant(e, 3) + (c.unit.empty() ? "" : " " + c.unit);
+  }
+
+  void validation() {
+    std::size_t checks = 0, passed = 0;
+    Table& t = v_.validation_table;
+    bool any = false;
+    for (const RunData& r : runs_) any = any || r.validation.has_value();
+    if (!any) return;
+    v_.has_validation = true;
+    if (!single()) t.header.push_back(text_cell("Run"));
+    for (const char* h : {"Check", "Quantity"}) t.header.push_back(text_cell(h));
+    for (const char* h : {"Expected", "Measured", "Error", "Tolerance"}) t.header.push_back(num_cell(h));
+    t.header.push_back(text_cell("Result"));
+    std::vector<std::string> csv_header;
+    if (!single()) csv_header.push_back("run");
+    for (const char* h : {"check", "quantity", "unit", "expected", "measured", "error", "error_kind", "tolerance", "pass", "source"})
+      csv_header.emplace_back(h);
+    std::vector<std::vector<std::string>> csv_rows;
+    for (std::size_t ri = 0; ri < runs_.size(); ++ri) {
+      const RunData& r = runs_[ri];
+      if (!r.validation) continue;
+      for (const ValidationCheck& c : r.validation->checks) {
+        ++checks;
+        passed += c.pass ? 1 : 0;
+        std::vector<Cell> row;
+        if (!single()) row.push_back(run_cell(r.label, ri));
+        Cell name = text_cell(c.name, "key");
+        name.title = c.source;
+        row.push_back(name);
+        row.push_back(text_cell(c.quantity, "mono"));
+        const std::string unit = c.unit.empty() ? "" : " " + c.unit;
+        row.push_back(num_cell(format_significant(c.expected, 5) + unit));
+        row.push_back(num_cell(format_significant(c.measured, 5) + unit));
+        row.push_back(num_cell(error_text(c, c.error)));
+        row.push_back(num_cell(error_text(c, c.tolerance)));
+        row.push_back(text_cell(c.pass ? "pass" : "FAIL", c.pass ? "pass" : "fail"));
+        t.rows.push_back(std::move(row));
+        std::vector<std::string> csv;
+        if (!single()) csv.push_back(r.label);
+        for (const std::string& s : {c.name, c.quantity, c.unit, format_number(c.expected), format_number(c.measured),
+                                     format_number(c.error), c.error_kind, format_number(c.tolerance),
+                                     std::string(c.pass ? "true" : "false"), c.source})
+          csv.push_back(s);
+        csv_rows.push_back(std::move(csv));
+      }
+    }
+    if (checks > 0) {
+      v_.validation_summary = std::to_string(passed) + " of " + std::to_string(checks) + " check" + (checks == 1 ? "" : "s") + " pass";
+      v_.validation_css = passed == checks ? "pass" : "fail";
+      t.caption = "Measured against expected values; relative errors in percent. Hover a check's name for its source.";
+      t.download_file = (single() ? file_slug(runs_[0].label) : std::string("comparison")) + "_validation.csv";
+      t.download_id = book_.add_download(t.download_file, table_csv(csv_header, csv_rows));
+    }
+
+    // Reference curves, one plot per curve name, every run's measured curve overlaid.
+    std::vector<std::string> curve_names;
+    for (const RunData& r : runs_)
+      if (r.validation)
+        for (const ReferenceCurve& c : r.validation->curves)
+          if (std::find(curve_names.begin(), curve_names.end(), c.name) == curve_names.end()) curve_names.push_back(c.name);
+    for (const std::string& name : curve_names) {
+      std::vector<Series> series;
+      const ReferenceCurve* first = nullptr;
+      double x_lo = INFINITY, x_hi = -INFINITY;
+      std::vector<std::string> sources;
+      for (std::size_t ri = 0; ri < runs_.size(); ++ri) {
+        const RunData& r = runs_[ri];
+        if (!r.validation) continue;
+        for (const ReferenceCurve& c : r.validation->curves) {
+          if (c.name != name) continue;
+          if (first == nullptr) first = &c;
+          if (!c.source.empty() && std::find(sources.begin(), sources.end(), c.source) == sources.end()) sources.push_back(c.source);
+          if (c.against.empty()) continue;
+          const auto m = measured(r, c.against);
+          if (!m) {
+            warnings_.push_back(r.validation->file + ": curve \"" + c.name + "\": no column \"" + c.against +
+                                "\" in loads.csv or probes.csv; the measured curve is left out");
+            continue;
+          }
+          Series s;
+          s.label = c.measured_label.empty() ? (single() ? "upanel " + c.against : r.label) : (single() ? c.measured_label : r.label + ": " + c.measured_label);
+          s.colour = palette(ri);
+          s.width = 1.5;
+          for (std::size_t i = 0; i < m->first.size(); ++i) {
+            const double x = c.x_scale * m->first[i] + c.x_offset;
+            s.x.push_back(x);
+            s.y.push_back(c.y_scale * m->second[i] + c.y_offset);
+            x_lo = std::min(x_lo, x);
+            x_hi = std::max(x_hi, x);
+          }
+          series.push_back(std::move(s));
+        }
+      }
+      if (first == nullptr) continue;
+      const double lo = first->x_min.value_or(std::isfinite(x_lo) ? x_lo : -INFINITY);
+      const double hi = first->x_max.value_or(std::isfinite(x_hi) ? x_hi : INFINITY);
+      Series ref;
+      ref.label = first->reference_label;
+      ref.colour = kReferenceColour;
+      ref.width = 2.5;
+      for (std::size_t i = 0; i < first->x.size(); ++i)
+        if (first->x[i] >= lo && first->x[i] <= hi) {
+          ref.x.push_back(first->x[i]);
+          ref.y.push_back(first->y[i]);
+        }
+      series.insert(series.begin(), std::move(ref));
+      std::string note;
+      for (const std::string& s : sources) note += (note.empty() ? "Reference: " : "; ") + s;
+      Plot p = book_.add(name, first->x_label, first->y_label, series,
+                         (single() ? runs_[0].label : std::string("comparison")) + "_validation_" + name, "validation",
+                         std::nullopt, note);
+      p.wide = true;
+      v_.validation_plots.push_back(std::move(p));
+    }
+    toc("validation", "Validation");
+  }
+
+  // --- per-run images, animation, case ----------------------------------------------------
+
+  /// "t = 6 s, step 24: final wake"; frames not named after a step (a turntable) by position.
+  static std::string frame_caption(const Frame& f, const std::string& what, std::size_t index, std::size_t count) {
+    if (f.step < 0) return "frame " + std::to_string(index + 1) + " of " + std::to_string(count);
+    std::string c = std::isfinite(f.time) ? "t = " + time_text(f.time) + ", step " + std::to_string(f.step)
+                                          : "step " + std::to_string(f.step);
+    return what.empty() ? c : c + ": " + what;
+  }
+
+  void run_sections() {
+    std::uintmax_t video_budget = o_.max_inline_video_bytes;
+    bool any_animation = false;
+    for (const RunData& r : runs_) {
+      RunSection s;
+      s.anchor = "run-" + slug(r.label);
+      s.heading = r.label;
+      s.case_file = r.run.info.case_file;
+      s.yaml = r.run.info.case_yaml;
+      s.render_command = "upanel render " + shell_quote(r.directory) + " --video";
+      s.report_command = "upanel report " + shell_quote(r.directory);
+      if (r.frames.empty()) {
+        s.needs_frames = true;
+      } else if (r.frames.size() == 1) {
+        s.images.push_back({data_uri(r.frames[0].path), "Rendered snapshot",
+                            frame_caption(r.frames[0], r.run.loads.time.size() <= 1 ? "steady solution, Cp on the body, wake mu" : "",
+                                          0, 1)});
+      } else {
+        const std::size_t n = r.frames.size();
+        s.images.push_back({data_uri(r.frames.front().path), "First frame", frame_caption(r.frames.front(), "geometry at the start", 0, n)});
+        s.images.push_back({data_uri(r.frames.back().path), "Last frame", frame_caption(r.frames.back(), "final wake", n - 1, n)});
+        const std::size_t k = std::min<std::size_t>(static_cast<std::size_t>(std::max(0, o_.strip_frames)), n - 2);
+        std::size_t previous = 0;
+        for (std::size_t i = 1; i <= k; ++i) {
+          const std::size_t at = static_cast<std::size_t>(std::lround(static_cast<double>(i) * static_cast<double>(n - 1) / static_cast<double>(k + 1)));
+          if (at == previous || at == 0 || at + 1 >= n) continue;
+          previous = at;
+          s.strip.push_back({data_uri(r.frames[at].path), "Frame " + std::to_string(at), frame_caption(r.frames[at], "", at, n)});
+        }
+      }
+      if (!r.video.empty() && r.frames.size() > 1) {
+        Video v;
+        v.type = mime_type(r.video);
+        v.playable = v.type == "video/mp4" || v.type == "video/webm";
+        std::error_code ec;
+        const fs::path rel = fs::relative(r.video, o_.out_directory.empty() ? fs::current_path() : fs::path(o_.out_directory), ec);
+        v.link = ec || rel.empty() ? r.video : rel.string();
+        if (v.playable && r.video_bytes <= video_budget) {
+          v.embedded = true;
+          v.src = data_uri(r.video);
+          video_budget -= r.video_bytes;
+          v.caption = "Animation, " + std::to_string(r.frames.size()) + " frames (" + format_bytes(r.video_bytes) + ", embedded).";
+        } else if (v.playable) {
+          v.src = v.link;
+          v.caption = "Animation, " + std::to_string(r.frames.size()) + " frames (" + format_bytes(r.video_bytes) +
+                      ", too large to embed: it plays from " + v.link + " next to this report; keep the two together).";
+        } else {
+          v.caption = "Animation " + v.link + " (" + format_bytes(r.video_bytes) +
+                      ") is not in a format browsers play (MJPEG); open it in a video player.";
+          warnings_.push_back(r.video + ": not a browser-playable video (H.264 MP4 or WebM); the report links it only");
+        }
+        s.video = std::move(v);
+      } else if (r.frames.size() > 1) {
+        s.needs_video = true;
+      }
+      if (!s.strip.empty())
+        s.strip_note = std::to_string(s.strip.size()) + " of the " + std::to_string(r.frames.size()) +
+                       " frames, evenly spaced between the first and the last.";
+      any_animation = any_animation || s.video || !s.strip.empty() || s.needs_video;
+      v_.runs.push_back(std::move(s));
+    }
+    if (any_animation) toc("animation", "Animation");
+  }
+
+  void view3d() {
+    if (!single() || !o_.three_d_view) return;
+    const RunData& r = runs_[0];
+    if (r.last_snapshot.empty()) return;
+    try {
+      const Snapshot snapshot = read_vtp(r.last_snapshot);
+      v_.view3d = make_view3d(snapshot, o_.view3d);
+      if (!v_.view3d)
+        warnings_.push_back(r.last_snapshot + ": " + std::to_string(snapshot.num_faces()) +
+                            " panels, more than the 3-D view takes (" + std::to_string(o_.view3d.max_panels) + "); no 3-D view");
+    } catch (const std::exception& e) {
+      warnings_.push_back(std::string("no 3-D view: ") + e.what());
+    }
+    if (v_.view3d) toc("view3d", "3-D view");
+  }
+
+  // --- diagnostics ---------------------------------------------------------------------------
+
+  void diagnostics() {
+    Table& t = v_.diagnostics;
+    t.header.push_back(text_cell(""));
+    for (std::size_t i = 0; i < runs_.size(); ++i) {
+      Cell c = single() ? num_cell("Value") : run_cell(runs_[i].label, i);
+      c.numeric = true;
+      t.header.push_back(std::move(c));
+    }
+    const auto row = [&](const std::string& label, auto&& value, const std::string& title = "") {
+      std::vector<Cell> cells{text_cell(label, "key")};
+      cells[0].title = title;
+      for (const RunData& r : runs_) cells.push_back(num_cell(value(r)));
+      t.rows.push_back(std::move(cells));
+    };
+    row("Status", [](const RunData& r) { return status_text(r.run.summary.status); });
+    row("Time steps completed", [](const RunData& r) { return std::to_string(r.run.summary.steps_completed); });
+    row("Time step \u0394t", [](const RunData& r) { return dt_text(r); });
+    row("Simulated time", [](const RunData& r) {
+      return r.run.loads.time.size() > 1 ? time_text(r.run.loads.time.back()) : std::string("\u2013");
+    });
+    row("Body panels", [](const RunData& r) { return std::to_string(r.run.summary.body_panels); });
+    row("Wake panels (last step)", [](const RunData& r) { return std::to_string(r.run.summary.wake_panels); });
+    row("Threads", [](const RunData& r) { return std::to_string(r.run.info.threads); });
+    row("Wall time", [](const RunData& r) { return format_duration(r.run.summary.wall_seconds); });
+    row("Wall time per step", [](const RunData& r) {
+      return r.run.summary.steps_completed > 0 ? format_duration(r.run.summary.wall_seconds / r.run.summary.steps_completed)
+                                               : std::string("\u2013");
+    });
+
+    struct Known {
+      std::string key;
+      std::string label;
+      std::string kind;  ///< "count", "relative", "length", "value"
+      std::string title;
+    };
+    const std::vector<Known> known{
+        {"solve.factorisations", "Matrix factorisations (LU)", "count",
+         "Dense LU factorisations of the influence matrix: one for rigid configurations, more when bodies move relative to each other."},
+        {"solve.iterations", "Linear-solver iterations", "count", ""},
+        {"solve.residual", "Linear-solve residual (relative)", "relative", "|A x - b| / |b| of the last solve"},
+        {"solve.max_residual", "Linear-solve residual, largest (relative)", "relative", ""},
+        {"kelvin.max_relative_error", "Kelvin circulation error (largest, relative)", "relative",
+         "Kelvin's theorem: the total circulation of bodies and wakes stays zero; largest violation over the run relative to the bound circulation."},
+        {"wake.core_radius", "Wake vortex core radius [m]", "value", "Cut-off radius of the wake's vortex filaments for the roll-up velocities."},
+    };
+    std::vector<std::string> keys;
+    for (const RunData& r : runs_)
+      for (const auto& [k, value] : r.run.summary.diagnostics)
+        if (std::find(keys.begin(), keys.end(), k) == keys.end()) keys.push_back(k);
+    const auto format_diag = [](const std::string& kind, double v) {
+      if (kind == "count") return std::isfinite(v) ? std::to_string(static_cast<long long>(std::llround(v))) : format_significant(v, 3);
+      if (kind == "relative") return v == 0.0 ? std::string("0") : format_significant(v, 3);
+      if (kind == "cdi") return format_fixed(v, kCoefficientDecimals + 1);
+      return format_significant(v, kDigits + 2);
+    };
+    // Known keys first, in the order above; then Trefftz drags; then everything else as written.
+    std::vector<std::pair<std::string, Known>> ordered;
+    for (const Known& k : known)
+      if (std::find(keys.begin(), keys.end(), k.key) != keys.end()) ordered.emplace_back(k.key, k);
+    for (const std::string& k : keys) {
+      const std::string suffix = ".CDi_trefftz";
+      if (k.size() > suffix.size() && k.compare(k.size() - suffix.size(), suffix.size(), suffix) == 0)
+        ordered.emplace_back(k, Known{k, "Induced drag CDi, Trefftz plane: " + k.substr(0, k.size() - suffix.size()), "cdi",
+                                      "From the wake circulation in a plane far downstream; compare with the pressure-integrated CD."});
+    }
+    for (const std::string& k : keys) {
+      const bool listed = std::any_of(ordered.begin(), ordered.end(), [&](const auto& p) { return p.first == k; });
+      if (!listed) ordered.emplace_back(k, Known{k, k, "value", ""});
+    }
+    for (const auto& [key, info] : ordered) {
+      row(info.label, [&, k = key, kind = info.kind](const RunData& r) {
+        const std::optional<double> d = diagnostic(r, k);
+        return d ? format_diag(kind, *d) : std::string("\u2013");
+      }, info.title);
+    }
+    t.caption = "What the solver reported about the run (manifest.json \u201csummary\u201d). Hover a name for its meaning.";
+
+    // Time per phase, largest first (of the first run), as a share of the wall time.
+    Table& p = v_.phases;
+    p.header.push_back(text_cell("Phase"));
+    for (std::size_t i = 0; i < runs_.size(); ++i) {
+      Cell c = single() ? num_cell("Time") : run_cell(runs_[i].label, i);
+      c.numeric = true;
+      p.header.push_back(std::move(c));
+    }
+    if (single()) p.header.push_back(num_cell("Share of wall time"));
+    std::vector<std::pair<double, std::string>> phases;
+    for (const auto& [name, seconds] : runs_[0].run.summary.phase_seconds) phases.emplace_back(-seconds, name);
+    for (const RunData& r : runs_)
+      for (const auto& [name, seconds] : r.run.summary.phase_seconds)
+        if (std::none_of(phases.begin(), phases.end(), [&](const auto& x) { return x.second == name; })) phases.emplace_back(0.0, name);
+    std::stable_sort(phases.begin(), phases.end());
+    const auto add_row = [&](const std::string& label, auto&& seconds_of, const std::string& css) {
+      std::vector<Cell> cells{text_cell(label, "key " + css)};
+      for (const RunData& r : runs_) {
+        const double s = seconds_of(r);
+        const double wall = r.run.summary.wall_seconds;
+        Cell c = num_cell(std::isfinite(s) ? format_duration(s) : "\u2013", css);
+        if (!single() && std::isfinite(s) && wall > 0) c.text += " (" + format_percent(s / wall, 0) + ")";
+        if (!single() && std::isfinite(s) && wall > 0) c.bar = format_css_percent(s / wall);
+        cells.push_back(std::move(c));
+      }
+      if (single()) {
+        const double s = seconds_of(runs_[0]);
+        const double wall = runs_[0].run.summary.wall_seconds;
+        Cell c = num_cell(std::isfinite(s) && wall > 0 ? format_percent(s / wall, 1) : "\u2013", css);
+        if (std::isfinite(s) && wall > 0) c.bar = format_css_percent(s / wall);
+        cells.push_back(std::move(c));
+      }
+      p.rows.push_back(std::move(cells));
+    };
+    for (const auto& [neg, name] : phases) {
+      add_row(name, [n = name](const RunData& r) {
+        const auto it = r.run.summary.phase_seconds.find(n);
+        return it == r.run.summary.phase_seconds.end() ? kNaN : it->second;
+      }, "");
+    }
+    if (!phases.empty()) {
+      add_row("other (not in a phase)", [](const RunData& r) {
+        double sum = 0.0;
+        for (const auto& [n, s] : r.run.summary.phase_seconds) sum += std::isfinite(s) ? s : 0.0;
+        return std::max(0.0, r.run.summary.wall_seconds - sum);
+      }, "muted");
+      add_row("wall time", [](const RunData& r) { return r.run.summary.wall_seconds; }, "total");
+    }
+    p.caption = "Where the wall time went (manifest.json \u201cphase_seconds\u201d).";
+    toc("diagnostics", "Solver diagnostics");
+    toc("case", single() ? "Resolved case" : "Resolved cases");
+  }
+
+  const std::vector<RunData>& runs_;
+  const BuildOptions& o_;
+  std::vector<std::string>& warnings_;
+  ReportView v_;
+  PlotBook book_;
+};
+
+}  // namespace
+
+void assign_labels(std::vector<RunData>& runs) {
+  const auto count = [&](const std::string& label, std::size_t upto, auto&& get) {
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < upto; ++i) n += get(runs[i]) == label ? 1 : 0;
+    return n;
+  };
+  const auto name_of = [](const RunData& r) {
+    return r.run.info.case_name.empty() ? fs::path(r.directory).filename().string() : r.run.info.case_name;
+  };
+  const auto dir_of = [](const RunData& r) { return fs::path(r.directory).filename().string(); };
+  for (RunData& r : runs) r.label = name_of(r);
+  for (RunData& r : runs)
+    if (count(name_of(r), runs.size(), name_of) > 1) r.label = dir_of(r);
+  std::vector<std::string> labels;
+  for (const RunData& r : runs) labels.push_back(r.label);
+  std::map<std::string, int> seen;
+  for (std::size_t i = 0; i < runs.size(); ++i)
+    if (std::count(labels.begin(), labels.end(), labels[i]) > 1)
+      runs[i].label = labels[i] + " (" + std::to_string(++seen[labels[i]]) + ")";
+}
+
+ReportView build_view(const std::vector<RunData>& runs, const BuildOptions& options, std::vector<std::string>& warnings) {
+  if (runs.empty()) throw std::invalid_argument("build_view: no runs");
+  return Builder(runs, options, warnings).build();
+}
+
+}  // namespace upanel::report

@@ -1,0 +1,156 @@
+// The report as text: every value already formatted (R5), ready for the logic-less templates.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace upanel::report {
+
+/// A label/value pair of the report header ("Wall time", "2.95 s").
+struct Fact {
+  std::string label;
+  std::string value;
+  std::string css;  ///< extra CSS class of the value ("" = none), e.g. "mono"
+};
+
+/// A table cell.
+struct Cell {
+  std::string text;
+  bool numeric = false;  ///< right-aligned with tabular figures
+  std::string css;       ///< extra class: "pass", "fail", "muted", "key"
+  std::string bar;       ///< CSS width ("42.1%") of a bar drawn behind the text; "" = none
+  std::string title;     ///< tooltip ("" = none)
+  std::string swatch;    ///< CSS colour of a legend swatch before the text (a run's plot colour); "" = none
+};
+
+/// A table with a header row; `download_id` names its CSV in the page's data ("" = none).
+struct Table {
+  std::string caption;
+  std::vector<Cell> header;
+  std::vector<std::vector<Cell>> rows;
+  std::string note;
+  std::string download_id;
+  std::string download_file;  ///< suggested file name of the CSV download
+  [[nodiscard]] bool empty() const { return rows.empty(); }
+};
+
+/// An interactive plot: its data and options are in ReportView::data_json under `id`.
+struct Plot {
+  std::string id;
+  std::string title;
+  std::string note;  ///< one line under the plot ("" = none)
+  std::string file;  ///< CSV download file name
+  bool wide = false; ///< spans the full width of the grid
+};
+
+/// Plots shown together (one body's coefficients); zoom is synchronised within a group.
+struct PlotGroup {
+  std::string anchor;
+  std::string title;
+  std::string note;
+  std::vector<Plot> plots;
+  /// Coefficients that are zero to round-off throughout (lateral loads of a symmetric case):
+  /// drawn smaller, after the others, on a fixed axis.
+  std::vector<Plot> minor_plots;
+};
+
+/// An embedded image (data URI).
+struct Image {
+  std::string src;
+  std::string alt;
+  std::string caption;
+};
+
+/// The animation: an embedded data URI or a link relative to the report.
+struct Video {
+  std::string src;
+  std::string type;     ///< MIME type, e.g. "video/mp4"
+  std::string caption;
+  bool embedded = false;
+  bool playable = true; ///< false for containers browsers do not play (MJPEG .avi): link only
+  std::string link;     ///< relative link to the file next to the report ("" when embedded)
+};
+
+/// Per-run content that is not overlaid: images, animation, frame strip, resolved case.
+struct RunSection {
+  std::string anchor;
+  std::string heading;
+  std::vector<Image> images;   ///< first and last frame (one for a single snapshot)
+  bool needs_frames = false;   ///< no frames rendered: the page says how to render them
+  bool needs_video = false;    ///< frames but no animation: the page says how to make one
+  std::string render_command;  ///< "upanel render RUN_DIR --video"
+  std::string report_command;  ///< "upanel report RUN_DIR"
+  std::optional<Video> video;
+  std::vector<Image> strip;    ///< frames between the first and the last, evenly spaced
+  std::string strip_note;      ///< "6 of the 24 frames, evenly spaced between the first and the last"
+  std::string case_file;
+  std::string yaml;
+};
+
+/// A tick of the 3-D view's colour bar.
+struct Tick {
+  std::string label;
+  std::string position;  ///< CSS left offset ("25.0%")
+};
+
+/// The interactive 3-D view of the final snapshot (three.js).
+struct View3D {
+  std::string caption;
+  std::string field_label;   ///< colour bar title, e.g. "Cp"
+  std::string gradient;      ///< CSS linear-gradient of the colour bar
+  std::vector<Tick> ticks;
+  std::string data_json;     ///< geometry as base64 Float32/Uint8 arrays (report/view3d.cpp)
+};
+
+/// An entry of the table of contents.
+struct TocEntry {
+  std::string anchor;
+  std::string title;
+};
+
+/// The whole report.
+struct ReportView {
+  std::string title;
+  std::string description;
+  std::string generator;       ///< "upanel report (upanel 0.1.0, git abc1234)"
+  std::string generated;       ///< "2026-12-14 18:39 UTC"
+  bool comparison = false;
+  std::string status_text;     ///< single run: "completed", "numerical failure", "interrupted"
+  std::string status_css;      ///< "ok", "fail", "warn"
+  std::string status_message;  ///< what happened when not completed
+  std::vector<Fact> facts;     ///< header grid
+  Table runs_overview;         ///< comparison: one column per run
+  std::vector<std::string> notes;  ///< remarks shown under the header (missing products, ...)
+
+  Table key_results;           ///< body totals at the last step
+  Table geometry;              ///< rows: properties; columns: bodies (of every run)
+
+  bool steady = false;         ///< every run has one loads row: tables instead of time histories
+  Table loads_table;           ///< every coefficient at the last step, bodies and components
+  std::vector<PlotGroup> load_groups;
+  std::string loads_note;
+
+  std::vector<Plot> section_plots;
+  std::string sections_note;
+  std::vector<Plot> probe_plots;
+  Table probe_table;           ///< steady runs: Cp per probe
+
+  bool has_validation = false;
+  std::string validation_summary;  ///< "3 of 3 checks pass"
+  std::string validation_css;      ///< "pass" / "fail"
+  Table validation_table;
+  std::vector<Plot> validation_plots;
+  std::string validation_note;
+
+  std::vector<RunSection> runs;
+  std::optional<View3D> view3d;
+
+  Table diagnostics;
+  Table phases;
+
+  std::vector<TocEntry> toc;
+  std::string data_json;       ///< {"plots": {id: spec}, "downloads": {id: {file, csv}}}
+};
+
+}  // namespace upanel::report

@@ -1,0 +1,27 @@
+// The interactive 3-D view of a snapshot: triangles, colours and edges as compact binary arrays.
+#pragma once
+
+#include <optional>
+
+#include "report/view.hpp"
+#include "solver/snapshot/snapshot.hpp"
+
+namespace upanel::report {
+
+/// Limits of the 3-D view.
+struct View3DOptions {
+  /// Panels (body + wake) above which no view is made: each panel costs ~100 bytes of page
+  /// and a 200k-panel scene makes a laptop browser sluggish.
+  int max_panels = 200000;
+  /// Panels above which body panel edges are left out (dense edges read as a solid colour).
+  int max_edge_panels = 40000;
+};
+
+/// Body panels coloured by Cp (Moreland coolwarm, centred on Cp = 0 when the range spans it;
+/// range over the body panels leaving out 0.5 % at each end, as `upanel render` does) and
+/// translucent wake panels, as JSON with base64 little-endian Float32 positions [m] and Uint8
+/// RGB colours (three vertices per triangle; quads split along a-c). Absent when the snapshot
+/// has no body panels or more than options.max_panels panels.
+[[nodiscard]] std::optional<View3D> make_view3d(const Snapshot& snapshot, const View3DOptions& options);
+
+}  // namespace upanel::report

@@ -1,0 +1,358 @@
+// Reports opened in headless Chromium from file://: no JavaScript error, no failed or external
+// request, every plot drawn (its series colours on the canvas), every video decodable, every
+// image loaded, CSV downloads wired; full-page screenshots (screen and print) and a PDF are
+// saved under <build>/tests/report/screenshots/ for a person to look at.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "browser.hpp"
+#include "fixtures.hpp"
+#include "render/run_render.hpp"
+#include "report/report.hpp"
+#include "solver/simulation.hpp"
+#include "solver/snapshot/run_dir.hpp"
+#include "support/test_cases.hpp"
+
+namespace upanel {
+namespace {
+namespace fs = std::filesystem;
+using Json = nlohmann::json;
+
+const std::string kOut = UPANEL_REPORT_TEST_OUTPUT;
+const std::string kSource = UPANEL_REPORT_TEST_SOURCE;
+
+/// A drawn series leaves at least this many pixels of its colour on the canvas: a 1.5 px line
+/// across a 300 px plot leaves ~450; axes and grid are grey and never match a series colour.
+constexpr int kMinSeriesPixels = 60;
+/// The 3-D view covers at least this fraction of its canvas with non-white pixels (the bodies
+/// framed to fill most of the view cover ~20 %).
+constexpr double kMinViewCoverage = 0.02;
+/// HAVE_CURRENT_DATA: the browser decoded at least the first frame.
+constexpr int kVideoDecoded = 2;
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::size_t count_of(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+/// Writes a run directory from `spec` the way `upanel run` does (snapshots, loads, sections, probes).
+RunSummary solve_into(const CaseSpec& spec, const std::string& dir) {
+  Simulation sim(spec);
+  RunInfo info;
+  info.case_name = spec.name;
+  info.case_description = spec.description;
+  info.case_file = "(built in report_browser_test)";
+  info.case_yaml = spec.resolved_yaml.empty() ? "# case built in code: tests/support/test_cases.hpp\nname: " + spec.name + "\n"
+                                              : spec.resolved_yaml;
+  info.upanel_version = "test";
+  info.started_utc = testing::kFixtureStarted;
+  info.machine = "test machine";
+  for (const BodyInfo& b : sim.bodies()) {
+    std::string comps;
+    for (std::size_t c = 0; c < b.components.size(); ++c)
+      comps += (c ? ", " : "") + b.components[c] + " (" + std::to_string(b.component_panels[c]) + ")";
+    info.bodies.push_back({{"name", b.name},
+                           {"panels", std::to_string(b.panels)},
+                           {"trailing_edge_segments", std::to_string(b.trailing_edge_segments)},
+                           {"components", comps},
+                           {"reference_area", format_number(b.reference.area)},
+                           {"reference_chord", format_number(b.reference.chord)},
+                           {"reference_span", format_number(b.reference.span)}});
+  }
+  RunDirectoryWriter writer(dir, info, sim.load_names());
+  struct ToDisk : StepObserver {
+    RunDirectoryWriter& w;
+    const Simulation& sim;
+    ToDisk(RunDirectoryWriter& writer, const Simulation& s) : w(writer), sim(s) {}
+    void on_step(const StepResult& r) override {
+      if (r.write_snapshot)
+        w.write_step(r.snapshot, r.loads);
+      else
+        w.write_loads(r.snapshot.time, r.loads);
+      const std::string time = format_number(r.snapshot.time), step = std::to_string(r.snapshot.step);
+      std::vector<std::vector<std::string>> rows;
+      for (const SectionLoad& s : r.sections)
+        rows.push_back({step, time, sim.spec().bodies[static_cast<std::size_t>(s.body)].name, std::to_string(s.strip),
+                        format_number(s.y), format_number(s.chord), format_number(s.cl), format_number(s.cd),
+                        format_number(s.cm)});
+      if (!rows.empty()) w.append_table("sections.csv", {"step", "time", "body", "strip", "y", "chord", "Cl", "Cd", "Cm"}, rows);
+      if (!r.probes.empty()) {
+        std::vector<std::string> header{"time"}, row{time};
+        for (std::size_t p = 0; p < r.probes.size(); ++p) {
+          header.push_back(sim.spec().output.probes[p].name + ".Cp");
+          row.push_back(format_number(r.probes[p]));
+        }
+        w.append_table("probes.csv", header, {row});
+      }
+    }
+  } to_disk(writer, sim);
+  const RunSummary summary = sim.run({&to_disk});
+  writer.finish(summary);
+  return summary;
+}
+
+void render_into(const std::string& dir) {
+  render::AnimationOptions a;
+  a.style.width = 640;
+  a.style.height = 360;
+  a.video = true;
+  a.fps = 12.0;
+  (void)render::render_run(dir, a);
+}
+
+/// The exact Wagner function from ../shared/references/wagner.csv, linear between rows.
+double wagner(double s) {
+  static const std::vector<std::pair<double, double>> table = [] {
+    std::vector<std::pair<double, double>> t;
+    std::ifstream in(std::string(UPANEL_SHARED_DIR) + "/references/wagner.csv");
+    std::string line;
+    while (std::getline(in, line)) {
+      if (line.empty() || line[0] == '#' || line[0] == 's') continue;
+      const std::size_t comma = line.find(',');
+      t.emplace_back(std::stod(line.substr(0, comma)), std::stod(line.substr(comma + 1)));
+    }
+    return t;
+  }();
+  for (std::size_t i = 1; i < table.size(); ++i)
+    if (s <= table[i].first) {
+      const double f = (s - table[i - 1].first) / (table[i].first - table[i - 1].first);
+      return table[i - 1].second + f * (table[i].second - table[i - 1].second);
+    }
+  return table.back().second;
+}
+
+/// Writes validation.json for an impulsive start as the app will: checks and the Wagner curve.
+void write_wagner_validation(const std::string& dir, double cl_inf) {
+  const RunDirectory run = read_run_directory(dir);
+  std::size_t cl = 0;
+  for (std::size_t i = 0; i < run.loads.names.size(); ++i)
+    if (run.loads.names[i] == "wing.CL") cl = i;
+  double worst = 0.0;
+  for (std::size_t i = 0; i < run.loads.time.size(); ++i) {
+    const double s = 2.0 * run.loads.time[i];
+    if (s >= 2.0) worst = std::max(worst, std::abs(run.loads.rows[i][cl] / cl_inf / wagner(s) - 1.0));
+  }
+  const double last_s = 2.0 * run.loads.time.back();
+  Json v = {{"schema_version", 1},
+            {"checks",
+             {{{"name", "Wagner lift growth"},
+               {"quantity", "max |CL/CL\u221e/\u03c6(s) \u2212 1|, s \u2265 2"},
+               {"expected", 0.0},
+               {"measured", worst},
+               {"error", worst},
+               {"error_kind", "relative"},
+               // AR 6 settles faster than the 2-D function (shared/references/README.md).
+               {"tolerance", 0.25},
+               {"source", "Wagner (1925); exact values, Garrick NACA Report 629"}},
+              {{"name", "Lift at the last step"},
+               {"quantity", "wing.CL"},
+               {"expected", cl_inf * wagner(last_s)},
+               {"measured", run.loads.rows.back()[cl]},
+               {"error_kind", "relative"},
+               {"tolerance", 0.12}}}},
+            {"curves",
+             {{{"name", "Lift growth after the impulsive start"},
+               {"x_label", "s = 2 U t / c [half-chords]"},
+               {"y_label", "CL(t) / CL(\u221e) [\u2013]"},
+               {"reference_label", "Wagner \u03c6(s), exact (2-D)"},
+               {"measured_label", "upanel, AR 6"},
+               {"source", "Garrick, NACA Report 629 (1938)"},
+               {"csv", std::string(UPANEL_SHARED_DIR) + "/references/wagner.csv"},
+               {"x_column", "s"},
+               {"y_column", "phi"},
+               {"against", "wing.CL"},
+               {"x_scale", 2.0},
+               {"y_scale", 1.0 / cl_inf}}}}};
+  std::ofstream(fs::path(dir) / "validation.json") << v.dump(2);
+}
+
+CaseSpec wagner_spec(double dt, int steps) {
+  CaseSpec c = testing::wagner_case(6.0, "0012", 8, 10, 5.0, dt, steps);
+  c.name = "wagner_dt" + std::string(dt < 0.2 ? "0125" : "025");
+  c.description = "Impulsively started rectangular NACA 0012 wing, AR 6, alpha 5 deg, U dt / c = " + format_number(dt);
+  c.output.probes.push_back({"root_upper", "wing", Eigen::Vector3d(0.1, 0.2, 0.05)});
+  c.output.probes.push_back({"tip_lower", "wing", Eigen::Vector3d(0.3, 2.8, -0.04)});
+  return c;
+}
+
+/// A directory of its own for the running test: ctest runs each test in its own process,
+/// possibly in parallel, so tests share no run directories.
+std::string test_root() {
+  const ::testing::TestInfo* t = ::testing::UnitTest::GetInstance()->current_test_info();
+  const std::string root = kOut + "/browser_runs/" + t->name();
+  fs::remove_all(root);
+  fs::create_directories(root);
+  return root;
+}
+
+/// The steady wing (rendered: one frame); returns its CL, the CL(inf) of the impulsive starts.
+double make_steady(const std::string& dir) {
+  CaseSpec steady = testing::wing_case(6.0, 1.0, false, "0012", 5.0, 8, 10, Spacing::Cosine);
+  steady.name = "wing_steady";
+  steady.description = "Rectangular NACA 0012 wing, AR 6, alpha 5 deg (steady)";
+  solve_into(steady, dir);
+  render_into(dir);
+  const RunDirectory s = read_run_directory(dir);
+  for (std::size_t i = 0; i < s.loads.names.size(); ++i)
+    if (s.loads.names[i] == "wing.CL") return s.loads.rows.back()[i];
+  ADD_FAILURE() << "no wing.CL in " << dir;
+  return 1.0;
+}
+
+/// An impulsive start rendered with video, with sections, probes and validation.json.
+void make_wagner(const std::string& dir, double dt, int steps, double cl_inf) {
+  solve_into(wagner_spec(dt, steps), dir);
+  render_into(dir);
+  write_wagner_validation(dir, cl_inf);
+}
+
+struct Expect {
+  bool plots = true;   ///< the page has interactive plots
+  int videos = 0;
+  bool view3d = true;
+};
+
+void expect_renders_in_browser(const std::string& html, const std::string& name, const Expect& expect) {
+  ASSERT_TRUE(fs::exists(UPANEL_CHROMIUM)) << UPANEL_CHROMIUM << " not found: install the Debian package chromium "
+                                           << "(README set-up), or set -DUPANEL_CHROMIUM=PATH";
+  testing::BrowserOptions o;
+  o.chromium = UPANEL_CHROMIUM;
+  o.work_dir = kOut + "/browser_profiles/" + name;
+  fs::create_directories(o.work_dir);
+  o.screenshot = kOut + "/screenshots/" + name + ".png";
+  o.print_screenshot = kOut + "/screenshots/" + name + "_print.png";
+  o.pdf = kOut + "/screenshots/" + name + ".pdf";
+  const std::string url = "file://" + fs::absolute(html).lexically_normal().string();
+  const testing::BrowserResult r =
+      testing::open_in_chromium(url, read_text(kSource + "/probe_init.js"), read_text(kSource + "/probe_check.js"), o);
+  for (const std::string& e : r.errors) ADD_FAILURE() << name << ": " << e;
+  const Json& p = r.probe;
+  ASSERT_TRUE(p.is_object()) << "no probe result\n" << r.log;
+  for (const Json& e : p["errors"]) ADD_FAILURE() << name << ": " << e.get<std::string>();
+  for (const Json& e : p["external"]) ADD_FAILURE() << name << ": external reference " << e.get<std::string>();
+
+  const std::string text = read_text(html);
+  const std::size_t plot_elements = count_of(text, "class=\"plot-area\"");
+  EXPECT_EQ(p["plots"].size(), plot_elements);
+  if (expect.plots) {
+    EXPECT_GT(plot_elements, 0u) << name << ": expected interactive plots";
+  }
+  EXPECT_EQ(p["leftovers"].get<int>(), 0) << name << ": plots left showing their no-JavaScript placeholder";
+  for (const Json& plot : p["plots"]) {
+    EXPECT_GE(plot["canvases"].get<int>(), 1) << name << ": " << plot.dump();
+    EXPECT_GE(plot["series_pixels"].get<int>(), kMinSeriesPixels)
+        << name << ": plot " << plot["id"] << " shows too little of its series' colours: " << plot.dump();
+  }
+  EXPECT_EQ(static_cast<int>(p["videos"].size()), expect.videos) << name;
+  for (const Json& v : p["videos"]) {
+    EXPECT_GE(v["ready_state"].get<int>(), kVideoDecoded) << name << ": video not decoded: " << v.dump();
+    EXPECT_GT(v["width"].get<int>(), 0) << name << ": " << v.dump();
+    EXPECT_EQ(v["error"].get<int>(), 0) << name << ": " << v.dump();
+  }
+  for (const Json& i : p["images"]) EXPECT_TRUE(i["ok"].get<bool>()) << name << ": image not decoded: " << i.dump();
+  for (const Json& d : p["downloads"]) EXPECT_EQ(d["href"].get<std::string>(), "blob:") << name << ": CSV link not wired: " << d.dump();
+  EXPECT_EQ(p["views"].size(), expect.view3d ? 1u : 0u) << name;
+  for (const Json& v : p["views"]) {
+    EXPECT_TRUE(v["canvas"].get<bool>()) << name << ": no WebGL canvas";
+    EXPECT_GE(v["coloured_fraction"].get<double>(), kMinViewCoverage) << name << ": 3-D view empty: " << v.dump();
+  }
+  for (const std::string& f : {o.screenshot, o.print_screenshot, o.pdf}) {
+    EXPECT_TRUE(fs::exists(f) && fs::file_size(f) > 1000) << f;
+  }
+  std::printf("%s: %zu plots, %zu videos, %zu images, page height %d px\n  screenshot %s\n  print      %s\n  pdf        %s\n",
+              name.c_str(), p["plots"].size(), p["videos"].size(), p["images"].size(), p.value("height", 0),
+              o.screenshot.c_str(), o.print_screenshot.c_str(), o.pdf.c_str());
+}
+
+report::ReportOptions options() {
+  report::ReportOptions o;
+  o.generator = "upanel report_browser_test";
+  return o;
+}
+
+TEST(ReportBrowser, UnsteadyRunWithVideoValidationAnd3DView) {
+  const std::string root = test_root();
+  make_wagner(root + "/wagner_dt025", 0.25, 24, make_steady(root + "/wing_steady"));
+  const report::ReportResult r = report::write_report({root + "/wagner_dt025"}, "", options());
+  for (const std::string& w : r.warnings) ADD_FAILURE() << "warning: " << w;
+  expect_renders_in_browser(r.file, "unsteady", {true, 1, true});
+}
+
+TEST(ReportBrowser, SteadyRunShowsTablesAndItsFrame) {
+  const std::string root = test_root();
+  make_steady(root + "/wing_steady");
+  const report::ReportResult r = report::write_report({root + "/wing_steady"}, "", options());
+  for (const std::string& w : r.warnings) ADD_FAILURE() << "warning: " << w;
+  expect_renders_in_browser(r.file, "steady", {true, 0, true});
+}
+
+TEST(ReportBrowser, ComparisonOverlaysTwoTimeSteps) {
+  const std::string root = test_root();
+  const double cl_inf = make_steady(root + "/wing_steady");
+  make_wagner(root + "/wagner_dt025", 0.25, 24, cl_inf);
+  make_wagner(root + "/wagner_dt0125", 0.125, 48, cl_inf);
+  const report::ReportResult r =
+      report::write_report({root + "/wagner_dt025", root + "/wagner_dt0125"}, root + "/comparison.html", options());
+  for (const std::string& w : r.warnings) ADD_FAILURE() << "warning: " << w;
+  expect_renders_in_browser(r.file, "comparison", {true, 2, false});
+}
+
+TEST(ReportBrowser, LargeVideoIsLinkedAndStillPlays) {
+  const std::string root = test_root();
+  make_wagner(root + "/wagner_dt025", 0.25, 24, make_steady(root + "/wing_steady"));
+  report::ReportOptions o = options();
+  o.max_inline_video_bytes = 0;
+  const report::ReportResult r = report::write_report({root + "/wagner_dt025"}, root + "/wagner_dt025/report_linked.html", o);
+  const std::string text = read_text(r.file);
+  EXPECT_NE(text.find("src=\"animation.mp4\""), std::string::npos);
+  expect_renders_in_browser(r.file, "linked_video", {true, 1, true});
+}
+
+TEST(ReportBrowser, SyntheticTwoBodiesWithComponentsAndFailingCheck) {
+  const std::string root = test_root();
+  testing::write_unsteady_fixture(root + "/flyby", testing::SyntheticRunOptions{});
+  const report::ReportResult r = report::write_report({root + "/flyby"}, "", options());
+  for (const std::string& w : r.warnings) ADD_FAILURE() << "warning: " << w;
+  expect_renders_in_browser(r.file, "synthetic", {true, 0, true});
+}
+
+TEST(ReportBrowser, HarnessReportsErrorsBrokenResourcesAndExternalRequests) {
+  // Negative control: the checks above are only worth something if they can fail.
+  ASSERT_TRUE(fs::exists(UPANEL_CHROMIUM)) << UPANEL_CHROMIUM << " not found: install the Debian package chromium";
+  const std::string page = test_root() + "/broken.html";
+  std::ofstream(page) << "<!DOCTYPE html><html><body><img src=\"data:image/png;base64,AAAA\">"
+                         "<img src=\"http://127.0.0.1:9/outside.png\">"
+                         "<script>console.error('boom');</script><script>window.noSuchFunction();</script></body></html>";
+  testing::BrowserOptions o;
+  o.chromium = UPANEL_CHROMIUM;
+  o.work_dir = kOut + "/browser_profiles/broken";
+  fs::create_directories(o.work_dir);
+  const testing::BrowserResult r = testing::open_in_chromium("file://" + page, read_text(kSource + "/probe_init.js"),
+                                                            read_text(kSource + "/probe_check.js"), o);
+  std::string all;
+  for (const std::string& e : r.errors) all += e + "\n";
+  for (const nlohmann::json& e : r.probe["errors"]) all += e.get<std::string>() + "\n";
+  for (const nlohmann::json& e : r.probe["external"]) all += "external " + e.get<std::string>() + "\n";
+  EXPECT_NE(all.find("JavaScript exception"), std::string::npos) << all;
+  EXPECT_NE(all.find("console.error: boom"), std::string::npos) << all;
+  EXPECT_NE(all.find("resource failed: <img> data:image/png"), std::string::npos) << all;
+  EXPECT_NE(all.find("external request: http://127.0.0.1:9/outside.png"), std::string::npos) << all;
+  EXPECT_NE(all.find("external img: http://127.0.0.1:9/outside.png"), std::string::npos) << all;
+}
+
+}  // namespace
+}  // namespace upanel

@@ -1,0 +1,487 @@
+// Unit tests of the report module: formatting, encoding, CSV and validation.json reading,
+// labels, templates (errors, escaping, self-containedness), the 3-D view data, write_report.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "fixtures.hpp"
+#include "png.hpp"
+#include "report/build_view.hpp"
+#include "report/encode.hpp"
+#include "report/errors.hpp"
+#include "report/format.hpp"
+#include "report/html.hpp"
+#include "report/report.hpp"
+#include "report/run_data.hpp"
+#include "report/view3d.hpp"
+#include "solver/snapshot/run_dir.hpp"
+
+namespace upanel::report {
+namespace {
+namespace fs = std::filesystem;
+
+const std::string kOut = UPANEL_REPORT_TEST_OUTPUT;
+/// Values read back from text written with format_number are exact.
+constexpr double kExact = 0.0;
+/// Relative error computed by the reader: (measured - expected) / |expected| in double.
+constexpr double kComputedErrorTolerance = 1e-15;
+
+void write_text(const std::string& path, const std::string& text) {
+  fs::create_directories(fs::path(path).parent_path());
+  std::ofstream(path, std::ios::binary) << text;
+}
+
+/// A fresh directory under the build tree for one test.
+std::string scratch(const std::string& name) {
+  const std::string d = kOut + "/unit/" + ::testing::UnitTest::GetInstance()->current_test_info()->name() + "/" + name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+/// "flyby" (8 steps, frames, validation) or "steady", written for the running test only
+/// (ctest runs each test in its own process, maybe in parallel).
+std::string fixture(const std::string& name) {
+  const std::string dir =
+      kOut + "/unit_runs/" + ::testing::UnitTest::GetInstance()->current_test_info()->name() + "/" + name;
+  static std::set<std::string> written;  // by this process: rewritten once, then reused
+  if (!written.insert(dir).second) return dir;
+  fs::remove_all(dir);
+  if (name == "steady") {
+    testing::write_steady_fixture(dir);
+  } else {
+    testing::SyntheticRunOptions o;
+    o.steps = 8;
+    o.snapshot_every = 4;
+    testing::write_unsteady_fixture(dir, o);
+  }
+  return dir;
+}
+
+ReportOptions pinned() {
+  ReportOptions o;
+  o.generated_utc = "2026-02-03T04:05:06Z";
+  o.generator = "upanel unit-test";
+  return o;
+}
+
+// --- formatting -------------------------------------------------------------------------------
+
+TEST(ReportFormat, FixedDecimalsNeverShowNegativeZero) {
+  EXPECT_EQ(format_fixed(0.39632733388455704, 5), "0.39633");
+  EXPECT_EQ(format_fixed(-5.6e-15, 5), "0.00000");
+  EXPECT_EQ(format_fixed(-0.002081, 5), "-0.00208");
+  EXPECT_EQ(format_fixed(std::numeric_limits<double>::quiet_NaN(), 3), "NaN");
+  EXPECT_EQ(format_fixed(-std::numeric_limits<double>::infinity(), 3), "\u2212\u221e");
+}
+
+TEST(ReportFormat, SignificantDigitsSwitchToScientificOutsideReadableRange) {
+  EXPECT_EQ(format_significant(0.008438215597516074, 4), "0.008438");
+  EXPECT_EQ(format_significant(1488, 4), "1488");
+  EXPECT_EQ(format_significant(2.5, 4), "2.5");
+  EXPECT_EQ(format_significant(9.99996, 4), "10");
+  EXPECT_EQ(format_significant(7.73e-17, 3), "7.73e-17");
+  EXPECT_EQ(format_significant(1.2e7, 3), "1.2e+7");
+  EXPECT_EQ(format_significant(0.0, 3), "0");
+}
+
+TEST(ReportFormat, DurationsBytesPercentages) {
+  EXPECT_EQ(format_duration(0.00053), "0.53 ms");
+  EXPECT_EQ(format_duration(0.042), "42 ms");
+  EXPECT_EQ(format_duration(1.077976), "1.08 s");
+  EXPECT_EQ(format_duration(125.2), "2 min 05 s");
+  EXPECT_EQ(format_duration(3725.0), "1 h 02 min");
+  EXPECT_EQ(format_bytes(812), "812 B");
+  EXPECT_EQ(format_bytes(38532), "38.5 kB");
+  EXPECT_EQ(format_bytes(3'226'256), "3.23 MB");
+  EXPECT_EQ(format_percent(0.0271, 2), "2.71\u202f%");
+  EXPECT_EQ(format_css_percent(1.7), "100.0%");
+  EXPECT_EQ(decimals_for_magnitude(0.4), 4);
+  EXPECT_EQ(decimals_for_magnitude(0.0073), 6);
+  EXPECT_EQ(decimals_for_magnitude(12.5), 2);
+}
+
+// --- encoding ---------------------------------------------------------------------------------
+
+TEST(ReportEncode, Base64MatchesRfc4648Vectors) {
+  EXPECT_EQ(base64(""), "");
+  EXPECT_EQ(base64("f"), "Zg==");
+  EXPECT_EQ(base64("fo"), "Zm8=");
+  EXPECT_EQ(base64("foo"), "Zm9v");
+  EXPECT_EQ(base64("foobar"), "Zm9vYmFy");
+  EXPECT_EQ(base64(std::string("\xff\x00\x10", 3)), "/wAQ");
+}
+
+TEST(ReportEncode, InlineJsonCannotCloseItsScriptElement) {
+  const std::string j = inline_json(R"({"name":"</script><script>alert(1)</script>"})");
+  EXPECT_EQ(j.find('<'), std::string::npos);
+  EXPECT_EQ(nlohmann::json::parse(j)["name"], "</script><script>alert(1)</script>");
+  EXPECT_THROW((void)checked_inline_script("var a = '</script>';", "x.js"), ReportIoError);
+  EXPECT_THROW((void)checked_inline_script("<!-- x", "x.js"), ReportIoError);
+  EXPECT_NO_THROW((void)checked_inline_script("var a = 1 < 2;", "x.js"));
+}
+
+TEST(ReportEncode, MimeTypesByExtension) {
+  EXPECT_EQ(mime_type("frames/step_000001.png"), "image/png");
+  EXPECT_EQ(mime_type("animation.MP4"), "video/mp4");
+  EXPECT_EQ(mime_type("animation.avi"), "video/x-msvideo");
+  EXPECT_EQ(mime_type("x.bin"), "application/octet-stream");
+}
+
+// --- CSV ---------------------------------------------------------------------------------------
+
+TEST(ReportCsv, SplitsQuotedFieldsAndQuotesWhenNeeded) {
+  EXPECT_EQ(split_csv_line("a,\"b, c\",\"d \"\"e\"\"\"\r"), (std::vector<std::string>{"a", "b, c", "d \"e\""}));
+  EXPECT_EQ(csv_field("wing.CL"), "wing.CL");
+  EXPECT_EQ(csv_field("t [s], x"), "\"t [s], x\"");
+  EXPECT_EQ(csv_field("say \"hi\""), "\"say \"\"hi\"\"\"");
+}
+
+TEST(ReportCsv, NumericTableSkipsCommentsAndNamesBadCells) {
+  const std::string d = scratch("csv");
+  write_text(d + "/ok.csv", "# provenance\n# more\ns,phi\n0,0.5\n0.1,0.51219632\n\n");
+  const NumericTable t = read_numeric_csv(d + "/ok.csv");
+  ASSERT_EQ(t.names, (std::vector<std::string>{"s", "phi"}));
+  ASSERT_EQ(t.rows.size(), 2u);
+  EXPECT_EQ(t.rows[1][1], 0.51219632);
+  write_text(d + "/bad.csv", "s,phi\n0,0.5\n0.1,x\n");
+  try {
+    (void)read_numeric_csv(d + "/bad.csv");
+    FAIL() << "expected ReportIoError";
+  } catch (const ReportIoError& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.csv:3: column 2 (phi): \"x\" is not a number"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ReportCsv, SectionsDropATornLastRowOnly) {
+  const std::string d = scratch("sections");
+  write_text(d + "/sections.csv", "step,time,body,strip,y,chord,Cl,Cd,Cm\n1,0.1,wing,0,-2.9,1,0.7,0.19,-0.19\n1,0.1,wi");
+  const std::vector<SectionRow> rows = read_sections_csv(d + "/sections.csv");
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0].body, "wing");
+  EXPECT_NEAR(rows[0].cl, 0.7, kExact);
+  write_text(d + "/broken.csv", "step,time,body,strip,y,chord,Cl,Cd,Cm\n1,0.1,wing\n1,0.1,wing,0,-2.9,1,0.7,0.19,-0.19\n");
+  EXPECT_THROW((void)read_sections_csv(d + "/broken.csv"), ReportIoError);
+  write_text(d + "/nocol.csv", "step,time,body,strip,y,chord,Cl,Cd\n");
+  EXPECT_THROW((void)read_sections_csv(d + "/nocol.csv"), ReportIoError);
+}
+
+// --- validation.json ----------------------------------------------------------------------------
+
+TEST(ReportValidation, ComputesErrorAndPassWhenNotGiven) {
+  const std::string d = scratch("validation");
+  write_text(d + "/ref.csv", "# comment\ns,phi\n0,0.5\n1,0.6\n");
+  write_text(d + "/validation.json", R"({"schema_version": 1,
+    "checks": [{"name": "a", "expected": 2.0, "measured": 2.1, "error_kind": "relative", "tolerance": 0.04},
+               {"name": "b", "expected": 0, "measured": 1e-12, "tolerance": 1e-9},
+               {"name": "c", "expected": 1, "measured": null, "tolerance": 1},
+               {"name": "d", "expected": 1, "measured": 5, "tolerance": 0.1, "error": 0.01, "pass": true}],
+    "curves": [{"name": "w", "x_label": "s", "y_label": "phi", "csv": "ref.csv", "x_column": "s", "y_column": "phi",
+                "against": "wing.CL", "x_scale": 2}]})");
+  const Validation v = read_validation(d + "/validation.json", d);
+  ASSERT_EQ(v.checks.size(), 4u);
+  EXPECT_NEAR(v.checks[0].error, 0.05, kComputedErrorTolerance);
+  EXPECT_FALSE(v.checks[0].pass);
+  EXPECT_EQ(v.checks[1].error_kind, "absolute");
+  EXPECT_TRUE(v.checks[1].pass);
+  EXPECT_TRUE(std::isnan(v.checks[2].measured));
+  EXPECT_FALSE(v.checks[2].pass) << "a NaN measurement never passes";
+  EXPECT_TRUE(v.checks[3].pass) << "given error and pass are kept";
+  ASSERT_EQ(v.curves.size(), 1u);
+  EXPECT_EQ(v.curves[0].x, (std::vector<double>{0.0, 1.0}));
+  EXPECT_EQ(v.curves[0].x_scale, 2.0);
+  EXPECT_EQ(v.curves[0].reference_label, "reference");
+}
+
+TEST(ReportValidation, ErrorsNameTheKey) {
+  const std::string d = scratch("validation_errors");
+  const auto message = [&](const std::string& json) {
+    write_text(d + "/validation.json", json);
+    try {
+      (void)read_validation(d + "/validation.json", d);
+    } catch (const ReportIoError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message("{").find("not valid JSON"), std::string::npos);
+  EXPECT_NE(message(R"({"checks": []})").find("schema_version: missing"), std::string::npos);
+  EXPECT_NE(message(R"({"schema_version": 2})").find("newer than this upanel reads"), std::string::npos);
+  EXPECT_NE(message(R"({"schema_version": 1, "checks": [{"name": "a", "expected": 1, "tolerance": 1}]})")
+                .find("checks[0].measured: missing"),
+            std::string::npos);
+  EXPECT_NE(message(R"({"schema_version": 1, "checks": [{"name": "a", "expected": "1", "measured": 1, "tolerance": 1}]})")
+                .find("checks[0].expected: expected a number"),
+            std::string::npos);
+  EXPECT_NE(message(R"({"schema_version": 1, "checks": [{"name": "a", "expected": 1, "measured": 1, "tolerance": 1, "error_kind": "ratio"}]})")
+                .find("checks[0].error_kind"),
+            std::string::npos);
+  EXPECT_NE(message(R"({"schema_version": 1, "curves": [{"name": "c", "x_label": "x", "y_label": "y", "x": [1, 2], "y": [1]}]})")
+                .find("curves[0]: \"x\" has 2 values, \"y\" 1"),
+            std::string::npos);
+  EXPECT_NE(message(R"({"schema_version": 1, "curves": [{"name": "c", "x_label": "x", "y_label": "y", "csv": "none.csv", "x_column": "s", "y_column": "phi"}]})")
+                .find("none.csv: cannot open"),
+            std::string::npos);
+}
+
+// --- run data and labels ------------------------------------------------------------------------
+
+TEST(ReportRunData, FindsOptionalFilesAndFramesThroughTheManifest) {
+  const RunData r = read_run_data(fixture("flyby"));
+  EXPECT_EQ(r.sections.size(), 8u * 8u);
+  ASSERT_TRUE(r.probes.has_value());
+  EXPECT_EQ(r.probes->names, (std::vector<std::string>{"wing_root_upper.Cp", "balloon_top.Cp"}));
+  ASSERT_TRUE(r.validation.has_value());
+  EXPECT_EQ(r.validation->checks.size(), 3u);
+  ASSERT_EQ(r.frames.size(), 3u);  // steps 1, 4, 8
+  EXPECT_EQ(r.frames[1].step, 4);
+  EXPECT_NEAR(r.frames[1].time, 0.4, kExact);
+  EXPECT_TRUE(r.video.empty());
+  EXPECT_NE(r.last_snapshot.find("step_000008.vtp"), std::string::npos);
+}
+
+TEST(ReportRunData, LabelsAreUniqueWithinAReport) {
+  std::vector<RunData> runs(4);
+  runs[0].run.info.case_name = "wagner";
+  runs[0].directory = "/runs/dt02";
+  runs[1].run.info.case_name = "wagner";
+  runs[1].directory = "/runs/dt01";
+  runs[2].run.info.case_name = "sphere";
+  runs[2].directory = "/a/x";
+  runs[3].run.info.case_name = "sphere";
+  runs[3].directory = "/b/x";
+  assign_labels(runs);
+  EXPECT_EQ(runs[0].label, "dt02");
+  EXPECT_EQ(runs[1].label, "dt01");
+  EXPECT_EQ(runs[2].label, "x (1)");
+  EXPECT_EQ(runs[3].label, "x (2)");
+}
+
+// --- templates ------------------------------------------------------------------------------------
+
+std::string copy_templates(const std::string& name) {
+  const std::string d = scratch(name);
+  for (const fs::directory_entry& e : fs::directory_iterator(default_templates_dir())) fs::copy_file(e.path(), d + "/" + e.path().filename().string());
+  return d;
+}
+
+TEST(ReportTemplates, MissingPartialSyntaxErrorAndBadNamesAreTemplateErrors) {
+  std::vector<std::string> warnings;
+  {
+    const std::string d = copy_templates("tpl_missing");
+    fs::remove(d + "/plot-figure.mustache");
+    try {
+      (void)load_assets(d, "/usr/share/javascript", false, warnings);
+      FAIL() << "expected TemplateError";
+    } catch (const TemplateError& e) {
+      EXPECT_NE(std::string(e.what()).find("{{> plot-figure}} is used but does not exist"), std::string::npos) << e.what();
+    }
+  }
+  {
+    const std::string d = copy_templates("tpl_syntax");
+    write_text(d + "/data-table.mustache", "{{#rows}}unclosed");
+    EXPECT_THROW((void)load_assets(d, "/usr/share/javascript", false, warnings), TemplateError);
+  }
+  {
+    const std::string d = copy_templates("tpl_name");
+    write_text(d + "/table.mustache", "x");
+    EXPECT_THROW((void)load_assets(d, "/usr/share/javascript", false, warnings), TemplateError);
+  }
+  EXPECT_THROW((void)load_assets(kOut + "/no/such/dir", "/usr/share/javascript", false, warnings), TemplateError);
+}
+
+TEST(ReportTemplates, UserTemplatesReplaceTheDefaults) {
+  const std::string d = copy_templates("tpl_user");
+  write_text(d + "/page-header.mustache", "<header><h1 class=\"custom\">{{title}}!</h1></header>");
+  ReportOptions o = pinned();
+  o.templates_dir = d;
+  const RenderedReport r = render_report({fixture("steady")}, "", o);
+  EXPECT_NE(r.html.find("<h1 class=\"custom\">wing_and_sphere!</h1>"), std::string::npos);
+}
+
+TEST(ReportTemplates, TextFromTheRunIsEscaped) {
+  const std::string d = scratch("escape") + "/run";
+  testing::SyntheticRunOptions o;
+  o.steps = 3;
+  o.frames = false;
+  o.validation = false;
+  o.description = "<script>alert('x')</script> & co";
+  testing::write_unsteady_fixture(d, o);
+  const RenderedReport r = render_report({d}, "", pinned());
+  EXPECT_EQ(r.html.find("<script>alert('x')</script>"), std::string::npos);
+  EXPECT_NE(r.html.find("&lt;script&gt;alert(&apos;x&apos;)&lt;/script&gt; &amp; co"), std::string::npos);
+}
+
+TEST(ReportTemplates, MissingLibrariesAreWarningsAndThePageSaysSo) {
+  ReportOptions o = pinned();
+  o.javascript_dir = kOut + "/no-javascript-here";
+  const RenderedReport r = render_report({fixture("flyby")}, "", o);
+  ASSERT_GE(r.warnings.size(), 2u);
+  EXPECT_NE(r.warnings[0].find("libjs-dygraphs"), std::string::npos) << r.warnings[0];
+  EXPECT_NE(r.warnings[1].find("libjs-three"), std::string::npos) << r.warnings[1];
+  EXPECT_EQ(r.html.find("data-inline=\"dygraphs\""), std::string::npos);
+  EXPECT_EQ(r.html.find("id=\"view3d\""), std::string::npos) << "no 3-D view without three.js";
+  EXPECT_NE(r.html.find("need JavaScript and libjs-dygraphs"), std::string::npos);
+}
+
+// --- the page -------------------------------------------------------------------------------------
+
+TEST(ReportPage, SelfContainedNoExternalUrlsInAttributes) {
+  const RenderedReport r = render_report({fixture("flyby")}, "", pinned());
+  for (const char* bad : {"src=\"http", "href=\"http", "src=\"//", "href=\"//", "url(http", "@import"})
+    EXPECT_EQ(r.html.find(bad), std::string::npos) << bad;
+  EXPECT_EQ(r.html.find("sourceMappingURL"), std::string::npos) << "inlined libraries must not name map files";
+  EXPECT_NE(r.html.find("data-inline=\"dygraphs\""), std::string::npos);
+  EXPECT_NE(r.html.find("src=\"data:image/png;base64,"), std::string::npos);
+}
+
+TEST(ReportPage, SteadyRunTabulatesLoadsInsteadOfPlottingOnePoint) {
+  const RenderedReport r = render_report({fixture("steady")}, "", pinned());
+  EXPECT_NE(r.html.find("A steady solve has one loads row"), std::string::npos);
+  EXPECT_EQ(r.html.find("Time histories"), std::string::npos);
+  EXPECT_NE(r.html.find("No frames rendered. Render them with <code>upanel render "), std::string::npos);
+  EXPECT_NE(r.html.find(">0.39633<"), std::string::npos);
+}
+
+TEST(ReportPage, ComparisonHasOneLegendEntryPerRun) {
+  const std::string d = scratch("comparison");
+  testing::SyntheticRunOptions a, b;
+  a.steps = b.steps = 4;
+  a.frames = b.frames = a.validation = b.validation = false;
+  b.lift_scale = 1.2;
+  testing::write_unsteady_fixture(d + "/a", a);
+  testing::write_unsteady_fixture(d + "/b", b);
+  const RenderedReport r = render_report({d + "/a", d + "/b"}, d + "/comparison.html", pinned());
+  EXPECT_TRUE(r.comparison);
+  const std::string open = "id=\"upanel-data\">";
+  const std::size_t at = r.html.find(open);
+  ASSERT_NE(at, std::string::npos);
+  const nlohmann::json data =
+      nlohmann::json::parse(r.html.substr(at + open.size(), r.html.find("</script>", at) - at - open.size()));
+  bool found = false;
+  for (const auto& [id, plot] : data["plots"].items()) {
+    const std::string csv = plot["csv"].get<std::string>();
+    if (csv.rfind("t [s],", 0) != 0 || plot["y_label"] != "CL [\u2013]") continue;
+    EXPECT_EQ(csv.substr(0, csv.find('\n')), "t [s],a,b") << "one series per run, labelled by directory (same case name)";
+    found = true;
+  }
+  EXPECT_TRUE(found);
+}
+
+TEST(ReportPage, WriteReportRecordsItselfInTheManifest) {
+  const std::string d = scratch("write") + "/run";
+  testing::SyntheticRunOptions o;
+  o.steps = 3;
+  o.frames = false;
+  testing::write_unsteady_fixture(d, o);
+  const ReportResult r = write_report({d}, "", pinned());
+  EXPECT_TRUE(r.recorded);
+  EXPECT_EQ(r.file, fs::absolute(d + "/report.html").lexically_normal().string());
+  EXPECT_EQ(r.bytes, fs::file_size(r.file));
+  const RunDirectory run = read_run_directory(d);
+  bool listed = false;
+  for (const auto& [k, v] : run.info.products) listed = listed || (k == "report" && v == "report.html");
+  EXPECT_TRUE(listed);
+  const ReportResult elsewhere = write_report({d}, scratch("write_elsewhere") + "/x.html", pinned());
+  EXPECT_FALSE(elsewhere.recorded) << "a report outside the run directory is not listed in its manifest";
+  EXPECT_THROW((void)write_report({}, "", pinned()), std::invalid_argument);
+}
+
+TEST(ReportPage, BadValidationFileIsAnIoErrorNamingIt) {
+  const std::string d = scratch("badvalidation") + "/run";
+  testing::SyntheticRunOptions o;
+  o.steps = 2;
+  o.frames = false;
+  o.validation = false;
+  testing::write_unsteady_fixture(d, o);
+  write_text(d + "/validation.json", "{\"schema_version\": 1, \"checks\": 3}");
+  try {
+    (void)render_report({d}, "", pinned());
+    FAIL() << "expected ReportIoError";
+  } catch (const ReportIoError& e) {
+    EXPECT_NE(std::string(e.what()).find("validation.json: checks: expected an array"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ReportPage, RunKilledBeforeItsFirstStepStillGetsAReport) {
+  const std::string d = scratch("killed") + "/run";
+  {
+    RunInfo info;
+    info.case_name = "killed";
+    info.bodies = {{{"name", "wing"}, {"panels", "4"}}};
+    RunDirectoryWriter writer(d, info, {"wing.CL", "wing.CD"});  // no step, no finish: "interrupted"
+  }
+  const RenderedReport r = render_report({d}, "", pinned());
+  EXPECT_NE(r.html.find("status-warn\">interrupted"), std::string::npos);
+  EXPECT_NE(r.html.find("No loads were written before the run stopped."), std::string::npos);
+  EXPECT_NE(r.html.find("no steps written"), std::string::npos);
+}
+
+// --- 3-D view ---------------------------------------------------------------------------------------
+
+TEST(ReportView3D, TrianglesColoursAndEdgesMatchTheSnapshot) {
+  Snapshot s;
+  s.vertices.resize(5, 3);
+  s.vertices << 0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0, 2, 0, 0;
+  s.faces.resize(3, 4);
+  s.faces << 0, 1, 2, 3,  // body quad
+      1, 4, 2, -1,        // body triangle
+      0, 1, 2, 3;         // wake quad
+  s.kind.resize(3);
+  s.kind << 0, 0, 1;
+  s.cp.resize(3);
+  s.cp << -1.0, 0.5, 0.0;
+  s.time = 1.5;
+  s.step = 3;
+  const std::optional<View3D> v = make_view3d(s, View3DOptions{});
+  ASSERT_TRUE(v.has_value());
+  const nlohmann::json j = nlohmann::json::parse(v->data_json);
+  EXPECT_EQ(j["body"]["vertices"], 9);  // 2 + 1 triangles
+  EXPECT_EQ(j["wake"]["vertices"], 6);
+  EXPECT_EQ(j["edges"]["vertices"], 14);  // (4 + 3) edges, 2 vertices each
+  EXPECT_EQ(j["body"]["colours"].get<std::string>().size(), base64(std::string(27, 'x')).size());
+  EXPECT_EQ(v->ticks.front().label, "-1");
+  EXPECT_EQ(v->ticks.front().position, "0.0%");
+  EXPECT_EQ(v->ticks[2].label, "0");
+  EXPECT_EQ(v->ticks[2].position, "50.0%") << "diverging map centred on Cp = 0";
+  View3DOptions small;
+  small.max_panels = 2;
+  EXPECT_FALSE(make_view3d(s, small).has_value());
+}
+
+// --- layering ----------------------------------------------------------------------------------
+
+TEST(ReportLayering, MustacheInOneFileAndNoPrinting) {
+  // architecture.md R4 (the template engine in one translation unit) and "no printing inside
+  // report/" (the app prints); check_layering.cmake covers the include rules between modules.
+  std::vector<std::string> mustache;
+  for (const fs::directory_entry& e : fs::directory_iterator(std::string(UPANEL_SOURCE_DIR) + "/report")) {
+    std::ifstream in(e.path());
+    std::string line;
+    while (std::getline(in, line)) {
+      if (line.find("#include") != std::string::npos && line.find("kainjow") != std::string::npos)
+        mustache.push_back(e.path().filename().string());
+      for (const char* printing : {"printf(", "std::cout", "std::cerr", "puts(", "std::clog"})
+        EXPECT_EQ(line.find(printing), std::string::npos) << e.path() << ": " << line;
+    }
+  }
+  EXPECT_EQ(mustache, (std::vector<std::string>{"html.cpp"}));
+}
+
+TEST(ReportPng, FixtureFramesArePngs) {
+  const std::string png = testing::encode_png(2, 1, {255, 0, 0, 0, 0, 255});
+  EXPECT_EQ(png.substr(0, 8), "\x89PNG\r\n\x1a\n");
+  EXPECT_NE(png.find("IHDR"), std::string::npos);
+  EXPECT_NE(png.find("IEND"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace upanel::report
