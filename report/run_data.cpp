@@ -2,6 +2,8 @@
 // validation.json, frames and animation (found through manifest "files", architecture R3).
 #include "report/run_data.hpp"
 
+#include "report/encode.hpp"
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -23,14 +25,6 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 /// Newest validation.json schema this reader understands.
 constexpr int kValidationSchemaVersion = 1;
 
-std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ReportIoError(path + ": cannot open for reading");
-  std::ostringstream s;
-  s << in.rdbuf();
-  if (in.bad()) throw ReportIoError(path + ": read error");
-  return s.str();
-}
 
 std::vector<std::string> lines_of(const std::string& text) {
   std::vector<std::string> lines;
@@ -269,7 +263,7 @@ std::string csv_field(const std::string& text) {
 }
 
 NumericTable read_numeric_csv(const std::string& path) {
-  const std::vector<std::string> lines = lines_of(read_text(path));
+  const std::vector<std::string> lines = lines_of(read_bytes(path));
   NumericTable table;
   bool header = false;
   for (std::size_t i = 0; i < lines.size(); ++i) {
@@ -297,7 +291,7 @@ NumericTable read_numeric_csv(const std::string& path) {
 }
 
 std::vector<SectionRow> read_sections_csv(const std::string& path) {
-  const std::vector<std::string> lines = lines_of(read_text(path));
+  const std::vector<std::string> lines = lines_of(read_bytes(path));
   std::vector<SectionRow> rows;
   if (lines.empty()) throw ReportIoError(path + ": empty file, expected a header");
   const std::vector<std::string> header = split_csv_line(lines[0]);
@@ -339,7 +333,7 @@ std::vector<SectionRow> read_sections_csv(const std::string& path) {
 }
 
 Validation read_validation(const std::string& path, const std::string& run_directory) {
-  const std::string text = read_text(path);
+  const std::string text = read_bytes(path);
   Json j;
   try {
     j = Json::parse(text);
