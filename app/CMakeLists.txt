@@ -8,8 +8,9 @@ add_executable(upanel
   cmd_sweep.cpp
   progress.cpp
   run_info.cpp
+  validation.cpp
 )
 target_compile_definitions(upanel PRIVATE UPANEL_VERSION="${PROJECT_VERSION}"
                                           UPANEL_GIT_REVISION="${UPANEL_GIT_REVISION}")
-target_link_libraries(upanel PRIVATE upanel::solver upanel::render upanel::report CLI11::CLI11
+target_link_libraries(upanel PRIVATE upanel::solver upanel::render upanel::report CLI11::CLI11 nlohmann_json::nlohmann_json
                                      upanel::warnings)

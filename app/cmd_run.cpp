@@ -11,6 +11,7 @@
 #include "app/render_commands.hpp"
 #include "app/report_commands.hpp"
 #include "app/run_info.hpp"
+#include "app/validation.hpp"
 #include "solver/case_parser.hpp"
 #include "solver/loads.hpp"
 #include "solver/simulation.hpp"
@@ -197,6 +198,7 @@ int cmd_run(const RunOptions& options) {
     product_status = cmd_render(render);
     if (product_status != kExitOk) std::fprintf(stderr, "upanel: warning: rendering failed; the run directory is complete\n");
   }
+  if (!spec.validation.empty() && summary.steps_completed > 0) write_validation(dir, spec, options.quiet);
   if (spec.output.report && summary.steps_completed > 0) write_report_for_run(dir, options.quiet);
   std::printf("run directory: %s\n", std::filesystem::absolute(dir).lexically_normal().c_str());
   if (summary.status != RunStatus::Completed) return kExitRunFailed;

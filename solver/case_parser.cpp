@@ -989,7 +989,7 @@ ReferenceValues merge_reference(const ReferenceInput& body, const ReferenceInput
 // ---- the whole case
 
 const std::vector<std::string> kTopKeys = {"name",   "description", "freestream", "reference", "bodies",
-                                           "solver", "time",        "wake",       "output"};
+                                           "solver", "time",        "wake",       "output", "validation"};
 const std::vector<std::string> kBodyKeys = {"name",      "parent",   "placement",    "motion",
                                             "reference", "geometry", "components", "transpiration", "trim"};
 
@@ -1729,6 +1729,55 @@ void check_steady_motion(Diagnostics& d, const BodyInput& body) {
     d.report(body.oscillations->mark, body.oscillations->field, "an oscillation" + hint);
 }
 
+void read_validation(Diagnostics& d, const Item& it, const fs::path& base_dir, std::vector<ValidationSpec>& out) {
+  if (!it.node.IsSequence()) {
+    d.report(it.mark, it.field, "got " + describe(it.node) + ", expected a list of reference curves");
+    return;
+  }
+  for (std::size_t i = 0; i < it.node.size(); ++i) {
+    const Item vi = element(it, it.node[i], i);
+    MapView m(d, vi);
+    m.check_keys({"name", "reference", "x_column", "y_column", "against", "x_scale", "x_offset", "y_scale", "y_offset",
+                  "normalise", "x_min", "x_max", "tolerance", "x_label", "y_label", "reference_label", "source"});
+    if (!m.valid()) continue;
+    ValidationSpec v;
+    auto text = [&](const char* key, std::string& target, bool required) {
+      const std::optional<Item> t = required ? m.require(key) : m.get(key);
+      if (t) target = read_string(d, *t).value_or(target);
+    };
+    text("name", v.name, true);
+    text("x_column", v.x_column, true);
+    text("y_column", v.y_column, true);
+    text("against", v.against, true);
+    text("x_label", v.x_label, false);
+    text("y_label", v.y_label, false);
+    text("reference_label", v.reference_label, false);
+    text("source", v.source, false);
+    if (const std::optional<Item> r = m.require("reference")) {
+      if (const std::optional<std::string> ref = read_string(d, *r, "a CSV file path")) {
+        fs::path p(*ref);
+        if (p.is_relative()) p = base_dir / p;
+        p = p.lexically_normal();
+        std::error_code ec;
+        if (!fs::is_regular_file(p, ec))
+          d.report(r->mark, r->field, "reference file '" + p.string() + "' not found (relative to the case file's directory)");
+        v.reference = p.string();
+      }
+    }
+    const Limits any{-kInf, kInf, false, false, ""};
+    v.x_scale = m.number_or("x_scale", v.x_scale, any);
+    v.x_offset = m.number_or("x_offset", v.x_offset, any);
+    v.y_scale = m.number_or("y_scale", v.y_scale, any);
+    v.y_offset = m.number_or("y_offset", v.y_offset, any);
+    v.x_min = m.number_or("x_min", v.x_min, any);
+    v.x_max = m.number_or("x_max", v.x_max, any);
+    v.tolerance = m.number_or("tolerance", v.tolerance, {0.0, kInf, false, false, ""});
+    if (const std::optional<Item> n = m.get("normalise"))
+      v.normalise_by_steady = read_choice(d, *n, {"none", "steady"}).value_or("none") == "steady";
+    out.push_back(v);
+  }
+}
+
 CaseInput read_case(Diagnostics& d, const Item& root, const fs::path& base_dir) {
   CaseInput in;
   if (!root.node.IsDefined() || root.node.IsNull()) {
@@ -1754,6 +1803,7 @@ CaseInput read_case(Diagnostics& d, const Item& root, const fs::path& base_dir) 
   if (const std::optional<Item> t = m.get("time")) read_time(d, *t, spec.time);
   if (const std::optional<Item> w = m.get("wake")) read_wake(d, *w, spec.wake);
   if (const std::optional<Item> o = m.get("output")) read_output(d, *o, in);
+  if (const std::optional<Item> v = m.get("validation")) read_validation(d, *v, base_dir, spec.validation);
 
   if (const std::optional<Item> b = m.require("bodies")) {
     if (!b->node.IsSequence() || b->node.size() == 0) {
@@ -2129,6 +2179,32 @@ std::string emit_resolved(const CaseInput& in) {
   w.word("core", spec.wake.core == WakeOptions::Core::Smooth ? "smooth" : "cutoff");
   w.num("core_radius", spec.wake.core_radius);
   e << YAML::EndMap;
+  if (!spec.validation.empty()) {
+    w.key("validation");
+    e << YAML::BeginSeq;
+    for (const ValidationSpec& v : spec.validation) {
+      e << YAML::BeginMap;
+      w.str("name", v.name);
+      w.str("reference", v.reference);
+      w.str("x_column", v.x_column);
+      w.str("y_column", v.y_column);
+      w.str("against", v.against);
+      w.num("x_scale", v.x_scale);
+      w.num("x_offset", v.x_offset);
+      w.num("y_scale", v.y_scale);
+      w.num("y_offset", v.y_offset);
+      w.word("normalise", v.normalise_by_steady ? "steady" : "none");
+      w.num("x_min", v.x_min);
+      w.num("x_max", v.x_max);
+      w.num("tolerance", v.tolerance);
+      w.str("x_label", v.x_label);
+      w.str("y_label", v.y_label);
+      w.str("reference_label", v.reference_label);
+      w.str("source", v.source);
+      e << YAML::EndMap;
+    }
+    e << YAML::EndSeq;
+  }
   w.key("output");
   e << YAML::BeginMap;
   w.str("directory", spec.output.directory);

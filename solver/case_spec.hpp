@@ -181,6 +181,21 @@ struct OutputOptions {
   bool report = true;             ///< write report.html at the end of the run
 };
 
+/// A reference curve the run is compared with (written to validation.json for the report):
+/// the measured curve is x = x_scale t + x_offset, y = y_scale value + y_offset of the loads
+/// column `against`, optionally divided by that column's value in a steady solve of the case.
+struct ValidationSpec {
+  std::string name;             ///< plot title
+  std::string reference;        ///< absolute path of the reference CSV (header row, # comments)
+  std::string x_column, y_column;
+  std::string against;          ///< loads.csv column, e.g. "wing.CL"
+  double x_scale = 1.0, x_offset = 0.0, y_scale = 1.0, y_offset = 0.0;
+  bool normalise_by_steady = false;  ///< divide by `against` of a steady solve (C_L(inf))
+  double x_min = -1e300, x_max = 1e300;  ///< range compared and shown
+  double tolerance = 0.0;       ///< > 0: a check that max |y/y_ref - 1| over the range <= tolerance
+  std::string x_label = "x", y_label = "y", reference_label = "reference", source;
+};
+
 struct CaseSpec {
   std::string name;           ///< identifier: [A-Za-z0-9_-]+
   std::string description;
@@ -195,6 +210,7 @@ struct CaseSpec {
   TimeSpec time;
   WakeOptions wake;
   OutputOptions output;
+  std::vector<ValidationSpec> validation;  ///< reference curves (validation.json)
   std::string resolved_yaml;  ///< the case with every default filled in, as YAML text
 };
 

@@ -23,3 +23,18 @@ wake:
   shed_fraction: 0.25                      # newest row: 1/4 of the trailing edge's travel
 output:
   snapshot_every: 5
+validation:                                # shown in the report: the paper's Fig. 2 comparison
+  - name: "Lift growth after the impulsive start"
+    reference: wagner.csv                  # exact Wagner function (Garrick, NACA Report 629)
+    x_column: s
+    y_column: phi
+    against: wing.CL
+    x_scale: 2.0                           # s = 2 U t / c (U = 1 m/s, c = 1 m)
+    normalise: steady                      # CL(t) / CL(inf), CL(inf) from a steady solve
+    x_min: 2                               # the first half-chord is the added-mass spike
+    x_max: 20
+    tolerance: 0.03                        # issue 3: 3 % at U dt/c = 0.2
+    x_label: "s = 2 U t / c [half-chords]"
+    y_label: "CL(t) / CL(inf)"
+    reference_label: "Wagner phi(s), exact 2-D"
+    source: "H. Wagner (1925); exact values: Garrick, NACA Report 629 (1938)"

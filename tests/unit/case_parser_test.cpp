@@ -1713,3 +1713,52 @@ TEST(CaseParserErrors, MissingCaseFileIsAnIoError) {
 
 }  // namespace
 }  // namespace upanel
+
+namespace upanel {
+namespace {
+
+TEST(CaseParserValidation, ReferenceCurvesAreReadResolvedAndChecked) {
+  const std::string base = std::string(UPANEL_SOURCE_DIR) + "/cases/03_wagner";
+  const CaseSpec spec = load_case(base + "/case.yaml");
+  ASSERT_EQ(spec.validation.size(), 1u);
+  const ValidationSpec& v = spec.validation.front();
+  EXPECT_EQ(v.against, "wing.CL");
+  EXPECT_TRUE(v.normalise_by_steady);
+  EXPECT_DOUBLE_EQ(v.x_scale, 2.0);
+  EXPECT_DOUBLE_EQ(v.tolerance, 0.03);
+  EXPECT_EQ(v.reference, (std::filesystem::path(base) / "wagner.csv").lexically_normal().string());
+  // The resolved case reads back to the same curve.
+  const CaseSpec again = parse_case(spec.resolved_yaml, "resolved.yaml");
+  ASSERT_EQ(again.validation.size(), 1u);
+  EXPECT_EQ(again.validation.front().reference, v.reference);
+  EXPECT_DOUBLE_EQ(again.validation.front().x_max, v.x_max);
+}
+
+TEST(CaseParserValidation, MissingReferenceAndBadNormaliseAreReported) {
+  const std::string text = R"(name: v
+bodies:
+  - name: s
+    motion: {velocity: [-1, 0, 0]}
+    geometry: {type: sphere, radius: 1}
+validation:
+  - name: c
+    reference: no_such.csv
+    x_column: s
+    y_column: phi
+    against: s.CL
+    normalise: always
+)";
+  try {
+    (void)parse_case(text, "v.yaml", "/tmp");
+    ADD_FAILURE() << "expected InputError";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("v.yaml:8:"), std::string::npos) << what;
+    EXPECT_NE(what.find("no_such.csv' not found"), std::string::npos) << what;
+    EXPECT_NE(what.find("v.yaml:12:"), std::string::npos) << what;
+    EXPECT_NE(what.find("always"), std::string::npos) << what;
+  }
+}
+
+}  // namespace
+}  // namespace upanel

@@ -1,0 +1,158 @@
+// Reference curves of a case against its run: errors, checks, validation.json.
+#include "app/validation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "solver/errors.hpp"
+#include "solver/simulation.hpp"
+#include "solver/snapshot/run_dir.hpp"
+
+namespace upanel::app {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+/// Columns x and y of a CSV table with a header row (lines starting with # are comments).
+std::pair<std::vector<double>, std::vector<double>> read_reference(const ValidationSpec& v) {
+  std::ifstream in(v.reference);
+  if (!in) throw IoError("cannot read reference " + v.reference);
+  std::string line;
+  std::vector<std::string> header;
+  int xi = -1, yi = -1, line_no = 0;
+  std::vector<double> x, y;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (line.empty() || line[0] == '#') continue;
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) cells.push_back(cell);
+    if (header.empty()) {
+      header = cells;
+      for (std::size_t i = 0; i < cells.size(); ++i) {
+        if (cells[i] == v.x_column) xi = static_cast<int>(i);
+        if (cells[i] == v.y_column) yi = static_cast<int>(i);
+      }
+      if (xi < 0 || yi < 0)
+        throw InputError(InputProblem{v.reference, line_no, 0, "validation '" + v.name + "'",
+                                      "the header has no column '" + (xi < 0 ? v.x_column : v.y_column) + "'"});
+      continue;
+    }
+    if (static_cast<int>(cells.size()) <= std::max(xi, yi))
+      throw InputError(InputProblem{v.reference, line_no, 0, "validation '" + v.name + "'", "too few columns"});
+    x.push_back(std::stod(cells[static_cast<std::size_t>(xi)]));
+    y.push_back(std::stod(cells[static_cast<std::size_t>(yi)]));
+  }
+  if (x.size() < 2) throw InputError(InputProblem{v.reference, 0, 0, "validation '" + v.name + "'", "fewer than 2 rows"});
+  return {x, y};
+}
+
+/// The loads column `name` of the last step of a steady solve of `spec`.
+double steady_value(CaseSpec spec, const std::string& name) {
+  spec.time.unsteady = false;
+  struct Last : StepObserver {
+    std::vector<double> loads;
+    void on_step(const StepResult& r) override { loads = r.loads; }
+  } last;
+  Simulation sim(spec);
+  sim.run({&last});
+  const std::vector<std::string>& names = sim.load_names();
+  const auto it = std::find(names.begin(), names.end(), name);
+  if (it == names.end() || last.loads.empty()) return std::numeric_limits<double>::quiet_NaN();
+  return last.loads[static_cast<std::size_t>(it - names.begin())];
+}
+
+nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+}  // namespace
+
+int write_validation(const std::string& run_dir, const CaseSpec& spec, bool quiet) {
+  if (spec.validation.empty()) return 0;
+  const LoadsTable loads = read_loads_csv((fs::path(run_dir) / "loads.csv").string());
+  nlohmann::json doc;
+  doc["schema_version"] = 1;
+  doc["checks"] = nlohmann::json::array();
+  doc["curves"] = nlohmann::json::array();
+  int failed = 0;
+  for (const ValidationSpec& v : spec.validation) {
+    const auto [rx, ry] = read_reference(v);
+    double y_scale = v.y_scale;
+    if (v.normalise_by_steady) {
+      const double steady = steady_value(spec, v.against);
+      y_scale /= steady;
+    }
+    // Copy the reference next to the run, so the run directory stays complete.
+    const std::string copy = fs::path(v.reference).filename().string();
+    std::error_code ec;
+    fs::copy_file(v.reference, fs::path(run_dir) / copy, fs::copy_options::overwrite_existing, ec);
+    if (ec) throw IoError("cannot copy " + v.reference + " into " + run_dir + ": " + ec.message());
+
+    nlohmann::json c;
+    c["name"] = v.name;
+    c["x_label"] = v.x_label;
+    c["y_label"] = v.y_label;
+    c["reference_label"] = v.reference_label;
+    c["source"] = v.source;
+    c["csv"] = copy;
+    c["x_column"] = v.x_column;
+    c["y_column"] = v.y_column;
+    c["against"] = v.against;
+    c["x_scale"] = v.x_scale;
+    c["x_offset"] = v.x_offset;
+    c["y_scale"] = number(y_scale);
+    c["y_offset"] = v.y_offset;
+    if (v.x_min > -1e299) c["x_min"] = v.x_min;
+    if (v.x_max < 1e299) c["x_max"] = v.x_max;
+    doc["curves"].push_back(c);
+
+    if (v.tolerance <= 0.0) continue;
+    // Largest relative error of the measured curve over the compared range (reference
+    // interpolated linearly between its rows).
+    const auto col = std::find(loads.names.begin(), loads.names.end(), v.against);
+    double worst = std::numeric_limits<double>::quiet_NaN();
+    if (col != loads.names.end()) {
+      const std::size_t j = static_cast<std::size_t>(col - loads.names.begin());
+      int compared = 0;
+      for (std::size_t k = 0; k < loads.time.size(); ++k) {
+        const double x = v.x_scale * loads.time[k] + v.x_offset;
+        if (x < v.x_min - 1e-9 || x > v.x_max + 1e-9 || x < rx.front() || x > rx.back()) continue;
+        const std::size_t i = std::clamp<std::size_t>(
+            static_cast<std::size_t>(std::upper_bound(rx.begin(), rx.end(), x) - rx.begin()), 1, rx.size() - 1);
+        const double ref = ry[i - 1] + (x - rx[i - 1]) / (rx[i] - rx[i - 1]) * (ry[i] - ry[i - 1]);
+        const double y = y_scale * loads.rows[k][j] + v.y_offset;
+        const double err = std::abs(y / ref - 1.0);
+        worst = compared++ == 0 || std::isnan(err) ? err : std::max(worst, err);
+      }
+      // No measured point in the compared range (a short run): NaN, which never passes.
+    }
+    nlohmann::json check;
+    check["name"] = v.name;
+    check["quantity"] = "max |y / y_ref - 1| of " + v.against;
+    check["expected"] = 0.0;
+    check["measured"] = number(worst);
+    check["error"] = number(worst);
+    check["error_kind"] = "relative";
+    check["tolerance"] = v.tolerance;
+    const bool pass = std::isfinite(worst) && worst <= v.tolerance;
+    check["pass"] = pass;
+    check["source"] = v.source;
+    doc["checks"].push_back(check);
+    if (!pass) ++failed;
+    if (!quiet)
+      std::printf("validation: %s: max relative error %.2f %% (tolerance %.2f %%): %s\n", v.name.c_str(), 100.0 * worst,
+                  100.0 * v.tolerance, pass ? "pass" : "FAIL");
+  }
+  write_file_atomic((fs::path(run_dir) / "validation.json").string(), doc.dump(2) + "\n");
+  record_products(run_dir, {{"validation", "validation.json"}});
+  return failed;
+}
+
+}  // namespace upanel::app

@@ -1,0 +1,17 @@
+// validation.json for cases that declare reference curves (read by the report).
+#pragma once
+
+#include <string>
+
+#include "solver/case_spec.hpp"
+
+namespace upanel::app {
+
+/// Compares the run in `run_dir` with the case's reference curves and writes
+/// RUN_DIR/validation.json (docs/file-formats.md) plus a copy of each reference CSV, and lists
+/// it in manifest.json. A curve with `normalise: steady` is divided by its loads column from
+/// a steady solve of the same case (C_L(inf) of an impulsive start). Returns the number of
+/// failed checks; throws IoError / InputError for unreadable or malformed references.
+int write_validation(const std::string& run_dir, const CaseSpec& spec, bool quiet);
+
+}  // namespace upanel::app
