@@ -41,6 +41,6 @@ if [ "$mode" = test ]; then
 else
   echo "== running the default case: cases/02_wing_steady"
   ./build/release/app/upanel run cases/02_wing_steady/case.yaml --out runs/02_wing_steady
-  echo "== outputs of the default case are in: $root/runs/02_wing_steady"
-  echo "   (manifest.json, loads.csv, snapshots.pvd opens in ParaView)"
+  echo "== the default case's report: $root/runs/02_wing_steady/report.html"
+  echo "   (the run directory also holds loads.csv, manifest.json, and snapshots.pvd for ParaView)"
 fi

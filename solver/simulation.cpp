@@ -34,6 +34,10 @@ constexpr int kWakeBlock = 2048;
 /// wake point through a panel): the run stops with a numerical-failure status.
 constexpr double kRunawayFactor = 50.0;
 
+/// A dense LU solve leaves a relative residual of ~1e-15 on a well-posed system; above this
+/// the system is (nearly) singular, e.g. overlapping or inside-out panels, and the run stops.
+constexpr double kMaxRelativeResidual = 1e-8;
+
 /// A PanelSet of panels given as point and corner lists (as append_wake_panels builds them).
 PanelSet panel_set_of(const std::vector<Eigen::Vector3d>& points, const std::vector<Eigen::Vector4i>& corners) {
   Eigen::MatrixX3d verts(static_cast<Eigen::Index>(points.size()), 3);
@@ -80,6 +84,7 @@ struct Simulation::State {
   // Reuse of the body influence and the factorisation while the configuration is rigid.
   std::vector<double> body_key, fold_key;
   Eigen::MatrixXd c_body, b_body;
+  Eigen::MatrixXd a;  ///< the factorised system matrix (kept for the residual check)
   Eigen::PartialPivLU<Eigen::MatrixXd> lu;
   bool have_body = false, have_lu = false;
   int factorisations = 0;
@@ -444,6 +449,7 @@ void Stepper::solve(int fold_rows) {
     summary_.phase_seconds["assembly"] += seconds_since(t0);
     t0 = Clock::now();
     st_.lu.compute(a);
+    st_.a = std::move(a);
     st_.fold_key = fold_key;
     st_.have_lu = true;
     ++st_.factorisations;
@@ -474,7 +480,18 @@ void Stepper::solve(int fold_rows) {
 
   t0 = Clock::now();
   st_.mu = st_.lu.solve(rhs);
+  // Relative residual of the dense solve (round-off, ~1e-15; larger means an ill-posed system).
+  const double residual = (st_.a * st_.mu - rhs).norm() / std::max(rhs.norm(), 1e-300);
+  double& worst = summary_.diagnostics["solve.residual"];
+  worst = std::max(worst, residual);
   summary_.phase_seconds["solve"] += seconds_since(t0);
+  if (!(residual <= kMaxRelativeResidual)) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "linear-solve relative residual %.3g exceeds %.0e (a singular system: overlapping "
+                  "or inside-out panels?)", residual, kMaxRelativeResidual);
+    fail(buf);
+    return;
+  }
   if (!st_.mu.allFinite()) {
     fail("non-finite doublet strengths from the linear solve");
     return;
