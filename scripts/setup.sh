@@ -33,7 +33,11 @@ fi
 
 echo "== configuring and building (Release, $(nproc) cores)"
 cmake --preset release >/dev/null
-cmake --build --preset release
+if [ "$mode" = test ]; then
+  cmake --build --preset release               # everything: the tool, tests, benchmarks
+else
+  cmake --build --preset release --target upanel   # just the tool
+fi
 
 if [ "$mode" = test ]; then
   echo "== running the default test suite (labels unit, validation, golden, cases; 'slow' excluded)"
