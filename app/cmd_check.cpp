@@ -29,6 +29,7 @@ int cmd_check(const CheckOptions& options) {
     std::printf("    reference: %s\n", describe_reference(info.reference).c_str());
   }
   std::printf("  total: %d panels\n", sim.total_panels());
+  for (const std::string& w : sim.warnings()) std::printf("  warning: %s\n", w.c_str());
   return kExitOk;
 }
 

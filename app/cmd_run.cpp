@@ -160,6 +160,7 @@ int cmd_run(const RunOptions& options) {
   }
   Simulation& sim = *owned_sim;
   const CaseSpec& spec = sim.spec();
+  for (const std::string& w : sim.warnings()) std::fprintf(stderr, "upanel: warning: %s\n", w.c_str());
 
   if (!options.quiet) {
     std::printf("%s\ncase %s: %zu bodies, %d panels%s\n", version_string().c_str(), spec.name.c_str(), spec.bodies.size(),

@@ -158,6 +158,37 @@ Simulation::Simulation(CaseSpec spec) : spec_(std::move(spec)), state_(std::make
         for (const std::string& c : load_coefficient_names()) load_names_.push_back(rt.spec.name + "." + comp + "." + c);
   }
 
+  // Time step against the panel size: each step sheds a wake row as long as the trailing
+  // edge's travel. Much more than a chord and the wake (and the Kutta condition's newest row)
+  // is too coarse to resolve the shed vorticity; far below the trailing-edge panels' length
+  // and the rows are shorter than the panels they leave, at great cost (paper, Fig. 2:
+  // U dt / c ~ 0.2 suffices).
+  if (spec_.time.unsteady) {
+    constexpr double kMaxTravelPerChord = 1.0;
+    constexpr double kMinTravelPerChord = 0.01;
+    const std::vector<FrameState> s0 = st.tree->states(0.0);
+    for (std::size_t b = 0; b < st.bodies.size(); ++b) {
+      const BodyRuntime& rt = st.bodies[b];
+      if (rt.mesh.trailing_edges.empty()) continue;
+      double speed = 0.0;
+      for (const TrailingEdgeSegment& te : rt.mesh.trailing_edges) {
+        const Eigen::Vector3d p = s0[b].pose.apply(rt.mesh.vertices.row(te.v0).transpose());
+        speed = std::max(speed, (s0[b].point_velocity(p) - spec_.freestream).norm());
+      }
+      const double ratio = speed * spec_.time.dt / rt.spec.reference.chord;
+      char buf[320];
+      if (ratio > kMaxTravelPerChord || (ratio > 0.0 && ratio < kMinTravelPerChord)) {
+        std::snprintf(buf, sizeof buf,
+                      "body '%s': time.dt = %g s moves its trailing edge %.3g reference chords per step (%s); "
+                      "U dt / c of about 0.2 is enough (paper, Fig. 2)",
+                      rt.spec.name.c_str(), spec_.time.dt, ratio,
+                      ratio > kMaxTravelPerChord ? "wake rows longer than a chord resolve the shed vorticity poorly"
+                                                 : "rows much shorter than the panels cost many steps for no accuracy");
+        warnings_.push_back(buf);
+      }
+    }
+  }
+
   // Probes: the panel whose centroid (body frame) is nearest the probe point.
   for (std::size_t p = 0; p < spec_.output.probes.size(); ++p) {
     const ProbeSpec& probe = spec_.output.probes[p];

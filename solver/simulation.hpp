@@ -72,6 +72,9 @@ class Simulation {
   /// Column names of the loads: "BODY.COEF", "BODY.COMPONENT.COEF" for multi-component
   /// bodies, plus "BODY.CT", "BODY.CQ" for spinning bodies (rotors).
   [[nodiscard]] const std::vector<std::string>& load_names() const { return load_names_; }
+  /// Advice about the case that is not an error (e.g. a time step far too large or too small
+  /// for the panel size), one sentence each with the numbers and the reason.
+  [[nodiscard]] const std::vector<std::string>& warnings() const { return warnings_; }
   /// Steps the run will report (1 for a steady solve; steps or steps + 1 with a steady start).
   [[nodiscard]] int total_steps() const;
 
@@ -91,6 +94,7 @@ class Simulation {
   CaseSpec spec_;
   std::vector<BodyInfo> info_;
   std::vector<std::string> load_names_;
+  std::vector<std::string> warnings_;
   int total_panels_ = 0;
   std::unique_ptr<State> state_;
 };

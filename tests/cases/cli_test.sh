@@ -79,6 +79,10 @@ touch "$work/a_file"
 expect 3 "unwritable run directory" -- "$upanel" run "$sphere" --out "$work/a_file/run"
 contains "unwritable run directory" "a_file/run"
 
+# A time step far too large for the panels is a warning with the reason, not an error.
+expect 0 "coarse time step warns" -- "$upanel" check "$src/cases/03_wagner/case.yaml" --set time.dt=3
+contains "coarse time step warns" "warning: body 'wing': time.dt = 3 s moves its trailing edge 3 reference chords per step"
+
 # Rendering through the CLI: frames of a run, and image comparison exit codes.
 expect 0 "render 02_wing_steady" -- "$upanel" render "$work/02_wing_steady" --size 320x240 -q
 frame="$work/02_wing_steady/frames/step_000000.png"
