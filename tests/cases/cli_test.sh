@@ -100,6 +100,10 @@ wagner="$src/cases/03_wagner/case.yaml"
 small=(--set bodies.0.geometry.spanwise_panels=16 --set bodies.0.geometry.chordwise_panels=8
        --set time.steps=60 --set output.snapshot_every=4)
 expect 0 "uninterrupted reference run" -- "$upanel" run "$wagner" --out "$work/resume_ref" -q "${small[@]}"
+# Determinism: the same case with the same thread count gives the same loads.csv, byte for byte.
+expect 0 "second identical run" -- "$upanel" run "$wagner" --out "$work/resume_ref2" -q "${small[@]}"
+if cmp -s "$work/resume_ref/loads.csv" "$work/resume_ref2/loads.csv"; then ok "identical runs give identical loads.csv"; else bad "two identical runs differ"; fi
+
 for attempt in 1 2; do
   rdir="$work/resume_$attempt"
   "$upanel" run "$wagner" --out "$rdir" -q "${small[@]}" >/dev/null 2>&1 &
