@@ -119,11 +119,15 @@ mus::data plot_data(const Plot& p) {
   return d;
 }
 
-mus::data plots_data(const std::vector<Plot>& plots) {
+/// A Mustache list of `to_data(item)` for every item.
+template <typename T, typename F>
+mus::data list_of(const std::vector<T>& items, F to_data) {
   mus::data list{mus::data::type::list};
-  for (const Plot& p : plots) list.push_back(plot_data(p));
+  for (const T& item : items) list.push_back(to_data(item));
   return list;
 }
+
+mus::data plots_data(const std::vector<Plot>& plots) { return list_of(plots, plot_data); }
 
 mus::data image_data(const Image& i) {
   mus::data d;
@@ -133,11 +137,7 @@ mus::data image_data(const Image& i) {
   return d;
 }
 
-mus::data images_data(const std::vector<Image>& images) {
-  mus::data list{mus::data::type::list};
-  for (const Image& i : images) list.push_back(image_data(i));
-  return list;
-}
+mus::data images_data(const std::vector<Image>& images) { return list_of(images, image_data); }
 
 mus::data run_data(const RunSection& r) {
   mus::data d;
