@@ -3,6 +3,7 @@ add_executable(upanel
   main.cpp
   cmd_run.cpp
   cmd_check.cpp
+  cmd_mesh.cpp
   cmd_render.cpp
   cmd_report.cpp
   cmd_sweep.cpp

@@ -52,6 +52,29 @@ int main(int argc, char** argv) {
   check_cmd->add_option("--set", check.overrides, "Override a case value: path.to.key=value (repeatable)")
       ->type_name("PATH=VALUE");
 
+  MeshCliOptions mesh;
+  CLI::App* mesh_cmd = cli.add_subcommand(
+      "mesh", "Import a surface (STL/OBJ/OFF/PLY), check it, optionally remesh it, write .obj/.vtp, print quality");
+  mesh_cmd->add_option("input", mesh.input, "Surface file: .stl (ascii/binary), .obj, .off, .ply")->required();
+  mesh_cmd->add_option("output", mesh.output, "Output file: .obj or .vtp")->required();
+  CLI::Option* panels_opt =
+      mesh_cmd->add_option("--target-panels", mesh.target_panels, "Remesh to about N triangles (within 5 %)")
+          ->type_name("N");
+  CLI::Option* edge_opt =
+      mesh_cmd->add_option("--edge", mesh.edge, "Remesh to target edge length L [m]")->type_name("L");
+  panels_opt->excludes(edge_opt);
+  mesh_cmd->add_option("--refine", mesh.refine, "Edge length / F inside the box (repeatable)")
+      ->type_name("XMIN,YMIN,ZMIN,XMAX,YMAX,ZMAX:F");
+  mesh_cmd->add_option("--scale", mesh.scale, "Scale factor applied on import (file units -> m, default 1)")
+      ->type_name("S");
+  mesh_cmd->add_option("--feature-angle", mesh.feature_angle,
+                       "Edges with a dihedral angle above DEG are kept as features (default 30)")
+      ->type_name("DEG");
+  mesh_cmd->add_flag("--preserve-volume", mesh.preserve_volume,
+                     "Offset remeshed vertices along their normals to keep the input volume");
+  mesh_cmd->add_flag("--no-fix-orientation", mesh.no_fix_orientation,
+                     "Fail on an inside-out surface instead of flipping it");
+
   RenderCliOptions render;
   DiffCliOptions diff;
   CLI::App* render_cmd = nullptr;
@@ -74,6 +97,7 @@ int main(int argc, char** argv) {
   try {
     if (*run_cmd) return cmd_run(run);
     if (*check_cmd) return cmd_check(check);
+    if (*mesh_cmd) return cmd_mesh(mesh);
     if (*render_cmd) return cmd_render(render);
     if (*diff_cmd) return cmd_diff(diff);
     if (*sweep_cmd) return cmd_sweep(sweep);

@@ -12,12 +12,13 @@ add_library(upanel_geometry STATIC
   geometry/airfoil.cpp
   geometry/wing.cpp
   geometry/revolution.cpp
+  geometry/rotor.cpp
 )
 add_library(upanel::geometry ALIAS upanel_geometry)
 target_link_libraries(upanel_geometry PUBLIC upanel::common PRIVATE upanel::warnings)
 
 # Influence kernels of source and doublet panels.
-add_library(upanel_kernels STATIC panels.cpp influence.cpp)
+add_library(upanel_kernels STATIC panels.cpp influence.cpp treecode.cpp)
 add_library(upanel::kernels ALIAS upanel_kernels)
 target_link_libraries(upanel_kernels PUBLIC upanel::common OpenMP::OpenMP_CXX PRIVATE upanel::warnings)
 # Vectorisation of the kernel loops without changing a single result: -fno-math-errno lets sqrt
@@ -36,7 +37,8 @@ target_link_libraries(upanel_snapshot PUBLIC upanel::common PRIVATE nlohmann_jso
 # Case files (YAML) -> CaseSpec.
 add_library(upanel_case STATIC case_parser.cpp)
 add_library(upanel::case ALIAS upanel_case)
-target_link_libraries(upanel_case PUBLIC upanel::geometry PRIVATE yaml-cpp upanel::warnings)
+# Mesh-file bodies are read (import_surface) while parsing, so file errors point at the `file` key.
+target_link_libraries(upanel_case PUBLIC upanel::geometry PRIVATE yaml-cpp upanel::mesh_cgal upanel::warnings)
 
 # The solver proper: kinematics, assembly, solve, surface velocity, loads, simulation driver.
 add_library(upanel_solver STATIC
@@ -47,8 +49,20 @@ add_library(upanel_solver STATIC
   wake.cpp
   trim.cpp
   geometry/build.cpp
+  geometry/overlap.cpp
 )
 add_library(upanel::solver ALIAS upanel_solver)
 target_link_libraries(upanel_solver
   PUBLIC upanel::geometry upanel::kernels upanel::snapshot upanel::case OpenMP::OpenMP_CXX
   PRIVATE upanel::warnings)
+
+# Surface import (STL/OBJ/OFF/PLY), CGAL isotropic remeshing and the AABB-tree surface locator
+# (issue 6). CGAL is header-only here; linking CGAL::CGAL privately keeps its flags (e.g.
+# -frounding-math) and include paths on this one target. CGAL's imported target is used, never
+# UseCGAL.cmake, so CGAL does not touch CMAKE_BUILD_TYPE or CMAKE_CXX_FLAGS.
+set(CGAL_DO_NOT_WARN_ABOUT_CMAKE_BUILD_TYPE TRUE)
+find_package(CGAL REQUIRED)
+add_library(upanel_mesh_cgal STATIC geometry/remesh_cgal.cpp)
+add_library(upanel::mesh_cgal ALIAS upanel_mesh_cgal)
+target_link_libraries(upanel_mesh_cgal PUBLIC upanel::geometry PRIVATE CGAL::CGAL upanel::warnings)
+target_link_libraries(upanel_solver PUBLIC upanel::mesh_cgal)

@@ -21,7 +21,10 @@ function(upanel_gtest name label timeout library)
 endfunction()
 
 upanel_gtest(influence_test unit 60 upanel::kernels unit/influence_test.cpp)
+# Issue 8: treecode (wake velocities, wake-on-body potential) against direct summation.
+upanel_gtest(treecode_test unit 60 upanel::kernels unit/treecode_test.cpp)
 upanel_gtest(geometry_test unit 60 upanel::geometry unit/geometry_test.cpp)
+upanel_gtest(remesh_test unit 120 upanel::mesh_cgal unit/remesh_test.cpp)
 upanel_gtest(snapshot_test unit 60 upanel::snapshot unit/snapshot_test.cpp)
 upanel_gtest(case_parser_test unit 60 upanel::case unit/case_parser_test.cpp)
 upanel_gtest(solver_unit_test unit 60 upanel::solver unit/surface_velocity_test.cpp unit/kinematics_test.cpp
@@ -31,6 +34,13 @@ upanel_gtest(unsteady_validation_test validation 300 upanel::solver validation/u
 # Issue 7 (flyby): trim to a target CL, and a wing crossing another wing's tip vortex.
 upanel_gtest(flyby_trim_test validation 120 upanel::solver validation/flyby_trim_test.cpp)
 upanel_gtest(flyby_wake_crossing_test validation 120 upanel::solver validation/flyby_wake_crossing_test.cpp)
+# Issue 6: a wake aimed straight at a body stays outside it (keep-out rule, velocity form).
+upanel_gtest(wake_into_body_test validation 120 upanel::solver validation/wake_into_body_test.cpp)
+# Issue 6 (rotor): a hovering type-rotor rotor against blade-element/momentum theory; the
+# finer four-bladed variant only under 'slow'.
+upanel_gtest(rotor_hover_test validation 180 upanel::solver validation/rotor_hover_test.cpp)
+upanel_gtest(rotor_hover_slow_test slow 3600 upanel::solver validation/rotor_hover_test.cpp)
+target_compile_definitions(rotor_hover_slow_test PRIVATE UPANEL_SLOW_TESTS)
 # The same file's full-size variants (the paper's meshes), only under the 'slow' label.
 upanel_gtest(unsteady_slow_test slow 3600 upanel::solver validation/unsteady_validation_test.cpp)
 target_compile_definitions(unsteady_slow_test PRIVATE UPANEL_SLOW_TESTS)
@@ -49,6 +59,8 @@ set_tests_properties(layering PROPERTIES LABELS unit)
 add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cases/cli_test.sh $<TARGET_FILE:upanel>
                           ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_runs)
 set_tests_properties(cli PROPERTIES LABELS cases TIMEOUT 300)
+add_test(NAME mesh_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cases/mesh_cli_test.sh $<TARGET_FILE:upanel> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/mesh_cli_runs)
+set_tests_properties(mesh_cli PROPERTIES LABELS cases TIMEOUT 120)
 
 # VTK's own reader (Debian python3-vtk9, for Debian's /usr/bin/python3) must read our .vtp/.pvd
 # files with the values we wrote, and read_vtp must read files VTK wrote. The script runs the
@@ -66,3 +78,6 @@ add_test(NAME vtk_reader
          COMMAND ${UPANEL_VTK_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/support/vtk_read_check.py
                  --writer $<TARGET_FILE:vtk_fixture_writer> --workdir ${CMAKE_CURRENT_BINARY_DIR}/vtk_reader_run)
 set_tests_properties(vtk_reader PROPERTIES LABELS unit TIMEOUT 60)
+
+# Issue 9 (robustness): bodies overlapping at t = 0 (solver/geometry/overlap.hpp).
+upanel_gtest(overlap_test unit 60 upanel::solver robustness/overlap_test.cpp)
