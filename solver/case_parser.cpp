@@ -5,6 +5,7 @@
 // a default, and parse_case throws one InputError with everything found.
 #include "solver/case_parser.hpp"
 
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <Eigen/Geometry>
@@ -21,6 +22,8 @@
 #include <utility>
 
 #include "solver/errors.hpp"
+#include "solver/geometry/remesh_cgal.hpp"
+#include "solver/geometry/rotor.hpp"
 
 namespace upanel {
 namespace {
@@ -562,7 +565,7 @@ std::optional<std::string> read_airfoil(Diagnostics& d, const Item& it, const fs
 // ------------------------------------------------------------------------------------------
 // The parsed case, with what the resolved YAML needs beyond CaseSpec
 
-const std::vector<std::string> kGeometryTypes = {"wing", "sphere", "ellipsoid", "fuselage", "revolution"};
+const std::vector<std::string> kGeometryTypes = {"wing", "sphere", "ellipsoid", "fuselage", "revolution", "rotor", "mesh"};
 const std::vector<std::string> kSpacings = {"cosine", "uniform"};
 
 struct ReferenceInput {
@@ -581,6 +584,12 @@ struct ComponentInput {
   bool centered = false;     ///< sphere/ellipsoid: origin at the centre
   bool valid = false;        ///< geometry read without problems
   double radius = 0, a = 0, b = 0, length = 0, max_radius = 0, nose_fraction = 0, tail_fraction = 0;
+  // type: rotor. The component stands for its blades: `blades` are what the body gets (named
+  // blade1..N, placed at the hub placement turned by each blade's azimuth).
+  RotorSpec rotor;
+  std::vector<ComponentSpec> blades;
+  std::optional<Item> direction_item;  ///< where `direction` is (or the geometry map), for motion checks
+  [[nodiscard]] bool is_rotor() const { return type == "rotor"; }
 };
 
 struct BodyInput {
@@ -782,7 +791,106 @@ std::vector<std::string> revolution_keys(const std::string& type) {
   if (type == "fuselage") keys.insert(keys.end(), {"length", "max_radius", "nose_fraction", "tail_fraction"});
   if (type == "revolution") keys.insert(keys.end(), {"profile"});
   keys.insert(keys.end(), kRevolutionPanelKeys.begin(), kRevolutionPanelKeys.end());
+  keys.push_back("remesh");
   return keys;
+}
+
+// ---- remeshing and mesh files
+
+const std::vector<std::string> kRemeshKeys = {"target_panels", "edge", "feature_angle_deg", "refine"};
+
+/// A `remesh:` map into options; false (reported) when something is wrong.
+bool read_remesh(Diagnostics& d, const Item& it, RemeshOptions& o) {
+  const std::size_t before = d.count();
+  MapView m(d, it);
+  m.check_keys(kRemeshKeys);
+  if (!m.valid()) return false;
+  o = RemeshOptions{};
+  const std::optional<Item> panels = m.get("target_panels");
+  const std::optional<Item> edge = m.get("edge");
+  if (panels && edge) {
+    d.report(edge->mark, edge->field, "give either 'target_panels' or 'edge' (the target edge length), not both");
+  } else if (panels) {
+    o.target_panels = read_int(d, *panels, 4).value_or(0);
+  } else if (edge) {
+    o.target_edge = read_number(d, *edge, kLength).value_or(0.0);
+  } else {
+    d.report(it.mark, it.field, "missing required key 'target_panels' or 'edge' (how fine the remeshed surface is)");
+  }
+  o.feature_angle_deg = m.number_or("feature_angle_deg", o.feature_angle_deg, {0.0, 180.0, true, true, "deg"});
+  if (const std::optional<Item> r = m.get("refine")) {
+    if (!r->node.IsSequence()) {
+      d.report(r->mark, r->field, "got " + describe(r->node) + ", expected a list of {box: [x0, y0, z0, x1, y1, z1], factor}");
+    } else {
+      for (std::size_t i = 0; i < r->node.size(); ++i) {
+        const Item ri = element(*r, r->node[i], i);
+        MapView rm(d, ri);
+        rm.check_keys({"box", "factor"});
+        if (!rm.valid()) continue;
+        RefineBox box;
+        if (const std::optional<Item> b = rm.require("box")) {
+          if (!b->node.IsSequence() || b->node.size() != 6) {
+            d.report(b->mark, b->field, "got " + describe(b->node) + ", expected 6 numbers [x0, y0, z0, x1, y1, z1] [m]");
+          } else {
+            for (std::size_t k = 0; k < 6; ++k) {
+              const double v = read_number(d, element(*b, b->node[k], k), kCoordinate).value_or(0.0);
+              (k < 3 ? box.lo : box.hi)(static_cast<Eigen::Index>(k % 3)) = v;
+            }
+            for (Eigen::Index k = 0; k < 3; ++k)
+              if (box.hi(k) < box.lo(k)) {
+                d.report(b->mark, b->field,
+                         "got " + describe(b->node) + ", expected the min corner first: x1 >= x0, y1 >= y0, z1 >= z0");
+                break;
+              }
+          }
+        }
+        box.factor = rm.required_number("factor", {0.0, kInf, true, false, ""}).value_or(1.0);
+        o.refine.push_back(box);
+      }
+    }
+  }
+  return d.count() == before;
+}
+
+const std::vector<std::string> kMeshKeys = {"type", "file", "scale", "remesh"};
+
+/// Mesh-file bodies: the file is read here, so a bad file is reported at its `file` key and
+/// the reference values can be derived from the surface.
+bool read_mesh(const MapView& g, const fs::path& base_dir, ComponentInput& out) {
+  Diagnostics& d = g.diagnostics();
+  const std::size_t before = d.count();
+  ComponentSpec& c = out.spec;
+  c.mesh_scale = g.number_or("scale", 1.0, {0.0, kInf, true, false, ""});
+  if (const std::optional<Item> r = g.get("remesh")) c.remesh = read_remesh(d, *r, c.remesh_options);
+  const std::optional<Item> f = g.require("file", " (the surface file: .stl, .obj, .off or .ply)");
+  if (!f) return false;
+  const std::optional<std::string> file = read_string(d, *f, "a file path");
+  if (!file) return false;
+  fs::path path(*file);
+  if (path.is_relative()) path = base_dir / path;
+  path = path.lexically_normal();
+  c.mesh_file = path.string();
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) {
+    d.report(f->mark, f->field,
+             "mesh file '" + path.string() + "' not found (got '" + shorten(*file) +
+                 "'; expected a .stl, .obj, .off or .ply file, relative to the case file's directory)");
+    return false;
+  }
+  if (d.count() != before) return false;
+  SurfaceImportOptions options;
+  options.scale = c.mesh_scale;
+  options.component_name = c.name;
+  try {
+    c.surface = import_surface(path.string(), options);
+  } catch (const InputError& e) {
+    for (const InputProblem& p : e.problems()) d.report(f->mark, f->field, "mesh file '" + path.string() + "': " + p.message);
+    return false;
+  } catch (const IoError& e) {
+    d.report(f->mark, f->field, std::string(e.what()));
+    return false;
+  }
+  return true;
 }
 
 std::optional<Eigen::MatrixX2d> read_profile(Diagnostics& d, const Item& it) {
@@ -861,6 +969,7 @@ bool read_revolution(const MapView& g, ComponentInput& out) {
     if (const std::optional<Item> p = g.require("profile"))
       if (std::optional<Eigen::MatrixX2d> prof = read_profile(d, *p)) r.profile = *prof;
   }
+  if (const std::optional<Item> rm = g.get("remesh")) out.spec.remesh = read_remesh(d, *rm, out.spec.remesh_options);
   if (d.count() != before) return false;
   try {
     if (type == "sphere") r.profile = sphere_profile(out.radius);
@@ -870,6 +979,108 @@ bool read_revolution(const MapView& g, ComponentInput& out) {
   } catch (const InputError& e) {
     // The generators check their own arguments; after the checks above this is a safety net.
     for (const InputProblem& p : e.problems()) d.report(g.self().mark, g.path(p.field), p.message);
+    return false;
+  }
+  return true;
+}
+
+// ---- rotors
+
+const std::vector<std::string> kRotorKeys = {
+    "type",           "blades",           "radius",          "root_cutout",       "chord",
+    "twist_deg",      "collective_deg",   "azimuth_deg",     "airfoil",           "direction",
+    "chordwise_panels", "chordwise_spacing", "spanwise_panels", "spanwise_spacing"};
+const std::vector<std::string> kRotorDirections = {"ccw", "cw"};
+
+/// `chord:` of a rotor: a number (constant chord) or a list of [r/R, chord] points.
+std::optional<std::vector<RotorChordStation>> read_rotor_chord(Diagnostics& d, const Item& it, double root_cutout) {
+  if (it.node.IsScalar()) {
+    const std::optional<double> c = read_number(d, it, kLength);
+    if (!c) return std::nullopt;
+    return std::vector<RotorChordStation>{{0.0, *c}};
+  }
+  if (!it.node.IsSequence() || it.node.size() < 2) {
+    d.report(it.mark, it.field,
+             "got " + describe(it.node) + ", expected a chord [m] or a list of at least 2 [r/R, chord] points");
+    return std::nullopt;
+  }
+  std::vector<RotorChordStation> out;
+  bool ok = true;
+  const std::size_t n = it.node.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Item row = element(it, it.node[i], i);
+    if (!row.node.IsSequence() || row.node.size() != 2) {
+      d.report(row.mark, row.field, "got " + describe(row.node) + ", expected a point [r/R, chord] ([-], [m])");
+      ok = false;
+      continue;
+    }
+    const Item r_item = element(row, row.node[0], 0);
+    const std::optional<double> r = read_number(d, r_item, {0.0, 1.0, false, false, ""});
+    const std::optional<double> c = read_number(d, element(row, row.node[1], 1), kLength);
+    if (!r || !c) {
+      ok = false;
+      continue;
+    }
+    if (!out.empty() && *r <= out.back().r_over_r) {
+      d.report(r_item.mark, r_item.field,
+               "got r/R = " + format_number(*r) + ", expected > " + format_number(out.back().r_over_r) +
+                   " (the points go from root to tip)");
+      ok = false;
+    }
+    if (i == 0 && *r > root_cutout)
+      d.report(r_item.mark, r_item.field,
+               "got r/R = " + format_number(*r) + ", expected <= root_cutout = " + format_number(root_cutout) +
+                   " (the chord law must cover the whole blade)");
+    if (i + 1 == n && *r != 1.0)
+      d.report(r_item.mark, r_item.field,
+               "got r/R = " + format_number(*r) + ", expected 1 (the chord law must reach the tip)");
+    out.push_back({*r, *c});
+  }
+  if (!ok) return std::nullopt;
+  return out;
+}
+
+/// Reads a `type: rotor` map into out.rotor and generates the blades (placement applied later).
+bool read_rotor(const MapView& g, const fs::path& base_dir, ComponentInput& out) {
+  Diagnostics& d = g.diagnostics();
+  const std::size_t before = d.count();
+  RotorSpec& r = out.rotor;
+  r = RotorSpec{};
+  if (const std::optional<Item> b = g.require("blades")) r.blades = read_int(d, *b, 1).value_or(r.blades);
+  r.radius = g.required_number("radius", kLength).value_or(r.radius);
+  r.root_cutout = g.required_number("root_cutout", {0.0, 1.0, true, true, "fraction of radius"}).value_or(r.root_cutout);
+  if (const std::optional<Item> c = g.require("chord", " (a chord [m] or a list of [r/R, chord] points)"))
+    if (std::optional<std::vector<RotorChordStation>> chord = read_rotor_chord(d, *c, r.root_cutout)) r.chord = *chord;
+  r.twist_deg = g.number_or("twist_deg", r.twist_deg, kAngle);
+  r.collective_deg = g.required_number("collective_deg", kHalfTurn).value_or(r.collective_deg);
+  r.azimuth_deg = g.number_or("azimuth_deg", r.azimuth_deg, kAngle);
+  if (const std::optional<Item> a = g.get("airfoil")) r.airfoil = read_airfoil(d, *a, base_dir).value_or(r.airfoil);
+  out.direction_item = g.get("direction");
+  if (out.direction_item)
+    if (const std::optional<std::string> s = read_choice(d, *out.direction_item, kRotorDirections, "a sense of rotation seen from above,"))
+      r.direction = *s == "cw" ? RotorSpec::Direction::Cw : RotorSpec::Direction::Ccw;
+  r.chordwise_panels = g.int_or("chordwise_panels", r.chordwise_panels, 2);
+  r.chordwise_spacing = read_spacing(g, "chordwise_spacing", r.chordwise_spacing);
+  r.spanwise_panels = g.int_or("spanwise_panels", r.spanwise_panels, 1);
+  r.spanwise_spacing = read_spacing(g, "spanwise_spacing", r.spanwise_spacing);
+  if (d.count() != before) return false;
+  try {
+    for (RotorBlade& b : make_rotor_blades(r)) {
+      ComponentSpec c;
+      c.name = b.name;
+      c.kind = ComponentSpec::Kind::Wing;
+      c.wing = std::move(b.wing);
+      c.placement.attitude_deg = Eigen::Vector3d(0.0, 0.0, b.yaw_deg);  // hub placement composed in read_geometry
+      out.blades.push_back(std::move(c));
+    }
+  } catch (const InputError& e) {
+    // Checks that need several keys together (pitch range, blades overlapping at the hub): at
+    // the key the problem names.
+    for (const InputProblem& p : e.problems()) {
+      const std::string key = p.field.substr(0, p.field.find_first_of(".["));
+      const std::optional<Item> at = g.get(key);
+      d.report(at ? at->mark : g.self().mark, g.path(p.field), p.message);
+    }
     return false;
   }
   return true;
@@ -892,6 +1103,22 @@ void read_geometry(Diagnostics& d, const Item& it, const fs::path& base_dir, Com
     g.check_keys(kWingKeys, "for type 'wing'");
     out.spec.kind = ComponentSpec::Kind::Wing;
     out.valid = read_wing(g, base_dir, out);
+  } else if (*type == "mesh") {
+    g.check_keys(kMeshKeys, "for type 'mesh'");
+    out.spec.kind = ComponentSpec::Kind::Mesh;
+    out.valid = read_mesh(g, base_dir, out);
+  } else if (*type == "rotor") {
+    g.check_keys(kRotorKeys, "for type 'rotor'");
+    out.spec.kind = ComponentSpec::Kind::Wing;
+    out.valid = read_rotor(g, base_dir, out);
+    // Each blade: the hub placement (the component's), then the blade's yaw about the shaft.
+    const Eigen::Matrix3d hub = rotation(out.user_placement.attitude_deg);
+    for (ComponentSpec& b : out.blades) {
+      b.placement.attitude_deg = attitude_from_rotation(hub * rotation(b.placement.attitude_deg));
+      b.placement.position = out.user_placement.position;
+    }
+    out.spec.placement = out.user_placement;
+    return;
   } else {
     g.check_keys(revolution_keys(*type), "for type '" + *type + "'");
     out.spec.kind = ComponentSpec::Kind::Revolution;
@@ -942,12 +1169,49 @@ std::pair<double, double> wing_area_span(const WingSpec& w) {
   return w.mirror ? std::pair{2.0 * half, 2.0 * y1} : std::pair{half, y1 - y0};
 }
 
+/// A mesh body's reference values as if it were a body of revolution about x: length = x
+/// extent, max_radius = half the mean of the y and z extents (so pi max_radius^2 is the frontal
+/// area of an axisymmetric body), centroid = volume centroid (x; y and z are dropped like a
+/// profile's, hence stats.centroid_x only).
+RevolutionStats mesh_stats(const PanelMesh& m) {
+  RevolutionStats s;
+  if (m.num_vertices() == 0) return s;
+  const Eigen::Vector3d lo = m.vertices.colwise().minCoeff().transpose();
+  const Eigen::Vector3d hi = m.vertices.colwise().maxCoeff().transpose();
+  s.length = hi.x() - lo.x();
+  s.max_radius = 0.25 * ((hi.y() - lo.y()) + (hi.z() - lo.z()));
+  // Volume centroid from signed tetrahedra (centre, a, b, c); quads as two triangles.
+  const Eigen::Vector3d o = 0.5 * (lo + hi);
+  double volume = 0.0;
+  Eigen::Vector3d moment = Eigen::Vector3d::Zero();
+  for (int f = 0; f < m.num_faces(); ++f) {
+    const int corners = m.is_triangle(f) ? 3 : 4;
+    for (int k = 1; k + 1 < corners; ++k) {
+      const Eigen::Vector3d a = m.vertices.row(m.faces(f, 0)).transpose() - o;
+      const Eigen::Vector3d b = m.vertices.row(m.faces(f, k)).transpose() - o;
+      const Eigen::Vector3d c = m.vertices.row(m.faces(f, k + 1)).transpose() - o;
+      const double v = a.dot(b.cross(c)) / 6.0;
+      volume += v;
+      moment += v * (a + b + c) / 4.0;
+    }
+  }
+  s.centroid_x = (volume > 0.0 ? moment.x() / volume : 0.0) + o.x();
+  return s;
+}
+
 ReferenceValues derive_reference(const BodyInput& body) {
   ReferenceValues r;
   const std::vector<ComponentInput>& comps = body.components;
   const auto wing = std::find_if(comps.begin(), comps.end(),
                                  [](const ComponentInput& c) { return c.spec.kind == ComponentSpec::Kind::Wing; });
-  if (wing != comps.end()) {
+  if (wing != comps.end() && wing->is_rotor()) {
+    // Rotor: the disk. span = 2R, because C_T and C_Q take R = span / 2 (simulation.cpp).
+    const RotorSpec& rotor = wing->rotor;
+    r.area = std::numbers::pi * rotor.radius * rotor.radius;
+    r.span = 2.0 * rotor.radius;
+    r.chord = rotor_blade_area(rotor) / (rotor.blades * rotor.radius * (1.0 - rotor.root_cutout));  // mean blade chord
+    r.moment_point = wing->user_placement.position;  // the hub
+  } else if (wing != comps.end()) {
     const auto [area, span] = wing_area_span(wing->spec.wing);
     r.area = area;
     r.span = span;
@@ -965,6 +1229,7 @@ ReferenceValues derive_reference(const BodyInput& body) {
       s.length = c.length;
       s.max_radius = c.max_radius;
     }
+    if (c.type == "mesh") s = mesh_stats(c.spec.surface);
     r.area = std::numbers::pi * s.max_radius * s.max_radius;
     r.chord = r.span = s.length;
     r.moment_point = rotation(c.spec.placement.attitude_deg) * Eigen::Vector3d(s.centroid_x, 0.0, 0.0) +
@@ -1381,6 +1646,28 @@ void read_trim(Diagnostics& d, BodyInput& body) {
   }
 }
 
+/// A body holds at most one rotor, and its blades (blade1..N) must not share a name with
+/// another component (loads.csv has a column per component).
+void check_rotor_components(Diagnostics& d, const BodyInput& body, const Item& where) {
+  const auto rotors = std::count_if(body.components.begin(), body.components.end(),
+                                    [](const ComponentInput& c) { return c.is_rotor(); });
+  if (rotors > 1) {
+    d.report(where.mark, where.field,
+             "body '" + body.spec.name + "' has " + std::to_string(rotors) +
+                 " rotor components, expected at most 1 (each rotor spins on its own: give each its own body)");
+    return;
+  }
+  for (const ComponentInput& r : body.components) {
+    if (!r.is_rotor()) continue;
+    for (const ComponentInput& c : body.components)
+      for (const ComponentSpec& b : r.blades)
+        if (!c.is_rotor() && c.spec.name == b.name)
+          d.report(where.mark, where.field,
+                   "component name '" + c.spec.name + "' is also the name of a blade of rotor '" + r.spec.name +
+                       "' (blades are named blade1..blade" + std::to_string(r.rotor.blades) + "); rename the component");
+  }
+}
+
 BodyInput read_body(Diagnostics& d, const Item& it, const fs::path& base_dir) {
   BodyInput body;
   body.mark = body.name_mark = it.mark;
@@ -1445,6 +1732,7 @@ BodyInput read_body(Diagnostics& d, const Item& it, const fs::path& base_dir) {
     d.report(m.self().mark, m.self().field,
              "missing required key 'geometry' (or 'components', a list of named geometries)");
   }
+  check_rotor_components(d, body, geometry ? *geometry : components ? *components : m.self());
   return body;
 }
 
@@ -1502,7 +1790,7 @@ void read_time(Diagnostics& d, const Item& it, TimeSpec& t) {
 
 void read_wake(Diagnostics& d, const Item& it, WakeOptions& w) {
   MapView m(d, it);
-  m.check_keys({"rollup", "shed_fraction", "core", "core_radius"});
+  m.check_keys({"rollup", "shed_fraction", "core", "core_radius", "body_influence", "near_core_factor"});
   if (const std::optional<Item> r = m.get("rollup"))
     if (const std::optional<std::string> v = read_choice(d, *r, {"free", "frozen"}))
       w.rollup = *v == "frozen" ? WakeOptions::Rollup::Frozen : WakeOptions::Rollup::Free;
@@ -1511,6 +1799,10 @@ void read_wake(Diagnostics& d, const Item& it, WakeOptions& w) {
     if (const std::optional<std::string> v = read_choice(d, *c, {"cutoff", "smooth"}))
       w.core = *v == "smooth" ? WakeOptions::Core::Smooth : WakeOptions::Core::Cutoff;
   w.core_radius = m.number_or("core_radius", w.core_radius, {0.0, kInf, false, false, "m"});
+  if (const std::optional<Item> b = m.get("body_influence"))
+    if (const std::optional<std::string> v = read_choice(d, *b, {"velocity", "potential"}))
+      w.body_influence = *v == "potential" ? WakeOptions::BodyInfluence::Potential : WakeOptions::BodyInfluence::Velocity;
+  w.near_core_factor = m.number_or("near_core_factor", w.near_core_factor, {0.0, 2.0, false, false, ""});
 }
 
 void read_output(Diagnostics& d, const Item& it, CaseInput& in) {
@@ -1719,6 +2011,53 @@ void check_reference_velocity(Diagnostics& d, const BodyInput& body, std::size_t
 }
 
 /// A steady solve has one fixed placement and a constant velocity: other motions need 'time'.
+/// Shaft directions closer than this (|sin| of the angle between them) are parallel, and a
+/// rotation point closer than this fraction of the radius is on the shaft: round-off of angles
+/// written in degrees passes, a real misalignment does not.
+constexpr double kShaftAlignmentTolerance = 1e-9;
+
+std::string format_vec(const Eigen::Vector3d& v) {
+  return "[" + format_number(v.x()) + ", " + format_number(v.y()) + ", " + format_number(v.z()) + "]";
+}
+
+/// A spinning body with a rotor must spin about the rotor's shaft, through the hub, in the
+/// sense the blades were built for (leading edges first).
+void check_rotor_motion(Diagnostics& d, const BodyInput& body) {
+  const MotionSpec& m = body.spec.motion;
+  if (m.rotation_rate_deg_s == 0.0 || !body.rotation) return;
+  for (const ComponentInput& c : body.components) {
+    if (!c.is_rotor()) continue;
+    const Eigen::Vector3d shaft = rotation(c.user_placement.attitude_deg) * Eigen::Vector3d::UnitZ();
+    const Eigen::Vector3d hub = c.user_placement.position;
+    const Eigen::Vector3d axis = m.rotation_axis.normalized();
+    const Item& at = *body.rotation;
+    if (axis.cross(shaft).norm() > kShaftAlignmentTolerance) {
+      d.report(at.mark, join_key(at.field, "axis"),
+               "got " + format_vec(axis) + ", expected the shaft of rotor '" + c.spec.name + "', " + format_vec(shaft) +
+                   " in the body frame (the rotor's +z; a tilted rotor is tilted by its placement, and the body spins about it)");
+      continue;
+    }
+    if ((m.rotation_point - hub).cross(shaft).norm() > kShaftAlignmentTolerance * c.rotor.radius) {
+      d.report(at.mark, join_key(at.field, "point"),
+               "got " + format_vec(m.rotation_point) + ", expected a point on the shaft of rotor '" + c.spec.name +
+                   "', e.g. its hub " + format_vec(hub) + " (body frame)");
+      continue;
+    }
+    const bool ccw = m.rotation_rate_deg_s * axis.dot(shaft) > 0.0;
+    const bool want_ccw = c.rotor.direction == RotorSpec::Direction::Ccw;
+    if (ccw != want_ccw) {
+      const Item& dir = c.direction_item ? *c.direction_item : at;
+      const char* rate_key = at.node.IsMap() && at.node["rpm"] ? "rpm" : "rate_deg_s";
+      d.report(dir.mark, c.direction_item ? dir.field : join_key(at.field, rate_key),
+               std::string("rotor '") + c.spec.name + "' is built to turn " + (want_ccw ? "ccw" : "cw") +
+                   " seen from above (direction: " + (want_ccw ? "ccw" : "cw") + "), but the body spins " +
+                   (ccw ? "ccw" : "cw") + " about its shaft (rate " + format_number(m.rotation_rate_deg_s) +
+                   " deg/s about " + format_vec(axis) + "): the blades would move trailing edge first; expected direction: " +
+                   (ccw ? "ccw" : "cw") + " or the opposite rate");
+    }
+  }
+}
+
 void check_steady_motion(Diagnostics& d, const BodyInput& body) {
   const MotionSpec& m = body.spec.motion;
   const std::string hint = " needs an unsteady run: add a 'time' map (dt and steps); a steady solve (no 'time') takes "
@@ -1837,7 +2176,13 @@ CaseInput read_case(Diagnostics& d, const Item& root, const fs::path& base_dir) 
                           std::all_of(body.components.begin(), body.components.end(), [](const ComponentInput& c) { return c.valid; });
     const ReferenceValues derived = complete ? derive_reference(body) : ReferenceValues{};
     body.spec.reference = merge_reference(body.reference, in.reference, derived);
-    for (const ComponentInput& c : body.components) body.spec.components.push_back(c.spec);
+    for (const ComponentInput& c : body.components) {
+      if (c.is_rotor())
+        body.spec.components.insert(body.spec.components.end(), c.blades.begin(), c.blades.end());
+      else
+        body.spec.components.push_back(c.spec);
+    }
+    if (complete) check_rotor_motion(d, body);
     if (!spec.time.unsteady) check_steady_motion(d, body);
     if (complete && sound[i]) {
       chain_motion(in.bodies, parent, chain, i);
@@ -2013,12 +2358,64 @@ ReferenceInput explicit_reference(const ReferenceValues& r) {
   return ReferenceInput{r.area, r.chord, r.span, r.velocity, r.density, r.moment_point, r.velocity_mode};
 }
 
+void emit_remesh(Writer& w, const RemeshOptions& o) {
+  YAML::Emitter& e = w.e();
+  w.key("remesh");
+  e << YAML::BeginMap;
+  if (o.target_panels > 0)
+    w.integer("target_panels", o.target_panels);
+  else
+    w.num("edge", o.target_edge);
+  w.num("feature_angle_deg", o.feature_angle_deg);
+  w.key("refine");
+  if (o.refine.empty()) e << YAML::Flow;
+  e << YAML::BeginSeq;
+  for (const RefineBox& b : o.refine) {
+    e << YAML::Flow << YAML::BeginMap;
+    w.key("box");
+    e << YAML::Flow << YAML::BeginSeq;
+    for (int k = 0; k < 6; ++k) e << format_number(k < 3 ? b.lo(k) : b.hi(k - 3));
+    e << YAML::EndSeq;
+    w.num("factor", b.factor);
+    e << YAML::EndMap;
+  }
+  e << YAML::EndSeq;
+  e << YAML::EndMap;
+}
+
 void emit_geometry(Writer& w, const ComponentInput& c) {
   YAML::Emitter& e = w.e();
   w.key("geometry");
   e << YAML::BeginMap;
   w.word("type", c.type);
-  if (c.spec.kind == ComponentSpec::Kind::Wing) {
+  if (c.is_rotor()) {
+    const RotorSpec& r = c.rotor;
+    w.integer("blades", r.blades);
+    w.num("radius", r.radius);
+    w.num("root_cutout", r.root_cutout);
+    if (r.chord.size() == 1) {
+      w.num("chord", r.chord.front().chord);
+    } else {
+      w.key("chord");
+      e << YAML::BeginSeq;
+      for (const RotorChordStation& st : r.chord)
+        e << YAML::Flow << YAML::BeginSeq << format_number(st.r_over_r) << format_number(st.chord) << YAML::EndSeq;
+      e << YAML::EndSeq;
+    }
+    w.num("twist_deg", r.twist_deg);
+    w.num("collective_deg", r.collective_deg);
+    w.num("azimuth_deg", r.azimuth_deg);
+    w.str("airfoil", r.airfoil);
+    w.word("direction", r.direction == RotorSpec::Direction::Cw ? "cw" : "ccw");
+    w.integer("chordwise_panels", r.chordwise_panels);
+    w.word("chordwise_spacing", spacing_name(r.chordwise_spacing));
+    w.integer("spanwise_panels", r.spanwise_panels);
+    w.word("spanwise_spacing", spacing_name(r.spanwise_spacing));
+  } else if (c.spec.kind == ComponentSpec::Kind::Mesh) {
+    w.str("file", c.spec.mesh_file);
+    w.num("scale", c.spec.mesh_scale);
+    if (c.spec.remesh) emit_remesh(w, c.spec.remesh_options);
+  } else if (c.spec.kind == ComponentSpec::Kind::Wing) {
     const WingSpec& g = c.spec.wing;
     w.boolean("mirror", g.mirror);
     w.word("planform", g.planform == Planform::Elliptic ? "elliptic" : "linear");
@@ -2064,6 +2461,7 @@ void emit_geometry(Writer& w, const ComponentInput& c) {
     w.integer("axial_panels", r.axial_panels);
     w.word("axial_spacing", spacing_name(r.axial_spacing));
     w.integer("azimuthal_panels", r.azimuthal_panels);
+    if (c.spec.remesh) emit_remesh(w, c.spec.remesh_options);
   }
   e << YAML::EndMap;
 }
@@ -2178,6 +2576,8 @@ std::string emit_resolved(const CaseInput& in) {
   w.num("shed_fraction", spec.wake.shed_fraction);
   w.word("core", spec.wake.core == WakeOptions::Core::Smooth ? "smooth" : "cutoff");
   w.num("core_radius", spec.wake.core_radius);
+  w.word("body_influence", spec.wake.body_influence == WakeOptions::BodyInfluence::Potential ? "potential" : "velocity");
+  w.num("near_core_factor", spec.wake.near_core_factor);
   e << YAML::EndMap;
   if (!spec.validation.empty()) {
     w.key("validation");
@@ -2243,16 +2643,56 @@ std::string emit_resolved(const CaseInput& in) {
 
 }  // namespace
 
+namespace {
+
+/// Counts the documents of a YAML stream, stopping at the first document whose root is null.
+/// YAML::LoadAll of yaml-cpp 0.7 (Debian 12) loops for ever, allocating, on some malformed
+/// streams (a lone ',': the parser reports a null document without consuming the token;
+/// jbeder/yaml-cpp#1040, fixed upstream by #1319 with this same stop rule). Found by fuzzing
+/// (fuzz/regressions/case_parser/).
+class DocumentCounter : public YAML::EventHandler {
+ public:
+  std::size_t documents = 0;
+  bool null_root = false;
+  void OnDocumentStart(const YAML::Mark&) override { depth_ = 0; null_root = false; }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override { null_root = null_root || depth_ == 0; }
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override { ++depth_; }
+  void OnSequenceEnd() override { --depth_; }
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override { ++depth_; }
+  void OnMapEnd() override { --depth_; }
+
+ private:
+  int depth_ = 0;
+};
+
+std::size_t count_yaml_documents(const std::string& text) {
+  std::istringstream in(text);
+  YAML::Parser parser(in);
+  DocumentCounter counter;
+  std::size_t n = 0;
+  while (parser.HandleNextDocument(counter)) {
+    if (counter.null_root) break;
+    ++n;
+  }
+  return n;
+}
+
+}  // namespace
+
 CaseSpec parse_case(const std::string& yaml_text, const std::string& source_name, const std::string& base_dir,
                     const std::vector<std::string>& overrides) {
   Diagnostics d(source_name);
   YAML::Node root;
   try {
-    const std::vector<YAML::Node> docs = YAML::LoadAll(yaml_text);
-    if (docs.size() > 1)
+    // Not YAML::LoadAll: it can loop for ever (count_yaml_documents).
+    const std::size_t docs = count_yaml_documents(yaml_text);
+    if (docs > 1)
       d.report(YAML::Mark::null_mark(), "",
-               "the file holds " + std::to_string(docs.size()) + " YAML documents (separated by ---); expected one");
-    if (!docs.empty()) root = docs.front();
+               "the file holds " + std::to_string(docs) + " YAML documents (separated by ---); expected one");
+    root = YAML::Load(yaml_text);
   } catch (const YAML::Exception& e) {
     InputProblem p;
     p.file = source_name;

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "solver/geometry/mesh.hpp"
+#include "solver/geometry/remesh_cgal.hpp"
 #include "solver/geometry/revolution.hpp"
 #include "solver/geometry/wing.hpp"
 
@@ -77,13 +79,23 @@ struct MotionSpec {
   std::vector<Oscillation> oscillations;
 };
 
-/// One geometric component of a body (e.g. wing, tail, fuselage).
+/// One geometric component of a body (e.g. wing, tail, fuselage). A case file's `type: rotor`
+/// becomes one Wing component per blade (blade1..N, see solver/geometry/rotor.hpp).
 struct ComponentSpec {
-  enum class Kind { Wing, Revolution };
+  enum class Kind { Wing, Revolution, Mesh };
   std::string name;
   Kind kind = Kind::Wing;
   WingSpec wing;              ///< used when kind == Wing
   RevolutionSpec revolution;  ///< used when kind == Revolution (sphere, ellipsoid, fuselage, profile)
+  /// kind == Mesh: the surface read from `mesh_file` (import_surface), scaled to metres,
+  /// component frame; closed and outward, triangles, no trailing edges.
+  PanelMesh surface;
+  std::string mesh_file;      ///< kind == Mesh: absolute path of the file `surface` was read from
+  double mesh_scale = 1.0;    ///< kind == Mesh: factor applied to the file's coordinates [-]
+  /// Revolution and Mesh: pass the surface through remesh_surface (CGAL isotropic remeshing)
+  /// with remesh_options when the body mesh is built.
+  bool remesh = false;
+  RemeshOptions remesh_options;
   Placement placement;        ///< relative to the body frame
 };
 
@@ -150,6 +162,19 @@ struct WakeOptions {
   Core core = Core::Cutoff;
   /// Vortex-core radius [m]; 0 = 0.001 x the reference chord of the first body (paper).
   double core_radius = 0.0;
+  /// How wake rows with frozen strengths act on the bodies (docs/theory.md, "Wakes near
+  /// bodies"). Velocity: their induced velocity is part of the onset flow (in the sources and
+  /// the surface velocity, with their potential's rate in Bernoulli), which stays bounded when a
+  /// sheet sweeps over or through a body. Potential: the paper's C_l mu_l on the right-hand side,
+  /// whose mu-jump across the sheet makes the body solution jump when a sheet crosses it.
+  enum class BodyInfluence { Velocity, Potential };
+  BodyInfluence body_influence = BodyInfluence::Velocity;
+  /// Near-panel core, velocity form: a wake vortex line acting on a collocation point is
+  /// regularised with the core radius near_core_factor * sqrt(panel area) (or core_radius if
+  /// larger), so one point that stands for its whole panel never sees an unbounded velocity.
+  /// Range [0, 2]; default 1: a vortex line then induces at most what it induces one panel size
+  /// away (measured on the vortex-crossing test: docs/theory.md).
+  double near_core_factor = 1.0;
 };
 
 /// A named surface point whose Cp history is recorded (like the paper's transducers).

@@ -1,13 +1,18 @@
 // Assembling body meshes from component specs, with the validity check at build time.
 #include "solver/geometry/build.hpp"
 
+#include "solver/errors.hpp"
+#include "solver/geometry/remesh_cgal.hpp"
 #include "solver/geometry/revolution.hpp"
 #include "solver/geometry/wing.hpp"
 #include "solver/kinematics.hpp"
 
 namespace upanel {
 
-PanelMesh make_component_mesh(const ComponentSpec& component) {
+namespace {
+
+/// The generated or imported surface, before any remeshing.
+PanelMesh make_surface(const ComponentSpec& component) {
   switch (component.kind) {
     case ComponentSpec::Kind::Wing: {
       WingSpec spec = component.wing;
@@ -19,8 +24,31 @@ PanelMesh make_component_mesh(const ComponentSpec& component) {
       spec.name = component.name;
       return make_revolution(spec);
     }
+    case ComponentSpec::Kind::Mesh: {
+      PanelMesh mesh = component.surface;
+      mesh.component_names = {component.name};
+      return mesh;
+    }
   }
   return {};
+}
+
+}  // namespace
+
+PanelMesh make_component_mesh(const ComponentSpec& component) {
+  PanelMesh mesh = make_surface(component);
+  // Wings keep their structured panels: the trailing edge and the strips need them.
+  if (component.remesh && component.kind != ComponentSpec::Kind::Wing) {
+    try {
+      mesh = remesh_surface(mesh, component.remesh_options);
+    } catch (const InputError& e) {
+      std::vector<InputProblem> problems = e.problems();
+      for (InputProblem& p : problems) p.message = "remeshing component '" + component.name + "': " + p.message;
+      throw InputError(problems);
+    }
+    mesh.component_names = {component.name};
+  }
+  return mesh;
 }
 
 PanelMesh build_body_mesh(const BodySpec& body) {

@@ -6,7 +6,10 @@
 
 namespace upanel {
 
-/// Mesh of one component in its own frame (before placement).
+/// Mesh of one component in its own frame (before placement): the wing or body of revolution
+/// generated from its spec, or the imported surface (Kind::Mesh); bodies (not wings) with
+/// `remesh` set are then passed through remesh_surface (InputError for bad remesh options,
+/// naming the component).
 [[nodiscard]] PanelMesh make_component_mesh(const ComponentSpec& component);
 
 /// All components of a body placed in the body frame and merged; component_names are the

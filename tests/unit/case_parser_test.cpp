@@ -2,6 +2,7 @@
 // the text and location of every class of input error.
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -10,6 +11,8 @@
 
 #include "solver/case_parser.hpp"
 #include "solver/errors.hpp"
+#include "solver/geometry/rotor.hpp"
+#include "solver/geometry/wing.hpp"
 
 namespace upanel {
 namespace {
@@ -188,6 +191,19 @@ void expect_same_case(const CaseSpec& a, const CaseSpec& b) {
           EXPECT_EQ(u.stations[k].airfoil, v.stations[k].airfoil) << c << " station " << k;
         }
       } else {
+        EXPECT_EQ(p.mesh_file, q.mesh_file) << c;
+        EXPECT_EQ(p.mesh_scale, q.mesh_scale) << c;
+        expect_same(p.surface.vertices, q.surface.vertices, c + ".surface");
+        EXPECT_EQ(p.remesh, q.remesh) << c;
+        EXPECT_EQ(p.remesh_options.target_panels, q.remesh_options.target_panels) << c;
+        EXPECT_EQ(p.remesh_options.target_edge, q.remesh_options.target_edge) << c;
+        EXPECT_EQ(p.remesh_options.feature_angle_deg, q.remesh_options.feature_angle_deg) << c;
+        ASSERT_EQ(p.remesh_options.refine.size(), q.remesh_options.refine.size()) << c;
+        for (std::size_t k = 0; k < p.remesh_options.refine.size(); ++k) {
+          expect_same(p.remesh_options.refine[k].lo, q.remesh_options.refine[k].lo, c + ".refine.lo");
+          expect_same(p.remesh_options.refine[k].hi, q.remesh_options.refine[k].hi, c + ".refine.hi");
+          EXPECT_EQ(p.remesh_options.refine[k].factor, q.remesh_options.refine[k].factor) << c;
+        }
         const RevolutionSpec& u = p.revolution;
         const RevolutionSpec& v = q.revolution;
         EXPECT_EQ(u.name, v.name) << c;
@@ -1047,7 +1063,7 @@ bodies:
     geometry: {type: sphear, radius: 1}
 )"));
   expect_at(find_problem(p, "bodies[0].geometry.type",
-                         "got 'cube', expected a geometry type, one of: wing, sphere, ellipsoid, fuselage, revolution"),
+                         "got 'cube', expected a geometry type, one of: wing, sphere, ellipsoid, fuselage, revolution, rotor, mesh"),
             5, 22);
   const InputProblem b = find_problem(p, "bodies[1].geometry.type", "got 'sphear'");
   EXPECT_NE(b.message.find("(did you mean 'sphere'?)"), std::string::npos) << b.message;
@@ -1758,6 +1774,336 @@ validation:
     EXPECT_NE(what.find("v.yaml:12:"), std::string::npos) << what;
     EXPECT_NE(what.find("always"), std::string::npos) << what;
   }
+}
+
+}  // namespace
+}  // namespace upanel
+
+// ============================================================================ rotors (issue 6)
+
+namespace upanel {
+namespace {
+
+/// Rotation of a placement's attitude, child to parent (docs/case-format.md conventions).
+Eigen::Matrix3d attitude_matrix(const Eigen::Vector3d& deg) {
+  const double k = std::numbers::pi / 180.0;
+  return (Eigen::AngleAxisd(deg.z() * k, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(deg.y() * k, Eigen::Vector3d::UnitY()) *
+          Eigen::AngleAxisd(deg.x() * k, Eigen::Vector3d::UnitX()))
+      .toRotationMatrix();
+}
+
+/// Blade placements are composed rotations turned into angles and back: round-off only.
+constexpr double kRotationTolerance = 1e-12;
+
+const std::string kHoverRotor = yaml(R"(
+name: hover
+bodies:
+  - name: rotor
+    motion:
+      rotation: {rpm: 600, axis: [0, 0, 1]}
+    reference: {velocity_mode: local}
+    geometry:
+      type: rotor
+      blades: 4
+      radius: 2
+      root_cutout: 0.2
+      chord: 0.15
+      twist_deg: 13
+      collective_deg: 8
+      airfoil: "0012"
+time: {dt: 0.005, steps: 4}
+)");
+
+TEST(CaseParserRotor, BladesTwistCollectiveAzimuthAndReference) {
+  const CaseSpec spec = parse(kHoverRotor);
+  ASSERT_EQ(spec.bodies.size(), 1u);
+  const BodySpec& body = spec.bodies[0];
+  ASSERT_EQ(body.components.size(), 4u);
+  const double radius = 2.0, root = 0.4, chord = 0.15;
+  for (int k = 0; k < 4; ++k) {
+    const ComponentSpec& b = body.components[static_cast<std::size_t>(k)];
+    EXPECT_EQ(b.name, "blade" + std::to_string(k + 1));
+    EXPECT_EQ(b.kind, ComponentSpec::Kind::Wing);
+    EXPECT_FALSE(b.wing.mirror);
+    ASSERT_EQ(b.wing.stations.size(), 2u);
+    const WingStation& r0 = b.wing.stations.front();
+    const WingStation& r1 = b.wing.stations.back();
+    EXPECT_NEAR(r0.y, root, kFormulaTolerance);
+    EXPECT_EQ(r1.y, radius);
+    EXPECT_EQ(r0.x_le, -0.25 * chord);  // quarter chord on the pitch axis
+    EXPECT_EQ(r0.chord, chord);
+    // theta(r) = collective + twist (0.75 R - r) / (R - r_root): 13 deg more at the root than the tip.
+    const double expected_root = 8.0 + 13.0 * (0.75 * radius - root) / (radius - root);
+    const double expected_tip = 8.0 + 13.0 * (0.75 * radius - radius) / (radius - root);
+    EXPECT_NEAR(r0.twist_deg, expected_root, kFormulaTolerance);
+    EXPECT_NEAR(r1.twist_deg, expected_tip, kFormulaTolerance);
+    EXPECT_NEAR(r0.twist_deg - r1.twist_deg, 13.0, kFormulaTolerance);
+    // Blade k at azimuth (k - 1) 90 deg from +y, counted with the (ccw) rotation.
+    const Eigen::Matrix3d expected =
+        Eigen::AngleAxisd(k * std::numbers::pi / 2.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    EXPECT_LT((attitude_matrix(b.placement.attitude_deg) - expected).norm(), kRotationTolerance) << b.name;
+  }
+  // Disk reference values: C_T uses R = span / 2.
+  EXPECT_NEAR(body.reference.area, std::numbers::pi * radius * radius, kFormulaTolerance);
+  EXPECT_EQ(body.reference.span, 2.0 * radius);
+  EXPECT_NEAR(body.reference.chord, chord, kFormulaTolerance);
+  expect_same(body.reference.moment_point, Eigen::Vector3d::Zero(), "moment point at the hub");
+  // The resolved case keeps the rotor form and parses back to the same blades.
+  EXPECT_NE(spec.resolved_yaml.find("type: rotor"), std::string::npos) << spec.resolved_yaml;
+  const CaseSpec again = parse(spec.resolved_yaml);
+  expect_same_case(spec, again);
+  EXPECT_EQ(spec.resolved_yaml, again.resolved_yaml);
+}
+
+/// Leading edge minus trailing edge of blade `b`'s mid-span section, and the kinematic velocity
+/// of its mid-chord point, both in the body frame: a blade must move leading edge first.
+std::pair<Eigen::Vector3d, Eigen::Vector3d> le_direction_and_velocity(const BodySpec& body, std::size_t b) {
+  const ComponentSpec& c = body.components[b];
+  WingSpec w = c.wing;
+  w.chordwise_panels = 4;
+  w.spanwise_panels = 2;
+  const PanelMesh m = make_wing(w);
+  const Eigen::Index mid = 2 * w.chordwise_panels;  // edge j = 1 (mid span): vertex k = 0 TE, k = nc LE
+  const Eigen::Matrix3d rot = attitude_matrix(c.placement.attitude_deg);
+  const Eigen::Vector3d te = rot * m.vertices.row(mid).transpose() + c.placement.position;
+  const Eigen::Vector3d le = rot * m.vertices.row(mid + w.chordwise_panels).transpose() + c.placement.position;
+  const Eigen::Vector3d omega = body.motion.rotation_rate_deg_s * body.motion.rotation_axis;
+  return {le - te, omega.cross(0.5 * (le + te) - body.motion.rotation_point)};
+}
+
+TEST(CaseParserRotor, BothSensesMoveLeadingEdgeFirstWithThrustUp) {
+  for (const bool cw : {false, true}) {
+    const std::vector<std::string> sets =
+        cw ? std::vector<std::string>{"bodies.0.geometry.direction=cw", "bodies.0.motion.rotation.rpm=-600"}
+           : std::vector<std::string>{};
+    const CaseSpec spec = parse(kHoverRotor, sets);
+    const BodySpec& body = spec.bodies[0];
+    for (std::size_t b = 0; b < body.components.size(); ++b) {
+      const auto [le, v] = le_direction_and_velocity(body, b);
+      EXPECT_GT(le.normalized().dot(v.normalized()), 0.9) << (cw ? "cw " : "ccw ") << body.components[b].name;
+      // Positive pitch: the leading edge is above the trailing edge (thrust along +z).
+      EXPECT_GT(le.z(), 0.0) << (cw ? "cw " : "ccw ") << body.components[b].name;
+    }
+    // Blade 1 lies along +y at azimuth 0 in both senses.
+    const ComponentSpec& b1 = body.components[0];
+    const Eigen::Vector3d tip = attitude_matrix(b1.placement.attitude_deg) *
+                                Eigen::Vector3d(0.0, cw ? b1.wing.stations.front().y : b1.wing.stations.back().y, 0.0);
+    EXPECT_NEAR(tip.y(), 2.0, kRotationTolerance) << (cw ? "cw" : "ccw");
+    // Blade 2 is a quarter turn further in the sense of rotation: -x for ccw, +x for cw.
+    const ComponentSpec& b2 = body.components[1];
+    const Eigen::Vector3d axis2 = attitude_matrix(b2.placement.attitude_deg) * Eigen::Vector3d(0.0, cw ? -1.0 : 1.0, 0.0);
+    EXPECT_NEAR(axis2.x(), cw ? 1.0 : -1.0, kRotationTolerance) << (cw ? "cw" : "ccw");
+  }
+}
+
+TEST(CaseParserRotor, TiltedHubOnAComponentListAndChordStations) {
+  const CaseSpec spec = parse(yaml(R"(
+name: tilted
+bodies:
+  - name: rotor
+    motion:
+      rotation: {rate_deg_s: 1000, axis: [0.08715574274765817, 0, 0.9961946980917455], point: [0.5, 0, 1]}
+    reference: {velocity: 50}
+    components:
+      - name: main
+        placement: {position: [0.5, 0, 1], attitude_deg: [0, 5, 0]}
+        geometry:
+          type: rotor
+          blades: 3
+          radius: 1.5
+          root_cutout: 0.25
+          chord: [[0, 0.12], [0.5, 0.12], [1, 0.08]]
+          twist_deg: 10
+          collective_deg: 6
+          azimuth_deg: 30
+          spanwise_panels: 8
+          chordwise_panels: 6
+      - name: hub
+        placement: {position: [0.5, 0, 1]}
+        geometry: {type: sphere, radius: 0.2}
+time: {dt: 0.01, steps: 2}
+)"));
+  const BodySpec& body = spec.bodies[0];
+  ASSERT_EQ(body.components.size(), 4u);
+  EXPECT_EQ(body.components[3].name, "hub");
+  const Eigen::Matrix3d hub = attitude_matrix(Eigen::Vector3d(0.0, 5.0, 0.0));
+  for (int k = 0; k < 3; ++k) {
+    const ComponentSpec& b = body.components[static_cast<std::size_t>(k)];
+    EXPECT_EQ(b.name, "blade" + std::to_string(k + 1));
+    expect_same(b.placement.position, Eigen::Vector3d(0.5, 0.0, 1.0), b.name + " at the hub");
+    const Eigen::Matrix3d expected =
+        hub * Eigen::AngleAxisd((30.0 + 120.0 * k) * std::numbers::pi / 180.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    EXPECT_LT((attitude_matrix(b.placement.attitude_deg) - expected).norm(), kRotationTolerance) << b.name;
+    EXPECT_EQ(b.wing.spanwise_panels, 8);
+    EXPECT_EQ(b.wing.chordwise_panels, 6);
+    // Stations at the root, the inner chord station r/R = 0.5, and the tip.
+    ASSERT_EQ(b.wing.stations.size(), 3u);
+    EXPECT_EQ(b.wing.stations[0].y, 0.375);
+    EXPECT_EQ(b.wing.stations[1].y, 0.75);
+    EXPECT_EQ(b.wing.stations[2].y, 1.5);
+    EXPECT_EQ(b.wing.stations[0].chord, 0.12);
+    EXPECT_EQ(b.wing.stations[2].chord, 0.08);
+    EXPECT_EQ(b.wing.stations[2].x_le, -0.02);
+  }
+  // Mean blade chord: blade area / (R - r_root); disk area pi R^2; moments about the hub.
+  const double area = 0.12 * (0.75 - 0.375) + 0.5 * (0.12 + 0.08) * 0.75;
+  EXPECT_NEAR(body.reference.chord, area / 1.125, kFormulaTolerance);
+  EXPECT_NEAR(body.reference.area, std::numbers::pi * 2.25, kFormulaTolerance);
+  expect_same(body.reference.moment_point, Eigen::Vector3d(0.5, 0.0, 1.0), "hub");
+  expect_same_case(spec, parse(spec.resolved_yaml));
+}
+
+TEST(CaseParserRotor, RotorExampleInDocsParses) {
+  // The rotor-on-a-fuselage example of docs/case-format.md must stay a valid case.
+  const CaseSpec spec = parse(doc_example("<!-- rotor-example -->"));
+  ASSERT_EQ(spec.bodies.size(), 2u);
+  const BodySpec& rotor = spec.bodies[1];
+  EXPECT_EQ(rotor.parent, "fuselage");
+  ASSERT_EQ(rotor.components.size(), 4u);
+  EXPECT_EQ(rotor.components[3].name, "blade4");
+  EXPECT_EQ(rotor.reference.span, 10.0);
+  expect_same_case(spec, parse(spec.resolved_yaml));
+}
+
+TEST(CaseParserRotorErrors, MissingAndOutOfRangeKeys) {
+  const std::vector<InputProblem> p = problems_of(yaml(R"(
+name: bad
+bodies:
+  - name: rotor
+    reference: {velocity: 10}
+    geometry: {type: rotor, radius: -1, root_cutout: 1, chord: [[0.3, 0.1], [0.9, 0.1]], direction: clockwise, twist: 3}
+)"));
+  find_problem(p, "bodies[0].geometry", "missing required key 'blades'");
+  find_problem(p, "bodies[0].geometry", "missing required key 'collective_deg'");
+  expect_at(find_problem(p, "bodies[0].geometry.radius", "got -1, expected > 0 [m]"), 5, 37);
+  find_problem(p, "bodies[0].geometry.root_cutout", "got 1, expected in (0, 1) [fraction of radius]");
+  find_problem(p, "bodies[0].geometry.chord[1][0]", "expected 1 (the chord law must reach the tip)");
+  find_problem(p, "bodies[0].geometry.direction", "got 'clockwise', expected a sense of rotation seen from above, one of: ccw, cw");
+  find_problem(p, "bodies[0].geometry.twist", "unknown key 'twist' for type 'rotor', did you mean 'twist_deg'?");
+}
+
+TEST(CaseParserRotorErrors, BladesOverlappingAtTheHubAndPitchOutOfRange) {
+  std::vector<InputProblem> p = problems_of(kHoverRotor, {"bodies.0.geometry.root_cutout=0.03"});
+  const InputProblem o = find_problem(p, "bodies[0].geometry.root_cutout", "neighbouring blades overlap at r = 0.06 m");
+  EXPECT_EQ(o.file, "--set");
+  p = problems_of(kHoverRotor, {"bodies.0.geometry.twist_deg=200"});
+  find_problem(p, "bodies[0].geometry.twist_deg", "the pitch at the root is");
+}
+
+TEST(CaseParserRotorErrors, RotationMustBeAboutTheShaftInTheBuiltSense) {
+  // Axis not the shaft.
+  std::vector<InputProblem> p = problems_of(kHoverRotor, {"bodies.0.motion.rotation.axis=[1, 0, 0]"});
+  find_problem(p, "bodies[0].motion.rotation.axis", "expected the shaft of rotor 'rotor', [0, 0, 1]");
+  // Point off the shaft.
+  p = problems_of(kHoverRotor, {"bodies.0.motion.rotation.point=[0.1, 0, 0]"});
+  find_problem(p, "bodies[0].motion.rotation.point", "expected a point on the shaft of rotor 'rotor'");
+  // Clockwise spin of a ccw rotor: reported at the rotation (no direction key in the file).
+  p = problems_of(kHoverRotor, {"bodies.0.motion.rotation.rpm=-600"});
+  const InputProblem d = find_problem(p, "bodies[0].motion.rotation.rpm", "the blades would move trailing edge first");
+  EXPECT_NE(d.message.find("expected direction: cw or the opposite rate"), std::string::npos) << d.message;
+  // The same with `axis: [0, 0, -1]` and a positive rate, and a direction key to point at.
+  p = problems_of(kHoverRotor, {"bodies.0.motion.rotation.axis=[0, 0, -1]", "bodies.0.geometry.direction=ccw"});
+  find_problem(p, "bodies[0].geometry.direction", "is built to turn ccw seen from above");
+}
+
+TEST(CaseParserRotorErrors, BladeNamesAndOneRotorPerBody) {
+  const std::vector<InputProblem> p = problems_of(yaml(R"(
+name: bad
+bodies:
+  - name: rotor
+    reference: {velocity: 10}
+    components:
+      - name: r1
+        geometry: &r {type: rotor, blades: 2, radius: 1, root_cutout: 0.2, chord: 0.1, collective_deg: 5}
+      - name: r2
+        geometry: *r
+  - name: rotor2
+    reference: {velocity: 10}
+    components:
+      - name: r
+        geometry: *r
+      - name: blade2
+        geometry: {type: sphere, radius: 0.1}
+)"));
+  expect_at(find_problem(p, "bodies[0].components", "has 2 rotor components, expected at most 1"), 6, 7);
+  find_problem(p, "bodies[1].components", "component name 'blade2' is also the name of a blade of rotor 'r'");
+}
+
+// ============================================================================ mesh files (issue 6)
+
+TEST(CaseParserMesh, MeshFileScaledWithRemeshAndReference) {
+  const CaseSpec spec = parse(yaml(R"(
+name: meshes
+freestream: [5, 0, 0]
+bodies:
+  - name: box
+    geometry:
+      type: mesh
+      file: ../meshes/cube.obj
+      scale: 2
+      remesh: {target_panels: 200, feature_angle_deg: 40, refine: [{box: [0, 0, 0, 1, 1, 1], factor: 2}]}
+  - name: pod
+    placement: {position: [0, 5, 0]}
+    geometry: {type: fuselage, length: 4, max_radius: 0.4, nose_fraction: 0.2, tail_fraction: 0.4, remesh: {edge: 0.2}}
+)"));
+  const ComponentSpec& box = spec.bodies[0].components[0];
+  EXPECT_EQ(box.kind, ComponentSpec::Kind::Mesh);
+  EXPECT_EQ(box.mesh_file, (fs::path(kFixtures) / "../meshes/cube.obj").lexically_normal().string());
+  EXPECT_EQ(box.mesh_scale, 2.0);
+  EXPECT_EQ(box.surface.num_faces(), 12);  // 6 quads, triangulated on import
+  EXPECT_EQ(box.surface.vertices.maxCoeff(), 2.0);
+  EXPECT_TRUE(box.remesh);
+  EXPECT_EQ(box.remesh_options.target_panels, 200);
+  EXPECT_EQ(box.remesh_options.target_edge, 0.0);
+  EXPECT_EQ(box.remesh_options.feature_angle_deg, 40.0);
+  ASSERT_EQ(box.remesh_options.refine.size(), 1u);
+  EXPECT_EQ(box.remesh_options.refine[0].factor, 2.0);
+  expect_same(box.remesh_options.refine[0].hi, Eigen::Vector3d(1, 1, 1), "refine box");
+  // Reference of a mesh body: length 2 along x, frontal area pi (2/2)^2, volume centroid x = 1.
+  const ReferenceValues& r = spec.bodies[0].reference;
+  EXPECT_NEAR(r.chord, 2.0, kFormulaTolerance);
+  EXPECT_NEAR(r.area, std::numbers::pi, kFormulaTolerance);
+  EXPECT_NEAR(r.moment_point.x(), 1.0, kFormulaTolerance);
+  const ComponentSpec& pod = spec.bodies[1].components[0];
+  EXPECT_EQ(pod.kind, ComponentSpec::Kind::Revolution);
+  EXPECT_TRUE(pod.remesh);
+  EXPECT_EQ(pod.remesh_options.target_edge, 0.2);
+  const CaseSpec again = parse(spec.resolved_yaml);
+  expect_same_case(spec, again);
+  EXPECT_EQ(spec.resolved_yaml, again.resolved_yaml);
+}
+
+TEST(CaseParserMeshErrors, FileProblemsAreAtTheFileKey) {
+  const std::vector<InputProblem> p = problems_of(yaml(R"(
+name: meshes
+freestream: [5, 0, 0]
+bodies:
+  - name: a
+    geometry: {type: mesh, file: missing.stl}
+  - name: b
+    geometry: {type: mesh, file: ../meshes/cube.obj, scale: 0}
+  - name: c
+    geometry:
+      type: mesh
+      file: ../meshes/open_cube.obj
+  - name: d
+    geometry:
+      type: fuselage
+      length: 4
+      max_radius: 0.4
+      nose_fraction: 0.2
+      tail_fraction: 0.4
+      remesh: {edge: 0.2, target_panels: 100, refine: [{box: [0, 0, 0, 1], factor: 2}, {box: [1, 0, 0, 0, 1, 1]}]}
+)"));
+  const InputProblem missing = find_problem(p, "bodies[0].geometry.file", "not found (got 'missing.stl'");
+  expect_at(missing, 5, 34);
+  find_problem(p, "bodies[1].geometry.scale", "got 0, expected > 0");
+  // The import's own message (an open surface), located at the file key of the case.
+  expect_at(find_problem(p, "bodies[2].geometry.file", "open_cube.obj': "), 11, 13);
+  find_problem(p, "bodies[3].geometry.remesh.edge", "give either 'target_panels' or 'edge'");
+  find_problem(p, "bodies[3].geometry.remesh.refine[0].box", "expected 6 numbers");
+  find_problem(p, "bodies[3].geometry.remesh.refine[1].box", "expected the min corner first");
+  find_problem(p, "bodies[3].geometry.remesh.refine[1]", "missing required key 'factor'");
 }
 
 }  // namespace
