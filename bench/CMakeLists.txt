@@ -11,3 +11,7 @@ target_link_libraries(bench_render PRIVATE upanel::render benchmark::benchmark u
 add_executable(bench_wagner bench_wagner.cpp)
 target_link_libraries(bench_wagner PRIVATE upanel::solver benchmark::benchmark upanel::warnings)
 target_compile_definitions(bench_wagner PRIVATE UPANEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Issue 8: treecode vs direct summation for wake panels (velocity at wake nodes, potential at body points).
+add_executable(bench_treecode bench_treecode.cpp)
+target_link_libraries(bench_treecode PRIVATE upanel::kernels benchmark::benchmark upanel::warnings)
