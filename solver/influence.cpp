@@ -717,4 +717,101 @@ Eigen::MatrixX3d induced_velocity(const PanelSet& panels, const Eigen::VectorXd&
   return velocity;
 }
 
+WakeOnPoints wake_on_points(const PanelSet& rings, const Eigen::VectorXd& mu, const Eigen::MatrixXd* corner_velocity,
+                            const Eigen::MatrixX3d& points, const Eigen::MatrixX3d& point_velocity,
+                            const Eigen::VectorXd& point_core, const KernelOptions& options,
+                            const Eigen::VectorXi& ring_group, const Eigen::VectorXi& point_group) {
+  check_options(options);
+  const int num_points = static_cast<int>(points.rows());
+  const int num_panels = rings.size();
+  if (mu.size() != num_panels || point_velocity.rows() != num_points || point_core.size() != num_points ||
+      (corner_velocity && (corner_velocity->rows() != num_panels || corner_velocity->cols() != 12)) ||
+      (ring_group.size() != 0 && point_group.size() != 0 &&
+       (ring_group.size() != num_panels || point_group.size() != num_points))) {
+    throw std::invalid_argument("wake_on_points: array sizes do not match (" + std::to_string(num_panels) +
+                                " panels, " + std::to_string(num_points) + " points)");
+  }
+  WakeOnPoints out;
+  out.velocity = Eigen::MatrixX3d::Zero(num_points, 3);
+  if (corner_velocity) out.potential_rate = Eigen::VectorXd::Zero(num_points);
+  if (num_points == 0 || num_panels == 0) return out;
+  const std::vector<PanelKernel> kernels = make_kernels(rings, options);
+  const bool with_rate = corner_velocity != nullptr;
+  const bool grouped = ring_group.size() != 0 && point_group.size() != 0;
+
+#pragma omp parallel for schedule(dynamic, 16) default(none) \
+    shared(kernels, mu, corner_velocity, points, point_velocity, point_core, options, out, num_points, num_panels, \
+               with_rate, grouped, ring_group, point_group)
+  for (int i = 0; i < num_points; ++i) {
+    const double px = points(i, 0), py = points(i, 1), pz = points(i, 2);
+    const double vpx = point_velocity(i, 0), vpy = point_velocity(i, 1), vpz = point_velocity(i, 2);
+    const double core = std::max(options.core_radius, point_core(i));
+    const double core2 = core * core;
+    double sx = 0.0, sy = 0.0, sz = 0.0, rate = 0.0;
+    for (int j = 0; j < num_panels; ++j) {
+      const double mu_j = mu(j);
+      if (mu_j == 0.0 || (grouped && ring_group(j) == point_group(i))) continue;
+      const PanelKernel& k = kernels[static_cast<std::size_t>(j)];
+      const double dx = px - k.c[0], dy = py - k.c[1], dz = pz - k.c[2];
+      const double r2 = dx * dx + dy * dy + dz * dz;
+      if (r2 > k.far2) {
+        // Point doublet of moment mu A n (as in accumulate_velocity).
+        const double inv_r2 = 1.0 / r2;
+        const double s_mu = k.area_4pi * mu_j * inv_r2 / std::sqrt(r2);
+        const double t = 3.0 * (dx * k.n[0] + dy * k.n[1] + dz * k.n[2]) * inv_r2 * s_mu;
+        const double vx = s_mu * k.n[0] - t * dx, vy = s_mu * k.n[1] - t * dy, vz = s_mu * k.n[2] - t * dz;
+        sx += vx;
+        sy += vy;
+        sz += vz;
+        if (with_rate) {
+          double ux = 0.0, uy = 0.0, uz = 0.0;
+          for (int c = 0; c < 4; ++c) {
+            ux += (*corner_velocity)(j, 3 * c);
+            uy += (*corner_velocity)(j, 3 * c + 1);
+            uz += (*corner_velocity)(j, 3 * c + 2);
+          }
+          rate -= (0.25 * ux - vpx) * vx + (0.25 * uy - vpy) * vy + (0.25 * uz - vpz) * vz;
+        }
+        continue;
+      }
+      double rx[4], ry[4], rz[4], inv_rn[4];
+      for (int c = 0; c < 4; ++c) {
+        rx[c] = px - k.w[c][0];
+        ry[c] = py - k.w[c][1];
+        rz[c] = pz - k.w[c][2];
+        const double rn2 = rx[c] * rx[c] + ry[c] * ry[c] + rz[c] * rz[c];
+        inv_rn[c] = 1.0 / std::sqrt(rn2 > 0.0 ? rn2 : 1.0);
+      }
+      for (int e = 0; e < 4; ++e) {
+        const int b = (e + 1) & 3;
+        const double cx = ry[e] * rz[b] - rz[e] * ry[b];
+        const double cy = rz[e] * rx[b] - rx[e] * rz[b];
+        const double cz = rx[e] * ry[b] - ry[e] * rx[b];
+        const double cross2 = cx * cx + cy * cy + cz * cz;
+        const double r0sq = k.r0[e][0] * k.r0[e][0] + k.r0[e][1] * k.r0[e][1] + k.r0[e][2] * k.r0[e][2];
+        if (!(cross2 > k.cut2_r0sq[e]) || r0sq == 0.0) continue;
+        const double proj = (k.r0[e][0] * rx[e] + k.r0[e][1] * ry[e] + k.r0[e][2] * rz[e]) * inv_rn[e] -
+                            (k.r0[e][0] * rx[b] + k.r0[e][1] * ry[b] + k.r0[e][2] * rz[b]) * inv_rn[b];
+        // Same segment law as ring_velocity, with the larger of the two cores.
+        const double f = -kInv4Pi * mu_j * proj / (cross2 + core2 * r0sq);
+        const double vx = f * cx, vy = f * cy, vz = f * cz;
+        sx += vx;
+        sy += vy;
+        sz += vz;
+        if (with_rate) {
+          const double ux = 0.5 * ((*corner_velocity)(j, 3 * e) + (*corner_velocity)(j, 3 * b));
+          const double uy = 0.5 * ((*corner_velocity)(j, 3 * e + 1) + (*corner_velocity)(j, 3 * b + 1));
+          const double uz = 0.5 * ((*corner_velocity)(j, 3 * e + 2) + (*corner_velocity)(j, 3 * b + 2));
+          rate -= (ux - vpx) * vx + (uy - vpy) * vy + (uz - vpz) * vz;
+        }
+      }
+    }
+    out.velocity(i, 0) = sx;
+    out.velocity(i, 1) = sy;
+    out.velocity(i, 2) = sz;
+    if (with_rate) out.potential_rate(i) = rate;
+  }
+  return out;
+}
+
 }  // namespace upanel

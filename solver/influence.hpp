@@ -81,4 +81,34 @@ void potential_influence(const PanelSet& panels, const Eigen::MatrixX3d& points,
                                                 const Eigen::VectorXd& sigma, const Eigen::MatrixX3d& points,
                                                 const KernelOptions& options);
 
+/// Wake-on-body influence in velocity form (the wake as part of the onset flow; docs/theory.md,
+/// "Wakes near bodies"). For doublet panels `rings` (vortex rings, strengths mu #N) and points
+/// with velocities `point_velocity` (#P×3, m/s, world frame):
+///  - velocity #P×3 [m/s]: induced velocity as induced_velocity(rings, mu, {}, points, options),
+///    except that every segment is regularised Rosenhead–Moore style with the core radius
+///    max(options.core_radius, point_core(i)) for point i, so a vortex line passing within a
+///    panel size of a collocation point induces a bounded velocity there;
+///  - potential_rate #P [m/s^2 · m]: d(phi)/dt of the rings' potential following each point,
+///    when the ring corners move with `corner_velocity` (#N×12: panel j's corners 0..3 as
+///    [x0 y0 z0 x1 ... z3], m/s, world frame) and the strengths stay fixed. Only the vortex lines
+///    move the potential of a closed ring (its solid angle changes with the boundary), so
+///    d(phi)/dt = -sum over segments (u_segment - V_point) . v_segment(point), with u_segment the
+///    mean of its end velocities and v_segment the (regularised) Biot–Savart velocity: finite and
+///    continuous even when a sheet sweeps over the point, where phi itself jumps by mu.
+/// Panels farther than far_field_ratio radii act as point doublets moving with their mean corner
+/// velocity (the rate of change of the doublet moment from stretching is neglected there).
+/// Pass corner_velocity = nullptr to skip potential_rate (left empty). OpenMP over points; each
+/// point sums its panels in index order (results independent of the thread count).
+struct WakeOnPoints {
+  Eigen::MatrixX3d velocity;
+  Eigen::VectorXd potential_rate;
+};
+/// `ring_group` (#N) and `point_group` (#P), when both non-empty: a ring acts on no point of
+/// its own group (the caller treats those pairs in potential form).
+[[nodiscard]] WakeOnPoints wake_on_points(const PanelSet& rings, const Eigen::VectorXd& mu,
+                                          const Eigen::MatrixXd* corner_velocity, const Eigen::MatrixX3d& points,
+                                          const Eigen::MatrixX3d& point_velocity, const Eigen::VectorXd& point_core,
+                                          const KernelOptions& options, const Eigen::VectorXi& ring_group = {},
+                                          const Eigen::VectorXi& point_group = {});
+
 }  // namespace upanel

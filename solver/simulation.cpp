@@ -11,6 +11,7 @@
 
 #include "solver/errors.hpp"
 #include "solver/geometry/build.hpp"
+#include "solver/geometry/remesh_cgal.hpp"
 #include "solver/influence.hpp"
 #include "solver/loads.hpp"
 #include "solver/panels.hpp"
@@ -61,6 +62,8 @@ struct BodyRuntime {
   int vertex_offset = 0;     ///< first vertex in the global list
   int component_offset = 0;  ///< first component in the global component list
   std::vector<Strip> strips;
+  std::shared_ptr<const SurfaceLocator> locator;  ///< AABB tree of the surface, body frame
+  Eigen::Vector3d box_lo, box_hi;                 ///< bounding box of the surface, body frame [m]
 };
 
 }  // namespace
@@ -91,6 +94,14 @@ struct Simulation::State {
 
   // Velocity of every free wake point (rows >= 1) at the end of the last step, per sheet.
   std::vector<Eigen::MatrixX3d> wake_velocity;
+  // Wake rows with frozen strengths acting on the body in velocity form (solve()): their
+  // velocity at each collocation point (#N×3) and the rate of change of their potential there
+  // following the panel (#N), for the surface velocity and the unsteady Bernoulli equation.
+  Eigen::MatrixX3d frozen_velocity;
+  Eigen::VectorXd frozen_rate;
+  /// Rows folded into the system at the previous step (INT_MAX after a steady solve): rows that
+  /// were folded then and are frozen now enter the potential rate as new rings.
+  int prev_fold_rows = std::numeric_limits<int>::max();
 
   // A snapshot to continue from (restore()).
   std::unique_ptr<Snapshot> resume;
@@ -112,6 +123,13 @@ Simulation::Simulation(CaseSpec spec) : spec_(std::move(spec)), state_(std::make
       continue;
     }
     rt.stencil = make_surface_stencil(rt.mesh);
+    {
+      auto locator = std::make_shared<SurfaceLocator>();
+      locator->build(rt.mesh.vertices, rt.mesh.faces);
+      rt.locator = std::move(locator);
+      rt.box_lo = rt.mesh.vertices.colwise().minCoeff().transpose();
+      rt.box_hi = rt.mesh.vertices.colwise().maxCoeff().transpose();
+    }
     rt.offset = total_panels_;
     rt.vertex_offset = st.total_vertices;
     rt.component_offset = component_offset;
@@ -243,6 +261,8 @@ class Stepper {
   void solve(int fold_rows);
   void pressures_and_loads(StepResult& out, double dt);
   void wake_velocities();
+  [[nodiscard]] Eigen::VectorXd frozen_wake_on_body(int fold_rows, double dt);
+  void keep_wake_outside_bodies();
   Snapshot snapshot(int k, double t) const;
   void fail(const std::string& message);
 
@@ -487,12 +507,19 @@ void Stepper::solve(int fold_rows) {
     summary_.phase_seconds["factorisation"] += seconds_since(t0);
     t0 = Clock::now();
   }
-  Eigen::VectorXd rhs = -(st_.b_body * st_.sigma);
   summary_.phase_seconds["assembly"] += seconds_since(t0);
 
-  // Older wake rows with frozen strengths (eq. 13: C_l mu_l) go to the right-hand side.
+  // Older wake rows with frozen strengths (eq. 13: C_l mu_l) go to the right-hand side: in
+  // velocity form (default) as part of the onset flow, in the paper's potential form as C_l mu_l.
   t0 = Clock::now();
+  st_.frozen_velocity = Eigen::MatrixX3d::Zero(st_.panels.size(), 3);
+  st_.frozen_rate = Eigen::VectorXd::Zero(st_.panels.size());
+  const bool velocity_form = spec_.wake.body_influence == WakeOptions::BodyInfluence::Velocity;
+  const Eigen::VectorXd own = velocity_form ? frozen_wake_on_body(fold_rows, spec_.time.dt) : Eigen::VectorXd();
+  Eigen::VectorXd rhs = -(st_.b_body * st_.sigma);
+  if (velocity_form) rhs += own;
   for (const WakeSheet& w : st_.wakes) {
+    if (velocity_form) break;
     for (int r0 = fold_rows; r0 < w.num_panel_rows();) {
       const int rows_per_block = std::max(1, kWakeBlock / std::max(1, w.num_segments()));
       const int r1 = std::min(w.num_panel_rows(), r0 + rows_per_block);
@@ -559,7 +586,10 @@ void Stepper::pressures_and_loads(StepResult& out, double dt) {
       const Eigen::Vector3d w = st_.kinematic.row(i).transpose();
       // Perturbation velocity: tangential from the doublet gradient, normal from the source
       // (Katz & Plotkin §12.2); relative to the moving surface it is v - W.
-      const Eigen::Vector3d v = grad.row(f).transpose() + st_.sigma(i) * st_.panels.normal.row(i).transpose();
+      // Frozen wake rows in velocity form add their induced velocity (the part of the onset flow
+      // that mu does not carry); sigma already holds its normal component.
+      const Eigen::Vector3d v = grad.row(f).transpose() + st_.sigma(i) * st_.panels.normal.row(i).transpose() +
+                                st_.frozen_velocity.row(i).transpose();
       const Eigen::Vector3d rel = v - w;
       relative.row(i) = rel.transpose();
       double v_ref = v_body;
@@ -567,9 +597,12 @@ void Stepper::pressures_and_loads(StepResult& out, double dt) {
       // Unsteady Bernoulli (paper eq. 15) with dPhi/dt taken following the panel (body frame):
       //   Cp = (|W|^2 - |v - W|^2) / v_ref^2 - 2 (dmu/dt) / v_ref^2,
       // which is eq. 15 when v_ref is the local kinematic speed (eq. 16).
-      const double dmu_dt = st_.have_prev && dt > 0.0 ? (st_.mu(i) - st_.mu_prev(i)) / dt
-                            : dt > 0.0             ? st_.mu(i) / dt
-                                                   : 0.0;
+      // The perturbation potential on the surface is mu plus, in velocity form, the frozen rows'
+      // potential, whose rate frozen_wake_on_body() computed.
+      const double dmu_dt = (st_.have_prev && dt > 0.0 ? (st_.mu(i) - st_.mu_prev(i)) / dt
+                             : dt > 0.0             ? st_.mu(i) / dt
+                                                    : 0.0) +
+                            (dt > 0.0 ? st_.frozen_rate(i) : 0.0);
       cp(i) = v_ref > 0.0 ? (w.squaredNorm() - rel.squaredNorm() - 2.0 * dmu_dt) / (v_ref * v_ref) : 0.0;
       q_ref(i) = 0.5 * rt.spec.reference.density * v_ref * v_ref;
     }
@@ -686,6 +719,134 @@ void Stepper::pressures_and_loads(StepResult& out, double dt) {
   out.snapshot.cp = cp;
   out.snapshot.velocity = relative;
   summary_.phase_seconds["pressure"] += seconds_since(t0);
+}
+
+void Stepper::keep_wake_outside_bodies() {
+  // A wake point that the explicit Euler step carried into a body (a rotor wake reaching the
+  // fuselage, a sheet meeting a wing) is put back just outside: on the nearest surface point,
+  // lifted along its outward normal by kKeepOutFraction of that panel's size (docs/theory.md,
+  // "Wakes near bodies"). Free rows only; row 0 is the trailing edge itself.
+  constexpr double kKeepOutFraction = 0.25;
+  long long moved = 0;
+  for (std::size_t b = 0; b < st_.bodies.size(); ++b) {
+    const BodyRuntime& rt = st_.bodies[b];
+    if (!rt.locator || rt.locator->empty()) continue;
+    const Pose& pose = st_.states[b].pose;
+    const Pose inv = pose.inverse();
+    for (WakeSheet& w : st_.wakes) {
+      for (std::size_t r = 1; r < w.rows.size(); ++r) {
+        Eigen::MatrixX3d& row = w.rows[r];
+#pragma omp parallel for reduction(+ : moved) schedule(static)
+        for (Eigen::Index k = 0; k < row.rows(); ++k) {
+          const Eigen::Vector3d p = inv.apply(row.row(k).transpose());
+          if ((p.array() < rt.box_lo.array()).any() || (p.array() > rt.box_hi.array()).any()) continue;
+          if (!rt.locator->inside(p)) continue;
+          const SurfaceLocator::Nearest near = rt.locator->nearest(p);
+          const int f = near.face;
+          const double size = std::sqrt(st_.panels.area(rt.offset + f));
+          row.row(k) = pose.apply(near.point + kKeepOutFraction * size * near.normal).transpose();
+          ++moved;
+        }
+      }
+    }
+  }
+  summary_.diagnostics["wake.points_kept_outside"] += static_cast<double>(moved);
+}
+
+Eigen::VectorXd Stepper::frozen_wake_on_body(int fold_rows, double dt) {
+  const int n = st_.panels.size();
+  // A sheet acts on the component that shed it in the paper's potential form (its own wake
+  // never sweeps over it, and there the potential form is the more accurate one, next to the
+  // vortex line at the first frozen row) and on every other component or body in velocity form
+  // (docs/theory.md, "Wakes near bodies"). Groups: global component ids.
+  Eigen::VectorXi point_group(n);
+  for (const BodyRuntime& rt : st_.bodies)
+    for (int f = 0; f < rt.mesh.num_faces(); ++f) point_group(rt.offset + f) = rt.component_offset + rt.mesh.component(f);
+  // Collocation points: their velocity (world frame) and the near-panel core: a vortex line
+  // closer than about a panel size to a collocation point is smoothed over that size, since
+  // one point stands for the whole panel.
+  Eigen::MatrixX3d point_velocity = st_.kinematic;
+  point_velocity.rowwise() += spec_.freestream.transpose();
+  Eigen::VectorXd core(n);
+  for (int i = 0; i < n; ++i) core(i) = spec_.wake.near_core_factor * std::sqrt(st_.panels.area(i));
+
+  std::vector<Eigen::Vector3d> nv, mv;  // newly frozen / moving rows: vertices
+  std::vector<Eigen::Vector4i> nf, mf;
+  std::vector<double> nmu, mmu;
+  std::vector<int> nseg, mseg, ngroup, mgroup;
+  std::vector<Eigen::Vector3d> mvel;    // velocity of each moving-row vertex
+  for (std::size_t k = 0; k < st_.wakes.size(); ++k) {
+    const WakeSheet& w = st_.wakes[k];
+    const int rows = w.num_panel_rows();
+    if (fold_rows >= rows) continue;
+    // Rows frozen at the previous step as well have moved with last step's velocities; rows
+    // folded then (index shifted by the row shed since) are new rings of the frozen part.
+    const int first_moving = st_.prev_fold_rows >= rows ? rows : std::max(fold_rows, st_.prev_fold_rows + 1);
+    nseg.clear();
+    append_wake_panels(w, fold_rows, first_moving, nv, nf, nmu, &nseg);
+    for (int s : nseg) ngroup.push_back(w.component[static_cast<std::size_t>(s)]);
+    if (first_moving < rows) {
+      mseg.clear();
+      append_wake_panels(w, first_moving, rows, mv, mf, mmu, &mseg);
+      for (int s : mseg) mgroup.push_back(w.component[static_cast<std::size_t>(s)]);
+      const Eigen::MatrixX3d& u = st_.wake_velocity[k];
+      for (int r = first_moving; r <= rows; ++r)
+        for (int node = 0; node < w.num_nodes(); ++node) {
+          const Eigen::Index at = static_cast<Eigen::Index>(r - 2) * w.num_nodes() + node;
+          mvel.push_back(r >= 2 && at < u.rows() ? Eigen::Vector3d(u.row(at).transpose()) : Eigen::Vector3d::Zero());
+        }
+    }
+  }
+  const Eigen::MatrixX3d& points = st_.panels.centroid;
+  Eigen::VectorXd own = Eigen::VectorXd::Zero(n);  // potential-form right-hand side, own component
+  // Potential form on the own component: rhs -= C mu over the panels of that component.
+  auto own_potential = [&](const PanelSet& rings, const std::vector<double>& mu, const std::vector<int>& group,
+                           Eigen::VectorXd* rate) {
+    Eigen::MatrixXd c;
+    potential_influence(rings, points, false, wake_kernel_, c, nullptr);
+    for (Eigen::Index j = 0; j < c.cols(); ++j) {
+      const double m = mu[static_cast<std::size_t>(j)];
+      for (int i = 0; i < n; ++i) {
+        if (point_group(i) == group[static_cast<std::size_t>(j)]) {
+          own(i) -= c(i, j) * m;
+        } else if (rate) {
+          (*rate)(i) += c(i, j) * m;
+        }
+      }
+    }
+  };
+  auto group_of = [](const std::vector<int>& g) {
+    return Eigen::Map<const Eigen::VectorXi>(g.data(), static_cast<Eigen::Index>(g.size())).eval();
+  };
+  if (!nf.empty()) {
+    const PanelSet fresh = panel_set_of(nv, nf);
+    const Eigen::Map<const Eigen::VectorXd> mu(nmu.data(), static_cast<Eigen::Index>(nmu.size()));
+    const WakeOnPoints on =
+        wake_on_points(fresh, mu, nullptr, points, point_velocity, core, wake_kernel_, group_of(ngroup), point_group);
+    st_.frozen_velocity += on.velocity;
+    // Their potential moves out of mu (other components): its jump enters dPhi/dt.
+    Eigen::VectorXd jump = Eigen::VectorXd::Zero(n);
+    own_potential(fresh, nmu, ngroup, &jump);
+    if (dt > 0.0) st_.frozen_rate += jump / dt;
+  }
+  if (!mf.empty()) {
+    const PanelSet moving = panel_set_of(mv, mf);
+    Eigen::MatrixXd corner_velocity(static_cast<Eigen::Index>(mf.size()), 12);
+    for (std::size_t f = 0; f < mf.size(); ++f)
+      for (int c = 0; c < 4; ++c)
+        corner_velocity.block<1, 3>(static_cast<Eigen::Index>(f), 3 * c) =
+            mvel[static_cast<std::size_t>(mf[f](c))].transpose();
+    const Eigen::Map<const Eigen::VectorXd> mu(mmu.data(), static_cast<Eigen::Index>(mmu.size()));
+    const WakeOnPoints on = wake_on_points(moving, mu, &corner_velocity, points, point_velocity, core, wake_kernel_,
+                                           group_of(mgroup), point_group);
+    st_.frozen_velocity += on.velocity;
+    st_.frozen_rate += on.potential_rate;
+    own_potential(moving, mmu, mgroup, nullptr);
+  }
+  // The frozen rows of other components are part of the onset flow: the sources carry their
+  // normal velocity.
+  for (int i = 0; i < n; ++i) st_.sigma(i) -= st_.frozen_velocity.row(i).dot(st_.panels.normal.row(i));
+  return own;
 }
 
 void Stepper::wake_velocities() {
@@ -809,6 +970,7 @@ StepResult Stepper::step(int k) {
     }
   }
   place_bodies(t);
+  if (!steady_solution) keep_wake_outside_bodies();
   summary_.phase_seconds["geometry"] += seconds_since(t0);
 
   int fold_rows = 1;
@@ -819,6 +981,7 @@ StepResult Stepper::step(int k) {
     shed_new_row(dt);
   }
   solve(fold_rows);
+  st_.prev_fold_rows = fold_rows;
 
   StepResult out;
   out.write_snapshot = !unsteady || k % std::max(1, spec_.output.snapshot_every) == 0 || k == spec_.time.steps ||
@@ -899,6 +1062,7 @@ void Stepper::restore(const Snapshot& last) {
   st_.mu = last.mu.head(body_panels);
   st_.mu_prev = st_.mu;
   st_.have_prev = true;
+  st_.prev_fold_rows = last.step == 0 && spec_.time.start == TimeSpec::Start::Steady ? std::numeric_limits<int>::max() : 1;
   if (spec_.time.unsteady) wake_velocities();
 }
 

@@ -87,14 +87,48 @@ TEST(FlybyWakeCrossing, NearPassUnderTheTipVortexIsSmooth) {
   expect_smooth(fly(-0.8));
 }
 
-// Through the tip vortex (0.16 and 0 chord below the sheet). Fails with the current solver:
-// measured S = 1.7 (z = -0.14) and a rollup blow-up at step 30 (z = -0.3, cutoff core; with a
-// smooth 0.1 m core it completes but S = 1.2): wake panels passing through the follower's
-// collocation points make its doublet solution jump. Enable once the solver treats wake panels
-// near body panels (see the flyby README, "Stability").
-TEST(FlybyWakeCrossing, DISABLED_ThroughTheTipVortexIsSmooth) {
+// Through the tip vortex: 0.16 chord below the generator's sheet, the follower's span passes
+// through the outer part of the tip vortex. With the paper's potential form of the wake-on-body
+// influence this spiked (S = 1.5, then a rollup blow-up at step 30); the velocity form with the
+// near-panel core (wake.body_influence, docs/theory.md "Wakes near bodies") gives S = 0.05.
+TEST(FlybyWakeCrossing, ThroughTheTipVortexIsSmooth) {
   expect_smooth(fly(-0.3));
-  expect_smooth(fly(-0.14));
+}
+
+/// In the sheet itself (z = -0.14: the sheet cuts through the follower and the tip vortex's
+/// 1 mm core sweeps over the follower's tip panels within about two steps: 0.167 m wide strips
+/// at 2.5 m/s sideways and 0.04 s per step), a real short event, so S is larger than for a
+/// resolved swing; the bound says there is no spike of the size of the range (measured S = 0.17;
+/// the potential form gave S = 1.7 here).
+constexpr double kMaxInSheetSecondDifference = 0.3;
+
+TEST(FlybyWakeCrossing, InsideTheSheetHasNoSpike) {
+  const Crossing c = fly(-0.14);
+  EXPECT_EQ(c.summary.status, RunStatus::Completed) << c.summary.message;
+  EXPECT_GE(c.range, kMinRollRange);
+  EXPECT_LE(c.smoothness, kMaxInSheetSecondDifference)
+      << "max |second difference| / range of Croll: expected <= " << kMaxInSheetSecondDifference << ", actual "
+      << c.smoothness << " at step " << c.worst_step << " (range " << c.range << ")";
+  std::printf("in-sheet pass: follower Croll range %.4f, smoothness %.4f (bound %.2f) at step %d\n", c.range,
+              c.smoothness, kMaxInSheetSecondDifference, c.worst_step);
+}
+
+/// The paper's potential form on the same pass, to show what the velocity form fixes: it must
+/// still spike (S > 1), else the test above would prove nothing about the treatment.
+TEST(FlybyWakeCrossing, PotentialFormSpikesWhereVelocityFormIsSmooth) {
+  CaseSpec spec = crossing_case(-0.14);
+  spec.wake.body_influence = WakeOptions::BodyInfluence::Potential;
+  Simulation sim(spec);
+  testing::Capture cap;
+  sim.run({&cap});
+  const std::vector<double> roll = cap.series("follower.Croll");
+  ASSERT_GE(roll.size(), 4u);
+  const auto [lo, hi] = std::minmax_element(roll.begin(), roll.end());
+  double s = 0.0;
+  for (std::size_t k = 2; k + 1 < roll.size(); ++k)
+    s = std::max(s, std::abs(roll[k + 1] - 2.0 * roll[k] + roll[k - 1]) / (*hi - *lo));
+  std::printf("potential form, in-sheet pass: smoothness %.3f\n", s);
+  EXPECT_GT(s, 1.0);
 }
 
 }  // namespace
