@@ -12,6 +12,9 @@ endif()
 
 option(UPANEL_BUILD_TESTS "Build the test suite" ON)
 option(UPANEL_BUILD_BENCH "Build the benchmarks" ON)
+# libFuzzer targets in fuzz/ (clang only; preset `fuzz`): instruments the whole build for
+# coverage-guided fuzzing with AddressSanitizer and UndefinedBehaviorSanitizer.
+option(UPANEL_FUZZ "Build the libFuzzer targets (fuzz/; needs clang)" OFF)
 
 # Every dependency comes from Debian packages; nothing is downloaded.
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -29,6 +32,15 @@ target_compile_options(upanel_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshad
 execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
                 OUTPUT_VARIABLE UPANEL_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
 
+if(UPANEL_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "UPANEL_FUZZ needs clang (libFuzzer): configure with the 'fuzz' preset")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer -Wno-unknown-warning-option)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 add_subdirectory(solver)
 add_subdirectory(render)
 add_subdirectory(report)
@@ -41,3 +53,15 @@ endif()
 if(UPANEL_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+if(UPANEL_FUZZ)
+  enable_testing()
+  add_subdirectory(fuzz)
+endif()
+# Targets left out of `all` (the asan preset skips what its labels do not run: the app, golden
+# and slow tests), so a sanitizer build compiles only what it tests. New targets are built.
+set(UPANEL_SKIP_TARGETS "" CACHE STRING "Targets to leave out of the default build (;-list)")
+foreach(_upanel_skip IN LISTS UPANEL_SKIP_TARGETS)
+  if(TARGET ${_upanel_skip})
+    set_target_properties(${_upanel_skip} PROPERTIES EXCLUDE_FROM_ALL TRUE)
+  endif()
+endforeach()

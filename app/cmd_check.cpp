@@ -5,6 +5,7 @@
 #include "app/exit_codes.hpp"
 #include "app/run_info.hpp"
 #include "solver/case_parser.hpp"
+#include "solver/geometry/overlap.hpp"
 #include "solver/simulation.hpp"
 
 namespace upanel::app {
@@ -12,6 +13,7 @@ namespace upanel::app {
 int cmd_check(const CheckOptions& options) {
   const CaseSpec spec = load_case(options.case_file, options.overrides);
   const Simulation sim(spec);
+  require_no_overlap_at_start(sim.spec());
   std::printf("case %s: OK\n", spec.name.c_str());
   if (!spec.description.empty()) std::printf("  %s\n", spec.description.c_str());
   std::printf("  freestream: (%g, %g, %g) m/s\n", spec.freestream.x(), spec.freestream.y(), spec.freestream.z());

@@ -16,7 +16,10 @@ packages=(
   libosmesa6-dev libopencv-dev
   libkainjow-mustache-dev libjs-dygraphs libjs-three chromium
   python3 python3-vtk9
+  libcgal-dev libgmp-dev libmpfr-dev
 )
+# Test mode only: clang with libFuzzer and its OpenMP runtime for the fuzz build (issue 9).
+if [ "$mode" = test ]; then packages+=(clang libclang-rt-14-dev libomp-dev); fi
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -40,8 +43,29 @@ else
 fi
 
 if [ "$mode" = test ]; then
+  phase_start=$SECONDS
   echo "== running the default test suite (labels unit, validation, golden, cases; 'slow' excluded)"
   ctest --preset release
+  echo "== release tests: $((SECONDS - phase_start)) s"
+
+  # Sanitizers (issue 9): GCC AddressSanitizer + UndefinedBehaviorSanitizer build, under which
+  # the unit and validation labels must pass (any report fails the test).
+  phase_start=$SECONDS
+  echo "== sanitizers: preset asan (address + undefined), labels unit and validation"
+  cmake --preset asan >/dev/null
+  cmake --build --preset asan
+  ctest --preset asan
+  echo "== asan build and tests: $((SECONDS - phase_start)) s"
+
+  # Fuzzing (issue 9): clang libFuzzer targets for the readers of user files, each a bounded
+  # run plus a replay of every input that once failed (fuzz/regressions/).
+  phase_start=$SECONDS
+  echo "== fuzzing: preset fuzz (clang, libFuzzer + address + undefined), label fuzz"
+  cmake --preset fuzz >/dev/null
+  cmake --build --preset fuzz
+  ctest --preset fuzz
+  echo "== fuzz build and runs: $((SECONDS - phase_start)) s"
+  echo "== all tests passed in $SECONDS s"
 else
   echo "== running the default case: cases/02_wing_steady"
   ./build/release/app/upanel run cases/02_wing_steady/case.yaml --out runs/02_wing_steady

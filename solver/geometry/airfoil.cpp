@@ -5,6 +5,7 @@
 #include <array>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -501,15 +502,20 @@ Airfoil read_airfoil_file(const std::string& path) {
     const RawPoint counts = rows[0];
     const double nu_d = counts.x;
     const double nl_d = counts.z;
-    const auto nu = static_cast<std::size_t>(nu_d);
-    const auto nl = static_cast<std::size_t>(nl_d);
     const std::size_t found = rows.size() - 1;
-    if (found != nu + nl) {
+    // Compared as doubles (exact for any count a file can hold): a count like 1e20 does not
+    // fit a size_t, and converting it would be undefined (found by fuzzing).
+    if (nu_d + nl_d != static_cast<double>(found)) {
+      const auto count = [](double v) {
+        char buf[32];
+        std::snprintf(buf, sizeof buf, "%.0f", v);
+        return std::string(buf);
+      };
       throw InputError(file_problem(path, counts.line,
-                                    "Lednicer count line announces " + std::to_string(nu) + " upper + " +
-                                        std::to_string(nl) + " lower points, found " + std::to_string(found) +
-                                        " coordinate rows"));
+                                    "Lednicer count line announces " + count(nu_d) + " upper + " + count(nl_d) +
+                                        " lower points, found " + std::to_string(found) + " coordinate rows"));
     }
+    const auto nu = static_cast<std::size_t>(nu_d);  // both <= found now
     std::vector<RawPoint> upper(rows.begin() + 1, rows.begin() + 1 + static_cast<std::ptrdiff_t>(nu));
     std::vector<RawPoint> lower(rows.begin() + 1 + static_cast<std::ptrdiff_t>(nu), rows.end());
     for (auto it = upper.rbegin(); it != upper.rend(); ++it) pts.push_back(*it);

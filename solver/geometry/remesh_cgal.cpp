@@ -235,17 +235,28 @@ bool read_soup(const std::string& path, const std::string& ext, SoupPoints& pts,
   if (ext == ".off") return CGAL::IO::read_OFF(path, pts, polys, np);
   if (ext == ".ply") {
     std::ifstream is(path, std::ios::binary);
-    // CGAL 5.5's PLY_reader::init appends a 'property' to m_elements.back() without checking
-    // that an 'element' came first: undefined behaviour on such a header (found by fuzzing,
-    // fuzz/regressions/mesh/). Such a header is malformed: reject it before CGAL sees it.
+    // Headers CGAL 5.5's PLY reader mishandles (found by fuzzing, fuzz/regressions/mesh/):
+    // a 'property' before any 'element' (PLY_reader::init calls m_elements.back() on an empty
+    // list) and vertex coordinates x, y, z of an integer type (PLY_element::assign dereferences
+    // a failed dynamic_cast to float). Both are rejected before CGAL sees the file.
     std::string line;
+    std::string element;
     bool element_seen = false;
     while (std::getline(is, line)) {
       std::istringstream words(line);
-      std::string word;
+      std::string word, type, name;
       words >> word;
-      if (word == "element") element_seen = true;
-      if (word == "property" && !element_seen) return false;
+      if (word == "element") {
+        element_seen = true;
+        words >> element;
+      }
+      if (word == "property") {
+        if (!element_seen) return false;
+        words >> type >> name;
+        if (element == "vertex" && (name == "x" || name == "y" || name == "z") && type != "float" &&
+            type != "float32" && type != "double" && type != "float64")
+          return false;
+      }
       if (word == "end_header") break;
     }
     is.clear();

@@ -133,5 +133,89 @@ expect 2 "resume with --set" -- "$upanel" run --resume "$work/resume_1" --set ti
 expect 0 "resume of a complete run" -- "$upanel" run --resume "$work/resume_1"
 contains "resume of a complete run" "already complete"
 
+
+# ---- Issue 9 (robustness): more of the bad-input catalogue (docs/errors.md) ----
+
+# A stream yaml-cpp 0.7's LoadAll loops on for ever (found by fuzzing): bad input, promptly.
+printf ',\n' > "$work/comma.yaml"
+expect 2 "lone comma YAML" -- timeout 20 "$upanel" check "$work/comma.yaml"
+
+# Bodies overlapping at t = 0: exit 2 naming both bodies and a point, nothing written.
+cat > "$work/overlap.yaml" <<'YAML'
+name: overlap
+freestream: [10, 0, 0]
+bodies:
+  - name: first
+    geometry: {type: sphere, radius: 1.0, axial_panels: 12, azimuthal_panels: 16}
+  - name: second
+    placement: {position: [1.2, 0, 0]}
+    geometry: {type: sphere, radius: 0.5, axial_panels: 12, azimuthal_panels: 16}
+YAML
+expect 2 "overlapping bodies (check)" -- "$upanel" check "$work/overlap.yaml"
+contains "overlapping bodies (check)" "overlap.yaml: bodies: bodies 'first' and 'second' overlap at t = 0: vertex"
+contains "overlapping bodies (check)" "is inside 'second'"
+expect 2 "overlapping bodies (run)" -- "$upanel" run "$work/overlap.yaml" --out "$work/overlap_run"
+contains "overlapping bodies (run)" "overlap at t = 0"
+if [ -e "$work/overlap_run" ]; then bad "overlapping bodies wrote a run directory"; else ok "overlapping bodies wrote nothing"; fi
+expect 0 "bodies apart" -- "$upanel" check "$work/overlap.yaml" --set bodies.1.placement.position=[1.6,0,0]
+# A body attached to another (parent) may overlap it by design (a hub on a fuselage).
+expect 0 "attached bodies may overlap" -- "$upanel" check "$work/overlap.yaml" --set bodies.1.parent=first
+
+# Airfoil files: malformed and not closed (one surface only), through the CLI.
+airfoils="$src/tests/data/airfoils"
+for bad_af in bad_non_numeric bad_one_surface; do
+  sed "s|airfoil: \"NACA 0012\"|airfoil: $airfoils/$bad_af.dat|; s|airfoil: NACA 0012|airfoil: $airfoils/$bad_af.dat|" \
+      "$src/cases/02_wing_steady/case.yaml" > "$work/af_$bad_af.yaml"
+  if grep -q "$bad_af.dat" "$work/af_$bad_af.yaml"; then
+    expect 2 "airfoil file $bad_af" -- "$upanel" run "$work/af_$bad_af.yaml" --out "$bad_dir"
+    contains "airfoil file $bad_af" "$bad_af.dat:"
+  else
+    bad "airfoil file $bad_af: could not point cases/02_wing_steady at it"
+  fi
+done
+if [ -e "$bad_dir" ]; then bad "bad airfoil files wrote $bad_dir"; else ok "bad airfoil files wrote nothing"; fi
+
+# Full disk: writes fail part-way through a run. Exit 3 with the OS reason, and every file
+# that is present is complete: manifest.json parses, every snapshot the .pvd lists reads,
+# every loads.csv row is whole, no temporary files. Simulated with a file-size limit (EFBIG;
+# SIGXFSZ ignored so the write fails instead of killing the process), and, as root where
+# mounting works, with a small tmpfs (ENOSPC).
+check_complete() {  # NAME DIR
+  if python3 - "$2" <<'PY'
+import csv, json, os, sys, xml.etree.ElementTree as ET
+d = sys.argv[1]
+json.load(open(os.path.join(d, "manifest.json")))
+rows = list(csv.reader(open(os.path.join(d, "loads.csv"))))
+assert rows and rows[0][0] == "time", "loads.csv header"
+for i, r in enumerate(rows[1:], 2):
+    assert len(r) == len(rows[0]), f"loads.csv line {i}: {len(r)} fields, header has {len(rows[0])}"
+    [float(x) for x in r]
+if os.path.exists(os.path.join(d, "snapshots.pvd")):
+    for ds in ET.parse(os.path.join(d, "snapshots.pvd")).getroot().iter("DataSet"):
+        ET.parse(os.path.join(d, ds.get("file")))
+for root, _, files in os.walk(d):
+    for f in files:
+        assert ".tmp" not in f, f"temporary file {f}"
+        if f.endswith(".vtp"): ET.parse(os.path.join(root, f))
+        if f.endswith(".json"): json.load(open(os.path.join(root, f)))
+print(f"{len(rows) - 1} loads rows, all files complete")
+PY
+  then ok "$1: every file present is complete"; else bad "$1: incomplete files left"; fi
+}
+disk_run=(run "$wagner" -q "${small[@]}")
+out="$( (trap '' XFSZ; ulimit -f 64; exec "$upanel" "${disk_run[@]}" --out "$work/full_disk") 2>&1)"; rc=$?
+if [ "$rc" -eq 3 ]; then ok "full disk (file-size limit) (exit 3)"; else bad "full disk (file-size limit): exit $rc, expected 3"; echo "$out" | head; fi
+contains "full disk (file-size limit)" "File too large"
+check_complete "full disk (file-size limit)" "$work/full_disk"
+if [ "$(id -u)" -eq 0 ] && mkdir -p "$work/tiny_fs" && mount -t tmpfs -o size=160k tmpfs "$work/tiny_fs" 2>/dev/null; then
+  out="$("$upanel" "${disk_run[@]}" --out "$work/tiny_fs/run" 2>&1)"; rc=$?
+  if [ "$rc" -eq 3 ]; then ok "full disk (tmpfs) (exit 3)"; else bad "full disk (tmpfs): exit $rc, expected 3"; echo "$out" | head; fi
+  contains "full disk (tmpfs)" "No space left on device"
+  check_complete "full disk (tmpfs)" "$work/tiny_fs/run"
+  umount "$work/tiny_fs"
+else
+  echo "SKIP: full disk (tmpfs): needs root and permission to mount a tmpfs"
+fi
+
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]
