@@ -55,7 +55,7 @@ render::AnimationOptions animation_options(const RenderCliOptions& o) {
     throw RenderOptionError("--background: '" + o.background + "' is not one of white, dark");
   a.style.dark_background = o.background == "dark";
   a.style.samples = o.msaa;
-  a.camera.preset = render::camera_preset_from_string(o.camera, "--camera");
+  a.camera.preset = render::camera_preset_from_string(o.cameras.empty() ? "iso" : o.cameras.front(), "--camera");
   if (!o.eye.empty()) a.camera.eye = vector_of(o.eye, "--eye");
   if (!o.target.empty()) a.camera.target = vector_of(o.target, "--target");
   if (!o.up.empty()) a.camera.up = vector_of(o.up, "--up");
@@ -81,12 +81,37 @@ render::AnimationOptions animation_options(const RenderCliOptions& o) {
   return a;
 }
 
+/// The views to render: one unnamed view for zero or one --camera, else one per camera or
+/// per named view.
+std::vector<render::RenderView> render_views(const RenderCliOptions& o) {
+  std::vector<render::RenderView> views;
+  if (o.views.empty() && o.cameras.size() <= 1) {
+    views.push_back({"", animation_options(o)});
+    return views;
+  }
+  std::vector<RenderViewCli> wanted = o.views;
+  if (wanted.empty())
+    for (const std::string& c : o.cameras) wanted.push_back({c, c, ""});
+  for (const RenderViewCli& w : wanted) {
+    RenderCliOptions one = o;
+    one.cameras = {w.camera};
+    one.views.clear();
+    if (!w.field.empty()) one.field = w.field;
+    for (const render::RenderView& v : views)
+      if (v.name == w.name)
+        throw RenderOptionError(o.views.empty() ? "--camera: '" + w.camera + "' is given twice"
+                                                : "view '" + w.name + "' is given twice");
+    views.push_back({w.name, animation_options(one)});
+  }
+  return views;
+}
+
 }  // namespace
 
 int cmd_render(const RenderCliOptions& options) {
-  render::AnimationOptions animation;
+  std::vector<render::RenderView> views;
   try {
-    animation = animation_options(options);
+    views = render_views(options);
   } catch (const RenderOptionError& e) {
     std::fprintf(stderr, "upanel: error: bad input:\n  %s\n", e.what());
     return kExitBadInput;
@@ -106,9 +131,9 @@ int cmd_render(const RenderCliOptions& options) {
     }
     std::fflush(stderr);
   };
-  render::AnimationResult result;
+  std::vector<render::ViewResult> results;
   try {
-    result = render::render_run(options.run_dir, animation, progress);
+    results = render::render_run_views(options.run_dir, views, progress);
   } catch (const RenderOptionError& e) {
     std::fprintf(stderr, "upanel: error: bad input:\n  %s\n", e.what());
     return kExitBadInput;
@@ -119,20 +144,27 @@ int cmd_render(const RenderCliOptions& options) {
     std::fprintf(stderr, "upanel: error: rendering failed: %s\n", e.what());
     return kExitRunFailed;
   }
-  for (const std::string& w : result.warnings) std::fprintf(stderr, "upanel: warning: %s\n", w.c_str());
+  for (const render::ViewResult& v : results)
+    for (const std::string& w : v.result.warnings) std::fprintf(stderr, "upanel: warning: %s\n", w.c_str());
   if (!options.quiet) {
     const std::filesystem::path dir = std::filesystem::absolute(options.run_dir).lexically_normal();
-    std::printf("rendered %d frame(s) %dx%d, field %s, camera %s (%s; %s)\n", result.frames, animation.style.width,
-                animation.style.height, render::to_string(animation.style.field).c_str(),
-                render::to_string(animation.camera.preset).c_str(), result.gl_version.c_str(), result.gl_renderer.c_str());
-    std::printf("colour range %s [%g, %g]", render::field_name(animation.style.field).c_str(), result.body_range.min,
-                result.body_range.max);
-    if (!result.wake_range.empty()) std::printf(", wake mu [%g, %g]", result.wake_range.min, result.wake_range.max);
-    std::printf("\ntime: %.3f s per frame rendering, %.3f s per frame writing\n",
-                result.render_seconds / std::max(1, result.frames), result.write_seconds / std::max(1, result.frames));
-    std::printf("frames: %s\n", (dir / animation.frames_dir).c_str());
-    if (!result.video_file.empty())
-      std::printf("video: %s (%s)\n", (dir / result.video_file).c_str(), result.video_codec == "h264" ? "H.264" : "MJPEG");
+    for (std::size_t i = 0; i < results.size(); ++i) {
+      const render::AnimationOptions& animation = views[i].options;
+      const render::AnimationResult& result = results[i].result;
+      if (!results[i].name.empty()) std::printf("view %s: ", results[i].name.c_str());
+      std::printf("rendered %d frame(s) %dx%d, field %s, camera %s (%s; %s)\n", result.frames, animation.style.width,
+                  animation.style.height, render::to_string(animation.style.field).c_str(),
+                  render::to_string(animation.camera.preset).c_str(), result.gl_version.c_str(), result.gl_renderer.c_str());
+      std::printf("colour range %s [%g, %g]", render::field_name(animation.style.field).c_str(), result.body_range.min,
+                  result.body_range.max);
+      if (!result.wake_range.empty()) std::printf(", wake mu [%g, %g]", result.wake_range.min, result.wake_range.max);
+      std::printf("\ntime: %.3f s per frame rendering, %.3f s per frame writing\n",
+                  result.render_seconds / std::max(1, result.frames), result.write_seconds / std::max(1, result.frames));
+      const std::string frames_dir = results[i].name.empty() ? "frames" : "frames/" + results[i].name;
+      std::printf("frames: %s\n", (dir / frames_dir).c_str());
+      if (!result.video_file.empty())
+        std::printf("video: %s (%s)\n", (dir / result.video_file).c_str(), result.video_codec == "h264" ? "H.264" : "MJPEG");
+    }
   }
   return kExitOk;
 }
@@ -177,7 +209,10 @@ void register_render_commands(CLI::App& cli, RenderCliOptions& r, DiffCliOptions
   rc->footer("Colour ranges and framing are fixed over all frames. See docs/rendering.md.");
   rc->add_option("run_dir", r.run_dir, "Run directory written by `upanel run`")->required()->check(CLI::ExistingDirectory);
   rc->add_option("--field", r.field, "Body colouring: cp, mu, sigma, velocity")->capture_default_str();
-  rc->add_option("--camera", r.camera, "View: iso, top, side, front")->capture_default_str();
+  rc->add_option("--camera", r.cameras,
+                 "View: iso (default), top, side, front; repeat for several views, each into frames/CAMERA/ and "
+                 "animation_CAMERA.mp4")
+      ->type_name("CAMERA");
   rc->add_option("--size", r.size, "Image size WIDTHxHEIGHT [pixels]")->capture_default_str();
   rc->add_option("--every", r.every, "Render every k-th snapshot (the last one always)")->capture_default_str()->check(CLI::PositiveNumber);
   rc->add_flag("--video", r.video, "Also encode animation.mp4 (H.264; MJPEG .avi where H.264 is missing)");

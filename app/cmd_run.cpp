@@ -16,6 +16,7 @@
 #include "solver/loads.hpp"
 #include "solver/simulation.hpp"
 #include "solver/errors.hpp"
+#include "solver/geometry/overlap.hpp"
 #include "solver/snapshot/run_dir.hpp"
 #include "solver/snapshot/vtp.hpp"
 #include "solver/trim.hpp"
@@ -156,6 +157,7 @@ int cmd_run(const RunOptions& options) {
     CaseSpec spec = load_case(options.case_file, options.overrides);
     if (!trim_bodies(spec, options.quiet)) return kExitRunFailed;
     owned_sim = std::make_unique<Simulation>(spec);
+    require_no_overlap_at_start(owned_sim->spec());  // bad input: nothing written yet
     if (dir.empty()) dir = spec.output.directory.empty() ? "runs/" + spec.name : spec.output.directory;
   }
   Simulation& sim = *owned_sim;
@@ -190,11 +192,14 @@ int cmd_run(const RunOptions& options) {
   if (spec.output.render.enabled && summary.steps_completed > 0) {
     RenderCliOptions render;
     render.run_dir = dir;
-    render.camera = spec.output.render.camera;
+    render.cameras = {spec.output.render.camera};
+    for (const RenderViewSpec& v : spec.output.render.views) render.views.push_back({v.name, v.camera, v.field});
     render.field = spec.output.render.field;
     render.size = std::to_string(spec.output.render.width) + "x" + std::to_string(spec.output.render.height);
     render.every = spec.output.render.every;
     render.video = spec.output.render.video && summary.steps_completed > 1;
+    render.fps = spec.output.render.fps;
+    if (spec.output.render.wake_extent) render.wake_extent = format_number(*spec.output.render.wake_extent);
     render.quiet = options.quiet;
     product_status = cmd_render(render);
     if (product_status != kExitOk) std::fprintf(stderr, "upanel: warning: rendering failed; the run directory is complete\n");

@@ -10,11 +10,24 @@ class App;
 
 namespace upanel::app {
 
+/// A named view (a case's output.render.views entry).
+struct RenderViewCli {
+  std::string name;    ///< frames/NAME/, animation_NAME.mp4
+  std::string camera;  ///< iso, top, side, front
+  std::string field;   ///< "" = RenderCliOptions::field
+};
+
 /// `upanel render RUN_DIR ...` (docs/rendering.md documents every flag).
 struct RenderCliOptions {
   std::string run_dir;
   std::string field = "cp";          ///< cp, mu, sigma, velocity
-  std::string camera = "iso";        ///< iso, top, side, front
+  /// --camera, repeatable: iso, top, side, front. None or one: one view into frames/ and
+  /// animation.mp4 (iso when none); several: one view per camera into frames/CAMERA/ and
+  /// animation_CAMERA.mp4.
+  std::vector<std::string> cameras;
+  /// Named views (set by `upanel run` from output.render.views); when not empty they replace
+  /// `cameras` and always use the frames/NAME/ layout.
+  std::vector<RenderViewCli> views;
   std::string size = "1280x720";     ///< WIDTHxHEIGHT [pixels]
   int every = 1;                     ///< every k-th snapshot (and the last)
   bool video = false;                ///< also write animation.mp4

@@ -101,6 +101,11 @@ AnimationResult render_sequence(const SnapshotSequence& sequence, const std::str
   int follow_id = -1;
   std::vector<Eigen::Vector3d> offsets;
   Snapshot last;
+  // Per-frame ranges; the snapshots of steps 0 and 1 (an impulsive start's first-step suction,
+  // several times the later Cp) are left out when later steps are rendered.
+  FieldRange start_body_range;
+  FieldRange start_wake_range;
+  bool any_later = false;
   for (std::size_t k = 0; k < indices.size(); ++k) {
     Snapshot s = sequence.load(indices[k]);
     validate_snapshot(s);
@@ -109,10 +114,17 @@ AnimationResult render_sequence(const SnapshotSequence& sequence, const std::str
     offsets.push_back(offset);
     body_box.include(panel_bounds(s, PanelKind::Body).shifted(offset));
     if (wake_shown) wake_box.include(panel_bounds(s, PanelKind::Wake).shifted(offset));
-    body_range.include(field_range(s, o.style.field, PanelKind::Body, o.style.range_clip));
-    wake_range.include(field_range(s, Field::Mu, PanelKind::Wake, o.style.range_clip));
+    const bool start = s.step <= 1;
+    any_later = any_later || !start;
+    (start ? start_body_range : body_range).include(field_range(s, o.style.field, PanelKind::Body, o.style.range_clip));
+    (start ? start_wake_range : wake_range).include(field_range(s, Field::Mu, PanelKind::Wake, o.style.range_clip));
     if (turntable) last = std::move(s);
   }
+  if (!any_later) {
+    body_range = start_body_range;
+    wake_range = start_wake_range;
+  }
+  if (wake_range.empty()) wake_range = start_wake_range;
   const double extent = o.wake_frame_extent ? *o.wake_frame_extent
                                              : (sequence.count == 1 ? kSteadyWakeExtent : kAnimationWakeExtent);
   Bounds framed = body_box;
@@ -179,36 +191,59 @@ AnimationResult render_sequence(const SnapshotSequence& sequence, const std::str
   return result;
 }
 
-AnimationResult render_run(const std::string& run_dir, const AnimationOptions& options, const ProgressCallback& progress) {
-  const RunDirectory run = read_run_directory(run_dir);
-  if (run.snapshots.empty()) throw RenderOptionError("render: run directory '" + run_dir + "' has no snapshots");
+namespace {
 
-  // Load columns to annotate: as asked, or every body-level lift coefficient.
-  std::vector<std::size_t> columns;
-  if (options.loads.empty()) {
-    for (std::size_t c = 0; c < run.loads.names.size(); ++c) {
-      const std::string& n = run.loads.names[c];
-      if (n.size() > 3 && n.compare(n.size() - 3, 3, ".CL") == 0 && std::count(n.begin(), n.end(), '.') == 1)
-        columns.push_back(c);
-    }
-  } else {
-    for (const std::string& want : options.loads) {
-      const auto it = std::find(run.loads.names.begin(), run.loads.names.end(), want);
-      if (it == run.loads.names.end()) {
-        std::string known;
-        for (const std::string& n : run.loads.names) known += (known.empty() ? "" : ", ") + n;
-        throw RenderOptionError("loads: '" + want + "' is not a column of loads.csv (columns: " + known + ")");
-      }
-      columns.push_back(static_cast<std::size_t>(it - run.loads.names.begin()));
-    }
+/// A run directory's snapshots with the annotation of `upanel render` (case name, time,
+/// step, chosen loads).
+class RunSequence {
+ public:
+  explicit RunSequence(const std::string& run_dir)
+      : run_dir_(run_dir), run_(read_run_directory(run_dir)) {
+    if (run_.snapshots.empty()) throw RenderOptionError("render: run directory '" + run_dir + "' has no snapshots");
+  }
+  RunSequence(const RunSequence&) = delete;  // the sequences' functions point at this object
+  RunSequence& operator=(const RunSequence&) = delete;
+  const RunDirectory& run() const { return run_; }
+
+  /// The sequence annotated with these loads.csv columns (every BODY.CL when empty); throws
+  /// RenderOptionError for a column loads.csv does not have.
+  SnapshotSequence sequence(const std::vector<std::string>& loads) {
+    SnapshotSequence sequence;
+    sequence.count = static_cast<int>(run_.snapshots.size());
+    sequence.load = [this](int i) {
+      return read_vtp((fs::path(run_.directory.empty() ? run_dir_ : run_.directory) / run_.snapshots[static_cast<std::size_t>(i)].second).string());
+    };
+    std::vector<std::size_t> columns = load_columns(loads);
+    sequence.annotate = [this, columns](const Snapshot& s) { return annotate(s, columns); };
+    return sequence;
   }
 
-  SnapshotSequence sequence;
-  sequence.count = static_cast<int>(run.snapshots.size());
-  sequence.load = [&](int i) {
-    return read_vtp((fs::path(run.directory.empty() ? run_dir : run.directory) / run.snapshots[static_cast<std::size_t>(i)].second).string());
-  };
-  sequence.annotate = [&](const Snapshot& s) {
+ private:
+  std::vector<std::size_t> load_columns(const std::vector<std::string>& loads) const {
+    const RunDirectory& run = run_;
+    std::vector<std::size_t> columns;
+    if (loads.empty()) {
+      for (std::size_t c = 0; c < run.loads.names.size(); ++c) {
+        const std::string& n = run.loads.names[c];
+        if (n.size() > 3 && n.compare(n.size() - 3, 3, ".CL") == 0 && std::count(n.begin(), n.end(), '.') == 1)
+          columns.push_back(c);
+      }
+    } else {
+      for (const std::string& want : loads) {
+        const auto it = std::find(run.loads.names.begin(), run.loads.names.end(), want);
+        if (it == run.loads.names.end()) {
+          std::string known;
+          for (const std::string& n : run.loads.names) known += (known.empty() ? "" : ", ") + n;
+          throw RenderOptionError("loads: '" + want + "' is not a column of loads.csv (columns: " + known + ")");
+        }
+        columns.push_back(static_cast<std::size_t>(it - run.loads.names.begin()));
+      }
+    }
+    return columns;
+  }
+
+  FrameAnnotation annotate(const Snapshot& s, const std::vector<std::size_t>& columns) const {
+    const RunDirectory& run = run_;
     FrameAnnotation a = default_annotation(s);
     a.title = run.info.case_name;
     if (!run.loads.time.empty() && !columns.empty()) {
@@ -226,11 +261,86 @@ AnimationResult render_run(const std::string& run_dir, const AnimationOptions& o
       }
     }
     return a;
-  };
-  AnimationResult result = render_sequence(sequence, run_dir, options, progress);
+  }
+
+  std::string run_dir_;
+  RunDirectory run_;
+};
+
+std::string view_option_error(const std::string& name) {
+  return "view name '" + name + "': expected letters, digits, '_' and '-' (it names frames/NAME/ and animation_NAME.mp4)";
+}
+
+/// Frames a sequence renders (as render_sequence selects them).
+int frame_count(int snapshots, const AnimationOptions& o) {
+  if (o.turntable_frames > 0) return o.turntable_frames;
+  if (snapshots <= 0 || o.every < 1) return 0;
+  const int n = (snapshots - 1) / o.every + 1;
+  return (snapshots - 1) % o.every == 0 ? n : n + 1;
+}
+
+}  // namespace
+
+bool is_valid_view_name(const std::string& name) {
+  if (name.empty() || name.size() > 64) return false;
+  return std::all_of(name.begin(), name.end(), [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-';
+  });
+}
+
+std::vector<ViewResult> render_run_views(const std::string& run_dir, std::vector<RenderView> views,
+                                         const ProgressCallback& progress) {
+  if (views.empty()) throw RenderOptionError("render: no views to render");
+  for (std::size_t i = 0; i < views.size(); ++i) {
+    RenderView& v = views[i];
+    if (v.name.empty()) {
+      if (views.size() > 1) throw RenderOptionError("render: every one of several views needs a name");
+    } else {
+      if (!is_valid_view_name(v.name)) throw RenderOptionError(view_option_error(v.name));
+      for (std::size_t k = 0; k < i; ++k)
+        if (views[k].name == v.name) throw RenderOptionError("render: view '" + v.name + "' is given twice");
+      v.options.frames_dir = (fs::path("frames") / v.name).string();
+      v.options.video_name = "animation_" + v.name + ".mp4";
+    }
+    validate_animation_options(v.options);
+  }
+  RunSequence source(run_dir);
+  const int snapshots = static_cast<int>(source.run().snapshots.size());
+  int total = 0;
+  std::vector<SnapshotSequence> sequences;  // checks every view's loads before any frame
+  for (const RenderView& v : views) {
+    total += frame_count(snapshots, v.options);
+    sequences.push_back(source.sequence(v.options.loads));
+  }
+
+  std::vector<ViewResult> results;
+  std::vector<std::pair<std::string, std::string>> products;
+  int done = 0;
+  for (std::size_t i = 0; i < views.size(); ++i) {
+    const RenderView& v = views[i];
+    const ProgressCallback each = [&](int k, int) {
+      if (progress) progress(std::min(done + k, total), total);
+    };
+    AnimationResult r = render_sequence(sequences[i], run_dir, v.options, each);
+    done += r.frames;
+    for (const auto& [key, path] : r.products) products.emplace_back(v.name.empty() ? key : key + "." + v.name, path);
+    results.push_back(ViewResult{v.name, std::move(r)});
+  }
+  // Entries of an earlier render with other views no longer describe this render.
+  for (const auto& [key, path] : source.run().info.products) {
+    const bool view_product = key == "frames" || key == "animation" || key.rfind("frames.", 0) == 0 || key.rfind("animation.", 0) == 0;
+    if (!view_product || path.empty()) continue;
+    const bool replaced = std::any_of(products.begin(), products.end(), [&](const auto& p) { return p.first == key; });
+    if (!replaced) products.emplace_back(key, "");
+  }
   // The report finds frames and video through the manifest (architecture.md R3).
-  record_products(run_dir, result.products);
-  return result;
+  record_products(run_dir, products);
+  return results;
+}
+
+AnimationResult render_run(const std::string& run_dir, const AnimationOptions& options, const ProgressCallback& progress) {
+  std::vector<ViewResult> r = render_run_views(run_dir, {RenderView{"", options}}, progress);
+  return std::move(r.front().result);
 }
 
 }  // namespace upanel::render

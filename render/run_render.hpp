@@ -33,7 +33,9 @@ struct AnimationOptions {
   int turntable_frames = 0;
   bool video = false;   ///< also encode animation.mp4 from the frames
   double fps = 25.0;    ///< video frame rate [1/s], (0, 240]
-  std::optional<FieldRange> body_range;  ///< fixed body colour range; absent: over all frames
+  /// Fixed body colour range; absent: over all rendered frames except those of steps 0 and 1
+  /// (the impulsive start) when later ones are rendered, 0.5 % extreme panels left out per frame.
+  std::optional<FieldRange> body_range;
   std::optional<FieldRange> wake_range;  ///< fixed wake mu range; absent: over all frames
   bool annotate = true;                  ///< case name, time, step and loads in the corner
   /// loads.csv columns written in the annotation, e.g. "wing.CL". Empty: every BODY.CL column.
@@ -79,6 +81,33 @@ using ProgressCallback = std::function<void(int, int)>;
 /// render in frames_dir are removed. Throws RenderOptionError, RenderError, ImageIoError.
 [[nodiscard]] AnimationResult render_sequence(const SnapshotSequence& sequence, const std::string& output_dir,
                                               const AnimationOptions& options, const ProgressCallback& progress = {});
+
+/// One of several views of a run (`upanel render --camera top --camera iso`, or a case's
+/// `output.render.views`).
+struct RenderView {
+  /// Letters, digits, '_' and '-': the view renders into frames/NAME/ and animation_NAME.mp4
+  /// and is recorded as files."frames.NAME" and files."animation.NAME". "" = the single-view
+  /// layout: frames/ and animation.mp4, files.frames and files.animation.
+  std::string name;
+  AnimationOptions options;  ///< frames_dir and video_name are set from the name
+};
+
+/// What one view rendered.
+struct ViewResult {
+  std::string name;
+  AnimationResult result;
+};
+
+/// True for a valid view name (non-empty; letters, digits, '_', '-').
+[[nodiscard]] bool is_valid_view_name(const std::string& name);
+
+/// Renders every view of a run directory into itself (see RenderView for the layout) and
+/// records the products in its manifest.json. Entries of earlier renders that this one does
+/// not replace (frames, animation, frames.NAME, animation.NAME) are set to "" (no product),
+/// so the report shows what was rendered last. Progress counts the frames of all views.
+/// Throws what render_run throws, and RenderOptionError for bad or duplicate view names.
+[[nodiscard]] std::vector<ViewResult> render_run_views(const std::string& run_dir, std::vector<RenderView> views,
+                                                       const ProgressCallback& progress = {});
 
 /// Renders a run directory (manifest.json, loads.csv, snapshots.pvd, snapshots/*.vtp) into
 /// itself and records the products in its manifest.json; annotations show the case name,

@@ -1063,44 +1063,63 @@ class Builder {
         const std::size_t n = r.frames.size();
         s.images.push_back({data_uri(r.frames.front().path), "First frame", frame_caption(r.frames.front(), "geometry at the start", 0, n)});
         s.images.push_back({data_uri(r.frames.back().path), "Last frame", frame_caption(r.frames.back(), "final wake", n - 1, n)});
-        const std::size_t k = std::min<std::size_t>(static_cast<std::size_t>(std::max(0, o_.strip_frames)), n - 2);
-        std::size_t previous = 0;
-        for (std::size_t i = 1; i <= k; ++i) {
-          const std::size_t at = static_cast<std::size_t>(std::lround(static_cast<double>(i) * static_cast<double>(n - 1) / static_cast<double>(k + 1)));
-          if (at == previous || at == 0 || at + 1 >= n) continue;
-          previous = at;
-          s.strip.push_back({data_uri(r.frames[at].path), "Frame " + std::to_string(at), frame_caption(r.frames[at], "", at, n)});
-        }
       }
-      if (!r.video.empty() && r.frames.size() > 1) {
-        Video v;
-        v.type = mime_type(r.video);
-        v.playable = v.type == "video/mp4" || v.type == "video/webm";
-        std::error_code ec;
-        const fs::path rel = fs::relative(r.video, o_.out_directory.empty() ? fs::current_path() : fs::path(o_.out_directory), ec);
-        v.link = ec || rel.empty() ? r.video : rel.string();
-        if (v.playable && r.video_bytes <= video_budget) {
-          v.embedded = true;
-          v.src = data_uri(r.video);
-          video_budget -= r.video_bytes;
-          v.caption = "Animation, " + std::to_string(r.frames.size()) + " frames (" + format_bytes(r.video_bytes) + ", embedded).";
-        } else if (v.playable) {
-          v.src = v.link;
-          v.caption = "Animation, " + std::to_string(r.frames.size()) + " frames (" + format_bytes(r.video_bytes) +
-                      ", too large to embed: it plays from " + v.link + " next to this report; keep the two together).";
-        } else {
-          v.caption = "Animation " + v.link + " (" + format_bytes(r.video_bytes) +
-                      ") is not in a format browsers play (MJPEG); open it in a video player.";
-          warnings_.push_back(r.video + ": not a browser-playable video (H.264 MP4 or WebM); the report links it only");
+      std::string cameras;  // for the render command of a view without a video
+      for (const RenderedView& rv : r.views)
+        if (!rv.name.empty()) cameras += " --camera " + shell_quote(rv.name);
+      for (const RenderedView& rv : r.views) {
+        AnimationView a;
+        if (!rv.name.empty()) {
+          a.heading = rv.name + " view";
+          if (a.heading[0] >= 'a' && a.heading[0] <= 'z') a.heading[0] = static_cast<char>(a.heading[0] - 'a' + 'A');
         }
-        s.video = std::move(v);
-      } else if (r.frames.size() > 1) {
-        s.needs_video = true;
+        a.anchor = s.anchor + "-animation" + (rv.name.empty() ? "" : "-" + slug(rv.name));
+        const std::vector<Frame>& frames = rv.frames;
+        const std::size_t n = frames.size();
+        if (n > 2) {
+          const std::size_t k = std::min<std::size_t>(static_cast<std::size_t>(std::max(0, o_.strip_frames)), n - 2);
+          std::size_t previous = 0;
+          for (std::size_t i = 1; i <= k; ++i) {
+            const std::size_t at = static_cast<std::size_t>(std::lround(static_cast<double>(i) * static_cast<double>(n - 1) / static_cast<double>(k + 1)));
+            if (at == previous || at == 0 || at + 1 >= n) continue;
+            previous = at;
+            a.strip.push_back({data_uri(frames[at].path), "Frame " + std::to_string(at), frame_caption(frames[at], "", at, n)});
+          }
+        }
+        const std::string what = rv.name.empty() ? "Animation" : "Animation (" + rv.name + " view)";
+        if (!rv.video.empty() && n > 1) {
+          Video v;
+          v.type = mime_type(rv.video);
+          v.playable = v.type == "video/mp4" || v.type == "video/webm";
+          std::error_code ec;
+          const fs::path rel = fs::relative(rv.video, o_.out_directory.empty() ? fs::current_path() : fs::path(o_.out_directory), ec);
+          v.link = ec || rel.empty() ? rv.video : rel.string();
+          if (v.playable && rv.video_bytes <= video_budget) {
+            v.embedded = true;
+            v.src = data_uri(rv.video);
+            video_budget -= rv.video_bytes;
+            v.caption = what + ", " + std::to_string(n) + " frames (" + format_bytes(rv.video_bytes) + ", embedded).";
+          } else if (v.playable) {
+            v.src = v.link;
+            v.caption = what + ", " + std::to_string(n) + " frames (" + format_bytes(rv.video_bytes) +
+                        ", too large to embed: it plays from " + v.link + " next to this report; keep the two together).";
+          } else {
+            v.caption = what + " " + v.link + " (" + format_bytes(rv.video_bytes) +
+                        ") is not in a format browsers play (MJPEG); open it in a video player.";
+            warnings_.push_back(rv.video + ": not a browser-playable video (H.264 MP4 or WebM); the report links it only");
+          }
+          a.video = std::move(v);
+        } else if (n > 1) {
+          a.needs_video = true;
+        }
+        if (!a.strip.empty())
+          a.strip_note = std::to_string(a.strip.size()) + " of the " + std::to_string(n) +
+                         " frames, evenly spaced between the first and the last.";
+        const bool shown = a.video || !a.strip.empty() || a.needs_video;
+        any_animation = any_animation || shown;
+        if (shown) s.views.push_back(std::move(a));
       }
-      if (!s.strip.empty())
-        s.strip_note = std::to_string(s.strip.size()) + " of the " + std::to_string(r.frames.size()) +
-                       " frames, evenly spaced between the first and the last.";
-      any_animation = any_animation || s.video || !s.strip.empty() || s.needs_video;
+      s.render_command += cameras;
       v_.runs.push_back(std::move(s));
     }
     if (any_animation) toc("animation", "Animation");

@@ -139,6 +139,28 @@ mus::data image_data(const Image& i) {
 
 mus::data images_data(const std::vector<Image>& images) { return list_of(images, image_data); }
 
+mus::data animation_view_data(const AnimationView& a) {
+  mus::data d;
+  put(d, "view_heading", a.heading);
+  put(d, "view_anchor", a.anchor);
+  d.set("needs_video", a.needs_video);
+  d.set("has_video", a.video.has_value());
+  if (a.video) {
+    mus::data v;
+    put(v, "src", a.video->src);
+    put(v, "type", a.video->type);
+    put(v, "caption", a.video->caption);
+    put(v, "link", a.video->link);
+    v.set("embedded", a.video->embedded);
+    v.set("playable", a.video->playable);
+    d.set("video", v);
+  }
+  d.set("strip", images_data(a.strip));
+  d.set("has_strip", !a.strip.empty());
+  put(d, "strip_note", a.strip_note);
+  return d;
+}
+
 mus::data run_data(const RunSection& r) {
   mus::data d;
   put(d, "anchor", r.anchor);
@@ -147,24 +169,12 @@ mus::data run_data(const RunSection& r) {
   d.set("has_images", !r.images.empty());
   d.set("two_images", r.images.size() > 1);
   d.set("needs_frames", r.needs_frames);
-  d.set("needs_video", r.needs_video);
   put(d, "render_command", r.render_command);
   put(d, "report_command", r.report_command);
-  d.set("has_video", r.video.has_value());
-  if (r.video) {
-    mus::data v;
-    put(v, "src", r.video->src);
-    put(v, "type", r.video->type);
-    put(v, "caption", r.video->caption);
-    put(v, "link", r.video->link);
-    v.set("embedded", r.video->embedded);
-    v.set("playable", r.video->playable);
-    d.set("video", v);
-  }
-  d.set("strip", images_data(r.strip));
-  d.set("has_strip", !r.strip.empty());
-  put(d, "strip_note", r.strip_note);
-  d.set("has_animation", r.video.has_value() || !r.strip.empty() || r.needs_video);
+  mus::data views{mus::data::type::list};
+  for (const AnimationView& a : r.views) views.push_back(animation_view_data(a));
+  d.set("views", views);
+  d.set("has_animation", !r.views.empty());
   put(d, "case_file", r.case_file);
   put(d, "yaml", r.yaml);
   return d;
@@ -248,7 +258,7 @@ mus::data view_data(const ReportView& v, const Assets& a) {
   bool any_animation = false;
   for (const RunSection& r : v.runs) {
     runs.push_back(run_data(r));
-    any_animation = any_animation || r.video || !r.strip.empty() || r.needs_video;
+    any_animation = any_animation || !r.views.empty();
   }
   d.set("runs", runs);
   d.set("any_animation", any_animation);

@@ -398,7 +398,10 @@ RunData read_run_data(const std::string& directory) {
   for (const auto& [time, file] : d.run.snapshots) step_time[step_of(fs::path(file).filename().string())] = time;
   if (!d.run.snapshots.empty()) d.last_snapshot = (dir / d.run.snapshots.back().second).lexically_normal().string();
 
-  if (const std::string frames = product("frames", ""); !frames.empty() && fs::is_directory(frames)) {
+  // Views: files.frames (the single-view layout) and files."frames.NAME", in manifest order;
+  // an empty path is a product a later render replaced.
+  const auto read_frames = [&](const std::string& frames) {
+    std::vector<Frame> out;
     std::vector<std::string> names;
     for (const fs::directory_entry& e : fs::directory_iterator(frames))
       if (e.is_regular_file() && e.path().extension() == ".png") names.push_back(e.path().filename().string());
@@ -409,12 +412,30 @@ RunData read_run_data(const std::string& directory) {
       f.step = step_of(n);
       const auto it = step_time.find(f.step);
       f.time = it == step_time.end() ? kNaN : it->second;
-      d.frames.push_back(std::move(f));
+      out.push_back(std::move(f));
     }
+    return out;
+  };
+  for (const auto& [key, value] : d.run.info.products) {
+    if (value.empty() || (key != "frames" && key.rfind("frames.", 0) != 0)) continue;
+    const std::string frames = product(key, "");
+    if (frames.empty() || !fs::is_directory(frames)) continue;
+    RenderedView v;
+    v.name = key == "frames" ? "" : key.substr(7);
+    v.frames = read_frames(frames);
+    if (v.frames.empty() && !v.name.empty()) continue;
+    const std::string animation_key = v.name.empty() ? "animation" : "animation." + v.name;
+    if (files.count(animation_key) && !files.at(animation_key).empty())
+      if (const std::string video = product(animation_key, ""); fs::is_regular_file(video)) {
+        v.video = video;
+        v.video_bytes = fs::file_size(video);
+      }
+    d.views.push_back(std::move(v));
   }
-  if (const std::string video = product("animation", ""); !video.empty() && fs::is_regular_file(video)) {
-    d.video = video;
-    d.video_bytes = fs::file_size(video);
+  if (!d.views.empty()) {
+    d.frames = d.views.front().frames;
+    d.video = d.views.front().video;
+    d.video_bytes = d.views.front().video_bytes;
   }
   return d;
 }

@@ -70,6 +70,15 @@ struct Frame {
   double time = 0.0;  ///< [s] of that step's snapshot, NaN when unknown
 };
 
+/// The frames and animation of one rendered view: files.frames/files.animation (name "") or
+/// files."frames.NAME"/files."animation.NAME" of the manifest (docs/file-formats.md).
+struct RenderedView {
+  std::string name;            ///< "" for the single-view layout (frames/, animation.mp4)
+  std::vector<Frame> frames;   ///< sorted by file name
+  std::string video;           ///< absolute path of the animation, "" when not rendered
+  std::uintmax_t video_bytes = 0;
+};
+
 /// One run directory with the optional tables and products the report shows.
 struct RunData {
   std::string directory;       ///< absolute, normalised
@@ -78,8 +87,10 @@ struct RunData {
   std::vector<SectionRow> sections;  ///< sections.csv rows, empty when absent
   std::optional<LoadsTable> probes;  ///< probes.csv ("time,NAME.Cp,..."), absent when not written
   std::optional<Validation> validation;
-  std::vector<Frame> frames;   ///< sorted by file name
-  std::string video;           ///< absolute path of the animation, "" when not rendered
+  /// Rendered views in the manifest's order (views without frames are left out).
+  std::vector<RenderedView> views;
+  std::vector<Frame> frames;   ///< the first view's frames, sorted by file name
+  std::string video;           ///< the first view's animation (absolute path), "" when not rendered
   std::uintmax_t video_bytes = 0;
   std::string last_snapshot;   ///< absolute path of the last .vtp, "" when none
 };

@@ -72,18 +72,25 @@ struct Video {
   std::string link;     ///< relative link to the file next to the report ("" when embedded)
 };
 
+/// The animation and frame strip of one rendered view.
+struct AnimationView {
+  std::string heading;         ///< "top view"; "" for the single-view layout (no heading)
+  std::string anchor;          ///< element id, e.g. "run-wing-animation-top"
+  bool needs_video = false;    ///< frames but no animation: the page says how to make one
+  std::optional<Video> video;
+  std::vector<Image> strip;    ///< frames between the first and the last, evenly spaced
+  std::string strip_note;      ///< "6 of the 24 frames, evenly spaced between the first and the last"
+};
+
 /// Per-run content that is not overlaid: images, animation, frame strip, resolved case.
 struct RunSection {
   std::string anchor;
   std::string heading;
   std::vector<Image> images;   ///< first and last frame (one for a single snapshot)
   bool needs_frames = false;   ///< no frames rendered: the page says how to render them
-  bool needs_video = false;    ///< frames but no animation: the page says how to make one
   std::string render_command;  ///< "upanel render RUN_DIR --video"
   std::string report_command;  ///< "upanel report RUN_DIR"
-  std::optional<Video> video;
-  std::vector<Image> strip;    ///< frames between the first and the last, evenly spaced
-  std::string strip_note;      ///< "6 of the 24 frames, evenly spaced between the first and the last"
+  std::vector<AnimationView> views;  ///< one per rendered view, in the manifest's order
   std::string case_file;
   std::string yaml;
 };

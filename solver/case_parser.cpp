@@ -600,6 +600,7 @@ struct BodyInput {
   std::vector<ComponentInput> components;
   // Where the keys checked against other bodies and the time block are (when given).
   std::optional<Item> parent, placement, path, rotation, oscillations, trim;
+  std::optional<Item> downwash, downwash_rotor;  ///< `downwash` and its `rotor` (resolved against the bodies)
   bool has_path = false;  ///< 'path' or 'path_file' given (even if it had problems)
 };
 
@@ -1256,7 +1257,8 @@ ReferenceValues merge_reference(const ReferenceInput& body, const ReferenceInput
 const std::vector<std::string> kTopKeys = {"name",   "description", "freestream", "reference", "bodies",
                                            "solver", "time",        "wake",       "output", "validation"};
 const std::vector<std::string> kBodyKeys = {"name",      "parent",   "placement",    "motion",
-                                            "reference", "geometry", "components", "transpiration", "trim"};
+                                            "reference", "geometry", "components", "transpiration", "trim",
+                                            "downwash"};
 
 Eigen::Vector3d read_freestream(Diagnostics& d, const Item& it) {
   if (it.node.IsMap()) {
@@ -1646,6 +1648,43 @@ void read_trim(Diagnostics& d, BodyInput& body) {
   }
 }
 
+/// `downwash: {rotor, thrust_coefficient, factor}` or, without a rotor body, the disk itself
+/// `{hub, axis, radius, tip_speed, thrust_coefficient, factor}` (this body's frame). The rotor
+/// name is resolved against the other bodies once all are read (resolve_downwash).
+void read_downwash(Diagnostics& d, BodyInput& body) {
+  const Item& it = *body.downwash;
+  MapView m(d, it);
+  m.check_keys({"rotor", "thrust_coefficient", "factor", "hub", "axis", "radius", "tip_speed"});
+  if (!m.valid()) return;
+  DownwashSpec& w = body.spec.downwash;
+  const std::optional<double> ct = m.required_number("thrust_coefficient", {-kInf, kInf, false, false, ""});
+  w.factor = m.number_or("factor", w.factor, {0.0, kInf, true, false, ""});
+  if ((body.downwash_rotor = m.get("rotor"))) {
+    w.rotor = read_name(d, *body.downwash_rotor).value_or("");
+    for (const char* k : {"hub", "axis", "radius", "tip_speed"})
+      if (const std::optional<Item> extra = m.get(k))
+        d.report(extra->mark, extra->field,
+                 std::string("'") + k + "' is taken from the rotor body when 'rotor' is given; give either 'rotor' or the "
+                 "disk (hub, axis, radius, tip_speed)");
+  } else {
+    w.hub = m.vec3_or("hub", w.hub, kCoordinate);
+    const Eigen::Vector3d axis = m.vec3_or("axis", w.axis, kCoordinate);
+    if (axis.norm() <= 0.0) {
+      if (const std::optional<Item> a = m.get("axis")) d.report(a->mark, a->field, "got [0, 0, 0], expected a non-zero vector");
+    } else {
+      w.axis = axis.normalized();
+    }
+    const std::optional<double> radius = m.required_number("radius", {0.0, kInf, true, false, "m"});
+    const std::optional<double> tip = m.required_number("tip_speed", {0.0, kInf, true, false, "m/s"});
+    if (!radius || !tip) return;
+    w.radius = *radius;
+    w.tip_speed = *tip;
+  }
+  if (!ct) return;
+  w.thrust_coefficient = *ct;
+  w.enabled = true;
+}
+
 /// A body holds at most one rotor, and its blades (blade1..N) must not share a name with
 /// another component (loads.csv has a column per component).
 void check_rotor_components(Diagnostics& d, const BodyInput& body, const Item& where) {
@@ -1689,6 +1728,7 @@ BodyInput read_body(Diagnostics& d, const Item& it, const fs::path& base_dir) {
              "remove 'placement' (or the path)");
   if (!body.spec.motion.path.empty()) body.spec.placement = path_pose(body.spec.motion.path, 0.0);
   if ((body.trim = m.get("trim"))) read_trim(d, body);
+  if ((body.downwash = m.get("downwash"))) read_downwash(d, body);
   body.reference = read_reference(d, m.get("reference"));
 
   const std::optional<Item> geometry = m.get("geometry");
@@ -1790,7 +1830,7 @@ void read_time(Diagnostics& d, const Item& it, TimeSpec& t) {
 
 void read_wake(Diagnostics& d, const Item& it, WakeOptions& w) {
   MapView m(d, it);
-  m.check_keys({"rollup", "shed_fraction", "core", "core_radius", "body_influence", "near_core_factor"});
+  m.check_keys({"rollup", "shed_fraction", "core", "core_radius", "body_influence", "near_core_factor", "max_rows"});
   if (const std::optional<Item> r = m.get("rollup"))
     if (const std::optional<std::string> v = read_choice(d, *r, {"free", "frozen"}))
       w.rollup = *v == "frozen" ? WakeOptions::Rollup::Frozen : WakeOptions::Rollup::Free;
@@ -1803,6 +1843,7 @@ void read_wake(Diagnostics& d, const Item& it, WakeOptions& w) {
     if (const std::optional<std::string> v = read_choice(d, *b, {"velocity", "potential"}))
       w.body_influence = *v == "potential" ? WakeOptions::BodyInfluence::Potential : WakeOptions::BodyInfluence::Velocity;
   w.near_core_factor = m.number_or("near_core_factor", w.near_core_factor, {0.0, 2.0, false, false, ""});
+  w.max_rows = m.int_or("max_rows", w.max_rows, 0);
 }
 
 void read_output(Diagnostics& d, const Item& it, CaseInput& in) {
@@ -1819,13 +1860,44 @@ void read_output(Diagnostics& d, const Item& it, CaseInput& in) {
       rr.enabled = read_bool(d, *r).value_or(false);
     } else {
       MapView rm(d, *r);
-      rm.check_keys({"camera", "field", "size", "every", "video"});
+      rm.check_keys({"camera", "views", "field", "size", "every", "video", "fps", "wake_extent"});
       if (rm.valid()) {
         rr.enabled = true;
-        if (const std::optional<Item> c = rm.get("camera"))
-          rr.camera = read_choice(d, *c, {"iso", "top", "side", "front"}).value_or(rr.camera);
-        if (const std::optional<Item> f = rm.get("field"))
-          rr.field = read_choice(d, *f, {"cp", "mu", "sigma", "velocity"}).value_or(rr.field);
+        const std::vector<std::string> cameras{"iso", "top", "side", "front"};
+        const std::vector<std::string> fields{"cp", "mu", "sigma", "velocity"};
+        const std::optional<Item> c = rm.get("camera");
+        if (c) rr.camera = read_choice(d, *c, cameras).value_or(rr.camera);
+        if (const std::optional<Item> f = rm.get("field")) rr.field = read_choice(d, *f, fields).value_or(rr.field);
+        if (const std::optional<Item> vs = rm.get("views")) {
+          if (c) d.report(c->mark, c->field, "give either camera (one view) or views (several), not both");
+          if (!vs->node.IsSequence() || vs->node.size() == 0) {
+            d.report(vs->mark, vs->field, "got " + describe(vs->node) + ", expected a non-empty list of views {camera, name, field}");
+          } else {
+            std::vector<std::pair<std::string, int>> seen;  // name, line
+            for (std::size_t i = 0; i < vs->node.size(); ++i) {
+              const Item vi = element(*vs, vs->node[i], i);
+              MapView vm(d, vi);
+              vm.check_keys({"camera", "name", "field"});
+              if (!vm.valid()) continue;
+              RenderViewSpec view;
+              if (const std::optional<Item> vc = vm.require("camera"))
+                view.camera = read_choice(d, *vc, cameras).value_or(view.camera);
+              if (const std::optional<Item> vf = vm.get("field")) view.field = read_choice(d, *vf, fields).value_or("");
+              view.name = view.camera;
+              std::optional<Item> vn = vm.get("name");
+              if (vn) view.name = read_name(d, *vn).value_or(view.name);
+              const Item& where = vn ? *vn : vi;
+              const auto dup = std::find_if(seen.begin(), seen.end(), [&](const auto& e) { return e.first == view.name; });
+              if (dup != seen.end())
+                d.report(where.mark, where.field,
+                         "duplicate view name '" + view.name + "'" +
+                             (dup->second > 0 ? " (first at line " + std::to_string(dup->second) + ")" : "") +
+                             "; give the views different names");
+              seen.emplace_back(view.name, where.mark.is_null() ? 0 : where.mark.line + 1);
+              rr.views.push_back(std::move(view));
+            }
+          }
+        }
         if (const std::optional<Item> sz = rm.get("size")) {
           if (sz->node.IsSequence() && sz->node.size() == 2) {
             const std::optional<int> w = read_int(d, element(*sz, sz->node[0], 0), 16);
@@ -1840,6 +1912,8 @@ void read_output(Diagnostics& d, const Item& it, CaseInput& in) {
         }
         rr.every = rm.int_or("every", rr.every, 1);
         rr.video = rm.bool_or("video", rr.video);
+        rr.fps = rm.number_or("fps", rr.fps, {0.0, 240.0, true, false, "1/s"});
+        if (rm.get("wake_extent")) rr.wake_extent = rm.number_or("wake_extent", 0.0, {-kInf, kInf, true, true, "body sizes"});
       }
     }
   }
@@ -1892,6 +1966,38 @@ std::string unknown_body_message(const std::vector<BodyInput>& bodies, const std
   const std::string guess = closest(name, names);
   if (!guess.empty()) msg += " (did you mean '" + guess + "'?)";
   return msg;
+}
+
+/// `downwash.rotor` of body i: a spinning child of body i with a rotor geometry; its hub, shaft
+/// axis (in body i's frame, through the rotor's placement), radius and tip speed fill the disk.
+void resolve_downwash(Diagnostics& d, std::vector<BodyInput>& bodies, std::size_t i) {
+  BodyInput& body = bodies[i];
+  DownwashSpec& w = body.spec.downwash;
+  if (!body.downwash_rotor || w.rotor.empty()) return;
+  const Item& at = *body.downwash_rotor;
+  const int j = body_index(bodies, w.rotor);
+  if (j < 0 || j == static_cast<int>(i)) {
+    d.report(at.mark, at.field, unknown_body_message(bodies, w.rotor, static_cast<int>(i)));
+    w.enabled = false;
+    return;
+  }
+  const BodyInput& r = bodies[static_cast<std::size_t>(j)];
+  const ComponentInput* rotor = nullptr;
+  for (const ComponentInput& c : r.components)
+    if (c.is_rotor()) rotor = &c;
+  const MotionSpec& m = r.spec.motion;
+  if (rotor == nullptr || m.rotation_rate_deg_s == 0.0 || r.spec.parent != body.spec.name) {
+    d.report(at.mark, at.field,
+             "got '" + w.rotor + "', expected a body with a 'type: rotor' geometry, a rotation, and 'parent: " +
+                 body.spec.name + "' (the disk is placed in this body's frame)");
+    w.enabled = false;
+    return;
+  }
+  const Eigen::Matrix3d rot = rotation(r.spec.placement.attitude_deg);
+  w.hub = r.spec.placement.position + rot * m.rotation_point;
+  w.axis = (rot * m.rotation_axis).normalized();
+  w.radius = rotor->rotor.radius;
+  w.tip_speed = std::abs(m.rotation_rate_deg_s) * kDeg * w.radius;
 }
 
 /// Resolves `parent` names to indices; returns for each body its parent index (-1 = world) and
@@ -2134,7 +2240,10 @@ CaseInput read_case(Diagnostics& d, const Item& root, const fs::path& base_dir) 
 
   if (const std::optional<Item> s = m.get("solver")) {
     MapView sm(d, *s);
-    sm.check_keys({"far_field_ratio", "steady_wake_length"});
+    sm.check_keys({"far_field_ratio", "steady_wake_length", "linear_solver"});
+    if (const std::optional<Item> ls = sm.get("linear_solver"))
+      if (const std::optional<std::string> v = read_choice(d, *ls, {"auto", "dense"}))
+        spec.solver.linear_solver = *v == "dense" ? SolverOptions::Linear::Dense : SolverOptions::Linear::Auto;
     spec.solver.far_field_ratio = sm.number_or("far_field_ratio", spec.solver.far_field_ratio, {1.0, kInf, false, false, ""});
     spec.solver.steady_wake_length =
         sm.number_or("steady_wake_length", spec.solver.steady_wake_length, {0.0, kInf, true, false, "reference spans"});
@@ -2189,6 +2298,7 @@ CaseInput read_case(Diagnostics& d, const Item& root, const fs::path& base_dir) 
       check_reference_velocity(d, body, i, chain[i], spec.freestream);
     }
   }
+  for (std::size_t i = 0; i < in.bodies.size(); ++i) resolve_downwash(d, in.bodies, i);
   for (std::size_t i = 0; i < in.probe_bodies.size(); ++i) {
     const std::optional<Item>& pb = in.probe_bodies[i];
     if (pb && body_index(in.bodies, spec.output.probes[i].body) < 0)
@@ -2543,6 +2653,22 @@ std::string emit_resolved(const CaseInput& in) {
       w.integer("max_solves", b.spec.trim.max_solves);
       e << YAML::EndMap;
     }
+    if (b.spec.downwash.enabled) {
+      const DownwashSpec& dw = b.spec.downwash;
+      w.key("downwash");
+      e << YAML::BeginMap;
+      if (!dw.rotor.empty()) {
+        w.name("rotor", dw.rotor);
+      } else {
+        w.vec3("hub", dw.hub);
+        w.vec3("axis", dw.axis);
+        w.num("radius", dw.radius);
+        w.num("tip_speed", dw.tip_speed);
+      }
+      w.num("thrust_coefficient", dw.thrust_coefficient);
+      w.num("factor", dw.factor);
+      e << YAML::EndMap;
+    }
     w.key("components");
     e << YAML::BeginSeq;
     for (const ComponentInput& c : b.components) {
@@ -2560,6 +2686,7 @@ std::string emit_resolved(const CaseInput& in) {
   e << YAML::BeginMap;
   w.num("far_field_ratio", spec.solver.far_field_ratio);
   w.num("steady_wake_length", spec.solver.steady_wake_length);
+  w.word("linear_solver", spec.solver.linear_solver == SolverOptions::Linear::Dense ? "dense" : "auto");
   e << YAML::EndMap;
   if (spec.time.unsteady) {
     w.key("time");
@@ -2578,6 +2705,7 @@ std::string emit_resolved(const CaseInput& in) {
   w.num("core_radius", spec.wake.core_radius);
   w.word("body_influence", spec.wake.body_influence == WakeOptions::BodyInfluence::Potential ? "potential" : "velocity");
   w.num("near_core_factor", spec.wake.near_core_factor);
+  w.integer("max_rows", spec.wake.max_rows);
   e << YAML::EndMap;
   if (!spec.validation.empty()) {
     w.key("validation");
@@ -2616,12 +2744,27 @@ std::string emit_resolved(const CaseInput& in) {
     e << false;
   } else {
     e << YAML::BeginMap;
-    w.word("camera", spec.output.render.camera);
+    if (spec.output.render.views.empty()) {
+      w.word("camera", spec.output.render.camera);
+    } else {
+      w.key("views");
+      e << YAML::BeginSeq;
+      for (const RenderViewSpec& v : spec.output.render.views) {
+        e << YAML::Flow << YAML::BeginMap;
+        w.word("camera", v.camera);
+        w.name("name", v.name);
+        if (!v.field.empty()) w.word("field", v.field);
+        e << YAML::EndMap;
+      }
+      e << YAML::EndSeq;
+    }
     w.word("field", spec.output.render.field);
     w.key("size");
     e << YAML::Flow << YAML::BeginSeq << spec.output.render.width << spec.output.render.height << YAML::EndSeq;
     w.integer("every", spec.output.render.every);
     w.boolean("video", spec.output.render.video);
+    w.num("fps", spec.output.render.fps);
+    if (spec.output.render.wake_extent) w.num("wake_extent", *spec.output.render.wake_extent);
     e << YAML::EndMap;
   }
   w.key("probes");

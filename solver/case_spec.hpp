@@ -110,6 +110,27 @@ struct TrimSpec {
   int max_solves = 10;       ///< steady solves allowed, >= 2 (secant iteration; typically 3-4)
 };
 
+/// Rotor-disk downwash on a body under a rotor (the paper's Fig. 10 correction for the fully
+/// developed wake, "approximated by a method similar to rotor disk theory"): a uniform
+/// momentum-theory induced velocity v_i along -axis is added to the onset flow of the panels whose
+/// centroid lies in the cylinder of radius `radius` about the shaft, below the disk (on the -axis
+/// side of the hub). It enters the source strengths as the onset flow does: sigma -= n . v_down
+/// (solver/simulation.cpp, add_rotor_downwash). Forward-flight momentum theory (Glauert; Leishman,
+/// Principles of Helicopter Aerodynamics, 2nd ed., §2.14): lambda_i = CT / (2 sqrt(mu^2 +
+/// (lambda_c + lambda_i)^2)), v_i = factor lambda_i Omega R; in hover v_i = sqrt(T / (2 rho A)).
+struct DownwashSpec {
+  bool enabled = false;
+  std::string rotor;            ///< the rotor body it was resolved from ("" = disk given explicitly)
+  double thrust_coefficient = 0.0;  ///< CT = T / (rho pi Omega^2 R^4) [-], thrust along +axis
+  Eigen::Vector3d hub{0.0, 0.0, 0.0};   ///< [m] disk centre, this body's frame
+  Eigen::Vector3d axis{0.0, 0.0, 1.0};  ///< unit shaft axis (thrust direction), this body's frame
+  double radius = 0.0;          ///< R [m], > 0
+  double tip_speed = 0.0;       ///< Omega R [m/s], > 0
+  /// Multiple of the disk-plane inflow [-], > 0: 1 at the disk (momentum theory), 2 in the
+  /// fully contracted far wake.
+  double factor = 1.0;
+};
+
 /// A rigid body: components moving together, one frame, one prescribed motion.
 struct BodySpec {
   std::string name;
@@ -123,6 +144,7 @@ struct BodySpec {
   /// displacement). 0 = solid wall.
   double transpiration = 0.0;
   TrimSpec trim;                          ///< pitch trim to a target CL (disabled by default)
+  DownwashSpec downwash;                  ///< rotor-disk inflow on this body (disabled by default)
 };
 
 /// Numerical options of the solver (documented with defaults in docs/case-format.md).
@@ -132,6 +154,13 @@ struct SolverOptions {
   double far_field_ratio = 20.0;
   /// Length of the fixed flat wake of a steady solve, in reference spans of its body.
   double steady_wake_length = 50.0;
+  /// Linear solve of the doublet strengths. Auto: dense LU while the system matrix stays the
+  /// same (a rigid configuration factorises once); when it changes (bodies moving relative to
+  /// each other, a changing Kutta row), GMRES preconditioned by the LU factors of each body's
+  /// own block, warm-started from the last step, refactorised only when GMRES slows down.
+  /// Dense: a new LU whenever the matrix changes (the reference the tests compare with).
+  enum class Linear { Auto, Dense };
+  Linear linear_solver = Linear::Auto;
 };
 
 /// Time stepping (paper, "The time-dependent numerical solution ... proceeds as follows").
@@ -175,6 +204,10 @@ struct WakeOptions {
   /// Range [0, 2]; default 1: a vortex line then induces at most what it induces one panel size
   /// away (measured on the vortex-crossing test: docs/theory.md).
   double near_core_factor = 1.0;
+  /// Far-wake truncation for long runs: keep at most this many panel rows per sheet, dropping
+  /// the oldest (0 = keep all). Bounds memory and the per-step cost; the effect on the loads of a
+  /// given value is measured in bench/RESULTS.md ("Far-wake truncation").
+  int max_rows = 0;
 };
 
 /// A named surface point whose Cp history is recorded (like the paper's transducers).
@@ -184,16 +217,30 @@ struct ProbeSpec {
   Eigen::Vector3d point{0.0, 0.0, 0.0};  ///< [m] body frame; the nearest panel centroid is used
 };
 
+/// One view of `output.render.views`: its own frames/NAME/ and animation_NAME.mp4.
+struct RenderViewSpec {
+  std::string name;            ///< directory and file name part; defaults to the camera
+  std::string camera = "iso";  ///< iso, top, side, front
+  std::string field;           ///< cp, mu, sigma, velocity; "" = the render's field
+};
+
 /// Frames and an animation rendered at the end of `upanel run` (the same as running
 /// `upanel render` with these options; docs/rendering.md).
 struct RenderRequest {
   bool enabled = false;        ///< render at the end of the run
-  std::string camera = "iso";  ///< iso, top, side, front
+  std::string camera = "iso";  ///< iso, top, side, front (the single view when `views` is empty)
+  /// Several views, each into frames/NAME/ and animation_NAME.mp4; empty: one view `camera`
+  /// into frames/ and animation.mp4.
+  std::vector<RenderViewSpec> views;
   std::string field = "cp";    ///< cp, mu, sigma, velocity
   int width = 1280;            ///< [pixels]
   int height = 720;            ///< [pixels]
   int every = 1;               ///< render every k-th snapshot (and the last)
   bool video = true;           ///< also encode animation.mp4 (unsteady runs)
+  double fps = 25.0;           ///< video frame rate [1/s], (0, 240]
+  /// Framing keeps the wake within this many body-box diagonals (< 0: the whole wake);
+  /// absent: the renderer's default (2 for animations).
+  std::optional<double> wake_extent;
 };
 
 /// What the run writes.

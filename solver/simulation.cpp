@@ -3,6 +3,7 @@
 #include "solver/simulation.hpp"
 
 #include <Eigen/Dense>
+#include <unsupported/Eigen/IterativeSolvers>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -90,6 +91,10 @@ struct Simulation::State {
   Eigen::MatrixXd a;  ///< the factorised system matrix (kept for the residual check)
   Eigen::PartialPivLU<Eigen::MatrixXd> lu;
   bool have_body = false, have_lu = false;
+  bool lu_current = false;  ///< lu factorises a itself (else only the body blocks are current)
+  /// LU factors of each body's own block of a (its panels, its Kutta-folded rows) at the last
+  /// factorisation: the GMRES preconditioner while the bodies move relative to each other.
+  std::vector<Eigen::PartialPivLU<Eigen::MatrixXd>> block_lu;
   int factorisations = 0;
 
   // Velocity of every free wake point (rows >= 1) at the end of the last step, per sheet.
@@ -99,6 +104,9 @@ struct Simulation::State {
   // following the panel (#N), for the surface velocity and the unsteady Bernoulli equation.
   Eigen::MatrixX3d frozen_velocity;
   Eigen::VectorXd frozen_rate;
+  /// Potential rate [m^2/s^2] that puts back the potential of rows dropped by wake.max_rows
+  /// this step where it was carried by mu (truncation is not a physical change of the flow).
+  Eigen::VectorXd drop_rate;
   /// Rows folded into the system at the previous step (INT_MAX after a steady solve): rows that
   /// were folded then and are frozen now enter the potential rate as new rings.
   int prev_fold_rows = std::numeric_limits<int>::max();
@@ -246,6 +254,45 @@ int Simulation::total_steps() const {
 
 namespace {
 
+/// Block-Jacobi preconditioner for Eigen's GMRES: the LU factors of each body's own block of
+/// the system matrix (bodies far apart couple weakly, so GMRES converges in a few iterations).
+class BodyBlockPreconditioner {
+ public:
+  using StorageIndex = int;
+  enum { ColsAtCompileTime = Eigen::Dynamic, MaxColsAtCompileTime = Eigen::Dynamic };
+  void set(const std::vector<int>* offsets, const std::vector<Eigen::PartialPivLU<Eigen::MatrixXd>>* blocks) {
+    offsets_ = offsets;
+    blocks_ = blocks;
+  }
+  template <typename M>
+  BodyBlockPreconditioner& analyzePattern(const M&) { return *this; }
+  template <typename M>
+  BodyBlockPreconditioner& factorize(const M&) { return *this; }
+  template <typename M>
+  BodyBlockPreconditioner& compute(const M&) { return *this; }
+  template <typename Rhs>
+  [[nodiscard]] Eigen::VectorXd solve(const Eigen::MatrixBase<Rhs>& b) const {
+    Eigen::VectorXd x(b.size());
+    for (std::size_t k = 0; k < blocks_->size(); ++k) {
+      const Eigen::Index o = (*offsets_)[k];
+      const Eigen::Index n = (*offsets_)[k + 1] - o;
+      x.segment(o, n) = (*blocks_)[k].solve(b.segment(o, n));
+    }
+    return x;
+  }
+  [[nodiscard]] Eigen::ComputationInfo info() const { return Eigen::Success; }
+
+ private:
+  const std::vector<int>* offsets_ = nullptr;
+  const std::vector<Eigen::PartialPivLU<Eigen::MatrixXd>>* blocks_ = nullptr;
+};
+
+/// GMRES stops at this relative (preconditioned) residual: far below the discretisation error
+/// and below the true-residual check kMaxRelativeResidual, so results match the dense LU.
+constexpr double kGmresTolerance = 1e-12;
+/// More iterations than this and the body blocks are refactorised from the current matrix.
+constexpr int kGmresRefreshIterations = 30;
+
 /// The pieces of one step's work that do not depend on the State layout.
 class Stepper {
  public:
@@ -263,6 +310,9 @@ class Stepper {
   void wake_velocities();
   [[nodiscard]] Eigen::VectorXd frozen_wake_on_body(int fold_rows, double dt);
   void keep_wake_outside_bodies();
+  void truncate_wakes(double dt);
+  void factorise_blocks();
+  [[nodiscard]] Eigen::VectorXd iterative_solve(const Eigen::VectorXd& rhs);
   Snapshot snapshot(int k, double t) const;
   void fail(const std::string& message);
 
@@ -292,6 +342,60 @@ void Stepper::fail(const std::string& message) {
   failed_ = true;
   summary_.status = RunStatus::NumericalFailure;
   summary_.message = message;
+}
+
+/// Momentum-theory induced velocity of a rotor disk [m/s], world frame (DownwashSpec): v_i along
+/// -axis for positive thrust. Forward flight (Glauert; Leishman, Principles of Helicopter
+/// Aerodynamics, 2nd ed., eq. 2.123): lambda_i = CT / (2 sqrt(mu^2 + (lambda_c + lambda_i)^2)),
+/// with mu the in-plane and lambda_c the axial (down through the disk) speed of the air relative
+/// to the hub, both over Omega R; hover gives lambda_i = sqrt(CT / 2), i.e. v_i = sqrt(T/(2 rho A)).
+Eigen::Vector3d momentum_downwash(const DownwashSpec& dw, const FrameState& fs, const Eigen::Vector3d& freestream) {
+  const Eigen::Vector3d hub = fs.pose.apply(dw.hub);
+  const Eigen::Vector3d axis = fs.pose.rotation * dw.axis;
+  const Eigen::Vector3d air = freestream - fs.point_velocity(hub);  // air relative to the hub
+  const double ct = std::abs(dw.thrust_coefficient);
+  const double mu = (air - air.dot(axis) * axis).norm() / dw.tip_speed;
+  const double lambda_c = -air.dot(axis) / dw.tip_speed;
+  // Newton on f(l) = l - CT / (2 sqrt(mu^2 + (lambda_c + l)^2)) from the hover value: f is
+  // increasing for l > -lambda_c, so the iteration converges monotonically for climb and descent
+  // outside the vortex-ring state (documented limit: lambda_c + lambda_i > 0).
+  double li = std::sqrt(0.5 * ct);
+  for (int it = 0; it < 50 && ct > 0.0; ++it) {
+    const double s2 = mu * mu + (lambda_c + li) * (lambda_c + li);
+    const double s = std::sqrt(std::max(s2, 1e-300));
+    const double f = li - ct / (2.0 * s);
+    const double df = 1.0 + ct * (lambda_c + li) / (2.0 * s2 * s);
+    const double next = std::max(li - f / df, 0.0);
+    if (std::abs(next - li) <= 1e-14 * std::max(1.0, li)) {
+      li = next;
+      break;
+    }
+    li = next;
+  }
+  const double sense = dw.thrust_coefficient >= 0.0 ? 1.0 : -1.0;
+  return -sense * dw.factor * li * dw.tip_speed * axis;
+}
+
+/// Rotor-disk downwash on body b (DownwashSpec): the panels whose centroid lies in the cylinder
+/// of radius R about the shaft, on the -axis side of the hub, get v_down added to their onset
+/// flow. It is stored in the kinematic velocity (W -> W - v_down, the surface moving through a
+/// local stream of U + v_down at the ambient pressure), so the source strengths take
+/// sigma -= n . v_down like the onset flow (eq. 12), the surface velocity includes v_down and
+/// Bernoulli's total head is that of the local stream (docs/case-format.md, "downwash").
+void add_rotor_downwash(const DownwashSpec& dw, const FrameState& fs, const Eigen::Vector3d& freestream,
+                        const PanelSet& panels, int offset, int count, Eigen::MatrixX3d& kinematic, Eigen::VectorXd& sigma) {
+  if (!dw.enabled || dw.radius <= 0.0 || dw.tip_speed <= 0.0) return;
+  const Eigen::Vector3d v_down = momentum_downwash(dw, fs, freestream);
+  const Eigen::Vector3d hub = fs.pose.apply(dw.hub);
+  const Eigen::Vector3d axis = fs.pose.rotation * dw.axis;
+  for (int f = 0; f < count; ++f) {
+    const int i = offset + f;
+    const Eigen::Vector3d d = panels.centroid.row(i).transpose() - hub;
+    const double below = -d.dot(axis);
+    if (below <= 0.0 || (d + below * axis).norm() > dw.radius) continue;
+    kinematic.row(i) -= v_down.transpose();
+    sigma(i) -= v_down.dot(panels.normal.row(i).transpose());
+  }
 }
 
 void Stepper::place_bodies(double t) {
@@ -324,6 +428,9 @@ void Stepper::place_bodies(double t) {
       st_.sigma(i) = w.dot(st_.panels.normal.row(i).transpose()) + st_.bodies[b].spec.transpiration;
       speed_scale_ = std::max(speed_scale_, w.norm());
     }
+  for (std::size_t b = 0; b < st_.bodies.size(); ++b)
+    add_rotor_downwash(st_.bodies[b].spec.downwash, st_.states[b], spec_.freestream, st_.panels, st_.bodies[b].offset,
+                       st_.bodies[b].mesh.num_faces(), st_.kinematic, st_.sigma);
 }
 
 /// Trailing-edge node positions, the bisector direction and the kinematic velocity of each
@@ -499,11 +606,18 @@ void Stepper::solve(int fold_rows) {
     }
     summary_.phase_seconds["assembly"] += seconds_since(t0);
     t0 = Clock::now();
-    st_.lu.compute(a);
+    // The first factorisation (and every one with linear_solver: dense) is a dense LU; later
+    // matrices are solved by GMRES on the old body blocks (see SolverOptions::Linear).
+    const bool iterative = st_.factorisations > 0 && spec_.solver.linear_solver == SolverOptions::Linear::Auto;
+    if (!iterative) {
+      st_.lu.compute(a);
+      ++st_.factorisations;
+    }
+    st_.lu_current = !iterative;
     st_.a = std::move(a);
+    if (!iterative) factorise_blocks();
     st_.fold_key = fold_key;
     st_.have_lu = true;
-    ++st_.factorisations;
     summary_.phase_seconds["factorisation"] += seconds_since(t0);
     t0 = Clock::now();
   }
@@ -537,7 +651,7 @@ void Stepper::solve(int fold_rows) {
   summary_.phase_seconds["wake_influence"] += seconds_since(t0);
 
   t0 = Clock::now();
-  st_.mu = st_.lu.solve(rhs);
+  st_.mu = st_.lu_current ? Eigen::VectorXd(st_.lu.solve(rhs)) : iterative_solve(rhs);
   // Relative residual of the dense solve (round-off, ~1e-15; larger means an ill-posed system).
   const double residual = (st_.a * st_.mu - rhs).norm() / std::max(rhs.norm(), 1e-300);
   double& worst = summary_.diagnostics["solve.residual"];
@@ -602,7 +716,7 @@ void Stepper::pressures_and_loads(StepResult& out, double dt) {
       const double dmu_dt = (st_.have_prev && dt > 0.0 ? (st_.mu(i) - st_.mu_prev(i)) / dt
                              : dt > 0.0             ? st_.mu(i) / dt
                                                     : 0.0) +
-                            (dt > 0.0 ? st_.frozen_rate(i) : 0.0);
+                            (dt > 0.0 ? st_.frozen_rate(i) + st_.drop_rate(i) : 0.0);
       cp(i) = v_ref > 0.0 ? (w.squaredNorm() - rel.squaredNorm() - 2.0 * dmu_dt) / (v_ref * v_ref) : 0.0;
       q_ref(i) = 0.5 * rt.spec.reference.density * v_ref * v_ref;
     }
@@ -721,6 +835,75 @@ void Stepper::pressures_and_loads(StepResult& out, double dt) {
   summary_.phase_seconds["pressure"] += seconds_since(t0);
 }
 
+void Stepper::factorise_blocks() {
+  st_.block_lu.clear();
+  for (const BodyRuntime& rt : st_.bodies) {
+    const int nb = rt.mesh.num_faces();
+    st_.block_lu.emplace_back(st_.a.block(rt.offset, rt.offset, nb, nb));
+  }
+}
+
+Eigen::VectorXd Stepper::iterative_solve(const Eigen::VectorXd& rhs) {
+  std::vector<int> offsets;
+  for (const BodyRuntime& rt : st_.bodies) offsets.push_back(rt.offset);
+  offsets.push_back(st_.panels.size());
+  const Eigen::VectorXd guess = st_.mu.size() == rhs.size() ? st_.mu : Eigen::VectorXd::Zero(rhs.size());
+  Eigen::VectorXd x;
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    Eigen::GMRES<Eigen::MatrixXd, BodyBlockPreconditioner> gmres;
+    gmres.preconditioner().set(&offsets, &st_.block_lu);
+    gmres.setTolerance(kGmresTolerance);
+    gmres.set_restart(kGmresRefreshIterations * 2);
+    gmres.setMaxIterations(kGmresRefreshIterations * 4);
+    gmres.compute(st_.a);
+    x = gmres.solveWithGuess(rhs, guess);
+    const int iterations = static_cast<int>(gmres.iterations());
+    summary_.diagnostics["solve.gmres_iterations"] += iterations;
+    double& most = summary_.diagnostics["solve.gmres_max_iterations"];
+    most = std::max(most, static_cast<double>(iterations));
+    if (gmres.info() == Eigen::Success && iterations <= kGmresRefreshIterations) break;
+    // Slow or failed: the blocks have drifted from the matrix; refactorise and try again.
+    const Clock::time_point t0 = Clock::now();
+    factorise_blocks();
+    ++st_.factorisations;
+    summary_.phase_seconds["factorisation"] += seconds_since(t0);
+    if (gmres.info() == Eigen::Success) break;
+  }
+  return x;
+}
+
+void Stepper::truncate_wakes(double dt) {
+  const int n = st_.panels.size();
+  st_.drop_rate = Eigen::VectorXd::Zero(n);
+  const int keep = spec_.wake.max_rows;
+  if (keep <= 0) return;
+  std::vector<Eigen::Vector3d> dv;
+  std::vector<Eigen::Vector4i> df;
+  std::vector<double> dmu;
+  std::vector<int> seg, group;
+  for (WakeSheet& w : st_.wakes) {
+    if (w.num_panel_rows() <= keep) continue;
+    seg.clear();
+    append_wake_panels(w, keep, w.num_panel_rows(), dv, df, dmu, &seg);
+    for (int s : seg) group.push_back(w.component[static_cast<std::size_t>(s)]);
+    w.rows.resize(static_cast<std::size_t>(keep) + 1);
+    w.mu.resize(static_cast<std::size_t>(keep));
+  }
+  if (df.empty() || dt <= 0.0) return;
+  // Where mu carried the dropped rows' potential (their own component; every body in the
+  // potential form), mu now jumps by minus that potential: put it back into dPhi/dt.
+  const bool all = spec_.wake.body_influence == WakeOptions::BodyInfluence::Potential;
+  Eigen::MatrixXd c;
+  potential_influence(panel_set_of(dv, df), st_.panels.centroid, false, wake_kernel_, c, nullptr);
+  for (const BodyRuntime& rt : st_.bodies)
+    for (int f = 0; f < rt.mesh.num_faces(); ++f) {
+      const int i = rt.offset + f;
+      const int g = rt.component_offset + rt.mesh.component(f);
+      for (Eigen::Index j = 0; j < c.cols(); ++j)
+        if (all || group[static_cast<std::size_t>(j)] == g) st_.drop_rate(i) += c(i, j) * dmu[static_cast<std::size_t>(j)] / dt;
+    }
+}
+
 void Stepper::keep_wake_outside_bodies() {
   // A wake point that the explicit Euler step carried into a body (a rotor wake reaching the
   // fuselage, a sheet meeting a wing) is put back just outside: on the nearest surface point,
@@ -736,7 +919,8 @@ void Stepper::keep_wake_outside_bodies() {
     for (WakeSheet& w : st_.wakes) {
       for (std::size_t r = 1; r < w.rows.size(); ++r) {
         Eigen::MatrixX3d& row = w.rows[r];
-#pragma omp parallel for reduction(+ : moved) schedule(static)
+        // Serial: a bounding-box test rejects almost every point, and per-row parallel
+        // regions would cost more than the queries.
         for (Eigen::Index k = 0; k < row.rows(); ++k) {
           const Eigen::Vector3d p = inv.apply(row.row(k).transpose());
           if ((p.array() < rt.box_lo.array()).any() || (p.array() > rt.box_hi.array()).any()) continue;
@@ -980,6 +1164,7 @@ StepResult Stepper::step(int k) {
   } else {
     shed_new_row(dt);
   }
+  truncate_wakes(dt);
   solve(fold_rows);
   st_.prev_fold_rows = fold_rows;
 

@@ -39,6 +39,7 @@ upanel_gtest(wake_into_body_test validation 120 upanel::solver validation/wake_i
 # Issue 6 (rotor): a hovering type-rotor rotor against blade-element/momentum theory; the
 # finer four-bladed variant only under 'slow'.
 upanel_gtest(rotor_hover_test validation 180 upanel::solver validation/rotor_hover_test.cpp)
+upanel_gtest(rotor_fuselage_test validation 180 upanel::solver validation/rotor_fuselage_test.cpp)
 upanel_gtest(rotor_hover_slow_test slow 3600 upanel::solver validation/rotor_hover_test.cpp)
 target_compile_definitions(rotor_hover_slow_test PRIVATE UPANEL_SLOW_TESTS)
 # The same file's full-size variants (the paper's meshes), only under the 'slow' label.

@@ -65,3 +65,9 @@ output:
   snapshot_every: 5
   section_loads: false
   report: true
+  render:                                   # the encounter, both wakes in view (issue 7)
+    views: [{camera: top}, {camera: iso}]   # frames/top/, frames/iso/, animation_top.mp4, animation_iso.mp4
+    field: cp
+    size: [1280, 720]
+    fps: 6                                  # one frame per 5 steps: about 2.3 s of video
+    wake_extent: 0.4                        # frame the crossing, not the steady wakes' far ends

@@ -51,6 +51,11 @@ wake:
 output:
   snapshot_every: 4
   section_loads: true
+  render:                              # two revolutions, 12 frames each (issue 6)
+    views: [{camera: iso}, {camera: side}]   # frames/iso/, frames/side/, animation_iso.mp4, animation_side.mp4
+    field: cp
+    size: [1280, 720]
+    fps: 8                             # about 1.5 s per revolution
   probes:                              # body frame of the fuselage: x aft, z up; body top at z = 0.0667
     - {name: transducer1, body: fuselage, point: [0.737, 0, 0.0667]}   # 0.3 R aft of the hub, under the disk
     - {name: under_hub, body: fuselage, point: [0.6, 0, 0.0667]}

@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 
 #include "fixtures.hpp"
 #include "render/errors.hpp"
@@ -337,6 +338,75 @@ TEST(RenderRunDirectory, RendersSnapshotsAnnotatesLoadsAndRecordsProducts) {
   options.loads = {};
   options.follow_body = "nobody";
   EXPECT_THROW((void)render_run(dir.string(), options), RenderOptionError);
+}
+
+TEST(RenderRunDirectory, TwoViewsGiveTwoDecodableVideosAndManifestEntries) {
+  const fs::path dir = scratch_dir("run_views");
+  RunInfo info;
+  info.case_name = "synthetic_wing";
+  {
+    RunDirectoryWriter writer(dir.string(), info, {"wing.CL"});
+    const SnapshotSequence seq = growing_wake(4);
+    for (int i = 0; i < 4; ++i) writer.write_step(seq.load(i), {0.1 * (i + 1)});
+    RunSummary summary;
+    summary.steps_completed = 4;
+    writer.finish(summary);
+  }
+  // An earlier single-view render, whose entries the two-view render must replace.
+  AnimationOptions single;
+  single.style = golden_style();
+  single.video = true;
+  (void)render_run(dir.string(), single);
+
+  std::vector<RenderView> views(2);
+  views[0].name = "top";
+  views[0].options = single;
+  views[0].options.camera.preset = CameraPreset::Top;
+  views[1].name = "iso";
+  views[1].options = single;
+  int last_done = 0;
+  int last_total = 0;
+  const std::vector<ViewResult> r = render_run_views(dir.string(), views, [&](int done, int total) {
+    EXPECT_GT(done, last_done);
+    last_done = done;
+    last_total = total;
+  });
+  ASSERT_EQ(r.size(), 2u);
+  EXPECT_EQ(last_done, 8);
+  EXPECT_EQ(last_total, 8);
+  std::vector<Image> last_frames;
+  for (const ViewResult& v : r) {
+    EXPECT_EQ(v.result.frames, 4);
+    EXPECT_EQ(v.result.frame_files.front(), "frames/" + v.name + "/step_000000.png");
+    EXPECT_EQ(v.result.video_file, "animation_" + v.name + ".mp4");
+    const DecodedVideo video = read_video((dir / v.result.video_file).string());
+    EXPECT_EQ(video.fourcc, "avc1");
+    ASSERT_EQ(video.frames.size(), 4u) << v.name;
+    EXPECT_EQ(video.frames[0].width, kGoldenWidth);
+    last_frames.push_back(read_image((dir / v.result.frame_files.back()).string()));
+  }
+  EXPECT_GT(mean_abs_difference(last_frames[0], last_frames[1]), kMinFrameChange) << "top and iso views differ";
+  std::map<std::string, std::string> files;
+  for (const auto& [key, path] : read_run_directory(dir.string()).info.products) files[key] = path;
+  EXPECT_EQ(files["frames.top"], "frames/top");
+  EXPECT_EQ(files["frames.iso"], "frames/iso");
+  EXPECT_EQ(files["animation.top"], "animation_top.mp4");
+  EXPECT_EQ(files["animation.iso"], "animation_iso.mp4");
+  EXPECT_EQ(files.at("frames"), "") << "the single-view entries are cleared";
+  EXPECT_EQ(files.at("animation"), "");
+
+  // And back: a single view clears the named entries.
+  (void)render_run(dir.string(), single);
+  files.clear();
+  for (const auto& [key, path] : read_run_directory(dir.string()).info.products) files[key] = path;
+  EXPECT_EQ(files["frames"], "frames");
+  EXPECT_EQ(files.at("frames.top"), "");
+  EXPECT_EQ(files.at("animation.iso"), "");
+
+  views[1].name = "top";
+  EXPECT_THROW((void)render_run_views(dir.string(), views), RenderOptionError) << "duplicate view name";
+  views[1].name = "bad/name";
+  EXPECT_THROW((void)render_run_views(dir.string(), views), RenderOptionError) << "view name with a slash";
 }
 
 }  // namespace

@@ -322,6 +322,35 @@ TEST(ReportBrowser, LargeVideoIsLinkedAndStillPlays) {
   expect_renders_in_browser(r.file, "linked_video", {true, 1, true});
 }
 
+TEST(ReportBrowser, TwoViewsGiveTwoVideosWithHeadingsAndStrips) {
+  const std::string root = test_root();
+  const std::string dir = root + "/wagner_views";
+  solve_into(wagner_spec(0.25, 12), dir);
+  std::vector<render::RenderView> views(2);
+  for (render::RenderView& v : views) {
+    v.options.style.width = 480;
+    v.options.style.height = 270;
+    v.options.video = true;
+    v.options.fps = 12.0;
+  }
+  views[0].name = "top";
+  views[0].options.camera.preset = render::CameraPreset::Top;
+  views[1].name = "iso";
+  const std::vector<render::ViewResult> rendered = render::render_run_views(dir, views);
+  for (const render::ViewResult& v : rendered) EXPECT_EQ(v.result.video_codec, "h264") << v.name;
+  const report::ReportResult r = report::write_report({dir}, "", options());
+  for (const std::string& w : r.warnings) ADD_FAILURE() << "warning: " << w;
+  const std::string text = read_text(r.file);
+  EXPECT_EQ(count_of(text, "<video "), 2u);
+  EXPECT_NE(text.find(">Top view</h3>"), std::string::npos);
+  EXPECT_NE(text.find(">Iso view</h3>"), std::string::npos);
+  EXPECT_LT(text.find(">Top view</h3>"), text.find(">Iso view</h3>")) << "views in the order rendered";
+  EXPECT_EQ(count_of(text, "<div class=\"strip\">"), 2u) << "a frame strip per view";
+  EXPECT_NE(text.find("Animation (top view), 12 frames"), std::string::npos);
+  EXPECT_NE(text.find("Animation (iso view), 12 frames"), std::string::npos);
+  expect_renders_in_browser(r.file, "two_views", {true, 2, true});
+}
+
 TEST(ReportBrowser, SyntheticTwoBodiesWithComponentsAndFailingCheck) {
   const std::string root = test_root();
   testing::write_unsteady_fixture(root + "/flyby", testing::SyntheticRunOptions{});

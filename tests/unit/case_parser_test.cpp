@@ -2108,3 +2108,107 @@ bodies:
 
 }  // namespace
 }  // namespace upanel
+
+namespace upanel {
+namespace {
+
+/// A fuselage with a rotor child (shaft tilted 10 deg about y, hub at (0.6, 0, 0.14) under a
+/// parent placement), as cases/05_rotor_fuselage: the downwash disk is taken from the rotor.
+const char* const kDownwashCase = R"(
+name: dw
+time: {dt: 0.001, steps: 2}
+freestream: [7.5, 0, 0]
+bodies:
+  - name: fuselage
+    reference: {velocity: 100}
+    downwash: {rotor: rotor, thrust_coefficient: 0.0086}
+    geometry: {type: fuselage, length: 2.0, max_radius: 0.0667, nose_fraction: 0.1, tail_fraction: 0.3, axial_panels: 12, azimuthal_panels: 8}
+  - name: rotor
+    parent: fuselage
+    placement: {position: [0.6, 0, 0.14], attitude_deg: [0, 10, 0]}
+    motion:
+      rotation: {rpm: 2100, axis: [0, 0, 1], point: [0, 0, 0.01]}
+    reference: {velocity: 100, velocity_mode: local}
+    geometry: {type: rotor, blades: 2, radius: 0.45, root_cutout: 0.2, chord: 0.05, twist_deg: 8, collective_deg: 8, airfoil: "0012", direction: ccw, chordwise_panels: 4, spanwise_panels: 4}
+  - name: alone
+    placement: {position: [0, 5, 0]}
+    reference: {velocity: 10}
+    downwash: {hub: [1, 0, 0.3], axis: [0, 0, 2], radius: 0.5, tip_speed: 100, thrust_coefficient: 0.006, factor: 2}
+    geometry: {type: fuselage, length: 2.0, max_radius: 0.0667, nose_fraction: 0.1, tail_fraction: 0.3, axial_panels: 12, azimuthal_panels: 8}
+)";
+
+TEST(CaseParser, DownwashFromRotorAndExplicitDiskRoundTrip) {
+  const CaseSpec spec = parse(yaml(kDownwashCase));
+  ASSERT_EQ(spec.bodies.size(), 3u);
+  const DownwashSpec& a = spec.bodies[0].downwash;
+  EXPECT_TRUE(a.enabled);
+  EXPECT_EQ(a.rotor, "rotor");
+  EXPECT_EQ(a.thrust_coefficient, 0.0086);
+  EXPECT_EQ(a.factor, 1.0);
+  const double t = 10.0 * std::numbers::pi / 180.0;
+  // Hub: the rotor's placement applied to its rotation point; axis: its rotation axis.
+  EXPECT_NEAR((a.hub - Eigen::Vector3d(0.6 + 0.01 * std::sin(t), 0.0, 0.14 + 0.01 * std::cos(t))).norm(), 0.0, kFormulaTolerance);
+  EXPECT_NEAR((a.axis - Eigen::Vector3d(std::sin(t), 0.0, std::cos(t))).norm(), 0.0, kFormulaTolerance);
+  EXPECT_NEAR(a.radius, 0.45, kFormulaTolerance);
+  EXPECT_NEAR(a.tip_speed, 2100.0 / 60.0 * 2.0 * std::numbers::pi * 0.45, 1e-9);
+  EXPECT_FALSE(spec.bodies[1].downwash.enabled);
+  const DownwashSpec& c = spec.bodies[2].downwash;
+  EXPECT_TRUE(c.enabled);
+  EXPECT_TRUE(c.rotor.empty());
+  EXPECT_EQ(c.hub, Eigen::Vector3d(1, 0, 0.3));
+  EXPECT_EQ(c.axis, Eigen::Vector3d(0, 0, 1));  // normalised
+  EXPECT_EQ(c.radius, 0.5);
+  EXPECT_EQ(c.tip_speed, 100.0);
+  EXPECT_EQ(c.thrust_coefficient, 0.006);
+  EXPECT_EQ(c.factor, 2.0);
+  // The resolved case reads back to the same disks; --set reaches the keys.
+  const CaseSpec again = parse(spec.resolved_yaml);
+  for (std::size_t b = 0; b < 3; ++b) {
+    const DownwashSpec& x = spec.bodies[b].downwash;
+    const DownwashSpec& y = again.bodies[b].downwash;
+    EXPECT_EQ(x.enabled, y.enabled) << b;
+    EXPECT_EQ(x.rotor, y.rotor) << b;
+    EXPECT_NEAR((x.hub - y.hub).norm(), 0.0, kFormulaTolerance) << b;
+    EXPECT_NEAR((x.axis - y.axis).norm(), 0.0, kFormulaTolerance) << b;
+    EXPECT_NEAR(x.radius, y.radius, kFormulaTolerance) << b;
+    EXPECT_NEAR(x.tip_speed, y.tip_speed, 1e-9) << b;
+    EXPECT_EQ(x.thrust_coefficient, y.thrust_coefficient) << b;
+    EXPECT_EQ(x.factor, y.factor) << b;
+  }
+  EXPECT_EQ(parse(spec.resolved_yaml, {"bodies.0.downwash.thrust_coefficient=0.01"}).bodies[0].downwash.thrust_coefficient, 0.01);
+}
+
+TEST(CaseParserErrors, DownwashProblems) {
+  const std::vector<InputProblem> p = problems_of(yaml(R"(
+name: dw
+time: {dt: 0.001, steps: 2}
+bodies:
+  - name: a
+    reference: {velocity: 10}
+    downwash: {rotor: rotr, thrust_coefficient: 0.01}
+    geometry: {type: fuselage, length: 2.0, max_radius: 0.1, nose_fraction: 0.1, tail_fraction: 0.3, axial_panels: 8, azimuthal_panels: 8}
+  - name: b
+    placement: {position: [0, 5, 0]}
+    reference: {velocity: 10}
+    downwash: {rotor: a, radius: 1, thrust_coefficient: 0.01}
+    geometry: {type: fuselage, length: 2.0, max_radius: 0.1, nose_fraction: 0.1, tail_fraction: 0.3, axial_panels: 8, azimuthal_panels: 8}
+  - name: c
+    placement: {position: [0, 10, 0]}
+    reference: {velocity: 10}
+    downwash: {hub: [0, 0, 1], axis: [0, 0, 0], radius: 0, factor: -1, thrust: 1}
+    geometry: {type: fuselage, length: 2.0, max_radius: 0.1, nose_fraction: 0.1, tail_fraction: 0.3, axial_panels: 8, azimuthal_panels: 8}
+)"));
+  expect_at(find_problem(p, "bodies[0].downwash.rotor", "got 'rotr', expected the name of another body"), 6, 23);
+  find_problem(p, "bodies[1].downwash.radius", "is taken from the rotor body when 'rotor' is given");
+  find_problem(p, "bodies[1].downwash.rotor", "expected a body with a 'type: rotor' geometry");
+  find_problem(p, "bodies[2].downwash.axis", "expected a non-zero vector");
+  find_problem(p, "bodies[2].downwash.radius", "got 0, expected > 0");
+  find_problem(p, "bodies[2].downwash.factor", "got -1, expected > 0");
+  find_problem(p, "bodies[2].downwash.thrust", "unknown key 'thrust'");
+  find_problem(p, "bodies[2].downwash", "missing required key 'thrust_coefficient'");
+  find_problem(p, "bodies[2].downwash", "missing required key 'tip_speed'");
+  EXPECT_EQ(p.size(), 9u) << dump(p);
+}
+
+}  // namespace
+}  // namespace upanel

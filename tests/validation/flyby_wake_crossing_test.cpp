@@ -131,5 +131,34 @@ TEST(FlybyWakeCrossing, PotentialFormSpikesWhereVelocityFormIsSmooth) {
   EXPECT_GT(s, 1.0);
 }
 
+/// GMRES on the body blocks (solver.linear_solver: auto) against a dense LU of every step's
+/// matrix: same loads to round-off, one factorisation instead of one per step.
+constexpr double kMaxGmresLoadDifference = 1e-10;
+
+TEST(FlybyWakeCrossing, BlockPreconditionedGmresMatchesDenseLu) {
+  CaseSpec dense = crossing_case(-0.8);
+  dense.solver.linear_solver = SolverOptions::Linear::Dense;
+  dense.time.steps = 15;
+  CaseSpec gmres = dense;
+  gmres.solver.linear_solver = SolverOptions::Linear::Auto;
+  Simulation sd(dense), sg(gmres);
+  testing::Capture cd, cg;
+  const RunSummary rd = sd.run({&cd});
+  const RunSummary rg = sg.run({&cg});
+  ASSERT_EQ(rd.status, RunStatus::Completed) << rd.message;
+  ASSERT_EQ(rg.status, RunStatus::Completed) << rg.message;
+  ASSERT_EQ(cd.history.size(), cg.history.size());
+  double worst = 0.0;
+  for (std::size_t k = 0; k < cd.history.size(); ++k)
+    for (std::size_t j = 0; j < cd.history[k].size(); ++j)
+      worst = std::max(worst, std::abs(cd.history[k][j] - cg.history[k][j]));
+  const double fd = rd.diagnostics.at("solve.factorisations"), fg = rg.diagnostics.at("solve.factorisations");
+  std::printf("GMRES vs dense LU: max load difference %.3g (tolerance %.0e); factorisations %.0f vs %.0f; "
+              "GMRES iterations at most %.0f\n",
+              worst, kMaxGmresLoadDifference, fg, fd, rg.diagnostics.at("solve.gmres_max_iterations"));
+  EXPECT_LE(worst, kMaxGmresLoadDifference);
+  EXPECT_LT(fg, fd);
+}
+
 }  // namespace
 }  // namespace upanel
