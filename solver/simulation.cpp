@@ -949,8 +949,13 @@ Eigen::VectorXd Stepper::frozen_wake_on_body(int fold_rows, double dt) {
   // Collocation points: their velocity (world frame) and the near-panel core: a vortex line
   // closer than about a panel size to a collocation point is smoothed over that size, since
   // one point stands for the whole panel.
-  Eigen::MatrixX3d point_velocity = st_.kinematic;
-  point_velocity.rowwise() += spec_.freestream.transpose();
+  // The panels' own velocity (not W + U: the rotor-downwash option folds an onset velocity into W).
+  Eigen::MatrixX3d point_velocity(n, 3);
+  for (std::size_t b = 0; b < st_.bodies.size(); ++b)
+    for (int f = 0; f < st_.bodies[b].mesh.num_faces(); ++f) {
+      const int i = st_.bodies[b].offset + f;
+      point_velocity.row(i) = st_.states[b].point_velocity(st_.panels.centroid.row(i).transpose()).transpose();
+    }
   Eigen::VectorXd core(n);
   for (int i = 0; i < n; ++i) core(i) = spec_.wake.near_core_factor * std::sqrt(st_.panels.area(i));
 
