@@ -28,7 +28,7 @@ function(upanel_fuzz_target name library)
   endif()
   # Corpus directories: the first collects new inputs (build dir), the others are read only.
   add_test(NAME fuzz_${name}
-           COMMAND fuzz_${name} -max_total_time=${UPANEL_FUZZ_SECONDS} -timeout=5 -rss_limit_mb=2048
+           COMMAND fuzz_${name} -seed=1 -max_total_time=${UPANEL_FUZZ_SECONDS} -timeout=5 -rss_limit_mb=2048
                    -max_len=65536 -print_final_stats=1 ${dict} -artifact_prefix=${artifacts}/${name}-
                    ${work} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name} ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name})
   # -runs=0: execute every input of the directory once, then stop.
