@@ -302,6 +302,12 @@ bool read_soup(const std::string& path, const std::string& ext, SoupPoints& pts,
       if (word == "element") {
         element_seen = true;
         words >> element;
+        // CGAL loops over the declared count even past the end of the data (a garbled count
+        // hangs it, found by fuzzing): every element needs at least one byte of the file.
+        double count = 0.0;
+        std::error_code size_ec;
+        const double size = static_cast<double>(std::filesystem::file_size(path, size_ec));
+        if (!(words >> count) || !(count >= 0.0 && count <= size)) return false;
       }
       if (word == "property") {
         if (!element_seen) return false;
