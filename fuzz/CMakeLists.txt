@@ -7,7 +7,10 @@
 # fuzz_<t>_regressions replays fuzz/regressions/<t>/* (every input that once failed: keep it
 # there for ever). A failing input lands in build/fuzz/fuzz/artifacts/; copy it into
 # fuzz/regressions/<t>/ with the fix.
-set(UPANEL_FUZZ_SECONDS 20 CACHE STRING "Seconds each fuzz target runs in the ctest 'fuzz' label")
+set(UPANEL_FUZZ_SECONDS 20 CACHE STRING "Seconds each fuzz target runs at most in the ctest 'fuzz' label")
+# With a fixed seed and a fixed number of inputs a run is the same on every machine, so CI
+# cannot turn red by luck; 60000 inputs is what fuzz_mesh (the slowest) runs in ~15 s here.
+set(UPANEL_FUZZ_RUNS 60000 CACHE STRING "Inputs each fuzz target runs in the ctest 'fuzz' label (seed 1)")
 
 add_custom_target(fuzz_all)
 
@@ -28,7 +31,7 @@ function(upanel_fuzz_target name library)
   endif()
   # Corpus directories: the first collects new inputs (build dir), the others are read only.
   add_test(NAME fuzz_${name}
-           COMMAND fuzz_${name} -seed=1 -max_total_time=${UPANEL_FUZZ_SECONDS} -timeout=5 -rss_limit_mb=2048
+           COMMAND fuzz_${name} -seed=1 -runs=${UPANEL_FUZZ_RUNS} -max_total_time=${UPANEL_FUZZ_SECONDS} -timeout=5 -rss_limit_mb=2048
                    -max_len=65536 -print_final_stats=1 ${dict} -artifact_prefix=${artifacts}/${name}-
                    ${work} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name} ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name})
   # -runs=0: execute every input of the directory once, then stop.
