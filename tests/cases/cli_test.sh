@@ -109,7 +109,9 @@ for attempt in 1 2; do
   "$upanel" run "$wagner" --out "$rdir" -q "${small[@]}" >/dev/null 2>&1 &
   pid=$!
   # Kill once the run is well under way (a different point each attempt), with a 60 s guard.
-  target=$((12 + 17 * attempt))
+  # Rows 18 and 26 of 61: far from the end, so on a fast machine the run cannot finish between
+  # two polls (at 29 and 46 an idle machine could write the last rows within one 0.1 s poll).
+  target=$((10 + 8 * attempt))
   for _ in $(seq 600); do
     rows=$( (wc -l < "$rdir/loads.csv") 2>/dev/null || echo 0)
     [ "$rows" -ge "$target" ] && break
