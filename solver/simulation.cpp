@@ -102,6 +102,9 @@ struct Simulation::State {
   // Wake rows with frozen strengths acting on the body in velocity form (solve()): their
   // velocity at each collocation point (#N×3) and the rate of change of their potential there
   // following the panel (#N), for the surface velocity and the unsteady Bernoulli equation.
+  /// Global component id of every body panel (#N), fixed for the run: which wake panels act
+  /// on a panel in potential form (its own component) and which in velocity form.
+  Eigen::VectorXi panel_group;
   Eigen::MatrixX3d frozen_velocity;
   Eigen::VectorXd frozen_rate;
   /// Potential rate [m^2/s^2] that puts back the potential of rows dropped by wake.max_rows
@@ -169,6 +172,9 @@ Simulation::Simulation(CaseSpec spec) : spec_(std::move(spec)), state_(std::make
     st.bodies.push_back(std::move(rt));
   }
   if (!problems.empty()) throw InputError(problems);
+  st.panel_group.resize(total_panels_);
+  for (const BodyRuntime& rt : st.bodies)
+    for (int f = 0; f < rt.mesh.num_faces(); ++f) st.panel_group(rt.offset + f) = rt.component_offset + rt.mesh.component(f);
 
   for (std::size_t b = 0; b < st.bodies.size(); ++b) {
     const BodyRuntime& rt = st.bodies[b];
@@ -895,13 +901,10 @@ void Stepper::truncate_wakes(double dt) {
   const bool all = spec_.wake.body_influence == WakeOptions::BodyInfluence::Potential;
   Eigen::MatrixXd c;
   potential_influence(panel_set_of(dv, df), st_.panels.centroid, false, wake_kernel_, c, nullptr);
-  for (const BodyRuntime& rt : st_.bodies)
-    for (int f = 0; f < rt.mesh.num_faces(); ++f) {
-      const int i = rt.offset + f;
-      const int g = rt.component_offset + rt.mesh.component(f);
-      for (Eigen::Index j = 0; j < c.cols(); ++j)
-        if (all || group[static_cast<std::size_t>(j)] == g) st_.drop_rate(i) += c(i, j) * dmu[static_cast<std::size_t>(j)] / dt;
-    }
+  for (int i = 0; i < n; ++i)
+    for (Eigen::Index j = 0; j < c.cols(); ++j)
+      if (all || group[static_cast<std::size_t>(j)] == st_.panel_group(i))
+        st_.drop_rate(i) += c(i, j) * dmu[static_cast<std::size_t>(j)] / dt;
 }
 
 void Stepper::keep_wake_outside_bodies() {
@@ -943,9 +946,7 @@ Eigen::VectorXd Stepper::frozen_wake_on_body(int fold_rows, double dt) {
   // never sweeps over it, and there the potential form is the more accurate one, next to the
   // vortex line at the first frozen row) and on every other component or body in velocity form
   // (docs/theory.md, "Wakes near bodies"). Groups: global component ids.
-  Eigen::VectorXi point_group(n);
-  for (const BodyRuntime& rt : st_.bodies)
-    for (int f = 0; f < rt.mesh.num_faces(); ++f) point_group(rt.offset + f) = rt.component_offset + rt.mesh.component(f);
+  const Eigen::VectorXi& point_group = st_.panel_group;
   // Collocation points: their velocity (world frame) and the near-panel core: a vortex line
   // closer than about a panel size to a collocation point is smoothed over that size, since
   // one point stands for the whole panel.
