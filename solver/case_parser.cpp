@@ -1830,7 +1830,8 @@ void read_time(Diagnostics& d, const Item& it, TimeSpec& t) {
 
 void read_wake(Diagnostics& d, const Item& it, WakeOptions& w) {
   MapView m(d, it);
-  m.check_keys({"rollup", "shed_fraction", "core", "core_radius", "body_influence", "near_core_factor", "max_rows"});
+  m.check_keys({"rollup", "shed_fraction", "core", "core_radius", "body_influence", "near_core_factor", "max_rows",
+                "summation", "treecode_theta"});
   if (const std::optional<Item> r = m.get("rollup"))
     if (const std::optional<std::string> v = read_choice(d, *r, {"free", "frozen"}))
       w.rollup = *v == "frozen" ? WakeOptions::Rollup::Frozen : WakeOptions::Rollup::Free;
@@ -1844,6 +1845,12 @@ void read_wake(Diagnostics& d, const Item& it, WakeOptions& w) {
       w.body_influence = *v == "potential" ? WakeOptions::BodyInfluence::Potential : WakeOptions::BodyInfluence::Velocity;
   w.near_core_factor = m.number_or("near_core_factor", w.near_core_factor, {0.0, 2.0, false, false, ""});
   w.max_rows = m.int_or("max_rows", w.max_rows, 0);
+  if (const std::optional<Item> su = m.get("summation"))
+    if (const std::optional<std::string> v = read_choice(d, *su, {"auto", "direct", "treecode"}))
+      w.summation = *v == "direct"     ? WakeOptions::Summation::Direct
+                    : *v == "treecode" ? WakeOptions::Summation::Treecode
+                                       : WakeOptions::Summation::Auto;
+  w.treecode_theta = m.number_or("treecode_theta", w.treecode_theta, {0.1, 0.6, false, false, ""});
 }
 
 void read_output(Diagnostics& d, const Item& it, CaseInput& in) {
@@ -2242,8 +2249,10 @@ CaseInput read_case(Diagnostics& d, const Item& root, const fs::path& base_dir) 
     MapView sm(d, *s);
     sm.check_keys({"far_field_ratio", "steady_wake_length", "linear_solver"});
     if (const std::optional<Item> ls = sm.get("linear_solver"))
-      if (const std::optional<std::string> v = read_choice(d, *ls, {"auto", "dense"}))
-        spec.solver.linear_solver = *v == "dense" ? SolverOptions::Linear::Dense : SolverOptions::Linear::Auto;
+      if (const std::optional<std::string> v = read_choice(d, *ls, {"auto", "dense", "rebuild"}))
+        spec.solver.linear_solver = *v == "dense"     ? SolverOptions::Linear::Dense
+                                    : *v == "rebuild" ? SolverOptions::Linear::Rebuild
+                                                      : SolverOptions::Linear::Auto;
     spec.solver.far_field_ratio = sm.number_or("far_field_ratio", spec.solver.far_field_ratio, {1.0, kInf, false, false, ""});
     spec.solver.steady_wake_length =
         sm.number_or("steady_wake_length", spec.solver.steady_wake_length, {0.0, kInf, true, false, "reference spans"});
@@ -2686,7 +2695,9 @@ std::string emit_resolved(const CaseInput& in) {
   e << YAML::BeginMap;
   w.num("far_field_ratio", spec.solver.far_field_ratio);
   w.num("steady_wake_length", spec.solver.steady_wake_length);
-  w.word("linear_solver", spec.solver.linear_solver == SolverOptions::Linear::Dense ? "dense" : "auto");
+  w.word("linear_solver", spec.solver.linear_solver == SolverOptions::Linear::Dense     ? "dense"
+                          : spec.solver.linear_solver == SolverOptions::Linear::Rebuild ? "rebuild"
+                                                                                        : "auto");
   e << YAML::EndMap;
   if (spec.time.unsteady) {
     w.key("time");
@@ -2706,6 +2717,10 @@ std::string emit_resolved(const CaseInput& in) {
   w.word("body_influence", spec.wake.body_influence == WakeOptions::BodyInfluence::Potential ? "potential" : "velocity");
   w.num("near_core_factor", spec.wake.near_core_factor);
   w.integer("max_rows", spec.wake.max_rows);
+  w.word("summation", spec.wake.summation == WakeOptions::Summation::Direct     ? "direct"
+                      : spec.wake.summation == WakeOptions::Summation::Treecode ? "treecode"
+                                                                                : "auto");
+  w.num("treecode_theta", spec.wake.treecode_theta);
   e << YAML::EndMap;
   if (!spec.validation.empty()) {
     w.key("validation");

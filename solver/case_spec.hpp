@@ -159,7 +159,9 @@ struct SolverOptions {
   /// each other, a changing Kutta row), GMRES preconditioned by the LU factors of each body's
   /// own block, warm-started from the last step, refactorised only when GMRES slows down.
   /// Dense: a new LU whenever the matrix changes (the reference the tests compare with).
-  enum class Linear { Auto, Dense };
+  /// Rebuild: every influence matrix rebuilt and a new dense LU every step, rigid or not: the
+  /// plain direct method, kept as the baseline of bench/RESULTS.md (slow; same answers).
+  enum class Linear { Auto, Dense, Rebuild };
   Linear linear_solver = Linear::Auto;
 };
 
@@ -208,6 +210,15 @@ struct WakeOptions {
   /// the oldest (0 = keep all). Bounds memory and the per-step cost; the effect on the loads of a
   /// given value is measured in bench/RESULTS.md ("Far-wake truncation").
   int max_rows = 0;
+  /// Summation of the many-panel sums (wake rollup: bodies and wakes on the wake points; a
+  /// component's own wake potential on its collocation points). Direct: every pair. Treecode:
+  /// Barnes-Hut multipole sums (solver/treecode.hpp; relative error ~1e-5 at the default
+  /// theta). Auto: the treecode for a sum over at least kTreecodeMinPanels (simulation.cpp)
+  /// source panels, where it is faster than the direct loops (bench/RESULTS.md).
+  enum class Summation { Auto, Direct, Treecode };
+  Summation summation = Summation::Auto;
+  /// Opening ratio of the treecode, [0.1, 0.6]: smaller is more accurate and slower.
+  double treecode_theta = 0.35;
 };
 
 /// A named surface point whose Cp history is recorded (like the paper's transducers).

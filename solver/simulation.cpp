@@ -17,6 +17,7 @@
 #include "solver/loads.hpp"
 #include "solver/panels.hpp"
 #include "solver/surface_velocity.hpp"
+#include "solver/treecode.hpp"
 #include "solver/wake.hpp"
 
 namespace upanel {
@@ -30,6 +31,9 @@ double seconds_since(Clock::time_point t0) { return std::chrono::duration<double
 /// Old wake rows are summed into the right-hand side in blocks of this many panels, so the
 /// influence matrix of a long wake is never held whole (N x 2048 doubles at a time).
 constexpr int kWakeBlock = 2048;
+/// wake.summation: auto uses the treecode for a sum over at least this many source panels; below
+/// it the direct loops are as fast (bench/RESULTS.md, "Wake treecode" and "Unsteady solver").
+constexpr int kTreecodeMinPanels = 500;
 
 /// A wake point moving faster than this multiple of the largest kinematic speed in the run
 /// means the rollup has become unstable (a vortex core too small for the time step, or a
@@ -321,6 +325,16 @@ class Stepper {
   [[nodiscard]] Eigen::VectorXd iterative_solve(const Eigen::VectorXd& rhs);
   Snapshot snapshot(int k, double t) const;
   void fail(const std::string& message);
+  /// Whether a sum over `sources` panels goes through the treecode (wake.summation).
+  [[nodiscard]] bool treecode_for(int sources) const;
+  /// Velocity at points of panels (sigma may be empty), wake kernel: treecode or direct.
+  [[nodiscard]] Eigen::MatrixX3d summed_velocity(const PanelSet& panels, const Eigen::VectorXd& mu,
+                                                 const Eigen::VectorXd& sigma, const Eigen::MatrixX3d& points) const;
+  /// Potential C mu at points of doublet panels (wake kernel): treecode, or direct in blocks of
+  /// kWakeBlock panels (never the whole matrix).
+  [[nodiscard]] Eigen::VectorXd summed_potential(const std::vector<Eigen::Vector3d>& vertices,
+                                                 const std::vector<Eigen::Vector4i>& faces,
+                                                 const std::vector<double>& mu, const Eigen::MatrixX3d& points) const;
 
   const CaseSpec& spec_;
   Simulation::State& st_;
@@ -341,6 +355,45 @@ Stepper::Stepper(const CaseSpec& spec, Simulation::State& st, RunSummary& summar
     wake_kernel_.cutoff = core;
   }
   summary_.diagnostics["wake.core_radius"] = core;
+}
+
+bool Stepper::treecode_for(int sources) const {
+  switch (spec_.wake.summation) {
+    case WakeOptions::Summation::Direct: return false;
+    case WakeOptions::Summation::Treecode: return true;
+    case WakeOptions::Summation::Auto: break;
+  }
+  return sources >= kTreecodeMinPanels;
+}
+
+Eigen::MatrixX3d Stepper::summed_velocity(const PanelSet& panels, const Eigen::VectorXd& mu,
+                                          const Eigen::VectorXd& sigma, const Eigen::MatrixX3d& points) const {
+  if (!treecode_for(panels.size())) return induced_velocity(panels, mu, sigma, points, wake_kernel_);
+  TreecodeOptions tree;
+  tree.theta = spec_.wake.treecode_theta;
+  return treecode_velocity(panels, mu, sigma, points, wake_kernel_, tree);
+}
+
+Eigen::VectorXd Stepper::summed_potential(const std::vector<Eigen::Vector3d>& vertices,
+                                          const std::vector<Eigen::Vector4i>& faces, const std::vector<double>& mu,
+                                          const Eigen::MatrixX3d& points) const {
+  Eigen::VectorXd phi = Eigen::VectorXd::Zero(points.rows());
+  if (faces.empty() || points.rows() == 0) return phi;
+  const Eigen::Map<const Eigen::VectorXd> m(mu.data(), static_cast<Eigen::Index>(mu.size()));
+  if (treecode_for(static_cast<int>(faces.size()))) {
+    TreecodeOptions tree;
+    tree.theta = spec_.wake.treecode_theta;
+    return treecode_potential(panel_set_of(vertices, faces), m, points, wake_kernel_, tree);
+  }
+  Eigen::MatrixXd c;
+  for (std::size_t f0 = 0; f0 < faces.size(); f0 += kWakeBlock) {
+    const std::size_t f1 = std::min(faces.size(), f0 + kWakeBlock);
+    const std::vector<Eigen::Vector4i> block(faces.begin() + static_cast<std::ptrdiff_t>(f0),
+                                             faces.begin() + static_cast<std::ptrdiff_t>(f1));
+    potential_influence(panel_set_of(vertices, block), points, false, wake_kernel_, c, nullptr);
+    phi += c * m.segment(static_cast<Eigen::Index>(f0), static_cast<Eigen::Index>(f1 - f0));
+  }
+  return phi;
 }
 
 void Stepper::fail(const std::string& message) {
@@ -581,7 +634,8 @@ void Stepper::solve(int fold_rows) {
 
   // Body-on-body influence (eq. 13: C_k, B_k), unchanged while the bodies move rigidly together.
   const std::vector<double> body_key = configuration_key(st_, nullptr);
-  if (!st_.have_body || !same_key(body_key, st_.body_key, key_tolerance)) {
+  const bool rebuild = spec_.solver.linear_solver == SolverOptions::Linear::Rebuild;
+  if (rebuild || !st_.have_body || !same_key(body_key, st_.body_key, key_tolerance)) {
     potential_influence(st_.panels, st_.panels.centroid, true, body_kernel_, st_.c_body, &st_.b_body);
     st_.body_key = body_key;
     st_.have_body = true;
@@ -638,21 +692,13 @@ void Stepper::solve(int fold_rows) {
   const Eigen::VectorXd own = velocity_form ? frozen_wake_on_body(fold_rows, spec_.time.dt) : Eigen::VectorXd();
   Eigen::VectorXd rhs = -(st_.b_body * st_.sigma);
   if (velocity_form) rhs += own;
-  for (const WakeSheet& w : st_.wakes) {
-    if (velocity_form) break;
-    for (int r0 = fold_rows; r0 < w.num_panel_rows();) {
-      const int rows_per_block = std::max(1, kWakeBlock / std::max(1, w.num_segments()));
-      const int r1 = std::min(w.num_panel_rows(), r0 + rows_per_block);
-      std::vector<Eigen::Vector3d> bv;
-      std::vector<Eigen::Vector4i> bf;
-      std::vector<double> bmu;
-      append_wake_panels(w, r0, r1, bv, bf, bmu, nullptr);
-      const PanelSet block = panel_set_of(bv, bf);
-      Eigen::MatrixXd cw;
-      potential_influence(block, st_.panels.centroid, false, wake_kernel_, cw, nullptr);
-      rhs -= cw * Eigen::Map<const Eigen::VectorXd>(bmu.data(), static_cast<Eigen::Index>(bmu.size()));
-      r0 = r1;
-    }
+  if (!velocity_form) {
+    std::vector<Eigen::Vector3d> bv;
+    std::vector<Eigen::Vector4i> bf;
+    std::vector<double> bmu;
+    for (const WakeSheet& w : st_.wakes)
+      if (fold_rows < w.num_panel_rows()) append_wake_panels(w, fold_rows, w.num_panel_rows(), bv, bf, bmu, nullptr);
+    rhs -= summed_potential(bv, bf, bmu, st_.panels.centroid);
   }
   summary_.phase_seconds["wake_influence"] += seconds_since(t0);
 
@@ -843,6 +889,11 @@ void Stepper::pressures_and_loads(StepResult& out, double dt) {
 
 void Stepper::factorise_blocks() {
   st_.block_lu.clear();
+  // One body: its block is the whole matrix, whose LU is already current.
+  if (st_.bodies.size() == 1 && st_.lu_current) {
+    st_.block_lu.push_back(st_.lu);
+    return;
+  }
   for (const BodyRuntime& rt : st_.bodies) {
     const int nb = rt.mesh.num_faces();
     st_.block_lu.emplace_back(st_.a.block(rt.offset, rt.offset, nb, nb));
@@ -989,49 +1040,79 @@ Eigen::VectorXd Stepper::frozen_wake_on_body(int fold_rows, double dt) {
   }
   const Eigen::MatrixX3d& points = st_.panels.centroid;
   Eigen::VectorXd own = Eigen::VectorXd::Zero(n);  // potential-form right-hand side, own component
-  // Potential form on the own component: rhs -= C mu over the panels of that component.
-  auto own_potential = [&](const PanelSet& rings, const std::vector<double>& mu, const std::vector<int>& group,
-                           Eigen::VectorXd* rate) {
-    Eigen::MatrixXd c;
-    potential_influence(rings, points, false, wake_kernel_, c, nullptr);
-    for (Eigen::Index j = 0; j < c.cols(); ++j) {
-      const double m = mu[static_cast<std::size_t>(j)];
-      for (int i = 0; i < n; ++i) {
-        if (point_group(i) == group[static_cast<std::size_t>(j)]) {
-          own(i) -= c(i, j) * m;
-        } else if (rate) {
-          (*rate)(i) += c(i, j) * m;
+  // Potential form on the own component: rhs -= C mu over the panels of that component, one sum
+  // per component (treecode or direct, summed_potential). With `rate`, the other components'
+  // points get +C mu (a newly frozen row's potential leaving mu).
+  auto own_potential = [&](const std::vector<Eigen::Vector3d>& verts, const std::vector<Eigen::Vector4i>& faces,
+                           const std::vector<double>& mu, const std::vector<int>& group, Eigen::VectorXd* rate) {
+    std::vector<int> groups = group;
+    std::sort(groups.begin(), groups.end());
+    groups.erase(std::unique(groups.begin(), groups.end()), groups.end());
+    for (const int g : groups) {
+      std::vector<Eigen::Vector4i> gf;
+      std::vector<double> gmu;
+      for (std::size_t j = 0; j < faces.size(); ++j)
+        if (group[j] == g) {
+          gf.push_back(faces[j]);
+          gmu.push_back(mu[j]);
+        }
+      std::vector<Eigen::Index> at;
+      for (int i = 0; i < n; ++i)
+        if (rate || point_group(i) == g) at.push_back(i);
+      Eigen::MatrixX3d p(static_cast<Eigen::Index>(at.size()), 3);
+      for (std::size_t k = 0; k < at.size(); ++k) p.row(static_cast<Eigen::Index>(k)) = points.row(at[k]);
+      const Eigen::VectorXd phi = summed_potential(verts, gf, gmu, p);
+      for (std::size_t k = 0; k < at.size(); ++k) {
+        const Eigen::Index i = at[k];
+        if (point_group(i) == g) {
+          own(i) -= phi(static_cast<Eigen::Index>(k));
+        } else {
+          (*rate)(i) += phi(static_cast<Eigen::Index>(k));
         }
       }
     }
+  };
+  // Velocity form acts only between different components: skip it when there are none.
+  const bool one_point_group = n == 0 || (point_group.array() == point_group(0)).all();
+  auto other_groups = [&](const std::vector<int>& group) {
+    if (!one_point_group) return true;
+    for (const int g : group)
+      if (g != point_group(0)) return true;
+    return false;
   };
   auto group_of = [](const std::vector<int>& g) {
     return Eigen::Map<const Eigen::VectorXi>(g.data(), static_cast<Eigen::Index>(g.size())).eval();
   };
   if (!nf.empty()) {
-    const PanelSet fresh = panel_set_of(nv, nf);
-    const Eigen::Map<const Eigen::VectorXd> mu(nmu.data(), static_cast<Eigen::Index>(nmu.size()));
-    const WakeOnPoints on =
-        wake_on_points(fresh, mu, nullptr, points, point_velocity, core, wake_kernel_, group_of(ngroup), point_group);
-    st_.frozen_velocity += on.velocity;
-    // Their potential moves out of mu (other components): its jump enters dPhi/dt.
-    Eigen::VectorXd jump = Eigen::VectorXd::Zero(n);
-    own_potential(fresh, nmu, ngroup, &jump);
-    if (dt > 0.0) st_.frozen_rate += jump / dt;
+    if (other_groups(ngroup)) {
+      const PanelSet fresh = panel_set_of(nv, nf);
+      const Eigen::Map<const Eigen::VectorXd> mu(nmu.data(), static_cast<Eigen::Index>(nmu.size()));
+      const WakeOnPoints on =
+          wake_on_points(fresh, mu, nullptr, points, point_velocity, core, wake_kernel_, group_of(ngroup), point_group);
+      st_.frozen_velocity += on.velocity;
+      // Their potential moves out of mu (other components): its jump enters dPhi/dt.
+      Eigen::VectorXd jump = Eigen::VectorXd::Zero(n);
+      own_potential(nv, nf, nmu, ngroup, &jump);
+      if (dt > 0.0) st_.frozen_rate += jump / dt;
+    } else {
+      own_potential(nv, nf, nmu, ngroup, nullptr);
+    }
   }
   if (!mf.empty()) {
-    const PanelSet moving = panel_set_of(mv, mf);
-    Eigen::MatrixXd corner_velocity(static_cast<Eigen::Index>(mf.size()), 12);
-    for (std::size_t f = 0; f < mf.size(); ++f)
-      for (int c = 0; c < 4; ++c)
-        corner_velocity.block<1, 3>(static_cast<Eigen::Index>(f), 3 * c) =
-            mvel[static_cast<std::size_t>(mf[f](c))].transpose();
-    const Eigen::Map<const Eigen::VectorXd> mu(mmu.data(), static_cast<Eigen::Index>(mmu.size()));
-    const WakeOnPoints on = wake_on_points(moving, mu, &corner_velocity, points, point_velocity, core, wake_kernel_,
-                                           group_of(mgroup), point_group);
-    st_.frozen_velocity += on.velocity;
-    st_.frozen_rate += on.potential_rate;
-    own_potential(moving, mmu, mgroup, nullptr);
+    if (other_groups(mgroup)) {
+      const PanelSet moving = panel_set_of(mv, mf);
+      Eigen::MatrixXd corner_velocity(static_cast<Eigen::Index>(mf.size()), 12);
+      for (std::size_t f = 0; f < mf.size(); ++f)
+        for (int c = 0; c < 4; ++c)
+          corner_velocity.block<1, 3>(static_cast<Eigen::Index>(f), 3 * c) =
+              mvel[static_cast<std::size_t>(mf[f](c))].transpose();
+      const Eigen::Map<const Eigen::VectorXd> mu(mmu.data(), static_cast<Eigen::Index>(mmu.size()));
+      const WakeOnPoints on = wake_on_points(moving, mu, &corner_velocity, points, point_velocity, core, wake_kernel_,
+                                             group_of(mgroup), point_group);
+      st_.frozen_velocity += on.velocity;
+      st_.frozen_rate += on.potential_rate;
+    }
+    own_potential(mv, mf, mmu, mgroup, nullptr);
   }
   // The frozen rows of other components are part of the onset flow: the sources carry their
   // normal velocity.
@@ -1059,15 +1140,15 @@ void Stepper::wake_velocities() {
   if (spec_.wake.rollup == WakeOptions::Rollup::Free && points.rows() > 0) {
     // Force-free rollup (paper eqs. 8, 14): velocity induced by every body (sources and
     // doublets) and every wake (doublets with the vortex core) at each wake point.
-    v += induced_velocity(st_.panels, st_.mu, st_.sigma, points, wake_kernel_);
+    v += summed_velocity(st_.panels, st_.mu, st_.sigma, points);
     std::vector<Eigen::Vector3d> wv;
     std::vector<Eigen::Vector4i> wf;
     std::vector<double> wmu;
     for (const WakeSheet& w : st_.wakes) append_wake_panels(w, 0, w.num_panel_rows(), wv, wf, wmu, nullptr);
     if (!wf.empty()) {
       const PanelSet wake = panel_set_of(wv, wf);
-      v += induced_velocity(wake, Eigen::Map<const Eigen::VectorXd>(wmu.data(), static_cast<Eigen::Index>(wmu.size())),
-                            Eigen::VectorXd(), points, wake_kernel_);
+      v += summed_velocity(wake, Eigen::Map<const Eigen::VectorXd>(wmu.data(), static_cast<Eigen::Index>(wmu.size())),
+                           Eigen::VectorXd(), points);
     }
   }
   const double limit = kRunawayFactor * std::max(speed_scale_, spec_.freestream.norm());

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "solver/case_parser.hpp"
@@ -158,6 +159,41 @@ TEST(FlybyWakeCrossing, BlockPreconditionedGmresMatchesDenseLu) {
               worst, kMaxGmresLoadDifference, fg, fd, rg.diagnostics.at("solve.gmres_max_iterations"));
   EXPECT_LE(worst, kMaxGmresLoadDifference);
   EXPECT_LT(fg, fd);
+}
+
+/// Treecode for every sum (two bodies: each wake acts on its own wing in potential form and on the
+/// other in velocity form) against direct summation: the loads agree to the treecode's accuracy.
+/// Differences are relative to each column's largest value, or to kCoefficientFloor for a column
+/// that stays smaller (the generator's side force and rolling moment are round-off by symmetry).
+constexpr double kMaxTreecodeLoadDifference = 2e-4;
+constexpr double kCoefficientFloor = 0.01;
+
+TEST(FlybyWakeCrossing, TreecodeMatchesDirectSummation) {
+  CaseSpec direct = crossing_case(-0.8);
+  direct.time.steps = 15;
+  direct.wake.summation = WakeOptions::Summation::Direct;
+  CaseSpec tree = direct;
+  tree.wake.summation = WakeOptions::Summation::Treecode;
+  Simulation sd(direct), st(tree);
+  testing::Capture cd, ct;
+  const RunSummary rd = sd.run({&cd});
+  const RunSummary rt = st.run({&ct});
+  ASSERT_EQ(rd.status, RunStatus::Completed) << rd.message;
+  ASSERT_EQ(rt.status, RunStatus::Completed) << rt.message;
+  ASSERT_EQ(cd.history.size(), ct.history.size());
+  double worst = 0.0;
+  for (std::size_t j = 0; j < cd.names.size(); ++j) {
+    double scale = 0.0, diff = 0.0;
+    for (std::size_t k = 0; k < cd.history.size(); ++k) {
+      scale = std::max(scale, std::abs(cd.history[k][j]));
+      diff = std::max(diff, std::abs(cd.history[k][j] - ct.history[k][j]));
+    }
+    worst = std::max(worst, diff / std::max(scale, kCoefficientFloor));
+  }
+  std::printf("treecode vs direct summation, two wings: max relative load difference %.3g (tolerance %.0e)\n", worst,
+              kMaxTreecodeLoadDifference);
+  EXPECT_LE(worst, kMaxTreecodeLoadDifference);
+  EXPECT_GT(worst, 0.0);
 }
 
 }  // namespace

@@ -1,0 +1,111 @@
+// The fast paths of issue 8 give the direct method's answers: the treecode sums of the rollup
+// and of the wake-on-body potential against direct summation, and reuse of the rigid-body
+// factorisation against rebuilding every matrix and a dense LU at every step.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "solver/case_parser.hpp"
+#include "solver/simulation.hpp"
+#include "support/capture.hpp"
+
+namespace upanel {
+namespace {
+
+/// Rebuild vs reuse: the same matrices and the same LU up to round-off.
+constexpr double kMaxRebuildRelativeDifference = 1e-10;
+/// Treecode vs direct summation: the treecode's velocities and potentials are within ~4e-5 of
+/// the direct sums (bench/RESULTS.md); through 40 steps of free rollup the loads may drift a
+/// little more (the largest, 3e-4, is the rolling moment of this symmetric wing, 3e-6 in absolute
+/// terms against the direct method's exact 0: the tree's clusters are not symmetric), but well
+/// inside the 0.1 % that issue 8 allows.
+constexpr double kMaxTreecodeRelativeDifference = 5e-4;
+
+/// An AR-8 wing started impulsively at 6 degrees, free wake: after 40 steps its wake has
+/// 40 x 24 = 960 panels, rolled up at the tips.
+CaseSpec impulsive_wing(const std::vector<std::string>& sets) {
+  const std::string text = R"(
+name: impulsive_wing
+bodies:
+  - name: wing
+    placement: {attitude_deg: [0, 6, 0]}
+    motion: {velocity: [-1, 0, 0]}
+    geometry: {type: wing, span: 8, chord: 1, chordwise_panels: 8, spanwise_panels: 24}
+time: {dt: 0.25, steps: 40}
+output: {section_loads: false, report: false}
+)";
+  return parse_case(text, "impulsive_wing.yaml", ".", sets);
+}
+
+/// Largest |a - b| over steps, per load column divided by that column's largest |a| or by
+/// kCoefficientFloor for a column that stays smaller (side force and rolling moment of a
+/// symmetric wing: round-off).
+constexpr double kCoefficientFloor = 0.01;
+double max_relative_difference(const testing::Capture& a, const testing::Capture& b) {
+  EXPECT_EQ(a.history.size(), b.history.size());
+  double worst = 0.0;
+  std::string where;
+  for (std::size_t c = 0; c < a.names.size(); ++c) {
+    double scale = 0.0, diff = 0.0;
+    for (std::size_t k = 0; k < std::min(a.history.size(), b.history.size()); ++k) {
+      scale = std::max(scale, std::abs(a.history[k][c]));
+      diff = std::max(diff, std::abs(a.history[k][c] - b.history[k][c]));
+    }
+    if (diff / std::max(scale, kCoefficientFloor) > worst) {
+      worst = diff / std::max(scale, kCoefficientFloor);
+      where = a.names[c];
+    }
+  }
+  std::printf("  largest difference in %s\n", where.c_str());
+  return worst;
+}
+
+struct Outcome {
+  RunSummary summary;
+  testing::Capture capture;
+};
+
+Outcome run(const CaseSpec& spec) {
+  Outcome r;
+  Simulation sim(spec);
+  r.summary = sim.run({&r.capture});
+  EXPECT_EQ(r.summary.status, RunStatus::Completed) << r.summary.message;
+  return r;
+}
+
+TEST(FastMethods, TreecodeSumsMatchDirectSummation) {
+  const Outcome direct = run(impulsive_wing({"wake.summation=direct"}));
+  const Outcome tree = run(impulsive_wing({"wake.summation=treecode"}));
+  const double diff = max_relative_difference(direct.capture, tree.capture);
+  const int cl = direct.capture.column("wing.CL");
+  std::printf("treecode vs direct summation, %d steps, %d wake panels: max relative load difference %.3g "
+              "(tolerance %.0e); CL %.6f vs %.6f\n",
+              direct.summary.steps_completed, direct.summary.wake_panels, diff, kMaxTreecodeRelativeDifference,
+              direct.capture.loads[static_cast<std::size_t>(cl)], tree.capture.loads[static_cast<std::size_t>(cl)]);
+  EXPECT_LE(diff, kMaxTreecodeRelativeDifference);
+  // The treecode must actually be a different method: bit-equal loads would mean it never ran.
+  EXPECT_GT(diff, 0.0);
+  EXPECT_GE(direct.summary.wake_panels, 900);
+}
+
+TEST(FastMethods, ReusedFactorisationMatchesRebuildEveryStep) {
+  const Outcome rebuild = run(impulsive_wing({"solver.linear_solver=rebuild", "time.steps=15"}));
+  const Outcome reuse = run(impulsive_wing({"time.steps=15"}));
+  const double diff = max_relative_difference(rebuild.capture, reuse.capture);
+  const double fr = rebuild.summary.diagnostics.at("solve.factorisations");
+  const double fa = reuse.summary.diagnostics.at("solve.factorisations");
+  std::printf("reused factorisation vs rebuild every step: max relative load difference %.3g (tolerance %.0e); "
+              "factorisations %.0f vs %.0f\n",
+              diff, kMaxRebuildRelativeDifference, fa, fr);
+  EXPECT_LE(diff, kMaxRebuildRelativeDifference);
+  // Rebuild: one LU per solve (step 0 and every step); reuse: the rigid wing's, once.
+  EXPECT_GE(fr, rebuild.summary.steps_completed);
+  EXPECT_LE(fa, 2.0);
+}
+
+}  // namespace
+}  // namespace upanel
