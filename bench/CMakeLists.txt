@@ -15,3 +15,8 @@ target_compile_definitions(bench_wagner PRIVATE UPANEL_SOURCE_DIR="${PROJECT_SOU
 # Issue 8: treecode vs direct summation for wake panels (velocity at wake nodes, potential at body points).
 add_executable(bench_treecode bench_treecode.cpp)
 target_link_libraries(bench_treecode PRIVATE upanel::kernels benchmark::benchmark upanel::warnings)
+
+# Issue 8, item 7: time per step against body panels and wake panels (plot: bench/solver_scaling.py).
+add_executable(bench_solver_scaling bench_solver_scaling.cpp)
+target_link_libraries(bench_solver_scaling PRIVATE upanel::solver upanel::warnings)
+target_compile_definitions(bench_solver_scaling PRIVATE UPANEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

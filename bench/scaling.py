@@ -77,7 +77,7 @@ def fit_nlogn(points):
     return c, dev
 
 
-def write_svg(path, curves, title):
+def write_svg(path, curves, title, xlabel="wake panels N", ylabel="seconds per evaluation"):
     width, height, ml, mr, mt, mb = 760, 520, 80, 260, 40, 60
     xs = [n for c in curves for n, _ in c["points"]]
     ys = [t for c in curves for _, t in c["points"]]
@@ -102,9 +102,9 @@ def write_svg(path, curves, title):
         out.append(f'<line x1="{x:.1f}" y1="{mt}" x2="{x:.1f}" y2="{height - mb}" stroke="#ddd"/>')
         out.append(f'<text x="{x:.1f}" y="{height - mb + 18}" text-anchor="middle">1e{e}</text>')
     out.append(f'<rect x="{ml}" y="{mt}" width="{width - ml - mr}" height="{height - mt - mb}" fill="none" stroke="black"/>')
-    out.append(f'<text x="{(ml + width - mr) / 2}" y="{height - 15}" text-anchor="middle">wake panels N</text>')
+    out.append(f'<text x="{(ml + width - mr) / 2}" y="{height - 15}" text-anchor="middle">{xlabel}</text>')
     out.append(f'<text x="18" y="{(mt + height - mb) / 2}" transform="rotate(-90 18 {(mt + height - mb) / 2})" '
-               f'text-anchor="middle">seconds per evaluation</text>')
+               f'text-anchor="middle">{ylabel}</text>')
     for i, c in enumerate(curves):
         pts = " ".join(f"{px(n):.1f},{py(t):.1f}" for n, t in c["points"])
         dash = ' stroke-dasharray="6,4"' if c.get("dashed") else ""

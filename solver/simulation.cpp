@@ -34,6 +34,11 @@ constexpr int kWakeBlock = 2048;
 /// wake.summation: auto uses the treecode for a sum over at least this many source panels; below
 /// it the direct loops are as fast (bench/RESULTS.md, "Wake treecode" and "Unsteady solver").
 constexpr int kTreecodeMinPanels = 500;
+/// ... and only when the treecode's core guard (no expansion within core_guard x the smooth vortex
+/// core of any panel) is smaller than this fraction of the sources' extent: with a core as large
+/// as the rotor case's (0.2 chords, guard 0.87 m on a 1.8 m disk) almost every pair is near and
+/// the tree only adds its overhead (rotor case, 96 steps: rollup 27 s vs 16 s direct).
+constexpr double kTreecodeMaxGuardFraction = 0.2;
 
 /// A wake point moving faster than this multiple of the largest kinematic speed in the run
 /// means the rollup has become unstable (a vortex core too small for the time step, or a
@@ -325,8 +330,9 @@ class Stepper {
   [[nodiscard]] Eigen::VectorXd iterative_solve(const Eigen::VectorXd& rhs);
   Snapshot snapshot(int k, double t) const;
   void fail(const std::string& message);
-  /// Whether a sum over `sources` panels goes through the treecode (wake.summation).
-  [[nodiscard]] bool treecode_for(int sources) const;
+  /// Whether a sum over `sources` panels spanning `extent` [m] (bounding-box diagonal) goes
+  /// through the treecode (wake.summation).
+  [[nodiscard]] bool treecode_for(int sources, double extent) const;
   /// Velocity at points of panels (sigma may be empty), wake kernel: treecode or direct.
   [[nodiscard]] Eigen::MatrixX3d summed_velocity(const PanelSet& panels, const Eigen::VectorXd& mu,
                                                  const Eigen::VectorXd& sigma, const Eigen::MatrixX3d& points) const;
@@ -357,20 +363,31 @@ Stepper::Stepper(const CaseSpec& spec, Simulation::State& st, RunSummary& summar
   summary_.diagnostics["wake.core_radius"] = core;
 }
 
-bool Stepper::treecode_for(int sources) const {
+bool Stepper::treecode_for(int sources, double extent) const {
   switch (spec_.wake.summation) {
     case WakeOptions::Summation::Direct: return false;
     case WakeOptions::Summation::Treecode: return true;
     case WakeOptions::Summation::Auto: break;
   }
-  return sources >= kTreecodeMinPanels;
+  const double guard = TreecodeOptions{}.core_guard * wake_kernel_.core_radius;
+  return sources >= kTreecodeMinPanels && guard < kTreecodeMaxGuardFraction * extent;
 }
+
+namespace {
+/// Bounding-box diagonal of a point list [m].
+double extent_of(const Eigen::MatrixX3d& p) {
+  if (p.rows() == 0) return 0.0;
+  return (p.colwise().maxCoeff() - p.colwise().minCoeff()).norm();
+}
+}  // namespace
 
 Eigen::MatrixX3d Stepper::summed_velocity(const PanelSet& panels, const Eigen::VectorXd& mu,
                                           const Eigen::VectorXd& sigma, const Eigen::MatrixX3d& points) const {
-  if (!treecode_for(panels.size())) return induced_velocity(panels, mu, sigma, points, wake_kernel_);
+  if (!treecode_for(panels.size(), extent_of(panels.centroid)))
+    return induced_velocity(panels, mu, sigma, points, wake_kernel_);
   TreecodeOptions tree;
   tree.theta = spec_.wake.treecode_theta;
+  summary_.diagnostics["wake.treecode_sums"] += 1.0;
   return treecode_velocity(panels, mu, sigma, points, wake_kernel_, tree);
 }
 
@@ -380,9 +397,21 @@ Eigen::VectorXd Stepper::summed_potential(const std::vector<Eigen::Vector3d>& ve
   Eigen::VectorXd phi = Eigen::VectorXd::Zero(points.rows());
   if (faces.empty() || points.rows() == 0) return phi;
   const Eigen::Map<const Eigen::VectorXd> m(mu.data(), static_cast<Eigen::Index>(mu.size()));
-  if (treecode_for(static_cast<int>(faces.size()))) {
+  double extent = 0.0;
+  if (faces.size() >= static_cast<std::size_t>(kTreecodeMinPanels)) {
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::max()), hi = -lo;
+    for (const Eigen::Vector4i& f : faces)
+      for (int c = 0; c < 4; ++c)
+        if (f(c) >= 0) {
+          lo = lo.cwiseMin(vertices[static_cast<std::size_t>(f(c))]);
+          hi = hi.cwiseMax(vertices[static_cast<std::size_t>(f(c))]);
+        }
+    extent = (hi - lo).norm();
+  }
+  if (treecode_for(static_cast<int>(faces.size()), extent)) {
     TreecodeOptions tree;
     tree.theta = spec_.wake.treecode_theta;
+    summary_.diagnostics["wake.treecode_sums"] += 1.0;
     return treecode_potential(panel_set_of(vertices, faces), m, points, wake_kernel_, tree);
   }
   Eigen::MatrixXd c;

@@ -87,7 +87,14 @@ TEST(FastMethods, TreecodeSumsMatchDirectSummation) {
               direct.summary.steps_completed, direct.summary.wake_panels, diff, kMaxTreecodeRelativeDifference,
               direct.capture.loads[static_cast<std::size_t>(cl)], tree.capture.loads[static_cast<std::size_t>(cl)]);
   EXPECT_LE(diff, kMaxTreecodeRelativeDifference);
-  // The treecode must actually be a different method: bit-equal loads would mean it never ran.
+  // The treecode must actually have run (and only there).
+  const auto sums = [](const RunSummary& s) {
+    const auto it = s.diagnostics.find("wake.treecode_sums");
+    return it == s.diagnostics.end() ? 0.0 : it->second;
+  };
+  std::printf("treecode sums: %.0f (direct run: %.0f)\n", sums(tree.summary), sums(direct.summary));
+  EXPECT_GT(sums(tree.summary), 0.0);
+  EXPECT_EQ(sums(direct.summary), 0.0);
   EXPECT_GT(diff, 0.0);
   EXPECT_GE(direct.summary.wake_panels, 900);
 }
