@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -51,5 +52,28 @@ struct Capture : StepObserver {
     return s;
   }
 };
+
+/// Largest |a - b| over all steps, per load column divided by that column's largest |a|, or by
+/// `floor` for a column that stays smaller (near-zero columns, e.g. the side force of a symmetric
+/// wing, compared absolutely); `where` receives the column. Both runs must have the same columns.
+inline double max_relative_load_difference(const Capture& a, const Capture& b, double floor,
+                                           std::string* where = nullptr) {
+  EXPECT_EQ(a.names, b.names);
+  EXPECT_EQ(a.history.size(), b.history.size());
+  double worst = 0.0;
+  for (std::size_t c = 0; c < std::min(a.names.size(), b.names.size()); ++c) {
+    double scale = 0.0, diff = 0.0;
+    for (std::size_t k = 0; k < std::min(a.history.size(), b.history.size()); ++k) {
+      scale = std::max(scale, std::abs(a.history[k][c]));
+      diff = std::max(diff, std::abs(a.history[k][c] - b.history[k][c]));
+    }
+    const double relative = diff / std::max(scale, floor);
+    if (relative > worst) {
+      worst = relative;
+      if (where) *where = a.names[c];
+    }
+  }
+  return worst;
+}
 
 }  // namespace upanel::testing

@@ -41,27 +41,15 @@ output: {section_loads: false, report: false}
   return parse_case(text, "impulsive_wing.yaml", ".", sets);
 }
 
-/// Largest |a - b| over steps, per load column divided by that column's largest |a| or by
-/// kCoefficientFloor for a column that stays smaller (side force and rolling moment of a
-/// symmetric wing: round-off).
+/// Columns smaller than this (side force and rolling moment of a symmetric wing: round-off) are
+/// compared absolutely at this scale.
 constexpr double kCoefficientFloor = 0.01;
+
 double max_relative_difference(const testing::Capture& a, const testing::Capture& b) {
-  EXPECT_EQ(a.history.size(), b.history.size());
-  double worst = 0.0;
   std::string where;
-  for (std::size_t c = 0; c < a.names.size(); ++c) {
-    double scale = 0.0, diff = 0.0;
-    for (std::size_t k = 0; k < std::min(a.history.size(), b.history.size()); ++k) {
-      scale = std::max(scale, std::abs(a.history[k][c]));
-      diff = std::max(diff, std::abs(a.history[k][c] - b.history[k][c]));
-    }
-    if (diff / std::max(scale, kCoefficientFloor) > worst) {
-      worst = diff / std::max(scale, kCoefficientFloor);
-      where = a.names[c];
-    }
-  }
+  const double d = testing::max_relative_load_difference(a, b, kCoefficientFloor, &where);
   std::printf("  largest difference in %s\n", where.c_str());
-  return worst;
+  return d;
 }
 
 struct Outcome {

@@ -136,18 +136,32 @@ TEST(FlybyWakeCrossing, PotentialFormSpikesWhereVelocityFormIsSmooth) {
 /// matrix: same loads to round-off, one factorisation instead of one per step.
 constexpr double kMaxGmresLoadDifference = 1e-10;
 
+/// Two runs of the crossing case (15 steps) with different solver options, both completed.
+struct Pair {
+  RunSummary first, second;
+  testing::Capture a, b;
+};
+
+Pair run_pair(const CaseSpec& first, const CaseSpec& second) {
+  Pair p;
+  Simulation s1(first), s2(second);
+  p.first = s1.run({&p.a});
+  p.second = s2.run({&p.b});
+  EXPECT_EQ(p.first.status, RunStatus::Completed) << p.first.message;
+  EXPECT_EQ(p.second.status, RunStatus::Completed) << p.second.message;
+  EXPECT_EQ(p.a.history.size(), p.b.history.size());
+  return p;
+}
+
 TEST(FlybyWakeCrossing, BlockPreconditionedGmresMatchesDenseLu) {
   CaseSpec dense = crossing_case(-0.8);
   dense.solver.linear_solver = SolverOptions::Linear::Dense;
   dense.time.steps = 15;
   CaseSpec gmres = dense;
   gmres.solver.linear_solver = SolverOptions::Linear::Auto;
-  Simulation sd(dense), sg(gmres);
-  testing::Capture cd, cg;
-  const RunSummary rd = sd.run({&cd});
-  const RunSummary rg = sg.run({&cg});
-  ASSERT_EQ(rd.status, RunStatus::Completed) << rd.message;
-  ASSERT_EQ(rg.status, RunStatus::Completed) << rg.message;
+  const Pair p = run_pair(dense, gmres);
+  const RunSummary &rd = p.first, &rg = p.second;
+  const testing::Capture &cd = p.a, &cg = p.b;
   ASSERT_EQ(cd.history.size(), cg.history.size());
   double worst = 0.0;
   for (std::size_t k = 0; k < cd.history.size(); ++k)
@@ -174,24 +188,11 @@ TEST(FlybyWakeCrossing, TreecodeMatchesDirectSummation) {
   direct.wake.summation = WakeOptions::Summation::Direct;
   CaseSpec tree = direct;
   tree.wake.summation = WakeOptions::Summation::Treecode;
-  Simulation sd(direct), st(tree);
-  testing::Capture cd, ct;
-  const RunSummary rd = sd.run({&cd});
-  const RunSummary rt = st.run({&ct});
-  ASSERT_EQ(rd.status, RunStatus::Completed) << rd.message;
-  ASSERT_EQ(rt.status, RunStatus::Completed) << rt.message;
-  ASSERT_EQ(cd.history.size(), ct.history.size());
-  double worst = 0.0;
-  for (std::size_t j = 0; j < cd.names.size(); ++j) {
-    double scale = 0.0, diff = 0.0;
-    for (std::size_t k = 0; k < cd.history.size(); ++k) {
-      scale = std::max(scale, std::abs(cd.history[k][j]));
-      diff = std::max(diff, std::abs(cd.history[k][j] - ct.history[k][j]));
-    }
-    worst = std::max(worst, diff / std::max(scale, kCoefficientFloor));
-  }
-  std::printf("treecode vs direct summation, two wings: max relative load difference %.3g (tolerance %.0e)\n", worst,
-              kMaxTreecodeLoadDifference);
+  const Pair p = run_pair(direct, tree);
+  std::string where;
+  const double worst = testing::max_relative_load_difference(p.a, p.b, kCoefficientFloor, &where);
+  std::printf("treecode vs direct summation, two wings: max relative load difference %.3g in %s (tolerance %.0e)\n",
+              worst, where.c_str(), kMaxTreecodeLoadDifference);
   EXPECT_LE(worst, kMaxTreecodeLoadDifference);
   EXPECT_GT(worst, 0.0);
 }
