@@ -1831,7 +1831,7 @@ void read_time(Diagnostics& d, const Item& it, TimeSpec& t) {
 void read_wake(Diagnostics& d, const Item& it, WakeOptions& w) {
   MapView m(d, it);
   m.check_keys({"rollup", "shed_fraction", "core", "core_radius", "body_influence", "near_core_factor", "max_rows",
-                "summation", "treecode_theta"});
+                "summation", "treecode_theta", "own_potential_rows"});
   if (const std::optional<Item> r = m.get("rollup"))
     if (const std::optional<std::string> v = read_choice(d, *r, {"free", "frozen"}))
       w.rollup = *v == "frozen" ? WakeOptions::Rollup::Frozen : WakeOptions::Rollup::Free;
@@ -1851,6 +1851,14 @@ void read_wake(Diagnostics& d, const Item& it, WakeOptions& w) {
                     : *v == "treecode" ? WakeOptions::Summation::Treecode
                                        : WakeOptions::Summation::Auto;
   w.treecode_theta = m.number_or("treecode_theta", w.treecode_theta, {0.1, 0.6, false, false, ""});
+  if (const std::optional<Item> o = m.get("own_potential_rows"))
+    if (const std::optional<int> v = read_int(d, *o, 0)) {
+      if (*v != 0 && *v < 4) {
+        d.report(o->mark, o->field, "got " + std::to_string(*v) + ", expected 0 (off) or an integer >= 4");
+      } else {
+        w.own_potential_rows = *v;
+      }
+    }
 }
 
 void read_output(Diagnostics& d, const Item& it, CaseInput& in) {
@@ -2721,6 +2729,7 @@ std::string emit_resolved(const CaseInput& in) {
                       : spec.wake.summation == WakeOptions::Summation::Treecode ? "treecode"
                                                                                 : "auto");
   w.num("treecode_theta", spec.wake.treecode_theta);
+  w.integer("own_potential_rows", spec.wake.own_potential_rows);
   e << YAML::EndMap;
   if (!spec.validation.empty()) {
     w.key("validation");

@@ -210,6 +210,12 @@ struct WakeOptions {
   /// the oldest (0 = keep all). Bounds memory and the per-step cost; the effect on the loads of a
   /// given value is measured in bench/RESULTS.md ("Far-wake truncation").
   int max_rows = 0;
+  /// A sheet acts on its own component in the paper's potential form for its newest
+  /// own_potential_rows rows and in velocity form beyond (0: every row in potential form). A wing's
+  /// own wake never comes back to it; a rotor blade meets its own wake (and starting vortex) after
+  /// a revolution, and in potential form that crossing makes the blade's solution jump. Range 0 or
+  /// >= 4 (rows: a quarter revolution's steps is a good value for rotors).
+  int own_potential_rows = 0;
   /// Summation of the many-panel sums (wake rollup: bodies and wakes on the wake points; a
   /// component's own wake potential on its collocation points). Direct: every pair. Treecode:
   /// Barnes-Hut multipole sums (solver/treecode.hpp; relative error ~1e-5 at the default

@@ -979,6 +979,9 @@ void Stepper::truncate_wakes(double dt) {
   // Where mu carried the dropped rows' potential (their own component; every body in the
   // potential form), mu now jumps by minus that potential: put it back into dPhi/dt.
   const bool all = spec_.wake.body_influence == WakeOptions::BodyInfluence::Potential;
+  // Rows older than own_potential_rows act in velocity form on their own component too: their
+  // potential is in no mu, and dropping them leaves no jump.
+  if (!all && spec_.wake.own_potential_rows > 0 && keep >= spec_.wake.own_potential_rows) return;
   Eigen::MatrixXd c;
   potential_influence(panel_set_of(dv, df), st_.panels.centroid, false, wake_kernel_, c, nullptr);
   for (int i = 0; i < n; ++i)
@@ -1045,6 +1048,10 @@ Eigen::VectorXd Stepper::frozen_wake_on_body(int fold_rows, double dt) {
   std::vector<double> nmu, mmu;
   std::vector<int> nseg, mseg, ngroup, mgroup;
   std::vector<Eigen::Vector3d> mvel;    // velocity of each moving-row vertex
+  std::vector<Eigen::Vector4i> aged_faces;  // moving-row panels (into mv) that reached own_potential_rows
+  std::vector<double> aged_mu;
+  std::vector<int> aged_owner;
+  auto aged_group = [](int g) { return -2 - g; };
   for (std::size_t k = 0; k < st_.wakes.size(); ++k) {
     const WakeSheet& w = st_.wakes[k];
     const int rows = w.num_panel_rows();
@@ -1057,8 +1064,26 @@ Eigen::VectorXd Stepper::frozen_wake_on_body(int fold_rows, double dt) {
     for (int s : nseg) ngroup.push_back(w.component[static_cast<std::size_t>(s)]);
     if (first_moving < rows) {
       mseg.clear();
+      const std::size_t face0 = mf.size();
       append_wake_panels(w, first_moving, rows, mv, mf, mmu, &mseg);
-      for (int s : mseg) mgroup.push_back(w.component[static_cast<std::size_t>(s)]);
+      // Rows older than wake.own_potential_rows act on their own component in velocity form too
+      // (an aged group matches no collocation point); the row that just reached that age leaves
+      // the own component's mu, so its potential enters dPhi/dt there (aged_faces).
+      const int aged_from = spec_.wake.own_potential_rows;
+      for (std::size_t p = 0; p < mseg.size(); ++p) {
+        const int g = w.component[static_cast<std::size_t>(mseg[p])];
+        const int row = first_moving + static_cast<int>(p) / w.num_segments();
+        if (aged_from > 0 && row >= aged_from) {
+          mgroup.push_back(aged_group(g));
+          if (row == aged_from) {
+            aged_faces.push_back(mf[face0 + p]);
+            aged_mu.push_back(mmu[face0 + p]);
+            aged_owner.push_back(g);
+          }
+        } else {
+          mgroup.push_back(g);
+        }
+      }
       const Eigen::MatrixX3d& u = st_.wake_velocity[k];
       for (int r = first_moving; r <= rows; ++r)
         for (int node = 0; node < w.num_nodes(); ++node) {
@@ -1142,6 +1167,28 @@ Eigen::VectorXd Stepper::frozen_wake_on_body(int fold_rows, double dt) {
       st_.frozen_rate += on.potential_rate;
     }
     own_potential(mv, mf, mmu, mgroup, nullptr);
+    if (!aged_faces.empty() && dt > 0.0) {
+      // The aged row's potential on its own component moves out of mu: +phi / dt in dPhi/dt.
+      std::vector<int> owners = aged_owner;
+      std::sort(owners.begin(), owners.end());
+      owners.erase(std::unique(owners.begin(), owners.end()), owners.end());
+      for (const int g : owners) {
+        std::vector<Eigen::Vector4i> gf;
+        std::vector<double> gmu;
+        for (std::size_t j = 0; j < aged_faces.size(); ++j)
+          if (aged_owner[j] == g) {
+            gf.push_back(aged_faces[j]);
+            gmu.push_back(aged_mu[j]);
+          }
+        std::vector<Eigen::Index> at;
+        for (int i = 0; i < n; ++i)
+          if (point_group(i) == g) at.push_back(i);
+        Eigen::MatrixX3d p(static_cast<Eigen::Index>(at.size()), 3);
+        for (std::size_t q = 0; q < at.size(); ++q) p.row(static_cast<Eigen::Index>(q)) = points.row(at[q]);
+        const Eigen::VectorXd phi = summed_potential(mv, gf, gmu, p);
+        for (std::size_t q = 0; q < at.size(); ++q) st_.frozen_rate(at[q]) += phi(static_cast<Eigen::Index>(q)) / dt;
+      }
+    }
   }
   // The frozen rows of other components are part of the onset flow: the sources carry their
   // normal velocity.

@@ -39,7 +39,7 @@ upanel_gtest(fast_methods_test validation 300 upanel::solver validation/fast_met
 upanel_gtest(wake_into_body_test validation 120 upanel::solver validation/wake_into_body_test.cpp)
 # Issue 6 (rotor): a hovering type-rotor rotor against blade-element/momentum theory; the
 # finer four-bladed variant only under 'slow'.
-upanel_gtest(rotor_hover_test validation 180 upanel::solver validation/rotor_hover_test.cpp)
+upanel_gtest(rotor_hover_test validation 600 upanel::solver validation/rotor_hover_test.cpp)
 upanel_gtest(rotor_fuselage_test validation 180 upanel::solver validation/rotor_fuselage_test.cpp)
 upanel_gtest(rotor_hover_slow_test slow 3600 upanel::solver validation/rotor_hover_test.cpp)
 target_compile_definitions(rotor_hover_slow_test PRIVATE UPANEL_SLOW_TESTS)

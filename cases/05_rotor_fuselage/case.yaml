@@ -48,6 +48,7 @@ wake:
   rollup: free
   core: smooth
   core_radius: 0.0173                  # m: 0.2 blade chords (README)
+  own_potential_rows: 12               # a quarter revolution: older rows act on their own blade in velocity form (README)
 output:
   snapshot_every: 4
   section_loads: true

@@ -15,30 +15,23 @@
 //
 // CT = T / (rho pi Omega^2 R^4), the solver's BODY.CT column.
 //
-// Time window: the rotor starts impulsively, so the first steps carry the starting vortex,
-// whose induced upwash under the blades inflates the thrust; it is convected below the disk
-// within about half a revolution. CT is therefore averaged over the second half of the first
-// revolution. After one revolution the wake is not yet the fully developed one that
-// momentum theory assumes (the paper: 6-8 revolutions), so the induced inflow is still a little
-// low and CT a little high; the 15 % tolerance covers that and the panel resolution.
-// At rev 0.5 each blade of the two meets the other's starting vortex (a one-step dip of CT to
-// about 0.003, inside the window). Measured with this rotor through the CLI (2026-12, 150
-// steps): CT(rev 1) = 0.0044, (rev 1.5) 0.0037, (rev 2) 0.0035, (rev 2.4) 0.0032 against BEMT
-// 0.0040 -- no runaway up to 2.5 revolutions with the smooth core, but CT is still drifting
-// down as the wake develops, so a later window would need several more revolutions to settle.
+// Time window: the rotor starts impulsively; its starting vortex stays near the disk (there is no
+// inflow yet) and the first revolution's thrust is high (CT 0.0062 here). The wake develops over
+// the next revolutions; CT is averaged over the third revolution, when the inflow through the
+// disk has built up (revolution 2: 0.0043, 3: 0.0039, 4: 0.0040, 5: 0.0041; BEMT 0.0040).
 //
-// NOT CONVERGED IN THE TIME STEP (measured 2026-12 with the default wake.body_influence =
-// velocity; mean CT over rev 0.5-1, BEMT 0.00400):
-//   steps/rev            60       120      240
-//   core 0.2 c        0.00427  0.00340  0.00268   (this test: 60)
-//   core 0.05 c       0.00491  0.00444  0.00365
-//   body_influence = potential, core 0.2 c: 0.00966, 0.00535, 0.223 (runaway at 240)
-// The trailing-edge circulation falls with dt the same way (the Kutta-Joukowski CT printed
-// below: 0.00357 at 60, 0.00275 at 120 steps/rev), so it is the solution, not only the
-// pressure integration, that depends on dt when the wake stays near the blades. Until that is
-// resolved the 15 % check holds at this test's 6 deg step only.
+// Own wake: a blade meets its own wake and starting vortex after one revolution. The paper's
+// potential form (a sheet acting on its own component through C mu) makes the blade's solution
+// jump when a sheet passes through it, and every run of this rotor beyond about 1.2 revolutions
+// blew up that way (CT to 14.8, then a runaway wake point; with a larger core, a finer step, the
+// near-panel core doubled or the potential form for every sheet it happened later but always).
+// wake.own_potential_rows = a quarter revolution's steps puts each sheet's older rows in the
+// velocity form on its own blade too; the runs then stay smooth for 5 revolutions and CT of
+// revolution 3 is converged in the step: 0.00394 at 60 and 0.00393 at 120 steps per revolution
+// (8 or 15 rows at 60 steps: 0.00392 / 0.00394).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -79,7 +72,7 @@ struct HoverRotor {
   int chordwise = 8;
   int spanwise = 12;
   int steps_per_rev = 60;     ///< 6 deg per step: tip travel 1.3 c, 0.75 R travel 1 c per step
-  double revolutions = 1.0;
+  double revolutions = 3.0;   ///< CT is averaged over the last one
 };
 
 RotorSpec rotor_spec(const HoverRotor& h) {
@@ -133,6 +126,7 @@ CaseSpec hover_case(const HoverRotor& h) {
   // inflow on the disk is not changed by it.
   c.wake.core = WakeOptions::Core::Smooth;
   c.wake.core_radius = 0.2 * h.chord;
+  c.wake.own_potential_rows = std::max(4, h.steps_per_rev / 4);
   c.output.section_loads = false;
   return c;
 }
@@ -160,7 +154,7 @@ double bemt_ct(const HoverRotor& h) {
 }
 
 struct HoverResult {
-  double ct_mean = 0.0;          ///< over the second half of the first revolution
+  double ct_mean = 0.0;          ///< over the last revolution
   std::vector<double> ct;        ///< every step
   std::vector<double> blade_cl;  ///< per blade, mean over the same window
   int steps = 0;
@@ -176,8 +170,9 @@ HoverResult run_hover(const HoverRotor& h) {
   out.summary = sim.run({&cap});
   out.ct = cap.series("rotor.CT");
   out.steps = static_cast<int>(out.ct.size());
-  // Second half of the first revolution (or of the run when it is shorter).
-  const int first = h.steps_per_rev / 2, last = std::min(h.steps_per_rev, out.steps);
+  // The last revolution of the run (or what there is of it when the run stopped early).
+  const int total = static_cast<int>(std::lround(h.revolutions * h.steps_per_rev));
+  const int first = total - h.steps_per_rev, last = std::min(total, out.steps);
   int n = 0;
   for (int s = first; s < last; ++s, ++n) out.ct_mean += out.ct[static_cast<std::size_t>(s)];
   if (n > 0) out.ct_mean /= n;
@@ -223,12 +218,13 @@ void check_hover(const HoverRotor& h, const char* label) {
   for (int s = 0; s < r.steps; s += std::max(1, h.steps_per_rev / 12))
     std::printf("  rev %.3f  CT %.5f\n", (s + 1.0) / h.steps_per_rev, r.ct[static_cast<std::size_t>(s)]);
   const double error = r.ct_mean / expected - 1.0;
-  std::printf("  CT (mean over rev 0.5-1): expected (BEMT, Prandtl tip loss) %.5f, actual %.5f, error %+.1f %% "
-              "(tolerance %.0f %%)\n",
+  std::printf("  CT (mean over the last revolution): expected (BEMT, Prandtl tip loss) %.5f, actual %.5f, error "
+              "%+.1f %% (tolerance %.0f %%)\n",
               expected, r.ct_mean, 100.0 * error, 100.0 * kBemtTolerance);
   std::printf("  CT from the trailing-edge circulation (Kutta-Joukowski, same window): %.5f (%+.1f %% of BEMT)\n",
               r.ct_kj, 100.0 * (r.ct_kj / expected - 1.0));
-  ASSERT_GE(r.steps, h.steps_per_rev) << "the run stopped before one revolution: " << r.summary.message;
+  ASSERT_EQ(r.summary.status, RunStatus::Completed) << r.summary.message;
+  ASSERT_GE(r.steps, static_cast<int>(std::lround(h.revolutions * h.steps_per_rev)));
   EXPECT_GT(r.ct_mean, 0.0) << "positive collective must give thrust along the shaft (+z)";
   EXPECT_LE(std::abs(error), kBemtTolerance)
       << "CT expected " << expected << ", actual " << r.ct_mean << ", error " << error << ", tolerance " << kBemtTolerance;
@@ -242,21 +238,14 @@ void check_hover(const HoverRotor& h, const char* label) {
   }
 }
 
-// Disabled: NOT MET with the current wake treatment. Measured 2026-12-14 after the wake-near-body
-// change (own component in potential form, other blades in velocity form): CT 0.00538 against
-// BEMT 0.00400 (+34.5 %, tolerance 15 %); Kutta-Joukowski from the trailing-edge circulation
-// 0.00461 (+15.2 %). Before that change (velocity form for every component) CT was 0.00427 at
-// 60 steps/rev but fell by ~20 % per halving of dt (0.00340 at 120, 0.00268 at 240), and the
-// paper's potential form gave 0.00966 / 0.00535 / runaway: the first-revolution hover thrust is
-// not converged in dt with any form, so no setting is picked to make this pass. Open in issue 6.
 // Only in the default executable: the slow one compiles this file too, and a test of the same
 // name there would replace this one in ctest (and drop it from the default run).
 #ifndef UPANEL_SLOW_TESTS
-TEST(RotorHover, DISABLED_TwoBladesOneRevolutionMatchBemt) { check_hover(HoverRotor{}, "hover 2 blades"); }
+TEST(RotorHover, TwoBladesThirdRevolutionMatchesBemt) { check_hover(HoverRotor{}, "hover 2 blades"); }
 #endif
 
 #ifdef UPANEL_SLOW_TESTS
-TEST(RotorHoverSlow, DISABLED_FourBladesFinerMatchBemt) {  // see the note above
+TEST(RotorHoverSlow, FourBladesFinerMatchBemt) {
   HoverRotor h;
   h.blades = 4;
   h.chord = 0.07;
