@@ -1095,10 +1095,12 @@ Eigen::VectorXd Stepper::frozen_wake_on_body(int fold_rows, double dt) {
   const Eigen::MatrixX3d& points = st_.panels.centroid;
   Eigen::VectorXd own = Eigen::VectorXd::Zero(n);  // potential-form right-hand side, own component
   // Potential form on the own component: rhs -= C mu over the panels of that component, one sum
-  // per component (treecode or direct, summed_potential). With `rate`, the other components'
-  // points get +C mu (a newly frozen row's potential leaving mu).
+  // per component (treecode or direct, summed_potential): target(i) += sign * phi(i) / divide_by
+  // on the component's points. With `rate`, the other components' points get +C mu (a newly
+  // frozen row's potential leaving mu).
   auto own_potential = [&](const std::vector<Eigen::Vector3d>& verts, const std::vector<Eigen::Vector4i>& faces,
-                           const std::vector<double>& mu, const std::vector<int>& group, Eigen::VectorXd* rate) {
+                           const std::vector<double>& mu, const std::vector<int>& group, Eigen::VectorXd& target,
+                           double sign, double divide_by, Eigen::VectorXd* rate) {
     std::vector<int> groups = group;
     std::sort(groups.begin(), groups.end());
     groups.erase(std::unique(groups.begin(), groups.end()), groups.end());
@@ -1119,7 +1121,7 @@ Eigen::VectorXd Stepper::frozen_wake_on_body(int fold_rows, double dt) {
       for (std::size_t k = 0; k < at.size(); ++k) {
         const Eigen::Index i = at[k];
         if (point_group(i) == g) {
-          own(i) -= phi(static_cast<Eigen::Index>(k));
+          target(i) += sign * phi(static_cast<Eigen::Index>(k)) / divide_by;
         } else {
           (*rate)(i) += phi(static_cast<Eigen::Index>(k));
         }
@@ -1146,10 +1148,10 @@ Eigen::VectorXd Stepper::frozen_wake_on_body(int fold_rows, double dt) {
       st_.frozen_velocity += on.velocity;
       // Their potential moves out of mu (other components): its jump enters dPhi/dt.
       Eigen::VectorXd jump = Eigen::VectorXd::Zero(n);
-      own_potential(nv, nf, nmu, ngroup, &jump);
+      own_potential(nv, nf, nmu, ngroup, own, -1.0, 1.0, &jump);
       if (dt > 0.0) st_.frozen_rate += jump / dt;
     } else {
-      own_potential(nv, nf, nmu, ngroup, nullptr);
+      own_potential(nv, nf, nmu, ngroup, own, -1.0, 1.0, nullptr);
     }
   }
   if (!mf.empty()) {
@@ -1166,29 +1168,10 @@ Eigen::VectorXd Stepper::frozen_wake_on_body(int fold_rows, double dt) {
       st_.frozen_velocity += on.velocity;
       st_.frozen_rate += on.potential_rate;
     }
-    own_potential(mv, mf, mmu, mgroup, nullptr);
-    if (!aged_faces.empty() && dt > 0.0) {
-      // The aged row's potential on its own component moves out of mu: +phi / dt in dPhi/dt.
-      std::vector<int> owners = aged_owner;
-      std::sort(owners.begin(), owners.end());
-      owners.erase(std::unique(owners.begin(), owners.end()), owners.end());
-      for (const int g : owners) {
-        std::vector<Eigen::Vector4i> gf;
-        std::vector<double> gmu;
-        for (std::size_t j = 0; j < aged_faces.size(); ++j)
-          if (aged_owner[j] == g) {
-            gf.push_back(aged_faces[j]);
-            gmu.push_back(aged_mu[j]);
-          }
-        std::vector<Eigen::Index> at;
-        for (int i = 0; i < n; ++i)
-          if (point_group(i) == g) at.push_back(i);
-        Eigen::MatrixX3d p(static_cast<Eigen::Index>(at.size()), 3);
-        for (std::size_t q = 0; q < at.size(); ++q) p.row(static_cast<Eigen::Index>(q)) = points.row(at[q]);
-        const Eigen::VectorXd phi = summed_potential(mv, gf, gmu, p);
-        for (std::size_t q = 0; q < at.size(); ++q) st_.frozen_rate(at[q]) += phi(static_cast<Eigen::Index>(q)) / dt;
-      }
-    }
+    own_potential(mv, mf, mmu, mgroup, own, -1.0, 1.0, nullptr);
+    // The aged row's potential on its own component moves out of mu: +phi / dt in dPhi/dt.
+    if (!aged_faces.empty() && dt > 0.0)
+      own_potential(mv, aged_faces, aged_mu, aged_owner, st_.frozen_rate, 1.0, dt, nullptr);
   }
   // The frozen rows of other components are part of the onset flow: the sources carry their
   // normal velocity.
