@@ -9,6 +9,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <optional>
 
 #include "solver/errors.hpp"
 #include "solver/geometry/build.hpp"
@@ -330,9 +331,9 @@ class Stepper {
   [[nodiscard]] Eigen::VectorXd iterative_solve(const Eigen::VectorXd& rhs);
   Snapshot snapshot(int k, double t) const;
   void fail(const std::string& message);
-  /// Whether a sum over `sources` panels spanning `extent` [m] (bounding-box diagonal) goes
-  /// through the treecode (wake.summation).
-  [[nodiscard]] bool treecode_for(int sources, double extent) const;
+  /// The treecode options for a sum over `sources` (counted in the wake.treecode_sums diagnostic),
+  /// or nothing when wake.summation makes it a direct sum.
+  [[nodiscard]] std::optional<TreecodeOptions> treecode_for(const PanelSet& sources) const;
   /// Velocity at points of panels (sigma may be empty), wake kernel: treecode or direct.
   [[nodiscard]] Eigen::MatrixX3d summed_velocity(const PanelSet& panels, const Eigen::VectorXd& mu,
                                                  const Eigen::VectorXd& sigma, const Eigen::MatrixX3d& points) const;
@@ -363,16 +364,6 @@ Stepper::Stepper(const CaseSpec& spec, Simulation::State& st, RunSummary& summar
   summary_.diagnostics["wake.core_radius"] = core;
 }
 
-bool Stepper::treecode_for(int sources, double extent) const {
-  switch (spec_.wake.summation) {
-    case WakeOptions::Summation::Direct: return false;
-    case WakeOptions::Summation::Treecode: return true;
-    case WakeOptions::Summation::Auto: break;
-  }
-  const double guard = TreecodeOptions{}.core_guard * wake_kernel_.core_radius;
-  return sources >= kTreecodeMinPanels && guard < kTreecodeMaxGuardFraction * extent;
-}
-
 namespace {
 /// Bounding-box diagonal of a point list [m].
 double extent_of(const Eigen::MatrixX3d& p) {
@@ -381,14 +372,29 @@ double extent_of(const Eigen::MatrixX3d& p) {
 }
 }  // namespace
 
-Eigen::MatrixX3d Stepper::summed_velocity(const PanelSet& panels, const Eigen::VectorXd& mu,
-                                          const Eigen::VectorXd& sigma, const Eigen::MatrixX3d& points) const {
-  if (!treecode_for(panels.size(), extent_of(panels.centroid)))
-    return induced_velocity(panels, mu, sigma, points, wake_kernel_);
+std::optional<TreecodeOptions> Stepper::treecode_for(const PanelSet& sources) const {
+  bool use = false;
+  switch (spec_.wake.summation) {
+    case WakeOptions::Summation::Direct: use = false; break;
+    case WakeOptions::Summation::Treecode: use = true; break;
+    case WakeOptions::Summation::Auto: {
+      const double guard = TreecodeOptions{}.core_guard * wake_kernel_.core_radius;
+      use = sources.size() >= kTreecodeMinPanels && guard < kTreecodeMaxGuardFraction * extent_of(sources.centroid);
+      break;
+    }
+  }
+  if (!use) return std::nullopt;
+  summary_.diagnostics["wake.treecode_sums"] += 1.0;
   TreecodeOptions tree;
   tree.theta = spec_.wake.treecode_theta;
-  summary_.diagnostics["wake.treecode_sums"] += 1.0;
-  return treecode_velocity(panels, mu, sigma, points, wake_kernel_, tree);
+  return tree;
+}
+
+Eigen::MatrixX3d Stepper::summed_velocity(const PanelSet& panels, const Eigen::VectorXd& mu,
+                                          const Eigen::VectorXd& sigma, const Eigen::MatrixX3d& points) const {
+  if (const std::optional<TreecodeOptions> tree = treecode_for(panels))
+    return treecode_velocity(panels, mu, sigma, points, wake_kernel_, *tree);
+  return induced_velocity(panels, mu, sigma, points, wake_kernel_);
 }
 
 Eigen::VectorXd Stepper::summed_potential(const std::vector<Eigen::Vector3d>& vertices,
@@ -397,22 +403,12 @@ Eigen::VectorXd Stepper::summed_potential(const std::vector<Eigen::Vector3d>& ve
   Eigen::VectorXd phi = Eigen::VectorXd::Zero(points.rows());
   if (faces.empty() || points.rows() == 0) return phi;
   const Eigen::Map<const Eigen::VectorXd> m(mu.data(), static_cast<Eigen::Index>(mu.size()));
-  double extent = 0.0;
-  if (faces.size() >= static_cast<std::size_t>(kTreecodeMinPanels)) {
-    Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::max()), hi = -lo;
-    for (const Eigen::Vector4i& f : faces)
-      for (int c = 0; c < 4; ++c)
-        if (f(c) >= 0) {
-          lo = lo.cwiseMin(vertices[static_cast<std::size_t>(f(c))]);
-          hi = hi.cwiseMax(vertices[static_cast<std::size_t>(f(c))]);
-        }
-    extent = (hi - lo).norm();
-  }
-  if (treecode_for(static_cast<int>(faces.size()), extent)) {
-    TreecodeOptions tree;
-    tree.theta = spec_.wake.treecode_theta;
-    summary_.diagnostics["wake.treecode_sums"] += 1.0;
-    return treecode_potential(panel_set_of(vertices, faces), m, points, wake_kernel_, tree);
+  // Below kTreecodeMinPanels only a forced treecode needs the whole set.
+  if (faces.size() >= static_cast<std::size_t>(kTreecodeMinPanels) ||
+      spec_.wake.summation == WakeOptions::Summation::Treecode) {
+    const PanelSet set = panel_set_of(vertices, faces);
+    if (const std::optional<TreecodeOptions> tree = treecode_for(set))
+      return treecode_potential(set, m, points, wake_kernel_, *tree);
   }
   Eigen::MatrixXd c;
   for (std::size_t f0 = 0; f0 < faces.size(); f0 += kWakeBlock) {
@@ -1105,6 +1101,7 @@ Eigen::VectorXd Stepper::frozen_wake_on_body(int fold_rows, double dt) {
     std::sort(groups.begin(), groups.end());
     groups.erase(std::unique(groups.begin(), groups.end()), groups.end());
     for (const int g : groups) {
+      if (g < 0 && !rate) continue;  // an aged group (own_potential_rows) acts in velocity form only
       std::vector<Eigen::Vector4i> gf;
       std::vector<double> gmu;
       for (std::size_t j = 0; j < faces.size(); ++j)
