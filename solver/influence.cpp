@@ -597,6 +597,182 @@ UPANEL_KERNEL_CLONES void accumulate_velocity(const PanelKernel& k, double mu_j,
   }
 }
 
+
+/// Points of wake_on_points as struct-of-arrays: position, velocity, squared core, group.
+struct WakePoints {
+  const double* px;
+  const double* py;
+  const double* pz;
+  const double* vpx;
+  const double* vpy;
+  const double* vpz;
+  const double* core2;
+  const int* group;
+  [[nodiscard]] WakePoints offset(int i0) const {
+    return {px + i0, py + i0, pz + i0, vpx + i0, vpy + i0, vpz + i0, core2 + i0, group + i0};
+  }
+};
+
+/// Velocities of one ring's corners reduced to what d(phi)/dt needs: their mean (the far-field
+/// point doublet moves with it) and each edge's mean end velocity.
+struct RingMotion {
+  double mean[3];
+  double edge[4][3];
+};
+
+RingMotion make_ring_motion(const Eigen::MatrixXd& corner_velocity, int j) {
+  RingMotion m{};
+  for (int d = 0; d < 3; ++d) {
+    double sum = 0.0;
+    for (int c = 0; c < 4; ++c) sum += corner_velocity(j, 3 * c + d);
+    m.mean[d] = 0.25 * sum;
+    for (int e = 0; e < 4; ++e) {
+      const int b = (e + 1) & 3;
+      m.edge[e][d] = 0.5 * (corner_velocity(j, 3 * e + d) + corner_velocity(j, 3 * b + d));
+    }
+  }
+  return m;
+}
+
+/// Adds ring k (strength mu_j, group group_j; corner motion `motion` or nullptr) to the
+/// velocities and potential rates of n points (wake_on_points' law): the vectorised far-field
+/// sweep (point doublet), then the regularised segments on the gathered near points. A point of
+/// the ring's own group gets nothing. `dist2` and `near` are scratch of n entries.
+UPANEL_KERNEL_CLONES void accumulate_wake_on_points(const PanelKernel& k, double mu_j, int group_j,
+                                                    const RingMotion* motion, const WakePoints& p, int n, double* sx,
+                                                    double* sy, double* sz, double* rate, double* dist2, int* near) {
+  const double cx = k.c[0];
+  const double cy = k.c[1];
+  const double cz = k.c[2];
+  const double nx = k.n[0];
+  const double ny = k.n[1];
+  const double nz = k.n[2];
+  const double mu_a = k.area_4pi * mu_j;
+  const double far2 = k.far2;
+  const double ux = motion != nullptr ? motion->mean[0] : 0.0;
+  const double uy = motion != nullptr ? motion->mean[1] : 0.0;
+  const double uz = motion != nullptr ? motion->mean[2] : 0.0;
+  const double* const px = p.px;
+  const double* const py = p.py;
+  const double* const pz = p.pz;
+  const double* const vpx = p.vpx;
+  const double* const vpy = p.vpy;
+  const double* const vpz = p.vpz;
+  const int* const group = p.group;
+#pragma omp simd
+  for (int i = 0; i < n; ++i) {
+    const double dx = px[i] - cx;
+    const double dy = py[i] - cy;
+    const double dz = pz[i] - cz;
+    const double r2 = dx * dx + dy * dy + dz * dz;
+    const bool other = group[i] != group_j;
+    const bool far = r2 > far2 && other;
+    const double safe_r2 = far ? r2 : 1.0;
+    const double inv_r2 = 1.0 / safe_r2;
+    // Point doublet of moment mu A n.
+    const double s_mu = far ? mu_a * inv_r2 / std::sqrt(safe_r2) : 0.0;
+    const double t = 3.0 * (dx * nx + dy * ny + dz * nz) * inv_r2 * s_mu;
+    const double vx = s_mu * nx - t * dx;
+    const double vy = s_mu * ny - t * dy;
+    const double vz = s_mu * nz - t * dz;
+    sx[i] += vx;
+    sy[i] += vy;
+    sz[i] += vz;
+    if (rate != nullptr) rate[i] -= (ux - vpx[i]) * vx + (uy - vpy[i]) * vy + (uz - vpz[i]) * vz;
+    // Near points of another group go to the exact pass; the rest are done (+inf marks them).
+    dist2[i] = other ? r2 : std::numeric_limits<double>::infinity();
+  }
+  int num_near = 0;
+  for (int i = 0; i < n; ++i) {
+    near[num_near] = i;
+    num_near += dist2[i] <= far2 ? 1 : 0;
+  }
+  if (num_near == 0) return;
+  alignas(64) double bx[kNearBlock];
+  alignas(64) double by[kNearBlock];
+  alignas(64) double bz[kNearBlock];
+  alignas(64) double bc[kNearBlock];
+  alignas(64) double bu[3][kNearBlock];
+  alignas(64) double ox[kNearBlock];
+  alignas(64) double oy[kNearBlock];
+  alignas(64) double oz[kNearBlock];
+  alignas(64) double orate[kNearBlock];
+  double r0sq[4];
+  double cut[4];
+  double eu[4][3];
+  for (int e = 0; e < 4; ++e) {
+    r0sq[e] = k.r0[e][0] * k.r0[e][0] + k.r0[e][1] * k.r0[e][1] + k.r0[e][2] * k.r0[e][2];
+    // A zero-length edge is dropped: its cut-off is +inf.
+    cut[e] = r0sq[e] == 0.0 ? std::numeric_limits<double>::infinity() : k.cut2_r0sq[e];
+    for (int d = 0; d < 3; ++d) eu[e][d] = motion != nullptr ? motion->edge[e][d] : 0.0;
+  }
+  for (int q0 = 0; q0 < num_near; q0 += kNearBlock) {
+    const int nb = std::min(kNearBlock, num_near - q0);
+    const int* idx = near + q0;
+    for (int t = 0; t < nb; ++t) {
+      const int i = idx[t];
+      bx[t] = px[i];
+      by[t] = py[i];
+      bz[t] = pz[i];
+      bc[t] = p.core2[i];
+      bu[0][t] = vpx[i];
+      bu[1][t] = vpy[i];
+      bu[2][t] = vpz[i];
+    }
+#pragma omp simd
+    for (int t = 0; t < nb; ++t) {
+      double rx[4];
+      double ry[4];
+      double rz[4];
+      double inv_rn[4];
+      for (int c = 0; c < 4; ++c) {
+        rx[c] = bx[t] - k.w[c][0];
+        ry[c] = by[t] - k.w[c][1];
+        rz[c] = bz[t] - k.w[c][2];
+        const double rn2 = rx[c] * rx[c] + ry[c] * ry[c] + rz[c] * rz[c];
+        inv_rn[c] = 1.0 / std::sqrt(rn2 > 0.0 ? rn2 : 1.0);
+      }
+      double vx = 0.0;
+      double vy = 0.0;
+      double vz = 0.0;
+      double rt = 0.0;
+      for (int e = 0; e < 4; ++e) {
+        const int b = (e + 1) & 3;
+        const double qx = ry[e] * rz[b] - rz[e] * ry[b];
+        const double qy = rz[e] * rx[b] - rx[e] * rz[b];
+        const double qz = rx[e] * ry[b] - ry[e] * rx[b];
+        const double cross2 = qx * qx + qy * qy + qz * qz;
+        const double proj = (k.r0[e][0] * rx[e] + k.r0[e][1] * ry[e] + k.r0[e][2] * rz[e]) * inv_rn[e] -
+                            (k.r0[e][0] * rx[b] + k.r0[e][1] * ry[b] + k.r0[e][2] * rz[b]) * inv_rn[b];
+        // Same segment law as ring_velocity, with the larger of the two cores.
+        const bool keep = cross2 > cut[e];
+        const double den = cross2 + bc[t] * r0sq[e];
+        const double f = keep ? -kInv4Pi * mu_j * proj / den : 0.0;
+        const double wx = f * qx;
+        const double wy = f * qy;
+        const double wz = f * qz;
+        vx += wx;
+        vy += wy;
+        vz += wz;
+        rt -= (eu[e][0] - bu[0][t]) * wx + (eu[e][1] - bu[1][t]) * wy + (eu[e][2] - bu[2][t]) * wz;
+      }
+      ox[t] = vx;
+      oy[t] = vy;
+      oz[t] = vz;
+      orate[t] = rt;
+    }
+    for (int t = 0; t < nb; ++t) {
+      const int i = idx[t];
+      sx[i] += ox[t];
+      sy[i] += oy[t];
+      sz[i] += oz[t];
+    }
+    if (rate != nullptr) {
+      for (int t = 0; t < nb; ++t) rate[idx[t]] += orate[t];
+    }
+  }
+}
+
 }  // namespace
 
 UnitPotential panel_potential(const PanelSet& panels, int j, const Eigen::Vector3d& p, const KernelOptions& options) {
@@ -733,83 +909,74 @@ WakeOnPoints wake_on_points(const PanelSet& rings, const Eigen::VectorXd& mu, co
   }
   WakeOnPoints out;
   out.velocity = Eigen::MatrixX3d::Zero(num_points, 3);
-  if (corner_velocity) out.potential_rate = Eigen::VectorXd::Zero(num_points);
+  const bool with_rate = corner_velocity != nullptr;
+  if (with_rate) out.potential_rate = Eigen::VectorXd::Zero(num_points);
   if (num_points == 0 || num_panels == 0) return out;
   const std::vector<PanelKernel> kernels = make_kernels(rings, options);
-  const bool with_rate = corner_velocity != nullptr;
   const bool grouped = ring_group.size() != 0 && point_group.size() != 0;
 
-#pragma omp parallel for schedule(dynamic, 16) default(none) \
-    shared(kernels, mu, corner_velocity, points, point_velocity, point_core, options, out, num_points, num_panels, \
-               with_rate, grouped, ring_group, point_group)
+  // Struct-of-arrays copies of the points: the tiles below sweep contiguous runs of them.
+  std::vector<double> soa(static_cast<std::size_t>(num_points) * 7);
+  WakePoints pts{};
+  double* cols[7];
+  for (int c = 0; c < 7; ++c) cols[c] = soa.data() + static_cast<std::size_t>(c) * static_cast<std::size_t>(num_points);
+  pts.px = cols[0];
+  pts.py = cols[1];
+  pts.pz = cols[2];
+  pts.vpx = cols[3];
+  pts.vpy = cols[4];
+  pts.vpz = cols[5];
+  pts.core2 = cols[6];
+  std::vector<int> group(static_cast<std::size_t>(num_points), std::numeric_limits<int>::min());
   for (int i = 0; i < num_points; ++i) {
-    const double px = points(i, 0), py = points(i, 1), pz = points(i, 2);
-    const double vpx = point_velocity(i, 0), vpy = point_velocity(i, 1), vpz = point_velocity(i, 2);
+    const auto u = static_cast<std::size_t>(i);
+    for (int c = 0; c < 3; ++c) {
+      cols[c][u] = points(i, c);
+      cols[3 + c][u] = point_velocity(i, c);
+    }
     const double core = std::max(options.core_radius, point_core(i));
-    const double core2 = core * core;
-    double sx = 0.0, sy = 0.0, sz = 0.0, rate = 0.0;
-    for (int j = 0; j < num_panels; ++j) {
-      const double mu_j = mu(j);
-      if (mu_j == 0.0 || (grouped && ring_group(j) == point_group(i))) continue;
-      const PanelKernel& k = kernels[static_cast<std::size_t>(j)];
-      const double dx = px - k.c[0], dy = py - k.c[1], dz = pz - k.c[2];
-      const double r2 = dx * dx + dy * dy + dz * dz;
-      if (r2 > k.far2) {
-        // Point doublet of moment mu A n (as in accumulate_velocity).
-        const double inv_r2 = 1.0 / r2;
-        const double s_mu = k.area_4pi * mu_j * inv_r2 / std::sqrt(r2);
-        const double t = 3.0 * (dx * k.n[0] + dy * k.n[1] + dz * k.n[2]) * inv_r2 * s_mu;
-        const double vx = s_mu * k.n[0] - t * dx, vy = s_mu * k.n[1] - t * dy, vz = s_mu * k.n[2] - t * dz;
-        sx += vx;
-        sy += vy;
-        sz += vz;
-        if (with_rate) {
-          double ux = 0.0, uy = 0.0, uz = 0.0;
-          for (int c = 0; c < 4; ++c) {
-            ux += (*corner_velocity)(j, 3 * c);
-            uy += (*corner_velocity)(j, 3 * c + 1);
-            uz += (*corner_velocity)(j, 3 * c + 2);
-          }
-          rate -= (0.25 * ux - vpx) * vx + (0.25 * uy - vpy) * vy + (0.25 * uz - vpz) * vz;
-        }
-        continue;
-      }
-      double rx[4], ry[4], rz[4], inv_rn[4];
-      for (int c = 0; c < 4; ++c) {
-        rx[c] = px - k.w[c][0];
-        ry[c] = py - k.w[c][1];
-        rz[c] = pz - k.w[c][2];
-        const double rn2 = rx[c] * rx[c] + ry[c] * ry[c] + rz[c] * rz[c];
-        inv_rn[c] = 1.0 / std::sqrt(rn2 > 0.0 ? rn2 : 1.0);
-      }
-      for (int e = 0; e < 4; ++e) {
-        const int b = (e + 1) & 3;
-        const double cx = ry[e] * rz[b] - rz[e] * ry[b];
-        const double cy = rz[e] * rx[b] - rx[e] * rz[b];
-        const double cz = rx[e] * ry[b] - ry[e] * rx[b];
-        const double cross2 = cx * cx + cy * cy + cz * cz;
-        const double r0sq = k.r0[e][0] * k.r0[e][0] + k.r0[e][1] * k.r0[e][1] + k.r0[e][2] * k.r0[e][2];
-        if (!(cross2 > k.cut2_r0sq[e]) || r0sq == 0.0) continue;
-        const double proj = (k.r0[e][0] * rx[e] + k.r0[e][1] * ry[e] + k.r0[e][2] * rz[e]) * inv_rn[e] -
-                            (k.r0[e][0] * rx[b] + k.r0[e][1] * ry[b] + k.r0[e][2] * rz[b]) * inv_rn[b];
-        // Same segment law as ring_velocity, with the larger of the two cores.
-        const double f = -kInv4Pi * mu_j * proj / (cross2 + core2 * r0sq);
-        const double vx = f * cx, vy = f * cy, vz = f * cz;
-        sx += vx;
-        sy += vy;
-        sz += vz;
-        if (with_rate) {
-          const double ux = 0.5 * ((*corner_velocity)(j, 3 * e) + (*corner_velocity)(j, 3 * b));
-          const double uy = 0.5 * ((*corner_velocity)(j, 3 * e + 1) + (*corner_velocity)(j, 3 * b + 1));
-          const double uz = 0.5 * ((*corner_velocity)(j, 3 * e + 2) + (*corner_velocity)(j, 3 * b + 2));
-          rate -= (ux - vpx) * vx + (uy - vpy) * vy + (uz - vpz) * vz;
-        }
+    cols[6][u] = core * core;
+    if (grouped) group[u] = point_group(i);
+  }
+  pts.group = group.data();
+  std::vector<RingMotion> motion;
+  if (with_rate) {
+    motion.resize(static_cast<std::size_t>(num_panels));
+    for (int j = 0; j < num_panels; ++j) motion[static_cast<std::size_t>(j)] = make_ring_motion(*corner_velocity, j);
+  }
+
+  double* sx = out.velocity.col(0).data();
+  double* sy = out.velocity.col(1).data();
+  double* sz = out.velocity.col(2).data();
+  double* rate = with_rate ? out.potential_rate.data() : nullptr;
+
+  // Tiles of points swept against every ring by one thread, as in induced_velocity: each point
+  // sums its rings in index order, so the result does not depend on the thread count.
+  constexpr int kMaxTile = 256;
+  constexpr int kMinTile = 16;
+  const int threads = std::max(1, omp_get_max_threads());
+  const int tile = std::clamp((num_points + 4 * threads - 1) / (4 * threads), kMinTile, kMaxTile);
+  const int num_tiles = (num_points + tile - 1) / tile;
+
+#pragma omp parallel default(none) shared(kernels, mu, motion, pts, ring_group, grouped, with_rate, sx, sy, sz, rate, \
+                                              num_points, num_panels, tile, num_tiles)
+  {
+    std::vector<double> dist2(static_cast<std::size_t>(tile));
+    std::vector<int> near(static_cast<std::size_t>(tile));
+#pragma omp for schedule(dynamic, 1)
+    for (int t = 0; t < num_tiles; ++t) {
+      const int i0 = t * tile;
+      const int n = std::min(tile, num_points - i0);
+      const WakePoints sub = pts.offset(i0);
+      for (int j = 0; j < num_panels; ++j) {
+        const double mu_j = mu(j);
+        if (mu_j == 0.0) continue;
+        const int group_j = grouped ? ring_group(j) : std::numeric_limits<int>::max();
+        accumulate_wake_on_points(kernels[static_cast<std::size_t>(j)], mu_j, group_j,
+                                  with_rate ? &motion[static_cast<std::size_t>(j)] : nullptr, sub, n, sx + i0, sy + i0,
+                                  sz + i0, rate != nullptr ? rate + i0 : nullptr, dist2.data(), near.data());
       }
     }
-    out.velocity(i, 0) = sx;
-    out.velocity(i, 1) = sy;
-    out.velocity(i, 2) = sz;
-    if (with_rate) out.potential_rate(i) = rate;
   }
   return out;
 }

@@ -986,6 +986,190 @@ TEST(DenseLoops, ConstantDoubletOnClosedSurfaceInducesNoVelocity) {
   std::printf("[measured] uniform mu on the closed cube: max |v| %.2e\n", v.rowwise().norm().maxCoeff());
 }
 
+// ---------------------------------------------------------------------------------------------
+// wake_on_points (the velocity form of a wake acting on other components' points).
+
+/// A wavy sheet of rings, nx × ny quads (or twice as many triangles), like a rolled-up wake.
+Mesh wavy_sheet(int nx, int ny, bool triangles) {
+  Mesh mesh;
+  mesh.vertices.resize((nx + 1) * (ny + 1), 3);
+  for (int i = 0; i <= nx; ++i) {
+    for (int j = 0; j <= ny; ++j) {
+      const double x = 0.3 * i;
+      const double y = 0.25 * j - 0.125 * ny;
+      mesh.vertices.row(i * (ny + 1) + j) << x, y, 0.15 * std::sin(1.3 * x) + 0.05 * y * y;
+    }
+  }
+  mesh.faces.resize(triangles ? 2 * nx * ny : nx * ny, 4);
+  int f = 0;
+  for (int i = 0; i < nx; ++i) {
+    for (int j = 0; j < ny; ++j) {
+      const int a = i * (ny + 1) + j;
+      const int b = a + ny + 1;
+      if (triangles) {
+        mesh.faces.row(f++) << a, b, b + 1, -1;
+        mesh.faces.row(f++) << a, b + 1, a + 1, -1;
+      } else {
+        mesh.faces.row(f++) << a, b, b + 1, a + 1;
+      }
+    }
+  }
+  return mesh;
+}
+
+/// Points scattered around a sheet (some within a panel size of it, most farther), enough of
+/// them to fill several tiles and near-field blocks.
+Eigen::MatrixX3d points_around_sheet(int count) {
+  Eigen::MatrixX3d pts(count, 3);
+  for (int i = 0; i < count; ++i) {
+    const double s = static_cast<double>(i);
+    pts.row(i) << -0.5 + 3.2 * std::fmod(0.6180339887 * s, 1.0), -1.6 + 3.2 * std::fmod(0.7548776662 * s, 1.0),
+        -0.9 + 1.8 * std::fmod(0.5698402910 * s, 1.0);
+  }
+  return pts;
+}
+
+TEST(WakeOnPoints, VelocityEqualsInducedVelocityWithoutPointCores) {
+  // With no per-point core the velocity form is the rings' induced velocity (same segment law,
+  // same far field), summed by a different loop.
+  const Mesh mesh = wavy_sheet(8, 12, false);
+  const PanelSet rings = make_panel_set(mesh.vertices, mesh.faces);
+  Eigen::VectorXd mu(rings.size());
+  for (int j = 0; j < rings.size(); ++j) mu(j) = std::sin(0.21 * j) + 0.3;
+  const Eigen::MatrixX3d pts = points_around_sheet(700);
+  const Eigen::MatrixX3d vp = Eigen::MatrixX3d::Zero(pts.rows(), 3);
+  const Eigen::VectorXd no_core = Eigen::VectorXd::Zero(pts.rows());
+  double worst = 0.0;
+  for (const double core : {0.0, 0.05}) {
+    KernelOptions options;
+    options.core_radius = core;
+    const WakeOnPoints w = wake_on_points(rings, mu, nullptr, pts, vp, no_core, options);
+    const Eigen::MatrixX3d ref = induced_velocity(rings, mu, Eigen::VectorXd(), pts, options);
+    EXPECT_EQ(w.potential_rate.size(), 0) << "no corner velocities: potential_rate stays empty";
+    const double scale = ref.rowwise().norm().maxCoeff();
+    const double e = (w.velocity - ref).cwiseAbs().maxCoeff() / scale;
+    worst = std::max(worst, e);
+    EXPECT_LE(e, kSumOrderRelTol) << "core " << core << ": wake_on_points vs induced_velocity, max error " << e
+                                  << " of the largest velocity " << scale << ", tolerance " << kSumOrderRelTol;
+  }
+  std::printf("[measured] wake_on_points vs induced_velocity (no point cores): %.2e\n", worst);
+}
+
+TEST(WakeOnPoints, PointCoreBoundsTheVelocityNearASegment) {
+  // A point on a ring's edge: without a core the segment is cut off (0); with a point core c
+  // the velocity at distance h from a long straight segment is ~ Gamma h / (2 pi (h^2 + c^2)).
+  const PanelSet ring = single_panel({{0, 0, 0}, {40, 0, 0}, {40, 40, 0}, {0, 40, 0}});
+  const Eigen::VectorXd mu = Eigen::VectorXd::Constant(1, 2.0);
+  constexpr double kH = 0.01;
+  constexpr double kCore = 0.02;
+  Eigen::MatrixX3d pts(1, 3);
+  pts << 20, -kH, 0;  // beside the middle of the edge y = 0, in the ring's plane
+  const WakeOnPoints w = wake_on_points(ring, mu, nullptr, pts, Eigen::MatrixX3d::Zero(1, 3),
+                                        Eigen::VectorXd::Constant(1, kCore), exact_options());
+  const double expected = 2.0 * kH / (2 * kPi * (kH * kH + kCore * kCore));
+  // The other three edges are >= 20 m away: 2 / (4 pi 20) ~ 0.008 of induced velocity each,
+  // bounded by 0.03 in all.
+  constexpr double kFarEdgesTol = 0.03;
+  expect_near_reported("|v| at h = 0.01 with core 0.02", expected, w.velocity.row(0).norm(), kFarEdgesTol);
+  std::printf("[measured] point core: |v| %.4f vs %.4f (line vortex)\n", w.velocity.row(0).norm(), expected);
+}
+
+TEST(WakeOnPoints, PotentialRateEqualsFiniteDifferenceOfThePotential) {
+  // Rings translating with U and points moving with their own V: d(phi)/dt following a point is
+  // exactly -sum (U - V) . v_segment, i.e. (V - U) . grad phi; compared with a central difference
+  // of the summed ring potentials (triangles: always planar, so the flat-panel potential is the
+  // ring's solid angle). Exact kernels, no core, points away from the sheet.
+  const Mesh mesh = wavy_sheet(6, 8, true);
+  const PanelSet rings0 = make_panel_set(mesh.vertices, mesh.faces);
+  Eigen::VectorXd mu(rings0.size());
+  for (int j = 0; j < rings0.size(); ++j) mu(j) = std::cos(0.17 * j) + 0.5;
+  const Eigen::Vector3d u(1.5, -0.4, 0.7);
+  Eigen::MatrixXd corner_velocity(rings0.size(), 12);
+  for (int j = 0; j < rings0.size(); ++j) {
+    for (int c = 0; c < 4; ++c) corner_velocity.block(j, 3 * c, 1, 3) = u.transpose();
+  }
+  Eigen::MatrixX3d pts(5, 3);
+  pts << 0.4, 0.1, 0.5, 1.2, -0.6, -0.35, 2.0, 0.9, 0.3, -0.6, 0.0, 0.2, 0.9, 0.2, 0.3;
+  Eigen::MatrixX3d vp(5, 3);
+  vp << 0, 0, 0, -2, 1, 0.5, 0.3, 0.3, -1, 1.5, -0.4, 0.7, 4, 0, 0;
+  const KernelOptions options = exact_options();
+  const WakeOnPoints w =
+      wake_on_points(rings0, mu, &corner_velocity, pts, vp, Eigen::VectorXd::Zero(pts.rows()), options);
+  ASSERT_EQ(w.potential_rate.size(), pts.rows());
+  const auto phi_at = [&](double t, int i) {
+    const Eigen::MatrixX3d vertices = mesh.vertices.rowwise() + t * u.transpose();
+    const PanelSet rings = make_panel_set(vertices, mesh.faces);
+    const Eigen::Vector3d p = pts.row(i).transpose() + t * vp.row(i).transpose();
+    double phi = 0.0;
+    for (int j = 0; j < rings.size(); ++j) phi += mu(j) * panel_potential(rings, j, p, options).doublet;
+    return phi;
+  };
+  constexpr double kStep = 4e-4;  // fourth-order central difference (kFiniteDifferenceRelTol)
+  double worst = 0.0;
+  for (int i = 0; i < pts.rows(); ++i) {
+    const double fd = (8 * (phi_at(kStep, i) - phi_at(-kStep, i)) - (phi_at(2 * kStep, i) - phi_at(-2 * kStep, i))) /
+                      (12 * kStep);
+    const double scale = std::max(1.0, (vp.row(i) - u.transpose()).norm() * w.velocity.row(i).norm());
+    const double e = std::abs(w.potential_rate(i) - fd) / scale;
+    worst = std::max(worst, e);
+    EXPECT_LE(e, kFiniteDifferenceRelTol) << "point " << i << ": potential_rate " << w.potential_rate(i)
+                                          << ", central difference " << fd << ", error " << e << ", tolerance "
+                                          << kFiniteDifferenceRelTol;
+  }
+  // Point 3 moves with the sheet: its potential does not change.
+  expect_near_reported("rate of a point moving with the sheet", 0.0, w.potential_rate(3), kSumOrderRelTol);
+  std::printf("[measured] potential_rate vs central difference: max error %.2e\n", worst);
+}
+
+TEST(WakeOnPoints, RingsSkipPointsOfTheirOwnGroupAndThreadsDoNotMatter) {
+  const Mesh mesh = wavy_sheet(8, 12, false);
+  const PanelSet rings = make_panel_set(mesh.vertices, mesh.faces);
+  const int n = rings.size();
+  Eigen::VectorXd mu(n);
+  Eigen::VectorXi ring_group(n);
+  for (int j = 0; j < n; ++j) {
+    mu(j) = std::sin(0.3 * j) - 0.2;
+    ring_group(j) = j % 3 == 0 ? 7 : -4;  // two groups, interleaved
+  }
+  const Eigen::MatrixX3d pts = points_around_sheet(500);
+  Eigen::VectorXi point_group(pts.rows());
+  for (int i = 0; i < pts.rows(); ++i) point_group(i) = i % 2 == 0 ? 7 : 1;
+  Eigen::MatrixXd corner_velocity(n, 12);
+  for (int j = 0; j < n; ++j) {
+    for (int k = 0; k < 12; ++k) corner_velocity(j, k) = std::sin(0.1 * j + k);
+  }
+  const Eigen::MatrixX3d vp = 0.5 * pts;
+  const Eigen::VectorXd core = Eigen::VectorXd::Constant(pts.rows(), 0.05);
+  const KernelOptions options;
+  const WakeOnPoints grouped =
+      wake_on_points(rings, mu, &corner_velocity, pts, vp, core, options, ring_group, point_group);
+  // Reference: the rings of group 7 zeroed for the points of group 7.
+  Eigen::VectorXd mu_other = mu;
+  for (int j = 0; j < n; ++j) {
+    if (ring_group(j) == 7) mu_other(j) = 0.0;
+  }
+  const WakeOnPoints all = wake_on_points(rings, mu, &corner_velocity, pts, vp, core, options);
+  const WakeOnPoints others = wake_on_points(rings, mu_other, &corner_velocity, pts, vp, core, options);
+  double worst = 0.0;
+  for (int i = 0; i < pts.rows(); ++i) {
+    const WakeOnPoints& ref = point_group(i) == 7 ? others : all;
+    worst = std::max({worst, (grouped.velocity.row(i) - ref.velocity.row(i)).norm(),
+                      std::abs(grouped.potential_rate(i) - ref.potential_rate(i))});
+  }
+  EXPECT_LE(worst, kSumOrderRelTol) << "grouped vs masked strengths: max difference " << worst;
+  const int saved = omp_get_max_threads();
+  omp_set_num_threads(1);
+  const WakeOnPoints one = wake_on_points(rings, mu, &corner_velocity, pts, vp, core, options, ring_group, point_group);
+  omp_set_num_threads(3);
+  const WakeOnPoints three =
+      wake_on_points(rings, mu, &corner_velocity, pts, vp, core, options, ring_group, point_group);
+  omp_set_num_threads(saved);
+  EXPECT_EQ((one.velocity - three.velocity).cwiseAbs().maxCoeff(), 0.0) << "velocity differs between 1 and 3 threads";
+  EXPECT_EQ((one.potential_rate - three.potential_rate).cwiseAbs().maxCoeff(), 0.0)
+      << "potential_rate differs between 1 and 3 threads";
+  std::printf("[measured] groups vs masked strengths: %.2e\n", worst);
+}
+
 TEST(Options, InvalidValuesThrow) {
   const PanelSet ps = single_panel({{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}});
   KernelOptions bad;
