@@ -1831,7 +1831,7 @@ void read_time(Diagnostics& d, const Item& it, TimeSpec& t) {
 void read_wake(Diagnostics& d, const Item& it, WakeOptions& w) {
   MapView m(d, it);
   m.check_keys({"rollup", "shed_fraction", "core", "core_radius", "body_influence", "near_core_factor", "max_rows",
-                "summation", "treecode_theta", "own_potential_rows"});
+                "summation", "treecode_theta", "own_potential_rows", "merge_after"});
   if (const std::optional<Item> r = m.get("rollup"))
     if (const std::optional<std::string> v = read_choice(d, *r, {"free", "frozen"}))
       w.rollup = *v == "frozen" ? WakeOptions::Rollup::Frozen : WakeOptions::Rollup::Free;
@@ -1857,6 +1857,18 @@ void read_wake(Diagnostics& d, const Item& it, WakeOptions& w) {
         d.report(o->mark, o->field, "got " + std::to_string(*v) + ", expected 0 (off) or an integer >= 4");
       } else {
         w.own_potential_rows = *v;
+      }
+    }
+  if (const std::optional<Item> o = m.get("merge_after"))
+    if (const std::optional<int> v = read_int(d, *o, 0)) {
+      if (*v == 1) {
+        d.report(o->mark, o->field, "got 1, expected 0 (off) or an integer >= 2 (the newest rows stay as shed)");
+      } else if (*v != 0 && w.own_potential_rows > 0 && *v <= w.own_potential_rows) {
+        d.report(o->mark, o->field,
+                 "got " + std::to_string(*v) + ", expected 0 or more than wake.own_potential_rows (" +
+                     std::to_string(w.own_potential_rows) + "): rows are merged only after they act in velocity form");
+      } else {
+        w.merge_after = *v;
       }
     }
 }
@@ -2730,6 +2742,7 @@ std::string emit_resolved(const CaseInput& in) {
                                                                                 : "auto");
   w.num("treecode_theta", spec.wake.treecode_theta);
   w.integer("own_potential_rows", spec.wake.own_potential_rows);
+  w.integer("merge_after", spec.wake.merge_after);
   e << YAML::EndMap;
   if (!spec.validation.empty()) {
     w.key("validation");

@@ -117,8 +117,9 @@ struct Simulation::State {
   Eigen::VectorXi panel_group;
   Eigen::MatrixX3d frozen_velocity;
   Eigen::VectorXd frozen_rate;
-  /// Potential rate [m^2/s^2] that puts back the potential of rows dropped by wake.max_rows
-  /// this step where it was carried by mu (truncation is not a physical change of the flow).
+  /// Potential rate [m^2/s^2] that puts back the potential of rows dropped by wake.max_rows or
+  /// merged by wake.merge_after this step where it was carried by mu (neither is a physical
+  /// change of the flow).
   Eigen::VectorXd drop_rate;
   /// Rows folded into the system at the previous step (INT_MAX after a steady solve): rows that
   /// were folded then and are frozen now enter the potential rate as new rings.
@@ -326,7 +327,7 @@ class Stepper {
   void wake_velocities();
   [[nodiscard]] Eigen::VectorXd frozen_wake_on_body(int fold_rows, double dt);
   void keep_wake_outside_bodies();
-  void truncate_wakes(double dt);
+  void coarsen_wakes(int k, double dt);
   void factorise_blocks();
   [[nodiscard]] Eigen::VectorXd iterative_solve(const Eigen::VectorXd& rhs);
   Snapshot snapshot(int k, double t) const;
@@ -954,30 +955,77 @@ Eigen::VectorXd Stepper::iterative_solve(const Eigen::VectorXd& rhs) {
   return x;
 }
 
-void Stepper::truncate_wakes(double dt) {
+void Stepper::coarsen_wakes(int k, double dt) {
   const int n = st_.panels.size();
   st_.drop_rate = Eigen::VectorXd::Zero(n);
+  const int merge = spec_.wake.merge_after;
   const int keep = spec_.wake.max_rows;
-  if (keep <= 0) return;
+  // Panels whose potential leaves the flow this step (+mu) and panels that enter it (-mu).
   std::vector<Eigen::Vector3d> dv;
   std::vector<Eigen::Vector4i> df;
   std::vector<double> dmu;
   std::vector<int> seg, group;
-  for (WakeSheet& w : st_.wakes) {
-    if (w.num_panel_rows() <= keep) continue;
+  auto record = [&](const WakeSheet& w, int first, int last, double sign) {
     seg.clear();
-    append_wake_panels(w, keep, w.num_panel_rows(), dv, df, dmu, &seg);
+    const std::size_t mu0 = dmu.size();
+    append_wake_panels(w, first, last, dv, df, dmu, &seg);
+    for (std::size_t j = mu0; j < dmu.size(); ++j) dmu[j] *= sign;
     for (int s : seg) group.push_back(w.component[static_cast<std::size_t>(s)]);
-    w.rows.resize(static_cast<std::size_t>(keep) + 1);
-    w.mu.resize(static_cast<std::size_t>(keep));
+  };
+  // Merging on even steps only: the rows at ages merge and merge + 1 are then always rows as
+  // shed (the pair merged two steps earlier is at merge + 2 by now), with no per-row state, so a
+  // resumed run merges the same rows.
+  if (merge > 0 && dt > 0.0 && k % 2 == 0) {
+    for (std::size_t s = 0; s < st_.wakes.size(); ++s) {
+      WakeSheet& w = st_.wakes[s];
+      if (w.num_panel_rows() < merge + 2) continue;
+      record(w, merge, merge + 2, 1.0);
+      const auto r = static_cast<std::size_t>(merge);
+      const Eigen::MatrixX3d& a = w.rows[r];
+      const Eigen::MatrixX3d& mid = w.rows[r + 1];
+      const Eigen::MatrixX3d& b = w.rows[r + 2];
+      Eigen::VectorXd merged(w.num_segments());
+      for (int g = 0; g < w.num_segments(); ++g) {
+        const auto [n0, n1] = w.segment_nodes[static_cast<std::size_t>(g)];
+        // Quad areas from the diagonals; the area-weighted strength keeps the doublet moment.
+        const double a0 = 0.5 * (mid.row(n1) - a.row(n0)).cross(mid.row(n0) - a.row(n1)).norm();
+        const double a1 = 0.5 * (b.row(n1) - mid.row(n0)).cross(b.row(n0) - mid.row(n1)).norm();
+        const double mu0 = w.mu[r](g);
+        const double mu1 = w.mu[r + 1](g);
+        merged(g) = a0 + a1 > 0.0 ? (a0 * mu0 + a1 * mu1) / (a0 + a1) : 0.5 * (mu0 + mu1);
+      }
+      w.rows.erase(w.rows.begin() + static_cast<std::ptrdiff_t>(r + 1));
+      w.mu.erase(w.mu.begin() + static_cast<std::ptrdiff_t>(r + 1));
+      w.mu[r] = merged;
+      // Last step's velocities of node row r + 1 (block r + 1 - 2: a row was shed since) go too,
+      // so the moving rows' corner velocities stay aligned (frozen_wake_on_body).
+      Eigen::MatrixX3d& u = st_.wake_velocity[s];
+      const Eigen::Index nodes = w.num_nodes();
+      const Eigen::Index drop = (static_cast<Eigen::Index>(merge) - 1) * nodes;
+      if (drop + nodes <= u.rows()) {
+        Eigen::MatrixX3d shorter(u.rows() - nodes, 3);
+        shorter << u.topRows(drop), u.bottomRows(u.rows() - drop - nodes);
+        u = std::move(shorter);
+      }
+      record(w, merge, merge + 1, -1.0);
+    }
+  }
+  if (keep > 0) {
+    for (WakeSheet& w : st_.wakes) {
+      if (w.num_panel_rows() <= keep) continue;
+      record(w, keep, w.num_panel_rows(), 1.0);
+      w.rows.resize(static_cast<std::size_t>(keep) + 1);
+      w.mu.resize(static_cast<std::size_t>(keep));
+    }
   }
   if (df.empty() || dt <= 0.0) return;
-  // Where mu carried the dropped rows' potential (their own component; every body in the
-  // potential form), mu now jumps by minus that potential: put it back into dPhi/dt.
+  // Where mu carried the changed rows' potential (their own component; every body in the
+  // potential form), mu now jumps by minus the change: put it back into dPhi/dt.
   const bool all = spec_.wake.body_influence == WakeOptions::BodyInfluence::Potential;
   // Rows older than own_potential_rows act in velocity form on their own component too: their
-  // potential is in no mu, and dropping them leaves no jump.
-  if (!all && spec_.wake.own_potential_rows > 0 && keep >= spec_.wake.own_potential_rows) return;
+  // potential is in no mu, and changing them leaves no jump (merge_after > own_potential_rows).
+  const int own = spec_.wake.own_potential_rows;
+  if (!all && own > 0 && (keep == 0 || keep >= own)) return;
   Eigen::MatrixXd c;
   potential_influence(panel_set_of(dv, df), st_.panels.centroid, false, wake_kernel_, c, nullptr);
   for (int i = 0; i < n; ++i)
@@ -1307,7 +1355,7 @@ StepResult Stepper::step(int k) {
   } else {
     shed_new_row(dt);
   }
-  truncate_wakes(dt);
+  coarsen_wakes(k, dt);
   solve(fold_rows);
   st_.prev_fold_rows = fold_rows;
 

@@ -1607,6 +1607,21 @@ TEST(CaseParserErrors, WakeProblems) {
   expect_at(find_problem(q, "wake.shed_fraction", "got 1.5, expected in (0, 1]"), 0, 0, "--set");
 }
 
+TEST(CaseParserErrors, OwnWakeAndMergeOptions) {
+  const std::vector<InputProblem> p = problems_of(kSphere + "wake: {own_potential_rows: 2, merge_after: 1}\n");
+  find_problem(p, "wake.own_potential_rows", "got 2, expected 0 (off) or an integer >= 4");
+  find_problem(p, "wake.merge_after", "got 1, expected 0 (off) or an integer >= 2 (the newest rows stay as shed)");
+  EXPECT_EQ(p.size(), 2u) << dump(p);
+  const std::vector<InputProblem> q = problems_of(kSphere + "wake: {own_potential_rows: 12, merge_after: 12}\n");
+  find_problem(q, "wake.merge_after",
+               "got 12, expected 0 or more than wake.own_potential_rows (12): rows are merged only after they act in "
+               "velocity form");
+  EXPECT_EQ(q.size(), 1u) << dump(q);
+  const CaseSpec ok = parse(kSphere + "wake: {own_potential_rows: 12, merge_after: 24}\n");
+  EXPECT_EQ(ok.wake.merge_after, 24);
+  EXPECT_EQ(parse(ok.resolved_yaml).wake.merge_after, 24);
+}
+
 TEST(CaseParserErrors, OutputProblems) {
   const std::vector<InputProblem> p = problems_of(kSphere + yaml(R"(
 output:

@@ -25,6 +25,16 @@ constexpr double kMaxRebuildRelativeDifference = 1e-10;
 /// inside the 0.1 % that issue 8 allows.
 constexpr double kMaxTreecodeRelativeDifference = 5e-4;
 
+/// Merged far wake (wake.merge_after) vs the full wake: the merged rows keep their strips'
+/// doublet moments, so only the far wake's geometry is coarser (measured 2026-12-15: see the
+/// printed value; Wagner case 3.3e-4 in bench/RESULTS.md).
+constexpr double kMaxMergedRelativeDifference = 1e-3;
+/// Step-to-step zig-zag of the merged-minus-full difference (merges come every second step):
+/// a merged ring replaces the spanwise vortex between its two rows by the two at its ends, which
+/// changes the wake's influence a little at each merge (measured 2.8e-4 of CL at merge_after 8,
+/// 1.3e-3 at 4, 4.5e-3 at 2: keep merge_after at a few chords of wake).
+constexpr double kMaxMergeZigzag = 5e-4;
+
 /// An AR-8 wing started impulsively at 6 degrees, free wake: after 40 steps its wake has
 /// 40 x 24 = 960 panels, rolled up at the tips.
 CaseSpec impulsive_wing(const std::vector<std::string>& sets) {
@@ -100,6 +110,55 @@ TEST(FastMethods, ReusedFactorisationMatchesRebuildEveryStep) {
   // Rebuild: one LU per solve (step 0 and every step); reuse: the rigid wing's, once.
   EXPECT_GE(fr, rebuild.summary.steps_completed);
   EXPECT_LE(fa, 2.0);
+}
+
+TEST(FastMethods, MergedFarWakeKeepsTheLoadsWithHalfTheFarPanels) {
+  // wake.merge_after: rows older than 8 are merged in pairs every second step. The merged
+  // rings keep each strip's doublet moment and the potential jump is taken out of dPhi/dt, so
+  // the loads move only by the coarser far wake's geometry.
+  constexpr int kMergeAfter = 8;
+  const Outcome full = run(impulsive_wing({}));
+  const Outcome merged = run(impulsive_wing({"wake.merge_after=" + std::to_string(kMergeAfter)}));
+  const double diff = max_relative_difference(full.capture, merged.capture);
+  // Largest step-to-step change of CL: a pulse at the merges would show here.
+  const auto max_increment = [](const testing::Capture& c, int col, int from) {
+    double m = 0.0;
+    for (std::size_t k = static_cast<std::size_t>(from) + 1; k < c.history.size(); ++k)
+      m = std::max(m, std::abs(c.history[k][static_cast<std::size_t>(col)] - c.history[k - 1][static_cast<std::size_t>(col)]));
+    return m;
+  };
+  const int cl = full.capture.column("wing.CL");
+  // Merges happen every second step, so their effect zig-zags from step to step. Largest |d_k - (d_{k-1} + d_{k+1}) / 2| of
+  // d = merged - full, over CL and CD, relative to each coefficient's largest value.
+  double zigzag = 0.0;
+  for (const char* name : {"wing.CL", "wing.CD"}) {
+    const auto col = static_cast<std::size_t>(full.capture.column(name));
+    double scale = 0.0;
+    for (const auto& row : full.capture.history) scale = std::max(scale, std::abs(row[col]));
+    for (std::size_t k = kMergeAfter + 1; k + 1 < full.capture.history.size(); ++k) {
+      const auto d = [&](std::size_t i) { return merged.capture.history[i][col] - full.capture.history[i][col]; };
+      zigzag = std::max(zigzag, std::abs(d(k) - 0.5 * (d(k - 1) + d(k + 1))) / scale);
+    }
+  }
+  const double inc_full = max_increment(full.capture, cl, kMergeAfter + 2);
+  const double inc_merged = max_increment(merged.capture, cl, kMergeAfter + 2);
+  const int spanwise = 24;
+  const int rows_full = full.summary.wake_panels / spanwise;
+  const int rows_merged = merged.summary.wake_panels / spanwise;
+  std::printf("merge_after %d vs the full wake, %d steps: max relative load difference %.3g (tolerance %.0e); wake rows "
+              "%d vs %d; largest CL step change after the first merge %.3g vs %.3g; zig-zag of the difference %.3g "
+              "(tolerance %.0e); Kelvin %.2e\n",
+              kMergeAfter, full.summary.steps_completed, diff, kMaxMergedRelativeDifference, rows_merged, rows_full,
+              inc_merged, inc_full, zigzag, kMaxMergeZigzag, merged.summary.diagnostics.at("kelvin.max_relative_error"));
+  EXPECT_LE(zigzag, kMaxMergeZigzag) << "the merges leave a step-to-step pulse in the loads";
+  EXPECT_LE(diff, kMaxMergedRelativeDifference);
+  // 8 rows as shed, then the other 32 ages in pairs (one row may wait for its partner).
+  EXPECT_EQ(rows_full, 40);
+  EXPECT_GE(rows_merged, kMergeAfter + (40 - kMergeAfter) / 2);
+  EXPECT_LE(rows_merged, kMergeAfter + (40 - kMergeAfter) / 2 + 1);
+  EXPECT_LE(inc_merged, inc_full * (1.0 + kMaxMergedRelativeDifference) + 1e-12)
+      << "a merge made CL jump more than the impulsive start's decay does";
+  EXPECT_LE(merged.summary.diagnostics.at("kelvin.max_relative_error"), 1e-12);
 }
 
 }  // namespace
