@@ -34,6 +34,8 @@ upanel_gtest(unsteady_validation_test validation 300 upanel::solver validation/u
 # Issue 7 (flyby): trim to a target CL, and a wing crossing another wing's tip vortex.
 upanel_gtest(flyby_trim_test validation 120 upanel::solver validation/flyby_trim_test.cpp)
 upanel_gtest(flyby_wake_crossing_test validation 120 upanel::solver validation/flyby_wake_crossing_test.cpp)
+# Antisymmetric loading (the flyby's rolling moments): roll damping against lifting line.
+upanel_gtest(roll_damping_test validation 120 upanel::solver validation/roll_damping_test.cpp)
 upanel_gtest(fast_methods_test validation 300 upanel::solver validation/fast_methods_test.cpp)
 # Issue 6: a wake aimed straight at a body stays outside it (keep-out rule, velocity form).
 upanel_gtest(wake_into_body_test validation 120 upanel::solver validation/wake_into_body_test.cpp)
