@@ -208,13 +208,14 @@ struct WakeOptions {
   double near_core_factor = 1.0;
   /// Far-wake truncation for long runs: keep at most this many panel rows per sheet, dropping
   /// the oldest (0 = keep all). Bounds memory and the per-step cost; the effect on the loads of a
-  /// given value is measured in bench/RESULTS.md ("Far-wake truncation").
+  /// given value is measured in bench/RESULTS.md ("Far-wake truncation and merging").
   int max_rows = 0;
-  /// Far-wake coarsening: panel rows older than merge_after are merged in pairs (every second
-  /// step the rows at ages merge_after and merge_after + 1 become one row, strength the
-  /// area-weighted mean, so the doublet moment is kept), halving the panels of the far wake
-  /// (0 = off; else >= 2, and > own_potential_rows when that is set). Its potential jump is taken
-  /// out of Bernoulli's dPhi/dt as for max_rows; effect on the loads: bench/RESULTS.md.
+  /// Far-wake coarsening: panel rows older than merge_after are merged in pairs (from step
+  /// 2 merge_after on, every second step the rows at ages merge_after and merge_after + 1 become
+  /// one row, strength the area-weighted mean, so the doublet moment is kept; not next to a
+  /// body), halving the panels of the far wake (0 = off; else >= 2, and > own_potential_rows when
+  /// that is set). Its potential jump is taken out of Bernoulli's dPhi/dt as for max_rows; effect
+  /// on the loads: bench/RESULTS.md.
   int merge_after = 0;
   /// A sheet acts on its own component in the paper's potential form for its newest
   /// own_potential_rows rows and in velocity form beyond (0: every row in potential form). A wing's

@@ -974,11 +974,44 @@ void Stepper::coarsen_wakes(int k, double dt) {
   };
   // Merging on even steps only: the rows at ages merge and merge + 1 are then always rows as
   // shed (the pair merged two steps earlier is at merge + 2 by now), with no per-row state, so a
-  // resumed run merges the same rows.
-  if (merge > 0 && dt > 0.0 && k % 2 == 0) {
+  // resumed run merges the same rows. It starts at step 2 merge: the rows of the start (an
+  // impulsive start's starting vortex and the fast-changing rows after it) are older than merge
+  // by then and stay as shed; merging them made a one-step pulse in the loads of a body near them.
+  if (merge > 0 && dt > 0.0 && k % 2 == 0 && k >= 2 * merge) {
+    // A pair is left as shed while any of its points is within kMergeClearance panel sizes of a
+    // body: a merged ring's straight edges there change the wake's influence on that body's
+    // panels by a step (a pulse in its loads); far from bodies the change is small.
+    constexpr double kMergeClearance = 3.0;
+    std::vector<double> largest_size(st_.bodies.size(), 0.0);
+    for (std::size_t b = 0; b < st_.bodies.size(); ++b) {
+      const BodyRuntime& rt = st_.bodies[b];
+      for (Eigen::Index f = 0; f < rt.mesh.faces.rows(); ++f)
+        largest_size[b] = std::max(largest_size[b], std::sqrt(st_.panels.area(rt.offset + static_cast<int>(f))));
+    }
+    auto near_a_body = [&](const Eigen::Vector3d& x) {
+      for (std::size_t b = 0; b < st_.bodies.size(); ++b) {
+        const BodyRuntime& rt = st_.bodies[b];
+        if (!rt.locator || rt.locator->empty()) continue;
+        const Eigen::Vector3d p = st_.states[b].pose.inverse().apply(x);
+        const double margin = kMergeClearance * largest_size[b];
+        if ((p.array() < rt.box_lo.array() - margin).any() || (p.array() > rt.box_hi.array() + margin).any()) continue;
+        const SurfaceLocator::Nearest near = rt.locator->nearest(p);
+        if (near.distance < kMergeClearance * std::sqrt(st_.panels.area(rt.offset + near.face))) return true;
+      }
+      return false;
+    };
+    long long kept = 0;
     for (std::size_t s = 0; s < st_.wakes.size(); ++s) {
       WakeSheet& w = st_.wakes[s];
       if (w.num_panel_rows() < merge + 2) continue;
+      bool clear = true;
+      for (int r = merge; r <= merge + 2 && clear; ++r)
+        for (Eigen::Index q = 0; q < w.rows[static_cast<std::size_t>(r)].rows() && clear; ++q)
+          clear = !near_a_body(w.rows[static_cast<std::size_t>(r)].row(q).transpose());
+      if (!clear) {
+        ++kept;
+        continue;
+      }
       record(w, merge, merge + 2, 1.0);
       const auto r = static_cast<std::size_t>(merge);
       const Eigen::MatrixX3d& a = w.rows[r];
@@ -1009,6 +1042,7 @@ void Stepper::coarsen_wakes(int k, double dt) {
       }
       record(w, merge, merge + 1, -1.0);
     }
+    summary_.diagnostics["wake.merges_skipped_near_bodies"] += static_cast<double>(kept);
   }
   if (keep > 0) {
     for (WakeSheet& w : st_.wakes) {

@@ -131,6 +131,28 @@ sys.exit(0 if worst <= 1e-9 else 1)
 PY
   then ok "resume $attempt gives the uninterrupted loads"; else bad "resume $attempt differs"; fi
 done
+# The same with far-wake merging (wake.merge_after: rows merged on even steps, no per-row state).
+merged=("${small[@]}" --set wake.merge_after=6 --set output.snapshot_every=3)
+expect 0 "merged-wake reference run" -- "$upanel" run "$wagner" --out "$work/merge_ref" -q "${merged[@]}"
+rdir="$work/resume_merge"
+"$upanel" run "$wagner" --out "$rdir" -q "${merged[@]}" >/dev/null 2>&1 &
+pid=$!
+for _ in $(seq 600); do
+  rows=$( (wc -l < "$rdir/loads.csv") 2>/dev/null || echo 0)
+  [ "$rows" -ge 20 ] && break
+  sleep 0.1
+done
+kill -9 "$pid" 2>/dev/null; wait "$pid" 2>/dev/null
+expect 0 "resume of the merged-wake run" -- "$upanel" run --resume "$rdir" -q
+if python3 - "$work/merge_ref/loads.csv" "$rdir/loads.csv" <<'PY'
+import csv, sys
+a = list(csv.reader(open(sys.argv[1]))); b = list(csv.reader(open(sys.argv[2])))
+assert len(a) == len(b), f"{len(a)} rows vs {len(b)}"
+worst = max(abs(float(x) - float(y)) for ra, rb in zip(a[1:], b[1:]) for x, y in zip(ra, rb))
+print(f"merged wake, resumed vs uninterrupted: max |difference| {worst:.2e} (tolerance 1e-9)")
+sys.exit(0 if worst <= 1e-9 else 1)
+PY
+then ok "resume of a merged-wake run gives the uninterrupted loads"; else bad "resume of a merged-wake run differs"; fi
 expect 2 "resume with --set" -- "$upanel" run --resume "$work/resume_1" --set time.dt=1
 expect 0 "resume of a complete run" -- "$upanel" run --resume "$work/resume_1"
 contains "resume of a complete run" "already complete"

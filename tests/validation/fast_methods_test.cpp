@@ -31,9 +31,10 @@ constexpr double kMaxTreecodeRelativeDifference = 5e-4;
 constexpr double kMaxMergedRelativeDifference = 1e-3;
 /// Step-to-step zig-zag of the merged-minus-full difference (merges come every second step):
 /// a merged ring replaces the spanwise vortex between its two rows by the two at its ends, which
-/// changes the wake's influence a little at each merge (measured 2.8e-4 of CL at merge_after 8,
-/// 1.3e-3 at 4, 4.5e-3 at 2: keep merge_after at a few chords of wake).
-constexpr double kMaxMergeZigzag = 5e-4;
+/// changes the wake's influence a little at each merge. Measured 3.7e-5 at merge_after 8; it was
+/// 2.8e-4 when the merging began with the impulsive start's rows (now kept as shed), so this
+/// bound also guards that rule.
+constexpr double kMaxMergeZigzag = 1e-4;
 
 /// An AR-8 wing started impulsively at 6 degrees, free wake: after 40 steps its wake has
 /// 40 x 24 = 960 panels, rolled up at the tips.
@@ -152,13 +153,51 @@ TEST(FastMethods, MergedFarWakeKeepsTheLoadsWithHalfTheFarPanels) {
               inc_merged, inc_full, zigzag, kMaxMergeZigzag, merged.summary.diagnostics.at("kelvin.max_relative_error"));
   EXPECT_LE(zigzag, kMaxMergeZigzag) << "the merges leave a step-to-step pulse in the loads";
   EXPECT_LE(diff, kMaxMergedRelativeDifference);
-  // 8 rows as shed, then the other 32 ages in pairs (one row may wait for its partner).
-  EXPECT_EQ(rows_full, 40);
-  EXPECT_GE(rows_merged, kMergeAfter + (40 - kMergeAfter) / 2);
-  EXPECT_LE(rows_merged, kMergeAfter + (40 - kMergeAfter) / 2 + 1);
+  // One merge on every even step from step 2 x 8 = 16 to 40 (the rows of the start stay as shed).
+  const int steps = full.summary.steps_completed;
+  EXPECT_EQ(rows_full, steps);
+  EXPECT_EQ(rows_merged, steps - ((steps - 2 * kMergeAfter) / 2 + 1));
   EXPECT_LE(inc_merged, inc_full * (1.0 + kMaxMergedRelativeDifference) + 1e-12)
       << "a merge made CL jump more than the impulsive start's decay does";
   EXPECT_LE(merged.summary.diagnostics.at("kelvin.max_relative_error"), 1e-12);
+}
+
+TEST(FastMethods, NoMergesNextToABody) {
+  // A sphere flying with the wing, 2 chords behind its trailing edge in the wake's plane: the rows
+  // at age 8 (2 chords) pass it, so every merge is skipped (a merged ring next to a body's panels
+  // would change its loads by a step). The same sphere 6 chords above the wake changes nothing.
+  const auto with_sphere = [](double z) {
+    const std::string text = R"(
+name: wing_and_sphere
+bodies:
+  - name: wing
+    placement: {attitude_deg: [0, 6, 0]}
+    motion: {velocity: [-1, 0, 0]}
+    geometry: {type: wing, span: 8, chord: 1, chordwise_panels: 8, spanwise_panels: 24}
+  - name: ball
+    placement: {position: [3.0, 0, )" + std::to_string(z) + R"(]}
+    motion: {velocity: [-1, 0, 0]}
+    geometry: {type: sphere, radius: 0.4, axial_panels: 10, azimuthal_panels: 16}
+time: {dt: 0.25, steps: 24}
+wake: {merge_after: 8}
+output: {section_loads: false, report: false}
+)";
+    return parse_case(text, "wing_and_sphere.yaml");
+  };
+  const Outcome near = run(with_sphere(-0.3));
+  const Outcome far = run(with_sphere(6.0));
+  const auto skipped = [](const RunSummary& s) {
+    const auto it = s.diagnostics.find("wake.merges_skipped_near_bodies");
+    return it == s.diagnostics.end() ? 0.0 : it->second;
+  };
+  const int merge_steps = (24 - 2 * 8) / 2 + 1;  // even steps 16 ... 24
+  std::printf("merges skipped next to the sphere: %.0f of %d (wake %d panels); far from it: %.0f (wake %d panels)\n",
+              skipped(near.summary), merge_steps, near.summary.wake_panels, skipped(far.summary),
+              far.summary.wake_panels);
+  EXPECT_EQ(skipped(near.summary), merge_steps);
+  EXPECT_EQ(near.summary.wake_panels, 24 * 24);
+  EXPECT_EQ(skipped(far.summary), 0.0);
+  EXPECT_EQ(far.summary.wake_panels, 24 * (24 - merge_steps));
 }
 
 }  // namespace
