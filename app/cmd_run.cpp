@@ -31,10 +31,9 @@ class RunDirectoryObserver : public StepObserver {
  public:
   RunDirectoryObserver(RunDirectoryWriter& writer, const Simulation& sim) : writer_(writer), sim_(sim) {}
   void on_step(const StepResult& r) override {
-    if (r.write_snapshot)
-      writer_.write_step(r.snapshot, r.loads);
-    else
-      writer_.write_loads(r.snapshot.time, r.loads);
+    // Every row of the step first, the snapshot last (RunDirectoryWriter::write_snapshot): a
+    // resumed run restarts after the last listed snapshot and finds all of its rows.
+    writer_.write_loads(r.snapshot.time, r.loads);
     const std::string step = std::to_string(r.snapshot.step);
     const std::string time = format_number(r.snapshot.time);
     if (!r.sections.empty()) {
@@ -53,6 +52,7 @@ class RunDirectoryObserver : public StepObserver {
       }
       writer_.append_table("probes.csv", header, {row});
     }
+    if (r.write_snapshot) writer_.write_snapshot(r.snapshot);
     last_loads_ = r.loads;
   }
   const std::vector<double>& last_loads() const { return last_loads_; }

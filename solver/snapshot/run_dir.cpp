@@ -529,6 +529,12 @@ void RunDirectoryWriter::write_step(const Snapshot& snapshot, const std::vector<
     throw std::invalid_argument("write_step: " + std::to_string(loads.size()) + " loads, expected " +
                                 std::to_string(loads_.names.size()) + " (one per load name)");
   if (snapshot.step < 0) throw std::invalid_argument("write_step: negative step " + std::to_string(snapshot.step));
+  write_loads(snapshot.time, loads);
+  write_snapshot(snapshot);
+}
+
+void RunDirectoryWriter::write_snapshot(const Snapshot& snapshot) {
+  if (snapshot.step < 0) throw std::invalid_argument("write_snapshot: negative step " + std::to_string(snapshot.step));
   char name[32];
   std::snprintf(name, sizeof(name), "step_%06d.vtp", snapshot.step);
   const std::string relative = std::string(kSnapshotDir) + "/" + name;
@@ -548,7 +554,7 @@ void RunDirectoryWriter::write_step(const Snapshot& snapshot, const std::vector<
   wake_panels_ = 0;
   for (Eigen::Index i = 0; i < snapshot.kind.size(); ++i)
     (snapshot.kind(i) == static_cast<int>(PanelKind::Wake) ? wake_panels_ : body_panels_) += 1;
-  write_loads(snapshot.time, loads);
+  write_progress_manifest();
 }
 
 void RunDirectoryWriter::write_loads(double time, const std::vector<double>& loads) {

@@ -59,11 +59,16 @@ class RunDirectoryWriter {
   /// right after that snapshot. Throws IoError when the directory is not a readable run.
   RunDirectoryWriter(std::string directory, RunInfo info, std::vector<std::string> load_names, ResumeFrom from);
 
-  /// Writes snapshots/step_NNNNNN.vtp (NNNNNN = snapshot.step, 6 digits or more), lists it in
-  /// snapshots.pvd (replacing an entry for the same file), appends a loads row at
-  /// snapshot.time and rewrites manifest.json with status "interrupted". Throws IoError, and
-  /// std::invalid_argument when loads.size() differs from the number of load names.
+  /// Appends a loads row at snapshot.time (write_loads), then writes and lists the snapshot
+  /// (write_snapshot). Throws IoError, and std::invalid_argument when loads.size() differs
+  /// from the number of load names.
   void write_step(const Snapshot& snapshot, const std::vector<double>& loads);
+  /// Writes snapshots/step_NNNNNN.vtp (NNNNNN = snapshot.step, 6 digits or more) and lists it
+  /// in snapshots.pvd (replacing an entry for the same file). A resumed run continues after the
+  /// last listed snapshot and keeps the rows of loads.csv and the tables up to its time, so call
+  /// this after every row of that step is written: a kill in between then costs the step, never
+  /// its rows. Throws IoError, std::invalid_argument for a negative step.
+  void write_snapshot(const Snapshot& snapshot);
   /// Appends a loads row without a snapshot (when snapshots are written every k steps) and
   /// rewrites manifest.json with status "interrupted". Throws as write_step.
   void write_loads(double time, const std::vector<double>& loads);
