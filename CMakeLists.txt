@@ -29,9 +29,6 @@ add_library(upanel::warnings ALIAS upanel_warnings)
 target_compile_options(upanel_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
                                                  -Wno-deprecated-copy -Wno-maybe-uninitialized -Wno-restrict)
 
-execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE UPANEL_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-
 if(UPANEL_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     message(FATAL_ERROR "UPANEL_FUZZ needs clang (libFuzzer): configure with the 'fuzz' preset")

@@ -1,5 +1,14 @@
 # app: the upanel command line, the only composition root.
+# The git revision is taken at build time (cmake/git_revision.cmake), not at configure time.
+set(UPANEL_GIT_REVISION_SOURCE ${CMAKE_CURRENT_BINARY_DIR}/git_revision.cpp)
+add_custom_target(upanel_git_revision
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${UPANEL_GIT_REVISION_SOURCE}
+          -P ${PROJECT_SOURCE_DIR}/cmake/git_revision.cmake
+  BYPRODUCTS ${UPANEL_GIT_REVISION_SOURCE}
+  COMMENT "Checking the git revision"
+  VERBATIM)
 add_executable(upanel
+  ${UPANEL_GIT_REVISION_SOURCE}
   main.cpp
   cmd_run.cpp
   cmd_check.cpp
@@ -11,7 +20,7 @@ add_executable(upanel
   run_info.cpp
   validation.cpp
 )
-target_compile_definitions(upanel PRIVATE UPANEL_VERSION="${PROJECT_VERSION}"
-                                          UPANEL_GIT_REVISION="${UPANEL_GIT_REVISION}")
+add_dependencies(upanel upanel_git_revision)
+target_compile_definitions(upanel PRIVATE UPANEL_VERSION="${PROJECT_VERSION}")
 target_link_libraries(upanel PRIVATE upanel::solver upanel::render upanel::report CLI11::CLI11 nlohmann_json::nlohmann_json
                                      upanel::warnings)

@@ -40,5 +40,8 @@ int cmd_mesh(const MeshCliOptions& options);
 
 /// "upanel 0.1.0 (git abc1234)".
 std::string version_string();
+/// Short git commit the binary was built from ("" outside a checkout); generated at build time
+/// by cmake/git_revision.cmake.
+const char* git_revision();
 
 }  // namespace upanel::app

@@ -15,7 +15,7 @@ namespace upanel::app {
 
 std::string version_string() {
   std::string v = std::string("upanel ") + UPANEL_VERSION;
-  const std::string rev = UPANEL_GIT_REVISION;
+  const std::string rev = git_revision();
   if (!rev.empty()) v += " (git " + rev + ")";
   return v;
 }
@@ -61,7 +61,7 @@ RunInfo make_run_info(const Simulation& sim, const std::string& case_file) {
   info.case_file = case_file;
   info.case_yaml = sim.spec().resolved_yaml;
   info.upanel_version = UPANEL_VERSION;
-  info.git_revision = UPANEL_GIT_REVISION;
+  info.git_revision = git_revision();
   info.started_utc = utc_now();
   info.machine = machine();
   info.threads = omp_get_max_threads();
