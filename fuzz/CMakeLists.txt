@@ -48,11 +48,10 @@ upanel_fuzz_target(vtp upanel::snapshot fuzz_vtp.cpp)
 # The CGAL mesh importer (solver/geometry/remesh_cgal.hpp, issue 6): STL, OBJ, OFF, PLY.
 if(TARGET upanel::mesh_cgal)
   upanel_fuzz_target(mesh upanel::mesh_cgal fuzz_mesh.cpp)
-  # CGAL 5.5's OFF scanner reads a face's vertex index as a double and converts it to size_t:
-  # undefined for an index like 1e62 (fuzz/regressions/mesh/off_index_out_of_range). On x86 it
-  # yields an out-of-range index, which import_surface rejects ("face k references vertex ...").
-  # Its OFF header reader also computes 2 * (vertex count) in int: signed overflow for a count
-  # near 2^31 (found by fuzzing; not yet pre-checked in remesh_cgal.cpp).
-  # That is CGAL's header code, not ours: do not trap on these two checks in the CGAL file.
-  target_compile_options(upanel_mesh_cgal PRIVATE -fno-sanitize=float-cast-overflow,signed-integer-overflow)
+  # CGAL 5.5's OFF and PLY readers trust declared counts, indices and types;
+  # solver/geometry/mesh_file_check.cpp rejects such files before CGAL reads them. One case
+  # is left to CGAL: a COFF colour given as a float is converted with
+  # static_cast<unsigned char>(value * 255), undefined for a value outside 0..1 but harmless
+  # on x86 (the colour is discarded). That is CGAL's code, not ours: do not trap on it.
+  target_compile_options(upanel_mesh_cgal PRIVATE -fno-sanitize=float-cast-overflow)
 endif()

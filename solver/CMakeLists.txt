@@ -62,7 +62,7 @@ target_link_libraries(upanel_solver
 # UseCGAL.cmake, so CGAL does not touch CMAKE_BUILD_TYPE or CMAKE_CXX_FLAGS.
 set(CGAL_DO_NOT_WARN_ABOUT_CMAKE_BUILD_TYPE TRUE)
 find_package(CGAL REQUIRED)
-add_library(upanel_mesh_cgal STATIC geometry/remesh_cgal.cpp)
+add_library(upanel_mesh_cgal STATIC geometry/remesh_cgal.cpp geometry/mesh_file_check.cpp)
 add_library(upanel::mesh_cgal ALIAS upanel_mesh_cgal)
 target_link_libraries(upanel_mesh_cgal PUBLIC upanel::geometry PRIVATE CGAL::CGAL upanel::warnings)
 target_link_libraries(upanel_solver PUBLIC upanel::mesh_cgal)

@@ -31,6 +31,7 @@
 #include <utility>
 
 #include "solver/errors.hpp"
+#include "solver/geometry/mesh_file_check.hpp"
 
 namespace upanel {
 
@@ -232,94 +233,16 @@ bool read_soup(const std::string& path, const std::string& ext, SoupPoints& pts,
   const auto np = CGAL::parameters::verbose(false);
   if (ext == ".stl") return CGAL::IO::read_STL(path, pts, polys, np);
   if (ext == ".obj") return CGAL::IO::read_OBJ(path, pts, polys, np);
+  // CGAL 5.5's OFF and PLY readers trust the counts and types a file declares (a garbled one
+  // allocates gigabytes or dereferences a null pointer, found by fuzzing): mesh_file_check.hpp
+  // walks the file first and names what is wrong.
   if (ext == ".off") {
-    // CGAL 5.5's OFF reader resizes its arrays to the counts the file declares (vertex and face
-    // counts, corners per face) before reading them: a garbled count allocates gigabytes (found
-    // by fuzzing, fuzz/regressions/mesh/). A text OFF file needs at least 2 bytes per vertex,
-    // face and corner, so counts above the file size are rejected before CGAL sees the file.
-    std::error_code ec;
-    const double size = static_cast<double>(std::filesystem::file_size(path, ec));
-    std::ifstream is(path, std::ios::binary);
-    std::string line;
-    std::vector<double> numbers;  // the first numbers after the OFF keyword: #V #F #E
-    bool keyword = false;
-    long long vertex_lines = 0, face_lines = 0;
-    auto ends_with_off = [](const std::string& w) { return w.size() >= 3 && w.compare(w.size() - 3, 3, "OFF") == 0; };
-    while (std::getline(is, line)) {
-      const std::size_t hash = line.find('#');
-      if (hash != std::string::npos) line.resize(hash);
-      std::istringstream words(line);
-      std::vector<std::string> tokens;
-      for (std::string w; words >> w;) tokens.push_back(w);
-      if (tokens.empty()) continue;
-      std::size_t t = 0;
-      if (!keyword) {
-        if (!ends_with_off(tokens[0])) break;  // not an OFF header: CGAL reports it
-        keyword = true;
-        t = 1;
-        if (t < tokens.size() && tokens[t] == "BINARY") break;
-      }
-      if (numbers.size() < 3) {
-        for (; t < tokens.size() && numbers.size() < 3; ++t) {
-          double v = 0.0;
-          std::istringstream in(tokens[t]);
-          if (!(in >> v)) return false;
-          numbers.push_back(v);
-        }
-        if (numbers.size() == 3) {
-          for (double c : {numbers[0], numbers[1]})
-            if (!(c >= 0.0 && c <= size / 2.0)) return false;
-          vertex_lines = static_cast<long long>(numbers[0]);
-          face_lines = static_cast<long long>(numbers[1]);
-        }
-        continue;
-      }
-      if (vertex_lines > 0) {
-        --vertex_lines;
-        continue;
-      }
-      if (face_lines <= 0) break;
-      --face_lines;
-      double corners = 0.0;
-      std::istringstream in(tokens[0]);
-      if (in >> corners && !(corners >= 0.0 && corners <= size / 2.0)) return false;
-    }
+    if (const std::string why = mesh_file::off_problem(path); !why.empty()) fail(path, "cannot parse as off: " + why);
     return CGAL::IO::read_OFF(path, pts, polys, np);
   }
   if (ext == ".ply") {
+    if (const std::string why = mesh_file::ply_problem(path); !why.empty()) fail(path, "cannot parse as ply: " + why);
     std::ifstream is(path, std::ios::binary);
-    // Headers CGAL 5.5's PLY reader mishandles (found by fuzzing, fuzz/regressions/mesh/):
-    // a 'property' before any 'element' (PLY_reader::init calls m_elements.back() on an empty
-    // list) and vertex coordinates x, y, z of an integer type (PLY_element::assign dereferences
-    // a failed dynamic_cast to float). Both are rejected before CGAL sees the file.
-    std::string line;
-    std::string element;
-    bool element_seen = false;
-    while (std::getline(is, line)) {
-      std::istringstream words(line);
-      std::string word, type, name;
-      words >> word;
-      if (word == "element") {
-        element_seen = true;
-        words >> element;
-        // CGAL loops over the declared count even past the end of the data (a garbled count
-        // hangs it, found by fuzzing): every element needs at least one byte of the file.
-        double count = 0.0;
-        std::error_code size_ec;
-        const double size = static_cast<double>(std::filesystem::file_size(path, size_ec));
-        if (!(words >> count) || !(count >= 0.0 && count <= size)) return false;
-      }
-      if (word == "property") {
-        if (!element_seen) return false;
-        words >> type >> name;
-        if (element == "vertex" && (name == "x" || name == "y" || name == "z") && type != "float" &&
-            type != "float32" && type != "double" && type != "float64")
-          return false;
-      }
-      if (word == "end_header") break;
-    }
-    is.clear();
-    is.seekg(0);
     return CGAL::IO::read_PLY(is, pts, polys, np);
   }
   return false;
@@ -352,6 +275,8 @@ PanelMesh import_surface(const std::string& path, const SurfaceImportOptions& op
   bool ok = false;
   try {
     ok = read_soup(path, ext, pts, polys);
+  } catch (const InputError&) {
+    throw;
   } catch (const std::exception& e) {
     fail(path, std::string("cannot parse as ") + ext.substr(1) + " (garbled or truncated file?): " + e.what());
   }

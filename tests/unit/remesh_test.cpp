@@ -266,7 +266,8 @@ TEST_P(GoodCube, ImportsClosedOutwardUnitCube) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Formats, GoodCube,
-                         ::testing::Values("cube_ascii.stl", "cube_binary.stl", "cube.obj", "cube.off", "cube.ply"));
+                         ::testing::Values("cube_ascii.stl", "cube_binary.stl", "cube.obj", "cube.off", "cube.ply",
+                                           "cube_binary_be.ply", "cube_colour_normals.off"));
 
 TEST(Import, InvertedCubeIsFlippedWithANote) {
   std::vector<std::string> notes;
@@ -307,6 +308,15 @@ INSTANTIATE_TEST_SUITE_P(
                       BadFile{"self_intersecting.obj", "input", {"intersects itself", "faces "}},
                       BadFile{"degenerate_face.off", "input", {"1 degenerate face", "face 12"}},
                       BadFile{"garbled.off", "input", {"cannot parse as off"}},
+                      // Files CGAL 5.5's readers would trust (mesh_file_check.hpp): each message
+                      // names the line, the value and what was expected.
+                      BadFile{"huge_face.off", "input", {"line 7 (face 0)", "1000000000 corners", "expected 0 to 25"}},
+                      BadFile{"bad_index.off", "input", {"line 9 (face 2) corner 2", "vertex index 7", "expected 0 to 3"}},
+                      BadFile{"binary.off", "input", {"binary OFF is not supported", "text OFF"}},
+                      BadFile{"mixed_colours.off", "input", {"line 8 (vertex 5)", "3 colour numbers where the first has 0"}},
+                      BadFile{"list_coordinate.ply", "input", {"line 4", "'x' of type 'list float'", "expected float or double"}},
+                      BadFile{"no_end_header.ply", "input", {"line 9: '0'", "is the end_header line missing?"}},
+                      BadFile{"huge_list.ply", "input", {"line 13", "list 'vertex_indices' of 2000000000 values", "expected 0 to 3"}},
                       BadFile{"empty.stl", "input", {"empty"}},
                       BadFile{"cube.xyz", "input", {"unknown surface format", ".stl"}},
                       BadFile{"missing.stl", "io", {"no such file"}}),
