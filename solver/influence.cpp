@@ -316,14 +316,19 @@ struct Vec3 {
           vl * k.l[2] + vm * k.m[2] + vn * k.n[2]};
 }
 
-/// Velocity of a unit doublet panel as the vortex ring of its world corners, circulation -1 in
-/// corner order (clockwise seen from +n): with phi_d = +1/2 above and -1/2 below, the flow
-/// crosses the panel along -n. Each segment is Biot–Savart (Katz & Plotkin §10.4.5, straight vortex
-/// segment) with the cut-off (zero when |r1 x r2|^2 <= cutoff^2 |r0|^2, i.e. within `cutoff` of
-/// the segment line; this also removes zero-length segments and points on a corner) and, for
-/// core_radius = delta > 0, |r1 x r2|^2 -> |r1 x r2|^2 + delta^2 |r0|^2 (Rosenhead–Moore style:
-/// velocity ~ h / (h^2 + delta^2) at distance h from the segment). Branch-free.
-[[gnu::always_inline]] inline Vec3 ring_velocity(const PanelKernel& k, double px, double py, double pz) {
+/// Biot–Savart terms of the four segments of ring k at point p: for segment e (corner e to
+/// e + 1), q = r_e x r_(e+1) (r_c = p - corner c), |q|^2, and
+/// proj = r0 . (r_e / |r_e| - r_(e+1) / |r_(e+1)|); the segment's velocity is
+/// -1/(4 pi) proj q / (|q|^2 + core^2 |r0|^2), dropped where |q|^2 <= cutoff^2 |r0|^2.
+struct RingSegments {
+  double qx[4];
+  double qy[4];
+  double qz[4];
+  double cross2[4];
+  double proj[4];
+};
+
+[[gnu::always_inline]] inline RingSegments ring_segments(const PanelKernel& k, double px, double py, double pz) {
   double rx[4];
   double ry[4];
   double rz[4];
@@ -335,25 +340,40 @@ struct Vec3 {
     const double rn2 = rx[c] * rx[c] + ry[c] * ry[c] + rz[c] * rz[c];
     inv_rn[c] = 1.0 / std::sqrt(rn2 > 0.0 ? rn2 : 1.0);  // rn2 = 0 only where the segment is dropped
   }
+  RingSegments g;
+  for (int e = 0; e < 4; ++e) {
+    const int b = (e + 1) & 3;
+    g.qx[e] = ry[e] * rz[b] - rz[e] * ry[b];
+    g.qy[e] = rz[e] * rx[b] - rx[e] * rz[b];
+    g.qz[e] = rx[e] * ry[b] - ry[e] * rx[b];
+    g.cross2[e] = g.qx[e] * g.qx[e] + g.qy[e] * g.qy[e] + g.qz[e] * g.qz[e];
+    g.proj[e] = (k.r0[e][0] * rx[e] + k.r0[e][1] * ry[e] + k.r0[e][2] * rz[e]) * inv_rn[e] -
+                (k.r0[e][0] * rx[b] + k.r0[e][1] * ry[b] + k.r0[e][2] * rz[b]) * inv_rn[b];
+  }
+  return g;
+}
+
+/// Velocity of a unit doublet panel as the vortex ring of its world corners, circulation -1 in
+/// corner order (clockwise seen from +n): with phi_d = +1/2 above and -1/2 below, the flow
+/// crosses the panel along -n. Each segment is Biot–Savart (Katz & Plotkin §10.4.5, straight vortex
+/// segment) with the cut-off (zero when |r1 x r2|^2 <= cutoff^2 |r0|^2, i.e. within `cutoff` of
+/// the segment line; this also removes zero-length segments and points on a corner) and, for
+/// core_radius = delta > 0, |r1 x r2|^2 -> |r1 x r2|^2 + delta^2 |r0|^2 (Rosenhead–Moore style:
+/// velocity ~ h / (h^2 + delta^2) at distance h from the segment). Branch-free.
+[[gnu::always_inline]] inline Vec3 ring_velocity(const PanelKernel& k, double px, double py, double pz) {
+  const RingSegments g = ring_segments(k, px, py, pz);
   double sx = 0.0;
   double sy = 0.0;
   double sz = 0.0;
   for (int e = 0; e < 4; ++e) {
-    const int b = (e + 1) & 3;
-    const double cx = ry[e] * rz[b] - rz[e] * ry[b];
-    const double cy = rz[e] * rx[b] - rx[e] * rz[b];
-    const double cz = rx[e] * ry[b] - ry[e] * rx[b];
-    const double cross2 = cx * cx + cy * cy + cz * cz;
-    const double proj = (k.r0[e][0] * rx[e] + k.r0[e][1] * ry[e] + k.r0[e][2] * rz[e]) * inv_rn[e] -
-                        (k.r0[e][0] * rx[b] + k.r0[e][1] * ry[b] + k.r0[e][2] * rz[b]) * inv_rn[b];
     // Loads outside the select: a conditional load "could trap" and blocks if-conversion.
     const double cut = k.cut2_r0sq[e];
     const double core = k.core2_r0sq[e];
-    const bool keep = cross2 > cut;
-    const double f = keep ? proj / (cross2 + core) : 0.0;
-    sx += f * cx;
-    sy += f * cy;
-    sz += f * cz;
+    const bool keep = g.cross2[e] > cut;
+    const double f = keep ? g.proj[e] / (g.cross2[e] + core) : 0.0;
+    sx += f * g.qx[e];
+    sy += f * g.qy[e];
+    sz += f * g.qz[e];
   }
   return {-kInv4Pi * sx, -kInv4Pi * sy, -kInv4Pi * sz};
 }
@@ -721,36 +741,20 @@ UPANEL_KERNEL_CLONES void accumulate_wake_on_points(const PanelKernel& k, double
     }
 #pragma omp simd
     for (int t = 0; t < nb; ++t) {
-      double rx[4];
-      double ry[4];
-      double rz[4];
-      double inv_rn[4];
-      for (int c = 0; c < 4; ++c) {
-        rx[c] = bx[t] - k.w[c][0];
-        ry[c] = by[t] - k.w[c][1];
-        rz[c] = bz[t] - k.w[c][2];
-        const double rn2 = rx[c] * rx[c] + ry[c] * ry[c] + rz[c] * rz[c];
-        inv_rn[c] = 1.0 / std::sqrt(rn2 > 0.0 ? rn2 : 1.0);
-      }
+      const RingSegments g = ring_segments(k, bx[t], by[t], bz[t]);
       double vx = 0.0;
       double vy = 0.0;
       double vz = 0.0;
       double rt = 0.0;
       for (int e = 0; e < 4; ++e) {
-        const int b = (e + 1) & 3;
-        const double qx = ry[e] * rz[b] - rz[e] * ry[b];
-        const double qy = rz[e] * rx[b] - rx[e] * rz[b];
-        const double qz = rx[e] * ry[b] - ry[e] * rx[b];
-        const double cross2 = qx * qx + qy * qy + qz * qz;
-        const double proj = (k.r0[e][0] * rx[e] + k.r0[e][1] * ry[e] + k.r0[e][2] * rz[e]) * inv_rn[e] -
-                            (k.r0[e][0] * rx[b] + k.r0[e][1] * ry[b] + k.r0[e][2] * rz[b]) * inv_rn[b];
         // Same segment law as ring_velocity, with the larger of the two cores.
-        const bool keep = cross2 > cut[e];
-        const double den = cross2 + bc[t] * r0sq[e];
+        const bool keep = g.cross2[e] > cut[e];
+        const double den = g.cross2[e] + bc[t] * r0sq[e];
+        const double proj = g.proj[e];
         const double f = keep ? -kInv4Pi * mu_j * proj / den : 0.0;
-        const double wx = f * qx;
-        const double wy = f * qy;
-        const double wz = f * qz;
+        const double wx = f * g.qx[e];
+        const double wy = f * g.qy[e];
+        const double wz = f * g.qz[e];
         vx += wx;
         vy += wy;
         vz += wz;

@@ -982,19 +982,22 @@ void Stepper::coarsen_wakes(int k, double dt) {
     // body: a merged ring's straight edges there change the wake's influence on that body's
     // panels by a step (a pulse in its loads); far from bodies the change is small.
     constexpr double kMergeClearance = 3.0;
-    std::vector<double> largest_size(st_.bodies.size(), 0.0);
+    // Per body, once per call: its world-to-body pose and the box margin (its largest panel).
+    std::vector<Pose> to_body(st_.bodies.size());
+    std::vector<double> margin(st_.bodies.size(), 0.0);
     for (std::size_t b = 0; b < st_.bodies.size(); ++b) {
       const BodyRuntime& rt = st_.bodies[b];
-      for (Eigen::Index f = 0; f < rt.mesh.faces.rows(); ++f)
-        largest_size[b] = std::max(largest_size[b], std::sqrt(st_.panels.area(rt.offset + static_cast<int>(f))));
+      to_body[b] = st_.states[b].pose.inverse();
+      const int nf = static_cast<int>(rt.mesh.faces.rows());
+      if (nf > 0) margin[b] = kMergeClearance * std::sqrt(st_.panels.area.segment(rt.offset, nf).maxCoeff());
     }
     auto near_a_body = [&](const Eigen::Vector3d& x) {
       for (std::size_t b = 0; b < st_.bodies.size(); ++b) {
         const BodyRuntime& rt = st_.bodies[b];
         if (!rt.locator || rt.locator->empty()) continue;
-        const Eigen::Vector3d p = st_.states[b].pose.inverse().apply(x);
-        const double margin = kMergeClearance * largest_size[b];
-        if ((p.array() < rt.box_lo.array() - margin).any() || (p.array() > rt.box_hi.array() + margin).any()) continue;
+        const Eigen::Vector3d p = to_body[b].apply(x);
+        if ((p.array() < rt.box_lo.array() - margin[b]).any() || (p.array() > rt.box_hi.array() + margin[b]).any())
+          continue;
         const SurfaceLocator::Nearest near = rt.locator->nearest(p);
         if (near.distance < kMergeClearance * std::sqrt(st_.panels.area(rt.offset + near.face))) return true;
       }
