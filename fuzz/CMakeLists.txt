@@ -8,8 +8,12 @@
 # there for ever). A failing input lands in build/fuzz/fuzz/artifacts/; copy it into
 # fuzz/regressions/<t>/ with the fix.
 set(UPANEL_FUZZ_SECONDS 20 CACHE STRING "Seconds each fuzz target runs at most in the ctest 'fuzz' label")
-# With a fixed seed and a fixed number of inputs a run is the same on every machine, so CI
-# cannot turn red by luck; 60000 inputs is what fuzz_mesh (the slowest) runs in ~15 s here.
+# With a fixed seed and a fixed number of inputs a run is the same every time, so CI cannot turn
+# red by luck; 60000 inputs is what fuzz_mesh (the slowest) runs in ~15 s here. That takes, besides
+# the seed: ASLR off (libFuzzer learns compared values, pointers among them: `setarch -R`, skipped
+# where the kernel refuses it), -reload=0 (re-reading the corpus directory is timed) and input
+# files whose path does not vary (fuzz_common.hpp). A run cut short by max_total_time on a busy
+# machine runs a prefix of the same inputs.
 set(UPANEL_FUZZ_RUNS 60000 CACHE STRING "Inputs each fuzz target runs in the ctest 'fuzz' label (seed 1)")
 
 add_custom_target(fuzz_all)
@@ -31,7 +35,8 @@ function(upanel_fuzz_target name library)
   endif()
   # Corpus directories: the first collects new inputs (build dir), the others are read only.
   add_test(NAME fuzz_${name}
-           COMMAND fuzz_${name} -seed=1 -runs=${UPANEL_FUZZ_RUNS} -max_total_time=${UPANEL_FUZZ_SECONDS} -timeout=5 -rss_limit_mb=2048
+           COMMAND sh -c "if setarch -R true 2>/dev/null; then exec setarch -R \"$0\" \"$@\"; fi; exec \"$0\" \"$@\""
+                   $<TARGET_FILE:fuzz_${name}> -seed=1 -runs=${UPANEL_FUZZ_RUNS} -reload=0 -max_total_time=${UPANEL_FUZZ_SECONDS} -timeout=5 -rss_limit_mb=2048
                    -max_len=65536 -print_final_stats=1 ${dict} -artifact_prefix=${artifacts}/${name}-
                    ${work} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name} ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name})
   # -runs=0: execute every input of the directory once, then stop.

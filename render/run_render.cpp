@@ -330,7 +330,8 @@ std::vector<ViewResult> render_run_views(const std::string& run_dir, std::vector
   for (const auto& [key, path] : source.run().info.products) {
     const bool view_product = key == "frames" || key == "animation" || key.rfind("frames.", 0) == 0 || key.rfind("animation.", 0) == 0;
     if (!view_product || path.empty()) continue;
-    const bool replaced = std::any_of(products.begin(), products.end(), [&](const auto& p) { return p.first == key; });
+    const std::string& name = key;  // clang 14 cannot capture a structured binding
+    const bool replaced = std::any_of(products.begin(), products.end(), [&](const auto& p) { return p.first == name; });
     if (!replaced) products.emplace_back(key, "");
   }
   // The report finds frames and video through the manifest (architecture.md R3).

@@ -1232,8 +1232,10 @@ class Builder {
     std::vector<std::pair<double, std::string>> phases;
     for (const auto& [name, seconds] : runs_[0].run.summary.phase_seconds) phases.emplace_back(-seconds, name);
     for (const RunData& r : runs_)
-      for (const auto& [name, seconds] : r.run.summary.phase_seconds)
+      for (const auto& entry : r.run.summary.phase_seconds) {
+        const std::string& name = entry.first;  // (clang 14 cannot capture a structured binding)
         if (std::none_of(phases.begin(), phases.end(), [&](const auto& x) { return x.second == name; })) phases.emplace_back(0.0, name);
+      }
     std::stable_sort(phases.begin(), phases.end());
     const auto add_row = [&](const std::string& label, auto&& seconds_of, const std::string& css) {
       std::vector<Cell> cells{text_cell(label, "key " + css)};
