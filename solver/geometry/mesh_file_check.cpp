@@ -54,8 +54,17 @@ struct Cursor {
 
   bool at_end() const { return pos >= s.size(); }
   std::size_t remaining() const { return s.size() - std::min(pos, s.size()); }
-  // 1-based line of the current position (for messages only).
-  long line() const { return 1 + static_cast<long>(std::count(s.begin(), s.begin() + static_cast<long>(std::min(pos, s.size())), '\n')); }
+  // 1-based line of the current position, counted on from the last call (the walks go forward;
+  // a step back recounts from the start).
+  std::size_t counted = 0;
+  long lines_before = 0;
+  long line() {
+    const std::size_t to = std::min(pos, s.size());
+    if (to < counted) counted = 0, lines_before = 0;
+    lines_before += static_cast<long>(std::count(s.begin() + static_cast<long>(counted), s.begin() + static_cast<long>(to), '\n'));
+    counted = to;
+    return 1 + lines_before;
+  }
   bool get(char& c) {
     if (at_end()) return false;
     c = s[pos++];
@@ -380,7 +389,7 @@ std::string ply_problem(const std::string& path) {
   // Data: CGAL reads every element in order, and a list's items after resizing to its count.
   for (const PlyElement& e : elements) {
     for (double item = 0; item < e.count; ++item) {
-      const std::string where = "element '" + shown(e.name) + "' item " + number(item);
+      const auto where = [&] { return "element '" + shown(e.name) + "' item " + number(item); };
       for (const PlyProperty& p : e.properties) {
         if (format == Format::ascii) {
           std::string w;
@@ -389,29 +398,29 @@ std::string ply_problem(const std::string& path) {
           // and reads the rest as the next value: the walk would lose step with it.
           const std::string& value_type = p.list_size.empty() ? p.type : p.list_size;
           if (!ascii_value(w, value_type))
-            return "line " + std::to_string(in.line()) + " (" + where + "): value '" + shown(w) + "' of property '" +
+            return "line " + std::to_string(in.line()) + " (" + where() + "): value '" + shown(w) + "' of property '" +
                    shown(p.name) + "' (" + value_type + "): expected " + (ply_float_type(value_type) ? "a number" : "an integer");
           if (p.list_size.empty()) continue;
           const double count = std::strtod(w.c_str(), nullptr);
           if (!(count >= 0.0 && count <= ply_type_max(p.list_size) && count <= static_cast<double>(in.remaining()) / 2.0))
-            return "line " + std::to_string(in.line()) + " (" + where + "): list '" + p.name + "' of " + shown(w) +
+            return "line " + std::to_string(in.line()) + " (" + where() + "): list '" + p.name + "' of " + shown(w) +
                    " values: expected 0 to " + number(std::min(ply_type_max(p.list_size), std::floor(static_cast<double>(in.remaining()) / 2.0))) +
                    " (" + p.list_size + " count, " + number(static_cast<double>(in.remaining())) + " bytes left)";
           for (double k = 0; k < count; ++k) {
             if (!in.word(w)) return "";
             if (!ascii_value(w, p.type))
-              return "line " + std::to_string(in.line()) + " (" + where + "): value '" + shown(w) + "' in list '" + shown(p.name) +
+              return "line " + std::to_string(in.line()) + " (" + where() + "): value '" + shown(w) + "' in list '" + shown(p.name) +
                      "' (" + p.type + "): expected " + (ply_float_type(p.type) ? "a number" : "an integer");
           }
           continue;
         }
         const std::size_t item_bytes = ply_type_size(p.type);
         if (p.list_size.empty()) {
-          if (!in.bytes(item_bytes)) return where + ": the file ends inside it (truncated file?)";
+          if (!in.bytes(item_bytes)) return where() + ": the file ends inside it (truncated file?)";
           continue;
         }
         const std::size_t count_bytes = ply_type_size(p.list_size);
-        if (in.remaining() < count_bytes) return where + ": the file ends inside it (truncated file?)";
+        if (in.remaining() < count_bytes) return where() + ": the file ends inside it (truncated file?)";
         std::uint64_t u = 0;
         for (std::size_t k = 0; k < count_bytes; ++k) {
           const std::size_t byte = format == Format::big_endian ? k : count_bytes - 1 - k;
@@ -423,7 +432,7 @@ std::string ply_problem(const std::string& path) {
           count -= std::ldexp(1.0, static_cast<int>(8 * count_bytes));
         const double left = static_cast<double>(in.remaining()) / static_cast<double>(item_bytes);
         if (!(count >= 0.0 && count <= left))
-          return where + ": list '" + p.name + "' of " + number(count) + " values: expected 0 to " + number(std::floor(left)) +
+          return where() + ": list '" + p.name + "' of " + number(count) + " values: expected 0 to " + number(std::floor(left)) +
                  " (the " + number(static_cast<double>(in.remaining())) + " bytes left)";
         in.pos += static_cast<std::size_t>(count) * item_bytes;
       }
