@@ -20,3 +20,7 @@ target_link_libraries(bench_treecode PRIVATE upanel::kernels benchmark::benchmar
 add_executable(bench_solver_scaling bench_solver_scaling.cpp)
 target_link_libraries(bench_solver_scaling PRIVATE upanel::solver upanel::warnings)
 target_compile_definitions(bench_solver_scaling PRIVATE UPANEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Surface import: the OFF/PLY structure walk before CGAL reads a file, against the whole import.
+add_executable(bench_mesh_import bench_mesh_import.cpp)
+target_link_libraries(bench_mesh_import PRIVATE upanel::mesh_cgal benchmark::benchmark upanel::warnings)

@@ -15,6 +15,7 @@
 #include <iterator>
 #include <limits>
 #include <sstream>
+#include <string_view>
 #include <vector>
 
 namespace upanel::mesh_file {
@@ -65,6 +66,13 @@ struct Cursor {
     counted = to;
     return 1 + lines_before;
   }
+  long line_at(std::size_t p) {
+    const std::size_t here = pos;
+    pos = p;
+    const long l = line();
+    pos = here;
+    return l;
+  }
   bool get(char& c) {
     if (at_end()) return false;
     c = s[pos++];
@@ -101,9 +109,9 @@ struct Cursor {
     v = static_cast<long long>(negative ? -value : value);
     return true;
   }
-  std::string getline() {
+  std::string_view getline() {
     const std::size_t end = std::min(s.find('\n', pos), s.size());
-    std::string l = s.substr(pos, end - pos);
+    const std::string_view l = std::string_view(s).substr(pos, end - pos);
     pos = end + 1;
     return l;
   }
@@ -125,12 +133,20 @@ struct Cursor {
 
 // The numbers of a line as CGAL's OFF scanner reads them: the text before any '#', then
 // `issline >> double` until it fails.
-std::vector<double> numbers_of(const std::string& line) {
-  std::istringstream in(line.substr(0, line.find('#')));
+// (One stream for every line: constructing a stream per line was most of the walk's time.)
+struct LineNumbers {
+  std::istringstream in;
+  std::string text;
   std::vector<double> v;
-  for (double d; in >> d;) v.push_back(d);
-  return v;
-}
+  const std::vector<double>& of(std::string_view line) {
+    text.assign(line.substr(0, line.find('#')));
+    in.clear();
+    in.str(text);
+    v.clear();
+    for (double d; in >> d;) v.push_back(d);
+    return v;
+  }
+};
 
 // CGAL doubles the declared edge count in an int.
 constexpr long long kMaxEdgeCount = 1LL << 30;
@@ -202,50 +218,57 @@ std::string off_problem(const std::string& path) {
   const std::size_t before_colour = point + (normals ? point : 0);
   const std::string layout = std::string(homogeneous ? "x y z w" : "x y z") +
                              (normals ? (homogeneous ? " nx ny nz nw" : " nx ny nz") : "") + (colours ? " [r g b [a]]" : "");
-  auto colour_problem = [&](const std::string& where, std::size_t n, std::ptrdiff_t& first) -> std::string {
+  // What is wrong with a line's n colour numbers, "" when nothing.
+  auto colour_problem = [&](std::size_t n, std::ptrdiff_t& first) -> std::string {
     if (!colours) return "";
-    if (n != 0 && n != 3 && n != 4)
-      return where + ": " + std::to_string(n) + " colour numbers: expected none, 3 or 4 (COFF)";
+    if (n != 0 && n != 3 && n != 4) return ": " + std::to_string(n) + " colour numbers: expected none, 3 or 4 (COFF)";
     if (first < 0) first = static_cast<std::ptrdiff_t>(n);
     if (static_cast<std::ptrdiff_t>(n) != first)
-      return where + ": " + std::to_string(n) + " colour numbers where the first has " + std::to_string(first) +
+      return ": " + std::to_string(n) + " colour numbers where the first has " + std::to_string(first) +
              ": expected the same on every line (COFF)";
     return "";
   };
+  LineNumbers numbers;
   std::ptrdiff_t vertex_colour = -1, face_colour = -1;
   for (long long v = 0; v < vertices; ++v) {
     if (!in.next_char(c))
       return "the file ends after " + std::to_string(v) + " of the " + std::to_string(vertices) + " vertices declared on line " +
              std::to_string(count_line) + " (truncated file?)";
     in.pos -= 1;
-    const std::string where = "line " + std::to_string(in.line()) + " (vertex " + std::to_string(v) + ")";
-    const std::vector<double> x = numbers_of(in.getline());
+    const std::size_t start = in.pos;
+    const auto where = [&] {
+      return "line " + std::to_string(in.line_at(start)) + " (vertex " + std::to_string(v) + ")";
+    };
+    const std::vector<double>& x = numbers.of(in.getline());
     if (x.size() < before_colour)
-      return where + ": " + std::to_string(x.size()) + " numbers: expected " + layout;
+      return where() + ": " + std::to_string(x.size()) + " numbers: expected " + layout;
     for (std::size_t k = 0; k < point; ++k)
-      if (!std::isfinite(x[k])) return where + ": coordinate " + number(x[k]) + ": expected a finite number";
-    if (homogeneous && x[3] == 0.0) return where + ": homogeneous coordinate w = 0: expected w != 0";
-    if (std::string why = colour_problem(where, x.size() - before_colour, vertex_colour); !why.empty()) return why;
+      if (!std::isfinite(x[k])) return where() + ": coordinate " + number(x[k]) + ": expected a finite number";
+    if (homogeneous && x[3] == 0.0) return where() + ": homogeneous coordinate w = 0: expected w != 0";
+    if (std::string why = colour_problem(x.size() - before_colour, vertex_colour); !why.empty()) return where() + why;
   }
   for (long long f = 0; f < faces; ++f) {
     if (!in.next_char(c))
       return "the file ends after " + std::to_string(f) + " of the " + std::to_string(faces) + " faces declared on line " +
              std::to_string(count_line) + " (truncated file?)";
     in.pos -= 1;
-    const std::string where = "line " + std::to_string(in.line()) + " (face " + std::to_string(f) + ")";
-    const std::vector<double> e = numbers_of(in.getline());
-    if (e.empty()) return where + ": no numbers: expected the corner count and the vertex indices";
+    const std::size_t start = in.pos;
+    const auto where = [&] {
+      return "line " + std::to_string(in.line_at(start)) + " (face " + std::to_string(f) + ")";
+    };
+    const std::vector<double>& e = numbers.of(in.getline());
+    if (e.empty()) return where() + ": no numbers: expected the corner count and the vertex indices";
     if (!(e[0] >= 0.0 && e[0] <= size / 2.0))
-      return where + ": " + number(e[0]) + " corners: expected 0 to " + number(std::floor(size / 2.0)) + in_a_file;
+      return where() + ": " + number(e[0]) + " corners: expected 0 to " + number(std::floor(size / 2.0)) + in_a_file;
     const auto corners = static_cast<std::size_t>(e[0]);
     if (e.size() < corners + 1)
-      return where + ": " + std::to_string(e.size() - 1) + " vertex indices: expected the " + std::to_string(corners) +
+      return where() + ": " + std::to_string(e.size() - 1) + " vertex indices: expected the " + std::to_string(corners) +
              " its corner count says";
     for (std::size_t k = 1; k <= corners; ++k)
       if (!(e[k] >= 0.0 && e[k] < static_cast<double>(vertices)))
-        return where + " corner " + std::to_string(k - 1) + ": vertex index " + number(e[k]) + ": expected 0 to " +
+        return where() + " corner " + std::to_string(k - 1) + ": vertex index " + number(e[k]) + ": expected 0 to " +
                std::to_string(vertices - 1);
-    if (std::string why = colour_problem(where, e.size() - 1 - corners, face_colour); !why.empty()) return why;
+    if (std::string why = colour_problem(e.size() - 1 - corners, face_colour); !why.empty()) return where() + why;
   }
   return "";
 }
@@ -319,7 +342,7 @@ std::string ply_problem(const std::string& path) {
   std::vector<PlyElement> elements;
   bool end_header = false;
   for (long line = 1; !in.at_end(); ++line) {
-    std::istringstream words(in.getline());
+    std::istringstream words{std::string(in.getline())};
     const std::string at = "line " + std::to_string(line) + ": ";
     std::string keyword;
     if (line == 1) {
