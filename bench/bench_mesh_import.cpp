@@ -1,5 +1,5 @@
 // Surface import: the OFF/PLY structure walk that runs before CGAL reads a file
-// (solver/geometry/mesh_file_check.hpp) against the whole import (CGAL read, merge, closure,
+// (solver/geometry/mesh_file_check.hpp, with reading the file) against the whole import (CGAL read, merge, closure,
 // orientation and self-intersection checks), on UV spheres of N triangles written as text OFF,
 // ASCII PLY and binary PLY. The walk must stay linear in the file size and small against the
 // import. Figures: bench/RESULTS.md, "Surface import".
@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "solver/file_io.hpp"
 #include "solver/geometry/mesh_file_check.hpp"
 #include "solver/geometry/remesh_cgal.hpp"
 
@@ -87,8 +88,9 @@ void BM_StructureWalk(benchmark::State& state) {
   const auto format = static_cast<Format>(state.range(1));
   const std::string path = sphere_file(static_cast<int>(state.range(0)), format);
   for (auto _ : state) {
+    const std::string bytes = upanel::read_file(path);  // as import_surface does
     const std::string problem =
-        format == kOff ? upanel::mesh_file::off_problem(path) : upanel::mesh_file::ply_problem(path);
+        format == kOff ? upanel::mesh_file::off_problem(bytes) : upanel::mesh_file::ply_problem(bytes);
     if (!problem.empty()) state.SkipWithError(problem.c_str());
     benchmark::DoNotOptimize(problem);
   }

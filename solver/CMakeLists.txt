@@ -1,7 +1,7 @@
 # solver: numerics (std + Eigen + OpenMP), geometry generators, case parsing, snapshot I/O.
 # Split into module libraries so each test links (and each change rebuilds) only what it needs.
 
-add_library(upanel_common STATIC errors.cpp)
+add_library(upanel_common STATIC errors.cpp file_io.cpp)
 add_library(upanel::common ALIAS upanel_common)
 target_include_directories(upanel_common PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(upanel_common PUBLIC Eigen3::Eigen PRIVATE upanel::warnings)

@@ -11,8 +11,6 @@
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
-#include <fstream>
-#include <iterator>
 #include <limits>
 #include <sstream>
 #include <string_view>
@@ -21,13 +19,6 @@
 namespace upanel::mesh_file {
 
 namespace {
-
-bool read_all(const std::string& path, std::string& text) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return false;
-  text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  return true;
-}
 
 // A file's bytes as they may appear in a message: control and non-ASCII bytes as '?', at most
 // 40 characters.
@@ -50,7 +41,7 @@ bool is_alnum(char c) { return std::isalnum(static_cast<unsigned char>(c)) != 0;
 
 // A read position in the file's text with the stream operations CGAL's readers use.
 struct Cursor {
-  const std::string& s;
+  std::string_view s;
   std::size_t pos = 0;
 
   bool at_end() const { return pos >= s.size(); }
@@ -111,7 +102,7 @@ struct Cursor {
   }
   std::string_view getline() {
     const std::size_t end = std::min(s.find('\n', pos), s.size());
-    const std::string_view l = std::string_view(s).substr(pos, end - pos);
+    const std::string_view l = s.substr(pos, end - pos);
     pos = end + 1;
     return l;
   }
@@ -121,7 +112,7 @@ struct Cursor {
     if (at_end()) return false;
     const std::size_t start = pos;
     while (!at_end() && !is_space(s[pos])) ++pos;
-    w = s.substr(start, pos - start);
+    w = std::string(s.substr(start, pos - start));
     return true;
   }
   bool bytes(std::size_t n) {
@@ -156,9 +147,7 @@ constexpr long long kMaxEdgeCount = 1LL << 30;
 // ---------------------------------------------------------------------------------------------
 // OFF
 
-std::string off_problem(const std::string& path) {
-  std::string text;
-  if (!read_all(path, text)) return "";  // the caller reports a file it cannot open
+std::string off_problem(std::string_view text) {
   const double size = static_cast<double>(text.size());
   const std::string in_a_file = " in a file of " + number(size) + " bytes";
   Cursor in{text};
@@ -230,16 +219,24 @@ std::string off_problem(const std::string& path) {
   };
   LineNumbers numbers;
   std::ptrdiff_t vertex_colour = -1, face_colour = -1;
+  // The next vertex or face line as CGAL reads it (skip_comment_OFF, then getline): false at
+  // the end of the file; `start` is where it begins, for a message.
+  auto next_line = [&](std::size_t& start, std::string_view& line) {
+    if (!in.next_char(c)) return false;
+    start = --in.pos;
+    line = in.getline();
+    return true;
+  };
+  auto ends_after = [&](long long read, long long declared, const char* what) {
+    return "the file ends after " + std::to_string(read) + " of the " + std::to_string(declared) + " " + what +
+           " declared on line " + std::to_string(count_line) + " (truncated file?)";
+  };
+  std::size_t start = 0;
+  std::string_view line;
   for (long long v = 0; v < vertices; ++v) {
-    if (!in.next_char(c))
-      return "the file ends after " + std::to_string(v) + " of the " + std::to_string(vertices) + " vertices declared on line " +
-             std::to_string(count_line) + " (truncated file?)";
-    in.pos -= 1;
-    const std::size_t start = in.pos;
-    const auto where = [&] {
-      return "line " + std::to_string(in.line_at(start)) + " (vertex " + std::to_string(v) + ")";
-    };
-    const std::vector<double>& x = numbers.of(in.getline());
+    if (!next_line(start, line)) return ends_after(v, vertices, "vertices");
+    const auto where = [&] { return "line " + std::to_string(in.line_at(start)) + " (vertex " + std::to_string(v) + ")"; };
+    const std::vector<double>& x = numbers.of(line);
     if (x.size() < before_colour)
       return where() + ": " + std::to_string(x.size()) + " numbers: expected " + layout;
     for (std::size_t k = 0; k < point; ++k)
@@ -248,15 +245,9 @@ std::string off_problem(const std::string& path) {
     if (std::string why = colour_problem(x.size() - before_colour, vertex_colour); !why.empty()) return where() + why;
   }
   for (long long f = 0; f < faces; ++f) {
-    if (!in.next_char(c))
-      return "the file ends after " + std::to_string(f) + " of the " + std::to_string(faces) + " faces declared on line " +
-             std::to_string(count_line) + " (truncated file?)";
-    in.pos -= 1;
-    const std::size_t start = in.pos;
-    const auto where = [&] {
-      return "line " + std::to_string(in.line_at(start)) + " (face " + std::to_string(f) + ")";
-    };
-    const std::vector<double>& e = numbers.of(in.getline());
+    if (!next_line(start, line)) return ends_after(f, faces, "faces");
+    const auto where = [&] { return "line " + std::to_string(in.line_at(start)) + " (face " + std::to_string(f) + ")"; };
+    const std::vector<double>& e = numbers.of(line);
     if (e.empty()) return where() + ": no numbers: expected the corner count and the vertex indices";
     if (!(e[0] >= 0.0 && e[0] <= size / 2.0))
       return where() + ": " + number(e[0]) + " corners: expected 0 to " + number(std::floor(size / 2.0)) + in_a_file;
@@ -330,9 +321,7 @@ const char* const kPlyTypes = "char, uchar, short, ushort, int, uint, float, dou
 
 }  // namespace
 
-std::string ply_problem(const std::string& path) {
-  std::string text;
-  if (!read_all(path, text)) return "";
+std::string ply_problem(std::string_view text) {
   const double size = static_cast<double>(text.size());
   const std::string in_a_file = " in a file of " + number(size) + " bytes";
   Cursor in{text};

@@ -11,13 +11,15 @@
 #pragma once
 
 #include <string>
+#include <string_view>
 
 namespace upanel::mesh_file {
 
-// "" when the OFF file at `path` can be given to CGAL::IO::read_OFF, else what is wrong with it.
-std::string off_problem(const std::string& path);
+// "" when an OFF file's bytes can be given to CGAL::IO::read_OFF, else what is wrong with them.
+// The caller gives CGAL the same bytes (a stream over them), so what is read is what was checked.
+std::string off_problem(std::string_view text);
 
-// "" when the PLY file at `path` can be given to CGAL::IO::read_PLY, else what is wrong with it.
-std::string ply_problem(const std::string& path);
+// "" when a PLY file's bytes can be given to CGAL::IO::read_PLY, else what is wrong with them.
+std::string ply_problem(std::string_view text);
 
 }  // namespace upanel::mesh_file

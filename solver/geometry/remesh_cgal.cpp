@@ -31,6 +31,7 @@
 #include <utility>
 
 #include "solver/errors.hpp"
+#include "solver/file_io.hpp"
 #include "solver/geometry/mesh_file_check.hpp"
 
 namespace upanel {
@@ -235,15 +236,14 @@ bool read_soup(const std::string& path, const std::string& ext, SoupPoints& pts,
   if (ext == ".obj") return CGAL::IO::read_OBJ(path, pts, polys, np);
   // CGAL 5.5's OFF and PLY readers trust the counts and types a file declares (a garbled one
   // allocates gigabytes or dereferences a null pointer, found by fuzzing): mesh_file_check.hpp
-  // walks the file first and names what is wrong.
-  if (ext == ".off") {
-    if (const std::string why = mesh_file::off_problem(path); !why.empty()) fail(path, "cannot parse as off: " + why);
-    return CGAL::IO::read_OFF(path, pts, polys, np);
-  }
-  if (ext == ".ply") {
-    if (const std::string why = mesh_file::ply_problem(path); !why.empty()) fail(path, "cannot parse as ply: " + why);
-    std::ifstream is(path, std::ios::binary);
-    return CGAL::IO::read_PLY(is, pts, polys, np);
+  // walks the file's bytes first and names what is wrong, then CGAL reads those same bytes.
+  if (ext == ".off" || ext == ".ply") {
+    std::string bytes = read_file(path);
+    const bool off = ext == ".off";
+    if (const std::string why = off ? mesh_file::off_problem(bytes) : mesh_file::ply_problem(bytes); !why.empty())
+      fail(path, "cannot parse as " + ext.substr(1) + ": " + why);
+    std::istringstream is(std::move(bytes));
+    return off ? CGAL::IO::read_OFF(is, pts, polys, np) : CGAL::IO::read_PLY(is, pts, polys, np);
   }
   return false;
 }
@@ -276,6 +276,8 @@ PanelMesh import_surface(const std::string& path, const SurfaceImportOptions& op
   try {
     ok = read_soup(path, ext, pts, polys);
   } catch (const InputError&) {
+    throw;
+  } catch (const IoError&) {
     throw;
   } catch (const std::exception& e) {
     fail(path, std::string("cannot parse as ") + ext.substr(1) + " (garbled or truncated file?): " + e.what());

@@ -20,6 +20,7 @@
 #include <system_error>
 
 #include "solver/errors.hpp"
+#include "solver/file_io.hpp"
 #include "solver/snapshot/vtp.hpp"
 
 namespace upanel {
@@ -302,28 +303,6 @@ void write_file_atomic(const std::string& path, const std::string& content) {
     ::unlink(tmp.c_str());
     throw IoError("cannot write " + path + " (rename from " + tmp + "): " + os_reason(err));
   }
-}
-
-std::string read_file(const std::string& path) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) throw IoError("cannot read " + path + ": " + os_reason(errno));
-  std::string content;
-  struct stat st {};
-  if (::fstat(fd, &st) == 0 && st.st_size > 0) content.reserve(static_cast<std::size_t>(st.st_size));
-  char buf[1 << 16];
-  for (;;) {
-    const ssize_t n = ::read(fd, buf, sizeof(buf));
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      const int err = errno;
-      ::close(fd);
-      throw IoError("cannot read " + path + ": " + os_reason(err));
-    }
-    if (n == 0) break;
-    content.append(buf, static_cast<std::size_t>(n));
-  }
-  ::close(fd);
-  return content;
 }
 
 LoadsTable read_loads_csv(const std::string& path) {

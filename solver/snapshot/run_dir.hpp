@@ -138,7 +138,4 @@ void record_products(const std::string& directory, const std::vector<std::pair<s
 /// than the step). Throws IoError naming the path and the OS reason; no temporary is left.
 void write_file_atomic(const std::string& path, const std::string& content);
 
-/// Reads a whole file. Throws IoError naming the path and the OS reason.
-[[nodiscard]] std::string read_file(const std::string& path);
-
 }  // namespace upanel

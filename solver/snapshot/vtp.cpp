@@ -22,6 +22,7 @@
 #include <type_traits>
 
 #include "solver/errors.hpp"
+#include "solver/file_io.hpp"
 #include "solver/snapshot/run_dir.hpp"
 
 namespace upanel {
