@@ -36,17 +36,17 @@ constexpr double kMaxMergedRelativeDifference = 1e-3;
 /// bound also guards that rule.
 constexpr double kMaxMergeZigzag = 1e-4;
 
-/// An AR-8 wing started impulsively at 6 degrees, free wake: after 40 steps its wake has
-/// 40 x 24 = 960 panels, rolled up at the tips.
-CaseSpec impulsive_wing(const std::vector<std::string>& sets) {
-  const std::string text = R"(
-name: impulsive_wing
-bodies:
-  - name: wing
+/// The body list entry of an AR-8 wing started impulsively at 6 degrees.
+constexpr const char* kImpulsiveWingBody = R"(  - name: wing
     placement: {attitude_deg: [0, 6, 0]}
     motion: {velocity: [-1, 0, 0]}
     geometry: {type: wing, span: 8, chord: 1, chordwise_panels: 8, spanwise_panels: 24}
-time: {dt: 0.25, steps: 40}
+)";
+
+/// An AR-8 wing started impulsively at 6 degrees, free wake: after 40 steps its wake has
+/// 40 x 24 = 960 panels, rolled up at the tips.
+CaseSpec impulsive_wing(const std::vector<std::string>& sets) {
+  const std::string text = std::string("name: impulsive_wing\nbodies:\n") + kImpulsiveWingBody + R"(time: {dt: 0.25, steps: 40}
 output: {section_loads: false, report: false}
 )";
   return parse_case(text, "impulsive_wing.yaml", ".", sets);
@@ -167,14 +167,7 @@ TEST(FastMethods, NoMergesNextToABody) {
   // at age 8 (2 chords) pass it, so every merge is skipped (a merged ring next to a body's panels
   // would change its loads by a step). The same sphere 6 chords above the wake changes nothing.
   const auto with_sphere = [](double z) {
-    const std::string text = R"(
-name: wing_and_sphere
-bodies:
-  - name: wing
-    placement: {attitude_deg: [0, 6, 0]}
-    motion: {velocity: [-1, 0, 0]}
-    geometry: {type: wing, span: 8, chord: 1, chordwise_panels: 8, spanwise_panels: 24}
-  - name: ball
+    const std::string text = std::string("name: wing_and_sphere\nbodies:\n") + kImpulsiveWingBody + R"(  - name: ball
     placement: {position: [3.0, 0, )" + std::to_string(z) + R"(]}
     motion: {velocity: [-1, 0, 0]}
     geometry: {type: sphere, radius: 0.4, axial_panels: 10, azimuthal_panels: 16}
