@@ -6,7 +6,6 @@ add_library(upanel_test_support INTERFACE)
 target_include_directories(upanel_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(upanel_test_support INTERFACE
   UPANEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  UPANEL_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
   UPANEL_BINARY_DIR="${PROJECT_BINARY_DIR}")
 
 # One executable per module, each test case a ctest.

@@ -10,6 +10,7 @@
 
 #include "png.hpp"
 #include "solver/snapshot/run_dir.hpp"
+#include "support/reference_table.hpp"
 
 namespace upanel::testing {
 namespace fs = std::filesystem;
@@ -221,7 +222,7 @@ void write_unsteady_fixture(const std::string& directory, const SyntheticRunOpti
 
   if (o.validation) {
     // The reference curve ships next to validation.json, so the run directory stays complete.
-    fs::copy_file(fs::path(UPANEL_SHARED_DIR) / "references" / "wagner.csv", dir / "wagner.csv",
+    fs::copy_file(testing::wagner_csv(), dir / "wagner.csv",
                   fs::copy_options::overwrite_existing);
     const double cl_end = 0.40 * o.lift_scale * phi(2.0 * o.steps * o.dt);
     write_text(dir / "validation.json",

@@ -17,6 +17,7 @@
 #include "report/report.hpp"
 #include "solver/simulation.hpp"
 #include "solver/snapshot/run_dir.hpp"
+#include "support/reference_table.hpp"
 #include "support/test_cases.hpp"
 
 namespace upanel {
@@ -114,25 +115,10 @@ void render_into(const std::string& dir) {
   (void)render::render_run(dir, a);
 }
 
-/// The exact Wagner function from ../shared/references/wagner.csv, linear between rows.
+/// The exact Wagner function, the table cases/03_wagner ships, linear between rows.
 double wagner(double s) {
-  static const std::vector<std::pair<double, double>> table = [] {
-    std::vector<std::pair<double, double>> t;
-    std::ifstream in(std::string(UPANEL_SHARED_DIR) + "/references/wagner.csv");
-    std::string line;
-    while (std::getline(in, line)) {
-      if (line.empty() || line[0] == '#' || line[0] == 's') continue;
-      const std::size_t comma = line.find(',');
-      t.emplace_back(std::stod(line.substr(0, comma)), std::stod(line.substr(comma + 1)));
-    }
-    return t;
-  }();
-  for (std::size_t i = 1; i < table.size(); ++i)
-    if (s <= table[i].first) {
-      const double f = (s - table[i - 1].first) / (table[i].first - table[i - 1].first);
-      return table[i - 1].second + f * (table[i].second - table[i - 1].second);
-    }
-  return table.back().second;
+  static const testing::ReferenceTable table(testing::wagner_csv(), "s", "phi");
+  return table(s);
 }
 
 /// Writes validation.json for an impulsive start as the app will: checks and the Wagner curve.
@@ -155,7 +141,7 @@ void write_wagner_validation(const std::string& dir, double cl_inf) {
                {"measured", worst},
                {"error", worst},
                {"error_kind", "relative"},
-               // AR 6 settles faster than the 2-D function (shared/references/README.md).
+               // AR 6 settles faster than the 2-D function (cases/03_wagner/README.md).
                {"tolerance", 0.25},
                {"source", "Wagner (1925); exact values, Garrick NACA Report 629"}},
               {{"name", "Lift at the last step"},
@@ -171,7 +157,7 @@ void write_wagner_validation(const std::string& dir, double cl_inf) {
                {"reference_label", "Wagner \u03c6(s), exact (2-D)"},
                {"measured_label", "upanel, AR 6"},
                {"source", "Garrick, NACA Report 629 (1938)"},
-               {"csv", std::string(UPANEL_SHARED_DIR) + "/references/wagner.csv"},
+               {"csv", testing::wagner_csv().string()},
                {"x_column", "s"},
                {"y_column", "phi"},
                {"against", "wing.CL"},

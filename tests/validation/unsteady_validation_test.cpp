@@ -12,6 +12,7 @@
 #include "solver/kinematics.hpp"
 #include "solver/simulation.hpp"
 #include "support/capture.hpp"
+#include "support/reference_table.hpp"
 #include "support/test_cases.hpp"
 
 namespace upanel {
@@ -19,33 +20,12 @@ namespace {
 
 using testing::Capture;
 
-/// Exact Wagner function phi(s) from ../shared/references/wagner.csv, linear between rows.
-class Wagner {
- public:
-  Wagner() {
-    std::ifstream in(std::string(UPANEL_SHARED_DIR) + "/references/wagner.csv");
-    EXPECT_TRUE(in.good()) << "cannot read the Wagner reference";
-    std::string line;
-    while (std::getline(in, line)) {
-      if (line.empty() || line[0] == '#' || line[0] == 's') continue;
-      std::istringstream ss(line);
-      double s = 0, p = 0;
-      char comma = 0;
-      ss >> s >> comma >> p;
-      s_.push_back(s);
-      phi_.push_back(p);
-    }
-  }
-  [[nodiscard]] double operator()(double s) const {
-    const auto it = std::upper_bound(s_.begin(), s_.end(), s);
-    const std::size_t i = std::clamp<std::size_t>(static_cast<std::size_t>(it - s_.begin()), 1, s_.size() - 1);
-    const double u = (s - s_[i - 1]) / (s_[i] - s_[i - 1]);
-    return phi_[i - 1] + u * (phi_[i] - phi_[i - 1]);
-  }
-
- private:
-  std::vector<double> s_, phi_;
-};
+/// Exact Wagner function phi(s), the table cases/03_wagner ships; throws (failing the test with
+/// file and line) when the table is missing or malformed.
+const testing::ReferenceTable& wagner_phi() {
+  static const testing::ReferenceTable table(testing::wagner_csv(), "s", "phi");
+  return table;
+}
 
 struct WagnerError {
   double max_error = 0.0;  ///< max over s in [2, s_end] of |CL/CL_inf / phi - 1|
@@ -64,7 +44,7 @@ WagnerError wagner_error(int chordwise, int spanwise, double dt_c, bool print, d
   Capture cap;
   const RunSummary summary = Simulation(testing::wagner_case(50.0, "0015", chordwise, spanwise, alpha, dt_c, steps)).run({&cap});
   EXPECT_EQ(summary.status, RunStatus::Completed) << summary.message;
-  const Wagner phi;
+  const testing::ReferenceTable& phi = wagner_phi();
   WagnerError e;
   e.s_end = s_end;
   const std::vector<double> cl = cap.series("wing.CL");
@@ -89,7 +69,7 @@ TEST(Wagner, ImpulsiveStartFollowsWagnerAndConvergesWithTimeStep) {
   // used 15 x 100): the bound is 3 % for s >= 2 at U dt/c = 0.2. At this mesh we
   // measure 2.7 %, the largest error at s = 2 where the discrete shedding lags most; the
   // remaining ~1.5 % at large s is the AR-50 wing settling faster than the 2-D function
-  // (shared/references/README.md). Halving dt must reduce the maximum error.
+  // (cases/03_wagner/README.md). Halving dt must reduce the maximum error.
   constexpr double kMaxErrorAtDt02 = 0.03;
   const WagnerError e02 = wagner_error(15, 20, 0.2, true);
   const WagnerError e01 = wagner_error(15, 20, 0.1, false);
