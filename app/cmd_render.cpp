@@ -5,8 +5,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdlib>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 
@@ -66,7 +66,8 @@ render::AnimationOptions animation_options(const RenderCliOptions& o) {
     char* end = nullptr;
     const double v = std::strtod(o.wake_extent.c_str(), &end);
     if (*end != '\0' || !std::isfinite(v))
-      throw RenderOptionError("--wake-extent: '" + o.wake_extent + "' is not a number (body sizes; < 0 for the whole wake)");
+      throw RenderOptionError("--wake-extent: '" + o.wake_extent +
+                              "' is not a number (body sizes; < 0 for the whole wake)");
     a.wake_frame_extent = v;
   }
   a.every = o.every;
@@ -127,7 +128,8 @@ int cmd_render(const RenderCliOptions& options) {
       if (done == total) std::fputc('\n', stderr);
     } else if (const int tenth = 10 * done / total; tenth != last_line || done == total) {
       last_line = tenth;
-      std::fprintf(stderr, "rendering: frame %d/%d (%.0f%%) elapsed %.1f s\n", done, total, 100.0 * done / total, elapsed);
+      std::fprintf(stderr, "rendering: frame %d/%d (%.0f%%) elapsed %.1f s\n", done, total, 100.0 * done / total,
+                   elapsed);
     }
     std::fflush(stderr);
   };
@@ -154,16 +156,19 @@ int cmd_render(const RenderCliOptions& options) {
       if (!results[i].name.empty()) std::printf("view %s: ", results[i].name.c_str());
       std::printf("rendered %d frame(s) %dx%d, field %s, camera %s (%s; %s)\n", result.frames, animation.style.width,
                   animation.style.height, render::to_string(animation.style.field).c_str(),
-                  render::to_string(animation.camera.preset).c_str(), result.gl_version.c_str(), result.gl_renderer.c_str());
+                  render::to_string(animation.camera.preset).c_str(), result.gl_version.c_str(),
+                  result.gl_renderer.c_str());
       std::printf("colour range %s [%g, %g]", render::field_name(animation.style.field).c_str(), result.body_range.min,
                   result.body_range.max);
       if (!result.wake_range.empty()) std::printf(", wake mu [%g, %g]", result.wake_range.min, result.wake_range.max);
       std::printf("\ntime: %.3f s per frame rendering, %.3f s per frame writing\n",
-                  result.render_seconds / std::max(1, result.frames), result.write_seconds / std::max(1, result.frames));
+                  result.render_seconds / std::max(1, result.frames),
+                  result.write_seconds / std::max(1, result.frames));
       const std::string frames_dir = results[i].name.empty() ? "frames" : "frames/" + results[i].name;
       std::printf("frames: %s\n", (dir / frames_dir).c_str());
       if (!result.video_file.empty())
-        std::printf("video: %s (%s)\n", (dir / result.video_file).c_str(), result.video_codec == "h264" ? "H.264" : "MJPEG");
+        std::printf("video: %s (%s)\n", (dir / result.video_file).c_str(),
+                    result.video_codec == "h264" ? "H.264" : "MJPEG");
     }
   }
   return kExitOk;
@@ -207,14 +212,18 @@ void register_render_commands(CLI::App& cli, RenderCliOptions& r, DiffCliOptions
                               CLI::App** diff_cmd) {
   CLI::App* rc = cli.add_subcommand("render", "Render a run directory's snapshots to frames/*.png (and animation.mp4)");
   rc->footer("Colour ranges and framing are fixed over all frames. See docs/rendering.md.");
-  rc->add_option("run_dir", r.run_dir, "Run directory written by `upanel run`")->required()->check(CLI::ExistingDirectory);
+  rc->add_option("run_dir", r.run_dir, "Run directory written by `upanel run`")
+      ->required()
+      ->check(CLI::ExistingDirectory);
   rc->add_option("--field", r.field, "Body colouring: cp, mu, sigma, velocity")->capture_default_str();
   rc->add_option("--camera", r.cameras,
                  "View: iso (default), top, side, front; repeat for several views, each into frames/CAMERA/ and "
                  "animation_CAMERA.mp4")
       ->type_name("CAMERA");
   rc->add_option("--size", r.size, "Image size WIDTHxHEIGHT [pixels]")->capture_default_str();
-  rc->add_option("--every", r.every, "Render every k-th snapshot (the last one always)")->capture_default_str()->check(CLI::PositiveNumber);
+  rc->add_option("--every", r.every, "Render every k-th snapshot (the last one always)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   rc->add_flag("--video", r.video, "Also encode animation.mp4 (H.264; MJPEG .avi where H.264 is missing)");
   rc->add_option("--fps", r.fps, "Video frame rate [1/s]")->capture_default_str();
   rc->add_option("--colormap", r.colour_map, "Body colour map: coolwarm, viridis, turbo, grey (default: per field)");
@@ -226,17 +235,24 @@ void register_render_commands(CLI::App& cli, RenderCliOptions& r, DiffCliOptions
   rc->add_flag("--smooth", r.smooth, "Interpolate the field across panels (default: one colour per panel)");
   rc->add_option("--background", r.background, "white or dark")->capture_default_str();
   rc->add_option("--msaa", r.msaa, "Multisample anti-aliasing samples (0 = off)")->capture_default_str();
-  rc->add_option("--eye", r.eye, "Explicit eye position [m] (no automatic framing)")->delimiter(',')->expected(3)->type_name("X,Y,Z");
+  rc->add_option("--eye", r.eye, "Explicit eye position [m] (no automatic framing)")
+      ->delimiter(',')
+      ->expected(3)
+      ->type_name("X,Y,Z");
   rc->add_option("--target", r.target, "Point looked at [m]")->delimiter(',')->expected(3)->type_name("X,Y,Z");
   rc->add_option("--up", r.up, "Up direction on screen")->delimiter(',')->expected(3)->type_name("X,Y,Z");
   rc->add_option("--fov", r.fov, "Vertical field of view [deg]")->capture_default_str();
   rc->add_option("--follow", r.follow, "Camera follows this body (by name)");
-  rc->add_option("--orbit", r.orbit, "Azimuth swept about the vertical over the animation [deg]")->capture_default_str();
-  rc->add_option("--turntable", r.turntable, "Render N frames orbiting 360 deg around the last snapshot")->type_name("N");
+  rc->add_option("--orbit", r.orbit, "Azimuth swept about the vertical over the animation [deg]")
+      ->capture_default_str();
+  rc->add_option("--turntable", r.turntable, "Render N frames orbiting 360 deg around the last snapshot")
+      ->type_name("N");
   rc->add_option("--wake-extent", r.wake_extent,
                  "Framing keeps wake within this many body sizes (<0: whole wake; default 2, 0.2 for a steady run)")
       ->type_name("SIZES");
-  rc->add_option("--loads", r.loads, "loads.csv columns shown per frame (default: every BODY.CL)")->delimiter(',')->type_name("NAME,...");
+  rc->add_option("--loads", r.loads, "loads.csv columns shown per frame (default: every BODY.CL)")
+      ->delimiter(',')
+      ->type_name("NAME,...");
   rc->add_flag("--no-annotation", r.no_annotation, "No case name, time or loads in the corner");
   rc->add_flag("--quiet,-q", r.quiet, "Print only errors and warnings");
 
@@ -245,9 +261,13 @@ void register_render_commands(CLI::App& cli, RenderCliOptions& r, DiffCliOptions
   dc->add_option("a", d.a, "First image (PNG)")->required();
   dc->add_option("b", d.b, "Second image (PNG)")->required();
   dc->add_option("--out,-o", d.out, "Write an amplified difference image here (PNG)");
-  dc->add_option("--threshold", d.threshold, "Per-pixel channel difference that counts [levels]")->capture_default_str()->check(CLI::Range(0, 255));
+  dc->add_option("--threshold", d.threshold, "Per-pixel channel difference that counts [levels]")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 255));
   dc->add_option("--max-rms", d.max_rms, "Largest RMS difference allowed [levels] (default: not checked)");
-  dc->add_option("--max-fraction", d.max_fraction, "Fraction of pixels allowed over the threshold")->capture_default_str()->check(CLI::Range(0.0, 1.0));
+  dc->add_option("--max-fraction", d.max_fraction, "Fraction of pixels allowed over the threshold")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0));
   dc->add_flag("--quiet,-q", d.quiet, "Print nothing; only the exit code tells");
   *render_cmd = rc;
   *diff_cmd = dc;

@@ -67,12 +67,16 @@ int write_report_for_run(const std::string& run_dir, bool quiet) {
 
 void register_report_commands(CLI::App& cli, ReportCliOptions& o, CLI::App** cmd) {
   CLI::App* rc = cli.add_subcommand("report", "Write a self-contained HTML report of one run, or compare several");
-  rc->footer("One run: RUN_DIR/report.html. Several: a comparison with their loads overlaid (comparison.html).\n"
-             "The page needs no network: CSS, scripts (libjs-dygraphs, libjs-three), images and the animation\n"
-             "are inside it. See docs/report.md.");
-  rc->add_option("run_dirs", o.run_dirs, "Run directories written by `upanel run`")->required()->check(CLI::ExistingDirectory);
+  rc->footer(
+      "One run: RUN_DIR/report.html. Several: a comparison with their loads overlaid (comparison.html).\n"
+      "The page needs no network: CSS, scripts (libjs-dygraphs, libjs-three), images and the animation\n"
+      "are inside it. See docs/report.md.");
+  rc->add_option("run_dirs", o.run_dirs, "Run directories written by `upanel run`")
+      ->required()
+      ->check(CLI::ExistingDirectory);
   rc->add_option("--out,-o", o.out, "Report file (default: RUN_DIR/report.html; comparison.html for several runs)");
-  rc->add_option("--templates", o.templates, "Directory with report.mustache, partials, report.css, report.js, viewer.js")
+  rc->add_option("--templates", o.templates,
+                 "Directory with report.mustache, partials, report.css, report.js, viewer.js")
       ->check(CLI::ExistingDirectory);
   rc->add_option("--js-dir", o.javascript_dir, "Where Debian's JavaScript packages are")->capture_default_str();
   rc->add_option("--max-video-mb", o.max_video_mb, "Embed animations up to this size in total [MB]; link larger ones")

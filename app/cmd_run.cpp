@@ -13,10 +13,10 @@
 #include "app/run_info.hpp"
 #include "app/validation.hpp"
 #include "solver/case_parser.hpp"
-#include "solver/loads.hpp"
-#include "solver/simulation.hpp"
 #include "solver/errors.hpp"
 #include "solver/geometry/overlap.hpp"
+#include "solver/loads.hpp"
+#include "solver/simulation.hpp"
 #include "solver/snapshot/run_dir.hpp"
 #include "solver/snapshot/vtp.hpp"
 #include "solver/trim.hpp"
@@ -99,7 +99,8 @@ Resumed open_resumed(const std::string& dir, const std::vector<std::string>& ove
   Resumed r;
   const RunDirectory old = read_run_directory(dir);
   if (!overrides.empty())
-    throw InputError(InputProblem{"--set", 0, 0, "--resume", "a resumed run continues the case it started with; --set is not allowed"});
+    throw InputError(InputProblem{"--set", 0, 0, "--resume",
+                                  "a resumed run continues the case it started with; --set is not allowed"});
   CaseSpec spec = parse_case(old.info.case_yaml, (std::filesystem::path(dir) / "manifest.json").string());
   if (old.summary.status == RunStatus::Completed) {
     r.complete = true;
@@ -119,7 +120,8 @@ Resumed open_resumed(const std::string& dir, const std::vector<std::string>& ove
 /// Applies the `trim` of every body that asks for one (solver/trim.hpp) and prints the pitch
 /// found; false (and nothing written) when a trim does not converge.
 bool trim_bodies(CaseSpec& spec, bool quiet) {
-  const bool any = std::any_of(spec.bodies.begin(), spec.bodies.end(), [](const BodySpec& b) { return b.trim.enabled; });
+  const bool any =
+      std::any_of(spec.bodies.begin(), spec.bodies.end(), [](const BodySpec& b) { return b.trim.enabled; });
   if (!any) return true;
   const TrimOutcome trimmed = trim_case(spec);
   for (const TrimResult& r : trimmed.bodies) {
@@ -165,8 +167,8 @@ int cmd_run(const RunOptions& options) {
   for (const std::string& w : sim.warnings()) std::fprintf(stderr, "upanel: warning: %s\n", w.c_str());
 
   if (!options.quiet) {
-    std::printf("%s\ncase %s: %zu bodies, %d panels%s\n", version_string().c_str(), spec.name.c_str(), spec.bodies.size(),
-                sim.total_panels(), options.resume_dir.empty() ? "" : " (resumed)");
+    std::printf("%s\ncase %s: %zu bodies, %d panels%s\n", version_string().c_str(), spec.name.c_str(),
+                spec.bodies.size(), sim.total_panels(), options.resume_dir.empty() ? "" : " (resumed)");
     std::fflush(stdout);
   }
   if (!owned_writer)
@@ -186,7 +188,8 @@ int cmd_run(const RunOptions& options) {
     for (const auto& [phase, s] : summary.phase_seconds) std::printf(", %s %.2f s", phase.c_str(), s);
     std::printf("\n");
   }
-  if (summary.status != RunStatus::Completed) std::fprintf(stderr, "upanel: run ended abnormally: %s\n", summary.message.c_str());
+  if (summary.status != RunStatus::Completed)
+    std::fprintf(stderr, "upanel: run ended abnormally: %s\n", summary.message.c_str());
   // Products of the run directory asked for by the case: frames and animation.
   int product_status = kExitOk;
   if (spec.output.render.enabled && summary.steps_completed > 0) {
@@ -202,7 +205,8 @@ int cmd_run(const RunOptions& options) {
     if (spec.output.render.wake_extent) render.wake_extent = format_number(*spec.output.render.wake_extent);
     render.quiet = options.quiet;
     product_status = cmd_render(render);
-    if (product_status != kExitOk) std::fprintf(stderr, "upanel: warning: rendering failed; the run directory is complete\n");
+    if (product_status != kExitOk)
+      std::fprintf(stderr, "upanel: warning: rendering failed; the run directory is complete\n");
   }
   if (!spec.validation.empty() && summary.steps_completed > 0) write_validation(dir, spec, options.quiet);
   if (spec.output.report && summary.steps_completed > 0) write_report_for_run(dir, options.quiet);

@@ -1,8 +1,8 @@
 // `upanel sweep`: one member run per parameter value, as child `upanel run` processes.
-#include <CLI/CLI.hpp>
 #include <fcntl.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <CLI/CLI.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -68,7 +68,8 @@ std::vector<std::string> split_values(const std::string& s) {
 Swept parse_override(const std::string& text) {
   const auto eq = text.find('=');
   if (eq == std::string::npos || eq == 0)
-    throw InputError(InputProblem{"--set", 0, 0, text, "expected PATH=v1,v2,... e.g. bodies.1.placement.position.2=1.13,2,3.5"});
+    throw InputError(
+        InputProblem{"--set", 0, 0, text, "expected PATH=v1,v2,... e.g. bodies.1.placement.position.2=1.13,2,3.5"});
   Swept s{text, text.substr(0, eq), split_values(text.substr(eq + 1))};
   for (const std::string& v : s.values)
     if (v.empty()) throw InputError(InputProblem{"--set", 0, 0, text, "an empty value in the list"});
@@ -135,8 +136,8 @@ pid_t spawn(const std::vector<std::string>& args, const std::string& log, int om
 
 struct Member {
   int index = 0;
-  std::vector<std::string> sets;    ///< every --set of this member
-  std::string label;                ///< the swept values, for the table
+  std::vector<std::string> sets;  ///< every --set of this member
+  std::string label;              ///< the swept values, for the table
   std::string dir;
   pid_t pid = -1;
   int status = 0;
@@ -153,13 +154,14 @@ int cmd_sweep(const SweepCliOptions& options) {
     (s.values.size() > 1 ? swept : fixed).push_back(std::move(s));
   }
   if (swept.empty())
-    throw InputError(InputProblem{"--set", 0, 0, "--set", "a sweep needs one --set PATH=v1,v2,... with at least 2 values"});
+    throw InputError(
+        InputProblem{"--set", 0, 0, "--set", "a sweep needs one --set PATH=v1,v2,... with at least 2 values"});
   for (const Swept& s : swept)
     if (s.values.size() != swept.front().values.size())
-      throw InputError(InputProblem{"--set", 0, 0, s.text,
-                                    "swept overrides are zipped and must list equally many values: " +
-                                        std::to_string(s.values.size()) + " here, " +
-                                        std::to_string(swept.front().values.size()) + " in " + swept.front().text});
+      throw InputError(InputProblem{
+          "--set", 0, 0, s.text,
+          "swept overrides are zipped and must list equally many values: " + std::to_string(s.values.size()) +
+              " here, " + std::to_string(swept.front().values.size()) + " in " + swept.front().text});
 
   // Every member's case is validated before anything runs, so a bad value writes nothing.
   std::vector<Member> members(swept.front().values.size());
@@ -249,7 +251,8 @@ int cmd_sweep(const SweepCliOptions& options) {
   for (std::size_t k = 0; k < members.size(); ++k) {
     char buf[64];
     std::snprintf(buf, sizeof buf, "%.1f", members[k].seconds);
-    std::vector<std::string> row{std::to_string(members[k].index), members[k].label, describe_exit(members[k].status), buf};
+    std::vector<std::string> row{std::to_string(members[k].index), members[k].label, describe_exit(members[k].status),
+                                 buf};
     for (const std::string& b : body_names) {
       std::snprintf(buf, sizeof buf, "%.5f", last_value(loads[k], b + ".CL"));
       row.push_back(buf);
@@ -304,8 +307,8 @@ int cmd_sweep(const SweepCliOptions& options) {
       if (WIFEXITED(status) && WEXITSTATUS(status) == kExitOk)
         std::printf("comparison report: %s\n", fs::absolute(html).lexically_normal().c_str());
       else
-        std::fprintf(stderr, "upanel: warning: the comparison report (upanel report) failed (%s); see %s\n", describe_exit(status).c_str(),
-                     (fs::path(out) / "report.log").c_str());
+        std::fprintf(stderr, "upanel: warning: the comparison report (upanel report) failed (%s); see %s\n",
+                     describe_exit(status).c_str(), (fs::path(out) / "report.log").c_str());
     }
   }
   std::printf("sweep directory: %s (summary in sweep.csv)\n", fs::absolute(out).lexically_normal().c_str());
@@ -313,15 +316,18 @@ int cmd_sweep(const SweepCliOptions& options) {
 }
 
 void register_sweep_commands(CLI::App& cli, SweepCliOptions& options, CLI::App** cmd) {
-  CLI::App* s = cli.add_subcommand("sweep", "Run a case once per value of a parameter (parallel runs) and compare them");
+  CLI::App* s =
+      cli.add_subcommand("sweep", "Run a case once per value of a parameter (parallel runs) and compare them");
   s->add_option("case", options.case_file, "Case file (YAML)")->required()->check(CLI::ExistingFile);
   s->add_option("--set", options.overrides,
                 "PATH=v1,v2,... runs one member per value (repeatable; single values apply to every member, "
                 "several swept paths are zipped)")
       ->type_name("PATH=VALUES")
       ->required();
-  s->add_option("--out,-o", options.out_dir, "Sweep directory, one run directory member_K per value (default runs/<case>_sweep)");
-  s->add_option("--jobs,-j", options.jobs, "Members run at once (default: the core count)")->check(CLI::NonNegativeNumber);
+  s->add_option("--out,-o", options.out_dir,
+                "Sweep directory, one run directory member_K per value (default runs/<case>_sweep)");
+  s->add_option("--jobs,-j", options.jobs, "Members run at once (default: the core count)")
+      ->check(CLI::NonNegativeNumber);
   s->add_flag("--no-report", options.no_report, "Do not write the comparison report");
   s->add_flag("--quiet,-q", options.quiet, "Print only the summary");
   *cmd = s;

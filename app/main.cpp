@@ -32,16 +32,17 @@ int main(int argc, char** argv) {
   CLI::Option* case_opt =
       run_cmd->add_option("case", run.case_file, "Case file (YAML), see docs/case-format.md")->check(CLI::ExistingFile);
   CLI::Option* resume_opt =
-      run_cmd->add_option("--resume", run.resume_dir,
-                          "Continue an interrupted run in RUN_DIR from its last complete snapshot (no case file)")
+      run_cmd
+          ->add_option("--resume", run.resume_dir,
+                       "Continue an interrupted run in RUN_DIR from its last complete snapshot (no case file)")
           ->type_name("RUN_DIR")
           ->check(CLI::ExistingDirectory);
   case_opt->excludes(resume_opt);
   run_cmd->callback([&] {
-    if (run.case_file.empty() && run.resume_dir.empty())
-      throw CLI::RequiredError("a case file (or --resume RUN_DIR)");
+    if (run.case_file.empty() && run.resume_dir.empty()) throw CLI::RequiredError("a case file (or --resume RUN_DIR)");
   });
-  run_cmd->add_option("--out,-o", run.out_dir, "Run directory (default: output.directory of the case, else runs/<name>)");
+  run_cmd->add_option("--out,-o", run.out_dir,
+                      "Run directory (default: output.directory of the case, else runs/<name>)");
   run_cmd->add_option("--set", run.overrides, "Override a case value: path.to.key=value (repeatable)")
       ->type_name("PATH=VALUE");
   run_cmd->add_flag("--quiet,-q", run.quiet, "Print only errors and the run directory");
@@ -67,8 +68,9 @@ int main(int argc, char** argv) {
       ->type_name("XMIN,YMIN,ZMIN,XMAX,YMAX,ZMAX:F");
   mesh_cmd->add_option("--scale", mesh.scale, "Scale factor applied on import (file units -> m, default 1)")
       ->type_name("S");
-  mesh_cmd->add_option("--feature-angle", mesh.feature_angle,
-                       "Edges with a dihedral angle above DEG are kept as features (default 30)")
+  mesh_cmd
+      ->add_option("--feature-angle", mesh.feature_angle,
+                   "Edges with a dihedral angle above DEG are kept as features (default 30)")
       ->type_name("DEG");
   mesh_cmd->add_flag("--preserve-volume", mesh.preserve_volume,
                      "Offset remeshed vertices along their normals to keep the input volume");

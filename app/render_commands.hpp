@@ -20,7 +20,7 @@ struct RenderViewCli {
 /// `upanel render RUN_DIR ...` (docs/rendering.md documents every flag).
 struct RenderCliOptions {
   std::string run_dir;
-  std::string field = "cp";          ///< cp, mu, sigma, velocity
+  std::string field = "cp";  ///< cp, mu, sigma, velocity
   /// --camera, repeatable: iso, top, side, front. None or one: one view into frames/ and
   /// animation.mp4 (iso when none); several: one view per camera into frames/CAMERA/ and
   /// animation_CAMERA.mp4.
@@ -28,11 +28,11 @@ struct RenderCliOptions {
   /// Named views (set by `upanel run` from output.render.views); when not empty they replace
   /// `cameras` and always use the frames/NAME/ layout.
   std::vector<RenderViewCli> views;
-  std::string size = "1280x720";     ///< WIDTHxHEIGHT [pixels]
-  int every = 1;                     ///< every k-th snapshot (and the last)
-  bool video = false;                ///< also write animation.mp4
+  std::string size = "1280x720";  ///< WIDTHxHEIGHT [pixels]
+  int every = 1;                  ///< every k-th snapshot (and the last)
+  bool video = false;             ///< also write animation.mp4
   double fps = 25.0;
-  std::string colour_map;            ///< "" = per-field default
+  std::string colour_map;  ///< "" = per-field default
   std::string wake_colour_map = "viridis";
   std::string range;                 ///< "LO:HI" body colour range; "" = over the run
   std::string wake_range;            ///< "LO:HI" wake mu range; "" = over the run

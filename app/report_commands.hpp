@@ -14,12 +14,12 @@ namespace upanel::app {
 /// `upanel report RUN_DIR [RUN_DIR ...]` (docs/report.md documents every flag).
 struct ReportCliOptions {
   std::vector<std::string> run_dirs;
-  std::string out;                 ///< "" = RUN_DIR/report.html (one run), comparison.html (several)
-  std::string templates;           ///< "" = the project's templates/
+  std::string out;        ///< "" = RUN_DIR/report.html (one run), comparison.html (several)
+  std::string templates;  ///< "" = the project's templates/
   std::string javascript_dir = "/usr/share/javascript";  ///< Debian libjs-* root
-  double max_video_mb = 20.0;      ///< embed animations up to this size [MB], else link them
-  int strip = 6;                   ///< frames in the frame strip
-  bool no_3d = false;              ///< leave out the interactive 3-D view
+  double max_video_mb = 20.0;                            ///< embed animations up to this size [MB], else link them
+  int strip = 6;                                         ///< frames in the frame strip
+  bool no_3d = false;                                    ///< leave out the interactive 3-D view
   bool quiet = false;
 };
 

@@ -51,7 +51,8 @@ std::pair<std::vector<double>, std::vector<double>> read_reference(const Validat
     x.push_back(std::stod(cells[static_cast<std::size_t>(xi)]));
     y.push_back(std::stod(cells[static_cast<std::size_t>(yi)]));
   }
-  if (x.size() < 2) throw InputError(InputProblem{v.reference, 0, 0, "validation '" + v.name + "'", "fewer than 2 rows"});
+  if (x.size() < 2)
+    throw InputError(InputProblem{v.reference, 0, 0, "validation '" + v.name + "'", "fewer than 2 rows"});
   return {x, y};
 }
 

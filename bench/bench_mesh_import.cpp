@@ -50,14 +50,15 @@ std::string sphere_file(int faces, Format format) {
 
   static const char* const kExt[] = {".off", "_ascii.ply", "_binary.ply"};
   const std::string path =
-      (std::filesystem::temp_directory_path() / ("upanel_bench_sphere_" + std::to_string(faces) + kExt[format])).string();
+      (std::filesystem::temp_directory_path() / ("upanel_bench_sphere_" + std::to_string(faces) + kExt[format]))
+          .string();
   if (std::filesystem::exists(path)) return path;
   std::ofstream out(path, std::ios::binary);
   if (format == kOff) {
     out << "OFF\n" << v.size() << ' ' << f.size() << " 0\n";
   } else {
-    out << "ply\nformat " << (format == kPlyAscii ? "ascii" : "binary_little_endian") << " 1.0\nelement vertex " << v.size()
-        << "\nproperty float x\nproperty float y\nproperty float z\nelement face " << f.size()
+    out << "ply\nformat " << (format == kPlyAscii ? "ascii" : "binary_little_endian") << " 1.0\nelement vertex "
+        << v.size() << "\nproperty float x\nproperty float y\nproperty float z\nelement face " << f.size()
         << "\nproperty list uchar int vertex_indices\nend_header\n";
   }
   char line[128];

@@ -92,7 +92,8 @@ BENCHMARK(BM_BuildMeshes)->Unit(benchmark::kMillisecond)->UseRealTime();
 void BM_EncodePng(benchmark::State& state) {
   const Snapshot& s = big_scene();
   const RenderStyle style = style_of(4, WakeStyle::Surface);
-  const Image image = renderer().render(s, frame_camera(CameraOptions{}, scene_bounds(s), framing_aspect(style)), style);
+  const Image image =
+      renderer().render(s, frame_camera(CameraOptions{}, scene_bounds(s), framing_aspect(style)), style);
   for (auto _ : state) benchmark::DoNotOptimize(encode_png(image));
 }
 BENCHMARK(BM_EncodePng)->Unit(benchmark::kMillisecond)->UseRealTime();

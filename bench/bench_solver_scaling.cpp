@@ -54,16 +54,17 @@ StepClock run(const upanel::CaseSpec& spec) {
 }
 
 upanel::CaseSpec wing(int chordwise, int spanwise, bool direct) {
-  const std::string text = "name: scaling_wing\n"
-                           "bodies:\n"
-                           "  - name: wing\n"
-                           "    placement: {attitude_deg: [0, 5, 0]}\n"
-                           "    motion: {velocity: [-1, 0, 0]}\n"
-                           "    geometry: {type: wing, span: 8, chord: 1, chordwise_panels: " +
-                           std::to_string(chordwise) + ", spanwise_panels: " + std::to_string(spanwise) +
-                           "}\n"
-                           "time: {dt: 0.125, steps: 8}\n"
-                           "output: {section_loads: false, report: false}\n";
+  const std::string text =
+      "name: scaling_wing\n"
+      "bodies:\n"
+      "  - name: wing\n"
+      "    placement: {attitude_deg: [0, 5, 0]}\n"
+      "    motion: {velocity: [-1, 0, 0]}\n"
+      "    geometry: {type: wing, span: 8, chord: 1, chordwise_panels: " +
+      std::to_string(chordwise) + ", spanwise_panels: " + std::to_string(spanwise) +
+      "}\n"
+      "time: {dt: 0.125, steps: 8}\n"
+      "output: {section_loads: false, report: false}\n";
   return upanel::parse_case(text, "scaling_wing.yaml", ".", mode_sets(direct));
 }
 
@@ -92,8 +93,8 @@ int main(int argc, char** argv) {
         int n = 0;
         for (std::size_t k = 2; k < clock.seconds.size(); ++k, ++n) sum += clock.seconds[k];
         for (std::size_t k = 0; k < clock.seconds.size(); ++k)
-          csv << "body," << (direct ? "direct" : "fast") << ',' << clock.body_panels << ',' << clock.wake_panels[k] << ','
-              << k << ',' << clock.seconds[k] << '\n';
+          csv << "body," << (direct ? "direct" : "fast") << ',' << clock.body_panels << ',' << clock.wake_panels[k]
+              << ',' << k << ',' << clock.seconds[k] << '\n';
         std::printf("body sweep %-6s %5d body panels: %.4f s per step (mean of steps 3..%zu)\n",
                     direct ? "direct" : "fast", clock.body_panels, n ? sum / n : 0.0, clock.seconds.size());
         std::fflush(stdout);
@@ -103,7 +104,8 @@ int main(int argc, char** argv) {
     for (const bool direct : {false, true}) {
       std::vector<std::string> sets = mode_sets(direct);
       sets.push_back("time.steps=" + std::to_string(quick ? 30 : (direct ? 100 : 250)));
-      const StepClock clock = run(upanel::load_case(std::string(UPANEL_SOURCE_DIR) + "/cases/03_wagner/case.yaml", sets));
+      const StepClock clock =
+          run(upanel::load_case(std::string(UPANEL_SOURCE_DIR) + "/cases/03_wagner/case.yaml", sets));
       double total = 0.0;
       for (std::size_t k = 0; k < clock.seconds.size(); ++k) {
         csv << "wake," << (direct ? "direct" : "fast") << ',' << clock.body_panels << ',' << clock.wake_panels[k] << ','

@@ -185,7 +185,8 @@ void BM_TreecodePotential(benchmark::State& state) {
     const Eigen::VectorXd& d = direct_potential(n, false);
     const Eigen::VectorXd diff = (phi - d).cwiseAbs();
     state.counters["err_max"] = diff.maxCoeff() / d.cwiseAbs().maxCoeff();
-    state.counters["err_rms"] = std::sqrt(diff.squaredNorm() / static_cast<double>(diff.size())) / d.cwiseAbs().maxCoeff();
+    state.counters["err_rms"] =
+        std::sqrt(diff.squaredNorm() / static_cast<double>(diff.size())) / d.cwiseAbs().maxCoeff();
     const Eigen::VectorXd& e = direct_potential(n, true);
     state.counters["err_exact_max"] = (phi - e).cwiseAbs().maxCoeff() / e.cwiseAbs().maxCoeff();
     state.counters["direct_vs_exact"] = (d - e).cwiseAbs().maxCoeff() / e.cwiseAbs().maxCoeff();

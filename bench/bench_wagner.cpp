@@ -58,8 +58,7 @@ void run_case(benchmark::State& state, Mode mode) {
     sets.emplace_back("wake.summation=direct");
   }
   if (mode == Mode::Treecode) sets.emplace_back("wake.summation=treecode");
-  const upanel::CaseSpec spec =
-      upanel::load_case(std::string(UPANEL_SOURCE_DIR) + "/cases/03_wagner/case.yaml", sets);
+  const upanel::CaseSpec spec = upanel::load_case(std::string(UPANEL_SOURCE_DIR) + "/cases/03_wagner/case.yaml", sets);
   upanel::RunSummary summary;
   int panels = 0;
   Record record;

@@ -1,13 +1,13 @@
 // Shared pieces of the libFuzzer targets: the input as a file, for readers that take a path.
 #pragma once
 
+#include <unistd.h>
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
 #include <string>
 #include <utility>
 #include <vector>
-#include <unistd.h>
 
 namespace upanel::fuzz {
 

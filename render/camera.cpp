@@ -65,8 +65,8 @@ void Bounds::include(const Bounds& other) {
 std::array<Eigen::Vector3d, 8> Bounds::corners() const {
   std::array<Eigen::Vector3d, 8> c;
   for (int i = 0; i < 8; ++i)
-    c[static_cast<std::size_t>(i)] = Eigen::Vector3d((i & 1) ? max.x() : min.x(), (i & 2) ? max.y() : min.y(),
-                                                     (i & 4) ? max.z() : min.z());
+    c[static_cast<std::size_t>(i)] =
+        Eigen::Vector3d((i & 1) ? max.x() : min.x(), (i & 2) ? max.y() : min.y(), (i & 4) ? max.z() : min.z());
   return c;
 }
 
@@ -207,8 +207,8 @@ Camera frame_camera(const CameraOptions& options, const Bounds& framed, double a
       for (const Eigen::Vector3d& c : framed.corners()) {
         const Eigen::Vector3d rel = c - cam.target;
         const double z = rel.dot(direction);
-        distance = std::max({distance, z + std::abs(rel.dot(right)) / tx, z + std::abs(rel.dot(true_up)) / ty,
-                             z + 0.05 * size});
+        distance = std::max(
+            {distance, z + std::abs(rel.dot(right)) / tx, z + std::abs(rel.dot(true_up)) / ty, z + 0.05 * size});
       }
     }
     cam.eye = cam.target + distance * direction;

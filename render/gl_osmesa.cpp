@@ -1,8 +1,8 @@
 // The only file that includes GL and OSMesa: context, shaders, framebuffers, draw and read back.
 #define GL_GLEXT_PROTOTYPES 1
-#include <GL/osmesa.h>
 #include <GL/gl.h>
 #include <GL/glext.h>
+#include <GL/osmesa.h>
 
 #include "render/gl_osmesa.hpp"
 
@@ -170,10 +170,17 @@ struct GlContext::State {
 GlContext::GlContext() : state_(std::make_unique<State>()) {
   State& st = *state_;
   for (const auto& [major, minor] : kProfiles) {
-    const int attributes[] = {OSMESA_FORMAT,        OSMESA_RGBA,  OSMESA_DEPTH_BITS,
-                              0,                    OSMESA_PROFILE, OSMESA_CORE_PROFILE,
-                              OSMESA_CONTEXT_MAJOR_VERSION, major, OSMESA_CONTEXT_MINOR_VERSION,
-                              minor,                0};
+    const int attributes[] = {OSMESA_FORMAT,
+                              OSMESA_RGBA,
+                              OSMESA_DEPTH_BITS,
+                              0,
+                              OSMESA_PROFILE,
+                              OSMESA_CORE_PROFILE,
+                              OSMESA_CONTEXT_MAJOR_VERSION,
+                              major,
+                              OSMESA_CONTEXT_MINOR_VERSION,
+                              minor,
+                              0};
     st.context = OSMesaCreateContextAttribs(attributes, nullptr);
     if (st.context) break;
   }

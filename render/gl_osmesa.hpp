@@ -22,11 +22,11 @@ enum class BatchMode {
 struct GlBatch {
   const TriangleMesh* mesh = nullptr;
   BatchMode mode = BatchMode::Opaque;
-  bool edges = false;            ///< draw panel edges (always true for EdgesOnly)
-  float edge_width_px = 1.0f;    ///< full width of an edge line [pixels]
+  bool edges = false;                           ///< draw panel edges (always true for EdgesOnly)
+  float edge_width_px = 1.0f;                   ///< full width of an edge line [pixels]
   Eigen::Vector3f edge_tint{0.0f, 0.0f, 0.0f};  ///< colour edges are pulled towards
-  float edge_tint_amount = 0.5f;  ///< 0 = edge in the panel colour, 1 = edge_tint
-  float edge_alpha = 1.0f;        ///< opacity of edges in Translucent mode
+  float edge_tint_amount = 0.5f;                ///< 0 = edge in the panel colour, 1 = edge_tint
+  float edge_alpha = 1.0f;                      ///< opacity of edges in Translucent mode
 };
 
 struct GlFrame {
@@ -36,7 +36,7 @@ struct GlFrame {
   Eigen::Vector3f background{1.0f, 1.0f, 1.0f};
   Eigen::Matrix4f view = Eigen::Matrix4f::Identity();        ///< (origin-shifted) world → view
   Eigen::Matrix4f projection = Eigen::Matrix4f::Identity();  ///< view → clip
-  std::vector<GlBatch> batches;  ///< drawn in order
+  std::vector<GlBatch> batches;                              ///< drawn in order
 };
 
 /// An offscreen OpenGL core-profile context on OSMesa (llvmpipe), with multisampled

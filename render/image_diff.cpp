@@ -20,9 +20,7 @@ std::string DiffResult::summary() const {
                 "%dx%d: %lld pixels (%.4f%%) differ by more than %d levels (allowed %.4f%%), largest difference %d, "
                 "RMS %.4f levels (allowed %s) -> %s",
                 width, height, differing_pixels, 100.0 * differing_fraction, tolerance.threshold,
-                100.0 * tolerance.max_fraction, max_difference, rms,
-                rms_limit,
-                differ ? "DIFFERENT" : "same");
+                100.0 * tolerance.max_fraction, max_difference, rms, rms_limit, differ ? "DIFFERENT" : "same");
   return buffer;
 }
 

@@ -21,13 +21,13 @@ struct DiffTolerance {
 
 struct DiffResult {
   bool same_size = false;
-  int width = 0;                 ///< of the first image
+  int width = 0;  ///< of the first image
   int height = 0;
   long long differing_pixels = 0;  ///< pixels over the threshold
   double differing_fraction = 0.0;
-  int max_difference = 0;        ///< largest channel difference [levels]
-  double rms = 0.0;              ///< over all channels [levels]
-  bool differ = false;           ///< outside the tolerance (or sizes differ)
+  int max_difference = 0;  ///< largest channel difference [levels]
+  double rms = 0.0;        ///< over all channels [levels]
+  bool differ = false;     ///< outside the tolerance (or sizes differ)
   /// Human-readable verdict with the figures and the tolerance.
   [[nodiscard]] std::string summary() const;
   DiffTolerance tolerance;

@@ -202,13 +202,15 @@ void draw_overlay(Image& image, const std::vector<ColourBar>& bars, const FrameA
     const int left = right - block_w;
     int y = top;
     // Half a label of room above the bar: the top end label is centred on its edge.
-    const int header_h = title_step + (bar.unit.empty() ? 0 : line_step) + static_cast<int>(std::lround(0.6 * text_cap));
+    const int header_h =
+        title_step + (bar.unit.empty() ? 0 : line_step) + static_cast<int>(std::lround(0.6 * text_cap));
     const int bar_top = top + header_h;
     blend_rect(image, left - pad, top - pad, right + pad, bar_top + bar_h + static_cast<int>(text_cap), paper,
                kBackdropOpacity);
     draw_label(image, bar.name, left, y + static_cast<int>(std::lround(title_cap)), title_cap, ink, bold);
     y += title_step;
-    if (!bar.unit.empty()) draw_label(image, "[" + bar.unit + "]", left, y + static_cast<int>(std::lround(text_cap)), text_cap, ink, 1);
+    if (!bar.unit.empty())
+      draw_label(image, "[" + bar.unit + "]", left, y + static_cast<int>(std::lround(text_cap)), text_cap, ink, 1);
     // Gradient between the end caps; a clipped end is a triangle in the end colour.
     const int cap_h = std::min(bar_h / 6, bar_w);
     const int g_top = bar_top + (bar.extends_high ? cap_h : 0);
@@ -216,7 +218,8 @@ void draw_overlay(Image& image, const std::vector<ColourBar>& bars, const FrameA
     const int g_h = std::max(1, g_bottom - g_top);
     const auto rgb_of = [&](double t) {
       const Eigen::Vector3f c = map_colour(bar.colour_map, t);
-      return Rgb{static_cast<std::uint8_t>(std::lround(255 * c.x())), static_cast<std::uint8_t>(std::lround(255 * c.y())),
+      return Rgb{static_cast<std::uint8_t>(std::lround(255 * c.x())),
+                 static_cast<std::uint8_t>(std::lround(255 * c.y())),
                  static_cast<std::uint8_t>(std::lround(255 * c.z()))};
     };
     for (int row = 0; row < g_h; ++row) {
@@ -243,9 +246,10 @@ void draw_overlay(Image& image, const std::vector<ColourBar>& bars, const FrameA
     fill_rect(image, left + bar_w, g_top - 1, left + bar_w + 1, g_bottom + 1, ink);
     for (const Tick& t : ticks) {
       const int yy = g_bottom - static_cast<int>(std::lround(g_h * range.normalise(t.value)));
-      fill_rect(image, left + bar_w, std::max(g_top - 1, yy - 1), left + bar_w + tick_len, std::min(g_bottom + 1, yy + 1), ink);
-      draw_label(image, t.text, left + bar_w + tick_len + pad, yy + static_cast<int>(std::lround(text_cap / 2)), text_cap,
-                 ink, 1);
+      fill_rect(image, left + bar_w, std::max(g_top - 1, yy - 1), left + bar_w + tick_len,
+                std::min(g_bottom + 1, yy + 1), ink);
+      draw_label(image, t.text, left + bar_w + tick_len + pad, yy + static_cast<int>(std::lround(text_cap / 2)),
+                 text_cap, ink, 1);
     }
     top = bar_top + bar_h + static_cast<int>(text_cap) + 2 * margin;
   }

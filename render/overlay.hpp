@@ -18,8 +18,8 @@ struct ColourBar {
   FieldRange range;
   ColourMap colour_map = ColourMap::Coolwarm;
   double centre = std::numeric_limits<double>::quiet_NaN();  ///< see colour_position
-  bool extends_low = false;   ///< values below range.min exist (drawn as a pointed end)
-  bool extends_high = false;  ///< values above range.max exist
+  bool extends_low = false;                                  ///< values below range.min exist (drawn as a pointed end)
+  bool extends_high = false;                                 ///< values above range.max exist
 };
 
 /// Text drawn in the top-left corner: a title line (e.g. the case name), then smaller lines

@@ -108,7 +108,8 @@ Image Renderer::render(const Snapshot& snapshot, const Camera& camera, const Ren
   frame.width = style.width;
   frame.height = style.height;
   frame.samples = style.samples;
-  frame.background = style.dark_background ? Eigen::Vector3f(0.094f, 0.102f, 0.122f) : Eigen::Vector3f(1.0f, 1.0f, 1.0f);
+  frame.background =
+      style.dark_background ? Eigen::Vector3f(0.094f, 0.102f, 0.122f) : Eigen::Vector3f(1.0f, 1.0f, 1.0f);
   frame.view = local.view_matrix().cast<float>();
   frame.projection = (lens * local.projection_matrix(aspect)).cast<float>();
 
@@ -118,8 +119,9 @@ Image Renderer::render(const Snapshot& snapshot, const Camera& camera, const Ren
   if (has_kind(snapshot, PanelKind::Body)) {
     MeshStyle ms;
     ms.values = field_values(snapshot, style.field);
-    ms.range = (ranges.body.empty() ? field_range(snapshot, style.field, PanelKind::Body, style.range_clip) : ranges.body)
-                   .widened();
+    ms.range =
+        (ranges.body.empty() ? field_range(snapshot, style.field, PanelKind::Body, style.range_clip) : ranges.body)
+            .widened();
     ms.colour_map = style.colour_map ? *style.colour_map : default_colour_map(style.field);
     if (style.centre_at_zero && is_diverging(ms.colour_map)) ms.centre = 0.0;
     ms.smooth_values = style.smooth_field;
@@ -135,7 +137,7 @@ Image Renderer::render(const Snapshot& snapshot, const Camera& camera, const Ren
     frame.batches.push_back(batch);
     const FieldRange all = field_range(snapshot, style.field, PanelKind::Body);
     bars.push_back(ColourBar{field_name(style.field), field_unit(style.field), ms.range, ms.colour_map, ms.centre,
-                             all.min < ms.range.min, all.max > ms.range.max});
+                             all.min<ms.range.min, all.max> ms.range.max});
   }
   if (style.wake != WakeStyle::Hidden && has_kind(snapshot, PanelKind::Wake)) {
     MeshStyle ms;
@@ -166,8 +168,8 @@ Image Renderer::render(const Snapshot& snapshot, const Camera& camera, const Ren
     if (!sheet) batch.edge_tint_amount *= 0.4f;
     frame.batches.push_back(batch);
     const FieldRange all = field_range(snapshot, Field::Mu, PanelKind::Wake);
-    bars.push_back(ColourBar{"wake mu", "m^2/s", ms.range, ms.colour_map, ms.centre, all.min < ms.range.min,
-                             all.max > ms.range.max});
+    bars.push_back(
+        ColourBar{"wake mu", "m^2/s", ms.range, ms.colour_map, ms.centre, all.min<ms.range.min, all.max> ms.range.max});
   }
 
   Image image = impl_->gl.draw(frame);

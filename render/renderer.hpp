@@ -28,10 +28,10 @@ enum class WakeStyle {
 
 /// Everything about the look of a frame except the camera and the colour ranges.
 struct RenderStyle {
-  int width = 1280;   ///< [pixels], 16–8192; even sizes suit H.264 (yuv420p needs even)
-  int height = 720;   ///< [pixels], 16–8192
-  Field field = Field::Cp;                 ///< colours the bodies
-  std::optional<ColourMap> colour_map;     ///< absent: default_colour_map(field)
+  int width = 1280;                                ///< [pixels], 16–8192; even sizes suit H.264 (yuv420p needs even)
+  int height = 720;                                ///< [pixels], 16–8192
+  Field field = Field::Cp;                         ///< colours the bodies
+  std::optional<ColourMap> colour_map;             ///< absent: default_colour_map(field)
   ColourMap wake_colour_map = ColourMap::Viridis;  ///< sequential: distinct from the body's diverging map
   WakeStyle wake = WakeStyle::Surface;
   double wake_opacity = 0.55;  ///< [0, 1]: translucent enough to see the body behind the sheet

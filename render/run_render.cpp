@@ -37,7 +37,8 @@ void remove_stale_frames(const fs::path& dir) {
   std::error_code ec;
   for (const fs::directory_entry& e : fs::directory_iterator(dir, ec)) {
     const std::string name = e.path().filename().string();
-    const bool ours = (name.rfind("step_", 0) == 0 || name.rfind("turntable_", 0) == 0) && e.path().extension() == ".png";
+    const bool ours =
+        (name.rfind("step_", 0) == 0 || name.rfind("turntable_", 0) == 0) && e.path().extension() == ".png";
     if (ours) fs::remove(e.path(), ec);
   }
 }
@@ -63,7 +64,8 @@ void validate_animation_options(const AnimationOptions& o) {
   if (o.every < 1) throw RenderOptionError("every: " + std::to_string(o.every) + " must be >= 1");
   if (o.turntable_frames < 0 || o.turntable_frames > kMaxTurntableFrames)
     throw RenderOptionError("turntable: " + std::to_string(o.turntable_frames) + " frames is outside 0..100000");
-  if (!(o.fps > 0.0 && o.fps <= 240.0)) throw RenderOptionError("fps: " + std::to_string(o.fps) + " is outside (0, 240]");
+  if (!(o.fps > 0.0 && o.fps <= 240.0))
+    throw RenderOptionError("fps: " + std::to_string(o.fps) + " is outside (0, 240]");
   if (o.video && (o.style.width % 2 != 0 || o.style.height % 2 != 0))
     throw RenderOptionError("size: " + std::to_string(o.style.width) + "x" + std::to_string(o.style.height) +
                             " must be even in both directions for --video (H.264 yuv420p)");
@@ -125,8 +127,8 @@ AnimationResult render_sequence(const SnapshotSequence& sequence, const std::str
     wake_range = start_wake_range;
   }
   if (wake_range.empty()) wake_range = start_wake_range;
-  const double extent = o.wake_frame_extent ? *o.wake_frame_extent
-                                             : (sequence.count == 1 ? kSteadyWakeExtent : kAnimationWakeExtent);
+  const double extent =
+      o.wake_frame_extent ? *o.wake_frame_extent : (sequence.count == 1 ? kSteadyWakeExtent : kAnimationWakeExtent);
   Bounds framed = body_box;
   if (!wake_box.empty()) {
     if (body_box.empty() || extent < 0.0)
@@ -153,7 +155,8 @@ AnimationResult render_sequence(const SnapshotSequence& sequence, const std::str
   result.gl_version = renderer.gl_version();
   result.gl_renderer = renderer.gl_renderer();
   std::unique_ptr<VideoWriter> video;
-  if (o.video) video = std::make_unique<VideoWriter>((out / o.video_name).string(), o.style.width, o.style.height, o.fps);
+  if (o.video)
+    video = std::make_unique<VideoWriter>((out / o.video_name).string(), o.style.width, o.style.height, o.fps);
 
   const int total = turntable ? o.turntable_frames : static_cast<int>(indices.size());
   const double aspect = framing_aspect(o.style);
@@ -197,8 +200,7 @@ namespace {
 /// step, chosen loads).
 class RunSequence {
  public:
-  explicit RunSequence(const std::string& run_dir)
-      : run_dir_(run_dir), run_(read_run_directory(run_dir)) {
+  explicit RunSequence(const std::string& run_dir) : run_dir_(run_dir), run_(read_run_directory(run_dir)) {
     if (run_.snapshots.empty()) throw RenderOptionError("render: run directory '" + run_dir + "' has no snapshots");
   }
   RunSequence(const RunSequence&) = delete;  // the sequences' functions point at this object
@@ -211,7 +213,9 @@ class RunSequence {
     SnapshotSequence sequence;
     sequence.count = static_cast<int>(run_.snapshots.size());
     sequence.load = [this](int i) {
-      return read_vtp((fs::path(run_.directory.empty() ? run_dir_ : run_.directory) / run_.snapshots[static_cast<std::size_t>(i)].second).string());
+      return read_vtp((fs::path(run_.directory.empty() ? run_dir_ : run_.directory) /
+                       run_.snapshots[static_cast<std::size_t>(i)].second)
+                          .string());
     };
     std::vector<std::size_t> columns = load_columns(loads);
     sequence.annotate = [this, columns](const Snapshot& s) { return annotate(s, columns); };
@@ -268,7 +272,8 @@ class RunSequence {
 };
 
 std::string view_option_error(const std::string& name) {
-  return "view name '" + name + "': expected letters, digits, '_' and '-' (it names frames/NAME/ and animation_NAME.mp4)";
+  return "view name '" + name +
+         "': expected letters, digits, '_' and '-' (it names frames/NAME/ and animation_NAME.mp4)";
 }
 
 /// Frames a sequence renders (as render_sequence selects them).
@@ -328,7 +333,8 @@ std::vector<ViewResult> render_run_views(const std::string& run_dir, std::vector
   }
   // Entries of an earlier render with other views no longer describe this render.
   for (const auto& [key, path] : source.run().info.products) {
-    const bool view_product = key == "frames" || key == "animation" || key.rfind("frames.", 0) == 0 || key.rfind("animation.", 0) == 0;
+    const bool view_product =
+        key == "frames" || key == "animation" || key.rfind("frames.", 0) == 0 || key.rfind("animation.", 0) == 0;
     if (!view_product || path.empty()) continue;
     const std::string& name = key;  // clang 14 cannot capture a structured binding
     const bool replaced = std::any_of(products.begin(), products.end(), [&](const auto& p) { return p.first == name; });
@@ -339,7 +345,8 @@ std::vector<ViewResult> render_run_views(const std::string& run_dir, std::vector
   return results;
 }
 
-AnimationResult render_run(const std::string& run_dir, const AnimationOptions& options, const ProgressCallback& progress) {
+AnimationResult render_run(const std::string& run_dir, const AnimationOptions& options,
+                           const ProgressCallback& progress) {
   std::vector<ViewResult> r = render_run_views(run_dir, {RenderView{"", options}}, progress);
   return std::move(r.front().result);
 }

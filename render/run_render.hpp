@@ -31,8 +31,8 @@ struct AnimationOptions {
   /// > 0: instead of an animation over time, this many frames of the last snapshot with the
   /// camera orbiting 360° (a turntable for steady runs).
   int turntable_frames = 0;
-  bool video = false;   ///< also encode animation.mp4 from the frames
-  double fps = 25.0;    ///< video frame rate [1/s], (0, 240]
+  bool video = false;  ///< also encode animation.mp4 from the frames
+  double fps = 25.0;   ///< video frame rate [1/s], (0, 240]
   /// Fixed body colour range; absent: over all rendered frames except those of steps 0 and 1
   /// (the impulsive start) when later ones are rendered, 0.5 % extreme panels left out per frame.
   std::optional<FieldRange> body_range;
@@ -40,7 +40,7 @@ struct AnimationOptions {
   bool annotate = true;                  ///< case name, time, step and loads in the corner
   /// loads.csv columns written in the annotation, e.g. "wing.CL". Empty: every BODY.CL column.
   std::vector<std::string> loads;
-  std::string frames_dir = "frames";       ///< relative to the output directory
+  std::string frames_dir = "frames";         ///< relative to the output directory
   std::string video_name = "animation.mp4";  ///< relative to the output directory
 };
 
@@ -49,8 +49,8 @@ void validate_animation_options(const AnimationOptions& options);
 
 /// Where the frames of an animation come from.
 struct SnapshotSequence {
-  int count = 0;                                 ///< number of snapshots
-  std::function<Snapshot(int)> load;             ///< the i-th snapshot, 0 ≤ i < count
+  int count = 0;                      ///< number of snapshots
+  std::function<Snapshot(int)> load;  ///< the i-th snapshot, 0 ≤ i < count
   /// Annotation lines of a frame; absent: title "" and "t = … s   step …".
   std::function<FrameAnnotation(const Snapshot&)> annotate;
 };

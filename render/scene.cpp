@@ -164,8 +164,9 @@ Eigen::Vector3d body_reference_point(const Snapshot& s, int body_id) {
     sum += s.vertices.row(v).transpose();
     ++n;
   }
-  if (n == 0) throw RenderOptionError("follow: body " + std::to_string(body_id) + " has no panels in step " +
-                                      std::to_string(s.step));
+  if (n == 0)
+    throw RenderOptionError("follow: body " + std::to_string(body_id) + " has no panels in step " +
+                            std::to_string(s.step));
   return sum / n;
 }
 
@@ -247,15 +248,28 @@ TriangleMesh build_mesh(const Snapshot& s, PanelKind kind, const MeshStyle& styl
     const Eigen::Vector3d p = s.vertices.row(v).transpose() - origin;
     const Eigen::Vector3d n = corner_normal(f, v);
     Eigen::Vector3f c = rgb;
-    if (style.smooth_values) c = map_colour(style.colour_map, colour_position(vertex_value[static_cast<std::size_t>(v)], style.range, style.centre));
-    const float row[kFloatsPerVertex] = {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()),
-                                         static_cast<float>(n.x()), static_cast<float>(n.y()), static_cast<float>(n.z()),
-                                         c.x(), c.y(), c.z(), style.alpha, e0, e1, e2};
+    if (style.smooth_values)
+      c = map_colour(style.colour_map,
+                     colour_position(vertex_value[static_cast<std::size_t>(v)], style.range, style.centre));
+    const float row[kFloatsPerVertex] = {static_cast<float>(p.x()),
+                                         static_cast<float>(p.y()),
+                                         static_cast<float>(p.z()),
+                                         static_cast<float>(n.x()),
+                                         static_cast<float>(n.y()),
+                                         static_cast<float>(n.z()),
+                                         c.x(),
+                                         c.y(),
+                                         c.z(),
+                                         style.alpha,
+                                         e0,
+                                         e1,
+                                         e2};
     mesh.data.insert(mesh.data.end(), row, row + kFloatsPerVertex);
   };
   for (int f : faces) {
     if (unit[static_cast<std::size_t>(f)].squaredNorm() == 0.0) continue;  // degenerate panel
-    const Eigen::Vector3f rgb = map_colour(style.colour_map, colour_position(style.values(f), style.range, style.centre));
+    const Eigen::Vector3f rgb =
+        map_colour(style.colour_map, colour_position(style.values(f), style.range, style.centre));
     const int a = s.faces(f, 0);
     const int b = s.faces(f, 1);
     const int c = s.faces(f, 2);

@@ -59,12 +59,12 @@ struct TriangleMesh {
 
 /// How faces of one kind become triangles.
 struct MeshStyle {
-  Eigen::VectorXd values;      ///< #F value per face (only rows of the selected kind are read)
-  FieldRange range;            ///< maps values to [0, 1]
+  Eigen::VectorXd values;  ///< #F value per face (only rows of the selected kind are read)
+  FieldRange range;        ///< maps values to [0, 1]
   double centre = std::numeric_limits<double>::quiet_NaN();  ///< see colour_position
   ColourMap colour_map = ColourMap::Coolwarm;
-  float alpha = 1.0f;          ///< stored in the colour's A
-  bool smooth_values = false;  ///< interpolate values to vertices (area-weighted) instead of flat panels
+  float alpha = 1.0f;              ///< stored in the colour's A
+  bool smooth_values = false;      ///< interpolate values to vertices (area-weighted) instead of flat panels
   double crease_angle_deg = 40.0;  ///< neighbouring panels bent more than this keep a sharp edge
 };
 

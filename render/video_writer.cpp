@@ -44,7 +44,8 @@ VideoWriter::VideoWriter(const std::string& path, int width, int height, double 
   if (width < kMinSize || height < kMinSize || width % 2 != 0 || height % 2 != 0)
     throw RenderOptionError("video: size " + std::to_string(width) + "x" + std::to_string(height) +
                             " must be even in both directions and at least 16x16 (H.264 yuv420p)");
-  if (!(fps > 0.0 && fps <= kMaxFps)) throw RenderOptionError("video: fps " + std::to_string(fps) + " is outside (0, 240]");
+  if (!(fps > 0.0 && fps <= kMaxFps))
+    throw RenderOptionError("video: fps " + std::to_string(fps) + " is outside (0, 240]");
   Impl& im = *impl_;
   im.width = width;
   im.height = height;

@@ -70,9 +70,9 @@ struct CoefInfo {
 // Order in tables and plots: wind-axis forces, moments, body-axis forces, rotor coefficients
 // (solver/loads.hpp defines them).
 const std::vector<CoefInfo> kCoefficients{
-    {"CL", "lift coefficient"},        {"CD", "drag coefficient"},          {"CY", "side-force coefficient"},
-    {"Croll", "rolling moment (b/2)"}, {"CM", "pitching moment (c)"},       {"Cn", "yawing moment (b)"},
-    {"CFx", "body-axis force, x"},     {"CFy", "body-axis force, y"},       {"CFz", "body-axis force, z"},
+    {"CL", "lift coefficient"},        {"CD", "drag coefficient"},    {"CY", "side-force coefficient"},
+    {"Croll", "rolling moment (b/2)"}, {"CM", "pitching moment (c)"}, {"Cn", "yawing moment (b)"},
+    {"CFx", "body-axis force, x"},     {"CFy", "body-axis force, y"}, {"CFz", "body-axis force, z"},
     {"CT", "thrust coefficient"},      {"CQ", "torque coefficient"},
 };
 
@@ -427,21 +427,24 @@ class Builder {
           {"Machine", r.run.info.machine + ", " + std::to_string(r.run.info.threads) + " thread(s)", ""},
           {"Wall time", format_duration(s.wall_seconds), ""},
           {"Time steps", steps_text(r), ""},
-          {"Panels", std::to_string(s.body_panels) + " body, " + std::to_string(s.wake_panels) + " wake (last step)", ""},
+          {"Panels", std::to_string(s.body_panels) + " body, " + std::to_string(s.wake_panels) + " wake (last step)",
+           ""},
           {"Case file", r.run.info.case_file, "mono"},
           {"Run directory", r.directory, "mono"},
       };
       if (s.status != RunStatus::Completed && v_.status_message.empty())
-        v_.status_message = s.status == RunStatus::Interrupted
-                                ? "The run did not finish (killed, still running, or ended by an error); the report shows the " +
-                                      std::to_string(r.run.loads.time.size()) + " step(s) written."
-                                : "The run ended abnormally.";
+        v_.status_message =
+            s.status == RunStatus::Interrupted
+                ? "The run did not finish (killed, still running, or ended by an error); the report shows the " +
+                      std::to_string(r.run.loads.time.size()) + " step(s) written."
+                : "The run ended abnormally.";
       return;
     }
     std::vector<std::string> labels;
     for (const RunData& r : runs_) labels.push_back(r.label);
     std::string joined;
-    for (std::size_t i = 0; i < labels.size(); ++i) joined += (i ? (i + 1 == labels.size() ? " and " : ", ") : "") + labels[i];
+    for (std::size_t i = 0; i < labels.size(); ++i)
+      joined += (i ? (i + 1 == labels.size() ? " and " : ", ") : "") + labels[i];
     v_.title = "Comparison of " + std::to_string(runs_.size()) + " runs";
     v_.description = joined;
     v_.facts = {{"Report generated", v_.generated, ""}};
@@ -467,12 +470,14 @@ class Builder {
     }
     row("Run started", [](const RunData& r) { return readable_utc(r.run.info.started_utc); });
     row("upanel", [this](const RunData& r) { return version_text(r); });
-    row("Machine", [](const RunData& r) { return r.run.info.machine + ", " + std::to_string(r.run.info.threads) + " thread(s)"; });
+    row("Machine",
+        [](const RunData& r) { return r.run.info.machine + ", " + std::to_string(r.run.info.threads) + " thread(s)"; });
     row("Wall time", [](const RunData& r) { return format_duration(r.run.summary.wall_seconds); });
     row("Time steps", [this](const RunData& r) { return steps_text(r); });
     row("Body panels", [](const RunData& r) { return std::to_string(r.run.summary.body_panels); });
     row("Wake panels (last step)", [](const RunData& r) { return std::to_string(r.run.summary.wake_panels); });
-    row("Run directory", [](const RunData& r) { return r.directory; }, "mono");
+    row(
+        "Run directory", [](const RunData& r) { return r.directory; }, "mono");
     toc("runs", "Runs");
   }
 
@@ -486,8 +491,8 @@ class Builder {
     const std::vector<double>& t = r.run.loads.time;
     if (t.empty()) return "no steps written";
     if (t.size() == 1) return "steady solve (one step)";
-    return std::to_string(r.run.summary.steps_completed) + " \u00d7 \u0394t = " + dt_text(r) + ", t = " +
-           format_significant(t.front(), 6) + "\u2013" + time_text(t.back());
+    return std::to_string(r.run.summary.steps_completed) + " \u00d7 \u0394t = " + dt_text(r) +
+           ", t = " + format_significant(t.front(), 6) + "\u2013" + time_text(t.back());
   }
 
   /// Body totals at the last step: the handful of numbers a reader looks for first.
@@ -496,7 +501,8 @@ class Builder {
     bool trefftz = false;
     for (const RunData& r : runs_) {
       for (const LoadColumn& c : load_columns(r))
-        if (c.component.empty() && (c.coef == "CL" || c.coef == "CD" || c.coef == "CM" || c.coef == "CT" || c.coef == "CQ"))
+        if (c.component.empty() &&
+            (c.coef == "CL" || c.coef == "CD" || c.coef == "CM" || c.coef == "CT" || c.coef == "CQ"))
           coefs.insert(c.coef);
       for (const std::string& b : body_names(r)) trefftz = trefftz || diagnostic(r, b + ".CDi_trefftz").has_value();
     }
@@ -601,7 +607,8 @@ class Builder {
       return;
     }
     if (v_.steady) {
-      v_.loads_note = "A steady solve has one loads row: the table lists every coefficient; there are no time histories.";
+      v_.loads_note =
+          "A steady solve has one loads row: the table lists every coefficient; there are no time histories.";
       toc("loads", "Loads");
       return;
     }
@@ -614,7 +621,8 @@ class Builder {
     std::optional<std::pair<double, double>> span;
     for (const RunData& r : runs_)
       if (r.run.loads.time.size() > 1)
-        span = span ? std::make_pair(std::min(span->first, r.run.loads.time.front()), std::max(span->second, r.run.loads.time.back()))
+        span = span ? std::make_pair(std::min(span->first, r.run.loads.time.front()),
+                                     std::max(span->second, r.run.loads.time.back()))
                     : std::make_pair(r.run.loads.time.front(), r.run.loads.time.back());
     for (const std::string& body : bodies) {
       PlotGroup g;
@@ -671,9 +679,9 @@ class Builder {
           note = "|" + coef + "| \u2264 " + format_significant(m, 2);
         }
         const std::string meaning = coefficient_meaning(coef);
-        Plot p = time_axis(book_.add(coef + (meaning.empty() ? "" : " \u2014 " + meaning), "t [s]", coef + " [\u2013]",
-                                     series, (single() ? runs_[0].label + "_" : std::string("comparison_")) + body + "_" + coef,
-                                     "loads", range, note));
+        Plot p = time_axis(book_.add(
+            coef + (meaning.empty() ? "" : " \u2014 " + meaning), "t [s]", coef + " [\u2013]", series,
+            (single() ? runs_[0].label + "_" : std::string("comparison_")) + body + "_" + coef, "loads", range, note));
         (range ? g.minor_plots : g.plots).push_back(std::move(p));
       }
       if (components && single())
@@ -754,10 +762,12 @@ class Builder {
         csv_rows.push_back(std::move(csv));
       }
     }
-    t.caption = single() ? "Every load coefficient, " + last_step_text(runs_[0]) + "." : "Every load coefficient at each run's last step.";
-    t.note = "Wind axes: CL lift, CD drag, CY side force; moments Croll (about x, per b/2), CM (pitch, per c), Cn "
-             "(yaw, per b) about the moment point; CFx, CFy, CFz body-axis forces. Dimensionless; reference values "
-             "in the Geometry table.";
+    t.caption = single() ? "Every load coefficient, " + last_step_text(runs_[0]) + "."
+                         : "Every load coefficient at each run's last step.";
+    t.note =
+        "Wind axes: CL lift, CD drag, CY side force; moments Croll (about x, per b/2), CM (pitch, per c), Cn "
+        "(yaw, per b) about the moment point; CFx, CFy, CFz body-axis forces. Dimensionless; reference values "
+        "in the Geometry table.";
     t.download_file = (single() ? file_slug(runs_[0].label) : std::string("comparison")) + "_loads_last_step.csv";
     t.download_id = book_.add_download(t.download_file, table_csv(csv_header, csv_rows));
   }
@@ -786,7 +796,8 @@ class Builder {
           chosen.clear();
           const int n = std::min<int>(kSectionTimes, static_cast<int>(steps.size()));
           for (int i = 0; i < n; ++i) {
-            const std::size_t k = static_cast<std::size_t>(std::lround(static_cast<double>(i + 1) * (steps.size() - 1) / n));
+            const std::size_t k =
+                static_cast<std::size_t>(std::lround(static_cast<double>(i + 1) * (steps.size() - 1) / n));
             if (chosen.empty() || chosen.back() != steps[k]) chosen.push_back(steps[k]);
           }
         }
@@ -830,8 +841,8 @@ class Builder {
       const std::string when = single() ? last_step_text(runs_[0]) : "each run's last step";
       std::string cl_title = body + ": section lift coefficient Cl along the span";
       v_.section_plots.push_back(
-          book_.add(cl_title, "y [m]", "Cl [\u2013]", cl_series, stem + "_section_Cl", "sections-" + slug(body), std::nullopt,
-                    single() && cl_series.size() > 1 ? "Earlier times light, the last step dark." : ""));
+          book_.add(cl_title, "y [m]", "Cl [\u2013]", cl_series, stem + "_section_Cl", "sections-" + slug(body),
+                    std::nullopt, single() && cl_series.size() > 1 ? "Earlier times light, the last step dark." : ""));
       v_.section_plots.push_back(book_.add(body + ": spanwise loading, " + when, "y [m]",
                                            single() ? "[\u2013]" : "c\u00b7Cl/c_ref [\u2013]", load_series,
                                            stem + "_section_loads", "sections-" + slug(body), std::nullopt,
@@ -855,7 +866,8 @@ class Builder {
         for (const std::string& n : r.probes->names)
           if (std::find(names.begin(), names.end(), n) == names.end()) names.push_back(n);
     if (names.empty()) return;
-    const bool steady = std::all_of(runs_.begin(), runs_.end(), [](const RunData& r) { return !r.probes || r.probes->time.size() <= 1; });
+    const bool steady = std::all_of(runs_.begin(), runs_.end(),
+                                    [](const RunData& r) { return !r.probes || r.probes->time.size() <= 1; });
     if (steady) {
       Table& t = v_.probe_table;
       t.header.push_back(text_cell("Probe"));
@@ -877,8 +889,7 @@ class Builder {
       const LoadsTable& p = *runs_[0].probes;
       for (std::size_t i = 0; i < p.names.size(); ++i) {
         const std::string& n = p.names[i];
-        series.push_back({probe_label(n), p.time,
-                          column_values(p, i), palette(i), 1.5, false, true});
+        series.push_back({probe_label(n), p.time, column_values(p, i), palette(i), 1.5, false, true});
       }
       v_.probe_plots.push_back(time_axis(book_.add("Pressure coefficient at the probes", "t [s]", "Cp [\u2013]", series,
                                                    runs_[0].label + "_probes", "probes")));
@@ -892,8 +903,8 @@ class Builder {
             if (r.probes->names[i] == n)
               series.push_back({r.label, r.probes->time, column_values(*r.probes, i), palette(ri), 1.5, false, true});
         }
-        v_.probe_plots.push_back(
-            time_axis(book_.add("Probe " + probe_label(n), "t [s]", "Cp [\u2013]", series, "comparison_probe_" + n, "probes")));
+        v_.probe_plots.push_back(time_axis(
+            book_.add("Probe " + probe_label(n), "t [s]", "Cp [\u2013]", series, "comparison_probe_" + n, "probes")));
       }
     }
     toc("probes", "Probes");
@@ -902,7 +913,8 @@ class Builder {
   // --- validation --------------------------------------------------------------------------
 
   /// Values of column `name` of loads.csv or probes.csv, or nullopt.
-  static std::optional<std::pair<std::vector<double>, std::vector<double>>> measured(const RunData& r, const std::string& name) {
+  static std::optional<std::pair<std::vector<double>, std::vector<double>>> measured(const RunData& r,
+                                                                                     const std::string& name) {
     for (std::size_t i = 0; i < r.run.loads.names.size(); ++i)
       if (r.run.loads.names[i] == name) return std::make_pair(r.run.loads.time, column_values(r.run.loads, i));
     if (r.probes)
@@ -930,7 +942,8 @@ class Builder {
     t.header.push_back(text_cell("Result"));
     std::vector<std::string> csv_header;
     if (!single()) csv_header.push_back("run");
-    for (const char* h : {"check", "quantity", "unit", "expected", "measured", "error", "error_kind", "tolerance", "pass", "source"})
+    for (const char* h :
+         {"check", "quantity", "unit", "expected", "measured", "error", "error_kind", "tolerance", "pass", "source"})
       csv_header.emplace_back(h);
     std::vector<std::vector<std::string>> csv_rows;
     for (std::size_t ri = 0; ri < runs_.size(); ++ri) {
@@ -954,15 +967,16 @@ class Builder {
         t.rows.push_back(std::move(row));
         std::vector<std::string> csv;
         if (!single()) csv.push_back(r.label);
-        for (const std::string& s : {c.name, c.quantity, c.unit, format_number(c.expected), format_number(c.measured),
-                                     format_number(c.error), c.error_kind, format_number(c.tolerance),
-                                     std::string(c.pass ? "true" : "false"), c.source})
+        for (const std::string& s :
+             {c.name, c.quantity, c.unit, format_number(c.expected), format_number(c.measured), format_number(c.error),
+              c.error_kind, format_number(c.tolerance), std::string(c.pass ? "true" : "false"), c.source})
           csv.push_back(s);
         csv_rows.push_back(std::move(csv));
       }
     }
     if (checks > 0) {
-      v_.validation_summary = std::to_string(passed) + " of " + std::to_string(checks) + " check" + (checks == 1 ? "" : "s") + " pass";
+      v_.validation_summary =
+          std::to_string(passed) + " of " + std::to_string(checks) + " check" + (checks == 1 ? "" : "s") + " pass";
       v_.validation_css = passed == checks ? "pass" : "fail";
       t.caption = "Measured against expected values; relative errors in percent. Hover a check's name for its source.";
       t.download_file = (single() ? file_slug(runs_[0].label) : std::string("comparison")) + "_validation.csv";
@@ -974,7 +988,8 @@ class Builder {
     for (const RunData& r : runs_)
       if (r.validation)
         for (const ReferenceCurve& c : r.validation->curves)
-          if (std::find(curve_names.begin(), curve_names.end(), c.name) == curve_names.end()) curve_names.push_back(c.name);
+          if (std::find(curve_names.begin(), curve_names.end(), c.name) == curve_names.end())
+            curve_names.push_back(c.name);
     for (const std::string& name : curve_names) {
       std::vector<Series> series;
       const ReferenceCurve* first = nullptr;
@@ -986,7 +1001,8 @@ class Builder {
         for (const ReferenceCurve& c : r.validation->curves) {
           if (c.name != name) continue;
           if (first == nullptr) first = &c;
-          if (!c.source.empty() && std::find(sources.begin(), sources.end(), c.source) == sources.end()) sources.push_back(c.source);
+          if (!c.source.empty() && std::find(sources.begin(), sources.end(), c.source) == sources.end())
+            sources.push_back(c.source);
           if (c.against.empty()) continue;
           const auto m = measured(r, c.against);
           if (!m) {
@@ -995,7 +1011,8 @@ class Builder {
             continue;
           }
           Series s;
-          s.label = c.measured_label.empty() ? (single() ? "upanel " + c.against : r.label) : (single() ? c.measured_label : r.label + ": " + c.measured_label);
+          s.label = c.measured_label.empty() ? (single() ? "upanel " + c.against : r.label)
+                                             : (single() ? c.measured_label : r.label + ": " + c.measured_label);
           s.colour = palette(ri);
           s.width = 1.5;
           for (std::size_t i = 0; i < m->first.size(); ++i) {
@@ -1056,13 +1073,16 @@ class Builder {
       if (r.frames.empty()) {
         s.needs_frames = true;
       } else if (r.frames.size() == 1) {
-        s.images.push_back({data_uri(r.frames[0].path), "Rendered snapshot",
-                            frame_caption(r.frames[0], r.run.loads.time.size() <= 1 ? "steady solution, Cp on the body, wake mu" : "",
-                                          0, 1)});
+        s.images.push_back(
+            {data_uri(r.frames[0].path), "Rendered snapshot",
+             frame_caption(r.frames[0], r.run.loads.time.size() <= 1 ? "steady solution, Cp on the body, wake mu" : "",
+                           0, 1)});
       } else {
         const std::size_t n = r.frames.size();
-        s.images.push_back({data_uri(r.frames.front().path), "First frame", frame_caption(r.frames.front(), "geometry at the start", 0, n)});
-        s.images.push_back({data_uri(r.frames.back().path), "Last frame", frame_caption(r.frames.back(), "final wake", n - 1, n)});
+        s.images.push_back({data_uri(r.frames.front().path), "First frame",
+                            frame_caption(r.frames.front(), "geometry at the start", 0, n)});
+        s.images.push_back(
+            {data_uri(r.frames.back().path), "Last frame", frame_caption(r.frames.back(), "final wake", n - 1, n)});
       }
       std::string cameras;  // for the render command of a view without a video
       for (const RenderedView& rv : r.views)
@@ -1080,10 +1100,12 @@ class Builder {
           const std::size_t k = std::min<std::size_t>(static_cast<std::size_t>(std::max(0, o_.strip_frames)), n - 2);
           std::size_t previous = 0;
           for (std::size_t i = 1; i <= k; ++i) {
-            const std::size_t at = static_cast<std::size_t>(std::lround(static_cast<double>(i) * static_cast<double>(n - 1) / static_cast<double>(k + 1)));
+            const std::size_t at = static_cast<std::size_t>(
+                std::lround(static_cast<double>(i) * static_cast<double>(n - 1) / static_cast<double>(k + 1)));
             if (at == previous || at == 0 || at + 1 >= n) continue;
             previous = at;
-            a.strip.push_back({data_uri(frames[at].path), "Frame " + std::to_string(at), frame_caption(frames[at], "", at, n)});
+            a.strip.push_back(
+                {data_uri(frames[at].path), "Frame " + std::to_string(at), frame_caption(frames[at], "", at, n)});
           }
         }
         const std::string what = rv.name.empty() ? "Animation" : "Animation (" + rv.name + " view)";
@@ -1092,7 +1114,8 @@ class Builder {
           v.type = mime_type(rv.video);
           v.playable = v.type == "video/mp4" || v.type == "video/webm";
           std::error_code ec;
-          const fs::path rel = fs::relative(rv.video, o_.out_directory.empty() ? fs::current_path() : fs::path(o_.out_directory), ec);
+          const fs::path rel =
+              fs::relative(rv.video, o_.out_directory.empty() ? fs::current_path() : fs::path(o_.out_directory), ec);
           v.link = ec || rel.empty() ? rv.video : rel.string();
           if (v.playable && rv.video_bytes <= video_budget) {
             v.embedded = true;
@@ -1102,11 +1125,13 @@ class Builder {
           } else if (v.playable) {
             v.src = v.link;
             v.caption = what + ", " + std::to_string(n) + " frames (" + format_bytes(rv.video_bytes) +
-                        ", too large to embed: it plays from " + v.link + " next to this report; keep the two together).";
+                        ", too large to embed: it plays from " + v.link +
+                        " next to this report; keep the two together).";
           } else {
             v.caption = what + " " + v.link + " (" + format_bytes(rv.video_bytes) +
                         ") is not in a format browsers play (MJPEG); open it in a video player.";
-            warnings_.push_back(rv.video + ": not a browser-playable video (H.264 MP4 or WebM); the report links it only");
+            warnings_.push_back(rv.video +
+                                ": not a browser-playable video (H.264 MP4 or WebM); the report links it only");
           }
           a.video = std::move(v);
         } else if (n > 1) {
@@ -1134,7 +1159,8 @@ class Builder {
       v_.view3d = make_view3d(snapshot, o_.view3d);
       if (!v_.view3d)
         warnings_.push_back(r.last_snapshot + ": " + std::to_string(snapshot.num_faces()) +
-                            " panels, more than the 3-D view takes (" + std::to_string(o_.view3d.max_panels) + "); no 3-D view");
+                            " panels, more than the 3-D view takes (" + std::to_string(o_.view3d.max_panels) +
+                            "); no 3-D view");
     } catch (const std::exception& e) {
       warnings_.push_back(std::string("no 3-D view: ") + e.what());
     }
@@ -1168,8 +1194,9 @@ class Builder {
     row("Threads", [](const RunData& r) { return std::to_string(r.run.info.threads); });
     row("Wall time", [](const RunData& r) { return format_duration(r.run.summary.wall_seconds); });
     row("Wall time per step", [](const RunData& r) {
-      return r.run.summary.steps_completed > 0 ? format_duration(r.run.summary.wall_seconds / r.run.summary.steps_completed)
-                                               : std::string("\u2013");
+      return r.run.summary.steps_completed > 0
+                 ? format_duration(r.run.summary.wall_seconds / r.run.summary.steps_completed)
+                 : std::string("\u2013");
     });
 
     struct Known {
@@ -1180,20 +1207,24 @@ class Builder {
     };
     const std::vector<Known> known{
         {"solve.factorisations", "Matrix factorisations (LU)", "count",
-         "Dense LU factorisations of the influence matrix: one for rigid configurations, more when bodies move relative to each other."},
+         "Dense LU factorisations of the influence matrix: one for rigid configurations, more when bodies move "
+         "relative to each other."},
         {"solve.iterations", "Linear-solver iterations", "count", ""},
         {"solve.residual", "Linear-solve residual (relative)", "relative", "|A x - b| / |b| of the last solve"},
         {"solve.max_residual", "Linear-solve residual, largest (relative)", "relative", ""},
         {"kelvin.max_relative_error", "Kelvin circulation error (largest, relative)", "relative",
-         "Kelvin's theorem: the total circulation of bodies and wakes stays zero; largest violation over the run relative to the bound circulation."},
-        {"wake.core_radius", "Wake vortex core radius [m]", "value", "Cut-off radius of the wake's vortex filaments for the roll-up velocities."},
+         "Kelvin's theorem: the total circulation of bodies and wakes stays zero; largest violation over the run "
+         "relative to the bound circulation."},
+        {"wake.core_radius", "Wake vortex core radius [m]", "value",
+         "Cut-off radius of the wake's vortex filaments for the roll-up velocities."},
     };
     std::vector<std::string> keys;
     for (const RunData& r : runs_)
       for (const auto& [k, value] : r.run.summary.diagnostics)
         if (std::find(keys.begin(), keys.end(), k) == keys.end()) keys.push_back(k);
     const auto format_diag = [](const std::string& kind, double v) {
-      if (kind == "count") return std::isfinite(v) ? std::to_string(static_cast<long long>(std::llround(v))) : format_significant(v, 3);
+      if (kind == "count")
+        return std::isfinite(v) ? std::to_string(static_cast<long long>(std::llround(v))) : format_significant(v, 3);
       if (kind == "relative") return v == 0.0 ? std::string("0") : format_significant(v, 3);
       if (kind == "cdi") return format_fixed(v, kCoefficientDecimals + 1);
       return format_significant(v, kDigits + 2);
@@ -1205,20 +1236,25 @@ class Builder {
     for (const std::string& k : keys) {
       const std::string suffix = ".CDi_trefftz";
       if (k.size() > suffix.size() && k.compare(k.size() - suffix.size(), suffix.size(), suffix) == 0)
-        ordered.emplace_back(k, Known{k, "Induced drag CDi, Trefftz plane: " + k.substr(0, k.size() - suffix.size()), "cdi",
-                                      "From the wake circulation in a plane far downstream; compare with the pressure-integrated CD."});
+        ordered.emplace_back(
+            k, Known{k, "Induced drag CDi, Trefftz plane: " + k.substr(0, k.size() - suffix.size()), "cdi",
+                     "From the wake circulation in a plane far downstream; compare with the pressure-integrated CD."});
     }
     for (const std::string& k : keys) {
       const bool listed = std::any_of(ordered.begin(), ordered.end(), [&](const auto& p) { return p.first == k; });
       if (!listed) ordered.emplace_back(k, Known{k, k, "value", ""});
     }
     for (const auto& [key, info] : ordered) {
-      row(info.label, [&, k = key, kind = info.kind](const RunData& r) {
-        const std::optional<double> d = diagnostic(r, k);
-        return d ? format_diag(kind, *d) : std::string("\u2013");
-      }, info.title);
+      row(
+          info.label,
+          [&, k = key, kind = info.kind](const RunData& r) {
+            const std::optional<double> d = diagnostic(r, k);
+            return d ? format_diag(kind, *d) : std::string("\u2013");
+          },
+          info.title);
     }
-    t.caption = "What the solver reported about the run (manifest.json \u201csummary\u201d). Hover a name for its meaning.";
+    t.caption =
+        "What the solver reported about the run (manifest.json \u201csummary\u201d). Hover a name for its meaning.";
 
     // Time per phase, largest first (of the first run), as a share of the wall time.
     Table& p = v_.phases;
@@ -1234,7 +1270,8 @@ class Builder {
     for (const RunData& r : runs_)
       for (const auto& entry : r.run.summary.phase_seconds) {
         const std::string& name = entry.first;  // (clang 14 cannot capture a structured binding)
-        if (std::none_of(phases.begin(), phases.end(), [&](const auto& x) { return x.second == name; })) phases.emplace_back(0.0, name);
+        if (std::none_of(phases.begin(), phases.end(), [&](const auto& x) { return x.second == name; }))
+          phases.emplace_back(0.0, name);
       }
     std::stable_sort(phases.begin(), phases.end());
     const auto add_row = [&](const std::string& label, auto&& seconds_of, const std::string& css) {
@@ -1257,18 +1294,25 @@ class Builder {
       p.rows.push_back(std::move(cells));
     };
     for (const auto& [neg, name] : phases) {
-      add_row(name, [n = name](const RunData& r) {
-        const auto it = r.run.summary.phase_seconds.find(n);
-        return it == r.run.summary.phase_seconds.end() ? kNaN : it->second;
-      }, "");
+      add_row(
+          name,
+          [n = name](const RunData& r) {
+            const auto it = r.run.summary.phase_seconds.find(n);
+            return it == r.run.summary.phase_seconds.end() ? kNaN : it->second;
+          },
+          "");
     }
     if (!phases.empty()) {
-      add_row("other (not in a phase)", [](const RunData& r) {
-        double sum = 0.0;
-        for (const auto& [n, s] : r.run.summary.phase_seconds) sum += std::isfinite(s) ? s : 0.0;
-        return std::max(0.0, r.run.summary.wall_seconds - sum);
-      }, "muted");
-      add_row("wall time", [](const RunData& r) { return r.run.summary.wall_seconds; }, "total");
+      add_row(
+          "other (not in a phase)",
+          [](const RunData& r) {
+            double sum = 0.0;
+            for (const auto& [n, s] : r.run.summary.phase_seconds) sum += std::isfinite(s) ? s : 0.0;
+            return std::max(0.0, r.run.summary.wall_seconds - sum);
+          },
+          "muted");
+      add_row(
+          "wall time", [](const RunData& r) { return r.run.summary.wall_seconds; }, "total");
     }
     p.caption = "Where the wall time went (manifest.json \u201cphase_seconds\u201d).";
     toc("diagnostics", "Solver diagnostics");
@@ -1305,7 +1349,8 @@ void assign_labels(std::vector<RunData>& runs) {
       runs[i].label = labels[i] + " (" + std::to_string(++seen[labels[i]]) + ")";
 }
 
-ReportView build_view(const std::vector<RunData>& runs, const BuildOptions& options, std::vector<std::string>& warnings) {
+ReportView build_view(const std::vector<RunData>& runs, const BuildOptions& options,
+                      std::vector<std::string>& warnings) {
   if (runs.empty()) throw std::invalid_argument("build_view: no runs");
   return Builder(runs, options, warnings).build();
 }

@@ -13,12 +13,12 @@ namespace upanel::report {
 
 /// What build_view needs besides the runs.
 struct BuildOptions {
-  std::string out_directory;   ///< directory the report is written to (for relative links)
-  std::string generator;       ///< program and version that writes the report
-  std::string generated_utc;   ///< ISO 8601 time the report is generated
+  std::string out_directory;                           ///< directory the report is written to (for relative links)
+  std::string generator;                               ///< program and version that writes the report
+  std::string generated_utc;                           ///< ISO 8601 time the report is generated
   std::uintmax_t max_inline_video_bytes = 20'000'000;  ///< per report, over all runs
-  int strip_frames = 6;        ///< thumbnails between the first and the last frame
-  bool three_d_view = true;    ///< single-run reports: interactive view of the last snapshot
+  int strip_frames = 6;                                ///< thumbnails between the first and the last frame
+  bool three_d_view = true;                            ///< single-run reports: interactive view of the last snapshot
   View3DOptions view3d;
 };
 

@@ -39,7 +39,8 @@ std::string base64(std::string_view bytes) {
 
 std::string mime_type(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
   if (ext == ".png") return "image/png";
   if (ext == ".jpg" || ext == ".jpeg") return "image/jpeg";
   if (ext == ".mp4" || ext == ".m4v") return "video/mp4";
@@ -58,7 +59,9 @@ std::string read_bytes(const std::string& path) {
   return s.str();
 }
 
-std::string data_uri(const std::string& path) { return "data:" + mime_type(path) + ";base64," + base64(read_bytes(path)); }
+std::string data_uri(const std::string& path) {
+  return "data:" + mime_type(path) + ";base64," + base64(read_bytes(path));
+}
 
 std::string inline_json(const std::string& json) {
   std::string out;
@@ -74,7 +77,8 @@ std::string inline_json(const std::string& json) {
 
 const std::string& checked_inline_script(const std::string& source, const std::string& what) {
   std::string lower = source;
-  std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
+  std::transform(lower.begin(), lower.end(), lower.begin(),
+                 [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
   if (lower.find("</script") != std::string::npos || lower.find("<!--") != std::string::npos)
     throw ReportIoError(what + ": contains \"</script\" or \"<!--\" and cannot be inlined in a <script> element");
   return source;

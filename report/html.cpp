@@ -322,7 +322,8 @@ Assets load_assets(const std::string& templates_dir, const std::string& javascri
     // Partials share the lookup namespace of the page's data (kainjow); data keys use
     // underscores, so a hyphen keeps the two apart.
     if (name.find('-') == std::string::npos)
-      throw TemplateError(e.path().string() + ": a partial's name must contain a hyphen (e.g. \"data-table\"), so it "
+      throw TemplateError(e.path().string() +
+                          ": a partial's name must contain a hyphen (e.g. \"data-table\"), so it "
                           "cannot be mistaken for a data key");
     a.partials[name] = read_template(e.path());
   }
@@ -343,7 +344,8 @@ Assets load_assets(const std::string& templates_dir, const std::string& javascri
     throw TemplateError(e.what());
   }
   const fs::path js(javascript_dir);
-  a.dygraphs_js = read_library(js / "dygraphs" / "dygraph.min.js", "libjs-dygraphs", "plots are replaced by their CSV data", warnings);
+  a.dygraphs_js = read_library(js / "dygraphs" / "dygraph.min.js", "libjs-dygraphs",
+                               "plots are replaced by their CSV data", warnings);
   if (!a.dygraphs_js.empty()) {
     std::vector<std::string> ignored;
     a.dygraphs_css = read_library(js / "dygraphs" / "dygraph.min.css", "libjs-dygraphs", "", ignored);
@@ -353,8 +355,8 @@ Assets load_assets(const std::string& templates_dir, const std::string& javascri
   if (need_three) {
     a.three_js = read_library(js / "three" / "three.min.js", "libjs-three", "no 3-D view", warnings);
     if (!a.three_js.empty())
-      a.orbit_controls_js = read_library(js / "three" / "examples" / "js" / "controls" / "OrbitControls.js", "libjs-three",
-                                         "no 3-D view", warnings);
+      a.orbit_controls_js = read_library(js / "three" / "examples" / "js" / "controls" / "OrbitControls.js",
+                                         "libjs-three", "no 3-D view", warnings);
     if (a.orbit_controls_js.empty()) a.three_js.clear();
   }
   return a;

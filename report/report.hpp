@@ -42,7 +42,7 @@ struct RenderedReport {
 
 /// What write_report wrote.
 struct ReportResult {
-  std::string file;     ///< absolute path of the report
+  std::string file;  ///< absolute path of the report
   std::uintmax_t bytes = 0;
   std::vector<std::string> warnings;
   bool comparison = false;

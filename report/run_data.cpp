@@ -25,7 +25,6 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 /// Newest validation.json schema this reader understands.
 constexpr int kValidationSchemaVersion = 1;
 
-
 std::vector<std::string> lines_of(const std::string& text) {
   std::vector<std::string> lines;
   std::size_t start = 0;
@@ -155,7 +154,8 @@ ValidationCheck read_check(const JsonReader& r, const Json& j, const std::string
   return c;
 }
 
-ReferenceCurve read_curve(const JsonReader& r, const Json& j, const std::string& key, const std::string& run_directory) {
+ReferenceCurve read_curve(const JsonReader& r, const Json& j, const std::string& key,
+                          const std::string& run_directory) {
   if (!j.is_object()) r.fail(key, "expected an object");
   ReferenceCurve c;
   c.name = r.string(j, key, "name", true);
@@ -183,8 +183,7 @@ ReferenceCurve read_curve(const JsonReader& r, const Json& j, const std::string&
     const NumericTable table = read_numeric_csv(path.lexically_normal().string());
     const auto column = [&](const std::string& name, const std::string& field) {
       const auto it = std::find(table.names.begin(), table.names.end(), name);
-      if (it == table.names.end())
-        r.fail(key + "." + field, "column \"" + name + "\" is not in " + path.string());
+      if (it == table.names.end()) r.fail(key + "." + field, "column \"" + name + "\" is not in " + path.string());
       return static_cast<std::size_t>(it - table.names.begin());
     };
     const std::size_t xc = column(x_column, "x_column");
@@ -194,7 +193,8 @@ ReferenceCurve read_curve(const JsonReader& r, const Json& j, const std::string&
       c.y.push_back(row[yc]);
     }
   } else {
-    if (x == nullptr || y == nullptr) r.fail(key, "give the reference as \"x\" and \"y\" arrays or as \"csv\" with \"x_column\" and \"y_column\"");
+    if (x == nullptr || y == nullptr)
+      r.fail(key, "give the reference as \"x\" and \"y\" arrays or as \"csv\" with \"x_column\" and \"y_column\"");
     c.x = r.numbers(*x, key + ".x");
     c.y = r.numbers(*y, key + ".y");
     if (c.x.size() != c.y.size())
@@ -282,8 +282,8 @@ NumericTable read_numeric_csv(const std::string& path) {
     std::vector<double> row(fields.size());
     for (std::size_t c = 0; c < fields.size(); ++c)
       if (!parse_number(fields[c], row[c]))
-        throw ReportIoError(at_line(path, i + 1) + "column " + std::to_string(c + 1) + " (" + table.names[c] +
-                            "): \"" + fields[c] + "\" is not a number");
+        throw ReportIoError(at_line(path, i + 1) + "column " + std::to_string(c + 1) + " (" + table.names[c] + "): \"" +
+                            fields[c] + "\" is not a number");
     table.rows.push_back(std::move(row));
   }
   if (!header) throw ReportIoError(path + ": no header line");
@@ -343,8 +343,7 @@ Validation read_validation(const std::string& path, const std::string& run_direc
   const JsonReader r(path);
   if (!j.is_object()) r.fail("(top level)", "expected an object");
   const std::optional<double> version = r.number(j, "", "schema_version", true);
-  if (!(*version >= 1.0) || *version != std::floor(*version))
-    r.fail("schema_version", "expected a positive integer");
+  if (!(*version >= 1.0) || *version != std::floor(*version)) r.fail("schema_version", "expected a positive integer");
   if (*version > kValidationSchemaVersion)
     r.fail("schema_version", "version " + std::to_string(static_cast<int>(*version)) +
                                  " is newer than this upanel reads (" + std::to_string(kValidationSchemaVersion) +

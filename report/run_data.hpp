@@ -13,7 +13,7 @@ namespace upanel::report {
 /// One row of sections.csv: the loads of one spanwise strip at one step.
 struct SectionRow {
   int step = 0;
-  double time = 0.0;   ///< [s]
+  double time = 0.0;  ///< [s]
   std::string body;
   int strip = 0;
   double y = 0.0;      ///< [m] spanwise station, body frame
@@ -39,18 +39,18 @@ struct ValidationCheck {
 
 /// One reference curve of validation.json, with the loads column it is compared with.
 struct ReferenceCurve {
-  std::string name;             ///< plot title
-  std::string x_label;          ///< axis label with unit
+  std::string name;     ///< plot title
+  std::string x_label;  ///< axis label with unit
   std::string y_label;
   std::string reference_label;  ///< legend entry of the reference ("" = "reference")
   std::string measured_label;   ///< legend entry of the run's curve ("" = the against column)
   std::string source;
-  std::vector<double> x;        ///< reference abscissae (from x[] or the CSV)
-  std::vector<double> y;        ///< reference ordinates
-  std::string against;          ///< loads.csv or probes.csv column, "" = reference only
-  double x_scale = 1.0;         ///< measured x = x_scale * time + x_offset
+  std::vector<double> x;  ///< reference abscissae (from x[] or the CSV)
+  std::vector<double> y;  ///< reference ordinates
+  std::string against;    ///< loads.csv or probes.csv column, "" = reference only
+  double x_scale = 1.0;   ///< measured x = x_scale * time + x_offset
   double x_offset = 0.0;
-  double y_scale = 1.0;         ///< measured y = y_scale * value + y_offset
+  double y_scale = 1.0;  ///< measured y = y_scale * value + y_offset
   double y_offset = 0.0;
   std::optional<double> x_min;  ///< reference shown for x_min <= x <= x_max; absent: the measured x range
   std::optional<double> x_max;
@@ -73,26 +73,26 @@ struct Frame {
 /// The frames and animation of one rendered view: files.frames/files.animation (name "") or
 /// files."frames.NAME"/files."animation.NAME" of the manifest (docs/file-formats.md).
 struct RenderedView {
-  std::string name;            ///< "" for the single-view layout (frames/, animation.mp4)
-  std::vector<Frame> frames;   ///< sorted by file name
-  std::string video;           ///< absolute path of the animation, "" when not rendered
+  std::string name;           ///< "" for the single-view layout (frames/, animation.mp4)
+  std::vector<Frame> frames;  ///< sorted by file name
+  std::string video;          ///< absolute path of the animation, "" when not rendered
   std::uintmax_t video_bytes = 0;
 };
 
 /// One run directory with the optional tables and products the report shows.
 struct RunData {
-  std::string directory;       ///< absolute, normalised
-  RunDirectory run;            ///< manifest, loads, snapshot list
-  std::string label;           ///< legend entry / heading, unique within a report
+  std::string directory;             ///< absolute, normalised
+  RunDirectory run;                  ///< manifest, loads, snapshot list
+  std::string label;                 ///< legend entry / heading, unique within a report
   std::vector<SectionRow> sections;  ///< sections.csv rows, empty when absent
   std::optional<LoadsTable> probes;  ///< probes.csv ("time,NAME.Cp,..."), absent when not written
   std::optional<Validation> validation;
   /// Rendered views in the manifest's order (views without frames are left out).
   std::vector<RenderedView> views;
-  std::vector<Frame> frames;   ///< the first view's frames, sorted by file name
-  std::string video;           ///< the first view's animation (absolute path), "" when not rendered
+  std::vector<Frame> frames;  ///< the first view's frames, sorted by file name
+  std::string video;          ///< the first view's animation (absolute path), "" when not rendered
   std::uintmax_t video_bytes = 0;
-  std::string last_snapshot;   ///< absolute path of the last .vtp, "" when none
+  std::string last_snapshot;  ///< absolute path of the last .vtp, "" when none
 };
 
 /// Reads one run directory: read_run_directory, then sections.csv, probes.csv, validation.json,

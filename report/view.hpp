@@ -39,9 +39,9 @@ struct Table {
 struct Plot {
   std::string id;
   std::string title;
-  std::string note;  ///< one line under the plot ("" = none)
-  std::string file;  ///< CSV download file name
-  bool wide = false; ///< spans the full width of the grid
+  std::string note;   ///< one line under the plot ("" = none)
+  std::string file;   ///< CSV download file name
+  bool wide = false;  ///< spans the full width of the grid
 };
 
 /// Plots shown together (one body's coefficients); zoom is synchronised within a group.
@@ -65,31 +65,31 @@ struct Image {
 /// The animation: an embedded data URI or a link relative to the report.
 struct Video {
   std::string src;
-  std::string type;     ///< MIME type, e.g. "video/mp4"
+  std::string type;  ///< MIME type, e.g. "video/mp4"
   std::string caption;
   bool embedded = false;
-  bool playable = true; ///< false for containers browsers do not play (MJPEG .avi): link only
-  std::string link;     ///< relative link to the file next to the report ("" when embedded)
+  bool playable = true;  ///< false for containers browsers do not play (MJPEG .avi): link only
+  std::string link;      ///< relative link to the file next to the report ("" when embedded)
 };
 
 /// The animation and frame strip of one rendered view.
 struct AnimationView {
-  std::string heading;         ///< "top view"; "" for the single-view layout (no heading)
-  std::string anchor;          ///< element id, e.g. "run-wing-animation-top"
-  bool needs_video = false;    ///< frames but no animation: the page says how to make one
+  std::string heading;       ///< "top view"; "" for the single-view layout (no heading)
+  std::string anchor;        ///< element id, e.g. "run-wing-animation-top"
+  bool needs_video = false;  ///< frames but no animation: the page says how to make one
   std::optional<Video> video;
-  std::vector<Image> strip;    ///< frames between the first and the last, evenly spaced
-  std::string strip_note;      ///< "6 of the 24 frames, evenly spaced between the first and the last"
+  std::vector<Image> strip;  ///< frames between the first and the last, evenly spaced
+  std::string strip_note;    ///< "6 of the 24 frames, evenly spaced between the first and the last"
 };
 
 /// Per-run content that is not overlaid: images, animation, frame strip, resolved case.
 struct RunSection {
   std::string anchor;
   std::string heading;
-  std::vector<Image> images;   ///< first and last frame (one for a single snapshot)
-  bool needs_frames = false;   ///< no frames rendered: the page says how to render them
-  std::string render_command;  ///< "upanel render RUN_DIR --video"
-  std::string report_command;  ///< "upanel report RUN_DIR"
+  std::vector<Image> images;         ///< first and last frame (one for a single snapshot)
+  bool needs_frames = false;         ///< no frames rendered: the page says how to render them
+  std::string render_command;        ///< "upanel render RUN_DIR --video"
+  std::string report_command;        ///< "upanel report RUN_DIR"
   std::vector<AnimationView> views;  ///< one per rendered view, in the manifest's order
   std::string case_file;
   std::string yaml;
@@ -104,10 +104,10 @@ struct Tick {
 /// The interactive 3-D view of the final snapshot (three.js).
 struct View3D {
   std::string caption;
-  std::string field_label;   ///< colour bar title, e.g. "Cp"
-  std::string gradient;      ///< CSS linear-gradient of the colour bar
+  std::string field_label;  ///< colour bar title, e.g. "Cp"
+  std::string gradient;     ///< CSS linear-gradient of the colour bar
   std::vector<Tick> ticks;
-  std::string data_json;     ///< geometry as base64 Float32/Uint8 arrays (report/view3d.cpp)
+  std::string data_json;  ///< geometry as base64 Float32/Uint8 arrays (report/view3d.cpp)
 };
 
 /// An entry of the table of contents.
@@ -120,28 +120,28 @@ struct TocEntry {
 struct ReportView {
   std::string title;
   std::string description;
-  std::string generator;       ///< "upanel report (upanel 0.1.0, git abc1234)"
-  std::string generated;       ///< "2026-12-14 18:39 UTC"
+  std::string generator;  ///< "upanel report (upanel 0.1.0, git abc1234)"
+  std::string generated;  ///< "2026-12-14 18:39 UTC"
   bool comparison = false;
-  std::string status_text;     ///< single run: "completed", "numerical failure", "interrupted"
-  std::string status_css;      ///< "ok", "fail", "warn"
-  std::string status_message;  ///< what happened when not completed
-  std::vector<Fact> facts;     ///< header grid
-  Table runs_overview;         ///< comparison: one column per run
+  std::string status_text;         ///< single run: "completed", "numerical failure", "interrupted"
+  std::string status_css;          ///< "ok", "fail", "warn"
+  std::string status_message;      ///< what happened when not completed
+  std::vector<Fact> facts;         ///< header grid
+  Table runs_overview;             ///< comparison: one column per run
   std::vector<std::string> notes;  ///< remarks shown under the header (missing products, ...)
 
-  Table key_results;           ///< body totals at the last step
-  Table geometry;              ///< rows: properties; columns: bodies (of every run)
+  Table key_results;  ///< body totals at the last step
+  Table geometry;     ///< rows: properties; columns: bodies (of every run)
 
-  bool steady = false;         ///< every run has one loads row: tables instead of time histories
-  Table loads_table;           ///< every coefficient at the last step, bodies and components
+  bool steady = false;  ///< every run has one loads row: tables instead of time histories
+  Table loads_table;    ///< every coefficient at the last step, bodies and components
   std::vector<PlotGroup> load_groups;
   std::string loads_note;
 
   std::vector<Plot> section_plots;
   std::string sections_note;
   std::vector<Plot> probe_plots;
-  Table probe_table;           ///< steady runs: Cp per probe
+  Table probe_table;  ///< steady runs: Cp per probe
 
   bool has_validation = false;
   std::string validation_summary;  ///< "3 of 3 checks pass"
@@ -157,7 +157,7 @@ struct ReportView {
   Table phases;
 
   std::vector<TocEntry> toc;
-  std::string data_json;       ///< {"plots": {id: spec}, "downloads": {id: {file, csv}}}
+  std::string data_json;  ///< {"plots": {id: spec}, "downloads": {id: {file, csv}}}
 };
 
 }  // namespace upanel::report

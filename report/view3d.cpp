@@ -105,7 +105,8 @@ std::optional<View3D> make_view3d(const Snapshot& s, const View3DOptions& option
     if (!is_body) continue;
     const Rgb c = coolwarm(scale(s.cp(f)));
     for (int t = 0; t < (n == 4 ? 6 : 3); ++t)
-      for (int k = 0; k < 3; ++k) colours.push_back(static_cast<unsigned char>(std::clamp(std::lround(c[k]), 0L, 255L)));
+      for (int k = 0; k < 3; ++k)
+        colours.push_back(static_cast<unsigned char>(std::clamp(std::lround(c[k]), 0L, 255L)));
     for (int i = 0; i < n; ++i) {
       const int v = s.faces(f, i);
       lo = lo.cwiseMin(s.vertices.row(v).transpose());
@@ -132,7 +133,8 @@ std::optional<View3D> make_view3d(const Snapshot& s, const View3DOptions& option
   v.field_label = "Cp";
   v.data_json = inline_json(j.dump());
   std::string gradient = "linear-gradient(to right";
-  for (int i = 0; i <= 8; ++i) gradient += ", " + hex(kCoolwarm[static_cast<std::size_t>(i)]) + " " + format_css_percent(i / 8.0);
+  for (int i = 0; i <= 8; ++i)
+    gradient += ", " + hex(kCoolwarm[static_cast<std::size_t>(i)]) + " " + format_css_percent(i / 8.0);
   v.gradient = gradient + ")";
   std::vector<double> tick_values{scale.lo, scale.hi};
   if (scale.diverging()) {
@@ -143,9 +145,9 @@ std::optional<View3D> make_view3d(const Snapshot& s, const View3DOptions& option
   for (const double t : tick_values) v.ticks.push_back({format_significant(t, 3), format_css_percent(scale(t))});
   int body_panels = 0;
   for (int f = 0; f < faces; ++f) body_panels += s.kind(f) == static_cast<int>(PanelKind::Body) ? 1 : 0;
-  v.caption = "t = " + format_significant(s.time, 6) + " s (step " + std::to_string(s.step) + "): " +
-              std::to_string(body_panels) + " body panels coloured by Cp, " + std::to_string(faces - body_panels) +
-              " wake panels. Drag to rotate, right-drag to pan, scroll to zoom.";
+  v.caption = "t = " + format_significant(s.time, 6) + " s (step " + std::to_string(s.step) +
+              "): " + std::to_string(body_panels) + " body panels coloured by Cp, " +
+              std::to_string(faces - body_panels) + " wake panels. Drag to rotate, right-drag to pan, scroll to zoom.";
   return v;
 }
 

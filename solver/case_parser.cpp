@@ -125,7 +125,8 @@ std::size_t edit_distance(const std::string& a_in, const std::string& b_in) {
     for (std::size_t j = 1; j <= m; ++j) {
       const std::size_t cost = a[i - 1] == b[j - 1] ? 0 : 1;
       d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
-      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
+        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
     }
   return d[n][m];
 }
@@ -247,9 +248,7 @@ struct Limits {
   bool hi_open = false;
   const char* unit = "";
 
-  [[nodiscard]] bool contains(double v) const {
-    return (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
-  }
+  [[nodiscard]] bool contains(double v) const { return (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi); }
 };
 
 std::string format_number(double v) {
@@ -275,10 +274,10 @@ std::string describe_limits(const Limits& l) {
   return s;
 }
 
-constexpr Limits kLength{0.0, kInf, true, false, "m"};          // > 0
+constexpr Limits kLength{0.0, kInf, true, false, "m"};  // > 0
 constexpr Limits kCoordinate{-kInf, kInf, false, false, "m"};
 constexpr Limits kAngle{-kInf, kInf, false, false, "deg"};
-constexpr Limits kHalfTurn{-90.0, 90.0, true, true, "deg"};      // sweep, dihedral, twist
+constexpr Limits kHalfTurn{-90.0, 90.0, true, true, "deg"};  // sweep, dihedral, twist
 
 std::optional<double> read_number(Diagnostics& d, const Item& it, const Limits& limits) {
   double v = 0.0;
@@ -299,8 +298,8 @@ std::optional<double> read_number(Diagnostics& d, const Item& it, const Limits& 
 
 std::optional<int> read_int(Diagnostics& d, const Item& it, int minimum) {
   long long v = 0;
-  if (!it.node.IsScalar() || !YAML::convert<long long>::decode(it.node, v) ||
-      v > std::numeric_limits<int>::max() || v < std::numeric_limits<int>::min()) {
+  if (!it.node.IsScalar() || !YAML::convert<long long>::decode(it.node, v) || v > std::numeric_limits<int>::max() ||
+      v < std::numeric_limits<int>::min()) {
     d.report(it.mark, it.field, "got " + describe(it.node) + ", expected an integer");
     return std::nullopt;
   }
@@ -366,7 +365,8 @@ Item element(const Item& list, const YAML::Node& e, std::size_t i) {
 std::optional<Eigen::Vector3d> read_vec3(Diagnostics& d, const Item& it, const Limits& limits) {
   if (!it.node.IsSequence() || it.node.size() != 3) {
     d.report(it.mark, it.field,
-             "got " + describe(it.node) + ", expected a list of 3 numbers" + (*limits.unit ? std::string(" [") + limits.unit + "]" : ""));
+             "got " + describe(it.node) + ", expected a list of 3 numbers" +
+                 (*limits.unit ? std::string(" [") + limits.unit + "]" : ""));
     return std::nullopt;
   }
   Eigen::Vector3d v;
@@ -404,7 +404,8 @@ class MapView {
       const YAML::Mark key_mark = key.Mark().is_null() ? self_.mark : key.Mark();
       auto dup = std::find_if(entries_.begin(), entries_.end(), [&](const Entry& e) { return e.key == name; });
       if (dup != entries_.end()) {
-        std::string where = dup->key_mark.is_null() ? "" : " (first given at line " + std::to_string(dup->key_mark.line + 1) + ")";
+        std::string where =
+            dup->key_mark.is_null() ? "" : " (first given at line " + std::to_string(dup->key_mark.line + 1) + ")";
         d_.report(key_mark, field, "duplicate key '" + name + "'" + where);
         continue;
       }
@@ -505,7 +506,8 @@ std::string trim(const std::string& s) {
 bool looks_like_naca(const std::string& ref) {
   const std::string l = lower(trim(ref));
   if (l.rfind("naca", 0) == 0) return true;
-  return !l.empty() && std::all_of(l.begin(), l.end(), [](char c) { return std::isdigit(static_cast<unsigned char>(c)); });
+  return !l.empty() &&
+         std::all_of(l.begin(), l.end(), [](char c) { return std::isdigit(static_cast<unsigned char>(c)); });
 }
 
 /// The digits of a valid NACA 4-digit (MPTT) or 5-digit (LPQTT) designation, or the reason it
@@ -554,9 +556,10 @@ std::optional<std::string> read_airfoil(Diagnostics& d, const Item& it, const fs
   p = p.lexically_normal();
   std::error_code ec;
   if (!fs::is_regular_file(p, ec)) {
-    d.report(it.mark, it.field,
-             "airfoil file '" + p.string() + "' not found (got '" + shorten(*ref) +
-                 "'; expected a NACA designation like '0012' or an airfoil file, relative to the case file's directory)");
+    d.report(
+        it.mark, it.field,
+        "airfoil file '" + p.string() + "' not found (got '" + shorten(*ref) +
+            "'; expected a NACA designation like '0012' or an airfoil file, relative to the case file's directory)");
     return std::nullopt;
   }
   return p.string();
@@ -565,7 +568,8 @@ std::optional<std::string> read_airfoil(Diagnostics& d, const Item& it, const fs
 // ------------------------------------------------------------------------------------------
 // The parsed case, with what the resolved YAML needs beyond CaseSpec
 
-const std::vector<std::string> kGeometryTypes = {"wing", "sphere", "ellipsoid", "fuselage", "revolution", "rotor", "mesh"};
+const std::vector<std::string> kGeometryTypes = {"wing",       "sphere", "ellipsoid", "fuselage",
+                                                 "revolution", "rotor",  "mesh"};
 const std::vector<std::string> kSpacings = {"cosine", "uniform"};
 
 struct ReferenceInput {
@@ -575,7 +579,9 @@ struct ReferenceInput {
 };
 
 const std::vector<std::string> kVelocityModes = {"body", "local"};
-const char* velocity_mode_name(ReferenceValues::VrefMode m) { return m == ReferenceValues::VrefMode::Local ? "local" : "body"; }
+const char* velocity_mode_name(ReferenceValues::VrefMode m) {
+  return m == ReferenceValues::VrefMode::Local ? "local" : "body";
+}
 
 struct ComponentInput {
   ComponentSpec spec;
@@ -601,7 +607,7 @@ struct BodyInput {
   // Where the keys checked against other bodies and the time block are (when given).
   std::optional<Item> parent, placement, path, rotation, oscillations, trim;
   std::optional<Item> downwash, downwash_rotor;  ///< `downwash` and its `rotor` (resolved against the bodies)
-  bool has_path = false;  ///< 'path' or 'path_file' given (even if it had problems)
+  bool has_path = false;                         ///< 'path' or 'path_file' given (even if it had problems)
 };
 
 struct CaseInput {
@@ -657,11 +663,23 @@ Spacing read_spacing(const MapView& m, const std::string& key, Spacing fallback)
 
 // ---- wings
 
-const std::vector<std::string> kWingKeys = {
-    "type",           "airfoil",      "chordwise_panels", "chordwise_spacing", "spanwise_panels",
-    "spanwise_spacing", "mirror",     "close_tips",       "planform",          "span",
-    "chord",          "tip_chord",    "sweep_deg",        "dihedral_deg",      "twist_root_deg",
-    "twist_tip_deg",  "stations"};
+const std::vector<std::string> kWingKeys = {"type",
+                                            "airfoil",
+                                            "chordwise_panels",
+                                            "chordwise_spacing",
+                                            "spanwise_panels",
+                                            "spanwise_spacing",
+                                            "mirror",
+                                            "close_tips",
+                                            "planform",
+                                            "span",
+                                            "chord",
+                                            "tip_chord",
+                                            "sweep_deg",
+                                            "dihedral_deg",
+                                            "twist_root_deg",
+                                            "twist_tip_deg",
+                                            "stations"};
 const std::vector<std::string> kPlanformKeys = {"span",         "chord",          "tip_chord",    "sweep_deg",
                                                 "dihedral_deg", "twist_root_deg", "twist_tip_deg"};
 const std::vector<std::string> kStationKeys = {"y", "chord", "twist_deg", "x_le", "z_le", "airfoil"};
@@ -695,10 +713,13 @@ bool read_wing(const MapView& g, const fs::path& base_dir, ComponentInput& out) 
   if (const std::optional<Item> st = g.get("stations")) {
     for (const std::string& k : kPlanformKeys)
       if (g.has(k))
-        d.report(g.get(k)->mark, g.path(k),
-                 "'" + k + "' cannot be combined with 'stations' (give the planform either by span and chord or by stations)");
+        d.report(
+            g.get(k)->mark, g.path(k),
+            "'" + k +
+                "' cannot be combined with 'stations' (give the planform either by span and chord or by stations)");
     if (!st->node.IsSequence() || st->node.size() < 2) {
-      d.report(st->mark, st->field, "got " + describe(st->node) + ", expected a list of at least 2 stations (root to tip)");
+      d.report(st->mark, st->field,
+               "got " + describe(st->node) + ", expected a list of at least 2 stations (root to tip)");
       return false;
     }
     std::vector<std::optional<Item>> given_chords;  // elliptic: checked against the ellipse below
@@ -712,7 +733,8 @@ bool read_wing(const MapView& g, const fs::path& base_dir, ComponentInput& out) 
       ws.twist_deg = s.number_or("twist_deg", 0.0, kHalfTurn);
       ws.x_le = s.number_or("x_le", 0.0, kCoordinate);
       ws.z_le = s.number_or("z_le", 0.0, kCoordinate);
-      if (const std::optional<Item> a = s.get("airfoil")) ws.airfoil = read_airfoil(d, *a, base_dir).value_or(ws.airfoil);
+      if (const std::optional<Item> a = s.get("airfoil"))
+        ws.airfoil = read_airfoil(d, *a, base_dir).value_or(ws.airfoil);
       const bool last = i + 1 == st->node.size();
       const Limits chord_limits{0.0, kInf, !last, false, "m"};  // only the tip may be pointed
       if (elliptic && i > 0) {
@@ -748,8 +770,10 @@ bool read_wing(const MapView& g, const fs::path& base_dir, ComponentInput& out) 
       }
     }
   } else {
-    const std::optional<double> span = g.require("span", " (or give 'stations')") ? g.number("span", kLength) : std::nullopt;
-    const std::optional<double> chord = g.require("chord", " (the root chord)") ? g.number("chord", kLength) : std::nullopt;
+    const std::optional<double> span =
+        g.require("span", " (or give 'stations')") ? g.number("span", kLength) : std::nullopt;
+    const std::optional<double> chord =
+        g.require("chord", " (the root chord)") ? g.number("chord", kLength) : std::nullopt;
     double tip_chord = chord.value_or(1.0);
     if (elliptic) {
       if (g.has("tip_chord"))
@@ -821,7 +845,8 @@ bool read_remesh(Diagnostics& d, const Item& it, RemeshOptions& o) {
   o.feature_angle_deg = m.number_or("feature_angle_deg", o.feature_angle_deg, {0.0, 180.0, true, true, "deg"});
   if (const std::optional<Item> r = m.get("refine")) {
     if (!r->node.IsSequence()) {
-      d.report(r->mark, r->field, "got " + describe(r->node) + ", expected a list of {box: [x0, y0, z0, x1, y1, z1], factor}");
+      d.report(r->mark, r->field,
+               "got " + describe(r->node) + ", expected a list of {box: [x0, y0, z0, x1, y1, z1], factor}");
     } else {
       for (std::size_t i = 0; i < r->node.size(); ++i) {
         const Item ri = element(*r, r->node[i], i);
@@ -831,7 +856,8 @@ bool read_remesh(Diagnostics& d, const Item& it, RemeshOptions& o) {
         RefineBox box;
         if (const std::optional<Item> b = rm.require("box")) {
           if (!b->node.IsSequence() || b->node.size() != 6) {
-            d.report(b->mark, b->field, "got " + describe(b->node) + ", expected 6 numbers [x0, y0, z0, x1, y1, z1] [m]");
+            d.report(b->mark, b->field,
+                     "got " + describe(b->node) + ", expected 6 numbers [x0, y0, z0, x1, y1, z1] [m]");
           } else {
             for (std::size_t k = 0; k < 6; ++k) {
               const double v = read_number(d, element(*b, b->node[k], k), kCoordinate).value_or(0.0);
@@ -885,7 +911,8 @@ bool read_mesh(const MapView& g, const fs::path& base_dir, ComponentInput& out) 
   try {
     c.surface = import_surface(path.string(), options);
   } catch (const InputError& e) {
-    for (const InputProblem& p : e.problems()) d.report(f->mark, f->field, "mesh file '" + path.string() + "': " + p.message);
+    for (const InputProblem& p : e.problems())
+      d.report(f->mark, f->field, "mesh file '" + path.string() + "': " + p.message);
     return false;
   } catch (const IoError& e) {
     d.report(f->mark, f->field, std::string(e.what()));
@@ -926,7 +953,8 @@ std::optional<Eigen::MatrixX2d> read_profile(Diagnostics& d, const Item& it) {
     }
     const bool end = i == 0 || i + 1 == n;
     if (end && *r != 0.0) {
-      d.report(row.mark, row.field, "got r = " + format_number(*r) + ", expected 0 (the profile is closed at nose and tail)");
+      d.report(row.mark, row.field,
+               "got r = " + format_number(*r) + ", expected 0 (the profile is closed at nose and tail)");
       ok = false;
     } else if (!end && *r <= 0.0) {
       d.report(row.mark, row.field, "got r = 0, expected > 0 between nose and tail");
@@ -987,10 +1015,20 @@ bool read_revolution(const MapView& g, ComponentInput& out) {
 
 // ---- rotors
 
-const std::vector<std::string> kRotorKeys = {
-    "type",           "blades",           "radius",          "root_cutout",       "chord",
-    "twist_deg",      "collective_deg",   "azimuth_deg",     "airfoil",           "direction",
-    "chordwise_panels", "chordwise_spacing", "spanwise_panels", "spanwise_spacing"};
+const std::vector<std::string> kRotorKeys = {"type",
+                                             "blades",
+                                             "radius",
+                                             "root_cutout",
+                                             "chord",
+                                             "twist_deg",
+                                             "collective_deg",
+                                             "azimuth_deg",
+                                             "airfoil",
+                                             "direction",
+                                             "chordwise_panels",
+                                             "chordwise_spacing",
+                                             "spanwise_panels",
+                                             "spanwise_spacing"};
 const std::vector<std::string> kRotorDirections = {"ccw", "cw"};
 
 /// `chord:` of a rotor: a number (constant chord) or a list of [r/R, chord] points.
@@ -1049,7 +1087,8 @@ bool read_rotor(const MapView& g, const fs::path& base_dir, ComponentInput& out)
   r = RotorSpec{};
   if (const std::optional<Item> b = g.require("blades")) r.blades = read_int(d, *b, 1).value_or(r.blades);
   r.radius = g.required_number("radius", kLength).value_or(r.radius);
-  r.root_cutout = g.required_number("root_cutout", {0.0, 1.0, true, true, "fraction of radius"}).value_or(r.root_cutout);
+  r.root_cutout =
+      g.required_number("root_cutout", {0.0, 1.0, true, true, "fraction of radius"}).value_or(r.root_cutout);
   if (const std::optional<Item> c = g.require("chord", " (a chord [m] or a list of [r/R, chord] points)"))
     if (std::optional<std::vector<RotorChordStation>> chord = read_rotor_chord(d, *c, r.root_cutout)) r.chord = *chord;
   r.twist_deg = g.number_or("twist_deg", r.twist_deg, kAngle);
@@ -1058,7 +1097,8 @@ bool read_rotor(const MapView& g, const fs::path& base_dir, ComponentInput& out)
   if (const std::optional<Item> a = g.get("airfoil")) r.airfoil = read_airfoil(d, *a, base_dir).value_or(r.airfoil);
   out.direction_item = g.get("direction");
   if (out.direction_item)
-    if (const std::optional<std::string> s = read_choice(d, *out.direction_item, kRotorDirections, "a sense of rotation seen from above,"))
+    if (const std::optional<std::string> s =
+            read_choice(d, *out.direction_item, kRotorDirections, "a sense of rotation seen from above,"))
       r.direction = *s == "cw" ? RotorSpec::Direction::Cw : RotorSpec::Direction::Ccw;
   r.chordwise_panels = g.int_or("chordwise_panels", r.chordwise_panels, 2);
   r.chordwise_spacing = read_spacing(g, "chordwise_spacing", r.chordwise_spacing);
@@ -1092,7 +1132,8 @@ void read_geometry(Diagnostics& d, const Item& it, const fs::path& base_dir, Com
   MapView g(d, it);
   if (!g.valid()) return;
   if (it.node.IsNull() || !it.node.IsDefined()) {
-    d.report(it.mark, it.field, "got an empty value, expected a geometry map with a 'type' (one of: " + quote_list(kGeometryTypes) + ")");
+    d.report(it.mark, it.field,
+             "got an empty value, expected a geometry map with a 'type' (one of: " + quote_list(kGeometryTypes) + ")");
     return;
   }
   const std::optional<Item> t = g.require("type", " (one of: " + quote_list(kGeometryTypes) + ")");
@@ -1148,7 +1189,7 @@ RevolutionStats profile_stats(const Eigen::MatrixX2d& p) {
   double volume = 0.0, moment = 0.0;
   for (Eigen::Index i = 0; i + 1 < p.rows(); ++i) {
     const double x0 = p(i, 0), h = p(i + 1, 0) - p(i, 0), r0 = p(i, 1), dr = p(i + 1, 1) - p(i, 1);
-    const double a = r0 * r0 + r0 * dr + dr * dr / 3.0;                  // int_0^1 r^2 dt
+    const double a = r0 * r0 + r0 * dr + dr * dr / 3.0;                    // int_0^1 r^2 dt
     const double b = r0 * r0 / 2.0 + 2.0 * r0 * dr / 3.0 + dr * dr / 4.0;  // int_0^1 t r^2 dt
     volume += h * a;
     moment += h * (x0 * a + h * b);
@@ -1211,7 +1252,7 @@ ReferenceValues derive_reference(const BodyInput& body) {
     r.area = std::numbers::pi * rotor.radius * rotor.radius;
     r.span = 2.0 * rotor.radius;
     r.chord = rotor_blade_area(rotor) / (rotor.blades * rotor.radius * (1.0 - rotor.root_cutout));  // mean blade chord
-    r.moment_point = wing->user_placement.position;  // the hub
+    r.moment_point = wing->user_placement.position;                                                 // the hub
   } else if (wing != comps.end()) {
     const auto [area, span] = wing_area_span(wing->spec.wing);
     r.area = area;
@@ -1233,13 +1274,14 @@ ReferenceValues derive_reference(const BodyInput& body) {
     if (c.type == "mesh") s = mesh_stats(c.spec.surface);
     r.area = std::numbers::pi * s.max_radius * s.max_radius;
     r.chord = r.span = s.length;
-    r.moment_point = rotation(c.spec.placement.attitude_deg) * Eigen::Vector3d(s.centroid_x, 0.0, 0.0) +
-                     c.spec.placement.position;
+    r.moment_point =
+        rotation(c.spec.placement.attitude_deg) * Eigen::Vector3d(s.centroid_x, 0.0, 0.0) + c.spec.placement.position;
   }
   return r;
 }
 
-ReferenceValues merge_reference(const ReferenceInput& body, const ReferenceInput& case_level, const ReferenceValues& derived) {
+ReferenceValues merge_reference(const ReferenceInput& body, const ReferenceInput& case_level,
+                                const ReferenceValues& derived) {
   ReferenceValues r = derived;
   auto pick = [](const auto& b, const auto& c, const auto& fallback) { return b ? *b : c ? *c : fallback; };
   r.area = pick(body.area, case_level.area, derived.area);
@@ -1255,10 +1297,9 @@ ReferenceValues merge_reference(const ReferenceInput& body, const ReferenceInput
 // ---- the whole case
 
 const std::vector<std::string> kTopKeys = {"name",   "description", "freestream", "reference", "bodies",
-                                           "solver", "time",        "wake",       "output", "validation"};
-const std::vector<std::string> kBodyKeys = {"name",      "parent",   "placement",    "motion",
-                                            "reference", "geometry", "components", "transpiration", "trim",
-                                            "downwash"};
+                                           "solver", "time",        "wake",       "output",    "validation"};
+const std::vector<std::string> kBodyKeys = {"name",     "parent",     "placement",     "motion", "reference",
+                                            "geometry", "components", "transpiration", "trim",   "downwash"};
 
 Eigen::Vector3d read_freestream(Diagnostics& d, const Item& it) {
   if (it.node.IsMap()) {
@@ -1269,7 +1310,8 @@ Eigen::Vector3d read_freestream(Diagnostics& d, const Item& it) {
     const double b = m.number_or("beta_deg", 0.0, {-90.0, 90.0, false, false, "deg"}) * kDeg;
     return speed * Eigen::Vector3d(std::cos(a) * std::cos(b), -std::sin(b), std::sin(a) * std::cos(b));
   }
-  if (it.node.IsSequence()) return read_vec3(d, it, {-kInf, kInf, false, false, "m/s"}).value_or(Eigen::Vector3d::Zero());
+  if (it.node.IsSequence())
+    return read_vec3(d, it, {-kInf, kInf, false, false, "m/s"}).value_or(Eigen::Vector3d::Zero());
   d.report(it.mark, it.field,
            "got " + describe(it.node) + ", expected a velocity [vx, vy, vz] [m/s] or {speed, alpha_deg, beta_deg}");
   return Eigen::Vector3d::Zero();
@@ -1301,7 +1343,8 @@ std::optional<Eigen::Vector3d> read_direction(Diagnostics& d, const Item& it) {
   if (!v) return std::nullopt;
   const double n = v->stableNorm();
   if (n == 0.0 || !std::isfinite(n)) {
-    d.report(it.mark, it.field, "got " + describe(it.node) + ", expected a non-zero direction (it is scaled to unit length)");
+    d.report(it.mark, it.field,
+             "got " + describe(it.node) + ", expected a non-zero direction (it is scaled to unit length)");
     return std::nullopt;
   }
   if (std::abs(n - 1.0) > kUnitLengthTolerance) *v /= n;
@@ -1324,7 +1367,8 @@ std::optional<std::vector<PathPoint>> read_waypoints(Diagnostics& d, const Item&
     if (!w.valid()) continue;
     PathPoint p;
     const std::optional<double> t = w.required_number("time", kTime);
-    if (const std::optional<Item> pos = w.require("position")) p.position = read_vec3(d, *pos, kCoordinate).value_or(p.position);
+    if (const std::optional<Item> pos = w.require("position"))
+      p.position = read_vec3(d, *pos, kCoordinate).value_or(p.position);
     p.attitude_deg = w.vec3_or("attitude_deg", p.attitude_deg, kAngle);
     if (t && previous && *t <= *previous)
       d.report(w.get("time")->mark, w.path("time"),
@@ -1403,8 +1447,9 @@ std::optional<std::vector<PathPoint>> read_path_table(Diagnostics& d, const std:
       header_line = number;
       if (parse_decimal(fields.front().text)) {
         problem(number, fields.front().column,
-                "got '" + shorten(content) + "' as the first line, expected a header line: time,x,y,z (optionally "
-                "followed by roll_deg,pitch_deg,yaw_deg)");
+                "got '" + shorten(content) +
+                    "' as the first line, expected a header line: time,x,y,z (optionally "
+                    "followed by roll_deg,pitch_deg,yaw_deg)");
         bad = true;
         break;
       }
@@ -1413,7 +1458,8 @@ std::optional<std::vector<PathPoint>> read_path_table(Diagnostics& d, const std:
         names.push_back(f.text);
         const auto known = std::find(kPathColumns.begin(), kPathColumns.end(), f.text);
         if (known == kPathColumns.end()) {
-          std::string msg = f.text.empty() ? std::string("empty column name") : "unknown column '" + shorten(f.text) + "'";
+          std::string msg =
+              f.text.empty() ? std::string("empty column name") : "unknown column '" + shorten(f.text) + "'";
           const std::string guess = f.text.empty() ? "" : closest(f.text, kPathColumns);
           msg += guess.empty() ? "; valid columns: " + quote_list(kPathColumns) : ", did you mean '" + guess + "'?";
           problem(number, f.column, msg);
@@ -1451,11 +1497,12 @@ std::optional<std::vector<PathPoint>> read_path_table(Diagnostics& d, const std:
       const std::optional<double> v = parse_decimal(f.text);
       if (!v) {
         problem(number, f.column,
-                (f.text.empty() ? std::string("got an empty value") : "got '" + shorten(f.text) + "'") + " in column '" +
-                    kPathColumns[k] + "', expected a number");
+                (f.text.empty() ? std::string("got an empty value") : "got '" + shorten(f.text) + "'") +
+                    " in column '" + kPathColumns[k] + "', expected a number");
         row_ok = false;
       } else if (!std::isfinite(*v)) {
-        problem(number, f.column, "got '" + shorten(f.text) + "' in column '" + kPathColumns[k] + "', expected a finite number");
+        problem(number, f.column,
+                "got '" + shorten(f.text) + "' in column '" + kPathColumns[k] + "', expected a finite number");
         row_ok = false;
       } else {
         values[k] = *v;
@@ -1546,14 +1593,16 @@ void read_rotation(Diagnostics& d, const Item& it, MotionSpec& motion) {
   } else {
     d.report(it.mark, it.field, "missing required key 'rate_deg_s' or 'rpm' (the spin rate)");
   }
-  if (const std::optional<Item> a = r.get("axis")) motion.rotation_axis = read_direction(d, *a).value_or(motion.rotation_axis);
+  if (const std::optional<Item> a = r.get("axis"))
+    motion.rotation_axis = read_direction(d, *a).value_or(motion.rotation_axis);
   motion.rotation_point = r.vec3_or("point", motion.rotation_point, kCoordinate);
 }
 
 std::vector<Oscillation> read_oscillations(Diagnostics& d, const Item& it) {
   std::vector<Oscillation> out;
   if (!it.node.IsSequence()) {
-    d.report(it.mark, it.field, "got " + describe(it.node) + ", expected a list of oscillations {kind: heave or pitch, ...}");
+    d.report(it.mark, it.field,
+             "got " + describe(it.node) + ", expected a list of oscillations {kind: heave or pitch, ...}");
     return out;
   }
   for (std::size_t i = 0; i < it.node.size(); ++i) {
@@ -1568,7 +1617,8 @@ std::vector<Oscillation> read_oscillations(Diagnostics& d, const Item& it) {
     if (*kind == "heave") {
       m.check_keys(kHeaveKeys, "for kind 'heave'");
       o.kind = Oscillation::Kind::Heave;
-      if (const std::optional<Item> dir = m.get("direction")) o.direction = read_direction(d, *dir).value_or(o.direction);
+      if (const std::optional<Item> dir = m.get("direction"))
+        o.direction = read_direction(d, *dir).value_or(o.direction);
       o.amplitude = m.required_number("amplitude", {0.0, kInf, false, false, "m"}).value_or(0.0);
     } else {
       m.check_keys(kPitchKeys, "for kind 'pitch'");
@@ -1605,7 +1655,8 @@ void read_motion(Diagnostics& d, const Item& it, const fs::path& base_dir, BodyI
   body.has_path = path || file;
   if (body.has_path && m.has("velocity") && !motion.velocity.isZero(0.0))
     d.report(m.get("velocity")->mark, m.path("velocity"),
-             "got " + describe(m.get("velocity")->node) + ", expected no velocity with '" + (path ? "path" : "path_file") +
+             "got " + describe(m.get("velocity")->node) + ", expected no velocity with '" +
+                 (path ? "path" : "path_file") +
                  "': a path replaces placement and velocity (the body follows the path's positions and attitudes)");
   if ((body.rotation = m.get("rotation"))) read_rotation(d, *body.rotation, motion);
   if ((body.oscillations = m.get("oscillations"))) motion.oscillations = read_oscillations(d, *body.oscillations);
@@ -1634,13 +1685,15 @@ void read_trim(Diagnostics& d, BodyInput& body) {
   if (!cl) return;
   t.target_cl = *cl;
   t.enabled = true;
-  const std::string why = ": trim sets the pitch of the body's placement from a steady solve of the body alone, so it needs "
-                          "a top-level body in straight flight (placement and constant velocity)";
+  const std::string why =
+      ": trim sets the pitch of the body's placement from a steady solve of the body alone, so it needs "
+      "a top-level body in straight flight (placement and constant velocity)";
   if (body.parent) {
     d.report(it.mark, it.field, "a body with 'parent' cannot be trimmed" + why + "; trim the parent instead");
     t.enabled = false;
   } else if (body.has_path) {
-    d.report(it.mark, it.field, "a body with a path cannot be trimmed" + why + "; give the pitch in the path's attitude_deg");
+    d.report(it.mark, it.field,
+             "a body with a path cannot be trimmed" + why + "; give the pitch in the path's attitude_deg");
     t.enabled = false;
   } else if (body.spec.motion.rotation_rate_deg_s != 0.0 || oscillates(body.spec.motion.oscillations)) {
     d.report(it.mark, it.field, "a rotating or oscillating body cannot be trimmed" + why);
@@ -1664,13 +1717,15 @@ void read_downwash(Diagnostics& d, BodyInput& body) {
     for (const char* k : {"hub", "axis", "radius", "tip_speed"})
       if (const std::optional<Item> extra = m.get(k))
         d.report(extra->mark, extra->field,
-                 std::string("'") + k + "' is taken from the rotor body when 'rotor' is given; give either 'rotor' or the "
-                 "disk (hub, axis, radius, tip_speed)");
+                 std::string("'") + k +
+                     "' is taken from the rotor body when 'rotor' is given; give either 'rotor' or the "
+                     "disk (hub, axis, radius, tip_speed)");
   } else {
     w.hub = m.vec3_or("hub", w.hub, kCoordinate);
     const Eigen::Vector3d axis = m.vec3_or("axis", w.axis, kCoordinate);
     if (axis.norm() <= 0.0) {
-      if (const std::optional<Item> a = m.get("axis")) d.report(a->mark, a->field, "got [0, 0, 0], expected a non-zero vector");
+      if (const std::optional<Item> a = m.get("axis"))
+        d.report(a->mark, a->field, "got [0, 0, 0], expected a non-zero vector");
     } else {
       w.axis = axis.normalized();
     }
@@ -1703,7 +1758,8 @@ void check_rotor_components(Diagnostics& d, const BodyInput& body, const Item& w
         if (!c.is_rotor() && c.spec.name == b.name)
           d.report(where.mark, where.field,
                    "component name '" + c.spec.name + "' is also the name of a blade of rotor '" + r.spec.name +
-                       "' (blades are named blade1..blade" + std::to_string(r.rotor.blades) + "); rename the component");
+                       "' (blades are named blade1..blade" + std::to_string(r.rotor.blades) +
+                       "); rename the component");
   }
 }
 
@@ -1723,9 +1779,10 @@ BodyInput read_body(Diagnostics& d, const Item& it, const fs::path& base_dir) {
   body.spec.placement = read_placement(d, body.placement);
   if (const std::optional<Item> mo = m.get("motion")) read_motion(d, *mo, base_dir, body);
   if (body.has_path && body.placement)
-    d.report(body.placement->mark, body.placement->field,
-             "a path replaces placement and velocity: the body's initial position and attitude are the path's at t = 0; "
-             "remove 'placement' (or the path)");
+    d.report(
+        body.placement->mark, body.placement->field,
+        "a path replaces placement and velocity: the body's initial position and attitude are the path's at t = 0; "
+        "remove 'placement' (or the path)");
   if (!body.spec.motion.path.empty()) body.spec.placement = path_pose(body.spec.motion.path, 0.0);
   if ((body.trim = m.get("trim"))) read_trim(d, body);
   if ((body.downwash = m.get("downwash"))) read_downwash(d, body);
@@ -1743,7 +1800,8 @@ BodyInput read_body(Diagnostics& d, const Item& it, const fs::path& base_dir) {
     body.components.push_back(std::move(c));
   } else if (components) {
     if (!components->node.IsSequence() || components->node.size() == 0) {
-      d.report(components->mark, components->field, "got " + describe(components->node) + ", expected a list of at least 1 component");
+      d.report(components->mark, components->field,
+               "got " + describe(components->node) + ", expected a list of at least 1 component");
     } else {
       std::vector<std::pair<std::string, int>> seen;  // name, line
       for (std::size_t i = 0; i < components->node.size(); ++i) {
@@ -1814,7 +1872,8 @@ void read_time(Diagnostics& d, const Item& it, TimeSpec& t) {
                  "got " + end->node.Scalar() + ", expected a whole number of time steps of dt = " + format_number(*dt) +
                      " s (it is " + format_short(*e / *dt) + " steps), or give 'steps'");
       } else if (n > std::numeric_limits<int>::max()) {
-        d.report(end->mark, end->field, "got " + end->node.Scalar() + ", which is more than 2^31 - 1 steps of dt = " + format_number(*dt));
+        d.report(end->mark, end->field,
+                 "got " + end->node.Scalar() + ", which is more than 2^31 - 1 steps of dt = " + format_number(*dt));
       } else {
         t.steps = static_cast<int>(n);
       }
@@ -1842,7 +1901,8 @@ void read_wake(Diagnostics& d, const Item& it, WakeOptions& w) {
   w.core_radius = m.number_or("core_radius", w.core_radius, {0.0, kInf, false, false, "m"});
   if (const std::optional<Item> b = m.get("body_influence"))
     if (const std::optional<std::string> v = read_choice(d, *b, {"velocity", "potential"}))
-      w.body_influence = *v == "potential" ? WakeOptions::BodyInfluence::Potential : WakeOptions::BodyInfluence::Velocity;
+      w.body_influence =
+          *v == "potential" ? WakeOptions::BodyInfluence::Potential : WakeOptions::BodyInfluence::Velocity;
   w.near_core_factor = m.number_or("near_core_factor", w.near_core_factor, {0.0, 2.0, false, false, ""});
   w.max_rows = m.int_or("max_rows", w.max_rows, 0);
   if (const std::optional<Item> su = m.get("summation"))
@@ -1877,7 +1937,8 @@ void read_output(Diagnostics& d, const Item& it, CaseInput& in) {
   OutputOptions& out = in.spec.output;
   MapView m(d, it);
   m.check_keys({"directory", "snapshot_every", "section_loads", "probes", "render", "report"});
-  if (const std::optional<Item> dir = m.get("directory")) out.directory = read_string(d, *dir, "a directory path").value_or("");
+  if (const std::optional<Item> dir = m.get("directory"))
+    out.directory = read_string(d, *dir, "a directory path").value_or("");
   out.snapshot_every = m.int_or("snapshot_every", out.snapshot_every, 1);
   out.section_loads = m.bool_or("section_loads", out.section_loads);
   out.report = m.bool_or("report", out.report);
@@ -1898,7 +1959,8 @@ void read_output(Diagnostics& d, const Item& it, CaseInput& in) {
         if (const std::optional<Item> vs = rm.get("views")) {
           if (c) d.report(c->mark, c->field, "give either camera (one view) or views (several), not both");
           if (!vs->node.IsSequence() || vs->node.size() == 0) {
-            d.report(vs->mark, vs->field, "got " + describe(vs->node) + ", expected a non-empty list of views {camera, name, field}");
+            d.report(vs->mark, vs->field,
+                     "got " + describe(vs->node) + ", expected a non-empty list of views {camera, name, field}");
           } else {
             std::vector<std::pair<std::string, int>> seen;  // name, line
             for (std::size_t i = 0; i < vs->node.size(); ++i) {
@@ -1914,7 +1976,8 @@ void read_output(Diagnostics& d, const Item& it, CaseInput& in) {
               std::optional<Item> vn = vm.get("name");
               if (vn) view.name = read_name(d, *vn).value_or(view.name);
               const Item& where = vn ? *vn : vi;
-              const auto dup = std::find_if(seen.begin(), seen.end(), [&](const auto& e) { return e.first == view.name; });
+              const auto dup =
+                  std::find_if(seen.begin(), seen.end(), [&](const auto& e) { return e.first == view.name; });
               if (dup != seen.end())
                 d.report(where.mark, where.field,
                          "duplicate view name '" + view.name + "'" +
@@ -1940,14 +2003,16 @@ void read_output(Diagnostics& d, const Item& it, CaseInput& in) {
         rr.every = rm.int_or("every", rr.every, 1);
         rr.video = rm.bool_or("video", rr.video);
         rr.fps = rm.number_or("fps", rr.fps, {0.0, 240.0, true, false, "1/s"});
-        if (rm.get("wake_extent")) rr.wake_extent = rm.number_or("wake_extent", 0.0, {-kInf, kInf, true, true, "body sizes"});
+        if (rm.get("wake_extent"))
+          rr.wake_extent = rm.number_or("wake_extent", 0.0, {-kInf, kInf, true, true, "body sizes"});
       }
     }
   }
   const std::optional<Item> probes = m.get("probes");
   if (!probes) return;
   if (!probes->node.IsSequence()) {
-    d.report(probes->mark, probes->field, "got " + describe(probes->node) + ", expected a list of probes {name, body, point}");
+    d.report(probes->mark, probes->field,
+             "got " + describe(probes->node) + ", expected a list of probes {name, body, point}");
     return;
   }
   std::vector<std::pair<std::string, int>> seen;  // name, line
@@ -2042,7 +2107,8 @@ std::vector<int> resolve_parents(Diagnostics& d, const std::vector<BodyInput>& b
     }
     const int j = body_index(bodies, b.spec.parent);
     if (j == static_cast<int>(i)) {
-      d.report(b.parent->mark, b.parent->field, "got '" + b.spec.parent + "', the body itself; a body cannot be its own parent");
+      d.report(b.parent->mark, b.parent->field,
+               "got '" + b.spec.parent + "', the body itself; a body cannot be its own parent");
       sound[i] = false;
     } else if (j < 0) {
       d.report(b.parent->mark, b.parent->field, unknown_body_message(bodies, b.spec.parent, static_cast<int>(i)));
@@ -2094,10 +2160,10 @@ std::vector<int> resolve_parents(Diagnostics& d, const std::vector<BodyInput>& b
 /// How a body frame moves relative to the fluid at t = 0, through its chain of parents.
 struct ChainMotion {
   Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  ///< body -> world at t = 0
-  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();      ///< world velocity of the origin from the constant velocities
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  ///< world velocity of the origin from the constant velocities
   double speeds = 0.0;  ///< sum of the speeds added into `velocity` (the scale of its round-off)
-  bool path = false;   ///< it or a parent follows a path
-  bool spins = false;  ///< it or a parent rotates or oscillates
+  bool path = false;    ///< it or a parent follows a path
+  bool spins = false;   ///< it or a parent rotates or oscillates
   bool done = false;
 };
 
@@ -2130,16 +2196,18 @@ void check_reference_velocity(Diagnostics& d, const BodyInput& body, std::size_t
   const bool translates = c.path || (c.velocity - freestream).norm() > kStillTolerance * scale;
   if (translates) return;
   if (!c.spins) {
-    d.report(body.mark, join_index("bodies", i),
-             "the body does not move relative to the fluid (its velocity, with its parents', equals the freestream, and "
-             "nothing rotates, oscillates or follows a path), so the default reference velocity (its kinematic speed) "
-             "is 0: give a freestream, a motion or reference.velocity");
+    d.report(
+        body.mark, join_index("bodies", i),
+        "the body does not move relative to the fluid (its velocity, with its parents', equals the freestream, and "
+        "nothing rotates, oscillates or follows a path), so the default reference velocity (its kinematic speed) "
+        "is 0: give a freestream, a motion or reference.velocity");
   } else if (r.velocity_mode == ReferenceValues::VrefMode::Body) {
-    d.report(body.mark, join_index("bodies", i),
-             "the body only rotates or oscillates (motion.rotation or motion.oscillations, of it or a parent): its origin "
-             "does not translate relative to the fluid, so the default reference velocity (the speed of the body "
-             "origin, velocity_mode: body) is 0 or passes through 0: give reference.velocity (e.g. the blade tip "
-             "speed) or reference.velocity_mode: local");
+    d.report(
+        body.mark, join_index("bodies", i),
+        "the body only rotates or oscillates (motion.rotation or motion.oscillations, of it or a parent): its origin "
+        "does not translate relative to the fluid, so the default reference velocity (the speed of the body "
+        "origin, velocity_mode: body) is 0 or passes through 0: give reference.velocity (e.g. the blade tip "
+        "speed) or reference.velocity_mode: local");
   }
 }
 
@@ -2167,7 +2235,8 @@ void check_rotor_motion(Diagnostics& d, const BodyInput& body) {
     if (axis.cross(shaft).norm() > kShaftAlignmentTolerance) {
       d.report(at.mark, join_key(at.field, "axis"),
                "got " + format_vec(axis) + ", expected the shaft of rotor '" + c.spec.name + "', " + format_vec(shaft) +
-                   " in the body frame (the rotor's +z; a tilted rotor is tilted by its placement, and the body spins about it)");
+                   " in the body frame (the rotor's +z; a tilted rotor is tilted by its placement, and the body spins "
+                   "about it)");
       continue;
     }
     if ((m.rotation_point - hub).cross(shaft).norm() > kShaftAlignmentTolerance * c.rotor.radius) {
@@ -2185,18 +2254,21 @@ void check_rotor_motion(Diagnostics& d, const BodyInput& body) {
                std::string("rotor '") + c.spec.name + "' is built to turn " + (want_ccw ? "ccw" : "cw") +
                    " seen from above (direction: " + (want_ccw ? "ccw" : "cw") + "), but the body spins " +
                    (ccw ? "ccw" : "cw") + " about its shaft (rate " + format_number(m.rotation_rate_deg_s) +
-                   " deg/s about " + format_vec(axis) + "): the blades would move trailing edge first; expected direction: " +
-                   (ccw ? "ccw" : "cw") + " or the opposite rate");
+                   " deg/s about " + format_vec(axis) +
+                   "): the blades would move trailing edge first; expected direction: " + (ccw ? "ccw" : "cw") +
+                   " or the opposite rate");
     }
   }
 }
 
 void check_steady_motion(Diagnostics& d, const BodyInput& body) {
   const MotionSpec& m = body.spec.motion;
-  const std::string hint = " needs an unsteady run: add a 'time' map (dt and steps); a steady solve (no 'time') takes "
-                           "the placement and a constant velocity only";
+  const std::string hint =
+      " needs an unsteady run: add a 'time' map (dt and steps); a steady solve (no 'time') takes "
+      "the placement and a constant velocity only";
   if (body.has_path && body.path) d.report(body.path->mark, body.path->field, "a path" + hint);
-  if (body.rotation && m.rotation_rate_deg_s != 0.0) d.report(body.rotation->mark, body.rotation->field, "a rotation" + hint);
+  if (body.rotation && m.rotation_rate_deg_s != 0.0)
+    d.report(body.rotation->mark, body.rotation->field, "a rotation" + hint);
   if (body.oscillations && oscillates(m.oscillations))
     d.report(body.oscillations->mark, body.oscillations->field, "an oscillation" + hint);
 }
@@ -2232,7 +2304,8 @@ void read_validation(Diagnostics& d, const Item& it, const fs::path& base_dir, s
         p = p.lexically_normal();
         std::error_code ec;
         if (!fs::is_regular_file(p, ec))
-          d.report(r->mark, r->field, "reference file '" + p.string() + "' not found (relative to the case file's directory)");
+          d.report(r->mark, r->field,
+                   "reference file '" + p.string() + "' not found (relative to the case file's directory)");
         v.reference = p.string();
       }
     }
@@ -2273,7 +2346,8 @@ CaseInput read_case(Diagnostics& d, const Item& root, const fs::path& base_dir) 
         spec.solver.linear_solver = *v == "dense"     ? SolverOptions::Linear::Dense
                                     : *v == "rebuild" ? SolverOptions::Linear::Rebuild
                                                       : SolverOptions::Linear::Auto;
-    spec.solver.far_field_ratio = sm.number_or("far_field_ratio", spec.solver.far_field_ratio, {1.0, kInf, false, false, ""});
+    spec.solver.far_field_ratio =
+        sm.number_or("far_field_ratio", spec.solver.far_field_ratio, {1.0, kInf, false, false, ""});
     spec.solver.steady_wake_length =
         sm.number_or("steady_wake_length", spec.solver.steady_wake_length, {0.0, kInf, true, false, "reference spans"});
   }
@@ -2291,7 +2365,8 @@ CaseInput read_case(Diagnostics& d, const Item& root, const fs::path& base_dir) 
         const Item bi = element(*b, b->node[i], i);
         BodyInput body = read_body(d, bi, base_dir);
         if (!body.spec.name.empty()) {
-          const auto dup = std::find_if(seen.begin(), seen.end(), [&](const auto& s) { return s.first == body.spec.name; });
+          const auto dup =
+              std::find_if(seen.begin(), seen.end(), [&](const auto& s) { return s.first == body.spec.name; });
           if (dup != seen.end()) {
             d.report(body.name_mark, join_key(bi.field, "name"),
                      "duplicate body name '" + body.spec.name + "'" +
@@ -2310,8 +2385,8 @@ CaseInput read_case(Diagnostics& d, const Item& root, const fs::path& base_dir) 
   // Reference values need every component of a body; skip bodies with problems (already reported).
   for (std::size_t i = 0; i < in.bodies.size(); ++i) {
     BodyInput& body = in.bodies[i];
-    const bool complete = !body.components.empty() &&
-                          std::all_of(body.components.begin(), body.components.end(), [](const ComponentInput& c) { return c.valid; });
+    const bool complete = !body.components.empty() && std::all_of(body.components.begin(), body.components.end(),
+                                                                  [](const ComponentInput& c) { return c.valid; });
     const ReferenceValues derived = complete ? derive_reference(body) : ReferenceValues{};
     body.spec.reference = merge_reference(body.reference, in.reference, derived);
     for (const ComponentInput& c : body.components) {
@@ -2337,7 +2412,8 @@ CaseInput read_case(Diagnostics& d, const Item& root, const fs::path& base_dir) 
   // Case-level reference: the keys given there, else the first body's values.
   if (!in.bodies.empty()) {
     spec.reference = merge_reference(in.reference, ReferenceInput{}, spec.bodies.front().reference);
-    if (spec.wake.core_radius == 0.0) spec.wake.core_radius = kDefaultCoreRadiusFraction * spec.bodies.front().reference.chord;
+    if (spec.wake.core_radius == 0.0)
+      spec.wake.core_radius = kDefaultCoreRadiusFraction * spec.bodies.front().reference.chord;
   }
   return in;
 }
@@ -2349,8 +2425,10 @@ CaseInput read_case(Diagnostics& d, const Item& root, const fs::path& base_dir) 
 std::optional<std::vector<std::string>> split_override_path(const std::string& path) {
   std::string p;
   for (char c : path) {
-    if (c == '[') p += '.';
-    else if (c != ']') p += c;
+    if (c == '[')
+      p += '.';
+    else if (c != ']')
+      p += c;
   }
   std::vector<std::string> parts;
   std::size_t start = 0;
@@ -2366,7 +2444,8 @@ std::optional<std::vector<std::string>> split_override_path(const std::string& p
 }
 
 bool is_index(const std::string& s) {
-  return !s.empty() && std::all_of(s.begin(), s.end(), [](char c) { return std::isdigit(static_cast<unsigned char>(c)); });
+  return !s.empty() &&
+         std::all_of(s.begin(), s.end(), [](char c) { return std::isdigit(static_cast<unsigned char>(c)); });
 }
 
 /// Applies each override to the tree; problems with the override itself are reported, and the
@@ -2377,8 +2456,9 @@ void apply_overrides(Diagnostics& d, YAML::Node& root, const std::vector<std::st
     const std::optional<std::vector<std::string>> parts =
         eq == std::string::npos ? std::nullopt : split_override_path(trim(text.substr(0, eq)));
     if (!parts) {
-      d.report_override(text, "expected path=value, e.g. bodies.0.motion.velocity=[-10,0,0] (keys separated by '.', "
-                              "list items by index)");
+      d.report_override(text,
+                        "expected path=value, e.g. bodies.0.motion.velocity=[-10,0,0] (keys separated by '.', "
+                        "list items by index)");
       continue;
     }
     YAML::Node value;
@@ -2399,8 +2479,8 @@ void apply_overrides(Diagnostics& d, YAML::Node& root, const std::vector<std::st
       if (cur.IsSequence()) {
         if (!is_index(part) || part.size() > 9 || std::stoul(part) >= cur.size()) {
           d.report_override(text, "unknown path: " + shown + " is a list of " + std::to_string(cur.size()) +
-                                      " items; address them by index 0.." + std::to_string(cur.size() - (cur.size() > 0)) +
-                                      " (got '" + part + "')");
+                                      " items; address them by index 0.." +
+                                      std::to_string(cur.size() - (cur.size() > 0)) + " (got '" + part + "')");
           ok = false;
           break;
         }
@@ -2427,8 +2507,8 @@ void apply_overrides(Diagnostics& d, YAML::Node& root, const std::vector<std::st
           cur.reset(next);
         }
       } else {
-        d.report_override(text, "unknown path: " + shown + " is a value (" + describe(cur) + "), so it has no key '" +
-                                    part + "'");
+        d.report_override(
+            text, "unknown path: " + shown + " is a value (" + describe(cur) + "), so it has no key '" + part + "'");
         ok = false;
       }
     }
@@ -2444,14 +2524,22 @@ class Writer {
   Writer() { e_.SetIndent(2); }
   YAML::Emitter& e() { return e_; }
   void key(const char* k) { e_ << YAML::Key << k << YAML::Value; }
-  void num(const char* k, double v) { key(k);
-    e_ << format_number(v); }
-  void integer(const char* k, int v) { key(k);
-    e_ << v; }
-  void boolean(const char* k, bool v) { key(k);
-    e_ << YAML::TrueFalseBool << v; }
-  void str(const char* k, const std::string& v) { key(k);
-    e_ << YAML::DoubleQuoted << v; }
+  void num(const char* k, double v) {
+    key(k);
+    e_ << format_number(v);
+  }
+  void integer(const char* k, int v) {
+    key(k);
+    e_ << v;
+  }
+  void boolean(const char* k, bool v) {
+    key(k);
+    e_ << YAML::TrueFalseBool << v;
+  }
+  void str(const char* k, const std::string& v) {
+    key(k);
+    e_ << YAML::DoubleQuoted << v;
+  }
   /// Names are plain unless YAML would read them as null.
   void name(const char* k, const std::string& v) {
     key(k);
@@ -2460,8 +2548,10 @@ class Writer {
     else
       e_ << v;
   }
-  void word(const char* k, const std::string& v) { key(k);
-    e_ << v; }
+  void word(const char* k, const std::string& v) {
+    key(k);
+    e_ << v;
+  }
   void vec3(const char* k, const Eigen::Vector3d& v) {
     key(k);
     e_ << YAML::Flow << YAML::BeginSeq << format_number(v.x()) << format_number(v.y()) << format_number(v.z())
@@ -2594,7 +2684,8 @@ void emit_geometry(Writer& w, const ComponentInput& c) {
       w.key("profile");
       e << YAML::BeginSeq;
       for (Eigen::Index i = 0; i < r.profile.rows(); ++i)
-        e << YAML::Flow << YAML::BeginSeq << format_number(r.profile(i, 0)) << format_number(r.profile(i, 1)) << YAML::EndSeq;
+        e << YAML::Flow << YAML::BeginSeq << format_number(r.profile(i, 0)) << format_number(r.profile(i, 1))
+          << YAML::EndSeq;
       e << YAML::EndSeq;
     }
     w.integer("axial_panels", r.axial_panels);
@@ -2734,7 +2825,8 @@ std::string emit_resolved(const CaseInput& in) {
   w.num("shed_fraction", spec.wake.shed_fraction);
   w.word("core", spec.wake.core == WakeOptions::Core::Smooth ? "smooth" : "cutoff");
   w.num("core_radius", spec.wake.core_radius);
-  w.word("body_influence", spec.wake.body_influence == WakeOptions::BodyInfluence::Potential ? "potential" : "velocity");
+  w.word("body_influence",
+         spec.wake.body_influence == WakeOptions::BodyInfluence::Potential ? "potential" : "velocity");
   w.num("near_core_factor", spec.wake.near_core_factor);
   w.integer("max_rows", spec.wake.max_rows);
   w.word("summation", spec.wake.summation == WakeOptions::Summation::Direct     ? "direct"
@@ -2834,14 +2926,21 @@ class DocumentCounter : public YAML::EventHandler {
  public:
   std::size_t documents = 0;
   bool null_root = false;
-  void OnDocumentStart(const YAML::Mark&) override { depth_ = 0; null_root = false; }
+  void OnDocumentStart(const YAML::Mark&) override {
+    depth_ = 0;
+    null_root = false;
+  }
   void OnDocumentEnd() override {}
   void OnNull(const YAML::Mark&, YAML::anchor_t) override { null_root = null_root || depth_ == 0; }
   void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
   void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
-  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override { ++depth_; }
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    ++depth_;
+  }
   void OnSequenceEnd() override { --depth_; }
-  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override { ++depth_; }
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    ++depth_;
+  }
   void OnMapEnd() override { --depth_; }
 
  private:
@@ -2908,7 +3007,8 @@ CaseSpec load_case(const std::string& path, const std::vector<std::string>& over
   std::ifstream file(path, std::ios::binary);
   std::error_code ec;
   if (!file || fs::is_directory(path, ec))
-    throw IoError("cannot read case file '" + path + "': " + (fs::exists(path, ec) ? "not a readable file" : "no such file"));
+    throw IoError("cannot read case file '" + path +
+                  "': " + (fs::exists(path, ec) ? "not a readable file" : "no such file"));
   std::ostringstream text;
   text << file.rdbuf();
   const fs::path dir = fs::absolute(fs::path(path), ec).parent_path();

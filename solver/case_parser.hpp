@@ -18,7 +18,6 @@ namespace upanel {
 
 /// Same, from YAML text; `source_name` is used in messages, `base_dir` for relative paths.
 [[nodiscard]] CaseSpec parse_case(const std::string& yaml_text, const std::string& source_name,
-                                  const std::string& base_dir = ".",
-                                  const std::vector<std::string>& overrides = {});
+                                  const std::string& base_dir = ".", const std::vector<std::string>& overrides = {});
 
 }  // namespace upanel

@@ -16,11 +16,11 @@ namespace upanel {
 /// Reference quantities for coefficients. Defaults are filled by the parser (see
 /// docs/case-format.md): velocity 0 means "the body's kinematic speed relative to the fluid".
 struct ReferenceValues {
-  double area = 1.0;                          ///< S [m^2]
-  double chord = 1.0;                         ///< c [m] (pitching moment)
-  double span = 1.0;                          ///< b [m] (rolling and yawing moments)
+  double area = 1.0;                            ///< S [m^2]
+  double chord = 1.0;                           ///< c [m] (pitching moment)
+  double span = 1.0;                            ///< b [m] (rolling and yawing moments)
   Eigen::Vector3d moment_point{0.0, 0.0, 0.0};  ///< [m], body frame
-  double velocity = 0.0;                      ///< V_ref [m/s]; 0 = kinematic speed of the body
+  double velocity = 0.0;                        ///< V_ref [m/s]; 0 = kinematic speed of the body
   /// How v_ref in Bernoulli (paper eq. 15-17) is chosen for each panel:
   ///   Body  - one value per body: `velocity` if > 0, else the speed of the body origin
   ///           relative to the fluid (forward-flight speed);
@@ -29,7 +29,7 @@ struct ReferenceValues {
   /// Forces do not depend on the choice (dF = -Cp q_ref dA n); Cp does.
   enum class VrefMode { Body, Local };
   VrefMode velocity_mode = VrefMode::Body;
-  double density = 1.225;                     ///< rho [kg/m^3]
+  double density = 1.225;  ///< rho [kg/m^3]
 };
 
 /// Position and attitude of a frame relative to its parent. Attitude angles are
@@ -72,10 +72,10 @@ struct MotionSpec {
   /// Piecewise-linear waypoints / tabulated history (>= 2 rows, time strictly increasing);
   /// replaces placement + velocity when not empty. Outside the table the end rows are held.
   std::vector<PathPoint> path;
-  std::string path_file;                       ///< CSV the path came from ("" = inline waypoints)
-  double rotation_rate_deg_s = 0.0;            ///< spin rate [deg/s], right-handed about the axis
-  Eigen::Vector3d rotation_axis{0.0, 0.0, 1.0};  ///< unit spin axis, body frame
-  Eigen::Vector3d rotation_point{0.0, 0.0, 0.0}; ///< [m] point on the spin axis, body frame
+  std::string path_file;                          ///< CSV the path came from ("" = inline waypoints)
+  double rotation_rate_deg_s = 0.0;               ///< spin rate [deg/s], right-handed about the axis
+  Eigen::Vector3d rotation_axis{0.0, 0.0, 1.0};   ///< unit spin axis, body frame
+  Eigen::Vector3d rotation_point{0.0, 0.0, 0.0};  ///< [m] point on the spin axis, body frame
   std::vector<Oscillation> oscillations;
 };
 
@@ -90,13 +90,13 @@ struct ComponentSpec {
   /// kind == Mesh: the surface read from `mesh_file` (import_surface), scaled to metres,
   /// component frame; closed and outward, triangles, no trailing edges.
   PanelMesh surface;
-  std::string mesh_file;      ///< kind == Mesh: absolute path of the file `surface` was read from
-  double mesh_scale = 1.0;    ///< kind == Mesh: factor applied to the file's coordinates [-]
+  std::string mesh_file;    ///< kind == Mesh: absolute path of the file `surface` was read from
+  double mesh_scale = 1.0;  ///< kind == Mesh: factor applied to the file's coordinates [-]
   /// Revolution and Mesh: pass the surface through remesh_surface (CGAL isotropic remeshing)
   /// with remesh_options when the body mesh is built.
   bool remesh = false;
   RemeshOptions remesh_options;
-  Placement placement;        ///< relative to the body frame
+  Placement placement;  ///< relative to the body frame
 };
 
 /// Trim to a target lift coefficient: the body's pitch attitude (placement.attitude_deg.y(),
@@ -104,10 +104,10 @@ struct ComponentSpec {
 /// freestream gives CL = target_cl (solver/trim.hpp). Only for top-level bodies in straight
 /// flight (placement and constant velocity: no parent, path, rotation or oscillation).
 struct TrimSpec {
-  bool enabled = false;      ///< trim this body before the run
-  double target_cl = 0.0;    ///< CL wanted [-], finite
-  double tolerance = 1e-4;   ///< |CL - target_cl| accepted [-], > 0 (1e-4: well below panel-count effects)
-  int max_solves = 10;       ///< steady solves allowed, >= 2 (secant iteration; typically 3-4)
+  bool enabled = false;     ///< trim this body before the run
+  double target_cl = 0.0;   ///< CL wanted [-], finite
+  double tolerance = 1e-4;  ///< |CL - target_cl| accepted [-], > 0 (1e-4: well below panel-count effects)
+  int max_solves = 10;      ///< steady solves allowed, >= 2 (secant iteration; typically 3-4)
 };
 
 /// Rotor-disk downwash on a body under a rotor (the paper's Fig. 10 correction for the fully
@@ -120,12 +120,12 @@ struct TrimSpec {
 /// (lambda_c + lambda_i)^2)), v_i = factor lambda_i Omega R; in hover v_i = sqrt(T / (2 rho A)).
 struct DownwashSpec {
   bool enabled = false;
-  std::string rotor;            ///< the rotor body it was resolved from ("" = disk given explicitly)
-  double thrust_coefficient = 0.0;  ///< CT = T / (rho pi Omega^2 R^4) [-], thrust along +axis
+  std::string rotor;                    ///< the rotor body it was resolved from ("" = disk given explicitly)
+  double thrust_coefficient = 0.0;      ///< CT = T / (rho pi Omega^2 R^4) [-], thrust along +axis
   Eigen::Vector3d hub{0.0, 0.0, 0.0};   ///< [m] disk centre, this body's frame
   Eigen::Vector3d axis{0.0, 0.0, 1.0};  ///< unit shaft axis (thrust direction), this body's frame
-  double radius = 0.0;          ///< R [m], > 0
-  double tip_speed = 0.0;       ///< Omega R [m/s], > 0
+  double radius = 0.0;                  ///< R [m], > 0
+  double tip_speed = 0.0;               ///< Omega R [m/s], > 0
   /// Multiple of the disk-plane inflow [-], > 0: 1 at the disk (momentum theory), 2 in the
   /// fully contracted far wake.
   double factor = 1.0;
@@ -138,13 +138,13 @@ struct BodySpec {
   std::vector<ComponentSpec> components;  ///< >= 1
   Placement placement;                    ///< initial placement in the parent frame (world if no parent)
   MotionSpec motion;
-  ReferenceValues reference;              ///< case reference unless overridden per body
+  ReferenceValues reference;  ///< case reference unless overridden per body
   /// Uniform transpiration velocity V_norm [m/s] through the surface, positive out of the
   /// body into the fluid (paper eq. 12: sigma = W.n + V_norm; jets, boundary-layer
   /// displacement). 0 = solid wall.
   double transpiration = 0.0;
-  TrimSpec trim;                          ///< pitch trim to a target CL (disabled by default)
-  DownwashSpec downwash;                  ///< rotor-disk inflow on this body (disabled by default)
+  TrimSpec trim;          ///< pitch trim to a target CL (disabled by default)
+  DownwashSpec downwash;  ///< rotor-disk inflow on this body (disabled by default)
 };
 
 /// Numerical options of the solver (documented with defaults in docs/case-format.md).
@@ -175,7 +175,7 @@ struct TimeSpec {
   /// rows, each one step's travel long, which then moves freely (the paper's flyby start).
   enum class Start { Impulsive, Steady };
   Start start = Start::Impulsive;
-  int start_rows = 20;    ///< wake rows of the steady start (the last one extends to steady_wake_length)
+  int start_rows = 20;  ///< wake rows of the steady start (the last one extends to steady_wake_length)
 };
 
 /// Free-wake options (paper eqs. 8, 14 and the vortex core).
@@ -256,12 +256,12 @@ struct RenderRequest {
   /// Several views, each into frames/NAME/ and animation_NAME.mp4; empty: one view `camera`
   /// into frames/ and animation.mp4.
   std::vector<RenderViewSpec> views;
-  std::string field = "cp";    ///< cp, mu, sigma, velocity
-  int width = 1280;            ///< [pixels]
-  int height = 720;            ///< [pixels]
-  int every = 1;               ///< render every k-th snapshot (and the last)
-  bool video = true;           ///< also encode animation.mp4 (unsteady runs)
-  double fps = 25.0;           ///< video frame rate [1/s], (0, 240]
+  std::string field = "cp";  ///< cp, mu, sigma, velocity
+  int width = 1280;          ///< [pixels]
+  int height = 720;          ///< [pixels]
+  int every = 1;             ///< render every k-th snapshot (and the last)
+  bool video = true;         ///< also encode animation.mp4 (unsteady runs)
+  double fps = 25.0;         ///< video frame rate [1/s], (0, 240]
   /// Framing keeps the wake within this many body-box diagonals (< 0: the whole wake);
   /// absent: the renderer's default (2 for animations).
   std::optional<double> wake_extent;
@@ -269,9 +269,9 @@ struct RenderRequest {
 
 /// What the run writes.
 struct OutputOptions {
-  std::string directory;  ///< run directory; "" = runs/<case name> under the working directory
-  int snapshot_every = 1; ///< write a .vtp every k steps (the first and last always), >= 1
-  bool section_loads = true;  ///< write sections.csv (Cl, Cd, Cm per spanwise strip) for wings
+  std::string directory;          ///< run directory; "" = runs/<case name> under the working directory
+  int snapshot_every = 1;         ///< write a .vtp every k steps (the first and last always), >= 1
+  bool section_loads = true;      ///< write sections.csv (Cl, Cd, Cm per spanwise strip) for wings
   std::vector<ProbeSpec> probes;  ///< Cp histories written to probes.csv
   RenderRequest render;           ///< frames/animation at the end of the run
   bool report = true;             ///< write report.html at the end of the run
@@ -281,21 +281,21 @@ struct OutputOptions {
 /// the measured curve is x = x_scale t + x_offset, y = y_scale value + y_offset of the loads
 /// column `against`, optionally divided by that column's value in a steady solve of the case.
 struct ValidationSpec {
-  std::string name;             ///< plot title
-  std::string reference;        ///< absolute path of the reference CSV (header row, # comments)
+  std::string name;       ///< plot title
+  std::string reference;  ///< absolute path of the reference CSV (header row, # comments)
   std::string x_column, y_column;
-  std::string against;          ///< loads.csv column, e.g. "wing.CL"
+  std::string against;  ///< loads.csv column, e.g. "wing.CL"
   double x_scale = 1.0, x_offset = 0.0, y_scale = 1.0, y_offset = 0.0;
-  bool normalise_by_steady = false;  ///< divide by `against` of a steady solve (C_L(inf))
+  bool normalise_by_steady = false;      ///< divide by `against` of a steady solve (C_L(inf))
   double x_min = -1e300, x_max = 1e300;  ///< range compared and shown
-  double tolerance = 0.0;       ///< > 0: a check that max |y/y_ref - 1| over the range <= tolerance
+  double tolerance = 0.0;                ///< > 0: a check that max |y/y_ref - 1| over the range <= tolerance
   std::string x_label = "x", y_label = "y", reference_label = "reference", source;
 };
 
 struct CaseSpec {
-  std::string name;           ///< identifier: [A-Za-z0-9_-]+
+  std::string name;  ///< identifier: [A-Za-z0-9_-]+
   std::string description;
-  std::string source_file;    ///< path of the case file as given ("" when parsed from a string)
+  std::string source_file;  ///< path of the case file as given ("" when parsed from a string)
   /// Velocity of the undisturbed fluid in the world frame [m/s]. The solver works in the
   /// frame where this fluid is at rest; a body fixed in a stream U is the same flow as a body
   /// moving at -U.
@@ -307,7 +307,7 @@ struct CaseSpec {
   WakeOptions wake;
   OutputOptions output;
   std::vector<ValidationSpec> validation;  ///< reference curves (validation.json)
-  std::string resolved_yaml;  ///< the case with every default filled in, as YAML text
+  std::string resolved_yaml;               ///< the case with every default filled in, as YAML text
 };
 
 }  // namespace upanel

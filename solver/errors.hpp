@@ -9,11 +9,11 @@ namespace upanel {
 
 /// One problem found in user input: where it is and what was wrong.
 struct InputProblem {
-  std::string file;      ///< file the problem is in ("" when not from a file, e.g. --set)
-  int line = 0;          ///< 1-based line, 0 when unknown
-  int column = 0;        ///< 1-based column, 0 when unknown
-  std::string field;     ///< dotted path of the offending key, e.g. "bodies[0].geometry.radius"
-  std::string message;   ///< what was found and what was expected, e.g. "got -1, expected > 0"
+  std::string file;     ///< file the problem is in ("" when not from a file, e.g. --set)
+  int line = 0;         ///< 1-based line, 0 when unknown
+  int column = 0;       ///< 1-based column, 0 when unknown
+  std::string field;    ///< dotted path of the offending key, e.g. "bodies[0].geometry.radius"
+  std::string message;  ///< what was found and what was expected, e.g. "got -1, expected > 0"
 
   /// "file:line:column: field: message" (parts that are unknown are left out).
   [[nodiscard]] std::string to_string() const;

@@ -617,7 +617,6 @@ UPANEL_KERNEL_CLONES void accumulate_velocity(const PanelKernel& k, double mu_j,
   }
 }
 
-
 /// Points of wake_on_points as struct-of-arrays: position, velocity, squared core, group.
 struct WakePoints {
   const double* px;
@@ -963,7 +962,7 @@ WakeOnPoints wake_on_points(const PanelSet& rings, const Eigen::VectorXd& mu, co
   const int num_tiles = (num_points + tile - 1) / tile;
 
 #pragma omp parallel default(none) shared(kernels, mu, motion, pts, ring_group, grouped, with_rate, sx, sy, sz, rate, \
-                                              num_points, num_panels, tile, num_tiles)
+                                          num_points, num_panels, tile, num_tiles)
   {
     std::vector<double> dist2(static_cast<std::size_t>(tile));
     std::vector<int> near(static_cast<std::size_t>(tile));

@@ -154,20 +154,22 @@ KinematicTree::KinematicTree(const std::vector<BodySpec>& bodies) {
     int d = 0;
     for (int q = parent_[static_cast<std::size_t>(b)]; q >= 0; q = parent_[static_cast<std::size_t>(q)])
       if (++d > n)
-        throw InputError(InputProblem{"", 0, 0, "bodies[" + std::to_string(b) + "].parent",
-                                      "the parent chain of body '" + bodies[static_cast<std::size_t>(b)].name +
-                                          "' is a cycle"});
+        throw InputError(
+            InputProblem{"", 0, 0, "bodies[" + std::to_string(b) + "].parent",
+                         "the parent chain of body '" + bodies[static_cast<std::size_t>(b)].name + "' is a cycle"});
     depth[static_cast<std::size_t>(b)] = d;
   }
   for (int b = 0; b < n; ++b) order_.push_back(b);
-  std::stable_sort(order_.begin(), order_.end(),
-                   [&](int a, int b) { return depth[static_cast<std::size_t>(a)] < depth[static_cast<std::size_t>(b)]; });
+  std::stable_sort(order_.begin(), order_.end(), [&](int a, int b) {
+    return depth[static_cast<std::size_t>(a)] < depth[static_cast<std::size_t>(b)];
+  });
 }
 
 std::vector<FrameState> KinematicTree::states(double t) const {
   std::vector<FrameState> world(parent_.size());
   for (int b : order_) {
-    const FrameState rel = relative_state(placement_[static_cast<std::size_t>(b)], motion_[static_cast<std::size_t>(b)], t);
+    const FrameState rel =
+        relative_state(placement_[static_cast<std::size_t>(b)], motion_[static_cast<std::size_t>(b)], t);
     const int p = parent_[static_cast<std::size_t>(b)];
     world[static_cast<std::size_t>(b)] = p < 0 ? rel : compose(world[static_cast<std::size_t>(p)], rel);
   }

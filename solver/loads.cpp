@@ -56,7 +56,7 @@ struct SheetPiece {
   Eigen::Vector2d p0, p1, t, n;  // ends, unit tangent, n = t rotated +90 deg
   double length = 0.0;
   double g0 = 0.0, g1 = 0.0;
-  double gamma = 0.0;            // counter-clockwise vorticity per unit length [m/s]
+  double gamma = 0.0;  // counter-clockwise vorticity per unit length [m/s]
 };
 
 /// Velocity at p of a constant-strength 2-D vortex sheet on a straight piece:
@@ -138,11 +138,16 @@ double trefftz_induced_drag(const std::vector<WakeTrace>& traces, const Eigen::V
       for (std::size_t j = 0; j < strips.size(); ++j) {
         if (used[j]) continue;
         const Strip& c = strips[j];
-        if ((c.a - chain.back().b).norm() <= join_tolerance) chain.push_back(c);
-        else if ((c.b - chain.back().b).norm() <= join_tolerance) chain.push_back(flipped(c));
-        else if ((c.b - chain.front().a).norm() <= join_tolerance) chain.push_front(c);
-        else if ((c.a - chain.front().a).norm() <= join_tolerance) chain.push_front(flipped(c));
-        else continue;
+        if ((c.a - chain.back().b).norm() <= join_tolerance)
+          chain.push_back(c);
+        else if ((c.b - chain.back().b).norm() <= join_tolerance)
+          chain.push_back(flipped(c));
+        else if ((c.b - chain.front().a).norm() <= join_tolerance)
+          chain.push_front(c);
+        else if ((c.a - chain.front().a).norm() <= join_tolerance)
+          chain.push_front(flipped(c));
+        else
+          continue;
         used[j] = 1;
         grew = true;
       }
@@ -176,12 +181,10 @@ double trefftz_induced_drag(const std::vector<WakeTrace>& traces, const Eigen::V
 
   // Gauss-Legendre (8 points) on every piece; the logarithmic singularities of the sheets at
   // piece ends are integrable and their quadrature error is part of the 0.25 % above.
-  static constexpr double kX[8] = {-0.9602898564975363, -0.7966664774136267, -0.5255324099163290,
-                                   -0.1834346424956498, 0.1834346424956498,  0.5255324099163290,
-                                   0.7966664774136267,  0.9602898564975363};
-  static constexpr double kW[8] = {0.1012285362903763, 0.2223810344533745, 0.3137066458778873,
-                                   0.3626837833783620, 0.3626837833783620, 0.3137066458778873,
-                                   0.2223810344533745, 0.1012285362903763};
+  static constexpr double kX[8] = {-0.9602898564975363, -0.7966664774136267, -0.5255324099163290, -0.1834346424956498,
+                                   0.1834346424956498,  0.5255324099163290,  0.7966664774136267,  0.9602898564975363};
+  static constexpr double kW[8] = {0.1012285362903763, 0.2223810344533745, 0.3137066458778873, 0.3626837833783620,
+                                   0.3626837833783620, 0.3137066458778873, 0.2223810344533745, 0.1012285362903763};
   double drag = 0.0;
   for (const SheetPiece& target : pieces) {
     for (int q = 0; q < 8; ++q) {

@@ -52,9 +52,9 @@ struct WindAxes {
 /// One wake strip's trace for the Trefftz-plane analysis: its trailing-edge end points and
 /// its doublet strength (world frame), with the doublet normal (upper side) of the strip.
 struct WakeTrace {
-  Eigen::Vector3d a, b;     ///< [m]
-  Eigen::Vector3d normal;   ///< unit, side where the potential is higher by mu
-  double mu = 0.0;          ///< [m^2/s]
+  Eigen::Vector3d a, b;    ///< [m]
+  Eigen::Vector3d normal;  ///< unit, side where the potential is higher by mu
+  double mu = 0.0;         ///< [m^2/s]
 };
 
 /// Induced drag [N] from the far-wake (Trefftz plane) integral

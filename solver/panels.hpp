@@ -9,17 +9,17 @@ namespace upanel {
 /// plane through their centroid normal to (d1 x d2) (Katz & Plotkin §12.1 style), so each
 /// panel is treated as flat.
 struct PanelSet {
-  Eigen::MatrixX3d centroid;  ///< #N×3 [m] area centroid (of the projected panel), world frame
-  Eigen::MatrixX3d normal;    ///< #N×3 unit normal, into the fluid for body panels
-  Eigen::MatrixX3d l;         ///< #N×3 unit in-plane axis (centroid -> midpoint of edge 1-2 direction)
-  Eigen::MatrixX3d m;         ///< #N×3 unit in-plane axis, m = normal x l
-  Eigen::VectorXd area;       ///< #N [m^2]
-  Eigen::VectorXd radius;     ///< #N [m] largest centroid-to-corner distance
-  Eigen::MatrixXd corners;    ///< #N×12 [m] world corners as given, not projected (x0 y0 z0 x1 ... z3);
-                              ///< triangle: corner 3 = corner 2. Doublet vortex rings run through these,
-                              ///< so neighbouring rings share edges exactly.
-  Eigen::MatrixXd local;      ///< #N×8 [m] projected corners in (l, m) coordinates about the centroid
-                              ///< (x0 y0 x1 y1 ... y3); the exact potentials integrate this flat polygon
+  Eigen::MatrixX3d centroid;    ///< #N×3 [m] area centroid (of the projected panel), world frame
+  Eigen::MatrixX3d normal;      ///< #N×3 unit normal, into the fluid for body panels
+  Eigen::MatrixX3d l;           ///< #N×3 unit in-plane axis (centroid -> midpoint of edge 1-2 direction)
+  Eigen::MatrixX3d m;           ///< #N×3 unit in-plane axis, m = normal x l
+  Eigen::VectorXd area;         ///< #N [m^2]
+  Eigen::VectorXd radius;       ///< #N [m] largest centroid-to-corner distance
+  Eigen::MatrixXd corners;      ///< #N×12 [m] world corners as given, not projected (x0 y0 z0 x1 ... z3);
+                                ///< triangle: corner 3 = corner 2. Doublet vortex rings run through these,
+                                ///< so neighbouring rings share edges exactly.
+  Eigen::MatrixXd local;        ///< #N×8 [m] projected corners in (l, m) coordinates about the centroid
+                                ///< (x0 y0 x1 y1 ... y3); the exact potentials integrate this flat polygon
   Eigen::VectorXi num_corners;  ///< #N 3 or 4
 
   [[nodiscard]] int size() const { return static_cast<int>(area.size()); }

@@ -3,13 +3,13 @@
 #include "solver/simulation.hpp"
 
 #include <Eigen/Dense>
-#include <unsupported/Eigen/IterativeSolvers>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
 #include <numbers>
 #include <optional>
+#include <unsupported/Eigen/IterativeSolvers>
 
 #include "solver/errors.hpp"
 #include "solver/geometry/build.hpp"
@@ -67,7 +67,7 @@ struct Strip {
 
 struct BodyRuntime {
   BodySpec spec;
-  PanelMesh mesh;            ///< body frame
+  PanelMesh mesh;  ///< body frame
   SurfaceStencil stencil;
   int offset = 0;            ///< first panel in the global list
   int vertex_offset = 0;     ///< first vertex in the global list
@@ -163,7 +163,8 @@ Simulation::Simulation(CaseSpec spec) : spec_(std::move(spec)), state_(std::make
     for (Eigen::Index f = 0; f < rt.mesh.strip.size(); ++f) max_strip = std::max(max_strip, rt.mesh.strip(f));
     rt.strips.resize(static_cast<std::size_t>(max_strip + 1));
     for (Eigen::Index f = 0; f < rt.mesh.strip.size(); ++f)
-      if (rt.mesh.strip(f) >= 0) rt.strips[static_cast<std::size_t>(rt.mesh.strip(f))].panels.push_back(static_cast<int>(f));
+      if (rt.mesh.strip(f) >= 0)
+        rt.strips[static_cast<std::size_t>(rt.mesh.strip(f))].panels.push_back(static_cast<int>(f));
     for (std::size_t s = 0; s < rt.mesh.trailing_edges.size(); ++s) {
       const int strip = rt.mesh.strip(rt.mesh.trailing_edges[s].upper_panel);
       if (strip >= 0) rt.strips[static_cast<std::size_t>(strip)].segment = static_cast<int>(s);
@@ -185,7 +186,8 @@ Simulation::Simulation(CaseSpec spec) : spec_(std::move(spec)), state_(std::make
   if (!problems.empty()) throw InputError(problems);
   st.panel_group.resize(total_panels_);
   for (const BodyRuntime& rt : st.bodies)
-    for (int f = 0; f < rt.mesh.num_faces(); ++f) st.panel_group(rt.offset + f) = rt.component_offset + rt.mesh.component(f);
+    for (int f = 0; f < rt.mesh.num_faces(); ++f)
+      st.panel_group(rt.offset + f) = rt.component_offset + rt.mesh.component(f);
 
   for (std::size_t b = 0; b < st.bodies.size(); ++b) {
     const BodyRuntime& rt = st.bodies[b];
@@ -198,7 +200,8 @@ Simulation::Simulation(CaseSpec spec) : spec_(std::move(spec)), state_(std::make
     }
     if (rt.mesh.component_names.size() > 1)
       for (const std::string& comp : rt.mesh.component_names)
-        for (const std::string& c : load_coefficient_names()) load_names_.push_back(rt.spec.name + "." + comp + "." + c);
+        for (const std::string& c : load_coefficient_names())
+          load_names_.push_back(rt.spec.name + "." + comp + "." + c);
   }
 
   // Time step against the panel size: each step sheds a wake row as long as the trailing
@@ -282,11 +285,17 @@ class BodyBlockPreconditioner {
     blocks_ = blocks;
   }
   template <typename M>
-  BodyBlockPreconditioner& analyzePattern(const M&) { return *this; }
+  BodyBlockPreconditioner& analyzePattern(const M&) {
+    return *this;
+  }
   template <typename M>
-  BodyBlockPreconditioner& factorize(const M&) { return *this; }
+  BodyBlockPreconditioner& factorize(const M&) {
+    return *this;
+  }
   template <typename M>
-  BodyBlockPreconditioner& compute(const M&) { return *this; }
+  BodyBlockPreconditioner& compute(const M&) {
+    return *this;
+  }
   template <typename Rhs>
   [[nodiscard]] Eigen::VectorXd solve(const Eigen::MatrixBase<Rhs>& b) const {
     Eigen::VectorXd x(b.size());
@@ -468,7 +477,8 @@ Eigen::Vector3d momentum_downwash(const DownwashSpec& dw, const FrameState& fs, 
 /// sigma -= n . v_down like the onset flow (eq. 12), the surface velocity includes v_down and
 /// Bernoulli's total head is that of the local stream (docs/case-format.md, "downwash").
 void add_rotor_downwash(const DownwashSpec& dw, const FrameState& fs, const Eigen::Vector3d& freestream,
-                        const PanelSet& panels, int offset, int count, Eigen::MatrixX3d& kinematic, Eigen::VectorXd& sigma) {
+                        const PanelSet& panels, int offset, int count, Eigen::MatrixX3d& kinematic,
+                        Eigen::VectorXd& sigma) {
   if (!dw.enabled || dw.radius <= 0.0 || dw.tip_speed <= 0.0) return;
   const Eigen::Vector3d v_down = momentum_downwash(dw, fs, freestream);
   const Eigen::Vector3d hub = fs.pose.apply(dw.hub);
@@ -533,7 +543,8 @@ TrailingEdgeNow trailing_edge_now(const WakeSheet& w, const Simulation::State& s
   te.bisector = Eigen::MatrixX3d::Zero(nn, 3);
   te.velocity.resize(nn, 3);
   for (int n = 0; n < nn; ++n) {
-    const Eigen::Vector3d p = st.vertices.row(rt.vertex_offset + w.node_vertex[static_cast<std::size_t>(n)]).transpose();
+    const Eigen::Vector3d p =
+        st.vertices.row(rt.vertex_offset + w.node_vertex[static_cast<std::size_t>(n)]).transpose();
     te.position.row(n) = p.transpose();
     te.velocity.row(n) = (fs.point_velocity(p) - spec.freestream).transpose();
   }
@@ -542,8 +553,10 @@ TrailingEdgeNow trailing_edge_now(const WakeSheet& w, const Simulation::State& s
   for (int s = 0; s < w.num_segments(); ++s) {
     const int a = w.segment_nodes[static_cast<std::size_t>(s)][0], b = w.segment_nodes[static_cast<std::size_t>(s)][1];
     const Eigen::Vector3d mid = 0.5 * (te.position.row(a) + te.position.row(b)).transpose();
-    const Eigen::Vector3d tu = (mid - st.panels.centroid.row(w.upper[static_cast<std::size_t>(s)]).transpose()).normalized();
-    const Eigen::Vector3d tl = (mid - st.panels.centroid.row(w.lower[static_cast<std::size_t>(s)]).transpose()).normalized();
+    const Eigen::Vector3d tu =
+        (mid - st.panels.centroid.row(w.upper[static_cast<std::size_t>(s)]).transpose()).normalized();
+    const Eigen::Vector3d tl =
+        (mid - st.panels.centroid.row(w.lower[static_cast<std::size_t>(s)]).transpose()).normalized();
     const Eigen::Vector3d bis = (tu + tl).normalized();
     te.bisector.row(a) += bis.transpose();
     te.bisector.row(b) += bis.transpose();
@@ -598,8 +611,10 @@ void Stepper::build_steady_wake(bool unsteady_start) {
     Eigen::MatrixX3d downstream(w.num_nodes(), 3);
     for (int n = 0; n < w.num_nodes(); ++n) {
       const Eigen::Vector3d v = te.velocity.row(n).transpose();
-      downstream.row(n) = v.norm() > 0.0 ? Eigen::RowVector3d(-v.normalized().transpose())
-                                         : Eigen::RowVector3d(st_.states[static_cast<std::size_t>(w.body)].pose.rotation.col(0).transpose());
+      downstream.row(n) =
+          v.norm() > 0.0
+              ? Eigen::RowVector3d(-v.normalized().transpose())
+              : Eigen::RowVector3d(st_.states[static_cast<std::size_t>(w.body)].pose.rotation.col(0).transpose());
     }
     if (unsteady_start) {
       // As if the body had flown steadily: a newest row along the bisector, then rows one
@@ -607,14 +622,16 @@ void Stepper::build_steady_wake(bool unsteady_start) {
       const double dt = spec_.time.dt;
       Eigen::MatrixX3d row(w.num_nodes(), 3);
       for (int n = 0; n < w.num_nodes(); ++n)
-        row.row(n) = te.position.row(n) + spec_.wake.shed_fraction * te.velocity.row(n).norm() * dt * te.bisector.row(n);
+        row.row(n) =
+            te.position.row(n) + spec_.wake.shed_fraction * te.velocity.row(n).norm() * dt * te.bisector.row(n);
       w.rows.push_back(row);
       for (int r = 1; r < spec_.time.start_rows; ++r) {
         for (int n = 0; n < w.num_nodes(); ++n) row.row(n) += te.velocity.row(n).norm() * dt * downstream.row(n);
         w.rows.push_back(row);
       }
       for (int n = 0; n < w.num_nodes(); ++n)
-        row.row(n) = te.position.row(n) + std::max(length, (row.row(n) - te.position.row(n)).norm() * 2.0) * downstream.row(n);
+        row.row(n) =
+            te.position.row(n) + std::max(length, (row.row(n) - te.position.row(n)).norm() * 2.0) * downstream.row(n);
       w.rows.push_back(row);
     } else {
       Eigen::MatrixX3d row(w.num_nodes(), 3);
@@ -737,8 +754,10 @@ void Stepper::solve(int fold_rows) {
   summary_.phase_seconds["solve"] += seconds_since(t0);
   if (!(residual <= kMaxRelativeResidual)) {
     char buf[160];
-    std::snprintf(buf, sizeof buf, "linear-solve relative residual %.3g exceeds %.0e (a singular system: overlapping "
-                  "or inside-out panels?)", residual, kMaxRelativeResidual);
+    std::snprintf(buf, sizeof buf,
+                  "linear-solve relative residual %.3g exceeds %.0e (a singular system: overlapping "
+                  "or inside-out panels?)",
+                  residual, kMaxRelativeResidual);
     fail(buf);
     return;
   }
@@ -769,9 +788,9 @@ void Stepper::pressures_and_loads(StepResult& out, double dt) {
     for (int f = 0; f < nb; ++f) max_local = std::max(max_local, st_.kinematic.row(rt.offset + f).norm());
     // Coefficient velocity: the given one, else the body's speed through the fluid, else
     // (a hovering rotor) its fastest panel.
-    const double v_body = rt.spec.reference.velocity > 0.0 ? rt.spec.reference.velocity
+    const double v_body = rt.spec.reference.velocity > 0.0                     ? rt.spec.reference.velocity
                           : w_origin.norm() > 1e-12 * std::max(1.0, max_local) ? w_origin.norm()
-                                                                                : max_local;
+                                                                               : max_local;
     const double q_body = 0.5 * rt.spec.reference.density * v_body * v_body;
     for (int f = 0; f < nb; ++f) {
       const int i = rt.offset + f;
@@ -792,15 +811,16 @@ void Stepper::pressures_and_loads(StepResult& out, double dt) {
       // The perturbation potential on the surface is mu plus, in velocity form, the frozen rows'
       // potential, whose rate frozen_wake_on_body() computed.
       const double dmu_dt = (st_.have_prev && dt > 0.0 ? (st_.mu(i) - st_.mu_prev(i)) / dt
-                             : dt > 0.0             ? st_.mu(i) / dt
-                                                    : 0.0) +
+                             : dt > 0.0                ? st_.mu(i) / dt
+                                                       : 0.0) +
                             (dt > 0.0 ? st_.frozen_rate(i) + st_.drop_rate(i) : 0.0);
       cp(i) = v_ref > 0.0 ? (w.squaredNorm() - rel.squaredNorm() - 2.0 * dmu_dt) / (v_ref * v_ref) : 0.0;
       q_ref(i) = 0.5 * rt.spec.reference.density * v_ref * v_ref;
     }
     const Eigen::Vector3d mp = fs.pose.apply(rt.spec.reference.moment_point);
-    const WindAxes axes = w_origin.norm() > 0.0 ? wind_axes(fs.pose.rotation, -w_origin)
-                                                : WindAxes{fs.pose.rotation.col(0), fs.pose.rotation.col(1), fs.pose.rotation.col(2)};
+    const WindAxes axes = w_origin.norm() > 0.0
+                              ? wind_axes(fs.pose.rotation, -w_origin)
+                              : WindAxes{fs.pose.rotation.col(0), fs.pose.rotation.col(1), fs.pose.rotation.col(2)};
     auto resultant_of = [&](const std::vector<int>& sel, const Eigen::Vector3d& about) {
       const Eigen::Index k = static_cast<Eigen::Index>(sel.size());
       Eigen::VectorXd cps(k), qs(k), as(k);
@@ -850,7 +870,8 @@ void Stepper::pressures_and_loads(StepResult& out, double dt) {
         const Strip& strip = rt.strips[s];
         if (strip.segment < 0 || strip.panels.empty()) continue;
         const TrailingEdgeSegment& te = rt.mesh.trailing_edges[static_cast<std::size_t>(strip.segment)];
-        const Eigen::Vector3d te0 = rt.mesh.vertices.row(te.v0).transpose(), te1 = rt.mesh.vertices.row(te.v1).transpose();
+        const Eigen::Vector3d te0 = rt.mesh.vertices.row(te.v0).transpose(),
+                              te1 = rt.mesh.vertices.row(te.v1).transpose();
         const Eigen::Vector3d te_mid = 0.5 * (te0 + te1);
         const Eigen::Vector3d edge = te1 - te0;
         const double width = edge.norm();
@@ -1128,7 +1149,7 @@ Eigen::VectorXd Stepper::frozen_wake_on_body(int fold_rows, double dt) {
   std::vector<Eigen::Vector4i> nf, mf;
   std::vector<double> nmu, mmu;
   std::vector<int> nseg, mseg, ngroup, mgroup;
-  std::vector<Eigen::Vector3d> mvel;    // velocity of each moving-row vertex
+  std::vector<Eigen::Vector3d> mvel;        // velocity of each moving-row vertex
   std::vector<Eigen::Vector4i> aged_faces;  // moving-row panels (into mv) that reached own_potential_rows
   std::vector<double> aged_mu;
   std::vector<int> aged_owner;
@@ -1301,7 +1322,8 @@ void Stepper::wake_velocities() {
       if (!std::isfinite(speed) || (limit > 0.0 && speed > limit)) {
         const BodyRuntime& rt = st_.bodies[static_cast<std::size_t>(st_.wakes[k].body)];
         char buf[256];
-        std::snprintf(buf, sizeof buf, "wake of body '%s': speed %.3g m/s at a wake point exceeds %.0f x the largest "
+        std::snprintf(buf, sizeof buf,
+                      "wake of body '%s': speed %.3g m/s at a wake point exceeds %.0f x the largest "
                       "kinematic speed (%.3g m/s); the rollup is unstable (enlarge wake.core_radius or reduce time.dt)",
                       rt.spec.name.c_str(), speed, kRunawayFactor, speed_scale_);
         fail(buf);
@@ -1336,7 +1358,8 @@ Snapshot Stepper::snapshot(int k, double t) const {
   for (std::size_t i = 0; i < wv.size(); ++i) snap.vertices.row(nv + static_cast<Eigen::Index>(i)) = wv[i].transpose();
   snap.faces.resize(n + nw, 4);
   snap.faces.topRows(n) = st_.faces;
-  for (int w = 0; w < nw; ++w) snap.faces.row(n + w) = (wf[static_cast<std::size_t>(w)].array() + static_cast<int>(nv)).transpose();
+  for (int w = 0; w < nw; ++w)
+    snap.faces.row(n + w) = (wf[static_cast<std::size_t>(w)].array() + static_cast<int>(nv)).transpose();
   snap.kind.resize(n + nw);
   snap.body_id.resize(n + nw);
   snap.component_id.resize(n + nw);
@@ -1378,7 +1401,8 @@ StepResult Stepper::step(int k) {
     for (std::size_t s = 0; s < st_.wakes.size(); ++s) {
       WakeSheet& w = st_.wakes[s];
       for (std::size_t r = 1; r < w.rows.size(); ++r)
-        w.rows[r] += dt * st_.wake_velocity[s].middleRows(static_cast<Eigen::Index>(r - 1) * w.num_nodes(), w.num_nodes());
+        w.rows[r] +=
+            dt * st_.wake_velocity[s].middleRows(static_cast<Eigen::Index>(r - 1) * w.num_nodes(), w.num_nodes());
     }
   }
   place_bodies(t);
@@ -1412,10 +1436,12 @@ StepResult Stepper::step(int k) {
           const double next = r + 1 < w.num_panel_rows() ? w.mu[static_cast<std::size_t>(r + 1)](s) : 0.0;
           shed += w.mu[static_cast<std::size_t>(r)](s) - next;
         }
-        const double bound = st_.mu(w.upper[static_cast<std::size_t>(s)]) - st_.mu(w.lower[static_cast<std::size_t>(s)]);
+        const double bound =
+            st_.mu(w.upper[static_cast<std::size_t>(s)]) - st_.mu(w.lower[static_cast<std::size_t>(s)]);
         kelvin = std::max(kelvin, std::abs(bound - shed) / std::max(1e-300, std::abs(bound) + std::abs(shed)));
       }
-    summary_.diagnostics["kelvin.max_relative_error"] = std::max(summary_.diagnostics["kelvin.max_relative_error"], kelvin);
+    summary_.diagnostics["kelvin.max_relative_error"] =
+        std::max(summary_.diagnostics["kelvin.max_relative_error"], kelvin);
     if (unsteady) wake_velocities();
   }
   t0 = Clock::now();
@@ -1462,7 +1488,8 @@ void Stepper::restore(const Snapshot& last) {
       w.rows.push_back(row);
     }
     for (int s = 0; s < w.num_segments(); ++s)
-      w.flip[static_cast<std::size_t>(s)] = last.faces(f + s, 1) == base + nodes + w.segment_nodes[static_cast<std::size_t>(s)][0];
+      w.flip[static_cast<std::size_t>(s)] =
+          last.faces(f + s, 1) == base + nodes + w.segment_nodes[static_cast<std::size_t>(s)][0];
     for (int r = 0; r < rows; ++r) {
       Eigen::VectorXd m(w.num_segments());
       for (int s = 0; s < w.num_segments(); ++s) m(s) = last.mu(f + r * w.num_segments() + s);
@@ -1475,7 +1502,8 @@ void Stepper::restore(const Snapshot& last) {
   st_.mu = last.mu.head(body_panels);
   st_.mu_prev = st_.mu;
   st_.have_prev = true;
-  st_.prev_fold_rows = last.step == 0 && spec_.time.start == TimeSpec::Start::Steady ? std::numeric_limits<int>::max() : 1;
+  st_.prev_fold_rows =
+      last.step == 0 && spec_.time.start == TimeSpec::Start::Steady ? std::numeric_limits<int>::max() : 1;
   if (spec_.time.unsteady) wake_velocities();
 }
 

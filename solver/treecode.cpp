@@ -34,9 +34,9 @@ int num_terms(int degree) { return (degree + 1) * (degree + 2) * (degree + 3) / 
 /// read "k - e_i" unconditionally (branch-free inner loops).
 struct Tables {
   int order = 0;
-  int n_dipole = 0;   // |k| <= P: raw dipole moments per component
-  int n_charge = 0;   // |k| <= P + 1: source moments and the combined coefficients Q
-  int n_grad = 0;     // |k| <= P + 2: Taylor coefficients for the velocity
+  int n_dipole = 0;  // |k| <= P: raw dipole moments per component
+  int n_charge = 0;  // |k| <= P + 1: source moments and the combined coefficients Q
+  int n_grad = 0;    // |k| <= P + 2: Taylor coefficients for the velocity
   std::vector<std::array<int, 3>> k;
   std::vector<int> degree;
   std::vector<double> rec1;  // (2n - 1) / n and (n - 1) / n of the recurrence, n = |k|
@@ -85,9 +85,7 @@ Tables make_tables(int order) {
     }
   }
   t.zero = static_cast<int>(t.k.size());
-  const auto at = [&t](int a, int b, int c) {
-    return (a < 0 || b < 0 || c < 0) ? t.zero : t.index[a][b][c];
-  };
+  const auto at = [&t](int a, int b, int c) { return (a < 0 || b < 0 || c < 0) ? t.zero : t.index[a][b][c]; };
   for (const std::array<int, 3>& k : t.k) {
     t.minus1.push_back({at(k[0] - 1, k[1], k[2]), at(k[0], k[1] - 1, k[2]), at(k[0], k[1], k[2] - 1)});
     t.minus2.push_back({at(k[0] - 2, k[1], k[2]), at(k[0], k[1] - 2, k[2]), at(k[0], k[1], k[2] - 2)});
@@ -111,12 +109,12 @@ Tables make_tables(int order) {
 
 /// kd-tree node over items (panel centroids or points) in tree order [begin, end).
 struct Node {
-  double c[3];         // expansion / batch centre: centre of the items' bounding box
-  double radius;       // max over items of |x - c| + item radius (panel extent)
-  double panel_rmax;   // largest item radius
+  double c[3];        // expansion / batch centre: centre of the items' bounding box
+  double radius;      // max over items of |x - c| + item radius (panel extent)
+  double panel_rmax;  // largest item radius
   int begin;
   int end;
-  int left = -1;       // children (-1 for a leaf)
+  int left = -1;  // children (-1 for a leaf)
   int right = -1;
 };
 
@@ -160,8 +158,9 @@ void build_node(Tree& tree, const Eigen::MatrixX3d& x, const Eigen::VectorXd& it
     }
     const int mid = begin + (end - begin) / 2;
     // Ties broken by index: the tree (hence every sum's order) is a function of the input only.
-    std::nth_element(tree.order.begin() + begin, tree.order.begin() + mid, tree.order.begin() + end,
-                     [&x, axis](int i, int j) { return x(i, axis) < x(j, axis) || (x(i, axis) == x(j, axis) && i < j); });
+    std::nth_element(
+        tree.order.begin() + begin, tree.order.begin() + mid, tree.order.begin() + end,
+        [&x, axis](int i, int j) { return x(i, axis) < x(j, axis) || (x(i, axis) == x(j, axis) && i < j); });
     node.left = static_cast<int>(tree.nodes.size());
     tree.nodes[static_cast<std::size_t>(id)] = node;
     build_node(tree, x, item_radius, begin, mid, leaf_size);
@@ -201,8 +200,13 @@ TriangleRule make_rule() {
   const double b2 = (6.0 + s15) / 21.0;
   const double a2 = 1.0 - 2.0 * b2;
   const double w2 = (155.0 + s15) / 1200.0;
-  const double pts[7][3] = {{1.0 / 3.0, 1.0 / 3.0, 1.0 / 3.0}, {a1, b1, b1}, {b1, a1, b1}, {b1, b1, a1},
-                            {a2, b2, b2},                       {b2, a2, b2}, {b2, b2, a2}};
+  const double pts[7][3] = {{1.0 / 3.0, 1.0 / 3.0, 1.0 / 3.0},
+                            {a1, b1, b1},
+                            {b1, a1, b1},
+                            {b1, b1, a1},
+                            {a2, b2, b2},
+                            {b2, a2, b2},
+                            {b2, b2, a2}};
   const double wts[7] = {9.0 / 40.0, w1, w1, w1, w2, w2, w2};
   for (int q = 0; q < 7; ++q) {
     for (int a = 0; a < 3; ++a) r.b[q][a] = pts[q][a];
@@ -256,7 +260,8 @@ void leaf_moments(const PanelSet& panels, const Eigen::VectorXd& mu, const Eigen
         const double lx = rule.b[qp][0] * x0 + rule.b[qp][1] * x1 + rule.b[qp][2] * x2;
         const double ly = rule.b[qp][0] * y0 + rule.b[qp][1] * y1 + rule.b[qp][2] * y2;
         double sv[3];
-        for (int a = 0; a < 3; ++a) sv[a] = panels.centroid(j, a) + lx * panels.l(j, a) + ly * panels.m(j, a) - node.c[a];
+        for (int a = 0; a < 3; ++a)
+          sv[a] = panels.centroid(j, a) + lx * panels.l(j, a) + ly * panels.m(j, a) - node.c[a];
         const double w = rule.w[qp] * area;
         mono[0] = 1.0;
         for (int k = 1; k < nc; ++k) {
@@ -310,7 +315,8 @@ Expansions make_expansions(const PanelSet& panels, const Eigen::VectorXd& mu, co
     double* parent = e.raw.data() + static_cast<std::size_t>(id) * static_cast<std::size_t>(e.stride_raw);
     for (const int child_id : {node.left, node.right}) {
       const Node& child = tree.nodes[static_cast<std::size_t>(child_id)];
-      const double* child_raw = e.raw.data() + static_cast<std::size_t>(child_id) * static_cast<std::size_t>(e.stride_raw);
+      const double* child_raw =
+          e.raw.data() + static_cast<std::size_t>(child_id) * static_cast<std::size_t>(e.stride_raw);
       const double d[3] = {child.c[0] - node.c[0], child.c[1] - node.c[1], child.c[2] - node.c[2]};
       dm[0] = 1.0;
       for (int k = 1; k < nc; ++k) {
@@ -443,15 +449,15 @@ UPANEL_TREE_CLONES void far_field(const Tables& t, int n_terms, int n_out, const
 /// and core, Katz & Plotkin §10.4.5; point doublet beyond far_field_ratio radii), without
 /// building a kernel object per panel and call.
 struct NearRings {
-  std::vector<double> w[4][3];     // corners
-  std::vector<double> r0[4][3];    // edge vectors
-  std::vector<double> cut[4];      // cutoff^2 |r0|^2
-  std::vector<double> core[4];     // core^2 |r0|^2
-  std::vector<double> c[3];        // centroid
-  std::vector<double> n[3];        // normal
-  std::vector<double> mu_a;        // mu area / (4 pi)
-  std::vector<double> mu;          // mu
-  std::vector<double> far2;        // squared far-field switch distance
+  std::vector<double> w[4][3];   // corners
+  std::vector<double> r0[4][3];  // edge vectors
+  std::vector<double> cut[4];    // cutoff^2 |r0|^2
+  std::vector<double> core[4];   // core^2 |r0|^2
+  std::vector<double> c[3];      // centroid
+  std::vector<double> n[3];      // normal
+  std::vector<double> mu_a;      // mu area / (4 pi)
+  std::vector<double> mu;        // mu
+  std::vector<double> far2;      // squared far-field switch distance
 };
 
 NearRings make_near_rings(const PanelSet& panels, const Eigen::VectorXd& mu, const Tree& tree,
@@ -613,8 +619,9 @@ void check(const PanelSet& panels, const Eigen::VectorXd& mu, const Eigen::Vecto
   }
   if (!(kernel.far_field_ratio > 0.0) || !(kernel.core_radius >= 0.0) || !std::isfinite(kernel.core_radius) ||
       !(kernel.cutoff >= 0.0) || !std::isfinite(kernel.cutoff)) {
-    throw std::invalid_argument(fn + ": invalid KernelOptions (far_field_ratio > 0, finite core_radius >= 0, "
-                                     "finite cutoff >= 0)");
+    throw std::invalid_argument(fn +
+                                ": invalid KernelOptions (far_field_ratio > 0, finite core_radius >= 0, "
+                                "finite cutoff >= 0)");
   }
 }
 
@@ -681,9 +688,9 @@ Eigen::MatrixXd evaluate(const PanelSet& panels, const Eigen::VectorXd& mu, cons
   const std::size_t coef_stride = static_cast<std::size_t>(velocity ? expansions.stride_v : expansions.stride_q);
   // far_field reads n_out rows of stride n_grad (the potential: one row of n_charge).
 
-#pragma omp parallel default(none)                                                                              \
-    shared(panels, mu, sigma, points, kernel, options, result, t, src, expansions, tgt, batches, num_batches, with_source, \
-               theta, core, cutoff, n_terms, target_bound, coef_base, coef_stride, n_out, velocity, own_near, rings)
+#pragma omp parallel default(none) shared(panels, mu, sigma, points, kernel, options, result, t, src, expansions, tgt, \
+                                          batches, num_batches, with_source, theta, core, cutoff, n_terms,             \
+                                          target_bound, coef_base, coef_stride, n_out, velocity, own_near, rings)
   {
     const int ld = (options.batch_size + 7) / 8 * 8;
     std::vector<double> taylor(static_cast<std::size_t>(t.n_grad + 1) * static_cast<std::size_t>(kLanes), 0.0);
@@ -726,9 +733,8 @@ Eigen::MatrixXd evaluate(const PanelSet& panels, const Eigen::VectorXd& mu, cons
         const double dz = node.c[2] - batch.c[2];
         const double d = std::sqrt(dx * dx + dy * dy + dz * dz);
         const double gap = d - node.radius - batch.radius;
-        const double guard =
-            std::max(cutoff, core > 0.0 ? std::min(options.core_guard * core, kernel.far_field_ratio * node.panel_rmax)
-                                        : 0.0);
+        const double guard = std::max(
+            cutoff, core > 0.0 ? std::min(options.core_guard * core, kernel.far_field_ratio * node.panel_rmax) : 0.0);
         // Cheap batch test first; if it fails but the batch is not hopelessly close, the exact
         // per-point test: every point of the batch within the opening ratio (and the guard).
         bool accept = node.radius + batch.radius <= theta * d && gap > guard;
@@ -776,8 +782,7 @@ Eigen::MatrixXd evaluate(const PanelSet& panels, const Eigen::VectorXd& mu, cons
         const int id = far[f];
         const double* coef = coef_base + coef_stride * static_cast<std::size_t>(id);
         const int terms = num_terms(far_order[f] + (velocity ? 2 : 1));
-        far_field(t, terms, n_out, coef, src.nodes[static_cast<std::size_t>(id)].c, nb, px, py, pz, out,
-                  taylor.data());
+        far_field(t, terms, n_out, coef, src.nodes[static_cast<std::size_t>(id)].c, nb, px, py, pz, out, taylor.data());
       }
       // Leaves that failed for the batch as a whole: the expansion for the points that pass the
       // opening test on their own, the exact rings for the others (each subset gathered, so the

@@ -29,7 +29,8 @@ class LastCl : public StepObserver {
       if (names[i] == column_) index_ = static_cast<int>(i);
   }
   void on_step(const StepResult& r) override {
-    if (index_ >= 0 && static_cast<std::size_t>(index_) < r.loads.size()) cl_ = r.loads[static_cast<std::size_t>(index_)];
+    if (index_ >= 0 && static_cast<std::size_t>(index_) < r.loads.size())
+      cl_ = r.loads[static_cast<std::size_t>(index_)];
   }
   [[nodiscard]] double cl() const { return cl_; }
 
@@ -105,7 +106,8 @@ TrimResult trim_body(const CaseSpec& spec, std::size_t b) {
     }
     if (r.solves >= t.max_solves) {
       r.message = "no convergence in " + std::to_string(t.max_solves) + " steady solves: CL " + fixed(cl0, 6) +
-                  " at pitch " + fixed(a0, 4) + " deg, target " + fixed(t.target_cl, 6) + " +- " + shortest(t.tolerance);
+                  " at pitch " + fixed(a0, 4) + " deg, target " + fixed(t.target_cl, 6) + " +- " +
+                  shortest(t.tolerance);
       return r;
     }
     double slope = slope0;

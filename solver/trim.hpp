@@ -11,21 +11,21 @@ namespace upanel {
 
 /// How the trim of one body went.
 struct TrimResult {
-  std::string body;            ///< body name
-  int body_index = 0;          ///< index in CaseSpec::bodies
-  bool converged = false;      ///< |cl - target_cl| < tolerance within max_solves steady solves
-  double target_cl = 0.0;      ///< [-]
-  double alpha_deg = 0.0;      ///< pitch attitude found (the last one tried when not converged) [deg], nose up +
-  double cl = 0.0;             ///< steady CL at alpha_deg [-]
-  int solves = 0;              ///< steady solves used
+  std::string body;        ///< body name
+  int body_index = 0;      ///< index in CaseSpec::bodies
+  bool converged = false;  ///< |cl - target_cl| < tolerance within max_solves steady solves
+  double target_cl = 0.0;  ///< [-]
+  double alpha_deg = 0.0;  ///< pitch attitude found (the last one tried when not converged) [deg], nose up +
+  double cl = 0.0;         ///< steady CL at alpha_deg [-]
+  int solves = 0;          ///< steady solves used
   std::vector<std::pair<double, double>> history;  ///< (pitch [deg], CL) of every solve, in order
-  std::string message;         ///< "" when converged; else why not
+  std::string message;                             ///< "" when converged; else why not
 };
 
 /// A case with every `trim`-enabled body set to its trimmed pitch, and how each trim went.
 struct TrimOutcome {
-  CaseSpec spec;                    ///< the input with placement.attitude_deg.y() replaced (resolved_yaml too)
-  std::vector<TrimResult> bodies;   ///< one per trimmed body, in body order
+  CaseSpec spec;                   ///< the input with placement.attitude_deg.y() replaced (resolved_yaml too)
+  std::vector<TrimResult> bodies;  ///< one per trimmed body, in body order
   [[nodiscard]] bool converged() const;
 };
 

@@ -58,6 +58,12 @@ add_test(NAME layering
          COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/support/check_layering.cmake)
 set_tests_properties(layering PROPERTIES LABELS unit)
 
+# One C++ style for the tree (.clang-format; scripts/format.sh applies it).
+find_program(UPANEL_CLANG_FORMAT clang-format)
+add_test(NAME format COMMAND ${CMAKE_COMMAND} -E env CLANG_FORMAT=${UPANEL_CLANG_FORMAT}
+                             bash ${PROJECT_SOURCE_DIR}/scripts/format.sh --check)
+set_tests_properties(format PROPERTIES LABELS unit TIMEOUT 120)
+
 # The CLI end to end: exit codes and messages for bad input, and every shipped case.
 add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cases/cli_test.sh $<TARGET_FILE:upanel>
                           ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_runs)

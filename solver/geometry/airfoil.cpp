@@ -110,10 +110,10 @@ std::optional<NacaParams> parse_naca(const std::string& ref, std::string* why) {
     if (why) *why = "5-digit section with design-lift digit 0, expected 1..9";
     return std::nullopt;
   }
-  static constexpr std::array<std::array<double, 2>, 5> kStandard = {{
-      {0.0580, 361.400}, {0.1260, 51.640}, {0.2025, 15.957}, {0.2900, 6.643}, {0.3910, 3.230}}};
-  static constexpr std::array<std::array<double, 3>, 4> kReflexed = {{
-      {0.1300, 51.990, 0.000764}, {0.2170, 15.793, 0.00677}, {0.3180, 6.520, 0.0303}, {0.4410, 3.191, 0.1355}}};
+  static constexpr std::array<std::array<double, 2>, 5> kStandard = {
+      {{0.0580, 361.400}, {0.1260, 51.640}, {0.2025, 15.957}, {0.2900, 6.643}, {0.3910, 3.230}}};
+  static constexpr std::array<std::array<double, 3>, 4> kReflexed = {
+      {{0.1300, 51.990, 0.000764}, {0.2170, 15.793, 0.00677}, {0.3180, 6.520, 0.0303}, {0.4410, 3.191, 0.1355}}};
   if (q == 0) {
     if (pp < 1 || pp > 5) {
       if (why) *why = "5-digit camber-position digit " + std::to_string(pp) + ", expected 1..5 (210xx..250xx)";
@@ -190,8 +190,7 @@ void naca_camber(const NacaParams& p, double x, double& yc, double& dyc) {
 
 /// Half thickness with the closed-trailing-edge last coefficient (-0.1036 instead of -0.1015).
 double naca_half_thickness(double t, double x) {
-  return 5.0 * t *
-         (0.2969 * std::sqrt(x) - 0.1260 * x - 0.3516 * x * x + 0.2843 * x * x * x - 0.1036 * x * x * x * x);
+  return 5.0 * t * (0.2969 * std::sqrt(x) - 0.1260 * x - 0.3516 * x * x + 0.2843 * x * x * x - 0.1036 * x * x * x * x);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -273,7 +272,8 @@ class ContourSpline {
   [[nodiscard]] double solve_x(double target, double lo, double hi, bool from_lo) const {
     std::vector<double> cuts{lo};
     for (int i = 0; i < knots(); ++i)
-      if (s_[static_cast<std::size_t>(i)] > lo && s_[static_cast<std::size_t>(i)] < hi) cuts.push_back(s_[static_cast<std::size_t>(i)]);
+      if (s_[static_cast<std::size_t>(i)] > lo && s_[static_cast<std::size_t>(i)] < hi)
+        cuts.push_back(s_[static_cast<std::size_t>(i)]);
     cuts.push_back(hi);
     if (!from_lo) std::reverse(cuts.begin(), cuts.end());
     for (std::size_t k = 0; k + 1 < cuts.size(); ++k) {
@@ -471,21 +471,23 @@ Airfoil read_airfoil_file(const std::string& path) {
       foil.name = std::filesystem::path(path).stem().string();
     }
     if (tokens.size() != 2) {
-      throw InputError(file_problem(path, line_no,
-                                    "got " + std::to_string(tokens.size()) + " values in '" + t +
-                                        "', expected two numbers 'x z'"));
+      throw InputError(
+          file_problem(path, line_no,
+                       "got " + std::to_string(tokens.size()) + " values in '" + t + "', expected two numbers 'x z'"));
     }
     RawPoint p;
     p.line = line_no;
     for (int k = 0; k < 2; ++k) {
       double v = 0.0;
       if (!parse_number(tokens[static_cast<std::size_t>(k)], v)) {
-        throw InputError(file_problem(path, line_no,
-                                      "'" + tokens[static_cast<std::size_t>(k)] + "' is not a number, expected two numbers 'x z'"));
+        throw InputError(
+            file_problem(path, line_no,
+                         "'" + tokens[static_cast<std::size_t>(k)] + "' is not a number, expected two numbers 'x z'"));
       }
       if (!std::isfinite(v)) {
-        throw InputError(file_problem(path, line_no,
-                                      "non-finite value '" + tokens[static_cast<std::size_t>(k)] + "', expected finite coordinates"));
+        throw InputError(file_problem(
+            path, line_no,
+            "non-finite value '" + tokens[static_cast<std::size_t>(k)] + "', expected finite coordinates"));
       }
       (k == 0 ? p.x : p.z) = v;
     }
@@ -549,7 +551,8 @@ Airfoil read_airfoil_file(const std::string& path) {
     if (gap > kMaxTeGapFraction * extent) {
       throw InputError(file_problem(path, b.line,
                                     "first row (line " + std::to_string(a.line) + ") and last row are " +
-                                        std::to_string(gap) + " apart, expected both at the trailing edge (order "
+                                        std::to_string(gap) +
+                                        " apart, expected both at the trailing edge (order "
                                         "TE -> upper surface -> LE -> lower surface -> TE)"));
     }
     if (std::hypot(a.x - b.x, a.z - b.z) > kClosedTeTolerance * extent) {
@@ -628,8 +631,8 @@ Airfoil read_airfoil_file(const std::string& path) {
                                       " chords), expected 'x z' columns with x along the chord"));
   }
   if (std::abs(area2) < 1e-8) {
-    throw InputError(file_problem(path, pts.front().line,
-                                  "contour encloses no area, expected a section with thickness"));
+    throw InputError(
+        file_problem(path, pts.front().line, "contour encloses no area, expected a section with thickness"));
   }
   if (area2 < 0.0) foil.points = foil.points.colwise().reverse().eval();
   if (foil.name.empty()) foil.name = std::filesystem::path(path).stem().string();
@@ -643,8 +646,7 @@ Airfoil load_airfoil(const std::string& ref) {
     InputProblem p;
     p.file = ref;
     p.field = "airfoil";
-    p.message = "'" + ref +
-                "' is neither a NACA designation (e.g. 'NACA 0012', '23012') nor an existing airfoil file";
+    p.message = "'" + ref + "' is neither a NACA designation (e.g. 'NACA 0012', '23012') nor an existing airfoil file";
     throw InputError(p);
   }
   return read_airfoil_file(ref);
@@ -676,8 +678,8 @@ Airfoil resample_airfoil(const Airfoil& airfoil, int panels_per_side, Spacing sp
   if (airfoil.points.rows() < 5) {
     InputProblem p;
     p.field = "airfoil";
-    p.message = "airfoil '" + airfoil.name + "' has " + std::to_string(airfoil.points.rows()) +
-                " points, expected at least 5";
+    p.message =
+        "airfoil '" + airfoil.name + "' has " + std::to_string(airfoil.points.rows()) + " points, expected at least 5";
     throw InputError(p);
   }
   const ContourSpline spline(airfoil.points);

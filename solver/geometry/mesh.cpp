@@ -138,9 +138,9 @@ struct DisjointSets {
 };
 
 struct HalfEdge {
-  int a, b;     // undirected key, a < b
+  int a, b;  // undirected key, a < b
   int face;
-  bool forward; // traversed a -> b
+  bool forward;  // traversed a -> b
 };
 
 }  // namespace
@@ -172,7 +172,8 @@ MeshCheckReport check_mesh(const PanelMesh& mesh, const MeshCheckOptions& option
                        " (one per panel)");
   }
   for (int v = 0; v < nv; ++v) {
-    if (!mesh.vertices.row(v).allFinite()) problems.push_back("vertex " + std::to_string(v) + ": non-finite coordinates");
+    if (!mesh.vertices.row(v).allFinite())
+      problems.push_back("vertex " + std::to_string(v) + ": non-finite coordinates");
   }
 
   // Faces with valid indices take part in the geometric and topological checks.
@@ -181,8 +182,8 @@ MeshCheckReport check_mesh(const PanelMesh& mesh, const MeshCheckOptions& option
     for (int k = 0; k < corners(mesh, f); ++k) {
       const int vi = mesh.faces(f, k);
       if (vi < 0 || vi >= nv) {
-        problems.push_back("panel " + std::to_string(f) + ": vertex index " + std::to_string(vi) + " out of range [0, " +
-                           std::to_string(nv) + ")");
+        problems.push_back("panel " + std::to_string(f) + ": vertex index " + std::to_string(vi) +
+                           " out of range [0, " + std::to_string(nv) + ")");
         valid[static_cast<std::size_t>(f)] = 0;
         break;
       }
@@ -309,10 +310,9 @@ MeshCheckReport check_mesh(const PanelMesh& mesh, const MeshCheckOptions& option
   }
   for (const auto& [root, vol] : component_volume) {
     if (!component_clean[root]) continue;  // an open or misoriented surface has no meaningful volume
-    const std::string which = component_volume.size() == 1
-                                  ? std::string("mesh")
-                                  : "component of " + std::to_string(component_size[root]) + " panels containing panel " +
-                                        std::to_string(root);
+    const std::string which = component_volume.size() == 1 ? std::string("mesh")
+                                                           : "component of " + std::to_string(component_size[root]) +
+                                                                 " panels containing panel " + std::to_string(root);
     const double scale = std::pow(component_area[root], 1.5);
     if (std::abs(vol) <= kFlatVolumeFraction * scale) {
       problems.push_back(which + " encloses no volume (volume " + fmt(vol) + "), expected a closed body");
@@ -391,8 +391,11 @@ void merge_close_vertices(PanelMesh& mesh, double tolerance) {
     if (rep[static_cast<std::size_t>(v)] == v) new_index[static_cast<std::size_t>(v)] = kept++;
   Eigen::MatrixX3d vertices(kept, 3);
   for (int v = 0; v < nv; ++v)
-    if (rep[static_cast<std::size_t>(v)] == v) vertices.row(new_index[static_cast<std::size_t>(v)]) = mesh.vertices.row(v);
-  auto map = [&](int v) { return (v < 0 || v >= nv) ? v : new_index[static_cast<std::size_t>(rep[static_cast<std::size_t>(v)])]; };
+    if (rep[static_cast<std::size_t>(v)] == v)
+      vertices.row(new_index[static_cast<std::size_t>(v)]) = mesh.vertices.row(v);
+  auto map = [&](int v) {
+    return (v < 0 || v >= nv) ? v : new_index[static_cast<std::size_t>(rep[static_cast<std::size_t>(v)])];
+  };
   for (int f = 0; f < mesh.num_faces(); ++f) {
     const int n = corners(mesh, f);
     std::array<int, 4> c{kNoVertex, kNoVertex, kNoVertex, kNoVertex};

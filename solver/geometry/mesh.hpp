@@ -24,11 +24,11 @@ inline constexpr int kNoVertex = -1;
 /// so the right-hand normal (v2 - v0) x (v3 - v1) (triangles: (v1 - v0) x (v2 - v0)) points
 /// into the fluid.
 struct PanelMesh {
-  Eigen::MatrixX3d vertices;                 ///< #V×3 [m], component/body frame
-  Eigen::MatrixX4i faces;                    ///< #F×4 vertex indices, column 3 == kNoVertex for triangles
-  Eigen::VectorXi component;                 ///< #F index into component_names
-  std::vector<std::string> component_names;  ///< at least one entry
-  Eigen::VectorXi strip;                     ///< #F spanwise strip index for section loads, -1 if none
+  Eigen::MatrixX3d vertices;                        ///< #V×3 [m], component/body frame
+  Eigen::MatrixX4i faces;                           ///< #F×4 vertex indices, column 3 == kNoVertex for triangles
+  Eigen::VectorXi component;                        ///< #F index into component_names
+  std::vector<std::string> component_names;         ///< at least one entry
+  Eigen::VectorXi strip;                            ///< #F spanwise strip index for section loads, -1 if none
   std::vector<TrailingEdgeSegment> trailing_edges;  ///< wake-shedding edges, ordered along the span
 
   [[nodiscard]] int num_faces() const { return static_cast<int>(faces.rows()); }

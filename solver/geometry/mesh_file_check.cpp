@@ -53,7 +53,8 @@ struct Cursor {
   long line() {
     const std::size_t to = std::min(pos, s.size());
     if (to < counted) counted = 0, lines_before = 0;
-    lines_before += static_cast<long>(std::count(s.begin() + static_cast<long>(counted), s.begin() + static_cast<long>(to), '\n'));
+    lines_before +=
+        static_cast<long>(std::count(s.begin() + static_cast<long>(counted), s.begin() + static_cast<long>(to), '\n'));
     counted = to;
     return 1 + lines_before;
   }
@@ -166,12 +167,14 @@ std::string off_problem(std::string_view text) {
   const bool homogeneous = j < keyword.size() && keyword[j] == '4';
   if (homogeneous) ++j;
   if (j < keyword.size() && keyword[j] == 'n')
-    return "keyword '" + shown(keyword) + "' (n-dimensional OFF): expected a 3-D surface (OFF, COFF, NOFF, CNOFF or 4OFF)";
+    return "keyword '" + shown(keyword) +
+           "' (n-dimensional OFF): expected a 3-D surface (OFF, COFF, NOFF, CNOFF or 4OFF)";
   if (keyword.compare(j, std::string::npos, "OFF") != 0)
     return "first word '" + shown(keyword) + "': expected the keyword OFF (or COFF, NOFF, CNOFF, 4OFF)";
   // CGAL 5.5 reads STOFF texture coordinates at an index it never sets without colours.
   if (textures)
-    return "keyword '" + shown(keyword) + "' (texture coordinates) is not supported: expected OFF, COFF, NOFF, CNOFF or 4OFF";
+    return "keyword '" + shown(keyword) +
+           "' (texture coordinates) is not supported: expected OFF, COFF, NOFF, CNOFF or 4OFF";
 
   if (!in.next_char(c)) return "";  // no counts: CGAL reports it
   long long vertices = 0, faces = 0, edges = 0;
@@ -194,9 +197,11 @@ std::string off_problem(std::string_view text) {
   if (!in.integer(vertices) || !in.integer(faces) || !in.integer(edges)) return "";  // CGAL reports it
   const std::string header = "line " + std::to_string(count_line) + ": ";
   if (!(vertices >= 0 && static_cast<double>(vertices) <= size / 2.0))
-    return header + std::to_string(vertices) + " vertices declared: expected 0 to " + number(std::floor(size / 2.0)) + in_a_file;
+    return header + std::to_string(vertices) + " vertices declared: expected 0 to " + number(std::floor(size / 2.0)) +
+           in_a_file;
   if (!(faces >= 0 && static_cast<double>(faces) <= size / 2.0))
-    return header + std::to_string(faces) + " faces declared: expected 0 to " + number(std::floor(size / 2.0)) + in_a_file;
+    return header + std::to_string(faces) + " faces declared: expected 0 to " + number(std::floor(size / 2.0)) +
+           in_a_file;
   if (std::llabs(edges) > kMaxEdgeCount)
     return header + std::to_string(edges) + " edges declared: expected at most " + std::to_string(kMaxEdgeCount);
 
@@ -206,7 +211,8 @@ std::string off_problem(std::string_view text) {
   const std::size_t point = homogeneous ? 4 : 3;
   const std::size_t before_colour = point + (normals ? point : 0);
   const std::string layout = std::string(homogeneous ? "x y z w" : "x y z") +
-                             (normals ? (homogeneous ? " nx ny nz nw" : " nx ny nz") : "") + (colours ? " [r g b [a]]" : "");
+                             (normals ? (homogeneous ? " nx ny nz nw" : " nx ny nz") : "") +
+                             (colours ? " [r g b [a]]" : "");
   // What is wrong with a line's n colour numbers, "" when nothing.
   auto colour_problem = [&](std::size_t n, std::ptrdiff_t& first) -> std::string {
     if (!colours) return "";
@@ -235,10 +241,11 @@ std::string off_problem(std::string_view text) {
   std::string_view line;
   for (long long v = 0; v < vertices; ++v) {
     if (!next_line(start, line)) return ends_after(v, vertices, "vertices");
-    const auto where = [&] { return "line " + std::to_string(in.line_at(start)) + " (vertex " + std::to_string(v) + ")"; };
+    const auto where = [&] {
+      return "line " + std::to_string(in.line_at(start)) + " (vertex " + std::to_string(v) + ")";
+    };
     const std::vector<double>& x = numbers.of(line);
-    if (x.size() < before_colour)
-      return where() + ": " + std::to_string(x.size()) + " numbers: expected " + layout;
+    if (x.size() < before_colour) return where() + ": " + std::to_string(x.size()) + " numbers: expected " + layout;
     for (std::size_t k = 0; k < point; ++k)
       if (!std::isfinite(x[k])) return where() + ": coordinate " + number(x[k]) + ": expected a finite number";
     if (homogeneous && x[3] == 0.0) return where() + ": homogeneous coordinate w = 0: expected w != 0";
@@ -246,15 +253,17 @@ std::string off_problem(std::string_view text) {
   }
   for (long long f = 0; f < faces; ++f) {
     if (!next_line(start, line)) return ends_after(f, faces, "faces");
-    const auto where = [&] { return "line " + std::to_string(in.line_at(start)) + " (face " + std::to_string(f) + ")"; };
+    const auto where = [&] {
+      return "line " + std::to_string(in.line_at(start)) + " (face " + std::to_string(f) + ")";
+    };
     const std::vector<double>& e = numbers.of(line);
     if (e.empty()) return where() + ": no numbers: expected the corner count and the vertex indices";
     if (!(e[0] >= 0.0 && e[0] <= size / 2.0))
       return where() + ": " + number(e[0]) + " corners: expected 0 to " + number(std::floor(size / 2.0)) + in_a_file;
     const auto corners = static_cast<std::size_t>(e[0]);
     if (e.size() < corners + 1)
-      return where() + ": " + std::to_string(e.size() - 1) + " vertex indices: expected the " + std::to_string(corners) +
-             " its corner count says";
+      return where() + ": " + std::to_string(e.size() - 1) + " vertex indices: expected the " +
+             std::to_string(corners) + " its corner count says";
     for (std::size_t k = 1; k <= corners; ++k)
       if (!(e[k] >= 0.0 && e[k] < static_cast<double>(vertices)))
         return where() + " corner " + std::to_string(k - 1) + ": vertex index " + number(e[k]) + ": expected 0 to " +
@@ -341,10 +350,14 @@ std::string ply_problem(std::string_view text) {
     if (line == 2) {
       std::string tag, name;
       if (!(words >> tag >> name)) return "";
-      if (name == "ascii") format = Format::ascii;
-      else if (name == "binary_little_endian") format = Format::little_endian;
-      else if (name == "binary_big_endian") format = Format::big_endian;
-      else return "";  // CGAL reports the unknown format
+      if (name == "ascii")
+        format = Format::ascii;
+      else if (name == "binary_little_endian")
+        format = Format::little_endian;
+      else if (name == "binary_big_endian")
+        format = Format::big_endian;
+      else
+        return "";  // CGAL reports the unknown format
       continue;
     }
     if (!(words >> keyword)) return "";  // CGAL rejects an empty header line
@@ -362,7 +375,8 @@ std::string ply_problem(std::string_view text) {
       char* end = nullptr;
       e.count = std::strtod(count.c_str(), &end);
       if (!(end != count.c_str() && e.count >= 0.0 && e.count <= size))
-        return at + "element '" + shown(e.name) + "' count '" + shown(count) + "': expected 0 to " + number(size) + in_a_file;
+        return at + "element '" + shown(e.name) + "' count '" + shown(count) + "': expected 0 to " + number(size) +
+               in_a_file;
       elements.push_back(e);
       continue;
     }
@@ -377,7 +391,8 @@ std::string ply_problem(std::string_view text) {
         return "";
       }
       if (ply_type_size(p.type) == 0) return at + "property type '" + shown(p.type) + "': expected one of " + kPlyTypes;
-      if (elements.empty()) return at + "property '" + shown(p.name) + "' before any element: expected 'element <name> <count>' first";
+      if (elements.empty())
+        return at + "property '" + shown(p.name) + "' before any element: expected 'element <name> <count>' first";
       const std::string& owner = elements.back().name;
       // CGAL reads vertex coordinates through a cast to float or double, halfedge ends
       // through a cast to unsigned int; any other type is a null pointer dereferenced.
@@ -387,7 +402,8 @@ std::string ply_problem(std::string_view text) {
                "': expected float or double";
       if (owner == "halfedge" && (p.name == "source" || p.name == "target") &&
           (!p.list_size.empty() || (p.type != "uint" && p.type != "uint32")))
-        return at + "halfedge '" + p.name + "' of type '" + (p.list_size.empty() ? "" : "list ") + p.type + "': expected uint";
+        return at + "halfedge '" + p.name + "' of type '" + (p.list_size.empty() ? "" : "list ") + p.type +
+               "': expected uint";
       elements.back().properties.push_back(p);
       continue;
     }
@@ -411,18 +427,22 @@ std::string ply_problem(std::string_view text) {
           const std::string& value_type = p.list_size.empty() ? p.type : p.list_size;
           if (!ascii_value(w, value_type))
             return "line " + std::to_string(in.line()) + " (" + where() + "): value '" + shown(w) + "' of property '" +
-                   shown(p.name) + "' (" + value_type + "): expected " + (ply_float_type(value_type) ? "a number" : "an integer");
+                   shown(p.name) + "' (" + value_type + "): expected " +
+                   (ply_float_type(value_type) ? "a number" : "an integer");
           if (p.list_size.empty()) continue;
           const double count = std::strtod(w.c_str(), nullptr);
-          if (!(count >= 0.0 && count <= ply_type_max(p.list_size) && count <= static_cast<double>(in.remaining()) / 2.0))
+          if (!(count >= 0.0 && count <= ply_type_max(p.list_size) &&
+                count <= static_cast<double>(in.remaining()) / 2.0))
             return "line " + std::to_string(in.line()) + " (" + where() + "): list '" + p.name + "' of " + shown(w) +
-                   " values: expected 0 to " + number(std::min(ply_type_max(p.list_size), std::floor(static_cast<double>(in.remaining()) / 2.0))) +
+                   " values: expected 0 to " +
+                   number(std::min(ply_type_max(p.list_size), std::floor(static_cast<double>(in.remaining()) / 2.0))) +
                    " (" + p.list_size + " count, " + number(static_cast<double>(in.remaining())) + " bytes left)";
           for (double k = 0; k < count; ++k) {
             if (!in.word(w)) return "";
             if (!ascii_value(w, p.type))
-              return "line " + std::to_string(in.line()) + " (" + where() + "): value '" + shown(w) + "' in list '" + shown(p.name) +
-                     "' (" + p.type + "): expected " + (ply_float_type(p.type) ? "a number" : "an integer");
+              return "line " + std::to_string(in.line()) + " (" + where() + "): value '" + shown(w) + "' in list '" +
+                     shown(p.name) + "' (" + p.type + "): expected " +
+                     (ply_float_type(p.type) ? "a number" : "an integer");
           }
           continue;
         }
@@ -444,8 +464,8 @@ std::string ply_problem(std::string_view text) {
           count -= std::ldexp(1.0, static_cast<int>(8 * count_bytes));
         const double left = static_cast<double>(in.remaining()) / static_cast<double>(item_bytes);
         if (!(count >= 0.0 && count <= left))
-          return where() + ": list '" + p.name + "' of " + number(count) + " values: expected 0 to " + number(std::floor(left)) +
-                 " (the " + number(static_cast<double>(in.remaining())) + " bytes left)";
+          return where() + ": list '" + p.name + "' of " + number(count) + " values: expected 0 to " +
+                 number(std::floor(left)) + " (the " + number(static_cast<double>(in.remaining())) + " bytes left)";
         in.pos += static_cast<std::size_t>(count) * item_bytes;
       }
     }

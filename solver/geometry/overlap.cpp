@@ -30,8 +30,9 @@ Eigen::MatrixX3d vertex_normals(const BodySurface& s) {
   const auto v = [&](int i) -> Eigen::Vector3d { return s.vertices.row(i).transpose(); };
   for (Eigen::Index f = 0; f < s.faces.rows(); ++f) {
     const bool tri = s.faces(f, 3) < 0;
-    const Eigen::Vector3d fn = tri ? Eigen::Vector3d((v(s.faces(f, 1)) - v(s.faces(f, 0))).cross(v(s.faces(f, 2)) - v(s.faces(f, 0))))
-                                   : Eigen::Vector3d((v(s.faces(f, 2)) - v(s.faces(f, 0))).cross(v(s.faces(f, 3)) - v(s.faces(f, 1))));
+    const Eigen::Vector3d fn =
+        tri ? Eigen::Vector3d((v(s.faces(f, 1)) - v(s.faces(f, 0))).cross(v(s.faces(f, 2)) - v(s.faces(f, 0))))
+            : Eigen::Vector3d((v(s.faces(f, 2)) - v(s.faces(f, 0))).cross(v(s.faces(f, 3)) - v(s.faces(f, 1))));
     for (int c = 0; c < (tri ? 3 : 4); ++c) n.row(s.faces(f, c)) += fn.transpose();
   }
   for (Eigen::Index i = 0; i < n.rows(); ++i) {
@@ -81,14 +82,17 @@ std::optional<Overlap> find_overlap(const std::vector<BodySurface>& bodies, cons
       if (skip[static_cast<std::size_t>(a)][static_cast<std::size_t>(b)]) continue;
       const Eigen::Vector3d& blo = lo[static_cast<std::size_t>(b)];
       const Eigen::Vector3d& bhi = hi[static_cast<std::size_t>(b)];
-      if (normals[static_cast<std::size_t>(a)].rows() == 0) normals[static_cast<std::size_t>(a)] = vertex_normals(inner);
+      if (normals[static_cast<std::size_t>(a)].rows() == 0)
+        normals[static_cast<std::size_t>(a)] = vertex_normals(inner);
       const Eigen::MatrixX3d& vn = normals[static_cast<std::size_t>(a)];
-      const double offset = options.inward_offset * (hi[static_cast<std::size_t>(a)] - lo[static_cast<std::size_t>(a)]).norm();
+      const double offset =
+          options.inward_offset * (hi[static_cast<std::size_t>(a)] - lo[static_cast<std::size_t>(a)]).norm();
       std::vector<int> candidates;
       for (Eigen::Index i = 0; i < inner.vertices.rows(); ++i) {
         const Eigen::Vector3d p = inner.vertices.row(i).transpose();
         if (vn.row(i).squaredNorm() == 0.0) continue;  // unused vertex
-        if ((p.array() >= blo.array()).all() && (p.array() <= bhi.array()).all()) candidates.push_back(static_cast<int>(i));
+        if ((p.array() >= blo.array()).all() && (p.array() <= bhi.array()).all())
+          candidates.push_back(static_cast<int>(i));
       }
       if (candidates.empty()) continue;
       if (!have_panels[static_cast<std::size_t>(b)]) {

@@ -35,11 +35,11 @@ struct OverlapOptions {
 
 /// Where two bodies overlap: vertex `vertex` of body `inner` lies inside body `outer`.
 struct Overlap {
-  int inner = -1;           ///< body index (case order) whose vertex is inside
-  int outer = -1;           ///< body index it is inside
-  int vertex = -1;          ///< vertex index of `inner` (its body mesh)
+  int inner = -1;                        ///< body index (case order) whose vertex is inside
+  int outer = -1;                        ///< body index it is inside
+  int vertex = -1;                       ///< vertex index of `inner` (its body mesh)
   Eigen::Vector3d point{0.0, 0.0, 0.0};  ///< [m] world position of the vertex
-  double winding = 0.0;     ///< winding number of the point about `outer`
+  double winding = 0.0;                  ///< winding number of the point about `outer`
 };
 
 /// Winding numbers of points about a closed surface: the sum over its panels of the unit

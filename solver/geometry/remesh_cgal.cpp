@@ -149,8 +149,8 @@ std::string topology_problems(const Eigen::MatrixX3d& v, const Eigen::MatrixX4i&
     }
   }
   if (!degenerate.empty())
-    return std::to_string(degenerate.size()) + " degenerate face(s) (zero area or repeated vertex): " +
-           list_items(degenerate);
+    return std::to_string(degenerate.size()) +
+           " degenerate face(s) (zero area or repeated vertex): " + list_items(degenerate);
 
   // Edge use: undirected edge -> (face, +1 if traversed low->high else -1).
   std::map<std::pair<int, int>, std::vector<std::pair<int, int>>> edges;
@@ -178,11 +178,11 @@ std::string topology_problems(const Eigen::MatrixX3d& v, const Eigen::MatrixX4i&
     }
   }
   if (!open.empty())
-    return "surface is not closed: " + std::to_string(open.size()) + " open (boundary) edge(s), i.e. a hole: " +
-           list_items(open);
+    return "surface is not closed: " + std::to_string(open.size()) +
+           " open (boundary) edge(s), i.e. a hole: " + list_items(open);
   if (!nonmanifold.empty())
-    return std::to_string(nonmanifold.size()) + " non-manifold edge(s) (shared by more than 2 faces): " +
-           list_items(nonmanifold);
+    return std::to_string(nonmanifold.size()) +
+           " non-manifold edge(s) (shared by more than 2 faces): " + list_items(nonmanifold);
   if (!flipped.empty())
     return std::to_string(flipped.size()) + " edge(s) between inconsistently oriented faces: " + list_items(flipped);
   return {};
@@ -253,7 +253,8 @@ bool read_soup(const std::string& path, const std::string& ext, SoupPoints& pts,
 // ---------------------------------------------------------------------------------------------
 // import
 
-PanelMesh import_surface(const std::string& path, const SurfaceImportOptions& options, std::vector<std::string>* notes) {
+PanelMesh import_surface(const std::string& path, const SurfaceImportOptions& options,
+                         std::vector<std::string>* notes) {
   if (!(std::isfinite(options.scale) && options.scale > 0.0))
     fail(path, "scale " + std::to_string(options.scale) + ": expected a finite value > 0");
   if (!(options.merge_tolerance >= 0.0)) fail(path, "merge tolerance must be >= 0");
@@ -282,8 +283,7 @@ PanelMesh import_surface(const std::string& path, const SurfaceImportOptions& op
   } catch (const std::exception& e) {
     fail(path, std::string("cannot parse as ") + ext.substr(1) + " (garbled or truncated file?): " + e.what());
   }
-  if (!ok)
-    fail(path, "cannot parse as " + ext.substr(1) + " file (garbled, truncated or not a surface mesh)");
+  if (!ok) fail(path, "cannot parse as " + ext.substr(1) + " file (garbled, truncated or not a surface mesh)");
   if (polys.empty())
     fail(path, "no faces found (" + std::to_string(pts.size()) +
                    " vertices; truncated or garbled file?): expected a closed surface of triangles");
@@ -324,7 +324,7 @@ PanelMesh import_surface(const std::string& path, const SurfaceImportOptions& op
   mesh.component = Eigen::VectorXi::Zero(mesh.faces.rows());
   mesh.strip = Eigen::VectorXi::Constant(mesh.faces.rows(), -1);
   mesh.component_names = {options.component_name.empty() ? std::filesystem::path(path).stem().string()
-                                                          : options.component_name};
+                                                         : options.component_name};
   merge_close_vertices(mesh, options.merge_tolerance * bbox_diagonal(mesh.vertices));
   // Drop vertices no face uses (OBJ/OFF may carry extras) so indices stay compact.
   {
@@ -363,8 +363,8 @@ PanelMesh import_surface(const std::string& path, const SurfaceImportOptions& op
       std::vector<std::string> items;
       for (const auto& [a, b] : pairs)
         items.push_back("faces " + std::to_string(a.idx()) + " and " + std::to_string(b.idx()));
-      fail(path, "surface intersects itself: " + std::to_string(pairs.size()) + " intersecting face pair(s): " +
-                     list_items(items));
+      fail(path, "surface intersects itself: " + std::to_string(pairs.size()) +
+                     " intersecting face pair(s): " + list_items(items));
     }
   }
 
@@ -378,8 +378,8 @@ PanelMesh import_surface(const std::string& path, const SurfaceImportOptions& op
                      " < 0, normals point inwards): reverse the face order or enable orientation fixing");
     for (int f = 0; f < mesh.faces.rows(); ++f) std::swap(mesh.faces(f, 1), mesh.faces(f, 2));
     if (notes)
-      notes->push_back(path + ": surface was inside out (volume " + std::to_string(volume) +
-                       "); all " + std::to_string(mesh.faces.rows()) + " faces flipped to point outwards");
+      notes->push_back(path + ": surface was inside out (volume " + std::to_string(volume) + "); all " +
+                       std::to_string(mesh.faces.rows()) + " faces flipped to point outwards");
   }
   return mesh;
 }
@@ -475,7 +475,8 @@ PanelMesh remesh_surface(const PanelMesh& mesh, const RemeshOptions& options) {
   if (by_edge && !std::isfinite(options.target_edge)) fail("", "target edge length must be finite");
   if (!(options.feature_angle_deg > 0.0 && options.feature_angle_deg < 180.0))
     fail("", "feature angle " + std::to_string(options.feature_angle_deg) + " deg: expected in (0, 180)");
-  if (options.iterations < 1) fail("", "remeshing iterations " + std::to_string(options.iterations) + ": expected >= 1");
+  if (options.iterations < 1)
+    fail("", "remeshing iterations " + std::to_string(options.iterations) + ": expected >= 1");
   if (!(options.panel_tolerance > 0.0)) fail("", "panel tolerance must be > 0");
   for (std::size_t b = 0; b < options.refine.size(); ++b) {
     const RefineBox& box = options.refine[b];
@@ -510,7 +511,8 @@ PanelMesh remesh_surface(const PanelMesh& mesh, const RemeshOptions& options) {
   // Target count: first guess from equilateral triangles covering the area, then scale the edge
   // by sqrt(count / target) (count ~ 1 / edge^2) until within tolerance; keep the best.
   double area = 0.0;
-  for (const auto& t : tris) area += triangle_area(row(merged.vertices, t[0]), row(merged.vertices, t[1]), row(merged.vertices, t[2]));
+  for (const auto& t : tris)
+    area += triangle_area(row(merged.vertices, t[0]), row(merged.vertices, t[1]), row(merged.vertices, t[2]));
   double edge = std::sqrt(4.0 * area / (std::sqrt(3.0) * options.target_panels));
   SurfaceMesh best;
   double best_err = std::numeric_limits<double>::infinity();
@@ -562,8 +564,7 @@ MeshQuality mesh_quality(const PanelMesh& mesh) {
       const double ang = (un > 0 && wn > 0) ? std::acos(std::clamp(u.dot(w) / (un * wn), -1.0, 1.0)) : 0.0;
       min_angle = std::min(min_angle, ang);
     }
-    q.max_aspect_ratio =
-        std::max(q.max_aspect_ratio, emin > 0 ? emax / emin : std::numeric_limits<double>::infinity());
+    q.max_aspect_ratio = std::max(q.max_aspect_ratio, emin > 0 ? emax / emin : std::numeric_limits<double>::infinity());
   }
   q.volume = soup_volume(mesh.vertices, mesh.faces, bbox_centre(mesh.vertices));
   q.area_ratio = amin > 0 ? amax / amin : std::numeric_limits<double>::infinity();
@@ -574,8 +575,7 @@ MeshQuality mesh_quality(const PanelMesh& mesh) {
 
 void write_surface(const PanelMesh& mesh, const std::string& path) {
   const std::string ext = lower_extension(path);
-  if (ext != ".obj" && ext != ".vtp")
-    fail(path, "unknown output format '" + ext + "': expected .obj or .vtp");
+  if (ext != ".obj" && ext != ".vtp") fail(path, "unknown output format '" + ext + "': expected .obj or .vtp");
   const std::string tmp = path + ".tmp";
   {
     std::ofstream os(tmp);
@@ -696,12 +696,13 @@ bool SurfaceLocator::inside(const Eigen::Vector3d& p) const {
     return false;
   // Parity of crossings of a segment from p leaving the box, decided with exact orientation
   // predicates; a segment through an edge or vertex (degenerate) is retried in another direction.
-  static const std::array<std::array<double, 3>, 6> kDirections = {{{0.5773502691896258, 0.5570860145311556, 0.5969700114839355},
-                                                                    {-0.3090169943749474, 0.8660254037844386, 0.3930148773049413},
-                                                                    {0.7071067811865476, -0.1732050807568877, 0.6855425676276640},
-                                                                    {-0.6324555320336759, -0.5477225575051661, 0.5477225575051661},
-                                                                    {0.2672612419124244, -0.5345224838248488, -0.8017837257372732},
-                                                                    {-0.8944271909999159, 0.2236067977499790, -0.3872983346207417}}};
+  static const std::array<std::array<double, 3>, 6> kDirections = {
+      {{0.5773502691896258, 0.5570860145311556, 0.5969700114839355},
+       {-0.3090169943749474, 0.8660254037844386, 0.3930148773049413},
+       {0.7071067811865476, -0.1732050807568877, 0.6855425676276640},
+       {-0.6324555320336759, -0.5477225575051661, 0.5477225575051661},
+       {0.2672612419124244, -0.5345224838248488, -0.8017837257372732},
+       {-0.8944271909999159, 0.2236067977499790, -0.3872983346207417}}};
   const Point pp(p.x(), p.y(), p.z());
   std::vector<Impl::Iterator> hits;
   for (const auto& d : kDirections) {

@@ -53,7 +53,7 @@ struct SurfaceImportOptions {
 struct RefineBox {
   Eigen::Vector3d lo = Eigen::Vector3d::Zero();  ///< min corner [m], mesh frame
   Eigen::Vector3d hi = Eigen::Vector3d::Zero();  ///< max corner [m], mesh frame (hi >= lo componentwise)
-  double factor = 1.0;  ///< > 0; 2 halves the edge length inside (about 4x the panel density)
+  double factor = 1.0;                           ///< > 0; 2 halves the edge length inside (about 4x the panel density)
 };
 
 /// Options of remesh_surface. Exactly one of target_edge and target_panels must be > 0.
@@ -145,8 +145,8 @@ class SurfaceLocator {
   struct Nearest {
     Eigen::Vector3d point = Eigen::Vector3d::Zero();   ///< closest surface point [m]
     Eigen::Vector3d normal = Eigen::Vector3d::Zero();  ///< outward unit normal of that face (triangle) [-]
-    double distance = 0.0;  ///< |p - point| [m], unsigned
-    int face = -1;          ///< row of `faces` passed to build()
+    double distance = 0.0;                             ///< |p - point| [m], unsigned
+    int face = -1;                                     ///< row of `faces` passed to build()
   };
 
   /// Closest point of the surface to p [m].

@@ -43,7 +43,9 @@ void require_positive(const std::string& field, double v, std::vector<InputProbl
 }
 
 void require_points(int n, int min_n, std::vector<InputProblem>& problems) {
-  if (n < min_n) problems.push_back(problem("n", "got " + std::to_string(n) + " profile points, expected >= " + std::to_string(min_n)));
+  if (n < min_n)
+    problems.push_back(
+        problem("n", "got " + std::to_string(n) + " profile points, expected >= " + std::to_string(min_n)));
 }
 
 }  // namespace
@@ -51,11 +53,14 @@ void require_points(int n, int min_n, std::vector<InputProblem>& problems) {
 PanelMesh make_revolution(const RevolutionSpec& spec) {
   std::vector<InputProblem> problems;
   const std::string who = "body of revolution '" + spec.name + "': ";
-  auto add = [&](const std::string& field, const std::string& message) { problems.push_back(problem(field, who + message)); };
+  auto add = [&](const std::string& field, const std::string& message) {
+    problems.push_back(problem(field, who + message));
+  };
   const Eigen::MatrixX2d& p = spec.profile;
   const Eigen::Index np = p.rows();
   if (spec.axial_panels < 2) add("axial_panels", "got " + std::to_string(spec.axial_panels) + ", expected >= 2");
-  if (spec.azimuthal_panels < 3) add("azimuthal_panels", "got " + std::to_string(spec.azimuthal_panels) + ", expected >= 3");
+  if (spec.azimuthal_panels < 3)
+    add("azimuthal_panels", "got " + std::to_string(spec.azimuthal_panels) + ", expected >= 3");
   if (np < 3) {
     add("profile", "got " + std::to_string(np) + " points, expected >= 3 (nose, interior, tail)");
   } else if (!p.allFinite()) {
@@ -72,8 +77,8 @@ PanelMesh make_revolution(const RevolutionSpec& spec) {
     }
     for (Eigen::Index i : {Eigen::Index{0}, np - 1}) {
       if (std::abs(p(i, 1)) > kPoleRadiusFraction * r_max) {
-        add("profile[" + std::to_string(i) + "].r", "got " + fmt(p(i, 1)) +
-                                                        ", expected 0 (the profile must close on the axis at the nose and tail)");
+        add("profile[" + std::to_string(i) + "].r",
+            "got " + fmt(p(i, 1)) + ", expected 0 (the profile must close on the axis at the nose and tail)");
       }
     }
     for (Eigen::Index i = 1; i + 1 < np; ++i) {
@@ -88,7 +93,8 @@ PanelMesh make_revolution(const RevolutionSpec& spec) {
 
   // Axial stations equally spaced (or cosine-clustered at the poles) in profile arc length.
   std::vector<double> s(static_cast<std::size_t>(np), 0.0);
-  for (Eigen::Index i = 1; i < np; ++i) s[static_cast<std::size_t>(i)] = s[static_cast<std::size_t>(i) - 1] + (p.row(i) - p.row(i - 1)).norm();
+  for (Eigen::Index i = 1; i < np; ++i)
+    s[static_cast<std::size_t>(i)] = s[static_cast<std::size_t>(i) - 1] + (p.row(i) - p.row(i - 1)).norm();
   const double total = s.back();
   const int na = spec.axial_panels;
   const int nz = spec.azimuthal_panels;
@@ -100,8 +106,10 @@ PanelMesh make_revolution(const RevolutionSpec& spec) {
     while (seg + 2 < s.size() && s[seg + 1] < target) ++seg;
     const double h = s[seg + 1] - s[seg];
     const double t = std::clamp((target - s[seg]) / h, 0.0, 1.0);
-    xs[static_cast<std::size_t>(i)] = (1.0 - t) * p(static_cast<Eigen::Index>(seg), 0) + t * p(static_cast<Eigen::Index>(seg) + 1, 0);
-    rs[static_cast<std::size_t>(i)] = (1.0 - t) * p(static_cast<Eigen::Index>(seg), 1) + t * p(static_cast<Eigen::Index>(seg) + 1, 1);
+    xs[static_cast<std::size_t>(i)] =
+        (1.0 - t) * p(static_cast<Eigen::Index>(seg), 0) + t * p(static_cast<Eigen::Index>(seg) + 1, 0);
+    rs[static_cast<std::size_t>(i)] =
+        (1.0 - t) * p(static_cast<Eigen::Index>(seg), 1) + t * p(static_cast<Eigen::Index>(seg) + 1, 1);
   }
   xs.front() = p(0, 0);
   xs.back() = p(np - 1, 0);
@@ -132,7 +140,8 @@ PanelMesh make_revolution(const RevolutionSpec& spec) {
   int f_index = 0;
   for (int m = 0; m < nz; ++m) mesh.faces.row(f_index++) << 0, ring(1, m + 1), ring(1, m), kNoVertex;
   for (int i = 1; i + 1 < na; ++i)
-    for (int m = 0; m < nz; ++m) mesh.faces.row(f_index++) << ring(i, m), ring(i, m + 1), ring(i + 1, m + 1), ring(i + 1, m);
+    for (int m = 0; m < nz; ++m)
+      mesh.faces.row(f_index++) << ring(i, m), ring(i, m + 1), ring(i + 1, m + 1), ring(i + 1, m);
   for (int m = 0; m < nz; ++m) mesh.faces.row(f_index++) << ring(na - 1, m), ring(na - 1, m + 1), tail, kNoVertex;
   mesh.component = Eigen::VectorXi::Zero(nf);
   mesh.component_names = {spec.name};
@@ -160,19 +169,19 @@ Eigen::MatrixX2d ellipsoid_profile(double a, double b, int n) {
   return p;
 }
 
-Eigen::MatrixX2d fuselage_profile(double length, double max_radius, double nose_fraction, double tail_fraction,
-                                  int n) {
+Eigen::MatrixX2d fuselage_profile(double length, double max_radius, double nose_fraction, double tail_fraction, int n) {
   std::vector<InputProblem> problems;
   require_positive("length", length, problems);
   require_positive("max_radius", max_radius, problems);
   auto fraction = [&](const std::string& field, double v) {
-    if (!(std::isfinite(v) && v > 0.0 && v <= 1.0)) problems.push_back(problem(field, "got " + fmt(v) + ", expected in (0, 1]"));
+    if (!(std::isfinite(v) && v > 0.0 && v <= 1.0))
+      problems.push_back(problem(field, "got " + fmt(v) + ", expected in (0, 1]"));
   };
   fraction("nose_fraction", nose_fraction);
   fraction("tail_fraction", tail_fraction);
   if (std::isfinite(nose_fraction) && std::isfinite(tail_fraction) && nose_fraction + tail_fraction > 1.0) {
-    problems.push_back(problem("tail_fraction", "nose_fraction + tail_fraction = " + fmt(nose_fraction + tail_fraction) +
-                                                    ", expected <= 1"));
+    problems.push_back(problem(
+        "tail_fraction", "nose_fraction + tail_fraction = " + fmt(nose_fraction + tail_fraction) + ", expected <= 1"));
   }
   require_points(n, kMinFuselagePoints, problems);
   if (!problems.empty()) throw InputError(problems);

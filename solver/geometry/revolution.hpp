@@ -14,10 +14,10 @@ namespace upanel {
 /// The radius profile is given as (x, r) rows with r = 0 at both ends, or by a shape function.
 struct RevolutionSpec {
   std::string name = "body";
-  Eigen::MatrixX2d profile;  ///< #P×2 (x [m], r [m]), x strictly increasing, r(0)=r(end)=0, r>0 inside
-  int axial_panels = 24;     ///< panels from nose to tail
+  Eigen::MatrixX2d profile;                 ///< #P×2 (x [m], r [m]), x strictly increasing, r(0)=r(end)=0, r>0 inside
+  int axial_panels = 24;                    ///< panels from nose to tail
   Spacing axial_spacing = Spacing::Cosine;  ///< Cosine clusters at nose and tail (poles)
-  int azimuthal_panels = 32; ///< panels around the circumference (>= 3)
+  int azimuthal_panels = 32;                ///< panels around the circumference (>= 3)
 };
 
 /// Builds a closed outward mesh: triangles at the poles, quads elsewhere. Axial stations are
@@ -49,6 +49,6 @@ struct RevolutionSpec {
 /// shared out in proportion to the arc length of each part; the nose is sampled in its ellipse
 /// angle. Fractions in (0, 1] with nose_fraction + tail_fraction <= 1, else InputError.
 [[nodiscard]] Eigen::MatrixX2d fuselage_profile(double length, double max_radius, double nose_fraction,
-                                                 double tail_fraction, int n = 401);
+                                                double tail_fraction, int n = 401);
 
 }  // namespace upanel

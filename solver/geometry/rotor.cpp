@@ -40,7 +40,8 @@ void validate(const RotorSpec& s, std::vector<InputProblem>& problems) {
     if (!(std::isfinite(c.r_over_r) && c.r_over_r >= 0.0 && c.r_over_r <= 1.0))
       add(f + ".r", "got " + fmt(c.r_over_r) + ", expected r/R in [0, 1]");
     if (i > 0 && !(c.r_over_r > s.chord[i - 1].r_over_r))
-      add(f + ".r", "got " + fmt(c.r_over_r) + " after " + fmt(s.chord[i - 1].r_over_r) + ", expected strictly increasing r/R");
+      add(f + ".r",
+          "got " + fmt(c.r_over_r) + " after " + fmt(s.chord[i - 1].r_over_r) + ", expected strictly increasing r/R");
   }
   if (s.chord.size() > 1) {
     if (s.chord.front().r_over_r > s.root_cutout)
@@ -53,8 +54,10 @@ void validate(const RotorSpec& s, std::vector<InputProblem>& problems) {
   for (const auto& [what, v] : {std::pair{"twist_deg", s.twist_deg}, std::pair{"collective_deg", s.collective_deg},
                                 std::pair{"azimuth_deg", s.azimuth_deg}})
     if (!std::isfinite(v)) add(what, "got " + fmt(v) + ", expected a finite number [deg]");
-  if (s.chordwise_panels < 2) add("chordwise_panels", "got " + std::to_string(s.chordwise_panels) + ", expected an integer >= 2");
-  if (s.spanwise_panels < 1) add("spanwise_panels", "got " + std::to_string(s.spanwise_panels) + ", expected an integer >= 1");
+  if (s.chordwise_panels < 2)
+    add("chordwise_panels", "got " + std::to_string(s.chordwise_panels) + ", expected an integer >= 2");
+  if (s.spanwise_panels < 1)
+    add("spanwise_panels", "got " + std::to_string(s.spanwise_panels) + ", expected an integer >= 1");
   if (!problems.empty()) return;
 
   const double r_root = s.root_cutout * s.radius;

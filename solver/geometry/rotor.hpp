@@ -27,9 +27,9 @@ struct RotorChordStation {
 /// is the usual washout: pitch falls towards the tip). Positive pitch is leading edge up, which
 /// gives thrust along +z for either sense of rotation.
 struct RotorSpec {
-  int blades = 2;              ///< number of blades, >= 1
-  double radius = 1.0;         ///< tip radius R [m], > 0
-  double root_cutout = 0.2;    ///< r_root / R [-], in (0, 1): where the blade (and its root cap) starts
+  int blades = 2;            ///< number of blades, >= 1
+  double radius = 1.0;       ///< tip radius R [m], > 0
+  double root_cutout = 0.2;  ///< r_root / R [-], in (0, 1): where the blade (and its root cap) starts
   /// Chord law: one station = constant chord; several = piecewise linear in r/R (r/R strictly
   /// increasing, the first <= root_cutout, the last = 1).
   std::vector<RotorChordStation> chord = {{0.0, 0.1}, {1.0, 0.1}};
@@ -46,16 +46,16 @@ struct RotorSpec {
   Direction direction = Direction::Ccw;
   int chordwise_panels = 10;  ///< per surface (upper and lower each), >= 2
   Spacing chordwise_spacing = Spacing::Cosine;
-  int spanwise_panels = 16;   ///< from root to tip, >= 1
+  int spanwise_panels = 16;  ///< from root to tip, >= 1
   /// Cosine clusters both the root and the tip (where the bound circulation changes fastest).
   Spacing spanwise_spacing = Spacing::Cosine;
 };
 
 /// One generated blade: its wing in the blade frame and the yaw that turns it into place.
 struct RotorBlade {
-  std::string name;     ///< prefix + "blade" + k (k = 1..N)
-  WingSpec wing;        ///< non-mirrored, closed tips, stations from root to tip (Cw: tip to root)
-  double yaw_deg = 0.0; ///< rotation about the rotor's +z taking blade frame to rotor frame [deg]
+  std::string name;      ///< prefix + "blade" + k (k = 1..N)
+  WingSpec wing;         ///< non-mirrored, closed tips, stations from root to tip (Cw: tip to root)
+  double yaw_deg = 0.0;  ///< rotation about the rotor's +z taking blade frame to rotor frame [deg]
 };
 
 /// Chord c(r) [m] at radius r [m] (linear in r/R between stations, held outside them).

@@ -55,10 +55,11 @@ void validate(const WingSpec& spec, std::vector<InputProblem>& problems) {
   const std::size_t ns = spec.stations.size();
   if (ns < 2) add("stations", "got " + std::to_string(ns) + " stations, expected at least 2 (root and tip)");
   if (spec.chordwise_panels < kMinChordwisePanels) {
-    add("chordwise_panels", "got " + std::to_string(spec.chordwise_panels) + ", expected >= " +
-                                std::to_string(kMinChordwisePanels) + " panels per surface");
+    add("chordwise_panels", "got " + std::to_string(spec.chordwise_panels) +
+                                ", expected >= " + std::to_string(kMinChordwisePanels) + " panels per surface");
   }
-  if (spec.spanwise_panels < 1) add("spanwise_panels", "got " + std::to_string(spec.spanwise_panels) + ", expected >= 1");
+  if (spec.spanwise_panels < 1)
+    add("spanwise_panels", "got " + std::to_string(spec.spanwise_panels) + ", expected >= 1");
   for (std::size_t i = 0; i < ns; ++i) {
     const WingStation& s = spec.stations[i];
     const std::string f = "stations[" + std::to_string(i) + "]";
@@ -195,7 +196,8 @@ PanelMesh make_wing(const WingSpec& spec) {
   int nv = 0;
   for (int j = 0; j <= n_span; ++j) {
     base[static_cast<std::size_t>(j)] = nv;
-    collapsed[static_cast<std::size_t>(j)] = edges[static_cast<std::size_t>(j)].chord <= kCollapsedChordFraction * max_chord;
+    collapsed[static_cast<std::size_t>(j)] =
+        edges[static_cast<std::size_t>(j)].chord <= kCollapsedChordFraction * max_chord;
     nv += collapsed[static_cast<std::size_t>(j)] ? 1 : per_section;
   }
   PanelMesh mesh;
@@ -237,7 +239,8 @@ PanelMesh make_wing(const WingSpec& spec) {
     std::array<int, 4> out{kNoVertex, kNoVertex, kNoVertex, kNoVertex};
     int m = 0;
     for (int k = 0; k < n_corners; ++k)
-      if (c[static_cast<std::size_t>(k)] != c[static_cast<std::size_t>((k + 1) % n_corners)]) out[static_cast<std::size_t>(m++)] = c[static_cast<std::size_t>(k)];
+      if (c[static_cast<std::size_t>(k)] != c[static_cast<std::size_t>((k + 1) % n_corners)])
+        out[static_cast<std::size_t>(m++)] = c[static_cast<std::size_t>(k)];
     for (int k = 0; k < 4; ++k) mesh.faces(f, k) = out[static_cast<std::size_t>(k)];
     mesh.strip(f) = strip;
     return f++;
@@ -271,7 +274,8 @@ PanelMesh make_wing(const WingSpec& spec) {
       add_face(c, n, -1);
     };
     face({vid(j, 0), vid(j, 1), vid(j, per_section - 1), kNoVertex}, 3);
-    for (int k = 1; k <= nc - 2; ++k) face({vid(j, k), vid(j, k + 1), vid(j, per_section - k - 1), vid(j, per_section - k)}, 4);
+    for (int k = 1; k <= nc - 2; ++k)
+      face({vid(j, k), vid(j, k + 1), vid(j, per_section - k - 1), vid(j, per_section - k)}, 4);
     face({vid(j, nc - 1), vid(j, nc), vid(j, nc + 1), kNoVertex}, 3);
   };
   if (cap_left) add_cap(0, false);

@@ -35,9 +35,9 @@ struct WingSpec {
   /// >= 2, strictly increasing y; the half wing from stations[0].y = 0 if mirror (required),
   /// else root to tip (e.g. a rotor blade from its root cut-out).
   std::vector<WingStation> stations;
-  bool mirror = true;          ///< mirror stations about y = 0 to make a full-span wing
+  bool mirror = true;                      ///< mirror stations about y = 0 to make a full-span wing
   Planform planform = Planform::Stations;  ///< Elliptic: chord = c_root*sqrt(1-(y/y_tip)^2)
-  int chordwise_panels = 20;   ///< panels per surface (upper and lower each) along the chord, >= 2
+  int chordwise_panels = 20;               ///< panels per surface (upper and lower each) along the chord, >= 2
   Spacing chordwise_spacing = Spacing::Cosine;
   /// Panels along the whole span (full span when mirrored), >= 1. Mirrored edges are placed
   /// symmetrically over [-y_tip, y_tip]; an even count puts an edge exactly at y = 0 (an odd one

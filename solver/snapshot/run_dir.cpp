@@ -40,8 +40,8 @@ std::string os_reason(int error) { return std::error_code(error, std::generic_ca
 std::string tmp_path_for(const std::string& path) {
   static std::atomic<unsigned long> counter{0};
   const fs::path p(path);
-  const std::string name = "." + p.filename().string() + ".tmp." + std::to_string(::getpid()) + "." +
-                           std::to_string(counter.fetch_add(1));
+  const std::string name =
+      "." + p.filename().string() + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter.fetch_add(1));
   return (p.parent_path() / name).string();
 }
 
@@ -95,7 +95,8 @@ void append_to_file(const std::string& path, const std::string& content) {
   try {
     write_all(fd, content.data(), content.size(), path, "append to");
   } catch (...) {
-    if (::ftruncate(fd, st.st_size) != 0) { /* the IoError below already says the file is bad */ }
+    if (::ftruncate(fd, st.st_size) != 0) { /* the IoError below already says the file is bad */
+    }
     ::close(fd);
     throw;
   }
@@ -116,8 +117,8 @@ void append_number(std::string& out, double value) {
 }
 
 void append_csv_field(std::string& out, const std::string& field) {
-  const bool quote = field.find_first_of(",\"") != std::string::npos || field.empty() ||
-                     field.front() == ' ' || field.back() == ' ';
+  const bool quote =
+      field.find_first_of(",\"") != std::string::npos || field.empty() || field.front() == ' ' || field.back() == ' ';
   if (!quote) {
     out += field;
     return;
@@ -268,7 +269,8 @@ Json parse_manifest(const std::string& path) {
   if (version > kManifestSchemaVersion)
     throw IoError(path + ": schema_version " + std::to_string(version) + " is newer than this upanel reads (" +
                   std::to_string(kManifestSchemaVersion) + "); use the upanel version that wrote the run");
-  if (version < 1) throw IoError(path + ": schema_version " + std::to_string(version) + " is not valid (expected >= 1)");
+  if (version < 1)
+    throw IoError(path + ": schema_version " + std::to_string(version) + " is not valid (expected >= 1)");
   return j;
 }
 
@@ -350,8 +352,9 @@ LoadsTable read_loads_csv(const std::string& path) {
       for (std::size_t c = 0; c < columns; ++c) {
         double value = 0.0;
         if (!parse_double(fields[c], value))
-          fail(line_number, "column " + std::to_string(c + 1) + " (" + (c == 0 ? std::string("time") : table.names[c - 1]) +
-                                "): \"" + fields[c] + "\" is not a number");
+          fail(line_number, "column " + std::to_string(c + 1) + " (" +
+                                (c == 0 ? std::string("time") : table.names[c - 1]) + "): \"" + fields[c] +
+                                "\" is not a number");
         if (c == 0) {
           table.time.push_back(value);
         } else {
@@ -377,7 +380,8 @@ RunDirectoryWriter::RunDirectoryWriter(std::string directory, RunInfo info, std:
     for (const std::string& name : load_names) {
       if (name.find_first_of("\r\n") != std::string::npos)
         throw std::invalid_argument("load name \"" + name + "\" contains a line break");
-      if (!seen.insert(name).second) throw std::invalid_argument("load name \"" + name + "\" appears twice (or is \"time\")");
+      if (!seen.insert(name).second)
+        throw std::invalid_argument("load name \"" + name + "\" appears twice (or is \"time\")");
     }
   }
   for (const auto& [key, path] : info_.products)
@@ -613,7 +617,8 @@ void RunDirectoryWriter::write_manifest(const RunSummary& summary) {
   for (const auto& pairs : info_.bodies) {
     Json body = Json::object();
     for (const auto& [key, value] : pairs) {
-      if (body.contains(key)) throw std::invalid_argument("RunInfo.bodies: key \"" + key + "\" appears twice in one body");
+      if (body.contains(key))
+        throw std::invalid_argument("RunInfo.bodies: key \"" + key + "\" appears twice in one body");
       body[key] = value;
     }
     bodies.push_back(std::move(body));

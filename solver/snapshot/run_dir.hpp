@@ -17,12 +17,12 @@ inline constexpr int kManifestSchemaVersion = 1;
 struct RunInfo {
   std::string case_name;
   std::string case_description;
-  std::string case_file;        ///< as given on the command line
-  std::string case_yaml;        ///< resolved case (every default filled in)
+  std::string case_file;  ///< as given on the command line
+  std::string case_yaml;  ///< resolved case (every default filled in)
   std::string upanel_version;
-  std::string git_revision;     ///< "" when unknown
-  std::string started_utc;      ///< ISO 8601
-  std::string machine;          ///< e.g. "x86_64, 2 cores"
+  std::string git_revision;  ///< "" when unknown
+  std::string started_utc;   ///< ISO 8601
+  std::string machine;       ///< e.g. "x86_64, 2 cores"
   int threads = 1;
   /// Per body: name, panel count, trailing-edge segments, reference values as text pairs.
   std::vector<std::vector<std::pair<std::string, std::string>>> bodies;

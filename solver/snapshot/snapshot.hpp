@@ -14,17 +14,17 @@ enum class PanelKind : int { Body = 0, Wake = 1 };
 /// The state of the whole flow at one time step, world frame. Body and wake panels share one
 /// vertex and face list (as in the .vtp file); per-panel arrays have one row per face.
 struct Snapshot {
-  int step = 0;        ///< time step index (0 for a steady solve)
-  double time = 0.0;   ///< [s]
-  Eigen::MatrixX3d vertices;   ///< #V×3 [m], world frame
-  Eigen::MatrixX4i faces;      ///< #F×4 vertex indices, column 3 == -1 for triangles
-  Eigen::VectorXi kind;        ///< #F PanelKind as int
-  Eigen::VectorXi body_id;     ///< #F index into body_names
+  int step = 0;                  ///< time step index (0 for a steady solve)
+  double time = 0.0;             ///< [s]
+  Eigen::MatrixX3d vertices;     ///< #V×3 [m], world frame
+  Eigen::MatrixX4i faces;        ///< #F×4 vertex indices, column 3 == -1 for triangles
+  Eigen::VectorXi kind;          ///< #F PanelKind as int
+  Eigen::VectorXi body_id;       ///< #F index into body_names
   Eigen::VectorXi component_id;  ///< #F index into component_names (global over all bodies)
-  Eigen::VectorXd mu;          ///< #F doublet strength [m^2/s] (= perturbation potential jump)
-  Eigen::VectorXd sigma;       ///< #F source strength [m/s] (0 on wake panels)
-  Eigen::VectorXd cp;          ///< #F pressure coefficient (0 on wake panels)
-  Eigen::MatrixX3d velocity;   ///< #F×3 [m/s] fluid velocity relative to the panel, world frame (0 on wakes)
+  Eigen::VectorXd mu;            ///< #F doublet strength [m^2/s] (= perturbation potential jump)
+  Eigen::VectorXd sigma;         ///< #F source strength [m/s] (0 on wake panels)
+  Eigen::VectorXd cp;            ///< #F pressure coefficient (0 on wake panels)
+  Eigen::MatrixX3d velocity;     ///< #F×3 [m/s] fluid velocity relative to the panel, world frame (0 on wakes)
   std::vector<std::string> body_names;
   std::vector<std::string> component_names;  ///< "body.component"
 
@@ -42,10 +42,10 @@ enum class RunStatus { Completed, NumericalFailure, Interrupted };
 /// What happened over a run: status, counts and where the time went.
 struct RunSummary {
   RunStatus status = RunStatus::Completed;
-  std::string message;           ///< "" when completed; else what happened at which step and body
+  std::string message;  ///< "" when completed; else what happened at which step and body
   int steps_completed = 0;
   int body_panels = 0;
-  int wake_panels = 0;           ///< at the last step
+  int wake_panels = 0;  ///< at the last step
   double wall_seconds = 0.0;
   std::map<std::string, double> phase_seconds;  ///< e.g. "assembly", "solve", "loads", "output"
   std::map<std::string, double> diagnostics;    ///< e.g. "trefftz.wing.CDi", "solve.residual"
@@ -54,8 +54,8 @@ struct RunSummary {
 /// The column layout of loads.csv: "time" then one column per name ("BODY.COEF" or
 /// "BODY.COMPONENT.COEF").
 struct LoadsTable {
-  std::vector<std::string> names;      ///< column names after "time"
-  std::vector<double> time;            ///< [s], one per row
+  std::vector<std::string> names;         ///< column names after "time"
+  std::vector<double> time;               ///< [s], one per row
   std::vector<std::vector<double>> rows;  ///< rows[i].size() == names.size()
 };
 

@@ -32,8 +32,7 @@ namespace {
 // ---------------------------------------------------------------------------------------
 // base64 (RFC 4648, standard alphabet, padded)
 
-constexpr std::string_view kBase64Alphabet =
-    "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+constexpr std::string_view kBase64Alphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
 
 void append_base64(std::string& out, const std::vector<unsigned char>& bytes) {
   const std::size_t n = bytes.size();
@@ -180,8 +179,7 @@ class XmlParser {
   }
 
   void skip_space() {
-    while (!at_end() && (src_[pos_] == ' ' || src_[pos_] == '\n' || src_[pos_] == '\r' || src_[pos_] == '\t'))
-      ++pos_;
+    while (!at_end() && (src_[pos_] == ' ' || src_[pos_] == '\n' || src_[pos_] == '\r' || src_[pos_] == '\t')) ++pos_;
   }
 
   void skip_past(std::string_view terminator, const char* what) {
@@ -446,8 +444,9 @@ void validate_for_write(const std::string& path, const Snapshot& s) {
       const int index = s.faces(i, j);
       const bool ok = (index >= 0 && index < v) || (j == 3 && index == -1);
       if (!ok)
-        fail_write(path, "face " + std::to_string(i) + " refers to vertex " + std::to_string(index) + " but there are " +
-                             std::to_string(v) + " vertices" + (j == 3 ? " (use -1 in column 3 for a triangle)" : ""));
+        fail_write(path, "face " + std::to_string(i) + " refers to vertex " + std::to_string(index) +
+                             " but there are " + std::to_string(v) + " vertices" +
+                             (j == 3 ? " (use -1 in column 3 for a triangle)" : ""));
     }
     if (s.kind(i) != static_cast<int>(PanelKind::Body) && s.kind(i) != static_cast<int>(PanelKind::Wake))
       fail_write(path, "face " + std::to_string(i) + " has kind " + std::to_string(s.kind(i)) +
@@ -481,14 +480,21 @@ struct ScalarInfo {
 };
 
 constexpr ScalarInfo kScalars[] = {
-    {"Int8", Scalar::Int8, 1, false},      {"UInt8", Scalar::UInt8, 1, false},
-    {"Int16", Scalar::Int16, 2, false},    {"UInt16", Scalar::UInt16, 2, false},
-    {"Int32", Scalar::Int32, 4, false},    {"UInt32", Scalar::UInt32, 4, false},
-    {"Int64", Scalar::Int64, 8, false},    {"UInt64", Scalar::UInt64, 8, false},
-    {"Float32", Scalar::Float32, 4, true}, {"Float64", Scalar::Float64, 8, true},
+    {"Int8", Scalar::Int8, 1, false},
+    {"UInt8", Scalar::UInt8, 1, false},
+    {"Int16", Scalar::Int16, 2, false},
+    {"UInt16", Scalar::UInt16, 2, false},
+    {"Int32", Scalar::Int32, 4, false},
+    {"UInt32", Scalar::UInt32, 4, false},
+    {"Int64", Scalar::Int64, 8, false},
+    {"UInt64", Scalar::UInt64, 8, false},
+    {"Float32", Scalar::Float32, 4, true},
+    {"Float64", Scalar::Float64, 8, true},
     // Legacy spellings some writers still use.
-    {"Char", Scalar::Int8, 1, false},      {"UnsignedChar", Scalar::UInt8, 1, false},
-    {"Int", Scalar::Int32, 4, false},      {"Float", Scalar::Float32, 4, true},
+    {"Char", Scalar::Int8, 1, false},
+    {"UnsignedChar", Scalar::UInt8, 1, false},
+    {"Int", Scalar::Int32, 4, false},
+    {"Float", Scalar::Float32, 4, true},
     {"Double", Scalar::Float64, 8, true},
 };
 
@@ -699,7 +705,8 @@ const XmlElement& named_array(const Reader& r, const XmlElement& parent, std::st
   }
   if (!found) r.fail(parent, "<" + parent.name + "> has no array named \"" + std::string(name) + "\"");
   if (found->name != element)
-    r.fail(*found, "array \"" + std::string(name) + "\" is a <" + found->name + ">, expected <" + std::string(element) + ">");
+    r.fail(*found,
+           "array \"" + std::string(name) + "\" is a <" + found->name + ">, expected <" + std::string(element) + ">");
   return *found;
 }
 
@@ -768,15 +775,18 @@ void write_vtp(const std::string& path, const Snapshot& s) {
     time.put<double>(s.time);
     append_array(out, "      ", {"DataArray", "Float64", "time", 1, 1}, time);
     BinaryArray bodies = string_array(s.body_names);
-    append_array(out, "      ", {"Array", "String", "body_names", 1, static_cast<long long>(s.body_names.size())}, bodies);
+    append_array(out, "      ", {"Array", "String", "body_names", 1, static_cast<long long>(s.body_names.size())},
+                 bodies);
     BinaryArray components = string_array(s.component_names);
     append_array(out, "      ",
-                 {"Array", "String", "component_names", 1, static_cast<long long>(s.component_names.size())}, components);
+                 {"Array", "String", "component_names", 1, static_cast<long long>(s.component_names.size())},
+                 components);
   }
   out += "    </FieldData>\n";
 
   out += "    <Piece NumberOfPoints=\"" + std::to_string(v) +
-         "\" NumberOfVerts=\"0\" NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\"" + std::to_string(f) + "\">\n";
+         "\" NumberOfVerts=\"0\" NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\"" + std::to_string(f) +
+         "\">\n";
 
   out += "      <CellData Scalars=\"cp\">\n";
   const auto int_array = [&](const char* name, const Eigen::VectorXi& values) {
@@ -947,8 +957,8 @@ void write_pvd(const std::string& path, const std::vector<std::pair<double, std:
   out += "<VTKFile type=\"Collection\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n";
   out += "  <Collection>\n";
   for (const auto& [time, file] : entries) {
-    if (!std::isfinite(time)) throw IoError("cannot write " + path + ": time " + format_timestep(time) + " of " + file +
-                                            " is not finite");
+    if (!std::isfinite(time))
+      throw IoError("cannot write " + path + ": time " + format_timestep(time) + " of " + file + " is not finite");
     out += "    <DataSet timestep=\"" + format_timestep(time) + "\" group=\"\" part=\"0\" file=\"";
     append_xml_escaped(out, file);
     out += "\"/>\n";

@@ -41,7 +41,8 @@ struct Builder {
     const Eigen::Vector3d& pc = vertices[static_cast<std::size_t>(c)];
     const Eigen::Vector3d& pb = vertices[static_cast<std::size_t>(b)];
     const Eigen::Vector3d& pd = d < 0 ? pa : vertices[static_cast<std::size_t>(d)];
-    const Eigen::Vector3d n = d < 0 ? Eigen::Vector3d((pb - pa).cross(pc - pa)) : Eigen::Vector3d((pc - pa).cross(pd - pb));
+    const Eigen::Vector3d n =
+        d < 0 ? Eigen::Vector3d((pb - pa).cross(pc - pa)) : Eigen::Vector3d((pc - pa).cross(pd - pb));
     return n.norm() > 0 ? Eigen::Vector3d(n.normalized()) : Eigen::Vector3d::UnitZ();
   }
   Snapshot finish(int body_id, const std::string& name) const {
@@ -135,7 +136,8 @@ Snapshot wing(const WingFixture& o) {
     const double c = chord_at(y);
     const double x = x_over_c;
     // NACA 0012 half-thickness with a closed trailing edge.
-    const double t = 0.6 * (0.2969 * std::sqrt(x) - 0.1260 * x - 0.3516 * x * x + 0.2843 * x * x * x - 0.1036 * x * x * x * x);
+    const double t =
+        0.6 * (0.2969 * std::sqrt(x) - 0.1260 * x - 0.3516 * x * x + 0.2843 * x * x * x - 0.1036 * x * x * x * x);
     const Eigen::Vector3d local((x - 0.25) * c, 0.0, (up ? t : -t) * c);
     return Eigen::Vector3d(pitch * local + Eigen::Vector3d(0.25 * c, y, 0.0) + o.offset);
   };
@@ -194,7 +196,8 @@ Snapshot wing(const WingFixture& o) {
     const double curl_length = std::min(0.25 * half, 0.3 * length);
     // Centre line of the sheet: straight, then curling up into the starting vortex.
     const int sub = 16;
-    std::vector<double> cx(static_cast<std::size_t>(nw) + 1), cz(static_cast<std::size_t>(nw) + 1), cs(static_cast<std::size_t>(nw) + 1);
+    std::vector<double> cx(static_cast<std::size_t>(nw) + 1), cz(static_cast<std::size_t>(nw) + 1),
+        cs(static_cast<std::size_t>(nw) + 1);
     {
       double x = 0.0, z = 0.0, s = 0.0;
       for (int k = 0; k <= nw; ++k) {
@@ -228,10 +231,9 @@ Snapshot wing(const WingFixture& o) {
         const double d = 1.0 - 0.35 * roll * w;
         const double ly = r0 * d * std::cos(theta);
         const double lz = r0 * d * std::sin(theta);
-        rows[static_cast<std::size_t>(k)].push_back(
-            b.add_vertex(Eigen::Vector3d(te.x() + cx[static_cast<std::size_t>(k)], o.offset.y() + side * (core_y + ly),
-                                         te.z() + cz[static_cast<std::size_t>(k)] + lz * (w > 0 ? 1.0 : 0.0) -
-                                             0.04 * s * w)));
+        rows[static_cast<std::size_t>(k)].push_back(b.add_vertex(
+            Eigen::Vector3d(te.x() + cx[static_cast<std::size_t>(k)], o.offset.y() + side * (core_y + ly),
+                            te.z() + cz[static_cast<std::size_t>(k)] + lz * (w > 0 ? 1.0 : 0.0) - 0.04 * s * w)));
       }
     }
     for (int k = 0; k < nw; ++k) {

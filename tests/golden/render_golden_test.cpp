@@ -28,9 +28,9 @@ namespace fs = std::filesystem;
 // Same machine, same Mesa: frames are bit-identical (checked below). The tolerance only
 // absorbs llvmpipe on another CPU (AVX2 vs AVX-512 code paths round interpolated colours and
 // edge coverage differently): a few levels on most pixels, more on a thin rim of edge pixels.
-constexpr int kGoldenThreshold = 24;           ///< levels (0–255) per channel before a pixel counts
-constexpr double kGoldenMaxFraction = 0.004;   ///< 0.4 % of 320×240 = 307 pixels may exceed it
-constexpr double kGoldenMaxRms = 2.0;          ///< levels over the whole image
+constexpr int kGoldenThreshold = 24;          ///< levels (0–255) per channel before a pixel counts
+constexpr double kGoldenMaxFraction = 0.004;  ///< 0.4 % of 320×240 = 307 pixels may exceed it
+constexpr double kGoldenMaxRms = 2.0;         ///< levels over the whole image
 constexpr int kGoldenWidth = 320;
 constexpr int kGoldenHeight = 240;
 // Consecutive animation frames of a growing wake differ visibly (mean over all channels).
@@ -79,7 +79,8 @@ void expect_matches_golden(const std::string& name, const Image& actual) {
   ASSERT_TRUE(fs::exists(baseline)) << "missing baseline " << baseline
                                     << "\n  create it on purpose with UPANEL_UPDATE_GOLDEN=1 and review the image";
   const Image expected = read_image(baseline.string());
-  const DiffResult diff = compare_images(actual, expected, DiffTolerance{kGoldenThreshold, kGoldenMaxFraction, kGoldenMaxRms});
+  const DiffResult diff =
+      compare_images(actual, expected, DiffTolerance{kGoldenThreshold, kGoldenMaxFraction, kGoldenMaxRms});
   if (diff.differ) {
     fs::create_directories(failure_dir());
     const fs::path actual_path = failure_dir() / (name + ".actual.png");
@@ -123,8 +124,9 @@ TEST(RenderGolden, SphereCpIso) {
 TEST(RenderGolden, WingWakeIsoDark) {
   RenderStyle style = golden_style();
   style.dark_background = true;
-  expect_matches_golden("wing_wake_iso_dark", render_fixture(golden_wing(), style, CameraOptions{},
-                                                             FrameAnnotation{"wing", {"t = 1.500 s   step 10", "wing.CL = 0.4321"}}));
+  expect_matches_golden("wing_wake_iso_dark",
+                        render_fixture(golden_wing(), style, CameraOptions{},
+                                       FrameAnnotation{"wing", {"t = 1.500 s   step 10", "wing.CL = 0.4321"}}));
 }
 
 TEST(RenderGolden, WingFilamentsTopVelocitySmooth) {
@@ -144,7 +146,8 @@ TEST(RenderGolden, TwoBodiesSideSigmaTurbo) {
   style.body_edges = false;
   CameraOptions camera;
   camera.preset = CameraPreset::Side;
-  const Snapshot both = fixtures::merge(fixtures::sphere(12, 18, 0.6, Eigen::Vector3d(-2.0, 0.0, 0.8)), golden_wing(12, 0.5));
+  const Snapshot both =
+      fixtures::merge(fixtures::sphere(12, 18, 0.6, Eigen::Vector3d(-2.0, 0.0, 0.8)), golden_wing(12, 0.5));
   expect_matches_golden("two_bodies_side", render_fixture(both, style, camera));
 }
 
@@ -176,8 +179,9 @@ Snapshot frozen(const std::string& name) {
 TEST(RenderGoldenFrozen, WingRollupFromVtp) {
   RenderStyle style = golden_style();
   style.field = Field::Mu;
-  expect_matches_golden("frozen_wing_rollup", render_fixture(frozen("wing_rollup.vtp"), style, CameraOptions{},
-                                                             FrameAnnotation{"wing_rollup.vtp", {"t = 1.200 s   step 12"}}));
+  expect_matches_golden("frozen_wing_rollup",
+                        render_fixture(frozen("wing_rollup.vtp"), style, CameraOptions{},
+                                       FrameAnnotation{"wing_rollup.vtp", {"t = 1.200 s   step 12"}}));
 }
 
 TEST(RenderGoldenFrozen, TwoBodiesFollowAndFixedRange) {
@@ -272,8 +276,8 @@ TEST(RenderAnimation, EveryKthFrameStaleFramesRemovedAndFixedRanges) {
   options.style = golden_style();
   options.every = 4;
   const AnimationResult r = render_sequence(growing_wake(10), out.string(), options);
-  const std::vector<std::string> expected = {"frames/step_000000.png", "frames/step_000004.png", "frames/step_000008.png",
-                                             "frames/step_000009.png"};
+  const std::vector<std::string> expected = {"frames/step_000000.png", "frames/step_000004.png",
+                                             "frames/step_000008.png", "frames/step_000009.png"};
   EXPECT_EQ(r.frame_files, expected) << "every 4th and the last";
   EXPECT_FALSE(fs::exists(out / "frames" / "step_000099.png"));
   // Ranges are over all frames, so they cover the last frame's wake too.

@@ -172,12 +172,14 @@ TEST(Scene, MeshSplitsQuadsAndSortsFarToNear) {
   style.values = s.cp;
   style.range = field_range(s, Field::Cp, PanelKind::Body);
   const Eigen::Vector3d nan = Eigen::Vector3d::Constant(std::nan(""));
-  const TriangleMesh body = build_mesh(s, PanelKind::Body, style, Eigen::Vector3d::Zero(), nan, Eigen::Vector3d::UnitX());
+  const TriangleMesh body =
+      build_mesh(s, PanelKind::Body, style, Eigen::Vector3d::Zero(), nan, Eigen::Vector3d::UnitX());
   EXPECT_EQ(body.vertex_count(), 3 * triangles + 6 * quads);
 
   style.values = s.mu;
   const Eigen::Vector3d eye(-20, 0, 0);
-  const TriangleMesh wake = build_mesh(s, PanelKind::Wake, style, Eigen::Vector3d::Zero(), eye, Eigen::Vector3d::UnitX());
+  const TriangleMesh wake =
+      build_mesh(s, PanelKind::Wake, style, Eigen::Vector3d::Zero(), eye, Eigen::Vector3d::UnitX());
   ASSERT_GT(wake.vertex_count(), 12);
   // Far to near along +x from an eye upstream: the first panel lies further downstream than the last.
   const float first_x = wake.data[0];

@@ -221,8 +221,8 @@ std::string base64_decode(const std::string& text) {
   return out;
 }
 
-BrowserResult open_in_chromium(const std::string& url, const std::string& init_script, const std::string& probe_expression,
-                               const BrowserOptions& o) {
+BrowserResult open_in_chromium(const std::string& url, const std::string& init_script,
+                               const std::string& probe_expression, const BrowserOptions& o) {
   BrowserResult result;
   std::map<std::string, std::string> request_urls;
   const auto on_event = [&](const Json& m) {
@@ -230,8 +230,10 @@ BrowserResult open_in_chromium(const std::string& url, const std::string& init_s
     const Json& p = m.contains("params") ? m["params"] : Json::object();
     if (method == "Runtime.exceptionThrown") {
       const Json& d = p["exceptionDetails"];
-      std::string text = d.contains("exception") ? d["exception"].value("description", d.value("text", "")) : d.value("text", "");
-      result.errors.push_back("JavaScript exception: " + text + " (line " + std::to_string(d.value("lineNumber", 0)) + ")");
+      std::string text =
+          d.contains("exception") ? d["exception"].value("description", d.value("text", "")) : d.value("text", "");
+      result.errors.push_back("JavaScript exception: " + text + " (line " + std::to_string(d.value("lineNumber", 0)) +
+                              ")");
     } else if (method == "Runtime.consoleAPICalled") {
       const std::string type = p.value("type", "");
       if (type == "error" || type == "assert")
@@ -240,7 +242,8 @@ BrowserResult open_in_chromium(const std::string& url, const std::string& init_s
         result.warnings.push_back("console.warn: " + console_text(p));
     } else if (method == "Log.entryAdded") {
       const Json& e = p["entry"];
-      const std::string text = e.value("text", "") + (e.contains("url") ? " (" + short_url(e.value("url", "")) + ")" : "");
+      const std::string text =
+          e.value("text", "") + (e.contains("url") ? " (" + short_url(e.value("url", "")) + ")" : "");
       if (e.value("level", "") == "error")
         result.errors.push_back("browser log: " + text);
       else if (e.value("level", "") == "warning")
@@ -263,8 +266,10 @@ BrowserResult open_in_chromium(const std::string& url, const std::string& init_s
   Session s(o, on_event);
   const Json target = s.call("Target.createTarget", {{"url", "about:blank"}});
   const std::string session =
-      s.call("Target.attachToTarget", {{"targetId", target["targetId"]}, {"flatten", true}})["sessionId"].get<std::string>();
-  for (const char* domain : {"Runtime.enable", "Log.enable", "Network.enable", "Page.enable"}) s.call(domain, Json::object(), session);
+      s.call("Target.attachToTarget", {{"targetId", target["targetId"]}, {"flatten", true}})["sessionId"]
+          .get<std::string>();
+  for (const char* domain : {"Runtime.enable", "Log.enable", "Network.enable", "Page.enable"})
+    s.call(domain, Json::object(), session);
   const auto metrics = [&](int width, int height) {
     s.call("Emulation.setDeviceMetricsOverride",
            {{"width", width}, {"height", height}, {"deviceScaleFactor", 1}, {"mobile", false}}, session);
@@ -291,10 +296,13 @@ BrowserResult open_in_chromium(const std::string& url, const std::string& init_s
   metrics(o.width, o.height);
   if (!init_script.empty()) s.call("Page.addScriptToEvaluateOnNewDocument", {{"source", init_script}}, session);
   s.call("Page.navigate", {{"url", url}}, session);
-  s.wait_for([&](const Json& m) { return m.value("method", "") == "Page.loadEventFired" && m.value("sessionId", "") == session; },
-             "the load event of " + url);
-  const Json probe = s.call("Runtime.evaluate",
-                            {{"expression", probe_expression}, {"awaitPromise", true}, {"returnByValue", true}}, session);
+  s.wait_for(
+      [&](const Json& m) {
+        return m.value("method", "") == "Page.loadEventFired" && m.value("sessionId", "") == session;
+      },
+      "the load event of " + url);
+  const Json probe = s.call(
+      "Runtime.evaluate", {{"expression", probe_expression}, {"awaitPromise", true}, {"returnByValue", true}}, session);
   if (probe.contains("exceptionDetails"))
     result.errors.push_back("probe failed: " + probe["exceptionDetails"].dump());
   else

@@ -12,13 +12,13 @@ namespace upanel::testing {
 /// How the browser is started and what is captured.
 struct BrowserOptions {
   std::string chromium = "/usr/bin/chromium";
-  std::string work_dir;            ///< a fresh user-data directory is made in here
-  int width = 1280;                ///< [CSS px] viewport width (a laptop screen)
-  int height = 800;                ///< [CSS px] viewport height before the full-page capture
-  double timeout_seconds = 60.0;   ///< for the whole session
-  std::string screenshot;          ///< full-page PNG (screen media); "" = none
-  std::string print_screenshot;    ///< full-page PNG with print media at A4 width; "" = none
-  std::string pdf;                 ///< Page.printToPDF output (A4); "" = none
+  std::string work_dir;           ///< a fresh user-data directory is made in here
+  int width = 1280;               ///< [CSS px] viewport width (a laptop screen)
+  int height = 800;               ///< [CSS px] viewport height before the full-page capture
+  double timeout_seconds = 60.0;  ///< for the whole session
+  std::string screenshot;         ///< full-page PNG (screen media); "" = none
+  std::string print_screenshot;   ///< full-page PNG with print media at A4 width; "" = none
+  std::string pdf;                ///< Page.printToPDF output (A4); "" = none
 };
 
 /// What happened while the page was open.

@@ -102,12 +102,14 @@ Snapshot flyby_snapshot(int step, double time, int rows, double lift) {
     for (int j = 0; j < 4; ++j) {
       const double y0 = -3.0 + 0.75 * i, y1 = y0 + 0.75, x0 = 0.25 * j, x1 = x0 + 0.25;
       const double yc = 0.5 * (y0 + y1) / 3.0, xc = 0.5 * (x0 + x1);
-      m.quad(P(x0, y0, 0), P(x1, y0, 0), P(x1, y1, 0), P(x0, y1, 0), 0, 0, 0, -lift * (1.0 - xc) * (1.0 - yc * yc) * 2.0 + 0.2, 0.0);
+      m.quad(P(x0, y0, 0), P(x1, y0, 0), P(x1, y1, 0), P(x0, y1, 0), 0, 0, 0,
+             -lift * (1.0 - xc) * (1.0 - yc * yc) * 2.0 + 0.2, 0.0);
     }
   for (int i = 0; i < 4; ++i)
     for (int j = 0; j < 2; ++j) {
       const double y0 = -1.0 + 0.5 * i, x0 = 3.0 + 0.25 * j;
-      m.quad(P(x0, y0, 0.3), P(x0 + 0.25, y0, 0.3), P(x0 + 0.25, y0 + 0.5, 0.3), P(x0, y0 + 0.5, 0.3), 0, 0, 1, -0.3 * lift, 0.0);
+      m.quad(P(x0, y0, 0.3), P(x0 + 0.25, y0, 0.3), P(x0 + 0.25, y0 + 0.5, 0.3), P(x0, y0 + 0.5, 0.3), 0, 0, 1,
+             -0.3 * lift, 0.0);
     }
   const Eigen::Vector3d c(1.0, 6.0, 0.5);
   const Eigen::Vector3d px = c + P(0.8, 0, 0), nx = c - P(0.8, 0, 0), py = c + P(0, 0.8, 0), ny = c - P(0, 0.8, 0),
@@ -161,16 +163,35 @@ RunInfo base_info(const std::string& name, const std::string& description) {
 
 void write_unsteady_fixture(const std::string& directory, const SyntheticRunOptions& o) {
   RunInfo info = base_info(o.name, o.description);
-  info.case_yaml = "name: " + o.name + "\ndescription: \"" + o.description + "\"\nfreestream: {speed: 1, alpha_deg: 5}\n"
-                   "time: {dt: " + format_number(o.dt) + ", steps: " + std::to_string(o.steps) + ", start: impulsive}\n"
+  info.case_yaml = "name: " + o.name + "\ndescription: \"" + o.description +
+                   "\"\nfreestream: {speed: 1, alpha_deg: 5}\n"
+                   "time: {dt: " +
+                   format_number(o.dt) + ", steps: " + std::to_string(o.steps) +
+                   ", start: impulsive}\n"
                    "bodies:\n  - name: aircraft\n    components: [wing, tail]\n  - name: balloon\n";
   info.bodies = {
-      {{"name", "aircraft"}, {"panels", "40"}, {"trailing_edge_segments", "12"}, {"components", "wing (32), tail (8)"},
-       {"reference_area", "6"}, {"reference_chord", "1"}, {"reference_span", "6"}, {"reference_velocity", "kinematic"},
-       {"density", "1.225"}, {"surface_area", "13.2"}, {"volume", "0"}},
-      {{"name", "balloon"}, {"panels", "8"}, {"trailing_edge_segments", "0"}, {"components", "balloon (8)"},
-       {"reference_area", "2.01062"}, {"reference_chord", "1.6"}, {"reference_span", "1.6"}, {"reference_velocity", "1"},
-       {"density", "1.225"}, {"surface_area", "4.43405"}, {"volume", "0.341333"}},
+      {{"name", "aircraft"},
+       {"panels", "40"},
+       {"trailing_edge_segments", "12"},
+       {"components", "wing (32), tail (8)"},
+       {"reference_area", "6"},
+       {"reference_chord", "1"},
+       {"reference_span", "6"},
+       {"reference_velocity", "kinematic"},
+       {"density", "1.225"},
+       {"surface_area", "13.2"},
+       {"volume", "0"}},
+      {{"name", "balloon"},
+       {"panels", "8"},
+       {"trailing_edge_segments", "0"},
+       {"components", "balloon (8)"},
+       {"reference_area", "2.01062"},
+       {"reference_chord", "1.6"},
+       {"reference_span", "1.6"},
+       {"reference_velocity", "1"},
+       {"density", "1.225"},
+       {"surface_area", "4.43405"},
+       {"volume", "0.341333"}},
   };
   std::vector<std::string> names;
   for (const char* owner : {"aircraft", "aircraft.wing", "aircraft.tail", "balloon"})
@@ -188,8 +209,8 @@ void write_unsteady_fixture(const std::string& directory, const SyntheticRunOpti
     const double roundoff = 1e-17 * ((k % 3) - 1);
     std::vector<double> loads;
     for (const std::vector<double>& part :
-         {coefficients(wing_cl + tail_cl, wing_cd + tail_cd, wing_cm + tail_cm, roundoff), coefficients(wing_cl, wing_cd, wing_cm, roundoff),
-          coefficients(tail_cl, tail_cd, tail_cm, roundoff),
+         {coefficients(wing_cl + tail_cl, wing_cd + tail_cd, wing_cm + tail_cm, roundoff),
+          coefficients(wing_cl, wing_cd, wing_cm, roundoff), coefficients(tail_cl, tail_cd, tail_cm, roundoff),
           coefficients(0.02 * t / (1.0 + t * t), 0.001 / (1.0 + t), 0.004 * t / (1.0 + t), 0.0)})
       loads.insert(loads.end(), part.begin(), part.end());
     rows = k;
@@ -210,8 +231,9 @@ void write_unsteady_fixture(const std::string& directory, const SyntheticRunOpti
       for (int i = 0; i < 8; ++i) {
         const double y = -3.0 + 0.75 * (i + 0.5), eta = y / 3.0;
         const double shape = std::sqrt(1.0 - eta * eta) * 1.2732395447351628;  // 4/pi
-        strips.push_back({step, time, "aircraft", std::to_string(i), format_number(y), "1", format_number(wing_cl * shape),
-                          format_number(wing_cd * shape), format_number(wing_cm * shape)});
+        strips.push_back({step, time, "aircraft", std::to_string(i), format_number(y), "1",
+                          format_number(wing_cl * shape), format_number(wing_cd * shape),
+                          format_number(wing_cm * shape)});
       }
       writer.append_table("sections.csv", {"step", "time", "body", "strip", "y", "chord", "Cl", "Cd", "Cm"}, strips);
     }
@@ -222,27 +244,29 @@ void write_unsteady_fixture(const std::string& directory, const SyntheticRunOpti
 
   if (o.validation) {
     // The reference curve ships next to validation.json, so the run directory stays complete.
-    fs::copy_file(testing::wagner_csv(), dir / "wagner.csv",
-                  fs::copy_options::overwrite_existing);
+    fs::copy_file(testing::wagner_csv(), dir / "wagner.csv", fs::copy_options::overwrite_existing);
     const double cl_end = 0.40 * o.lift_scale * phi(2.0 * o.steps * o.dt);
-    write_text(dir / "validation.json",
-               "{\n  \"schema_version\": 1,\n  \"checks\": [\n"
-               "    {\"name\": \"Lift at the last step\", \"quantity\": \"aircraft.wing.CL\", \"expected\": 0.4, \"measured\": " +
-                   format_number(cl_end) +
-                   ", \"error_kind\": \"relative\", \"tolerance\": 0.5, \"source\": \"steady solve on the same mesh\"},\n"
-                   "    {\"name\": \"Kelvin's theorem\", \"quantity\": \"total circulation\", \"unit\": \"m^2/s\", \"expected\": 0, "
-                   "\"measured\": 2.5e-13, \"tolerance\": 1e-9},\n"
-                   "    {\"name\": \"Induced drag vs Trefftz plane\", \"quantity\": \"aircraft.CD\", \"expected\": 0.0084, "
-                   "\"measured\": 0.0091, \"error_kind\": \"relative\", \"tolerance\": 0.05}\n  ],\n"
-                   "  \"curves\": [\n"
-                   "    {\"name\": \"Lift growth after the impulsive start\", \"x_label\": \"s = 2 U t / c [half-chords]\", "
-                   "\"y_label\": \"CL(t) / CL(\u221e) [\u2013]\", \"reference_label\": \"Wagner \u03c6(s), exact\", "
-                   "\"measured_label\": \"wing CL / 0.4\", \"source\": \"Garrick, NACA Report 629 (1938)\", "
-                   "\"csv\": \"wagner.csv\", \"x_column\": \"s\", \"y_column\": \"phi\", \"against\": \"aircraft.wing.CL\", "
-                   "\"x_scale\": 2, \"y_scale\": 2.5},\n"
-                   "    {\"name\": \"Balloon lift\", \"x_label\": \"t [s]\", \"y_label\": \"CL [\u2013]\", "
-                   "\"reference_label\": \"slender-body estimate\", \"x\": [0, 1, 2], \"y\": [0, 0.01, 0.008], "
-                   "\"against\": \"balloon.CL\"}\n  ]\n}\n");
+    write_text(
+        dir / "validation.json",
+        "{\n  \"schema_version\": 1,\n  \"checks\": [\n"
+        "    {\"name\": \"Lift at the last step\", \"quantity\": \"aircraft.wing.CL\", \"expected\": 0.4, "
+        "\"measured\": " +
+            format_number(cl_end) +
+            ", \"error_kind\": \"relative\", \"tolerance\": 0.5, \"source\": \"steady solve on the same mesh\"},\n"
+            "    {\"name\": \"Kelvin's theorem\", \"quantity\": \"total circulation\", \"unit\": \"m^2/s\", "
+            "\"expected\": 0, "
+            "\"measured\": 2.5e-13, \"tolerance\": 1e-9},\n"
+            "    {\"name\": \"Induced drag vs Trefftz plane\", \"quantity\": \"aircraft.CD\", \"expected\": 0.0084, "
+            "\"measured\": 0.0091, \"error_kind\": \"relative\", \"tolerance\": 0.05}\n  ],\n"
+            "  \"curves\": [\n"
+            "    {\"name\": \"Lift growth after the impulsive start\", \"x_label\": \"s = 2 U t / c [half-chords]\", "
+            "\"y_label\": \"CL(t) / CL(\u221e) [\u2013]\", \"reference_label\": \"Wagner \u03c6(s), exact\", "
+            "\"measured_label\": \"wing CL / 0.4\", \"source\": \"Garrick, NACA Report 629 (1938)\", "
+            "\"csv\": \"wagner.csv\", \"x_column\": \"s\", \"y_column\": \"phi\", \"against\": \"aircraft.wing.CL\", "
+            "\"x_scale\": 2, \"y_scale\": 2.5},\n"
+            "    {\"name\": \"Balloon lift\", \"x_label\": \"t [s]\", \"y_label\": \"CL [\u2013]\", "
+            "\"reference_label\": \"slender-body estimate\", \"x\": [0, 1, 2], \"y\": [0, 0.01, 0.008], "
+            "\"against\": \"balloon.CL\"}\n  ]\n}\n");
   }
 
   RunSummary summary;
@@ -252,24 +276,43 @@ void write_unsteady_fixture(const std::string& directory, const SyntheticRunOpti
   summary.body_panels = 48;
   summary.wake_panels = 8 * rows;
   summary.wall_seconds = 12.5;
-  summary.phase_seconds = {{"assembly", 0.5}, {"factorisation", 0.25}, {"solve", 1.5}, {"wake_influence", 3.0},
-                           {"rollup", 6.0}, {"pressure", 0.75}, {"output", 0.25}};
-  summary.diagnostics = {{"solve.factorisations", 1.0}, {"kelvin.max_relative_error", 2.5e-15},
-                         {"wake.core_radius", 0.001}, {"aircraft.CDi_trefftz", 0.0084}};
+  summary.phase_seconds = {{"assembly", 0.5}, {"factorisation", 0.25}, {"solve", 1.5},  {"wake_influence", 3.0},
+                           {"rollup", 6.0},   {"pressure", 0.75},      {"output", 0.25}};
+  summary.diagnostics = {{"solve.factorisations", 1.0},
+                         {"kelvin.max_relative_error", 2.5e-15},
+                         {"wake.core_radius", 0.001},
+                         {"aircraft.CDi_trefftz", 0.0084}};
   writer.finish(summary);
   if (o.frames) record_products(directory, {{"frames", "frames"}});
 }
 
 void write_steady_fixture(const std::string& directory) {
   RunInfo info = base_info("wing_and_sphere", "Rectangular wing above a sphere, steady (synthetic report fixture)");
-  info.case_yaml = "name: wing_and_sphere\nfreestream: {speed: 30, alpha_deg: 5}\nbodies:\n  - name: wing\n  - name: sphere\n";
+  info.case_yaml =
+      "name: wing_and_sphere\nfreestream: {speed: 30, alpha_deg: 5}\nbodies:\n  - name: wing\n  - name: sphere\n";
   info.bodies = {
-      {{"name", "wing"}, {"panels", "32"}, {"trailing_edge_segments", "8"}, {"components", "wing (32)"},
-       {"reference_area", "6"}, {"reference_chord", "1"}, {"reference_span", "6"}, {"reference_velocity", "kinematic"},
-       {"density", "1.225"}, {"surface_area", "12.4"}, {"volume", "0.49"}},
-      {{"name", "sphere"}, {"panels", "8"}, {"trailing_edge_segments", "0"}, {"components", "sphere (8)"},
-       {"reference_area", "3.14159"}, {"reference_chord", "2"}, {"reference_span", "2"}, {"reference_velocity", "kinematic"},
-       {"density", "1.225"}, {"surface_area", "12.5664"}, {"volume", "4.18879"}},
+      {{"name", "wing"},
+       {"panels", "32"},
+       {"trailing_edge_segments", "8"},
+       {"components", "wing (32)"},
+       {"reference_area", "6"},
+       {"reference_chord", "1"},
+       {"reference_span", "6"},
+       {"reference_velocity", "kinematic"},
+       {"density", "1.225"},
+       {"surface_area", "12.4"},
+       {"volume", "0.49"}},
+      {{"name", "sphere"},
+       {"panels", "8"},
+       {"trailing_edge_segments", "0"},
+       {"components", "sphere (8)"},
+       {"reference_area", "3.14159"},
+       {"reference_chord", "2"},
+       {"reference_span", "2"},
+       {"reference_velocity", "kinematic"},
+       {"density", "1.225"},
+       {"surface_area", "12.5664"},
+       {"volume", "4.18879"}},
   };
   std::vector<std::string> names;
   for (const char* owner : {"wing", "sphere"})
@@ -282,8 +325,8 @@ void write_steady_fixture(const std::string& directory) {
   for (int i = 0; i < 8; ++i)
     for (int j = 0; j < 4; ++j)
       m.quad(Eigen::Vector3d(0.25 * j, -3.0 + 0.75 * i, 0), Eigen::Vector3d(0.25 * (j + 1), -3.0 + 0.75 * i, 0),
-             Eigen::Vector3d(0.25 * (j + 1), -2.25 + 0.75 * i, 0), Eigen::Vector3d(0.25 * j, -2.25 + 0.75 * i, 0), 0, 0, 0,
-             -0.8 + 0.2 * j, 0.0);
+             Eigen::Vector3d(0.25 * (j + 1), -2.25 + 0.75 * i, 0), Eigen::Vector3d(0.25 * j, -2.25 + 0.75 * i, 0), 0, 0,
+             0, -0.8 + 0.2 * j, 0.0);
   Snapshot s = m.snapshot(0, 0.0);
   s.body_names = {"wing", "sphere"};
   s.component_names = {"wing.wing", "sphere.sphere"};
@@ -291,8 +334,8 @@ void write_steady_fixture(const std::string& directory) {
   std::vector<std::vector<std::string>> strips;
   for (int i = 0; i < 8; ++i) {
     const double y = -3.0 + 0.75 * (i + 0.5), eta = y / 3.0;
-    strips.push_back({"0", "0", "wing", std::to_string(i), format_number(y), "1", format_number(0.5 * std::sqrt(1.0 - eta * eta)),
-                      "0.006", "-0.001"});
+    strips.push_back({"0", "0", "wing", std::to_string(i), format_number(y), "1",
+                      format_number(0.5 * std::sqrt(1.0 - eta * eta)), "0.006", "-0.001"});
   }
   writer.append_table("sections.csv", {"step", "time", "body", "strip", "y", "chord", "Cl", "Cd", "Cm"}, strips);
   writer.append_table("probes.csv", {"time", "wing_root_upper.Cp", "sphere_equator.Cp"}, {{"0", "-1.05", "-1.25"}});
@@ -302,7 +345,8 @@ void write_steady_fixture(const std::string& directory) {
   summary.wake_panels = 8;
   summary.wall_seconds = 1.0625;
   summary.phase_seconds = {{"assembly", 0.125}, {"factorisation", 0.875}, {"solve", 0.03125}};
-  summary.diagnostics = {{"solve.factorisations", 1.0}, {"wing.CDi_trefftz", 0.008438}, {"kelvin.max_relative_error", 0.0}};
+  summary.diagnostics = {
+      {"solve.factorisations", 1.0}, {"wing.CDi_trefftz", 0.008438}, {"kelvin.max_relative_error", 0.0}};
   writer.finish(summary);
 }
 

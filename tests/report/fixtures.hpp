@@ -12,16 +12,16 @@ namespace upanel::testing {
 struct SyntheticRunOptions {
   std::string name = "flyby";
   std::string description = "Wing and tail passing a tethered balloon (synthetic report fixture)";
-  int steps = 20;            ///< time steps 1..steps (an impulsive start: no step 0)
-  double dt = 0.1;           ///< [s]
-  double lift_scale = 1.0;   ///< scales the lift, so two runs of a comparison differ
-  int snapshot_every = 5;    ///< snapshots (and frames) every k steps and at the last
-  bool frames = true;        ///< frames/step_NNNNNN.png (tiny PNGs), listed in the manifest
-  bool sections = true;      ///< sections.csv
-  bool probes = true;        ///< probes.csv
-  bool validation = true;    ///< validation.json (with one failing check) and wagner.csv
+  int steps = 20;           ///< time steps 1..steps (an impulsive start: no step 0)
+  double dt = 0.1;          ///< [s]
+  double lift_scale = 1.0;  ///< scales the lift, so two runs of a comparison differ
+  int snapshot_every = 5;   ///< snapshots (and frames) every k steps and at the last
+  bool frames = true;       ///< frames/step_NNNNNN.png (tiny PNGs), listed in the manifest
+  bool sections = true;     ///< sections.csv
+  bool probes = true;       ///< probes.csv
+  bool validation = true;   ///< validation.json (with one failing check) and wagner.csv
   RunStatus status = RunStatus::Completed;
-  std::string message;       ///< summary message for a status other than Completed
+  std::string message;  ///< summary message for a status other than Completed
 };
 
 /// Writes an unsteady two-body run directory (body "aircraft" with components "wing" and

@@ -57,8 +57,9 @@ RunSummary solve_into(const CaseSpec& spec, const std::string& dir) {
   info.case_name = spec.name;
   info.case_description = spec.description;
   info.case_file = "(built in report_browser_test)";
-  info.case_yaml = spec.resolved_yaml.empty() ? "# case built in code: tests/support/test_cases.hpp\nname: " + spec.name + "\n"
-                                              : spec.resolved_yaml;
+  info.case_yaml = spec.resolved_yaml.empty()
+                       ? "# case built in code: tests/support/test_cases.hpp\nname: " + spec.name + "\n"
+                       : spec.resolved_yaml;
   info.upanel_version = "test";
   info.started_utc = testing::kFixtureStarted;
   info.machine = "test machine";
@@ -90,7 +91,8 @@ RunSummary solve_into(const CaseSpec& spec, const std::string& dir) {
         rows.push_back({step, time, sim.spec().bodies[static_cast<std::size_t>(s.body)].name, std::to_string(s.strip),
                         format_number(s.y), format_number(s.chord), format_number(s.cl), format_number(s.cd),
                         format_number(s.cm)});
-      if (!rows.empty()) w.append_table("sections.csv", {"step", "time", "body", "strip", "y", "chord", "Cl", "Cd", "Cm"}, rows);
+      if (!rows.empty())
+        w.append_table("sections.csv", {"step", "time", "body", "strip", "y", "chord", "Cl", "Cd", "Cm"}, rows);
       if (!r.probes.empty()) {
         std::vector<std::string> header{"time"}, row{time};
         for (std::size_t p = 0; p < r.probes.size(); ++p) {
@@ -207,7 +209,7 @@ void make_wagner(const std::string& dir, double dt, int steps, double cl_inf) {
 }
 
 struct Expect {
-  bool plots = true;   ///< the page has interactive plots
+  bool plots = true;  ///< the page has interactive plots
   int videos = 0;
   bool view3d = true;
 };
@@ -250,7 +252,8 @@ void expect_renders_in_browser(const std::string& html, const std::string& name,
     EXPECT_EQ(v["error"].get<int>(), 0) << name << ": " << v.dump();
   }
   for (const Json& i : p["images"]) EXPECT_TRUE(i["ok"].get<bool>()) << name << ": image not decoded: " << i.dump();
-  for (const Json& d : p["downloads"]) EXPECT_EQ(d["href"].get<std::string>(), "blob:") << name << ": CSV link not wired: " << d.dump();
+  for (const Json& d : p["downloads"])
+    EXPECT_EQ(d["href"].get<std::string>(), "blob:") << name << ": CSV link not wired: " << d.dump();
   EXPECT_EQ(p["views"].size(), expect.view3d ? 1u : 0u) << name;
   for (const Json& v : p["views"]) {
     EXPECT_TRUE(v["canvas"].get<bool>()) << name << ": no WebGL canvas";
@@ -259,9 +262,10 @@ void expect_renders_in_browser(const std::string& html, const std::string& name,
   for (const std::string& f : {o.screenshot, o.print_screenshot, o.pdf}) {
     EXPECT_TRUE(fs::exists(f) && fs::file_size(f) > 1000) << f;
   }
-  std::printf("%s: %zu plots, %zu videos, %zu images, page height %d px\n  screenshot %s\n  print      %s\n  pdf        %s\n",
-              name.c_str(), p["plots"].size(), p["videos"].size(), p["images"].size(), p.value("height", 0),
-              o.screenshot.c_str(), o.print_screenshot.c_str(), o.pdf.c_str());
+  std::printf(
+      "%s: %zu plots, %zu videos, %zu images, page height %d px\n  screenshot %s\n  print      %s\n  pdf        %s\n",
+      name.c_str(), p["plots"].size(), p["videos"].size(), p["images"].size(), p.value("height", 0),
+      o.screenshot.c_str(), o.print_screenshot.c_str(), o.pdf.c_str());
 }
 
 report::ReportOptions options() {
@@ -302,7 +306,8 @@ TEST(ReportBrowser, LargeVideoIsLinkedAndStillPlays) {
   make_wagner(root + "/wagner_dt025", 0.25, 24, make_steady(root + "/wing_steady"));
   report::ReportOptions o = options();
   o.max_inline_video_bytes = 0;
-  const report::ReportResult r = report::write_report({root + "/wagner_dt025"}, root + "/wagner_dt025/report_linked.html", o);
+  const report::ReportResult r =
+      report::write_report({root + "/wagner_dt025"}, root + "/wagner_dt025/report_linked.html", o);
   const std::string text = read_text(r.file);
   EXPECT_NE(text.find("src=\"animation.mp4\""), std::string::npos);
   expect_renders_in_browser(r.file, "linked_video", {true, 1, true});
@@ -349,15 +354,16 @@ TEST(ReportBrowser, HarnessReportsErrorsBrokenResourcesAndExternalRequests) {
   // Negative control: the checks above are only worth something if they can fail.
   ASSERT_TRUE(fs::exists(UPANEL_CHROMIUM)) << UPANEL_CHROMIUM << " not found: install the Debian package chromium";
   const std::string page = test_root() + "/broken.html";
-  std::ofstream(page) << "<!DOCTYPE html><html><body><img src=\"data:image/png;base64,AAAA\">"
-                         "<img src=\"http://127.0.0.1:9/outside.png\">"
-                         "<script>console.error('boom');</script><script>window.noSuchFunction();</script></body></html>";
+  std::ofstream(page)
+      << "<!DOCTYPE html><html><body><img src=\"data:image/png;base64,AAAA\">"
+         "<img src=\"http://127.0.0.1:9/outside.png\">"
+         "<script>console.error('boom');</script><script>window.noSuchFunction();</script></body></html>";
   testing::BrowserOptions o;
   o.chromium = UPANEL_CHROMIUM;
   o.work_dir = kOut + "/browser_profiles/broken";
   fs::create_directories(o.work_dir);
   const testing::BrowserResult r = testing::open_in_chromium("file://" + page, read_text(kSource + "/probe_init.js"),
-                                                            read_text(kSource + "/probe_check.js"), o);
+                                                             read_text(kSource + "/probe_check.js"), o);
   std::string all;
   for (const std::string& e : r.errors) all += e + "\n";
   for (const nlohmann::json& e : r.probe["errors"]) all += e.get<std::string>() + "\n";

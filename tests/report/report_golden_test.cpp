@@ -4,11 +4,11 @@
 // fails; UPANEL_UPDATE_GOLDEN=1 rewrites the baselines on purpose.
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <cctype>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -129,9 +129,9 @@ void expect_matches_golden(const std::string& html, const std::string& name) {
     const bool more_a = static_cast<bool>(std::getline(a, al));
     if (!more_e && !more_a) break;
     if (el != al || more_e != more_a) {
-      ADD_FAILURE() << name << ": differs from " << baseline << " at line " << line << "\n  expected: " << el.substr(0, 300)
-                    << "\n  actual:   " << al.substr(0, 300) << "\nwhole output: " << actual_path
-                    << "\n(diff -u " << baseline << " " << actual_path
+      ADD_FAILURE() << name << ": differs from " << baseline << " at line " << line
+                    << "\n  expected: " << el.substr(0, 300) << "\n  actual:   " << al.substr(0, 300)
+                    << "\nwhole output: " << actual_path << "\n(diff -u " << baseline << " " << actual_path
                     << "; if the change is intended, rerun with UPANEL_UPDATE_GOLDEN=1)";
       return;
     }

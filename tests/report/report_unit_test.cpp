@@ -157,18 +157,21 @@ TEST(ReportCsv, NumericTableSkipsCommentsAndNamesBadCells) {
     (void)read_numeric_csv(d + "/bad.csv");
     FAIL() << "expected ReportIoError";
   } catch (const ReportIoError& e) {
-    EXPECT_NE(std::string(e.what()).find("bad.csv:3: column 2 (phi): \"x\" is not a number"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("bad.csv:3: column 2 (phi): \"x\" is not a number"), std::string::npos)
+        << e.what();
   }
 }
 
 TEST(ReportCsv, SectionsDropATornLastRowOnly) {
   const std::string d = scratch("sections");
-  write_text(d + "/sections.csv", "step,time,body,strip,y,chord,Cl,Cd,Cm\n1,0.1,wing,0,-2.9,1,0.7,0.19,-0.19\n1,0.1,wi");
+  write_text(d + "/sections.csv",
+             "step,time,body,strip,y,chord,Cl,Cd,Cm\n1,0.1,wing,0,-2.9,1,0.7,0.19,-0.19\n1,0.1,wi");
   const std::vector<SectionRow> rows = read_sections_csv(d + "/sections.csv");
   ASSERT_EQ(rows.size(), 1u);
   EXPECT_EQ(rows[0].body, "wing");
   EXPECT_NEAR(rows[0].cl, 0.7, kExact);
-  write_text(d + "/broken.csv", "step,time,body,strip,y,chord,Cl,Cd,Cm\n1,0.1,wing\n1,0.1,wing,0,-2.9,1,0.7,0.19,-0.19\n");
+  write_text(d + "/broken.csv",
+             "step,time,body,strip,y,chord,Cl,Cd,Cm\n1,0.1,wing\n1,0.1,wing,0,-2.9,1,0.7,0.19,-0.19\n");
   EXPECT_THROW((void)read_sections_csv(d + "/broken.csv"), ReportIoError);
   write_text(d + "/nocol.csv", "step,time,body,strip,y,chord,Cl,Cd\n");
   EXPECT_THROW((void)read_sections_csv(d + "/nocol.csv"), ReportIoError);
@@ -218,18 +221,25 @@ TEST(ReportValidation, ErrorsNameTheKey) {
   EXPECT_NE(message(R"({"schema_version": 1, "checks": [{"name": "a", "expected": 1, "tolerance": 1}]})")
                 .find("checks[0].measured: missing"),
             std::string::npos);
-  EXPECT_NE(message(R"({"schema_version": 1, "checks": [{"name": "a", "expected": "1", "measured": 1, "tolerance": 1}]})")
-                .find("checks[0].expected: expected a number"),
-            std::string::npos);
-  EXPECT_NE(message(R"({"schema_version": 1, "checks": [{"name": "a", "expected": 1, "measured": 1, "tolerance": 1, "error_kind": "ratio"}]})")
-                .find("checks[0].error_kind"),
-            std::string::npos);
-  EXPECT_NE(message(R"({"schema_version": 1, "curves": [{"name": "c", "x_label": "x", "y_label": "y", "x": [1, 2], "y": [1]}]})")
-                .find("curves[0]: \"x\" has 2 values, \"y\" 1"),
-            std::string::npos);
-  EXPECT_NE(message(R"({"schema_version": 1, "curves": [{"name": "c", "x_label": "x", "y_label": "y", "csv": "none.csv", "x_column": "s", "y_column": "phi"}]})")
-                .find("none.csv: cannot open"),
-            std::string::npos);
+  EXPECT_NE(
+      message(R"({"schema_version": 1, "checks": [{"name": "a", "expected": "1", "measured": 1, "tolerance": 1}]})")
+          .find("checks[0].expected: expected a number"),
+      std::string::npos);
+  EXPECT_NE(
+      message(
+          R"({"schema_version": 1, "checks": [{"name": "a", "expected": 1, "measured": 1, "tolerance": 1, "error_kind": "ratio"}]})")
+          .find("checks[0].error_kind"),
+      std::string::npos);
+  EXPECT_NE(
+      message(
+          R"({"schema_version": 1, "curves": [{"name": "c", "x_label": "x", "y_label": "y", "x": [1, 2], "y": [1]}]})")
+          .find("curves[0]: \"x\" has 2 values, \"y\" 1"),
+      std::string::npos);
+  EXPECT_NE(
+      message(
+          R"({"schema_version": 1, "curves": [{"name": "c", "x_label": "x", "y_label": "y", "csv": "none.csv", "x_column": "s", "y_column": "phi"}]})")
+          .find("none.csv: cannot open"),
+      std::string::npos);
 }
 
 // --- run data and labels ------------------------------------------------------------------------
@@ -269,7 +279,8 @@ TEST(ReportRunData, LabelsAreUniqueWithinAReport) {
 
 std::string copy_templates(const std::string& name) {
   const std::string d = scratch(name);
-  for (const fs::directory_entry& e : fs::directory_iterator(default_templates_dir())) fs::copy_file(e.path(), d + "/" + e.path().filename().string());
+  for (const fs::directory_entry& e : fs::directory_iterator(default_templates_dir()))
+    fs::copy_file(e.path(), d + "/" + e.path().filename().string());
   return d;
 }
 
@@ -282,7 +293,8 @@ TEST(ReportTemplates, MissingPartialSyntaxErrorAndBadNamesAreTemplateErrors) {
       (void)load_assets(d, "/usr/share/javascript", false, warnings);
       FAIL() << "expected TemplateError";
     } catch (const TemplateError& e) {
-      EXPECT_NE(std::string(e.what()).find("{{> plot-figure}} is used but does not exist"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("{{> plot-figure}} is used but does not exist"), std::string::npos)
+          << e.what();
     }
   }
   {
@@ -370,7 +382,8 @@ TEST(ReportPage, ComparisonHasOneLegendEntryPerRun) {
   for (const auto& [id, plot] : data["plots"].items()) {
     const std::string csv = plot["csv"].get<std::string>();
     if (csv.rfind("t [s],", 0) != 0 || plot["y_label"] != "CL [\u2013]") continue;
-    EXPECT_EQ(csv.substr(0, csv.find('\n')), "t [s],a,b") << "one series per run, labelled by directory (same case name)";
+    EXPECT_EQ(csv.substr(0, csv.find('\n')), "t [s],a,b")
+        << "one series per run, labelled by directory (same case name)";
     found = true;
   }
   EXPECT_TRUE(found);

@@ -37,10 +37,10 @@ TEST(Overlap, WindingNumberIsMinusOneInsideAndZeroOutside) {
   const BodySurface c = cube("c", Eigen::Vector3d::Zero());
   const PanelSet panels = make_panel_set(c.vertices, c.faces);
   Eigen::MatrixX3d points(6, 3);
-  points << 0.5, 0.5, 0.5,  // centre
-      0.01, 0.3, 0.99,      // inside, near a corner
-      1.5, 0.5, 0.5,        // outside, beside a face
-      -3.0, 7.0, 2.0,       // far outside
+  points << 0.5, 0.5, 0.5,   // centre
+      0.01, 0.3, 0.99,       // inside, near a corner
+      1.5, 0.5, 0.5,         // outside, beside a face
+      -3.0, 7.0, 2.0,        // far outside
       0.5, 0.4, 1.0 - 1e-6,  // just inside the top face
       0.5, 0.4, 1.0 + 1e-6;  // just outside it
   const Eigen::VectorXd w = winding_numbers(panels, points);
@@ -53,7 +53,8 @@ TEST(Overlap, WindingNumberIsMinusOneInsideAndZeroOutside) {
 }
 
 TEST(Overlap, FindsAVertexInsideAnotherBody) {
-  const std::vector<BodySurface> bodies{cube("a", Eigen::Vector3d::Zero()), cube("b", Eigen::Vector3d(0.7, 0.2, 0.2), 0.5)};
+  const std::vector<BodySurface> bodies{cube("a", Eigen::Vector3d::Zero()),
+                                        cube("b", Eigen::Vector3d(0.7, 0.2, 0.2), 0.5)};
   const std::vector<std::vector<bool>> none(2, std::vector<bool>(2, false));
   const std::optional<Overlap> o = find_overlap(bodies, none);
   ASSERT_TRUE(o.has_value());
@@ -68,10 +69,12 @@ TEST(Overlap, TouchingAndSeparateBodiesPass) {
   // Sharing the face x = 1: every shared vertex is on the other's surface, none inside.
   EXPECT_FALSE(find_overlap({cube("a", Eigen::Vector3d::Zero()), cube("b", Eigen::Vector3d(1, 0, 0))}, none));
   // A smaller cube resting on the top face, its bottom corners inside that face.
-  EXPECT_FALSE(find_overlap({cube("a", Eigen::Vector3d::Zero()), cube("b", Eigen::Vector3d(0.25, 0.25, 1), 0.5)}, none));
+  EXPECT_FALSE(
+      find_overlap({cube("a", Eigen::Vector3d::Zero()), cube("b", Eigen::Vector3d(0.25, 0.25, 1), 0.5)}, none));
   EXPECT_FALSE(find_overlap({cube("a", Eigen::Vector3d::Zero()), cube("b", Eigen::Vector3d(1.01, 0.3, -0.2))}, none));
   // A small body entirely inside a large one: its vertices are inside.
-  EXPECT_TRUE(find_overlap({cube("big", Eigen::Vector3d(-2, -2, -2), 5), cube("small", Eigen::Vector3d::Zero())}, none));
+  EXPECT_TRUE(
+      find_overlap({cube("big", Eigen::Vector3d(-2, -2, -2), 5), cube("small", Eigen::Vector3d::Zero())}, none));
 }
 
 std::string two_spheres(double x2, const std::string& parent = "") {

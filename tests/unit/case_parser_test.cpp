@@ -53,7 +53,8 @@ std::string dump(const std::vector<InputProblem>& problems) {
 }
 
 /// Asserts that exactly one problem has `field` and a message containing `text`, and returns it.
-InputProblem find_problem(const std::vector<InputProblem>& problems, const std::string& field, const std::string& text) {
+InputProblem find_problem(const std::vector<InputProblem>& problems, const std::string& field,
+                          const std::string& text) {
   int count = 0;
   InputProblem found;
   for (const InputProblem& p : problems)
@@ -463,13 +464,13 @@ bodies:
     geometry: {type: sphere, radius: 2}
 )"));
   const ReferenceValues& a = spec.bodies[0].reference;
-  EXPECT_EQ(a.area, 2.0);       // case
+  EXPECT_EQ(a.area, 2.0);                        // case
   EXPECT_NEAR(a.chord, 2.0, kFormulaTolerance);  // derived: 2R
-  EXPECT_EQ(a.density, 1000.0);  // case
-  EXPECT_EQ(a.velocity, 3.0);   // case
+  EXPECT_EQ(a.density, 1000.0);                  // case
+  EXPECT_EQ(a.velocity, 3.0);                    // case
   const ReferenceValues& b = spec.bodies[1].reference;
-  EXPECT_EQ(b.area, 7.0);  // body
-  EXPECT_EQ(b.chord, 0.5);  // body
+  EXPECT_EQ(b.area, 7.0);                       // body
+  EXPECT_EQ(b.chord, 0.5);                      // body
   EXPECT_NEAR(b.span, 4.0, kFormulaTolerance);  // derived
   EXPECT_TRUE(b.moment_point.isApprox(Eigen::Vector3d(1, 2, 3)));
   EXPECT_EQ(b.velocity, 0.0);  // body says kinematic
@@ -490,7 +491,8 @@ bodies:
     geometry: {type: sphere, radius: 1}
 )"));
   const double a = 4.0 * std::numbers::pi / 180.0, b = 3.0 * std::numbers::pi / 180.0;
-  const Eigen::Vector3d expected = 20.0 * Eigen::Vector3d(std::cos(a) * std::cos(b), -std::sin(b), std::sin(a) * std::cos(b));
+  const Eigen::Vector3d expected =
+      20.0 * Eigen::Vector3d(std::cos(a) * std::cos(b), -std::sin(b), std::sin(a) * std::cos(b));
   EXPECT_TRUE(spec.freestream.isApprox(expected)) << spec.freestream.transpose();
   EXPECT_NEAR(spec.freestream.norm(), 20.0, 1e-12);
 }
@@ -633,7 +635,7 @@ time: {dt: 0.01, steps: 50}
   const BodySpec& rotor = spec.bodies[0];
   EXPECT_EQ(rotor.parent, "fuselage");
   EXPECT_EQ(spec.bodies[1].parent, "");
-  EXPECT_EQ(rotor.motion.rotation_rate_deg_s, 720.0);  // 120 rpm = 2 rev/s
+  EXPECT_EQ(rotor.motion.rotation_rate_deg_s, 720.0);                   // 120 rpm = 2 rev/s
   EXPECT_TRUE(rotor.motion.rotation_axis == Eigen::Vector3d(0, 0, 1));  // normalised
   EXPECT_TRUE(rotor.motion.rotation_point == Eigen::Vector3d(0.1, 0, 0));
   EXPECT_TRUE(rotor.motion.velocity.isZero());
@@ -654,8 +656,8 @@ time: {dt: 0.01, steps: 50}
   // The rotor's origin is carried by its parent, so its default reference velocity is defined.
   EXPECT_EQ(rotor.reference.velocity, 0.0);
   EXPECT_EQ(rotor.reference.velocity_mode, ReferenceValues::VrefMode::Body);
-  for (const char* key : {"parent: fuselage", "rate_deg_s: 720", "axis: [0, 0, 1]", "oscillations: []", "time:",
-                          "steps: 50", "start: impulsive", "start_rows: 20", "rollup: free", "core_radius: ",
+  for (const char* key : {"parent: fuselage", "rate_deg_s: 720", "axis: [0, 0, 1]", "oscillations: []",
+                          "time:", "steps: 50", "start: impulsive", "start_rows: 20", "rollup: free", "core_radius: ",
                           "probes: []", "snapshot_every: 1", "section_loads: true", "velocity_mode: body"})
     EXPECT_NE(spec.resolved_yaml.find(key), std::string::npos) << key << " in\n" << spec.resolved_yaml;
   expect_same_case(spec, parse(spec.resolved_yaml));
@@ -1007,8 +1009,9 @@ bodies:
 solver: {far_field: 3}
 )"));
   expect_at(find_problem(p, "freestrem", "unknown key 'freestrem', did you mean 'freestream'?"), 2, 1);
-  expect_at(find_problem(p, "bodies[0].geometry.raduis", "unknown key 'raduis' for type 'sphere', did you mean 'radius'?"),
-            7, 7);
+  expect_at(
+      find_problem(p, "bodies[0].geometry.raduis", "unknown key 'raduis' for type 'sphere', did you mean 'radius'?"), 7,
+      7);
   expect_at(find_problem(p, "bodies[0].geometry.colour",
                          "unknown key 'colour' for type 'sphere'; valid keys: type, radius, centered, axial_panels, "
                          "axial_spacing, azimuthal_panels"),
@@ -1062,9 +1065,11 @@ bodies:
   - name: b
     geometry: {type: sphear, radius: 1}
 )"));
-  expect_at(find_problem(p, "bodies[0].geometry.type",
-                         "got 'cube', expected a geometry type, one of: wing, sphere, ellipsoid, fuselage, revolution, rotor, mesh"),
-            5, 22);
+  expect_at(
+      find_problem(
+          p, "bodies[0].geometry.type",
+          "got 'cube', expected a geometry type, one of: wing, sphere, ellipsoid, fuselage, revolution, rotor, mesh"),
+      5, 22);
   const InputProblem b = find_problem(p, "bodies[1].geometry.type", "got 'sphear'");
   EXPECT_NE(b.message.find("(did you mean 'sphere'?)"), std::string::npos) << b.message;
   EXPECT_EQ(p.size(), 2u) << dump(p);  // keys of an unknown type are not checked
@@ -1085,10 +1090,12 @@ bodies:
     geometry: {type: sphere, radius: 1}
 )"));
   expect_at(find_problem(p, "bodies[1].name", "duplicate body name 'twin' (first at line 4)"), 10, 11);
-  expect_at(find_problem(p, "bodies[0].components[1].name", "duplicate component name 'part' in body 'twin' (first at line 6)"),
+  expect_at(find_problem(p, "bodies[0].components[1].name",
+                         "duplicate component name 'part' in body 'twin' (first at line 6)"),
             8, 15);
-  expect_at(find_problem(p, "bodies[0].components[1].geometry.radius", "duplicate key 'radius' (first given at line 9)"),
-            9, 45);
+  expect_at(
+      find_problem(p, "bodies[0].components[1].geometry.radius", "duplicate key 'radius' (first given at line 9)"), 9,
+      45);
   EXPECT_EQ(p.size(), 3u) << dump(p);
 }
 
@@ -1101,7 +1108,8 @@ bodies:
     geometry: {type: sphere, radius: 1}
 )"));
   expect_at(find_problem(p, "name", "got 'my case', expected a name of letters, digits, '_' and '-'"), 1, 7);
-  expect_at(find_problem(p, "bodies[0].name", "got 'wing/left', expected a name of letters, digits, '_' and '-'"), 4, 11);
+  expect_at(find_problem(p, "bodies[0].name", "got 'wing/left', expected a name of letters, digits, '_' and '-'"), 4,
+            11);
   EXPECT_EQ(p.size(), 2u) << dump(p);
 }
 
@@ -1160,7 +1168,8 @@ bodies:
   find_problem(p, "bodies[1].geometry.tip_chord", "not used with planform: elliptic");
   find_problem(p, "bodies[2].geometry.stations[1].chord",
                "got 0.5, expected 0.8660254037844386 (with planform: elliptic the chord follows the ellipse");
-  find_problem(p, "bodies[2].geometry.spanwise_panels", "got 1, expected an integer >= 2 (a mirrored wing with pointed tips");
+  find_problem(p, "bodies[2].geometry.spanwise_panels",
+               "got 1, expected an integer >= 2 (a mirrored wing with pointed tips");
   find_problem(p, "bodies[3].geometry.stations", "expected a list of at least 2 stations");
   EXPECT_EQ(p.size(), 8u) << dump(p);
 }
@@ -1221,10 +1230,9 @@ TEST(CaseParserErrors, EmptyAndNonMapDocuments) {
 }
 
 TEST(CaseParserErrors, OverrideProblems) {
-  const std::vector<InputProblem> p =
-      problems_of(kSphere, {"nonsense", "=3", "bodies.3.name=x", "name.first=x", "bodies.name=x", "freestream.speed=1",
-                            "name=[1,", "bodies.0.geometry.radius=abc", "bodies.0.geometry.raduis=2",
-                            "bodies.0.motion.velocity=[-10,0,0]"});
+  const std::vector<InputProblem> p = problems_of(
+      kSphere, {"nonsense", "=3", "bodies.3.name=x", "name.first=x", "bodies.name=x", "freestream.speed=1", "name=[1,",
+                "bodies.0.geometry.radius=abc", "bodies.0.geometry.raduis=2", "bodies.0.motion.velocity=[-10,0,0]"});
   auto set_problem = [&](const std::string& field, const std::string& text) {
     const InputProblem q = find_problem(p, field, text);
     expect_at(q, 0, 0, "--set");
@@ -1289,10 +1297,12 @@ bodies:
     parent: [a]
     geometry: {type: sphere, radius: 1}
 )"));
-  expect_at(find_problem(p, "bodies[1].parent",
-                         "got 'fuselag', expected the name of another body: fuselage, tail, fin (did you mean 'fuselage'?)"),
-            7, 13);
-  expect_at(find_problem(p, "bodies[2].parent", "got 'tail', the body itself; a body cannot be its own parent"), 10, 13);
+  expect_at(
+      find_problem(p, "bodies[1].parent",
+                   "got 'fuselag', expected the name of another body: fuselage, tail, fin (did you mean 'fuselage'?)"),
+      7, 13);
+  expect_at(find_problem(p, "bodies[2].parent", "got 'tail', the body itself; a body cannot be its own parent"), 10,
+            13);
   expect_at(find_problem(p, "bodies[3].parent", "got a list [a], expected a name"), 13, 13);
   EXPECT_EQ(p.size(), 3u) << dump(p);
 }
@@ -1318,10 +1328,11 @@ bodies:
     geometry: {type: sphere, radius: 1}
 )"));
   // Reported at the first body of the cycle in the file; the body hanging below it is not.
-  expect_at(find_problem(p, "bodies[1].parent",
-                         "the parents form a cycle: b -> c -> a -> b (each body moves relative to its parent, so one of "
-                         "them must have no parent)"),
-            7, 13);
+  expect_at(
+      find_problem(p, "bodies[1].parent",
+                   "the parents form a cycle: b -> c -> a -> b (each body moves relative to its parent, so one of "
+                   "them must have no parent)"),
+      7, 13);
   EXPECT_EQ(p.size(), 1u) << dump(p);
 }
 
@@ -1372,12 +1383,14 @@ time: {dt: 0.1, steps: 10}
                          "a path replaces placement and velocity: the body's initial position and attitude are the "
                          "path's at t = 0; remove 'placement' (or the path)"),
             4, 16);
-  expect_at(find_problem(p, "bodies[0].motion.velocity",
-                         "got a list [-1, 0, 0], expected no velocity with 'path': a path replaces placement and velocity"),
-            6, 17);
-  expect_at(find_problem(p, "bodies[0].motion.path[2].time",
-                         "got 2, expected > 2 (the previous waypoint's time; time is strictly increasing along a path)"),
-            10, 18);
+  expect_at(
+      find_problem(p, "bodies[0].motion.velocity",
+                   "got a list [-1, 0, 0], expected no velocity with 'path': a path replaces placement and velocity"),
+      6, 17);
+  expect_at(
+      find_problem(p, "bodies[0].motion.path[2].time",
+                   "got 2, expected > 2 (the previous waypoint's time; time is strictly increasing along a path)"),
+      10, 18);
   find_problem(p, "bodies[0].motion.path[2].atitude_deg", "did you mean 'attitude_deg'?");
   find_problem(p, "bodies[0].motion.path[3].time", "got 1, expected > 2");
   find_problem(p, "bodies[0].motion.path[3]", "missing required key 'position'");
@@ -1386,8 +1399,8 @@ time: {dt: 0.1, steps: 10}
             16, 18);
   EXPECT_EQ(p.size(), 7u) << dump(p);
   // One waypoint is not a path.
-  const std::vector<InputProblem> q = problems_of(kSphere, {"bodies.0.motion.path=[{time: 0, position: [0, 0, 0]}]",
-                                                            "time={dt: 1, steps: 1}"});
+  const std::vector<InputProblem> q =
+      problems_of(kSphere, {"bodies.0.motion.path=[{time: 0, position: [0, 0, 0]}]", "time={dt: 1, steps: 1}"});
   find_problem(q, "bodies[0].motion.path", "expected a list of at least 2 waypoints {time, position, attitude_deg}");
   EXPECT_EQ(q.size(), 1u) << dump(q);
 }
@@ -1403,8 +1416,9 @@ TEST(CaseParserErrors, PathFileNonMonotonicTime) {
   const std::vector<InputProblem> p = path_file_problems("path_nonmonotonic.csv");
   const std::string file = fixture("path_nonmonotonic.csv");
   const std::string field = "bodies[0].motion.path_file";
-  expect_at(find_problem(p, field, "got time 1, expected > 1 (the time of the row at line 3; time is strictly increasing)"),
-            4, 1, file);
+  expect_at(
+      find_problem(p, field, "got time 1, expected > 1 (the time of the row at line 3; time is strictly increasing)"),
+      4, 1, file);
   expect_at(find_problem(p, field, "got time 0.5, expected > 1 (the time of the row at line 4;"), 5, 1, file);
   EXPECT_EQ(p.size(), 2u) << dump(p);
 }
@@ -1456,8 +1470,9 @@ TEST(CaseParserErrors, PathFileHeaderAndSize) {
   expect_at(find_problem(p, field, "5 more problems in this file not shown"), 12, 0, fixture("path_many_problems.csv"));
 
   p = path_file_problems("no_such_path.csv");
-  expect_at(find_problem(p, field, "path file '" + fixture("no_such_path.csv") + "' not found (got 'no_such_path.csv';"),
-            0, 0, "--set");
+  expect_at(
+      find_problem(p, field, "path file '" + fixture("no_such_path.csv") + "' not found (got 'no_such_path.csv';"), 0,
+      0, "--set");
   EXPECT_EQ(p.size(), 1u) << dump(p);
 }
 
@@ -1495,14 +1510,15 @@ bodies:
     geometry: {type: sphere, radius: 1}
 time: {dt: 0.1, steps: 10}
 )"));
-  expect_at(find_problem(p, "bodies[0].motion.rotation.rpm", "give either 'rate_deg_s' or 'rpm' (1 rpm = 6 deg/s), not both"),
-            6, 39);
+  expect_at(
+      find_problem(p, "bodies[0].motion.rotation.rpm", "give either 'rate_deg_s' or 'rpm' (1 rpm = 6 deg/s), not both"),
+      6, 39);
   expect_at(find_problem(p, "bodies[1].motion.rotation.axis",
                          "got a list [0, 0, 0], expected a non-zero direction (it is scaled to unit length)"),
             10, 34);
   find_problem(p, "bodies[1].motion.rotation.pont", "did you mean 'point'?");
-  expect_at(find_problem(p, "bodies[2].motion.rotation", "missing required key 'rate_deg_s' or 'rpm' (the spin rate)"), 14,
-            17);
+  expect_at(find_problem(p, "bodies[2].motion.rotation", "missing required key 'rate_deg_s' or 'rpm' (the spin rate)"),
+            14, 17);
   EXPECT_EQ(p.size(), 4u) << dump(p);
 }
 
@@ -1536,8 +1552,9 @@ time: {dt: 0.1, steps: 10}
   find_problem(p, "bodies[0].motion.oscillations[3]", "missing required key 'amplitude_deg'");
   find_problem(p, "bodies[0].motion.oscillations[3].axis", "expected a non-zero direction");
   find_problem(p, "bodies[0].motion.oscillations[4]", "missing required key 'kind' (one of: heave, pitch)");
-  expect_at(find_problem(p, "bodies[1].motion.oscillations", "got a map {kind: heave}, expected a list of oscillations"),
-            14, 28);
+  expect_at(
+      find_problem(p, "bodies[1].motion.oscillations", "got a map {kind: heave}, expected a list of oscillations"), 14,
+      28);
   EXPECT_EQ(p.size(), 9u) << dump(p);
 }
 
@@ -1557,8 +1574,9 @@ bodies:
       rotation: {rpm: 0}
     geometry: {type: sphere, radius: 1}
 )"));
-  expect_at(find_problem(p, "bodies[0].motion.rotation", "a rotation needs an unsteady run: add a 'time' map (dt and steps)"),
-            6, 17);
+  expect_at(
+      find_problem(p, "bodies[0].motion.rotation", "a rotation needs an unsteady run: add a 'time' map (dt and steps)"),
+      6, 17);
   expect_at(find_problem(p, "bodies[0].motion.oscillations", "an oscillation needs an unsteady run"), 7, 21);
   expect_at(find_problem(p, "bodies[1].motion.path", "a path needs an unsteady run"), 11, 13);
   EXPECT_EQ(p.size(), 3u) << dump(p);  // a zero rotation rate is no motion
@@ -1577,9 +1595,10 @@ TEST(CaseParserErrors, TimeProblems) {
   find_problem(p, "time.start_rows", "got 0, expected an integer >= 1");
   EXPECT_EQ(p.size(), 4u) << dump(p);
   p = time_problems("{dt: 0.1, end_time: 1.05}");
-  expect_at(find_problem(p, "time.end_time",
-                         "got 1.05, expected a whole number of time steps of dt = 0.1 s (it is 10.5 steps), or give 'steps'"),
-            8, 27);
+  expect_at(
+      find_problem(p, "time.end_time",
+                   "got 1.05, expected a whole number of time steps of dt = 0.1 s (it is 10.5 steps), or give 'steps'"),
+      8, 27);
   EXPECT_EQ(p.size(), 1u) << dump(p);
   p = time_problems("{dt: 0.1, end_time: 0.01}");
   find_problem(p, "time.end_time", "(it is 0.1 steps)");
@@ -1634,8 +1653,9 @@ output:
 )"));
   expect_at(find_problem(p, "output.snapshot_every", "got 0, expected an integer >= 1"), 9, 19);
   find_problem(p, "output.section_loads", "got 'sometimes', expected true or false");
-  expect_at(find_problem(p, "output.probes[0].body", "got 'bal', expected the name of a body: ball (did you mean 'ball'?)"),
-            12, 24);
+  expect_at(
+      find_problem(p, "output.probes[0].body", "got 'bal', expected the name of a body: ball (did you mean 'ball'?)"),
+      12, 24);
   expect_at(find_problem(p, "output.probes[1].name", "duplicate probe name 'p1' (first at line 12)"), 13, 14);
   find_problem(p, "output.probes[1].point", "expected a list of 3 numbers [m]");
   find_problem(p, "output.probes[2].name", "got 'p 3', expected a name of letters");
@@ -1683,7 +1703,8 @@ bodies:
     EXPECT_EQ(again.bodies[b].trim.max_solves, spec.bodies[b].trim.max_solves) << b;
   }
   EXPECT_EQ(spec.resolved_yaml.find("trim", spec.resolved_yaml.find("name: free")), std::string::npos)
-      << "an untrimmed body writes no trim map:\n" << spec.resolved_yaml;
+      << "an untrimmed body writes no trim map:\n"
+      << spec.resolved_yaml;
   // --set reaches the trim keys like any other.
   const CaseSpec set = parse(spec.resolved_yaml, {"bodies.0.trim.target_cl=0.5"});
   EXPECT_EQ(set.bodies[0].trim.target_cl, 0.5);
@@ -1802,7 +1823,8 @@ namespace {
 /// Rotation of a placement's attitude, child to parent (docs/case-format.md conventions).
 Eigen::Matrix3d attitude_matrix(const Eigen::Vector3d& deg) {
   const double k = std::numbers::pi / 180.0;
-  return (Eigen::AngleAxisd(deg.z() * k, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(deg.y() * k, Eigen::Vector3d::UnitY()) *
+  return (Eigen::AngleAxisd(deg.z() * k, Eigen::Vector3d::UnitZ()) *
+          Eigen::AngleAxisd(deg.y() * k, Eigen::Vector3d::UnitY()) *
           Eigen::AngleAxisd(deg.x() * k, Eigen::Vector3d::UnitX()))
       .toRotationMatrix();
 }
@@ -1906,7 +1928,8 @@ TEST(CaseParserRotor, BothSensesMoveLeadingEdgeFirstWithThrustUp) {
     EXPECT_NEAR(tip.y(), 2.0, kRotationTolerance) << (cw ? "cw" : "ccw");
     // Blade 2 is a quarter turn further in the sense of rotation: -x for ccw, +x for cw.
     const ComponentSpec& b2 = body.components[1];
-    const Eigen::Vector3d axis2 = attitude_matrix(b2.placement.attitude_deg) * Eigen::Vector3d(0.0, cw ? -1.0 : 1.0, 0.0);
+    const Eigen::Vector3d axis2 =
+        attitude_matrix(b2.placement.attitude_deg) * Eigen::Vector3d(0.0, cw ? -1.0 : 1.0, 0.0);
     EXPECT_NEAR(axis2.x(), cw ? 1.0 : -1.0, kRotationTolerance) << (cw ? "cw" : "ccw");
   }
 }
@@ -1947,7 +1970,8 @@ time: {dt: 0.01, steps: 2}
     EXPECT_EQ(b.name, "blade" + std::to_string(k + 1));
     expect_same(b.placement.position, Eigen::Vector3d(0.5, 0.0, 1.0), b.name + " at the hub");
     const Eigen::Matrix3d expected =
-        hub * Eigen::AngleAxisd((30.0 + 120.0 * k) * std::numbers::pi / 180.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+        hub *
+        Eigen::AngleAxisd((30.0 + 120.0 * k) * std::numbers::pi / 180.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
     EXPECT_LT((attitude_matrix(b.placement.attitude_deg) - expected).norm(), kRotationTolerance) << b.name;
     EXPECT_EQ(b.wing.spanwise_panels, 8);
     EXPECT_EQ(b.wing.chordwise_panels, 6);
@@ -1993,7 +2017,8 @@ bodies:
   expect_at(find_problem(p, "bodies[0].geometry.radius", "got -1, expected > 0 [m]"), 5, 37);
   find_problem(p, "bodies[0].geometry.root_cutout", "got 1, expected in (0, 1) [fraction of radius]");
   find_problem(p, "bodies[0].geometry.chord[1][0]", "expected 1 (the chord law must reach the tip)");
-  find_problem(p, "bodies[0].geometry.direction", "got 'clockwise', expected a sense of rotation seen from above, one of: ccw, cw");
+  find_problem(p, "bodies[0].geometry.direction",
+               "got 'clockwise', expected a sense of rotation seen from above, one of: ccw, cw");
   find_problem(p, "bodies[0].geometry.twist", "unknown key 'twist' for type 'rotor', did you mean 'twist_deg'?");
 }
 
@@ -2162,7 +2187,8 @@ TEST(CaseParser, DownwashFromRotorAndExplicitDiskRoundTrip) {
   EXPECT_EQ(a.factor, 1.0);
   const double t = 10.0 * std::numbers::pi / 180.0;
   // Hub: the rotor's placement applied to its rotation point; axis: its rotation axis.
-  EXPECT_NEAR((a.hub - Eigen::Vector3d(0.6 + 0.01 * std::sin(t), 0.0, 0.14 + 0.01 * std::cos(t))).norm(), 0.0, kFormulaTolerance);
+  EXPECT_NEAR((a.hub - Eigen::Vector3d(0.6 + 0.01 * std::sin(t), 0.0, 0.14 + 0.01 * std::cos(t))).norm(), 0.0,
+              kFormulaTolerance);
   EXPECT_NEAR((a.axis - Eigen::Vector3d(std::sin(t), 0.0, std::cos(t))).norm(), 0.0, kFormulaTolerance);
   EXPECT_NEAR(a.radius, 0.45, kFormulaTolerance);
   EXPECT_NEAR(a.tip_speed, 2100.0 / 60.0 * 2.0 * std::numbers::pi * 0.45, 1e-9);
@@ -2190,7 +2216,9 @@ TEST(CaseParser, DownwashFromRotorAndExplicitDiskRoundTrip) {
     EXPECT_EQ(x.thrust_coefficient, y.thrust_coefficient) << b;
     EXPECT_EQ(x.factor, y.factor) << b;
   }
-  EXPECT_EQ(parse(spec.resolved_yaml, {"bodies.0.downwash.thrust_coefficient=0.01"}).bodies[0].downwash.thrust_coefficient, 0.01);
+  EXPECT_EQ(
+      parse(spec.resolved_yaml, {"bodies.0.downwash.thrust_coefficient=0.01"}).bodies[0].downwash.thrust_coefficient,
+      0.01);
 }
 
 TEST(CaseParserErrors, DownwashProblems) {

@@ -36,8 +36,7 @@ const std::string kAirfoilDir = std::string(UPANEL_SOURCE_DIR) + "/tests/data/ai
   if (error <= tolerance) return ::testing::AssertionSuccess();
   std::ostringstream s;
   s.precision(12);
-  s << what << ": expected " << expected << ", actual " << actual << ", error " << error << ", tolerance "
-    << tolerance;
+  s << what << ": expected " << expected << ", actual " << actual << ", error " << error << ", tolerance " << tolerance;
   return ::testing::AssertionFailure() << s.str();
 }
 
@@ -67,9 +66,11 @@ Eigen::Vector3d vertex(const PanelMesh& m, int v) { return m.vertices.row(v).tra
 /// Right-hand normal of the header convention (not normalised; |n| = 2 area).
 Eigen::Vector3d face_normal(const PanelMesh& m, int f) {
   if (m.is_triangle(f)) {
-    return (vertex(m, m.faces(f, 1)) - vertex(m, m.faces(f, 0))).cross(vertex(m, m.faces(f, 2)) - vertex(m, m.faces(f, 0)));
+    return (vertex(m, m.faces(f, 1)) - vertex(m, m.faces(f, 0)))
+        .cross(vertex(m, m.faces(f, 2)) - vertex(m, m.faces(f, 0)));
   }
-  return (vertex(m, m.faces(f, 2)) - vertex(m, m.faces(f, 0))).cross(vertex(m, m.faces(f, 3)) - vertex(m, m.faces(f, 1)));
+  return (vertex(m, m.faces(f, 2)) - vertex(m, m.faces(f, 0)))
+      .cross(vertex(m, m.faces(f, 3)) - vertex(m, m.faces(f, 1)));
 }
 
 Eigen::Vector3d face_centroid(const PanelMesh& m, int f) {
@@ -126,7 +127,8 @@ PanelMesh unit_cube() {
 }
 
 bool any_contains(const std::vector<std::string>& problems, const std::string& text) {
-  return std::any_of(problems.begin(), problems.end(), [&](const std::string& p) { return p.find(text) != std::string::npos; });
+  return std::any_of(problems.begin(), problems.end(),
+                     [&](const std::string& p) { return p.find(text) != std::string::npos; });
 }
 
 /// Shoelace area of a closed (x, z) contour [chord^2].
@@ -249,7 +251,8 @@ TEST(Airfoil, ClosedTrailingEdgeAndOrder) {
 TEST(Airfoil, Designations) {
   for (const std::string d : {"0012", "naca0012", "NACA 0012", "Naca 2412", "NACA-23012", "  nAcA23012 ", "25112"})
     EXPECT_TRUE(is_naca_designation(d)) << d;
-  for (const std::string d : {"", "12", "001", "0000", "2012", "00012", "26012", "23212", "0012.dat", "naca", "NACA 00x2"})
+  for (const std::string d :
+       {"", "12", "001", "0000", "2012", "00012", "26012", "23212", "0012.dat", "naca", "NACA 00x2"})
     EXPECT_FALSE(is_naca_designation(d)) << d;
   EXPECT_EQ(naca_airfoil("naca 2412").name, "NACA 2412");
   const std::string msg = input_error_message([] { (void)naca_airfoil("9x12"); });
@@ -303,8 +306,8 @@ TEST(Airfoil, BluntTrailingEdgeIsClosedAtTheMidpoint) {
 
 struct MalformedCase {
   const char* file;
-  int line;             // expected line in the message, 0 = any
-  const char* phrase;   // expected part of the message
+  int line;            // expected line in the message, 0 = any
+  const char* phrase;  // expected part of the message
 };
 
 TEST(Airfoil, MalformedFilesNameFileLineAndProblem) {
@@ -341,8 +344,8 @@ TEST(Airfoil, ResampleKeepsLayoutAndShape) {
   const Eigen::VectorXd f = spacing_fractions(n, Spacing::Cosine);
   for (int i = 1; i < n; ++i) {
     const double x = f(i);
-    const double yt = 0.6 * (0.2969 * std::sqrt(x) - 0.1260 * x - 0.3516 * x * x + 0.2843 * x * x * x -
-                             0.1036 * x * x * x * x);
+    const double yt =
+        0.6 * (0.2969 * std::sqrt(x) - 0.1260 * x - 0.3516 * x * x + 0.2843 * x * x * x - 0.1036 * x * x * x * x);
     EXPECT_TRUE(close("upper x " + std::to_string(i), x, r.points(n - i, 0), kRoundOff));
     EXPECT_TRUE(close("upper z " + std::to_string(i), yt, r.points(n - i, 1), kInterpolationTolerance));
     EXPECT_TRUE(close("lower z " + std::to_string(i), -yt, r.points(n + i, 1), kInterpolationTolerance));
@@ -784,7 +787,8 @@ TEST(Revolution, FuselageClosedWithDocumentedShape) {
   const MeshCheckReport rep = check_mesh(m);
   ASSERT_TRUE(rep.ok()) << join(rep.problems);
   // Half ellipsoid nose + cylinder + parabolic tail (pi R^2 L_t 8/15).
-  const double exact = kPi * radius * radius * (2.0 / 3.0 * fn * length + (1.0 - fn - ft) * length + 8.0 / 15.0 * ft * length);
+  const double exact =
+      kPi * radius * radius * (2.0 / 3.0 * fn * length + (1.0 - fn - ft) * length + 8.0 / 15.0 * ft * length);
   constexpr double kVolumeTolerance = 0.005;  // 48-gon cross-sections hold 0.29 % less area
   EXPECT_TRUE(close("fuselage volume / exact", 1.0, rep.volume / exact, kVolumeTolerance));
 }
@@ -831,7 +835,8 @@ TEST(MeshCheck, DetectsOpenMesh) {
   int open = 0;
   for (const std::string& p : rep.problems) open += p.find("is open") != std::string::npos ? 1 : 0;
   EXPECT_EQ(open, 4) << join(rep.problems);
-  EXPECT_EQ(open, static_cast<int>(rep.problems.size())) << "no inside-out report for an open mesh" << join(rep.problems);
+  EXPECT_EQ(open, static_cast<int>(rep.problems.size()))
+      << "no inside-out report for an open mesh" << join(rep.problems);
 }
 
 TEST(MeshCheck, DetectsOneFlippedFace) {
@@ -913,7 +918,7 @@ TEST(MeshCheck, MergeTurnsCollapsedQuadsIntoTriangles) {
   // Square pyramid whose sides are quads ending in two copies of the apex.
   PanelMesh m;
   m.vertices.resize(8, 3);
-  m.vertices << 0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0,  // base
+  m.vertices << 0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0,        // base
       0.5, 0.5, 1, 0.5, 0.5, 1, 0.5, 0.5, 1, 0.5, 0.5, 1;  // apex copies 4..7
   m.faces.resize(5, 4);
   m.faces << 0, 3, 2, 1,  // base, normal -z
@@ -941,7 +946,8 @@ TEST(MeshCheck, TrailingEdgeSegmentsAreChecked) {
   ASSERT_TRUE(check_mesh(m).ok());
   m.trailing_edges[2].lower_panel = 0;
   const MeshCheckReport rep = check_mesh(m);
-  EXPECT_TRUE(any_contains(rep.problems, "trailing edge 2: lower panel 0 does not contain vertex")) << join(rep.problems);
+  EXPECT_TRUE(any_contains(rep.problems, "trailing edge 2: lower panel 0 does not contain vertex"))
+      << join(rep.problems);
 }
 
 TEST(MeshCheck, RequireValidMeshThrowsWithSummary) {

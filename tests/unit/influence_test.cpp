@@ -1107,14 +1107,14 @@ TEST(WakeOnPoints, PotentialRateEqualsFiniteDifferenceOfThePotential) {
   constexpr double kStep = 4e-4;  // fourth-order central difference (kFiniteDifferenceRelTol)
   double worst = 0.0;
   for (int i = 0; i < pts.rows(); ++i) {
-    const double fd = (8 * (phi_at(kStep, i) - phi_at(-kStep, i)) - (phi_at(2 * kStep, i) - phi_at(-2 * kStep, i))) /
-                      (12 * kStep);
+    const double fd =
+        (8 * (phi_at(kStep, i) - phi_at(-kStep, i)) - (phi_at(2 * kStep, i) - phi_at(-2 * kStep, i))) / (12 * kStep);
     const double scale = std::max(1.0, (vp.row(i) - u.transpose()).norm() * w.velocity.row(i).norm());
     const double e = std::abs(w.potential_rate(i) - fd) / scale;
     worst = std::max(worst, e);
-    EXPECT_LE(e, kFiniteDifferenceRelTol) << "point " << i << ": potential_rate " << w.potential_rate(i)
-                                          << ", central difference " << fd << ", error " << e << ", tolerance "
-                                          << kFiniteDifferenceRelTol;
+    EXPECT_LE(e, kFiniteDifferenceRelTol)
+        << "point " << i << ": potential_rate " << w.potential_rate(i) << ", central difference " << fd << ", error "
+        << e << ", tolerance " << kFiniteDifferenceRelTol;
   }
   // Point 3 moves with the sheet: its potential does not change.
   expect_near_reported("rate of a point moving with the sheet", 0.0, w.potential_rate(3), kSumOrderRelTol);

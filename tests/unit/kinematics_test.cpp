@@ -23,10 +23,10 @@ TEST(Kinematics, PositivePitchRaisesTheNose) {
 TEST(Kinematics, EulerOrderIsYawPitchRoll) {
   const Eigen::Vector3d angles(10.0, 20.0, 30.0);
   const double k = std::numbers::pi / 180.0;
-  const Eigen::Matrix3d expected = (Eigen::AngleAxisd(30 * k, Eigen::Vector3d::UnitZ()) *
-                                    Eigen::AngleAxisd(20 * k, Eigen::Vector3d::UnitY()) *
-                                    Eigen::AngleAxisd(10 * k, Eigen::Vector3d::UnitX()))
-                                       .toRotationMatrix();
+  const Eigen::Matrix3d expected =
+      (Eigen::AngleAxisd(30 * k, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(20 * k, Eigen::Vector3d::UnitY()) *
+       Eigen::AngleAxisd(10 * k, Eigen::Vector3d::UnitX()))
+          .toRotationMatrix();
   EXPECT_LE((rotation_from_euler_deg(angles) - expected).norm(), kRoundOff);
 }
 

@@ -60,12 +60,12 @@ TEST(Loads, WindAxesAndCoefficientSigns) {
   ref.chord = 0.5;
   ref.span = 4.0;
   Resultant res;
-  res.force = Eigen::Vector3d(0.0, 0.0, 10.0);               // upward
-  res.moment = r * Eigen::Vector3d(-1.0, 3.0, 0.0);          // body axes: right wing up, nose up
+  res.force = Eigen::Vector3d(0.0, 0.0, 10.0);       // upward
+  res.moment = r * Eigen::Vector3d(-1.0, 3.0, 0.0);  // body axes: right wing up, nose up
   const std::vector<double> c = load_coefficients(res, r, axes, 5.0, ref);
-  EXPECT_NEAR(c[0], 1.0, kRoundOff);                         // CL = 10 / (5 * 2)
-  EXPECT_NEAR(c[3], 1.0 / (10.0 * 2.0), kRoundOff);          // Croll = +1/(qS b/2): right wing down is +
-  EXPECT_NEAR(c[4], 3.0 / (10.0 * 0.5), kRoundOff);          // CM nose up +
+  EXPECT_NEAR(c[0], 1.0, kRoundOff);                 // CL = 10 / (5 * 2)
+  EXPECT_NEAR(c[3], 1.0 / (10.0 * 2.0), kRoundOff);  // Croll = +1/(qS b/2): right wing down is +
+  EXPECT_NEAR(c[4], 3.0 / (10.0 * 0.5), kRoundOff);  // CM nose up +
 }
 
 }  // namespace

@@ -68,7 +68,8 @@ void expect_valid(const PanelMesh& m, const std::string& what) {
   for (const std::string& p : r.problems) problems += p + "; ";
   EXPECT_TRUE(r.ok()) << what << ": " << problems;
   EXPECT_GT(r.volume, 0.0) << what << " is not outward";
-  for (int f = 0; f < m.num_faces(); ++f) ASSERT_TRUE(m.is_triangle(f)) << what << ": face " << f << " is not a triangle";
+  for (int f = 0; f < m.num_faces(); ++f)
+    ASSERT_TRUE(m.is_triangle(f)) << what << ": face " << f << " is not a triangle";
 }
 
 void print_quality(const char* what, const MeshQuality& q) {
@@ -302,24 +303,24 @@ TEST_P(BadImport, NamesFileAndProblem) {
 
 INSTANTIATE_TEST_SUITE_P(
     Errors, BadImport,
-    ::testing::Values(BadFile{"open_cube.obj", "input", {"not closed", "4 open", "edge ("}},
-                      BadFile{"nonmanifold_edge.obj", "input", {"1 non-manifold edge", "shared by 4 faces"}},
-                      BadFile{"nonmanifold_vertex.off", "input", {"non-manifold vertex", "face 4"}},
-                      BadFile{"self_intersecting.obj", "input", {"intersects itself", "faces "}},
-                      BadFile{"degenerate_face.off", "input", {"1 degenerate face", "face 12"}},
-                      BadFile{"garbled.off", "input", {"cannot parse as off"}},
-                      // Files CGAL 5.5's readers would trust (mesh_file_check.hpp): each message
-                      // names the line, the value and what was expected.
-                      BadFile{"huge_face.off", "input", {"line 7 (face 0)", "1000000000 corners", "expected 0 to 25"}},
-                      BadFile{"bad_index.off", "input", {"line 9 (face 2) corner 2", "vertex index 7", "expected 0 to 3"}},
-                      BadFile{"binary.off", "input", {"binary OFF is not supported", "text OFF"}},
-                      BadFile{"mixed_colours.off", "input", {"line 8 (vertex 5)", "3 colour numbers where the first has 0"}},
-                      BadFile{"list_coordinate.ply", "input", {"line 4", "'x' of type 'list float'", "expected float or double"}},
-                      BadFile{"no_end_header.ply", "input", {"line 9: '0'", "is the end_header line missing?"}},
-                      BadFile{"huge_list.ply", "input", {"line 13", "list 'vertex_indices' of 2000000000 values", "expected 0 to 3"}},
-                      BadFile{"empty.stl", "input", {"empty"}},
-                      BadFile{"cube.xyz", "input", {"unknown surface format", ".stl"}},
-                      BadFile{"missing.stl", "io", {"no such file"}}),
+    ::testing::Values(
+        BadFile{"open_cube.obj", "input", {"not closed", "4 open", "edge ("}},
+        BadFile{"nonmanifold_edge.obj", "input", {"1 non-manifold edge", "shared by 4 faces"}},
+        BadFile{"nonmanifold_vertex.off", "input", {"non-manifold vertex", "face 4"}},
+        BadFile{"self_intersecting.obj", "input", {"intersects itself", "faces "}},
+        BadFile{"degenerate_face.off", "input", {"1 degenerate face", "face 12"}},
+        BadFile{"garbled.off", "input", {"cannot parse as off"}},
+        // Files CGAL 5.5's readers would trust (mesh_file_check.hpp): each message
+        // names the line, the value and what was expected.
+        BadFile{"huge_face.off", "input", {"line 7 (face 0)", "1000000000 corners", "expected 0 to 25"}},
+        BadFile{"bad_index.off", "input", {"line 9 (face 2) corner 2", "vertex index 7", "expected 0 to 3"}},
+        BadFile{"binary.off", "input", {"binary OFF is not supported", "text OFF"}},
+        BadFile{"mixed_colours.off", "input", {"line 8 (vertex 5)", "3 colour numbers where the first has 0"}},
+        BadFile{"list_coordinate.ply", "input", {"line 4", "'x' of type 'list float'", "expected float or double"}},
+        BadFile{"no_end_header.ply", "input", {"line 9: '0'", "is the end_header line missing?"}},
+        BadFile{"huge_list.ply", "input", {"line 13", "list 'vertex_indices' of 2000000000 values", "expected 0 to 3"}},
+        BadFile{"empty.stl", "input", {"empty"}}, BadFile{"cube.xyz", "input", {"unknown surface format", ".stl"}},
+        BadFile{"missing.stl", "io", {"no such file"}}),
     [](const ::testing::TestParamInfo<BadFile>& param_info) {
       std::string n = param_info.param.file;
       for (char& ch : n)
@@ -451,10 +452,11 @@ TEST(SurfaceLocator, ThroughputAndBuildTime) {
   for (const Eigen::Vector3d& p : pts) inside_serial += loc.inside(p) ? 1.0 : 0.0;
   const double t_serial = std::chrono::duration<double>(std::chrono::steady_clock::now() - ts).count();
   EXPECT_EQ(inside, inside_serial);
-  std::printf("  %d panels: build %.2f ms; inside %.3g queries/s (%d threads), %.3g queries/s (1 thread); "
-              "nearest %.3g queries/s (%d threads)\n",
-              sphere.num_faces(), build_ms, pts.size() / t_inside, kThreads, pts.size() / t_serial,
-              pts.size() / t_nearest, kThreads);
+  std::printf(
+      "  %d panels: build %.2f ms; inside %.3g queries/s (%d threads), %.3g queries/s (1 thread); "
+      "nearest %.3g queries/s (%d threads)\n",
+      sphere.num_faces(), build_ms, pts.size() / t_inside, kThreads, pts.size() / t_serial, pts.size() / t_nearest,
+      kThreads);
   // Wake-like points: within 0.1 R of the surface (the nearest query's typical use; points deep
   // inside a sphere are its worst case, every triangle being almost equally far).
   std::vector<Eigen::Vector3d> near_pts(pts.size());

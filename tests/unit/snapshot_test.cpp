@@ -42,13 +42,15 @@ void spit(const fs::path& p, const std::string& text) {
 /// Names of every file below `dir`, relative, sorted.
 std::set<std::string> listing(const fs::path& dir) {
   std::set<std::string> names;
-  for (const auto& e : fs::recursive_directory_iterator(dir)) names.insert(fs::relative(e.path(), dir).generic_string());
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    names.insert(fs::relative(e.path(), dir).generic_string());
   return names;
 }
 
 /// Values that stress round-tripping: negative, tiny, denormal, huge, not exactly decimal.
-const double kAwkward[] = {-1.0 / 3.0, 5e-324, 2.2250738585072014e-308, 1.7976931348623157e308, -0.0, 0.1,
-                           -123456.78901234567, 1e-300, 6.02214076e23, 0.0};
+const double kAwkward[] = {-1.0 / 3.0,    5e-324, 2.2250738585072014e-308, 1.7976931348623157e308,
+                           -0.0,          0.1,    -123456.78901234567,     1e-300,
+                           6.02214076e23, 0.0};
 
 /// Two quads and a triangle on body 0 ("wing", two components), one quad on body 1
 /// ("tail é", a non-ASCII name), two wake panels (a quad and a triangle) behind the wing.
@@ -434,7 +436,8 @@ TEST(RunDirectory, WriterAndReaderRoundTrip) {
   summary.wake_panels = 2;
   summary.wall_seconds = 1.25;
   summary.phase_seconds = {{"assembly", 0.5}, {"solve", 0.25}, {"output", 1.0 / 3.0}};
-  summary.diagnostics = {{"solve.residual", 1e-15}, {"trefftz.wing.CDi", std::numeric_limits<double>::quiet_NaN()},
+  summary.diagnostics = {{"solve.residual", 1e-15},
+                         {"trefftz.wing.CDi", std::numeric_limits<double>::quiet_NaN()},
                          {"inf", std::numeric_limits<double>::infinity()}};
   writer.finish(summary);
 
@@ -515,8 +518,8 @@ TEST(RunDirectory, FreshWriterIsReadableAndRemovesStaleFiles) {
   spit(dir / ".manifest.json.tmp.77.0", "stale temporary");
   spit(dir / "snapshots" / "notes.txt", "the user's own file");
   RunDirectoryWriter writer(dir.string(), sample_info(), {"a.CL"});
-  EXPECT_EQ(listing(dir), (std::set<std::string>{"manifest.json", "loads.csv", "snapshots.pvd", "snapshots",
-                                                 "snapshots/notes.txt"}));
+  EXPECT_EQ(listing(dir),
+            (std::set<std::string>{"manifest.json", "loads.csv", "snapshots.pvd", "snapshots", "snapshots/notes.txt"}));
   const RunDirectory run = read_run_directory(dir.string());
   EXPECT_EQ(run.summary.status, RunStatus::Interrupted);
   EXPECT_EQ(run.loads.names, std::vector<std::string>{"a.CL"});
@@ -576,7 +579,8 @@ TEST(RunDirectory, RejectsNewerSchemaAndBadManifests) {
   std::string bad_type = manifest;
   bad_type.replace(bad_type.find("\"threads\": 2"), 12, "\"threads\": \"two\"");
   spit(manifest_path, bad_type);
-  expect_io_error([&] { (void)read_run_directory(dir.string()); }, {manifest_path, "run.threads", "expected an integer"});
+  expect_io_error([&] { (void)read_run_directory(dir.string()); },
+                  {manifest_path, "run.threads", "expected an integer"});
 
   spit(manifest_path, manifest.substr(0, manifest.size() / 2));
   expect_io_error([&] { (void)read_run_directory(dir.string()); }, {manifest_path, "not valid JSON"});

@@ -46,7 +46,8 @@ constexpr const char* kImpulsiveWingBody = R"(  - name: wing
 /// An AR-8 wing started impulsively at 6 degrees, free wake: after 40 steps its wake has
 /// 40 x 24 = 960 panels, rolled up at the tips.
 CaseSpec impulsive_wing(const std::vector<std::string>& sets) {
-  const std::string text = std::string("name: impulsive_wing\nbodies:\n") + kImpulsiveWingBody + R"(time: {dt: 0.25, steps: 40}
+  const std::string text =
+      std::string("name: impulsive_wing\nbodies:\n") + kImpulsiveWingBody + R"(time: {dt: 0.25, steps: 40}
 output: {section_loads: false, report: false}
 )";
   return parse_case(text, "impulsive_wing.yaml", ".", sets);
@@ -81,10 +82,11 @@ TEST(FastMethods, TreecodeSumsMatchDirectSummation) {
   const Outcome tree = run(impulsive_wing({"wake.summation=treecode"}));
   const double diff = max_relative_difference(direct.capture, tree.capture);
   const int cl = direct.capture.column("wing.CL");
-  std::printf("treecode vs direct summation, %d steps, %d wake panels: max relative load difference %.3g "
-              "(tolerance %.0e); CL %.6f vs %.6f\n",
-              direct.summary.steps_completed, direct.summary.wake_panels, diff, kMaxTreecodeRelativeDifference,
-              direct.capture.loads[static_cast<std::size_t>(cl)], tree.capture.loads[static_cast<std::size_t>(cl)]);
+  std::printf(
+      "treecode vs direct summation, %d steps, %d wake panels: max relative load difference %.3g "
+      "(tolerance %.0e); CL %.6f vs %.6f\n",
+      direct.summary.steps_completed, direct.summary.wake_panels, diff, kMaxTreecodeRelativeDifference,
+      direct.capture.loads[static_cast<std::size_t>(cl)], tree.capture.loads[static_cast<std::size_t>(cl)]);
   EXPECT_LE(diff, kMaxTreecodeRelativeDifference);
   // The treecode must actually have run (and only there).
   const auto sums = [](const RunSummary& s) {
@@ -104,9 +106,10 @@ TEST(FastMethods, ReusedFactorisationMatchesRebuildEveryStep) {
   const double diff = max_relative_difference(rebuild.capture, reuse.capture);
   const double fr = rebuild.summary.diagnostics.at("solve.factorisations");
   const double fa = reuse.summary.diagnostics.at("solve.factorisations");
-  std::printf("reused factorisation vs rebuild every step: max relative load difference %.3g (tolerance %.0e); "
-              "factorisations %.0f vs %.0f\n",
-              diff, kMaxRebuildRelativeDifference, fa, fr);
+  std::printf(
+      "reused factorisation vs rebuild every step: max relative load difference %.3g (tolerance %.0e); "
+      "factorisations %.0f vs %.0f\n",
+      diff, kMaxRebuildRelativeDifference, fa, fr);
   EXPECT_LE(diff, kMaxRebuildRelativeDifference);
   // Rebuild: one LU per solve (step 0 and every step); reuse: the rigid wing's, once.
   EXPECT_GE(fr, rebuild.summary.steps_completed);
@@ -125,12 +128,13 @@ TEST(FastMethods, MergedFarWakeKeepsTheLoadsWithHalfTheFarPanels) {
   const auto max_increment = [](const testing::Capture& c, int col, int from) {
     double m = 0.0;
     for (std::size_t k = static_cast<std::size_t>(from) + 1; k < c.history.size(); ++k)
-      m = std::max(m, std::abs(c.history[k][static_cast<std::size_t>(col)] - c.history[k - 1][static_cast<std::size_t>(col)]));
+      m = std::max(
+          m, std::abs(c.history[k][static_cast<std::size_t>(col)] - c.history[k - 1][static_cast<std::size_t>(col)]));
     return m;
   };
   const int cl = full.capture.column("wing.CL");
-  // Merges happen every second step, so their effect zig-zags from step to step. Largest |d_k - (d_{k-1} + d_{k+1}) / 2| of
-  // d = merged - full, over CL and CD, relative to each coefficient's largest value.
+  // Merges happen every second step, so their effect zig-zags from step to step. Largest |d_k - (d_{k-1} + d_{k+1}) /
+  // 2| of d = merged - full, over CL and CD, relative to each coefficient's largest value.
   double zigzag = 0.0;
   for (const char* name : {"wing.CL", "wing.CD"}) {
     const auto col = static_cast<std::size_t>(full.capture.column(name));
@@ -146,11 +150,12 @@ TEST(FastMethods, MergedFarWakeKeepsTheLoadsWithHalfTheFarPanels) {
   const int spanwise = 24;
   const int rows_full = full.summary.wake_panels / spanwise;
   const int rows_merged = merged.summary.wake_panels / spanwise;
-  std::printf("merge_after %d vs the full wake, %d steps: max relative load difference %.3g (tolerance %.0e); wake rows "
-              "%d vs %d; largest CL step change after the first merge %.3g vs %.3g; zig-zag of the difference %.3g "
-              "(tolerance %.0e); Kelvin %.2e\n",
-              kMergeAfter, full.summary.steps_completed, diff, kMaxMergedRelativeDifference, rows_merged, rows_full,
-              inc_merged, inc_full, zigzag, kMaxMergeZigzag, merged.summary.diagnostics.at("kelvin.max_relative_error"));
+  std::printf(
+      "merge_after %d vs the full wake, %d steps: max relative load difference %.3g (tolerance %.0e); wake rows "
+      "%d vs %d; largest CL step change after the first merge %.3g vs %.3g; zig-zag of the difference %.3g "
+      "(tolerance %.0e); Kelvin %.2e\n",
+      kMergeAfter, full.summary.steps_completed, diff, kMaxMergedRelativeDifference, rows_merged, rows_full, inc_merged,
+      inc_full, zigzag, kMaxMergeZigzag, merged.summary.diagnostics.at("kelvin.max_relative_error"));
   EXPECT_LE(zigzag, kMaxMergeZigzag) << "the merges leave a step-to-step pulse in the loads";
   EXPECT_LE(diff, kMaxMergedRelativeDifference);
   // One merge on every even step from step 2 x 8 = 16 to 40 (the rows of the start stay as shed).
@@ -168,7 +173,8 @@ TEST(FastMethods, NoMergesNextToABody) {
   // would change its loads by a step). The same sphere 6 chords above the wake changes nothing.
   const auto with_sphere = [](double z) {
     const std::string text = std::string("name: wing_and_sphere\nbodies:\n") + kImpulsiveWingBody + R"(  - name: ball
-    placement: {position: [3.0, 0, )" + std::to_string(z) + R"(]}
+    placement: {position: [3.0, 0, )" +
+                             std::to_string(z) + R"(]}
     motion: {velocity: [-1, 0, 0]}
     geometry: {type: sphere, radius: 0.4, axial_panels: 10, azimuthal_panels: 16}
 time: {dt: 0.25, steps: 24}

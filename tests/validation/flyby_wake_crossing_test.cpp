@@ -38,7 +38,8 @@ bodies:
     motion: {velocity: [-10, 0, 0]}
     geometry: {type: wing, span: 4, chord: 1, chordwise_panels: 8, spanwise_panels: 12}
   - name: follower
-    placement: {position: [4, 4, )" + std::to_string(z) + R"(]}
+    placement: {position: [4, 4, )" +
+                           std::to_string(z) + R"(]}
     motion: {velocity: [-10, -2.5, 0]}
     geometry: {type: wing, span: 2, chord: 0.5, chordwise_panels: 6, spanwise_panels: 12}
 time: {dt: 0.04, steps: 40, start: steady}
@@ -92,9 +93,7 @@ TEST(FlybyWakeCrossing, NearPassUnderTheTipVortexIsSmooth) {
 // through the outer part of the tip vortex. With the paper's potential form of the wake-on-body
 // influence this spiked (S = 1.5, then a rollup blow-up at step 30); the velocity form with the
 // near-panel core (wake.body_influence, docs/theory.md "Wakes near bodies") gives S = 0.05.
-TEST(FlybyWakeCrossing, ThroughTheTipVortexIsSmooth) {
-  expect_smooth(fly(-0.3));
-}
+TEST(FlybyWakeCrossing, ThroughTheTipVortexIsSmooth) { expect_smooth(fly(-0.3)); }
 
 /// In the sheet itself (z = -0.14: the sheet cuts through the follower and the tip vortex's
 /// 1 mm core sweeps over the follower's tip panels within about two steps: 0.167 m wide strips
@@ -168,9 +167,10 @@ TEST(FlybyWakeCrossing, BlockPreconditionedGmresMatchesDenseLu) {
     for (std::size_t j = 0; j < cd.history[k].size(); ++j)
       worst = std::max(worst, std::abs(cd.history[k][j] - cg.history[k][j]));
   const double fd = rd.diagnostics.at("solve.factorisations"), fg = rg.diagnostics.at("solve.factorisations");
-  std::printf("GMRES vs dense LU: max load difference %.3g (tolerance %.0e); factorisations %.0f vs %.0f; "
-              "GMRES iterations at most %.0f\n",
-              worst, kMaxGmresLoadDifference, fg, fd, rg.diagnostics.at("solve.gmres_max_iterations"));
+  std::printf(
+      "GMRES vs dense LU: max load difference %.3g (tolerance %.0e); factorisations %.0f vs %.0f; "
+      "GMRES iterations at most %.0f\n",
+      worst, kMaxGmresLoadDifference, fg, fd, rg.diagnostics.at("solve.gmres_max_iterations"));
   EXPECT_LE(worst, kMaxGmresLoadDifference);
   EXPECT_LT(fg, fd);
 }

@@ -64,7 +64,8 @@ bodies:
   - name: wing
     motion:
       velocity: [-10, 0, 0]
-      rotation: {rate_deg_s: )" + std::to_string(rate_deg_s) + R"(, axis: [1, 0, 0], point: [0, 0, 0]}
+      rotation: {rate_deg_s: )" +
+                           std::to_string(rate_deg_s) + R"(, axis: [1, 0, 0], point: [0, 0, 0]}
     geometry: {type: wing, airfoil: "0012", span: 3.858, chord: 0.6, chordwise_panels: 10, spanwise_panels: 16}
 time: {dt: 0.015, steps: 80}
 output: {section_loads: false, report: false}
@@ -77,16 +78,17 @@ output: {section_loads: false, report: false}
   const auto col = static_cast<std::size_t>(cap.column("wing.Croll"));
   const double last = cap.history.back()[col];
   const double earlier = cap.history[cap.history.size() - 11][col];
-  EXPECT_LE(std::abs(last - earlier), kSettledRelTol * std::abs(last)) << "rolling moment not settled: " << earlier
-                                                                       << " -> " << last;
+  EXPECT_LE(std::abs(last - earlier), kSettledRelTol * std::abs(last))
+      << "rolling moment not settled: " << earlier << " -> " << last;
   // Croll is on q S (b/2) and positive right wing down: the damping of a right-wing-up roll.
   const double panel = last / 2.0 / kRollParameter;  // C_l on q S b, per unit p b / 2V
   const double ll = lifting_line_roll_damping(kSpan / kChord, 2.0 * kPi, 40);
   const double strip = 2.0 * kPi / 6.0;  // strip theory, 2-D slope: C_l / k = a0 / 6
   const double err = std::abs(panel - ll) / ll;
-  std::printf("roll damping -C_lp per (p b/2V): panel %.4f, lifting line (a0 = 2 pi) %.4f, error %.2e (tolerance "
-              "%.0e); strip theory %.4f (panel / strip %.2f)\n",
-              panel, ll, err, kLiftingLineRelTol, strip, panel / strip);
+  std::printf(
+      "roll damping -C_lp per (p b/2V): panel %.4f, lifting line (a0 = 2 pi) %.4f, error %.2e (tolerance "
+      "%.0e); strip theory %.4f (panel / strip %.2f)\n",
+      panel, ll, err, kLiftingLineRelTol, strip, panel / strip);
   EXPECT_GT(last, 0.0) << "a right-wing-up roll must be damped by a right-wing-down moment";
   EXPECT_LE(err, kLiftingLineRelTol);
 }

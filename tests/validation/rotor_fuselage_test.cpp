@@ -140,9 +140,9 @@ TEST(RotorFuselage, TransducerSpectrumPeaksAtBladePassage) {
 
 // ---- downwash correction
 
-constexpr double kU = 10.0;        ///< freestream [m/s], also v_ref
+constexpr double kU = 10.0;          ///< freestream [m/s], also v_ref
 constexpr double kTipSpeed = 100.0;  ///< Omega R [m/s]: mu = 0.1
-constexpr double kLambdaI = 0.03;  ///< wanted inflow ratio: v_i = 3 m/s = 0.3 U
+constexpr double kLambdaI = 0.03;    ///< wanted inflow ratio: v_i = 3 m/s = 0.3 U
 /// |dCp_measured - dCp_expected| / |dCp_expected| at the top and side of the cylindrical part:
 /// slender-body (2-D cross-flow) theory against a 3-D body of L/D 15 with a 1 m long region
 /// (end effects of the region and the 16-sided cross-section: measured 2026-12, worst 3.4 % on 12
@@ -196,7 +196,8 @@ TEST(RotorFuselage, DownwashChangesCpUnderTheDiskByCrossFlowTheory) {
         ++nc;
       }
     c /= nc;
-    const Eigen::Vector3d p0 = a.vertices.row(a.faces(f, 0)).transpose(), p1 = a.vertices.row(a.faces(f, 1)).transpose(),
+    const Eigen::Vector3d p0 = a.vertices.row(a.faces(f, 0)).transpose(),
+                          p1 = a.vertices.row(a.faces(f, 1)).transpose(),
                           p2 = a.vertices.row(a.faces(f, 2)).transpose();
     const Eigen::Vector3d p3 = a.faces(f, 3) >= 0 ? Eigen::Vector3d(a.vertices.row(a.faces(f, 3)).transpose()) : p0;
     Eigen::Vector3d n = (p2 - p0).cross(p3 - p1);
@@ -225,8 +226,9 @@ TEST(RotorFuselage, DownwashChangesCpUnderTheDiskByCrossFlowTheory) {
                                         << " rad: dCp expected " << expected << ", measured " << measured;
     (top ? checked_top : checked_side)++;
   }
-  std::printf("v_i = %.4f m/s (lambda_i %.4f, CT %.6f, mu %.3f); worst relative dCp error %.3f on %d top and %d side panels\n",
-              v_i, lambda_i, ct, mu, worst, checked_top, checked_side);
+  std::printf(
+      "v_i = %.4f m/s (lambda_i %.4f, CT %.6f, mu %.3f); worst relative dCp error %.3f on %d top and %d side panels\n",
+      v_i, lambda_i, ct, mu, worst, checked_top, checked_side);
   EXPECT_GT(checked_top, 0);
   EXPECT_GT(checked_side, 0);
 }

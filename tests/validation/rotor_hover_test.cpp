@@ -61,18 +61,18 @@ constexpr int kBemtStrips = 400;
 
 struct HoverRotor {
   int blades = 2;
-  double radius = 1.0;        ///< R [m]
-  double root_cutout = 0.2;   ///< r_root / R
-  double chord = 0.08;        ///< [m]: aspect ratio R / c = 12.5
-  double twist_deg = 8.0;     ///< theta(root) - theta(tip)
+  double radius = 1.0;          ///< R [m]
+  double root_cutout = 0.2;     ///< r_root / R
+  double chord = 0.08;          ///< [m]: aspect ratio R / c = 12.5
+  double twist_deg = 8.0;       ///< theta(root) - theta(tip)
   double collective_deg = 8.0;  ///< theta(0.75 R)
   std::string airfoil = "0012";
-  double thickness = 0.12;    ///< t/c of the airfoil, for the lift slope
-  double rev_per_s = 1.0;     ///< Omega / (2 pi)
+  double thickness = 0.12;  ///< t/c of the airfoil, for the lift slope
+  double rev_per_s = 1.0;   ///< Omega / (2 pi)
   int chordwise = 8;
   int spanwise = 12;
-  int steps_per_rev = 60;     ///< 6 deg per step: tip travel 1.3 c, 0.75 R travel 1 c per step
-  double revolutions = 3.0;   ///< CT is averaged over the last one
+  int steps_per_rev = 60;    ///< 6 deg per step: tip travel 1.3 c, 0.75 R travel 1 c per step
+  double revolutions = 3.0;  ///< CT is averaged over the last one
 };
 
 RotorSpec rotor_spec(const HoverRotor& h) {
@@ -211,23 +211,25 @@ HoverResult run_hover(const HoverRotor& h) {
 void check_hover(const HoverRotor& h, const char* label) {
   const double expected = bemt_ct(h);
   const HoverResult r = run_hover(h);
-  std::printf("[%s] %d blades, R/c = %.1f, theta_0.75 = %.1f deg, twist %.1f deg, %d x %d panels per surface, "
-              "%d steps/rev, %d steps run (%s)\n",
-              label, h.blades, h.radius / h.chord, h.collective_deg, h.twist_deg, h.chordwise, h.spanwise,
-              h.steps_per_rev, r.steps, r.summary.message.empty() ? "completed" : r.summary.message.c_str());
+  std::printf(
+      "[%s] %d blades, R/c = %.1f, theta_0.75 = %.1f deg, twist %.1f deg, %d x %d panels per surface, "
+      "%d steps/rev, %d steps run (%s)\n",
+      label, h.blades, h.radius / h.chord, h.collective_deg, h.twist_deg, h.chordwise, h.spanwise, h.steps_per_rev,
+      r.steps, r.summary.message.empty() ? "completed" : r.summary.message.c_str());
   for (int s = 0; s < r.steps; s += std::max(1, h.steps_per_rev / 12))
     std::printf("  rev %.3f  CT %.5f\n", (s + 1.0) / h.steps_per_rev, r.ct[static_cast<std::size_t>(s)]);
   const double error = r.ct_mean / expected - 1.0;
-  std::printf("  CT (mean over the last revolution): expected (BEMT, Prandtl tip loss) %.5f, actual %.5f, error "
-              "%+.1f %% (tolerance %.0f %%)\n",
-              expected, r.ct_mean, 100.0 * error, 100.0 * kBemtTolerance);
+  std::printf(
+      "  CT (mean over the last revolution): expected (BEMT, Prandtl tip loss) %.5f, actual %.5f, error "
+      "%+.1f %% (tolerance %.0f %%)\n",
+      expected, r.ct_mean, 100.0 * error, 100.0 * kBemtTolerance);
   std::printf("  CT from the trailing-edge circulation (Kutta-Joukowski, same window): %.5f (%+.1f %% of BEMT)\n",
               r.ct_kj, 100.0 * (r.ct_kj / expected - 1.0));
   ASSERT_EQ(r.summary.status, RunStatus::Completed) << r.summary.message;
   ASSERT_GE(r.steps, static_cast<int>(std::lround(h.revolutions * h.steps_per_rev)));
   EXPECT_GT(r.ct_mean, 0.0) << "positive collective must give thrust along the shaft (+z)";
-  EXPECT_LE(std::abs(error), kBemtTolerance)
-      << "CT expected " << expected << ", actual " << r.ct_mean << ", error " << error << ", tolerance " << kBemtTolerance;
+  EXPECT_LE(std::abs(error), kBemtTolerance) << "CT expected " << expected << ", actual " << r.ct_mean << ", error "
+                                             << error << ", tolerance " << kBemtTolerance;
   double mean_cl = 0.0;
   for (double cl : r.blade_cl) mean_cl += cl / h.blades;
   for (int k = 0; k < h.blades; ++k) {

@@ -115,7 +115,8 @@ TEST(GalileanInvariance, MovingBodyInStillFluidEqualsFixedBodyInStream) {
   Simulation(fixed).run({&b});
   ASSERT_EQ(a.loads.size(), b.loads.size());
   double max_cp = 0.0;
-  for (int f = 0; f < a.snapshot.num_faces(); ++f) max_cp = std::max(max_cp, std::abs(a.snapshot.cp(f) - b.snapshot.cp(f)));
+  for (int f = 0; f < a.snapshot.num_faces(); ++f)
+    max_cp = std::max(max_cp, std::abs(a.snapshot.cp(f) - b.snapshot.cp(f)));
   std::printf("Galilean: max |dCp| = %.3e (tolerance %.1e)\n", max_cp, kTolerance);
   EXPECT_LE(max_cp, kTolerance);
   for (std::size_t i = 0; i < a.loads.size(); ++i) {
@@ -175,13 +176,15 @@ TEST(EllipticWing, InducedDragAndLiftSlopeMatchLiftingLine) {
   const double slope_ll = a0 / (1.0 + k);
   const double slope_helmbold = a0 / (std::sqrt(1.0 + k * k) + k);
   const double slope = r.cl / (alpha * std::numbers::pi / 180.0);
-  std::printf("elliptic AR %.0f alpha %.0f deg: CL %.5f, CD(pressure) %.6f, CDi(Trefftz) %.6f, "
-              "CL^2/(pi AR) %.6f, e %.4f (tolerance %.2f)\n",
-              ar, alpha, r.cl, r.cd, r.cdi, r.cl * r.cl / (std::numbers::pi * ar), e, kEfficiencyTolerance);
-  std::printf("lift slope %.4f /rad; lifting line %.4f /rad (error %.2f %%, tolerance %.0f %%); "
-              "Helmbold %.4f /rad (error %.2f %%, tolerance %.0f %%)\n",
-              slope, slope_ll, 100.0 * (slope / slope_ll - 1.0), 100.0 * kLiftingLineTolerance, slope_helmbold,
-              100.0 * (slope / slope_helmbold - 1.0), 100.0 * kHelmboldTolerance);
+  std::printf(
+      "elliptic AR %.0f alpha %.0f deg: CL %.5f, CD(pressure) %.6f, CDi(Trefftz) %.6f, "
+      "CL^2/(pi AR) %.6f, e %.4f (tolerance %.2f)\n",
+      ar, alpha, r.cl, r.cd, r.cdi, r.cl * r.cl / (std::numbers::pi * ar), e, kEfficiencyTolerance);
+  std::printf(
+      "lift slope %.4f /rad; lifting line %.4f /rad (error %.2f %%, tolerance %.0f %%); "
+      "Helmbold %.4f /rad (error %.2f %%, tolerance %.0f %%)\n",
+      slope, slope_ll, 100.0 * (slope / slope_ll - 1.0), 100.0 * kLiftingLineTolerance, slope_helmbold,
+      100.0 * (slope / slope_helmbold - 1.0), 100.0 * kHelmboldTolerance);
   EXPECT_NEAR(e, 1.0, kEfficiencyTolerance);
   EXPECT_NEAR(slope / slope_ll, 1.0, kLiftingLineTolerance);
   EXPECT_NEAR(slope / slope_helmbold, 1.0, kHelmboldTolerance);

@@ -42,7 +42,8 @@ WagnerError wagner_error(int chordwise, int spanwise, double dt_c, bool print, d
   Simulation(steady).run({&cs});
   const double cl_inf = cs.load("wing.CL");
   Capture cap;
-  const RunSummary summary = Simulation(testing::wagner_case(50.0, "0015", chordwise, spanwise, alpha, dt_c, steps)).run({&cap});
+  const RunSummary summary =
+      Simulation(testing::wagner_case(50.0, "0015", chordwise, spanwise, alpha, dt_c, steps)).run({&cap});
   EXPECT_EQ(summary.status, RunStatus::Completed) << summary.message;
   const testing::ReferenceTable& phi = wagner_phi();
   WagnerError e;
@@ -88,8 +89,8 @@ TEST(Kelvin, CirculationOfBodyPlusWakeIsConservedEveryStep) {
   Capture cap;
   const RunSummary s = Simulation(c).run({&cap});
   const double err = s.diagnostics.at("kelvin.max_relative_error");
-  std::printf("Kelvin: max relative circulation error over %d steps = %.2e (tolerance %.0e)\n", s.steps_completed,
-              err, kRoundOff);
+  std::printf("Kelvin: max relative circulation error over %d steps = %.2e (tolerance %.0e)\n", s.steps_completed, err,
+              kRoundOff);
   EXPECT_LE(err, kRoundOff);
 }
 
@@ -118,8 +119,8 @@ TEST(SteadyLimit, LongAfterAnImpulsiveStartLoadsMatchTheSteadySolver) {
   Capture cf;
   Simulation(c).run({&cf});
   const double err = std::abs(cf.load("wing.CL") / cs.load("wing.CL") - 1.0);
-  std::printf("steady limit with free wake: CL %.5f, error %.3f %% (tolerance %.0f %%)\n", cf.load("wing.CL"), 100 * err,
-              100 * kFreeWakeTolerance);
+  std::printf("steady limit with free wake: CL %.5f, error %.3f %% (tolerance %.0f %%)\n", cf.load("wing.CL"),
+              100 * err, 100 * kFreeWakeTolerance);
   EXPECT_LE(err, kFreeWakeTolerance);
 }
 
@@ -149,8 +150,8 @@ TEST(Symmetry, MirrorImageBodiesGiveMirrorImageLoads) {
   Capture cap;
   const RunSummary s = Simulation(mirror_pair()).run({&cap});
   ASSERT_EQ(s.status, RunStatus::Completed) << s.message;
-  const std::vector<std::pair<std::string, double>> coefficients{
-      {"CL", 1}, {"CD", 1}, {"CM", 1}, {"CY", -1}, {"Croll", -1}, {"Cn", -1}};
+  const std::vector<std::pair<std::string, double>> coefficients{{"CL", 1},  {"CD", 1},     {"CM", 1},
+                                                                 {"CY", -1}, {"Croll", -1}, {"Cn", -1}};
   double worst = 0.0;
   for (std::size_t k = 0; k < cap.history.size(); ++k)
     for (const auto& [name, sign] : coefficients) {
@@ -159,8 +160,9 @@ TEST(Symmetry, MirrorImageBodiesGiveMirrorImageLoads) {
       worst = std::max(worst, std::abs(l - sign * r));
       EXPECT_NEAR(l, sign * r, kTolerance) << name << " at step " << k + 1;
     }
-  std::printf("mirror symmetry: max |left - (+/-)right| over %zu steps = %.2e (tolerance %.0e); last CL %.5f Croll %+.5f\n",
-              cap.history.size(), worst, kTolerance, cap.load("left.CL"), cap.load("left.Croll"));
+  std::printf(
+      "mirror symmetry: max |left - (+/-)right| over %zu steps = %.2e (tolerance %.0e); last CL %.5f Croll %+.5f\n",
+      cap.history.size(), worst, kTolerance, cap.load("left.CL"), cap.load("left.Croll"));
 }
 
 TEST(Invariance, MovingTheWholeConfigurationLeavesBodyAxisLoadsUnchanged) {
@@ -236,9 +238,10 @@ TEST(SteadyStart, StartsFromTheSteadySolutionWithoutAStartingTransient) {
   const double e0 = std::abs(cl.front() / cs.load("wing.CL") - 1.0);
   double drift = 0.0;
   for (double v : cl) drift = std::max(drift, std::abs(v / cl.front() - 1.0));
-  std::printf("steady start: step 0 CL %.5f vs steady %.5f (error %.3f %%, tolerance %.1f %%); max drift over 16 "
-              "steps %.3f %% (tolerance %.1f %%)\n",
-              cl.front(), cs.load("wing.CL"), 100 * e0, 100 * kStep0Tolerance, 100 * drift, 100 * kDriftTolerance);
+  std::printf(
+      "steady start: step 0 CL %.5f vs steady %.5f (error %.3f %%, tolerance %.1f %%); max drift over 16 "
+      "steps %.3f %% (tolerance %.1f %%)\n",
+      cl.front(), cs.load("wing.CL"), 100 * e0, 100 * kStep0Tolerance, 100 * drift, 100 * kDriftTolerance);
   EXPECT_LE(e0, kStep0Tolerance);
   EXPECT_LE(drift, kDriftTolerance);
 }
@@ -263,8 +266,9 @@ TEST(SectionLoads, StripsAddUpToTheWingLoads) {
   }
   const double cl_from_strips = sum / 6.0;
   const double err = std::abs(cl_from_strips / cap.load("wing.CL") - 1.0);
-  std::printf("section loads: sum Cl c dy / S = %.5f, wing CL %.5f (error %.3f %%, tolerance %.1f %%); mid-span Cl %.4f\n",
-              cl_from_strips, cap.load("wing.CL"), 100 * err, 100 * kSumTolerance, sections[8].cl);
+  std::printf(
+      "section loads: sum Cl c dy / S = %.5f, wing CL %.5f (error %.3f %%, tolerance %.1f %%); mid-span Cl %.4f\n",
+      cl_from_strips, cap.load("wing.CL"), 100 * err, 100 * kSumTolerance, sections[8].cl);
   EXPECT_NEAR(area, 6.0, 1e-9);
   EXPECT_LE(err, kSumTolerance);
   EXPECT_GT(sections[8].cl, cap.load("wing.CL"));
@@ -299,8 +303,10 @@ TEST(Transpiration, BlowingAddsTheSourceOfAMassFlow) {
   Capture cap;
   Simulation(c).run({&cap});
   double worst = 0.0;
-  for (int f = 0; f < cap.snapshot.num_faces(); ++f) worst = std::max(worst, std::abs(cap.snapshot.velocity.row(f).norm() - 0.5));
-  std::printf("transpiration: max ||v| - V_n| = %.4f m/s for V_n = 0.5 m/s (tolerance %.3f)\n", worst, 0.5 * kTolerance);
+  for (int f = 0; f < cap.snapshot.num_faces(); ++f)
+    worst = std::max(worst, std::abs(cap.snapshot.velocity.row(f).norm() - 0.5));
+  std::printf("transpiration: max ||v| - V_n| = %.4f m/s for V_n = 0.5 m/s (tolerance %.3f)\n", worst,
+              0.5 * kTolerance);
   EXPECT_LE(worst, 0.5 * kTolerance);
 }
 

@@ -71,7 +71,8 @@ TEST(WakeIntoBody, PointsStayOutsideAndLoadsStaySmooth) {
   cap.keep_snapshots = true;
   const RunSummary summary = sim.run({&cap});
   ASSERT_EQ(summary.status, RunStatus::Completed) << summary.message;
-  const double kept = summary.diagnostics.count("wake.points_kept_outside") ? summary.diagnostics.at("wake.points_kept_outside") : 0.0;
+  const double kept =
+      summary.diagnostics.count("wake.points_kept_outside") ? summary.diagnostics.at("wake.points_kept_outside") : 0.0;
   std::printf("wake points put back outside the sphere over the run: %.0f\n", kept);
   EXPECT_GT(kept, 0.0) << "the wake never reached the sphere: the test would not exercise the rule";
 
