@@ -4,8 +4,8 @@
 #include "app/commands.hpp"
 #include "app/exit_codes.hpp"
 #include "app/run_info.hpp"
-#include "solver/case_parser.hpp"
-#include "solver/geometry/overlap.hpp"
+#include "solver/case_file/case_parser.hpp"
+#include "solver/overlap.hpp"
 #include "solver/simulation.hpp"
 
 namespace upanel::app {

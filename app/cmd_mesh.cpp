@@ -9,8 +9,8 @@
 
 #include "app/commands.hpp"
 #include "app/exit_codes.hpp"
-#include "solver/errors.hpp"
-#include "solver/geometry/remesh_cgal.hpp"
+#include "solver/common/errors.hpp"
+#include "solver/surface/surface.hpp"
 
 namespace upanel::app {
 

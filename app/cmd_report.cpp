@@ -11,7 +11,7 @@
 #include "app/report_commands.hpp"
 #include "report/errors.hpp"
 #include "report/report.hpp"
-#include "solver/errors.hpp"
+#include "solver/common/errors.hpp"
 
 namespace upanel::app {
 namespace {

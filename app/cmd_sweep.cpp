@@ -19,8 +19,8 @@
 
 #include "app/exit_codes.hpp"
 #include "app/sweep_commands.hpp"
-#include "solver/case_parser.hpp"
-#include "solver/errors.hpp"
+#include "solver/case_file/case_parser.hpp"
+#include "solver/common/errors.hpp"
 #include "solver/snapshot/run_dir.hpp"
 
 namespace upanel::app {

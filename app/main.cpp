@@ -9,7 +9,7 @@
 #include "app/render_commands.hpp"
 #include "app/report_commands.hpp"
 #include "app/sweep_commands.hpp"
-#include "solver/errors.hpp"
+#include "solver/common/errors.hpp"
 
 namespace {
 

@@ -10,7 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "solver/errors.hpp"
+#include "solver/common/errors.hpp"
 #include "solver/simulation.hpp"
 #include "solver/snapshot/run_dir.hpp"
 

@@ -3,7 +3,7 @@
 
 #include <string>
 
-#include "solver/case_spec.hpp"
+#include "solver/case_file/case_spec.hpp"
 
 namespace upanel::app {
 

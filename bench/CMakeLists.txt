@@ -23,4 +23,4 @@ target_compile_definitions(bench_solver_scaling PRIVATE UPANEL_SOURCE_DIR="${PRO
 
 # Surface import: the OFF/PLY structure walk before CGAL reads a file, against the whole import.
 add_executable(bench_mesh_import bench_mesh_import.cpp)
-target_link_libraries(bench_mesh_import PRIVATE upanel::mesh_cgal benchmark::benchmark upanel::warnings)
+target_link_libraries(bench_mesh_import PRIVATE upanel::surface benchmark::benchmark upanel::warnings)

@@ -8,8 +8,8 @@
 #include <numbers>
 #include <utility>
 
-#include "solver/influence.hpp"
-#include "solver/panels.hpp"
+#include "solver/kernels/influence.hpp"
+#include "solver/kernels/panels.hpp"
 
 namespace {
 

@@ -1,5 +1,5 @@
 // Surface import: the OFF/PLY structure walk that runs before CGAL reads a file
-// (solver/geometry/mesh_file_check.hpp, with reading the file) against the whole import (CGAL read, merge, closure,
+// (solver/surface/mesh_file_check.hpp, with reading the file) against the whole import (CGAL read, merge, closure,
 // orientation and self-intersection checks), on UV spheres of N triangles written as text OFF,
 // ASCII PLY and binary PLY. The walk must stay linear in the file size and small against the
 // import. Figures: bench/RESULTS.md, "Surface import".
@@ -15,9 +15,9 @@
 #include <string>
 #include <vector>
 
-#include "solver/file_io.hpp"
-#include "solver/geometry/mesh_file_check.hpp"
-#include "solver/geometry/remesh_cgal.hpp"
+#include "solver/common/file_io.hpp"
+#include "solver/surface/mesh_file_check.hpp"
+#include "solver/surface/surface.hpp"
 
 namespace {
 

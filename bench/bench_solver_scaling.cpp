@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "solver/case_parser.hpp"
+#include "solver/case_file/case_parser.hpp"
 #include "solver/simulation.hpp"
 
 namespace {

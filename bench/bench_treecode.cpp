@@ -10,9 +10,9 @@
 #include <numbers>
 #include <utility>
 
-#include "solver/influence.hpp"
-#include "solver/panels.hpp"
-#include "solver/treecode.hpp"
+#include "solver/kernels/influence.hpp"
+#include "solver/kernels/panels.hpp"
+#include "solver/kernels/treecode.hpp"
 
 namespace {
 

@@ -47,16 +47,16 @@ function(upanel_fuzz_target name library)
   set_tests_properties(fuzz_${name}_regressions PROPERTIES LABELS fuzz TIMEOUT 120)
 endfunction()
 
-upanel_fuzz_target(case_parser upanel::case fuzz_case_parser.cpp)
+upanel_fuzz_target(case_parser upanel::case_file fuzz_case_parser.cpp)
 upanel_fuzz_target(airfoil upanel::geometry fuzz_airfoil.cpp)
 upanel_fuzz_target(vtp upanel::snapshot fuzz_vtp.cpp)
-# The CGAL mesh importer (solver/geometry/remesh_cgal.hpp, issue 6): STL, OBJ, OFF, PLY.
-if(TARGET upanel::mesh_cgal)
-  upanel_fuzz_target(mesh upanel::mesh_cgal fuzz_mesh.cpp)
+# The CGAL mesh importer (solver/surface/surface.hpp, issue 6): STL, OBJ, OFF, PLY.
+if(TARGET upanel::surface)
+  upanel_fuzz_target(mesh upanel::surface fuzz_mesh.cpp)
   # CGAL 5.5's OFF and PLY readers trust declared counts, indices and types;
-  # solver/geometry/mesh_file_check.cpp rejects such files before CGAL reads them. One case
+  # solver/surface/mesh_file_check.cpp rejects such files before CGAL reads them. One case
   # is left to CGAL: a COFF colour given as a float is converted with
   # static_cast<unsigned char>(value * 255), undefined for a value outside 0..1 but harmless
   # on x86 (the colour is discarded). That is CGAL's code, not ours: do not trap on it.
-  target_compile_options(upanel_mesh_cgal PRIVATE -fno-sanitize=float-cast-overflow)
+  target_compile_options(upanel_surface PRIVATE -fno-sanitize=float-cast-overflow)
 endif()

@@ -5,8 +5,8 @@
 #include <cstdint>
 
 #include "fuzz/fuzz_common.hpp"
-#include "solver/errors.hpp"
-#include "solver/geometry/remesh_cgal.hpp"
+#include "solver/common/errors.hpp"
+#include "solver/surface/surface.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size < 1) return 0;

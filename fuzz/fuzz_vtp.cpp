@@ -4,7 +4,7 @@
 #include <cstdint>
 
 #include "fuzz/fuzz_common.hpp"
-#include "solver/errors.hpp"
+#include "solver/common/errors.hpp"
 #include "solver/snapshot/vtp.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

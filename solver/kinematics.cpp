@@ -5,7 +5,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "solver/errors.hpp"
+#include "solver/common/errors.hpp"
 
 namespace upanel {
 

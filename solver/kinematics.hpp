@@ -6,7 +6,7 @@
 
 #include <vector>
 
-#include "solver/case_spec.hpp"
+#include "solver/case_file/case_spec.hpp"
 
 namespace upanel {
 

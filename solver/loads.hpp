@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "solver/case_spec.hpp"
+#include "solver/case_file/case_spec.hpp"
 #include "solver/kinematics.hpp"
 
 namespace upanel {

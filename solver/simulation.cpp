@@ -11,14 +11,14 @@
 #include <optional>
 #include <unsupported/Eigen/IterativeSolvers>
 
-#include "solver/errors.hpp"
-#include "solver/geometry/build.hpp"
-#include "solver/geometry/remesh_cgal.hpp"
-#include "solver/influence.hpp"
+#include "solver/body_build.hpp"
+#include "solver/common/errors.hpp"
+#include "solver/kernels/influence.hpp"
+#include "solver/kernels/panels.hpp"
+#include "solver/kernels/treecode.hpp"
 #include "solver/loads.hpp"
-#include "solver/panels.hpp"
+#include "solver/surface/surface.hpp"
 #include "solver/surface_velocity.hpp"
-#include "solver/treecode.hpp"
 #include "solver/wake.hpp"
 
 namespace upanel {

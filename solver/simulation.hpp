@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "solver/case_spec.hpp"
+#include "solver/case_file/case_spec.hpp"
 #include "solver/geometry/mesh.hpp"
 #include "solver/kinematics.hpp"
 #include "solver/snapshot/snapshot.hpp"

@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "solver/geometry/mesh.hpp"
-#include "solver/panels.hpp"
+#include "solver/kernels/panels.hpp"
 
 namespace upanel {
 

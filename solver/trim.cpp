@@ -5,7 +5,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "solver/case_parser.hpp"
+#include "solver/case_file/case_parser.hpp"
 #include "solver/simulation.hpp"
 
 namespace upanel {

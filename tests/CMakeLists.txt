@@ -19,15 +19,18 @@ function(upanel_gtest name label timeout library)
                                   ENVIRONMENT "OMP_NUM_THREADS=2")
 endfunction()
 
-upanel_gtest(influence_test unit 60 upanel::kernels unit/influence_test.cpp)
-# Issue 8: treecode (wake velocities, wake-on-body potential) against direct summation.
-upanel_gtest(treecode_test unit 60 upanel::kernels unit/treecode_test.cpp)
-upanel_gtest(geometry_test unit 60 upanel::geometry unit/geometry_test.cpp)
-upanel_gtest(remesh_test unit 120 upanel::mesh_cgal unit/remesh_test.cpp)
-upanel_gtest(snapshot_test unit 60 upanel::snapshot unit/snapshot_test.cpp)
-upanel_gtest(case_parser_test unit 60 upanel::case unit/case_parser_test.cpp)
-upanel_gtest(solver_unit_test unit 60 upanel::solver unit/surface_velocity_test.cpp unit/kinematics_test.cpp
-             unit/loads_test.cpp)
+# Unit tests mirror the module folders (tests/unit/<module>/).
+upanel_gtest(influence_test unit 60 upanel::kernels unit/kernels/influence_test.cpp)
+# Treecode (wake velocities, wake-on-body potential) against direct summation.
+upanel_gtest(treecode_test unit 60 upanel::kernels unit/kernels/treecode_test.cpp)
+upanel_gtest(geometry_test unit 60 upanel::geometry unit/geometry/geometry_test.cpp)
+upanel_gtest(remesh_test unit 120 upanel::surface unit/surface/remesh_test.cpp)
+upanel_gtest(snapshot_test unit 60 upanel::snapshot unit/snapshot/snapshot_test.cpp)
+upanel_gtest(case_parser_test unit 60 upanel::case_file unit/case_file/case_parser_test.cpp)
+upanel_gtest(solver_unit_test unit 60 upanel::solver unit/solver/surface_velocity_test.cpp
+             unit/solver/kinematics_test.cpp unit/solver/loads_test.cpp)
+# Bodies overlapping at t = 0 (solver/overlap.hpp).
+upanel_gtest(overlap_test unit 60 upanel::solver unit/solver/overlap_test.cpp)
 upanel_gtest(steady_validation_test validation 300 upanel::solver validation/steady_validation_test.cpp)
 upanel_gtest(unsteady_validation_test validation 300 upanel::solver validation/unsteady_validation_test.cpp)
 # Issue 7 (flyby): trim to a target CL, and a wing crossing another wing's tip vortex.
@@ -87,6 +90,3 @@ add_test(NAME vtk_reader
          COMMAND ${UPANEL_VTK_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/support/vtk_read_check.py
                  --writer $<TARGET_FILE:vtk_fixture_writer> --workdir ${CMAKE_CURRENT_BINARY_DIR}/vtk_reader_run)
 set_tests_properties(vtk_reader PROPERTIES LABELS unit TIMEOUT 60)
-
-# Issue 9 (robustness): bodies overlapping at t = 0 (solver/geometry/overlap.hpp).
-upanel_gtest(overlap_test unit 60 upanel::solver robustness/overlap_test.cpp)

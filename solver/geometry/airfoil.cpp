@@ -12,7 +12,7 @@
 #include <optional>
 #include <vector>
 
-#include "solver/errors.hpp"
+#include "solver/common/errors.hpp"
 
 namespace upanel {
 

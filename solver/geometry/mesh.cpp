@@ -12,7 +12,7 @@
 #include <tuple>
 #include <unordered_map>
 
-#include "solver/errors.hpp"
+#include "solver/common/errors.hpp"
 
 namespace upanel {
 

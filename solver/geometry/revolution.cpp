@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <vector>
 
-#include "solver/errors.hpp"
+#include "solver/common/errors.hpp"
 
 namespace upanel {
 

@@ -7,7 +7,7 @@
 #include <cstdio>
 #include <map>
 
-#include "solver/errors.hpp"
+#include "solver/common/errors.hpp"
 
 namespace upanel {
 

@@ -19,8 +19,8 @@
 #include <string_view>
 #include <system_error>
 
-#include "solver/errors.hpp"
-#include "solver/file_io.hpp"
+#include "solver/common/errors.hpp"
+#include "solver/common/file_io.hpp"
 #include "solver/snapshot/vtp.hpp"
 
 namespace upanel {

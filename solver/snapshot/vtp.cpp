@@ -21,8 +21,8 @@
 #include <system_error>
 #include <type_traits>
 
-#include "solver/errors.hpp"
-#include "solver/file_io.hpp"
+#include "solver/common/errors.hpp"
+#include "solver/common/file_io.hpp"
 #include "solver/snapshot/run_dir.hpp"
 
 namespace upanel {

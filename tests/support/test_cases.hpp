@@ -5,7 +5,7 @@
 #include <numbers>
 #include <string>
 
-#include "solver/case_spec.hpp"
+#include "solver/case_file/case_spec.hpp"
 #include "solver/geometry/revolution.hpp"
 
 namespace upanel::testing {

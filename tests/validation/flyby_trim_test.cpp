@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "solver/case_parser.hpp"
+#include "solver/case_file/case_parser.hpp"
 #include "solver/simulation.hpp"
 #include "solver/trim.hpp"
 #include "support/capture.hpp"

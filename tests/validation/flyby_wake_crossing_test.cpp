@@ -7,7 +7,7 @@
 #include <cstdio>
 #include <string>
 
-#include "solver/case_parser.hpp"
+#include "solver/case_file/case_parser.hpp"
 #include "solver/simulation.hpp"
 #include "support/capture.hpp"
 

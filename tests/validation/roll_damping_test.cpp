@@ -10,7 +10,7 @@
 #include <numbers>
 #include <string>
 
-#include "solver/case_parser.hpp"
+#include "solver/case_file/case_parser.hpp"
 #include "solver/simulation.hpp"
 #include "support/capture.hpp"
 

@@ -36,7 +36,7 @@
 #include <string>
 #include <vector>
 
-#include "solver/case_parser.hpp"
+#include "solver/case_file/case_parser.hpp"
 #include "solver/simulation.hpp"
 #include "support/capture.hpp"
 

@@ -7,9 +7,9 @@
 #include <cmath>
 #include <string>
 
-#include "solver/case_parser.hpp"
-#include "solver/geometry/remesh_cgal.hpp"
+#include "solver/case_file/case_parser.hpp"
 #include "solver/simulation.hpp"
+#include "solver/surface/surface.hpp"
 #include "support/capture.hpp"
 
 namespace upanel {

@@ -1,0 +1,6 @@
+# upanel::common, the ground floor: the project's vocabulary (errors with their exit codes,
+# whole-file reading) that every other module uses. Namespace upanel.
+add_library(upanel_common STATIC errors.cpp file_io.cpp)
+add_library(upanel::common ALIAS upanel_common)
+target_include_directories(upanel_common PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(upanel_common PUBLIC Eigen3::Eigen PRIVATE upanel::warnings)

@@ -1,0 +1,67 @@
+// Bodies overlapping at the start of a run: a vertex of one body inside another's closed surface.
+#pragma once
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "solver/case_file/case_spec.hpp"
+#include "solver/kernels/panels.hpp"
+
+namespace upanel {
+
+/// A closed body surface in the world frame.
+struct BodySurface {
+  std::string name;
+  Eigen::MatrixX3d vertices;  ///< #V×3 [m], world frame
+  Eigen::MatrixX4i faces;     ///< #F×4, column 3 == -1 for triangles; closed and outward (check_mesh)
+};
+
+/// Options of the overlap test.
+struct OverlapOptions {
+  /// A tested vertex counts as inside a body when its winding number is below this (-1
+  /// inside, 0 outside: halfway).
+  double inside_winding = -0.5;
+  /// Each vertex is tested a little inside its own body: moved against its vertex normal by
+  /// this fraction of its body's bounding-box diagonal. Bodies that merely touch (vertices on
+  /// the other's surface, shared faces) then pass, where the kernel's in-plane limit would
+  /// count a point on a face as inside. 1e-6: far below any panel size, far above round-off.
+  double inward_offset = 1e-6;
+  /// Pairs where one body is the other's ancestor (rotor hub on a fuselage, flap in a wing)
+  /// are attached by design and not checked; true checks them too.
+  bool check_attached = false;
+};
+
+/// Where two bodies overlap: vertex `vertex` of body `inner` lies inside body `outer`.
+struct Overlap {
+  int inner = -1;                        ///< body index (case order) whose vertex is inside
+  int outer = -1;                        ///< body index it is inside
+  int vertex = -1;                       ///< vertex index of `inner` (its body mesh)
+  Eigen::Vector3d point{0.0, 0.0, 0.0};  ///< [m] world position of the vertex
+  double winding = 0.0;                  ///< winding number of the point about `outer`
+};
+
+/// Winding numbers of points about a closed surface: the sum over its panels of the unit
+/// doublet potential (solver/kernels/influence.hpp), i.e. minus the solid angle over 4 pi: -1 inside,
+/// 0 outside for outward normals. points #P×3 [m]; result #P.
+[[nodiscard]] Eigen::VectorXd winding_numbers(const PanelSet& panels, const Eigen::MatrixX3d& points);
+
+/// The first overlap among `bodies` (every vertex of each body inside the axis-aligned
+/// bounding box of another is tested, moved inward by options.inward_offset, against that
+/// body), or none. Vertices no face uses are not tested. `skip(a, b)` true: the
+/// pair is not tested. Cost: (vertices inside the other's box) x (its panels) per pair.
+[[nodiscard]] std::optional<Overlap> find_overlap(const std::vector<BodySurface>& bodies,
+                                                  const std::vector<std::vector<bool>>& skip,
+                                                  const OverlapOptions& options = {});
+
+/// The case's bodies placed at t = 0 (their meshes as build_body_mesh makes them, in the world
+/// frame of the kinematic tree at t = 0). Throws InputError as build_body_mesh does.
+[[nodiscard]] std::vector<BodySurface> bodies_at_start(const CaseSpec& spec);
+
+/// Throws InputError naming both bodies and the point when bodies of the case overlap at
+/// t = 0 (pairs not related as ancestor and descendant, unless options.check_attached):
+/// "bodies 'a' and 'b' overlap at t = 0: vertex 12 of 'a' at (x, y, z) m is inside 'b'".
+void require_no_overlap_at_start(const CaseSpec& spec, const OverlapOptions& options = {});
+
+}  // namespace upanel

@@ -1,0 +1,83 @@
+// Least-squares surface gradient: exactness on linear/quadratic fields, trailing-edge cut.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "solver/kernels/panels.hpp"
+#include "solver/surface_velocity.hpp"
+
+namespace upanel {
+namespace {
+
+/// A flat n×n grid of unit quads in the z = 0 plane with interior vertices perturbed.
+PanelMesh flat_grid(int n, double jitter) {
+  PanelMesh m;
+  m.vertices.resize((n + 1) * (n + 1), 3);
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i) {
+      const bool interior = i > 0 && i < n && j > 0 && j < n;
+      const double dx = interior ? jitter * std::sin(3.1 * i + 1.7 * j) : 0.0;
+      const double dy = interior ? jitter * std::cos(2.3 * i - 0.9 * j) : 0.0;
+      m.vertices.row(j * (n + 1) + i) << i + dx, j + dy, 0.0;
+    }
+  m.faces.resize(n * n, 4);
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const int v = j * (n + 1) + i;
+      m.faces.row(j * n + i) << v, v + 1, v + n + 2, v + n + 1;
+    }
+  m.component = Eigen::VectorXi::Zero(n * n);
+  m.component_names = {"grid"};
+  m.strip = Eigen::VectorXi::Constant(n * n, -1);
+  return m;
+}
+
+TEST(SurfaceGradient, ExactForLinearAndQuadraticFieldsOnIrregularGrid) {
+  // Both fits reproduce a linear field exactly; the quadratic fit (interior panels have 8
+  // neighbours) reproduces a quadratic field exactly. Tolerance: round-off of a small QR.
+  constexpr double kRoundOff = 1e-9;
+  const PanelMesh mesh = flat_grid(8, 0.2);
+  const PanelSet panels = make_panel_set(mesh.vertices, mesh.faces);
+  const SurfaceStencil stencil = make_surface_stencil(mesh);
+  Eigen::VectorXd lin(mesh.num_faces()), quad(mesh.num_faces());
+  for (int f = 0; f < mesh.num_faces(); ++f) {
+    const double x = panels.centroid(f, 0), y = panels.centroid(f, 1);
+    lin(f) = 2.0 * x - 3.0 * y + 1.0;
+    quad(f) = 0.5 * x * x - x * y + 0.25 * y * y + x;
+  }
+  const Eigen::MatrixX3d gl = surface_gradient(stencil, panels, 0, lin);
+  const Eigen::MatrixX3d gq = surface_gradient(stencil, panels, 0, quad);
+  double err_lin = 0.0, err_quad = 0.0;
+  for (int f = 0; f < mesh.num_faces(); ++f) {
+    const double x = panels.centroid(f, 0), y = panels.centroid(f, 1);
+    err_lin = std::max(err_lin, (gl.row(f) - Eigen::RowVector3d(2.0, -3.0, 0.0)).norm());
+    // Border panels have fewer than 6 neighbours and use the linear fit, which is only
+    // first-order for a quadratic field; the exactness claim is for the quadratic fit.
+    if (stencil.neighbours[static_cast<std::size_t>(f)].size() >= 6)
+      err_quad = std::max(err_quad, (gq.row(f) - Eigen::RowVector3d(x - y + 1.0, -x + 0.5 * y, 0.0)).norm());
+  }
+  std::printf("linear field max error %.2e, quadratic field max error %.2e (tolerance %.0e)\n", err_lin, err_quad,
+              kRoundOff);
+  EXPECT_LE(err_lin, kRoundOff);
+  EXPECT_LE(err_quad, kRoundOff);
+}
+
+TEST(SurfaceGradient, TrailingEdgeVerticesDoNotConnectPanels) {
+  // Mark the grid's middle row of vertices as a "trailing edge": panels that touch each other
+  // only through those vertices must not be neighbours (mu jumps across a trailing edge).
+  PanelMesh mesh = flat_grid(4, 0.0);
+  for (int i = 0; i < 4; ++i) {
+    TrailingEdgeSegment te;
+    te.v0 = 2 * 5 + i;
+    te.v1 = 2 * 5 + i + 1;
+    te.upper_panel = 2 * 4 + i;
+    te.lower_panel = 1 * 4 + i;
+    mesh.trailing_edges.push_back(te);
+  }
+  const SurfaceStencil stencil = make_surface_stencil(mesh);
+  for (int f = 4; f < 8; ++f)
+    for (int g : stencil.neighbours[static_cast<std::size_t>(f)]) EXPECT_LT(g, 8) << "panel " << f << " sees " << g;
+}
+
+}  // namespace
+}  // namespace upanel
