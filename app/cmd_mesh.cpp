@@ -24,7 +24,7 @@ namespace {
 }
 
 /// Parses "xmin,ymin,zmin,xmax,ymax,zmax:factor".
-RefineBox parse_refine(const std::string& text) {
+surface::RefineBox parse_refine(const std::string& text) {
   const std::string expected = "expected XMIN,YMIN,ZMIN,XMAX,YMAX,ZMAX:FACTOR with XMIN <= XMAX etc. and FACTOR > 0";
   const std::size_t colon = text.find(':');
   if (colon == std::string::npos) bad_flag("--refine", "'" + text + "': missing ':FACTOR'; " + expected);
@@ -45,7 +45,7 @@ RefineBox parse_refine(const std::string& text) {
   }
   if (values.size() != 6)
     bad_flag("--refine", "'" + text + "': " + std::to_string(values.size()) + " corner coordinates; " + expected);
-  RefineBox box;
+  surface::RefineBox box;
   box.lo = Eigen::Vector3d(values[0], values[1], values[2]);
   box.hi = Eigen::Vector3d(values[3], values[4], values[5]);
   const std::string f = text.substr(colon + 1);
@@ -62,7 +62,7 @@ RefineBox parse_refine(const std::string& text) {
   return box;
 }
 
-void print_quality(const char* label, const MeshQuality& q) {
+void print_quality(const char* label, const surface::MeshQuality& q) {
   std::printf("%s: %d panels, %d vertices\n", label, q.panels, q.vertices);
   std::printf("  area %.6g m^2, volume %.6g m^3, mean edge %.4g m\n", q.area, q.volume, q.mean_edge);
   std::printf("  area ratio (max/min) %.4g, max aspect ratio %.4g, min angle %.2f deg\n", q.area_ratio,
@@ -96,29 +96,29 @@ int cmd_mesh(const MeshCliOptions& options) {
   const bool remesh = options.target_panels > 0 || options.edge > 0.0;
   if (!options.refine.empty() && !remesh)
     bad_flag("--refine", "needs --target-panels N or --edge L (refinement happens while remeshing)");
-  RemeshOptions ro;
+  surface::RemeshOptions ro;
   ro.target_panels = options.target_panels;
   ro.target_edge = options.edge;
   ro.feature_angle_deg = options.feature_angle;
   ro.preserve_volume = options.preserve_volume;
   for (const std::string& r : options.refine) ro.refine.push_back(parse_refine(r));
 
-  SurfaceImportOptions io;
+  surface::SurfaceImportOptions io;
   io.scale = options.scale;
   io.fix_orientation = !options.no_fix_orientation;
   std::vector<std::string> notes;
   const auto t0 = std::chrono::steady_clock::now();
-  PanelMesh mesh = import_surface(options.input, io, &notes);
+  geometry::PanelMesh mesh = surface::import_surface(options.input, io, &notes);
   for (const std::string& n : notes) std::printf("note: %s\n", n.c_str());
   std::printf("%s: closed, manifold, outward, no self-intersections\n", options.input.c_str());
-  print_quality("input", mesh_quality(mesh));
+  print_quality("input", surface::mesh_quality(mesh));
   if (remesh) {
-    mesh = remesh_surface(mesh, ro);
+    mesh = surface::remesh_surface(mesh, ro);
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::printf("remeshed in %.2f s\n", s);
-    print_quality("output", mesh_quality(mesh));
+    print_quality("output", surface::mesh_quality(mesh));
   }
-  write_surface(mesh, options.output);
+  surface::write_surface(mesh, options.output);
   std::printf("wrote %s\n", options.output.c_str());
   return kExitOk;
 }

@@ -27,28 +27,29 @@ namespace {
 
 /// Forwards every step to the run directory: snapshots (every k steps), loads, section
 /// loads and probe histories.
-class RunDirectoryObserver : public StepObserver {
+class RunDirectoryObserver : public solver::StepObserver {
  public:
-  RunDirectoryObserver(RunDirectoryWriter& writer, const Simulation& sim) : writer_(writer), sim_(sim) {}
-  void on_step(const StepResult& r) override {
+  RunDirectoryObserver(snapshot::RunDirectoryWriter& writer, const solver::Simulation& sim)
+      : writer_(writer), sim_(sim) {}
+  void on_step(const solver::StepResult& r) override {
     // Every row of the step first, the snapshot last (RunDirectoryWriter::write_snapshot): a
     // resumed run restarts after the last listed snapshot and finds all of its rows.
     writer_.write_loads(r.snapshot.time, r.loads);
     const std::string step = std::to_string(r.snapshot.step);
-    const std::string time = format_number(r.snapshot.time);
+    const std::string time = snapshot::format_number(r.snapshot.time);
     if (!r.sections.empty()) {
       std::vector<std::vector<std::string>> rows;
-      for (const SectionLoad& s : r.sections)
+      for (const solver::SectionLoad& s : r.sections)
         rows.push_back({step, time, sim_.spec().bodies[static_cast<std::size_t>(s.body)].name, std::to_string(s.strip),
-                        format_number(s.y), format_number(s.chord), format_number(s.cl), format_number(s.cd),
-                        format_number(s.cm)});
+                        snapshot::format_number(s.y), snapshot::format_number(s.chord), snapshot::format_number(s.cl),
+                        snapshot::format_number(s.cd), snapshot::format_number(s.cm)});
       writer_.append_table("sections.csv", {"step", "time", "body", "strip", "y", "chord", "Cl", "Cd", "Cm"}, rows);
     }
     if (!r.probes.empty()) {
       std::vector<std::string> header{"time"}, row{time};
       for (std::size_t p = 0; p < r.probes.size(); ++p) {
         header.push_back(sim_.spec().output.probes[p].name + ".Cp");
-        row.push_back(format_number(r.probes[p]));
+        row.push_back(snapshot::format_number(r.probes[p]));
       }
       writer_.append_table("probes.csv", header, {row});
     }
@@ -58,12 +59,12 @@ class RunDirectoryObserver : public StepObserver {
   const std::vector<double>& last_loads() const { return last_loads_; }
 
  private:
-  RunDirectoryWriter& writer_;
-  const Simulation& sim_;
+  snapshot::RunDirectoryWriter& writer_;
+  const solver::Simulation& sim_;
   std::vector<double> last_loads_;
 };
 
-void print_loads(const Simulation& sim, const std::vector<double>& loads, const RunSummary& summary) {
+void print_loads(const solver::Simulation& sim, const std::vector<double>& loads, const snapshot::RunSummary& summary) {
   const std::vector<std::string>& names = sim.load_names();
   if (loads.size() != names.size()) return;
   std::map<std::string, double> value;
@@ -90,41 +91,43 @@ namespace {
 
 /// The case, simulation and writer of a resumed run (upanel run --resume RUN_DIR).
 struct Resumed {
-  std::unique_ptr<Simulation> sim;
-  std::unique_ptr<RunDirectoryWriter> writer;
+  std::unique_ptr<solver::Simulation> sim;
+  std::unique_ptr<snapshot::RunDirectoryWriter> writer;
   bool complete = false;
 };
 
 Resumed open_resumed(const std::string& dir, const std::vector<std::string>& overrides) {
   Resumed r;
-  const RunDirectory old = read_run_directory(dir);
+  const snapshot::RunDirectory old = snapshot::read_run_directory(dir);
   if (!overrides.empty())
     throw InputError(InputProblem{"--set", 0, 0, "--resume",
                                   "a resumed run continues the case it started with; --set is not allowed"});
-  CaseSpec spec = parse_case(old.info.case_yaml, (std::filesystem::path(dir) / "manifest.json").string());
-  if (old.summary.status == RunStatus::Completed) {
+  case_file::CaseSpec spec =
+      case_file::parse_case(old.info.case_yaml, (std::filesystem::path(dir) / "manifest.json").string());
+  if (old.summary.status == snapshot::RunStatus::Completed) {
     r.complete = true;
     return r;
   }
   if (old.snapshots.empty())
     throw IoError("cannot resume " + dir + ": it has no complete snapshot (start the run again)");
-  const Snapshot last = read_vtp((std::filesystem::path(dir) / old.snapshots.back().second).string());
-  r.sim = std::make_unique<Simulation>(std::move(spec));
+  const snapshot::Snapshot last =
+      snapshot::read_vtp((std::filesystem::path(dir) / old.snapshots.back().second).string());
+  r.sim = std::make_unique<solver::Simulation>(std::move(spec));
   r.sim->restore(last);
-  RunInfo info = make_run_info(*r.sim, old.info.case_file);
-  r.writer = std::make_unique<RunDirectoryWriter>(dir, info, r.sim->load_names(),
-                                                  RunDirectoryWriter::ResumeFrom{last.step, last.time});
+  snapshot::RunInfo info = make_run_info(*r.sim, old.info.case_file);
+  r.writer = std::make_unique<snapshot::RunDirectoryWriter>(
+      dir, info, r.sim->load_names(), snapshot::RunDirectoryWriter::ResumeFrom{last.step, last.time});
   return r;
 }
 
 /// Applies the `trim` of every body that asks for one (solver/trim.hpp) and prints the pitch
 /// found; false (and nothing written) when a trim does not converge.
-bool trim_bodies(CaseSpec& spec, bool quiet) {
+bool trim_bodies(case_file::CaseSpec& spec, bool quiet) {
   const bool any =
-      std::any_of(spec.bodies.begin(), spec.bodies.end(), [](const BodySpec& b) { return b.trim.enabled; });
+      std::any_of(spec.bodies.begin(), spec.bodies.end(), [](const case_file::BodySpec& b) { return b.trim.enabled; });
   if (!any) return true;
-  const TrimOutcome trimmed = trim_case(spec);
-  for (const TrimResult& r : trimmed.bodies) {
+  const solver::TrimOutcome trimmed = solver::trim_case(spec);
+  for (const solver::TrimResult& r : trimmed.bodies) {
     if (r.converged) {
       if (!quiet)
         std::printf("trim %s: pitch %.4f deg gives CL %.6f (target %.6f) in %d steady solve(s)\n", r.body.c_str(),
@@ -143,8 +146,8 @@ bool trim_bodies(CaseSpec& spec, bool quiet) {
 }  // namespace
 
 int cmd_run(const RunOptions& options) {
-  std::unique_ptr<Simulation> owned_sim;
-  std::unique_ptr<RunDirectoryWriter> owned_writer;
+  std::unique_ptr<solver::Simulation> owned_sim;
+  std::unique_ptr<snapshot::RunDirectoryWriter> owned_writer;
   std::string dir = options.out_dir;
   if (!options.resume_dir.empty()) {
     dir = options.resume_dir;
@@ -156,14 +159,14 @@ int cmd_run(const RunOptions& options) {
     owned_sim = std::move(r.sim);
     owned_writer = std::move(r.writer);
   } else {
-    CaseSpec spec = load_case(options.case_file, options.overrides);
+    case_file::CaseSpec spec = case_file::load_case(options.case_file, options.overrides);
     if (!trim_bodies(spec, options.quiet)) return kExitRunFailed;
-    owned_sim = std::make_unique<Simulation>(spec);
-    require_no_overlap_at_start(owned_sim->spec());  // bad input: nothing written yet
+    owned_sim = std::make_unique<solver::Simulation>(spec);
+    solver::require_no_overlap_at_start(owned_sim->spec());  // bad input: nothing written yet
     if (dir.empty()) dir = spec.output.directory.empty() ? "runs/" + spec.name : spec.output.directory;
   }
-  Simulation& sim = *owned_sim;
-  const CaseSpec& spec = sim.spec();
+  solver::Simulation& sim = *owned_sim;
+  const case_file::CaseSpec& spec = sim.spec();
   for (const std::string& w : sim.warnings()) std::fprintf(stderr, "upanel: warning: %s\n", w.c_str());
 
   if (!options.quiet) {
@@ -172,13 +175,14 @@ int cmd_run(const RunOptions& options) {
     std::fflush(stdout);
   }
   if (!owned_writer)
-    owned_writer = std::make_unique<RunDirectoryWriter>(dir, make_run_info(sim, options.case_file), sim.load_names());
-  RunDirectoryWriter& writer = *owned_writer;
+    owned_writer =
+        std::make_unique<snapshot::RunDirectoryWriter>(dir, make_run_info(sim, options.case_file), sim.load_names());
+  snapshot::RunDirectoryWriter& writer = *owned_writer;
   RunDirectoryObserver to_disk(writer, sim);
   ProgressObserver progress(spec.name);
-  std::vector<StepObserver*> observers{&to_disk};
+  std::vector<solver::StepObserver*> observers{&to_disk};
   if (!options.quiet) observers.push_back(&progress);
-  const RunSummary summary = sim.run(observers);
+  const snapshot::RunSummary summary = sim.run(observers);
   writer.finish(summary);
 
   if (!options.quiet) {
@@ -188,7 +192,7 @@ int cmd_run(const RunOptions& options) {
     for (const auto& [phase, s] : summary.phase_seconds) std::printf(", %s %.2f s", phase.c_str(), s);
     std::printf("\n");
   }
-  if (summary.status != RunStatus::Completed)
+  if (summary.status != snapshot::RunStatus::Completed)
     std::fprintf(stderr, "upanel: run ended abnormally: %s\n", summary.message.c_str());
   // Products of the run directory asked for by the case: frames and animation.
   int product_status = kExitOk;
@@ -196,13 +200,14 @@ int cmd_run(const RunOptions& options) {
     RenderCliOptions render;
     render.run_dir = dir;
     render.cameras = {spec.output.render.camera};
-    for (const RenderViewSpec& v : spec.output.render.views) render.views.push_back({v.name, v.camera, v.field});
+    for (const case_file::RenderViewSpec& v : spec.output.render.views)
+      render.views.push_back({v.name, v.camera, v.field});
     render.field = spec.output.render.field;
     render.size = std::to_string(spec.output.render.width) + "x" + std::to_string(spec.output.render.height);
     render.every = spec.output.render.every;
     render.video = spec.output.render.video && summary.steps_completed > 1;
     render.fps = spec.output.render.fps;
-    if (spec.output.render.wake_extent) render.wake_extent = format_number(*spec.output.render.wake_extent);
+    if (spec.output.render.wake_extent) render.wake_extent = snapshot::format_number(*spec.output.render.wake_extent);
     render.quiet = options.quiet;
     product_status = cmd_render(render);
     if (product_status != kExitOk)
@@ -211,7 +216,7 @@ int cmd_run(const RunOptions& options) {
   if (!spec.validation.empty() && summary.steps_completed > 0) write_validation(dir, spec, options.quiet);
   if (spec.output.report && summary.steps_completed > 0) write_report_for_run(dir, options.quiet);
   std::printf("run directory: %s\n", std::filesystem::absolute(dir).lexically_normal().c_str());
-  if (summary.status != RunStatus::Completed) return kExitRunFailed;
+  if (summary.status != snapshot::RunStatus::Completed) return kExitRunFailed;
   return product_status;
 }
 

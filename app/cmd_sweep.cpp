@@ -77,14 +77,14 @@ Swept parse_override(const std::string& text) {
 }
 
 /// Value of one column at the last row (NaN when missing).
-double last_value(const LoadsTable& t, const std::string& name) {
+double last_value(const snapshot::LoadsTable& t, const std::string& name) {
   const auto it = std::find(t.names.begin(), t.names.end(), name);
   if (it == t.names.end() || t.rows.empty()) return NAN;
   return t.rows.back()[static_cast<std::size_t>(it - t.names.begin())];
 }
 
 /// Peak-to-peak of one column over all rows (NaN when the column is missing or empty).
-double peak_to_peak(const LoadsTable& t, const std::string& name) {
+double peak_to_peak(const snapshot::LoadsTable& t, const std::string& name) {
   const auto it = std::find(t.names.begin(), t.names.end(), name);
   if (it == t.names.end() || t.rows.empty()) return NAN;
   const std::size_t c = static_cast<std::size_t>(it - t.names.begin());
@@ -174,7 +174,7 @@ int cmd_sweep(const SweepCliOptions& options) {
       m.sets.push_back(s.path + "=" + s.values[k]);
       m.label += (m.label.empty() ? "" : " ") + s.values[k];
     }
-    case_name = load_case(options.case_file, m.sets).name;
+    case_name = case_file::load_case(options.case_file, m.sets).name;
   }
   const std::string out = options.out_dir.empty() ? "runs/" + case_name + "_sweep" : options.out_dir;
   std::error_code ec;
@@ -229,10 +229,10 @@ int cmd_sweep(const SweepCliOptions& options) {
 
   // Summary: peak-to-peak of the main coefficients of every body, over each member's run.
   std::vector<std::string> body_names;
-  std::vector<LoadsTable> loads(members.size());
+  std::vector<snapshot::LoadsTable> loads(members.size());
   for (std::size_t k = 0; k < members.size(); ++k) {
     try {
-      loads[k] = read_loads_csv((fs::path(members[k].dir) / "loads.csv").string());
+      loads[k] = snapshot::read_loads_csv((fs::path(members[k].dir) / "loads.csv").string());
     } catch (const IoError&) {
       continue;  // a member that failed early; its status says so
     }

@@ -18,8 +18,8 @@ void ProgressObserver::on_start(const std::vector<std::string>& /*load_names*/, 
   start_ = std::chrono::steady_clock::now();
 }
 
-void ProgressObserver::on_step(const StepResult& result) {
-  const Snapshot& snapshot = result.snapshot;
+void ProgressObserver::on_step(const solver::StepResult& result) {
+  const snapshot::Snapshot& snapshot = result.snapshot;
   ++done_;
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   const double eta = done_ > 0 ? elapsed / done_ * (total_ - done_) : 0.0;

@@ -9,12 +9,12 @@
 
 namespace upanel::app {
 
-class ProgressObserver : public StepObserver {
+class ProgressObserver : public solver::StepObserver {
  public:
   /// `label` is printed before the bar (e.g. the case name).
   explicit ProgressObserver(std::string label);
   void on_start(const std::vector<std::string>& load_names, int total_steps) override;
-  void on_step(const StepResult& result) override;
+  void on_step(const solver::StepResult& result) override;
 
  private:
   std::string label_;

@@ -46,7 +46,7 @@ std::string machine() {
 
 }  // namespace
 
-std::string describe_reference(const ReferenceValues& ref) {
+std::string describe_reference(const case_file::ReferenceValues& ref) {
   std::string s = "S=" + fmt(ref.area) + " m^2, c=" + fmt(ref.chord) + " m, b=" + fmt(ref.span) + " m, moment point (" +
                   fmt(ref.moment_point.x()) + ", " + fmt(ref.moment_point.y()) + ", " + fmt(ref.moment_point.z()) +
                   ") m, V=" + (ref.velocity > 0 ? fmt(ref.velocity) + " m/s" : std::string("kinematic")) +
@@ -54,8 +54,8 @@ std::string describe_reference(const ReferenceValues& ref) {
   return s;
 }
 
-RunInfo make_run_info(const Simulation& sim, const std::string& case_file) {
-  RunInfo info;
+snapshot::RunInfo make_run_info(const solver::Simulation& sim, const std::string& case_file) {
+  snapshot::RunInfo info;
   info.case_name = sim.spec().name;
   info.case_description = sim.spec().description;
   info.case_file = case_file;
@@ -66,7 +66,7 @@ RunInfo make_run_info(const Simulation& sim, const std::string& case_file) {
   info.machine = machine();
   info.threads = omp_get_max_threads();
   for (std::size_t i = 0; i < sim.bodies().size(); ++i) {
-    const BodyInfo& b = sim.bodies()[i];
+    const solver::BodyInfo& b = sim.bodies()[i];
     std::vector<std::pair<std::string, std::string>> row;
     row.emplace_back("name", b.name);
     row.emplace_back("panels", std::to_string(b.panels));

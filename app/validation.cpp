@@ -21,7 +21,7 @@ namespace {
 namespace fs = std::filesystem;
 
 /// Columns x and y of a CSV table with a header row (lines starting with # are comments).
-std::pair<std::vector<double>, std::vector<double>> read_reference(const ValidationSpec& v) {
+std::pair<std::vector<double>, std::vector<double>> read_reference(const case_file::ValidationSpec& v) {
   std::ifstream in(v.reference);
   if (!in) throw IoError("cannot read reference " + v.reference);
   std::string line;
@@ -57,13 +57,13 @@ std::pair<std::vector<double>, std::vector<double>> read_reference(const Validat
 }
 
 /// The loads column `name` of the last step of a steady solve of `spec`.
-double steady_value(CaseSpec spec, const std::string& name) {
+double steady_value(case_file::CaseSpec spec, const std::string& name) {
   spec.time.unsteady = false;
-  struct Last : StepObserver {
+  struct Last : solver::StepObserver {
     std::vector<double> loads;
-    void on_step(const StepResult& r) override { loads = r.loads; }
+    void on_step(const solver::StepResult& r) override { loads = r.loads; }
   } last;
-  Simulation sim(spec);
+  solver::Simulation sim(spec);
   sim.run({&last});
   const std::vector<std::string>& names = sim.load_names();
   const auto it = std::find(names.begin(), names.end(), name);
@@ -75,15 +75,15 @@ nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : 
 
 }  // namespace
 
-int write_validation(const std::string& run_dir, const CaseSpec& spec, bool quiet) {
+int write_validation(const std::string& run_dir, const case_file::CaseSpec& spec, bool quiet) {
   if (spec.validation.empty()) return 0;
-  const LoadsTable loads = read_loads_csv((fs::path(run_dir) / "loads.csv").string());
+  const snapshot::LoadsTable loads = snapshot::read_loads_csv((fs::path(run_dir) / "loads.csv").string());
   nlohmann::json doc;
   doc["schema_version"] = 1;
   doc["checks"] = nlohmann::json::array();
   doc["curves"] = nlohmann::json::array();
   int failed = 0;
-  for (const ValidationSpec& v : spec.validation) {
+  for (const case_file::ValidationSpec& v : spec.validation) {
     const auto [rx, ry] = read_reference(v);
     double y_scale = v.y_scale;
     if (v.normalise_by_steady) {
@@ -151,8 +151,8 @@ int write_validation(const std::string& run_dir, const CaseSpec& spec, bool quie
       std::printf("validation: %s: max relative error %.2f %% (tolerance %.2f %%): %s\n", v.name.c_str(), 100.0 * worst,
                   100.0 * v.tolerance, pass ? "pass" : "FAIL");
   }
-  write_file_atomic((fs::path(run_dir) / "validation.json").string(), doc.dump(2) + "\n");
-  record_products(run_dir, {{"validation", "validation.json"}});
+  snapshot::write_file_atomic((fs::path(run_dir) / "validation.json").string(), doc.dump(2) + "\n");
+  snapshot::record_products(run_dir, {{"validation", "validation.json"}});
   return failed;
 }
 

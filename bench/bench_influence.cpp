@@ -17,7 +17,7 @@ constexpr double kPi = std::numbers::pi;
 
 /// Latitude-longitude unit sphere with exactly nlat * nlon panels: nlon triangles at each pole,
 /// quads elsewhere, outward normals (the mesh a body-of-revolution generator produces).
-upanel::PanelSet latlong_sphere(int nlat, int nlon) {
+upanel::kernels::PanelSet latlong_sphere(int nlat, int nlon) {
   const int nv = 2 + (nlat - 1) * nlon;
   Eigen::MatrixX3d v(nv, 3);
   v.row(0) << 0, 0, 1;
@@ -38,7 +38,7 @@ upanel::PanelSet latlong_sphere(int nlat, int nlon) {
     for (int j = 0; j < nlon; ++j) f.row(row++) << ring(k, j), ring(k + 1, j), ring(k + 1, j + 1), ring(k, j + 1);
   }
   for (int j = 0; j < nlon; ++j) f.row(row++) << ring(nlat - 1, j), nv - 1, ring(nlat - 1, j + 1), -1;
-  return upanel::make_panel_set(v, f);
+  return upanel::kernels::make_panel_set(v, f);
 }
 
 /// (nlat, nlon) with nlat * nlon == n and nlon / nlat close to 2 (square panels at the equator).
@@ -56,7 +56,7 @@ std::pair<int, int> sphere_grid(int n) {
   return {best_lat, n / best_lat};
 }
 
-upanel::PanelSet sphere_with(int n) {
+upanel::kernels::PanelSet sphere_with(int n) {
   const std::pair<int, int> g = sphere_grid(n);
   return latlong_sphere(g.first, g.second);
 }
@@ -64,7 +64,7 @@ upanel::PanelSet sphere_with(int n) {
 /// Rectangular wing of aspect ratio 6, NACA 0012 section, cosine chordwise spacing: nc panels
 /// around the section (upper + lower), ns spanwise, closed at the tips by flat triangle fans.
 /// Thin bodies have many near pairs across the thickness, the hard case for the near field.
-upanel::PanelSet naca_wing(int nc, int ns) {
+upanel::kernels::PanelSet naca_wing(int nc, int ns) {
   const double span = 6.0;
   const int half = nc / 2;
   std::vector<Eigen::Vector2d> section;  // from the trailing edge over the upper side and back
@@ -99,11 +99,11 @@ upanel::PanelSet naca_wing(int nc, int ns) {
     f.row(row++) << tip0, (i + 1) % np, i, -1;
     f.row(row++) << tip0 + 1, ns * np + i, ns * np + (i + 1) % np, -1;
   }
-  return upanel::make_panel_set(v, f);
+  return upanel::kernels::make_panel_set(v, f);
 }
 
 /// Fraction of (point, panel) pairs evaluated with the exact formulas.
-double near_fraction(const upanel::PanelSet& ps, double ratio) {
+double near_fraction(const upanel::kernels::PanelSet& ps, double ratio) {
   long long near = 0;
   for (int i = 0; i < ps.size(); ++i) {
     for (int j = 0; j < ps.size(); ++j) {
@@ -114,7 +114,7 @@ double near_fraction(const upanel::PanelSet& ps, double ratio) {
   return static_cast<double>(near) / (static_cast<double>(ps.size()) * ps.size());
 }
 
-void set_counters(benchmark::State& state, const upanel::PanelSet& ps, double ratio) {
+void set_counters(benchmark::State& state, const upanel::kernels::PanelSet& ps, double ratio) {
   const double pairs = static_cast<double>(ps.size()) * ps.size();
   state.counters["panels"] = ps.size();
   state.counters["threads"] = omp_get_max_threads();
@@ -124,12 +124,12 @@ void set_counters(benchmark::State& state, const upanel::PanelSet& ps, double ra
 
 /// C and B of a closed body at its collocation points (the steady Dirichlet system).
 void BM_assemble_sphere(benchmark::State& state) {
-  const upanel::PanelSet ps = sphere_with(static_cast<int>(state.range(0)));
-  upanel::KernelOptions options;
+  const upanel::kernels::PanelSet ps = sphere_with(static_cast<int>(state.range(0)));
+  upanel::kernels::KernelOptions options;
   Eigen::MatrixXd C;
   Eigen::MatrixXd B;
   for (auto _ : state) {
-    upanel::potential_influence(ps, ps.centroid, true, options, C, &B);
+    upanel::kernels::potential_influence(ps, ps.centroid, true, options, C, &B);
     benchmark::DoNotOptimize(C.data());
     benchmark::DoNotOptimize(B.data());
     benchmark::ClobberMemory();
@@ -148,13 +148,13 @@ BENCHMARK(BM_assemble_sphere)
 
 /// The 3000-panel sphere at other far-field ratios (cost of accuracy; docs/theory.md).
 void BM_assemble_sphere_ratio(benchmark::State& state) {
-  const upanel::PanelSet ps = sphere_with(3000);
-  upanel::KernelOptions options;
+  const upanel::kernels::PanelSet ps = sphere_with(3000);
+  upanel::kernels::KernelOptions options;
   options.far_field_ratio = static_cast<double>(state.range(0));
   Eigen::MatrixXd C;
   Eigen::MatrixXd B;
   for (auto _ : state) {
-    upanel::potential_influence(ps, ps.centroid, true, options, C, &B);
+    upanel::kernels::potential_influence(ps, ps.centroid, true, options, C, &B);
     benchmark::DoNotOptimize(C.data());
     benchmark::ClobberMemory();
   }
@@ -172,12 +172,12 @@ BENCHMARK(BM_assemble_sphere_ratio)
 
 /// A thin closed wing, 3000 panels (60 around x 48 spanwise + 120 tip triangles).
 void BM_assemble_wing(benchmark::State& state) {
-  const upanel::PanelSet ps = naca_wing(60, 48);
-  upanel::KernelOptions options;
+  const upanel::kernels::PanelSet ps = naca_wing(60, 48);
+  upanel::kernels::KernelOptions options;
   Eigen::MatrixXd C;
   Eigen::MatrixXd B;
   for (auto _ : state) {
-    upanel::potential_influence(ps, ps.centroid, true, options, C, &B);
+    upanel::kernels::potential_influence(ps, ps.centroid, true, options, C, &B);
     benchmark::DoNotOptimize(C.data());
     benchmark::ClobberMemory();
   }
@@ -187,14 +187,14 @@ BENCHMARK(BM_assemble_wing)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 /// Velocity at every collocation point from all panels (wake roll-up / surface-velocity cost).
 void BM_induced_velocity(benchmark::State& state) {
-  const upanel::PanelSet ps = sphere_with(static_cast<int>(state.range(0)));
-  upanel::KernelOptions options;
+  const upanel::kernels::PanelSet ps = sphere_with(static_cast<int>(state.range(0)));
+  upanel::kernels::KernelOptions options;
   const Eigen::VectorXd mu = Eigen::VectorXd::LinSpaced(ps.size(), -1.0, 1.0);
   const Eigen::VectorXd sigma = Eigen::VectorXd::LinSpaced(ps.size(), 0.5, -0.5);
   // Points slightly off the surface, as wake corners are.
   const Eigen::MatrixX3d points = 1.02 * ps.centroid;
   for (auto _ : state) {
-    Eigen::MatrixX3d v = upanel::induced_velocity(ps, mu, sigma, points, options);
+    Eigen::MatrixX3d v = upanel::kernels::induced_velocity(ps, mu, sigma, points, options);
     benchmark::DoNotOptimize(v.data());
   }
   set_counters(state, ps, options.far_field_ratio);
@@ -203,10 +203,10 @@ BENCHMARK(BM_induced_velocity)->Arg(3000)->Unit(benchmark::kMillisecond)->UseRea
 
 /// Dense solve of the Dirichlet system C mu = -B sigma (Eigen PartialPivLU, factor + solve).
 void BM_dense_solve(benchmark::State& state) {
-  const upanel::PanelSet ps = sphere_with(static_cast<int>(state.range(0)));
+  const upanel::kernels::PanelSet ps = sphere_with(static_cast<int>(state.range(0)));
   Eigen::MatrixXd C;
   Eigen::MatrixXd B;
-  upanel::potential_influence(ps, ps.centroid, true, upanel::KernelOptions{}, C, &B);
+  upanel::kernels::potential_influence(ps, ps.centroid, true, upanel::kernels::KernelOptions{}, C, &B);
   // Sphere in a unit stream along x: sigma = -n . U (K&P §12.3 Dirichlet formulation).
   const Eigen::VectorXd sigma = -ps.normal.col(0);
   const Eigen::VectorXd rhs = -B * sigma;

@@ -102,7 +102,7 @@ void BM_WholeImport(benchmark::State& state) {
   const auto format = static_cast<Format>(state.range(1));
   const std::string path = sphere_file(static_cast<int>(state.range(0)), format);
   for (auto _ : state) {
-    const upanel::PanelMesh m = upanel::import_surface(path);
+    const upanel::geometry::PanelMesh m = upanel::surface::import_surface(path);
     benchmark::DoNotOptimize(m.num_faces());
   }
 }

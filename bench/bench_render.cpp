@@ -15,8 +15,8 @@ using namespace upanel;
 using namespace upanel::render;
 
 /// 48 panels per surface × 30 spanwise + tip fans = 3072 body panels; 30 × 667 = 20 010 wake panels.
-const Snapshot& big_scene() {
-  static const Snapshot s = [] {
+const snapshot::Snapshot& big_scene() {
+  static const snapshot::Snapshot s = [] {
     fixtures::WingFixture wf;
     wf.chordwise_panels = 48;
     wf.spanwise_panels = 30;
@@ -42,7 +42,7 @@ RenderStyle style_of(int samples, WakeStyle wake) {
 }
 
 void report_counts(benchmark::State& state) {
-  const Snapshot& s = big_scene();
+  const snapshot::Snapshot& s = big_scene();
   int body = 0;
   for (int f = 0; f < s.num_faces(); ++f) body += s.kind(f) == 0 ? 1 : 0;
   state.counters["body_panels"] = body;
@@ -51,7 +51,7 @@ void report_counts(benchmark::State& state) {
 
 /// Everything `upanel render` does per frame except the PNG: meshes, GL, read-back, overlay.
 void BM_RenderFrame(benchmark::State& state) {
-  const Snapshot& s = big_scene();
+  const snapshot::Snapshot& s = big_scene();
   const RenderStyle style = style_of(static_cast<int>(state.range(0)), static_cast<WakeStyle>(state.range(1)));
   const Camera cam = frame_camera(CameraOptions{}, scene_bounds(s), framing_aspect(style));
   const FrameAnnotation annotation{"bench_wing", {"t = 3.000 s   step 667", "wing.CL = 0.4321"}};
@@ -69,20 +69,20 @@ BENCHMARK(BM_RenderFrame)
 
 /// The CPU part alone: triangles, crease normals, colours and the far-to-near wake sort.
 void BM_BuildMeshes(benchmark::State& state) {
-  const Snapshot& s = big_scene();
+  const snapshot::Snapshot& s = big_scene();
   const Camera cam = frame_camera(CameraOptions{}, scene_bounds(s), 16.0 / 9.0);
   MeshStyle body;
   body.values = s.cp;
-  body.range = field_range(s, Field::Cp, PanelKind::Body);
+  body.range = field_range(s, Field::Cp, snapshot::PanelKind::Body);
   MeshStyle wake;
   wake.values = s.mu;
-  wake.range = field_range(s, Field::Mu, PanelKind::Wake);
+  wake.range = field_range(s, Field::Mu, snapshot::PanelKind::Wake);
   wake.alpha = 0.55f;
   const Eigen::Vector3d nan = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
   const Eigen::Vector3d forward = (cam.target - cam.eye).normalized();
   for (auto _ : state) {
-    benchmark::DoNotOptimize(build_mesh(s, PanelKind::Body, body, cam.target, nan, forward));
-    benchmark::DoNotOptimize(build_mesh(s, PanelKind::Wake, wake, cam.target, cam.eye, forward));
+    benchmark::DoNotOptimize(build_mesh(s, snapshot::PanelKind::Body, body, cam.target, nan, forward));
+    benchmark::DoNotOptimize(build_mesh(s, snapshot::PanelKind::Wake, wake, cam.target, cam.eye, forward));
   }
   report_counts(state);
 }
@@ -90,7 +90,7 @@ BENCHMARK(BM_BuildMeshes)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 /// PNG encoding of one 1280x720 frame (zlib level 3, as frames are written).
 void BM_EncodePng(benchmark::State& state) {
-  const Snapshot& s = big_scene();
+  const snapshot::Snapshot& s = big_scene();
   const RenderStyle style = style_of(4, WakeStyle::Surface);
   const Image image =
       renderer().render(s, frame_camera(CameraOptions{}, scene_bounds(s), framing_aspect(style)), style);

@@ -25,13 +25,13 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 /// Wall time between consecutive steps (the observer is called once per solved step).
-struct StepClock : upanel::StepObserver {
+struct StepClock : upanel::solver::StepObserver {
   int body_panels = 0;
   Clock::time_point last = Clock::now();
   std::vector<int> wake_panels;
   std::vector<double> seconds;
   void on_start(const std::vector<std::string>&, int) override { last = Clock::now(); }
-  void on_step(const upanel::StepResult& r) override {
+  void on_step(const upanel::solver::StepResult& r) override {
     const Clock::time_point now = Clock::now();
     seconds.push_back(std::chrono::duration<double>(now - last).count());
     wake_panels.push_back(r.snapshot.num_faces() - body_panels);
@@ -44,16 +44,16 @@ std::vector<std::string> mode_sets(bool direct) {
   return {"solver.linear_solver=rebuild", "wake.summation=direct"};
 }
 
-StepClock run(const upanel::CaseSpec& spec) {
-  upanel::Simulation sim(spec);
+StepClock run(const upanel::case_file::CaseSpec& spec) {
+  upanel::solver::Simulation sim(spec);
   StepClock clock;
   clock.body_panels = sim.total_panels();
-  const upanel::RunSummary s = sim.run({&clock});
-  if (s.status != upanel::RunStatus::Completed) throw std::runtime_error("run failed: " + s.message);
+  const upanel::snapshot::RunSummary s = sim.run({&clock});
+  if (s.status != upanel::snapshot::RunStatus::Completed) throw std::runtime_error("run failed: " + s.message);
   return clock;
 }
 
-upanel::CaseSpec wing(int chordwise, int spanwise, bool direct) {
+upanel::case_file::CaseSpec wing(int chordwise, int spanwise, bool direct) {
   const std::string text =
       "name: scaling_wing\n"
       "bodies:\n"
@@ -65,7 +65,7 @@ upanel::CaseSpec wing(int chordwise, int spanwise, bool direct) {
       "}\n"
       "time: {dt: 0.125, steps: 8}\n"
       "output: {section_loads: false, report: false}\n";
-  return upanel::parse_case(text, "scaling_wing.yaml", ".", mode_sets(direct));
+  return upanel::case_file::parse_case(text, "scaling_wing.yaml", ".", mode_sets(direct));
 }
 
 }  // namespace
@@ -105,7 +105,7 @@ int main(int argc, char** argv) {
       std::vector<std::string> sets = mode_sets(direct);
       sets.push_back("time.steps=" + std::to_string(quick ? 30 : (direct ? 100 : 250)));
       const StepClock clock =
-          run(upanel::load_case(std::string(UPANEL_SOURCE_DIR) + "/cases/03_wagner/case.yaml", sets));
+          run(upanel::case_file::load_case(std::string(UPANEL_SOURCE_DIR) + "/cases/03_wagner/case.yaml", sets));
       double total = 0.0;
       for (std::size_t k = 0; k < clock.seconds.size(); ++k) {
         csv << "wake," << (direct ? "direct" : "fast") << ',' << clock.body_panels << ',' << clock.wake_panels[k] << ','

@@ -21,7 +21,7 @@ constexpr double kPi = std::numbers::pi;
 constexpr int kSpan = 100;
 
 struct Wake {
-  upanel::PanelSet panels;
+  upanel::kernels::PanelSet panels;
   Eigen::MatrixX3d nodes;
   Eigen::VectorXd mu;
 };
@@ -52,7 +52,7 @@ Wake rolled_up_wake(int n) {
       mu(i * kSpan + k) = std::cos(0.5 * kPi * (k + 0.5) / kSpan) * (1.0 + 0.3 * std::sin(0.5 * dx * i));
     }
   }
-  return {upanel::make_panel_set(v, f), v, mu};
+  return {upanel::kernels::make_panel_set(v, f), v, mu};
 }
 
 /// 3000 body points on an ellipsoid just ahead of the wake (semi-axes 1, 0.6, 0.6 about x = -1.05).
@@ -83,7 +83,7 @@ const Eigen::MatrixX3d& direct_velocity(int n) {
   auto it = cache.find(n);
   if (it == cache.end()) {
     const Wake& w = wake(n);
-    it = cache.emplace(n, upanel::induced_velocity(w.panels, w.mu, Eigen::VectorXd(), w.nodes, {})).first;
+    it = cache.emplace(n, upanel::kernels::induced_velocity(w.panels, w.mu, Eigen::VectorXd(), w.nodes, {})).first;
   }
   return it->second;
 }
@@ -95,10 +95,10 @@ const Eigen::VectorXd& direct_potential(int n, bool exact) {
   auto it = cache.find({n, exact});
   if (it == cache.end()) {
     const Wake& w = wake(n);
-    upanel::KernelOptions k;
+    upanel::kernels::KernelOptions k;
     if (exact) k.far_field_ratio = std::numeric_limits<double>::infinity();
     Eigen::MatrixXd C;
-    upanel::potential_influence(w.panels, body_points(), false, k, C, nullptr);
+    upanel::kernels::potential_influence(w.panels, body_points(), false, k, C, nullptr);
     it = cache.emplace(std::make_pair(n, exact), Eigen::VectorXd(C * w.mu)).first;
   }
   return it->second;
@@ -109,8 +109,8 @@ constexpr int kMaxDirect = 30000;
 /// Largest N for which the velocity error is also measured against the exact integrals.
 constexpr int kMaxExactVelocity = 10000;
 
-upanel::TreecodeOptions options_from(const benchmark::State& state) {
-  upanel::TreecodeOptions o;
+upanel::kernels::TreecodeOptions options_from(const benchmark::State& state) {
+  upanel::kernels::TreecodeOptions o;
   if (state.range(1) > 0) o.theta = static_cast<double>(state.range(1)) / 100.0;
   if (state.range(2) > 0) o.order = static_cast<int>(state.range(2));
   return o;
@@ -119,7 +119,7 @@ upanel::TreecodeOptions options_from(const benchmark::State& state) {
 void BM_DirectVelocity(benchmark::State& state) {
   const Wake& w = wake(static_cast<int>(state.range(0)));
   for (auto _ : state) {
-    const Eigen::MatrixX3d v = upanel::induced_velocity(w.panels, w.mu, Eigen::VectorXd(), w.nodes, {});
+    const Eigen::MatrixX3d v = upanel::kernels::induced_velocity(w.panels, w.mu, Eigen::VectorXd(), w.nodes, {});
     benchmark::DoNotOptimize(v.data());
   }
   state.counters["panels"] = w.panels.size();
@@ -129,10 +129,10 @@ void BM_DirectVelocity(benchmark::State& state) {
 void BM_TreecodeVelocity(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   const Wake& w = wake(n);
-  const upanel::TreecodeOptions o = options_from(state);
+  const upanel::kernels::TreecodeOptions o = options_from(state);
   Eigen::MatrixX3d v;
   for (auto _ : state) {
-    v = upanel::treecode_velocity(w.panels, w.mu, w.nodes, {}, o);
+    v = upanel::kernels::treecode_velocity(w.panels, w.mu, w.nodes, {}, o);
     benchmark::DoNotOptimize(v.data());
   }
   state.counters["panels"] = w.panels.size();
@@ -147,9 +147,9 @@ void BM_TreecodeVelocity(benchmark::State& state) {
     state.counters["err_rms"] = std::sqrt(diff.squaredNorm() / static_cast<double>(diff.size())) / scale;
   }
   if (n <= kMaxExactVelocity) {
-    upanel::KernelOptions k;
+    upanel::kernels::KernelOptions k;
     k.far_field_ratio = std::numeric_limits<double>::infinity();
-    const Eigen::MatrixX3d e = upanel::induced_velocity(w.panels, w.mu, Eigen::VectorXd(), w.nodes, k);
+    const Eigen::MatrixX3d e = upanel::kernels::induced_velocity(w.panels, w.mu, Eigen::VectorXd(), w.nodes, k);
     const double scale = e.rowwise().norm().maxCoeff();
     state.counters["err_exact_max"] = (v - e).rowwise().norm().maxCoeff() / scale;
     state.counters["direct_vs_exact"] = (direct_velocity(n) - e).rowwise().norm().maxCoeff() / scale;
@@ -161,7 +161,7 @@ void BM_DirectPotential(benchmark::State& state) {
   const Eigen::MatrixX3d body = body_points();
   Eigen::MatrixXd C;
   for (auto _ : state) {
-    upanel::potential_influence(w.panels, body, false, {}, C, nullptr);
+    upanel::kernels::potential_influence(w.panels, body, false, {}, C, nullptr);
     const Eigen::VectorXd phi = C * w.mu;
     benchmark::DoNotOptimize(phi.data());
   }
@@ -173,10 +173,10 @@ void BM_TreecodePotential(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   const Wake& w = wake(n);
   const Eigen::MatrixX3d body = body_points();
-  const upanel::TreecodeOptions o = options_from(state);
+  const upanel::kernels::TreecodeOptions o = options_from(state);
   Eigen::VectorXd phi;
   for (auto _ : state) {
-    phi = upanel::treecode_potential(w.panels, w.mu, body, {}, o);
+    phi = upanel::kernels::treecode_potential(w.panels, w.mu, body, {}, o);
     benchmark::DoNotOptimize(phi.data());
   }
   state.counters["panels"] = w.panels.size();

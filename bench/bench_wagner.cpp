@@ -25,9 +25,9 @@
 
 namespace {
 
-struct Record : upanel::StepObserver {
+struct Record : upanel::solver::StepObserver {
   std::vector<std::vector<double>> loads;
-  void on_step(const upanel::StepResult& r) override { loads.push_back(r.loads); }
+  void on_step(const upanel::solver::StepResult& r) override { loads.push_back(r.loads); }
 };
 
 std::map<int, std::vector<std::vector<double>>> g_loads;  // by steps: the direct run's loads
@@ -58,12 +58,13 @@ void run_case(benchmark::State& state, Mode mode) {
     sets.emplace_back("wake.summation=direct");
   }
   if (mode == Mode::Treecode) sets.emplace_back("wake.summation=treecode");
-  const upanel::CaseSpec spec = upanel::load_case(std::string(UPANEL_SOURCE_DIR) + "/cases/03_wagner/case.yaml", sets);
-  upanel::RunSummary summary;
+  const upanel::case_file::CaseSpec spec =
+      upanel::case_file::load_case(std::string(UPANEL_SOURCE_DIR) + "/cases/03_wagner/case.yaml", sets);
+  upanel::snapshot::RunSummary summary;
   int panels = 0;
   Record record;
   for (auto _ : state) {
-    upanel::Simulation sim(spec);
+    upanel::solver::Simulation sim(spec);
     panels = sim.total_panels();
     record.loads.clear();
     summary = sim.run({&record});

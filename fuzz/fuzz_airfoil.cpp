@@ -10,8 +10,8 @@
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string path = upanel::fuzz::input_file(data, size, ".dat");
   try {
-    const upanel::Airfoil a = upanel::read_airfoil_file(path);
-    const upanel::Airfoil r = upanel::resample_airfoil(a, 12, upanel::Spacing::Cosine);
+    const upanel::geometry::Airfoil a = upanel::geometry::read_airfoil_file(path);
+    const upanel::geometry::Airfoil r = upanel::geometry::resample_airfoil(a, 12, upanel::geometry::Spacing::Cosine);
     (void)r;
   } catch (const upanel::InputError&) {
   }

@@ -14,7 +14,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string path = upanel::fuzz::input_file(data + 1, size - 1, kSuffix[data[0] % 4]);
   try {
     std::vector<std::string> notes;
-    const upanel::PanelMesh m = upanel::import_surface(path, {}, &notes);
+    const upanel::geometry::PanelMesh m = upanel::surface::import_surface(path, {}, &notes);
     (void)m;
   } catch (const upanel::InputError&) {
   } catch (const upanel::IoError&) {

@@ -10,12 +10,12 @@
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string path = upanel::fuzz::input_file(data, size, ".vtp");
   try {
-    const upanel::Snapshot s = upanel::read_vtp(path);
+    const upanel::snapshot::Snapshot s = upanel::snapshot::read_vtp(path);
     (void)s;
   } catch (const upanel::IoError&) {
   }
   try {
-    const auto entries = upanel::read_pvd(path);
+    const auto entries = upanel::snapshot::read_pvd(path);
     (void)entries;
   } catch (const upanel::IoError&) {
   }

@@ -23,7 +23,7 @@ constexpr float kWakeEdgeExtraOpacity = 0.35f;
 // Filament lines are a little wider than panel edges: they are the only thing drawn.
 constexpr double kFilamentWidthFactor = 1.4;
 
-bool has_kind(const Snapshot& s, PanelKind kind) {
+bool has_kind(const snapshot::Snapshot& s, snapshot::PanelKind kind) {
   for (int f = 0; f < s.num_faces(); ++f)
     if (s.kind(f) == static_cast<int>(kind)) return true;
   return false;
@@ -82,7 +82,7 @@ std::string Renderer::gl_version() const { return impl_->gl.version(); }
 std::string Renderer::gl_renderer() const { return impl_->gl.renderer(); }
 int Renderer::max_samples() const { return impl_->gl.max_samples(); }
 
-Image Renderer::render(const Snapshot& snapshot, const Camera& camera, const RenderStyle& style,
+Image Renderer::render(const snapshot::Snapshot& snapshot, const Camera& camera, const RenderStyle& style,
                        const FrameRanges& ranges, const FrameAnnotation& annotation) {
   validate_style(style);
   validate_snapshot(snapshot);
@@ -116,17 +116,17 @@ Image Renderer::render(const Snapshot& snapshot, const Camera& camera, const Ren
   std::vector<ColourBar> bars;
   TriangleMesh body_mesh;
   TriangleMesh wake_mesh;
-  if (has_kind(snapshot, PanelKind::Body)) {
+  if (has_kind(snapshot, snapshot::PanelKind::Body)) {
     MeshStyle ms;
     ms.values = field_values(snapshot, style.field);
-    ms.range =
-        (ranges.body.empty() ? field_range(snapshot, style.field, PanelKind::Body, style.range_clip) : ranges.body)
-            .widened();
+    ms.range = (ranges.body.empty() ? field_range(snapshot, style.field, snapshot::PanelKind::Body, style.range_clip)
+                                    : ranges.body)
+                   .widened();
     ms.colour_map = style.colour_map ? *style.colour_map : default_colour_map(style.field);
     if (style.centre_at_zero && is_diverging(ms.colour_map)) ms.centre = 0.0;
     ms.smooth_values = style.smooth_field;
     ms.crease_angle_deg = style.crease_angle_deg;
-    body_mesh = build_mesh(snapshot, PanelKind::Body, ms, origin, no_sort, forward);
+    body_mesh = build_mesh(snapshot, snapshot::PanelKind::Body, ms, origin, no_sort, forward);
     GlBatch batch;
     batch.mesh = &body_mesh;
     batch.mode = BatchMode::Opaque;
@@ -135,14 +135,15 @@ Image Renderer::render(const Snapshot& snapshot, const Camera& camera, const Ren
     batch.edge_tint = Eigen::Vector3f::Zero();
     batch.edge_tint_amount = kBodyEdgeDarkening;
     frame.batches.push_back(batch);
-    const FieldRange all = field_range(snapshot, style.field, PanelKind::Body);
+    const FieldRange all = field_range(snapshot, style.field, snapshot::PanelKind::Body);
     bars.push_back(ColourBar{field_name(style.field), field_unit(style.field), ms.range, ms.colour_map, ms.centre,
                              all.min<ms.range.min, all.max> ms.range.max});
   }
-  if (style.wake != WakeStyle::Hidden && has_kind(snapshot, PanelKind::Wake)) {
+  if (style.wake != WakeStyle::Hidden && has_kind(snapshot, snapshot::PanelKind::Wake)) {
     MeshStyle ms;
     ms.values = field_values(snapshot, Field::Mu);
-    ms.range = (ranges.wake.empty() ? field_range(snapshot, Field::Mu, PanelKind::Wake, style.range_clip) : ranges.wake)
+    ms.range = (ranges.wake.empty() ? field_range(snapshot, Field::Mu, snapshot::PanelKind::Wake, style.range_clip)
+                                    : ranges.wake)
                    .widened();
     ms.colour_map = style.wake_colour_map;
     if (style.centre_at_zero && is_diverging(ms.colour_map)) ms.centre = 0.0;
@@ -150,7 +151,7 @@ Image Renderer::render(const Snapshot& snapshot, const Camera& camera, const Ren
     ms.smooth_values = style.smooth_field;
     ms.crease_angle_deg = style.crease_angle_deg;
     const bool sheet = style.wake == WakeStyle::Surface;
-    wake_mesh = build_mesh(snapshot, PanelKind::Wake, ms, origin, sheet ? cam.eye : no_sort, forward);
+    wake_mesh = build_mesh(snapshot, snapshot::PanelKind::Wake, ms, origin, sheet ? cam.eye : no_sort, forward);
     GlBatch batch;
     batch.mesh = &wake_mesh;
     if (sheet) {
@@ -167,7 +168,7 @@ Image Renderer::render(const Snapshot& snapshot, const Camera& camera, const Ren
     batch.edge_tint_amount = style.dark_background ? kWakeEdgeLightening : kWakeEdgeDarkening;
     if (!sheet) batch.edge_tint_amount *= 0.4f;
     frame.batches.push_back(batch);
-    const FieldRange all = field_range(snapshot, Field::Mu, PanelKind::Wake);
+    const FieldRange all = field_range(snapshot, Field::Mu, snapshot::PanelKind::Wake);
     bars.push_back(
         ColourBar{"wake mu", "m^2/s", ms.range, ms.colour_map, ms.centre, all.min<ms.range.min, all.max> ms.range.max});
   }

@@ -82,7 +82,7 @@ class Renderer {
   /// Renders one frame: shaded bodies, wake, colour bars and annotation. The camera's clip
   /// planes are fitted to the snapshot. Throws RenderOptionError for bad options, RenderError
   /// for malformed snapshots or GL failures.
-  [[nodiscard]] Image render(const Snapshot& snapshot, const Camera& camera, const RenderStyle& style,
+  [[nodiscard]] Image render(const snapshot::Snapshot& snapshot, const Camera& camera, const RenderStyle& style,
                              const FrameRanges& ranges = {}, const FrameAnnotation& annotation = {});
 
   /// GL_VERSION of the context, e.g. "4.5 (Core Profile) Mesa 22.3.6".

@@ -43,13 +43,13 @@ void remove_stale_frames(const fs::path& dir) {
   }
 }
 
-FrameAnnotation default_annotation(const Snapshot& s) {
+FrameAnnotation default_annotation(const snapshot::Snapshot& s) {
   char line[128];
   std::snprintf(line, sizeof(line), "t = %.3f s   step %d", s.time, s.step);
   return FrameAnnotation{"", {line}};
 }
 
-int body_index(const Snapshot& s, const std::string& name) {
+int body_index(const snapshot::Snapshot& s, const std::string& name) {
   for (std::size_t i = 0; i < s.body_names.size(); ++i)
     if (s.body_names[i] == name) return static_cast<int>(i);
   std::string known;
@@ -102,24 +102,26 @@ AnimationResult render_sequence(const SnapshotSequence& sequence, const std::str
   FieldRange wake_range;
   int follow_id = -1;
   std::vector<Eigen::Vector3d> offsets;
-  Snapshot last;
+  snapshot::Snapshot last;
   // Per-frame ranges; the snapshots of steps 0 and 1 (an impulsive start's first-step suction,
   // several times the later Cp) are left out when later steps are rendered.
   FieldRange start_body_range;
   FieldRange start_wake_range;
   bool any_later = false;
   for (std::size_t k = 0; k < indices.size(); ++k) {
-    Snapshot s = sequence.load(indices[k]);
+    snapshot::Snapshot s = sequence.load(indices[k]);
     validate_snapshot(s);
     if (!o.follow_body.empty() && follow_id < 0) follow_id = body_index(s, o.follow_body);
     const Eigen::Vector3d offset = follow_id >= 0 ? body_reference_point(s, follow_id) : Eigen::Vector3d::Zero();
     offsets.push_back(offset);
-    body_box.include(panel_bounds(s, PanelKind::Body).shifted(offset));
-    if (wake_shown) wake_box.include(panel_bounds(s, PanelKind::Wake).shifted(offset));
+    body_box.include(panel_bounds(s, snapshot::PanelKind::Body).shifted(offset));
+    if (wake_shown) wake_box.include(panel_bounds(s, snapshot::PanelKind::Wake).shifted(offset));
     const bool start = s.step <= 1;
     any_later = any_later || !start;
-    (start ? start_body_range : body_range).include(field_range(s, o.style.field, PanelKind::Body, o.style.range_clip));
-    (start ? start_wake_range : wake_range).include(field_range(s, Field::Mu, PanelKind::Wake, o.style.range_clip));
+    (start ? start_body_range : body_range)
+        .include(field_range(s, o.style.field, snapshot::PanelKind::Body, o.style.range_clip));
+    (start ? start_wake_range : wake_range)
+        .include(field_range(s, Field::Mu, snapshot::PanelKind::Wake, o.style.range_clip));
     if (turntable) last = std::move(s);
   }
   if (!any_later) {
@@ -164,7 +166,7 @@ AnimationResult render_sequence(const SnapshotSequence& sequence, const std::str
   if (turntable) camera.orbit_deg = 360.0;
   for (int f = 0; f < total; ++f) {
     const Clock::time_point t0 = Clock::now();
-    const Snapshot s = turntable ? last : sequence.load(indices[static_cast<std::size_t>(f)]);
+    const snapshot::Snapshot s = turntable ? last : sequence.load(indices[static_cast<std::size_t>(f)]);
     const Eigen::Vector3d offset = offsets[turntable ? 0 : static_cast<std::size_t>(f)];
     const double angle = turntable ? 360.0 * f / total : (total > 1 ? camera.orbit_deg * f / (total - 1) : 0.0);
     const Camera cam = frame_camera(camera, framed, aspect, angle, offset);
@@ -200,12 +202,12 @@ namespace {
 /// step, chosen loads).
 class RunSequence {
  public:
-  explicit RunSequence(const std::string& run_dir) : run_dir_(run_dir), run_(read_run_directory(run_dir)) {
+  explicit RunSequence(const std::string& run_dir) : run_dir_(run_dir), run_(snapshot::read_run_directory(run_dir)) {
     if (run_.snapshots.empty()) throw RenderOptionError("render: run directory '" + run_dir + "' has no snapshots");
   }
   RunSequence(const RunSequence&) = delete;  // the sequences' functions point at this object
   RunSequence& operator=(const RunSequence&) = delete;
-  const RunDirectory& run() const { return run_; }
+  const snapshot::RunDirectory& run() const { return run_; }
 
   /// The sequence annotated with these loads.csv columns (every BODY.CL when empty); throws
   /// RenderOptionError for a column loads.csv does not have.
@@ -213,18 +215,18 @@ class RunSequence {
     SnapshotSequence sequence;
     sequence.count = static_cast<int>(run_.snapshots.size());
     sequence.load = [this](int i) {
-      return read_vtp((fs::path(run_.directory.empty() ? run_dir_ : run_.directory) /
-                       run_.snapshots[static_cast<std::size_t>(i)].second)
-                          .string());
+      return snapshot::read_vtp((fs::path(run_.directory.empty() ? run_dir_ : run_.directory) /
+                                 run_.snapshots[static_cast<std::size_t>(i)].second)
+                                    .string());
     };
     std::vector<std::size_t> columns = load_columns(loads);
-    sequence.annotate = [this, columns](const Snapshot& s) { return annotate(s, columns); };
+    sequence.annotate = [this, columns](const snapshot::Snapshot& s) { return annotate(s, columns); };
     return sequence;
   }
 
  private:
   std::vector<std::size_t> load_columns(const std::vector<std::string>& loads) const {
-    const RunDirectory& run = run_;
+    const snapshot::RunDirectory& run = run_;
     std::vector<std::size_t> columns;
     if (loads.empty()) {
       for (std::size_t c = 0; c < run.loads.names.size(); ++c) {
@@ -246,8 +248,8 @@ class RunSequence {
     return columns;
   }
 
-  FrameAnnotation annotate(const Snapshot& s, const std::vector<std::size_t>& columns) const {
-    const RunDirectory& run = run_;
+  FrameAnnotation annotate(const snapshot::Snapshot& s, const std::vector<std::size_t>& columns) const {
+    const snapshot::RunDirectory& run = run_;
     FrameAnnotation a = default_annotation(s);
     a.title = run.info.case_name;
     if (!run.loads.time.empty() && !columns.empty()) {
@@ -268,7 +270,7 @@ class RunSequence {
   }
 
   std::string run_dir_;
-  RunDirectory run_;
+  snapshot::RunDirectory run_;
 };
 
 std::string view_option_error(const std::string& name) {
@@ -341,7 +343,7 @@ std::vector<ViewResult> render_run_views(const std::string& run_dir, std::vector
     if (!replaced) products.emplace_back(key, "");
   }
   // The report finds frames and video through the manifest (architecture.md R3).
-  record_products(run_dir, products);
+  snapshot::record_products(run_dir, products);
   return results;
 }
 

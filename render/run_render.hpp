@@ -49,10 +49,10 @@ void validate_animation_options(const AnimationOptions& options);
 
 /// Where the frames of an animation come from.
 struct SnapshotSequence {
-  int count = 0;                      ///< number of snapshots
-  std::function<Snapshot(int)> load;  ///< the i-th snapshot, 0 ≤ i < count
+  int count = 0;                                ///< number of snapshots
+  std::function<snapshot::Snapshot(int)> load;  ///< the i-th snapshot, 0 ≤ i < count
   /// Annotation lines of a frame; absent: title "" and "t = … s   step …".
-  std::function<FrameAnnotation(const Snapshot&)> annotate;
+  std::function<FrameAnnotation(const snapshot::Snapshot&)> annotate;
 };
 
 /// What was rendered.

@@ -13,10 +13,10 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-int corner_count(const Snapshot& s, int f) { return s.faces(f, 3) < 0 ? 3 : 4; }
+int corner_count(const snapshot::Snapshot& s, int f) { return s.faces(f, 3) < 0 ? 3 : 4; }
 
 /// Fan-summed normal: area-weighted (|n| = 2·area for a planar polygon), also for warped quads.
-Eigen::Vector3d newell_normal(const Snapshot& s, int f) {
+Eigen::Vector3d newell_normal(const snapshot::Snapshot& s, int f) {
   Eigen::Vector3d n = Eigen::Vector3d::Zero();
   const int k = corner_count(s, f);
   const Eigen::Vector3d o = s.vertices.row(s.faces(f, 0)).transpose();
@@ -78,7 +78,7 @@ ColourMap default_colour_map(Field field) {
   return field == Field::VelocityMagnitude ? ColourMap::Viridis : ColourMap::Coolwarm;
 }
 
-void validate_snapshot(const Snapshot& s) {
+void validate_snapshot(const snapshot::Snapshot& s) {
   const int nf = s.num_faces();
   const auto nv = s.vertices.rows();
   check_rows("kind", s.kind.size(), nf);
@@ -91,13 +91,14 @@ void validate_snapshot(const Snapshot& s) {
         throw RenderError("snapshot: face " + std::to_string(f) + " refers to vertex " + std::to_string(v) + " of " +
                           std::to_string(nv));
     }
-    if (s.kind(f) != static_cast<int>(PanelKind::Body) && s.kind(f) != static_cast<int>(PanelKind::Wake))
+    if (s.kind(f) != static_cast<int>(snapshot::PanelKind::Body) &&
+        s.kind(f) != static_cast<int>(snapshot::PanelKind::Wake))
       throw RenderError("snapshot: face " + std::to_string(f) + " has kind " + std::to_string(s.kind(f)) +
                         " (expected 0 body or 1 wake)");
   }
 }
 
-Eigen::VectorXd field_values(const Snapshot& s, Field field) {
+Eigen::VectorXd field_values(const snapshot::Snapshot& s, Field field) {
   const int nf = s.num_faces();
   switch (field) {
     case Field::Cp: check_rows("cp", s.cp.size(), nf); return s.cp;
@@ -108,7 +109,7 @@ Eigen::VectorXd field_values(const Snapshot& s, Field field) {
   return Eigen::VectorXd::Zero(nf);
 }
 
-FieldRange field_range(const Snapshot& s, Field field, PanelKind kind, double clip) {
+FieldRange field_range(const snapshot::Snapshot& s, Field field, snapshot::PanelKind kind, double clip) {
   FieldRange r;
   const int k = static_cast<int>(kind);
   bool any = false;
@@ -135,7 +136,7 @@ FieldRange field_range(const Snapshot& s, Field field, PanelKind kind, double cl
   return r;
 }
 
-Bounds panel_bounds(const Snapshot& s, PanelKind kind) {
+Bounds panel_bounds(const snapshot::Snapshot& s, snapshot::PanelKind kind) {
   Bounds b;
   const int k = static_cast<int>(kind);
   for (int f = 0; f < s.num_faces(); ++f) {
@@ -145,16 +146,16 @@ Bounds panel_bounds(const Snapshot& s, PanelKind kind) {
   return b;
 }
 
-Bounds scene_bounds(const Snapshot& s) {
-  Bounds b = panel_bounds(s, PanelKind::Body);
-  b.include(panel_bounds(s, PanelKind::Wake));
+Bounds scene_bounds(const snapshot::Snapshot& s) {
+  Bounds b = panel_bounds(s, snapshot::PanelKind::Body);
+  b.include(panel_bounds(s, snapshot::PanelKind::Wake));
   return b;
 }
 
-Eigen::Vector3d body_reference_point(const Snapshot& s, int body_id) {
+Eigen::Vector3d body_reference_point(const snapshot::Snapshot& s, int body_id) {
   std::vector<char> used(static_cast<std::size_t>(s.vertices.rows()), 0);
   for (int f = 0; f < s.num_faces(); ++f) {
-    if (s.kind(f) != static_cast<int>(PanelKind::Body) || s.body_id(f) != body_id) continue;
+    if (s.kind(f) != static_cast<int>(snapshot::PanelKind::Body) || s.body_id(f) != body_id) continue;
     for (int i = 0; i < corner_count(s, f); ++i) used[static_cast<std::size_t>(s.faces(f, i))] = 1;
   }
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
@@ -170,8 +171,9 @@ Eigen::Vector3d body_reference_point(const Snapshot& s, int body_id) {
   return sum / n;
 }
 
-TriangleMesh build_mesh(const Snapshot& s, PanelKind kind, const MeshStyle& style, const Eigen::Vector3d& origin,
-                        const Eigen::Vector3d& sort_eye, const Eigen::Vector3d& sort_forward) {
+TriangleMesh build_mesh(const snapshot::Snapshot& s, snapshot::PanelKind kind, const MeshStyle& style,
+                        const Eigen::Vector3d& origin, const Eigen::Vector3d& sort_eye,
+                        const Eigen::Vector3d& sort_forward) {
   const int nf = s.num_faces();
   const int k = static_cast<int>(kind);
   const auto nv = static_cast<std::size_t>(s.vertices.rows());

@@ -29,22 +29,23 @@ enum class Field { Cp, Mu, Sigma, VelocityMagnitude };
 
 /// Checks index ranges and array sizes (#F rows for kind, body_id and the arrays used); throws
 /// RenderError naming the array and its size.
-void validate_snapshot(const Snapshot& snapshot);
+void validate_snapshot(const snapshot::Snapshot& snapshot);
 
 /// Per-face values of `field` (#F); |velocity| row norms for VelocityMagnitude.
-[[nodiscard]] Eigen::VectorXd field_values(const Snapshot& snapshot, Field field);
+[[nodiscard]] Eigen::VectorXd field_values(const snapshot::Snapshot& snapshot, Field field);
 /// Range of `field` over the faces of `kind` (empty when there are none). `clip` in [0, 0.25)
 /// drops that fraction of the values at each end (quantiles): a few singular panels (trailing-
 /// edge corners, wing tips) would otherwise stretch the colour range so far that every other
 /// panel gets the same colour.
-[[nodiscard]] FieldRange field_range(const Snapshot& snapshot, Field field, PanelKind kind, double clip = 0.0);
+[[nodiscard]] FieldRange field_range(const snapshot::Snapshot& snapshot, Field field, snapshot::PanelKind kind,
+                                     double clip = 0.0);
 /// Box of the vertices of the faces of `kind` [m], world frame.
-[[nodiscard]] Bounds panel_bounds(const Snapshot& snapshot, PanelKind kind);
+[[nodiscard]] Bounds panel_bounds(const snapshot::Snapshot& snapshot, snapshot::PanelKind kind);
 /// Box of every vertex used by a face [m].
-[[nodiscard]] Bounds scene_bounds(const Snapshot& snapshot);
+[[nodiscard]] Bounds scene_bounds(const snapshot::Snapshot& snapshot);
 /// Reference point of body `body_id` [m]: mean of the vertices its body panels use. Throws
 /// RenderOptionError when the body has no panels in this snapshot.
-[[nodiscard]] Eigen::Vector3d body_reference_point(const Snapshot& snapshot, int body_id);
+[[nodiscard]] Eigen::Vector3d body_reference_point(const snapshot::Snapshot& snapshot, int body_id);
 
 /// Floats per vertex of a TriangleMesh: position (3), normal (3), colour RGBA (4), edge
 /// coordinates (3; barycentric, with hidden quad diagonals set to 1).
@@ -71,8 +72,8 @@ struct MeshStyle {
 /// Triangles of the faces of `kind` (quads split along the 0–2 diagonal, which is hidden from
 /// edge drawing). When `sort_eye` is finite the faces are ordered far to near as seen from it
 /// (for translucent drawing); else in face order.
-[[nodiscard]] TriangleMesh build_mesh(const Snapshot& snapshot, PanelKind kind, const MeshStyle& style,
-                                      const Eigen::Vector3d& origin, const Eigen::Vector3d& sort_eye,
-                                      const Eigen::Vector3d& sort_forward);
+[[nodiscard]] TriangleMesh build_mesh(const snapshot::Snapshot& snapshot, snapshot::PanelKind kind,
+                                      const MeshStyle& style, const Eigen::Vector3d& origin,
+                                      const Eigen::Vector3d& sort_eye, const Eigen::Vector3d& sort_forward);
 
 }  // namespace upanel::render

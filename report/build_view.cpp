@@ -131,7 +131,7 @@ std::vector<LoadColumn> load_columns(const RunData& r) {
   return out;
 }
 
-std::vector<double> column_values(const LoadsTable& t, std::size_t index) {
+std::vector<double> column_values(const snapshot::LoadsTable& t, std::size_t index) {
   std::vector<double> v;
   v.reserve(t.rows.size());
   for (const std::vector<double>& row : t.rows) v.push_back(index < row.size() ? row[index] : kNaN);
@@ -168,20 +168,20 @@ std::optional<double> diagnostic(const RunData& r, const std::string& key) {
   return it->second;
 }
 
-std::string status_text(RunStatus s) {
+std::string status_text(snapshot::RunStatus s) {
   switch (s) {
-    case RunStatus::Completed: return "completed";
-    case RunStatus::NumericalFailure: return "numerical failure";
-    case RunStatus::Interrupted: return "interrupted";
+    case snapshot::RunStatus::Completed: return "completed";
+    case snapshot::RunStatus::NumericalFailure: return "numerical failure";
+    case snapshot::RunStatus::Interrupted: return "interrupted";
   }
   return "unknown";
 }
 
-std::string status_css(RunStatus s) {
+std::string status_css(snapshot::RunStatus s) {
   switch (s) {
-    case RunStatus::Completed: return "ok";
-    case RunStatus::NumericalFailure: return "fail";
-    case RunStatus::Interrupted: return "warn";
+    case snapshot::RunStatus::Completed: return "ok";
+    case snapshot::RunStatus::NumericalFailure: return "fail";
+    case snapshot::RunStatus::Interrupted: return "warn";
   }
   return "warn";
 }
@@ -315,8 +315,9 @@ class PlotBook {
     for (const Series& s : series) csv += "," + csv_field(s.label);
     csv += "\n";
     for (std::size_t i = 0; i < xs.size(); ++i) {
-      csv += format_number(xs[i]);
-      for (std::size_t k = 0; k < series.size(); ++k) csv += "," + (present[k][i] ? format_number(columns[k][i]) : "");
+      csv += snapshot::format_number(xs[i]);
+      for (std::size_t k = 0; k < series.size(); ++k)
+        csv += "," + (present[k][i] ? snapshot::format_number(columns[k][i]) : "");
       csv += "\n";
     }
     Json spec;
@@ -419,7 +420,7 @@ class Builder {
       v_.status_text = status_text(r.run.summary.status);
       v_.status_css = status_css(r.run.summary.status);
       v_.status_message = r.run.summary.message;
-      const RunSummary& s = r.run.summary;
+      const snapshot::RunSummary& s = r.run.summary;
       v_.facts = {
           {"Run started", readable_utc(r.run.info.started_utc), ""},
           {"Report generated", v_.generated, ""},
@@ -432,9 +433,9 @@ class Builder {
           {"Case file", r.run.info.case_file, "mono"},
           {"Run directory", r.directory, "mono"},
       };
-      if (s.status != RunStatus::Completed && v_.status_message.empty())
+      if (s.status != snapshot::RunStatus::Completed && v_.status_message.empty())
         v_.status_message =
-            s.status == RunStatus::Interrupted
+            s.status == snapshot::RunStatus::Interrupted
                 ? "The run did not finish (killed, still running, or ended by an error); the report shows the " +
                       std::to_string(r.run.loads.time.size()) + " step(s) written."
                 : "The run ended abnormally.";
@@ -747,13 +748,13 @@ class Builder {
         row.push_back(component.empty() ? text_cell(body, "key") : text_cell("\u2003" + component, "sub"));
         csv.push_back(body);
         csv.push_back(component);
-        csv.push_back(format_number(r.run.loads.time.back()));
+        csv.push_back(snapshot::format_number(r.run.loads.time.back()));
         for (const std::string& coef : coefs) {
           std::string text = "\u2013", raw;
           for (const LoadColumn& c : cols)
             if (c.body == body && c.component == component && c.coef == coef) {
               text = format_fixed(last[c.index], kCoefficientDecimals);
-              raw = format_number(last[c.index]);
+              raw = snapshot::format_number(last[c.index]);
             }
           row.push_back(num_cell(text, component.empty() ? "" : "sub"));
           csv.push_back(raw);
@@ -886,7 +887,7 @@ class Builder {
       t.caption = "Pressure coefficient at the probe points (nearest panel centroid).";
     } else if (single()) {
       std::vector<Series> series;
-      const LoadsTable& p = *runs_[0].probes;
+      const snapshot::LoadsTable& p = *runs_[0].probes;
       for (std::size_t i = 0; i < p.names.size(); ++i) {
         const std::string& n = p.names[i];
         series.push_back({probe_label(n), p.time, column_values(p, i), palette(i), 1.5, false, true});
@@ -968,8 +969,9 @@ class Builder {
         std::vector<std::string> csv;
         if (!single()) csv.push_back(r.label);
         for (const std::string& s :
-             {c.name, c.quantity, c.unit, format_number(c.expected), format_number(c.measured), format_number(c.error),
-              c.error_kind, format_number(c.tolerance), std::string(c.pass ? "true" : "false"), c.source})
+             {c.name, c.quantity, c.unit, snapshot::format_number(c.expected), snapshot::format_number(c.measured),
+              snapshot::format_number(c.error), c.error_kind, snapshot::format_number(c.tolerance),
+              std::string(c.pass ? "true" : "false"), c.source})
           csv.push_back(s);
         csv_rows.push_back(std::move(csv));
       }
@@ -1155,7 +1157,7 @@ class Builder {
     const RunData& r = runs_[0];
     if (r.last_snapshot.empty()) return;
     try {
-      const Snapshot snapshot = read_vtp(r.last_snapshot);
+      const snapshot::Snapshot snapshot = snapshot::read_vtp(r.last_snapshot);
       v_.view3d = make_view3d(snapshot, o_.view3d);
       if (!v_.view3d)
         warnings_.push_back(r.last_snapshot + ": " + std::to_string(snapshot.num_faces()) +

@@ -75,7 +75,7 @@ ReportResult write_report(const std::vector<std::string>& run_dirs, const std::s
   std::error_code ec;
   fs::create_directories(parent, ec);
   if (ec) throw ReportIoError(parent.string() + ": cannot create the directory: " + ec.message());
-  write_file_atomic(result.file, r.html);
+  snapshot::write_file_atomic(result.file, r.html);
   result.bytes = r.html.size();
   result.warnings = std::move(r.warnings);
   result.comparison = r.comparison;
@@ -85,7 +85,7 @@ ReportResult write_report(const std::vector<std::string>& run_dirs, const std::s
     const fs::path dir = fs::absolute(run_dirs[0]).lexically_normal();
     const fs::path rel = fs::path(result.file).lexically_relative(dir);
     if (!rel.empty() && *rel.begin() != "..") {
-      record_products(dir.string(), {{"report", rel.string()}});
+      snapshot::record_products(dir.string(), {{"report", rel.string()}});
       result.recorded = true;
     }
   }

@@ -204,7 +204,7 @@ ReferenceCurve read_curve(const JsonReader& r, const Json& j, const std::string&
   return c;
 }
 
-std::map<std::string, std::string> products_of(const RunDirectory& run) {
+std::map<std::string, std::string> products_of(const snapshot::RunDirectory& run) {
   std::map<std::string, std::string> files;
   for (const auto& [key, value] : run.info.products) files[key] = value;
   return files;
@@ -367,7 +367,7 @@ RunData read_run_data(const std::string& directory) {
   RunData d;
   d.directory = fs::absolute(directory).lexically_normal().string();
   while (d.directory.size() > 1 && d.directory.back() == '/') d.directory.pop_back();
-  d.run = read_run_directory(d.directory);
+  d.run = snapshot::read_run_directory(d.directory);
   const fs::path dir(d.directory);
   const std::map<std::string, std::string> files = products_of(d.run);
   const auto product = [&](const std::string& key, const std::string& fallback) -> std::string {
@@ -382,7 +382,7 @@ RunData read_run_data(const std::string& directory) {
     d.sections = read_sections_csv(sections);
   if (const std::string probes = product("probes", ""); !probes.empty() && fs::exists(probes)) {
     try {
-      d.probes = read_loads_csv(probes);
+      d.probes = snapshot::read_loads_csv(probes);
     } catch (const std::exception& e) {
       throw ReportIoError(e.what());
     }

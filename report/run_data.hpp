@@ -81,11 +81,11 @@ struct RenderedView {
 
 /// One run directory with the optional tables and products the report shows.
 struct RunData {
-  std::string directory;             ///< absolute, normalised
-  RunDirectory run;                  ///< manifest, loads, snapshot list
-  std::string label;                 ///< legend entry / heading, unique within a report
-  std::vector<SectionRow> sections;  ///< sections.csv rows, empty when absent
-  std::optional<LoadsTable> probes;  ///< probes.csv ("time,NAME.Cp,..."), absent when not written
+  std::string directory;                       ///< absolute, normalised
+  snapshot::RunDirectory run;                  ///< manifest, loads, snapshot list
+  std::string label;                           ///< legend entry / heading, unique within a report
+  std::vector<SectionRow> sections;            ///< sections.csv rows, empty when absent
+  std::optional<snapshot::LoadsTable> probes;  ///< probes.csv ("time,NAME.Cp,..."), absent when not written
   std::optional<Validation> validation;
   /// Rendered views in the manifest's order (views without frames are left out).
   std::vector<RenderedView> views;

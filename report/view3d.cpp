@@ -74,12 +74,12 @@ std::string hex(const Rgb& c) {
 
 }  // namespace
 
-std::optional<View3D> make_view3d(const Snapshot& s, const View3DOptions& options) {
+std::optional<View3D> make_view3d(const snapshot::Snapshot& s, const View3DOptions& options) {
   const int faces = s.num_faces();
   if (faces == 0 || faces > options.max_panels) return std::nullopt;
   std::vector<double> cps;
   for (int f = 0; f < faces; ++f)
-    if (s.kind(f) == static_cast<int>(PanelKind::Body) && std::isfinite(s.cp(f))) cps.push_back(s.cp(f));
+    if (s.kind(f) == static_cast<int>(snapshot::PanelKind::Body) && std::isfinite(s.cp(f))) cps.push_back(s.cp(f));
   if (cps.empty()) return std::nullopt;
   std::sort(cps.begin(), cps.end());
   const auto trim = static_cast<std::size_t>(std::floor(kRangeTrim * static_cast<double>(cps.size())));
@@ -98,7 +98,7 @@ std::optional<View3D> make_view3d(const Snapshot& s, const View3DOptions& option
   };
   for (int f = 0; f < faces; ++f) {
     const int n = s.faces(f, 3) < 0 ? 3 : 4;
-    const bool is_body = s.kind(f) == static_cast<int>(PanelKind::Body);
+    const bool is_body = s.kind(f) == static_cast<int>(snapshot::PanelKind::Body);
     std::vector<float>& out = is_body ? body : wake;
     const std::array<int, 6> tri{0, 1, 2, 0, 2, 3};
     for (int t = 0; t < (n == 4 ? 6 : 3); ++t) push(out, s.faces(f, tri[static_cast<std::size_t>(t)]));
@@ -144,7 +144,7 @@ std::optional<View3D> make_view3d(const Snapshot& s, const View3DOptions& option
   }
   for (const double t : tick_values) v.ticks.push_back({format_significant(t, 3), format_css_percent(scale(t))});
   int body_panels = 0;
-  for (int f = 0; f < faces; ++f) body_panels += s.kind(f) == static_cast<int>(PanelKind::Body) ? 1 : 0;
+  for (int f = 0; f < faces; ++f) body_panels += s.kind(f) == static_cast<int>(snapshot::PanelKind::Body) ? 1 : 0;
   v.caption = "t = " + format_significant(s.time, 6) + " s (step " + std::to_string(s.step) +
               "): " + std::to_string(body_panels) + " body panels coloured by Cp, " +
               std::to_string(faces - body_panels) + " wake panels. Drag to rotate, right-drag to pan, scroll to zoom.";

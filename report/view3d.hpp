@@ -22,6 +22,6 @@ struct View3DOptions {
 /// translucent wake panels, as JSON with base64 little-endian Float32 positions [m] and Uint8
 /// RGB colours (three vertices per triangle; quads split along a-c). Absent when the snapshot
 /// has no body panels or more than options.max_panels panels.
-[[nodiscard]] std::optional<View3D> make_view3d(const Snapshot& snapshot, const View3DOptions& options);
+[[nodiscard]] std::optional<View3D> make_view3d(const snapshot::Snapshot& snapshot, const View3DOptions& options);
 
 }  // namespace upanel::report

@@ -7,25 +7,25 @@
 #include "solver/kinematics.hpp"
 #include "solver/surface/surface.hpp"
 
-namespace upanel {
+namespace upanel::solver {
 
 namespace {
 
 /// The generated or imported surface, before any remeshing.
-PanelMesh make_surface(const ComponentSpec& component) {
+geometry::PanelMesh make_surface(const case_file::ComponentSpec& component) {
   switch (component.kind) {
-    case ComponentSpec::Kind::Wing: {
-      WingSpec spec = component.wing;
+    case case_file::ComponentSpec::Kind::Wing: {
+      geometry::WingSpec spec = component.wing;
       spec.name = component.name;
-      return make_wing(spec);
+      return geometry::make_wing(spec);
     }
-    case ComponentSpec::Kind::Revolution: {
-      RevolutionSpec spec = component.revolution;
+    case case_file::ComponentSpec::Kind::Revolution: {
+      geometry::RevolutionSpec spec = component.revolution;
       spec.name = component.name;
-      return make_revolution(spec);
+      return geometry::make_revolution(spec);
     }
-    case ComponentSpec::Kind::Mesh: {
-      PanelMesh mesh = component.surface;
+    case case_file::ComponentSpec::Kind::Mesh: {
+      geometry::PanelMesh mesh = component.surface;
       mesh.component_names = {component.name};
       return mesh;
     }
@@ -35,12 +35,12 @@ PanelMesh make_surface(const ComponentSpec& component) {
 
 }  // namespace
 
-PanelMesh make_component_mesh(const ComponentSpec& component) {
-  PanelMesh mesh = make_surface(component);
+geometry::PanelMesh make_component_mesh(const case_file::ComponentSpec& component) {
+  geometry::PanelMesh mesh = make_surface(component);
   // Wings keep their structured panels: the trailing edge and the strips need them.
-  if (component.remesh && component.kind != ComponentSpec::Kind::Wing) {
+  if (component.remesh && component.kind != case_file::ComponentSpec::Kind::Wing) {
     try {
-      mesh = remesh_surface(mesh, component.remesh_options);
+      mesh = surface::remesh_surface(mesh, component.remesh_options);
     } catch (const InputError& e) {
       std::vector<InputProblem> problems = e.problems();
       for (InputProblem& p : problems) p.message = "remeshing component '" + component.name + "': " + p.message;
@@ -51,18 +51,18 @@ PanelMesh make_component_mesh(const ComponentSpec& component) {
   return mesh;
 }
 
-PanelMesh build_body_mesh(const BodySpec& body) {
-  PanelMesh merged;
+geometry::PanelMesh build_body_mesh(const case_file::BodySpec& body) {
+  geometry::PanelMesh merged;
   merged.vertices.resize(0, 3);
   merged.faces.resize(0, 4);
   merged.component.resize(0);
   merged.strip.resize(0);
-  for (const ComponentSpec& component : body.components) {
-    PanelMesh part = make_component_mesh(component);
+  for (const case_file::ComponentSpec& component : body.components) {
+    geometry::PanelMesh part = make_component_mesh(component);
     if (part.strip.size() != part.faces.rows()) part.strip = Eigen::VectorXi::Constant(part.num_faces(), -1);
-    require_valid_mesh(part, "body '" + body.name + "', component '" + component.name + "'");
+    geometry::require_valid_mesh(part, "body '" + body.name + "', component '" + component.name + "'");
     const Pose pose = pose_from_placement(component.placement);
-    transform_mesh(part, pose.rotation, pose.translation);
+    geometry::transform_mesh(part, pose.rotation, pose.translation);
     // Strips are numbered per body so section loads of two wings do not collide.
     int strip_offset = 0;
     for (Eigen::Index f = 0; f < merged.strip.size(); ++f) strip_offset = std::max(strip_offset, merged.strip(f) + 1);
@@ -70,9 +70,9 @@ PanelMesh build_body_mesh(const BodySpec& body) {
       if (part.strip(f) >= 0) part.strip(f) += strip_offset;
     part.component_names = {component.name};
     part.component.setZero();
-    append_mesh(merged, part);
+    geometry::append_mesh(merged, part);
   }
   return merged;
 }
 
-}  // namespace upanel
+}  // namespace upanel::solver

@@ -4,17 +4,17 @@
 #include "solver/case_file/case_spec.hpp"
 #include "solver/geometry/mesh.hpp"
 
-namespace upanel {
+namespace upanel::solver {
 
 /// Mesh of one component in its own frame (before placement): the wing or body of revolution
 /// generated from its spec, or the imported surface (Kind::Mesh); bodies (not wings) with
 /// `remesh` set are then passed through remesh_surface (InputError for bad remesh options,
 /// naming the component).
-[[nodiscard]] PanelMesh make_component_mesh(const ComponentSpec& component);
+[[nodiscard]] geometry::PanelMesh make_component_mesh(const case_file::ComponentSpec& component);
 
 /// All components of a body placed in the body frame and merged; component_names are the
 /// component names, trailing edges and strips kept (strips offset per component). Throws
 /// InputError naming the body and component when a mesh is invalid.
-[[nodiscard]] PanelMesh build_body_mesh(const BodySpec& body);
+[[nodiscard]] geometry::PanelMesh build_body_mesh(const case_file::BodySpec& body);
 
-}  // namespace upanel
+}  // namespace upanel::solver

@@ -6,7 +6,7 @@
 #include <deque>
 #include <numbers>
 
-namespace upanel {
+namespace upanel::solver {
 
 Resultant integrate_pressure(const Eigen::VectorXd& cp, const Eigen::VectorXd& q_ref, const Eigen::VectorXd& area,
                              const Eigen::MatrixX3d& normal, const Eigen::MatrixX3d& centroid,
@@ -33,7 +33,7 @@ WindAxes wind_axes(const Eigen::Matrix3d& body_rotation, const Eigen::Vector3d& 
 }
 
 std::vector<double> load_coefficients(const Resultant& r, const Eigen::Matrix3d& body_rotation, const WindAxes& axes,
-                                      double q_ref, const ReferenceValues& ref) {
+                                      double q_ref, const case_file::ReferenceValues& ref) {
   const double qs = q_ref * ref.area;
   const Eigen::Vector3d f_body = body_rotation.transpose() * r.force;
   const Eigen::Vector3d m_body = body_rotation.transpose() * r.moment;
@@ -199,4 +199,4 @@ double trefftz_induced_drag(const std::vector<WakeTrace>& traces, const Eigen::V
   return drag;
 }
 
-}  // namespace upanel
+}  // namespace upanel::solver

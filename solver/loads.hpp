@@ -8,7 +8,7 @@
 #include "solver/case_file/case_spec.hpp"
 #include "solver/kinematics.hpp"
 
-namespace upanel {
+namespace upanel::solver {
 
 /// Names of the coefficients written per body (and per component when a body has several),
 /// in loads.csv order. Axes and signs: docs/theory.md "Loads".
@@ -47,7 +47,8 @@ struct WindAxes {
 ///   Cn    = -Mz_body / (q S b)    (positive nose right)
 ///   CFx, CFy, CFz = body-axis force components / (q S)
 [[nodiscard]] std::vector<double> load_coefficients(const Resultant& r, const Eigen::Matrix3d& body_rotation,
-                                                    const WindAxes& axes, double q_ref, const ReferenceValues& ref);
+                                                    const WindAxes& axes, double q_ref,
+                                                    const case_file::ReferenceValues& ref);
 
 /// One wake strip's trace for the Trefftz-plane analysis: its trailing-edge end points and
 /// its doublet strength (world frame), with the doublet normal (upper side) of the strip.
@@ -65,4 +66,4 @@ struct WakeTrace {
 [[nodiscard]] double trefftz_induced_drag(const std::vector<WakeTrace>& traces, const Eigen::Vector3d& drag_direction,
                                           double density);
 
-}  // namespace upanel
+}  // namespace upanel::solver

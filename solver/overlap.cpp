@@ -10,7 +10,7 @@
 #include "solver/kernels/influence.hpp"
 #include "solver/kinematics.hpp"
 
-namespace upanel {
+namespace upanel::solver {
 
 namespace {
 
@@ -44,18 +44,18 @@ Eigen::MatrixX3d vertex_normals(const BodySurface& s) {
 
 }  // namespace
 
-Eigen::VectorXd winding_numbers(const PanelSet& panels, const Eigen::MatrixX3d& points) {
+Eigen::VectorXd winding_numbers(const kernels::PanelSet& panels, const Eigen::MatrixX3d& points) {
   // The unit doublet potential of a flat panel is -Omega / (4 pi), Omega the solid angle it
   // subtends seen from the side its normal points to (K&P §10.4.2), so the closed surface sums
   // to -1 inside and 0 outside. The far-field point-doublet switch is exact to its ratio,
   // which is far below the gap between the inside and outside values.
-  KernelOptions options;
+  kernels::KernelOptions options;
   Eigen::VectorXd w(points.rows());
   Eigen::MatrixXd c;
   for (Eigen::Index start = 0; start < points.rows(); start += kBlock) {
     const Eigen::Index n = std::min(kBlock, points.rows() - start);
     const Eigen::MatrixX3d block = points.middleRows(start, n);
-    potential_influence(panels, block, false, options, c, nullptr);
+    kernels::potential_influence(panels, block, false, options, c, nullptr);
     w.segment(start, n) = c.rowwise().sum();
   }
   return w;
@@ -65,7 +65,7 @@ std::optional<Overlap> find_overlap(const std::vector<BodySurface>& bodies, cons
                                     const OverlapOptions& options) {
   const int n = static_cast<int>(bodies.size());
   std::vector<Eigen::Vector3d> lo(bodies.size()), hi(bodies.size());
-  std::vector<PanelSet> panels(bodies.size());
+  std::vector<kernels::PanelSet> panels(bodies.size());
   std::vector<bool> have_panels(bodies.size(), false);
   std::vector<Eigen::MatrixX3d> normals(bodies.size());
   for (int b = 0; b < n; ++b) {
@@ -96,7 +96,7 @@ std::optional<Overlap> find_overlap(const std::vector<BodySurface>& bodies, cons
       }
       if (candidates.empty()) continue;
       if (!have_panels[static_cast<std::size_t>(b)]) {
-        panels[static_cast<std::size_t>(b)] = make_panel_set(outer.vertices, outer.faces);
+        panels[static_cast<std::size_t>(b)] = kernels::make_panel_set(outer.vertices, outer.faces);
         have_panels[static_cast<std::size_t>(b)] = true;
       }
       Eigen::MatrixX3d points(static_cast<Eigen::Index>(candidates.size()), 3);
@@ -119,13 +119,13 @@ std::optional<Overlap> find_overlap(const std::vector<BodySurface>& bodies, cons
   return std::nullopt;
 }
 
-std::vector<BodySurface> bodies_at_start(const CaseSpec& spec) {
+std::vector<BodySurface> bodies_at_start(const case_file::CaseSpec& spec) {
   const KinematicTree tree(spec.bodies);
   const std::vector<FrameState> s0 = tree.states(0.0);
   std::vector<BodySurface> out;
   out.reserve(spec.bodies.size());
   for (std::size_t b = 0; b < spec.bodies.size(); ++b) {
-    const PanelMesh mesh = build_body_mesh(spec.bodies[b]);
+    const geometry::PanelMesh mesh = build_body_mesh(spec.bodies[b]);
     BodySurface s;
     s.name = spec.bodies[b].name;
     s.faces = mesh.faces;
@@ -137,7 +137,7 @@ std::vector<BodySurface> bodies_at_start(const CaseSpec& spec) {
   return out;
 }
 
-void require_no_overlap_at_start(const CaseSpec& spec, const OverlapOptions& options) {
+void require_no_overlap_at_start(const case_file::CaseSpec& spec, const OverlapOptions& options) {
   if (spec.bodies.size() < 2) return;
   const std::size_t n = spec.bodies.size();
   const KinematicTree tree(spec.bodies);
@@ -160,4 +160,4 @@ void require_no_overlap_at_start(const CaseSpec& spec, const OverlapOptions& opt
   throw InputError(InputProblem{spec.source_file, 0, 0, "bodies", buf});
 }
 
-}  // namespace upanel
+}  // namespace upanel::solver

@@ -9,7 +9,7 @@
 #include "solver/case_file/case_spec.hpp"
 #include "solver/kernels/panels.hpp"
 
-namespace upanel {
+namespace upanel::solver {
 
 /// A closed body surface in the world frame.
 struct BodySurface {
@@ -45,7 +45,7 @@ struct Overlap {
 /// Winding numbers of points about a closed surface: the sum over its panels of the unit
 /// doublet potential (solver/kernels/influence.hpp), i.e. minus the solid angle over 4 pi: -1 inside,
 /// 0 outside for outward normals. points #P×3 [m]; result #P.
-[[nodiscard]] Eigen::VectorXd winding_numbers(const PanelSet& panels, const Eigen::MatrixX3d& points);
+[[nodiscard]] Eigen::VectorXd winding_numbers(const kernels::PanelSet& panels, const Eigen::MatrixX3d& points);
 
 /// The first overlap among `bodies` (every vertex of each body inside the axis-aligned
 /// bounding box of another is tested, moved inward by options.inward_offset, against that
@@ -57,11 +57,11 @@ struct Overlap {
 
 /// The case's bodies placed at t = 0 (their meshes as build_body_mesh makes them, in the world
 /// frame of the kinematic tree at t = 0). Throws InputError as build_body_mesh does.
-[[nodiscard]] std::vector<BodySurface> bodies_at_start(const CaseSpec& spec);
+[[nodiscard]] std::vector<BodySurface> bodies_at_start(const case_file::CaseSpec& spec);
 
 /// Throws InputError naming both bodies and the point when bodies of the case overlap at
 /// t = 0 (pairs not related as ancestor and descendant, unless options.check_attached):
 /// "bodies 'a' and 'b' overlap at t = 0: vertex 12 of 'a' at (x, y, z) m is inside 'b'".
-void require_no_overlap_at_start(const CaseSpec& spec, const OverlapOptions& options = {});
+void require_no_overlap_at_start(const case_file::CaseSpec& spec, const OverlapOptions& options = {});
 
-}  // namespace upanel
+}  // namespace upanel::solver

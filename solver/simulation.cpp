@@ -21,7 +21,7 @@
 #include "solver/surface_velocity.hpp"
 #include "solver/wake.hpp"
 
-namespace upanel {
+namespace upanel::solver {
 
 namespace {
 
@@ -51,12 +51,13 @@ constexpr double kRunawayFactor = 50.0;
 constexpr double kMaxRelativeResidual = 1e-8;
 
 /// A PanelSet of panels given as point and corner lists (as append_wake_panels builds them).
-PanelSet panel_set_of(const std::vector<Eigen::Vector3d>& points, const std::vector<Eigen::Vector4i>& corners) {
+kernels::PanelSet panel_set_of(const std::vector<Eigen::Vector3d>& points,
+                               const std::vector<Eigen::Vector4i>& corners) {
   Eigen::MatrixX3d verts(static_cast<Eigen::Index>(points.size()), 3);
   for (std::size_t i = 0; i < points.size(); ++i) verts.row(static_cast<Eigen::Index>(i)) = points[i].transpose();
   Eigen::MatrixX4i faces(static_cast<Eigen::Index>(corners.size()), 4);
   for (std::size_t i = 0; i < corners.size(); ++i) faces.row(static_cast<Eigen::Index>(i)) = corners[i].transpose();
-  return make_panel_set(verts, faces);
+  return kernels::make_panel_set(verts, faces);
 }
 
 /// One spanwise strip of a wing, for section loads.
@@ -66,15 +67,15 @@ struct Strip {
 };
 
 struct BodyRuntime {
-  BodySpec spec;
-  PanelMesh mesh;  ///< body frame
+  case_file::BodySpec spec;
+  geometry::PanelMesh mesh;  ///< body frame
   SurfaceStencil stencil;
   int offset = 0;            ///< first panel in the global list
   int vertex_offset = 0;     ///< first vertex in the global list
   int component_offset = 0;  ///< first component in the global component list
   std::vector<Strip> strips;
-  std::shared_ptr<const SurfaceLocator> locator;  ///< AABB tree of the surface, body frame
-  Eigen::Vector3d box_lo, box_hi;                 ///< bounding box of the surface, body frame [m]
+  std::shared_ptr<const surface::SurfaceLocator> locator;  ///< AABB tree of the surface, body frame
+  Eigen::Vector3d box_lo, box_hi;                          ///< bounding box of the surface, body frame [m]
 };
 
 }  // namespace
@@ -90,7 +91,7 @@ struct Simulation::State {
   std::vector<FrameState> states;
   Eigen::MatrixX3d vertices;
   Eigen::MatrixX4i faces;
-  PanelSet panels;
+  kernels::PanelSet panels;
   Eigen::MatrixX3d kinematic;  ///< W: kinematic velocity relative to the undisturbed fluid, per panel
   Eigen::VectorXd sigma, mu, mu_prev;
   bool have_prev = false;
@@ -126,16 +127,16 @@ struct Simulation::State {
   int prev_fold_rows = std::numeric_limits<int>::max();
 
   // A snapshot to continue from (restore()).
-  std::unique_ptr<Snapshot> resume;
+  std::unique_ptr<snapshot::Snapshot> resume;
 };
 
-Simulation::Simulation(CaseSpec spec) : spec_(std::move(spec)), state_(std::make_unique<State>()) {
+Simulation::Simulation(case_file::CaseSpec spec) : spec_(std::move(spec)), state_(std::make_unique<State>()) {
   if (spec_.bodies.empty()) throw InputError(InputProblem{spec_.source_file, 0, 0, "bodies", "no bodies defined"});
   State& st = *state_;
   st.tree = std::make_unique<KinematicTree>(spec_.bodies);
   std::vector<InputProblem> problems;
   int component_offset = 0;
-  for (const BodySpec& b : spec_.bodies) {
+  for (const case_file::BodySpec& b : spec_.bodies) {
     BodyRuntime rt;
     rt.spec = b;
     try {
@@ -146,7 +147,7 @@ Simulation::Simulation(CaseSpec spec) : spec_(std::move(spec)), state_(std::make
     }
     rt.stencil = make_surface_stencil(rt.mesh);
     {
-      auto locator = std::make_shared<SurfaceLocator>();
+      auto locator = std::make_shared<surface::SurfaceLocator>();
       locator->build(rt.mesh.vertices, rt.mesh.faces);
       rt.locator = std::move(locator);
       rt.box_lo = rt.mesh.vertices.colwise().minCoeff().transpose();
@@ -177,7 +178,7 @@ Simulation::Simulation(CaseSpec spec) : spec_(std::move(spec)), state_(std::make
     info.component_panels.assign(info.components.size(), 0);
     for (Eigen::Index f = 0; f < rt.mesh.component.size(); ++f) ++info.component_panels[rt.mesh.component(f)];
     info.reference = b.reference;
-    const MeshCheckReport report = check_mesh(rt.mesh);
+    const geometry::MeshCheckReport report = geometry::check_mesh(rt.mesh);
     info.surface_area = report.area;
     info.volume = report.volume;
     info_.push_back(info);
@@ -217,7 +218,7 @@ Simulation::Simulation(CaseSpec spec) : spec_(std::move(spec)), state_(std::make
       const BodyRuntime& rt = st.bodies[b];
       if (rt.mesh.trailing_edges.empty()) continue;
       double speed = 0.0;
-      for (const TrailingEdgeSegment& te : rt.mesh.trailing_edges) {
+      for (const geometry::TrailingEdgeSegment& te : rt.mesh.trailing_edges) {
         const Eigen::Vector3d p = s0[b].pose.apply(rt.mesh.vertices.row(te.v0).transpose());
         speed = std::max(speed, (s0[b].point_velocity(p) - spec_.freestream).norm());
       }
@@ -237,14 +238,14 @@ Simulation::Simulation(CaseSpec spec) : spec_(std::move(spec)), state_(std::make
 
   // Probes: the panel whose centroid (body frame) is nearest the probe point.
   for (std::size_t p = 0; p < spec_.output.probes.size(); ++p) {
-    const ProbeSpec& probe = spec_.output.probes[p];
+    const case_file::ProbeSpec& probe = spec_.output.probes[p];
     int body = -1;
     for (std::size_t b = 0; b < st.bodies.size(); ++b)
       if (st.bodies[b].spec.name == probe.body) body = static_cast<int>(b);
     if (body < 0)
       throw InputError(InputProblem{spec_.source_file, 0, 0, "output.probes[" + std::to_string(p) + "].body",
                                     "got '" + probe.body + "', expected the name of a body"});
-    const PanelMesh& m = st.bodies[static_cast<std::size_t>(body)].mesh;
+    const geometry::PanelMesh& m = st.bodies[static_cast<std::size_t>(body)].mesh;
     int best = 0;
     double best_d = std::numeric_limits<double>::infinity();
     for (int f = 0; f < m.num_faces(); ++f) {
@@ -269,7 +270,7 @@ Simulation::~Simulation() = default;
 
 int Simulation::total_steps() const {
   if (!spec_.time.unsteady) return 1;
-  return spec_.time.steps + (spec_.time.start == TimeSpec::Start::Steady ? 1 : 0);
+  return spec_.time.steps + (spec_.time.start == case_file::TimeSpec::Start::Steady ? 1 : 0);
 }
 
 namespace {
@@ -322,9 +323,9 @@ constexpr int kGmresRefreshIterations = 30;
 /// The pieces of one step's work that do not depend on the State layout.
 class Stepper {
  public:
-  Stepper(const CaseSpec& spec, Simulation::State& st, RunSummary& summary);
+  Stepper(const case_file::CaseSpec& spec, Simulation::State& st, snapshot::RunSummary& summary);
   StepResult step(int k);
-  void restore(const Snapshot& last);
+  void restore(const snapshot::Snapshot& last);
   [[nodiscard]] bool failed() const { return failed_; }
 
  private:
@@ -339,13 +340,13 @@ class Stepper {
   void coarsen_wakes(int k, double dt);
   void factorise_blocks();
   [[nodiscard]] Eigen::VectorXd iterative_solve(const Eigen::VectorXd& rhs);
-  Snapshot snapshot(int k, double t) const;
+  snapshot::Snapshot snapshot(int k, double t) const;
   void fail(const std::string& message);
   /// The treecode options for a sum over `sources` (counted in the wake.treecode_sums diagnostic),
   /// or nothing when wake.summation makes it a direct sum.
-  [[nodiscard]] std::optional<TreecodeOptions> treecode_for(const PanelSet& sources) const;
+  [[nodiscard]] std::optional<kernels::TreecodeOptions> treecode_for(const kernels::PanelSet& sources) const;
   /// Velocity at points of panels (sigma may be empty), wake kernel: treecode or direct.
-  [[nodiscard]] Eigen::MatrixX3d summed_velocity(const PanelSet& panels, const Eigen::VectorXd& mu,
+  [[nodiscard]] Eigen::MatrixX3d summed_velocity(const kernels::PanelSet& panels, const Eigen::VectorXd& mu,
                                                  const Eigen::VectorXd& sigma, const Eigen::MatrixX3d& points) const;
   /// Potential C mu at points of doublet panels (wake kernel): treecode, or direct in blocks of
   /// kWakeBlock panels (never the whole matrix).
@@ -353,20 +354,20 @@ class Stepper {
                                                  const std::vector<Eigen::Vector4i>& faces,
                                                  const std::vector<double>& mu, const Eigen::MatrixX3d& points) const;
 
-  const CaseSpec& spec_;
+  const case_file::CaseSpec& spec_;
   Simulation::State& st_;
-  RunSummary& summary_;
-  KernelOptions body_kernel_, wake_kernel_;
+  snapshot::RunSummary& summary_;
+  kernels::KernelOptions body_kernel_, wake_kernel_;
   double speed_scale_ = 0.0;  ///< largest kinematic speed relative to the fluid seen so far [m/s]
   bool failed_ = false;
 };
 
-Stepper::Stepper(const CaseSpec& spec, Simulation::State& st, RunSummary& summary)
+Stepper::Stepper(const case_file::CaseSpec& spec, Simulation::State& st, snapshot::RunSummary& summary)
     : spec_(spec), st_(st), summary_(summary) {
   body_kernel_.far_field_ratio = spec.solver.far_field_ratio;
   wake_kernel_.far_field_ratio = spec.solver.far_field_ratio;
   const double core = spec.wake.core_radius > 0.0 ? spec.wake.core_radius : 1e-3 * spec.bodies.front().reference.chord;
-  if (spec.wake.core == WakeOptions::Core::Smooth) {
+  if (spec.wake.core == case_file::WakeOptions::Core::Smooth) {
     wake_kernel_.core_radius = core;
   } else {
     wake_kernel_.cutoff = core;
@@ -382,29 +383,29 @@ double extent_of(const Eigen::MatrixX3d& p) {
 }
 }  // namespace
 
-std::optional<TreecodeOptions> Stepper::treecode_for(const PanelSet& sources) const {
+std::optional<kernels::TreecodeOptions> Stepper::treecode_for(const kernels::PanelSet& sources) const {
   bool use = false;
   switch (spec_.wake.summation) {
-    case WakeOptions::Summation::Direct: use = false; break;
-    case WakeOptions::Summation::Treecode: use = true; break;
-    case WakeOptions::Summation::Auto: {
-      const double guard = TreecodeOptions{}.core_guard * wake_kernel_.core_radius;
+    case case_file::WakeOptions::Summation::Direct: use = false; break;
+    case case_file::WakeOptions::Summation::Treecode: use = true; break;
+    case case_file::WakeOptions::Summation::Auto: {
+      const double guard = kernels::TreecodeOptions{}.core_guard * wake_kernel_.core_radius;
       use = sources.size() >= kTreecodeMinPanels && guard < kTreecodeMaxGuardFraction * extent_of(sources.centroid);
       break;
     }
   }
   if (!use) return std::nullopt;
   summary_.diagnostics["wake.treecode_sums"] += 1.0;
-  TreecodeOptions tree;
+  kernels::TreecodeOptions tree;
   tree.theta = spec_.wake.treecode_theta;
   return tree;
 }
 
-Eigen::MatrixX3d Stepper::summed_velocity(const PanelSet& panels, const Eigen::VectorXd& mu,
+Eigen::MatrixX3d Stepper::summed_velocity(const kernels::PanelSet& panels, const Eigen::VectorXd& mu,
                                           const Eigen::VectorXd& sigma, const Eigen::MatrixX3d& points) const {
-  if (const std::optional<TreecodeOptions> tree = treecode_for(panels))
-    return treecode_velocity(panels, mu, sigma, points, wake_kernel_, *tree);
-  return induced_velocity(panels, mu, sigma, points, wake_kernel_);
+  if (const std::optional<kernels::TreecodeOptions> tree = treecode_for(panels))
+    return kernels::treecode_velocity(panels, mu, sigma, points, wake_kernel_, *tree);
+  return kernels::induced_velocity(panels, mu, sigma, points, wake_kernel_);
 }
 
 Eigen::VectorXd Stepper::summed_potential(const std::vector<Eigen::Vector3d>& vertices,
@@ -415,17 +416,17 @@ Eigen::VectorXd Stepper::summed_potential(const std::vector<Eigen::Vector3d>& ve
   const Eigen::Map<const Eigen::VectorXd> m(mu.data(), static_cast<Eigen::Index>(mu.size()));
   // Below kTreecodeMinPanels only a forced treecode needs the whole set.
   if (faces.size() >= static_cast<std::size_t>(kTreecodeMinPanels) ||
-      spec_.wake.summation == WakeOptions::Summation::Treecode) {
-    const PanelSet set = panel_set_of(vertices, faces);
-    if (const std::optional<TreecodeOptions> tree = treecode_for(set))
-      return treecode_potential(set, m, points, wake_kernel_, *tree);
+      spec_.wake.summation == case_file::WakeOptions::Summation::Treecode) {
+    const kernels::PanelSet set = panel_set_of(vertices, faces);
+    if (const std::optional<kernels::TreecodeOptions> tree = treecode_for(set))
+      return kernels::treecode_potential(set, m, points, wake_kernel_, *tree);
   }
   Eigen::MatrixXd c;
   for (std::size_t f0 = 0; f0 < faces.size(); f0 += kWakeBlock) {
     const std::size_t f1 = std::min(faces.size(), f0 + kWakeBlock);
     const std::vector<Eigen::Vector4i> block(faces.begin() + static_cast<std::ptrdiff_t>(f0),
                                              faces.begin() + static_cast<std::ptrdiff_t>(f1));
-    potential_influence(panel_set_of(vertices, block), points, false, wake_kernel_, c, nullptr);
+    kernels::potential_influence(panel_set_of(vertices, block), points, false, wake_kernel_, c, nullptr);
     phi += c * m.segment(static_cast<Eigen::Index>(f0), static_cast<Eigen::Index>(f1 - f0));
   }
   return phi;
@@ -434,7 +435,7 @@ Eigen::VectorXd Stepper::summed_potential(const std::vector<Eigen::Vector3d>& ve
 void Stepper::fail(const std::string& message) {
   if (failed_) return;
   failed_ = true;
-  summary_.status = RunStatus::NumericalFailure;
+  summary_.status = snapshot::RunStatus::NumericalFailure;
   summary_.message = message;
 }
 
@@ -443,7 +444,8 @@ void Stepper::fail(const std::string& message) {
 /// Aerodynamics, 2nd ed., eq. 2.123): lambda_i = CT / (2 sqrt(mu^2 + (lambda_c + lambda_i)^2)),
 /// with mu the in-plane and lambda_c the axial (down through the disk) speed of the air relative
 /// to the hub, both over Omega R; hover gives lambda_i = sqrt(CT / 2), i.e. v_i = sqrt(T/(2 rho A)).
-Eigen::Vector3d momentum_downwash(const DownwashSpec& dw, const FrameState& fs, const Eigen::Vector3d& freestream) {
+Eigen::Vector3d momentum_downwash(const case_file::DownwashSpec& dw, const FrameState& fs,
+                                  const Eigen::Vector3d& freestream) {
   const Eigen::Vector3d hub = fs.pose.apply(dw.hub);
   const Eigen::Vector3d axis = fs.pose.rotation * dw.axis;
   const Eigen::Vector3d air = freestream - fs.point_velocity(hub);  // air relative to the hub
@@ -476,8 +478,8 @@ Eigen::Vector3d momentum_downwash(const DownwashSpec& dw, const FrameState& fs, 
 /// local stream of U + v_down at the ambient pressure), so the source strengths take
 /// sigma -= n . v_down like the onset flow (eq. 12), the surface velocity includes v_down and
 /// Bernoulli's total head is that of the local stream (docs/case-format.md, "downwash").
-void add_rotor_downwash(const DownwashSpec& dw, const FrameState& fs, const Eigen::Vector3d& freestream,
-                        const PanelSet& panels, int offset, int count, Eigen::MatrixX3d& kinematic,
+void add_rotor_downwash(const case_file::DownwashSpec& dw, const FrameState& fs, const Eigen::Vector3d& freestream,
+                        const kernels::PanelSet& panels, int offset, int count, Eigen::MatrixX3d& kinematic,
                         Eigen::VectorXd& sigma) {
   if (!dw.enabled || dw.radius <= 0.0 || dw.tip_speed <= 0.0) return;
   const Eigen::Vector3d v_down = momentum_downwash(dw, fs, freestream);
@@ -510,7 +512,7 @@ void Stepper::place_bodies(double t) {
         st_.faces(rt.offset + f, c) = idx < 0 ? -1 : idx + rt.vertex_offset;
       }
   }
-  st_.panels = make_panel_set(st_.vertices, st_.faces);
+  st_.panels = kernels::make_panel_set(st_.vertices, st_.faces);
   // Kinematic velocity relative to the undisturbed fluid (paper eq. 3) and source strengths
   // (eq. 12): the normal velocity of the fluid at the surface, W.n, plus transpiration.
   st_.kinematic.resize(total_faces, 3);
@@ -534,7 +536,7 @@ struct TrailingEdgeNow {
   Eigen::MatrixX3d position, bisector, velocity;
 };
 
-TrailingEdgeNow trailing_edge_now(const WakeSheet& w, const Simulation::State& st, const CaseSpec& spec) {
+TrailingEdgeNow trailing_edge_now(const WakeSheet& w, const Simulation::State& st, const case_file::CaseSpec& spec) {
   const BodyRuntime& rt = st.bodies[static_cast<std::size_t>(w.body)];
   const FrameState& fs = st.states[static_cast<std::size_t>(w.body)];
   TrailingEdgeNow te;
@@ -677,9 +679,9 @@ void Stepper::solve(int fold_rows) {
 
   // Body-on-body influence (eq. 13: C_k, B_k), unchanged while the bodies move rigidly together.
   const std::vector<double> body_key = configuration_key(st_, nullptr);
-  const bool rebuild = spec_.solver.linear_solver == SolverOptions::Linear::Rebuild;
+  const bool rebuild = spec_.solver.linear_solver == case_file::SolverOptions::Linear::Rebuild;
   if (rebuild || !st_.have_body || !same_key(body_key, st_.body_key, key_tolerance)) {
-    potential_influence(st_.panels, st_.panels.centroid, true, body_kernel_, st_.c_body, &st_.b_body);
+    kernels::potential_influence(st_.panels, st_.panels.centroid, true, body_kernel_, st_.c_body, &st_.b_body);
     st_.body_key = body_key;
     st_.have_body = true;
     st_.have_lu = false;
@@ -698,9 +700,9 @@ void Stepper::solve(int fold_rows) {
   if (!st_.have_lu || !same_key(fold_key, st_.fold_key, key_tolerance)) {
     Eigen::MatrixXd a = st_.c_body;
     if (!ff.empty()) {
-      const PanelSet fold = panel_set_of(fv, ff);
+      const kernels::PanelSet fold = panel_set_of(fv, ff);
       Eigen::MatrixXd cw;
-      potential_influence(fold, st_.panels.centroid, false, wake_kernel_, cw, nullptr);
+      kernels::potential_influence(fold, st_.panels.centroid, false, wake_kernel_, cw, nullptr);
       for (std::size_t f = 0; f < ff.size(); ++f) {
         const WakeSheet& w = st_.wakes[static_cast<std::size_t>(fsheet[f])];
         a.col(w.upper[static_cast<std::size_t>(fseg[f])]) += cw.col(static_cast<Eigen::Index>(f));
@@ -711,7 +713,8 @@ void Stepper::solve(int fold_rows) {
     t0 = Clock::now();
     // The first factorisation (and every one with linear_solver: dense) is a dense LU; later
     // matrices are solved by GMRES on the old body blocks (see SolverOptions::Linear).
-    const bool iterative = st_.factorisations > 0 && spec_.solver.linear_solver == SolverOptions::Linear::Auto;
+    const bool iterative =
+        st_.factorisations > 0 && spec_.solver.linear_solver == case_file::SolverOptions::Linear::Auto;
     if (!iterative) {
       st_.lu.compute(a);
       ++st_.factorisations;
@@ -731,7 +734,7 @@ void Stepper::solve(int fold_rows) {
   t0 = Clock::now();
   st_.frozen_velocity = Eigen::MatrixX3d::Zero(st_.panels.size(), 3);
   st_.frozen_rate = Eigen::VectorXd::Zero(st_.panels.size());
-  const bool velocity_form = spec_.wake.body_influence == WakeOptions::BodyInfluence::Velocity;
+  const bool velocity_form = spec_.wake.body_influence == case_file::WakeOptions::BodyInfluence::Velocity;
   const Eigen::VectorXd own = velocity_form ? frozen_wake_on_body(fold_rows, spec_.time.dt) : Eigen::VectorXd();
   Eigen::VectorXd rhs = -(st_.b_body * st_.sigma);
   if (velocity_form) rhs += own;
@@ -804,7 +807,8 @@ void Stepper::pressures_and_loads(StepResult& out, double dt) {
       const Eigen::Vector3d rel = v - w;
       relative.row(i) = rel.transpose();
       double v_ref = v_body;
-      if (rt.spec.reference.velocity_mode == ReferenceValues::VrefMode::Local && w.norm() > 0.0) v_ref = w.norm();
+      if (rt.spec.reference.velocity_mode == case_file::ReferenceValues::VrefMode::Local && w.norm() > 0.0)
+        v_ref = w.norm();
       // Unsteady Bernoulli (paper eq. 15) with dPhi/dt taken following the panel (body frame):
       //   Cp = (|W|^2 - |v - W|^2) / v_ref^2 - 2 (dmu/dt) / v_ref^2,
       // which is eq. 15 when v_ref is the local kinematic speed (eq. 16).
@@ -869,7 +873,7 @@ void Stepper::pressures_and_loads(StepResult& out, double dt) {
       for (std::size_t s = 0; s < rt.strips.size(); ++s) {
         const Strip& strip = rt.strips[s];
         if (strip.segment < 0 || strip.panels.empty()) continue;
-        const TrailingEdgeSegment& te = rt.mesh.trailing_edges[static_cast<std::size_t>(strip.segment)];
+        const geometry::TrailingEdgeSegment& te = rt.mesh.trailing_edges[static_cast<std::size_t>(strip.segment)];
         const Eigen::Vector3d te0 = rt.mesh.vertices.row(te.v0).transpose(),
                               te1 = rt.mesh.vertices.row(te.v1).transpose();
         const Eigen::Vector3d te_mid = 0.5 * (te0 + te1);
@@ -1019,7 +1023,7 @@ void Stepper::coarsen_wakes(int k, double dt) {
         const Eigen::Vector3d p = to_body[b].apply(x);
         if ((p.array() < rt.box_lo.array() - margin[b]).any() || (p.array() > rt.box_hi.array() + margin[b]).any())
           continue;
-        const SurfaceLocator::Nearest near = rt.locator->nearest(p);
+        const surface::SurfaceLocator::Nearest near = rt.locator->nearest(p);
         if (near.distance < kMergeClearance * std::sqrt(st_.panels.area(rt.offset + near.face))) return true;
       }
       return false;
@@ -1079,13 +1083,13 @@ void Stepper::coarsen_wakes(int k, double dt) {
   if (df.empty() || dt <= 0.0) return;
   // Where mu carried the changed rows' potential (their own component; every body in the
   // potential form), mu now jumps by minus the change: put it back into dPhi/dt.
-  const bool all = spec_.wake.body_influence == WakeOptions::BodyInfluence::Potential;
+  const bool all = spec_.wake.body_influence == case_file::WakeOptions::BodyInfluence::Potential;
   // Rows older than own_potential_rows act in velocity form on their own component too: their
   // potential is in no mu, and changing them leaves no jump (merge_after > own_potential_rows).
   const int own = spec_.wake.own_potential_rows;
   if (!all && own > 0 && (keep == 0 || keep >= own)) return;
   Eigen::MatrixXd c;
-  potential_influence(panel_set_of(dv, df), st_.panels.centroid, false, wake_kernel_, c, nullptr);
+  kernels::potential_influence(panel_set_of(dv, df), st_.panels.centroid, false, wake_kernel_, c, nullptr);
   for (int i = 0; i < n; ++i)
     for (Eigen::Index j = 0; j < c.cols(); ++j)
       if (all || group[static_cast<std::size_t>(j)] == st_.panel_group(i))
@@ -1113,7 +1117,7 @@ void Stepper::keep_wake_outside_bodies() {
           const Eigen::Vector3d p = inv.apply(row.row(k).transpose());
           if ((p.array() < rt.box_lo.array()).any() || (p.array() > rt.box_hi.array()).any()) continue;
           if (!rt.locator->inside(p)) continue;
-          const SurfaceLocator::Nearest near = rt.locator->nearest(p);
+          const surface::SurfaceLocator::Nearest near = rt.locator->nearest(p);
           const int f = near.face;
           const double size = std::sqrt(st_.panels.area(rt.offset + f));
           row.row(k) = pose.apply(near.point + kKeepOutFraction * size * near.normal).transpose();
@@ -1244,10 +1248,10 @@ Eigen::VectorXd Stepper::frozen_wake_on_body(int fold_rows, double dt) {
   };
   if (!nf.empty()) {
     if (other_groups(ngroup)) {
-      const PanelSet fresh = panel_set_of(nv, nf);
+      const kernels::PanelSet fresh = panel_set_of(nv, nf);
       const Eigen::Map<const Eigen::VectorXd> mu(nmu.data(), static_cast<Eigen::Index>(nmu.size()));
-      const WakeOnPoints on =
-          wake_on_points(fresh, mu, nullptr, points, point_velocity, core, wake_kernel_, group_of(ngroup), point_group);
+      const kernels::WakeOnPoints on = kernels::wake_on_points(fresh, mu, nullptr, points, point_velocity, core,
+                                                               wake_kernel_, group_of(ngroup), point_group);
       st_.frozen_velocity += on.velocity;
       // Their potential moves out of mu (other components): its jump enters dPhi/dt.
       Eigen::VectorXd jump = Eigen::VectorXd::Zero(n);
@@ -1259,15 +1263,15 @@ Eigen::VectorXd Stepper::frozen_wake_on_body(int fold_rows, double dt) {
   }
   if (!mf.empty()) {
     if (other_groups(mgroup)) {
-      const PanelSet moving = panel_set_of(mv, mf);
+      const kernels::PanelSet moving = panel_set_of(mv, mf);
       Eigen::MatrixXd corner_velocity(static_cast<Eigen::Index>(mf.size()), 12);
       for (std::size_t f = 0; f < mf.size(); ++f)
         for (int c = 0; c < 4; ++c)
           corner_velocity.block<1, 3>(static_cast<Eigen::Index>(f), 3 * c) =
               mvel[static_cast<std::size_t>(mf[f](c))].transpose();
       const Eigen::Map<const Eigen::VectorXd> mu(mmu.data(), static_cast<Eigen::Index>(mmu.size()));
-      const WakeOnPoints on = wake_on_points(moving, mu, &corner_velocity, points, point_velocity, core, wake_kernel_,
-                                             group_of(mgroup), point_group);
+      const kernels::WakeOnPoints on = kernels::wake_on_points(moving, mu, &corner_velocity, points, point_velocity,
+                                                               core, wake_kernel_, group_of(mgroup), point_group);
       st_.frozen_velocity += on.velocity;
       st_.frozen_rate += on.potential_rate;
     }
@@ -1299,7 +1303,7 @@ void Stepper::wake_velocities() {
   }
   Eigen::MatrixX3d v(points.rows(), 3);
   v.rowwise() = spec_.freestream.transpose();
-  if (spec_.wake.rollup == WakeOptions::Rollup::Free && points.rows() > 0) {
+  if (spec_.wake.rollup == case_file::WakeOptions::Rollup::Free && points.rows() > 0) {
     // Force-free rollup (paper eqs. 8, 14): velocity induced by every body (sources and
     // doublets) and every wake (doublets with the vortex core) at each wake point.
     v += summed_velocity(st_.panels, st_.mu, st_.sigma, points);
@@ -1308,7 +1312,7 @@ void Stepper::wake_velocities() {
     std::vector<double> wmu;
     for (const WakeSheet& w : st_.wakes) append_wake_panels(w, 0, w.num_panel_rows(), wv, wf, wmu, nullptr);
     if (!wf.empty()) {
-      const PanelSet wake = panel_set_of(wv, wf);
+      const kernels::PanelSet wake = panel_set_of(wv, wf);
       v += summed_velocity(wake, Eigen::Map<const Eigen::VectorXd>(wmu.data(), static_cast<Eigen::Index>(wmu.size())),
                            Eigen::VectorXd(), points);
     }
@@ -1334,8 +1338,8 @@ void Stepper::wake_velocities() {
   summary_.phase_seconds["rollup"] += seconds_since(t0);
 }
 
-Snapshot Stepper::snapshot(int k, double t) const {
-  Snapshot snap;
+snapshot::Snapshot Stepper::snapshot(int k, double t) const {
+  snapshot::Snapshot snap;
   snap.step = k;
   snap.time = t;
   std::vector<Eigen::Vector3d> wv;
@@ -1373,7 +1377,7 @@ Snapshot Stepper::snapshot(int k, double t) const {
     for (const std::string& c : rt.mesh.component_names) snap.component_names.push_back(rt.spec.name + "." + c);
     for (int f = 0; f < rt.mesh.num_faces(); ++f) {
       const int i = rt.offset + f;
-      snap.kind(i) = static_cast<int>(PanelKind::Body);
+      snap.kind(i) = static_cast<int>(snapshot::PanelKind::Body);
       snap.body_id(i) = static_cast<int>(b);
       snap.component_id(i) = rt.component_offset + rt.mesh.component(f);
     }
@@ -1381,7 +1385,7 @@ Snapshot Stepper::snapshot(int k, double t) const {
   snap.mu.head(n) = st_.mu;
   snap.sigma.head(n) = st_.sigma;
   for (int w = 0; w < nw; ++w) {
-    snap.kind(n + w) = static_cast<int>(PanelKind::Wake);
+    snap.kind(n + w) = static_cast<int>(snapshot::PanelKind::Wake);
     snap.body_id(n + w) = wbody[static_cast<std::size_t>(w)];
     snap.component_id(n + w) = wcomp[static_cast<std::size_t>(w)];
     snap.mu(n + w) = wmu[static_cast<std::size_t>(w)];
@@ -1396,7 +1400,7 @@ StepResult Stepper::step(int k) {
   const bool steady_solution = !unsteady || k == 0;
   Clock::time_point t0 = Clock::now();
 
-  if (!steady_solution && k > 1 - (spec_.time.start == TimeSpec::Start::Steady ? 1 : 0)) {
+  if (!steady_solution && k > 1 - (spec_.time.start == case_file::TimeSpec::Start::Steady ? 1 : 0)) {
     // Explicit Euler convection of the free wake points (eq. 14) with last step's velocities.
     for (std::size_t s = 0; s < st_.wakes.size(); ++s) {
       WakeSheet& w = st_.wakes[s];
@@ -1422,7 +1426,7 @@ StepResult Stepper::step(int k) {
 
   StepResult out;
   out.write_snapshot = !unsteady || k % std::max(1, spec_.output.snapshot_every) == 0 || k == spec_.time.steps ||
-                       k == (spec_.time.start == TimeSpec::Start::Steady ? 0 : 1);
+                       k == (spec_.time.start == case_file::TimeSpec::Start::Steady ? 0 : 1);
   if (!failed_) {
     pressures_and_loads(out, steady_solution ? 0.0 : dt);
     // Kelvin (eq. 9): the circulation shed into each wake strip (the sum of its spanwise
@@ -1445,7 +1449,7 @@ StepResult Stepper::step(int k) {
     if (unsteady) wake_velocities();
   }
   t0 = Clock::now();
-  const Snapshot snap = snapshot(k, t);
+  const snapshot::Snapshot snap = snapshot(k, t);
   out.snapshot.step = snap.step;
   Eigen::VectorXd cp = std::move(out.snapshot.cp);
   Eigen::MatrixX3d vel = std::move(out.snapshot.velocity);
@@ -1460,7 +1464,7 @@ StepResult Stepper::step(int k) {
   return out;
 }
 
-void Stepper::restore(const Snapshot& last) {
+void Stepper::restore(const snapshot::Snapshot& last) {
   auto bad = [&](const std::string& what) {
     throw InputError(InputProblem{"", 0, 0, "resume", "snapshot of step " + std::to_string(last.step) + " " + what});
   };
@@ -1468,7 +1472,7 @@ void Stepper::restore(const Snapshot& last) {
   for (const BodyRuntime& rt : st_.bodies) body_panels += rt.mesh.num_faces();
   if (last.num_faces() < body_panels) bad("has fewer panels than the case's bodies");
   for (int i = 0; i < body_panels; ++i)
-    if (last.kind(i) != static_cast<int>(PanelKind::Body)) bad("does not start with the case's body panels");
+    if (last.kind(i) != static_cast<int>(snapshot::PanelKind::Body)) bad("does not start with the case's body panels");
   // Wake panels follow, sheet by sheet, row by row, segment by segment (append_wake_panels).
   int f = body_panels;
   for (WakeSheet& w : st_.wakes) {
@@ -1503,21 +1507,23 @@ void Stepper::restore(const Snapshot& last) {
   st_.mu_prev = st_.mu;
   st_.have_prev = true;
   st_.prev_fold_rows =
-      last.step == 0 && spec_.time.start == TimeSpec::Start::Steady ? std::numeric_limits<int>::max() : 1;
+      last.step == 0 && spec_.time.start == case_file::TimeSpec::Start::Steady ? std::numeric_limits<int>::max() : 1;
   if (spec_.time.unsteady) wake_velocities();
 }
 
 }  // namespace
 
-void Simulation::restore(const Snapshot& last) { state_->resume = std::make_unique<Snapshot>(last); }
+void Simulation::restore(const snapshot::Snapshot& last) {
+  state_->resume = std::make_unique<snapshot::Snapshot>(last);
+}
 
-RunSummary Simulation::run(const std::vector<StepObserver*>& observers) {
+snapshot::RunSummary Simulation::run(const std::vector<StepObserver*>& observers) {
   const Clock::time_point t_start = Clock::now();
-  RunSummary summary;
+  snapshot::RunSummary summary;
   const int total = total_steps();
   for (StepObserver* o : observers) o->on_start(load_names_, total);
   Stepper stepper(spec_, *state_, summary);
-  int first = !spec_.time.unsteady || spec_.time.start == TimeSpec::Start::Steady ? 0 : 1;
+  int first = !spec_.time.unsteady || spec_.time.start == case_file::TimeSpec::Start::Steady ? 0 : 1;
   if (state_->resume) {
     stepper.restore(*state_->resume);
     // Steps already done before the interruption count as completed.
@@ -1548,4 +1554,4 @@ RunSummary Simulation::run(const std::vector<StepObserver*>& observers) {
   return summary;
 }
 
-}  // namespace upanel
+}  // namespace upanel::solver

@@ -10,7 +10,7 @@
 #include "solver/kinematics.hpp"
 #include "solver/snapshot/snapshot.hpp"
 
-namespace upanel {
+namespace upanel::solver {
 
 /// Loads on one spanwise strip of a wing (section loads), in the body's wind axes.
 struct SectionLoad {
@@ -25,7 +25,7 @@ struct SectionLoad {
 
 /// Everything one solved time step produced.
 struct StepResult {
-  Snapshot snapshot;                  ///< bodies and wakes, world frame
+  snapshot::Snapshot snapshot;        ///< bodies and wakes, world frame
   std::vector<double> loads;          ///< in load_names() order
   std::vector<SectionLoad> sections;  ///< when output.section_loads
   std::vector<double> probes;         ///< Cp at each output.probes entry
@@ -53,7 +53,7 @@ struct BodyInfo {
   int trailing_edge_segments = 0;
   std::vector<std::string> components;
   std::vector<int> component_panels;
-  ReferenceValues reference;
+  case_file::ReferenceValues reference;
   double surface_area = 0.0;  ///< [m^2]
   double volume = 0.0;        ///< [m^3]
 };
@@ -61,12 +61,12 @@ struct BodyInfo {
 class Simulation {
  public:
   /// Builds and checks every body mesh; throws InputError for invalid geometry.
-  explicit Simulation(CaseSpec spec);
+  explicit Simulation(case_file::CaseSpec spec);
   ~Simulation();
   Simulation(const Simulation&) = delete;
   Simulation& operator=(const Simulation&) = delete;
 
-  [[nodiscard]] const CaseSpec& spec() const { return spec_; }
+  [[nodiscard]] const case_file::CaseSpec& spec() const { return spec_; }
   [[nodiscard]] const std::vector<BodyInfo>& bodies() const { return info_; }
   [[nodiscard]] int total_panels() const { return total_panels_; }
   /// Column names of the loads: "BODY.COEF", "BODY.COMPONENT.COEF" for multi-component
@@ -80,18 +80,18 @@ class Simulation {
 
   /// Runs the case and reports every step to the observers. Numerical trouble ends the run
   /// with a status in the summary; steps reported before it stay valid.
-  RunSummary run(const std::vector<StepObserver*>& observers);
+  snapshot::RunSummary run(const std::vector<StepObserver*>& observers);
 
   /// Makes the next run() continue after `last`, a complete snapshot this case wrote (upanel
   /// run --resume): body and wake strengths and the wake geometry are taken from it, so the
   /// continuation computes what an uninterrupted run would. Throws InputError when the
   /// snapshot does not fit this case (bodies, panel counts, wake layout).
-  void restore(const Snapshot& last);
+  void restore(const snapshot::Snapshot& last);
 
   struct State;  ///< bodies, wakes and the solution between steps (defined in simulation.cpp)
 
  private:
-  CaseSpec spec_;
+  case_file::CaseSpec spec_;
   std::vector<BodyInfo> info_;
   std::vector<std::string> load_names_;
   std::vector<std::string> warnings_;
@@ -99,4 +99,4 @@ class Simulation {
   std::unique_ptr<State> state_;
 };
 
-}  // namespace upanel
+}  // namespace upanel::solver

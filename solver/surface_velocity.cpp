@@ -5,13 +5,13 @@
 #include <algorithm>
 #include <unordered_set>
 
-namespace upanel {
+namespace upanel::solver {
 
-SurfaceStencil make_surface_stencil(const PanelMesh& mesh) {
+SurfaceStencil make_surface_stencil(const geometry::PanelMesh& mesh) {
   const int nf = mesh.num_faces();
   const int nv = mesh.num_vertices();
   std::vector<char> on_trailing_edge(static_cast<std::size_t>(nv), 0);
-  for (const TrailingEdgeSegment& te : mesh.trailing_edges) {
+  for (const geometry::TrailingEdgeSegment& te : mesh.trailing_edges) {
     on_trailing_edge[static_cast<std::size_t>(te.v0)] = 1;
     on_trailing_edge[static_cast<std::size_t>(te.v1)] = 1;
   }
@@ -37,7 +37,7 @@ SurfaceStencil make_surface_stencil(const PanelMesh& mesh) {
   return stencil;
 }
 
-Eigen::MatrixX3d surface_gradient(const SurfaceStencil& stencil, const PanelSet& panels, int offset,
+Eigen::MatrixX3d surface_gradient(const SurfaceStencil& stencil, const kernels::PanelSet& panels, int offset,
                                   const Eigen::VectorXd& field) {
   const int nf = static_cast<int>(stencil.neighbours.size());
   Eigen::MatrixX3d grad = Eigen::MatrixX3d::Zero(nf, 3);
@@ -85,4 +85,4 @@ Eigen::MatrixX3d surface_gradient(const SurfaceStencil& stencil, const PanelSet&
   return grad;
 }
 
-}  // namespace upanel
+}  // namespace upanel::solver

@@ -7,7 +7,7 @@
 #include "solver/geometry/mesh.hpp"
 #include "solver/kernels/panels.hpp"
 
-namespace upanel {
+namespace upanel::solver {
 
 /// Neighbour lists for the surface gradient: panels sharing a vertex with panel i, except
 /// across trailing edges (where mu jumps by the wake strength), so vertices on trailing
@@ -16,7 +16,7 @@ struct SurfaceStencil {
   std::vector<std::vector<int>> neighbours;  ///< per panel, indices into the same mesh
 };
 
-[[nodiscard]] SurfaceStencil make_surface_stencil(const PanelMesh& mesh);
+[[nodiscard]] SurfaceStencil make_surface_stencil(const geometry::PanelMesh& mesh);
 
 /// Surface gradient of a panel-centred field (e.g. mu, so the tangential perturbation
 /// velocity, Katz & Plotkin §12.2 eq. 12.21-12.22 in least-squares form): #F×3, world frame,
@@ -24,7 +24,7 @@ struct SurfaceStencil {
 /// has >= 6 neighbours (second-order on irregular stencils), else a linear fit.
 /// `offset` is the index of the mesh's first panel in `panels` (bodies share one PanelSet);
 /// `field` has one value per panel of this mesh (#F).
-[[nodiscard]] Eigen::MatrixX3d surface_gradient(const SurfaceStencil& stencil, const PanelSet& panels, int offset,
-                                                const Eigen::VectorXd& field);
+[[nodiscard]] Eigen::MatrixX3d surface_gradient(const SurfaceStencil& stencil, const kernels::PanelSet& panels,
+                                                int offset, const Eigen::VectorXd& field);
 
-}  // namespace upanel
+}  // namespace upanel::solver

@@ -8,7 +8,7 @@
 #include "solver/case_file/case_parser.hpp"
 #include "solver/simulation.hpp"
 
-namespace upanel {
+namespace upanel::solver {
 
 namespace {
 
@@ -41,11 +41,11 @@ class LastCl : public StepObserver {
 };
 
 /// The case reduced to one body, steady, writing nothing.
-CaseSpec single_body_steady(const CaseSpec& spec, std::size_t body) {
-  CaseSpec one = spec;
+case_file::CaseSpec single_body_steady(const case_file::CaseSpec& spec, std::size_t body) {
+  case_file::CaseSpec one = spec;
   one.bodies = {spec.bodies[body]};
   one.bodies.front().trim.enabled = false;
-  one.time = TimeSpec{};
+  one.time = case_file::TimeSpec{};
   one.output.section_loads = false;
   one.output.probes.clear();
   one.output.render.enabled = false;
@@ -54,13 +54,13 @@ CaseSpec single_body_steady(const CaseSpec& spec, std::size_t body) {
 }
 
 /// Steady CL of body `body` of `spec` at pitch `pitch_deg` (NaN if the solve failed).
-double steady_cl(const CaseSpec& one, double pitch_deg) {
-  CaseSpec c = one;
+double steady_cl(const case_file::CaseSpec& one, double pitch_deg) {
+  case_file::CaseSpec c = one;
   c.bodies.front().placement.attitude_deg.y() = pitch_deg;
   Simulation sim(c);
   LastCl obs(c.bodies.front().name + ".CL");
-  const RunSummary s = sim.run({&obs});
-  return s.status == RunStatus::Completed ? obs.cl() : NAN;
+  const snapshot::RunSummary s = sim.run({&obs});
+  return s.status == snapshot::RunStatus::Completed ? obs.cl() : NAN;
 }
 
 std::string shortest(double v) {
@@ -76,14 +76,14 @@ std::string fixed(double v, int digits) {
   return buf;
 }
 
-TrimResult trim_body(const CaseSpec& spec, std::size_t b) {
-  const BodySpec& body = spec.bodies[b];
-  const TrimSpec& t = body.trim;
+TrimResult trim_body(const case_file::CaseSpec& spec, std::size_t b) {
+  const case_file::BodySpec& body = spec.bodies[b];
+  const case_file::TrimSpec& t = body.trim;
   TrimResult r;
   r.body = body.name;
   r.body_index = static_cast<int>(b);
   r.target_cl = t.target_cl;
-  const CaseSpec one = single_body_steady(spec, b);
+  const case_file::CaseSpec one = single_body_steady(spec, b);
   const double ar = body.reference.span * body.reference.span / body.reference.area;
   const double slope0 = 2.0 * std::numbers::pi * ar / (ar + 2.0) * std::numbers::pi / 180.0;  // [1/deg]
 
@@ -136,7 +136,7 @@ bool TrimOutcome::converged() const {
   return true;
 }
 
-TrimOutcome trim_case(const CaseSpec& spec) {
+TrimOutcome trim_case(const case_file::CaseSpec& spec) {
   TrimOutcome out;
   out.spec = spec;
   std::vector<std::string> overrides;
@@ -153,9 +153,9 @@ TrimOutcome trim_case(const CaseSpec& spec) {
     // The resolved YAML is canonical (absolute paths, every body with a placement): setting the
     // trimmed attitudes on it and re-emitting keeps it the exact echo of what runs.
     const std::string source = spec.source_file.empty() ? "resolved case" : spec.source_file;
-    out.spec.resolved_yaml = parse_case(spec.resolved_yaml, source, ".", overrides).resolved_yaml;
+    out.spec.resolved_yaml = case_file::parse_case(spec.resolved_yaml, source, ".", overrides).resolved_yaml;
   }
   return out;
 }
 
-}  // namespace upanel
+}  // namespace upanel::solver

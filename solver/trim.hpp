@@ -7,7 +7,7 @@
 
 #include "solver/case_file/case_spec.hpp"
 
-namespace upanel {
+namespace upanel::solver {
 
 /// How the trim of one body went.
 struct TrimResult {
@@ -24,7 +24,7 @@ struct TrimResult {
 
 /// A case with every `trim`-enabled body set to its trimmed pitch, and how each trim went.
 struct TrimOutcome {
-  CaseSpec spec;                   ///< the input with placement.attitude_deg.y() replaced (resolved_yaml too)
+  case_file::CaseSpec spec;        ///< the input with placement.attitude_deg.y() replaced (resolved_yaml too)
   std::vector<TrimResult> bodies;  ///< one per trimmed body, in body order
   [[nodiscard]] bool converged() const;
 };
@@ -45,6 +45,6 @@ struct TrimOutcome {
 /// nothing is thrown for it. The resolved YAML of the returned case is the input's with the
 /// trimmed attitudes, so the manifest shows what ran and a re-run converges at the first solve.
 /// Throws InputError from building the body (bad geometry), as Simulation does.
-[[nodiscard]] TrimOutcome trim_case(const CaseSpec& spec);
+[[nodiscard]] TrimOutcome trim_case(const case_file::CaseSpec& spec);
 
-}  // namespace upanel
+}  // namespace upanel::solver

@@ -3,9 +3,9 @@
 
 #include <map>
 
-namespace upanel {
+namespace upanel::solver {
 
-WakeSheet make_wake_topology(const PanelMesh& mesh, int body, int panel_offset, int component_offset) {
+WakeSheet make_wake_topology(const geometry::PanelMesh& mesh, int body, int panel_offset, int component_offset) {
   WakeSheet sheet;
   sheet.body = body;
   std::map<int, int> node_of_vertex;
@@ -17,7 +17,7 @@ WakeSheet make_wake_topology(const PanelMesh& mesh, int body, int panel_offset, 
     sheet.node_vertex.push_back(v);
     return id;
   };
-  for (const TrailingEdgeSegment& te : mesh.trailing_edges) {
+  for (const geometry::TrailingEdgeSegment& te : mesh.trailing_edges) {
     sheet.segment_nodes.push_back({node(te.v0), node(te.v1)});
     sheet.upper.push_back(panel_offset + te.upper_panel);
     sheet.lower.push_back(panel_offset + te.lower_panel);
@@ -52,4 +52,4 @@ void append_wake_panels(const WakeSheet& sheet, int first_row, int last_row, std
   }
 }
 
-}  // namespace upanel
+}  // namespace upanel::solver

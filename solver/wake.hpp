@@ -7,7 +7,7 @@
 
 #include "solver/geometry/mesh.hpp"
 
-namespace upanel {
+namespace upanel::solver {
 
 /// The wake of one body: a grid of points, rows from the trailing edge downstream by
 /// trailing-edge nodes, and one constant doublet strength per panel. Row 0 sits on the
@@ -32,7 +32,8 @@ struct WakeSheet {
 
 /// Nodes and segments of a body's trailing edges (no rows yet). `panel_offset` is the
 /// index of the body's first panel in the global panel list, `component_offset` likewise.
-[[nodiscard]] WakeSheet make_wake_topology(const PanelMesh& mesh, int body, int panel_offset, int component_offset);
+[[nodiscard]] WakeSheet make_wake_topology(const geometry::PanelMesh& mesh, int body, int panel_offset,
+                                           int component_offset);
 
 /// Flat lists of the wake panels of rows [first_row, last_row) (panel rows), appended to
 /// `vertices` (world) / `faces` / `strengths`; `segment_of` gets each panel's segment index.
@@ -41,4 +42,4 @@ void append_wake_panels(const WakeSheet& sheet, int first_row, int last_row, std
                         std::vector<Eigen::Vector4i>& faces, std::vector<double>& strengths,
                         std::vector<int>* segment_of);
 
-}  // namespace upanel
+}  // namespace upanel::solver

@@ -25,7 +25,7 @@
 #include "solver/geometry/rotor.hpp"
 #include "solver/surface/surface.hpp"
 
-namespace upanel {
+namespace upanel::case_file {
 namespace {
 
 namespace fs = std::filesystem;
@@ -592,7 +592,7 @@ struct ComponentInput {
   double radius = 0, a = 0, b = 0, length = 0, max_radius = 0, nose_fraction = 0, tail_fraction = 0;
   // type: rotor. The component stands for its blades: `blades` are what the body gets (named
   // blade1..N, placed at the hub placement turned by each blade's azimuth).
-  RotorSpec rotor;
+  geometry::RotorSpec rotor;
   std::vector<ComponentSpec> blades;
   std::optional<Item> direction_item;  ///< where `direction` is (or the geometry map), for motion checks
   [[nodiscard]] bool is_rotor() const { return type == "rotor"; }
@@ -651,10 +651,12 @@ ReferenceInput read_reference(Diagnostics& d, const std::optional<Item>& it) {
   return r;
 }
 
-Spacing spacing_of(const std::string& s) { return s == "uniform" ? Spacing::Uniform : Spacing::Cosine; }
-const char* spacing_name(Spacing s) { return s == Spacing::Uniform ? "uniform" : "cosine"; }
+geometry::Spacing spacing_of(const std::string& s) {
+  return s == "uniform" ? geometry::Spacing::Uniform : geometry::Spacing::Cosine;
+}
+const char* spacing_name(geometry::Spacing s) { return s == geometry::Spacing::Uniform ? "uniform" : "cosine"; }
 
-Spacing read_spacing(const MapView& m, const std::string& key, Spacing fallback) {
+geometry::Spacing read_spacing(const MapView& m, const std::string& key, geometry::Spacing fallback) {
   const std::optional<Item> it = m.get(key);
   if (!it) return fallback;
   const std::optional<std::string> s = read_choice(m.diagnostics(), *it, kSpacings);
@@ -692,11 +694,11 @@ double elliptic_chord(double c_root, double y, double y_tip) {
 bool read_wing(const MapView& g, const fs::path& base_dir, ComponentInput& out) {
   Diagnostics& d = g.diagnostics();
   const std::size_t before = d.count();
-  WingSpec& w = out.spec.wing;
-  w = WingSpec{};
+  geometry::WingSpec& w = out.spec.wing;
+  w = geometry::WingSpec{};
   w.name = out.spec.name;
 
-  std::string default_airfoil = WingStation{}.airfoil;
+  std::string default_airfoil = geometry::WingStation{}.airfoil;
   if (const std::optional<Item> a = g.get("airfoil"))
     default_airfoil = read_airfoil(d, *a, base_dir).value_or(default_airfoil);
   w.mirror = g.bool_or("mirror", w.mirror);
@@ -707,8 +709,8 @@ bool read_wing(const MapView& g, const fs::path& base_dir, ComponentInput& out) 
   w.spanwise_spacing = read_spacing(g, "spanwise_spacing", w.spanwise_spacing);
   if (const std::optional<Item> p = g.get("planform"))
     if (const std::optional<std::string> s = read_choice(d, *p, {"linear", "elliptic"}))
-      w.planform = *s == "elliptic" ? Planform::Elliptic : Planform::Stations;
-  const bool elliptic = w.planform == Planform::Elliptic;
+      w.planform = *s == "elliptic" ? geometry::Planform::Elliptic : geometry::Planform::Stations;
+  const bool elliptic = w.planform == geometry::Planform::Elliptic;
 
   if (const std::optional<Item> st = g.get("stations")) {
     for (const std::string& k : kPlanformKeys)
@@ -727,7 +729,7 @@ bool read_wing(const MapView& g, const fs::path& base_dir, ComponentInput& out) 
       const Item si = element(*st, st->node[i], i);
       MapView s(d, si);
       s.check_keys(kStationKeys);
-      WingStation ws;
+      geometry::WingStation ws;
       ws.airfoil = default_airfoil;
       ws.y = s.required_number("y", kCoordinate).value_or(static_cast<double>(i));
       ws.twist_deg = s.number_or("twist_deg", 0.0, kHalfTurn);
@@ -758,7 +760,7 @@ bool read_wing(const MapView& g, const fs::path& base_dir, ComponentInput& out) 
     if (elliptic && d.count() == before) {
       const double c_root = w.stations.front().chord, y_tip = w.stations.back().y;
       for (std::size_t i = 1; i < w.stations.size(); ++i) {
-        WingStation& ws = w.stations[i];
+        geometry::WingStation& ws = w.stations[i];
         const double c = elliptic_chord(c_root, ws.y, y_tip);
         if (ws.chord >= 0.0 && std::abs(ws.chord - c) > kEllipticChordTolerance * c_root) {
           const Item& given = *given_chords[i];
@@ -786,7 +788,7 @@ bool read_wing(const MapView& g, const fs::path& base_dir, ComponentInput& out) 
     const double sweep = g.number_or("sweep_deg", 0.0, kHalfTurn);
     const double dihedral = g.number_or("dihedral_deg", 0.0, kHalfTurn);
     const double y_tip = span.value_or(2.0) * (w.mirror ? 0.5 : 1.0);
-    WingStation root, tip;
+    geometry::WingStation root, tip;
     root.airfoil = tip.airfoil = default_airfoil;
     root.chord = chord.value_or(1.0);
     root.twist_deg = g.number_or("twist_root_deg", 0.0, kHalfTurn);
@@ -825,12 +827,12 @@ std::vector<std::string> revolution_keys(const std::string& type) {
 const std::vector<std::string> kRemeshKeys = {"target_panels", "edge", "feature_angle_deg", "refine"};
 
 /// A `remesh:` map into options; false (reported) when something is wrong.
-bool read_remesh(Diagnostics& d, const Item& it, RemeshOptions& o) {
+bool read_remesh(Diagnostics& d, const Item& it, surface::RemeshOptions& o) {
   const std::size_t before = d.count();
   MapView m(d, it);
   m.check_keys(kRemeshKeys);
   if (!m.valid()) return false;
-  o = RemeshOptions{};
+  o = surface::RemeshOptions{};
   const std::optional<Item> panels = m.get("target_panels");
   const std::optional<Item> edge = m.get("edge");
   if (panels && edge) {
@@ -853,7 +855,7 @@ bool read_remesh(Diagnostics& d, const Item& it, RemeshOptions& o) {
         MapView rm(d, ri);
         rm.check_keys({"box", "factor"});
         if (!rm.valid()) continue;
-        RefineBox box;
+        surface::RefineBox box;
         if (const std::optional<Item> b = rm.require("box")) {
           if (!b->node.IsSequence() || b->node.size() != 6) {
             d.report(b->mark, b->field,
@@ -905,11 +907,11 @@ bool read_mesh(const MapView& g, const fs::path& base_dir, ComponentInput& out) 
     return false;
   }
   if (d.count() != before) return false;
-  SurfaceImportOptions options;
+  surface::SurfaceImportOptions options;
   options.scale = c.mesh_scale;
   options.component_name = c.name;
   try {
-    c.surface = import_surface(path.string(), options);
+    c.surface = surface::import_surface(path.string(), options);
   } catch (const InputError& e) {
     for (const InputProblem& p : e.problems())
       d.report(f->mark, f->field, "mesh file '" + path.string() + "': " + p.message);
@@ -968,8 +970,8 @@ std::optional<Eigen::MatrixX2d> read_profile(Diagnostics& d, const Item& it) {
 bool read_revolution(const MapView& g, ComponentInput& out) {
   Diagnostics& d = g.diagnostics();
   const std::size_t before = d.count();
-  RevolutionSpec& r = out.spec.revolution;
-  r = RevolutionSpec{};
+  geometry::RevolutionSpec& r = out.spec.revolution;
+  r = geometry::RevolutionSpec{};
   r.name = out.spec.name;
   r.axial_panels = g.int_or("axial_panels", r.axial_panels, 2);
   r.axial_spacing = read_spacing(g, "axial_spacing", r.axial_spacing);
@@ -1001,10 +1003,10 @@ bool read_revolution(const MapView& g, ComponentInput& out) {
   if (const std::optional<Item> rm = g.get("remesh")) out.spec.remesh = read_remesh(d, *rm, out.spec.remesh_options);
   if (d.count() != before) return false;
   try {
-    if (type == "sphere") r.profile = sphere_profile(out.radius);
-    if (type == "ellipsoid") r.profile = ellipsoid_profile(out.a, out.b);
+    if (type == "sphere") r.profile = geometry::sphere_profile(out.radius);
+    if (type == "ellipsoid") r.profile = geometry::ellipsoid_profile(out.a, out.b);
     if (type == "fuselage")
-      r.profile = fuselage_profile(out.length, out.max_radius, out.nose_fraction, out.tail_fraction);
+      r.profile = geometry::fuselage_profile(out.length, out.max_radius, out.nose_fraction, out.tail_fraction);
   } catch (const InputError& e) {
     // The generators check their own arguments; after the checks above this is a safety net.
     for (const InputProblem& p : e.problems()) d.report(g.self().mark, g.path(p.field), p.message);
@@ -1032,18 +1034,19 @@ const std::vector<std::string> kRotorKeys = {"type",
 const std::vector<std::string> kRotorDirections = {"ccw", "cw"};
 
 /// `chord:` of a rotor: a number (constant chord) or a list of [r/R, chord] points.
-std::optional<std::vector<RotorChordStation>> read_rotor_chord(Diagnostics& d, const Item& it, double root_cutout) {
+std::optional<std::vector<geometry::RotorChordStation>> read_rotor_chord(Diagnostics& d, const Item& it,
+                                                                         double root_cutout) {
   if (it.node.IsScalar()) {
     const std::optional<double> c = read_number(d, it, kLength);
     if (!c) return std::nullopt;
-    return std::vector<RotorChordStation>{{0.0, *c}};
+    return std::vector<geometry::RotorChordStation>{{0.0, *c}};
   }
   if (!it.node.IsSequence() || it.node.size() < 2) {
     d.report(it.mark, it.field,
              "got " + describe(it.node) + ", expected a chord [m] or a list of at least 2 [r/R, chord] points");
     return std::nullopt;
   }
-  std::vector<RotorChordStation> out;
+  std::vector<geometry::RotorChordStation> out;
   bool ok = true;
   const std::size_t n = it.node.size();
   for (std::size_t i = 0; i < n; ++i) {
@@ -1083,14 +1086,15 @@ std::optional<std::vector<RotorChordStation>> read_rotor_chord(Diagnostics& d, c
 bool read_rotor(const MapView& g, const fs::path& base_dir, ComponentInput& out) {
   Diagnostics& d = g.diagnostics();
   const std::size_t before = d.count();
-  RotorSpec& r = out.rotor;
-  r = RotorSpec{};
+  geometry::RotorSpec& r = out.rotor;
+  r = geometry::RotorSpec{};
   if (const std::optional<Item> b = g.require("blades")) r.blades = read_int(d, *b, 1).value_or(r.blades);
   r.radius = g.required_number("radius", kLength).value_or(r.radius);
   r.root_cutout =
       g.required_number("root_cutout", {0.0, 1.0, true, true, "fraction of radius"}).value_or(r.root_cutout);
   if (const std::optional<Item> c = g.require("chord", " (a chord [m] or a list of [r/R, chord] points)"))
-    if (std::optional<std::vector<RotorChordStation>> chord = read_rotor_chord(d, *c, r.root_cutout)) r.chord = *chord;
+    if (std::optional<std::vector<geometry::RotorChordStation>> chord = read_rotor_chord(d, *c, r.root_cutout))
+      r.chord = *chord;
   r.twist_deg = g.number_or("twist_deg", r.twist_deg, kAngle);
   r.collective_deg = g.required_number("collective_deg", kHalfTurn).value_or(r.collective_deg);
   r.azimuth_deg = g.number_or("azimuth_deg", r.azimuth_deg, kAngle);
@@ -1099,14 +1103,14 @@ bool read_rotor(const MapView& g, const fs::path& base_dir, ComponentInput& out)
   if (out.direction_item)
     if (const std::optional<std::string> s =
             read_choice(d, *out.direction_item, kRotorDirections, "a sense of rotation seen from above,"))
-      r.direction = *s == "cw" ? RotorSpec::Direction::Cw : RotorSpec::Direction::Ccw;
+      r.direction = *s == "cw" ? geometry::RotorSpec::Direction::Cw : geometry::RotorSpec::Direction::Ccw;
   r.chordwise_panels = g.int_or("chordwise_panels", r.chordwise_panels, 2);
   r.chordwise_spacing = read_spacing(g, "chordwise_spacing", r.chordwise_spacing);
   r.spanwise_panels = g.int_or("spanwise_panels", r.spanwise_panels, 1);
   r.spanwise_spacing = read_spacing(g, "spanwise_spacing", r.spanwise_spacing);
   if (d.count() != before) return false;
   try {
-    for (RotorBlade& b : make_rotor_blades(r)) {
+    for (geometry::RotorBlade& b : geometry::make_rotor_blades(r)) {
       ComponentSpec c;
       c.name = b.name;
       c.kind = ComponentSpec::Kind::Wing;
@@ -1156,7 +1160,7 @@ void read_geometry(Diagnostics& d, const Item& it, const fs::path& base_dir, Com
     // Each blade: the hub placement (the component's), then the blade's yaw about the shaft.
     const Eigen::Matrix3d hub = rotation(out.user_placement.attitude_deg);
     for (ComponentSpec& b : out.blades) {
-      b.placement.attitude_deg = attitude_from_rotation(hub * rotation(b.placement.attitude_deg));
+      b.placement.attitude_deg = geometry::attitude_from_rotation(hub * rotation(b.placement.attitude_deg));
       b.placement.position = out.user_placement.position;
     }
     out.spec.placement = out.user_placement;
@@ -1199,10 +1203,10 @@ RevolutionStats profile_stats(const Eigen::MatrixX2d& p) {
 }
 
 /// Planform area (projected on the wing's x-y plane, both halves when mirrored) and tip-to-tip span.
-std::pair<double, double> wing_area_span(const WingSpec& w) {
+std::pair<double, double> wing_area_span(const geometry::WingSpec& w) {
   const double y0 = w.stations.front().y, y1 = w.stations.back().y;
   double half = 0.0;
-  if (w.planform == Planform::Elliptic) {
+  if (w.planform == geometry::Planform::Elliptic) {
     half = std::numbers::pi / 4.0 * w.stations.front().chord * y1;
   } else {
     for (std::size_t i = 0; i + 1 < w.stations.size(); ++i)
@@ -1215,7 +1219,7 @@ std::pair<double, double> wing_area_span(const WingSpec& w) {
 /// extent, max_radius = half the mean of the y and z extents (so pi max_radius^2 is the frontal
 /// area of an axisymmetric body), centroid = volume centroid (x; y and z are dropped like a
 /// profile's, hence stats.centroid_x only).
-RevolutionStats mesh_stats(const PanelMesh& m) {
+RevolutionStats mesh_stats(const geometry::PanelMesh& m) {
   RevolutionStats s;
   if (m.num_vertices() == 0) return s;
   const Eigen::Vector3d lo = m.vertices.colwise().minCoeff().transpose();
@@ -1248,17 +1252,18 @@ ReferenceValues derive_reference(const BodyInput& body) {
                                  [](const ComponentInput& c) { return c.spec.kind == ComponentSpec::Kind::Wing; });
   if (wing != comps.end() && wing->is_rotor()) {
     // Rotor: the disk. span = 2R, because C_T and C_Q take R = span / 2 (simulation.cpp).
-    const RotorSpec& rotor = wing->rotor;
+    const geometry::RotorSpec& rotor = wing->rotor;
     r.area = std::numbers::pi * rotor.radius * rotor.radius;
     r.span = 2.0 * rotor.radius;
-    r.chord = rotor_blade_area(rotor) / (rotor.blades * rotor.radius * (1.0 - rotor.root_cutout));  // mean blade chord
-    r.moment_point = wing->user_placement.position;                                                 // the hub
+    r.chord = geometry::rotor_blade_area(rotor) /
+              (rotor.blades * rotor.radius * (1.0 - rotor.root_cutout));  // mean blade chord
+    r.moment_point = wing->user_placement.position;                       // the hub
   } else if (wing != comps.end()) {
     const auto [area, span] = wing_area_span(wing->spec.wing);
     r.area = area;
     r.span = span;
     r.chord = area / span;
-    const WingStation& root = wing->spec.wing.stations.front();
+    const geometry::WingStation& root = wing->spec.wing.stations.front();
     const Eigen::Vector3d quarter_chord(root.x_le + 0.25 * root.chord, root.y, root.z_le);
     r.moment_point = rotation(wing->spec.placement.attitude_deg) * quarter_chord + wing->spec.placement.position;
   } else {
@@ -2246,7 +2251,7 @@ void check_rotor_motion(Diagnostics& d, const BodyInput& body) {
       continue;
     }
     const bool ccw = m.rotation_rate_deg_s * axis.dot(shaft) > 0.0;
-    const bool want_ccw = c.rotor.direction == RotorSpec::Direction::Ccw;
+    const bool want_ccw = c.rotor.direction == geometry::RotorSpec::Direction::Ccw;
     if (ccw != want_ccw) {
       const Item& dir = c.direction_item ? *c.direction_item : at;
       const char* rate_key = at.node.IsMap() && at.node["rpm"] ? "rpm" : "rate_deg_s";
@@ -2587,7 +2592,7 @@ ReferenceInput explicit_reference(const ReferenceValues& r) {
   return ReferenceInput{r.area, r.chord, r.span, r.velocity, r.density, r.moment_point, r.velocity_mode};
 }
 
-void emit_remesh(Writer& w, const RemeshOptions& o) {
+void emit_remesh(Writer& w, const surface::RemeshOptions& o) {
   YAML::Emitter& e = w.e();
   w.key("remesh");
   e << YAML::BeginMap;
@@ -2599,7 +2604,7 @@ void emit_remesh(Writer& w, const RemeshOptions& o) {
   w.key("refine");
   if (o.refine.empty()) e << YAML::Flow;
   e << YAML::BeginSeq;
-  for (const RefineBox& b : o.refine) {
+  for (const surface::RefineBox& b : o.refine) {
     e << YAML::Flow << YAML::BeginMap;
     w.key("box");
     e << YAML::Flow << YAML::BeginSeq;
@@ -2618,7 +2623,7 @@ void emit_geometry(Writer& w, const ComponentInput& c) {
   e << YAML::BeginMap;
   w.word("type", c.type);
   if (c.is_rotor()) {
-    const RotorSpec& r = c.rotor;
+    const geometry::RotorSpec& r = c.rotor;
     w.integer("blades", r.blades);
     w.num("radius", r.radius);
     w.num("root_cutout", r.root_cutout);
@@ -2627,7 +2632,7 @@ void emit_geometry(Writer& w, const ComponentInput& c) {
     } else {
       w.key("chord");
       e << YAML::BeginSeq;
-      for (const RotorChordStation& st : r.chord)
+      for (const geometry::RotorChordStation& st : r.chord)
         e << YAML::Flow << YAML::BeginSeq << format_number(st.r_over_r) << format_number(st.chord) << YAML::EndSeq;
       e << YAML::EndSeq;
     }
@@ -2635,7 +2640,7 @@ void emit_geometry(Writer& w, const ComponentInput& c) {
     w.num("collective_deg", r.collective_deg);
     w.num("azimuth_deg", r.azimuth_deg);
     w.str("airfoil", r.airfoil);
-    w.word("direction", r.direction == RotorSpec::Direction::Cw ? "cw" : "ccw");
+    w.word("direction", r.direction == geometry::RotorSpec::Direction::Cw ? "cw" : "ccw");
     w.integer("chordwise_panels", r.chordwise_panels);
     w.word("chordwise_spacing", spacing_name(r.chordwise_spacing));
     w.integer("spanwise_panels", r.spanwise_panels);
@@ -2645,9 +2650,9 @@ void emit_geometry(Writer& w, const ComponentInput& c) {
     w.num("scale", c.spec.mesh_scale);
     if (c.spec.remesh) emit_remesh(w, c.spec.remesh_options);
   } else if (c.spec.kind == ComponentSpec::Kind::Wing) {
-    const WingSpec& g = c.spec.wing;
+    const geometry::WingSpec& g = c.spec.wing;
     w.boolean("mirror", g.mirror);
-    w.word("planform", g.planform == Planform::Elliptic ? "elliptic" : "linear");
+    w.word("planform", g.planform == geometry::Planform::Elliptic ? "elliptic" : "linear");
     w.integer("chordwise_panels", g.chordwise_panels);
     w.word("chordwise_spacing", spacing_name(g.chordwise_spacing));
     w.integer("spanwise_panels", g.spanwise_panels);
@@ -2655,7 +2660,7 @@ void emit_geometry(Writer& w, const ComponentInput& c) {
     w.boolean("close_tips", g.close_tips);
     w.key("stations");
     e << YAML::BeginSeq;
-    for (const WingStation& s : g.stations) {
+    for (const geometry::WingStation& s : g.stations) {
       e << YAML::Flow << YAML::BeginMap;
       w.num("y", s.y);
       w.num("chord", s.chord);
@@ -2667,7 +2672,7 @@ void emit_geometry(Writer& w, const ComponentInput& c) {
     }
     e << YAML::EndSeq;
   } else {
-    const RevolutionSpec& r = c.spec.revolution;
+    const geometry::RevolutionSpec& r = c.spec.revolution;
     if (c.type == "sphere") w.num("radius", c.radius);
     if (c.type == "ellipsoid") {
       w.num("a", c.a);
@@ -3017,4 +3022,4 @@ CaseSpec load_case(const std::string& path, const std::vector<std::string>& over
   return spec;
 }
 
-}  // namespace upanel
+}  // namespace upanel::case_file

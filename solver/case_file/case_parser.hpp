@@ -6,7 +6,7 @@
 
 #include "solver/case_file/case_spec.hpp"
 
-namespace upanel {
+namespace upanel::case_file {
 
 /// Reads and validates a case file. `overrides` are "path.to.key=value" strings (CLI --set)
 /// applied to the YAML tree before validation; list items are addressed by index
@@ -20,4 +20,4 @@ namespace upanel {
 [[nodiscard]] CaseSpec parse_case(const std::string& yaml_text, const std::string& source_name,
                                   const std::string& base_dir = ".", const std::vector<std::string>& overrides = {});
 
-}  // namespace upanel
+}  // namespace upanel::case_file

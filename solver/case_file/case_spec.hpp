@@ -11,7 +11,7 @@
 #include "solver/geometry/wing.hpp"
 #include "solver/surface/surface.hpp"
 
-namespace upanel {
+namespace upanel::case_file {
 
 /// Reference quantities for coefficients. Defaults are filled by the parser (see
 /// docs/case-format.md): velocity 0 means "the body's kinematic speed relative to the fluid".
@@ -85,17 +85,17 @@ struct ComponentSpec {
   enum class Kind { Wing, Revolution, Mesh };
   std::string name;
   Kind kind = Kind::Wing;
-  WingSpec wing;              ///< used when kind == Wing
-  RevolutionSpec revolution;  ///< used when kind == Revolution (sphere, ellipsoid, fuselage, profile)
+  geometry::WingSpec wing;              ///< used when kind == Wing
+  geometry::RevolutionSpec revolution;  ///< used when kind == Revolution (sphere, ellipsoid, fuselage, profile)
   /// kind == Mesh: the surface read from `mesh_file` (import_surface), scaled to metres,
   /// component frame; closed and outward, triangles, no trailing edges.
-  PanelMesh surface;
+  geometry::PanelMesh surface;
   std::string mesh_file;    ///< kind == Mesh: absolute path of the file `surface` was read from
   double mesh_scale = 1.0;  ///< kind == Mesh: factor applied to the file's coordinates [-]
   /// Revolution and Mesh: pass the surface through remesh_surface (CGAL isotropic remeshing)
   /// with remesh_options when the body mesh is built.
   bool remesh = false;
-  RemeshOptions remesh_options;
+  surface::RemeshOptions remesh_options;
   Placement placement;  ///< relative to the body frame
 };
 
@@ -310,4 +310,4 @@ struct CaseSpec {
   std::string resolved_yaml;               ///< the case with every default filled in, as YAML text
 };
 
-}  // namespace upanel
+}  // namespace upanel::case_file

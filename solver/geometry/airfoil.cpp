@@ -14,7 +14,7 @@
 
 #include "solver/common/errors.hpp"
 
-namespace upanel {
+namespace upanel::geometry {
 
 namespace {
 
@@ -716,4 +716,4 @@ Airfoil resample_airfoil(const Airfoil& airfoil, int panels_per_side, Spacing sp
   return out;
 }
 
-}  // namespace upanel
+}  // namespace upanel::geometry

@@ -4,7 +4,7 @@
 #include <Eigen/Core>
 #include <string>
 
-namespace upanel {
+namespace upanel::geometry {
 
 /// A closed airfoil contour in unit-chord coordinates (x from 0 at the leading edge to 1 at
 /// the trailing edge, z up), ordered from the trailing edge over the upper surface to the
@@ -70,4 +70,4 @@ enum class Spacing { Uniform, Cosine };
 /// (1 - cos(pi i/n))/2. Throws InputError for n < 1.
 [[nodiscard]] Eigen::VectorXd spacing_fractions(int n, Spacing spacing);
 
-}  // namespace upanel
+}  // namespace upanel::geometry

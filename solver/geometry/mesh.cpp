@@ -14,7 +14,7 @@
 
 #include "solver/common/errors.hpp"
 
-namespace upanel {
+namespace upanel::geometry {
 
 namespace {
 
@@ -481,4 +481,4 @@ void transform_mesh(PanelMesh& mesh, const Eigen::Matrix3d& rotation, const Eige
   mesh.vertices = std::move(moved);
 }
 
-}  // namespace upanel
+}  // namespace upanel::geometry

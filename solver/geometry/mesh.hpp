@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-namespace upanel {
+namespace upanel::geometry {
 
 /// One trailing-edge segment: the edge (v0, v1) shared by an upper and a lower surface panel,
 /// from which one wake strip is shed. Kutta condition: mu_wake = mu[upper] - mu[lower].
@@ -94,4 +94,4 @@ void append_mesh(PanelMesh& mesh, const PanelMesh& part);
 /// Applies x' = R x + t to all vertices.
 void transform_mesh(PanelMesh& mesh, const Eigen::Matrix3d& rotation, const Eigen::Vector3d& translation);
 
-}  // namespace upanel
+}  // namespace upanel::geometry

@@ -8,7 +8,7 @@
 
 #include "solver/common/errors.hpp"
 
-namespace upanel {
+namespace upanel::geometry {
 
 namespace {
 
@@ -234,4 +234,4 @@ Eigen::MatrixX2d fuselage_profile(double length, double max_radius, double nose_
   return p;
 }
 
-}  // namespace upanel
+}  // namespace upanel::geometry

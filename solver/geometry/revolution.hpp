@@ -8,7 +8,7 @@
 #include "solver/geometry/airfoil.hpp"
 #include "solver/geometry/mesh.hpp"
 
-namespace upanel {
+namespace upanel::geometry {
 
 /// A body of revolution about the x axis, from x = 0 (nose) to x = length (tail).
 /// The radius profile is given as (x, r) rows with r = 0 at both ends, or by a shape function.
@@ -51,4 +51,4 @@ struct RevolutionSpec {
 [[nodiscard]] Eigen::MatrixX2d fuselage_profile(double length, double max_radius, double nose_fraction,
                                                 double tail_fraction, int n = 401);
 
-}  // namespace upanel
+}  // namespace upanel::geometry

@@ -8,7 +8,7 @@
 
 #include "solver/common/errors.hpp"
 
-namespace upanel {
+namespace upanel::geometry {
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
@@ -188,4 +188,4 @@ Eigen::Vector3d attitude_from_rotation(const Eigen::Matrix3d& r) {
   return {clean(phi / kDeg), clean(theta / kDeg), clean(psi / kDeg)};
 }
 
-}  // namespace upanel
+}  // namespace upanel::geometry

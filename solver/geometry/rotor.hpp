@@ -8,7 +8,7 @@
 #include "solver/geometry/airfoil.hpp"
 #include "solver/geometry/wing.hpp"
 
-namespace upanel {
+namespace upanel::geometry {
 
 /// One point of a tabulated chord distribution.
 struct RotorChordStation {
@@ -81,4 +81,4 @@ struct RotorBlade {
 /// R = Rz(yaw) Ry(pitch) Rx(roll) (docs/case-format.md conventions); pitch in [-90, 90].
 [[nodiscard]] Eigen::Vector3d attitude_from_rotation(const Eigen::Matrix3d& rotation);
 
-}  // namespace upanel
+}  // namespace upanel::geometry

@@ -9,7 +9,7 @@
 
 #include "solver/common/errors.hpp"
 
-namespace upanel {
+namespace upanel::geometry {
 
 namespace {
 
@@ -283,4 +283,4 @@ PanelMesh make_wing(const WingSpec& spec) {
   return mesh;
 }
 
-}  // namespace upanel
+}  // namespace upanel::geometry

@@ -7,7 +7,7 @@
 #include "solver/geometry/airfoil.hpp"
 #include "solver/geometry/mesh.hpp"
 
-namespace upanel {
+namespace upanel::geometry {
 
 /// One spanwise station of a wing, in the wing frame (x aft along the chord, y spanwise to
 /// starboard, z up). Between stations chord, twist and leading-edge position vary linearly.
@@ -75,4 +75,4 @@ struct WingSpec {
 /// component = 0, component_names = {name}.
 [[nodiscard]] PanelMesh make_wing(const WingSpec& spec);
 
-}  // namespace upanel
+}  // namespace upanel::geometry

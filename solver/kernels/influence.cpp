@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-namespace upanel {
+namespace upanel::kernels {
 namespace {
 
 constexpr double kInv4Pi = 0.25 * std::numbers::inv_pi;
@@ -984,4 +984,4 @@ WakeOnPoints wake_on_points(const PanelSet& rings, const Eigen::VectorXd& mu, co
   return out;
 }
 
-}  // namespace upanel
+}  // namespace upanel::kernels

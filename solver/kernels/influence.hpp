@@ -19,7 +19,7 @@
 
 #include "solver/kernels/panels.hpp"
 
-namespace upanel {
+namespace upanel::kernels {
 
 struct KernelOptions {
   /// Beyond |p - centroid| > far_field_ratio * radius, the point source / point doublet of the
@@ -111,4 +111,4 @@ struct WakeOnPoints {
                                           const KernelOptions& options, const Eigen::VectorXi& ring_group = {},
                                           const Eigen::VectorXi& point_group = {});
 
-}  // namespace upanel
+}  // namespace upanel::kernels

@@ -9,7 +9,7 @@
 
 #include "solver/common/errors.hpp"
 
-namespace upanel {
+namespace upanel::kernels {
 namespace {
 
 /// A normal whose length is below this fraction of the squared panel size marks a panel that
@@ -130,4 +130,4 @@ PanelSet make_panel_set(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX4i
   return set;
 }
 
-}  // namespace upanel
+}  // namespace upanel::kernels

@@ -3,7 +3,7 @@
 
 #include <Eigen/Core>
 
-namespace upanel {
+namespace upanel::kernels {
 
 /// Geometry of N flat panels (quads or triangles). Non-planar quads are projected onto the
 /// plane through their centroid normal to (d1 x d2) (Katz & Plotkin §12.1 style), so each
@@ -32,4 +32,4 @@ struct PanelSet {
 /// out of range.
 [[nodiscard]] PanelSet make_panel_set(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX4i& faces);
 
-}  // namespace upanel
+}  // namespace upanel::kernels

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-namespace upanel {
+namespace upanel::kernels {
 namespace {
 
 constexpr double kInv4Pi = 0.25 * std::numbers::inv_pi;
@@ -897,4 +897,4 @@ Eigen::VectorXd treecode_potential(const PanelSet& panels, const Eigen::VectorXd
   return treecode_potential(panels, mu, Eigen::VectorXd(), points, kernel, options);
 }
 
-}  // namespace upanel
+}  // namespace upanel::kernels

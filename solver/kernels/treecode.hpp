@@ -13,7 +13,7 @@
 #include "solver/kernels/influence.hpp"
 #include "solver/kernels/panels.hpp"
 
-namespace upanel {
+namespace upanel::kernels {
 
 struct TreecodeOptions {
   /// Opening ratio: a source cluster (bounding radius r_c about its centre, panel extents
@@ -76,4 +76,4 @@ struct TreecodeOptions {
                                                  const Eigen::MatrixX3d& points, const KernelOptions& kernel,
                                                  const TreecodeOptions& options);
 
-}  // namespace upanel
+}  // namespace upanel::kernels

@@ -23,7 +23,7 @@
 #include "solver/common/file_io.hpp"
 #include "solver/snapshot/vtp.hpp"
 
-namespace upanel {
+namespace upanel::snapshot {
 
 namespace fs = std::filesystem;
 using Json = nlohmann::ordered_json;  // keeps keys in the order written (bodies' pairs, products)
@@ -728,4 +728,4 @@ void record_products(const std::string& directory, const std::vector<std::pair<s
   write_file_atomic(path, dump_manifest(j));
 }
 
-}  // namespace upanel
+}  // namespace upanel::snapshot

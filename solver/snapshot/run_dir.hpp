@@ -8,7 +8,7 @@
 
 #include "solver/snapshot/snapshot.hpp"
 
-namespace upanel {
+namespace upanel::snapshot {
 
 /// Current manifest.json schema version; readers reject newer major versions.
 inline constexpr int kManifestSchemaVersion = 1;
@@ -138,4 +138,4 @@ void record_products(const std::string& directory, const std::vector<std::pair<s
 /// than the step). Throws IoError naming the path and the OS reason; no temporary is left.
 void write_file_atomic(const std::string& path, const std::string& content);
 
-}  // namespace upanel
+}  // namespace upanel::snapshot

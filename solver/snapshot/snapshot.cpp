@@ -3,7 +3,7 @@
 
 #include <stdexcept>
 
-namespace upanel {
+namespace upanel::snapshot {
 
 std::string to_string(RunStatus status) {
   switch (status) {
@@ -23,4 +23,4 @@ RunStatus run_status_from_string(const std::string& text) {
                               "' (expected completed, numerical_failure or interrupted)");
 }
 
-}  // namespace upanel
+}  // namespace upanel::snapshot

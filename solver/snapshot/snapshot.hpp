@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-namespace upanel {
+namespace upanel::snapshot {
 
 /// Kind of a panel in a snapshot.
 enum class PanelKind : int { Body = 0, Wake = 1 };
@@ -59,4 +59,4 @@ struct LoadsTable {
   std::vector<std::vector<double>> rows;  ///< rows[i].size() == names.size()
 };
 
-}  // namespace upanel
+}  // namespace upanel::snapshot

@@ -25,7 +25,7 @@
 #include "solver/common/file_io.hpp"
 #include "solver/snapshot/run_dir.hpp"
 
-namespace upanel {
+namespace upanel::snapshot {
 
 namespace {
 
@@ -992,4 +992,4 @@ std::vector<std::pair<double, std::string>> read_pvd(const std::string& path) {
   return entries;
 }
 
-}  // namespace upanel
+}  // namespace upanel::snapshot

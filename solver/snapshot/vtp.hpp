@@ -7,7 +7,7 @@
 
 #include "solver/snapshot/snapshot.hpp"
 
-namespace upanel {
+namespace upanel::snapshot {
 
 /// Writes a snapshot as VTK XML PolyData (binary, base64-encoded inline, UInt64 headers):
 /// Points, Polys, CellData arrays kind, body_id, component_id (Int32), mu, sigma, cp
@@ -25,4 +25,4 @@ void write_pvd(const std::string& path, const std::vector<std::pair<double, std:
 /// Reads a .pvd: (time, path relative to the .pvd) pairs in file order. Throws IoError.
 [[nodiscard]] std::vector<std::pair<double, std::string>> read_pvd(const std::string& path);
 
-}  // namespace upanel
+}  // namespace upanel::snapshot

@@ -34,7 +34,7 @@
 #include "solver/common/file_io.hpp"
 #include "solver/surface/mesh_file_check.hpp"
 
-namespace upanel {
+namespace upanel::surface {
 
 namespace {
 
@@ -92,7 +92,7 @@ double soup_volume(const Eigen::MatrixX3d& v, const Eigen::MatrixX4i& f, const E
     return pa.dot(pb.cross(pc)) / 6.0;
   };
   for (int i = 0; i < f.rows(); ++i) {
-    if (f(i, 3) == kNoVertex) {
+    if (f(i, 3) == geometry::kNoVertex) {
       vol += tri(f(i, 0), f(i, 1), f(i, 2));
     } else {  // mean of the two diagonal splits, as check_mesh does
       vol += 0.5 * (tri(f(i, 0), f(i, 1), f(i, 2)) + tri(f(i, 0), f(i, 2), f(i, 3)) + tri(f(i, 0), f(i, 1), f(i, 3)) +
@@ -119,7 +119,7 @@ void split_faces(const Eigen::MatrixX4i& faces, std::vector<std::array<int, 3>>&
   for (int f = 0; f < faces.rows(); ++f) {
     tris.push_back({faces(f, 0), faces(f, 1), faces(f, 2)});
     if (rows) rows->push_back(f);
-    if (faces(f, 3) != kNoVertex) {
+    if (faces(f, 3) != geometry::kNoVertex) {
       tris.push_back({faces(f, 0), faces(f, 2), faces(f, 3)});
       if (rows) rows->push_back(f);
     }
@@ -202,9 +202,9 @@ int to_surface_mesh(const Eigen::MatrixX3d& v, const std::vector<std::array<int,
   return -1;
 }
 
-PanelMesh from_surface_mesh(SurfaceMesh sm, const std::string& name) {
+geometry::PanelMesh from_surface_mesh(SurfaceMesh sm, const std::string& name) {
   sm.collect_garbage();
-  PanelMesh m;
+  geometry::PanelMesh m;
   m.vertices.resize(static_cast<Eigen::Index>(sm.number_of_vertices()), 3);
   for (VertexIndex vi : sm.vertices()) {
     const Point& p = sm.point(vi);
@@ -218,7 +218,7 @@ PanelMesh from_surface_mesh(SurfaceMesh sm, const std::string& name) {
       if (k < 3) m.faces(r, k) = static_cast<int>(vi.idx());
       ++k;
     }
-    m.faces(r, 3) = kNoVertex;
+    m.faces(r, 3) = geometry::kNoVertex;
     ++r;
   }
   m.component = Eigen::VectorXi::Zero(m.faces.rows());
@@ -253,8 +253,8 @@ bool read_soup(const std::string& path, const std::string& ext, SoupPoints& pts,
 // ---------------------------------------------------------------------------------------------
 // import
 
-PanelMesh import_surface(const std::string& path, const SurfaceImportOptions& options,
-                         std::vector<std::string>* notes) {
+geometry::PanelMesh import_surface(const std::string& path, const SurfaceImportOptions& options,
+                                   std::vector<std::string>* notes) {
   if (!(std::isfinite(options.scale) && options.scale > 0.0))
     fail(path, "scale " + std::to_string(options.scale) + ": expected a finite value > 0");
   if (!(options.merge_tolerance >= 0.0)) fail(path, "merge tolerance must be >= 0");
@@ -316,16 +316,16 @@ PanelMesh import_surface(const std::string& path, const SurfaceImportOptions& op
   }
   if (!bad.empty()) fail(path, std::to_string(bad.size()) + " invalid face(s): " + list_items(bad));
 
-  PanelMesh mesh;
+  geometry::PanelMesh mesh;
   mesh.vertices = v;
   mesh.faces.resize(static_cast<Eigen::Index>(tris.size()), 4);
   for (std::size_t t = 0; t < tris.size(); ++t)
-    mesh.faces.row(static_cast<Eigen::Index>(t)) << tris[t][0], tris[t][1], tris[t][2], kNoVertex;
+    mesh.faces.row(static_cast<Eigen::Index>(t)) << tris[t][0], tris[t][1], tris[t][2], geometry::kNoVertex;
   mesh.component = Eigen::VectorXi::Zero(mesh.faces.rows());
   mesh.strip = Eigen::VectorXi::Constant(mesh.faces.rows(), -1);
   mesh.component_names = {options.component_name.empty() ? std::filesystem::path(path).stem().string()
                                                          : options.component_name};
-  merge_close_vertices(mesh, options.merge_tolerance * bbox_diagonal(mesh.vertices));
+  geometry::merge_close_vertices(mesh, options.merge_tolerance * bbox_diagonal(mesh.vertices));
   // Drop vertices no face uses (OBJ/OFF may carry extras) so indices stay compact.
   {
     std::vector<int> remap(static_cast<std::size_t>(mesh.vertices.rows()), -1);
@@ -433,7 +433,7 @@ SurfaceMesh remesh_once(const SurfaceMesh& input, double edge, const RemeshOptio
 
 /// Offsets every vertex along its area-weighted normal by one common distance so that the
 /// enclosed volume becomes `target` (secant iteration on the offset; V is cubic in it).
-void restore_volume(PanelMesh& m, double target) {
+void restore_volume(geometry::PanelMesh& m, double target) {
   Eigen::MatrixX3d normals = Eigen::MatrixX3d::Zero(m.vertices.rows(), 3);
   for (int f = 0; f < m.num_faces(); ++f) {
     const Eigen::Vector3d n = (row(m.vertices, m.faces(f, 1)) - row(m.vertices, m.faces(f, 0)))
@@ -467,7 +467,7 @@ void restore_volume(PanelMesh& m, double target) {
 
 }  // namespace
 
-PanelMesh remesh_surface(const PanelMesh& mesh, const RemeshOptions& options) {
+geometry::PanelMesh remesh_surface(const geometry::PanelMesh& mesh, const RemeshOptions& options) {
   const bool by_edge = options.target_edge > 0.0;
   const bool by_count = options.target_panels > 0;
   if (by_edge == by_count)
@@ -486,13 +486,13 @@ PanelMesh remesh_surface(const PanelMesh& mesh, const RemeshOptions& options) {
       fail("", "refine box " + std::to_string(b) + ": expected finite corners with lo <= hi");
   }
 
-  PanelMesh merged = mesh;
-  merge_close_vertices(merged, 1e-9 * bbox_diagonal(merged.vertices));
+  geometry::PanelMesh merged = mesh;
+  geometry::merge_close_vertices(merged, 1e-9 * bbox_diagonal(merged.vertices));
   std::vector<std::array<int, 3>> tris;
   split_faces(merged.faces, tris, nullptr);
   Eigen::MatrixX4i tri_faces(static_cast<Eigen::Index>(tris.size()), 4);
   for (std::size_t t = 0; t < tris.size(); ++t)
-    tri_faces.row(static_cast<Eigen::Index>(t)) << tris[t][0], tris[t][1], tris[t][2], kNoVertex;
+    tri_faces.row(static_cast<Eigen::Index>(t)) << tris[t][0], tris[t][1], tris[t][2], geometry::kNoVertex;
   const std::string topo = topology_problems(merged.vertices, tri_faces, 1e-10);
   if (!topo.empty()) fail("", "cannot remesh: " + topo);
   SurfaceMesh input;
@@ -501,7 +501,7 @@ PanelMesh remesh_surface(const PanelMesh& mesh, const RemeshOptions& options) {
   const std::string name = mesh.component_names.empty() ? std::string("surface") : mesh.component_names.front();
 
   const auto finish = [&](SurfaceMesh sm) {
-    PanelMesh out = from_surface_mesh(std::move(sm), name);
+    geometry::PanelMesh out = from_surface_mesh(std::move(sm), name);
     if (options.preserve_volume)
       restore_volume(out, soup_volume(merged.vertices, tri_faces, bbox_centre(merged.vertices)));
     return out;
@@ -533,7 +533,7 @@ PanelMesh remesh_surface(const PanelMesh& mesh, const RemeshOptions& options) {
 // ---------------------------------------------------------------------------------------------
 // quality and output
 
-MeshQuality mesh_quality(const PanelMesh& mesh) {
+MeshQuality mesh_quality(const geometry::PanelMesh& mesh) {
   MeshQuality q;
   q.panels = mesh.num_faces();
   q.vertices = mesh.num_vertices();
@@ -573,7 +573,7 @@ MeshQuality mesh_quality(const PanelMesh& mesh) {
   return q;
 }
 
-void write_surface(const PanelMesh& mesh, const std::string& path) {
+void write_surface(const geometry::PanelMesh& mesh, const std::string& path) {
   const std::string ext = lower_extension(path);
   if (ext != ".obj" && ext != ".vtp") fail(path, "unknown output format '" + ext + "': expected .obj or .vtp");
   const std::string tmp = path + ".tmp";
@@ -656,7 +656,7 @@ void SurfaceLocator::build(const Eigen::MatrixX3d& vertices, const Eigen::Matrix
   for (int f = 0; f < faces.rows(); ++f)
     for (int k = 0; k < ncol; ++k) {
       const int i = faces(f, k);
-      if ((k < 3 || i != kNoVertex) && (i < 0 || i >= nv))
+      if ((k < 3 || i != geometry::kNoVertex) && (i < 0 || i >= nv))
         fail("", "surface locator: face " + std::to_string(f) + " references vertex " + std::to_string(i) + " of " +
                      std::to_string(nv));
     }
@@ -746,4 +746,4 @@ SurfaceLocator::Nearest SurfaceLocator::nearest(const Eigen::Vector3d& p) const 
   return n;
 }
 
-}  // namespace upanel
+}  // namespace upanel::surface

@@ -9,7 +9,7 @@
 
 #include "solver/geometry/mesh.hpp"
 
-namespace upanel {
+namespace upanel::surface {
 
 /// Options of import_surface.
 struct SurfaceImportOptions {
@@ -46,8 +46,8 @@ struct SurfaceImportOptions {
 /// Throws InputError (field = the path) naming what is wrong and where (face / edge / vertex
 /// indices, 0-based, in the file's order after merging; count of offending items); IoError
 /// when the file does not exist or cannot be opened.
-[[nodiscard]] PanelMesh import_surface(const std::string& path, const SurfaceImportOptions& options = {},
-                                       std::vector<std::string>* notes = nullptr);
+[[nodiscard]] geometry::PanelMesh import_surface(const std::string& path, const SurfaceImportOptions& options = {},
+                                                 std::vector<std::string>* notes = nullptr);
 
 /// Box in which the remeshing target edge length is divided by `factor`.
 struct RefineBox {
@@ -94,7 +94,7 @@ struct RemeshOptions {
 /// PanelMesh (quads are split along the v0-v2 diagonal, vertices are merged). Output: closed,
 /// outward triangle PanelMesh (see preserve_volume), one component named after the input's first component,
 /// strip = -1, no trailing edges. Throws InputError for bad options or an invalid input mesh.
-[[nodiscard]] PanelMesh remesh_surface(const PanelMesh& mesh, const RemeshOptions& options);
+[[nodiscard]] geometry::PanelMesh remesh_surface(const geometry::PanelMesh& mesh, const RemeshOptions& options);
 
 /// Summary statistics of a panel mesh (quads and triangles).
 struct MeshQuality {
@@ -109,12 +109,12 @@ struct MeshQuality {
 };
 
 /// Computes MeshQuality; an empty mesh gives all zeros.
-[[nodiscard]] MeshQuality mesh_quality(const PanelMesh& mesh);
+[[nodiscard]] MeshQuality mesh_quality(const geometry::PanelMesh& mesh);
 
 /// Writes the mesh for inspection: .obj (Wavefront, 1-based indices, quads kept) or .vtp (VTK
 /// XML PolyData, ASCII, cell data "component"), chosen by extension. Throws InputError for an
 /// unknown extension, IoError when the file cannot be written.
-void write_surface(const PanelMesh& mesh, const std::string& path);
+void write_surface(const geometry::PanelMesh& mesh, const std::string& path);
 
 /// AABB tree over closed body surfaces (world-frame triangles), e.g. for keeping wake points
 /// outside bodies. Build once per step; every query is const and thread-safe (usable inside
@@ -157,4 +157,4 @@ class SurfaceLocator {
   std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace upanel
+}  // namespace upanel::surface

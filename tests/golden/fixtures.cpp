@@ -22,7 +22,8 @@ struct Builder {
     vertices.push_back(p);
     return static_cast<int>(vertices.size()) - 1;
   }
-  void add_face(int a, int b, int c, int d, PanelKind k, double m, double s, double p, const Eigen::Vector3d& v) {
+  void add_face(int a, int b, int c, int d, snapshot::PanelKind k, double m, double s, double p,
+                const Eigen::Vector3d& v) {
     faces.emplace_back(a, b, c, d);
     kind.push_back(static_cast<int>(k));
     mu.push_back(m);
@@ -45,8 +46,8 @@ struct Builder {
         d < 0 ? Eigen::Vector3d((pb - pa).cross(pc - pa)) : Eigen::Vector3d((pc - pa).cross(pd - pb));
     return n.norm() > 0 ? Eigen::Vector3d(n.normalized()) : Eigen::Vector3d::UnitZ();
   }
-  Snapshot finish(int body_id, const std::string& name) const {
-    Snapshot s;
+  snapshot::Snapshot finish(int body_id, const std::string& name) const {
+    snapshot::Snapshot s;
     const auto nv = static_cast<Eigen::Index>(vertices.size());
     const auto nf = static_cast<Eigen::Index>(faces.size());
     s.vertices.resize(nv, 3);
@@ -83,7 +84,8 @@ double smoothstep(double a, double b, double x) {
 
 }  // namespace
 
-Snapshot sphere(int polar_panels, int azimuth_panels, double radius, const Eigen::Vector3d& centre, int body_id) {
+snapshot::Snapshot sphere(int polar_panels, int azimuth_panels, double radius, const Eigen::Vector3d& centre,
+                          int body_id) {
   Builder b;
   const int np = std::max(2, polar_panels);
   const int na = std::max(3, azimuth_panels);
@@ -104,18 +106,18 @@ Snapshot sphere(int polar_panels, int azimuth_panels, double radius, const Eigen
     const Eigen::Vector3d n = (c - centre).normalized();
     const double cos_t = n.dot(u);
     const double cp = 1.0 - 2.25 * (1.0 - cos_t * cos_t);
-    b.add_face(p, q, r, s, PanelKind::Body, -1.5 * radius * cos_t, -n.dot(u), cp, 1.5 * (u - u.dot(n) * n));
+    b.add_face(p, q, r, s, snapshot::PanelKind::Body, -1.5 * radius * cos_t, -n.dot(u), cp, 1.5 * (u - u.dot(n) * n));
   };
   const auto at = [&](int i, int j) { return ring[static_cast<std::size_t>(i * na + (j % na))]; };
   for (int j = 0; j < na; ++j) add(north, at(0, j), at(0, j + 1), -1);
   for (int i = 0; i + 1 < np - 1; ++i)
     for (int j = 0; j < na; ++j) add(at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1));
   for (int j = 0; j < na; ++j) add(at(np - 2, j), south, at(np - 2, j + 1), -1);
-  Snapshot s = b.finish(body_id, "sphere");
+  snapshot::Snapshot s = b.finish(body_id, "sphere");
   return s;
 }
 
-Snapshot wing(const WingFixture& o) {
+snapshot::Snapshot wing(const WingFixture& o) {
   Builder b;
   const int nc = std::max(2, o.chordwise_panels);
   const int ns = std::max(1, o.spanwise_panels);
@@ -159,7 +161,8 @@ Snapshot wing(const WingFixture& o) {
     const double m = (up ? 0.5 : -0.5) * gamma(y) * (0.3 + 0.7 * x_over_c);
     const Eigen::Vector3d n = b.normal(p, q, r, s);
     const Eigen::Vector3d tangential = (u - u.dot(n) * n).normalized();
-    b.add_face(p, q, r, s, PanelKind::Body, m, -n.dot(u), cp, std::sqrt(std::max(0.0, 1.0 - cp)) * tangential);
+    b.add_face(p, q, r, s, snapshot::PanelKind::Body, m, -n.dot(u), cp,
+               std::sqrt(std::max(0.0, 1.0 - cp)) * tangential);
   };
   for (int j = 0; j < ns; ++j) {
     const double y = 0.5 * (ys[static_cast<std::size_t>(j)] + ys[static_cast<std::size_t>(j) + 1]);
@@ -244,19 +247,19 @@ Snapshot wing(const WingFixture& o) {
         b.add_face(rows[static_cast<std::size_t>(k)][static_cast<std::size_t>(j)],
                    rows[static_cast<std::size_t>(k) + 1][static_cast<std::size_t>(j)],
                    rows[static_cast<std::size_t>(k) + 1][static_cast<std::size_t>(j) + 1],
-                   rows[static_cast<std::size_t>(k)][static_cast<std::size_t>(j) + 1], PanelKind::Wake, m, 0.0, 0.0,
-                   Eigen::Vector3d::Zero());
+                   rows[static_cast<std::size_t>(k)][static_cast<std::size_t>(j) + 1], snapshot::PanelKind::Wake, m,
+                   0.0, 0.0, Eigen::Vector3d::Zero());
       }
     }
   }
-  Snapshot s = b.finish(o.body_id, "wing");
+  snapshot::Snapshot s = b.finish(o.body_id, "wing");
   s.step = o.step;
   s.time = o.time;
   return s;
 }
 
-Snapshot merge(const Snapshot& a, const Snapshot& b) {
-  Snapshot s;
+snapshot::Snapshot merge(const snapshot::Snapshot& a, const snapshot::Snapshot& b) {
+  snapshot::Snapshot s;
   const Eigen::Index va = a.vertices.rows();
   const Eigen::Index fa = a.faces.rows();
   const Eigen::Index fb = b.faces.rows();

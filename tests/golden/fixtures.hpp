@@ -11,8 +11,8 @@ namespace upanel::fixtures {
 /// A sphere of `radius` [m] at `centre` in a unit stream along +x: latitude-longitude quads
 /// with triangle fans at the poles (z axis). Fields are the analytic potential-flow values:
 /// Cp = 1 − 9/4 sin²θ, mu = −3/2 R cosθ, sigma = −n·U, velocity = 3/2 (U − (U·n) n).
-[[nodiscard]] Snapshot sphere(int polar_panels, int azimuth_panels, double radius = 1.0,
-                              const Eigen::Vector3d& centre = Eigen::Vector3d::Zero(), int body_id = 0);
+[[nodiscard]] snapshot::Snapshot sphere(int polar_panels, int azimuth_panels, double radius = 1.0,
+                                        const Eigen::Vector3d& centre = Eigen::Vector3d::Zero(), int body_id = 0);
 
 /// A tapered wing with a synthetic wake that rolls up into tip vortices and curls into a
 /// starting vortex at its downstream end. The fields are plausible, not solved.
@@ -29,9 +29,9 @@ struct WingFixture {
   int body_id = 0;
 };
 
-[[nodiscard]] Snapshot wing(const WingFixture& options);
+[[nodiscard]] snapshot::Snapshot wing(const WingFixture& options);
 
 /// Both snapshots' panels in one (vertex indices and body ids of `b` shifted, names joined).
-[[nodiscard]] Snapshot merge(const Snapshot& a, const Snapshot& b);
+[[nodiscard]] snapshot::Snapshot merge(const snapshot::Snapshot& a, const snapshot::Snapshot& b);
 
 }  // namespace upanel::fixtures

@@ -93,7 +93,7 @@ void expect_matches_golden(const std::string& name, const Image& actual) {
   }
 }
 
-Image render_fixture(const Snapshot& s, const RenderStyle& style, const CameraOptions& camera,
+Image render_fixture(const snapshot::Snapshot& s, const RenderStyle& style, const CameraOptions& camera,
                      const FrameAnnotation& annotation = {}) {
   const Camera cam = frame_camera(camera, scene_bounds(s), framing_aspect(style));
   return renderer().render(s, cam, style, {}, annotation);
@@ -106,7 +106,7 @@ RenderStyle golden_style() {
   return style;
 }
 
-Snapshot golden_wing(int rows = 30, double time = 1.5) {
+snapshot::Snapshot golden_wing(int rows = 30, double time = 1.5) {
   fixtures::WingFixture wf;
   wf.chordwise_panels = 10;
   wf.spanwise_panels = 24;
@@ -146,7 +146,7 @@ TEST(RenderGolden, TwoBodiesSideSigmaTurbo) {
   style.body_edges = false;
   CameraOptions camera;
   camera.preset = CameraPreset::Side;
-  const Snapshot both =
+  const snapshot::Snapshot both =
       fixtures::merge(fixtures::sphere(12, 18, 0.6, Eigen::Vector3d(-2.0, 0.0, 0.8)), golden_wing(12, 0.5));
   expect_matches_golden("two_bodies_side", render_fixture(both, style, camera));
 }
@@ -172,8 +172,8 @@ TEST(RenderGolden, ExplicitCameraNoOverlay) {
   expect_matches_golden("sphere_explicit_camera", render_fixture(fixtures::sphere(16, 24), style, camera));
 }
 
-Snapshot frozen(const std::string& name) {
-  return read_vtp((fs::path(UPANEL_SOURCE_DIR) / "tests" / "data" / "snapshots" / name).string());
+snapshot::Snapshot frozen(const std::string& name) {
+  return snapshot::read_vtp((fs::path(UPANEL_SOURCE_DIR) / "tests" / "data" / "snapshots" / name).string());
 }
 
 TEST(RenderGoldenFrozen, WingRollupFromVtp) {
@@ -185,7 +185,7 @@ TEST(RenderGoldenFrozen, WingRollupFromVtp) {
 }
 
 TEST(RenderGoldenFrozen, TwoBodiesFollowAndFixedRange) {
-  const Snapshot s = frozen("sphere_and_wing.vtp");
+  const snapshot::Snapshot s = frozen("sphere_and_wing.vtp");
   ASSERT_EQ(s.body_names.size(), 2u);
   RenderStyle style = golden_style();
   style.wake = WakeStyle::Filaments;
@@ -199,7 +199,7 @@ TEST(RenderGoldenFrozen, TwoBodiesFollowAndFixedRange) {
 }
 
 TEST(RenderDeterminism, SameInputSamePixels) {
-  const Snapshot s = golden_wing();
+  const snapshot::Snapshot s = golden_wing();
   const RenderStyle style = golden_style();
   const Image a = render_fixture(s, style, CameraOptions{});
   const Image b = render_fixture(s, style, CameraOptions{});
@@ -218,10 +218,10 @@ TEST(RenderDeterminism, ContextIsCoreProfile) {
 TEST(RenderErrors, BadStyleAndSnapshotThrow) {
   RenderStyle style = golden_style();
   style.width = 4;
-  const Snapshot s = fixtures::sphere(6, 8);
+  const snapshot::Snapshot s = fixtures::sphere(6, 8);
   const Camera cam = frame_camera(CameraOptions{}, scene_bounds(s), 1.0);
   EXPECT_THROW((void)renderer().render(s, cam, style), RenderOptionError);
-  Snapshot broken = s;
+  snapshot::Snapshot broken = s;
   broken.kind(0) = 7;
   EXPECT_THROW((void)renderer().render(broken, cam, golden_style()), RenderError);
 }
@@ -281,7 +281,7 @@ TEST(RenderAnimation, EveryKthFrameStaleFramesRemovedAndFixedRanges) {
   EXPECT_EQ(r.frame_files, expected) << "every 4th and the last";
   EXPECT_FALSE(fs::exists(out / "frames" / "step_000099.png"));
   // Ranges are over all frames, so they cover the last frame's wake too.
-  const FieldRange last = field_range(growing_wake(10).load(9), Field::Mu, PanelKind::Wake);
+  const FieldRange last = field_range(growing_wake(10).load(9), Field::Mu, snapshot::PanelKind::Wake);
   EXPECT_LE(r.wake_range.min, last.min);
   EXPECT_GE(r.wake_range.max, last.max);
 }
@@ -308,16 +308,16 @@ TEST(RenderAnimation, TurntableAndMjpegFallback) {
 
 TEST(RenderRunDirectory, RendersSnapshotsAnnotatesLoadsAndRecordsProducts) {
   const fs::path dir = scratch_dir("run");
-  RunInfo info;
+  snapshot::RunInfo info;
   info.case_name = "synthetic_wing";
   {
-    RunDirectoryWriter writer(dir.string(), info, {"wing.CL", "wing.CD"});
+    snapshot::RunDirectoryWriter writer(dir.string(), info, {"wing.CL", "wing.CD"});
     const SnapshotSequence seq = growing_wake(3);
     for (int i = 0; i < 3; ++i) {
-      const Snapshot s = seq.load(i);
+      const snapshot::Snapshot s = seq.load(i);
       writer.write_step(s, {0.1 * (i + 1), 0.01 * (i + 1)});
     }
-    RunSummary summary;
+    snapshot::RunSummary summary;
     summary.steps_completed = 3;
     writer.finish(summary);
   }
@@ -327,7 +327,7 @@ TEST(RenderRunDirectory, RendersSnapshotsAnnotatesLoadsAndRecordsProducts) {
   const AnimationResult r = render_run(dir.string(), options);
   EXPECT_EQ(r.frames, 3);
   for (const std::string& f : r.frame_files) EXPECT_TRUE(fs::exists(dir / f)) << f;
-  const RunDirectory run = read_run_directory(dir.string());
+  const snapshot::RunDirectory run = snapshot::read_run_directory(dir.string());
   bool frames = false;
   bool animation = false;
   for (const auto& [key, path] : run.info.products) {
@@ -346,13 +346,13 @@ TEST(RenderRunDirectory, RendersSnapshotsAnnotatesLoadsAndRecordsProducts) {
 
 TEST(RenderRunDirectory, TwoViewsGiveTwoDecodableVideosAndManifestEntries) {
   const fs::path dir = scratch_dir("run_views");
-  RunInfo info;
+  snapshot::RunInfo info;
   info.case_name = "synthetic_wing";
   {
-    RunDirectoryWriter writer(dir.string(), info, {"wing.CL"});
+    snapshot::RunDirectoryWriter writer(dir.string(), info, {"wing.CL"});
     const SnapshotSequence seq = growing_wake(4);
     for (int i = 0; i < 4; ++i) writer.write_step(seq.load(i), {0.1 * (i + 1)});
-    RunSummary summary;
+    snapshot::RunSummary summary;
     summary.steps_completed = 4;
     writer.finish(summary);
   }
@@ -391,7 +391,7 @@ TEST(RenderRunDirectory, TwoViewsGiveTwoDecodableVideosAndManifestEntries) {
   }
   EXPECT_GT(mean_abs_difference(last_frames[0], last_frames[1]), kMinFrameChange) << "top and iso views differ";
   std::map<std::string, std::string> files;
-  for (const auto& [key, path] : read_run_directory(dir.string()).info.products) files[key] = path;
+  for (const auto& [key, path] : snapshot::read_run_directory(dir.string()).info.products) files[key] = path;
   EXPECT_EQ(files["frames.top"], "frames/top");
   EXPECT_EQ(files["frames.iso"], "frames/iso");
   EXPECT_EQ(files["animation.top"], "animation_top.mp4");
@@ -402,7 +402,7 @@ TEST(RenderRunDirectory, TwoViewsGiveTwoDecodableVideosAndManifestEntries) {
   // And back: a single view clears the named entries.
   (void)render_run(dir.string(), single);
   files.clear();
-  for (const auto& [key, path] : read_run_directory(dir.string()).info.products) files[key] = path;
+  for (const auto& [key, path] : snapshot::read_run_directory(dir.string()).info.products) files[key] = path;
   EXPECT_EQ(files["frames"], "frames");
   EXPECT_EQ(files.at("frames.top"), "");
   EXPECT_EQ(files.at("animation.iso"), "");

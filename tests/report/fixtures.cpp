@@ -63,8 +63,8 @@ struct MeshBuilder {
     cp.push_back(cp_value);
     mu.push_back(0.0);
   }
-  Snapshot snapshot(int step, double time) const {
-    Snapshot s;
+  snapshot::Snapshot snapshot(int step, double time) const {
+    snapshot::Snapshot s;
     s.step = step;
     s.time = time;
     const auto n = static_cast<Eigen::Index>(vertices.size());
@@ -95,7 +95,7 @@ struct MeshBuilder {
 };
 
 /// Wing (8 x 4 quads), tail (4 x 2), balloon (an octahedron of 8 triangles) and `rows` wake rows.
-Snapshot flyby_snapshot(int step, double time, int rows, double lift) {
+snapshot::Snapshot flyby_snapshot(int step, double time, int rows, double lift) {
   MeshBuilder m;
   const auto P = [](double x, double y, double z) { return Eigen::Vector3d(x, y, z); };
   for (int i = 0; i < 8; ++i)
@@ -146,8 +146,8 @@ void write_frame(const fs::path& path, double progress) {
   write_png_file(path.string(), w, h, rgb);
 }
 
-RunInfo base_info(const std::string& name, const std::string& description) {
-  RunInfo info;
+snapshot::RunInfo base_info(const std::string& name, const std::string& description) {
+  snapshot::RunInfo info;
   info.case_name = name;
   info.case_description = description;
   info.case_file = "cases/" + name + ".yaml";
@@ -162,11 +162,11 @@ RunInfo base_info(const std::string& name, const std::string& description) {
 }  // namespace
 
 void write_unsteady_fixture(const std::string& directory, const SyntheticRunOptions& o) {
-  RunInfo info = base_info(o.name, o.description);
+  snapshot::RunInfo info = base_info(o.name, o.description);
   info.case_yaml = "name: " + o.name + "\ndescription: \"" + o.description +
                    "\"\nfreestream: {speed: 1, alpha_deg: 5}\n"
                    "time: {dt: " +
-                   format_number(o.dt) + ", steps: " + std::to_string(o.steps) +
+                   snapshot::format_number(o.dt) + ", steps: " + std::to_string(o.steps) +
                    ", start: impulsive}\n"
                    "bodies:\n  - name: aircraft\n    components: [wing, tail]\n  - name: balloon\n";
   info.bodies = {
@@ -196,7 +196,7 @@ void write_unsteady_fixture(const std::string& directory, const SyntheticRunOpti
   std::vector<std::string> names;
   for (const char* owner : {"aircraft", "aircraft.wing", "aircraft.tail", "balloon"})
     for (const std::string& c : kCoefficients) names.push_back(std::string(owner) + "." + c);
-  RunDirectoryWriter writer(directory, info, names);
+  snapshot::RunDirectoryWriter writer(directory, info, names);
 
   const fs::path dir(directory);
   if (o.frames) fs::create_directories(dir / "frames");
@@ -225,21 +225,22 @@ void write_unsteady_fixture(const std::string& directory, const SyntheticRunOpti
     } else {
       writer.write_loads(t, loads);
     }
-    const std::string time = format_number(t), step = std::to_string(k);
+    const std::string time = snapshot::format_number(t), step = std::to_string(k);
     if (o.sections) {
       std::vector<std::vector<std::string>> strips;
       for (int i = 0; i < 8; ++i) {
         const double y = -3.0 + 0.75 * (i + 0.5), eta = y / 3.0;
         const double shape = std::sqrt(1.0 - eta * eta) * 1.2732395447351628;  // 4/pi
-        strips.push_back({step, time, "aircraft", std::to_string(i), format_number(y), "1",
-                          format_number(wing_cl * shape), format_number(wing_cd * shape),
-                          format_number(wing_cm * shape)});
+        strips.push_back({step, time, "aircraft", std::to_string(i), snapshot::format_number(y), "1",
+                          snapshot::format_number(wing_cl * shape), snapshot::format_number(wing_cd * shape),
+                          snapshot::format_number(wing_cm * shape)});
       }
       writer.append_table("sections.csv", {"step", "time", "body", "strip", "y", "chord", "Cl", "Cd", "Cm"}, strips);
     }
     if (o.probes)
-      writer.append_table("probes.csv", {"time", "wing_root_upper.Cp", "balloon_top.Cp"},
-                          {{time, format_number(-1.2 * wing_cl / 0.4), format_number(-0.5 + 0.1 * t / (1.0 + t))}});
+      writer.append_table(
+          "probes.csv", {"time", "wing_root_upper.Cp", "balloon_top.Cp"},
+          {{time, snapshot::format_number(-1.2 * wing_cl / 0.4), snapshot::format_number(-0.5 + 0.1 * t / (1.0 + t))}});
   }
 
   if (o.validation) {
@@ -251,7 +252,7 @@ void write_unsteady_fixture(const std::string& directory, const SyntheticRunOpti
         "{\n  \"schema_version\": 1,\n  \"checks\": [\n"
         "    {\"name\": \"Lift at the last step\", \"quantity\": \"aircraft.wing.CL\", \"expected\": 0.4, "
         "\"measured\": " +
-            format_number(cl_end) +
+            snapshot::format_number(cl_end) +
             ", \"error_kind\": \"relative\", \"tolerance\": 0.5, \"source\": \"steady solve on the same mesh\"},\n"
             "    {\"name\": \"Kelvin's theorem\", \"quantity\": \"total circulation\", \"unit\": \"m^2/s\", "
             "\"expected\": 0, "
@@ -269,7 +270,7 @@ void write_unsteady_fixture(const std::string& directory, const SyntheticRunOpti
             "\"against\": \"balloon.CL\"}\n  ]\n}\n");
   }
 
-  RunSummary summary;
+  snapshot::RunSummary summary;
   summary.status = o.status;
   summary.message = o.message;
   summary.steps_completed = o.steps;
@@ -283,11 +284,12 @@ void write_unsteady_fixture(const std::string& directory, const SyntheticRunOpti
                          {"wake.core_radius", 0.001},
                          {"aircraft.CDi_trefftz", 0.0084}};
   writer.finish(summary);
-  if (o.frames) record_products(directory, {{"frames", "frames"}});
+  if (o.frames) snapshot::record_products(directory, {{"frames", "frames"}});
 }
 
 void write_steady_fixture(const std::string& directory) {
-  RunInfo info = base_info("wing_and_sphere", "Rectangular wing above a sphere, steady (synthetic report fixture)");
+  snapshot::RunInfo info =
+      base_info("wing_and_sphere", "Rectangular wing above a sphere, steady (synthetic report fixture)");
   info.case_yaml =
       "name: wing_and_sphere\nfreestream: {speed: 30, alpha_deg: 5}\nbodies:\n  - name: wing\n  - name: sphere\n";
   info.bodies = {
@@ -317,7 +319,7 @@ void write_steady_fixture(const std::string& directory) {
   std::vector<std::string> names;
   for (const char* owner : {"wing", "sphere"})
     for (const std::string& c : kCoefficients) names.push_back(std::string(owner) + "." + c);
-  RunDirectoryWriter writer(directory, info, names);
+  snapshot::RunDirectoryWriter writer(directory, info, names);
   std::vector<double> loads = coefficients(0.39633, 0.00731, 0.00274, 3e-15);
   const std::vector<double> sphere = coefficients(1e-6, -2e-7, 0.0, 1e-16);
   loads.insert(loads.end(), sphere.begin(), sphere.end());
@@ -327,19 +329,19 @@ void write_steady_fixture(const std::string& directory) {
       m.quad(Eigen::Vector3d(0.25 * j, -3.0 + 0.75 * i, 0), Eigen::Vector3d(0.25 * (j + 1), -3.0 + 0.75 * i, 0),
              Eigen::Vector3d(0.25 * (j + 1), -2.25 + 0.75 * i, 0), Eigen::Vector3d(0.25 * j, -2.25 + 0.75 * i, 0), 0, 0,
              0, -0.8 + 0.2 * j, 0.0);
-  Snapshot s = m.snapshot(0, 0.0);
+  snapshot::Snapshot s = m.snapshot(0, 0.0);
   s.body_names = {"wing", "sphere"};
   s.component_names = {"wing.wing", "sphere.sphere"};
   writer.write_step(s, loads);
   std::vector<std::vector<std::string>> strips;
   for (int i = 0; i < 8; ++i) {
     const double y = -3.0 + 0.75 * (i + 0.5), eta = y / 3.0;
-    strips.push_back({"0", "0", "wing", std::to_string(i), format_number(y), "1",
-                      format_number(0.5 * std::sqrt(1.0 - eta * eta)), "0.006", "-0.001"});
+    strips.push_back({"0", "0", "wing", std::to_string(i), snapshot::format_number(y), "1",
+                      snapshot::format_number(0.5 * std::sqrt(1.0 - eta * eta)), "0.006", "-0.001"});
   }
   writer.append_table("sections.csv", {"step", "time", "body", "strip", "y", "chord", "Cl", "Cd", "Cm"}, strips);
   writer.append_table("probes.csv", {"time", "wing_root_upper.Cp", "sphere_equator.Cp"}, {{"0", "-1.05", "-1.25"}});
-  RunSummary summary;
+  snapshot::RunSummary summary;
   summary.steps_completed = 1;
   summary.body_panels = 40;
   summary.wake_panels = 8;

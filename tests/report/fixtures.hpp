@@ -20,7 +20,7 @@ struct SyntheticRunOptions {
   bool sections = true;     ///< sections.csv
   bool probes = true;       ///< probes.csv
   bool validation = true;   ///< validation.json (with one failing check) and wagner.csv
-  RunStatus status = RunStatus::Completed;
+  snapshot::RunStatus status = snapshot::RunStatus::Completed;
   std::string message;  ///< summary message for a status other than Completed
 };
 

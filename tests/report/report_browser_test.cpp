@@ -51,9 +51,9 @@ std::size_t count_of(const std::string& text, const std::string& what) {
 }
 
 /// Writes a run directory from `spec` the way `upanel run` does (snapshots, loads, sections, probes).
-RunSummary solve_into(const CaseSpec& spec, const std::string& dir) {
-  Simulation sim(spec);
-  RunInfo info;
+snapshot::RunSummary solve_into(const case_file::CaseSpec& spec, const std::string& dir) {
+  solver::Simulation sim(spec);
+  snapshot::RunInfo info;
   info.case_name = spec.name;
   info.case_description = spec.description;
   info.case_file = "(built in report_browser_test)";
@@ -63,7 +63,7 @@ RunSummary solve_into(const CaseSpec& spec, const std::string& dir) {
   info.upanel_version = "test";
   info.started_utc = testing::kFixtureStarted;
   info.machine = "test machine";
-  for (const BodyInfo& b : sim.bodies()) {
+  for (const solver::BodyInfo& b : sim.bodies()) {
     std::string comps;
     for (std::size_t c = 0; c < b.components.size(); ++c)
       comps += (c ? ", " : "") + b.components[c] + " (" + std::to_string(b.component_panels[c]) + ")";
@@ -71,39 +71,39 @@ RunSummary solve_into(const CaseSpec& spec, const std::string& dir) {
                            {"panels", std::to_string(b.panels)},
                            {"trailing_edge_segments", std::to_string(b.trailing_edge_segments)},
                            {"components", comps},
-                           {"reference_area", format_number(b.reference.area)},
-                           {"reference_chord", format_number(b.reference.chord)},
-                           {"reference_span", format_number(b.reference.span)}});
+                           {"reference_area", snapshot::format_number(b.reference.area)},
+                           {"reference_chord", snapshot::format_number(b.reference.chord)},
+                           {"reference_span", snapshot::format_number(b.reference.span)}});
   }
-  RunDirectoryWriter writer(dir, info, sim.load_names());
-  struct ToDisk : StepObserver {
-    RunDirectoryWriter& w;
-    const Simulation& sim;
-    ToDisk(RunDirectoryWriter& writer, const Simulation& s) : w(writer), sim(s) {}
-    void on_step(const StepResult& r) override {
+  snapshot::RunDirectoryWriter writer(dir, info, sim.load_names());
+  struct ToDisk : solver::StepObserver {
+    snapshot::RunDirectoryWriter& w;
+    const solver::Simulation& sim;
+    ToDisk(snapshot::RunDirectoryWriter& writer, const solver::Simulation& s) : w(writer), sim(s) {}
+    void on_step(const solver::StepResult& r) override {
       if (r.write_snapshot)
         w.write_step(r.snapshot, r.loads);
       else
         w.write_loads(r.snapshot.time, r.loads);
-      const std::string time = format_number(r.snapshot.time), step = std::to_string(r.snapshot.step);
+      const std::string time = snapshot::format_number(r.snapshot.time), step = std::to_string(r.snapshot.step);
       std::vector<std::vector<std::string>> rows;
-      for (const SectionLoad& s : r.sections)
+      for (const solver::SectionLoad& s : r.sections)
         rows.push_back({step, time, sim.spec().bodies[static_cast<std::size_t>(s.body)].name, std::to_string(s.strip),
-                        format_number(s.y), format_number(s.chord), format_number(s.cl), format_number(s.cd),
-                        format_number(s.cm)});
+                        snapshot::format_number(s.y), snapshot::format_number(s.chord), snapshot::format_number(s.cl),
+                        snapshot::format_number(s.cd), snapshot::format_number(s.cm)});
       if (!rows.empty())
         w.append_table("sections.csv", {"step", "time", "body", "strip", "y", "chord", "Cl", "Cd", "Cm"}, rows);
       if (!r.probes.empty()) {
         std::vector<std::string> header{"time"}, row{time};
         for (std::size_t p = 0; p < r.probes.size(); ++p) {
           header.push_back(sim.spec().output.probes[p].name + ".Cp");
-          row.push_back(format_number(r.probes[p]));
+          row.push_back(snapshot::format_number(r.probes[p]));
         }
         w.append_table("probes.csv", header, {row});
       }
     }
   } to_disk(writer, sim);
-  const RunSummary summary = sim.run({&to_disk});
+  const snapshot::RunSummary summary = sim.run({&to_disk});
   writer.finish(summary);
   return summary;
 }
@@ -125,7 +125,7 @@ double wagner(double s) {
 
 /// Writes validation.json for an impulsive start as the app will: checks and the Wagner curve.
 void write_wagner_validation(const std::string& dir, double cl_inf) {
-  const RunDirectory run = read_run_directory(dir);
+  const snapshot::RunDirectory run = snapshot::read_run_directory(dir);
   std::size_t cl = 0;
   for (std::size_t i = 0; i < run.loads.names.size(); ++i)
     if (run.loads.names[i] == "wing.CL") cl = i;
@@ -168,10 +168,11 @@ void write_wagner_validation(const std::string& dir, double cl_inf) {
   std::ofstream(fs::path(dir) / "validation.json") << v.dump(2);
 }
 
-CaseSpec wagner_spec(double dt, int steps) {
-  CaseSpec c = testing::wagner_case(6.0, "0012", 8, 10, 5.0, dt, steps);
+case_file::CaseSpec wagner_spec(double dt, int steps) {
+  case_file::CaseSpec c = testing::wagner_case(6.0, "0012", 8, 10, 5.0, dt, steps);
   c.name = "wagner_dt" + std::string(dt < 0.2 ? "0125" : "025");
-  c.description = "Impulsively started rectangular NACA 0012 wing, AR 6, alpha 5 deg, U dt / c = " + format_number(dt);
+  c.description =
+      "Impulsively started rectangular NACA 0012 wing, AR 6, alpha 5 deg, U dt / c = " + snapshot::format_number(dt);
   c.output.probes.push_back({"root_upper", "wing", Eigen::Vector3d(0.1, 0.2, 0.05)});
   c.output.probes.push_back({"tip_lower", "wing", Eigen::Vector3d(0.3, 2.8, -0.04)});
   return c;
@@ -189,12 +190,12 @@ std::string test_root() {
 
 /// The steady wing (rendered: one frame); returns its CL, the CL(inf) of the impulsive starts.
 double make_steady(const std::string& dir) {
-  CaseSpec steady = testing::wing_case(6.0, 1.0, false, "0012", 5.0, 8, 10, Spacing::Cosine);
+  case_file::CaseSpec steady = testing::wing_case(6.0, 1.0, false, "0012", 5.0, 8, 10, geometry::Spacing::Cosine);
   steady.name = "wing_steady";
   steady.description = "Rectangular NACA 0012 wing, AR 6, alpha 5 deg (steady)";
   solve_into(steady, dir);
   render_into(dir);
-  const RunDirectory s = read_run_directory(dir);
+  const snapshot::RunDirectory s = snapshot::read_run_directory(dir);
   for (std::size_t i = 0; i < s.loads.names.size(); ++i)
     if (s.loads.names[i] == "wing.CL") return s.loads.rows.back()[i];
   ADD_FAILURE() << "no wing.CL in " << dir;

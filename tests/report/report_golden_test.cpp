@@ -196,7 +196,7 @@ TEST_F(ReportGolden, FailedRunSaysWhatHappened) {
   cut.frames = false;
   cut.validation = false;
   cut.sections = false;
-  cut.status = RunStatus::NumericalFailure;
+  cut.status = snapshot::RunStatus::NumericalFailure;
   cut.message = "step 7: non-finite doublet strengths on body aircraft (wake blow-up)";
   testing::write_unsteady_fixture(root_ + "/flyby_cut", cut);
   expect_matches_golden(render({root_ + "/flyby_cut"}, root_ + "/flyby_cut/report.html"), "failed_run");

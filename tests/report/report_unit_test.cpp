@@ -399,7 +399,7 @@ TEST(ReportPage, WriteReportRecordsItselfInTheManifest) {
   EXPECT_TRUE(r.recorded);
   EXPECT_EQ(r.file, fs::absolute(d + "/report.html").lexically_normal().string());
   EXPECT_EQ(r.bytes, fs::file_size(r.file));
-  const RunDirectory run = read_run_directory(d);
+  const snapshot::RunDirectory run = snapshot::read_run_directory(d);
   bool listed = false;
   for (const auto& [k, v] : run.info.products) listed = listed || (k == "report" && v == "report.html");
   EXPECT_TRUE(listed);
@@ -427,10 +427,10 @@ TEST(ReportPage, BadValidationFileIsAnIoErrorNamingIt) {
 TEST(ReportPage, RunKilledBeforeItsFirstStepStillGetsAReport) {
   const std::string d = scratch("killed") + "/run";
   {
-    RunInfo info;
+    snapshot::RunInfo info;
     info.case_name = "killed";
     info.bodies = {{{"name", "wing"}, {"panels", "4"}}};
-    RunDirectoryWriter writer(d, info, {"wing.CL", "wing.CD"});  // no step, no finish: "interrupted"
+    snapshot::RunDirectoryWriter writer(d, info, {"wing.CL", "wing.CD"});  // no step, no finish: "interrupted"
   }
   const RenderedReport r = render_report({d}, "", pinned());
   EXPECT_NE(r.html.find("status-warn\">interrupted"), std::string::npos);
@@ -441,7 +441,7 @@ TEST(ReportPage, RunKilledBeforeItsFirstStepStillGetsAReport) {
 // --- 3-D view ---------------------------------------------------------------------------------------
 
 TEST(ReportView3D, TrianglesColoursAndEdgesMatchTheSnapshot) {
-  Snapshot s;
+  snapshot::Snapshot s;
   s.vertices.resize(5, 3);
   s.vertices << 0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0, 2, 0, 0;
   s.faces.resize(3, 4);

@@ -12,19 +12,19 @@
 
 namespace upanel::testing {
 
-struct Capture : StepObserver {
-  Snapshot snapshot;          ///< the last step's
-  std::vector<double> loads;  ///< the last step's
+struct Capture : solver::StepObserver {
+  snapshot::Snapshot snapshot;  ///< the last step's
+  std::vector<double> loads;    ///< the last step's
   std::vector<std::string> names;
   std::vector<double> times;                 ///< every step
   std::vector<std::vector<double>> history;  ///< loads of every step
-  std::vector<std::vector<SectionLoad>> sections;
+  std::vector<std::vector<solver::SectionLoad>> sections;
   std::vector<std::vector<double>> probes;
   bool keep_snapshots = false;
-  std::vector<Snapshot> snapshots;  ///< every step, when keep_snapshots
+  std::vector<snapshot::Snapshot> snapshots;  ///< every step, when keep_snapshots
 
   void on_start(const std::vector<std::string>& n, int) override { names = n; }
-  void on_step(const StepResult& r) override {
+  void on_step(const solver::StepResult& r) override {
     snapshot = r.snapshot;
     loads = r.loads;
     times.push_back(r.snapshot.time);

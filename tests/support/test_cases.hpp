@@ -11,16 +11,16 @@
 namespace upanel::testing {
 
 /// A sphere of radius r centred at `centre`, moving with `velocity`, lat-long paneled.
-inline CaseSpec sphere_case(double r, int axial, int azimuthal, const Eigen::Vector3d& velocity,
-                            const Eigen::Vector3d& centre = Eigen::Vector3d::Zero()) {
-  CaseSpec c;
+inline case_file::CaseSpec sphere_case(double r, int axial, int azimuthal, const Eigen::Vector3d& velocity,
+                                       const Eigen::Vector3d& centre = Eigen::Vector3d::Zero()) {
+  case_file::CaseSpec c;
   c.name = "sphere";
-  BodySpec b;
+  case_file::BodySpec b;
   b.name = "sphere";
-  ComponentSpec s;
+  case_file::ComponentSpec s;
   s.name = "sphere";
-  s.kind = ComponentSpec::Kind::Revolution;
-  s.revolution.profile = sphere_profile(r);
+  s.kind = case_file::ComponentSpec::Kind::Revolution;
+  s.revolution.profile = geometry::sphere_profile(r);
   s.revolution.axial_panels = axial;
   s.revolution.azimuthal_panels = azimuthal;
   s.placement.position = Eigen::Vector3d(-r, 0.0, 0.0);  // profile nose at x = 0, centre at x = r
@@ -38,18 +38,19 @@ inline CaseSpec sphere_case(double r, int axial, int azimuthal, const Eigen::Vec
 
 /// A wing of the given planform (rectangular when `elliptic` is false), NACA section,
 /// pitched by alpha_deg, moving at `velocity` (or fixed in `freestream`).
-inline CaseSpec wing_case(double span, double root_chord, bool elliptic, const std::string& airfoil, double alpha_deg,
-                          int chordwise, int spanwise, Spacing spanwise_spacing) {
-  CaseSpec c;
+inline case_file::CaseSpec wing_case(double span, double root_chord, bool elliptic, const std::string& airfoil,
+                                     double alpha_deg, int chordwise, int spanwise,
+                                     geometry::Spacing spanwise_spacing) {
+  case_file::CaseSpec c;
   c.name = "wing";
-  BodySpec b;
+  case_file::BodySpec b;
   b.name = "wing";
-  ComponentSpec w;
+  case_file::ComponentSpec w;
   w.name = "wing";
-  w.kind = ComponentSpec::Kind::Wing;
+  w.kind = case_file::ComponentSpec::Kind::Wing;
   w.wing.mirror = true;
-  w.wing.planform = elliptic ? Planform::Elliptic : Planform::Stations;
-  WingStation root, tip;
+  w.wing.planform = elliptic ? geometry::Planform::Elliptic : geometry::Planform::Stations;
+  geometry::WingStation root, tip;
   root.y = 0.0;
   root.chord = root_chord;
   root.airfoil = airfoil;
@@ -81,14 +82,14 @@ namespace upanel::testing {
 
 /// The paper's impulsive start (Fig. 2): a rectangular wing of aspect ratio `ar` started
 /// impulsively at speed U = 1 m/s at incidence alpha_deg, time step dt_c chords per step.
-inline CaseSpec wagner_case(double ar, const std::string& airfoil, int chordwise, int spanwise, double alpha_deg,
-                            double dt_c, int steps) {
-  CaseSpec c = wing_case(ar, 1.0, false, airfoil, alpha_deg, chordwise, spanwise, Spacing::Cosine);
+inline case_file::CaseSpec wagner_case(double ar, const std::string& airfoil, int chordwise, int spanwise,
+                                       double alpha_deg, double dt_c, int steps) {
+  case_file::CaseSpec c = wing_case(ar, 1.0, false, airfoil, alpha_deg, chordwise, spanwise, geometry::Spacing::Cosine);
   c.name = "wagner";
   c.time.unsteady = true;
   c.time.dt = dt_c;  // U = 1 m/s, c = 1 m
   c.time.steps = steps;
-  c.time.start = TimeSpec::Start::Impulsive;
+  c.time.start = case_file::TimeSpec::Start::Impulsive;
   return c;
 }
 

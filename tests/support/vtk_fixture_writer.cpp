@@ -19,7 +19,7 @@
 
 namespace {
 
-using upanel::Snapshot;
+using upanel::snapshot::Snapshot;
 
 std::string json_number(double v) {
   if (!std::isfinite(v)) return "null";  // the fixture holds no non-finite array values
@@ -174,13 +174,13 @@ Snapshot make_snapshot(int step, int wake_rows) {
 
 int write_fixture(const std::filesystem::path& dir) {
   const std::filesystem::path run = dir / "run";
-  upanel::RunInfo info;
+  upanel::snapshot::RunInfo info;
   info.case_name = "vtk_reader_fixture";
   info.case_yaml = "name: vtk_reader_fixture\n";
   info.upanel_version = "fixture";
   info.threads = 1;
   const std::vector<std::string> names{"wing.CL", "wing.CD", "fin \"é\" <&>.CY"};
-  upanel::RunDirectoryWriter writer(run.string(), info, names);
+  upanel::snapshot::RunDirectoryWriter writer(run.string(), info, names);
   std::string steps = "[";
   std::string loads_time = "[", loads_rows = "[";
   for (int step = 0; step < 3; ++step) {
@@ -194,7 +194,7 @@ int write_fixture(const std::filesystem::path& dir) {
     loads_rows += std::string(step ? "," : "") + "[" + json_number(loads[0]) + "," + json_number(loads[1]) + "," +
                   json_number(loads[2]) + "]";
   }
-  upanel::RunSummary summary;
+  upanel::snapshot::RunSummary summary;
   summary.steps_completed = 3;
   summary.diagnostics["not_a_number"] = std::numeric_limits<double>::quiet_NaN();
   summary.diagnostics["residual"] = 1e-14;
@@ -203,7 +203,7 @@ int write_fixture(const std::filesystem::path& dir) {
   const std::string json = "{\"run\":\"run\",\"pvd\":\"snapshots.pvd\",\"steps\":" + steps + "]" +
                            ",\"loads\":{\"names\":" + json_strings(names) + ",\"time\":" + loads_time + "]" +
                            ",\"rows\":" + loads_rows + "]}" + ",\"null_diagnostic\":\"not_a_number\"}\n";
-  upanel::write_file_atomic((dir / "expected.json").string(), json);
+  upanel::snapshot::write_file_atomic((dir / "expected.json").string(), json);
   return 0;
 }
 
@@ -214,7 +214,7 @@ int main(int argc, char** argv) {
     const std::string mode = argc > 1 ? argv[1] : "";
     if (mode == "write" && argc == 3) return write_fixture(argv[2]);
     if (mode == "dump" && argc == 4) {
-      upanel::write_file_atomic(argv[3], snapshot_json(upanel::read_vtp(argv[2]), argv[2]) + "\n");
+      upanel::snapshot::write_file_atomic(argv[3], snapshot_json(upanel::snapshot::read_vtp(argv[2]), argv[2]) + "\n");
       return 0;
     }
     std::fprintf(stderr, "usage: %s write DIR | dump FILE.vtp OUT.json\n", argv[0]);

@@ -45,12 +45,12 @@ constexpr const char* kImpulsiveWingBody = R"(  - name: wing
 
 /// An AR-8 wing started impulsively at 6 degrees, free wake: after 40 steps its wake has
 /// 40 x 24 = 960 panels, rolled up at the tips.
-CaseSpec impulsive_wing(const std::vector<std::string>& sets) {
+case_file::CaseSpec impulsive_wing(const std::vector<std::string>& sets) {
   const std::string text =
       std::string("name: impulsive_wing\nbodies:\n") + kImpulsiveWingBody + R"(time: {dt: 0.25, steps: 40}
 output: {section_loads: false, report: false}
 )";
-  return parse_case(text, "impulsive_wing.yaml", ".", sets);
+  return case_file::parse_case(text, "impulsive_wing.yaml", ".", sets);
 }
 
 /// Columns smaller than this (side force and rolling moment of a symmetric wing: round-off) are
@@ -65,15 +65,15 @@ double max_relative_difference(const testing::Capture& a, const testing::Capture
 }
 
 struct Outcome {
-  RunSummary summary;
+  snapshot::RunSummary summary;
   testing::Capture capture;
 };
 
-Outcome run(const CaseSpec& spec) {
+Outcome run(const case_file::CaseSpec& spec) {
   Outcome r;
-  Simulation sim(spec);
+  solver::Simulation sim(spec);
   r.summary = sim.run({&r.capture});
-  EXPECT_EQ(r.summary.status, RunStatus::Completed) << r.summary.message;
+  EXPECT_EQ(r.summary.status, snapshot::RunStatus::Completed) << r.summary.message;
   return r;
 }
 
@@ -89,7 +89,7 @@ TEST(FastMethods, TreecodeSumsMatchDirectSummation) {
       direct.capture.loads[static_cast<std::size_t>(cl)], tree.capture.loads[static_cast<std::size_t>(cl)]);
   EXPECT_LE(diff, kMaxTreecodeRelativeDifference);
   // The treecode must actually have run (and only there).
-  const auto sums = [](const RunSummary& s) {
+  const auto sums = [](const snapshot::RunSummary& s) {
     const auto it = s.diagnostics.find("wake.treecode_sums");
     return it == s.diagnostics.end() ? 0.0 : it->second;
   };
@@ -181,11 +181,11 @@ time: {dt: 0.25, steps: 24}
 wake: {merge_after: 8}
 output: {section_loads: false, report: false}
 )";
-    return parse_case(text, "wing_and_sphere.yaml");
+    return case_file::parse_case(text, "wing_and_sphere.yaml");
   };
   const Outcome near = run(with_sphere(-0.3));
   const Outcome far = run(with_sphere(6.0));
-  const auto skipped = [](const RunSummary& s) {
+  const auto skipped = [](const snapshot::RunSummary& s) {
     const auto it = s.diagnostics.find("wake.merges_skipped_near_bodies");
     return it == s.diagnostics.end() ? 0.0 : it->second;
   };

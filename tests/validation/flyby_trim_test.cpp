@@ -18,8 +18,8 @@ constexpr double kTrimTolerance = 1e-4;
 /// secant steps; more means the iteration has gone wrong (the default limit is 10).
 constexpr int kMaxExpectedSolves = 5;
 
-CaseSpec wing_case(const std::string& trim) {
-  return parse_case(R"(
+case_file::CaseSpec wing_case(const std::string& trim) {
+  return case_file::parse_case(R"(
 name: trim_wing
 bodies:
   - name: wing
@@ -29,23 +29,23 @@ bodies:
     geometry: {type: wing, airfoil: "2412", span: 6, chord: 1, chordwise_panels: 10, spanwise_panels: 16}
 output: {section_loads: false, report: false}
 )",
-                    "trim_wing.yaml");
+                               "trim_wing.yaml");
 }
 
-double steady_cl(const CaseSpec& spec) {
-  Simulation sim(spec);
+double steady_cl(const case_file::CaseSpec& spec) {
+  solver::Simulation sim(spec);
   testing::Capture cap;
-  const RunSummary s = sim.run({&cap});
-  EXPECT_EQ(s.status, RunStatus::Completed) << s.message;
+  const snapshot::RunSummary s = sim.run({&cap});
+  EXPECT_EQ(s.status, snapshot::RunStatus::Completed) << s.message;
   return cap.load("wing.CL");
 }
 
 TEST(FlybyTrim, RectangularWingTrimmedToCLGivesThatCL) {
   // Yawed 30 deg and flying along its own nose: the pitch is about the body's own y axis.
-  const CaseSpec spec = wing_case("{target_cl: 0.5}");
-  const TrimOutcome out = trim_case(spec);
+  const case_file::CaseSpec spec = wing_case("{target_cl: 0.5}");
+  const solver::TrimOutcome out = solver::trim_case(spec);
   ASSERT_EQ(out.bodies.size(), 1u);
-  const TrimResult& r = out.bodies.front();
+  const solver::TrimResult& r = out.bodies.front();
   ASSERT_TRUE(r.converged) << r.message;
   EXPECT_LE(r.solves, kMaxExpectedSolves);
   const double cl = steady_cl(out.spec);
@@ -55,15 +55,15 @@ TEST(FlybyTrim, RectangularWingTrimmedToCLGivesThatCL) {
   EXPECT_DOUBLE_EQ(out.spec.bodies.front().placement.attitude_deg.y(), r.alpha_deg);
   EXPECT_DOUBLE_EQ(out.spec.bodies.front().placement.attitude_deg.z(), 30.0);
   // The resolved case carries the trimmed pitch, so a re-run converges at its first solve.
-  const CaseSpec again = parse_case(out.spec.resolved_yaml, "resolved.yaml");
+  const case_file::CaseSpec again = case_file::parse_case(out.spec.resolved_yaml, "resolved.yaml");
   EXPECT_DOUBLE_EQ(again.bodies.front().placement.attitude_deg.y(), r.alpha_deg);
-  const TrimOutcome twice = trim_case(again);
+  const solver::TrimOutcome twice = solver::trim_case(again);
   EXPECT_EQ(twice.bodies.front().solves, 1);
 }
 
 TEST(FlybyTrim, UnreachableInTooFewSolvesIsAClearFailure) {
   // Two solves cannot reach a tolerance of 1e-12 from 1 deg: reported, not thrown.
-  const TrimOutcome out = trim_case(wing_case("{target_cl: 0.9, tolerance: 1e-12, max_solves: 2}"));
+  const solver::TrimOutcome out = solver::trim_case(wing_case("{target_cl: 0.9, tolerance: 1e-12, max_solves: 2}"));
   ASSERT_EQ(out.bodies.size(), 1u);
   EXPECT_FALSE(out.converged());
   EXPECT_EQ(out.bodies.front().solves, 2);

@@ -29,7 +29,7 @@ constexpr double kMinRollRange = 0.03;
 /// same forward speed and sliding sideways at 2.5 m/s from y = 4 m to y = 0 m, so the right
 /// tip vortex passes under its span from its left tip to its right tip (and the rolling moment
 /// swings through zero) at `z` below the origin.
-CaseSpec crossing_case(double z) {
+case_file::CaseSpec crossing_case(double z) {
   const std::string text = R"(
 name: vortex_crossing
 bodies:
@@ -45,18 +45,18 @@ bodies:
 time: {dt: 0.04, steps: 40, start: steady}
 output: {section_loads: false, report: false}
 )";
-  return parse_case(text, "vortex_crossing.yaml");
+  return case_file::parse_case(text, "vortex_crossing.yaml");
 }
 
 struct Crossing {
-  RunSummary summary;
+  snapshot::RunSummary summary;
   double range = 0.0;
   double smoothness = 0.0;  ///< S of kMaxRelativeSecondDifference
   int worst_step = 0;
 };
 
 Crossing fly(double z) {
-  Simulation sim(crossing_case(z));
+  solver::Simulation sim(crossing_case(z));
   testing::Capture cap;
   Crossing c;
   c.summary = sim.run({&cap});
@@ -75,7 +75,7 @@ Crossing fly(double z) {
 }
 
 void expect_smooth(const Crossing& c) {
-  EXPECT_EQ(c.summary.status, RunStatus::Completed) << c.summary.message;
+  EXPECT_EQ(c.summary.status, snapshot::RunStatus::Completed) << c.summary.message;
   EXPECT_GE(c.range, kMinRollRange) << "rolling-moment range " << c.range << ": the follower did not meet the vortex";
   EXPECT_LE(c.smoothness, kMaxRelativeSecondDifference)
       << "max |second difference| / range of Croll: expected <= " << kMaxRelativeSecondDifference << ", actual "
@@ -104,7 +104,7 @@ constexpr double kMaxInSheetSecondDifference = 0.3;
 
 TEST(FlybyWakeCrossing, InsideTheSheetHasNoSpike) {
   const Crossing c = fly(-0.14);
-  EXPECT_EQ(c.summary.status, RunStatus::Completed) << c.summary.message;
+  EXPECT_EQ(c.summary.status, snapshot::RunStatus::Completed) << c.summary.message;
   EXPECT_GE(c.range, kMinRollRange);
   EXPECT_LE(c.smoothness, kMaxInSheetSecondDifference)
       << "max |second difference| / range of Croll: expected <= " << kMaxInSheetSecondDifference << ", actual "
@@ -116,9 +116,9 @@ TEST(FlybyWakeCrossing, InsideTheSheetHasNoSpike) {
 /// The paper's potential form on the same pass, to show what the velocity form fixes: it must
 /// still spike (S > 1), else the test above would prove nothing about the treatment.
 TEST(FlybyWakeCrossing, PotentialFormSpikesWhereVelocityFormIsSmooth) {
-  CaseSpec spec = crossing_case(-0.14);
-  spec.wake.body_influence = WakeOptions::BodyInfluence::Potential;
-  Simulation sim(spec);
+  case_file::CaseSpec spec = crossing_case(-0.14);
+  spec.wake.body_influence = case_file::WakeOptions::BodyInfluence::Potential;
+  solver::Simulation sim(spec);
   testing::Capture cap;
   sim.run({&cap});
   const std::vector<double> roll = cap.series("follower.Croll");
@@ -137,29 +137,29 @@ constexpr double kMaxGmresLoadDifference = 1e-10;
 
 /// Two runs of the crossing case (15 steps) with different solver options, both completed.
 struct Pair {
-  RunSummary first, second;
+  snapshot::RunSummary first, second;
   testing::Capture a, b;
 };
 
-Pair run_pair(const CaseSpec& first, const CaseSpec& second) {
+Pair run_pair(const case_file::CaseSpec& first, const case_file::CaseSpec& second) {
   Pair p;
-  Simulation s1(first), s2(second);
+  solver::Simulation s1(first), s2(second);
   p.first = s1.run({&p.a});
   p.second = s2.run({&p.b});
-  EXPECT_EQ(p.first.status, RunStatus::Completed) << p.first.message;
-  EXPECT_EQ(p.second.status, RunStatus::Completed) << p.second.message;
+  EXPECT_EQ(p.first.status, snapshot::RunStatus::Completed) << p.first.message;
+  EXPECT_EQ(p.second.status, snapshot::RunStatus::Completed) << p.second.message;
   EXPECT_EQ(p.a.history.size(), p.b.history.size());
   return p;
 }
 
 TEST(FlybyWakeCrossing, BlockPreconditionedGmresMatchesDenseLu) {
-  CaseSpec dense = crossing_case(-0.8);
-  dense.solver.linear_solver = SolverOptions::Linear::Dense;
+  case_file::CaseSpec dense = crossing_case(-0.8);
+  dense.solver.linear_solver = case_file::SolverOptions::Linear::Dense;
   dense.time.steps = 15;
-  CaseSpec gmres = dense;
-  gmres.solver.linear_solver = SolverOptions::Linear::Auto;
+  case_file::CaseSpec gmres = dense;
+  gmres.solver.linear_solver = case_file::SolverOptions::Linear::Auto;
   const Pair p = run_pair(dense, gmres);
-  const RunSummary &rd = p.first, &rg = p.second;
+  const snapshot::RunSummary &rd = p.first, &rg = p.second;
   const testing::Capture &cd = p.a, &cg = p.b;
   ASSERT_EQ(cd.history.size(), cg.history.size());
   double worst = 0.0;
@@ -183,11 +183,11 @@ constexpr double kMaxTreecodeLoadDifference = 2e-4;
 constexpr double kCoefficientFloor = 0.01;
 
 TEST(FlybyWakeCrossing, TreecodeMatchesDirectSummation) {
-  CaseSpec direct = crossing_case(-0.8);
+  case_file::CaseSpec direct = crossing_case(-0.8);
   direct.time.steps = 15;
-  direct.wake.summation = WakeOptions::Summation::Direct;
-  CaseSpec tree = direct;
-  tree.wake.summation = WakeOptions::Summation::Treecode;
+  direct.wake.summation = case_file::WakeOptions::Summation::Direct;
+  case_file::CaseSpec tree = direct;
+  tree.wake.summation = case_file::WakeOptions::Summation::Treecode;
   const Pair p = run_pair(direct, tree);
   std::string where;
   const double worst = testing::max_relative_load_difference(p.a, p.b, kCoefficientFloor, &where);

@@ -70,11 +70,11 @@ bodies:
 time: {dt: 0.015, steps: 80}
 output: {section_loads: false, report: false}
 )";
-  const CaseSpec spec = parse_case(text, "rolling_wing.yaml");
-  Simulation sim(spec);
+  const case_file::CaseSpec spec = case_file::parse_case(text, "rolling_wing.yaml");
+  solver::Simulation sim(spec);
   testing::Capture cap;
-  const RunSummary s = sim.run({&cap});
-  ASSERT_EQ(s.status, RunStatus::Completed) << s.message;
+  const snapshot::RunSummary s = sim.run({&cap});
+  ASSERT_EQ(s.status, snapshot::RunStatus::Completed) << s.message;
   const auto col = static_cast<std::size_t>(cap.column("wing.Croll"));
   const double last = cap.history.back()[col];
   const double earlier = cap.history[cap.history.size() - 11][col];

@@ -99,10 +99,10 @@ std::vector<double> harmonic_amplitudes(std::vector<double> x) {
 }
 
 TEST(RotorFuselage, TransducerSpectrumPeaksAtBladePassage) {
-  Simulation sim(parse_case(kReducedCase, "rotor_fuselage_reduced.yaml"));
+  solver::Simulation sim(case_file::parse_case(kReducedCase, "rotor_fuselage_reduced.yaml"));
   Capture cap;
-  const RunSummary summary = sim.run({&cap});
-  ASSERT_EQ(summary.status, RunStatus::Completed) << summary.message;
+  const snapshot::RunSummary summary = sim.run({&cap});
+  ASSERT_EQ(summary.status, snapshot::RunStatus::Completed) << summary.message;
   ASSERT_EQ(static_cast<int>(cap.probes.size()), kSteps);
   ASSERT_GE(kSteps, kStepsPerRev);
 
@@ -180,10 +180,10 @@ TEST(RotorFuselage, DownwashChangesCpUnderTheDiskByCrossFlowTheory) {
   const double v_i = lambda_i * kTipSpeed;
 
   Capture off, on;
-  Simulation(parse_case(fuselage_case(false, ct), "off.yaml")).run({&off});
-  Simulation(parse_case(fuselage_case(true, ct), "on.yaml")).run({&on});
-  const Snapshot& a = off.snapshot;
-  const Snapshot& b = on.snapshot;
+  solver::Simulation(case_file::parse_case(fuselage_case(false, ct), "off.yaml")).run({&off});
+  solver::Simulation(case_file::parse_case(fuselage_case(true, ct), "on.yaml")).run({&on});
+  const snapshot::Snapshot& a = off.snapshot;
+  const snapshot::Snapshot& b = on.snapshot;
   ASSERT_EQ(a.num_faces(), b.num_faces());
   int checked_top = 0, checked_side = 0;
   double worst = 0.0;

@@ -75,8 +75,8 @@ struct HoverRotor {
   double revolutions = 3.0;  ///< CT is averaged over the last one
 };
 
-RotorSpec rotor_spec(const HoverRotor& h) {
-  RotorSpec r;
+geometry::RotorSpec rotor_spec(const HoverRotor& h) {
+  geometry::RotorSpec r;
   r.blades = h.blades;
   r.radius = h.radius;
   r.root_cutout = h.root_cutout;
@@ -91,16 +91,16 @@ RotorSpec rotor_spec(const HoverRotor& h) {
 
 /// The hover case as the parser would make it from `type: rotor` (blades blade1..N at their
 /// azimuths, hub at the origin, shaft +z, ccw spin), in still air with a free wake.
-CaseSpec hover_case(const HoverRotor& h) {
-  CaseSpec c;
+case_file::CaseSpec hover_case(const HoverRotor& h) {
+  case_file::CaseSpec c;
   c.name = "hover";
-  BodySpec b;
+  case_file::BodySpec b;
   b.name = "rotor";
-  const RotorSpec rotor = rotor_spec(h);
-  for (const RotorBlade& blade : make_rotor_blades(rotor)) {
-    ComponentSpec comp;
+  const geometry::RotorSpec rotor = rotor_spec(h);
+  for (const geometry::RotorBlade& blade : geometry::make_rotor_blades(rotor)) {
+    case_file::ComponentSpec comp;
     comp.name = blade.name;
-    comp.kind = ComponentSpec::Kind::Wing;
+    comp.kind = case_file::ComponentSpec::Kind::Wing;
     comp.wing = blade.wing;
     comp.placement.attitude_deg = Eigen::Vector3d(0.0, 0.0, blade.yaw_deg);
     b.components.push_back(comp);
@@ -112,19 +112,19 @@ CaseSpec hover_case(const HoverRotor& h) {
   b.reference.chord = h.chord;
   b.reference.moment_point = Eigen::Vector3d::Zero();
   b.reference.velocity = 2.0 * std::numbers::pi * h.rev_per_s * h.radius;  // tip speed
-  b.reference.velocity_mode = ReferenceValues::VrefMode::Local;
+  b.reference.velocity_mode = case_file::ReferenceValues::VrefMode::Local;
   c.bodies.push_back(b);
   c.reference = b.reference;
   c.time.unsteady = true;
   c.time.dt = 1.0 / (h.rev_per_s * h.steps_per_rev);
   c.time.steps = static_cast<int>(std::lround(h.revolutions * h.steps_per_rev));
-  c.time.start = TimeSpec::Start::Impulsive;
-  c.wake.rollup = WakeOptions::Rollup::Free;
+  c.time.start = case_file::TimeSpec::Start::Impulsive;
+  c.wake.rollup = case_file::WakeOptions::Rollup::Free;
   // A smooth core of a fifth of the chord: the tip vortex of one blade passes close under the
   // next within a revolution in hover (no inflow yet), and a cutoff core lets that encounter
   // kick wake points about. The core is far smaller than the vortex spacing, so the induced
   // inflow on the disk is not changed by it.
-  c.wake.core = WakeOptions::Core::Smooth;
+  c.wake.core = case_file::WakeOptions::Core::Smooth;
   c.wake.core_radius = 0.2 * h.chord;
   c.wake.own_potential_rows = std::max(4, h.steps_per_rev / 4);
   c.output.section_loads = false;
@@ -133,7 +133,7 @@ CaseSpec hover_case(const HoverRotor& h) {
 
 /// Hover CT from BEMT with Prandtl tip loss (see the file header).
 double bemt_ct(const HoverRotor& h) {
-  const RotorSpec rotor = rotor_spec(h);
+  const geometry::RotorSpec rotor = rotor_spec(h);
   const double sigma = h.blades * h.chord / (std::numbers::pi * h.radius);
   const double a = 2.0 * std::numbers::pi * (1.0 + 0.77 * h.thickness);
   const double r0 = h.root_cutout;
@@ -141,7 +141,7 @@ double bemt_ct(const HoverRotor& h) {
   double ct = 0.0;
   for (int i = 0; i < kBemtStrips; ++i) {
     const double r = r0 + (i + 0.5) * dr;
-    const double theta = rotor_pitch_deg(rotor, r * h.radius) * std::numbers::pi / 180.0;
+    const double theta = geometry::rotor_pitch_deg(rotor, r * h.radius) * std::numbers::pi / 180.0;
     double F = 1.0, lambda = 0.0;
     for (int it = 0; it < kBemtIterations; ++it) {
       lambda = sigma * a / (16.0 * F) * (std::sqrt(1.0 + 32.0 * F * theta * r / (sigma * a)) - 1.0);
@@ -159,11 +159,11 @@ struct HoverResult {
   std::vector<double> blade_cl;  ///< per blade, mean over the same window
   int steps = 0;
   double ct_kj = 0.0;  ///< Kutta-Joukowski thrust from the trailing-edge circulation, same window
-  RunSummary summary;
+  snapshot::RunSummary summary;
 };
 
 HoverResult run_hover(const HoverRotor& h) {
-  Simulation sim(hover_case(h));
+  solver::Simulation sim(hover_case(h));
   Capture cap;
   cap.keep_snapshots = true;
   HoverResult out;
@@ -186,7 +186,7 @@ HoverResult run_hover(const HoverRotor& h) {
     double sum = 0.0;
     int m = 0;
     for (int s = first; s < last; ++s, ++m) {
-      const Snapshot& snap = cap.snapshots[static_cast<std::size_t>(s)];
+      const snapshot::Snapshot& snap = cap.snapshots[static_cast<std::size_t>(s)];
       for (int b = 0; b < h.blades; ++b)
         for (int j = 0; j < h.spanwise; ++j) {
           const double f0 = 0.5 * (1.0 - std::cos(std::numbers::pi * j / h.spanwise));
@@ -225,7 +225,7 @@ void check_hover(const HoverRotor& h, const char* label) {
       expected, r.ct_mean, 100.0 * error, 100.0 * kBemtTolerance);
   std::printf("  CT from the trailing-edge circulation (Kutta-Joukowski, same window): %.5f (%+.1f %% of BEMT)\n",
               r.ct_kj, 100.0 * (r.ct_kj / expected - 1.0));
-  ASSERT_EQ(r.summary.status, RunStatus::Completed) << r.summary.message;
+  ASSERT_EQ(r.summary.status, snapshot::RunStatus::Completed) << r.summary.message;
   ASSERT_GE(r.steps, static_cast<int>(std::lround(h.revolutions * h.steps_per_rev)));
   EXPECT_GT(r.ct_mean, 0.0) << "positive collective must give thrust along the shaft (+z)";
   EXPECT_LE(std::abs(error), kBemtTolerance) << "CT expected " << expected << ", actual " << r.ct_mean << ", error "

@@ -27,15 +27,15 @@ struct SphereError {
 SphereError sphere_cp_error(int axial, int azimuthal, const Eigen::Vector3d& velocity,
                             const Eigen::Vector3d& centre = Eigen::Vector3d::Zero(), Capture* out = nullptr) {
   const double r = 1.0;
-  Simulation sim(testing::sphere_case(r, axial, azimuthal, velocity, centre));
+  solver::Simulation sim(testing::sphere_case(r, axial, azimuthal, velocity, centre));
   Capture cap;
-  const RunSummary summary = sim.run({&cap});
-  EXPECT_EQ(summary.status, RunStatus::Completed);
+  const snapshot::RunSummary summary = sim.run({&cap});
+  EXPECT_EQ(summary.status, snapshot::RunStatus::Completed);
   const Eigen::Vector3d forward = velocity.normalized();  // front stagnation point direction
   SphereError e;
   double sum2 = 0.0;
   for (int f = 0; f < cap.snapshot.num_faces(); ++f) {
-    if (cap.snapshot.kind(f) != static_cast<int>(PanelKind::Body)) continue;
+    if (cap.snapshot.kind(f) != static_cast<int>(snapshot::PanelKind::Body)) continue;
     Eigen::Vector3d c = Eigen::Vector3d::Zero();
     int nc = 0;
     for (int k = 0; k < 4; ++k)
@@ -103,16 +103,16 @@ TEST(GalileanInvariance, MovingBodyInStillFluidEqualsFixedBodyInStream) {
   // the kernels' differences, so 1e-16 * 5e3 * (condition of the solve ~ 1e2-1e3) ~ 1e-10..1e-9;
   // 1e-8 keeps a margin while a frame error (order 1e-3 and up) still fails clearly.
   constexpr double kTolerance = 1e-8;
-  CaseSpec moving = testing::wing_case(6.0, 1.0, false, "0012", 5.0, 12, 16, Spacing::Cosine);
+  case_file::CaseSpec moving = testing::wing_case(6.0, 1.0, false, "0012", 5.0, 12, 16, geometry::Spacing::Cosine);
   moving.bodies[0].placement.position = Eigen::Vector3d(250.0, -40.0, 10.0);
   moving.bodies[0].motion.velocity = Eigen::Vector3d(-10.0, 0.0, 0.0);
-  CaseSpec fixed = moving;
+  case_file::CaseSpec fixed = moving;
   fixed.bodies[0].placement.position = Eigen::Vector3d::Zero();
   fixed.bodies[0].motion.velocity = Eigen::Vector3d::Zero();
   fixed.freestream = Eigen::Vector3d(10.0, 0.0, 0.0);
   Capture a, b;
-  Simulation(moving).run({&a});
-  Simulation(fixed).run({&b});
+  solver::Simulation(moving).run({&a});
+  solver::Simulation(fixed).run({&b});
   ASSERT_EQ(a.loads.size(), b.loads.size());
   double max_cp = 0.0;
   for (int f = 0; f < a.snapshot.num_faces(); ++f)
@@ -140,10 +140,11 @@ struct WingResult {
 WingResult elliptic_wing(double alpha_deg, double aspect_ratio, int chordwise, int spanwise) {
   const double span = 8.0;
   const double root_chord = 4.0 * span / (std::numbers::pi * aspect_ratio);
-  CaseSpec c = testing::wing_case(span, root_chord, true, "0012", alpha_deg, chordwise, spanwise, Spacing::Cosine);
-  Simulation sim(c);
+  case_file::CaseSpec c =
+      testing::wing_case(span, root_chord, true, "0012", alpha_deg, chordwise, spanwise, geometry::Spacing::Cosine);
+  solver::Simulation sim(c);
   Capture cap;
-  const RunSummary s = sim.run({&cap});
+  const snapshot::RunSummary s = sim.run({&cap});
   WingResult r;
   r.cl = cap.load("wing.CL");
   r.cd = cap.load("wing.CD");

@@ -37,14 +37,15 @@ struct WagnerError {
 WagnerError wagner_error(int chordwise, int spanwise, double dt_c, bool print, double s_end = 16.0) {
   const double alpha = 5.0;
   const int steps = static_cast<int>(std::lround(0.5 * s_end / dt_c));
-  CaseSpec steady = testing::wing_case(50.0, 1.0, false, "0015", alpha, chordwise, spanwise, Spacing::Cosine);
+  case_file::CaseSpec steady =
+      testing::wing_case(50.0, 1.0, false, "0015", alpha, chordwise, spanwise, geometry::Spacing::Cosine);
   Capture cs;
-  Simulation(steady).run({&cs});
+  solver::Simulation(steady).run({&cs});
   const double cl_inf = cs.load("wing.CL");
   Capture cap;
-  const RunSummary summary =
-      Simulation(testing::wagner_case(50.0, "0015", chordwise, spanwise, alpha, dt_c, steps)).run({&cap});
-  EXPECT_EQ(summary.status, RunStatus::Completed) << summary.message;
+  const snapshot::RunSummary summary =
+      solver::Simulation(testing::wagner_case(50.0, "0015", chordwise, spanwise, alpha, dt_c, steps)).run({&cap});
+  EXPECT_EQ(summary.status, snapshot::RunStatus::Completed) << summary.message;
   const testing::ReferenceTable& phi = wagner_phi();
   WagnerError e;
   e.s_end = s_end;
@@ -85,9 +86,9 @@ TEST(Wagner, ImpulsiveStartFollowsWagnerAndConvergesWithTimeStep) {
 TEST(Kelvin, CirculationOfBodyPlusWakeIsConservedEveryStep) {
   // Bound circulation equals the circulation shed into the wake, to round-off of the sums.
   constexpr double kRoundOff = 1e-12;
-  CaseSpec c = testing::wagner_case(6.0, "0012", 8, 10, 5.0, 0.25, 12);
+  case_file::CaseSpec c = testing::wagner_case(6.0, "0012", 8, 10, 5.0, 0.25, 12);
   Capture cap;
-  const RunSummary s = Simulation(c).run({&cap});
+  const snapshot::RunSummary s = solver::Simulation(c).run({&cap});
   const double err = s.diagnostics.at("kelvin.max_relative_error");
   std::printf("Kelvin: max relative circulation error over %d steps = %.2e (tolerance %.0e)\n", s.steps_completed, err,
               kRoundOff);
@@ -100,13 +101,13 @@ TEST(SteadyLimit, LongAfterAnImpulsiveStartLoadsMatchTheSteadySolver) {
   // (the bound). Frozen wake: the steady solver's wake is flat, so the comparison
   // isolates the time stepping from the (small) effect of rollup.
   constexpr double kRelativeTolerance = 0.01;
-  CaseSpec steady = testing::wing_case(6.0, 1.0, false, "0012", 5.0, 10, 16, Spacing::Cosine);
+  case_file::CaseSpec steady = testing::wing_case(6.0, 1.0, false, "0012", 5.0, 10, 16, geometry::Spacing::Cosine);
   Capture cs;
-  Simulation(steady).run({&cs});
-  CaseSpec c = testing::wagner_case(6.0, "0012", 10, 16, 5.0, 0.25, 80);
-  c.wake.rollup = WakeOptions::Rollup::Frozen;
+  solver::Simulation(steady).run({&cs});
+  case_file::CaseSpec c = testing::wagner_case(6.0, "0012", 10, 16, 5.0, 0.25, 80);
+  c.wake.rollup = case_file::WakeOptions::Rollup::Frozen;
   Capture cu;
-  Simulation(c).run({&cu});
+  solver::Simulation(c).run({&cu});
   for (const char* name : {"wing.CL", "wing.CM"}) {
     const double err = std::abs(cu.load(name) / cs.load(name) - 1.0);
     std::printf("steady limit %s: unsteady %.5f steady %.5f error %.3f %% (tolerance %.0f %%)\n", name, cu.load(name),
@@ -115,9 +116,9 @@ TEST(SteadyLimit, LongAfterAnImpulsiveStartLoadsMatchTheSteadySolver) {
   }
   // With a free wake the rolled-up wake changes the lift a little, still within 2 %.
   constexpr double kFreeWakeTolerance = 0.02;
-  c.wake.rollup = WakeOptions::Rollup::Free;
+  c.wake.rollup = case_file::WakeOptions::Rollup::Free;
   Capture cf;
-  Simulation(c).run({&cf});
+  solver::Simulation(c).run({&cf});
   const double err = std::abs(cf.load("wing.CL") / cs.load("wing.CL") - 1.0);
   std::printf("steady limit with free wake: CL %.5f, error %.3f %% (tolerance %.0f %%)\n", cf.load("wing.CL"),
               100 * err, 100 * kFreeWakeTolerance);
@@ -125,14 +126,14 @@ TEST(SteadyLimit, LongAfterAnImpulsiveStartLoadsMatchTheSteadySolver) {
 }
 
 /// Two wings flying as mirror images of each other about the world x-z plane.
-CaseSpec mirror_pair() {
-  CaseSpec c = testing::wagner_case(4.0, "0012", 6, 8, 4.0, 0.2, 12);
-  BodySpec a = c.bodies[0];
+case_file::CaseSpec mirror_pair() {
+  case_file::CaseSpec c = testing::wagner_case(4.0, "0012", 6, 8, 4.0, 0.2, 12);
+  case_file::BodySpec a = c.bodies[0];
   a.name = "left";
   a.placement.position = Eigen::Vector3d(0.3, -2.6, 0.1);
   a.placement.attitude_deg = Eigen::Vector3d(3.0, 4.0, 10.0);
   a.motion.velocity = Eigen::Vector3d(-1.0, 0.15, 0.02);
-  BodySpec b = a;
+  case_file::BodySpec b = a;
   b.name = "right";
   b.placement.position.y() = -a.placement.position.y();
   b.placement.attitude_deg = Eigen::Vector3d(-3.0, 4.0, -10.0);  // mirror: roll and yaw change sign
@@ -148,8 +149,8 @@ TEST(Symmetry, MirrorImageBodiesGiveMirrorImageLoads) {
   // wake steps of a 2x1000-panel system.
   constexpr double kTolerance = 1e-8;
   Capture cap;
-  const RunSummary s = Simulation(mirror_pair()).run({&cap});
-  ASSERT_EQ(s.status, RunStatus::Completed) << s.message;
+  const snapshot::RunSummary s = solver::Simulation(mirror_pair()).run({&cap});
+  ASSERT_EQ(s.status, snapshot::RunStatus::Completed) << s.message;
   const std::vector<std::pair<std::string, double>> coefficients{{"CL", 1},  {"CD", 1},     {"CM", 1},
                                                                  {"CY", -1}, {"Croll", -1}, {"Cn", -1}};
   double worst = 0.0;
@@ -170,12 +171,12 @@ TEST(Invariance, MovingTheWholeConfigurationLeavesBodyAxisLoadsUnchanged) {
   // motion: loads in body and wind axes must not change (round-off with coordinates of
   // ~100 m on 0.1 m panels).
   constexpr double kTolerance = 1e-8;
-  const CaseSpec base = mirror_pair();
-  CaseSpec moved = base;
-  const Eigen::Matrix3d q = rotation_from_euler_deg(Eigen::Vector3d(20.0, -35.0, 120.0));
+  const case_file::CaseSpec base = mirror_pair();
+  case_file::CaseSpec moved = base;
+  const Eigen::Matrix3d q = solver::rotation_from_euler_deg(Eigen::Vector3d(20.0, -35.0, 120.0));
   const Eigen::Vector3d shift(80.0, -45.0, 30.0);
-  for (BodySpec& b : moved.bodies) {
-    const Eigen::Matrix3d r = q * rotation_from_euler_deg(b.placement.attitude_deg);
+  for (case_file::BodySpec& b : moved.bodies) {
+    const Eigen::Matrix3d r = q * solver::rotation_from_euler_deg(b.placement.attitude_deg);
     // Euler angles (roll, pitch, yaw) of q * R for R = Rz Ry Rx.
     const Eigen::Vector3d ypr = r.eulerAngles(2, 1, 0);
     b.placement.attitude_deg = Eigen::Vector3d(ypr(2), ypr(1), ypr(0)) * 180.0 / std::numbers::pi;
@@ -184,8 +185,8 @@ TEST(Invariance, MovingTheWholeConfigurationLeavesBodyAxisLoadsUnchanged) {
   }
   moved.freestream = q * base.freestream;
   Capture a, b;
-  Simulation(base).run({&a});
-  Simulation(moved).run({&b});
+  solver::Simulation(base).run({&a});
+  solver::Simulation(moved).run({&b});
   ASSERT_EQ(a.history.size(), b.history.size());
   double worst = 0.0;
   for (std::size_t k = 0; k < a.history.size(); ++k)
@@ -201,13 +202,13 @@ TEST(GalileanInvariance, UnsteadyMovingWingEqualsFixedWingInStream) {
   // The impulsive start seen from the fluid (wing moving at -U) and from the wing (fixed in a
   // stream +U, wake convected by the stream): same loads and wake strengths.
   constexpr double kTolerance = 1e-8;
-  CaseSpec moving = testing::wagner_case(6.0, "0012", 8, 10, 5.0, 0.25, 12);
-  CaseSpec fixed = moving;
+  case_file::CaseSpec moving = testing::wagner_case(6.0, "0012", 8, 10, 5.0, 0.25, 12);
+  case_file::CaseSpec fixed = moving;
   fixed.bodies[0].motion.velocity = Eigen::Vector3d::Zero();
   fixed.freestream = Eigen::Vector3d(1.0, 0.0, 0.0);
   Capture a, b;
-  Simulation(moving).run({&a});
-  Simulation(fixed).run({&b});
+  solver::Simulation(moving).run({&a});
+  solver::Simulation(fixed).run({&b});
   double worst = 0.0;
   for (std::size_t k = 0; k < a.history.size(); ++k)
     for (std::size_t i = 0; i < a.names.size(); ++i) {
@@ -224,14 +225,14 @@ TEST(SteadyStart, StartsFromTheSteadySolutionWithoutAStartingTransient) {
   // impulsive-start transient (which would start ~40 % low): within 1.5 % throughout.
   constexpr double kStep0Tolerance = 0.005;
   constexpr double kDriftTolerance = 0.015;
-  CaseSpec steady = testing::wing_case(6.0, 1.0, false, "0012", 5.0, 10, 16, Spacing::Cosine);
+  case_file::CaseSpec steady = testing::wing_case(6.0, 1.0, false, "0012", 5.0, 10, 16, geometry::Spacing::Cosine);
   Capture cs;
-  Simulation(steady).run({&cs});
-  CaseSpec c = testing::wagner_case(6.0, "0012", 10, 16, 5.0, 0.25, 16);
-  c.time.start = TimeSpec::Start::Steady;
+  solver::Simulation(steady).run({&cs});
+  case_file::CaseSpec c = testing::wagner_case(6.0, "0012", 10, 16, 5.0, 0.25, 16);
+  c.time.start = case_file::TimeSpec::Start::Steady;
   c.time.start_rows = 20;
   Capture cu;
-  Simulation(c).run({&cu});
+  solver::Simulation(c).run({&cu});
   const std::vector<double> cl = cu.series("wing.CL");
   ASSERT_EQ(cl.size(), 17u);  // step 0 and 16 steps
   EXPECT_NEAR(cu.times.front(), 0.0, 0.0);
@@ -251,10 +252,10 @@ TEST(SectionLoads, StripsAddUpToTheWingLoads) {
   // on a wing of aspect ratio 6 (0.5 % allowed); the mid-span section lift of the AR-6 wing
   // must lie above the wing's CL (it carries more than the average, less than 2-D).
   constexpr double kSumTolerance = 0.005;
-  CaseSpec c = testing::wagner_case(6.0, "0012", 10, 16, 5.0, 0.25, 8);
+  case_file::CaseSpec c = testing::wagner_case(6.0, "0012", 10, 16, 5.0, 0.25, 8);
   Capture cap;
-  Simulation(c).run({&cap});
-  const std::vector<SectionLoad>& sections = cap.sections.back();
+  solver::Simulation(c).run({&cap});
+  const std::vector<solver::SectionLoad>& sections = cap.sections.back();
   ASSERT_EQ(sections.size(), 16u);
   // Strip widths of the full-span cosine spacing: y_j = -(b/2) cos(pi j / n).
   double sum = 0.0, area = 0.0;
@@ -280,11 +281,11 @@ TEST(Probes, ProbeAtTheStagnationPointReadsCpOfOne) {
   // off the equator on this coarse 16 x 32 mesh, where the exact Cp is -1.23 and the panel
   // method's discretisation error about 0.02; 0.05 catches a wrong panel or a wrong sign.
   constexpr double kTolerance = 0.05;
-  CaseSpec c = testing::sphere_case(1.0, 16, 32, Eigen::Vector3d(-1.0, 0.0, 0.0));
+  case_file::CaseSpec c = testing::sphere_case(1.0, 16, 32, Eigen::Vector3d(-1.0, 0.0, 0.0));
   c.output.probes.push_back({"nose", "sphere", Eigen::Vector3d(-1.0, 0.0, 0.0)});
   c.output.probes.push_back({"equator", "sphere", Eigen::Vector3d(0.0, 0.0, 1.0)});
   Capture cap;
-  Simulation(c).run({&cap});
+  solver::Simulation(c).run({&cap});
   ASSERT_EQ(cap.probes.back().size(), 2u);
   std::printf("probes: nose Cp %.4f (exact 1), equator Cp %.4f (exact -1.25), tolerance %.2f\n", cap.probes.back()[0],
               cap.probes.back()[1], kTolerance);
@@ -297,11 +298,11 @@ TEST(Transpiration, BlowingAddsTheSourceOfAMassFlow) {
   // of strength Q = 4 pi R^2 V_n, so the surface velocity is radial V_n everywhere and
   // Cp = -V_n^2 / V_ref^2 (Bernoulli with v_ref = V_n given). 1 % on the velocity.
   constexpr double kTolerance = 0.01;
-  CaseSpec c = testing::sphere_case(1.0, 16, 32, Eigen::Vector3d::Zero());
+  case_file::CaseSpec c = testing::sphere_case(1.0, 16, 32, Eigen::Vector3d::Zero());
   c.bodies[0].transpiration = 0.5;
   c.bodies[0].reference.velocity = 1.0;
   Capture cap;
-  Simulation(c).run({&cap});
+  solver::Simulation(c).run({&cap});
   double worst = 0.0;
   for (int f = 0; f < cap.snapshot.num_faces(); ++f)
     worst = std::max(worst, std::abs(cap.snapshot.velocity.row(f).norm() - 0.5));

@@ -45,7 +45,7 @@ Loads sphere_lift(const testing::Capture& cap) {
   return l;
 }
 
-CaseSpec wake_into_sphere() {
+case_file::CaseSpec wake_into_sphere() {
   // Wing: span 4 m, chord 1 m, 8 deg, trailing edge near z = -0.14 m. Sphere: radius 0.4 m,
   // centred 1.2 m behind the trailing edge on the sheet, at y = 1 m (inboard of the tip).
   const std::string text = R"(
@@ -62,32 +62,32 @@ bodies:
 time: {dt: 0.04, steps: 30}
 output: {section_loads: false, report: false}
 )";
-  return parse_case(text, "wake_into_sphere.yaml");
+  return case_file::parse_case(text, "wake_into_sphere.yaml");
 }
 
 TEST(WakeIntoBody, PointsStayOutsideAndLoadsStaySmooth) {
-  Simulation sim(wake_into_sphere());
+  solver::Simulation sim(wake_into_sphere());
   testing::Capture cap;
   cap.keep_snapshots = true;
-  const RunSummary summary = sim.run({&cap});
-  ASSERT_EQ(summary.status, RunStatus::Completed) << summary.message;
+  const snapshot::RunSummary summary = sim.run({&cap});
+  ASSERT_EQ(summary.status, snapshot::RunStatus::Completed) << summary.message;
   const double kept =
       summary.diagnostics.count("wake.points_kept_outside") ? summary.diagnostics.at("wake.points_kept_outside") : 0.0;
   std::printf("wake points put back outside the sphere over the run: %.0f\n", kept);
   EXPECT_GT(kept, 0.0) << "the wake never reached the sphere: the test would not exercise the rule";
 
   int inside = 0, checked = 0;
-  for (const Snapshot& s : cap.snapshots) {
+  for (const snapshot::Snapshot& s : cap.snapshots) {
     // The sphere's panels (body 1) of this step, world frame.
     std::vector<int> rows;
     for (int f = 0; f < s.num_faces(); ++f)
-      if (s.kind(f) == static_cast<int>(PanelKind::Body) && s.body_id(f) == 1) rows.push_back(f);
+      if (s.kind(f) == static_cast<int>(snapshot::PanelKind::Body) && s.body_id(f) == 1) rows.push_back(f);
     Eigen::MatrixX4i faces(static_cast<Eigen::Index>(rows.size()), 4);
     for (std::size_t i = 0; i < rows.size(); ++i) faces.row(static_cast<Eigen::Index>(i)) = s.faces.row(rows[i]);
-    SurfaceLocator sphere;
+    surface::SurfaceLocator sphere;
     sphere.build(s.vertices, faces);
     for (int f = 0; f < s.num_faces(); ++f) {
-      if (s.kind(f) != static_cast<int>(PanelKind::Wake)) continue;
+      if (s.kind(f) != static_cast<int>(snapshot::PanelKind::Wake)) continue;
       for (int c = 0; c < 4; ++c) {
         const int v = s.faces(f, c);
         if (v < 0) continue;
@@ -107,9 +107,9 @@ TEST(WakeIntoBody, PointsStayOutsideAndLoadsStaySmooth) {
 
   // Negative control: the paper's potential form on the same run jumps by the sheet's mu as it
   // sweeps through the sphere's collocation points (measured |CL| up to 5, S > 1).
-  CaseSpec potential = wake_into_sphere();
-  potential.wake.body_influence = WakeOptions::BodyInfluence::Potential;
-  Simulation sim_p(potential);
+  case_file::CaseSpec potential = wake_into_sphere();
+  potential.wake.body_influence = case_file::WakeOptions::BodyInfluence::Potential;
+  solver::Simulation sim_p(potential);
   testing::Capture cap_p;
   sim_p.run({&cap_p});
   const Loads spiky = sphere_lift(cap_p);

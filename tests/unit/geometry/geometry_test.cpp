@@ -61,10 +61,10 @@ std::string input_error_message(F&& f) {
   return "";
 }
 
-Eigen::Vector3d vertex(const PanelMesh& m, int v) { return m.vertices.row(v).transpose(); }
+Eigen::Vector3d vertex(const geometry::PanelMesh& m, int v) { return m.vertices.row(v).transpose(); }
 
 /// Right-hand normal of the header convention (not normalised; |n| = 2 area).
-Eigen::Vector3d face_normal(const PanelMesh& m, int f) {
+Eigen::Vector3d face_normal(const geometry::PanelMesh& m, int f) {
   if (m.is_triangle(f)) {
     return (vertex(m, m.faces(f, 1)) - vertex(m, m.faces(f, 0)))
         .cross(vertex(m, m.faces(f, 2)) - vertex(m, m.faces(f, 0)));
@@ -73,21 +73,21 @@ Eigen::Vector3d face_normal(const PanelMesh& m, int f) {
       .cross(vertex(m, m.faces(f, 3)) - vertex(m, m.faces(f, 1)));
 }
 
-Eigen::Vector3d face_centroid(const PanelMesh& m, int f) {
+Eigen::Vector3d face_centroid(const geometry::PanelMesh& m, int f) {
   const int n = m.is_triangle(f) ? 3 : 4;
   Eigen::Vector3d c = Eigen::Vector3d::Zero();
   for (int k = 0; k < n; ++k) c += vertex(m, m.faces(f, k));
   return c / n;
 }
 
-bool face_has_vertex(const PanelMesh& m, int f, int v) {
+bool face_has_vertex(const geometry::PanelMesh& m, int f, int v) {
   const int n = m.is_triangle(f) ? 3 : 4;
   for (int k = 0; k < n; ++k)
     if (m.faces(f, k) == v) return true;
   return false;
 }
 
-void reverse_face(PanelMesh& m, int f) {
+void reverse_face(geometry::PanelMesh& m, int f) {
   const int n = m.is_triangle(f) ? 3 : 4;
   std::vector<int> c;
   for (int k = 0; k < n; ++k) c.push_back(m.faces(f, k));
@@ -95,7 +95,7 @@ void reverse_face(PanelMesh& m, int f) {
   for (int k = 0; k < n; ++k) m.faces(f, k) = c[static_cast<std::size_t>(k)];
 }
 
-void remove_face(PanelMesh& m, int f) {
+void remove_face(geometry::PanelMesh& m, int f) {
   const int n = m.num_faces();
   Eigen::MatrixX4i faces(n - 1, 4);
   faces.topRows(f) = m.faces.topRows(f);
@@ -109,8 +109,8 @@ void remove_face(PanelMesh& m, int f) {
 }
 
 /// Unit cube [0,1]^3, six outward quads.
-PanelMesh unit_cube() {
-  PanelMesh m;
+geometry::PanelMesh unit_cube() {
+  geometry::PanelMesh m;
   m.vertices.resize(8, 3);
   for (int i = 0; i < 8; ++i) m.vertices.row(i) << (i & 1), (i >> 1) & 1, (i >> 2) & 1;
   m.faces.resize(6, 4);
@@ -142,8 +142,8 @@ double contour_area(const Eigen::MatrixX2d& p) {
 // Airfoils
 
 TEST(Airfoil, SpacingFractions) {
-  const Eigen::VectorXd u = spacing_fractions(4, Spacing::Uniform);
-  const Eigen::VectorXd c = spacing_fractions(4, Spacing::Cosine);
+  const Eigen::VectorXd u = geometry::spacing_fractions(4, geometry::Spacing::Uniform);
+  const Eigen::VectorXd c = geometry::spacing_fractions(4, geometry::Spacing::Cosine);
   ASSERT_EQ(u.size(), 5);
   ASSERT_EQ(c.size(), 5);
   for (int i = 0; i <= 4; ++i) {
@@ -152,12 +152,12 @@ TEST(Airfoil, SpacingFractions) {
   }
   EXPECT_EQ(c(0), 0.0);
   EXPECT_EQ(c(4), 1.0);
-  EXPECT_THROW((void)spacing_fractions(0, Spacing::Uniform), InputError);
+  EXPECT_THROW((void)geometry::spacing_fractions(0, geometry::Spacing::Uniform), InputError);
 }
 
 TEST(Airfoil, Naca0012MaxThickness) {
   const int n = 200;
-  const Airfoil a = naca_airfoil("0012", n);
+  const geometry::Airfoil a = geometry::naca_airfoil("0012", n);
   ASSERT_EQ(a.points.rows(), 2 * n + 1);
   // Upper row n-i and lower row n+i share the chordwise parameter; uncambered, so the same x.
   double t_max = 0.0;
@@ -181,7 +181,7 @@ TEST(Airfoil, Naca0012MaxThickness) {
 
 /// Camber line recovered exactly from a generated section: the mean of upper and lower points of
 /// the same parameter is (x, z_c(x)).
-void camber_line(const Airfoil& a, std::vector<double>& x, std::vector<double>& zc) {
+void camber_line(const geometry::Airfoil& a, std::vector<double>& x, std::vector<double>& zc) {
   const Eigen::Index n = (a.points.rows() - 1) / 2;
   for (Eigen::Index i = 0; i <= n; ++i) {
     x.push_back(0.5 * (a.points(n - i, 0) + a.points(n + i, 0)));
@@ -191,7 +191,7 @@ void camber_line(const Airfoil& a, std::vector<double>& x, std::vector<double>& 
 
 TEST(Airfoil, Naca2412Camber) {
   std::vector<double> x, zc;
-  camber_line(naca_airfoil("2412", 200), x, zc);
+  camber_line(geometry::naca_airfoil("2412", 200), x, zc);
   const auto it = std::max_element(zc.begin(), zc.end());
   const double x_max = x[static_cast<std::size_t>(it - zc.begin())];
   // The camber maximum is quadratic: sampling on a ~0.004-chord grid near x = 0.4 misses the
@@ -204,7 +204,7 @@ TEST(Airfoil, Naca2412Camber) {
 
 TEST(Airfoil, Naca23012Camber) {
   std::vector<double> x, zc;
-  camber_line(naca_airfoil("23012", 200), x, zc);
+  camber_line(geometry::naca_airfoil("23012", 200), x, zc);
   const auto it = std::max_element(zc.begin(), zc.end());
   const double x_max = x[static_cast<std::size_t>(it - zc.begin())];
   // Abbott & von Doenhoff: m = 0.2025, k1 = 15.957; dz_c/dx = 0 at x = m (1 - sqrt(m/3)).
@@ -222,19 +222,19 @@ TEST(Airfoil, ReflexedFiveDigitTurnsUpAtTrailingEdge) {
   // A reflexed camber line ends with positive slope (z_c < 0 just ahead of the TE); the
   // standard 250 line of the same series keeps descending to the TE.
   std::vector<double> x, zs, zr;
-  camber_line(naca_airfoil("25012", 100), x, zs);
+  camber_line(geometry::naca_airfoil("25012", 100), x, zs);
   x.clear();
-  camber_line(naca_airfoil("25112", 100), x, zr);
+  camber_line(geometry::naca_airfoil("25112", 100), x, zr);
   const std::size_t near_te = x.size() - 3;
   EXPECT_GT(zs[near_te], 0.0) << "25012 camber at x = " << x[near_te];
   EXPECT_LT(zr[near_te], 0.0) << "25112 camber at x = " << x[near_te];
-  EXPECT_TRUE(is_naca_designation("23112"));
-  EXPECT_FALSE(is_naca_designation("21112"));  // no reflexed 211 series
+  EXPECT_TRUE(geometry::is_naca_designation("23112"));
+  EXPECT_FALSE(geometry::is_naca_designation("21112"));  // no reflexed 211 series
 }
 
 TEST(Airfoil, ClosedTrailingEdgeAndOrder) {
   for (const std::string d : {"0012", "2412", "4415", "23012", "23112", "0006"}) {
-    const Airfoil a = naca_airfoil(d, 50);
+    const geometry::Airfoil a = geometry::naca_airfoil(d, 50);
     SCOPED_TRACE(d);
     ASSERT_EQ(a.points.rows(), 101);
     EXPECT_EQ(a.points(0, 0), 1.0);
@@ -250,34 +250,34 @@ TEST(Airfoil, ClosedTrailingEdgeAndOrder) {
 
 TEST(Airfoil, Designations) {
   for (const std::string d : {"0012", "naca0012", "NACA 0012", "Naca 2412", "NACA-23012", "  nAcA23012 ", "25112"})
-    EXPECT_TRUE(is_naca_designation(d)) << d;
+    EXPECT_TRUE(geometry::is_naca_designation(d)) << d;
   for (const std::string d :
        {"", "12", "001", "0000", "2012", "00012", "26012", "23212", "0012.dat", "naca", "NACA 00x2"})
-    EXPECT_FALSE(is_naca_designation(d)) << d;
-  EXPECT_EQ(naca_airfoil("naca 2412").name, "NACA 2412");
-  const std::string msg = input_error_message([] { (void)naca_airfoil("9x12"); });
+    EXPECT_FALSE(geometry::is_naca_designation(d)) << d;
+  EXPECT_EQ(geometry::naca_airfoil("naca 2412").name, "NACA 2412");
+  const std::string msg = input_error_message([] { (void)geometry::naca_airfoil("9x12"); });
   EXPECT_NE(msg.find("9x12"), std::string::npos) << msg;
 }
 
 TEST(Airfoil, LoadAirfoilAcceptsDesignationsAndFiles) {
-  const Airfoil ref = naca_airfoil("23012");
+  const geometry::Airfoil ref = geometry::naca_airfoil("23012");
   for (const std::string d : {"23012", "naca23012", "NACA 23012"}) {
-    const Airfoil a = load_airfoil(d);
+    const geometry::Airfoil a = geometry::load_airfoil(d);
     ASSERT_EQ(a.points.rows(), ref.points.rows()) << d;
     EXPECT_EQ((a.points - ref.points).cwiseAbs().maxCoeff(), 0.0) << d;
   }
-  const Airfoil f = load_airfoil(kAirfoilDir + "naca2412_selig.dat");
+  const geometry::Airfoil f = geometry::load_airfoil(kAirfoilDir + "naca2412_selig.dat");
   EXPECT_EQ(f.points.rows(), 71);
   const std::string missing = kAirfoilDir + "no_such_airfoil.dat";
-  const std::string msg = input_error_message([&] { (void)load_airfoil(missing); });
+  const std::string msg = input_error_message([&] { (void)geometry::load_airfoil(missing); });
   EXPECT_NE(msg.find(missing), std::string::npos) << msg;
 }
 
 TEST(Airfoil, SeligAndLednicerGiveTheSameSection) {
-  const Airfoil selig = read_airfoil_file(kAirfoilDir + "naca2412_selig.dat");
-  const Airfoil lednicer = read_airfoil_file(kAirfoilDir + "naca2412_lednicer.dat");
-  const Airfoil scaled = read_airfoil_file(kAirfoilDir + "naca2412_scaled.dat");
-  const Airfoil generated = naca_airfoil("2412", 35);
+  const geometry::Airfoil selig = geometry::read_airfoil_file(kAirfoilDir + "naca2412_selig.dat");
+  const geometry::Airfoil lednicer = geometry::read_airfoil_file(kAirfoilDir + "naca2412_lednicer.dat");
+  const geometry::Airfoil scaled = geometry::read_airfoil_file(kAirfoilDir + "naca2412_scaled.dat");
+  const geometry::Airfoil generated = geometry::naca_airfoil("2412", 35);
   EXPECT_NE(selig.name.find("NACA 2412"), std::string::npos) << selig.name;
   ASSERT_EQ(selig.points.rows(), generated.points.rows());
   ASSERT_EQ(lednicer.points.rows(), generated.points.rows());
@@ -293,7 +293,7 @@ TEST(Airfoil, SeligAndLednicerGiveTheSameSection) {
 }
 
 TEST(Airfoil, BluntTrailingEdgeIsClosedAtTheMidpoint) {
-  const Airfoil a = read_airfoil_file(kAirfoilDir + "naca0012_blunt_te.dat");
+  const geometry::Airfoil a = geometry::read_airfoil_file(kAirfoilDir + "naca0012_blunt_te.dat");
   const Eigen::Index last = a.points.rows() - 1;
   EXPECT_EQ(a.points(0, 0), a.points(last, 0));
   EXPECT_EQ(a.points(0, 1), a.points(last, 1));
@@ -322,7 +322,7 @@ TEST(Airfoil, MalformedFilesNameFileLineAndProblem) {
   };
   for (const MalformedCase& c : cases) {
     const std::string path = kAirfoilDir + c.file;
-    const std::string msg = input_error_message([&] { (void)read_airfoil_file(path); });
+    const std::string msg = input_error_message([&] { (void)geometry::read_airfoil_file(path); });
     const std::string where = c.line > 0 ? path + ":" + std::to_string(c.line) + ":" : path + ":";
     EXPECT_NE(msg.find(where), std::string::npos) << "expected '" << where << "' in: " << msg;
     EXPECT_NE(msg.find(c.phrase), std::string::npos) << "expected '" << c.phrase << "' in: " << msg;
@@ -331,7 +331,8 @@ TEST(Airfoil, MalformedFilesNameFileLineAndProblem) {
 
 TEST(Airfoil, ResampleKeepsLayoutAndShape) {
   const int n = 16;
-  const Airfoil r = resample_airfoil(naca_airfoil("0012", 200), n, Spacing::Cosine);
+  const geometry::Airfoil r =
+      geometry::resample_airfoil(geometry::naca_airfoil("0012", 200), n, geometry::Spacing::Cosine);
   ASSERT_EQ(r.points.rows(), 2 * n + 1);
   EXPECT_EQ(r.points(0, 0), 1.0);
   EXPECT_EQ(r.points(2 * n, 0), 1.0);
@@ -341,7 +342,7 @@ TEST(Airfoil, ResampleKeepsLayoutAndShape) {
   // interpolation of the 200-point contour is accurate to ~1e-7 chord (fourth order in a
   // spacing of < 0.016 chord, worse only at the nose where the samples are densest).
   constexpr double kInterpolationTolerance = 1e-6;
-  const Eigen::VectorXd f = spacing_fractions(n, Spacing::Cosine);
+  const Eigen::VectorXd f = geometry::spacing_fractions(n, geometry::Spacing::Cosine);
   for (int i = 1; i < n; ++i) {
     const double x = f(i);
     const double yt =
@@ -350,7 +351,8 @@ TEST(Airfoil, ResampleKeepsLayoutAndShape) {
     EXPECT_TRUE(close("upper z " + std::to_string(i), yt, r.points(n - i, 1), kInterpolationTolerance));
     EXPECT_TRUE(close("lower z " + std::to_string(i), -yt, r.points(n + i, 1), kInterpolationTolerance));
   }
-  const Airfoil u = resample_airfoil(read_airfoil_file(kAirfoilDir + "naca2412_selig.dat"), 10, Spacing::Uniform);
+  const geometry::Airfoil u = geometry::resample_airfoil(
+      geometry::read_airfoil_file(kAirfoilDir + "naca2412_selig.dat"), 10, geometry::Spacing::Uniform);
   EXPECT_TRUE(close("uniform upper x at 0.5", 0.5, u.points(5, 0), 1e-3));  // LE of 2412 sits at x ~ -1e-4
 }
 
@@ -358,7 +360,7 @@ TEST(Airfoil, SectionAreaOfNaca0012) {
   // Closed-TE NACA 0012 area: 2 * 5 t * int_0^1 (thickness polynomial) dx.
   const double exact = 1.2 * (0.2969 * 2.0 / 3.0 - 0.1260 / 2.0 - 0.3516 / 3.0 + 0.2843 / 4.0 - 0.1036 / 5.0);
   EXPECT_TRUE(close("analytic area", 0.0817060, exact, 1e-6));
-  const Airfoil dense = naca_airfoil("0012", 400);
+  const geometry::Airfoil dense = geometry::naca_airfoil("0012", 400);
   // The inscribed 800-gon misses O(h^2) slivers: ~1e-6 of the area on this cosine grid.
   constexpr double kDenseAreaTolerance = 1e-6;
   EXPECT_TRUE(close("400-point polygon area", exact, contour_area(dense.points), kDenseAreaTolerance));
@@ -367,28 +369,28 @@ TEST(Airfoil, SectionAreaOfNaca0012) {
 // ============================================================================================
 // Wings
 
-WingSpec rectangular_wing(int chordwise, int spanwise) {
-  WingSpec w;
+geometry::WingSpec rectangular_wing(int chordwise, int spanwise) {
+  geometry::WingSpec w;
   w.name = "rect";
-  WingStation root;
+  geometry::WingStation root;
   root.y = 0.0;
   root.chord = 1.0;
   root.airfoil = "0012";
-  WingStation tip = root;
+  geometry::WingStation tip = root;
   tip.y = 2.0;
   w.stations = {root, tip};
   w.mirror = true;
   w.chordwise_panels = chordwise;
   w.spanwise_panels = spanwise;
-  w.spanwise_spacing = Spacing::Uniform;
+  w.spanwise_spacing = geometry::Spacing::Uniform;
   return w;
 }
 
 TEST(Wing, RectangularNaca0012) {
   const int nc = 12;
   const int ns = 10;
-  const PanelMesh m = make_wing(rectangular_wing(nc, ns));
-  const MeshCheckReport rep = check_mesh(m);
+  const geometry::PanelMesh m = geometry::make_wing(rectangular_wing(nc, ns));
+  const geometry::MeshCheckReport rep = geometry::check_mesh(m);
   ASSERT_TRUE(rep.ok()) << join(rep.problems);
   ASSERT_EQ(m.num_faces(), ns * 2 * nc + 2 * nc);
   ASSERT_EQ(m.component_names.size(), 1u);
@@ -397,7 +399,8 @@ TEST(Wing, RectangularNaca0012) {
   EXPECT_EQ(m.strip.size(), m.num_faces());
 
   // An untwisted constant section is a prism: volume = section polygon area * span exactly.
-  const Airfoil section = resample_airfoil(naca_airfoil("0012", 200), nc, Spacing::Cosine);
+  const geometry::Airfoil section =
+      geometry::resample_airfoil(geometry::naca_airfoil("0012", 200), nc, geometry::Spacing::Cosine);
   const double area = contour_area(section.points);
   const double span = 4.0;
   constexpr double kPrismVolumeTolerance = 1e-12;  // relative; round-off of the divergence sum
@@ -416,7 +419,7 @@ TEST(Wing, RectangularNaca0012) {
   // Trailing edge segments: one per strip, left to right, panels touching both ends.
   ASSERT_EQ(static_cast<int>(m.trailing_edges.size()), ns);
   for (int s = 0; s < ns; ++s) {
-    const TrailingEdgeSegment& te = m.trailing_edges[static_cast<std::size_t>(s)];
+    const geometry::TrailingEdgeSegment& te = m.trailing_edges[static_cast<std::size_t>(s)];
     SCOPED_TRACE("segment " + std::to_string(s));
     EXPECT_TRUE(face_has_vertex(m, te.upper_panel, te.v0) && face_has_vertex(m, te.upper_panel, te.v1));
     EXPECT_TRUE(face_has_vertex(m, te.lower_panel, te.v0) && face_has_vertex(m, te.lower_panel, te.v1));
@@ -454,12 +457,12 @@ TEST(Wing, RectangularNaca0012) {
 }
 
 TEST(Wing, CosineMirroredSpacingIsSymmetric) {
-  WingSpec w = rectangular_wing(6, 12);
-  w.spanwise_spacing = Spacing::Cosine;
-  const PanelMesh m = make_wing(w);
-  ASSERT_TRUE(check_mesh(m).ok());
+  geometry::WingSpec w = rectangular_wing(6, 12);
+  w.spanwise_spacing = geometry::Spacing::Cosine;
+  const geometry::PanelMesh m = geometry::make_wing(w);
+  ASSERT_TRUE(geometry::check_mesh(m).ok());
   std::vector<double> ys;
-  for (const TrailingEdgeSegment& te : m.trailing_edges) ys.push_back(vertex(m, te.v0).y());
+  for (const geometry::TrailingEdgeSegment& te : m.trailing_edges) ys.push_back(vertex(m, te.v0).y());
   ys.push_back(vertex(m, m.trailing_edges.back().v1).y());
   for (std::size_t j = 0; j < ys.size(); ++j) {
     EXPECT_EQ(ys[j], -ys[ys.size() - 1 - j]) << "edge " << j;
@@ -470,14 +473,14 @@ TEST(Wing, CosineMirroredSpacingIsSymmetric) {
 }
 
 TEST(Wing, TaperedSweptTwistedDihedral) {
-  WingSpec w;
+  geometry::WingSpec w;
   w.name = "tapered";
-  WingStation root;
+  geometry::WingStation root;
   root.y = 0.0;
   root.chord = 1.2;
   root.twist_deg = 2.0;
   root.airfoil = "2412";
-  WingStation tip;
+  geometry::WingStation tip;
   tip.y = 3.0;
   tip.chord = 0.5;
   tip.twist_deg = 6.0;
@@ -487,9 +490,9 @@ TEST(Wing, TaperedSweptTwistedDihedral) {
   w.stations = {root, tip};
   w.chordwise_panels = 10;
   w.spanwise_panels = 8;
-  w.spanwise_spacing = Spacing::Cosine;
-  const PanelMesh m = make_wing(w);
-  const MeshCheckReport rep = check_mesh(m);
+  w.spanwise_spacing = geometry::Spacing::Cosine;
+  const geometry::PanelMesh m = geometry::make_wing(w);
+  const geometry::MeshCheckReport rep = geometry::check_mesh(m);
   ASSERT_TRUE(rep.ok()) << join(rep.problems);
   EXPECT_GT(rep.volume, 0.0);
   ASSERT_EQ(m.trailing_edges.size(), 8u);
@@ -520,20 +523,20 @@ TEST(Wing, TaperedSweptTwistedDihedral) {
 }
 
 TEST(Wing, SectionsBlendLinearly) {
-  WingSpec w;
-  WingStation a;
+  geometry::WingSpec w;
+  geometry::WingStation a;
   a.y = 0.0;
   a.airfoil = "0012";
-  WingStation b = a;
+  geometry::WingStation b = a;
   b.y = 1.0;
   b.airfoil = "4412";
   w.stations = {a, b};
   w.mirror = false;
   w.chordwise_panels = 8;
   w.spanwise_panels = 2;
-  w.spanwise_spacing = Spacing::Uniform;
-  const PanelMesh m = make_wing(w);
-  ASSERT_TRUE(check_mesh(m).ok());
+  w.spanwise_spacing = geometry::Spacing::Uniform;
+  const geometry::PanelMesh m = geometry::make_wing(w);
+  ASSERT_TRUE(geometry::check_mesh(m).ok());
   const int per = 16;
   for (int k = 0; k < per; ++k) {
     const Eigen::Vector3d mid = vertex(m, per + k);
@@ -549,20 +552,20 @@ TEST(Wing, EllipticPlanformConvergesAndIsClosed) {
   const double exact = kPi * (2.0 * half_span) * c_root / 4.0;
   std::vector<double> errors;
   for (int ns : {8, 16, 32}) {
-    WingSpec w;
+    geometry::WingSpec w;
     w.name = "ellipse";
-    WingStation root;
+    geometry::WingStation root;
     root.chord = c_root;
-    WingStation tip;
+    geometry::WingStation tip;
     tip.y = half_span;
     tip.chord = 0.0;
     w.stations = {root, tip};
-    w.planform = Planform::Elliptic;
+    w.planform = geometry::Planform::Elliptic;
     w.chordwise_panels = 8;
     w.spanwise_panels = ns;
-    w.spanwise_spacing = Spacing::Cosine;
-    const PanelMesh m = make_wing(w);
-    const MeshCheckReport rep = check_mesh(m);
+    w.spanwise_spacing = geometry::Spacing::Cosine;
+    const geometry::PanelMesh m = geometry::make_wing(w);
+    const geometry::MeshCheckReport rep = geometry::check_mesh(m);
     ASSERT_TRUE(rep.ok()) << "ns = " << ns << join(rep.problems);
     EXPECT_EQ((m.strip.array() < 0).count(), 0) << "pointed tips need no caps";
     ASSERT_EQ(static_cast<int>(m.trailing_edges.size()), ns);
@@ -575,7 +578,7 @@ TEST(Wing, EllipticPlanformConvergesAndIsClosed) {
     }
     // Planform from the LE and TE vertices of every edge (untwisted, LE at the section x min).
     double area = 0.0;
-    for (const TrailingEdgeSegment& te : m.trailing_edges) {
+    for (const geometry::TrailingEdgeSegment& te : m.trailing_edges) {
       auto chord_at = [&](int v_te) {
         const Eigen::Vector3d p = vertex(m, v_te);
         // The LE is nc vertices after the TE in a full section; a tip point is its own LE.
@@ -601,14 +604,14 @@ TEST(Wing, EllipticPlanformConvergesAndIsClosed) {
 }
 
 TEST(Wing, NonMirroredBlade) {
-  WingSpec w;
+  geometry::WingSpec w;
   w.name = "blade";
-  WingStation root;
+  geometry::WingStation root;
   root.y = 0.2;
   root.chord = 0.1;
   root.twist_deg = 12.0;
   root.airfoil = "0012";
-  WingStation tip;
+  geometry::WingStation tip;
   tip.y = 1.0;
   tip.chord = 0.05;
   tip.twist_deg = 2.0;
@@ -617,26 +620,27 @@ TEST(Wing, NonMirroredBlade) {
   w.mirror = false;
   w.chordwise_panels = 8;
   w.spanwise_panels = 10;
-  w.spanwise_spacing = Spacing::Cosine;
-  const PanelMesh m = make_wing(w);
-  const MeshCheckReport rep = check_mesh(m);
+  w.spanwise_spacing = geometry::Spacing::Cosine;
+  const geometry::PanelMesh m = geometry::make_wing(w);
+  const geometry::MeshCheckReport rep = geometry::check_mesh(m);
   ASSERT_TRUE(rep.ok()) << join(rep.problems);
   EXPECT_TRUE(close("root y", 0.2, m.vertices.col(1).minCoeff(), kRoundOff));
   EXPECT_TRUE(close("tip y", 1.0, m.vertices.col(1).maxCoeff(), kRoundOff));
   ASSERT_EQ(m.trailing_edges.size(), 10u);
   EXPECT_EQ((m.strip.array() == -1).count(), 2 * 8) << "root and tip caps";
   std::vector<double> widths;
-  for (const TrailingEdgeSegment& te : m.trailing_edges) widths.push_back(vertex(m, te.v1).y() - vertex(m, te.v0).y());
+  for (const geometry::TrailingEdgeSegment& te : m.trailing_edges)
+    widths.push_back(vertex(m, te.v1).y() - vertex(m, te.v0).y());
   EXPECT_LT(widths.front(), widths[5]) << "cosine spacing clusters at the root";
   EXPECT_LT(widths.back(), widths[4]) << "and at the tip";
   EXPECT_TRUE(close("root/tip strip symmetry", widths.front(), widths.back(), kRoundOff));
 }
 
 TEST(Wing, PointedTipFromStations) {
-  WingSpec w;
-  WingStation root;
+  geometry::WingSpec w;
+  geometry::WingStation root;
   root.chord = 1.0;
-  WingStation tip;
+  geometry::WingStation tip;
   tip.y = 2.0;
   tip.chord = 0.0;
   tip.x_le = 0.5;
@@ -644,44 +648,44 @@ TEST(Wing, PointedTipFromStations) {
   w.mirror = false;
   w.chordwise_panels = 6;
   w.spanwise_panels = 5;
-  const PanelMesh m = make_wing(w);
-  const MeshCheckReport rep = check_mesh(m);
+  const geometry::PanelMesh m = geometry::make_wing(w);
+  const geometry::MeshCheckReport rep = geometry::check_mesh(m);
   ASSERT_TRUE(rep.ok()) << join(rep.problems);
   EXPECT_EQ((m.strip.array() == -1).count(), 6) << "root cap only";
   for (int k = 0; k < 12; ++k) EXPECT_TRUE(m.is_triangle(4 * 12 + k));
-  const TrailingEdgeSegment& last = m.trailing_edges.back();
+  const geometry::TrailingEdgeSegment& last = m.trailing_edges.back();
   EXPECT_TRUE(close("tip point x (quarter chord of a zero chord = x_le)", 0.5, vertex(m, last.v1).x(), kRoundOff));
 }
 
 TEST(Wing, AirfoilFromFile) {
-  WingSpec w = rectangular_wing(10, 4);
+  geometry::WingSpec w = rectangular_wing(10, 4);
   w.stations[0].airfoil = kAirfoilDir + "naca2412_lednicer.dat";
   w.stations[1].airfoil = kAirfoilDir + "naca2412_selig.dat";
-  const PanelMesh m = make_wing(w);
-  const MeshCheckReport rep = check_mesh(m);
+  const geometry::PanelMesh m = geometry::make_wing(w);
+  const geometry::MeshCheckReport rep = geometry::check_mesh(m);
   EXPECT_TRUE(rep.ok()) << join(rep.problems);
 }
 
 TEST(Wing, BadSpecsNameTheField) {
   {
-    WingSpec w = rectangular_wing(8, 4);
+    geometry::WingSpec w = rectangular_wing(8, 4);
     w.stations[0].y = 0.5;
     w.stations[1].y = 0.4;
-    const std::string msg = input_error_message([&] { (void)make_wing(w); });
+    const std::string msg = input_error_message([&] { (void)geometry::make_wing(w); });
     EXPECT_NE(msg.find("stations[0].y"), std::string::npos) << msg;  // mirror needs y = 0
     EXPECT_NE(msg.find("stations[1].y"), std::string::npos) << msg;  // not increasing
   }
   {
-    WingSpec w = rectangular_wing(1, 4);
+    geometry::WingSpec w = rectangular_wing(1, 4);
     w.stations[0].chord = -1.0;
-    const std::string msg = input_error_message([&] { (void)make_wing(w); });
+    const std::string msg = input_error_message([&] { (void)geometry::make_wing(w); });
     EXPECT_NE(msg.find("chordwise_panels"), std::string::npos) << msg;
     EXPECT_NE(msg.find("stations[0].chord: wing 'rect': got -1"), std::string::npos) << msg;
   }
   {
-    WingSpec w = rectangular_wing(8, 4);
+    geometry::WingSpec w = rectangular_wing(8, 4);
     w.stations[1].airfoil = kAirfoilDir + "bad_non_numeric.dat";
-    const std::string msg = input_error_message([&] { (void)make_wing(w); });
+    const std::string msg = input_error_message([&] { (void)geometry::make_wing(w); });
     EXPECT_NE(msg.find("bad_non_numeric.dat:5:"), std::string::npos) << msg;
     EXPECT_NE(msg.find("stations[1].airfoil"), std::string::npos) << msg;
   }
@@ -695,15 +699,15 @@ TEST(Revolution, SphereConvergesSecondOrder) {
   const double v_exact = 4.0 / 3.0 * kPi * r * r * r;
   const double a_exact = 4.0 * kPi * r * r;
   // A dense profile keeps its own chord error (~(pi/4000)^2/8) far below the panel error.
-  const Eigen::MatrixX2d profile = sphere_profile(r, 4001);
+  const Eigen::MatrixX2d profile = geometry::sphere_profile(r, 4001);
   std::vector<double> ev, ea;
   for (int n : {8, 16, 32}) {
-    RevolutionSpec s;
+    geometry::RevolutionSpec s;
     s.profile = profile;
     s.axial_panels = n;
     s.azimuthal_panels = 2 * n;
-    const PanelMesh m = make_revolution(s);
-    const MeshCheckReport rep = check_mesh(m);
+    const geometry::PanelMesh m = geometry::make_revolution(s);
+    const geometry::MeshCheckReport rep = geometry::check_mesh(m);
     ASSERT_TRUE(rep.ok()) << join(rep.problems);
     ASSERT_EQ(m.num_faces(), n * 2 * n);
     ev.push_back(std::abs(rep.volume - v_exact) / v_exact);
@@ -724,9 +728,9 @@ TEST(Revolution, SphereConvergesSecondOrder) {
 }
 
 TEST(Revolution, SphereNormalsPointOutward) {
-  RevolutionSpec s;
-  s.profile = sphere_profile(1.0);
-  const PanelMesh m = make_revolution(s);
+  geometry::RevolutionSpec s;
+  s.profile = geometry::sphere_profile(1.0);
+  const geometry::PanelMesh m = geometry::make_revolution(s);
   const Eigen::Vector3d centre(1.0, 0.0, 0.0);
   int triangles = 0;
   for (int f = 0; f < m.num_faces(); ++f) {
@@ -743,13 +747,13 @@ TEST(Revolution, SphereNormalsPointOutward) {
 TEST(Revolution, Ellipsoid) {
   const double a = 2.0;
   const double b = 0.5;
-  RevolutionSpec s;
+  geometry::RevolutionSpec s;
   s.name = "ellipsoid";
-  s.profile = ellipsoid_profile(a, b, 2001);
+  s.profile = geometry::ellipsoid_profile(a, b, 2001);
   s.axial_panels = 48;
   s.azimuthal_panels = 48;
-  const PanelMesh m = make_revolution(s);
-  const MeshCheckReport rep = check_mesh(m);
+  const geometry::PanelMesh m = geometry::make_revolution(s);
+  const geometry::MeshCheckReport rep = geometry::check_mesh(m);
   ASSERT_TRUE(rep.ok()) << join(rep.problems);
   const double exact = 4.0 / 3.0 * kPi * a * b * b;
   // 48 azimuthal panels: the inscribed polygon holds (1 - sin(2 pi/48)/(2 pi/48)) = 0.29 % less
@@ -765,7 +769,7 @@ TEST(Revolution, FuselageClosedWithDocumentedShape) {
   const double radius = 0.6;
   const double fn = 0.2;
   const double ft = 0.3;
-  const Eigen::MatrixX2d p = fuselage_profile(length, radius, fn, ft, 2001);
+  const Eigen::MatrixX2d p = geometry::fuselage_profile(length, radius, fn, ft, 2001);
   ASSERT_EQ(p.rows(), 2001);
   for (Eigen::Index i = 1; i < p.rows(); ++i) ASSERT_GT(p(i, 0), p(i - 1, 0)) << "row " << i;
   // Documented formula at a few points.
@@ -778,13 +782,13 @@ TEST(Revolution, FuselageClosedWithDocumentedShape) {
   for (Eigen::Index i = 0; i < p.rows(); i += 50) {
     EXPECT_TRUE(close("profile r at x = " + std::to_string(p(i, 0)), r_of(p(i, 0)), p(i, 1), 1e-9));
   }
-  RevolutionSpec s;
+  geometry::RevolutionSpec s;
   s.name = "fuselage";
   s.profile = p;
   s.axial_panels = 60;
   s.azimuthal_panels = 48;
-  const PanelMesh m = make_revolution(s);
-  const MeshCheckReport rep = check_mesh(m);
+  const geometry::PanelMesh m = geometry::make_revolution(s);
+  const geometry::MeshCheckReport rep = geometry::check_mesh(m);
   ASSERT_TRUE(rep.ok()) << join(rep.problems);
   // Half ellipsoid nose + cylinder + parabolic tail (pi R^2 L_t 8/15).
   const double exact =
@@ -794,43 +798,44 @@ TEST(Revolution, FuselageClosedWithDocumentedShape) {
 }
 
 TEST(Revolution, BadProfiles) {
-  RevolutionSpec s;
+  geometry::RevolutionSpec s;
   s.profile.resize(4, 2);
   s.profile << 0.0, 0.1, 1.0, 0.5, 0.9, 0.5, 2.0, 0.0;
-  const std::string msg = input_error_message([&] { (void)make_revolution(s); });
+  const std::string msg = input_error_message([&] { (void)geometry::make_revolution(s); });
   EXPECT_NE(msg.find("profile[0].r"), std::string::npos) << msg;
   EXPECT_NE(msg.find("profile[2].x"), std::string::npos) << msg;
-  EXPECT_THROW((void)sphere_profile(-1.0), InputError);
-  EXPECT_THROW((void)fuselage_profile(10.0, 1.0, 0.6, 0.6), InputError);
-  s.profile = sphere_profile(1.0);
+  EXPECT_THROW((void)geometry::sphere_profile(-1.0), InputError);
+  EXPECT_THROW((void)geometry::fuselage_profile(10.0, 1.0, 0.6, 0.6), InputError);
+  s.profile = geometry::sphere_profile(1.0);
   s.azimuthal_panels = 2;
-  EXPECT_NE(input_error_message([&] { (void)make_revolution(s); }).find("azimuthal_panels"), std::string::npos);
+  EXPECT_NE(input_error_message([&] { (void)geometry::make_revolution(s); }).find("azimuthal_panels"),
+            std::string::npos);
 }
 
 // ============================================================================================
 // Mesh checks and editing
 
 TEST(MeshCheck, CubeIsValid) {
-  const MeshCheckReport rep = check_mesh(unit_cube());
+  const geometry::MeshCheckReport rep = geometry::check_mesh(unit_cube());
   ASSERT_TRUE(rep.ok()) << join(rep.problems);
   EXPECT_TRUE(close("cube volume", 1.0, rep.volume, kRoundOff));
   EXPECT_TRUE(close("cube area", 6.0, rep.area, kRoundOff));
 }
 
-PanelMesh test_sphere() {
-  RevolutionSpec s;
-  s.profile = sphere_profile(1.0, 101);
+geometry::PanelMesh test_sphere() {
+  geometry::RevolutionSpec s;
+  s.profile = geometry::sphere_profile(1.0, 101);
   s.axial_panels = 8;
   s.azimuthal_panels = 8;
-  return make_revolution(s);
+  return geometry::make_revolution(s);
 }
 
 TEST(MeshCheck, DetectsOpenMesh) {
-  PanelMesh m = test_sphere();
+  geometry::PanelMesh m = test_sphere();
   const int removed = 20;  // an interior quad
   ASSERT_FALSE(m.is_triangle(removed));
   remove_face(m, removed);
-  const MeshCheckReport rep = check_mesh(m);
+  const geometry::MeshCheckReport rep = geometry::check_mesh(m);
   ASSERT_FALSE(rep.ok());
   int open = 0;
   for (const std::string& p : rep.problems) open += p.find("is open") != std::string::npos ? 1 : 0;
@@ -840,10 +845,10 @@ TEST(MeshCheck, DetectsOpenMesh) {
 }
 
 TEST(MeshCheck, DetectsOneFlippedFace) {
-  PanelMesh m = test_sphere();
+  geometry::PanelMesh m = test_sphere();
   const int flipped = 30;
   reverse_face(m, flipped);
-  const MeshCheckReport rep = check_mesh(m);
+  const geometry::MeshCheckReport rep = geometry::check_mesh(m);
   ASSERT_FALSE(rep.ok());
   int bad = 0;
   for (const std::string& p : rep.problems) {
@@ -856,9 +861,9 @@ TEST(MeshCheck, DetectsOneFlippedFace) {
 }
 
 TEST(MeshCheck, DetectsInsideOutMesh) {
-  PanelMesh m = test_sphere();
+  geometry::PanelMesh m = test_sphere();
   for (int f = 0; f < m.num_faces(); ++f) reverse_face(m, f);
-  const MeshCheckReport rep = check_mesh(m);
+  const geometry::MeshCheckReport rep = geometry::check_mesh(m);
   ASSERT_EQ(rep.problems.size(), 1u) << join(rep.problems);
   EXPECT_NE(rep.problems[0].find("inside out"), std::string::npos) << rep.problems[0];
   EXPECT_LT(rep.volume, 0.0);
@@ -867,7 +872,7 @@ TEST(MeshCheck, DetectsInsideOutMesh) {
 TEST(MeshCheck, DetectsDegeneratePanel) {
   // Cube whose top face is a fan about the midpoint m of its edge (4,5): panel (4,5,m) is a
   // zero-area sliver, yet every edge still pairs up.
-  PanelMesh m = unit_cube();
+  geometry::PanelMesh m = unit_cube();
   m.vertices.conservativeResize(9, 3);
   m.vertices.row(8) << 0.5, 0.0, 1.0;
   Eigen::MatrixX4i faces(9, 4);
@@ -878,7 +883,7 @@ TEST(MeshCheck, DetectsDegeneratePanel) {
   m.faces = faces;
   m.component = Eigen::VectorXi::Zero(9);
   m.strip = Eigen::VectorXi::Constant(9, -1);
-  const MeshCheckReport rep = check_mesh(m);
+  const geometry::MeshCheckReport rep = geometry::check_mesh(m);
   ASSERT_EQ(rep.problems.size(), 1u) << join(rep.problems);
   EXPECT_EQ(rep.problems[0].rfind("panel 5: area 0 (degenerate", 0), 0u) << rep.problems[0];
   EXPECT_TRUE(close("volume of the fanned cube", 1.0, rep.volume, kRoundOff));
@@ -886,37 +891,37 @@ TEST(MeshCheck, DetectsDegeneratePanel) {
 
 TEST(MeshCheck, DetectsNonManifoldEdge) {
   // Two cubes touching along one edge: that edge borders four panels.
-  PanelMesh m = unit_cube();
-  PanelMesh other = unit_cube();
-  transform_mesh(other, Eigen::Matrix3d::Identity(), Eigen::Vector3d(1.0, 1.0, 0.0));
-  append_mesh(m, other);
-  const MeshCheckReport rep = check_mesh(m);
+  geometry::PanelMesh m = unit_cube();
+  geometry::PanelMesh other = unit_cube();
+  geometry::transform_mesh(other, Eigen::Matrix3d::Identity(), Eigen::Vector3d(1.0, 1.0, 0.0));
+  geometry::append_mesh(m, other);
+  const geometry::MeshCheckReport rep = geometry::check_mesh(m);
   ASSERT_FALSE(rep.ok());
   EXPECT_TRUE(any_contains(rep.problems, "is non-manifold: shared by 4 panels")) << join(rep.problems);
 }
 
 TEST(MeshCheck, MergesSeamDuplicatesBeforeChecking) {
   // Every face with its own four vertices, jittered well below the merge tolerance.
-  const PanelMesh cube = unit_cube();
-  PanelMesh soup = cube;
+  const geometry::PanelMesh cube = unit_cube();
+  geometry::PanelMesh soup = cube;
   soup.vertices.resize(24, 3);
   for (int f = 0; f < 6; ++f)
     for (int k = 0; k < 4; ++k) {
       soup.vertices.row(4 * f + k) = cube.vertices.row(cube.faces(f, k)).array() + 1e-13 * (f + 1);
       soup.faces(f, k) = 4 * f + k;
     }
-  const MeshCheckReport rep = check_mesh(soup);
+  const geometry::MeshCheckReport rep = geometry::check_mesh(soup);
   EXPECT_TRUE(rep.ok()) << join(rep.problems);
-  merge_close_vertices(soup, 1e-9);
+  geometry::merge_close_vertices(soup, 1e-9);
   EXPECT_EQ(soup.num_vertices(), 8);
-  MeshCheckOptions exact;
+  geometry::MeshCheckOptions exact;
   exact.merge_tolerance = 0.0;
-  EXPECT_TRUE(check_mesh(soup, exact).ok()) << join(check_mesh(soup, exact).problems);
+  EXPECT_TRUE(geometry::check_mesh(soup, exact).ok()) << join(geometry::check_mesh(soup, exact).problems);
 }
 
 TEST(MeshCheck, MergeTurnsCollapsedQuadsIntoTriangles) {
   // Square pyramid whose sides are quads ending in two copies of the apex.
-  PanelMesh m;
+  geometry::PanelMesh m;
   m.vertices.resize(8, 3);
   m.vertices << 0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0,        // base
       0.5, 0.5, 1, 0.5, 0.5, 1, 0.5, 0.5, 1, 0.5, 0.5, 1;  // apex copies 4..7
@@ -926,36 +931,36 @@ TEST(MeshCheck, MergeTurnsCollapsedQuadsIntoTriangles) {
   m.component = Eigen::VectorXi::Zero(5);
   m.component_names = {"pyramid"};
   m.strip = Eigen::VectorXi::Constant(5, -1);
-  m.trailing_edges.push_back(TrailingEdgeSegment{1, 3, 7, 2});
-  merge_close_vertices(m, 1e-9);
+  m.trailing_edges.push_back(geometry::TrailingEdgeSegment{1, 3, 7, 2});
+  geometry::merge_close_vertices(m, 1e-9);
   EXPECT_EQ(m.num_vertices(), 5);
   EXPECT_FALSE(m.is_triangle(0));
   for (int f = 1; f < 5; ++f) EXPECT_TRUE(m.is_triangle(f)) << "side " << f;
   EXPECT_EQ(m.trailing_edges[0].v0, 4);  // renumbered apex
   EXPECT_EQ(m.trailing_edges[0].v1, 2);
-  MeshCheckOptions exact;
+  geometry::MeshCheckOptions exact;
   exact.merge_tolerance = 0.0;
   m.trailing_edges.clear();
-  const MeshCheckReport rep = check_mesh(m, exact);
+  const geometry::MeshCheckReport rep = geometry::check_mesh(m, exact);
   ASSERT_TRUE(rep.ok()) << join(rep.problems);
   EXPECT_TRUE(close("pyramid volume", 1.0 / 3.0, rep.volume, kRoundOff));
 }
 
 TEST(MeshCheck, TrailingEdgeSegmentsAreChecked) {
-  PanelMesh m = make_wing(rectangular_wing(6, 4));
-  ASSERT_TRUE(check_mesh(m).ok());
+  geometry::PanelMesh m = geometry::make_wing(rectangular_wing(6, 4));
+  ASSERT_TRUE(geometry::check_mesh(m).ok());
   m.trailing_edges[2].lower_panel = 0;
-  const MeshCheckReport rep = check_mesh(m);
+  const geometry::MeshCheckReport rep = geometry::check_mesh(m);
   EXPECT_TRUE(any_contains(rep.problems, "trailing edge 2: lower panel 0 does not contain vertex"))
       << join(rep.problems);
 }
 
 TEST(MeshCheck, RequireValidMeshThrowsWithSummary) {
-  PanelMesh m = test_sphere();
-  EXPECT_NO_THROW(require_valid_mesh(m, "body 'ball'"));
+  geometry::PanelMesh m = test_sphere();
+  EXPECT_NO_THROW(geometry::require_valid_mesh(m, "body 'ball'"));
   remove_face(m, 20);
   try {
-    require_valid_mesh(m, "body 'ball'");
+    geometry::require_valid_mesh(m, "body 'ball'");
     FAIL() << "expected InputError";
   } catch (const InputError& e) {
     ASSERT_EQ(e.problems().size(), 1u);
@@ -967,12 +972,12 @@ TEST(MeshCheck, RequireValidMeshThrowsWithSummary) {
 }
 
 TEST(MeshEdit, AppendMeshOffsetsEverything) {
-  const PanelMesh wing = make_wing(rectangular_wing(6, 4));
-  PanelMesh ball = test_sphere();
-  transform_mesh(ball, Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.0, 0.0, 5.0));
-  PanelMesh all;
-  append_mesh(all, wing);
-  append_mesh(all, ball);
+  const geometry::PanelMesh wing = geometry::make_wing(rectangular_wing(6, 4));
+  geometry::PanelMesh ball = test_sphere();
+  geometry::transform_mesh(ball, Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.0, 0.0, 5.0));
+  geometry::PanelMesh all;
+  geometry::append_mesh(all, wing);
+  geometry::append_mesh(all, ball);
   ASSERT_EQ(all.num_faces(), wing.num_faces() + ball.num_faces());
   ASSERT_EQ(all.num_vertices(), wing.num_vertices() + ball.num_vertices());
   ASSERT_EQ(all.component_names.size(), 2u);
@@ -984,21 +989,22 @@ TEST(MeshEdit, AppendMeshOffsetsEverything) {
   EXPECT_EQ(all.strip(all.num_faces() - 1), -1);
   ASSERT_EQ(all.trailing_edges.size(), wing.trailing_edges.size());
   EXPECT_EQ(all.faces(wing.num_faces(), 0), ball.faces(0, 0) + wing.num_vertices());
-  EXPECT_EQ(all.faces(wing.num_faces(), 3), kNoVertex);
-  const MeshCheckReport rep = check_mesh(all);
+  EXPECT_EQ(all.faces(wing.num_faces(), 3), geometry::kNoVertex);
+  const geometry::MeshCheckReport rep = geometry::check_mesh(all);
   ASSERT_TRUE(rep.ok()) << join(rep.problems);
-  EXPECT_TRUE(close("volumes add", check_mesh(wing).volume + check_mesh(ball).volume, rep.volume, kRoundOff));
+  EXPECT_TRUE(close("volumes add", geometry::check_mesh(wing).volume + geometry::check_mesh(ball).volume, rep.volume,
+                    kRoundOff));
 }
 
 TEST(MeshEdit, TransformMesh) {
-  PanelMesh m = unit_cube();
+  geometry::PanelMesh m = unit_cube();
   const Eigen::Matrix3d r = Eigen::AngleAxisd(0.5 * kPi, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  transform_mesh(m, r, Eigen::Vector3d(1.0, 2.0, 3.0));
+  geometry::transform_mesh(m, r, Eigen::Vector3d(1.0, 2.0, 3.0));
   // Vertex 1 = (1, 0, 0) -> R (1,0,0) + t = (0, 1, 0) + t.
   EXPECT_TRUE(close("x", 1.0, m.vertices(1, 0), kRoundOff));
   EXPECT_TRUE(close("y", 3.0, m.vertices(1, 1), kRoundOff));
   EXPECT_TRUE(close("z", 3.0, m.vertices(1, 2), kRoundOff));
-  const MeshCheckReport rep = check_mesh(m);
+  const geometry::MeshCheckReport rep = geometry::check_mesh(m);
   ASSERT_TRUE(rep.ok()) << join(rep.problems);
   EXPECT_TRUE(close("rotated volume", 1.0, rep.volume, kRoundOff));
 }

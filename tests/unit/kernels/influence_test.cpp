@@ -75,18 +75,18 @@ double rel_error(double expected, double actual, double scale) {
   return std::abs(actual - expected) / std::max(std::abs(expected), scale);
 }
 
-KernelOptions exact_options() {
-  KernelOptions o;
+kernels::KernelOptions exact_options() {
+  kernels::KernelOptions o;
   o.far_field_ratio = kInf;
   return o;
 }
 
-PanelSet single_panel(const std::vector<Eigen::Vector3d>& corners) {
+kernels::PanelSet single_panel(const std::vector<Eigen::Vector3d>& corners) {
   Eigen::MatrixX3d v(static_cast<Eigen::Index>(corners.size()), 3);
   for (std::size_t k = 0; k < corners.size(); ++k) v.row(static_cast<Eigen::Index>(k)) = corners[k].transpose();
   Eigen::MatrixX4i f(1, 4);
   f << 0, 1, 2, (corners.size() == 4 ? 3 : -1);
-  return make_panel_set(v, f);
+  return kernels::make_panel_set(v, f);
 }
 
 /// A planar test panel placed in 3-D with an arbitrary rotation and offset, so that the local
@@ -207,7 +207,7 @@ struct Frame {
   Eigen::Vector3d m;
 };
 
-Frame frame_of(const PanelSet& ps) {
+Frame frame_of(const kernels::PanelSet& ps) {
   return {ps.centroid.row(0).transpose(), ps.normal.row(0).transpose(), ps.l.row(0).transpose(),
           ps.m.row(0).transpose()};
 }
@@ -221,7 +221,7 @@ struct Probe {
 /// Near points (0.05 to 2 panel sizes; above corners and edges; in-plane outside; on an edge
 /// extension) and far points of a test panel.
 std::vector<Probe> probes(const TestPanel& t) {
-  const PanelSet ps = single_panel(t.corners);
+  const kernels::PanelSet ps = single_panel(t.corners);
   const Frame f = frame_of(ps);
   const double h = t.size;
   std::vector<Probe> out;
@@ -387,7 +387,7 @@ std::vector<NamedMesh> closed_meshes() {
 // Geometry.
 
 TEST(PanelSet, UnitSquareFrameAndLocalCorners) {
-  const PanelSet ps = single_panel({{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}});
+  const kernels::PanelSet ps = single_panel({{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}});
   ASSERT_EQ(ps.size(), 1);
   expect_near_reported("area", 1.0, ps.area(0), kGeometryTol);
   expect_near_reported("radius", std::sqrt(0.5), ps.radius(0), kGeometryTol);
@@ -404,7 +404,7 @@ TEST(PanelSet, UnitSquareFrameAndLocalCorners) {
 }
 
 TEST(PanelSet, TriangleRepeatsCornerTwo) {
-  const PanelSet ps = single_panel({{0, 0, 0}, {2, 0, 0}, {0, 1, 0}});
+  const kernels::PanelSet ps = single_panel({{0, 0, 0}, {2, 0, 0}, {0, 1, 0}});
   EXPECT_EQ(ps.num_corners(0), 3);
   expect_near_reported("area", 1.0, ps.area(0), kGeometryTol);
   expect_near_reported("centroid x", 2.0 / 3.0, ps.centroid(0, 0), kGeometryTol);
@@ -419,7 +419,7 @@ TEST(PanelSet, TriangleRepeatsCornerTwo) {
 
 TEST(PanelSet, NonPlanarQuadIsProjected) {
   const std::vector<Eigen::Vector3d> v = {{0, 0, 0.1}, {1, 0, -0.1}, {1, 1, 0.1}, {0, 1, -0.1}};
-  const PanelSet ps = single_panel(v);
+  const kernels::PanelSet ps = single_panel(v);
   const Eigen::Vector3d n = ps.normal.row(0).transpose();
   const Eigen::Vector3d expected_n = ((v[2] - v[0]).cross(v[3] - v[1])).normalized();
   expect_near_reported("normal along diagonal cross", 1.0, n.dot(expected_n), kGeometryTol);
@@ -439,16 +439,16 @@ TEST(PanelSet, NonPlanarQuadIsProjected) {
 // Exact potentials vs quadrature.
 
 TEST(PanelPotential, MatchesQuadratureNearAndFar) {
-  const KernelOptions options = exact_options();
+  const kernels::KernelOptions options = exact_options();
   for (const TestPanel& t : test_panels()) {
-    const PanelSet ps = single_panel(t.corners);
+    const kernels::PanelSet ps = single_panel(t.corners);
     double worst_d = 0.0;
     double worst_s = 0.0;
     double worst_ref = 0.0;
     for (const Probe& pr : probes(t)) {
       const Reference ref = reference_integrals(t, pr.p, 40, 12);
       const Reference ref_coarse = reference_integrals(t, pr.p, 28, 10);
-      const UnitPotential got = panel_potential(ps, 0, pr.p, options);
+      const kernels::UnitPotential got = kernels::panel_potential(ps, 0, pr.p, options);
       const std::string what = t.name + ", " + pr.label;
       // Floor for the relative error of the doublet: it passes through zero in the plane.
       const double doublet_scale = ps.area(0) / (4 * kPi * (pr.p - ps.centroid.row(0).transpose()).squaredNorm());
@@ -476,14 +476,14 @@ TEST(PanelPotential, MatchesQuadratureNearAndFar) {
 }
 
 TEST(PanelPotential, SourceVelocityMatchesQuadrature) {
-  const KernelOptions options = exact_options();
+  const kernels::KernelOptions options = exact_options();
   for (const TestPanel& t : test_panels()) {
-    const PanelSet ps = single_panel(t.corners);
+    const kernels::PanelSet ps = single_panel(t.corners);
     double worst = 0.0;
     for (const Probe& pr : probes(t)) {
       if (pr.in_plane) continue;  // log-singular edge lines are avoided by the other points
       const Reference ref = reference_integrals(t, pr.p, 40, 12);
-      const Eigen::Vector3d got = source_velocity(ps, 0, pr.p, options);
+      const Eigen::Vector3d got = kernels::source_velocity(ps, 0, pr.p, options);
       const double e = (got - ref.source_velocity).norm() / ref.source_velocity.norm();
       worst = std::max(worst, e);
       EXPECT_LE(e, kQuadratureRelTol) << t.name << ", " << pr.label << ": expected " << ref.source_velocity.transpose()
@@ -496,26 +496,28 @@ TEST(PanelPotential, SourceVelocityMatchesQuadrature) {
 
 TEST(PanelPotential, SignConventionsAtTheSheet) {
   const TestPanel t = test_panels()[1];
-  const PanelSet ps = single_panel(t.corners);
+  const kernels::PanelSet ps = single_panel(t.corners);
   const Frame f = frame_of(ps);
-  const KernelOptions options = exact_options();
+  const kernels::KernelOptions options = exact_options();
   // Distance small enough that the limits are reached to ~z/size.
   constexpr double kOffset = 1e-9;
   constexpr double kLimitTol = 1e-8;  // phi_d = 1/2 - O(z / size)
   const Eigen::Vector3d inside = f.c + 0.1 * f.l - 0.05 * f.m;
-  expect_near_reported("doublet just above", 0.5, panel_potential(ps, 0, inside + kOffset * f.n, options).doublet,
-                       kLimitTol);
-  expect_near_reported("doublet just below", -0.5, panel_potential(ps, 0, inside - kOffset * f.n, options).doublet,
-                       kLimitTol);
-  expect_near_reported("doublet in plane (interior limit)", -0.5, panel_potential(ps, 0, inside, options).doublet, 0.0);
-  expect_near_reported("doublet at centroid (interior limit)", -0.5, panel_potential(ps, 0, f.c, options).doublet, 0.0);
+  expect_near_reported("doublet just above", 0.5,
+                       kernels::panel_potential(ps, 0, inside + kOffset * f.n, options).doublet, kLimitTol);
+  expect_near_reported("doublet just below", -0.5,
+                       kernels::panel_potential(ps, 0, inside - kOffset * f.n, options).doublet, kLimitTol);
+  expect_near_reported("doublet in plane (interior limit)", -0.5,
+                       kernels::panel_potential(ps, 0, inside, options).doublet, 0.0);
+  expect_near_reported("doublet at centroid (interior limit)", -0.5,
+                       kernels::panel_potential(ps, 0, f.c, options).doublet, 0.0);
   // Source: normal velocity jumps by sigma (+1/2 above, -1/2 below), potential continuous.
   expect_near_reported("source normal velocity above", 0.5,
-                       source_velocity(ps, 0, inside + kOffset * f.n, options).dot(f.n), kLimitTol);
+                       kernels::source_velocity(ps, 0, inside + kOffset * f.n, options).dot(f.n), kLimitTol);
   expect_near_reported("source normal velocity below", -0.5,
-                       source_velocity(ps, 0, inside - kOffset * f.n, options).dot(f.n), kLimitTol);
-  const double s_above = panel_potential(ps, 0, inside + kOffset * f.n, options).source;
-  const double s_in = panel_potential(ps, 0, inside, options).source;
+                       kernels::source_velocity(ps, 0, inside - kOffset * f.n, options).dot(f.n), kLimitTol);
+  const double s_above = kernels::panel_potential(ps, 0, inside + kOffset * f.n, options).source;
+  const double s_in = kernels::panel_potential(ps, 0, inside, options).source;
   expect_near_reported("source potential continuous across the sheet", s_in, s_above, kLimitTol);
   EXPECT_LT(s_in, 0.0) << "phi_s = -1/(4 pi) int 1/r must be negative";
 }
@@ -524,13 +526,13 @@ TEST(PanelPotential, DegenerateEdgeQuadEqualsTriangle) {
   const TestPanel tri = test_panels()[2];
   TestPanel quad = tri;
   quad.corners = {tri.corners[0], tri.corners[1], tri.corners[2], tri.corners[0]};  // corner 3 = corner 0
-  const PanelSet pt = single_panel(tri.corners);
-  const PanelSet pq = single_panel(quad.corners);
-  const KernelOptions options = exact_options();
+  const kernels::PanelSet pt = single_panel(tri.corners);
+  const kernels::PanelSet pq = single_panel(quad.corners);
+  const kernels::KernelOptions options = exact_options();
   double worst = 0.0;
   for (const Probe& pr : probes(tri)) {
-    const UnitPotential a = panel_potential(pt, 0, pr.p, options);
-    const UnitPotential b = panel_potential(pq, 0, pr.p, options);
+    const kernels::UnitPotential a = kernels::panel_potential(pt, 0, pr.p, options);
+    const kernels::UnitPotential b = kernels::panel_potential(pq, 0, pr.p, options);
     worst = std::max({worst, std::abs(a.doublet - b.doublet), std::abs(a.source - b.source)});
     EXPECT_TRUE(std::isfinite(b.doublet) && std::isfinite(b.source)) << pr.label;
   }
@@ -539,10 +541,10 @@ TEST(PanelPotential, DegenerateEdgeQuadEqualsTriangle) {
                                    << ", tolerance " << kDegenerateTol;
   // A point exactly on a corner and on an edge stays finite.
   for (const Eigen::Vector3d& p : {tri.corners[0], Eigen::Vector3d(0.5 * (tri.corners[0] + tri.corners[1]))}) {
-    const UnitPotential v = panel_potential(pq, 0, p, options);
+    const kernels::UnitPotential v = kernels::panel_potential(pq, 0, p, options);
     EXPECT_TRUE(std::isfinite(v.doublet) && std::isfinite(v.source));
-    EXPECT_TRUE(source_velocity(pq, 0, p, options).allFinite());
-    EXPECT_TRUE(doublet_velocity(pq, 0, p, options).allFinite());
+    EXPECT_TRUE(kernels::source_velocity(pq, 0, p, options).allFinite());
+    EXPECT_TRUE(kernels::doublet_velocity(pq, 0, p, options).allFinite());
   }
 }
 
@@ -560,9 +562,9 @@ struct FarFieldError {
   [[nodiscard]] double max() const { return std::max({doublet, source, doublet_velocity, source_velocity}); }
 };
 
-FarFieldError far_field_error(const PanelSet& ps, double ratio, int directions) {
-  KernelOptions exact = exact_options();
-  KernelOptions far;
+FarFieldError far_field_error(const kernels::PanelSet& ps, double ratio, int directions) {
+  kernels::KernelOptions exact = exact_options();
+  kernels::KernelOptions far;
   far.far_field_ratio = 1e-3;  // everything beyond 0.001 radius: far field
   FarFieldError err;
   const Eigen::Vector3d c = ps.centroid.row(0).transpose();
@@ -574,16 +576,18 @@ FarFieldError far_field_error(const PanelSet& ps, double ratio, int directions) 
     const double rho = std::sqrt(1.0 - zc * zc);
     const double phi = i * kPi * (3.0 - std::sqrt(5.0));
     const Eigen::Vector3d p = c + big_r * Eigen::Vector3d(rho * std::cos(phi), rho * std::sin(phi), zc);
-    const UnitPotential pe = panel_potential(ps, 0, p, exact);
-    const UnitPotential pf = panel_potential(ps, 0, p, far);
+    const kernels::UnitPotential pe = kernels::panel_potential(ps, 0, p, exact);
+    const kernels::UnitPotential pf = kernels::panel_potential(ps, 0, p, far);
     err.doublet = std::max(err.doublet, std::abs(pe.doublet - pf.doublet) / (a4 / (big_r * big_r)));
     err.source = std::max(err.source, std::abs(pe.source - pf.source) / (a4 / big_r));
     err.doublet_velocity =
-        std::max(err.doublet_velocity, (doublet_velocity(ps, 0, p, exact) - doublet_velocity(ps, 0, p, far)).norm() /
-                                           (2 * a4 / (big_r * big_r * big_r)));
+        std::max(err.doublet_velocity,
+                 (kernels::doublet_velocity(ps, 0, p, exact) - kernels::doublet_velocity(ps, 0, p, far)).norm() /
+                     (2 * a4 / (big_r * big_r * big_r)));
     err.source_velocity =
         std::max(err.source_velocity,
-                 (source_velocity(ps, 0, p, exact) - source_velocity(ps, 0, p, far)).norm() / (a4 / (big_r * big_r)));
+                 (kernels::source_velocity(ps, 0, p, exact) - kernels::source_velocity(ps, 0, p, far)).norm() /
+                     (a4 / (big_r * big_r)));
   }
   return err;
 }
@@ -591,7 +595,7 @@ FarFieldError far_field_error(const PanelSet& ps, double ratio, int directions) 
 TEST(FarField, ErrorAtSwitchDistanceTable) {
   // The table behind the default far_field_ratio (docs/theory.md).
   for (const TestPanel& t : test_panels()) {
-    const PanelSet ps = single_panel(t.corners);
+    const kernels::PanelSet ps = single_panel(t.corners);
     std::printf("[measured] far-field error %-13s", t.name.c_str());
     for (double ratio : {5.0, 10.0, 20.0, 40.0}) {
       const FarFieldError e = far_field_error(ps, ratio, 400);
@@ -604,9 +608,9 @@ TEST(FarField, ErrorAtSwitchDistanceTable) {
 }
 
 TEST(FarField, JumpAtDefaultSwitchIsBelowDocumentedBound) {
-  const KernelOptions defaults;
+  const kernels::KernelOptions defaults;
   for (const TestPanel& t : test_panels()) {
-    const PanelSet ps = single_panel(t.corners);
+    const kernels::PanelSet ps = single_panel(t.corners);
     const Eigen::Vector3d c = ps.centroid.row(0).transpose();
     const double switch_r = defaults.far_field_ratio * ps.radius(0);
     const double a4 = ps.area(0) / (4 * kPi);
@@ -620,14 +624,17 @@ TEST(FarField, JumpAtDefaultSwitchIsBelowDocumentedBound) {
       const Eigen::Vector3d dir(rho * std::cos(phi), rho * std::sin(phi), zc);
       const Eigen::Vector3d inner = c + switch_r * (1 - 1e-9) * dir;  // exact branch
       const Eigen::Vector3d outer = c + switch_r * (1 + 1e-9) * dir;  // far-field branch
-      const UnitPotential a = panel_potential(ps, 0, inner, defaults);
-      const UnitPotential b = panel_potential(ps, 0, outer, defaults);
+      const kernels::UnitPotential a = kernels::panel_potential(ps, 0, inner, defaults);
+      const kernels::UnitPotential b = kernels::panel_potential(ps, 0, outer, defaults);
       const double jd = std::abs(a.doublet - b.doublet) / (a4 / (switch_r * switch_r));
       const double js = std::abs(a.source - b.source) / (a4 / switch_r);
-      const double jvd = (doublet_velocity(ps, 0, inner, defaults) - doublet_velocity(ps, 0, outer, defaults)).norm() /
-                         (2 * a4 / (switch_r * switch_r * switch_r));
-      const double jvs = (source_velocity(ps, 0, inner, defaults) - source_velocity(ps, 0, outer, defaults)).norm() /
-                         (a4 / (switch_r * switch_r));
+      const double jvd =
+          (kernels::doublet_velocity(ps, 0, inner, defaults) - kernels::doublet_velocity(ps, 0, outer, defaults))
+              .norm() /
+          (2 * a4 / (switch_r * switch_r * switch_r));
+      const double jvs =
+          (kernels::source_velocity(ps, 0, inner, defaults) - kernels::source_velocity(ps, 0, outer, defaults)).norm() /
+          (a4 / (switch_r * switch_r));
       worst_potential = std::max({worst_potential, jd, js});
       worst_velocity = std::max({worst_velocity, jvd, jvs});
     }
@@ -649,13 +656,13 @@ TEST(FarField, DefaultBarelyMovesTheSphereSolution) {
   // Dirichlet problem of a unit sphere in a unit stream along x (sigma = -n_x, C mu = -B sigma):
   // the far field must change mu far less than the discretisation error (exact: mu = x / 2).
   const Mesh mesh = latlong_sphere(20, 40);
-  const PanelSet ps = make_panel_set(mesh.vertices, mesh.faces);
+  const kernels::PanelSet ps = kernels::make_panel_set(mesh.vertices, mesh.faces);
   const Eigen::VectorXd sigma = -ps.normal.col(0);
   Eigen::MatrixXd C;
   Eigen::MatrixXd B;
-  potential_influence(ps, ps.centroid, true, exact_options(), C, &B);
+  kernels::potential_influence(ps, ps.centroid, true, exact_options(), C, &B);
   const Eigen::VectorXd mu_exact = Eigen::PartialPivLU<Eigen::MatrixXd>(C).solve(-B * sigma);
-  potential_influence(ps, ps.centroid, true, KernelOptions{}, C, &B);
+  kernels::potential_influence(ps, ps.centroid, true, kernels::KernelOptions{}, C, &B);
   const Eigen::VectorXd mu_default = Eigen::PartialPivLU<Eigen::MatrixXd>(C).solve(-B * sigma);
   const double change = (mu_default - mu_exact).cwiseAbs().maxCoeff();
   const double discretisation = (mu_exact - 0.5 * ps.centroid.col(0)).cwiseAbs().maxCoeff();
@@ -699,17 +706,17 @@ Eigen::Vector3d ring_by_quadrature(const std::vector<Eigen::Vector3d>& corners, 
 }
 
 TEST(Velocity, DoubletPanelEqualsVortexRing) {
-  const KernelOptions options = exact_options();
+  const kernels::KernelOptions options = exact_options();
   std::vector<TestPanel> panels = test_panels();
   // A non-planar quad: the ring runs through the corners as given.
   panels.push_back({"non-planar", {{0, 0, 0.1}, {1, 0, -0.1}, {1.1, 0.9, 0.1}, {0, 1, -0.1}}, 1.1});
   for (const TestPanel& t : panels) {
-    const PanelSet ps = single_panel(t.corners);
+    const kernels::PanelSet ps = single_panel(t.corners);
     double worst = 0.0;
     for (const Probe& pr : probes(t)) {
       if (pr.in_plane) continue;  // points on edge lines: singular segment
       const Eigen::Vector3d ref = ring_by_quadrature(t.corners, pr.p);
-      const Eigen::Vector3d got = doublet_velocity(ps, 0, pr.p, options);
+      const Eigen::Vector3d got = kernels::doublet_velocity(ps, 0, pr.p, options);
       const double e = (got - ref).norm() / ref.norm();
       worst = std::max(worst, e);
       EXPECT_LE(e, kRingRelTol) << t.name << ", " << pr.label << ": expected " << ref.transpose() << ", actual "
@@ -732,9 +739,9 @@ Eigen::Vector3d gradient_fd(const F& f, const Eigen::Vector3d& p, double h) {
 }
 
 TEST(Velocity, VelocitiesAreGradientsOfPotentials) {
-  const KernelOptions options = exact_options();
+  const kernels::KernelOptions options = exact_options();
   for (const TestPanel& t : test_panels()) {
-    const PanelSet ps = single_panel(t.corners);
+    const kernels::PanelSet ps = single_panel(t.corners);
     const Frame f = frame_of(ps);
     double worst_d = 0.0;
     double worst_s = 0.0;
@@ -745,12 +752,12 @@ TEST(Velocity, VelocitiesAreGradientsOfPotentials) {
       double dist = std::abs((pr.p - f.c).dot(f.n));
       for (const Eigen::Vector3d& c : t.corners) dist = std::min(dist, (pr.p - c).norm());
       const double h = 1e-3 * dist;
-      const Eigen::Vector3d gd =
-          gradient_fd([&](const Eigen::Vector3d& q) { return panel_potential(ps, 0, q, options).doublet; }, pr.p, h);
-      const Eigen::Vector3d gs =
-          gradient_fd([&](const Eigen::Vector3d& q) { return panel_potential(ps, 0, q, options).source; }, pr.p, h);
-      const Eigen::Vector3d vd = doublet_velocity(ps, 0, pr.p, options);
-      const Eigen::Vector3d vs = source_velocity(ps, 0, pr.p, options);
+      const Eigen::Vector3d gd = gradient_fd(
+          [&](const Eigen::Vector3d& q) { return kernels::panel_potential(ps, 0, q, options).doublet; }, pr.p, h);
+      const Eigen::Vector3d gs = gradient_fd(
+          [&](const Eigen::Vector3d& q) { return kernels::panel_potential(ps, 0, q, options).source; }, pr.p, h);
+      const Eigen::Vector3d vd = kernels::doublet_velocity(ps, 0, pr.p, options);
+      const Eigen::Vector3d vs = kernels::source_velocity(ps, 0, pr.p, options);
       const double ed = (vd - gd).norm() / vd.norm();
       const double es = (vs - gs).norm() / vs.norm();
       worst_d = std::max(worst_d, ed);
@@ -769,34 +776,34 @@ TEST(Velocity, VelocitiesAreGradientsOfPotentials) {
 
 TEST(Velocity, CutoffAndCoreRadius) {
   const TestPanel t = test_panels()[0];
-  const PanelSet ps = single_panel(t.corners);
+  const kernels::PanelSet ps = single_panel(t.corners);
   const Frame f = frame_of(ps);
   const Eigen::Vector3d a = t.corners[0];
   const Eigen::Vector3d b = t.corners[1];
   const Eigen::Vector3d mid = 0.5 * (a + b);
   // Within the cut-off of edge 0-1: only the other three segments contribute.
-  KernelOptions cut = exact_options();
+  kernels::KernelOptions cut = exact_options();
   cut.cutoff = 1e-3;
   const Eigen::Vector3d p = mid + 5e-4 * f.n;
   const std::vector<Eigen::Vector3d> c = t.corners;
   // Expected: the three other segments, by independent quadrature.
   Eigen::Vector3d expected = Eigen::Vector3d::Zero();
   for (std::size_t k = 1; k < c.size(); ++k) expected += segment_by_quadrature(c[k], c[(k + 1) % c.size()], p, 64);
-  const Eigen::Vector3d got = doublet_velocity(ps, 0, p, cut);
+  const Eigen::Vector3d got = kernels::doublet_velocity(ps, 0, p, cut);
   constexpr double kCutoffTol = 1e-10;  // same as kRingRelTol: closed form vs quadrature
   expect_near_reported("ring with edge inside cut-off, |error|", 0.0, (got - expected).norm() / expected.norm(),
                        kCutoffTol);
 
   // Core radius: a smooth, bounded velocity at the edge; far from the edges it agrees with the
   // singular ring to O((core / distance)^2).
-  KernelOptions core = exact_options();
+  kernels::KernelOptions core = exact_options();
   core.core_radius = 1e-2;
-  const Eigen::Vector3d on_edge = doublet_velocity(ps, 0, mid + 1e-6 * f.n, core);
+  const Eigen::Vector3d on_edge = kernels::doublet_velocity(ps, 0, mid + 1e-6 * f.n, core);
   EXPECT_TRUE(on_edge.allFinite());
   EXPECT_LT(on_edge.norm(), 1.0 / (4 * kPi * core.core_radius)) << "core-regularised velocity must stay bounded";
   const Eigen::Vector3d centre = f.c + 0.3 * f.n;
-  const Eigen::Vector3d v0 = doublet_velocity(ps, 0, centre, exact_options());
-  const Eigen::Vector3d v1 = doublet_velocity(ps, 0, centre, core);
+  const Eigen::Vector3d v0 = kernels::doublet_velocity(ps, 0, centre, exact_options());
+  const Eigen::Vector3d v1 = kernels::doublet_velocity(ps, 0, centre, core);
   constexpr double kCoreFarTol = 1e-3;  // (core / 0.3)^2 ~ 1e-3
   expect_near_reported("core radius far from the edges, relative change", 0.0, (v1 - v0).norm() / v0.norm(),
                        kCoreFarTol);
@@ -806,9 +813,9 @@ TEST(Velocity, CutoffAndCoreRadius) {
 // Closed meshes: solid-angle identity.
 
 TEST(SolidAngle, ClosedMeshesInteriorMinusOneExteriorZero) {
-  const KernelOptions options = exact_options();
+  const kernels::KernelOptions options = exact_options();
   for (const NamedMesh& nm : closed_meshes()) {
-    const PanelSet ps = make_panel_set(nm.mesh.vertices, nm.mesh.faces);
+    const kernels::PanelSet ps = kernels::make_panel_set(nm.mesh.vertices, nm.mesh.faces);
     for (int j = 0; j < ps.size(); ++j) {
       ASSERT_GT(ps.normal.row(j).dot(ps.centroid.row(j)), 0.0) << nm.name << ": test mesh must be outward";
     }
@@ -822,7 +829,7 @@ TEST(SolidAngle, ClosedMeshesInteriorMinusOneExteriorZero) {
     double worst = 0.0;
     for (const auto& [p, expected] : cases) {
       double sum = 0.0;
-      for (int j = 0; j < ps.size(); ++j) sum += panel_potential(ps, j, p, options).doublet;
+      for (int j = 0; j < ps.size(); ++j) sum += kernels::panel_potential(ps, j, p, options).doublet;
       worst = std::max(worst, std::abs(sum - expected));
       expect_near_reported(nm.name + " sum of doublet potentials at |p|=" + std::to_string(p.norm()), expected, sum,
                            kSolidAngleTol);
@@ -833,14 +840,14 @@ TEST(SolidAngle, ClosedMeshesInteriorMinusOneExteriorZero) {
 
 TEST(SolidAngle, RowSumsOfCollocationMatrix) {
   for (const NamedMesh& nm : closed_meshes()) {
-    const PanelSet ps = make_panel_set(nm.mesh.vertices, nm.mesh.faces);
+    const kernels::PanelSet ps = kernels::make_panel_set(nm.mesh.vertices, nm.mesh.faces);
     Eigen::MatrixXd C;
-    potential_influence(ps, ps.centroid, true, exact_options(), C, nullptr);
+    kernels::potential_influence(ps, ps.centroid, true, exact_options(), C, nullptr);
     const Eigen::VectorXd rows_exact = C.rowwise().sum();
     const double err_exact = (rows_exact.array() + 1.0).abs().maxCoeff();
     EXPECT_LE(err_exact, kSolidAngleTol) << nm.name << " (exact): row sums expected -1, worst error " << err_exact
                                          << ", tolerance " << kSolidAngleTol;
-    potential_influence(ps, ps.centroid, true, KernelOptions{}, C, nullptr);
+    kernels::potential_influence(ps, ps.centroid, true, kernels::KernelOptions{}, C, nullptr);
     const Eigen::VectorXd rows_far = C.rowwise().sum();
     const double err_far = (rows_far.array() + 1.0).abs().maxCoeff();
     EXPECT_LE(err_far, kRowSumFarFieldTol) << nm.name << " (default far field): row sums expected -1, worst error "
@@ -850,9 +857,9 @@ TEST(SolidAngle, RowSumsOfCollocationMatrix) {
   }
   // A finer sphere, where most entries use the far field.
   const Mesh fine = latlong_sphere(40, 80);
-  const PanelSet ps = make_panel_set(fine.vertices, fine.faces);
+  const kernels::PanelSet ps = kernels::make_panel_set(fine.vertices, fine.faces);
   Eigen::MatrixXd C;
-  potential_influence(ps, ps.centroid, true, KernelOptions{}, C, nullptr);
+  kernels::potential_influence(ps, ps.centroid, true, kernels::KernelOptions{}, C, nullptr);
   const double err_far = (C.rowwise().sum().array() + 1.0).abs().maxCoeff();
   EXPECT_LE(err_far, kRowSumFarFieldTol) << "lat-long 40x80 (default far field): worst row-sum error " << err_far
                                          << ", tolerance " << kRowSumFarFieldTol;
@@ -865,18 +872,18 @@ TEST(SolidAngle, RowSumsOfCollocationMatrix) {
 
 TEST(DenseLoops, PotentialInfluenceMatchesPointFunctions) {
   const Mesh mesh = latlong_sphere(10, 20);
-  const PanelSet ps = make_panel_set(mesh.vertices, mesh.faces);
-  const KernelOptions options;  // default far field: both branches are used
+  const kernels::PanelSet ps = kernels::make_panel_set(mesh.vertices, mesh.faces);
+  const kernels::KernelOptions options;  // default far field: both branches are used
   // Collocation points.
   Eigen::MatrixXd C;
   Eigen::MatrixXd B;
-  potential_influence(ps, ps.centroid, true, options, C, &B);
+  kernels::potential_influence(ps, ps.centroid, true, options, C, &B);
   ASSERT_EQ(C.rows(), ps.size());
   ASSERT_EQ(B.cols(), ps.size());
   double worst = 0.0;
   for (int i = 0; i < ps.size(); ++i) {
     for (int j = 0; j < ps.size(); ++j) {
-      const UnitPotential u = panel_potential(ps, j, ps.centroid.row(i).transpose(), options);
+      const kernels::UnitPotential u = kernels::panel_potential(ps, j, ps.centroid.row(i).transpose(), options);
       const double scale =
           ps.area(j) / (4 * kPi * std::max(1e-30, (ps.centroid.row(i) - ps.centroid.row(j)).squaredNorm()));
       const double ed = rel_error(u.doublet, C(i, j), std::min(scale, 1.0));
@@ -891,24 +898,24 @@ TEST(DenseLoops, PotentialInfluenceMatchesPointFunctions) {
   Eigen::MatrixX3d pts(7, 3);
   pts << 0, 0, 0, 0.3, 0.2, -0.1, 1.02, 0, 0, 0, 1.5, 0.2, -2, 1, 3, 0.1, -0.99, 0.05, 10, 0, 0;
   Eigen::MatrixXd C2;
-  potential_influence(ps, pts, false, options, C2, nullptr);
+  kernels::potential_influence(ps, pts, false, options, C2, nullptr);
   double worst2 = 0.0;
   for (int i = 0; i < pts.rows(); ++i) {
     for (int j = 0; j < ps.size(); ++j) {
-      const UnitPotential u = panel_potential(ps, j, pts.row(i).transpose(), options);
+      const kernels::UnitPotential u = kernels::panel_potential(ps, j, pts.row(i).transpose(), options);
       worst2 = std::max(worst2, std::abs(u.doublet - C2(i, j)) / std::max(std::abs(u.doublet), 1e-12));
     }
   }
   EXPECT_LE(worst2, kSamePathRelTol) << "field-point C vs panel_potential: worst relative error " << worst2
                                      << ", tolerance " << kSamePathRelTol;
-  EXPECT_THROW(potential_influence(ps, pts, true, options, C2, nullptr), std::invalid_argument);
+  EXPECT_THROW(kernels::potential_influence(ps, pts, true, options, C2, nullptr), std::invalid_argument);
   std::printf("[measured] potential_influence vs panel_potential: collocation %.2e, field points %.2e\n", worst,
               worst2);
 }
 
 TEST(DenseLoops, InducedVelocityMatchesPointFunctions) {
   const Mesh mesh = latlong_sphere(10, 20);
-  const PanelSet ps = make_panel_set(mesh.vertices, mesh.faces);
+  const kernels::PanelSet ps = kernels::make_panel_set(mesh.vertices, mesh.faces);
   Eigen::VectorXd mu(ps.size());
   Eigen::VectorXd sigma(ps.size());
   for (int j = 0; j < ps.size(); ++j) {
@@ -919,11 +926,11 @@ TEST(DenseLoops, InducedVelocityMatchesPointFunctions) {
   pts << 0, 0, 0.2, 1.05, 0.1, 0.0, 0.0, -1.3, 0.4, 3, 2, 1, 0.2, 0.3, 1.01, 20, -5, 2;
   double worst = 0.0;
   for (const double core : {0.0, 0.05}) {
-    KernelOptions options;
+    kernels::KernelOptions options;
     options.core_radius = core;
     for (const bool with_source : {true, false}) {
       const Eigen::VectorXd s = with_source ? sigma : Eigen::VectorXd();
-      const Eigen::MatrixX3d v = induced_velocity(ps, mu, s, pts, options);
+      const Eigen::MatrixX3d v = kernels::induced_velocity(ps, mu, s, pts, options);
       for (int i = 0; i < pts.rows(); ++i) {
         Eigen::Vector3d ref = Eigen::Vector3d::Zero();
         double magnitude = 0.0;
@@ -941,7 +948,7 @@ TEST(DenseLoops, InducedVelocityMatchesPointFunctions) {
       }
     }
   }
-  EXPECT_THROW((void)induced_velocity(ps, Eigen::VectorXd::Zero(3), sigma, pts, KernelOptions{}),
+  EXPECT_THROW((void)kernels::induced_velocity(ps, Eigen::VectorXd::Zero(3), sigma, pts, kernels::KernelOptions{}),
                std::invalid_argument);
   std::printf("[measured] induced_velocity vs summed point functions: max relative error %.2e\n", worst);
 }
@@ -950,7 +957,7 @@ TEST(DenseLoops, ResultsDoNotDependOnTheThreadCount) {
   // Every entry / every point's sum is computed in a fixed order whatever the schedule, so the
   // results are bit-identical for any number of threads (reproducible runs).
   const Mesh mesh = latlong_sphere(12, 24);
-  const PanelSet ps = make_panel_set(mesh.vertices, mesh.faces);
+  const kernels::PanelSet ps = kernels::make_panel_set(mesh.vertices, mesh.faces);
   const Eigen::VectorXd mu = Eigen::VectorXd::LinSpaced(ps.size(), -1.0, 2.0);
   const Eigen::VectorXd sigma = Eigen::VectorXd::LinSpaced(ps.size(), 0.5, -0.5);
   const Eigen::MatrixX3d points = 1.03 * ps.centroid;
@@ -958,13 +965,13 @@ TEST(DenseLoops, ResultsDoNotDependOnTheThreadCount) {
   omp_set_num_threads(1);
   Eigen::MatrixXd C1;
   Eigen::MatrixXd B1;
-  potential_influence(ps, ps.centroid, true, KernelOptions{}, C1, &B1);
-  const Eigen::MatrixX3d v1 = induced_velocity(ps, mu, sigma, points, KernelOptions{});
+  kernels::potential_influence(ps, ps.centroid, true, kernels::KernelOptions{}, C1, &B1);
+  const Eigen::MatrixX3d v1 = kernels::induced_velocity(ps, mu, sigma, points, kernels::KernelOptions{});
   omp_set_num_threads(3);
   Eigen::MatrixXd C3;
   Eigen::MatrixXd B3;
-  potential_influence(ps, ps.centroid, true, KernelOptions{}, C3, &B3);
-  const Eigen::MatrixX3d v3 = induced_velocity(ps, mu, sigma, points, KernelOptions{});
+  kernels::potential_influence(ps, ps.centroid, true, kernels::KernelOptions{}, C3, &B3);
+  const Eigen::MatrixX3d v3 = kernels::induced_velocity(ps, mu, sigma, points, kernels::KernelOptions{});
   omp_set_num_threads(saved);
   EXPECT_EQ((C1 - C3).cwiseAbs().maxCoeff(), 0.0) << "C differs between 1 and 3 threads";
   EXPECT_EQ((B1 - B3).cwiseAbs().maxCoeff(), 0.0) << "B differs between 1 and 3 threads";
@@ -975,11 +982,11 @@ TEST(DenseLoops, ConstantDoubletOnClosedSurfaceInducesNoVelocity) {
   // Rings of a closed mesh share every edge with opposite orientation, so a uniform mu induces
   // zero velocity everywhere (the potential is the constant -mu inside, 0 outside).
   const Mesh mesh = cube_mesh(4);
-  const PanelSet ps = make_panel_set(mesh.vertices, mesh.faces);
+  const kernels::PanelSet ps = kernels::make_panel_set(mesh.vertices, mesh.faces);
   const Eigen::VectorXd mu = Eigen::VectorXd::Ones(ps.size());
   Eigen::MatrixX3d pts(3, 3);
   pts << 0.1, 0.2, 0.3, 0.9, -0.9, 0.5, 2, 1, -1.5;
-  const Eigen::MatrixX3d v = induced_velocity(ps, mu, Eigen::VectorXd(), pts, exact_options());
+  const Eigen::MatrixX3d v = kernels::induced_velocity(ps, mu, Eigen::VectorXd(), pts, exact_options());
   constexpr double kCancellationTol = 1e-12;  // O(1) segment terms cancelling pairwise
   for (int i = 0; i < pts.rows(); ++i)
     expect_near_reported("|v| of uniform mu", 0.0, v.row(i).norm(), kCancellationTol);
@@ -1033,7 +1040,7 @@ TEST(WakeOnPoints, VelocityEqualsInducedVelocityWithoutPointCores) {
   // With no per-point core the velocity form is the rings' induced velocity (same segment law,
   // same far field), summed by a different loop.
   const Mesh mesh = wavy_sheet(8, 12, false);
-  const PanelSet rings = make_panel_set(mesh.vertices, mesh.faces);
+  const kernels::PanelSet rings = kernels::make_panel_set(mesh.vertices, mesh.faces);
   Eigen::VectorXd mu(rings.size());
   for (int j = 0; j < rings.size(); ++j) mu(j) = std::sin(0.21 * j) + 0.3;
   const Eigen::MatrixX3d pts = points_around_sheet(700);
@@ -1041,10 +1048,10 @@ TEST(WakeOnPoints, VelocityEqualsInducedVelocityWithoutPointCores) {
   const Eigen::VectorXd no_core = Eigen::VectorXd::Zero(pts.rows());
   double worst = 0.0;
   for (const double core : {0.0, 0.05}) {
-    KernelOptions options;
+    kernels::KernelOptions options;
     options.core_radius = core;
-    const WakeOnPoints w = wake_on_points(rings, mu, nullptr, pts, vp, no_core, options);
-    const Eigen::MatrixX3d ref = induced_velocity(rings, mu, Eigen::VectorXd(), pts, options);
+    const kernels::WakeOnPoints w = kernels::wake_on_points(rings, mu, nullptr, pts, vp, no_core, options);
+    const Eigen::MatrixX3d ref = kernels::induced_velocity(rings, mu, Eigen::VectorXd(), pts, options);
     EXPECT_EQ(w.potential_rate.size(), 0) << "no corner velocities: potential_rate stays empty";
     const double scale = ref.rowwise().norm().maxCoeff();
     const double e = (w.velocity - ref).cwiseAbs().maxCoeff() / scale;
@@ -1058,14 +1065,14 @@ TEST(WakeOnPoints, VelocityEqualsInducedVelocityWithoutPointCores) {
 TEST(WakeOnPoints, PointCoreBoundsTheVelocityNearASegment) {
   // A point on a ring's edge: without a core the segment is cut off (0); with a point core c
   // the velocity at distance h from a long straight segment is ~ Gamma h / (2 pi (h^2 + c^2)).
-  const PanelSet ring = single_panel({{0, 0, 0}, {40, 0, 0}, {40, 40, 0}, {0, 40, 0}});
+  const kernels::PanelSet ring = single_panel({{0, 0, 0}, {40, 0, 0}, {40, 40, 0}, {0, 40, 0}});
   const Eigen::VectorXd mu = Eigen::VectorXd::Constant(1, 2.0);
   constexpr double kH = 0.01;
   constexpr double kCore = 0.02;
   Eigen::MatrixX3d pts(1, 3);
   pts << 20, -kH, 0;  // beside the middle of the edge y = 0, in the ring's plane
-  const WakeOnPoints w = wake_on_points(ring, mu, nullptr, pts, Eigen::MatrixX3d::Zero(1, 3),
-                                        Eigen::VectorXd::Constant(1, kCore), exact_options());
+  const kernels::WakeOnPoints w = kernels::wake_on_points(ring, mu, nullptr, pts, Eigen::MatrixX3d::Zero(1, 3),
+                                                          Eigen::VectorXd::Constant(1, kCore), exact_options());
   const double expected = 2.0 * kH / (2 * kPi * (kH * kH + kCore * kCore));
   // The other three edges are >= 20 m away: 2 / (4 pi 20) ~ 0.008 of induced velocity each,
   // bounded by 0.03 in all.
@@ -1080,7 +1087,7 @@ TEST(WakeOnPoints, PotentialRateEqualsFiniteDifferenceOfThePotential) {
   // of the summed ring potentials (triangles: always planar, so the flat-panel potential is the
   // ring's solid angle). Exact kernels, no core, points away from the sheet.
   const Mesh mesh = wavy_sheet(6, 8, true);
-  const PanelSet rings0 = make_panel_set(mesh.vertices, mesh.faces);
+  const kernels::PanelSet rings0 = kernels::make_panel_set(mesh.vertices, mesh.faces);
   Eigen::VectorXd mu(rings0.size());
   for (int j = 0; j < rings0.size(); ++j) mu(j) = std::cos(0.17 * j) + 0.5;
   const Eigen::Vector3d u(1.5, -0.4, 0.7);
@@ -1092,13 +1099,13 @@ TEST(WakeOnPoints, PotentialRateEqualsFiniteDifferenceOfThePotential) {
   pts << 0.4, 0.1, 0.5, 1.2, -0.6, -0.35, 2.0, 0.9, 0.3, -0.6, 0.0, 0.2, 0.9, 0.2, 0.3;
   Eigen::MatrixX3d vp(5, 3);
   vp << 0, 0, 0, -2, 1, 0.5, 0.3, 0.3, -1, 1.5, -0.4, 0.7, 4, 0, 0;
-  const KernelOptions options = exact_options();
-  const WakeOnPoints w =
-      wake_on_points(rings0, mu, &corner_velocity, pts, vp, Eigen::VectorXd::Zero(pts.rows()), options);
+  const kernels::KernelOptions options = exact_options();
+  const kernels::WakeOnPoints w =
+      kernels::wake_on_points(rings0, mu, &corner_velocity, pts, vp, Eigen::VectorXd::Zero(pts.rows()), options);
   ASSERT_EQ(w.potential_rate.size(), pts.rows());
   const auto phi_at = [&](double t, int i) {
     const Eigen::MatrixX3d vertices = mesh.vertices.rowwise() + t * u.transpose();
-    const PanelSet rings = make_panel_set(vertices, mesh.faces);
+    const kernels::PanelSet rings = kernels::make_panel_set(vertices, mesh.faces);
     const Eigen::Vector3d p = pts.row(i).transpose() + t * vp.row(i).transpose();
     double phi = 0.0;
     for (int j = 0; j < rings.size(); ++j) phi += mu(j) * panel_potential(rings, j, p, options).doublet;
@@ -1123,7 +1130,7 @@ TEST(WakeOnPoints, PotentialRateEqualsFiniteDifferenceOfThePotential) {
 
 TEST(WakeOnPoints, RingsSkipPointsOfTheirOwnGroupAndThreadsDoNotMatter) {
   const Mesh mesh = wavy_sheet(8, 12, false);
-  const PanelSet rings = make_panel_set(mesh.vertices, mesh.faces);
+  const kernels::PanelSet rings = kernels::make_panel_set(mesh.vertices, mesh.faces);
   const int n = rings.size();
   Eigen::VectorXd mu(n);
   Eigen::VectorXi ring_group(n);
@@ -1140,29 +1147,31 @@ TEST(WakeOnPoints, RingsSkipPointsOfTheirOwnGroupAndThreadsDoNotMatter) {
   }
   const Eigen::MatrixX3d vp = 0.5 * pts;
   const Eigen::VectorXd core = Eigen::VectorXd::Constant(pts.rows(), 0.05);
-  const KernelOptions options;
-  const WakeOnPoints grouped =
-      wake_on_points(rings, mu, &corner_velocity, pts, vp, core, options, ring_group, point_group);
+  const kernels::KernelOptions options;
+  const kernels::WakeOnPoints grouped =
+      kernels::wake_on_points(rings, mu, &corner_velocity, pts, vp, core, options, ring_group, point_group);
   // Reference: the rings of group 7 zeroed for the points of group 7.
   Eigen::VectorXd mu_other = mu;
   for (int j = 0; j < n; ++j) {
     if (ring_group(j) == 7) mu_other(j) = 0.0;
   }
-  const WakeOnPoints all = wake_on_points(rings, mu, &corner_velocity, pts, vp, core, options);
-  const WakeOnPoints others = wake_on_points(rings, mu_other, &corner_velocity, pts, vp, core, options);
+  const kernels::WakeOnPoints all = kernels::wake_on_points(rings, mu, &corner_velocity, pts, vp, core, options);
+  const kernels::WakeOnPoints others =
+      kernels::wake_on_points(rings, mu_other, &corner_velocity, pts, vp, core, options);
   double worst = 0.0;
   for (int i = 0; i < pts.rows(); ++i) {
-    const WakeOnPoints& ref = point_group(i) == 7 ? others : all;
+    const kernels::WakeOnPoints& ref = point_group(i) == 7 ? others : all;
     worst = std::max({worst, (grouped.velocity.row(i) - ref.velocity.row(i)).norm(),
                       std::abs(grouped.potential_rate(i) - ref.potential_rate(i))});
   }
   EXPECT_LE(worst, kSumOrderRelTol) << "grouped vs masked strengths: max difference " << worst;
   const int saved = omp_get_max_threads();
   omp_set_num_threads(1);
-  const WakeOnPoints one = wake_on_points(rings, mu, &corner_velocity, pts, vp, core, options, ring_group, point_group);
+  const kernels::WakeOnPoints one =
+      kernels::wake_on_points(rings, mu, &corner_velocity, pts, vp, core, options, ring_group, point_group);
   omp_set_num_threads(3);
-  const WakeOnPoints three =
-      wake_on_points(rings, mu, &corner_velocity, pts, vp, core, options, ring_group, point_group);
+  const kernels::WakeOnPoints three =
+      kernels::wake_on_points(rings, mu, &corner_velocity, pts, vp, core, options, ring_group, point_group);
   omp_set_num_threads(saved);
   EXPECT_EQ((one.velocity - three.velocity).cwiseAbs().maxCoeff(), 0.0) << "velocity differs between 1 and 3 threads";
   EXPECT_EQ((one.potential_rate - three.potential_rate).cwiseAbs().maxCoeff(), 0.0)
@@ -1171,14 +1180,15 @@ TEST(WakeOnPoints, RingsSkipPointsOfTheirOwnGroupAndThreadsDoNotMatter) {
 }
 
 TEST(Options, InvalidValuesThrow) {
-  const PanelSet ps = single_panel({{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}});
-  KernelOptions bad;
+  const kernels::PanelSet ps = single_panel({{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}});
+  kernels::KernelOptions bad;
   bad.far_field_ratio = 0.0;
-  EXPECT_THROW((void)panel_potential(ps, 0, Eigen::Vector3d(0, 0, 1), bad), std::invalid_argument);
-  bad = KernelOptions{};
+  EXPECT_THROW((void)kernels::panel_potential(ps, 0, Eigen::Vector3d(0, 0, 1), bad), std::invalid_argument);
+  bad = kernels::KernelOptions{};
   bad.core_radius = -1.0;
-  EXPECT_THROW((void)doublet_velocity(ps, 0, Eigen::Vector3d(0, 0, 1), bad), std::invalid_argument);
-  EXPECT_THROW((void)panel_potential(ps, 3, Eigen::Vector3d(0, 0, 1), KernelOptions{}), std::out_of_range);
+  EXPECT_THROW((void)kernels::doublet_velocity(ps, 0, Eigen::Vector3d(0, 0, 1), bad), std::invalid_argument);
+  EXPECT_THROW((void)kernels::panel_potential(ps, 3, Eigen::Vector3d(0, 0, 1), kernels::KernelOptions{}),
+               std::out_of_range);
 }
 
 }  // namespace

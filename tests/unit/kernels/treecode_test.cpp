@@ -52,7 +52,7 @@ Errors relative_errors(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
 /// along the sheet) extruded over length 3 with a twist, nx × ns quads (normals along the sheet
 /// normal), and a smooth strength like a tip vortex's circulation, varying downstream.
 struct Sheet {
-  PanelSet panels;
+  kernels::PanelSet panels;
   Eigen::MatrixX3d nodes;
   Eigen::VectorXd mu;
 };
@@ -81,13 +81,13 @@ Sheet spiral_sheet(int nx, int ns) {
       mu(i * ns + k) = std::cos(0.5 * kPi * s) * (1.0 + 0.3 * std::sin(2.0 * kPi * x / length));
     }
   }
-  return {make_panel_set(v, f), v, mu};
+  return {kernels::make_panel_set(v, f), v, mu};
 }
 
 /// Points on the sheet (its nodes, where rings meet), just off it (centroids + 0.2 h along the
 /// normal, h ~ panel size) and a random cloud around it.
 Eigen::MatrixX3d sheet_targets(const Sheet& sheet, int num_random, unsigned seed) {
-  const PanelSet& p = sheet.panels;
+  const kernels::PanelSet& p = sheet.panels;
   const Eigen::Index nn = sheet.nodes.rows();
   Eigen::MatrixX3d pts(nn + p.size() + num_random, 3);
   pts.topRows(nn) = sheet.nodes;
@@ -100,7 +100,7 @@ Eigen::MatrixX3d sheet_targets(const Sheet& sheet, int num_random, unsigned seed
 }
 
 /// Random cloud of small randomly oriented quads (and triangles) in the unit cube.
-PanelSet random_panels(int n, unsigned seed) {
+kernels::PanelSet random_panels(int n, unsigned seed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   std::normal_distribution<double> g(0.0, 1.0);
@@ -118,14 +118,15 @@ PanelSet random_panels(int n, unsigned seed) {
     v.row(4 * j + 3) = c - h * a + 0.8 * h * b;
     f.row(j) << 4 * j, 4 * j + 1, 4 * j + 2, (j % 5 == 0 ? -1 : 4 * j + 3);
   }
-  return make_panel_set(v, f);
+  return kernels::make_panel_set(v, f);
 }
 
-Eigen::VectorXd direct_potential(const PanelSet& panels, const Eigen::VectorXd& mu, const Eigen::VectorXd& sigma,
-                                 const Eigen::MatrixX3d& points, const KernelOptions& kernel) {
+Eigen::VectorXd direct_potential(const kernels::PanelSet& panels, const Eigen::VectorXd& mu,
+                                 const Eigen::VectorXd& sigma, const Eigen::MatrixX3d& points,
+                                 const kernels::KernelOptions& kernel) {
   Eigen::MatrixXd C;
   Eigen::MatrixXd B;
-  potential_influence(panels, points, false, kernel, C, sigma.size() != 0 ? &B : nullptr);
+  kernels::potential_influence(panels, points, false, kernel, C, sigma.size() != 0 ? &B : nullptr);
   Eigen::VectorXd phi = C * mu;
   if (sigma.size() != 0) phi += B * sigma;
   return phi;
@@ -136,10 +137,10 @@ void print(const char* what, const Errors& e) { std::printf("  %-58s max %.2e  r
 TEST(Treecode, SpiralSheetVelocityAndPotentialAtDefaults) {
   const Sheet sheet = spiral_sheet(50, 60);
   const Eigen::MatrixX3d pts = sheet_targets(sheet, 1000, 7);
-  const KernelOptions kernel;
-  const TreecodeOptions options;
-  const Eigen::MatrixX3d direct = induced_velocity(sheet.panels, sheet.mu, Eigen::VectorXd(), pts, kernel);
-  const Eigen::MatrixX3d tree = treecode_velocity(sheet.panels, sheet.mu, pts, kernel, options);
+  const kernels::KernelOptions kernel;
+  const kernels::TreecodeOptions options;
+  const Eigen::MatrixX3d direct = kernels::induced_velocity(sheet.panels, sheet.mu, Eigen::VectorXd(), pts, kernel);
+  const Eigen::MatrixX3d tree = kernels::treecode_velocity(sheet.panels, sheet.mu, pts, kernel, options);
   const Errors ev = relative_errors(tree, direct);
   std::printf("spiral sheet, %d panels, %d points, theta %.2f, order %d:\n", sheet.panels.size(),
               static_cast<int>(pts.rows()), options.theta, options.order);
@@ -155,7 +156,7 @@ TEST(Treecode, SpiralSheetVelocityAndPotentialAtDefaults) {
   EXPECT_LT(near_err, kNearRelTol);
 
   const Eigen::VectorXd phi_direct = direct_potential(sheet.panels, sheet.mu, Eigen::VectorXd(), pts, kernel);
-  const Eigen::VectorXd phi_tree = treecode_potential(sheet.panels, sheet.mu, pts, kernel, options);
+  const Eigen::VectorXd phi_tree = kernels::treecode_potential(sheet.panels, sheet.mu, pts, kernel, options);
   const Errors ep = relative_errors(phi_tree, phi_direct);
   print("potential", ep);
   EXPECT_LT(ep.max, kTreecodeRelTol);
@@ -164,7 +165,8 @@ TEST(Treecode, SpiralSheetVelocityAndPotentialAtDefaults) {
   // Collocation-like points exactly on the panels (centroids): in-plane values from the exact near field.
   const Eigen::VectorXd phi_c_direct =
       direct_potential(sheet.panels, sheet.mu, Eigen::VectorXd(), sheet.panels.centroid, kernel);
-  const Eigen::VectorXd phi_c_tree = treecode_potential(sheet.panels, sheet.mu, sheet.panels.centroid, kernel, options);
+  const Eigen::VectorXd phi_c_tree =
+      kernels::treecode_potential(sheet.panels, sheet.mu, sheet.panels.centroid, kernel, options);
   const Errors ec = relative_errors(phi_c_tree, phi_c_direct);
   print("potential at the panel centroids (on the sheet)", ec);
   EXPECT_LT(ec.max, kTreecodeRelTol);
@@ -173,18 +175,19 @@ TEST(Treecode, SpiralSheetVelocityAndPotentialAtDefaults) {
 TEST(Treecode, VortexCoreAndCutoffAreRespected) {
   const Sheet sheet = spiral_sheet(50, 60);
   const Eigen::MatrixX3d pts = sheet_targets(sheet, 500, 11);
-  KernelOptions kernel;
+  kernels::KernelOptions kernel;
   kernel.core_radius = 0.03;  // about half a panel: a severe case (the cases use 0.001 chord)
   kernel.cutoff = 0.003;
-  const TreecodeOptions options;
-  const Eigen::MatrixX3d direct = induced_velocity(sheet.panels, sheet.mu, Eigen::VectorXd(), pts, kernel);
-  const Eigen::MatrixX3d tree = treecode_velocity(sheet.panels, sheet.mu, pts, kernel, options);
+  const kernels::TreecodeOptions options;
+  const Eigen::MatrixX3d direct = kernels::induced_velocity(sheet.panels, sheet.mu, Eigen::VectorXd(), pts, kernel);
+  const Eigen::MatrixX3d tree = kernels::treecode_velocity(sheet.panels, sheet.mu, pts, kernel, options);
   const Errors e = relative_errors(tree, direct);
   std::printf("spiral sheet with core_radius 0.03, cutoff 0.003:\n");
   print("velocity", e);
   EXPECT_LT(e.max, kTreecodeRelTol);
   // The core changes the answer by much more than the tolerance, so the test can see it.
-  const Eigen::MatrixX3d plain = induced_velocity(sheet.panels, sheet.mu, Eigen::VectorXd(), pts, KernelOptions{});
+  const Eigen::MatrixX3d plain =
+      kernels::induced_velocity(sheet.panels, sheet.mu, Eigen::VectorXd(), pts, kernels::KernelOptions{});
   const Errors core_effect = relative_errors(plain, direct);
   print("(effect of the core itself)", core_effect);
   EXPECT_GT(core_effect.max, 100.0 * kTreecodeRelTol);
@@ -193,15 +196,15 @@ TEST(Treecode, VortexCoreAndCutoffAreRespected) {
 TEST(Treecode, ErrorDecreasesWithThetaAndOrder) {
   const Sheet sheet = spiral_sheet(40, 50);
   const Eigen::MatrixX3d pts = sheet_targets(sheet, 500, 3);
-  const KernelOptions kernel;
-  const Eigen::MatrixX3d direct = induced_velocity(sheet.panels, sheet.mu, Eigen::VectorXd(), pts, kernel);
-  std::printf("theta sequence (order %d), velocity, spiral sheet of %d panels:\n", TreecodeOptions{}.order,
+  const kernels::KernelOptions kernel;
+  const Eigen::MatrixX3d direct = kernels::induced_velocity(sheet.panels, sheet.mu, Eigen::VectorXd(), pts, kernel);
+  std::printf("theta sequence (order %d), velocity, spiral sheet of %d panels:\n", kernels::TreecodeOptions{}.order,
               sheet.panels.size());
   std::vector<double> errs;
   for (const double theta : {0.9, 0.7, 0.5, 0.35, 0.25}) {
-    TreecodeOptions o;
+    kernels::TreecodeOptions o;
     o.theta = theta;
-    const Errors e = relative_errors(treecode_velocity(sheet.panels, sheet.mu, pts, kernel, o), direct);
+    const Errors e = relative_errors(kernels::treecode_velocity(sheet.panels, sheet.mu, pts, kernel, o), direct);
     std::printf("  theta %.2f: max %.2e  rms %.2e\n", theta, e.max, e.rms);
     errs.push_back(e.max);
   }
@@ -209,11 +212,11 @@ TEST(Treecode, ErrorDecreasesWithThetaAndOrder) {
   std::printf("order sequence (theta 0.5):\n");
   std::vector<double> oerrs;
   for (int order = 1; order <= 6; ++order) {
-    TreecodeOptions o;
+    kernels::TreecodeOptions o;
     o.theta = 0.5;
     o.order = order;
-    const Errors e = relative_errors(treecode_velocity(sheet.panels, sheet.mu, pts, kernel, o), direct);
-    const Errors ep = relative_errors(treecode_potential(sheet.panels, sheet.mu, pts, kernel, o),
+    const Errors e = relative_errors(kernels::treecode_velocity(sheet.panels, sheet.mu, pts, kernel, o), direct);
+    const Errors ep = relative_errors(kernels::treecode_potential(sheet.panels, sheet.mu, pts, kernel, o),
                                       direct_potential(sheet.panels, sheet.mu, Eigen::VectorXd(), pts, kernel));
     std::printf("  order %d: velocity max %.2e rms %.2e | potential max %.2e rms %.2e\n", order, e.max, e.rms, ep.max,
                 ep.rms);
@@ -223,7 +226,7 @@ TEST(Treecode, ErrorDecreasesWithThetaAndOrder) {
 }
 
 TEST(Treecode, RandomCloudWithSources) {
-  const PanelSet panels = random_panels(3000, 5);
+  const kernels::PanelSet panels = random_panels(3000, 5);
   std::mt19937 rng(9);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   std::uniform_real_distribution<double> up(-0.2, 1.2);
@@ -235,18 +238,18 @@ TEST(Treecode, RandomCloudWithSources) {
   }
   Eigen::MatrixX3d pts(3000, 3);
   for (int i = 0; i < 3000; ++i) pts.row(i) << up(rng), up(rng), up(rng);
-  const KernelOptions kernel;
-  const TreecodeOptions options;
+  const kernels::KernelOptions kernel;
+  const kernels::TreecodeOptions options;
   std::printf("random cloud, %d panels, %d points:\n", panels.size(), static_cast<int>(pts.rows()));
-  const Errors ev = relative_errors(treecode_velocity(panels, mu, pts, kernel, options),
-                                    induced_velocity(panels, mu, Eigen::VectorXd(), pts, kernel));
+  const Errors ev = relative_errors(kernels::treecode_velocity(panels, mu, pts, kernel, options),
+                                    kernels::induced_velocity(panels, mu, Eigen::VectorXd(), pts, kernel));
   print("velocity, doublets", ev);
   EXPECT_LT(ev.max, kTreecodeRelTol);
-  const Errors evs = relative_errors(treecode_velocity(panels, mu, sigma, pts, kernel, options),
-                                     induced_velocity(panels, mu, sigma, pts, kernel));
+  const Errors evs = relative_errors(kernels::treecode_velocity(panels, mu, sigma, pts, kernel, options),
+                                     kernels::induced_velocity(panels, mu, sigma, pts, kernel));
   print("velocity, doublets + sources", evs);
   EXPECT_LT(evs.max, kTreecodeRelTol);
-  const Errors ep = relative_errors(treecode_potential(panels, mu, sigma, pts, kernel, options),
+  const Errors ep = relative_errors(kernels::treecode_potential(panels, mu, sigma, pts, kernel, options),
                                     direct_potential(panels, mu, sigma, pts, kernel));
   print("potential, doublets + sources", ep);
   EXPECT_LT(ep.max, kTreecodeRelTol);
@@ -255,12 +258,12 @@ TEST(Treecode, RandomCloudWithSources) {
 TEST(Treecode, ThetaZeroIsDirectSummation) {
   const Sheet sheet = spiral_sheet(20, 30);
   const Eigen::MatrixX3d pts = sheet_targets(sheet, 200, 1);
-  const KernelOptions kernel;
-  TreecodeOptions o;
+  const kernels::KernelOptions kernel;
+  kernels::TreecodeOptions o;
   o.theta = 0.0;
-  const Errors ev = relative_errors(treecode_velocity(sheet.panels, sheet.mu, pts, kernel, o),
-                                    induced_velocity(sheet.panels, sheet.mu, Eigen::VectorXd(), pts, kernel));
-  const Errors ep = relative_errors(treecode_potential(sheet.panels, sheet.mu, pts, kernel, o),
+  const Errors ev = relative_errors(kernels::treecode_velocity(sheet.panels, sheet.mu, pts, kernel, o),
+                                    kernels::induced_velocity(sheet.panels, sheet.mu, Eigen::VectorXd(), pts, kernel));
+  const Errors ep = relative_errors(kernels::treecode_potential(sheet.panels, sheet.mu, pts, kernel, o),
                                     direct_potential(sheet.panels, sheet.mu, Eigen::VectorXd(), pts, kernel));
   print("theta = 0 vs direct: velocity", ev);
   print("theta = 0 vs direct: potential", ep);
@@ -271,15 +274,15 @@ TEST(Treecode, ThetaZeroIsDirectSummation) {
 TEST(Treecode, ResultDoesNotDependOnThreadCount) {
   const Sheet sheet = spiral_sheet(30, 40);
   const Eigen::MatrixX3d pts = sheet_targets(sheet, 300, 2);
-  const KernelOptions kernel;
-  const TreecodeOptions options;
+  const kernels::KernelOptions kernel;
+  const kernels::TreecodeOptions options;
   const int saved = omp_get_max_threads();
   omp_set_num_threads(1);
-  const Eigen::MatrixX3d v1 = treecode_velocity(sheet.panels, sheet.mu, pts, kernel, options);
-  const Eigen::VectorXd p1 = treecode_potential(sheet.panels, sheet.mu, pts, kernel, options);
+  const Eigen::MatrixX3d v1 = kernels::treecode_velocity(sheet.panels, sheet.mu, pts, kernel, options);
+  const Eigen::VectorXd p1 = kernels::treecode_potential(sheet.panels, sheet.mu, pts, kernel, options);
   omp_set_num_threads(3);
-  const Eigen::MatrixX3d v3 = treecode_velocity(sheet.panels, sheet.mu, pts, kernel, options);
-  const Eigen::VectorXd p3 = treecode_potential(sheet.panels, sheet.mu, pts, kernel, options);
+  const Eigen::MatrixX3d v3 = kernels::treecode_velocity(sheet.panels, sheet.mu, pts, kernel, options);
+  const Eigen::VectorXd p3 = kernels::treecode_potential(sheet.panels, sheet.mu, pts, kernel, options);
   omp_set_num_threads(saved);
   EXPECT_EQ((v1 - v3).cwiseAbs().maxCoeff(), 0.0);
   EXPECT_EQ((p1 - p3).cwiseAbs().maxCoeff(), 0.0);
@@ -287,18 +290,19 @@ TEST(Treecode, ResultDoesNotDependOnThreadCount) {
 
 TEST(Treecode, RejectsBadInput) {
   const Sheet sheet = spiral_sheet(4, 4);
-  const KernelOptions kernel;
-  TreecodeOptions o;
+  const kernels::KernelOptions kernel;
+  kernels::TreecodeOptions o;
   o.theta = 1.0;
-  EXPECT_THROW((void)treecode_velocity(sheet.panels, sheet.mu, sheet.nodes, kernel, o), std::invalid_argument);
-  o = TreecodeOptions{};
+  EXPECT_THROW((void)kernels::treecode_velocity(sheet.panels, sheet.mu, sheet.nodes, kernel, o), std::invalid_argument);
+  o = kernels::TreecodeOptions{};
   o.order = 9;
-  EXPECT_THROW((void)treecode_potential(sheet.panels, sheet.mu, sheet.nodes, kernel, o), std::invalid_argument);
-  o = TreecodeOptions{};
+  EXPECT_THROW((void)kernels::treecode_potential(sheet.panels, sheet.mu, sheet.nodes, kernel, o),
+               std::invalid_argument);
+  o = kernels::TreecodeOptions{};
   const Eigen::VectorXd short_mu = sheet.mu.head(3);
-  EXPECT_THROW((void)treecode_velocity(sheet.panels, short_mu, sheet.nodes, kernel, o), std::invalid_argument);
+  EXPECT_THROW((void)kernels::treecode_velocity(sheet.panels, short_mu, sheet.nodes, kernel, o), std::invalid_argument);
   // Empty inputs give empty / zero results.
-  EXPECT_EQ(treecode_velocity(sheet.panels, sheet.mu, Eigen::MatrixX3d(0, 3), kernel, o).rows(), 0);
+  EXPECT_EQ(kernels::treecode_velocity(sheet.panels, sheet.mu, Eigen::MatrixX3d(0, 3), kernel, o).rows(), 0);
 }
 
 }  // namespace

@@ -137,19 +137,19 @@ TEST(Camera, ExplicitCameraAndErrors) {
 }
 
 TEST(Scene, FieldsBoundsAndValidation) {
-  const Snapshot s = fixtures::sphere(8, 12, 2.0);
-  const FieldRange cp = field_range(s, Field::Cp, PanelKind::Body);
+  const snapshot::Snapshot s = fixtures::sphere(8, 12, 2.0);
+  const FieldRange cp = field_range(s, Field::Cp, snapshot::PanelKind::Body);
   EXPECT_GT(cp.max, 0.5);   // near the stagnation points
   EXPECT_LT(cp.min, -1.0);  // near the equator
-  EXPECT_TRUE(field_range(s, Field::Mu, PanelKind::Wake).empty());
-  const Bounds b = panel_bounds(s, PanelKind::Body);
+  EXPECT_TRUE(field_range(s, Field::Mu, snapshot::PanelKind::Wake).empty());
+  const Bounds b = panel_bounds(s, snapshot::PanelKind::Body);
   EXPECT_NEAR(b.max.z(), 2.0, kMatrixTolerance);
   EXPECT_NEAR(body_reference_point(s, 0).norm(), 0.0, 1e-9);
   EXPECT_THROW((void)body_reference_point(s, 3), RenderOptionError);
-  Snapshot broken = s;
+  snapshot::Snapshot broken = s;
   broken.faces(0, 1) = 100000;
   EXPECT_THROW(validate_snapshot(broken), RenderError);
-  Snapshot short_cp = s;
+  snapshot::Snapshot short_cp = s;
   short_cp.cp.resize(3);
   EXPECT_THROW((void)field_values(short_cp, Field::Cp), RenderError);
   EXPECT_EQ(field_from_string("velocity"), Field::VelocityMagnitude);
@@ -161,7 +161,7 @@ TEST(Scene, MeshSplitsQuadsAndSortsFarToNear) {
   wf.chordwise_panels = 4;
   wf.spanwise_panels = 4;
   wf.wake_rows = 5;
-  const Snapshot s = fixtures::wing(wf);
+  const snapshot::Snapshot s = fixtures::wing(wf);
   int triangles = 0;
   int quads = 0;
   for (int f = 0; f < s.num_faces(); ++f)
@@ -170,16 +170,16 @@ TEST(Scene, MeshSplitsQuadsAndSortsFarToNear) {
   ASSERT_GT(quads, 0);
   MeshStyle style;
   style.values = s.cp;
-  style.range = field_range(s, Field::Cp, PanelKind::Body);
+  style.range = field_range(s, Field::Cp, snapshot::PanelKind::Body);
   const Eigen::Vector3d nan = Eigen::Vector3d::Constant(std::nan(""));
   const TriangleMesh body =
-      build_mesh(s, PanelKind::Body, style, Eigen::Vector3d::Zero(), nan, Eigen::Vector3d::UnitX());
+      build_mesh(s, snapshot::PanelKind::Body, style, Eigen::Vector3d::Zero(), nan, Eigen::Vector3d::UnitX());
   EXPECT_EQ(body.vertex_count(), 3 * triangles + 6 * quads);
 
   style.values = s.mu;
   const Eigen::Vector3d eye(-20, 0, 0);
   const TriangleMesh wake =
-      build_mesh(s, PanelKind::Wake, style, Eigen::Vector3d::Zero(), eye, Eigen::Vector3d::UnitX());
+      build_mesh(s, snapshot::PanelKind::Wake, style, Eigen::Vector3d::Zero(), eye, Eigen::Vector3d::UnitX());
   ASSERT_GT(wake.vertex_count(), 12);
   // Far to near along +x from an eye upstream: the first panel lies further downstream than the last.
   const float first_x = wake.data[0];

@@ -54,8 +54,8 @@ const double kAwkward[] = {-1.0 / 3.0,    5e-324, 2.2250738585072014e-308, 1.797
 
 /// Two quads and a triangle on body 0 ("wing", two components), one quad on body 1
 /// ("tail é", a non-ASCII name), two wake panels (a quad and a triangle) behind the wing.
-Snapshot mixed_snapshot() {
-  Snapshot s;
+snapshot::Snapshot mixed_snapshot() {
+  snapshot::Snapshot s;
   s.step = 42;
   s.time = 0.1 * 3;  // 0.30000000000000004: needs all 17 digits
   s.vertices.resize(9, 3);
@@ -108,7 +108,7 @@ void expect_same(const Eigen::DenseBase<Derived>& expected, const Eigen::DenseBa
     }
 }
 
-void expect_same_snapshot(const Snapshot& a, const Snapshot& b) {
+void expect_same_snapshot(const snapshot::Snapshot& a, const snapshot::Snapshot& b) {
   EXPECT_EQ(a.step, b.step);
   EXPECT_TRUE(same_bits(a.time, b.time)) << "time: expected " << a.time << ", actual " << b.time;
   expect_same(a.vertices, b.vertices, "vertices");
@@ -142,24 +142,25 @@ void expect_io_error(F&& f, std::initializer_list<std::string> parts) {
 // ------------------------------------------------------------------------------------------
 
 TEST(RunStatusText, RoundTripsAndRejectsUnknown) {
-  for (RunStatus s : {RunStatus::Completed, RunStatus::NumericalFailure, RunStatus::Interrupted})
-    EXPECT_EQ(run_status_from_string(to_string(s)), s);
-  EXPECT_EQ(to_string(RunStatus::NumericalFailure), "numerical_failure");
-  EXPECT_THROW((void)run_status_from_string("done"), std::invalid_argument);
+  for (snapshot::RunStatus s :
+       {snapshot::RunStatus::Completed, snapshot::RunStatus::NumericalFailure, snapshot::RunStatus::Interrupted})
+    EXPECT_EQ(snapshot::run_status_from_string(to_string(s)), s);
+  EXPECT_EQ(to_string(snapshot::RunStatus::NumericalFailure), "numerical_failure");
+  EXPECT_THROW((void)snapshot::run_status_from_string("done"), std::invalid_argument);
 }
 
 TEST(Vtp, MixedMeshRoundTripsExactly) {
   const fs::path dir = scratch_dir("vtp_round_trip");
-  const Snapshot s = mixed_snapshot();
+  const snapshot::Snapshot s = mixed_snapshot();
   const std::string path = (dir / "mixed.vtp").string();
-  write_vtp(path, s);
-  expect_same_snapshot(s, read_vtp(path));
+  snapshot::write_vtp(path, s);
+  expect_same_snapshot(s, snapshot::read_vtp(path));
   EXPECT_EQ(listing(dir), std::set<std::string>{"mixed.vtp"}) << "a temporary file was left behind";
 }
 
 TEST(Vtp, FileHasTheLayoutVtkExpects) {
   const fs::path dir = scratch_dir("vtp_layout");
-  write_vtp((dir / "s.vtp").string(), mixed_snapshot());
+  snapshot::write_vtp((dir / "s.vtp").string(), mixed_snapshot());
   const std::string text = slurp(dir / "s.vtp");
   for (const char* expected :
        {"<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">",
@@ -178,12 +179,12 @@ TEST(Vtp, FileHasTheLayoutVtkExpects) {
 
 TEST(Vtp, EmptySnapshotRoundTrips) {
   const fs::path dir = scratch_dir("vtp_empty");
-  Snapshot s;
+  snapshot::Snapshot s;
   s.vertices.resize(0, 3);
   s.faces.resize(0, 4);
   s.velocity.resize(0, 3);
-  write_vtp((dir / "e.vtp").string(), s);
-  expect_same_snapshot(s, read_vtp((dir / "e.vtp").string()));
+  snapshot::write_vtp((dir / "e.vtp").string(), s);
+  expect_same_snapshot(s, snapshot::read_vtp((dir / "e.vtp").string()));
 }
 
 TEST(Vtp, ReadsAsciiArraysAndUInt32Headers) {
@@ -232,7 +233,7 @@ TEST(Vtp, ReadsAsciiArraysAndUInt32Headers) {
 </VTKFile>
 )";
   spit(dir / "a.vtp", text);
-  const Snapshot s = read_vtp((dir / "a.vtp").string());
+  const snapshot::Snapshot s = snapshot::read_vtp((dir / "a.vtp").string());
   EXPECT_EQ(s.step, 7);
   EXPECT_EQ(s.time, 0.1 * 3);
   EXPECT_EQ(s.body_names, std::vector<std::string>{"b é"});
@@ -254,45 +255,45 @@ TEST(Vtp, ReadsAsciiArraysAndUInt32Headers) {
 TEST(Vtp, RejectsInconsistentSnapshotsNamingTheProblem) {
   const fs::path dir = scratch_dir("vtp_bad_snapshot");
   const std::string path = (dir / "bad.vtp").string();
-  Snapshot s = mixed_snapshot();
+  snapshot::Snapshot s = mixed_snapshot();
   s.mu.resize(5);
-  expect_io_error([&] { write_vtp(path, s); }, {path, "mu", "5 rows, expected 6"});
+  expect_io_error([&] { snapshot::write_vtp(path, s); }, {path, "mu", "5 rows, expected 6"});
   s = mixed_snapshot();
   s.faces(2, 1) = 9;
-  expect_io_error([&] { write_vtp(path, s); }, {path, "face 2", "vertex 9"});
+  expect_io_error([&] { snapshot::write_vtp(path, s); }, {path, "face 2", "vertex 9"});
   EXPECT_FALSE(fs::exists(path));
 }
 
 TEST(Vtp, ReadErrorsNameFileAndProblem) {
   const fs::path dir = scratch_dir("vtp_read_errors");
   const std::string missing = (dir / "missing.vtp").string();
-  expect_io_error([&] { (void)read_vtp(missing); }, {missing, "No such file or directory"});
+  expect_io_error([&] { (void)snapshot::read_vtp(missing); }, {missing, "No such file or directory"});
 
-  write_vtp((dir / "good.vtp").string(), mixed_snapshot());
+  snapshot::write_vtp((dir / "good.vtp").string(), mixed_snapshot());
   const std::string good = slurp(dir / "good.vtp");
 
   const std::string truncated = (dir / "truncated.vtp").string();
   spit(truncated, good.substr(0, good.size() / 2));
-  expect_io_error([&] { (void)read_vtp(truncated); }, {truncated, "invalid XML"});
+  expect_io_error([&] { (void)snapshot::read_vtp(truncated); }, {truncated, "invalid XML"});
 
   std::string renamed = good;
   renamed.replace(renamed.find("Name=\"sigma\""), 12, "Name=\"sigmo\"");
   const std::string no_sigma = (dir / "no_sigma.vtp").string();
   spit(no_sigma, renamed);
-  expect_io_error([&] { (void)read_vtp(no_sigma); }, {no_sigma, "no array named \"sigma\""});
+  expect_io_error([&] { (void)snapshot::read_vtp(no_sigma); }, {no_sigma, "no array named \"sigma\""});
 
   std::string compressed = good;
   compressed.replace(compressed.find("header_type"), 0, "compressor=\"vtkZLibDataCompressor\" ");
   const std::string zlib = (dir / "zlib.vtp").string();
   spit(zlib, compressed);
-  expect_io_error([&] { (void)read_vtp(zlib); }, {zlib, "compressed"});
+  expect_io_error([&] { (void)snapshot::read_vtp(zlib); }, {zlib, "compressed"});
 
   std::string corrupt = good;
   const std::size_t at = corrupt.find("Name=\"cp\" format=\"binary\">") + 40;
   corrupt[at] = '!';
   const std::string bad_base64 = (dir / "bad_base64.vtp").string();
   spit(bad_base64, corrupt);
-  expect_io_error([&] { (void)read_vtp(bad_base64); }, {bad_base64, "line", "cp", "base64"});
+  expect_io_error([&] { (void)snapshot::read_vtp(bad_base64); }, {bad_base64, "line", "cp", "base64"});
 }
 
 TEST(Pvd, RoundTripsTimesExactlyAndEscapesPaths) {
@@ -303,8 +304,8 @@ TEST(Pvd, RoundTripsTimesExactlyAndEscapesPaths) {
                                                             {-2.5e-9, "x.vtp"},
                                                             {1e300, "y.vtp"}};
   const std::string path = (dir / "s.pvd").string();
-  write_pvd(path, entries);
-  const auto back = read_pvd(path);
+  snapshot::write_pvd(path, entries);
+  const auto back = snapshot::read_pvd(path);
   ASSERT_EQ(back.size(), entries.size());
   for (std::size_t i = 0; i < entries.size(); ++i) {
     EXPECT_TRUE(same_bits(entries[i].first, back[i].first))
@@ -324,7 +325,7 @@ TEST(LoadsCsv, RoundTripsExactDoubles) {
   const fs::path dir = scratch_dir("loads_round_trip");
   const std::vector<std::string> names{"wing.CL", "wing.main.CD", "tail, \"quoted\".CL"};
   {
-    RunDirectoryWriter writer(dir.string(), RunInfo{}, names);
+    snapshot::RunDirectoryWriter writer(dir.string(), snapshot::RunInfo{}, names);
     for (int r = 0; r < 5; ++r) {
       std::vector<double> row;
       for (std::size_t c = 0; c < names.size(); ++c) row.push_back(kAwkward[(r * 3 + c) % 10] * (r + 1));
@@ -333,7 +334,7 @@ TEST(LoadsCsv, RoundTripsExactDoubles) {
     writer.write_loads(1.0, {std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
                              std::numeric_limits<double>::quiet_NaN()});
   }
-  const LoadsTable t = read_loads_csv((dir / "loads.csv").string());
+  const snapshot::LoadsTable t = snapshot::read_loads_csv((dir / "loads.csv").string());
   EXPECT_EQ(t.names, names);
   ASSERT_EQ(t.time.size(), 6u);
   ASSERT_EQ(t.rows.size(), 6u);
@@ -359,7 +360,7 @@ TEST(LoadsCsv, MalformedFilesNameFileAndLine) {
     std::vector<std::string> all{path};
     all.insert(all.end(), parts.begin(), parts.end());
     try {
-      (void)read_loads_csv(path);
+      (void)snapshot::read_loads_csv(path);
       ADD_FAILURE() << name << ": expected IoError";
     } catch (const IoError& e) {
       for (const std::string& part : all)
@@ -374,25 +375,25 @@ TEST(LoadsCsv, MalformedFilesNameFileAndLine) {
   check("twice.csv", "time,a,a\n", {":1:", "\"a\" appears twice"});
   check("torn_middle.csv", "time,a,b\n0,1\n0,1,2\n", {":2:", "2 values"});
   const std::string missing = (dir / "none.csv").string();
-  expect_io_error([&] { (void)read_loads_csv(missing); }, {missing, "No such file or directory"});
+  expect_io_error([&] { (void)snapshot::read_loads_csv(missing); }, {missing, "No such file or directory"});
 }
 
 TEST(LoadsCsv, ToleratesCrlfBlankEndAndATornLastRow) {
   const fs::path dir = scratch_dir("loads_tolerant");
   spit(dir / "crlf.csv", "time,a\r\n0,1.5\r\n1, 2.5 \r\n\r\n");
-  const LoadsTable crlf = read_loads_csv((dir / "crlf.csv").string());
+  const snapshot::LoadsTable crlf = snapshot::read_loads_csv((dir / "crlf.csv").string());
   ASSERT_EQ(crlf.rows.size(), 2u);
   EXPECT_EQ(crlf.rows[1][0], 2.5);
   // A kill during an append leaves an unterminated partial row: dropped.
   spit(dir / "torn.csv", "time,a,b\n0,1,2\n0.5,1");
-  EXPECT_EQ(read_loads_csv((dir / "torn.csv").string()).rows.size(), 1u);
+  EXPECT_EQ(snapshot::read_loads_csv((dir / "torn.csv").string()).rows.size(), 1u);
   // A complete row that merely lacks the final newline (an editor saved it): kept.
   spit(dir / "unterminated.csv", "time,a,b\n0,1,2\n0.5,1,2");
-  EXPECT_EQ(read_loads_csv((dir / "unterminated.csv").string()).rows.size(), 2u);
+  EXPECT_EQ(snapshot::read_loads_csv((dir / "unterminated.csv").string()).rows.size(), 2u);
 }
 
-RunInfo sample_info() {
-  RunInfo info;
+snapshot::RunInfo sample_info() {
+  snapshot::RunInfo info;
   info.case_name = "two_wings";
   info.case_description = "Two \"wings\" in tandem\nsecond line";
   info.case_file = "cases/02_tandem/case.yaml";
@@ -411,8 +412,8 @@ RunInfo sample_info() {
 TEST(RunDirectory, WriterAndReaderRoundTrip) {
   const fs::path dir = scratch_dir("run_round_trip") / "nested" / "run";  // parents are created
   const std::vector<std::string> names{"wing.CL", "wing.CD"};
-  RunDirectoryWriter writer(dir.string(), sample_info(), names);
-  Snapshot s = mixed_snapshot();
+  snapshot::RunDirectoryWriter writer(dir.string(), sample_info(), names);
+  snapshot::Snapshot s = mixed_snapshot();
   for (int step = 0; step < 3; ++step) {
     s.step = step;
     s.time = 0.1 * step;
@@ -421,15 +422,15 @@ TEST(RunDirectory, WriterAndReaderRoundTrip) {
   }
   // Before finish, a killed run still has a readable manifest.
   {
-    const RunDirectory mid = read_run_directory(dir.string());
-    EXPECT_EQ(mid.summary.status, RunStatus::Interrupted);
+    const snapshot::RunDirectory mid = snapshot::read_run_directory(dir.string());
+    EXPECT_EQ(mid.summary.status, snapshot::RunStatus::Interrupted);
     EXPECT_EQ(mid.summary.steps_completed, 4);
     EXPECT_EQ(mid.summary.body_panels, 4);
     EXPECT_EQ(mid.summary.wake_panels, 2);
     EXPECT_NE(mid.summary.message.find("snapshot step 2"), std::string::npos) << mid.summary.message;
   }
-  RunSummary summary;
-  summary.status = RunStatus::NumericalFailure;
+  snapshot::RunSummary summary;
+  summary.status = snapshot::RunStatus::NumericalFailure;
   summary.message = "wake blow-up at step 3, body wing";
   summary.steps_completed = 3;
   summary.body_panels = 4;
@@ -441,8 +442,8 @@ TEST(RunDirectory, WriterAndReaderRoundTrip) {
                          {"inf", std::numeric_limits<double>::infinity()}};
   writer.finish(summary);
 
-  const RunDirectory run = read_run_directory(dir.string());
-  const RunInfo info = sample_info();
+  const snapshot::RunDirectory run = snapshot::read_run_directory(dir.string());
+  const snapshot::RunInfo info = sample_info();
   EXPECT_EQ(run.directory, dir.string());
   EXPECT_EQ(run.info.case_name, info.case_name);
   EXPECT_EQ(run.info.case_description, info.case_description);
@@ -480,7 +481,7 @@ TEST(RunDirectory, WriterAndReaderRoundTrip) {
   EXPECT_EQ(run.snapshots[2].second, "snapshots/step_000002.vtp");
   s.step = 2;
   s.time = 0.2;
-  expect_same_snapshot(s, read_vtp((dir / run.snapshots[2].second).string()));
+  expect_same_snapshot(s, snapshot::read_vtp((dir / run.snapshots[2].second).string()));
 
   const std::string manifest = slurp(dir / "manifest.json");
   EXPECT_NE(manifest.find("\"trefftz.wing.CDi\": null"), std::string::npos) << manifest;
@@ -495,19 +496,20 @@ TEST(RunDirectory, WriterAndReaderRoundTrip) {
 
 TEST(RunDirectory, RewrittenStepReplacesItsPvdEntryAndMisuseThrows) {
   const fs::path dir = scratch_dir("run_rewrite");
-  RunDirectoryWriter writer(dir.string(), sample_info(), {"a", "b"});
-  Snapshot s = mixed_snapshot();
+  snapshot::RunDirectoryWriter writer(dir.string(), sample_info(), {"a", "b"});
+  snapshot::Snapshot s = mixed_snapshot();
   writer.write_step(s, {1.0, 2.0});
   s.time = 7.5;
   writer.write_step(s, {3.0, 4.0});  // same step number: same file, one pvd entry
-  const RunDirectory run = read_run_directory(dir.string());
+  const snapshot::RunDirectory run = snapshot::read_run_directory(dir.string());
   ASSERT_EQ(run.snapshots.size(), 1u);
   EXPECT_EQ(run.snapshots[0], (std::pair<double, std::string>{7.5, "snapshots/step_000042.vtp"}));
   EXPECT_EQ(run.loads.rows.size(), 2u);
   EXPECT_THROW(writer.write_loads(8.0, {1.0}), std::invalid_argument);
   EXPECT_THROW(writer.write_step(s, {1.0, 2.0, 3.0}), std::invalid_argument);
-  EXPECT_THROW(RunDirectoryWriter(dir.string(), sample_info(), {"a", "a"}), std::invalid_argument);
-  EXPECT_EQ(read_loads_csv((dir / "loads.csv").string()).rows.size(), 2u) << "a refused row must not be written";
+  EXPECT_THROW(snapshot::RunDirectoryWriter(dir.string(), sample_info(), {"a", "a"}), std::invalid_argument);
+  EXPECT_EQ(snapshot::read_loads_csv((dir / "loads.csv").string()).rows.size(), 2u)
+      << "a refused row must not be written";
 }
 
 TEST(RunDirectory, FreshWriterIsReadableAndRemovesStaleFiles) {
@@ -517,11 +519,11 @@ TEST(RunDirectory, FreshWriterIsReadableAndRemovesStaleFiles) {
   spit(dir / "snapshots" / ".step_000001.vtp.tmp.123.4", "stale temporary");
   spit(dir / ".manifest.json.tmp.77.0", "stale temporary");
   spit(dir / "snapshots" / "notes.txt", "the user's own file");
-  RunDirectoryWriter writer(dir.string(), sample_info(), {"a.CL"});
+  snapshot::RunDirectoryWriter writer(dir.string(), sample_info(), {"a.CL"});
   EXPECT_EQ(listing(dir),
             (std::set<std::string>{"manifest.json", "loads.csv", "snapshots.pvd", "snapshots", "snapshots/notes.txt"}));
-  const RunDirectory run = read_run_directory(dir.string());
-  EXPECT_EQ(run.summary.status, RunStatus::Interrupted);
+  const snapshot::RunDirectory run = snapshot::read_run_directory(dir.string());
+  EXPECT_EQ(run.summary.status, snapshot::RunStatus::Interrupted);
   EXPECT_EQ(run.loads.names, std::vector<std::string>{"a.CL"});
   EXPECT_TRUE(run.loads.rows.empty());
   EXPECT_TRUE(run.snapshots.empty());
@@ -530,30 +532,31 @@ TEST(RunDirectory, FreshWriterIsReadableAndRemovesStaleFiles) {
 TEST(RunDirectory, InterruptedRunDropsRowsTheManifestDoesNotVouchFor) {
   const fs::path dir = scratch_dir("run_torn");
   {
-    RunDirectoryWriter writer(dir.string(), sample_info(), {"a"});
+    snapshot::RunDirectoryWriter writer(dir.string(), sample_info(), {"a"});
     writer.write_loads(0.0, {1.0});
     writer.write_loads(0.5, {2.0});
   }
   // As if killed mid-append: a partial row that happens to parse ("3.25" cut to "3.2").
   std::ofstream(dir / "loads.csv", std::ios::app) << "1,3.2";
-  EXPECT_EQ(read_loads_csv((dir / "loads.csv").string()).rows.size(), 3u);
-  EXPECT_EQ(read_run_directory(dir.string()).loads.rows.size(), 2u);
+  EXPECT_EQ(snapshot::read_loads_csv((dir / "loads.csv").string()).rows.size(), 3u);
+  EXPECT_EQ(snapshot::read_run_directory(dir.string()).loads.rows.size(), 2u);
 }
 
 TEST(RunDirectory, DirectoryUnderARegularFileGivesIoErrorNamingThePath) {
   const fs::path dir = scratch_dir("run_under_file");
   spit(dir / "plain_file", "x");
   const std::string under_file = (dir / "plain_file" / "run").string();
-  expect_io_error([&] { RunDirectoryWriter w(under_file, RunInfo{}, {}); }, {under_file, "Not a directory"});
+  expect_io_error([&] { snapshot::RunDirectoryWriter w(under_file, snapshot::RunInfo{}, {}); },
+                  {under_file, "Not a directory"});
   const std::string is_file = (dir / "plain_file").string();
-  expect_io_error([&] { RunDirectoryWriter w(is_file, RunInfo{}, {}); }, {is_file});
+  expect_io_error([&] { snapshot::RunDirectoryWriter w(is_file, snapshot::RunInfo{}, {}); }, {is_file});
 }
 
 TEST(RunDirectory, ReadOnlyDirectoryGivesIoErrorNamingThePath) {
   if (::geteuid() == 0) {
     // Root may write anywhere on disk, but not under /proc: that still exercises the error.
     const std::string inside = "/proc/upanel_run_dir_test/run";
-    expect_io_error([&] { RunDirectoryWriter w(inside, RunInfo{}, {}); }, {inside});
+    expect_io_error([&] { snapshot::RunDirectoryWriter w(inside, snapshot::RunInfo{}, {}); }, {inside});
     return;
   }
   const fs::path dir = scratch_dir("run_read_only");
@@ -561,68 +564,70 @@ TEST(RunDirectory, ReadOnlyDirectoryGivesIoErrorNamingThePath) {
   fs::create_directories(ro);
   fs::permissions(ro, fs::perms::owner_read | fs::perms::owner_exec);
   const std::string inside = (ro / "run").string();
-  expect_io_error([&] { RunDirectoryWriter w(inside, RunInfo{}, {}); }, {inside, "Permission denied"});
+  expect_io_error([&] { snapshot::RunDirectoryWriter w(inside, snapshot::RunInfo{}, {}); },
+                  {inside, "Permission denied"});
   fs::permissions(ro, fs::perms::owner_all);
 }
 
 TEST(RunDirectory, RejectsNewerSchemaAndBadManifests) {
   const fs::path dir = scratch_dir("run_schema");
-  { RunDirectoryWriter writer(dir.string(), sample_info(), {"a"}); }
+  { snapshot::RunDirectoryWriter writer(dir.string(), sample_info(), {"a"}); }
   std::string manifest = slurp(dir / "manifest.json");
   const std::string manifest_path = (dir / "manifest.json").string();
 
   std::string newer = manifest;
   newer.replace(newer.find("\"schema_version\": 1"), 19, "\"schema_version\": 2");
   spit(manifest_path, newer);
-  expect_io_error([&] { (void)read_run_directory(dir.string()); }, {manifest_path, "schema_version 2 is newer"});
+  expect_io_error([&] { (void)snapshot::read_run_directory(dir.string()); },
+                  {manifest_path, "schema_version 2 is newer"});
 
   std::string bad_type = manifest;
   bad_type.replace(bad_type.find("\"threads\": 2"), 12, "\"threads\": \"two\"");
   spit(manifest_path, bad_type);
-  expect_io_error([&] { (void)read_run_directory(dir.string()); },
+  expect_io_error([&] { (void)snapshot::read_run_directory(dir.string()); },
                   {manifest_path, "run.threads", "expected an integer"});
 
   spit(manifest_path, manifest.substr(0, manifest.size() / 2));
-  expect_io_error([&] { (void)read_run_directory(dir.string()); }, {manifest_path, "not valid JSON"});
+  expect_io_error([&] { (void)snapshot::read_run_directory(dir.string()); }, {manifest_path, "not valid JSON"});
 
   const std::string nowhere = (dir / "nowhere").string();
-  expect_io_error([&] { (void)read_run_directory(nowhere); }, {"manifest.json", "No such file or directory"});
+  expect_io_error([&] { (void)snapshot::read_run_directory(nowhere); }, {"manifest.json", "No such file or directory"});
 }
 
 TEST(RunDirectory, RecordProductsKeepsTheRestOfTheManifest) {
   const fs::path dir = scratch_dir("run_products");
-  RunInfo info = sample_info();
+  snapshot::RunInfo info = sample_info();
   info.products.clear();
   {
-    RunDirectoryWriter writer(dir.string(), info, {"a"});
-    RunSummary summary;
+    snapshot::RunDirectoryWriter writer(dir.string(), info, {"a"});
+    snapshot::RunSummary summary;
     summary.diagnostics["x"] = std::numeric_limits<double>::quiet_NaN();
     writer.finish(summary);
   }
-  record_products(dir.string(), {{"frames", "frames"}, {"animation", "animation.mp4"}});
-  record_products(dir.string(), {{"report", "report.html"}, {"frames", "frames2"}});
-  const RunDirectory run = read_run_directory(dir.string());
+  snapshot::record_products(dir.string(), {{"frames", "frames"}, {"animation", "animation.mp4"}});
+  snapshot::record_products(dir.string(), {{"report", "report.html"}, {"frames", "frames2"}});
+  const snapshot::RunDirectory run = snapshot::read_run_directory(dir.string());
   EXPECT_EQ(run.info.products, (std::vector<std::pair<std::string, std::string>>{
                                    {"frames", "frames2"}, {"animation", "animation.mp4"}, {"report", "report.html"}}));
-  EXPECT_EQ(run.summary.status, RunStatus::Completed);
+  EXPECT_EQ(run.summary.status, snapshot::RunStatus::Completed);
   EXPECT_TRUE(std::isnan(run.summary.diagnostics.at("x")));
   EXPECT_EQ(run.info.bodies, info.bodies);
-  EXPECT_THROW(record_products(dir.string(), {{"loads", "x.csv"}}), std::invalid_argument);
+  EXPECT_THROW(snapshot::record_products(dir.string(), {{"loads", "x.csv"}}), std::invalid_argument);
 }
 
 TEST(AtomicWrite, ReplacesWholeAndLeavesNoTemporary) {
   const fs::path dir = scratch_dir("atomic");
   const std::string path = (dir / "f.txt").string();
-  write_file_atomic(path, "first");
-  write_file_atomic(path, "second, longer content");
+  snapshot::write_file_atomic(path, "first");
+  snapshot::write_file_atomic(path, "second, longer content");
   EXPECT_EQ(slurp(path), "second, longer content");
   EXPECT_EQ(listing(dir), std::set<std::string>{"f.txt"});
   const std::string bad = (dir / "no_such_dir" / "f.txt").string();
-  expect_io_error([&] { write_file_atomic(bad, "x"); }, {bad, "No such file or directory"});
+  expect_io_error([&] { snapshot::write_file_atomic(bad, "x"); }, {bad, "No such file or directory"});
   // A directory in the way of the rename: the temporary must not stay behind.
   fs::create_directories(dir / "is_a_dir" / "child");
   const std::string blocked = (dir / "is_a_dir").string();
-  expect_io_error([&] { write_file_atomic(blocked, "x"); }, {blocked});
+  expect_io_error([&] { snapshot::write_file_atomic(blocked, "x"); }, {blocked});
   EXPECT_EQ(listing(dir), (std::set<std::string>{"f.txt", "is_a_dir", "is_a_dir/child"}));
 }
 

@@ -14,7 +14,7 @@ constexpr double kRoundOff = 1e-12;  // exact operations on unit-size numbers
 
 TEST(Kinematics, PositivePitchRaisesTheNose) {
   // Body axes x aft, z up: the nose is at -x; +5 deg pitch must move it up.
-  const Eigen::Matrix3d r = rotation_from_euler_deg(Eigen::Vector3d(0.0, 5.0, 0.0));
+  const Eigen::Matrix3d r = solver::rotation_from_euler_deg(Eigen::Vector3d(0.0, 5.0, 0.0));
   const Eigen::Vector3d nose = r * Eigen::Vector3d(-1.0, 0.0, 0.0);
   EXPECT_GT(nose.z(), 0.0);
   EXPECT_NEAR(nose.z(), std::sin(5.0 * std::numbers::pi / 180.0), kRoundOff);
@@ -27,14 +27,14 @@ TEST(Kinematics, EulerOrderIsYawPitchRoll) {
       (Eigen::AngleAxisd(30 * k, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(20 * k, Eigen::Vector3d::UnitY()) *
        Eigen::AngleAxisd(10 * k, Eigen::Vector3d::UnitX()))
           .toRotationMatrix();
-  EXPECT_LE((rotation_from_euler_deg(angles) - expected).norm(), kRoundOff);
+  EXPECT_LE((solver::rotation_from_euler_deg(angles) - expected).norm(), kRoundOff);
 }
 
 TEST(Kinematics, ComposeAndInverse) {
-  Pose a, b;
-  a.rotation = rotation_from_euler_deg(Eigen::Vector3d(3, -7, 40));
+  solver::Pose a, b;
+  a.rotation = solver::rotation_from_euler_deg(Eigen::Vector3d(3, -7, 40));
   a.translation = Eigen::Vector3d(1, 2, 3);
-  b.rotation = rotation_from_euler_deg(Eigen::Vector3d(-20, 5, 11));
+  b.rotation = solver::rotation_from_euler_deg(Eigen::Vector3d(-20, 5, 11));
   b.translation = Eigen::Vector3d(-4, 0.5, 2);
   const Eigen::Vector3d p(0.3, -0.2, 0.9);
   EXPECT_LE((a.compose(b).apply(p) - a.apply(b.apply(p))).norm(), kRoundOff);
@@ -42,11 +42,11 @@ TEST(Kinematics, ComposeAndInverse) {
 }
 
 TEST(Kinematics, ConstantVelocityMotion) {
-  Placement pl;
+  case_file::Placement pl;
   pl.position = Eigen::Vector3d(1, 2, 3);
-  MotionSpec m;
+  case_file::MotionSpec m;
   m.velocity = Eigen::Vector3d(-10, 0, 1);
-  const FrameState s = relative_state(pl, m, 2.0);
+  const solver::FrameState s = solver::relative_state(pl, m, 2.0);
   EXPECT_LE((s.pose.translation - Eigen::Vector3d(-19, 2, 5)).norm(), kRoundOff);
   EXPECT_LE((s.point_velocity(Eigen::Vector3d(5, 5, 5)) - m.velocity).norm(), kRoundOff);
 }
@@ -56,13 +56,13 @@ TEST(Kinematics, ConstantVelocityMotion) {
 TEST(Kinematics, TreeVelocitiesMatchFiniteDifferences) {
   // h = 1e-5 s: the central-difference error ~ h^2 |d3x/dt3| ~ 1e-10 * 1e3 for these rates.
   constexpr double kTolerance = 1e-6;
-  std::vector<BodySpec> bodies(3);
+  std::vector<case_file::BodySpec> bodies(3);
   bodies[0].name = "fuselage";
   bodies[0].placement.position = Eigen::Vector3d(3, -1, 2);
   bodies[0].placement.attitude_deg = Eigen::Vector3d(2, -12, 30);
   bodies[0].motion.velocity = Eigen::Vector3d(-20, 1, 0.5);
-  Oscillation heave;
-  heave.kind = Oscillation::Kind::Heave;
+  case_file::Oscillation heave;
+  heave.kind = case_file::Oscillation::Kind::Heave;
   heave.direction = Eigen::Vector3d(0, 0, 1);
   heave.amplitude = 0.3;
   heave.frequency_hz = 1.5;
@@ -77,8 +77,8 @@ TEST(Kinematics, TreeVelocitiesMatchFiniteDifferences) {
   bodies[1].motion.rotation_point = Eigen::Vector3d(0.1, 0, 0);
   bodies[2].name = "blade_flap";
   bodies[2].parent = "rotor";
-  Oscillation pitch;
-  pitch.kind = Oscillation::Kind::Pitch;
+  case_file::Oscillation pitch;
+  pitch.kind = case_file::Oscillation::Kind::Pitch;
   pitch.direction = Eigen::Vector3d(0, 1, 0);
   pitch.point = Eigen::Vector3d(0.25, 2, 0);
   pitch.amplitude = 8;
@@ -86,9 +86,9 @@ TEST(Kinematics, TreeVelocitiesMatchFiniteDifferences) {
   bodies[2].motion.oscillations.push_back(pitch);
   bodies[2].motion.path = {{0.0, Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0, 0, 0)},
                            {1.0, Eigen::Vector3d(0.5, 0.2, 0), Eigen::Vector3d(3, 6, -9)}};
-  const KinematicTree tree(bodies);
+  const solver::KinematicTree tree(bodies);
   const double t = 0.37, h = 1e-5;
-  const std::vector<FrameState> s0 = tree.states(t), sm = tree.states(t - h), sp = tree.states(t + h);
+  const std::vector<solver::FrameState> s0 = tree.states(t), sm = tree.states(t - h), sp = tree.states(t + h);
   const Eigen::Vector3d x_body(0.4, 2.5, -0.1);
   for (std::size_t b = 0; b < bodies.size(); ++b) {
     const Eigen::Vector3d fd = (sp[b].pose.apply(x_body) - sm[b].pose.apply(x_body)) / (2 * h);
@@ -103,38 +103,38 @@ TEST(Kinematics, TreeVelocitiesMatchFiniteDifferences) {
 }
 
 TEST(Kinematics, SpinAboutOffsetPointKeepsThatPointFixed) {
-  Placement pl;
-  MotionSpec m;
+  case_file::Placement pl;
+  case_file::MotionSpec m;
   m.rotation_rate_deg_s = 90;
   m.rotation_axis = Eigen::Vector3d(0, 0, 1);
   m.rotation_point = Eigen::Vector3d(1, 0, 0);
-  const FrameState s = relative_state(pl, m, 1.0);  // a quarter turn
+  const solver::FrameState s = solver::relative_state(pl, m, 1.0);  // a quarter turn
   EXPECT_LE((s.pose.apply(Eigen::Vector3d(1, 0, 0)) - Eigen::Vector3d(1, 0, 0)).norm(), kRoundOff);
   EXPECT_LE((s.pose.apply(Eigen::Vector3d(2, 0, 0)) - Eigen::Vector3d(1, 1, 0)).norm(), kRoundOff);
   EXPECT_LE(s.point_velocity(s.pose.apply(Eigen::Vector3d(1, 0, 0))).norm(), kRoundOff);
 }
 
 TEST(Kinematics, PathHoldsEndRowsAndInterpolates) {
-  MotionSpec m;
+  case_file::MotionSpec m;
   m.path = {{1.0, Eigen::Vector3d(0, 0, 0), Eigen::Vector3d::Zero()},
             {3.0, Eigen::Vector3d(4, 0, 0), Eigen::Vector3d::Zero()}};
-  const Placement pl;
-  EXPECT_LE((relative_state(pl, m, 0.0).pose.translation).norm(), kRoundOff);
-  EXPECT_LE((relative_state(pl, m, 2.0).pose.translation - Eigen::Vector3d(2, 0, 0)).norm(), kRoundOff);
-  EXPECT_LE((relative_state(pl, m, 2.0).velocity - Eigen::Vector3d(2, 0, 0)).norm(), kRoundOff);
-  EXPECT_LE((relative_state(pl, m, 9.0).pose.translation - Eigen::Vector3d(4, 0, 0)).norm(), kRoundOff);
-  EXPECT_LE(relative_state(pl, m, 9.0).velocity.norm(), kRoundOff);
+  const case_file::Placement pl;
+  EXPECT_LE((solver::relative_state(pl, m, 0.0).pose.translation).norm(), kRoundOff);
+  EXPECT_LE((solver::relative_state(pl, m, 2.0).pose.translation - Eigen::Vector3d(2, 0, 0)).norm(), kRoundOff);
+  EXPECT_LE((solver::relative_state(pl, m, 2.0).velocity - Eigen::Vector3d(2, 0, 0)).norm(), kRoundOff);
+  EXPECT_LE((solver::relative_state(pl, m, 9.0).pose.translation - Eigen::Vector3d(4, 0, 0)).norm(), kRoundOff);
+  EXPECT_LE(solver::relative_state(pl, m, 9.0).velocity.norm(), kRoundOff);
 }
 
 TEST(Kinematics, CyclesAndUnknownParentsAreInputErrors) {
-  std::vector<BodySpec> bodies(2);
+  std::vector<case_file::BodySpec> bodies(2);
   bodies[0].name = "a";
   bodies[0].parent = "b";
   bodies[1].name = "b";
   bodies[1].parent = "a";
-  EXPECT_THROW(KinematicTree{bodies}, InputError);
+  EXPECT_THROW(solver::KinematicTree{bodies}, InputError);
   bodies[1].parent = "nobody";
-  EXPECT_THROW(KinematicTree{bodies}, InputError);
+  EXPECT_THROW(solver::KinematicTree{bodies}, InputError);
 }
 
 }  // namespace

@@ -17,8 +17,8 @@ namespace {
 constexpr double kWindingTolerance = 1e-6;
 
 /// Unit cube [0, 1]^3, quads counter-clockwise seen from outside.
-BodySurface cube(const std::string& name, const Eigen::Vector3d& offset, double size = 1.0) {
-  BodySurface s;
+solver::BodySurface cube(const std::string& name, const Eigen::Vector3d& offset, double size = 1.0) {
+  solver::BodySurface s;
   s.name = name;
   s.vertices.resize(8, 3);
   for (int i = 0; i < 8; ++i)
@@ -34,8 +34,8 @@ BodySurface cube(const std::string& name, const Eigen::Vector3d& offset, double 
 }
 
 TEST(Overlap, WindingNumberIsMinusOneInsideAndZeroOutside) {
-  const BodySurface c = cube("c", Eigen::Vector3d::Zero());
-  const PanelSet panels = make_panel_set(c.vertices, c.faces);
+  const solver::BodySurface c = cube("c", Eigen::Vector3d::Zero());
+  const kernels::PanelSet panels = kernels::make_panel_set(c.vertices, c.faces);
   Eigen::MatrixX3d points(6, 3);
   points << 0.5, 0.5, 0.5,   // centre
       0.01, 0.3, 0.99,       // inside, near a corner
@@ -43,7 +43,7 @@ TEST(Overlap, WindingNumberIsMinusOneInsideAndZeroOutside) {
       -3.0, 7.0, 2.0,        // far outside
       0.5, 0.4, 1.0 - 1e-6,  // just inside the top face
       0.5, 0.4, 1.0 + 1e-6;  // just outside it
-  const Eigen::VectorXd w = winding_numbers(panels, points);
+  const Eigen::VectorXd w = solver::winding_numbers(panels, points);
   EXPECT_NEAR(w(0), -1.0, kWindingTolerance);
   EXPECT_NEAR(w(1), -1.0, kWindingTolerance);
   EXPECT_NEAR(w(2), 0.0, kWindingTolerance);
@@ -53,10 +53,10 @@ TEST(Overlap, WindingNumberIsMinusOneInsideAndZeroOutside) {
 }
 
 TEST(Overlap, FindsAVertexInsideAnotherBody) {
-  const std::vector<BodySurface> bodies{cube("a", Eigen::Vector3d::Zero()),
-                                        cube("b", Eigen::Vector3d(0.7, 0.2, 0.2), 0.5)};
+  const std::vector<solver::BodySurface> bodies{cube("a", Eigen::Vector3d::Zero()),
+                                                cube("b", Eigen::Vector3d(0.7, 0.2, 0.2), 0.5)};
   const std::vector<std::vector<bool>> none(2, std::vector<bool>(2, false));
-  const std::optional<Overlap> o = find_overlap(bodies, none);
+  const std::optional<solver::Overlap> o = solver::find_overlap(bodies, none);
   ASSERT_TRUE(o.has_value());
   EXPECT_EQ(o->inner, 1);  // b's corners at x = 0.7 are inside a; none of a's are inside b
   EXPECT_EQ(o->outer, 0);
@@ -67,14 +67,15 @@ TEST(Overlap, FindsAVertexInsideAnotherBody) {
 TEST(Overlap, TouchingAndSeparateBodiesPass) {
   const std::vector<std::vector<bool>> none(2, std::vector<bool>(2, false));
   // Sharing the face x = 1: every shared vertex is on the other's surface, none inside.
-  EXPECT_FALSE(find_overlap({cube("a", Eigen::Vector3d::Zero()), cube("b", Eigen::Vector3d(1, 0, 0))}, none));
+  EXPECT_FALSE(solver::find_overlap({cube("a", Eigen::Vector3d::Zero()), cube("b", Eigen::Vector3d(1, 0, 0))}, none));
   // A smaller cube resting on the top face, its bottom corners inside that face.
   EXPECT_FALSE(
-      find_overlap({cube("a", Eigen::Vector3d::Zero()), cube("b", Eigen::Vector3d(0.25, 0.25, 1), 0.5)}, none));
-  EXPECT_FALSE(find_overlap({cube("a", Eigen::Vector3d::Zero()), cube("b", Eigen::Vector3d(1.01, 0.3, -0.2))}, none));
+      solver::find_overlap({cube("a", Eigen::Vector3d::Zero()), cube("b", Eigen::Vector3d(0.25, 0.25, 1), 0.5)}, none));
+  EXPECT_FALSE(
+      solver::find_overlap({cube("a", Eigen::Vector3d::Zero()), cube("b", Eigen::Vector3d(1.01, 0.3, -0.2))}, none));
   // A small body entirely inside a large one: its vertices are inside.
-  EXPECT_TRUE(
-      find_overlap({cube("big", Eigen::Vector3d(-2, -2, -2), 5), cube("small", Eigen::Vector3d::Zero())}, none));
+  EXPECT_TRUE(solver::find_overlap(
+      {cube("big", Eigen::Vector3d(-2, -2, -2), 5), cube("small", Eigen::Vector3d::Zero())}, none));
 }
 
 std::string two_spheres(double x2, const std::string& parent = "") {
@@ -89,9 +90,9 @@ std::string two_spheres(double x2, const std::string& parent = "") {
 }
 
 TEST(Overlap, CaseWithOverlappingBodiesIsBadInput) {
-  const CaseSpec spec = parse_case(two_spheres(1.2), "two.yaml");
+  const case_file::CaseSpec spec = case_file::parse_case(two_spheres(1.2), "two.yaml");
   try {
-    require_no_overlap_at_start(spec);
+    solver::require_no_overlap_at_start(spec);
     FAIL() << "expected an InputError";
   } catch (const InputError& e) {
     ASSERT_EQ(e.problems().size(), 1u);
@@ -102,16 +103,16 @@ TEST(Overlap, CaseWithOverlappingBodiesIsBadInput) {
     EXPECT_NE(m.find("of 'first' at ("), std::string::npos) << m;
     EXPECT_NE(m.find("is inside 'second'"), std::string::npos) << m;
   }
-  EXPECT_NO_THROW(require_no_overlap_at_start(parse_case(two_spheres(1.6), "two.yaml")));
+  EXPECT_NO_THROW(solver::require_no_overlap_at_start(case_file::parse_case(two_spheres(1.6), "two.yaml")));
 }
 
 TEST(Overlap, AttachedBodiesAreNotCheckedUnlessAsked) {
   // 'second' moves with 'first' (a hub on a fuselage): overlapping by design.
-  const CaseSpec spec = parse_case(two_spheres(1.2, "first"), "two.yaml");
-  EXPECT_NO_THROW(require_no_overlap_at_start(spec));
-  OverlapOptions all;
+  const case_file::CaseSpec spec = case_file::parse_case(two_spheres(1.2, "first"), "two.yaml");
+  EXPECT_NO_THROW(solver::require_no_overlap_at_start(spec));
+  solver::OverlapOptions all;
   all.check_attached = true;
-  EXPECT_THROW(require_no_overlap_at_start(spec, all), InputError);
+  EXPECT_THROW(solver::require_no_overlap_at_start(spec, all), InputError);
 }
 
 }  // namespace

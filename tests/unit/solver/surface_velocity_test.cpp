@@ -10,8 +10,8 @@ namespace upanel {
 namespace {
 
 /// A flat n×n grid of unit quads in the z = 0 plane with interior vertices perturbed.
-PanelMesh flat_grid(int n, double jitter) {
-  PanelMesh m;
+geometry::PanelMesh flat_grid(int n, double jitter) {
+  geometry::PanelMesh m;
   m.vertices.resize((n + 1) * (n + 1), 3);
   for (int j = 0; j <= n; ++j)
     for (int i = 0; i <= n; ++i) {
@@ -36,17 +36,17 @@ TEST(SurfaceGradient, ExactForLinearAndQuadraticFieldsOnIrregularGrid) {
   // Both fits reproduce a linear field exactly; the quadratic fit (interior panels have 8
   // neighbours) reproduces a quadratic field exactly. Tolerance: round-off of a small QR.
   constexpr double kRoundOff = 1e-9;
-  const PanelMesh mesh = flat_grid(8, 0.2);
-  const PanelSet panels = make_panel_set(mesh.vertices, mesh.faces);
-  const SurfaceStencil stencil = make_surface_stencil(mesh);
+  const geometry::PanelMesh mesh = flat_grid(8, 0.2);
+  const kernels::PanelSet panels = kernels::make_panel_set(mesh.vertices, mesh.faces);
+  const solver::SurfaceStencil stencil = solver::make_surface_stencil(mesh);
   Eigen::VectorXd lin(mesh.num_faces()), quad(mesh.num_faces());
   for (int f = 0; f < mesh.num_faces(); ++f) {
     const double x = panels.centroid(f, 0), y = panels.centroid(f, 1);
     lin(f) = 2.0 * x - 3.0 * y + 1.0;
     quad(f) = 0.5 * x * x - x * y + 0.25 * y * y + x;
   }
-  const Eigen::MatrixX3d gl = surface_gradient(stencil, panels, 0, lin);
-  const Eigen::MatrixX3d gq = surface_gradient(stencil, panels, 0, quad);
+  const Eigen::MatrixX3d gl = solver::surface_gradient(stencil, panels, 0, lin);
+  const Eigen::MatrixX3d gq = solver::surface_gradient(stencil, panels, 0, quad);
   double err_lin = 0.0, err_quad = 0.0;
   for (int f = 0; f < mesh.num_faces(); ++f) {
     const double x = panels.centroid(f, 0), y = panels.centroid(f, 1);
@@ -65,16 +65,16 @@ TEST(SurfaceGradient, ExactForLinearAndQuadraticFieldsOnIrregularGrid) {
 TEST(SurfaceGradient, TrailingEdgeVerticesDoNotConnectPanels) {
   // Mark the grid's middle row of vertices as a "trailing edge": panels that touch each other
   // only through those vertices must not be neighbours (mu jumps across a trailing edge).
-  PanelMesh mesh = flat_grid(4, 0.0);
+  geometry::PanelMesh mesh = flat_grid(4, 0.0);
   for (int i = 0; i < 4; ++i) {
-    TrailingEdgeSegment te;
+    geometry::TrailingEdgeSegment te;
     te.v0 = 2 * 5 + i;
     te.v1 = 2 * 5 + i + 1;
     te.upper_panel = 2 * 4 + i;
     te.lower_panel = 1 * 4 + i;
     mesh.trailing_edges.push_back(te);
   }
-  const SurfaceStencil stencil = make_surface_stencil(mesh);
+  const solver::SurfaceStencil stencil = solver::make_surface_stencil(mesh);
   for (int f = 4; f < 8; ++f)
     for (int g : stencil.neighbours[static_cast<std::size_t>(f)]) EXPECT_LT(g, 8) << "panel " << f << " sees " << g;
 }

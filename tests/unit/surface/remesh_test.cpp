@@ -49,21 +49,21 @@ const std::string kMeshDir = std::string(UPANEL_SOURCE_DIR) + "/tests/data/meshe
   return ::testing::AssertionFailure() << s.str();
 }
 
-PanelMesh uv_sphere(double radius, int axial, int azimuthal) {
-  RevolutionSpec spec;
+geometry::PanelMesh uv_sphere(double radius, int axial, int azimuthal) {
+  geometry::RevolutionSpec spec;
   spec.name = "sphere";
-  spec.profile = sphere_profile(radius);
+  spec.profile = geometry::sphere_profile(radius);
   spec.axial_panels = axial;
   spec.azimuthal_panels = azimuthal;
-  spec.axial_spacing = Spacing::Uniform;
-  PanelMesh m = make_revolution(spec);
+  spec.axial_spacing = geometry::Spacing::Uniform;
+  geometry::PanelMesh m = geometry::make_revolution(spec);
   // Centre the sphere at the origin (the generator puts the nose at x = 0).
-  transform_mesh(m, Eigen::Matrix3d::Identity(), Eigen::Vector3d(-radius, 0.0, 0.0));
+  geometry::transform_mesh(m, Eigen::Matrix3d::Identity(), Eigen::Vector3d(-radius, 0.0, 0.0));
   return m;
 }
 
-void expect_valid(const PanelMesh& m, const std::string& what) {
-  const MeshCheckReport r = check_mesh(m);
+void expect_valid(const geometry::PanelMesh& m, const std::string& what) {
+  const geometry::MeshCheckReport r = geometry::check_mesh(m);
   std::string problems;
   for (const std::string& p : r.problems) problems += p + "; ";
   EXPECT_TRUE(r.ok()) << what << ": " << problems;
@@ -72,7 +72,7 @@ void expect_valid(const PanelMesh& m, const std::string& what) {
     ASSERT_TRUE(m.is_triangle(f)) << what << ": face " << f << " is not a triangle";
 }
 
-void print_quality(const char* what, const MeshQuality& q) {
+void print_quality(const char* what, const surface::MeshQuality& q) {
   std::printf("  %s: %d panels, area %.6g, volume %.6g, area ratio %.3g, max aspect %.3g, min angle %.2f deg\n", what,
               q.panels, q.area, q.volume, q.area_ratio, q.max_aspect_ratio, q.min_angle_deg);
 }
@@ -86,19 +86,19 @@ class SphereRemesh : public ::testing::TestWithParam<int> {};
 
 TEST_P(SphereRemesh, KeepsAreaVolumeAndClosure) {
   const double radius = 1.0;
-  const PanelMesh input = uv_sphere(radius, 40, 48);
-  const MeshQuality qin = mesh_quality(input);
+  const geometry::PanelMesh input = uv_sphere(radius, 40, 48);
+  const surface::MeshQuality qin = surface::mesh_quality(input);
   const double exact_area = 4.0 * kPi * radius * radius, exact_volume = 4.0 / 3.0 * kPi * std::pow(radius, 3);
   print_quality("input   ", qin);
   for (const bool preserve : {false, true}) {
     SCOPED_TRACE(preserve ? "preserve_volume" : "plain");
-    RemeshOptions options;
+    surface::RemeshOptions options;
     options.target_panels = GetParam();
     options.preserve_volume = preserve;
     const auto t0 = std::chrono::steady_clock::now();
-    const PanelMesh out = remesh_surface(input, options);
+    const geometry::PanelMesh out = surface::remesh_surface(input, options);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const MeshQuality q = mesh_quality(out);
+    const surface::MeshQuality q = surface::mesh_quality(out);
     print_quality(preserve ? "preserve" : "plain   ", q);
     std::printf("  remeshing took %.3f s\n", seconds);
     expect_valid(out, "remeshed sphere");
@@ -128,26 +128,26 @@ TEST_P(SphereRemesh, KeepsAreaVolumeAndClosure) {
 INSTANTIATE_TEST_SUITE_P(Counts, SphereRemesh, ::testing::Values(1000, 3000));
 
 TEST(Remesh, TargetEdgeLengthGivesThatMeanEdge) {
-  const PanelMesh input = uv_sphere(1.0, 30, 36);
-  RemeshOptions options;
+  const geometry::PanelMesh input = uv_sphere(1.0, 30, 36);
+  surface::RemeshOptions options;
   options.target_edge = 0.1;
-  const MeshQuality q = mesh_quality(remesh_surface(input, options));
+  const surface::MeshQuality q = surface::mesh_quality(surface::remesh_surface(input, options));
   print_quality("output", q);
   // CGAL splits above 4/3 and collapses below 4/5 of the target: the mean lies in between.
   EXPECT_GT(q.mean_edge, 0.8 * options.target_edge);
   EXPECT_LT(q.mean_edge, 4.0 / 3.0 * options.target_edge);
 }
 
-PanelMesh fuselage() {
-  RevolutionSpec spec;
+geometry::PanelMesh fuselage() {
+  geometry::RevolutionSpec spec;
   spec.name = "fuselage";
-  spec.profile = fuselage_profile(10.0, 0.6, 0.2, 0.35);
+  spec.profile = geometry::fuselage_profile(10.0, 0.6, 0.2, 0.35);
   spec.axial_panels = 60;
   spec.azimuthal_panels = 32;
-  return make_revolution(spec);
+  return geometry::make_revolution(spec);
 }
 
-int count_in_box(const PanelMesh& m, const RefineBox& b) {
+int count_in_box(const geometry::PanelMesh& m, const surface::RefineBox& b) {
   int n = 0;
   for (int f = 0; f < m.num_faces(); ++f) {
     Eigen::Vector3d c = Eigen::Vector3d::Zero();
@@ -159,19 +159,19 @@ int count_in_box(const PanelMesh& m, const RefineBox& b) {
 }
 
 TEST(Remesh, FuselageKeepsShapeAndRefineBoxAddsPanels) {
-  const PanelMesh input = fuselage();
-  const MeshQuality qin = mesh_quality(input);
+  const geometry::PanelMesh input = fuselage();
+  const surface::MeshQuality qin = surface::mesh_quality(input);
   print_quality("input   ", qin);
-  RemeshOptions options;
+  surface::RemeshOptions options;
   options.target_panels = 490;
 
   // Plain: every vertex on the input surface (the locator's distance), volume below the input's.
-  const PanelMesh plain = remesh_surface(input, options);
-  const MeshQuality qp = mesh_quality(plain);
+  const geometry::PanelMesh plain = surface::remesh_surface(input, options);
+  const surface::MeshQuality qp = surface::mesh_quality(plain);
   print_quality("plain   ", qp);
   expect_valid(plain, "remeshed fuselage");
   EXPECT_TRUE(close("panel count", 490, qp.panels, kCountRelTol * 490));
-  SurfaceLocator on_input;
+  surface::SurfaceLocator on_input;
   on_input.build(input.vertices, input.faces);
   // Projection is done in double precision onto the input triangles: round-off of O(10 m).
   constexpr double kOnSurfaceTol = 1e-9;
@@ -186,8 +186,8 @@ TEST(Remesh, FuselageKeepsShapeAndRefineBoxAddsPanels) {
 
   // Volume-preserving: within 1 % in area and volume.
   options.preserve_volume = true;
-  const PanelMesh out = remesh_surface(input, options);
-  const MeshQuality q = mesh_quality(out);
+  const geometry::PanelMesh out = surface::remesh_surface(input, options);
+  const surface::MeshQuality q = surface::mesh_quality(out);
   print_quality("preserve", q);
   expect_valid(out, "volume-preserving remeshed fuselage");
   EXPECT_TRUE(close("panel count", 490, q.panels, kCountRelTol * 490));
@@ -196,16 +196,16 @@ TEST(Remesh, FuselageKeepsShapeAndRefineBoxAddsPanels) {
   EXPECT_GT(q.min_angle_deg, kMinAngleDeg);
 
   // Refine the nose: edge halved there -> about 4x the panels per area inside the box.
-  RemeshOptions uniform;
+  surface::RemeshOptions uniform;
   uniform.target_edge = q.mean_edge;
-  RemeshOptions refined = uniform;
-  RefineBox box;
+  surface::RemeshOptions refined = uniform;
+  surface::RefineBox box;
   box.lo = Eigen::Vector3d(-0.1, -1.0, -1.0);
   box.hi = Eigen::Vector3d(2.0, 1.0, 1.0);
   box.factor = 2.0;
   refined.refine.push_back(box);
-  const PanelMesh before = remesh_surface(input, uniform);
-  const PanelMesh after = remesh_surface(input, refined);
+  const geometry::PanelMesh before = surface::remesh_surface(input, uniform);
+  const geometry::PanelMesh after = surface::remesh_surface(input, refined);
   expect_valid(after, "refined fuselage");
   const int n_before = count_in_box(before, box), n_after = count_in_box(after, box);
   std::printf("  triangles in nose box: %d before, %d after refinement (total %d -> %d)\n", n_before, n_after,
@@ -221,25 +221,25 @@ TEST(Remesh, FuselageKeepsShapeAndRefineBoxAddsPanels) {
 }
 
 TEST(Remesh, RejectsBadOptions) {
-  const PanelMesh input = uv_sphere(1.0, 8, 12);
-  RemeshOptions none;
-  EXPECT_THROW((void)remesh_surface(input, none), InputError);
-  RemeshOptions both;
+  const geometry::PanelMesh input = uv_sphere(1.0, 8, 12);
+  surface::RemeshOptions none;
+  EXPECT_THROW((void)surface::remesh_surface(input, none), InputError);
+  surface::RemeshOptions both;
   both.target_edge = 0.1;
   both.target_panels = 100;
-  EXPECT_THROW((void)remesh_surface(input, both), InputError);
-  RemeshOptions bad_box;
+  EXPECT_THROW((void)surface::remesh_surface(input, both), InputError);
+  surface::RemeshOptions bad_box;
   bad_box.target_edge = 0.1;
   bad_box.refine.push_back({Eigen::Vector3d::Ones(), Eigen::Vector3d::Zero(), 2.0});
-  EXPECT_THROW((void)remesh_surface(input, bad_box), InputError);
+  EXPECT_THROW((void)surface::remesh_surface(input, bad_box), InputError);
 }
 
 // ---------------------------------------------------------------------------------------------
 // import
 
-std::string error_of(const std::string& file, const SurfaceImportOptions& options = {}) {
+std::string error_of(const std::string& file, const surface::SurfaceImportOptions& options = {}) {
   try {
-    (void)import_surface(file, options);
+    (void)surface::import_surface(file, options);
   } catch (const InputError& e) {
     std::printf("  %s\n", e.what());
     return std::string("input: ") + e.what();
@@ -254,14 +254,14 @@ class GoodCube : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(GoodCube, ImportsClosedOutwardUnitCube) {
   std::vector<std::string> notes;
-  SurfaceImportOptions options;
+  surface::SurfaceImportOptions options;
   options.scale = 2.0;
-  const PanelMesh m = import_surface(kMeshDir + GetParam(), options, &notes);
+  const geometry::PanelMesh m = surface::import_surface(kMeshDir + GetParam(), options, &notes);
   EXPECT_TRUE(notes.empty());
   EXPECT_EQ(m.num_vertices(), 8);
   EXPECT_EQ(m.num_faces(), 12);
   expect_valid(m, GetParam());
-  const MeshQuality q = mesh_quality(m);
+  const surface::MeshQuality q = surface::mesh_quality(m);
   EXPECT_TRUE(close("area (scale 2)", 24.0, q.area, kCubeTol));
   EXPECT_TRUE(close("volume (scale 2)", 8.0, q.volume, kCubeTol));
 }
@@ -272,14 +272,14 @@ INSTANTIATE_TEST_SUITE_P(Formats, GoodCube,
 
 TEST(Import, InvertedCubeIsFlippedWithANote) {
   std::vector<std::string> notes;
-  const PanelMesh m = import_surface(kMeshDir + "inverted_cube.obj", {}, &notes);
+  const geometry::PanelMesh m = surface::import_surface(kMeshDir + "inverted_cube.obj", {}, &notes);
   ASSERT_EQ(notes.size(), 1u);
   std::printf("  note: %s\n", notes[0].c_str());
   EXPECT_NE(notes[0].find("inverted_cube.obj"), std::string::npos);
   EXPECT_NE(notes[0].find("inside out"), std::string::npos);
-  EXPECT_TRUE(close("volume after flip", 1.0, mesh_quality(m).volume, kCubeTol));
+  EXPECT_TRUE(close("volume after flip", 1.0, surface::mesh_quality(m).volume, kCubeTol));
   expect_valid(m, "flipped cube");
-  SurfaceImportOptions strict;
+  surface::SurfaceImportOptions strict;
   strict.fix_orientation = false;
   const std::string e = error_of(kMeshDir + "inverted_cube.obj", strict);
   EXPECT_NE(e.find("inside out"), std::string::npos) << e;
@@ -329,26 +329,26 @@ INSTANTIATE_TEST_SUITE_P(
     });
 
 TEST(Import, RejectsBadScale) {
-  SurfaceImportOptions o;
+  surface::SurfaceImportOptions o;
   o.scale = -1.0;
   EXPECT_NE(error_of(kMeshDir + "cube.obj", o).find("scale"), std::string::npos);
 }
 
 TEST(WriteSurface, ObjRoundTripAndVtp) {
-  const PanelMesh m = import_surface(kMeshDir + "cube.off");
+  const geometry::PanelMesh m = surface::import_surface(kMeshDir + "cube.off");
   const std::filesystem::path dir = std::filesystem::path(UPANEL_BINARY_DIR) / "remesh_test_out";
   std::filesystem::create_directories(dir);
-  write_surface(m, (dir / "cube.obj").string());
-  const PanelMesh back = import_surface((dir / "cube.obj").string());
+  surface::write_surface(m, (dir / "cube.obj").string());
+  const geometry::PanelMesh back = surface::import_surface((dir / "cube.obj").string());
   EXPECT_EQ(back.num_faces(), 12);
-  EXPECT_TRUE(close("round-trip volume", 1.0, mesh_quality(back).volume, kCubeTol));
-  write_surface(m, (dir / "cube.vtp").string());
+  EXPECT_TRUE(close("round-trip volume", 1.0, surface::mesh_quality(back).volume, kCubeTol));
+  surface::write_surface(m, (dir / "cube.vtp").string());
   std::ifstream vtp(dir / "cube.vtp");
   std::stringstream s;
   s << vtp.rdbuf();
   EXPECT_NE(s.str().find("NumberOfPolys=\"12\""), std::string::npos);
-  EXPECT_THROW(write_surface(m, (dir / "cube.stl").string()), InputError);
-  EXPECT_THROW(write_surface(m, (dir / "no_such_dir" / "cube.obj").string()), IoError);
+  EXPECT_THROW(surface::write_surface(m, (dir / "cube.stl").string()), InputError);
+  EXPECT_THROW(surface::write_surface(m, (dir / "no_such_dir" / "cube.obj").string()), IoError);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -357,12 +357,12 @@ TEST(WriteSurface, ObjRoundTripAndVtp) {
 TEST(SurfaceLocator, InsideOutsideAndNearestOnSphere) {
   const double radius = 1.0;
   const int axial = 24, azimuthal = 32;
-  const PanelMesh sphere = uv_sphere(radius, axial, azimuthal);
+  const geometry::PanelMesh sphere = uv_sphere(radius, axial, azimuthal);
   // Largest chord sag of the mesh: the flat panels lie up to R (1 - cos(dtheta / 2)) inside
   // the sphere (equator quads, angular size 2 pi / azimuthal by pi / axial; diagonal half-angle).
   const double dphi = 2.0 * kPi / azimuthal, dth = kPi / axial;
   const double kChordError = radius * (1.0 - std::cos(0.5 * std::hypot(dphi, dth)));
-  SurfaceLocator loc;
+  surface::SurfaceLocator loc;
   EXPECT_TRUE(loc.empty());
   EXPECT_FALSE(loc.inside(Eigen::Vector3d::Zero()));
   const auto t0 = std::chrono::steady_clock::now();
@@ -382,7 +382,7 @@ TEST(SurfaceLocator, InsideOutsideAndNearestOnSphere) {
     if (std::abs(r - radius) <= kChordError) continue;
     ++checked;
     ASSERT_EQ(loc.inside(p), r < radius) << "point (" << p.transpose() << "), r = " << r;
-    const SurfaceLocator::Nearest n = loc.nearest(p);
+    const surface::SurfaceLocator::Nearest n = loc.nearest(p);
     const double err = std::abs(n.distance - std::abs(r - radius));
     max_dist_err = std::max(max_dist_err, err);
     ASSERT_LE(err, kChordError) << "distance at r = " << r;
@@ -402,25 +402,25 @@ TEST(SurfaceLocator, InsideOutsideAndNearestOnSphere) {
 }
 
 TEST(SurfaceLocator, TwoBodiesAndMove) {
-  PanelMesh a = uv_sphere(1.0, 12, 16);
-  PanelMesh b = a;
-  transform_mesh(b, Eigen::Matrix3d::Identity(), Eigen::Vector3d(5.0, 0.0, 0.0));
-  append_mesh(a, b);
-  SurfaceLocator loc;
+  geometry::PanelMesh a = uv_sphere(1.0, 12, 16);
+  geometry::PanelMesh b = a;
+  geometry::transform_mesh(b, Eigen::Matrix3d::Identity(), Eigen::Vector3d(5.0, 0.0, 0.0));
+  geometry::append_mesh(a, b);
+  surface::SurfaceLocator loc;
   loc.build(a.vertices, a.faces);
   EXPECT_TRUE(loc.inside(Eigen::Vector3d(0.0, 0.0, 0.0)));
   EXPECT_TRUE(loc.inside(Eigen::Vector3d(5.0, 0.2, 0.1)));
   EXPECT_FALSE(loc.inside(Eigen::Vector3d(2.5, 0.0, 0.0)));
-  const SurfaceLocator::Nearest n = loc.nearest(Eigen::Vector3d(7.0, 0.0, 0.0));
+  const surface::SurfaceLocator::Nearest n = loc.nearest(Eigen::Vector3d(7.0, 0.0, 0.0));
   EXPECT_GE(n.face, a.num_faces() / 2);
-  SurfaceLocator moved = std::move(loc);
+  surface::SurfaceLocator moved = std::move(loc);
   EXPECT_TRUE(moved.inside(Eigen::Vector3d(5.0, 0.0, 0.0)));
   EXPECT_THROW(loc.build(a.vertices, Eigen::MatrixX4i::Constant(1, 4, 100000)), InputError);
 }
 
 TEST(SurfaceLocator, ThroughputAndBuildTime) {
-  const PanelMesh sphere = uv_sphere(1.0, 48, 64);  // ~3000 panels, ~6000 triangles
-  SurfaceLocator loc;
+  const geometry::PanelMesh sphere = uv_sphere(1.0, 48, 64);  // ~3000 panels, ~6000 triangles
+  surface::SurfaceLocator loc;
   auto t0 = std::chrono::steady_clock::now();
   loc.build(sphere.vertices, sphere.faces);
   const double build_ms = 1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
