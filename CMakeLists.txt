@@ -22,6 +22,7 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
 
 # Warnings live in one interface target that every project target links.
 add_library(upanel_warnings INTERFACE)

@@ -2,7 +2,6 @@
 #include <cstdio>
 
 #include "app/commands.hpp"
-#include "app/exit_codes.hpp"
 #include "app/run_info.hpp"
 #include "solver/case_file/case_parser.hpp"
 #include "solver/overlap.hpp"
@@ -10,7 +9,7 @@
 
 namespace upanel::app {
 
-int cmd_check(const CheckOptions& options) {
+ExitCode cmd_check(const CheckOptions& options) {
   const case_file::CaseSpec spec = case_file::load_case(options.case_file, options.overrides);
   const solver::Simulation sim(spec);
   solver::require_no_overlap_at_start(sim.spec());
@@ -32,7 +31,7 @@ int cmd_check(const CheckOptions& options) {
   }
   std::printf("  total: %d panels\n", sim.total_panels());
   for (const std::string& w : sim.warnings()) std::printf("  warning: %s\n", w.c_str());
-  return kExitOk;
+  return ExitCode::Ok;
 }
 
 }  // namespace upanel::app

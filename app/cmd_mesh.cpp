@@ -8,7 +8,6 @@
 #include <vector>
 
 #include "app/commands.hpp"
-#include "app/exit_codes.hpp"
 #include "solver/common/errors.hpp"
 #include "solver/surface/surface.hpp"
 
@@ -80,7 +79,7 @@ std::string lower_extension(const std::string& path) {
 
 }  // namespace
 
-int cmd_mesh(const MeshCliOptions& options) {
+ExitCode cmd_mesh(const MeshCliOptions& options) {
   // Every flag is checked before the (possibly slow) import and remeshing.
   const std::string out_ext = lower_extension(options.output);
   if (out_ext != ".obj" && out_ext != ".vtp")
@@ -120,7 +119,7 @@ int cmd_mesh(const MeshCliOptions& options) {
   }
   surface::write_surface(mesh, options.output);
   std::printf("wrote %s\n", options.output.c_str());
-  return kExitOk;
+  return ExitCode::Ok;
 }
 
 }  // namespace upanel::app

@@ -10,7 +10,6 @@
 #include <filesystem>
 #include <string>
 
-#include "app/exit_codes.hpp"
 #include "app/render_commands.hpp"
 #include "render/errors.hpp"
 #include "render/image_diff.hpp"
@@ -109,14 +108,8 @@ std::vector<render::RenderView> render_views(const RenderCliOptions& o) {
 
 }  // namespace
 
-int cmd_render(const RenderCliOptions& options) {
-  std::vector<render::RenderView> views;
-  try {
-    views = render_views(options);
-  } catch (const RenderOptionError& e) {
-    std::fprintf(stderr, "upanel: error: bad input:\n  %s\n", e.what());
-    return kExitBadInput;
-  }
+ExitCode cmd_render(const RenderCliOptions& options) {
+  const std::vector<render::RenderView> views = render_views(options);
   const bool tty = isatty(STDERR_FILENO) != 0;
   const auto start = std::chrono::steady_clock::now();
   int last_line = -1;
@@ -133,19 +126,7 @@ int cmd_render(const RenderCliOptions& options) {
     }
     std::fflush(stderr);
   };
-  std::vector<render::ViewResult> results;
-  try {
-    results = render::render_run_views(options.run_dir, views, progress);
-  } catch (const RenderOptionError& e) {
-    std::fprintf(stderr, "upanel: error: bad input:\n  %s\n", e.what());
-    return kExitBadInput;
-  } catch (const render::ImageIoError& e) {
-    std::fprintf(stderr, "upanel: error: %s\n", e.what());
-    return kExitIoError;
-  } catch (const render::RenderError& e) {
-    std::fprintf(stderr, "upanel: error: rendering failed: %s\n", e.what());
-    return kExitRunFailed;
-  }
+  const std::vector<render::ViewResult> results = render::render_run_views(options.run_dir, views, progress);
   for (const render::ViewResult& v : results)
     for (const std::string& w : v.result.warnings) std::fprintf(stderr, "upanel: warning: %s\n", w.c_str());
   if (!options.quiet) {
@@ -171,32 +152,18 @@ int cmd_render(const RenderCliOptions& options) {
                     result.video_codec == "h264" ? "H.264" : "MJPEG");
     }
   }
-  return kExitOk;
+  return ExitCode::Ok;
 }
 
-int cmd_diff(const DiffCliOptions& options) {
+ExitCode cmd_diff(const DiffCliOptions& options) {
   render::DiffTolerance tolerance;
   tolerance.threshold = options.threshold;
   tolerance.max_rms = options.max_rms;
   tolerance.max_fraction = options.max_fraction;
-  render::Image a;
-  render::Image b;
-  try {
-    a = render::read_image(options.a);
-    b = render::read_image(options.b);
-  } catch (const render::ImageIoError& e) {
-    std::fprintf(stderr, "upanel: error: %s\n", e.what());
-    return kExitIoError;
-  }
+  const render::Image a = render::read_image(options.a);
+  const render::Image b = render::read_image(options.b);
   const render::DiffResult result = render::compare_images(a, b, tolerance);
-  if (!options.out.empty()) {
-    try {
-      render::write_png(options.out, render::difference_image(a, b, options.threshold));
-    } catch (const render::ImageIoError& e) {
-      std::fprintf(stderr, "upanel: error: %s\n", e.what());
-      return kExitIoError;
-    }
-  }
+  if (!options.out.empty()) render::write_png(options.out, render::difference_image(a, b, options.threshold));
   if (!options.quiet) {
     if (result.same_size)
       std::printf("%s vs %s: %s\n", options.a.c_str(), options.b.c_str(), result.summary().c_str());
@@ -205,7 +172,7 @@ int cmd_diff(const DiffCliOptions& options) {
                   options.b.c_str(), b.width, b.height);
     if (!options.out.empty()) std::printf("difference image: %s\n", options.out.c_str());
   }
-  return result.differ ? kExitRunFailed : kExitOk;
+  return result.differ ? ExitCode::RunFailed : ExitCode::Ok;
 }
 
 void register_render_commands(CLI::App& cli, RenderCliOptions& r, DiffCliOptions& d, CLI::App** render_cmd,

@@ -7,7 +7,7 @@
 #include <string>
 
 #include "app/commands.hpp"
-#include "app/exit_codes.hpp"
+#include "app/messages.hpp"
 #include "app/report_commands.hpp"
 #include "report/errors.hpp"
 #include "report/report.hpp"
@@ -27,41 +27,32 @@ report::ReportOptions report_options(const ReportCliOptions& o) {
   return r;
 }
 
-/// Runs the report; maps failures to exit codes with a message naming what went wrong.
-int run_report(const std::vector<std::string>& run_dirs, const ReportCliOptions& options, const char* level) {
-  try {
-    const report::ReportResult r = report::write_report(run_dirs, options.out, report_options(options));
-    for (const std::string& w : r.warnings) std::fprintf(stderr, "upanel: warning: report: %s\n", w.c_str());
-    if (!options.quiet)
-      std::printf("%s: %s (%s)\n", r.comparison ? "comparison report" : "report", r.file.c_str(),
-                  (std::to_string((r.bytes + 500) / 1000) + " kB").c_str());
-    return kExitOk;
-  } catch (const report::TemplateError& e) {
-    std::fprintf(stderr, "upanel: %s: bad template: %s\n", level, e.what());
-    return kExitBadInput;
-  } catch (const report::ReportIoError& e) {
-    std::fprintf(stderr, "upanel: %s: report: %s\n", level, e.what());
-    return kExitIoError;
-  } catch (const upanel::IoError& e) {
-    std::fprintf(stderr, "upanel: %s: report: %s\n", level, e.what());
-    return kExitIoError;
-  }
+/// Writes the report of `run_dirs` and prints where it is; failures propagate as upanel::Error.
+void run_report(const std::vector<std::string>& run_dirs, const ReportCliOptions& options) {
+  const report::ReportResult r = report::write_report(run_dirs, options.out, report_options(options));
+  for (const std::string& w : r.warnings) std::fprintf(stderr, "upanel: warning: report: %s\n", w.c_str());
+  if (!options.quiet)
+    std::printf("%s: %s (%s)\n", r.comparison ? "comparison report" : "report", r.file.c_str(),
+                (std::to_string((r.bytes + 500) / 1000) + " kB").c_str());
 }
 
 }  // namespace
 
-int cmd_report(const ReportCliOptions& options) { return run_report(options.run_dirs, options, "error"); }
+ExitCode cmd_report(const ReportCliOptions& options) {
+  run_report(options.run_dirs, options);
+  return ExitCode::Ok;
+}
 
-int write_report_for_run(const std::string& run_dir, bool quiet) {
+ExitCode write_report_for_run(const std::string& run_dir, bool quiet) {
   ReportCliOptions o;
   o.quiet = quiet;
   try {
-    return run_report({run_dir}, o, "warning");
-  } catch (const std::exception& e) {
+    run_report({run_dir}, o);
+    return ExitCode::Ok;
+  } catch (const upanel::Error& e) {
     // The run itself succeeded; its directory is complete without the report.
-    std::fprintf(stderr, "upanel: warning: no report written: %s (run `upanel report %s` to retry)\n", e.what(),
-                 run_dir.c_str());
-    return kExitInternalError;
+    report_warning("no report written", e, "(run `upanel report " + run_dir + "` to retry)");
+    return e.exit_code();
   }
 }
 

@@ -6,7 +6,7 @@
 #include <memory>
 
 #include "app/commands.hpp"
-#include "app/exit_codes.hpp"
+#include "app/messages.hpp"
 #include "app/progress.hpp"
 #include "app/render_commands.hpp"
 #include "app/report_commands.hpp"
@@ -14,10 +14,12 @@
 #include "app/validation.hpp"
 #include "solver/case_file/case_parser.hpp"
 #include "solver/common/errors.hpp"
+#include "solver/common/text.hpp"
 #include "solver/loads.hpp"
 #include "solver/overlap.hpp"
 #include "solver/simulation.hpp"
 #include "solver/snapshot/run_dir.hpp"
+#include "solver/snapshot/tables.hpp"
 #include "solver/snapshot/vtp.hpp"
 #include "solver/trim.hpp"
 
@@ -35,23 +37,11 @@ class RunDirectoryObserver : public solver::StepObserver {
     // Every row of the step first, the snapshot last (RunDirectoryWriter::write_snapshot): a
     // resumed run restarts after the last listed snapshot and finds all of its rows.
     writer_.write_loads(r.snapshot.time, r.loads);
-    const std::string step = std::to_string(r.snapshot.step);
-    const std::string time = snapshot::format_number(r.snapshot.time);
-    if (!r.sections.empty()) {
-      std::vector<std::vector<std::string>> rows;
-      for (const solver::SectionLoad& s : r.sections)
-        rows.push_back({step, time, sim_.spec().bodies[static_cast<std::size_t>(s.body)].name, std::to_string(s.strip),
-                        snapshot::format_number(s.y), snapshot::format_number(s.chord), snapshot::format_number(s.cl),
-                        snapshot::format_number(s.cd), snapshot::format_number(s.cm)});
-      writer_.append_table("sections.csv", {"step", "time", "body", "strip", "y", "chord", "Cl", "Cd", "Cm"}, rows);
-    }
+    snapshot::append_sections(writer_, r.sections);
     if (!r.probes.empty()) {
-      std::vector<std::string> header{"time"}, row{time};
-      for (std::size_t p = 0; p < r.probes.size(); ++p) {
-        header.push_back(sim_.spec().output.probes[p].name + ".Cp");
-        row.push_back(snapshot::format_number(r.probes[p]));
-      }
-      writer_.append_table("probes.csv", header, {row});
+      std::vector<std::string> names;
+      for (const case_file::ProbeSpec& p : sim_.spec().output.probes) names.push_back(p.name);
+      snapshot::append_probes(writer_, r.snapshot.time, names, r.probes);
     }
     if (r.write_snapshot) writer_.write_snapshot(r.snapshot);
     last_loads_ = r.loads;
@@ -145,7 +135,7 @@ bool trim_bodies(case_file::CaseSpec& spec, bool quiet) {
 
 }  // namespace
 
-int cmd_run(const RunOptions& options) {
+ExitCode cmd_run(const RunOptions& options) {
   std::unique_ptr<solver::Simulation> owned_sim;
   std::unique_ptr<snapshot::RunDirectoryWriter> owned_writer;
   std::string dir = options.out_dir;
@@ -154,13 +144,13 @@ int cmd_run(const RunOptions& options) {
     Resumed r = open_resumed(dir, options.overrides);
     if (r.complete) {
       std::printf("run in %s is already complete; nothing to resume\n", dir.c_str());
-      return kExitOk;
+      return ExitCode::Ok;
     }
     owned_sim = std::move(r.sim);
     owned_writer = std::move(r.writer);
   } else {
     case_file::CaseSpec spec = case_file::load_case(options.case_file, options.overrides);
-    if (!trim_bodies(spec, options.quiet)) return kExitRunFailed;
+    if (!trim_bodies(spec, options.quiet)) return ExitCode::RunFailed;
     owned_sim = std::make_unique<solver::Simulation>(spec);
     solver::require_no_overlap_at_start(owned_sim->spec());  // bad input: nothing written yet
     if (dir.empty()) dir = spec.output.directory.empty() ? "runs/" + spec.name : spec.output.directory;
@@ -195,7 +185,7 @@ int cmd_run(const RunOptions& options) {
   if (summary.status != snapshot::RunStatus::Completed)
     std::fprintf(stderr, "upanel: run ended abnormally: %s\n", summary.message.c_str());
   // Products of the run directory asked for by the case: frames and animation.
-  int product_status = kExitOk;
+  ExitCode product_status = ExitCode::Ok;
   if (spec.output.render.enabled && summary.steps_completed > 0) {
     RenderCliOptions render;
     render.run_dir = dir;
@@ -207,16 +197,19 @@ int cmd_run(const RunOptions& options) {
     render.every = spec.output.render.every;
     render.video = spec.output.render.video && summary.steps_completed > 1;
     render.fps = spec.output.render.fps;
-    if (spec.output.render.wake_extent) render.wake_extent = snapshot::format_number(*spec.output.render.wake_extent);
+    if (spec.output.render.wake_extent) render.wake_extent = format_exact(*spec.output.render.wake_extent);
     render.quiet = options.quiet;
-    product_status = cmd_render(render);
-    if (product_status != kExitOk)
-      std::fprintf(stderr, "upanel: warning: rendering failed; the run directory is complete\n");
+    try {
+      product_status = cmd_render(render);
+    } catch (const upanel::Error& e) {
+      report_warning("rendering failed", e, "(the run directory is complete)");
+      product_status = e.exit_code();
+    }
   }
   if (!spec.validation.empty() && summary.steps_completed > 0) write_validation(dir, spec, options.quiet);
   if (spec.output.report && summary.steps_completed > 0) write_report_for_run(dir, options.quiet);
   std::printf("run directory: %s\n", std::filesystem::absolute(dir).lexically_normal().c_str());
-  if (summary.status != snapshot::RunStatus::Completed) return kExitRunFailed;
+  if (summary.status != snapshot::RunStatus::Completed) return ExitCode::RunFailed;
   return product_status;
 }
 

@@ -17,7 +17,6 @@
 #include <thread>
 #include <vector>
 
-#include "app/exit_codes.hpp"
 #include "app/sweep_commands.hpp"
 #include "solver/case_file/case_parser.hpp"
 #include "solver/common/errors.hpp"
@@ -98,13 +97,14 @@ double peak_to_peak(const snapshot::LoadsTable& t, const std::string& name) {
 
 std::string describe_exit(int status) {
   if (WIFEXITED(status)) {
-    switch (WEXITSTATUS(status)) {
-      case kExitOk: return "completed";
-      case kExitRunFailed: return "run failed";
-      case kExitBadInput: return "bad input";
-      case kExitIoError: return "I/O error";
-      default: return "exit " + std::to_string(WEXITSTATUS(status));
+    switch (static_cast<ExitCode>(WEXITSTATUS(status))) {
+      case ExitCode::Ok: return "completed";
+      case ExitCode::RunFailed: return "run failed";
+      case ExitCode::BadInput: return "bad input";
+      case ExitCode::IoError: return "I/O error";
+      case ExitCode::Internal: break;
     }
+    return "exit " + std::to_string(WEXITSTATUS(status));
   }
   if (WIFSIGNALED(status)) return std::string("killed by signal ") + std::to_string(WTERMSIG(status));
   return "unknown";
@@ -129,7 +129,7 @@ pid_t spawn(const std::vector<std::string>& args, const std::string& log, int om
       setenv("OMP_NUM_THREADS", std::to_string(omp_threads).c_str(), 1);
     execv("/proc/self/exe", argv.data());
     std::fprintf(stderr, "upanel sweep: cannot exec /proc/self/exe: %s\n", std::strerror(errno));
-    _exit(kExitInternalError);
+    _exit(static_cast<int>(ExitCode::Internal));
   }
   return pid;
 }
@@ -147,7 +147,7 @@ struct Member {
 
 }  // namespace
 
-int cmd_sweep(const SweepCliOptions& options) {
+ExitCode cmd_sweep(const SweepCliOptions& options) {
   std::vector<Swept> swept, fixed;
   for (const std::string& o : options.overrides) {
     Swept s = parse_override(o);
@@ -289,14 +289,15 @@ int cmd_sweep(const SweepCliOptions& options) {
   }
 
   bool all_ok = true;
-  for (const Member& m : members) all_ok = all_ok && WIFEXITED(m.status) && WEXITSTATUS(m.status) == kExitOk;
+  for (const Member& m : members)
+    all_ok = all_ok && WIFEXITED(m.status) && WEXITSTATUS(m.status) == static_cast<int>(ExitCode::Ok);
 
   // The comparison report overlaying every member: `upanel report DIR1 DIR2 ...` in a child, so
   // the sweep does not depend on the report module's code.
   if (!options.no_report) {
     std::vector<std::string> args{"upanel", "report"};
     for (const Member& m : members)
-      if (WIFEXITED(m.status) && WEXITSTATUS(m.status) == kExitOk) args.push_back(m.dir);
+      if (WIFEXITED(m.status) && WEXITSTATUS(m.status) == static_cast<int>(ExitCode::Ok)) args.push_back(m.dir);
     const std::string html = (fs::path(out) / "comparison.html").string();
     args.insert(args.end(), {"--out", html});
     if (args.size() > 4) {
@@ -304,7 +305,7 @@ int cmd_sweep(const SweepCliOptions& options) {
       int status = 0;
       while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
       }
-      if (WIFEXITED(status) && WEXITSTATUS(status) == kExitOk)
+      if (WIFEXITED(status) && WEXITSTATUS(status) == static_cast<int>(ExitCode::Ok))
         std::printf("comparison report: %s\n", fs::absolute(html).lexically_normal().c_str());
       else
         std::fprintf(stderr, "upanel: warning: the comparison report (upanel report) failed (%s); see %s\n",
@@ -312,7 +313,7 @@ int cmd_sweep(const SweepCliOptions& options) {
     }
   }
   std::printf("sweep directory: %s (summary in sweep.csv)\n", fs::absolute(out).lexically_normal().c_str());
-  return all_ok ? kExitOk : kExitRunFailed;
+  return all_ok ? ExitCode::Ok : ExitCode::RunFailed;
 }
 
 void register_sweep_commands(CLI::App& cli, SweepCliOptions& options, CLI::App** cmd) {

@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "solver/common/errors.hpp"
+
 namespace upanel::app {
 
 struct RunOptions {
@@ -19,8 +21,8 @@ struct CheckOptions {
   std::vector<std::string> overrides;
 };
 
-int cmd_run(const RunOptions& options);
-int cmd_check(const CheckOptions& options);
+ExitCode cmd_run(const RunOptions& options);
+ExitCode cmd_check(const CheckOptions& options);
 
 /// `upanel mesh IN OUT [--target-panels N | --edge L] [--refine BOX:F]... [--scale S]
 /// [--feature-angle DEG] [--preserve-volume]` (docs/mesh.md).
@@ -36,7 +38,7 @@ struct MeshCliOptions {
   bool no_fix_orientation = false;  ///< fail on inside-out surfaces instead of flipping them
 };
 
-int cmd_mesh(const MeshCliOptions& options);
+ExitCode cmd_mesh(const MeshCliOptions& options);
 
 /// "upanel 0.1.0 (git abc1234)".
 std::string version_string();

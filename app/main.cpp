@@ -5,7 +5,7 @@
 #include <string>
 
 #include "app/commands.hpp"
-#include "app/exit_codes.hpp"
+#include "app/messages.hpp"
 #include "app/render_commands.hpp"
 #include "app/report_commands.hpp"
 #include "app/sweep_commands.hpp"
@@ -22,6 +22,7 @@ constexpr const char* kExitCodesHelp =
 
 int main(int argc, char** argv) {
   using namespace upanel::app;
+  using upanel::ExitCode;
   CLI::App cli{"upanel: unsteady multi-body 3-D potential-flow panel method", "upanel"};
   cli.footer(kExitCodesHelp);
   cli.set_version_flag("--version", version_string());
@@ -93,29 +94,27 @@ int main(int argc, char** argv) {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int code = cli.exit(e);
-    return code == 0 ? kExitOk : kExitBadInput;
+    return static_cast<int>(code == 0 ? ExitCode::Ok : ExitCode::BadInput);
   }
 
+  // The only catch ladder: every failure is an upanel::Error carrying its exit code.
+  ExitCode code = ExitCode::Ok;
   try {
-    if (*run_cmd) return cmd_run(run);
-    if (*check_cmd) return cmd_check(check);
-    if (*mesh_cmd) return cmd_mesh(mesh);
-    if (*render_cmd) return cmd_render(render);
-    if (*diff_cmd) return cmd_diff(diff);
-    if (*sweep_cmd) return cmd_sweep(sweep);
-    if (*report_cmd) return cmd_report(report);
-  } catch (const upanel::InputError& e) {
-    std::fprintf(stderr, "upanel: error: bad input:\n%s\n", e.what());
-    return kExitBadInput;
-  } catch (const upanel::IoError& e) {
-    std::fprintf(stderr, "upanel: error: %s\n", e.what());
-    return kExitIoError;
+    if (*run_cmd) code = cmd_run(run);
+    if (*check_cmd) code = cmd_check(check);
+    if (*mesh_cmd) code = cmd_mesh(mesh);
+    if (*render_cmd) code = cmd_render(render);
+    if (*diff_cmd) code = cmd_diff(diff);
+    if (*sweep_cmd) code = cmd_sweep(sweep);
+    if (*report_cmd) code = cmd_report(report);
+  } catch (const upanel::Error& e) {
+    code = report_error(e);
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr, "upanel: error: out of memory (reduce the panel count)\n");
-    return kExitRunFailed;
+    code = ExitCode::RunFailed;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "upanel: internal error: %s\nPlease report this with the case file.\n", e.what());
-    return kExitInternalError;
+    code = ExitCode::Internal;
   }
-  return kExitOk;
+  return static_cast<int>(code);
 }

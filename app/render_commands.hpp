@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "solver/common/errors.hpp"
+
 namespace CLI {
 class App;
 }
@@ -66,9 +68,9 @@ struct DiffCliOptions {
 };
 
 /// Renders a run directory's snapshots; returns an exit code (app/exit_codes.hpp).
-int cmd_render(const RenderCliOptions& options);
+ExitCode cmd_render(const RenderCliOptions& options);
 /// Compares two images; 0 when within the tolerance, 1 when they differ.
-int cmd_diff(const DiffCliOptions& options);
+ExitCode cmd_diff(const DiffCliOptions& options);
 
 /// Adds the `render` and `diff` subcommands to `cli`, bound to `render` and `diff`.
 void register_render_commands(CLI::App& cli, RenderCliOptions& render, DiffCliOptions& diff, CLI::App** render_cmd,

@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "solver/common/errors.hpp"
+
 namespace CLI {
 class App;
 }
@@ -24,14 +26,14 @@ struct ReportCliOptions {
 };
 
 /// Writes the report; returns an exit code (app/exit_codes.hpp).
-int cmd_report(const ReportCliOptions& options);
+ExitCode cmd_report(const ReportCliOptions& options);
 
 /// Adds the `report` subcommand to `cli`, bound to `options`; *cmd receives it.
 void register_report_commands(CLI::App& cli, ReportCliOptions& options, CLI::App** cmd);
 
 /// The report `upanel run` writes at the end (RUN_DIR/report.html, default options). Prints
 /// its path (unless quiet) and warnings; a report that cannot be written is a warning, never a
-/// failed run. Returns kExitOk, or the exit code the failure would have as `upanel report`.
-int write_report_for_run(const std::string& run_dir, bool quiet);
+/// failed run. Returns ExitCode::Ok, or the exit code the failure would have as `upanel report`.
+ExitCode write_report_for_run(const std::string& run_dir, bool quiet);
 
 }  // namespace upanel::app

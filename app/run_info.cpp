@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "app/commands.hpp"
+#include "solver/common/text.hpp"
 
 namespace upanel::app {
 
@@ -22,21 +23,6 @@ std::string version_string() {
 
 namespace {
 
-std::string fmt(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
-
-std::string utc_now() {
-  const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
-}
-
 std::string machine() {
   utsname u{};
   std::string m = uname(&u) == 0 ? std::string(u.sysname) + " " + u.machine : "unknown";
@@ -47,10 +33,11 @@ std::string machine() {
 }  // namespace
 
 std::string describe_reference(const case_file::ReferenceValues& ref) {
-  std::string s = "S=" + fmt(ref.area) + " m^2, c=" + fmt(ref.chord) + " m, b=" + fmt(ref.span) + " m, moment point (" +
-                  fmt(ref.moment_point.x()) + ", " + fmt(ref.moment_point.y()) + ", " + fmt(ref.moment_point.z()) +
-                  ") m, V=" + (ref.velocity > 0 ? fmt(ref.velocity) + " m/s" : std::string("kinematic")) +
-                  ", rho=" + fmt(ref.density) + " kg/m^3";
+  std::string s = "S=" + format_sig(ref.area) + " m^2, c=" + format_sig(ref.chord) + " m, b=" + format_sig(ref.span) +
+                  " m, moment point (" + format_sig(ref.moment_point.x()) + ", " + format_sig(ref.moment_point.y()) +
+                  ", " + format_sig(ref.moment_point.z()) +
+                  ") m, V=" + (ref.velocity > 0 ? format_sig(ref.velocity) + " m/s" : std::string("kinematic")) +
+                  ", rho=" + format_sig(ref.density) + " kg/m^3";
   return s;
 }
 
@@ -75,18 +62,18 @@ snapshot::RunInfo make_run_info(const solver::Simulation& sim, const std::string
     for (std::size_t c = 0; c < b.components.size(); ++c)
       comps += (c ? ", " : "") + b.components[c] + " (" + std::to_string(b.component_panels[c]) + ")";
     row.emplace_back("components", comps);
-    row.emplace_back("reference_area", fmt(b.reference.area));
-    row.emplace_back("reference_chord", fmt(b.reference.chord));
-    row.emplace_back("reference_span", fmt(b.reference.span));
-    row.emplace_back("reference_velocity", b.reference.velocity > 0 ? fmt(b.reference.velocity) : "kinematic");
-    row.emplace_back("density", fmt(b.reference.density));
-    row.emplace_back("surface_area", fmt(b.surface_area));
-    row.emplace_back("volume", fmt(b.volume));
+    row.emplace_back("reference_area", format_sig(b.reference.area));
+    row.emplace_back("reference_chord", format_sig(b.reference.chord));
+    row.emplace_back("reference_span", format_sig(b.reference.span));
+    row.emplace_back("reference_velocity", b.reference.velocity > 0 ? format_sig(b.reference.velocity) : "kinematic");
+    row.emplace_back("density", format_sig(b.reference.density));
+    row.emplace_back("surface_area", format_sig(b.surface_area));
+    row.emplace_back("volume", format_sig(b.volume));
     if (i < sim.spec().bodies.size() && sim.spec().bodies[i].trim.enabled) {
       // The pitch the trim found is the placement's (solver/trim.hpp applied it before the run).
       char alpha[32];
       std::snprintf(alpha, sizeof alpha, "%.6f", sim.spec().bodies[i].placement.attitude_deg.y());
-      row.emplace_back("trim_target_cl", fmt(sim.spec().bodies[i].trim.target_cl));
+      row.emplace_back("trim_target_cl", format_sig(sim.spec().bodies[i].trim.target_cl));
       row.emplace_back("trim_alpha_deg", alpha);
     }
     info.bodies.push_back(row);

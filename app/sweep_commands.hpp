@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "solver/common/errors.hpp"
+
 namespace CLI {
 class App;
 }
@@ -26,7 +28,7 @@ struct SweepCliOptions {
 /// Runs the sweep and prints a summary table; returns an exit code (app/exit_codes.hpp): bad
 /// input when an override or a member's case is invalid (nothing run), run failed when a member
 /// failed (the others are complete).
-int cmd_sweep(const SweepCliOptions& options);
+ExitCode cmd_sweep(const SweepCliOptions& options);
 
 /// Adds the `sweep` subcommand to `cli`, bound to `options`; *cmd receives it.
 void register_sweep_commands(CLI::App& cli, SweepCliOptions& options, CLI::App** cmd);

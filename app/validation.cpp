@@ -7,12 +7,13 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
-#include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "solver/common/csv.hpp"
 #include "solver/common/errors.hpp"
 #include "solver/simulation.hpp"
 #include "solver/snapshot/run_dir.hpp"
+#include "solver/snapshot/validation_file.hpp"
 
 namespace upanel::app {
 
@@ -20,39 +21,21 @@ namespace {
 
 namespace fs = std::filesystem;
 
-/// Columns x and y of a CSV table with a header row (lines starting with # are comments).
+/// Columns x and y of the reference CSV (header row, '#' comment lines); InputError naming the
+/// file, line and column of a bad cell.
 std::pair<std::vector<double>, std::vector<double>> read_reference(const case_file::ValidationSpec& v) {
-  std::ifstream in(v.reference);
-  if (!in) throw IoError("cannot read reference " + v.reference);
-  std::string line;
-  std::vector<std::string> header;
-  int xi = -1, yi = -1, line_no = 0;
+  const CsvTable table = read_csv(v.reference);
+  const std::string field = "validation '" + v.name + "'";
+  const int xi = table.column(v.x_column), yi = table.column(v.y_column);
+  if (xi < 0 || yi < 0)
+    throw InputError(InputProblem{v.reference, table.header_line, 0, field,
+                                  "the header has no column '" + (xi < 0 ? v.x_column : v.y_column) + "'"});
   std::vector<double> x, y;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (line.empty() || line[0] == '#') continue;
-    std::vector<std::string> cells;
-    std::stringstream ss(line);
-    std::string cell;
-    while (std::getline(ss, cell, ',')) cells.push_back(cell);
-    if (header.empty()) {
-      header = cells;
-      for (std::size_t i = 0; i < cells.size(); ++i) {
-        if (cells[i] == v.x_column) xi = static_cast<int>(i);
-        if (cells[i] == v.y_column) yi = static_cast<int>(i);
-      }
-      if (xi < 0 || yi < 0)
-        throw InputError(InputProblem{v.reference, line_no, 0, "validation '" + v.name + "'",
-                                      "the header has no column '" + (xi < 0 ? v.x_column : v.y_column) + "'"});
-      continue;
-    }
-    if (static_cast<int>(cells.size()) <= std::max(xi, yi))
-      throw InputError(InputProblem{v.reference, line_no, 0, "validation '" + v.name + "'", "too few columns"});
-    x.push_back(std::stod(cells[static_cast<std::size_t>(xi)]));
-    y.push_back(std::stod(cells[static_cast<std::size_t>(yi)]));
+  for (const CsvRow& row : table.rows) {
+    x.push_back(table.number(row, xi));
+    y.push_back(table.number(row, yi));
   }
-  if (x.size() < 2)
-    throw InputError(InputProblem{v.reference, 0, 0, "validation '" + v.name + "'", "fewer than 2 rows"});
+  if (x.size() < 2) throw InputError(InputProblem{v.reference, 0, 0, field, "fewer than 2 rows"});
   return {x, y};
 }
 
@@ -71,17 +54,12 @@ double steady_value(case_file::CaseSpec spec, const std::string& name) {
   return last.loads[static_cast<std::size_t>(it - names.begin())];
 }
 
-nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
-
 }  // namespace
 
 int write_validation(const std::string& run_dir, const case_file::CaseSpec& spec, bool quiet) {
   if (spec.validation.empty()) return 0;
   const snapshot::LoadsTable loads = snapshot::read_loads_csv((fs::path(run_dir) / "loads.csv").string());
-  nlohmann::json doc;
-  doc["schema_version"] = 1;
-  doc["checks"] = nlohmann::json::array();
-  doc["curves"] = nlohmann::json::array();
+  snapshot::Validation doc;
   int failed = 0;
   for (const case_file::ValidationSpec& v : spec.validation) {
     const auto [rx, ry] = read_reference(v);
@@ -96,23 +74,23 @@ int write_validation(const std::string& run_dir, const case_file::CaseSpec& spec
     fs::copy_file(v.reference, fs::path(run_dir) / copy, fs::copy_options::overwrite_existing, ec);
     if (ec) throw IoError("cannot copy " + v.reference + " into " + run_dir + ": " + ec.message());
 
-    nlohmann::json c;
-    c["name"] = v.name;
-    c["x_label"] = v.x_label;
-    c["y_label"] = v.y_label;
-    c["reference_label"] = v.reference_label;
-    c["source"] = v.source;
-    c["csv"] = copy;
-    c["x_column"] = v.x_column;
-    c["y_column"] = v.y_column;
-    c["against"] = v.against;
-    c["x_scale"] = v.x_scale;
-    c["x_offset"] = v.x_offset;
-    c["y_scale"] = number(y_scale);
-    c["y_offset"] = v.y_offset;
-    if (v.x_min > -1e299) c["x_min"] = v.x_min;
-    if (v.x_max < 1e299) c["x_max"] = v.x_max;
-    doc["curves"].push_back(c);
+    snapshot::ReferenceCurve c;
+    c.name = v.name;
+    c.x_label = v.x_label;
+    c.y_label = v.y_label;
+    c.reference_label = v.reference_label;
+    c.source = v.source;
+    c.csv = copy;
+    c.x_column = v.x_column;
+    c.y_column = v.y_column;
+    c.against = v.against;
+    c.x_scale = v.x_scale;
+    c.x_offset = v.x_offset;
+    c.y_scale = y_scale;
+    c.y_offset = v.y_offset;
+    if (v.x_min > -1e299) c.x_min = v.x_min;
+    if (v.x_max < 1e299) c.x_max = v.x_max;
+    doc.curves.push_back(c);
 
     if (v.tolerance <= 0.0) continue;
     // Largest relative error of the measured curve over the compared range (reference
@@ -134,25 +112,23 @@ int write_validation(const std::string& run_dir, const case_file::CaseSpec& spec
       }
       // No measured point in the compared range (a short run): NaN, which never passes.
     }
-    nlohmann::json check;
-    check["name"] = v.name;
-    check["quantity"] = "max |y / y_ref - 1| of " + v.against;
-    check["expected"] = 0.0;
-    check["measured"] = number(worst);
-    check["error"] = number(worst);
-    check["error_kind"] = "relative";
-    check["tolerance"] = v.tolerance;
-    const bool pass = std::isfinite(worst) && worst <= v.tolerance;
-    check["pass"] = pass;
-    check["source"] = v.source;
-    doc["checks"].push_back(check);
-    if (!pass) ++failed;
+    snapshot::ValidationCheck check;
+    check.name = v.name;
+    check.quantity = "max |y / y_ref - 1| of " + v.against;
+    check.expected = 0.0;
+    check.measured = worst;
+    check.error = worst;
+    check.error_kind = "relative";
+    check.tolerance = v.tolerance;
+    check.pass = std::isfinite(worst) && worst <= v.tolerance;
+    check.source = v.source;
+    doc.checks.push_back(check);
+    if (!check.pass) ++failed;
     if (!quiet)
       std::printf("validation: %s: max relative error %.2f %% (tolerance %.2f %%): %s\n", v.name.c_str(), 100.0 * worst,
-                  100.0 * v.tolerance, pass ? "pass" : "FAIL");
+                  100.0 * v.tolerance, check.pass ? "pass" : "FAIL");
   }
-  snapshot::write_file_atomic((fs::path(run_dir) / "validation.json").string(), doc.dump(2) + "\n");
-  snapshot::record_products(run_dir, {{"validation", "validation.json"}});
+  snapshot::write_validation(run_dir, doc);
   return failed;
 }
 

@@ -7,41 +7,18 @@
 #include <cstdlib>
 
 #include "render/errors.hpp"
+#include "solver/common/colour_tables.hpp"
 
 namespace upanel::render {
 namespace {
 
-using Rgb8 = std::array<float, 3>;
-
-// Nine evenly spaced samples of each map (0..255); linear interpolation between them is
-// within 2/255 of the full 256-entry tables, well below what a shaded surface can show.
-// Coolwarm: K. Moreland, "Diverging Color Maps for Scientific Visualization", ISVC 2009.
-constexpr std::array<Rgb8, 9> kCoolwarm{{{59, 76, 192},
-                                         {98, 130, 234},
-                                         {141, 176, 254},
-                                         {184, 208, 249},
-                                         {221, 221, 221},
-                                         {245, 196, 173},
-                                         {244, 154, 123},
-                                         {222, 96, 77},
-                                         {180, 4, 38}}};
-// Viridis: S. van der Walt and N. Smith, matplotlib (2015).
-constexpr std::array<Rgb8, 9> kViridis{{{68, 1, 84},
-                                        {71, 44, 122},
-                                        {59, 82, 139},
-                                        {44, 114, 142},
-                                        {33, 145, 140},
-                                        {40, 174, 128},
-                                        {94, 201, 98},
-                                        {170, 220, 50},
-                                        {253, 231, 37}}};
-
-Eigen::Vector3f sample_table(const std::array<Rgb8, 9>& table, double t) {
+Eigen::Vector3f sample_table(const ColourSamples& table, double t) {
   const double x = t * 8.0;
   const int i = std::min(7, static_cast<int>(std::floor(x)));
   const float f = static_cast<float>(x - i);
   Eigen::Vector3f c;
-  for (int k = 0; k < 3; ++k) c[k] = ((1.0f - f) * table[i][k] + f * table[i + 1][k]) / 255.0f;
+  for (int k = 0; k < 3; ++k)
+    c[k] = ((1.0f - f) * static_cast<float>(table[i][k]) + f * static_cast<float>(table[i + 1][k])) / 255.0f;
   return c;
 }
 

@@ -1,28 +1,29 @@
-// Exception types of the render module; app/ maps them to exit codes.
+// Errors of the render module, in the one hierarchy of solver/common/errors.hpp.
 #pragma once
 
-#include <stdexcept>
 #include <string>
+
+#include "solver/common/errors.hpp"
 
 namespace upanel::render {
 
 /// A rendering failure: no GL context, a shader that does not compile, an encoder that fails.
-class RenderError : public std::runtime_error {
+class RenderError : public RunError {
  public:
-  using std::runtime_error::runtime_error;
+  using RunError::RunError;
 };
 
 /// A render option out of range or unknown (names the option, the value and the constraint),
 /// e.g. "--field: 'cq' is not one of cp, mu, sigma, velocity". Bad user input.
-class RenderOptionError : public std::runtime_error {
+class RenderOptionError : public InputError {
  public:
-  using std::runtime_error::runtime_error;
+  using InputError::InputError;
 };
 
 /// An image or video file could not be read or written (names the path and the reason).
-class ImageIoError : public std::runtime_error {
+class ImageIoError : public IoError {
  public:
-  using std::runtime_error::runtime_error;
+  using IoError::IoError;
 };
 
 }  // namespace upanel::render

@@ -1,5 +1,6 @@
 // Run data -> ReportView: what a report shows, in which order, and every number as text (R5).
 #include "report/build_view.hpp"
+#include "solver/common/text.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -15,6 +16,7 @@
 #include "report/encode.hpp"
 #include "report/errors.hpp"
 #include "report/format.hpp"
+#include "solver/common/csv.hpp"
 #include "solver/snapshot/vtp.hpp"
 
 namespace upanel::report {
@@ -315,9 +317,8 @@ class PlotBook {
     for (const Series& s : series) csv += "," + csv_field(s.label);
     csv += "\n";
     for (std::size_t i = 0; i < xs.size(); ++i) {
-      csv += snapshot::format_number(xs[i]);
-      for (std::size_t k = 0; k < series.size(); ++k)
-        csv += "," + (present[k][i] ? snapshot::format_number(columns[k][i]) : "");
+      csv += format_number(xs[i]);
+      for (std::size_t k = 0; k < series.size(); ++k) csv += "," + (present[k][i] ? format_number(columns[k][i]) : "");
       csv += "\n";
     }
     Json spec;
@@ -748,13 +749,13 @@ class Builder {
         row.push_back(component.empty() ? text_cell(body, "key") : text_cell("\u2003" + component, "sub"));
         csv.push_back(body);
         csv.push_back(component);
-        csv.push_back(snapshot::format_number(r.run.loads.time.back()));
+        csv.push_back(format_number(r.run.loads.time.back()));
         for (const std::string& coef : coefs) {
           std::string text = "\u2013", raw;
           for (const LoadColumn& c : cols)
             if (c.body == body && c.component == component && c.coef == coef) {
               text = format_fixed(last[c.index], kCoefficientDecimals);
-              raw = snapshot::format_number(last[c.index]);
+              raw = format_number(last[c.index]);
             }
           row.push_back(num_cell(text, component.empty() ? "" : "sub"));
           csv.push_back(raw);
@@ -778,7 +779,7 @@ class Builder {
   void sections() {
     std::vector<std::string> bodies;
     for (const RunData& r : runs_)
-      for (const SectionRow& s : r.sections)
+      for (const snapshot::SectionRow& s : r.sections)
         if (std::find(bodies.begin(), bodies.end(), s.body) == bodies.end()) bodies.push_back(s.body);
     if (bodies.empty()) return;
     for (const std::string& body : bodies) {
@@ -787,7 +788,7 @@ class Builder {
       for (std::size_t ri = 0; ri < runs_.size(); ++ri) {
         const RunData& r = runs_[ri];
         std::vector<int> steps;
-        for (const SectionRow& s : r.sections)
+        for (const snapshot::SectionRow& s : r.sections)
           if (s.body == body && (steps.empty() || steps.back() != s.step)) steps.push_back(s.step);
         std::sort(steps.begin(), steps.end());
         steps.erase(std::unique(steps.begin(), steps.end()), steps.end());
@@ -807,15 +808,16 @@ class Builder {
           return std::isfinite(c) && c > 0 ? c : 1.0;
         }();
         for (std::size_t ci = 0; ci < chosen.size(); ++ci) {
-          std::vector<const SectionRow*> rows;
-          for (const SectionRow& s : r.sections)
+          std::vector<const snapshot::SectionRow*> rows;
+          for (const snapshot::SectionRow& s : r.sections)
             if (s.body == body && s.step == chosen[ci]) rows.push_back(&s);
-          std::sort(rows.begin(), rows.end(), [](const SectionRow* a, const SectionRow* b) { return a->y < b->y; });
+          std::sort(rows.begin(), rows.end(),
+                    [](const snapshot::SectionRow* a, const snapshot::SectionRow* b) { return a->y < b->y; });
           Series cl;
           cl.label = single() ? (steps.size() > 1 ? "t = " + time_text(rows.front()->time) : "Cl") : r.label;
           cl.colour = single() ? (steps.size() > 1 ? time_ramp(ci, chosen.size()) : palette(0)) : palette(ri);
           cl.width = ci + 1 == chosen.size() ? 2.0 : 1.25;
-          for (const SectionRow* s : rows) {
+          for (const snapshot::SectionRow* s : rows) {
             cl.x.push_back(s->y);
             cl.y.push_back(s->cl);
           }
@@ -826,7 +828,7 @@ class Builder {
           Series cd{prefix + "Cd", {}, {}, palette(single() ? 1 : ri), 1.25, true, single()};
           Series cm{prefix + "Cm", {}, {}, palette(single() ? 2 : ri), 1.25, true, single()};
           Series chord{prefix + "chord [m]", {}, {}, palette(single() ? 3 : ri), 1.0, true, false};
-          for (const SectionRow* s : rows) {
+          for (const snapshot::SectionRow* s : rows) {
             for (Series* x : {&load, &cd, &cm, &chord}) x->x.push_back(s->y);
             load.y.push_back(s->chord * s->cl / c_ref);
             cd.y.push_back(s->cd);
@@ -924,7 +926,7 @@ class Builder {
     return std::nullopt;
   }
 
-  std::string error_text(const ValidationCheck& c, double e) const {
+  std::string error_text(const snapshot::ValidationCheck& c, double e) const {
     if (!std::isfinite(e)) return format_significant(e, 3);
     if (c.error_kind == "relative") return format_percent(e, std::abs(e) < 0.001 ? 3 : 2);
     return format_significant(e, 3) + (c.unit.empty() ? "" : " " + c.unit);
@@ -950,7 +952,7 @@ class Builder {
     for (std::size_t ri = 0; ri < runs_.size(); ++ri) {
       const RunData& r = runs_[ri];
       if (!r.validation) continue;
-      for (const ValidationCheck& c : r.validation->checks) {
+      for (const snapshot::ValidationCheck& c : r.validation->checks) {
         ++checks;
         passed += c.pass ? 1 : 0;
         std::vector<Cell> row;
@@ -969,9 +971,8 @@ class Builder {
         std::vector<std::string> csv;
         if (!single()) csv.push_back(r.label);
         for (const std::string& s :
-             {c.name, c.quantity, c.unit, snapshot::format_number(c.expected), snapshot::format_number(c.measured),
-              snapshot::format_number(c.error), c.error_kind, snapshot::format_number(c.tolerance),
-              std::string(c.pass ? "true" : "false"), c.source})
+             {c.name, c.quantity, c.unit, format_number(c.expected), format_number(c.measured), format_number(c.error),
+              c.error_kind, format_number(c.tolerance), std::string(c.pass ? "true" : "false"), c.source})
           csv.push_back(s);
         csv_rows.push_back(std::move(csv));
       }
@@ -989,18 +990,18 @@ class Builder {
     std::vector<std::string> curve_names;
     for (const RunData& r : runs_)
       if (r.validation)
-        for (const ReferenceCurve& c : r.validation->curves)
+        for (const snapshot::ReferenceCurve& c : r.validation->curves)
           if (std::find(curve_names.begin(), curve_names.end(), c.name) == curve_names.end())
             curve_names.push_back(c.name);
     for (const std::string& name : curve_names) {
       std::vector<Series> series;
-      const ReferenceCurve* first = nullptr;
+      const snapshot::ReferenceCurve* first = nullptr;
       double x_lo = INFINITY, x_hi = -INFINITY;
       std::vector<std::string> sources;
       for (std::size_t ri = 0; ri < runs_.size(); ++ri) {
         const RunData& r = runs_[ri];
         if (!r.validation) continue;
-        for (const ReferenceCurve& c : r.validation->curves) {
+        for (const snapshot::ReferenceCurve& c : r.validation->curves) {
           if (c.name != name) continue;
           if (first == nullptr) first = &c;
           if (!c.source.empty() && std::find(sources.begin(), sources.end(), c.source) == sources.end())

@@ -8,34 +8,10 @@
 #include <sstream>
 
 #include "report/errors.hpp"
+#include "solver/common/base64.hpp"
+#include "solver/common/file_io.hpp"
 
 namespace upanel::report {
-
-std::string base64(std::string_view bytes) {
-  static constexpr char kAlphabet[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  out.reserve((bytes.size() + 2) / 3 * 4);
-  std::size_t i = 0;
-  for (; i + 2 < bytes.size(); i += 3) {
-    const auto a = static_cast<unsigned char>(bytes[i]);
-    const auto b = static_cast<unsigned char>(bytes[i + 1]);
-    const auto c = static_cast<unsigned char>(bytes[i + 2]);
-    out += kAlphabet[a >> 2];
-    out += kAlphabet[((a & 0x03) << 4) | (b >> 4)];
-    out += kAlphabet[((b & 0x0f) << 2) | (c >> 6)];
-    out += kAlphabet[c & 0x3f];
-  }
-  if (i < bytes.size()) {
-    const auto a = static_cast<unsigned char>(bytes[i]);
-    const bool two = i + 1 < bytes.size();
-    const auto b = two ? static_cast<unsigned char>(bytes[i + 1]) : 0u;
-    out += kAlphabet[a >> 2];
-    out += kAlphabet[((a & 0x03) << 4) | (b >> 4)];
-    out += two ? kAlphabet[(b & 0x0f) << 2] : '=';
-    out += '=';
-  }
-  return out;
-}
 
 std::string mime_type(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
@@ -50,17 +26,8 @@ std::string mime_type(const std::string& path) {
   return "application/octet-stream";
 }
 
-std::string read_bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ReportIoError(path + ": cannot open for reading");
-  std::ostringstream s;
-  s << in.rdbuf();
-  if (in.bad()) throw ReportIoError(path + ": read error");
-  return s.str();
-}
-
 std::string data_uri(const std::string& path) {
-  return "data:" + mime_type(path) + ";base64," + base64(read_bytes(path));
+  return "data:" + mime_type(path) + ";base64," + base64(read_file(path));
 }
 
 std::string inline_json(const std::string& json) {

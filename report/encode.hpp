@@ -5,20 +5,16 @@
 #include <string>
 #include <string_view>
 
-namespace upanel::report {
+#include "solver/common/base64.hpp"
 
-/// Standard base64 (RFC 4648, with padding) of `bytes`.
-[[nodiscard]] std::string base64(std::string_view bytes);
+namespace upanel::report {
 
 /// MIME type from a file name's extension: .png image/png, .jpg image/jpeg, .mp4 video/mp4,
 /// .webm video/webm, .avi video/x-msvideo, .csv text/csv; "application/octet-stream" otherwise.
 [[nodiscard]] std::string mime_type(const std::string& path);
 
-/// "data:MIME;base64,..." of the whole file. Throws ReportIoError when it cannot be read.
+/// "data:MIME;base64,..." of the whole file. Throws IoError when it cannot be read.
 [[nodiscard]] std::string data_uri(const std::string& path);
-
-/// Whole file as bytes. Throws ReportIoError naming the path.
-[[nodiscard]] std::string read_bytes(const std::string& path);
 
 /// Text safe inside <script>...</script>: "</script" and "<!--" cannot end or confuse the
 /// element. For JSON text it rewrites '<' as \u003c (valid in JSON strings, the only place

@@ -10,6 +10,7 @@
 #include "report/errors.hpp"
 #include "report/html.hpp"
 #include "report/run_data.hpp"
+#include "solver/common/text.hpp"
 #include "solver/snapshot/run_dir.hpp"
 
 #ifndef UPANEL_TEMPLATES_DIR
@@ -19,18 +20,7 @@
 namespace upanel::report {
 namespace fs = std::filesystem;
 
-namespace {
-
-std::string utc_now() {
-  const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
-}
-
-}  // namespace
+namespace {}  // namespace
 
 std::string default_templates_dir() { return UPANEL_TEMPLATES_DIR; }
 

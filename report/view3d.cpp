@@ -12,6 +12,8 @@
 
 #include "report/encode.hpp"
 #include "report/format.hpp"
+#include "solver/common/base64.hpp"
+#include "solver/common/colour_tables.hpp"
 
 namespace upanel::report {
 namespace {
@@ -22,16 +24,6 @@ namespace {
 constexpr double kRangeTrim = 0.005;
 
 using Rgb = std::array<double, 3>;
-// Moreland coolwarm (ISVC 2009), nine evenly spaced samples, the same table as render/.
-constexpr std::array<Rgb, 9> kCoolwarm{{{59, 76, 192},
-                                        {98, 130, 234},
-                                        {141, 176, 254},
-                                        {184, 208, 249},
-                                        {221, 221, 221},
-                                        {245, 196, 173},
-                                        {244, 154, 123},
-                                        {222, 96, 77},
-                                        {180, 4, 38}}};
 
 Rgb coolwarm(double t) {
   if (!std::isfinite(t)) t = 0.5;
@@ -39,7 +31,8 @@ Rgb coolwarm(double t) {
   const int i = std::min(7, static_cast<int>(std::floor(t)));
   const double f = t - i;
   Rgb c{};
-  for (int k = 0; k < 3; ++k) c[k] = (1.0 - f) * kCoolwarm[i][k] + f * kCoolwarm[i + 1][k];
+  for (int k = 0; k < 3; ++k)
+    c[k] = (1.0 - f) * static_cast<double>(kCoolwarm[i][k]) + f * static_cast<double>(kCoolwarm[i + 1][k]);
   return c;
 }
 
@@ -133,8 +126,7 @@ std::optional<View3D> make_view3d(const snapshot::Snapshot& s, const View3DOptio
   v.field_label = "Cp";
   v.data_json = inline_json(j.dump());
   std::string gradient = "linear-gradient(to right";
-  for (int i = 0; i <= 8; ++i)
-    gradient += ", " + hex(kCoolwarm[static_cast<std::size_t>(i)]) + " " + format_css_percent(i / 8.0);
+  for (int i = 0; i <= 8; ++i) gradient += ", " + hex(coolwarm(i / 8.0)) + " " + format_css_percent(i / 8.0);
   v.gradient = gradient + ")";
   std::vector<double> tick_values{scale.lo, scale.hi};
   if (scale.diverging()) {

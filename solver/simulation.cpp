@@ -901,8 +901,8 @@ void Stepper::pressures_and_loads(StepResult& out, double dt) {
         const Eigen::Vector3d quarter = fs.pose.apply(le + 0.25 * chord_vec);
         const Resultant r = resultant_of(sel, quarter);
         const double qc = q_body * chord * width;
-        SectionLoad sl;
-        sl.body = static_cast<int>(b);
+        snapshot::SectionRow sl;
+        sl.body = rt.spec.name;
         sl.strip = static_cast<int>(s);
         sl.y = te_mid.y();
         sl.chord = chord;
@@ -1429,6 +1429,10 @@ StepResult Stepper::step(int k) {
                        k == (spec_.time.start == case_file::TimeSpec::Start::Steady ? 0 : 1);
   if (!failed_) {
     pressures_and_loads(out, steady_solution ? 0.0 : dt);
+    for (snapshot::SectionRow& row : out.sections) {
+      row.step = k;
+      row.time = t;
+    }
     // Kelvin (eq. 9): the circulation shed into each wake strip (the sum of its spanwise
     // vortex lines, mu_0 - mu_1 + mu_1 - ... + mu_last) equals the bound circulation
     // mu_upper - mu_lower, so the total of body plus wake stays zero.

@@ -9,27 +9,17 @@
 #include "solver/geometry/mesh.hpp"
 #include "solver/kinematics.hpp"
 #include "solver/snapshot/snapshot.hpp"
+#include "solver/snapshot/tables.hpp"
 
 namespace upanel::solver {
 
-/// Loads on one spanwise strip of a wing (section loads), in the body's wind axes.
-struct SectionLoad {
-  int body = 0;
-  int strip = 0;
-  double y = 0.0;      ///< [m] strip centre, spanwise coordinate in the body frame
-  double chord = 0.0;  ///< [m] local chord
-  double cl = 0.0;     ///< section lift coefficient, per (q c dy)
-  double cd = 0.0;     ///< section pressure-drag coefficient
-  double cm = 0.0;     ///< section pitching moment about the local quarter chord, per (q c^2 dy), nose up +
-};
-
 /// Everything one solved time step produced.
 struct StepResult {
-  snapshot::Snapshot snapshot;        ///< bodies and wakes, world frame
-  std::vector<double> loads;          ///< in load_names() order
-  std::vector<SectionLoad> sections;  ///< when output.section_loads
-  std::vector<double> probes;         ///< Cp at each output.probes entry
-  bool write_snapshot = true;         ///< output.snapshot_every says this step's .vtp is wanted
+  snapshot::Snapshot snapshot;                 ///< bodies and wakes, world frame
+  std::vector<double> loads;                   ///< in load_names() order
+  std::vector<snapshot::SectionRow> sections;  ///< when output.section_loads, in the body's wind axes
+  std::vector<double> probes;                  ///< Cp at each output.probes entry
+  bool write_snapshot = true;                  ///< output.snapshot_every says this step's .vtp is wanted
 };
 
 /// Receives plain values as the run proceeds; the app wires run-directory writers and

@@ -22,6 +22,7 @@
 #include <utility>
 
 #include "solver/common/errors.hpp"
+#include "solver/common/text.hpp"
 #include "solver/geometry/rotor.hpp"
 #include "solver/surface/surface.hpp"
 
@@ -250,13 +251,6 @@ struct Limits {
 
   [[nodiscard]] bool contains(double v) const { return (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi); }
 };
-
-std::string format_number(double v) {
-  if (v == 0.0) v = 0.0;  // no "-0" in messages or output
-  char buf[32];
-  const auto res = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, res.ptr);
-}
 
 std::string describe_limits(const Limits& l) {
   std::string s;
@@ -1848,13 +1842,6 @@ constexpr double kStillTolerance = 1e-12;
 /// Default vortex-core radius as a fraction of the first body's reference chord (paper).
 constexpr double kDefaultCoreRadiusFraction = 1e-3;
 
-/// A number for messages, to 6 significant digits.
-std::string format_short(double v) {
-  char buf[32];
-  const auto res = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, 6);
-  return std::string(buf, res.ptr);
-}
-
 void read_time(Diagnostics& d, const Item& it, TimeSpec& t) {
   t.unsteady = true;
   MapView m(d, it);
@@ -1875,7 +1862,7 @@ void read_time(Diagnostics& d, const Item& it, TimeSpec& t) {
       if (n < 1.0 || std::abs(n * *dt - *e) > kWholeStepsTolerance * *e) {
         d.report(end->mark, end->field,
                  "got " + end->node.Scalar() + ", expected a whole number of time steps of dt = " + format_number(*dt) +
-                     " s (it is " + format_short(*e / *dt) + " steps), or give 'steps'");
+                     " s (it is " + format_sig(*e / *dt) + " steps), or give 'steps'");
       } else if (n > std::numeric_limits<int>::max()) {
         d.report(end->mark, end->field,
                  "got " + end->node.Scalar() + ", which is more than 2^31 - 1 steps of dt = " + format_number(*dt));
@@ -2222,10 +2209,6 @@ void check_reference_velocity(Diagnostics& d, const BodyInput& body, std::size_t
 /// written in degrees passes, a real misalignment does not.
 constexpr double kShaftAlignmentTolerance = 1e-9;
 
-std::string format_vec(const Eigen::Vector3d& v) {
-  return "[" + format_number(v.x()) + ", " + format_number(v.y()) + ", " + format_number(v.z()) + "]";
-}
-
 /// A spinning body with a rotor must spin about the rotor's shaft, through the hub, in the
 /// sense the blades were built for (leading edges first).
 void check_rotor_motion(Diagnostics& d, const BodyInput& body) {
@@ -2239,15 +2222,16 @@ void check_rotor_motion(Diagnostics& d, const BodyInput& body) {
     const Item& at = *body.rotation;
     if (axis.cross(shaft).norm() > kShaftAlignmentTolerance) {
       d.report(at.mark, join_key(at.field, "axis"),
-               "got " + format_vec(axis) + ", expected the shaft of rotor '" + c.spec.name + "', " + format_vec(shaft) +
+               "got " + format_vector(axis) + ", expected the shaft of rotor '" + c.spec.name + "', " +
+                   format_vector(shaft) +
                    " in the body frame (the rotor's +z; a tilted rotor is tilted by its placement, and the body spins "
                    "about it)");
       continue;
     }
     if ((m.rotation_point - hub).cross(shaft).norm() > kShaftAlignmentTolerance * c.rotor.radius) {
       d.report(at.mark, join_key(at.field, "point"),
-               "got " + format_vec(m.rotation_point) + ", expected a point on the shaft of rotor '" + c.spec.name +
-                   "', e.g. its hub " + format_vec(hub) + " (body frame)");
+               "got " + format_vector(m.rotation_point) + ", expected a point on the shaft of rotor '" + c.spec.name +
+                   "', e.g. its hub " + format_vector(hub) + " (body frame)");
       continue;
     }
     const bool ccw = m.rotation_rate_deg_s * axis.dot(shaft) > 0.0;
@@ -2259,7 +2243,7 @@ void check_rotor_motion(Diagnostics& d, const BodyInput& body) {
                std::string("rotor '") + c.spec.name + "' is built to turn " + (want_ccw ? "ccw" : "cw") +
                    " seen from above (direction: " + (want_ccw ? "ccw" : "cw") + "), but the body spins " +
                    (ccw ? "ccw" : "cw") + " about its shaft (rate " + format_number(m.rotation_rate_deg_s) +
-                   " deg/s about " + format_vec(axis) +
+                   " deg/s about " + format_vector(axis) +
                    "): the blades would move trailing edge first; expected direction: " + (ccw ? "ccw" : "cw") +
                    " or the opposite rate");
     }

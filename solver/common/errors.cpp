@@ -1,4 +1,4 @@
-// Formatting of input problems into one human-readable message.
+// The error hierarchy: formatting of input problems into one human-readable message.
 #include "solver/common/errors.hpp"
 
 namespace upanel {
@@ -29,9 +29,10 @@ std::string join(const std::vector<InputProblem>& problems) {
 }
 }  // namespace
 
-InputError::InputError(std::vector<InputProblem> problems)
-    : std::runtime_error(join(problems)), problems_(std::move(problems)) {}
+InputError::InputError(std::vector<InputProblem> problems) : Error(join(problems)), problems_(std::move(problems)) {}
 
 InputError::InputError(InputProblem problem) : InputError(std::vector<InputProblem>{std::move(problem)}) {}
+
+InputError::InputError(const std::string& message) : InputError(InputProblem{"", 0, 0, "", message}) {}
 
 }  // namespace upanel

@@ -13,6 +13,7 @@
 #include <unordered_map>
 
 #include "solver/common/errors.hpp"
+#include "solver/common/text.hpp"
 
 namespace upanel::geometry {
 
@@ -24,12 +25,6 @@ constexpr std::size_t kQuotedProblems = 8;
 /// A closed component whose |volume| is below this fraction of area^(3/2) encloses nothing
 /// (e.g. two panels glued back to back); round-off on real bodies is ~1e-15.
 constexpr double kFlatVolumeFraction = 1e-12;
-
-std::string fmt(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
 
 struct CellKey {
   std::int64_t i, j, k;
@@ -205,8 +200,8 @@ MeshCheckReport check_mesh(const PanelMesh& mesh, const MeshCheckOptions& option
     if (!valid[static_cast<std::size_t>(f)]) continue;
     const double a = area[static_cast<std::size_t>(f)];
     if (!(a > options.min_relative_area * mean_area) || a == 0.0) {
-      problems.push_back("panel " + std::to_string(f) + ": area " + fmt(a) + " (degenerate, below " +
-                         fmt(options.min_relative_area) + " x mean panel area " + fmt(mean_area) + ")");
+      problems.push_back("panel " + std::to_string(f) + ": area " + format_sig(a) + " (degenerate, below " +
+                         format_sig(options.min_relative_area) + " x mean panel area " + format_sig(mean_area) + ")");
     }
   }
 
@@ -315,9 +310,9 @@ MeshCheckReport check_mesh(const PanelMesh& mesh, const MeshCheckOptions& option
                                                                  " panels containing panel " + std::to_string(root);
     const double scale = std::pow(component_area[root], 1.5);
     if (std::abs(vol) <= kFlatVolumeFraction * scale) {
-      problems.push_back(which + " encloses no volume (volume " + fmt(vol) + "), expected a closed body");
+      problems.push_back(which + " encloses no volume (volume " + format_sig(vol) + "), expected a closed body");
     } else if (vol < 0.0) {
-      problems.push_back(which + " is inside out (enclosed volume " + fmt(vol) +
+      problems.push_back(which + " is inside out (enclosed volume " + format_sig(vol) +
                          " < 0): panels must be counter-clockwise seen from outside");
     }
   }
@@ -380,7 +375,7 @@ void merge_close_vertices(PanelMesh& mesh, double tolerance) {
   if (!(tolerance >= 0.0)) {
     InputProblem p;
     p.field = "merge tolerance";
-    p.message = "got " + fmt(tolerance) + ", expected >= 0 [m]";
+    p.message = "got " + format_sig(tolerance) + ", expected >= 0 [m]";
     throw InputError(p);
   }
   const std::vector<int> rep = vertex_representatives(mesh.vertices, tolerance);

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "solver/common/errors.hpp"
+#include "solver/common/text.hpp"
 
 namespace upanel::geometry {
 
@@ -25,12 +26,6 @@ constexpr int kMinProfilePoints = 3;
 /// a margin so every part is more than a single chord of its curve.
 constexpr int kMinFuselagePoints = 8;
 
-std::string fmt(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
-
 InputProblem problem(const std::string& field, const std::string& message) {
   InputProblem p;
   p.field = field;
@@ -39,7 +34,7 @@ InputProblem problem(const std::string& field, const std::string& message) {
 }
 
 void require_positive(const std::string& field, double v, std::vector<InputProblem>& problems) {
-  if (!(std::isfinite(v) && v > 0.0)) problems.push_back(problem(field, "got " + fmt(v) + ", expected > 0 [m]"));
+  if (!(std::isfinite(v) && v > 0.0)) problems.push_back(problem(field, "got " + format_sig(v) + ", expected > 0 [m]"));
 }
 
 void require_points(int n, int min_n, std::vector<InputProblem>& problems) {
@@ -67,10 +62,10 @@ PanelMesh make_revolution(const RevolutionSpec& spec) {
     add("profile", "contains non-finite values, expected finite (x, r) rows [m]");
   } else {
     const double r_max = p.col(1).maxCoeff();
-    if (!(r_max > 0.0)) add("profile", "largest radius is " + fmt(r_max) + ", expected > 0 [m]");
+    if (!(r_max > 0.0)) add("profile", "largest radius is " + format_sig(r_max) + ", expected > 0 [m]");
     for (Eigen::Index i = 1; i < np; ++i) {
       if (!(p(i, 0) > p(i - 1, 0))) {
-        add("profile[" + std::to_string(i) + "].x", "got " + fmt(p(i, 0)) + " after " + fmt(p(i - 1, 0)) +
+        add("profile[" + std::to_string(i) + "].x", "got " + format_sig(p(i, 0)) + " after " + format_sig(p(i - 1, 0)) +
                                                         ", expected strictly increasing x from nose to tail");
         break;
       }
@@ -78,13 +73,13 @@ PanelMesh make_revolution(const RevolutionSpec& spec) {
     for (Eigen::Index i : {Eigen::Index{0}, np - 1}) {
       if (std::abs(p(i, 1)) > kPoleRadiusFraction * r_max) {
         add("profile[" + std::to_string(i) + "].r",
-            "got " + fmt(p(i, 1)) + ", expected 0 (the profile must close on the axis at the nose and tail)");
+            "got " + format_sig(p(i, 1)) + ", expected 0 (the profile must close on the axis at the nose and tail)");
       }
     }
     for (Eigen::Index i = 1; i + 1 < np; ++i) {
       if (!(p(i, 1) > 0.0)) {
         add("profile[" + std::to_string(i) + "].r",
-            "got " + fmt(p(i, 1)) + ", expected > 0 between nose and tail (one closed body)");
+            "got " + format_sig(p(i, 1)) + ", expected > 0 between nose and tail (one closed body)");
         break;
       }
     }
@@ -175,13 +170,13 @@ Eigen::MatrixX2d fuselage_profile(double length, double max_radius, double nose_
   require_positive("max_radius", max_radius, problems);
   auto fraction = [&](const std::string& field, double v) {
     if (!(std::isfinite(v) && v > 0.0 && v <= 1.0))
-      problems.push_back(problem(field, "got " + fmt(v) + ", expected in (0, 1]"));
+      problems.push_back(problem(field, "got " + format_sig(v) + ", expected in (0, 1]"));
   };
   fraction("nose_fraction", nose_fraction);
   fraction("tail_fraction", tail_fraction);
   if (std::isfinite(nose_fraction) && std::isfinite(tail_fraction) && nose_fraction + tail_fraction > 1.0) {
-    problems.push_back(problem(
-        "tail_fraction", "nose_fraction + tail_fraction = " + fmt(nose_fraction + tail_fraction) + ", expected <= 1"));
+    problems.push_back(problem("tail_fraction", "nose_fraction + tail_fraction = " +
+                                                    format_sig(nose_fraction + tail_fraction) + ", expected <= 1"));
   }
   require_points(n, kMinFuselagePoints, problems);
   if (!problems.empty()) throw InputError(problems);

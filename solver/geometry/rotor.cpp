@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "solver/common/errors.hpp"
+#include "solver/common/text.hpp"
 
 namespace upanel::geometry {
 namespace {
@@ -14,12 +15,6 @@ namespace {
 constexpr double kDeg = std::numbers::pi / 180.0;
 /// Section pitch must stay inside (-kMaxPitchDeg, kMaxPitchDeg) [deg], as wing twist does.
 constexpr double kMaxPitchDeg = 90.0;
-
-std::string fmt(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
 
 void validate(const RotorSpec& s, std::vector<InputProblem>& problems) {
   auto add = [&](const std::string& field, const std::string& message) {
@@ -29,31 +24,32 @@ void validate(const RotorSpec& s, std::vector<InputProblem>& problems) {
     problems.push_back(p);
   };
   if (s.blades < 1) add("blades", "got " + std::to_string(s.blades) + ", expected an integer >= 1");
-  if (!(std::isfinite(s.radius) && s.radius > 0.0)) add("radius", "got " + fmt(s.radius) + ", expected > 0 [m]");
+  if (!(std::isfinite(s.radius) && s.radius > 0.0)) add("radius", "got " + format_sig(s.radius) + ", expected > 0 [m]");
   if (!(std::isfinite(s.root_cutout) && s.root_cutout > 0.0 && s.root_cutout < 1.0))
-    add("root_cutout", "got " + fmt(s.root_cutout) + ", expected in (0, 1) (a fraction of the radius)");
+    add("root_cutout", "got " + format_sig(s.root_cutout) + ", expected in (0, 1) (a fraction of the radius)");
   if (s.chord.empty()) add("chord", "got no chord, expected a chord or chord stations");
   for (std::size_t i = 0; i < s.chord.size(); ++i) {
     const RotorChordStation& c = s.chord[i];
     const std::string f = "chord[" + std::to_string(i) + "]";
-    if (!(std::isfinite(c.chord) && c.chord > 0.0)) add(f + ".chord", "got " + fmt(c.chord) + ", expected > 0 [m]");
+    if (!(std::isfinite(c.chord) && c.chord > 0.0))
+      add(f + ".chord", "got " + format_sig(c.chord) + ", expected > 0 [m]");
     if (!(std::isfinite(c.r_over_r) && c.r_over_r >= 0.0 && c.r_over_r <= 1.0))
-      add(f + ".r", "got " + fmt(c.r_over_r) + ", expected r/R in [0, 1]");
+      add(f + ".r", "got " + format_sig(c.r_over_r) + ", expected r/R in [0, 1]");
     if (i > 0 && !(c.r_over_r > s.chord[i - 1].r_over_r))
-      add(f + ".r",
-          "got " + fmt(c.r_over_r) + " after " + fmt(s.chord[i - 1].r_over_r) + ", expected strictly increasing r/R");
+      add(f + ".r", "got " + format_sig(c.r_over_r) + " after " + format_sig(s.chord[i - 1].r_over_r) +
+                        ", expected strictly increasing r/R");
   }
   if (s.chord.size() > 1) {
     if (s.chord.front().r_over_r > s.root_cutout)
-      add("chord[0].r", "got " + fmt(s.chord.front().r_over_r) + ", expected <= root_cutout = " + fmt(s.root_cutout) +
-                            " (the chord law must cover the whole blade)");
+      add("chord[0].r", "got " + format_sig(s.chord.front().r_over_r) + ", expected <= root_cutout = " +
+                            format_sig(s.root_cutout) + " (the chord law must cover the whole blade)");
     if (s.chord.back().r_over_r != 1.0)
       add("chord[" + std::to_string(s.chord.size() - 1) + "].r",
-          "got " + fmt(s.chord.back().r_over_r) + ", expected 1 (the chord law must reach the tip)");
+          "got " + format_sig(s.chord.back().r_over_r) + ", expected 1 (the chord law must reach the tip)");
   }
   for (const auto& [what, v] : {std::pair{"twist_deg", s.twist_deg}, std::pair{"collective_deg", s.collective_deg},
                                 std::pair{"azimuth_deg", s.azimuth_deg}})
-    if (!std::isfinite(v)) add(what, "got " + fmt(v) + ", expected a finite number [deg]");
+    if (!std::isfinite(v)) add(what, "got " + format_sig(v) + ", expected a finite number [deg]");
   if (s.chordwise_panels < 2)
     add("chordwise_panels", "got " + std::to_string(s.chordwise_panels) + ", expected an integer >= 2");
   if (s.spanwise_panels < 1)
@@ -64,9 +60,9 @@ void validate(const RotorSpec& s, std::vector<InputProblem>& problems) {
   for (const auto& [where, r] : {std::pair{"root", r_root}, std::pair{"tip", s.radius}}) {
     const double theta = rotor_pitch_deg(s, r);
     if (std::abs(theta) >= kMaxPitchDeg)
-      add("twist_deg", std::string("the pitch at the ") + where + " is " + fmt(theta) +
-                           " deg, expected in (-90, 90) (collective_deg " + fmt(s.collective_deg) + ", twist_deg " +
-                           fmt(s.twist_deg) + ")");
+      add("twist_deg", std::string("the pitch at the ") + where + " is " + format_sig(theta) +
+                           " deg, expected in (-90, 90) (collective_deg " + format_sig(s.collective_deg) +
+                           ", twist_deg " + format_sig(s.twist_deg) + ")");
   }
   // Neighbouring blades must not intersect near the hub: in the rotor plane a section at r
   // spans the angles atan(c/4 / r) ahead of and atan(3c/4 / r) behind its blade axis, and the
@@ -80,10 +76,10 @@ void validate(const RotorSpec& s, std::vector<InputProblem>& problems) {
       const double c = rotor_chord(s, r);
       const double extent = std::atan(0.25 * c / r) + std::atan(0.75 * c / r);
       if (extent >= 2.0 * std::numbers::pi / s.blades) {
-        add("root_cutout", "got " + fmt(s.root_cutout) + ": neighbouring blades overlap at r = " + fmt(r) +
-                               " m (chord " + fmt(c) + " m spans " + fmt(extent / kDeg) + " deg of azimuth, " +
-                               std::to_string(s.blades) + " blades leave " + fmt(360.0 / s.blades) +
-                               "); expected a larger root_cutout or a smaller chord");
+        add("root_cutout", "got " + format_sig(s.root_cutout) + ": neighbouring blades overlap at r = " +
+                               format_sig(r) + " m (chord " + format_sig(c) + " m spans " + format_sig(extent / kDeg) +
+                               " deg of azimuth, " + std::to_string(s.blades) + " blades leave " +
+                               format_sig(360.0 / s.blades) + "); expected a larger root_cutout or a smaller chord");
         break;
       }
     }

@@ -8,6 +8,7 @@
 #include <map>
 
 #include "solver/common/errors.hpp"
+#include "solver/common/text.hpp"
 
 namespace upanel::geometry {
 
@@ -28,12 +29,6 @@ constexpr double kCollapsedChordFraction = 1e-12;
 
 /// Largest twist magnitude accepted [deg]; beyond 90 the section faces backwards.
 constexpr double kMaxTwistDeg = 90.0;
-
-std::string fmt(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
 
 /// Geometry of one spanwise panel edge: chord, twist, LE and the blended unit-chord section.
 struct EdgeSection {
@@ -63,32 +58,32 @@ void validate(const WingSpec& spec, std::vector<InputProblem>& problems) {
   for (std::size_t i = 0; i < ns; ++i) {
     const WingStation& s = spec.stations[i];
     const std::string f = "stations[" + std::to_string(i) + "]";
-    if (!std::isfinite(s.y)) add(f + ".y", "got " + fmt(s.y) + ", expected a finite value [m]");
-    if (!std::isfinite(s.x_le)) add(f + ".x_le", "got " + fmt(s.x_le) + ", expected a finite value [m]");
-    if (!std::isfinite(s.z_le)) add(f + ".z_le", "got " + fmt(s.z_le) + ", expected a finite value [m]");
+    if (!std::isfinite(s.y)) add(f + ".y", "got " + format_sig(s.y) + ", expected a finite value [m]");
+    if (!std::isfinite(s.x_le)) add(f + ".x_le", "got " + format_sig(s.x_le) + ", expected a finite value [m]");
+    if (!std::isfinite(s.z_le)) add(f + ".z_le", "got " + format_sig(s.z_le) + ", expected a finite value [m]");
     if (!std::isfinite(s.twist_deg) || std::abs(s.twist_deg) >= kMaxTwistDeg) {
-      add(f + ".twist_deg", "got " + fmt(s.twist_deg) + ", expected a value in (-90, 90) [deg]");
+      add(f + ".twist_deg", "got " + format_sig(s.twist_deg) + ", expected a value in (-90, 90) [deg]");
     }
     const bool outermost = i + 1 == ns;
     const bool chord_used = spec.planform == Planform::Stations || i == 0;
     if (chord_used) {
       if (!std::isfinite(s.chord) || s.chord < 0.0 || (s.chord == 0.0 && !outermost)) {
-        add(f + ".chord", "got " + fmt(s.chord) + ", expected > 0 [m]" +
+        add(f + ".chord", "got " + format_sig(s.chord) + ", expected > 0 [m]" +
                               (outermost ? std::string(" (or 0 for a pointed tip)") : std::string()));
       }
     }
     if (i > 0 && std::isfinite(s.y) && std::isfinite(spec.stations[i - 1].y) && !(s.y > spec.stations[i - 1].y)) {
-      add(f + ".y", "got " + fmt(s.y) + " after " + fmt(spec.stations[i - 1].y) +
+      add(f + ".y", "got " + format_sig(s.y) + " after " + format_sig(spec.stations[i - 1].y) +
                         ", expected strictly increasing y from root to tip");
     }
   }
   if (spec.mirror && ns >= 1 && spec.stations[0].y != 0.0) {
-    add("stations[0].y", "got " + fmt(spec.stations[0].y) +
+    add("stations[0].y", "got " + format_sig(spec.stations[0].y) +
                              ", expected 0 when mirror is true (the half wing starts at the symmetry plane y = 0)");
   }
   if (spec.planform == Planform::Elliptic && ns >= 2 && !(spec.stations.back().y > 0.0)) {
     add("stations[" + std::to_string(ns - 1) + "].y",
-        "got " + fmt(spec.stations.back().y) + ", expected > 0 for an elliptic planform (tip at y_tip > 0)");
+        "got " + format_sig(spec.stations.back().y) + ", expected > 0 for an elliptic planform (tip at y_tip > 0)");
   }
   const bool pointed = spec.planform == Planform::Elliptic || (ns >= 2 && spec.stations.back().chord == 0.0);
   if (spec.mirror && pointed && spec.spanwise_panels < 2) {

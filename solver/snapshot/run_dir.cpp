@@ -19,8 +19,10 @@
 #include <string_view>
 #include <system_error>
 
+#include "solver/common/csv.hpp"
 #include "solver/common/errors.hpp"
 #include "solver/common/file_io.hpp"
+#include "solver/common/text.hpp"
 #include "solver/snapshot/vtp.hpp"
 
 namespace upanel::snapshot {
@@ -106,36 +108,13 @@ void append_to_file(const std::string& path, const std::string& content) {
 // ---------------------------------------------------------------------------------------
 // loads.csv
 
-void append_number(std::string& out, double value) {
-  if (std::isnan(value)) {
-    out += "nan";  // not "-nan": one spelling for every reader
-    return;
-  }
-  char buf[32];
-  const auto res = std::to_chars(buf, buf + sizeof(buf), value);  // shortest text that round-trips
-  out.append(buf, res.ptr);
-}
-
-void append_csv_field(std::string& out, const std::string& field) {
-  const bool quote =
-      field.find_first_of(",\"") != std::string::npos || field.empty() || field.front() == ' ' || field.back() == ' ';
-  if (!quote) {
-    out += field;
-    return;
-  }
-  out += '"';
-  for (const char c : field) {
-    if (c == '"') out += '"';
-    out += c;
-  }
-  out += '"';
-}
+void append_number(std::string& out, double value) { out += format_exact(value); }
 
 std::string csv_header(const std::vector<std::string>& names) {
   std::string out = "time";
   for (const std::string& name : names) {
     out += ',';
-    append_csv_field(out, name);
+    out += csv_field(name);
   }
   out += '\n';
   return out;
@@ -151,50 +130,6 @@ std::string csv_row(double time, const std::vector<double>& values) {
   }
   out += '\n';
   return out;
-}
-
-/// Splits one CSV line (RFC 4180 quoting, no line breaks inside fields). Returns false when
-/// a quoted field is not closed or is followed by something other than a comma.
-bool split_csv(std::string_view line, std::vector<std::string>& fields) {
-  fields.clear();
-  std::size_t i = 0;
-  for (;;) {
-    std::string field;
-    if (i < line.size() && line[i] == '"') {
-      ++i;
-      for (;;) {
-        if (i >= line.size()) return false;
-        if (line[i] == '"') {
-          if (i + 1 < line.size() && line[i + 1] == '"') {
-            field += '"';
-            i += 2;
-            continue;
-          }
-          ++i;
-          break;
-        }
-        field += line[i++];
-      }
-      if (i < line.size() && line[i] != ',') return false;
-    } else {
-      const std::size_t comma = line.find(',', i);
-      const std::size_t end = comma == std::string_view::npos ? line.size() : comma;
-      field.assign(line.substr(i, end - i));
-      i = end;
-    }
-    fields.push_back(std::move(field));
-    if (i >= line.size()) return true;
-    ++i;  // the comma
-  }
-}
-
-bool parse_double(std::string_view text, double& value) {
-  while (!text.empty() && (text.front() == ' ' || text.front() == '\t')) text.remove_prefix(1);
-  while (!text.empty() && (text.back() == ' ' || text.back() == '\t')) text.remove_suffix(1);
-  if (text.empty()) return false;
-  const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-  // from_chars reports out-of-range (e.g. 1e999) as an error; those are not our numbers.
-  return ec == std::errc() && ptr == text.data() + text.size();
 }
 
 // ---------------------------------------------------------------------------------------
@@ -308,53 +243,50 @@ void write_file_atomic(const std::string& path, const std::string& content) {
 }
 
 LoadsTable read_loads_csv(const std::string& path) {
-  const std::string text = read_file(path);
-  const auto fail = [&](std::size_t line, const std::string& message) -> void {
+  CsvOptions options;
+  options.comments = false;
+  options.skip_blank = false;
+  CsvTable csv;
+  try {
+    csv = parse_csv(read_file(path), path, options);
+  } catch (const CsvError& e) {
+    throw IoError(e.what());
+  }
+  const auto fail = [&](int line, const std::string& message) -> void {
     throw IoError(path + ":" + std::to_string(line) + ": " + message);
   };
-  std::vector<std::string_view> lines;
-  std::size_t start = 0;
-  while (start < text.size()) {
-    std::size_t end = text.find('\n', start);
-    if (end == std::string::npos) end = text.size();
-    std::string_view line(text.data() + start, end - start);
-    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    lines.push_back(line);
-    start = end + 1;
-  }
-  const bool last_terminated = !text.empty() && text.back() == '\n';
-  while (!lines.empty() && lines.back().find_first_not_of(" \t") == std::string_view::npos) lines.pop_back();
-  if (lines.empty()) throw IoError(path + ": empty file, expected a header line \"time,...\"");
+  // Trailing blank lines are not rows.
+  while (!csv.rows.empty() && csv.rows.back().cells.size() == 1 && csv.rows.back().cells[0].empty())
+    csv.rows.pop_back();
+  if (csv.header_line == 0 || (csv.header.size() == 1 && csv.header[0].empty()))
+    throw IoError(path + ": empty file, expected a header line \"time,...\"");
+  if (csv.header_line != 1) fail(csv.header_line, "blank line before the header");
 
   LoadsTable table;
-  std::vector<std::string> fields;
-  if (!split_csv(lines[0], fields)) fail(1, "malformed quoting in the header");
-  if (fields[0] != "time") fail(1, "first column is \"" + fields[0] + "\", expected \"time\"");
-  table.names.assign(fields.begin() + 1, fields.end());
+  if (csv.header[0] != "time") fail(1, "first column is \"" + csv.header[0] + "\", expected \"time\"");
+  table.names.assign(csv.header.begin() + 1, csv.header.end());
   {
     std::set<std::string> seen;
     for (const std::string& name : table.names)
       if (!seen.insert(name).second) fail(1, "column \"" + name + "\" appears twice");
   }
-  const std::size_t columns = table.names.size() + 1;
-  for (std::size_t i = 1; i < lines.size(); ++i) {
-    const std::size_t line_number = i + 1;
+  const std::size_t columns = csv.header.size();
+  for (std::size_t i = 0; i < csv.rows.size(); ++i) {
+    const CsvRow& r = csv.rows[i];
     // The writer ends every row with '\n'; a malformed unterminated last line is an append
     // cut short by a kill. Dropping it keeps an interrupted run readable.
-    const bool may_be_torn = i + 1 == lines.size() && !last_terminated;
+    const bool may_be_torn = i + 1 == csv.rows.size() && !r.terminated;
     try {
-      if (lines[i].find_first_not_of(" \t") == std::string_view::npos) fail(line_number, "blank line inside the table");
-      if (!split_csv(lines[i], fields)) fail(line_number, "malformed quoting");
-      if (fields.size() != columns)
-        fail(line_number, std::to_string(fields.size()) + " values, expected " + std::to_string(columns) +
-                              " (time and " + std::to_string(columns - 1) + " loads, as in the header)");
+      if (r.cells.size() == 1 && r.cells[0].empty()) fail(r.line, "blank line inside the table");
+      if (r.cells.size() != columns)
+        fail(r.line, std::to_string(r.cells.size()) + " values, expected " + std::to_string(columns) + " (time and " +
+                         std::to_string(columns - 1) + " loads, as in the header)");
       std::vector<double> row(columns - 1);
       for (std::size_t c = 0; c < columns; ++c) {
         double value = 0.0;
-        if (!parse_double(fields[c], value))
-          fail(line_number, "column " + std::to_string(c + 1) + " (" +
-                                (c == 0 ? std::string("time") : table.names[c - 1]) + "): \"" + fields[c] +
-                                "\" is not a number");
+        if (!parse_number(r.cells[c], value))
+          fail(r.line,
+               "column " + std::to_string(c + 1) + " (" + csv.header[c] + "): \"" + r.cells[c] + "\" is not a number");
         if (c == 0) {
           table.time.push_back(value);
         } else {
@@ -558,7 +490,7 @@ void RunDirectoryWriter::append_table(const std::string& file, const std::vector
   auto append_row = [&](const std::vector<std::string>& cells) {
     for (std::size_t i = 0; i < cells.size(); ++i) {
       if (i) out += ',';
-      append_csv_field(out, cells[i]);
+      out += csv_field(cells[i]);
     }
     out += '\n';
   };
@@ -574,12 +506,6 @@ void RunDirectoryWriter::append_table(const std::string& file, const std::vector
   }
   for (const std::vector<std::string>& r : rows) append_row(r);
   if (!out.empty()) append_to_file(path, out);
-}
-
-std::string format_number(double value) {
-  std::string out;
-  append_number(out, value);
-  return out;
 }
 
 void RunDirectoryWriter::finish(const RunSummary& summary) { write_manifest(summary); }

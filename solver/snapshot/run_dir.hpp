@@ -129,9 +129,6 @@ struct RunDirectory {
 /// "snapshots".
 void record_products(const std::string& directory, const std::vector<std::pair<std::string, std::string>>& products);
 
-/// Shortest text that reads back as the same double ("nan", "inf", "-inf" for non-finite).
-[[nodiscard]] std::string format_number(double value);
-
 /// Writes `content` to `path` atomically: a hidden temporary ".NAME.tmp.PID.N" in the same
 /// directory, then rename(2), so readers see the old file or the new one, never a part. This
 /// protects against a killed process, not against power loss (no fsync: it would cost more

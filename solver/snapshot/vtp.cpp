@@ -21,84 +21,15 @@
 #include <system_error>
 #include <type_traits>
 
+#include "solver/common/base64.hpp"
 #include "solver/common/errors.hpp"
 #include "solver/common/file_io.hpp"
+#include "solver/common/text.hpp"
 #include "solver/snapshot/run_dir.hpp"
 
 namespace upanel::snapshot {
 
 namespace {
-
-// ---------------------------------------------------------------------------------------
-// base64 (RFC 4648, standard alphabet, padded)
-
-constexpr std::string_view kBase64Alphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-
-void append_base64(std::string& out, const std::vector<unsigned char>& bytes) {
-  const std::size_t n = bytes.size();
-  out.reserve(out.size() + (n + 2) / 3 * 4);
-  std::size_t i = 0;
-  for (; i + 3 <= n; i += 3) {
-    const std::uint32_t v = (std::uint32_t{bytes[i]} << 16) | (std::uint32_t{bytes[i + 1]} << 8) | bytes[i + 2];
-    out += kBase64Alphabet[(v >> 18) & 63];
-    out += kBase64Alphabet[(v >> 12) & 63];
-    out += kBase64Alphabet[(v >> 6) & 63];
-    out += kBase64Alphabet[v & 63];
-  }
-  if (n - i == 1) {
-    const std::uint32_t v = std::uint32_t{bytes[i]} << 16;
-    out += kBase64Alphabet[(v >> 18) & 63];
-    out += kBase64Alphabet[(v >> 12) & 63];
-    out += "==";
-  } else if (n - i == 2) {
-    const std::uint32_t v = (std::uint32_t{bytes[i]} << 16) | (std::uint32_t{bytes[i + 1]} << 8);
-    out += kBase64Alphabet[(v >> 18) & 63];
-    out += kBase64Alphabet[(v >> 12) & 63];
-    out += kBase64Alphabet[(v >> 6) & 63];
-    out += '=';
-  }
-}
-
-int base64_value(char c) {
-  if (c >= 'A' && c <= 'Z') return c - 'A';
-  if (c >= 'a' && c <= 'z') return c - 'a' + 26;
-  if (c >= '0' && c <= '9') return c - '0' + 52;
-  if (c == '+') return 62;
-  if (c == '/') return 63;
-  return -1;
-}
-
-/// Decodes base64, ignoring whitespace. Padding may also occur mid-text: some writers encode
-/// the byte-count header and the data as two separately padded streams, so each padded
-/// quantum simply ends its stream and decoding goes on. Returns false for malformed text.
-bool decode_base64(std::string_view text, std::vector<unsigned char>& out) {
-  out.clear();
-  out.reserve(text.size() / 4 * 3);
-  char quantum[4];
-  int filled = 0;
-  for (const char c : text) {
-    if (c == ' ' || c == '\n' || c == '\r' || c == '\t') continue;
-    quantum[filled++] = c;
-    if (filled < 4) continue;
-    filled = 0;
-    const int a = base64_value(quantum[0]);
-    const int b = base64_value(quantum[1]);
-    if (a < 0 || b < 0) return false;
-    out.push_back(static_cast<unsigned char>((a << 2) | (b >> 4)));
-    if (quantum[2] == '=') {
-      if (quantum[3] != '=') return false;
-      continue;
-    }
-    const int c2 = base64_value(quantum[2]);
-    if (c2 < 0) return false;
-    out.push_back(static_cast<unsigned char>(((b & 15) << 4) | (c2 >> 2)));
-    if (quantum[3] == '=') continue;
-    const int d = base64_value(quantum[3]);
-    if (d < 0) return false;
-    out.push_back(static_cast<unsigned char>(((c2 & 3) << 6) | d));
-  }
-  return filled == 0;
-}
 
 // ---------------------------------------------------------------------------------------
 // A minimal XML reader: elements, attributes, character data, comments, CDATA, processing
@@ -382,7 +313,7 @@ class BinaryArray {
     std::memcpy(raw, &count, sizeof(count));
     if constexpr (std::endian::native == std::endian::big) std::reverse(raw, raw + sizeof(raw));
     std::copy(raw, raw + sizeof(raw), bytes_.begin());
-    append_base64(out, bytes_);
+    append_base64(out, bytes_.data(), bytes_.size());
   }
 
  private:
@@ -745,11 +676,7 @@ Eigen::MatrixX3d xyz_rows(const Reader& r, const XmlElement& e, long long rows) 
   return out;
 }
 
-std::string format_timestep(double t) {
-  char buf[64];
-  const auto res = std::to_chars(buf, buf + sizeof(buf), t, std::chars_format::general, 17);  // = %.17g, no locale
-  return std::string(buf, res.ptr);
-}
+std::string format_timestep(double t) { return format_sig(t, 17); }
 
 }  // namespace
 

@@ -4,6 +4,7 @@
 // fail cleanly on its own the check stops and lets it, where CGAL would trust a value it
 // cannot, the check names the value.
 #include "solver/surface/mesh_file_check.hpp"
+#include "solver/common/text.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -29,12 +30,7 @@ std::string shown(const std::string& s) {
   return out;
 }
 
-std::string number(double v) {
-  std::ostringstream os;
-  os.precision(15);
-  os << v;
-  return os.str();
-}
+std::string number(double v) { return format_sig(v, 15); }
 
 bool is_space(char c) { return std::isspace(static_cast<unsigned char>(c)) != 0; }
 bool is_alnum(char c) { return std::isalnum(static_cast<unsigned char>(c)) != 0; }

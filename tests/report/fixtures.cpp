@@ -1,5 +1,6 @@
 // Synthetic run directories for the report tests (see fixtures.hpp).
 #include "fixtures.hpp"
+#include "solver/common/text.hpp"
 
 #include <cmath>
 #include <cstdint>
@@ -166,7 +167,7 @@ void write_unsteady_fixture(const std::string& directory, const SyntheticRunOpti
   info.case_yaml = "name: " + o.name + "\ndescription: \"" + o.description +
                    "\"\nfreestream: {speed: 1, alpha_deg: 5}\n"
                    "time: {dt: " +
-                   snapshot::format_number(o.dt) + ", steps: " + std::to_string(o.steps) +
+                   format_exact(o.dt) + ", steps: " + std::to_string(o.steps) +
                    ", start: impulsive}\n"
                    "bodies:\n  - name: aircraft\n    components: [wing, tail]\n  - name: balloon\n";
   info.bodies = {
@@ -225,22 +226,20 @@ void write_unsteady_fixture(const std::string& directory, const SyntheticRunOpti
     } else {
       writer.write_loads(t, loads);
     }
-    const std::string time = snapshot::format_number(t), step = std::to_string(k);
+    const std::string time = format_exact(t), step = std::to_string(k);
     if (o.sections) {
       std::vector<std::vector<std::string>> strips;
       for (int i = 0; i < 8; ++i) {
         const double y = -3.0 + 0.75 * (i + 0.5), eta = y / 3.0;
         const double shape = std::sqrt(1.0 - eta * eta) * 1.2732395447351628;  // 4/pi
-        strips.push_back({step, time, "aircraft", std::to_string(i), snapshot::format_number(y), "1",
-                          snapshot::format_number(wing_cl * shape), snapshot::format_number(wing_cd * shape),
-                          snapshot::format_number(wing_cm * shape)});
+        strips.push_back({step, time, "aircraft", std::to_string(i), format_exact(y), "1",
+                          format_exact(wing_cl * shape), format_exact(wing_cd * shape), format_exact(wing_cm * shape)});
       }
       writer.append_table("sections.csv", {"step", "time", "body", "strip", "y", "chord", "Cl", "Cd", "Cm"}, strips);
     }
     if (o.probes)
-      writer.append_table(
-          "probes.csv", {"time", "wing_root_upper.Cp", "balloon_top.Cp"},
-          {{time, snapshot::format_number(-1.2 * wing_cl / 0.4), snapshot::format_number(-0.5 + 0.1 * t / (1.0 + t))}});
+      writer.append_table("probes.csv", {"time", "wing_root_upper.Cp", "balloon_top.Cp"},
+                          {{time, format_exact(-1.2 * wing_cl / 0.4), format_exact(-0.5 + 0.1 * t / (1.0 + t))}});
   }
 
   if (o.validation) {
@@ -252,7 +251,7 @@ void write_unsteady_fixture(const std::string& directory, const SyntheticRunOpti
         "{\n  \"schema_version\": 1,\n  \"checks\": [\n"
         "    {\"name\": \"Lift at the last step\", \"quantity\": \"aircraft.wing.CL\", \"expected\": 0.4, "
         "\"measured\": " +
-            snapshot::format_number(cl_end) +
+            format_exact(cl_end) +
             ", \"error_kind\": \"relative\", \"tolerance\": 0.5, \"source\": \"steady solve on the same mesh\"},\n"
             "    {\"name\": \"Kelvin's theorem\", \"quantity\": \"total circulation\", \"unit\": \"m^2/s\", "
             "\"expected\": 0, "
@@ -336,8 +335,8 @@ void write_steady_fixture(const std::string& directory) {
   std::vector<std::vector<std::string>> strips;
   for (int i = 0; i < 8; ++i) {
     const double y = -3.0 + 0.75 * (i + 0.5), eta = y / 3.0;
-    strips.push_back({"0", "0", "wing", std::to_string(i), snapshot::format_number(y), "1",
-                      snapshot::format_number(0.5 * std::sqrt(1.0 - eta * eta)), "0.006", "-0.001"});
+    strips.push_back({"0", "0", "wing", std::to_string(i), format_exact(y), "1",
+                      format_exact(0.5 * std::sqrt(1.0 - eta * eta)), "0.006", "-0.001"});
   }
   writer.append_table("sections.csv", {"step", "time", "body", "strip", "y", "chord", "Cl", "Cd", "Cm"}, strips);
   writer.append_table("probes.csv", {"time", "wing_root_upper.Cp", "sphere_equator.Cp"}, {{"0", "-1.05", "-1.25"}});

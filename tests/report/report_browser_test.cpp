@@ -15,8 +15,10 @@
 #include "fixtures.hpp"
 #include "render/run_render.hpp"
 #include "report/report.hpp"
+#include "solver/common/text.hpp"
 #include "solver/simulation.hpp"
 #include "solver/snapshot/run_dir.hpp"
+#include "solver/snapshot/tables.hpp"
 #include "support/reference_table.hpp"
 #include "support/test_cases.hpp"
 
@@ -71,9 +73,9 @@ snapshot::RunSummary solve_into(const case_file::CaseSpec& spec, const std::stri
                            {"panels", std::to_string(b.panels)},
                            {"trailing_edge_segments", std::to_string(b.trailing_edge_segments)},
                            {"components", comps},
-                           {"reference_area", snapshot::format_number(b.reference.area)},
-                           {"reference_chord", snapshot::format_number(b.reference.chord)},
-                           {"reference_span", snapshot::format_number(b.reference.span)}});
+                           {"reference_area", format_exact(b.reference.area)},
+                           {"reference_chord", format_exact(b.reference.chord)},
+                           {"reference_span", format_exact(b.reference.span)}});
   }
   snapshot::RunDirectoryWriter writer(dir, info, sim.load_names());
   struct ToDisk : solver::StepObserver {
@@ -85,22 +87,10 @@ snapshot::RunSummary solve_into(const case_file::CaseSpec& spec, const std::stri
         w.write_step(r.snapshot, r.loads);
       else
         w.write_loads(r.snapshot.time, r.loads);
-      const std::string time = snapshot::format_number(r.snapshot.time), step = std::to_string(r.snapshot.step);
-      std::vector<std::vector<std::string>> rows;
-      for (const solver::SectionLoad& s : r.sections)
-        rows.push_back({step, time, sim.spec().bodies[static_cast<std::size_t>(s.body)].name, std::to_string(s.strip),
-                        snapshot::format_number(s.y), snapshot::format_number(s.chord), snapshot::format_number(s.cl),
-                        snapshot::format_number(s.cd), snapshot::format_number(s.cm)});
-      if (!rows.empty())
-        w.append_table("sections.csv", {"step", "time", "body", "strip", "y", "chord", "Cl", "Cd", "Cm"}, rows);
-      if (!r.probes.empty()) {
-        std::vector<std::string> header{"time"}, row{time};
-        for (std::size_t p = 0; p < r.probes.size(); ++p) {
-          header.push_back(sim.spec().output.probes[p].name + ".Cp");
-          row.push_back(snapshot::format_number(r.probes[p]));
-        }
-        w.append_table("probes.csv", header, {row});
-      }
+      snapshot::append_sections(w, r.sections);
+      std::vector<std::string> names;
+      for (const case_file::ProbeSpec& p : sim.spec().output.probes) names.push_back(p.name);
+      snapshot::append_probes(w, r.snapshot.time, names, r.probes);
     }
   } to_disk(writer, sim);
   const snapshot::RunSummary summary = sim.run({&to_disk});
@@ -171,8 +161,7 @@ void write_wagner_validation(const std::string& dir, double cl_inf) {
 case_file::CaseSpec wagner_spec(double dt, int steps) {
   case_file::CaseSpec c = testing::wagner_case(6.0, "0012", 8, 10, 5.0, dt, steps);
   c.name = "wagner_dt" + std::string(dt < 0.2 ? "0125" : "025");
-  c.description =
-      "Impulsively started rectangular NACA 0012 wing, AR 6, alpha 5 deg, U dt / c = " + snapshot::format_number(dt);
+  c.description = "Impulsively started rectangular NACA 0012 wing, AR 6, alpha 5 deg, U dt / c = " + format_exact(dt);
   c.output.probes.push_back({"root_upper", "wing", Eigen::Vector3d(0.1, 0.2, 0.05)});
   c.output.probes.push_back({"tip_lower", "wing", Eigen::Vector3d(0.3, 2.8, -0.04)});
   return c;

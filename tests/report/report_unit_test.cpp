@@ -136,47 +136,6 @@ TEST(ReportEncode, MimeTypesByExtension) {
   EXPECT_EQ(mime_type("x.bin"), "application/octet-stream");
 }
 
-// --- CSV ---------------------------------------------------------------------------------------
-
-TEST(ReportCsv, SplitsQuotedFieldsAndQuotesWhenNeeded) {
-  EXPECT_EQ(split_csv_line("a,\"b, c\",\"d \"\"e\"\"\"\r"), (std::vector<std::string>{"a", "b, c", "d \"e\""}));
-  EXPECT_EQ(csv_field("wing.CL"), "wing.CL");
-  EXPECT_EQ(csv_field("t [s], x"), "\"t [s], x\"");
-  EXPECT_EQ(csv_field("say \"hi\""), "\"say \"\"hi\"\"\"");
-}
-
-TEST(ReportCsv, NumericTableSkipsCommentsAndNamesBadCells) {
-  const std::string d = scratch("csv");
-  write_text(d + "/ok.csv", "# provenance\n# more\ns,phi\n0,0.5\n0.1,0.51219632\n\n");
-  const NumericTable t = read_numeric_csv(d + "/ok.csv");
-  ASSERT_EQ(t.names, (std::vector<std::string>{"s", "phi"}));
-  ASSERT_EQ(t.rows.size(), 2u);
-  EXPECT_EQ(t.rows[1][1], 0.51219632);
-  write_text(d + "/bad.csv", "s,phi\n0,0.5\n0.1,x\n");
-  try {
-    (void)read_numeric_csv(d + "/bad.csv");
-    FAIL() << "expected ReportIoError";
-  } catch (const ReportIoError& e) {
-    EXPECT_NE(std::string(e.what()).find("bad.csv:3: column 2 (phi): \"x\" is not a number"), std::string::npos)
-        << e.what();
-  }
-}
-
-TEST(ReportCsv, SectionsDropATornLastRowOnly) {
-  const std::string d = scratch("sections");
-  write_text(d + "/sections.csv",
-             "step,time,body,strip,y,chord,Cl,Cd,Cm\n1,0.1,wing,0,-2.9,1,0.7,0.19,-0.19\n1,0.1,wi");
-  const std::vector<SectionRow> rows = read_sections_csv(d + "/sections.csv");
-  ASSERT_EQ(rows.size(), 1u);
-  EXPECT_EQ(rows[0].body, "wing");
-  EXPECT_NEAR(rows[0].cl, 0.7, kExact);
-  write_text(d + "/broken.csv",
-             "step,time,body,strip,y,chord,Cl,Cd,Cm\n1,0.1,wing\n1,0.1,wing,0,-2.9,1,0.7,0.19,-0.19\n");
-  EXPECT_THROW((void)read_sections_csv(d + "/broken.csv"), ReportIoError);
-  write_text(d + "/nocol.csv", "step,time,body,strip,y,chord,Cl,Cd\n");
-  EXPECT_THROW((void)read_sections_csv(d + "/nocol.csv"), ReportIoError);
-}
-
 // --- validation.json ----------------------------------------------------------------------------
 
 TEST(ReportValidation, ComputesErrorAndPassWhenNotGiven) {
@@ -189,7 +148,7 @@ TEST(ReportValidation, ComputesErrorAndPassWhenNotGiven) {
                {"name": "d", "expected": 1, "measured": 5, "tolerance": 0.1, "error": 0.01, "pass": true}],
     "curves": [{"name": "w", "x_label": "s", "y_label": "phi", "csv": "ref.csv", "x_column": "s", "y_column": "phi",
                 "against": "wing.CL", "x_scale": 2}]})");
-  const Validation v = read_validation(d + "/validation.json", d);
+  const snapshot::Validation v = snapshot::read_validation(d + "/validation.json", d);
   ASSERT_EQ(v.checks.size(), 4u);
   EXPECT_NEAR(v.checks[0].error, 0.05, kComputedErrorTolerance);
   EXPECT_FALSE(v.checks[0].pass);
@@ -209,8 +168,8 @@ TEST(ReportValidation, ErrorsNameTheKey) {
   const auto message = [&](const std::string& json) {
     write_text(d + "/validation.json", json);
     try {
-      (void)read_validation(d + "/validation.json", d);
-    } catch (const ReportIoError& e) {
+      (void)snapshot::read_validation(d + "/validation.json", d);
+    } catch (const IoError& e) {
       return std::string(e.what());
     }
     return std::string("no error");
@@ -238,7 +197,7 @@ TEST(ReportValidation, ErrorsNameTheKey) {
   EXPECT_NE(
       message(
           R"({"schema_version": 1, "curves": [{"name": "c", "x_label": "x", "y_label": "y", "csv": "none.csv", "x_column": "s", "y_column": "phi"}]})")
-          .find("none.csv: cannot open"),
+          .find("none.csv: No such file"),
       std::string::npos);
 }
 
@@ -418,8 +377,8 @@ TEST(ReportPage, BadValidationFileIsAnIoErrorNamingIt) {
   write_text(d + "/validation.json", "{\"schema_version\": 1, \"checks\": 3}");
   try {
     (void)render_report({d}, "", pinned());
-    FAIL() << "expected ReportIoError";
-  } catch (const ReportIoError& e) {
+    FAIL() << "expected IoError";
+  } catch (const IoError& e) {
     EXPECT_NE(std::string(e.what()).find("validation.json: checks: expected an array"), std::string::npos) << e.what();
   }
 }

@@ -18,7 +18,7 @@ struct Capture : solver::StepObserver {
   std::vector<std::string> names;
   std::vector<double> times;                 ///< every step
   std::vector<std::vector<double>> history;  ///< loads of every step
-  std::vector<std::vector<solver::SectionLoad>> sections;
+  std::vector<std::vector<snapshot::SectionRow>> sections;
   std::vector<std::vector<double>> probes;
   bool keep_snapshots = false;
   std::vector<snapshot::Snapshot> snapshots;  ///< every step, when keep_snapshots

@@ -255,7 +255,7 @@ TEST(SectionLoads, StripsAddUpToTheWingLoads) {
   case_file::CaseSpec c = testing::wagner_case(6.0, "0012", 10, 16, 5.0, 0.25, 8);
   Capture cap;
   solver::Simulation(c).run({&cap});
-  const std::vector<solver::SectionLoad>& sections = cap.sections.back();
+  const std::vector<snapshot::SectionRow>& sections = cap.sections.back();
   ASSERT_EQ(sections.size(), 16u);
   // Strip widths of the full-span cosine spacing: y_j = -(b/2) cos(pi j / n).
   double sum = 0.0, area = 0.0;

@@ -14,6 +14,8 @@
 #include "solver/common/errors.hpp"
 #include "solver/snapshot/run_dir.hpp"
 #include "solver/snapshot/snapshot.hpp"
+#include "solver/snapshot/tables.hpp"
+#include "solver/snapshot/validation_file.hpp"
 #include "solver/snapshot/vtp.hpp"
 
 namespace upanel {
@@ -629,6 +631,95 @@ TEST(AtomicWrite, ReplacesWholeAndLeavesNoTemporary) {
   const std::string blocked = (dir / "is_a_dir").string();
   expect_io_error([&] { snapshot::write_file_atomic(blocked, "x"); }, {blocked});
   EXPECT_EQ(listing(dir), (std::set<std::string>{"f.txt", "is_a_dir", "is_a_dir/child"}));
+}
+
+// --- side tables and validation.json ------------------------------------------------------------
+
+TEST(Sections, WrittenRowsReadBackAndATornLastRowIsDropped) {
+  const fs::path dir = scratch_dir("sections");
+  snapshot::RunInfo info;
+  info.case_name = "s";
+  snapshot::RunDirectoryWriter w(dir.string(), info, {"wing.CL"});
+  const std::vector<snapshot::SectionRow> rows{{1, 0.1, "wing", 0, -2.9, 1.0, 0.7, 0.19, -0.19},
+                                               {1, 0.1, "wing", 1, 1.0 / 3.0, 0.5, -0.0, 1e-300, 2.0}};
+  snapshot::append_sections(w, rows);
+  const std::vector<snapshot::SectionRow> back = snapshot::read_sections((dir / "sections.csv").string());
+  ASSERT_EQ(back.size(), 2u);
+  EXPECT_EQ(back[1].body, "wing");
+  EXPECT_EQ(back[1].y, 1.0 / 3.0) << "numbers round-trip exactly";
+  EXPECT_TRUE(std::signbit(back[1].cl));
+  EXPECT_EQ(slurp(dir / "sections.csv").substr(0, 38), "step,time,body,strip,y,chord,Cl,Cd,Cm\n");
+
+  spit(dir / "torn.csv", "step,time,body,strip,y,chord,Cl,Cd,Cm\n1,0.1,wing,0,-2.9,1,0.7,0.19,-0.19\n1,0.1,wi");
+  EXPECT_EQ(snapshot::read_sections((dir / "torn.csv").string()).size(), 1u);
+  spit(dir / "broken.csv", "step,time,body,strip,y,chord,Cl,Cd,Cm\n1,0.1,wing\n1,0.1,wing,0,-2.9,1,0.7,0.19,-0.19\n");
+  EXPECT_THROW((void)snapshot::read_sections((dir / "broken.csv").string()), IoError);
+  spit(dir / "nocol.csv", "step,time,body,strip,y,chord,Cl,Cd\n");
+  EXPECT_THROW((void)snapshot::read_sections((dir / "nocol.csv").string()), IoError);
+  spit(dir / "bad.csv", "step,time,body,strip,y,chord,Cl,Cd,Cm\n1,0.1,wing,0,x,1,0.7,0.19,-0.19\n");
+  try {
+    (void)snapshot::read_sections((dir / "bad.csv").string());
+    FAIL() << "a bad cell is an error";
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.csv:2:14: column 'y': 'x' is not a number"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(Probes, OneColumnPerProbeReadAsALoadsTable) {
+  const fs::path dir = scratch_dir("probes");
+  snapshot::RunInfo info;
+  info.case_name = "p";
+  snapshot::RunDirectoryWriter w(dir.string(), info, {"wing.CL"});
+  snapshot::append_probes(w, 0.0, {"nose", "tail"}, {1.0, -0.25});
+  snapshot::append_probes(w, 0.5, {"nose", "tail"}, {0.9, -0.5});
+  const snapshot::LoadsTable t = snapshot::read_probes((dir / "probes.csv").string());
+  EXPECT_EQ(t.names, (std::vector<std::string>{"nose.Cp", "tail.Cp"}));
+  ASSERT_EQ(t.rows.size(), 2u);
+  EXPECT_EQ(t.rows[1][1], -0.5);
+}
+
+TEST(ValidationFile, WrittenChecksAndCurvesReadBack) {
+  const fs::path dir = scratch_dir("validation");
+  snapshot::RunInfo info;
+  info.case_name = "v";
+  snapshot::RunDirectoryWriter w(dir.string(), info, {"wing.CL"});
+  spit(dir / "ref.csv", "# comment\ns,phi\n0,0.5\n2,0.67\n");
+  snapshot::Validation v;
+  snapshot::ValidationCheck c;
+  c.name = "Wagner";
+  c.quantity = "max |y / y_ref - 1| of wing.CL";
+  c.measured = c.error = 0.0254;
+  c.error_kind = "relative";
+  c.tolerance = 0.03;
+  c.pass = true;
+  v.checks.push_back(c);
+  snapshot::ReferenceCurve r;
+  r.name = "lift growth";
+  r.x_label = "s";
+  r.y_label = "CL/CL_inf";
+  r.reference_label = "Wagner";
+  r.csv = "ref.csv";
+  r.x_column = "s";
+  r.y_column = "phi";
+  r.against = "wing.CL";
+  r.x_scale = 2.0;
+  r.y_scale = std::numeric_limits<double>::quiet_NaN();
+  r.x_min = 2.0;
+  v.curves.push_back(r);
+  snapshot::write_validation(dir.string(), v);
+  const snapshot::Validation back = snapshot::read_validation((dir / "validation.json").string(), dir.string());
+  ASSERT_EQ(back.checks.size(), 1u);
+  EXPECT_EQ(back.checks[0].error, 0.0254);
+  EXPECT_TRUE(back.checks[0].pass);
+  ASSERT_EQ(back.curves.size(), 1u);
+  EXPECT_EQ(back.curves[0].x, (std::vector<double>{0.0, 2.0}));
+  EXPECT_EQ(back.curves[0].y, (std::vector<double>{0.5, 0.67}));
+  EXPECT_TRUE(std::isnan(back.curves[0].y_scale)) << "NaN is written as null and read back as NaN";
+  EXPECT_EQ(back.curves[0].x_min, 2.0);
+  EXPECT_FALSE(back.curves[0].x_max.has_value());
+  spit(dir / "ref.csv", "s,phi\n0,0.5\n2,oops\n");
+  EXPECT_THROW((void)snapshot::read_validation((dir / "validation.json").string(), dir.string()), IoError);
 }
 
 }  // namespace

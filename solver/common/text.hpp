@@ -1,0 +1,28 @@
+// Numbers and times as text, one way for the whole program (every file, message and echo).
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+
+namespace upanel {
+
+/// The shortest text that reads back as the same double, bit for bit, locale-independent
+/// (std::to_chars): "0.1", "1e-05", "12345", "-0"; "nan", "inf", "-inf". For data files that
+/// must round-trip exactly (loads.csv and the other run-directory tables).
+[[nodiscard]] std::string format_exact(double value);
+
+/// As format_exact, but negative zero as "0": every number people read (the resolved case,
+/// messages, the report's tables and downloads).
+[[nodiscard]] std::string format_number(double value);
+
+/// `digits` significant digits, as printf's %g ("0.333333", "1.5e+06"); negative zero as "0".
+/// For messages and labels, where a round-trip is not the point.
+[[nodiscard]] std::string format_sig(double value, int digits = 6);
+
+/// "[x, y, z]" with format_number.
+[[nodiscard]] std::string format_vector(const Eigen::Vector3d& v);
+
+/// The current UTC time as ISO 8601, "2026-12-21T17:32:44Z" (manifests, reports).
+[[nodiscard]] std::string utc_now();
+
+}  // namespace upanel
