@@ -17,6 +17,7 @@
 #include "report/errors.hpp"
 #include "report/format.hpp"
 #include "solver/common/csv.hpp"
+#include "solver/snapshot/diagnostics.hpp"
 #include "solver/snapshot/vtp.hpp"
 
 namespace upanel::report {
@@ -1205,22 +1206,12 @@ class Builder {
     struct Known {
       std::string key;
       std::string label;
-      std::string kind;  ///< "count", "relative", "length", "value"
+      std::string kind;  ///< "count", "relative", "length", "value", "cdi"
       std::string title;
     };
-    const std::vector<Known> known{
-        {"solve.factorisations", "Matrix factorisations (LU)", "count",
-         "Dense LU factorisations of the influence matrix: one for rigid configurations, more when bodies move "
-         "relative to each other."},
-        {"solve.iterations", "Linear-solver iterations", "count", ""},
-        {"solve.residual", "Linear-solve residual (relative)", "relative", "|A x - b| / |b| of the last solve"},
-        {"solve.max_residual", "Linear-solve residual, largest (relative)", "relative", ""},
-        {"kelvin.max_relative_error", "Kelvin circulation error (largest, relative)", "relative",
-         "Kelvin's theorem: the total circulation of bodies and wakes stays zero; largest violation over the run "
-         "relative to the bound circulation."},
-        {"wake.core_radius", "Wake vortex core radius [m]", "value",
-         "Cut-off radius of the wake's vortex filaments for the roll-up velocities."},
-    };
+    std::vector<Known> known;
+    for (const snapshot::diagnostics::Description& d : snapshot::diagnostics::descriptions())
+      known.push_back({std::string(d.key), std::string(d.label), std::string(d.kind), std::string(d.meaning)});
     std::vector<std::string> keys;
     for (const RunData& r : runs_)
       for (const auto& [k, value] : r.run.summary.diagnostics)
@@ -1237,7 +1228,7 @@ class Builder {
     for (const Known& k : known)
       if (std::find(keys.begin(), keys.end(), k.key) != keys.end()) ordered.emplace_back(k.key, k);
     for (const std::string& k : keys) {
-      const std::string suffix = ".CDi_trefftz";
+      const std::string suffix(snapshot::diagnostics::kTrefftzSuffix);
       if (k.size() > suffix.size() && k.compare(k.size() - suffix.size(), suffix.size(), suffix) == 0)
         ordered.emplace_back(
             k, Known{k, "Induced drag CDi, Trefftz plane: " + k.substr(0, k.size() - suffix.size()), "cdi",

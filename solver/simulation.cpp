@@ -17,6 +17,7 @@
 #include "solver/kernels/panels.hpp"
 #include "solver/kernels/treecode.hpp"
 #include "solver/loads.hpp"
+#include "solver/snapshot/diagnostics.hpp"
 #include "solver/surface/surface.hpp"
 #include "solver/surface_velocity.hpp"
 #include "solver/wake.hpp"
@@ -24,6 +25,8 @@
 namespace upanel::solver {
 
 namespace {
+
+namespace diagnostics = snapshot::diagnostics;
 
 using Clock = std::chrono::steady_clock;
 
@@ -372,7 +375,7 @@ Stepper::Stepper(const case_file::CaseSpec& spec, Simulation::State& st, snapsho
   } else {
     wake_kernel_.cutoff = core;
   }
-  summary_.diagnostics["wake.core_radius"] = core;
+  summary_.diagnostics[std::string(diagnostics::kCoreRadius)] = core;
 }
 
 namespace {
@@ -395,7 +398,7 @@ std::optional<kernels::TreecodeOptions> Stepper::treecode_for(const kernels::Pan
     }
   }
   if (!use) return std::nullopt;
-  summary_.diagnostics["wake.treecode_sums"] += 1.0;
+  summary_.diagnostics[std::string(diagnostics::kTreecodeSums)] += 1.0;
   kernels::TreecodeOptions tree;
   tree.theta = spec_.wake.treecode_theta;
   return tree;
@@ -752,7 +755,7 @@ void Stepper::solve(int fold_rows) {
   st_.mu = st_.lu_current ? Eigen::VectorXd(st_.lu.solve(rhs)) : iterative_solve(rhs);
   // Relative residual of the dense solve (round-off, ~1e-15; larger means an ill-posed system).
   const double residual = (st_.a * st_.mu - rhs).norm() / std::max(rhs.norm(), 1e-300);
-  double& worst = summary_.diagnostics["solve.residual"];
+  double& worst = summary_.diagnostics[std::string(diagnostics::kResidual)];
   worst = std::max(worst, residual);
   summary_.phase_seconds["solve"] += seconds_since(t0);
   if (!(residual <= kMaxRelativeResidual)) {
@@ -928,7 +931,7 @@ void Stepper::pressures_and_loads(StepResult& out, double dt) {
           tr.mu = w.mu[0](s);
           traces.push_back(tr);
         }
-        summary_.diagnostics[rt.spec.name + ".CDi_trefftz"] =
+        summary_.diagnostics[diagnostics::trefftz_key(rt.spec.name)] =
             trefftz_induced_drag(traces, axes.drag, rt.spec.reference.density) / (q_body * rt.spec.reference.area);
       }
   }
@@ -966,8 +969,8 @@ Eigen::VectorXd Stepper::iterative_solve(const Eigen::VectorXd& rhs) {
     gmres.compute(st_.a);
     x = gmres.solveWithGuess(rhs, guess);
     const int iterations = static_cast<int>(gmres.iterations());
-    summary_.diagnostics["solve.gmres_iterations"] += iterations;
-    double& most = summary_.diagnostics["solve.gmres_max_iterations"];
+    summary_.diagnostics[std::string(diagnostics::kGmresIterations)] += iterations;
+    double& most = summary_.diagnostics[std::string(diagnostics::kGmresMaxIterations)];
     most = std::max(most, static_cast<double>(iterations));
     if (gmres.info() == Eigen::Success && iterations <= kGmresRefreshIterations) break;
     // Slow or failed: the blocks have drifted from the matrix; refactorise and try again.
@@ -1070,7 +1073,7 @@ void Stepper::coarsen_wakes(int k, double dt) {
       }
       record(w, merge, merge + 1, -1.0);
     }
-    summary_.diagnostics["wake.merges_skipped_near_bodies"] += static_cast<double>(kept);
+    summary_.diagnostics[std::string(diagnostics::kMergesSkippedNearBodies)] += static_cast<double>(kept);
   }
   if (keep > 0) {
     for (WakeSheet& w : st_.wakes) {
@@ -1126,7 +1129,7 @@ void Stepper::keep_wake_outside_bodies() {
       }
     }
   }
-  summary_.diagnostics["wake.points_kept_outside"] += static_cast<double>(moved);
+  summary_.diagnostics[std::string(diagnostics::kPointsKeptOutside)] += static_cast<double>(moved);
 }
 
 Eigen::VectorXd Stepper::frozen_wake_on_body(int fold_rows, double dt) {
@@ -1448,8 +1451,8 @@ StepResult Stepper::step(int k) {
             st_.mu(w.upper[static_cast<std::size_t>(s)]) - st_.mu(w.lower[static_cast<std::size_t>(s)]);
         kelvin = std::max(kelvin, std::abs(bound - shed) / std::max(1e-300, std::abs(bound) + std::abs(shed)));
       }
-    summary_.diagnostics["kelvin.max_relative_error"] =
-        std::max(summary_.diagnostics["kelvin.max_relative_error"], kelvin);
+    summary_.diagnostics[std::string(diagnostics::kKelvinError)] =
+        std::max(summary_.diagnostics[std::string(diagnostics::kKelvinError)], kelvin);
     if (unsteady) wake_velocities();
   }
   t0 = Clock::now();
@@ -1553,7 +1556,7 @@ snapshot::RunSummary Simulation::run(const std::vector<StepObserver*>& observers
     }
   }
   summary.body_panels = total_panels_;
-  summary.diagnostics["solve.factorisations"] = state_->factorisations;
+  summary.diagnostics[std::string(diagnostics::kFactorisations)] = state_->factorisations;
   summary.wall_seconds = seconds_since(t_start);
   return summary;
 }

@@ -84,5 +84,4 @@ bool decode_base64(std::string_view text, std::vector<unsigned char>& out) {
   return filled == 0;
 }
 
-
 }  // namespace upanel

@@ -142,8 +142,8 @@ bool parse_number(std::string_view text, double& value) {
 }
 
 std::string csv_field(std::string_view text) {
-  const bool quote = !text.empty() && (text.find_first_of(",\"\r\n") != std::string_view::npos ||
-                                      text.front() == ' ' || text.back() == ' ');
+  const bool quote = !text.empty() && (text.find_first_of(",\"\r\n") != std::string_view::npos || text.front() == ' ' ||
+                                       text.back() == ' ');
   if (!quote) return std::string(text);
   std::string q = "\"";
   for (const char ch : text) q += ch == '"' ? std::string("\"\"") : std::string(1, ch);

@@ -25,10 +25,10 @@ struct CsvRow {
 };
 
 struct CsvOptions {
-  bool header = true;        ///< the first row read is the header
-  bool comments = true;      ///< skip lines whose first character is '#'
-  bool trim_spaces = true;   ///< strip spaces and tabs around unquoted cells
-  bool skip_blank = true;    ///< skip blank lines (else they are rows of one empty cell)
+  bool header = true;       ///< the first row read is the header
+  bool comments = true;     ///< skip lines whose first character is '#'
+  bool trim_spaces = true;  ///< strip spaces and tabs around unquoted cells
+  bool skip_blank = true;   ///< skip blank lines (else they are rows of one empty cell)
 };
 
 /// A CSV file read whole (RFC 4180 quoting; a field holds no line break).

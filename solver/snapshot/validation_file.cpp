@@ -245,5 +245,4 @@ Validation read_validation(const std::string& path, const std::string& run_direc
   return v;
 }
 
-
 }  // namespace upanel::snapshot

@@ -40,7 +40,7 @@ struct ReferenceCurve {
   /// Where x and y were read from: a CSV file (path as written in validation.json, relative to
   /// the run directory) and its columns; "" when they are given inline as arrays.
   std::string csv, x_column, y_column;
-  double x_scale = 1.0;   ///< measured x = x_scale * time + x_offset
+  double x_scale = 1.0;  ///< measured x = x_scale * time + x_offset
   double x_offset = 0.0;
   double y_scale = 1.0;  ///< measured y = y_scale * value + y_offset
   double y_offset = 0.0;

@@ -93,8 +93,8 @@ TEST(Errors, EveryCategoryCarriesItsExitCode) {
   EXPECT_EQ(IoError("x").exit_code(), ExitCode::IoError);
   EXPECT_EQ(RunError("x").exit_code(), ExitCode::RunFailed);
   EXPECT_EQ(InternalError("x").exit_code(), ExitCode::Internal);
-  const InputError two({InputProblem{"a.yaml", 3, 7, "time.dt", "got -1, expected > 0"},
-                        InputProblem{"", 0, 0, "--set", "bad"}});
+  const InputError two(
+      {InputProblem{"a.yaml", 3, 7, "time.dt", "got -1, expected > 0"}, InputProblem{"", 0, 0, "--set", "bad"}});
   EXPECT_EQ(std::string(two.what()), "a.yaml:3:7: time.dt: got -1, expected > 0\n--set: bad");
 }
 
