@@ -11,7 +11,7 @@ cd "$root"
 # Debian packages the build, the tests and the default case need.
 packages=(
   build-essential cmake pkg-config git ca-certificates clang-format
-  libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libfmt-dev
+  libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libfmt-dev libpugixml-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libosmesa6-dev libopencv-dev
   libkainjow-mustache-dev libjs-dygraphs libjs-three chromium

@@ -4,7 +4,7 @@
 // base64 "binary" arrays, each one base64 stream of a UInt64 byte count followed by the
 // little-endian values (VTK's own layout for uncompressed inline data). String arrays use
 // VTK's vtkStringArray encoding, <Array type="String">: the strings' bytes, each followed by
-// a NUL. The reader is a small XML parser that understands this subset of VTK XML (ascii
+// a NUL. The reader parses the XML with pugixml and understands this subset of VTK XML (ascii
 // and inline binary, UInt32 or UInt64 headers, either byte order); appended or compressed
 // data are rejected with a message saying so. Layout and units: docs/file-formats.md.
 #include "solver/snapshot/vtp.hpp"
@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <pugixml.hpp>
 #include <string_view>
 #include <system_error>
 #include <type_traits>
@@ -32,15 +33,14 @@ namespace upanel::snapshot {
 namespace {
 
 // ---------------------------------------------------------------------------------------
-// A minimal XML reader: elements, attributes, character data, comments, CDATA, processing
-// instructions and the predefined/numeric entities. Enough for VTK's XML files, which use
-// no namespaces and no DTD entities.
+// XML reading: pugixml parses, and the document becomes a small tree of our own that the
+// readers below walk with messages naming the element's line.
 
 struct XmlElement {
   std::string name;
   std::vector<std::pair<std::string, std::string>> attributes;
   std::vector<XmlElement> children;
-  std::string text;  ///< character data directly inside the element, concatenated
+  std::string text;  ///< character data (and CDATA) directly inside the element, concatenated
   int line = 0;      ///< 1-based line of the start tag
 
   [[nodiscard]] const std::string* attribute(std::string_view key) const {
@@ -56,222 +56,70 @@ struct XmlElement {
   }
 };
 
-void append_utf8(std::string& out, std::uint32_t cp) {
-  if (cp < 0x80) {
-    out += static_cast<char>(cp);
-  } else if (cp < 0x800) {
-    out += static_cast<char>(0xC0 | (cp >> 6));
-    out += static_cast<char>(0x80 | (cp & 0x3F));
-  } else if (cp < 0x10000) {
-    out += static_cast<char>(0xE0 | (cp >> 12));
-    out += static_cast<char>(0x80 | ((cp >> 6) & 0x3F));
-    out += static_cast<char>(0x80 | (cp & 0x3F));
-  } else {
-    out += static_cast<char>(0xF0 | (cp >> 18));
-    out += static_cast<char>(0x80 | ((cp >> 12) & 0x3F));
-    out += static_cast<char>(0x80 | ((cp >> 6) & 0x3F));
-    out += static_cast<char>(0x80 | (cp & 0x3F));
-  }
-}
+/// VTK files nest about 6 deep; deeper input is junk, refused before it can exhaust the stack.
+constexpr int kMaxXmlDepth = 64;
 
-class XmlParser {
+/// 1-based line of byte `offset` of `text`, from the offsets of its line breaks.
+class LineIndex {
  public:
-  XmlParser(std::string_view source, const std::string& path) : src_(source), path_(path) {}
-
-  XmlElement parse_document() {
-    if (src_.substr(0, 3) == "\xEF\xBB\xBF") pos_ = 3;  // UTF-8 byte order mark
-    skip_misc();
-    if (at_end() || src_[pos_] != '<') fail("expected the root element");
-    XmlElement root = parse_element(0);
-    skip_misc();
-    if (!at_end()) fail("unexpected content after the root element </" + root.name + ">");
-    return root;
+  explicit LineIndex(std::string_view text) {
+    for (std::size_t i = 0; i < text.size(); ++i)
+      if (text[i] == '\n') breaks_.push_back(i);
+  }
+  [[nodiscard]] int line(std::ptrdiff_t offset) const {
+    if (offset < 0) return 0;
+    return 1 + static_cast<int>(std::lower_bound(breaks_.begin(), breaks_.end(), static_cast<std::size_t>(offset)) -
+                                breaks_.begin());
   }
 
  private:
-  static constexpr int kMaxDepth = 64;  // VTK files nest ~6 deep; guards the stack against junk
-
-  [[nodiscard]] bool at_end() const { return pos_ >= src_.size(); }
-  [[nodiscard]] bool starts_with(std::string_view s) const { return src_.substr(pos_, s.size()) == s; }
-
-  int line_at(std::size_t pos) {
-    // Lines are counted incrementally: positions asked for only grow, except in fail().
-    if (pos < line_pos_) {
-      line_pos_ = 0;
-      line_ = 1;
-    }
-    for (; line_pos_ < pos && line_pos_ < src_.size(); ++line_pos_)
-      if (src_[line_pos_] == '\n') ++line_;
-    return line_;
-  }
-
-  [[noreturn]] void fail(const std::string& message) {
-    throw IoError(path_ + ": line " + std::to_string(line_at(pos_)) + ": invalid XML: " + message);
-  }
-
-  void skip_space() {
-    while (!at_end() && (src_[pos_] == ' ' || src_[pos_] == '\n' || src_[pos_] == '\r' || src_[pos_] == '\t')) ++pos_;
-  }
-
-  void skip_past(std::string_view terminator, const char* what) {
-    const std::size_t end = src_.find(terminator, pos_);
-    if (end == std::string_view::npos) fail(std::string("unterminated ") + what);
-    pos_ = end + terminator.size();
-  }
-
-  /// Whitespace, comments, processing instructions and a DOCTYPE outside the root element.
-  void skip_misc() {
-    for (;;) {
-      skip_space();
-      if (starts_with("<?")) {
-        skip_past("?>", "processing instruction");
-      } else if (starts_with("<!--")) {
-        skip_past("-->", "comment");
-      } else if (starts_with("<!DOCTYPE")) {
-        skip_past(">", "DOCTYPE");
-      } else {
-        return;
-      }
-    }
-  }
-
-  static bool is_name_char(char c) {
-    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.' || c == ':' ||
-           static_cast<unsigned char>(c) >= 0x80;
-  }
-
-  std::string parse_name() {
-    const std::size_t start = pos_;
-    while (!at_end() && is_name_char(src_[pos_])) ++pos_;
-    if (pos_ == start) fail("expected a name");
-    return std::string(src_.substr(start, pos_ - start));
-  }
-
-  /// Appends src_[begin, end) to out, replacing entity references.
-  void append_decoded(std::string& out, std::size_t begin, std::size_t end) {
-    std::size_t i = begin;
-    while (i < end) {
-      const std::size_t amp = src_.find('&', i);
-      if (amp == std::string_view::npos || amp >= end) {
-        out.append(src_.substr(i, end - i));
-        return;
-      }
-      out.append(src_.substr(i, amp - i));
-      const std::size_t semi = src_.find(';', amp);
-      if (semi == std::string_view::npos || semi >= end) {
-        pos_ = amp;
-        fail("unterminated entity reference");
-      }
-      const std::string_view entity = src_.substr(amp + 1, semi - amp - 1);
-      if (entity == "lt") {
-        out += '<';
-      } else if (entity == "gt") {
-        out += '>';
-      } else if (entity == "amp") {
-        out += '&';
-      } else if (entity == "quot") {
-        out += '"';
-      } else if (entity == "apos") {
-        out += '\'';
-      } else if (entity.size() > 1 && entity[0] == '#') {
-        const bool hex = entity[1] == 'x' || entity[1] == 'X';
-        const std::string_view digits = entity.substr(hex ? 2 : 1);
-        std::uint32_t cp = 0;
-        const auto [ptr, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), cp, hex ? 16 : 10);
-        if (ec != std::errc() || ptr != digits.data() + digits.size() || digits.empty() || cp > 0x10FFFF) {
-          pos_ = amp;
-          fail("bad character reference &" + std::string(entity) + ";");
-        }
-        append_utf8(out, cp);
-      } else {
-        pos_ = amp;
-        fail("unknown entity &" + std::string(entity) + ";");
-      }
-      i = semi + 1;
-    }
-  }
-
-  XmlElement parse_element(int depth) {
-    if (depth > kMaxDepth) fail("elements nested deeper than " + std::to_string(kMaxDepth));
-    XmlElement element;
-    element.line = line_at(pos_);
-    ++pos_;  // '<'
-    element.name = parse_name();
-    for (;;) {
-      skip_space();
-      if (at_end()) fail("unterminated start tag <" + element.name);
-      if (starts_with("/>")) {
-        pos_ += 2;
-        return element;
-      }
-      if (src_[pos_] == '>') {
-        ++pos_;
-        break;
-      }
-      std::string key = parse_name();
-      skip_space();
-      if (at_end() || src_[pos_] != '=') fail("expected '=' after attribute " + key);
-      ++pos_;
-      skip_space();
-      if (at_end() || (src_[pos_] != '"' && src_[pos_] != '\'')) fail("expected a quoted value for attribute " + key);
-      const char quote = src_[pos_++];
-      const std::size_t end = src_.find(quote, pos_);
-      if (end == std::string_view::npos) fail("unterminated value of attribute " + key);
-      std::string value;
-      append_decoded(value, pos_, end);
-      pos_ = end + 1;
-      element.attributes.emplace_back(std::move(key), std::move(value));
-    }
-    if (element.name == "AppendedData") {
-      // Raw appended data may hold any byte, including '<': take everything up to the last
-      // closing tag. (read_vtp then reports format="appended" as unsupported.)
-      const std::size_t end = src_.rfind("</AppendedData>");
-      if (end == std::string_view::npos || end < pos_) fail("unterminated <AppendedData>");
-      element.text.assign(src_.substr(pos_, end - pos_));
-      pos_ = end + std::string_view("</AppendedData>").size();
-      return element;
-    }
-    for (;;) {
-      if (at_end()) fail("missing </" + element.name + ">");
-      if (starts_with("</")) {
-        pos_ += 2;
-        const std::string closing = parse_name();
-        if (closing != element.name)
-          fail("</" + closing + "> closes <" + element.name + "> opened on line " + std::to_string(element.line));
-        skip_space();
-        if (at_end() || src_[pos_] != '>') fail("expected '>' after </" + closing);
-        ++pos_;
-        return element;
-      }
-      if (starts_with("<!--")) {
-        skip_past("-->", "comment");
-      } else if (starts_with("<![CDATA[")) {
-        const std::size_t begin = pos_ + 9;
-        skip_past("]]>", "CDATA section");
-        element.text.append(src_.substr(begin, pos_ - 3 - begin));
-      } else if (starts_with("<?")) {
-        skip_past("?>", "processing instruction");
-      } else if (src_[pos_] == '<') {
-        element.children.push_back(parse_element(depth + 1));
-      } else {
-        std::size_t end = src_.find('<', pos_);
-        if (end == std::string_view::npos) end = src_.size();
-        append_decoded(element.text, pos_, end);
-        pos_ = end;
-      }
-    }
-  }
-
-  std::string_view src_;
-  const std::string& path_;
-  std::size_t pos_ = 0;
-  std::size_t line_pos_ = 0;
-  int line_ = 1;
+  std::vector<std::size_t> breaks_;
 };
+
+XmlElement to_element(const pugi::xml_node& node, const LineIndex& lines, const std::string& path, int depth) {
+  if (depth > kMaxXmlDepth)
+    throw IoError(path + ": line " + std::to_string(lines.line(node.offset_debug())) +
+                  ": invalid XML: elements nested deeper than " + std::to_string(kMaxXmlDepth));
+  XmlElement e;
+  e.name = node.name();
+  e.line = lines.line(node.offset_debug());
+  for (const pugi::xml_attribute& a : node.attributes()) e.attributes.emplace_back(a.name(), a.value());
+  for (const pugi::xml_node& child : node.children()) {
+    switch (child.type()) {
+      case pugi::node_element: e.children.push_back(to_element(child, lines, path, depth + 1)); break;
+      case pugi::node_pcdata:
+      case pugi::node_cdata: e.text += child.value(); break;
+      default: break;  // comments, processing instructions
+    }
+  }
+  return e;
+}
 
 XmlElement parse_xml_file(const std::string& path, std::string& storage) {
   storage = read_file(path);
-  return XmlParser(storage, path).parse_document();
+  // Raw appended data may hold any byte, '<' and NUL among them, which no XML parser accepts:
+  // its bytes are left out so the rest parses and read_vtp can say that the format is not
+  // supported.
+  if (const std::size_t open = storage.find("<AppendedData"); open != std::string::npos) {
+    const std::size_t body = storage.find('>', open);
+    const std::size_t close = storage.rfind("</AppendedData>");
+    if (body != std::string::npos && close != std::string::npos && close > body)
+      storage.erase(body + 1, close - body - 1);
+  }
+  pugi::xml_document doc;
+  const pugi::xml_parse_result parsed =
+      doc.load_buffer(storage.data(), storage.size(), pugi::parse_default, pugi::encoding_utf8);
+  const LineIndex lines(storage);
+  if (!parsed)
+    throw IoError(path + ": line " + std::to_string(lines.line(parsed.offset)) +
+                  ": invalid XML: " + parsed.description());
+  const pugi::xml_node root = doc.document_element();
+  if (!root) throw IoError(path + ": line 1: invalid XML: expected the root element");
+  for (pugi::xml_node n = root.next_sibling(); n; n = n.next_sibling())
+    if (n.type() == pugi::node_element || n.type() == pugi::node_pcdata)
+      throw IoError(path + ": line " + std::to_string(lines.line(n.offset_debug())) +
+                    ": invalid XML: unexpected content after the root element </" + root.name() + ">");
+  return to_element(root, lines, path, 0);
 }
 
 void append_xml_escaped(std::string& out, std::string_view text) {

@@ -75,13 +75,15 @@ endforeach()
 
 # R1/R4: each third-party library in the files named here only (a regex over the repository
 # path), and never in a public header, so public headers show std, Eigen and project types.
-set(third_party CGAL yaml nlohmann opencv gl mustache cli)
+set(third_party CGAL yaml nlohmann pugixml opencv gl mustache cli)
 set(include_CGAL "[<\"]CGAL/")
 set(files_CGAL "^solver/surface/remesh_cgal\\.cpp$")
 set(include_yaml "[<\"]yaml-cpp/")
 set(files_yaml "^solver/case_file/[a-z_]+\\.cpp$")
 set(include_nlohmann "[<\"]nlohmann/")
 set(files_nlohmann "^(solver/snapshot|report|app)/[a-z_0-9]+\\.cpp$")
+set(include_pugixml "[<\"]pugixml")
+set(files_pugixml "^solver/snapshot/vtp\\.cpp$")
 set(include_opencv "[<\"]opencv2?/")
 set(files_opencv "^render/(image_io|video_writer)\\.cpp$")
 set(include_gl "[<\"](GL/|osmesa)")
