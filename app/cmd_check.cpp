@@ -2,6 +2,7 @@
 #include <cstdio>
 
 #include "app/commands.hpp"
+#include "app/render_commands.hpp"
 #include "app/run_info.hpp"
 #include "solver/case_file/case_parser.hpp"
 #include "solver/overlap.hpp"
@@ -10,15 +11,17 @@
 namespace upanel::app {
 
 ExitCode cmd_check(const CheckOptions& options) {
-  const case_file::CaseSpec spec = case_file::load_case(options.case_file, options.overrides);
-  const solver::Simulation sim(spec);
-  solver::require_no_overlap_at_start(sim.spec());
+  const case_file::CaseFile spec = case_file::load_case(options.case_file, options.overrides);
+  const solver::Simulation sim(spec.input);
+  solver::require_no_overlap_at_start(sim.input(), sim.body_meshes());
+  if (spec.output.render.enabled) (void)case_render_views(spec.output.render, spec.output.render.video);
   std::printf("case %s: OK\n", spec.name.c_str());
   if (!spec.description.empty()) std::printf("  %s\n", spec.description.c_str());
-  std::printf("  freestream: (%g, %g, %g) m/s\n", spec.freestream.x(), spec.freestream.y(), spec.freestream.z());
+  std::printf("  freestream: (%g, %g, %g) m/s\n", spec.input.freestream.x(), spec.input.freestream.y(),
+              spec.input.freestream.z());
   for (std::size_t b = 0; b < sim.bodies().size(); ++b) {
     const solver::BodyInfo& info = sim.bodies()[b];
-    const case_file::BodySpec& body = spec.bodies[b];
+    const solver::BodySpec& body = spec.input.bodies[b];
     std::printf("  body %s: %d panels, %d trailing-edge segments, area %.6g m^2, volume %.6g m^3\n", info.name.c_str(),
                 info.panels, info.trailing_edge_segments, info.surface_area, info.volume);
     for (std::size_t c = 0; c < info.components.size(); ++c)

@@ -15,6 +15,7 @@
 #include "render/image_diff.hpp"
 #include "render/image_io.hpp"
 #include "render/run_render.hpp"
+#include "solver/case_file/case_file.hpp"
 
 namespace upanel::app {
 namespace {
@@ -81,40 +82,60 @@ render::AnimationOptions animation_options(const RenderCliOptions& o) {
   return a;
 }
 
-/// The views to render: one unnamed view for zero or one --camera, else one per camera or
-/// per named view.
+/// The views to render: one unnamed view for zero or one --camera, else one per camera.
 std::vector<render::RenderView> render_views(const RenderCliOptions& o) {
   std::vector<render::RenderView> views;
-  if (o.views.empty() && o.cameras.size() <= 1) {
+  if (o.cameras.size() <= 1) {
     views.push_back({"", animation_options(o)});
     return views;
   }
-  std::vector<RenderViewCli> wanted = o.views;
-  if (wanted.empty())
-    for (const std::string& c : o.cameras) wanted.push_back({c, c, ""});
-  for (const RenderViewCli& w : wanted) {
+  for (const std::string& camera : o.cameras) {
     RenderCliOptions one = o;
-    one.cameras = {w.camera};
-    one.views.clear();
-    if (!w.field.empty()) one.field = w.field;
+    one.cameras = {camera};
     for (const render::RenderView& v : views)
-      if (v.name == w.name)
-        throw RenderOptionError(o.views.empty() ? "--camera: '" + w.camera + "' is given twice"
-                                                : "view '" + w.name + "' is given twice");
-    views.push_back({w.name, animation_options(one)});
+      if (v.name == camera) throw RenderOptionError("--camera: '" + camera + "' is given twice");
+    views.push_back({camera, animation_options(one)});
   }
   return views;
 }
 
-}  // namespace
+/// A renderer word of the case file (camera or field): the renderer's parser, its message at
+/// the word's place in the case file.
+template <class Parse>
+auto case_word(Parse parse, const std::string& word, const InputProblem& at) {
+  try {
+    return parse(word, at.field.empty() ? std::string("output.render") : at.field);
+  } catch (const RenderOptionError& e) {
+    InputProblem p = at;
+    p.field.clear();
+    p.message = e.what();
+    throw InputError(std::move(p));
+  }
+}
 
-ExitCode cmd_render(const RenderCliOptions& options) {
-  const std::vector<render::RenderView> views = render_views(options);
+render::AnimationOptions case_animation(const case_file::RenderRequest& r, const std::string& camera,
+                                        const InputProblem& camera_at, const std::string& field,
+                                        const InputProblem& field_at, bool video) {
+  render::AnimationOptions a;
+  a.style.width = r.width;
+  a.style.height = r.height;
+  a.style.field = case_word(render::field_from_string, field, field_at);
+  a.camera.preset = case_word(render::camera_preset_from_string, camera, camera_at);
+  a.every = r.every;
+  a.video = video;
+  a.fps = r.fps;
+  if (r.wake_extent) a.wake_frame_extent = *r.wake_extent;
+  render::validate_animation_options(a);
+  return a;
+}
+
+/// Renders `views` of `run_dir` with a progress line, prints what was written.
+void render_and_report(const std::string& run_dir, const std::vector<render::RenderView>& views, bool quiet) {
   const bool tty = isatty(STDERR_FILENO) != 0;
   const auto start = std::chrono::steady_clock::now();
   int last_line = -1;
   const render::ProgressCallback progress = [&](int done, int total) {
-    if (options.quiet) return;
+    if (quiet) return;
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (tty) {
       std::fprintf(stderr, "\rrendering frame %d/%d  %.1f s ", done, total, elapsed);
@@ -126,32 +147,55 @@ ExitCode cmd_render(const RenderCliOptions& options) {
     }
     std::fflush(stderr);
   };
-  const std::vector<render::ViewResult> results = render::render_run_views(options.run_dir, views, progress);
+  const std::vector<render::ViewResult> results = render::render_run_views(run_dir, views, progress);
   for (const render::ViewResult& v : results)
     for (const std::string& w : v.result.warnings) std::fprintf(stderr, "upanel: warning: %s\n", w.c_str());
-  if (!options.quiet) {
-    const std::filesystem::path dir = std::filesystem::absolute(options.run_dir).lexically_normal();
-    for (std::size_t i = 0; i < results.size(); ++i) {
-      const render::AnimationOptions& animation = views[i].options;
-      const render::AnimationResult& result = results[i].result;
-      if (!results[i].name.empty()) std::printf("view %s: ", results[i].name.c_str());
-      std::printf("rendered %d frame(s) %dx%d, field %s, camera %s (%s; %s)\n", result.frames, animation.style.width,
-                  animation.style.height, render::to_string(animation.style.field).c_str(),
-                  render::to_string(animation.camera.preset).c_str(), result.gl_version.c_str(),
-                  result.gl_renderer.c_str());
-      std::printf("colour range %s [%g, %g]", render::field_name(animation.style.field).c_str(), result.body_range.min,
-                  result.body_range.max);
-      if (!result.wake_range.empty()) std::printf(", wake mu [%g, %g]", result.wake_range.min, result.wake_range.max);
-      std::printf("\ntime: %.3f s per frame rendering, %.3f s per frame writing\n",
-                  result.render_seconds / std::max(1, result.frames),
-                  result.write_seconds / std::max(1, result.frames));
-      const std::string frames_dir = results[i].name.empty() ? "frames" : "frames/" + results[i].name;
-      std::printf("frames: %s\n", (dir / frames_dir).c_str());
-      if (!result.video_file.empty())
-        std::printf("video: %s (%s)\n", (dir / result.video_file).c_str(),
-                    result.video_codec == "h264" ? "H.264" : "MJPEG");
-    }
+  if (quiet) return;
+  const std::filesystem::path dir = std::filesystem::absolute(run_dir).lexically_normal();
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    const render::AnimationOptions& animation = views[i].options;
+    const render::AnimationResult& result = results[i].result;
+    if (!results[i].name.empty()) std::printf("view %s: ", results[i].name.c_str());
+    std::printf("rendered %d frame(s) %dx%d, field %s, camera %s (%s; %s)\n", result.frames, animation.style.width,
+                animation.style.height, render::to_string(animation.style.field).c_str(),
+                render::to_string(animation.camera.preset).c_str(), result.gl_version.c_str(),
+                result.gl_renderer.c_str());
+    std::printf("colour range %s [%g, %g]", render::field_name(animation.style.field).c_str(), result.body_range.min,
+                result.body_range.max);
+    if (!result.wake_range.empty()) std::printf(", wake mu [%g, %g]", result.wake_range.min, result.wake_range.max);
+    std::printf("\ntime: %.3f s per frame rendering, %.3f s per frame writing\n",
+                result.render_seconds / std::max(1, result.frames), result.write_seconds / std::max(1, result.frames));
+    const std::string frames_dir = results[i].name.empty() ? "frames" : "frames/" + results[i].name;
+    std::printf("frames: %s\n", (dir / frames_dir).c_str());
+    if (!result.video_file.empty())
+      std::printf("video: %s (%s)\n", (dir / result.video_file).c_str(),
+                  result.video_codec == "h264" ? "H.264" : "MJPEG");
   }
+}
+
+}  // namespace
+
+std::vector<render::RenderView> case_render_views(const case_file::RenderRequest& request, bool video) {
+  std::vector<render::RenderView> views;
+  if (request.views.empty()) {
+    views.push_back(
+        {"", case_animation(request, request.camera, request.camera_at, request.field, request.field_at, video)});
+    return views;
+  }
+  for (const case_file::RenderViewSpec& v : request.views) {
+    const bool own_field = !v.field.empty();
+    views.push_back({v.name, case_animation(request, v.camera, v.camera_at, own_field ? v.field : request.field,
+                                            own_field ? v.field_at : request.field_at, video)});
+  }
+  return views;
+}
+
+void render_case_views(const std::string& run_dir, const std::vector<render::RenderView>& views, bool quiet) {
+  render_and_report(run_dir, views, quiet);
+}
+
+ExitCode cmd_render(const RenderCliOptions& options) {
+  render_and_report(options.run_dir, render_views(options), options.quiet);
   return ExitCode::Ok;
 }
 

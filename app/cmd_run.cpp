@@ -27,30 +27,36 @@ namespace upanel::app {
 
 namespace {
 
-/// Forwards every step to the run directory: snapshots (every k steps), loads, section
+/// The output policy of the run directory: a .vtp for every snapshot_every-th step, the first
+/// and the last step always (and the single step of a steady solve).
+bool wants_snapshot(const case_file::OutputOptions& output, const solver::TimeSpec& time, int step) {
+  if (!time.unsteady) return true;
+  const int first = time.start == solver::TimeSpec::Start::Steady ? 0 : 1;
+  return step % std::max(1, output.snapshot_every) == 0 || step == time.steps || step == first;
+}
+
+/// Forwards every step to the run directory: snapshots (by wants_snapshot), loads, section
 /// loads and probe histories.
 class RunDirectoryObserver : public solver::StepObserver {
  public:
-  RunDirectoryObserver(snapshot::RunDirectoryWriter& writer, const solver::Simulation& sim)
-      : writer_(writer), sim_(sim) {}
+  RunDirectoryObserver(snapshot::RunDirectoryWriter& writer, const case_file::CaseFile& c) : writer_(writer), case_(c) {
+    for (const solver::ProbeSpec& p : c.input.probes) probe_names_.push_back(p.name);
+  }
   void on_step(const solver::StepResult& r) override {
     // Every row of the step first, the snapshot last (RunDirectoryWriter::write_snapshot): a
     // resumed run restarts after the last listed snapshot and finds all of its rows.
     writer_.write_loads(r.snapshot.time, r.loads);
     snapshot::append_sections(writer_, r.sections);
-    if (!r.probes.empty()) {
-      std::vector<std::string> names;
-      for (const case_file::ProbeSpec& p : sim_.spec().output.probes) names.push_back(p.name);
-      snapshot::append_probes(writer_, r.snapshot.time, names, r.probes);
-    }
-    if (r.write_snapshot) writer_.write_snapshot(r.snapshot);
+    snapshot::append_probes(writer_, r.snapshot.time, probe_names_, r.probes);
+    if (wants_snapshot(case_.output, case_.input.time, r.snapshot.step)) writer_.write_snapshot(r.snapshot);
     last_loads_ = r.loads;
   }
   const std::vector<double>& last_loads() const { return last_loads_; }
 
  private:
   snapshot::RunDirectoryWriter& writer_;
-  const solver::Simulation& sim_;
+  const case_file::CaseFile& case_;
+  std::vector<std::string> probe_names_;
   std::vector<double> last_loads_;
 };
 
@@ -81,6 +87,7 @@ namespace {
 
 /// The case, simulation and writer of a resumed run (upanel run --resume RUN_DIR).
 struct Resumed {
+  case_file::CaseFile spec;
   std::unique_ptr<solver::Simulation> sim;
   std::unique_ptr<snapshot::RunDirectoryWriter> writer;
   bool complete = false;
@@ -92,8 +99,8 @@ Resumed open_resumed(const std::string& dir, const std::vector<std::string>& ove
   if (!overrides.empty())
     throw InputError(InputProblem{"--set", 0, 0, "--resume",
                                   "a resumed run continues the case it started with; --set is not allowed"});
-  case_file::CaseSpec spec =
-      case_file::parse_case(old.info.case_yaml, (std::filesystem::path(dir) / "manifest.json").string());
+  r.spec = case_file::parse_case(old.info.case_yaml, (std::filesystem::path(dir) / "manifest.json").string());
+  r.spec.source_file = old.info.case_file;
   if (old.summary.status == snapshot::RunStatus::Completed) {
     r.complete = true;
     return r;
@@ -102,22 +109,24 @@ Resumed open_resumed(const std::string& dir, const std::vector<std::string>& ove
     throw IoError("cannot resume " + dir + ": it has no complete snapshot (start the run again)");
   const snapshot::Snapshot last =
       snapshot::read_vtp((std::filesystem::path(dir) / old.snapshots.back().second).string());
-  r.sim = std::make_unique<solver::Simulation>(std::move(spec));
+  r.sim = std::make_unique<solver::Simulation>(r.spec.input);
   r.sim->restore(last);
-  snapshot::RunInfo info = make_run_info(*r.sim, old.info.case_file);
-  r.writer = std::make_unique<snapshot::RunDirectoryWriter>(
-      dir, info, r.sim->load_names(), snapshot::RunDirectoryWriter::ResumeFrom{last.step, last.time});
+  r.writer =
+      std::make_unique<snapshot::RunDirectoryWriter>(dir, make_run_info(r.spec, *r.sim), r.sim->load_names(),
+                                                     snapshot::RunDirectoryWriter::ResumeFrom{last.step, last.time});
   return r;
 }
 
 /// Applies the `trim` of every body that asks for one (solver/trim.hpp) and prints the pitch
 /// found; false (and nothing written) when a trim does not converge.
-bool trim_bodies(case_file::CaseSpec& spec, bool quiet) {
-  const bool any =
-      std::any_of(spec.bodies.begin(), spec.bodies.end(), [](const case_file::BodySpec& b) { return b.trim.enabled; });
-  if (!any) return true;
-  const solver::TrimOutcome trimmed = solver::trim_case(spec);
+bool trim_bodies(case_file::CaseFile& spec, bool quiet) {
+  const std::vector<solver::BodySpec>& bodies = spec.input.bodies;
+  if (std::none_of(bodies.begin(), bodies.end(), [](const solver::BodySpec& b) { return b.trim.enabled; })) return true;
+  const solver::TrimOutcome trimmed = solver::trim_case(spec.input);
+  std::vector<std::pair<int, Eigen::Vector3d>> attitudes;
   for (const solver::TrimResult& r : trimmed.bodies) {
+    attitudes.emplace_back(r.body_index,
+                           trimmed.input.bodies[static_cast<std::size_t>(r.body_index)].placement.attitude_deg);
     if (r.converged) {
       if (!quiet)
         std::printf("trim %s: pitch %.4f deg gives CL %.6f (target %.6f) in %d steady solve(s)\n", r.body.c_str(),
@@ -129,13 +138,14 @@ bool trim_bodies(case_file::CaseSpec& spec, bool quiet) {
   }
   std::fflush(stdout);
   if (!trimmed.converged()) return false;
-  spec = trimmed.spec;
+  spec = case_file::with_attitudes(spec, attitudes);
   return true;
 }
 
 }  // namespace
 
 ExitCode cmd_run(const RunOptions& options) {
+  case_file::CaseFile spec;
   std::unique_ptr<solver::Simulation> owned_sim;
   std::unique_ptr<snapshot::RunDirectoryWriter> owned_writer;
   std::string dir = options.out_dir;
@@ -146,29 +156,31 @@ ExitCode cmd_run(const RunOptions& options) {
       std::printf("run in %s is already complete; nothing to resume\n", dir.c_str());
       return ExitCode::Ok;
     }
+    spec = std::move(r.spec);
     owned_sim = std::move(r.sim);
     owned_writer = std::move(r.writer);
   } else {
-    case_file::CaseSpec spec = case_file::load_case(options.case_file, options.overrides);
+    spec = case_file::load_case(options.case_file, options.overrides);
     if (!trim_bodies(spec, options.quiet)) return ExitCode::RunFailed;
-    owned_sim = std::make_unique<solver::Simulation>(spec);
-    solver::require_no_overlap_at_start(owned_sim->spec());  // bad input: nothing written yet
+    owned_sim = std::make_unique<solver::Simulation>(spec.input);
     if (dir.empty()) dir = spec.output.directory.empty() ? "runs/" + spec.name : spec.output.directory;
   }
   solver::Simulation& sim = *owned_sim;
-  const case_file::CaseSpec& spec = sim.spec();
+  // Bad input is found before anything is written: overlapping bodies, render words.
+  solver::require_no_overlap_at_start(sim.input(), sim.body_meshes());
+  std::vector<render::RenderView> views;
+  if (spec.output.render.enabled) views = case_render_views(spec.output.render, spec.output.render.video);
   for (const std::string& w : sim.warnings()) std::fprintf(stderr, "upanel: warning: %s\n", w.c_str());
 
   if (!options.quiet) {
     std::printf("%s\ncase %s: %zu bodies, %d panels%s\n", version_string().c_str(), spec.name.c_str(),
-                spec.bodies.size(), sim.total_panels(), options.resume_dir.empty() ? "" : " (resumed)");
+                spec.input.bodies.size(), sim.total_panels(), options.resume_dir.empty() ? "" : " (resumed)");
     std::fflush(stdout);
   }
   if (!owned_writer)
-    owned_writer =
-        std::make_unique<snapshot::RunDirectoryWriter>(dir, make_run_info(sim, options.case_file), sim.load_names());
+    owned_writer = std::make_unique<snapshot::RunDirectoryWriter>(dir, make_run_info(spec, sim), sim.load_names());
   snapshot::RunDirectoryWriter& writer = *owned_writer;
-  RunDirectoryObserver to_disk(writer, sim);
+  RunDirectoryObserver to_disk(writer, spec);
   ProgressObserver progress(spec.name);
   std::vector<solver::StepObserver*> observers{&to_disk};
   if (!options.quiet) observers.push_back(&progress);
@@ -187,20 +199,11 @@ ExitCode cmd_run(const RunOptions& options) {
   // Products of the run directory asked for by the case: frames and animation.
   ExitCode product_status = ExitCode::Ok;
   if (spec.output.render.enabled && summary.steps_completed > 0) {
-    RenderCliOptions render;
-    render.run_dir = dir;
-    render.cameras = {spec.output.render.camera};
-    for (const case_file::RenderViewSpec& v : spec.output.render.views)
-      render.views.push_back({v.name, v.camera, v.field});
-    render.field = spec.output.render.field;
-    render.size = std::to_string(spec.output.render.width) + "x" + std::to_string(spec.output.render.height);
-    render.every = spec.output.render.every;
-    render.video = spec.output.render.video && summary.steps_completed > 1;
-    render.fps = spec.output.render.fps;
-    if (spec.output.render.wake_extent) render.wake_extent = format_exact(*spec.output.render.wake_extent);
-    render.quiet = options.quiet;
+    // One frame makes no video.
+    if (summary.steps_completed <= 1)
+      for (render::RenderView& v : views) v.options.video = false;
     try {
-      product_status = cmd_render(render);
+      render_case_views(dir, views, options.quiet);
     } catch (const upanel::Error& e) {
       report_warning("rendering failed", e, "(the run directory is complete)");
       product_status = e.exit_code();

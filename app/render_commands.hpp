@@ -4,20 +4,17 @@
 #include <string>
 #include <vector>
 
+#include "render/run_render.hpp"
 #include "solver/common/errors.hpp"
 
 namespace CLI {
 class App;
 }
+namespace upanel::case_file {
+struct RenderRequest;
+}
 
 namespace upanel::app {
-
-/// A named view (a case's output.render.views entry).
-struct RenderViewCli {
-  std::string name;    ///< frames/NAME/, animation_NAME.mp4
-  std::string camera;  ///< iso, top, side, front
-  std::string field;   ///< "" = RenderCliOptions::field
-};
 
 /// `upanel render RUN_DIR ...` (docs/rendering.md documents every flag).
 struct RenderCliOptions {
@@ -27,9 +24,6 @@ struct RenderCliOptions {
   /// animation.mp4 (iso when none); several: one view per camera into frames/CAMERA/ and
   /// animation_CAMERA.mp4.
   std::vector<std::string> cameras;
-  /// Named views (set by `upanel run` from output.render.views); when not empty they replace
-  /// `cameras` and always use the frames/NAME/ layout.
-  std::vector<RenderViewCli> views;
   std::string size = "1280x720";  ///< WIDTHxHEIGHT [pixels]
   int every = 1;                  ///< every k-th snapshot (and the last)
   bool video = false;             ///< also write animation.mp4
@@ -67,7 +61,14 @@ struct DiffCliOptions {
   bool quiet = false;
 };
 
-/// Renders a run directory's snapshots; returns an exit code (app/exit_codes.hpp).
+/// The views a case's output.render asks for, checked against the renderer's words and ranges
+/// (InputError at the word's place in the case file), so `check` and `run` refuse a bad one
+/// before anything runs. `video`: encode the animations too.
+[[nodiscard]] std::vector<render::RenderView> case_render_views(const case_file::RenderRequest& request, bool video);
+/// Renders views of a run directory with progress, printing what was written.
+void render_case_views(const std::string& run_dir, const std::vector<render::RenderView>& views, bool quiet);
+
+/// Renders a run directory's snapshots; returns an exit code.
 ExitCode cmd_render(const RenderCliOptions& options);
 /// Compares two images; 0 when within the tolerance, 1 when they differ.
 ExitCode cmd_diff(const DiffCliOptions& options);

@@ -32,7 +32,7 @@ std::string machine() {
 
 }  // namespace
 
-std::string describe_reference(const case_file::ReferenceValues& ref) {
+std::string describe_reference(const solver::ReferenceValues& ref) {
   std::string s = "S=" + format_sig(ref.area) + " m^2, c=" + format_sig(ref.chord) + " m, b=" + format_sig(ref.span) +
                   " m, moment point (" + format_sig(ref.moment_point.x()) + ", " + format_sig(ref.moment_point.y()) +
                   ", " + format_sig(ref.moment_point.z()) +
@@ -41,12 +41,12 @@ std::string describe_reference(const case_file::ReferenceValues& ref) {
   return s;
 }
 
-snapshot::RunInfo make_run_info(const solver::Simulation& sim, const std::string& case_file) {
+snapshot::RunInfo make_run_info(const case_file::CaseFile& c, const solver::Simulation& sim) {
   snapshot::RunInfo info;
-  info.case_name = sim.spec().name;
-  info.case_description = sim.spec().description;
-  info.case_file = case_file;
-  info.case_yaml = sim.spec().resolved_yaml;
+  info.case_name = c.name;
+  info.case_description = c.description;
+  info.case_file = c.source_file;
+  info.case_yaml = c.resolved_yaml;
   info.upanel_version = UPANEL_VERSION;
   info.git_revision = git_revision();
   info.started_utc = utc_now();
@@ -69,11 +69,11 @@ snapshot::RunInfo make_run_info(const solver::Simulation& sim, const std::string
     row.emplace_back("density", format_sig(b.reference.density));
     row.emplace_back("surface_area", format_sig(b.surface_area));
     row.emplace_back("volume", format_sig(b.volume));
-    if (i < sim.spec().bodies.size() && sim.spec().bodies[i].trim.enabled) {
+    if (i < sim.input().bodies.size() && sim.input().bodies[i].trim.enabled) {
       // The pitch the trim found is the placement's (solver/trim.hpp applied it before the run).
       char alpha[32];
-      std::snprintf(alpha, sizeof alpha, "%.6f", sim.spec().bodies[i].placement.attitude_deg.y());
-      row.emplace_back("trim_target_cl", format_sig(sim.spec().bodies[i].trim.target_cl));
+      std::snprintf(alpha, sizeof alpha, "%.6f", sim.input().bodies[i].placement.attitude_deg.y());
+      row.emplace_back("trim_target_cl", format_sig(sim.input().bodies[i].trim.target_cl));
       row.emplace_back("trim_alpha_deg", alpha);
     }
     info.bodies.push_back(row);

@@ -40,13 +40,13 @@ std::pair<std::vector<double>, std::vector<double>> read_reference(const case_fi
 }
 
 /// The loads column `name` of the last step of a steady solve of `spec`.
-double steady_value(case_file::CaseSpec spec, const std::string& name) {
-  spec.time.unsteady = false;
+double steady_value(solver::SimulationInput input, const std::string& name) {
+  input.time.unsteady = false;
   struct Last : solver::StepObserver {
     std::vector<double> loads;
     void on_step(const solver::StepResult& r) override { loads = r.loads; }
   } last;
-  solver::Simulation sim(spec);
+  solver::Simulation sim(input);
   sim.run({&last});
   const std::vector<std::string>& names = sim.load_names();
   const auto it = std::find(names.begin(), names.end(), name);
@@ -56,7 +56,7 @@ double steady_value(case_file::CaseSpec spec, const std::string& name) {
 
 }  // namespace
 
-int write_validation(const std::string& run_dir, const case_file::CaseSpec& spec, bool quiet) {
+int write_validation(const std::string& run_dir, const case_file::CaseFile& spec, bool quiet) {
   if (spec.validation.empty()) return 0;
   const snapshot::LoadsTable loads = snapshot::read_loads_csv((fs::path(run_dir) / "loads.csv").string());
   snapshot::Validation doc;
@@ -65,7 +65,7 @@ int write_validation(const std::string& run_dir, const case_file::CaseSpec& spec
     const auto [rx, ry] = read_reference(v);
     double y_scale = v.y_scale;
     if (v.normalise_by_steady) {
-      const double steady = steady_value(spec, v.against);
+      const double steady = steady_value(spec.input, v.against);
       y_scale /= steady;
     }
     // Copy the reference next to the run, so the run directory stays complete.

@@ -3,7 +3,7 @@
 
 #include <string>
 
-#include "solver/case_file/case_spec.hpp"
+#include "solver/case_file/case_file.hpp"
 
 namespace upanel::app {
 
@@ -12,6 +12,6 @@ namespace upanel::app {
 /// it in manifest.json. A curve with `normalise: steady` is divided by its loads column from
 /// a steady solve of the same case (C_L(inf) of an impulsive start). Returns the number of
 /// failed checks; throws IoError / InputError for unreadable or malformed references.
-int write_validation(const std::string& run_dir, const case_file::CaseSpec& spec, bool quiet);
+int write_validation(const std::string& run_dir, const case_file::CaseFile& spec, bool quiet);
 
 }  // namespace upanel::app

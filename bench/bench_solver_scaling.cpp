@@ -44,7 +44,7 @@ std::vector<std::string> mode_sets(bool direct) {
   return {"solver.linear_solver=rebuild", "wake.summation=direct"};
 }
 
-StepClock run(const upanel::case_file::CaseSpec& spec) {
+StepClock run(const upanel::solver::SimulationInput& spec) {
   upanel::solver::Simulation sim(spec);
   StepClock clock;
   clock.body_panels = sim.total_panels();
@@ -53,7 +53,7 @@ StepClock run(const upanel::case_file::CaseSpec& spec) {
   return clock;
 }
 
-upanel::case_file::CaseSpec wing(int chordwise, int spanwise, bool direct) {
+upanel::solver::SimulationInput wing(int chordwise, int spanwise, bool direct) {
   const std::string text =
       "name: scaling_wing\n"
       "bodies:\n"
@@ -65,7 +65,7 @@ upanel::case_file::CaseSpec wing(int chordwise, int spanwise, bool direct) {
       "}\n"
       "time: {dt: 0.125, steps: 8}\n"
       "output: {section_loads: false, report: false}\n";
-  return upanel::case_file::parse_case(text, "scaling_wing.yaml", ".", mode_sets(direct));
+  return upanel::case_file::parse_case(text, "scaling_wing.yaml", ".", mode_sets(direct)).input;
 }
 
 }  // namespace
@@ -105,7 +105,7 @@ int main(int argc, char** argv) {
       std::vector<std::string> sets = mode_sets(direct);
       sets.push_back("time.steps=" + std::to_string(quick ? 30 : (direct ? 100 : 250)));
       const StepClock clock =
-          run(upanel::case_file::load_case(std::string(UPANEL_SOURCE_DIR) + "/cases/03_wagner/case.yaml", sets));
+          run(upanel::case_file::load_case(std::string(UPANEL_SOURCE_DIR) + "/cases/03_wagner/case.yaml", sets).input);
       double total = 0.0;
       for (std::size_t k = 0; k < clock.seconds.size(); ++k) {
         csv << "wake," << (direct ? "direct" : "fast") << ',' << clock.body_panels << ',' << clock.wake_panels[k] << ','

@@ -58,8 +58,8 @@ void run_case(benchmark::State& state, Mode mode) {
     sets.emplace_back("wake.summation=direct");
   }
   if (mode == Mode::Treecode) sets.emplace_back("wake.summation=treecode");
-  const upanel::case_file::CaseSpec spec =
-      upanel::case_file::load_case(std::string(UPANEL_SOURCE_DIR) + "/cases/03_wagner/case.yaml", sets);
+  const upanel::solver::SimulationInput spec =
+      upanel::case_file::load_case(std::string(UPANEL_SOURCE_DIR) + "/cases/03_wagner/case.yaml", sets).input;
   upanel::snapshot::RunSummary summary;
   int panels = 0;
   Record record;

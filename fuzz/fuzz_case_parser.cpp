@@ -13,7 +13,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     // base_dir: a directory with no case data, so relative airfoil/path/reference files are
     // simply missing (absolute paths in the input are read, which is harmless).
-    const upanel::case_file::CaseSpec spec =
+    const upanel::case_file::CaseFile spec =
         upanel::case_file::parse_case(text, "fuzz.yaml", "/nonexistent-upanel-fuzz");
     (void)spec;
   } catch (const upanel::InputError&) {

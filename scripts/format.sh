@@ -13,7 +13,7 @@ command -v "$clang_format" >/dev/null || { echo "error: $clang_format not found 
 
 files() {
   if git rev-parse --is-inside-work-tree >/dev/null 2>&1; then
-    git ls-files -- '*.cpp' '*.hpp'
+    git ls-files --cached --others --exclude-standard -- '*.cpp' '*.hpp'
   else
     find app solver render report tests bench fuzz -name '*.cpp' -o -name '*.hpp'
   fi

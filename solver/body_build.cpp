@@ -12,19 +12,19 @@ namespace upanel::solver {
 namespace {
 
 /// The generated or imported surface, before any remeshing.
-geometry::PanelMesh make_surface(const case_file::ComponentSpec& component) {
+geometry::PanelMesh make_surface(const ComponentSpec& component) {
   switch (component.kind) {
-    case case_file::ComponentSpec::Kind::Wing: {
+    case ComponentSpec::Kind::Wing: {
       geometry::WingSpec spec = component.wing;
       spec.name = component.name;
       return geometry::make_wing(spec);
     }
-    case case_file::ComponentSpec::Kind::Revolution: {
+    case ComponentSpec::Kind::Revolution: {
       geometry::RevolutionSpec spec = component.revolution;
       spec.name = component.name;
       return geometry::make_revolution(spec);
     }
-    case case_file::ComponentSpec::Kind::Mesh: {
+    case ComponentSpec::Kind::Mesh: {
       geometry::PanelMesh mesh = component.surface;
       mesh.component_names = {component.name};
       return mesh;
@@ -35,10 +35,10 @@ geometry::PanelMesh make_surface(const case_file::ComponentSpec& component) {
 
 }  // namespace
 
-geometry::PanelMesh make_component_mesh(const case_file::ComponentSpec& component) {
+geometry::PanelMesh make_component_mesh(const ComponentSpec& component) {
   geometry::PanelMesh mesh = make_surface(component);
   // Wings keep their structured panels: the trailing edge and the strips need them.
-  if (component.remesh && component.kind != case_file::ComponentSpec::Kind::Wing) {
+  if (component.remesh && component.kind != ComponentSpec::Kind::Wing) {
     try {
       mesh = surface::remesh_surface(mesh, component.remesh_options);
     } catch (const InputError& e) {
@@ -51,13 +51,13 @@ geometry::PanelMesh make_component_mesh(const case_file::ComponentSpec& componen
   return mesh;
 }
 
-geometry::PanelMesh build_body_mesh(const case_file::BodySpec& body) {
+geometry::PanelMesh build_body_mesh(const BodySpec& body) {
   geometry::PanelMesh merged;
   merged.vertices.resize(0, 3);
   merged.faces.resize(0, 4);
   merged.component.resize(0);
   merged.strip.resize(0);
-  for (const case_file::ComponentSpec& component : body.components) {
+  for (const ComponentSpec& component : body.components) {
     geometry::PanelMesh part = make_component_mesh(component);
     if (part.strip.size() != part.faces.rows()) part.strip = Eigen::VectorXi::Constant(part.num_faces(), -1);
     geometry::require_valid_mesh(part, "body '" + body.name + "', component '" + component.name + "'");

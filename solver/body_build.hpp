@@ -1,8 +1,8 @@
 // Body meshes from case specs: generate each component, place it in the body frame, check.
 #pragma once
 
-#include "solver/case_file/case_spec.hpp"
 #include "solver/geometry/mesh.hpp"
+#include "solver/simulation_input.hpp"
 
 namespace upanel::solver {
 
@@ -10,11 +10,11 @@ namespace upanel::solver {
 /// generated from its spec, or the imported surface (Kind::Mesh); bodies (not wings) with
 /// `remesh` set are then passed through remesh_surface (InputError for bad remesh options,
 /// naming the component).
-[[nodiscard]] geometry::PanelMesh make_component_mesh(const case_file::ComponentSpec& component);
+[[nodiscard]] geometry::PanelMesh make_component_mesh(const ComponentSpec& component);
 
 /// All components of a body placed in the body frame and merged; component_names are the
 /// component names, trailing edges and strips kept (strips offset per component). Throws
 /// InputError naming the body and component when a mesh is invalid.
-[[nodiscard]] geometry::PanelMesh build_body_mesh(const case_file::BodySpec& body);
+[[nodiscard]] geometry::PanelMesh build_body_mesh(const BodySpec& body);
 
 }  // namespace upanel::solver

@@ -32,7 +32,7 @@ Eigen::Matrix3d rotation_from_euler_deg(const Eigen::Vector3d& roll_pitch_yaw_de
   return r;
 }
 
-Pose pose_from_placement(const case_file::Placement& placement) {
+Pose pose_from_placement(const Placement& placement) {
   Pose p;
   p.rotation = rotation_from_euler_deg(placement.attitude_deg);
   p.translation = placement.position;
@@ -73,7 +73,7 @@ FrameState rotation_about_point(const Eigen::Vector3d& axis, const Eigen::Vector
 }
 
 /// Path part: placement moved at constant velocity, or interpolated waypoints.
-FrameState path_state(const case_file::Placement& placement, const case_file::MotionSpec& motion, double t) {
+FrameState path_state(const Placement& placement, const MotionSpec& motion, double t) {
   FrameState s;
   if (motion.path.empty()) {
     s.pose = pose_from_placement(placement);
@@ -81,11 +81,11 @@ FrameState path_state(const case_file::Placement& placement, const case_file::Mo
     s.velocity = motion.velocity;
     return s;
   }
-  const std::vector<case_file::PathPoint>& p = motion.path;
+  const std::vector<PathPoint>& p = motion.path;
   if (p.size() == 1 || t <= p.front().time || t >= p.back().time) {
     // Outside the table the end rows are held (no motion).
-    const case_file::PathPoint& end = (p.size() == 1 || t <= p.front().time) ? p.front() : p.back();
-    case_file::Placement pl;
+    const PathPoint& end = (p.size() == 1 || t <= p.front().time) ? p.front() : p.back();
+    Placement pl;
     pl.position = end.position;
     pl.attitude_deg = end.attitude_deg;
     s.pose = pose_from_placement(pl);
@@ -96,7 +96,7 @@ FrameState path_state(const case_file::Placement& placement, const case_file::Mo
   while (i + 2 < p.size() && t >= p[i + 1].time) ++i;
   const double span = p[i + 1].time - p[i].time;
   const double u = (t - p[i].time) / span;
-  case_file::Placement pl;
+  Placement pl;
   pl.position = (1.0 - u) * p[i].position + u * p[i + 1].position;
   pl.attitude_deg = (1.0 - u) * p[i].attitude_deg + u * p[i + 1].attitude_deg;
   s.pose = pose_from_placement(pl);
@@ -108,11 +108,11 @@ FrameState path_state(const case_file::Placement& placement, const case_file::Mo
 
 }  // namespace
 
-FrameState relative_state(const case_file::Placement& placement, const case_file::MotionSpec& motion, double t) {
+FrameState relative_state(const Placement& placement, const MotionSpec& motion, double t) {
   FrameState s = path_state(placement, motion, t);
   // Heave oscillations: translations in the parent frame.
-  for (const case_file::Oscillation& o : motion.oscillations) {
-    if (o.kind != case_file::Oscillation::Kind::Heave) continue;
+  for (const Oscillation& o : motion.oscillations) {
+    if (o.kind != Oscillation::Kind::Heave) continue;
     const double w = 2.0 * std::numbers::pi * o.frequency_hz;
     const double phase = w * t + o.phase_deg * kDeg;
     const Eigen::Vector3d d = o.direction.normalized();
@@ -120,8 +120,8 @@ FrameState relative_state(const case_file::Placement& placement, const case_file
     s.velocity += o.amplitude * w * std::cos(phase) * d;
   }
   // Pitch oscillations, then the spin, about axes fixed in the body's own frame.
-  for (const case_file::Oscillation& o : motion.oscillations) {
-    if (o.kind != case_file::Oscillation::Kind::Pitch) continue;
+  for (const Oscillation& o : motion.oscillations) {
+    if (o.kind != Oscillation::Kind::Pitch) continue;
     const double w = 2.0 * std::numbers::pi * o.frequency_hz;
     const double phase = w * t + o.phase_deg * kDeg;
     s = compose(s, rotation_about_point(o.direction, o.point, o.amplitude * kDeg * std::sin(phase),
@@ -134,7 +134,7 @@ FrameState relative_state(const case_file::Placement& placement, const case_file
   return s;
 }
 
-KinematicTree::KinematicTree(const std::vector<case_file::BodySpec>& bodies) {
+KinematicTree::KinematicTree(const std::vector<BodySpec>& bodies) {
   const int n = static_cast<int>(bodies.size());
   parent_.assign(static_cast<std::size_t>(n), -1);
   for (int b = 0; b < n; ++b) {

@@ -6,7 +6,7 @@
 
 #include <vector>
 
-#include "solver/case_file/case_spec.hpp"
+#include "solver/simulation_input.hpp"
 
 namespace upanel::solver {
 
@@ -25,7 +25,7 @@ struct Pose {
 [[nodiscard]] Eigen::Matrix3d rotation_from_euler_deg(const Eigen::Vector3d& roll_pitch_yaw_deg);
 
 /// Pose of a placement spec.
-[[nodiscard]] Pose pose_from_placement(const case_file::Placement& placement);
+[[nodiscard]] Pose pose_from_placement(const Placement& placement);
 
 /// Rigid-body state of a frame at one instant, world frame: position and attitude, the
 /// velocity of its origin V0 and its angular velocity Omega (paper eq. 3: V = V0 + Omega x r).
@@ -42,8 +42,7 @@ struct FrameState {
 
 /// State of a frame relative to its parent at time t [s]: pose, velocity of its origin and
 /// angular velocity, all in parent coordinates (see MotionSpec for the composition order).
-[[nodiscard]] FrameState relative_state(const case_file::Placement& placement, const case_file::MotionSpec& motion,
-                                        double t);
+[[nodiscard]] FrameState relative_state(const Placement& placement, const MotionSpec& motion, double t);
 
 /// World state of a child frame from its parent's world state and its own state relative to
 /// the parent: R = Rp Rc, x = Rp xc + xp, Omega = Omega_p + Rp omega_c,
@@ -59,15 +58,15 @@ struct FrameState {
 /// children. Throws InputError for an unknown parent or a cycle.
 class KinematicTree {
  public:
-  explicit KinematicTree(const std::vector<case_file::BodySpec>& bodies);
+  explicit KinematicTree(const std::vector<BodySpec>& bodies);
   /// World states of all bodies (in the order of the case) at time t [s].
   [[nodiscard]] std::vector<FrameState> states(double t) const;
   /// Index of each body's parent, -1 for top-level bodies.
   [[nodiscard]] const std::vector<int>& parents() const { return parent_; }
 
  private:
-  std::vector<case_file::Placement> placement_;
-  std::vector<case_file::MotionSpec> motion_;
+  std::vector<Placement> placement_;
+  std::vector<MotionSpec> motion_;
   std::vector<int> parent_;
   std::vector<int> order_;  ///< parents before children
 };

@@ -33,7 +33,7 @@ WindAxes wind_axes(const Eigen::Matrix3d& body_rotation, const Eigen::Vector3d& 
 }
 
 std::vector<double> load_coefficients(const Resultant& r, const Eigen::Matrix3d& body_rotation, const WindAxes& axes,
-                                      double q_ref, const case_file::ReferenceValues& ref) {
+                                      double q_ref, const ReferenceValues& ref) {
   const double qs = q_ref * ref.area;
   const Eigen::Vector3d f_body = body_rotation.transpose() * r.force;
   const Eigen::Vector3d m_body = body_rotation.transpose() * r.moment;

@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "solver/case_file/case_spec.hpp"
 #include "solver/kinematics.hpp"
+#include "solver/simulation_input.hpp"
 
 namespace upanel::solver {
 
@@ -47,8 +47,7 @@ struct WindAxes {
 ///   Cn    = -Mz_body / (q S b)    (positive nose right)
 ///   CFx, CFy, CFz = body-axis force components / (q S)
 [[nodiscard]] std::vector<double> load_coefficients(const Resultant& r, const Eigen::Matrix3d& body_rotation,
-                                                    const WindAxes& axes, double q_ref,
-                                                    const case_file::ReferenceValues& ref);
+                                                    const WindAxes& axes, double q_ref, const ReferenceValues& ref);
 
 /// One wake strip's trace for the Trefftz-plane analysis: its trailing-edge end points and
 /// its doublet strength (world frame), with the doublet normal (upper side) of the strip.

@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cstdio>
 
-#include "solver/body_build.hpp"
 #include "solver/common/errors.hpp"
 #include "solver/kernels/influence.hpp"
 #include "solver/kinematics.hpp"
@@ -119,13 +118,13 @@ std::optional<Overlap> find_overlap(const std::vector<BodySurface>& bodies, cons
   return std::nullopt;
 }
 
-std::vector<BodySurface> bodies_at_start(const case_file::CaseSpec& spec) {
+std::vector<BodySurface> bodies_at_start(const SimulationInput& spec, const std::vector<geometry::PanelMesh>& meshes) {
   const KinematicTree tree(spec.bodies);
   const std::vector<FrameState> s0 = tree.states(0.0);
   std::vector<BodySurface> out;
   out.reserve(spec.bodies.size());
   for (std::size_t b = 0; b < spec.bodies.size(); ++b) {
-    const geometry::PanelMesh mesh = build_body_mesh(spec.bodies[b]);
+    const geometry::PanelMesh& mesh = meshes[b];
     BodySurface s;
     s.name = spec.bodies[b].name;
     s.faces = mesh.faces;
@@ -137,7 +136,8 @@ std::vector<BodySurface> bodies_at_start(const case_file::CaseSpec& spec) {
   return out;
 }
 
-void require_no_overlap_at_start(const case_file::CaseSpec& spec, const OverlapOptions& options) {
+void require_no_overlap_at_start(const SimulationInput& spec, const std::vector<geometry::PanelMesh>& meshes,
+                                 const OverlapOptions& options) {
   if (spec.bodies.size() < 2) return;
   const std::size_t n = spec.bodies.size();
   const KinematicTree tree(spec.bodies);
@@ -147,7 +147,7 @@ void require_no_overlap_at_start(const case_file::CaseSpec& spec, const OverlapO
       for (std::size_t b = 0; b < n; ++b)
         skip[a][b] = is_ancestor(tree.parents(), static_cast<int>(a), static_cast<int>(b)) ||
                      is_ancestor(tree.parents(), static_cast<int>(b), static_cast<int>(a));
-  const std::optional<Overlap> o = find_overlap(bodies_at_start(spec), skip, options);
+  const std::optional<Overlap> o = find_overlap(bodies_at_start(spec, meshes), skip, options);
   if (!o) return;
   const std::string& inner = spec.bodies[static_cast<std::size_t>(o->inner)].name;
   const std::string& outer = spec.bodies[static_cast<std::size_t>(o->outer)].name;

@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "solver/case_file/case_spec.hpp"
 #include "solver/kernels/panels.hpp"
+#include "solver/simulation_input.hpp"
 
 namespace upanel::solver {
 
@@ -55,13 +55,16 @@ struct Overlap {
                                                   const std::vector<std::vector<bool>>& skip,
                                                   const OverlapOptions& options = {});
 
-/// The case's bodies placed at t = 0 (their meshes as build_body_mesh makes them, in the world
-/// frame of the kinematic tree at t = 0). Throws InputError as build_body_mesh does.
-[[nodiscard]] std::vector<BodySurface> bodies_at_start(const case_file::CaseSpec& spec);
+/// The bodies placed at t = 0: `meshes` (one per body of `input`, body frame, as the simulation
+/// built them: Simulation::body_meshes) in the world frame of the kinematic tree at t = 0.
+[[nodiscard]] std::vector<BodySurface> bodies_at_start(const SimulationInput& input,
+                                                       const std::vector<geometry::PanelMesh>& meshes);
 
 /// Throws InputError naming both bodies and the point when bodies of the case overlap at
 /// t = 0 (pairs not related as ancestor and descendant, unless options.check_attached):
 /// "bodies 'a' and 'b' overlap at t = 0: vertex 12 of 'a' at (x, y, z) m is inside 'b'".
-void require_no_overlap_at_start(const case_file::CaseSpec& spec, const OverlapOptions& options = {});
+/// `meshes` as for bodies_at_start, so the bodies are not built (nor remeshed) a second time.
+void require_no_overlap_at_start(const SimulationInput& input, const std::vector<geometry::PanelMesh>& meshes,
+                                 const OverlapOptions& options = {});
 
 }  // namespace upanel::solver

@@ -70,7 +70,7 @@ struct Strip {
 };
 
 struct BodyRuntime {
-  case_file::BodySpec spec;
+  BodySpec spec;
   geometry::PanelMesh mesh;  ///< body frame
   SurfaceStencil stencil;
   int offset = 0;            ///< first panel in the global list
@@ -133,13 +133,13 @@ struct Simulation::State {
   std::unique_ptr<snapshot::Snapshot> resume;
 };
 
-Simulation::Simulation(case_file::CaseSpec spec) : spec_(std::move(spec)), state_(std::make_unique<State>()) {
+Simulation::Simulation(SimulationInput spec) : spec_(std::move(spec)), state_(std::make_unique<State>()) {
   if (spec_.bodies.empty()) throw InputError(InputProblem{spec_.source_file, 0, 0, "bodies", "no bodies defined"});
   State& st = *state_;
   st.tree = std::make_unique<KinematicTree>(spec_.bodies);
   std::vector<InputProblem> problems;
   int component_offset = 0;
-  for (const case_file::BodySpec& b : spec_.bodies) {
+  for (const BodySpec& b : spec_.bodies) {
     BodyRuntime rt;
     rt.spec = b;
     try {
@@ -185,6 +185,7 @@ Simulation::Simulation(case_file::CaseSpec spec) : spec_(std::move(spec)), state
     info.surface_area = report.area;
     info.volume = report.volume;
     info_.push_back(info);
+    meshes_.push_back(rt.mesh);
     st.bodies.push_back(std::move(rt));
   }
   if (!problems.empty()) throw InputError(problems);
@@ -240,8 +241,8 @@ Simulation::Simulation(case_file::CaseSpec spec) : spec_(std::move(spec)), state
   }
 
   // Probes: the panel whose centroid (body frame) is nearest the probe point.
-  for (std::size_t p = 0; p < spec_.output.probes.size(); ++p) {
-    const case_file::ProbeSpec& probe = spec_.output.probes[p];
+  for (std::size_t p = 0; p < spec_.probes.size(); ++p) {
+    const ProbeSpec& probe = spec_.probes[p];
     int body = -1;
     for (std::size_t b = 0; b < st.bodies.size(); ++b)
       if (st.bodies[b].spec.name == probe.body) body = static_cast<int>(b);
@@ -273,7 +274,7 @@ Simulation::~Simulation() = default;
 
 int Simulation::total_steps() const {
   if (!spec_.time.unsteady) return 1;
-  return spec_.time.steps + (spec_.time.start == case_file::TimeSpec::Start::Steady ? 1 : 0);
+  return spec_.time.steps + (spec_.time.start == TimeSpec::Start::Steady ? 1 : 0);
 }
 
 namespace {
@@ -326,7 +327,7 @@ constexpr int kGmresRefreshIterations = 30;
 /// The pieces of one step's work that do not depend on the State layout.
 class Stepper {
  public:
-  Stepper(const case_file::CaseSpec& spec, Simulation::State& st, snapshot::RunSummary& summary);
+  Stepper(const SimulationInput& spec, Simulation::State& st, snapshot::RunSummary& summary);
   StepResult step(int k);
   void restore(const snapshot::Snapshot& last);
   [[nodiscard]] bool failed() const { return failed_; }
@@ -357,7 +358,7 @@ class Stepper {
                                                  const std::vector<Eigen::Vector4i>& faces,
                                                  const std::vector<double>& mu, const Eigen::MatrixX3d& points) const;
 
-  const case_file::CaseSpec& spec_;
+  const SimulationInput& spec_;
   Simulation::State& st_;
   snapshot::RunSummary& summary_;
   kernels::KernelOptions body_kernel_, wake_kernel_;
@@ -365,12 +366,12 @@ class Stepper {
   bool failed_ = false;
 };
 
-Stepper::Stepper(const case_file::CaseSpec& spec, Simulation::State& st, snapshot::RunSummary& summary)
+Stepper::Stepper(const SimulationInput& spec, Simulation::State& st, snapshot::RunSummary& summary)
     : spec_(spec), st_(st), summary_(summary) {
   body_kernel_.far_field_ratio = spec.solver.far_field_ratio;
   wake_kernel_.far_field_ratio = spec.solver.far_field_ratio;
   const double core = spec.wake.core_radius > 0.0 ? spec.wake.core_radius : 1e-3 * spec.bodies.front().reference.chord;
-  if (spec.wake.core == case_file::WakeOptions::Core::Smooth) {
+  if (spec.wake.core == WakeOptions::Core::Smooth) {
     wake_kernel_.core_radius = core;
   } else {
     wake_kernel_.cutoff = core;
@@ -389,9 +390,9 @@ double extent_of(const Eigen::MatrixX3d& p) {
 std::optional<kernels::TreecodeOptions> Stepper::treecode_for(const kernels::PanelSet& sources) const {
   bool use = false;
   switch (spec_.wake.summation) {
-    case case_file::WakeOptions::Summation::Direct: use = false; break;
-    case case_file::WakeOptions::Summation::Treecode: use = true; break;
-    case case_file::WakeOptions::Summation::Auto: {
+    case WakeOptions::Summation::Direct: use = false; break;
+    case WakeOptions::Summation::Treecode: use = true; break;
+    case WakeOptions::Summation::Auto: {
       const double guard = kernels::TreecodeOptions{}.core_guard * wake_kernel_.core_radius;
       use = sources.size() >= kTreecodeMinPanels && guard < kTreecodeMaxGuardFraction * extent_of(sources.centroid);
       break;
@@ -419,7 +420,7 @@ Eigen::VectorXd Stepper::summed_potential(const std::vector<Eigen::Vector3d>& ve
   const Eigen::Map<const Eigen::VectorXd> m(mu.data(), static_cast<Eigen::Index>(mu.size()));
   // Below kTreecodeMinPanels only a forced treecode needs the whole set.
   if (faces.size() >= static_cast<std::size_t>(kTreecodeMinPanels) ||
-      spec_.wake.summation == case_file::WakeOptions::Summation::Treecode) {
+      spec_.wake.summation == WakeOptions::Summation::Treecode) {
     const kernels::PanelSet set = panel_set_of(vertices, faces);
     if (const std::optional<kernels::TreecodeOptions> tree = treecode_for(set))
       return kernels::treecode_potential(set, m, points, wake_kernel_, *tree);
@@ -447,8 +448,7 @@ void Stepper::fail(const std::string& message) {
 /// Aerodynamics, 2nd ed., eq. 2.123): lambda_i = CT / (2 sqrt(mu^2 + (lambda_c + lambda_i)^2)),
 /// with mu the in-plane and lambda_c the axial (down through the disk) speed of the air relative
 /// to the hub, both over Omega R; hover gives lambda_i = sqrt(CT / 2), i.e. v_i = sqrt(T/(2 rho A)).
-Eigen::Vector3d momentum_downwash(const case_file::DownwashSpec& dw, const FrameState& fs,
-                                  const Eigen::Vector3d& freestream) {
+Eigen::Vector3d momentum_downwash(const DownwashSpec& dw, const FrameState& fs, const Eigen::Vector3d& freestream) {
   const Eigen::Vector3d hub = fs.pose.apply(dw.hub);
   const Eigen::Vector3d axis = fs.pose.rotation * dw.axis;
   const Eigen::Vector3d air = freestream - fs.point_velocity(hub);  // air relative to the hub
@@ -481,7 +481,7 @@ Eigen::Vector3d momentum_downwash(const case_file::DownwashSpec& dw, const Frame
 /// local stream of U + v_down at the ambient pressure), so the source strengths take
 /// sigma -= n . v_down like the onset flow (eq. 12), the surface velocity includes v_down and
 /// Bernoulli's total head is that of the local stream (docs/case-format.md, "downwash").
-void add_rotor_downwash(const case_file::DownwashSpec& dw, const FrameState& fs, const Eigen::Vector3d& freestream,
+void add_rotor_downwash(const DownwashSpec& dw, const FrameState& fs, const Eigen::Vector3d& freestream,
                         const kernels::PanelSet& panels, int offset, int count, Eigen::MatrixX3d& kinematic,
                         Eigen::VectorXd& sigma) {
   if (!dw.enabled || dw.radius <= 0.0 || dw.tip_speed <= 0.0) return;
@@ -539,7 +539,7 @@ struct TrailingEdgeNow {
   Eigen::MatrixX3d position, bisector, velocity;
 };
 
-TrailingEdgeNow trailing_edge_now(const WakeSheet& w, const Simulation::State& st, const case_file::CaseSpec& spec) {
+TrailingEdgeNow trailing_edge_now(const WakeSheet& w, const Simulation::State& st, const SimulationInput& spec) {
   const BodyRuntime& rt = st.bodies[static_cast<std::size_t>(w.body)];
   const FrameState& fs = st.states[static_cast<std::size_t>(w.body)];
   TrailingEdgeNow te;
@@ -682,7 +682,7 @@ void Stepper::solve(int fold_rows) {
 
   // Body-on-body influence (eq. 13: C_k, B_k), unchanged while the bodies move rigidly together.
   const std::vector<double> body_key = configuration_key(st_, nullptr);
-  const bool rebuild = spec_.solver.linear_solver == case_file::SolverOptions::Linear::Rebuild;
+  const bool rebuild = spec_.solver.linear_solver == SolverOptions::Linear::Rebuild;
   if (rebuild || !st_.have_body || !same_key(body_key, st_.body_key, key_tolerance)) {
     kernels::potential_influence(st_.panels, st_.panels.centroid, true, body_kernel_, st_.c_body, &st_.b_body);
     st_.body_key = body_key;
@@ -716,8 +716,7 @@ void Stepper::solve(int fold_rows) {
     t0 = Clock::now();
     // The first factorisation (and every one with linear_solver: dense) is a dense LU; later
     // matrices are solved by GMRES on the old body blocks (see SolverOptions::Linear).
-    const bool iterative =
-        st_.factorisations > 0 && spec_.solver.linear_solver == case_file::SolverOptions::Linear::Auto;
+    const bool iterative = st_.factorisations > 0 && spec_.solver.linear_solver == SolverOptions::Linear::Auto;
     if (!iterative) {
       st_.lu.compute(a);
       ++st_.factorisations;
@@ -737,7 +736,7 @@ void Stepper::solve(int fold_rows) {
   t0 = Clock::now();
   st_.frozen_velocity = Eigen::MatrixX3d::Zero(st_.panels.size(), 3);
   st_.frozen_rate = Eigen::VectorXd::Zero(st_.panels.size());
-  const bool velocity_form = spec_.wake.body_influence == case_file::WakeOptions::BodyInfluence::Velocity;
+  const bool velocity_form = spec_.wake.body_influence == WakeOptions::BodyInfluence::Velocity;
   const Eigen::VectorXd own = velocity_form ? frozen_wake_on_body(fold_rows, spec_.time.dt) : Eigen::VectorXd();
   Eigen::VectorXd rhs = -(st_.b_body * st_.sigma);
   if (velocity_form) rhs += own;
@@ -810,8 +809,7 @@ void Stepper::pressures_and_loads(StepResult& out, double dt) {
       const Eigen::Vector3d rel = v - w;
       relative.row(i) = rel.transpose();
       double v_ref = v_body;
-      if (rt.spec.reference.velocity_mode == case_file::ReferenceValues::VrefMode::Local && w.norm() > 0.0)
-        v_ref = w.norm();
+      if (rt.spec.reference.velocity_mode == ReferenceValues::VrefMode::Local && w.norm() > 0.0) v_ref = w.norm();
       // Unsteady Bernoulli (paper eq. 15) with dPhi/dt taken following the panel (body frame):
       //   Cp = (|W|^2 - |v - W|^2) / v_ref^2 - 2 (dmu/dt) / v_ref^2,
       // which is eq. 15 when v_ref is the local kinematic speed (eq. 16).
@@ -872,7 +870,7 @@ void Stepper::pressures_and_loads(StepResult& out, double dt) {
       }
 
     // Section loads per spanwise strip.
-    if (spec_.output.section_loads)
+    if (spec_.section_loads)
       for (std::size_t s = 0; s < rt.strips.size(); ++s) {
         const Strip& strip = rt.strips[s];
         if (strip.segment < 0 || strip.panels.empty()) continue;
@@ -1086,7 +1084,7 @@ void Stepper::coarsen_wakes(int k, double dt) {
   if (df.empty() || dt <= 0.0) return;
   // Where mu carried the changed rows' potential (their own component; every body in the
   // potential form), mu now jumps by minus the change: put it back into dPhi/dt.
-  const bool all = spec_.wake.body_influence == case_file::WakeOptions::BodyInfluence::Potential;
+  const bool all = spec_.wake.body_influence == WakeOptions::BodyInfluence::Potential;
   // Rows older than own_potential_rows act in velocity form on their own component too: their
   // potential is in no mu, and changing them leaves no jump (merge_after > own_potential_rows).
   const int own = spec_.wake.own_potential_rows;
@@ -1306,7 +1304,7 @@ void Stepper::wake_velocities() {
   }
   Eigen::MatrixX3d v(points.rows(), 3);
   v.rowwise() = spec_.freestream.transpose();
-  if (spec_.wake.rollup == case_file::WakeOptions::Rollup::Free && points.rows() > 0) {
+  if (spec_.wake.rollup == WakeOptions::Rollup::Free && points.rows() > 0) {
     // Force-free rollup (paper eqs. 8, 14): velocity induced by every body (sources and
     // doublets) and every wake (doublets with the vortex core) at each wake point.
     v += summed_velocity(st_.panels, st_.mu, st_.sigma, points);
@@ -1403,7 +1401,7 @@ StepResult Stepper::step(int k) {
   const bool steady_solution = !unsteady || k == 0;
   Clock::time_point t0 = Clock::now();
 
-  if (!steady_solution && k > 1 - (spec_.time.start == case_file::TimeSpec::Start::Steady ? 1 : 0)) {
+  if (!steady_solution && k > 1 - (spec_.time.start == TimeSpec::Start::Steady ? 1 : 0)) {
     // Explicit Euler convection of the free wake points (eq. 14) with last step's velocities.
     for (std::size_t s = 0; s < st_.wakes.size(); ++s) {
       WakeSheet& w = st_.wakes[s];
@@ -1428,8 +1426,6 @@ StepResult Stepper::step(int k) {
   st_.prev_fold_rows = fold_rows;
 
   StepResult out;
-  out.write_snapshot = !unsteady || k % std::max(1, spec_.output.snapshot_every) == 0 || k == spec_.time.steps ||
-                       k == (spec_.time.start == case_file::TimeSpec::Start::Steady ? 0 : 1);
   if (!failed_) {
     pressures_and_loads(out, steady_solution ? 0.0 : dt);
     for (snapshot::SectionRow& row : out.sections) {
@@ -1514,7 +1510,7 @@ void Stepper::restore(const snapshot::Snapshot& last) {
   st_.mu_prev = st_.mu;
   st_.have_prev = true;
   st_.prev_fold_rows =
-      last.step == 0 && spec_.time.start == case_file::TimeSpec::Start::Steady ? std::numeric_limits<int>::max() : 1;
+      last.step == 0 && spec_.time.start == TimeSpec::Start::Steady ? std::numeric_limits<int>::max() : 1;
   if (spec_.time.unsteady) wake_velocities();
 }
 
@@ -1530,7 +1526,7 @@ snapshot::RunSummary Simulation::run(const std::vector<StepObserver*>& observers
   const int total = total_steps();
   for (StepObserver* o : observers) o->on_start(load_names_, total);
   Stepper stepper(spec_, *state_, summary);
-  int first = !spec_.time.unsteady || spec_.time.start == case_file::TimeSpec::Start::Steady ? 0 : 1;
+  int first = !spec_.time.unsteady || spec_.time.start == TimeSpec::Start::Steady ? 0 : 1;
   if (state_->resume) {
     stepper.restore(*state_->resume);
     // Steps already done before the interruption count as completed.

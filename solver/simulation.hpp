@@ -5,9 +5,9 @@
 #include <string>
 #include <vector>
 
-#include "solver/case_file/case_spec.hpp"
 #include "solver/geometry/mesh.hpp"
 #include "solver/kinematics.hpp"
+#include "solver/simulation_input.hpp"
 #include "solver/snapshot/snapshot.hpp"
 #include "solver/snapshot/tables.hpp"
 
@@ -17,9 +17,8 @@ namespace upanel::solver {
 struct StepResult {
   snapshot::Snapshot snapshot;                 ///< bodies and wakes, world frame
   std::vector<double> loads;                   ///< in load_names() order
-  std::vector<snapshot::SectionRow> sections;  ///< when output.section_loads, in the body's wind axes
-  std::vector<double> probes;                  ///< Cp at each output.probes entry
-  bool write_snapshot = true;                  ///< output.snapshot_every says this step's .vtp is wanted
+  std::vector<snapshot::SectionRow> sections;  ///< when input.section_loads, in the body's wind axes
+  std::vector<double> probes;                  ///< Cp at each input.probes entry
 };
 
 /// Receives plain values as the run proceeds; the app wires run-directory writers and
@@ -43,7 +42,7 @@ struct BodyInfo {
   int trailing_edge_segments = 0;
   std::vector<std::string> components;
   std::vector<int> component_panels;
-  case_file::ReferenceValues reference;
+  ReferenceValues reference;
   double surface_area = 0.0;  ///< [m^2]
   double volume = 0.0;        ///< [m^3]
 };
@@ -51,14 +50,16 @@ struct BodyInfo {
 class Simulation {
  public:
   /// Builds and checks every body mesh; throws InputError for invalid geometry.
-  explicit Simulation(case_file::CaseSpec spec);
+  explicit Simulation(SimulationInput spec);
   ~Simulation();
   Simulation(const Simulation&) = delete;
   Simulation& operator=(const Simulation&) = delete;
 
-  [[nodiscard]] const case_file::CaseSpec& spec() const { return spec_; }
+  [[nodiscard]] const SimulationInput& input() const { return spec_; }
   [[nodiscard]] const std::vector<BodyInfo>& bodies() const { return info_; }
   [[nodiscard]] int total_panels() const { return total_panels_; }
+  /// Each body's panel mesh as built (body frame), in input().bodies order.
+  [[nodiscard]] const std::vector<geometry::PanelMesh>& body_meshes() const { return meshes_; }
   /// Column names of the loads: "BODY.COEF", "BODY.COMPONENT.COEF" for multi-component
   /// bodies, plus "BODY.CT", "BODY.CQ" for spinning bodies (rotors).
   [[nodiscard]] const std::vector<std::string>& load_names() const { return load_names_; }
@@ -81,8 +82,9 @@ class Simulation {
   struct State;  ///< bodies, wakes and the solution between steps (defined in simulation.cpp)
 
  private:
-  case_file::CaseSpec spec_;
+  SimulationInput spec_;
   std::vector<BodyInfo> info_;
+  std::vector<geometry::PanelMesh> meshes_;
   std::vector<std::string> load_names_;
   std::vector<std::string> warnings_;
   int total_panels_ = 0;

@@ -1,11 +1,12 @@
 // Trim to a target lift coefficient: secant iteration on a body's pitch over steady solves.
 #include "solver/trim.hpp"
 
-#include <charconv>
+#include <fmt/format.h>
+
 #include <cmath>
 #include <numbers>
 
-#include "solver/case_file/case_parser.hpp"
+#include "solver/common/text.hpp"
 #include "solver/simulation.hpp"
 
 namespace upanel::solver {
@@ -41,21 +42,19 @@ class LastCl : public StepObserver {
 };
 
 /// The case reduced to one body, steady, writing nothing.
-case_file::CaseSpec single_body_steady(const case_file::CaseSpec& spec, std::size_t body) {
-  case_file::CaseSpec one = spec;
+SimulationInput single_body_steady(const SimulationInput& spec, std::size_t body) {
+  SimulationInput one = spec;
   one.bodies = {spec.bodies[body]};
   one.bodies.front().trim.enabled = false;
-  one.time = case_file::TimeSpec{};
-  one.output.section_loads = false;
-  one.output.probes.clear();
-  one.output.render.enabled = false;
-  one.output.report = false;
+  one.time = TimeSpec{};
+  one.section_loads = false;
+  one.probes.clear();
   return one;
 }
 
 /// Steady CL of body `body` of `spec` at pitch `pitch_deg` (NaN if the solve failed).
-double steady_cl(const case_file::CaseSpec& one, double pitch_deg) {
-  case_file::CaseSpec c = one;
+double steady_cl(const SimulationInput& one, double pitch_deg) {
+  SimulationInput c = one;
   c.bodies.front().placement.attitude_deg.y() = pitch_deg;
   Simulation sim(c);
   LastCl obs(c.bodies.front().name + ".CL");
@@ -63,27 +62,16 @@ double steady_cl(const case_file::CaseSpec& one, double pitch_deg) {
   return s.status == snapshot::RunStatus::Completed ? obs.cl() : NAN;
 }
 
-std::string shortest(double v) {
-  if (v == 0.0) v = 0.0;
-  char buf[32];
-  const auto res = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, res.ptr);
-}
+std::string fixed(double v, int digits) { return fmt::format("{:.{}f}", v, digits); }
 
-std::string fixed(double v, int digits) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
-  return buf;
-}
-
-TrimResult trim_body(const case_file::CaseSpec& spec, std::size_t b) {
-  const case_file::BodySpec& body = spec.bodies[b];
-  const case_file::TrimSpec& t = body.trim;
+TrimResult trim_body(const SimulationInput& spec, std::size_t b) {
+  const BodySpec& body = spec.bodies[b];
+  const TrimSpec& t = body.trim;
   TrimResult r;
   r.body = body.name;
   r.body_index = static_cast<int>(b);
   r.target_cl = t.target_cl;
-  const case_file::CaseSpec one = single_body_steady(spec, b);
+  const SimulationInput one = single_body_steady(spec, b);
   const double ar = body.reference.span * body.reference.span / body.reference.area;
   const double slope0 = 2.0 * std::numbers::pi * ar / (ar + 2.0) * std::numbers::pi / 180.0;  // [1/deg]
 
@@ -107,13 +95,13 @@ TrimResult trim_body(const case_file::CaseSpec& spec, std::size_t b) {
     if (r.solves >= t.max_solves) {
       r.message = "no convergence in " + std::to_string(t.max_solves) + " steady solves: CL " + fixed(cl0, 6) +
                   " at pitch " + fixed(a0, 4) + " deg, target " + fixed(t.target_cl, 6) + " +- " +
-                  shortest(t.tolerance);
+                  format_number(t.tolerance);
       return r;
     }
     double slope = slope0;
     if (have_prev && a0 != a_prev) slope = (cl0 - cl_prev) / (a0 - a_prev);
     if (!std::isfinite(slope) || std::abs(slope) < kMinSlopePerDeg) {
-      r.message = "CL does not change with pitch (slope " + shortest(slope) + " per deg near " + fixed(a0, 4) +
+      r.message = "CL does not change with pitch (slope " + format_number(slope) + " per deg near " + fixed(a0, 4) +
                   " deg): the body cannot be trimmed";
       return r;
     }
@@ -136,24 +124,14 @@ bool TrimOutcome::converged() const {
   return true;
 }
 
-TrimOutcome trim_case(const case_file::CaseSpec& spec) {
+TrimOutcome trim_case(const SimulationInput& input) {
   TrimOutcome out;
-  out.spec = spec;
-  std::vector<std::string> overrides;
-  for (std::size_t b = 0; b < spec.bodies.size(); ++b) {
-    if (!spec.bodies[b].trim.enabled) continue;
-    TrimResult r = trim_body(spec, b);
-    Eigen::Vector3d& att = out.spec.bodies[b].placement.attitude_deg;
-    att.y() = r.alpha_deg;
-    overrides.push_back("bodies." + std::to_string(b) + ".placement.attitude_deg=[" + shortest(att.x()) + "," +
-                        shortest(att.y()) + "," + shortest(att.z()) + "]");
+  out.input = input;
+  for (std::size_t b = 0; b < input.bodies.size(); ++b) {
+    if (!input.bodies[b].trim.enabled) continue;
+    TrimResult r = trim_body(input, b);
+    out.input.bodies[b].placement.attitude_deg.y() = r.alpha_deg;
     out.bodies.push_back(std::move(r));
-  }
-  if (!overrides.empty() && !spec.resolved_yaml.empty()) {
-    // The resolved YAML is canonical (absolute paths, every body with a placement): setting the
-    // trimmed attitudes on it and re-emitting keeps it the exact echo of what runs.
-    const std::string source = spec.source_file.empty() ? "resolved case" : spec.source_file;
-    out.spec.resolved_yaml = case_file::parse_case(spec.resolved_yaml, source, ".", overrides).resolved_yaml;
   }
   return out;
 }

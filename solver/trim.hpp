@@ -5,14 +5,14 @@
 #include <utility>
 #include <vector>
 
-#include "solver/case_file/case_spec.hpp"
+#include "solver/simulation_input.hpp"
 
 namespace upanel::solver {
 
 /// How the trim of one body went.
 struct TrimResult {
   std::string body;        ///< body name
-  int body_index = 0;      ///< index in CaseSpec::bodies
+  int body_index = 0;      ///< index in SimulationInput::bodies
   bool converged = false;  ///< |cl - target_cl| < tolerance within max_solves steady solves
   double target_cl = 0.0;  ///< [-]
   double alpha_deg = 0.0;  ///< pitch attitude found (the last one tried when not converged) [deg], nose up +
@@ -24,7 +24,7 @@ struct TrimResult {
 
 /// A case with every `trim`-enabled body set to its trimmed pitch, and how each trim went.
 struct TrimOutcome {
-  case_file::CaseSpec spec;        ///< the input with placement.attitude_deg.y() replaced (resolved_yaml too)
+  SimulationInput input;           ///< the input with every trimmed body's placement.attitude_deg.y() replaced
   std::vector<TrimResult> bodies;  ///< one per trimmed body, in body order
   [[nodiscard]] bool converged() const;
 };
@@ -42,9 +42,9 @@ struct TrimOutcome {
 ///
 /// A trim that does not converge (max_solves reached, a non-finite CL, a zero slope) is
 /// reported in its TrimResult (converged = false, message) and leaves the last pitch tried;
-/// nothing is thrown for it. The resolved YAML of the returned case is the input's with the
-/// trimmed attitudes, so the manifest shows what ran and a re-run converges at the first solve.
+/// nothing is thrown for it. The caller carries the attitudes into its case file
+/// (case_file::with_attitudes), so the manifest shows what ran and a re-run converges at once.
 /// Throws InputError from building the body (bad geometry), as Simulation does.
-[[nodiscard]] TrimOutcome trim_case(const case_file::CaseSpec& spec);
+[[nodiscard]] TrimOutcome trim_case(const SimulationInput& input);
 
 }  // namespace upanel::solver

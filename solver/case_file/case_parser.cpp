@@ -1,4 +1,4 @@
-// Case files: YAML text (plus --set overrides) -> validated CaseSpec and its resolved YAML echo.
+// Case files: YAML text (plus --set overrides) -> validated CaseFile and its resolved YAML echo.
 //
 // The schema is documented key by key in docs/case-format.md; keep the two in step. Reading
 // never stops at the first problem: every reader reports into Diagnostics and carries on with
@@ -28,6 +28,20 @@
 
 namespace upanel::case_file {
 namespace {
+
+using solver::BodySpec;
+using solver::ComponentSpec;
+using solver::DownwashSpec;
+using solver::MotionSpec;
+using solver::Oscillation;
+using solver::PathPoint;
+using solver::Placement;
+using solver::ProbeSpec;
+using solver::ReferenceValues;
+using solver::SolverOptions;
+using solver::TimeSpec;
+using solver::TrimSpec;
+using solver::WakeOptions;
 
 namespace fs = std::filesystem;
 
@@ -198,6 +212,14 @@ class Diagnostics {
     p.field = field;
     p.message = std::move(message);
     problems_.push_back(std::move(p));
+  }
+
+  /// Where a value is, as report() would name it (the message left empty).
+  [[nodiscard]] InputProblem locate(const YAML::Mark& mark, const std::string& field) {
+    report(mark, field, "");
+    InputProblem p = std::move(problems_.back());
+    problems_.pop_back();
+    return p;
   }
 
   void add(InputProblem p) { problems_.push_back(std::move(p)); }
@@ -560,7 +582,7 @@ std::optional<std::string> read_airfoil(Diagnostics& d, const Item& it, const fs
 }
 
 // ------------------------------------------------------------------------------------------
-// The parsed case, with what the resolved YAML needs beyond CaseSpec
+// The parsed case, with what the resolved YAML needs beyond CaseFile
 
 const std::vector<std::string> kGeometryTypes = {"wing",       "sphere", "ellipsoid", "fuselage",
                                                  "revolution", "rotor",  "mesh"};
@@ -605,7 +627,7 @@ struct BodyInput {
 };
 
 struct CaseInput {
-  CaseSpec spec;
+  CaseFile spec;
   ReferenceInput reference;  ///< case-level keys as given
   std::vector<BodyInput> bodies;
   std::vector<std::optional<Item>> probe_bodies;  ///< output.probes[i].body, checked against the bodies
@@ -1932,7 +1954,7 @@ void read_output(Diagnostics& d, const Item& it, CaseInput& in) {
   if (const std::optional<Item> dir = m.get("directory"))
     out.directory = read_string(d, *dir, "a directory path").value_or("");
   out.snapshot_every = m.int_or("snapshot_every", out.snapshot_every, 1);
-  out.section_loads = m.bool_or("section_loads", out.section_loads);
+  in.spec.input.section_loads = m.bool_or("section_loads", in.spec.input.section_loads);
   out.report = m.bool_or("report", out.report);
   if (const std::optional<Item> r = m.get("render")) {
     RenderRequest& rr = out.render;
@@ -1943,11 +1965,16 @@ void read_output(Diagnostics& d, const Item& it, CaseInput& in) {
       rm.check_keys({"camera", "views", "field", "size", "every", "video", "fps", "wake_extent"});
       if (rm.valid()) {
         rr.enabled = true;
-        const std::vector<std::string> cameras{"iso", "top", "side", "front"};
-        const std::vector<std::string> fields{"cp", "mu", "sigma", "velocity"};
+        // The words are the renderer's: the app checks them (app/cmd_render.cpp) at their place here.
         const std::optional<Item> c = rm.get("camera");
-        if (c) rr.camera = read_choice(d, *c, cameras).value_or(rr.camera);
-        if (const std::optional<Item> f = rm.get("field")) rr.field = read_choice(d, *f, fields).value_or(rr.field);
+        if (c) {
+          rr.camera = read_string(d, *c, "a camera name").value_or(rr.camera);
+          rr.camera_at = d.locate(c->mark, c->field);
+        }
+        if (const std::optional<Item> f = rm.get("field")) {
+          rr.field = read_string(d, *f, "a field name").value_or(rr.field);
+          rr.field_at = d.locate(f->mark, f->field);
+        }
         if (const std::optional<Item> vs = rm.get("views")) {
           if (c) d.report(c->mark, c->field, "give either camera (one view) or views (several), not both");
           if (!vs->node.IsSequence() || vs->node.size() == 0) {
@@ -1961,9 +1988,14 @@ void read_output(Diagnostics& d, const Item& it, CaseInput& in) {
               vm.check_keys({"camera", "name", "field"});
               if (!vm.valid()) continue;
               RenderViewSpec view;
-              if (const std::optional<Item> vc = vm.require("camera"))
-                view.camera = read_choice(d, *vc, cameras).value_or(view.camera);
-              if (const std::optional<Item> vf = vm.get("field")) view.field = read_choice(d, *vf, fields).value_or("");
+              if (const std::optional<Item> vc = vm.require("camera")) {
+                view.camera = read_string(d, *vc, "a camera name").value_or(view.camera);
+                view.camera_at = d.locate(vc->mark, vc->field);
+              }
+              if (const std::optional<Item> vf = vm.get("field")) {
+                view.field = read_string(d, *vf, "a field name").value_or("");
+                view.field_at = d.locate(vf->mark, vf->field);
+              }
               view.name = view.camera;
               std::optional<Item> vn = vm.get("name");
               if (vn) view.name = read_name(d, *vn).value_or(view.name);
@@ -2029,7 +2061,7 @@ void read_output(Diagnostics& d, const Item& it, CaseInput& in) {
     if (body) p.body = read_name(d, *body).value_or("");
     in.probe_bodies.push_back(p.body.empty() ? std::nullopt : body);
     if (const std::optional<Item> pt = pm.require("point")) p.point = read_vec3(d, *pt, kCoordinate).value_or(p.point);
-    out.probes.push_back(p);
+    in.spec.input.probes.push_back(p);
   }
 }
 
@@ -2321,10 +2353,10 @@ CaseInput read_case(Diagnostics& d, const Item& root, const fs::path& base_dir) 
   MapView m(d, root);
   m.check_keys(kTopKeys);
   if (!m.valid()) return in;
-  CaseSpec& spec = in.spec;
+  CaseFile& spec = in.spec;
   if (const std::optional<Item> n = m.require("name")) spec.name = read_name(d, *n).value_or("");
   if (const std::optional<Item> desc = m.get("description")) spec.description = read_string(d, *desc).value_or("");
-  if (const std::optional<Item> fs_item = m.get("freestream")) spec.freestream = read_freestream(d, *fs_item);
+  if (const std::optional<Item> fs_item = m.get("freestream")) spec.input.freestream = read_freestream(d, *fs_item);
   in.reference = read_reference(d, m.get("reference"));
 
   if (const std::optional<Item> s = m.get("solver")) {
@@ -2332,16 +2364,16 @@ CaseInput read_case(Diagnostics& d, const Item& root, const fs::path& base_dir) 
     sm.check_keys({"far_field_ratio", "steady_wake_length", "linear_solver"});
     if (const std::optional<Item> ls = sm.get("linear_solver"))
       if (const std::optional<std::string> v = read_choice(d, *ls, {"auto", "dense", "rebuild"}))
-        spec.solver.linear_solver = *v == "dense"     ? SolverOptions::Linear::Dense
-                                    : *v == "rebuild" ? SolverOptions::Linear::Rebuild
-                                                      : SolverOptions::Linear::Auto;
-    spec.solver.far_field_ratio =
-        sm.number_or("far_field_ratio", spec.solver.far_field_ratio, {1.0, kInf, false, false, ""});
-    spec.solver.steady_wake_length =
-        sm.number_or("steady_wake_length", spec.solver.steady_wake_length, {0.0, kInf, true, false, "reference spans"});
+        spec.input.solver.linear_solver = *v == "dense"     ? SolverOptions::Linear::Dense
+                                          : *v == "rebuild" ? SolverOptions::Linear::Rebuild
+                                                            : SolverOptions::Linear::Auto;
+    spec.input.solver.far_field_ratio =
+        sm.number_or("far_field_ratio", spec.input.solver.far_field_ratio, {1.0, kInf, false, false, ""});
+    spec.input.solver.steady_wake_length = sm.number_or("steady_wake_length", spec.input.solver.steady_wake_length,
+                                                        {0.0, kInf, true, false, "reference spans"});
   }
-  if (const std::optional<Item> t = m.get("time")) read_time(d, *t, spec.time);
-  if (const std::optional<Item> w = m.get("wake")) read_wake(d, *w, spec.wake);
+  if (const std::optional<Item> t = m.get("time")) read_time(d, *t, spec.input.time);
+  if (const std::optional<Item> w = m.get("wake")) read_wake(d, *w, spec.input.wake);
   if (const std::optional<Item> o = m.get("output")) read_output(d, *o, in);
   if (const std::optional<Item> v = m.get("validation")) read_validation(d, *v, base_dir, spec.validation);
 
@@ -2385,24 +2417,23 @@ CaseInput read_case(Diagnostics& d, const Item& root, const fs::path& base_dir) 
         body.spec.components.push_back(c.spec);
     }
     if (complete) check_rotor_motion(d, body);
-    if (!spec.time.unsteady) check_steady_motion(d, body);
+    if (!spec.input.time.unsteady) check_steady_motion(d, body);
     if (complete && sound[i]) {
       chain_motion(in.bodies, parent, chain, i);
-      check_reference_velocity(d, body, i, chain[i], spec.freestream);
+      check_reference_velocity(d, body, i, chain[i], spec.input.freestream);
     }
   }
   for (std::size_t i = 0; i < in.bodies.size(); ++i) resolve_downwash(d, in.bodies, i);
   for (std::size_t i = 0; i < in.probe_bodies.size(); ++i) {
     const std::optional<Item>& pb = in.probe_bodies[i];
-    if (pb && body_index(in.bodies, spec.output.probes[i].body) < 0)
-      d.report(pb->mark, pb->field, unknown_body_message(in.bodies, spec.output.probes[i].body));
+    if (pb && body_index(in.bodies, spec.input.probes[i].body) < 0)
+      d.report(pb->mark, pb->field, unknown_body_message(in.bodies, spec.input.probes[i].body));
   }
-  for (BodyInput& body : in.bodies) spec.bodies.push_back(body.spec);
+  for (BodyInput& body : in.bodies) spec.input.bodies.push_back(body.spec);
   // Case-level reference: the keys given there, else the first body's values.
   if (!in.bodies.empty()) {
-    spec.reference = merge_reference(in.reference, ReferenceInput{}, spec.bodies.front().reference);
-    if (spec.wake.core_radius == 0.0)
-      spec.wake.core_radius = kDefaultCoreRadiusFraction * spec.bodies.front().reference.chord;
+    if (spec.input.wake.core_radius == 0.0)
+      spec.input.wake.core_radius = kDefaultCoreRadiusFraction * spec.input.bodies.front().reference.chord;
   }
   return in;
 }
@@ -2735,13 +2766,13 @@ void emit_motion(Writer& w, const MotionSpec& m) {
 }
 
 std::string emit_resolved(const CaseInput& in) {
-  const CaseSpec& spec = in.spec;
+  const CaseFile& spec = in.spec;
   Writer w;
   YAML::Emitter& e = w.e();
   e << YAML::BeginMap;
   w.name("name", spec.name);
   w.str("description", spec.description);
-  w.vec3("freestream", spec.freestream);
+  w.vec3("freestream", spec.input.freestream);
   const ReferenceInput& r = in.reference;
   if (r.area || r.chord || r.span || r.moment_point || r.velocity || r.density || r.velocity_mode) emit_reference(w, r);
   w.key("bodies");
@@ -2793,37 +2824,37 @@ std::string emit_resolved(const CaseInput& in) {
   e << YAML::EndSeq;
   w.key("solver");
   e << YAML::BeginMap;
-  w.num("far_field_ratio", spec.solver.far_field_ratio);
-  w.num("steady_wake_length", spec.solver.steady_wake_length);
-  w.word("linear_solver", spec.solver.linear_solver == SolverOptions::Linear::Dense     ? "dense"
-                          : spec.solver.linear_solver == SolverOptions::Linear::Rebuild ? "rebuild"
-                                                                                        : "auto");
+  w.num("far_field_ratio", spec.input.solver.far_field_ratio);
+  w.num("steady_wake_length", spec.input.solver.steady_wake_length);
+  w.word("linear_solver", spec.input.solver.linear_solver == SolverOptions::Linear::Dense     ? "dense"
+                          : spec.input.solver.linear_solver == SolverOptions::Linear::Rebuild ? "rebuild"
+                                                                                              : "auto");
   e << YAML::EndMap;
-  if (spec.time.unsteady) {
+  if (spec.input.time.unsteady) {
     w.key("time");
     e << YAML::BeginMap;
-    w.num("dt", spec.time.dt);
-    w.integer("steps", spec.time.steps);
-    w.word("start", spec.time.start == TimeSpec::Start::Steady ? "steady" : "impulsive");
-    w.integer("start_rows", spec.time.start_rows);
+    w.num("dt", spec.input.time.dt);
+    w.integer("steps", spec.input.time.steps);
+    w.word("start", spec.input.time.start == TimeSpec::Start::Steady ? "steady" : "impulsive");
+    w.integer("start_rows", spec.input.time.start_rows);
     e << YAML::EndMap;
   }
   w.key("wake");
   e << YAML::BeginMap;
-  w.word("rollup", spec.wake.rollup == WakeOptions::Rollup::Frozen ? "frozen" : "free");
-  w.num("shed_fraction", spec.wake.shed_fraction);
-  w.word("core", spec.wake.core == WakeOptions::Core::Smooth ? "smooth" : "cutoff");
-  w.num("core_radius", spec.wake.core_radius);
+  w.word("rollup", spec.input.wake.rollup == WakeOptions::Rollup::Frozen ? "frozen" : "free");
+  w.num("shed_fraction", spec.input.wake.shed_fraction);
+  w.word("core", spec.input.wake.core == WakeOptions::Core::Smooth ? "smooth" : "cutoff");
+  w.num("core_radius", spec.input.wake.core_radius);
   w.word("body_influence",
-         spec.wake.body_influence == WakeOptions::BodyInfluence::Potential ? "potential" : "velocity");
-  w.num("near_core_factor", spec.wake.near_core_factor);
-  w.integer("max_rows", spec.wake.max_rows);
-  w.word("summation", spec.wake.summation == WakeOptions::Summation::Direct     ? "direct"
-                      : spec.wake.summation == WakeOptions::Summation::Treecode ? "treecode"
-                                                                                : "auto");
-  w.num("treecode_theta", spec.wake.treecode_theta);
-  w.integer("own_potential_rows", spec.wake.own_potential_rows);
-  w.integer("merge_after", spec.wake.merge_after);
+         spec.input.wake.body_influence == WakeOptions::BodyInfluence::Potential ? "potential" : "velocity");
+  w.num("near_core_factor", spec.input.wake.near_core_factor);
+  w.integer("max_rows", spec.input.wake.max_rows);
+  w.word("summation", spec.input.wake.summation == WakeOptions::Summation::Direct     ? "direct"
+                      : spec.input.wake.summation == WakeOptions::Summation::Treecode ? "treecode"
+                                                                                      : "auto");
+  w.num("treecode_theta", spec.input.wake.treecode_theta);
+  w.integer("own_potential_rows", spec.input.wake.own_potential_rows);
+  w.integer("merge_after", spec.input.wake.merge_after);
   e << YAML::EndMap;
   if (!spec.validation.empty()) {
     w.key("validation");
@@ -2855,7 +2886,7 @@ std::string emit_resolved(const CaseInput& in) {
   e << YAML::BeginMap;
   w.str("directory", spec.output.directory);
   w.integer("snapshot_every", spec.output.snapshot_every);
-  w.boolean("section_loads", spec.output.section_loads);
+  w.boolean("section_loads", spec.input.section_loads);
   w.boolean("report", spec.output.report);
   w.key("render");
   if (!spec.output.render.enabled) {
@@ -2886,9 +2917,9 @@ std::string emit_resolved(const CaseInput& in) {
     e << YAML::EndMap;
   }
   w.key("probes");
-  if (spec.output.probes.empty()) e << YAML::Flow;
+  if (spec.input.probes.empty()) e << YAML::Flow;
   e << YAML::BeginSeq;
-  for (const ProbeSpec& p : spec.output.probes) {
+  for (const ProbeSpec& p : spec.input.probes) {
     e << YAML::Flow << YAML::BeginMap;
     w.name("name", p.name);
     w.name("body", p.body);
@@ -2950,7 +2981,7 @@ std::size_t count_yaml_documents(const std::string& text) {
 
 }  // namespace
 
-CaseSpec parse_case(const std::string& yaml_text, const std::string& source_name, const std::string& base_dir,
+CaseFile parse_case(const std::string& yaml_text, const std::string& source_name, const std::string& base_dir,
                     const std::vector<std::string>& overrides) {
   Diagnostics d(source_name);
   YAML::Node root;
@@ -2992,7 +3023,7 @@ CaseSpec parse_case(const std::string& yaml_text, const std::string& source_name
   return in.spec;
 }
 
-CaseSpec load_case(const std::string& path, const std::vector<std::string>& overrides) {
+CaseFile load_case(const std::string& path, const std::vector<std::string>& overrides) {
   std::ifstream file(path, std::ios::binary);
   std::error_code ec;
   if (!file || fs::is_directory(path, ec))
@@ -3001,9 +3032,22 @@ CaseSpec load_case(const std::string& path, const std::vector<std::string>& over
   std::ostringstream text;
   text << file.rdbuf();
   const fs::path dir = fs::absolute(fs::path(path), ec).parent_path();
-  CaseSpec spec = parse_case(text.str(), path, dir.string(), overrides);
-  spec.source_file = path;
+  CaseFile spec = parse_case(text.str(), path, dir.string(), overrides);
+  spec.source_file = spec.input.source_file = path;
   return spec;
+}
+
+CaseFile with_attitudes(const CaseFile& c, const std::vector<std::pair<int, Eigen::Vector3d>>& attitudes) {
+  std::vector<std::string> overrides;
+  for (const auto& [body, att] : attitudes)
+    overrides.push_back("bodies." + std::to_string(body) + ".placement.attitude_deg=[" + format_number(att.x()) + "," +
+                        format_number(att.y()) + "," + format_number(att.z()) + "]");
+  // The resolved YAML is canonical (absolute paths, every body with a placement).
+  const std::string source = c.source_file.empty() ? "resolved case" : c.source_file;
+  CaseFile out = parse_case(c.resolved_yaml, source, ".", overrides);
+  out.source_file = c.source_file;
+  out.input.source_file = c.input.source_file;
+  return out;
 }
 
 }  // namespace upanel::case_file

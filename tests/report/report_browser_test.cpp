@@ -52,16 +52,20 @@ std::size_t count_of(const std::string& text, const std::string& what) {
   return n;
 }
 
+/// A case built in code, with the name and description a case file would give it.
+struct NamedCase {
+  std::string name, description;
+  solver::SimulationInput input;
+};
+
 /// Writes a run directory from `spec` the way `upanel run` does (snapshots, loads, sections, probes).
-snapshot::RunSummary solve_into(const case_file::CaseSpec& spec, const std::string& dir) {
-  solver::Simulation sim(spec);
+snapshot::RunSummary solve_into(const NamedCase& spec, const std::string& dir) {
+  solver::Simulation sim(spec.input);
   snapshot::RunInfo info;
   info.case_name = spec.name;
   info.case_description = spec.description;
   info.case_file = "(built in report_browser_test)";
-  info.case_yaml = spec.resolved_yaml.empty()
-                       ? "# case built in code: tests/support/test_cases.hpp\nname: " + spec.name + "\n"
-                       : spec.resolved_yaml;
+  info.case_yaml = "# case built in code: tests/support/test_cases.hpp\nname: " + spec.name + "\n";
   info.upanel_version = "test";
   info.started_utc = testing::kFixtureStarted;
   info.machine = "test machine";
@@ -83,13 +87,10 @@ snapshot::RunSummary solve_into(const case_file::CaseSpec& spec, const std::stri
     const solver::Simulation& sim;
     ToDisk(snapshot::RunDirectoryWriter& writer, const solver::Simulation& s) : w(writer), sim(s) {}
     void on_step(const solver::StepResult& r) override {
-      if (r.write_snapshot)
-        w.write_step(r.snapshot, r.loads);
-      else
-        w.write_loads(r.snapshot.time, r.loads);
+      w.write_step(r.snapshot, r.loads);
       snapshot::append_sections(w, r.sections);
       std::vector<std::string> names;
-      for (const case_file::ProbeSpec& p : sim.spec().output.probes) names.push_back(p.name);
+      for (const solver::ProbeSpec& p : sim.input().probes) names.push_back(p.name);
       snapshot::append_probes(w, r.snapshot.time, names, r.probes);
     }
   } to_disk(writer, sim);
@@ -158,12 +159,12 @@ void write_wagner_validation(const std::string& dir, double cl_inf) {
   std::ofstream(fs::path(dir) / "validation.json") << v.dump(2);
 }
 
-case_file::CaseSpec wagner_spec(double dt, int steps) {
-  case_file::CaseSpec c = testing::wagner_case(6.0, "0012", 8, 10, 5.0, dt, steps);
-  c.name = "wagner_dt" + std::string(dt < 0.2 ? "0125" : "025");
-  c.description = "Impulsively started rectangular NACA 0012 wing, AR 6, alpha 5 deg, U dt / c = " + format_exact(dt);
-  c.output.probes.push_back({"root_upper", "wing", Eigen::Vector3d(0.1, 0.2, 0.05)});
-  c.output.probes.push_back({"tip_lower", "wing", Eigen::Vector3d(0.3, 2.8, -0.04)});
+NamedCase wagner_spec(double dt, int steps) {
+  NamedCase c{"wagner_dt" + std::string(dt < 0.2 ? "0125" : "025"),
+              "Impulsively started rectangular NACA 0012 wing, AR 6, alpha 5 deg, U dt / c = " + format_exact(dt),
+              testing::wagner_case(6.0, "0012", 8, 10, 5.0, dt, steps)};
+  c.input.probes.push_back({"root_upper", "wing", Eigen::Vector3d(0.1, 0.2, 0.05)});
+  c.input.probes.push_back({"tip_lower", "wing", Eigen::Vector3d(0.3, 2.8, -0.04)});
   return c;
 }
 
@@ -179,9 +180,8 @@ std::string test_root() {
 
 /// The steady wing (rendered: one frame); returns its CL, the CL(inf) of the impulsive starts.
 double make_steady(const std::string& dir) {
-  case_file::CaseSpec steady = testing::wing_case(6.0, 1.0, false, "0012", 5.0, 8, 10, geometry::Spacing::Cosine);
-  steady.name = "wing_steady";
-  steady.description = "Rectangular NACA 0012 wing, AR 6, alpha 5 deg (steady)";
+  const NamedCase steady{"wing_steady", "Rectangular NACA 0012 wing, AR 6, alpha 5 deg (steady)",
+                         testing::wing_case(6.0, 1.0, false, "0012", 5.0, 8, 10, geometry::Spacing::Cosine)};
   solve_into(steady, dir);
   render_into(dir);
   const snapshot::RunDirectory s = snapshot::read_run_directory(dir);

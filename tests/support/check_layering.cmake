@@ -6,7 +6,7 @@ set(violations "")
 
 # Every module folder and the project folders its files may include besides their own. A folder
 # absent from a list is a layer above (or beside) it: including it is a back edge or a cycle.
-set(modules common kernels geometry surface snapshot case_file solver render report)
+set(modules common kernels geometry surface snapshot solver case_file render report)
 set(dir_common solver/common)
 set(dir_kernels solver/kernels)
 set(dir_geometry solver/geometry)
@@ -21,8 +21,8 @@ set(allowed_kernels common)
 set(allowed_geometry common)
 set(allowed_surface common geometry)
 set(allowed_snapshot common)
-set(allowed_case_file common geometry surface)
-set(allowed_solver common kernels geometry surface snapshot case_file)
+set(allowed_case_file common geometry surface solver)
+set(allowed_solver common kernels geometry surface snapshot)
 # R2/R3: render and report see the run directory only, and not each other.
 set(allowed_render common snapshot)
 set(allowed_report common snapshot)

@@ -5,21 +5,20 @@
 #include <numbers>
 #include <string>
 
-#include "solver/case_file/case_spec.hpp"
 #include "solver/geometry/revolution.hpp"
+#include "solver/simulation_input.hpp"
 
 namespace upanel::testing {
 
 /// A sphere of radius r centred at `centre`, moving with `velocity`, lat-long paneled.
-inline case_file::CaseSpec sphere_case(double r, int axial, int azimuthal, const Eigen::Vector3d& velocity,
-                                       const Eigen::Vector3d& centre = Eigen::Vector3d::Zero()) {
-  case_file::CaseSpec c;
-  c.name = "sphere";
-  case_file::BodySpec b;
+inline solver::SimulationInput sphere_case(double r, int axial, int azimuthal, const Eigen::Vector3d& velocity,
+                                           const Eigen::Vector3d& centre = Eigen::Vector3d::Zero()) {
+  solver::SimulationInput c;
+  solver::BodySpec b;
   b.name = "sphere";
-  case_file::ComponentSpec s;
+  solver::ComponentSpec s;
   s.name = "sphere";
-  s.kind = case_file::ComponentSpec::Kind::Revolution;
+  s.kind = solver::ComponentSpec::Kind::Revolution;
   s.revolution.profile = geometry::sphere_profile(r);
   s.revolution.axial_panels = axial;
   s.revolution.azimuthal_panels = azimuthal;
@@ -32,22 +31,20 @@ inline case_file::CaseSpec sphere_case(double r, int axial, int azimuthal, const
   b.reference.span = 2.0 * r;
   b.reference.moment_point = Eigen::Vector3d::Zero();
   c.bodies.push_back(b);
-  c.reference = b.reference;
   return c;
 }
 
 /// A wing of the given planform (rectangular when `elliptic` is false), NACA section,
 /// pitched by alpha_deg, moving at `velocity` (or fixed in `freestream`).
-inline case_file::CaseSpec wing_case(double span, double root_chord, bool elliptic, const std::string& airfoil,
-                                     double alpha_deg, int chordwise, int spanwise,
-                                     geometry::Spacing spanwise_spacing) {
-  case_file::CaseSpec c;
-  c.name = "wing";
-  case_file::BodySpec b;
+inline solver::SimulationInput wing_case(double span, double root_chord, bool elliptic, const std::string& airfoil,
+                                         double alpha_deg, int chordwise, int spanwise,
+                                         geometry::Spacing spanwise_spacing) {
+  solver::SimulationInput c;
+  solver::BodySpec b;
   b.name = "wing";
-  case_file::ComponentSpec w;
+  solver::ComponentSpec w;
   w.name = "wing";
-  w.kind = case_file::ComponentSpec::Kind::Wing;
+  w.kind = solver::ComponentSpec::Kind::Wing;
   w.wing.mirror = true;
   w.wing.planform = elliptic ? geometry::Planform::Elliptic : geometry::Planform::Stations;
   geometry::WingStation root, tip;
@@ -72,7 +69,6 @@ inline case_file::CaseSpec wing_case(double span, double root_chord, bool ellipt
   b.reference.chord = area / span;
   b.reference.moment_point = Eigen::Vector3d(0.25 * root_chord, 0.0, 0.0);
   c.bodies.push_back(b);
-  c.reference = b.reference;
   return c;
 }
 
@@ -82,14 +78,14 @@ namespace upanel::testing {
 
 /// The paper's impulsive start (Fig. 2): a rectangular wing of aspect ratio `ar` started
 /// impulsively at speed U = 1 m/s at incidence alpha_deg, time step dt_c chords per step.
-inline case_file::CaseSpec wagner_case(double ar, const std::string& airfoil, int chordwise, int spanwise,
-                                       double alpha_deg, double dt_c, int steps) {
-  case_file::CaseSpec c = wing_case(ar, 1.0, false, airfoil, alpha_deg, chordwise, spanwise, geometry::Spacing::Cosine);
-  c.name = "wagner";
+inline solver::SimulationInput wagner_case(double ar, const std::string& airfoil, int chordwise, int spanwise,
+                                           double alpha_deg, double dt_c, int steps) {
+  solver::SimulationInput c =
+      wing_case(ar, 1.0, false, airfoil, alpha_deg, chordwise, spanwise, geometry::Spacing::Cosine);
   c.time.unsteady = true;
   c.time.dt = dt_c;  // U = 1 m/s, c = 1 m
   c.time.steps = steps;
-  c.time.start = case_file::TimeSpec::Start::Impulsive;
+  c.time.start = solver::TimeSpec::Start::Impulsive;
   return c;
 }
 

@@ -45,12 +45,12 @@ constexpr const char* kImpulsiveWingBody = R"(  - name: wing
 
 /// An AR-8 wing started impulsively at 6 degrees, free wake: after 40 steps its wake has
 /// 40 x 24 = 960 panels, rolled up at the tips.
-case_file::CaseSpec impulsive_wing(const std::vector<std::string>& sets) {
+solver::SimulationInput impulsive_wing(const std::vector<std::string>& sets) {
   const std::string text =
       std::string("name: impulsive_wing\nbodies:\n") + kImpulsiveWingBody + R"(time: {dt: 0.25, steps: 40}
 output: {section_loads: false, report: false}
 )";
-  return case_file::parse_case(text, "impulsive_wing.yaml", ".", sets);
+  return case_file::parse_case(text, "impulsive_wing.yaml", ".", sets).input;
 }
 
 /// Columns smaller than this (side force and rolling moment of a symmetric wing: round-off) are
@@ -69,7 +69,7 @@ struct Outcome {
   testing::Capture capture;
 };
 
-Outcome run(const case_file::CaseSpec& spec) {
+Outcome run(const solver::SimulationInput& spec) {
   Outcome r;
   solver::Simulation sim(spec);
   r.summary = sim.run({&r.capture});
@@ -181,7 +181,7 @@ time: {dt: 0.25, steps: 24}
 wake: {merge_after: 8}
 output: {section_loads: false, report: false}
 )";
-    return case_file::parse_case(text, "wing_and_sphere.yaml");
+    return case_file::parse_case(text, "wing_and_sphere.yaml").input;
   };
   const Outcome near = run(with_sphere(-0.3));
   const Outcome far = run(with_sphere(6.0));

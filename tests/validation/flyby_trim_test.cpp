@@ -18,7 +18,7 @@ constexpr double kTrimTolerance = 1e-4;
 /// secant steps; more means the iteration has gone wrong (the default limit is 10).
 constexpr int kMaxExpectedSolves = 5;
 
-case_file::CaseSpec wing_case(const std::string& trim) {
+case_file::CaseFile wing_file(const std::string& trim) {
   return case_file::parse_case(R"(
 name: trim_wing
 bodies:
@@ -32,7 +32,9 @@ output: {section_loads: false, report: false}
                                "trim_wing.yaml");
 }
 
-double steady_cl(const case_file::CaseSpec& spec) {
+solver::SimulationInput wing_case(const std::string& trim) { return wing_file(trim).input; }
+
+double steady_cl(const solver::SimulationInput& spec) {
   solver::Simulation sim(spec);
   testing::Capture cap;
   const snapshot::RunSummary s = sim.run({&cap});
@@ -42,20 +44,23 @@ double steady_cl(const case_file::CaseSpec& spec) {
 
 TEST(FlybyTrim, RectangularWingTrimmedToCLGivesThatCL) {
   // Yawed 30 deg and flying along its own nose: the pitch is about the body's own y axis.
-  const case_file::CaseSpec spec = wing_case("{target_cl: 0.5}");
-  const solver::TrimOutcome out = solver::trim_case(spec);
+  const case_file::CaseFile file = wing_file("{target_cl: 0.5}");
+  const solver::TrimOutcome out = solver::trim_case(file.input);
   ASSERT_EQ(out.bodies.size(), 1u);
   const solver::TrimResult& r = out.bodies.front();
   ASSERT_TRUE(r.converged) << r.message;
   EXPECT_LE(r.solves, kMaxExpectedSolves);
-  const double cl = steady_cl(out.spec);
+  const double cl = steady_cl(out.input);
   std::printf("trimmed pitch %.4f deg in %d solves; CL expected 0.5, actual %.6f, error %.2e, tolerance %.0e\n",
               r.alpha_deg, r.solves, cl, std::abs(cl - 0.5), kTrimTolerance);
   EXPECT_NEAR(cl, 0.5, kTrimTolerance);
-  EXPECT_DOUBLE_EQ(out.spec.bodies.front().placement.attitude_deg.y(), r.alpha_deg);
-  EXPECT_DOUBLE_EQ(out.spec.bodies.front().placement.attitude_deg.z(), 30.0);
-  // The resolved case carries the trimmed pitch, so a re-run converges at its first solve.
-  const case_file::CaseSpec again = case_file::parse_case(out.spec.resolved_yaml, "resolved.yaml");
+  EXPECT_DOUBLE_EQ(out.input.bodies.front().placement.attitude_deg.y(), r.alpha_deg);
+  EXPECT_DOUBLE_EQ(out.input.bodies.front().placement.attitude_deg.z(), 30.0);
+  // The case file with the trimmed attitude carries it in its resolved echo, so a re-run
+  // converges at its first solve.
+  const case_file::CaseFile trimmed =
+      case_file::with_attitudes(file, {{0, out.input.bodies.front().placement.attitude_deg}});
+  const solver::SimulationInput again = case_file::parse_case(trimmed.resolved_yaml, "resolved.yaml").input;
   EXPECT_DOUBLE_EQ(again.bodies.front().placement.attitude_deg.y(), r.alpha_deg);
   const solver::TrimOutcome twice = solver::trim_case(again);
   EXPECT_EQ(twice.bodies.front().solves, 1);

@@ -29,7 +29,7 @@ constexpr double kMinRollRange = 0.03;
 /// same forward speed and sliding sideways at 2.5 m/s from y = 4 m to y = 0 m, so the right
 /// tip vortex passes under its span from its left tip to its right tip (and the rolling moment
 /// swings through zero) at `z` below the origin.
-case_file::CaseSpec crossing_case(double z) {
+solver::SimulationInput crossing_case(double z) {
   const std::string text = R"(
 name: vortex_crossing
 bodies:
@@ -45,7 +45,7 @@ bodies:
 time: {dt: 0.04, steps: 40, start: steady}
 output: {section_loads: false, report: false}
 )";
-  return case_file::parse_case(text, "vortex_crossing.yaml");
+  return case_file::parse_case(text, "vortex_crossing.yaml").input;
 }
 
 struct Crossing {
@@ -116,8 +116,8 @@ TEST(FlybyWakeCrossing, InsideTheSheetHasNoSpike) {
 /// The paper's potential form on the same pass, to show what the velocity form fixes: it must
 /// still spike (S > 1), else the test above would prove nothing about the treatment.
 TEST(FlybyWakeCrossing, PotentialFormSpikesWhereVelocityFormIsSmooth) {
-  case_file::CaseSpec spec = crossing_case(-0.14);
-  spec.wake.body_influence = case_file::WakeOptions::BodyInfluence::Potential;
+  solver::SimulationInput spec = crossing_case(-0.14);
+  spec.wake.body_influence = solver::WakeOptions::BodyInfluence::Potential;
   solver::Simulation sim(spec);
   testing::Capture cap;
   sim.run({&cap});
@@ -141,7 +141,7 @@ struct Pair {
   testing::Capture a, b;
 };
 
-Pair run_pair(const case_file::CaseSpec& first, const case_file::CaseSpec& second) {
+Pair run_pair(const solver::SimulationInput& first, const solver::SimulationInput& second) {
   Pair p;
   solver::Simulation s1(first), s2(second);
   p.first = s1.run({&p.a});
@@ -153,11 +153,11 @@ Pair run_pair(const case_file::CaseSpec& first, const case_file::CaseSpec& secon
 }
 
 TEST(FlybyWakeCrossing, BlockPreconditionedGmresMatchesDenseLu) {
-  case_file::CaseSpec dense = crossing_case(-0.8);
-  dense.solver.linear_solver = case_file::SolverOptions::Linear::Dense;
+  solver::SimulationInput dense = crossing_case(-0.8);
+  dense.solver.linear_solver = solver::SolverOptions::Linear::Dense;
   dense.time.steps = 15;
-  case_file::CaseSpec gmres = dense;
-  gmres.solver.linear_solver = case_file::SolverOptions::Linear::Auto;
+  solver::SimulationInput gmres = dense;
+  gmres.solver.linear_solver = solver::SolverOptions::Linear::Auto;
   const Pair p = run_pair(dense, gmres);
   const snapshot::RunSummary &rd = p.first, &rg = p.second;
   const testing::Capture &cd = p.a, &cg = p.b;
@@ -183,11 +183,11 @@ constexpr double kMaxTreecodeLoadDifference = 2e-4;
 constexpr double kCoefficientFloor = 0.01;
 
 TEST(FlybyWakeCrossing, TreecodeMatchesDirectSummation) {
-  case_file::CaseSpec direct = crossing_case(-0.8);
+  solver::SimulationInput direct = crossing_case(-0.8);
   direct.time.steps = 15;
-  direct.wake.summation = case_file::WakeOptions::Summation::Direct;
-  case_file::CaseSpec tree = direct;
-  tree.wake.summation = case_file::WakeOptions::Summation::Treecode;
+  direct.wake.summation = solver::WakeOptions::Summation::Direct;
+  solver::SimulationInput tree = direct;
+  tree.wake.summation = solver::WakeOptions::Summation::Treecode;
   const Pair p = run_pair(direct, tree);
   std::string where;
   const double worst = testing::max_relative_load_difference(p.a, p.b, kCoefficientFloor, &where);

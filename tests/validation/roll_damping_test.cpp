@@ -70,7 +70,7 @@ bodies:
 time: {dt: 0.015, steps: 80}
 output: {section_loads: false, report: false}
 )";
-  const case_file::CaseSpec spec = case_file::parse_case(text, "rolling_wing.yaml");
+  const solver::SimulationInput spec = case_file::parse_case(text, "rolling_wing.yaml").input;
   solver::Simulation sim(spec);
   testing::Capture cap;
   const snapshot::RunSummary s = sim.run({&cap});

@@ -99,7 +99,7 @@ std::vector<double> harmonic_amplitudes(std::vector<double> x) {
 }
 
 TEST(RotorFuselage, TransducerSpectrumPeaksAtBladePassage) {
-  solver::Simulation sim(case_file::parse_case(kReducedCase, "rotor_fuselage_reduced.yaml"));
+  solver::Simulation sim(case_file::parse_case(kReducedCase, "rotor_fuselage_reduced.yaml").input);
   Capture cap;
   const snapshot::RunSummary summary = sim.run({&cap});
   ASSERT_EQ(summary.status, snapshot::RunStatus::Completed) << summary.message;
@@ -180,8 +180,8 @@ TEST(RotorFuselage, DownwashChangesCpUnderTheDiskByCrossFlowTheory) {
   const double v_i = lambda_i * kTipSpeed;
 
   Capture off, on;
-  solver::Simulation(case_file::parse_case(fuselage_case(false, ct), "off.yaml")).run({&off});
-  solver::Simulation(case_file::parse_case(fuselage_case(true, ct), "on.yaml")).run({&on});
+  solver::Simulation(case_file::parse_case(fuselage_case(false, ct), "off.yaml").input).run({&off});
+  solver::Simulation(case_file::parse_case(fuselage_case(true, ct), "on.yaml").input).run({&on});
   const snapshot::Snapshot& a = off.snapshot;
   const snapshot::Snapshot& b = on.snapshot;
   ASSERT_EQ(a.num_faces(), b.num_faces());

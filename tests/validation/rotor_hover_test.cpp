@@ -91,16 +91,15 @@ geometry::RotorSpec rotor_spec(const HoverRotor& h) {
 
 /// The hover case as the parser would make it from `type: rotor` (blades blade1..N at their
 /// azimuths, hub at the origin, shaft +z, ccw spin), in still air with a free wake.
-case_file::CaseSpec hover_case(const HoverRotor& h) {
-  case_file::CaseSpec c;
-  c.name = "hover";
-  case_file::BodySpec b;
+solver::SimulationInput hover_case(const HoverRotor& h) {
+  solver::SimulationInput c;
+  solver::BodySpec b;
   b.name = "rotor";
   const geometry::RotorSpec rotor = rotor_spec(h);
   for (const geometry::RotorBlade& blade : geometry::make_rotor_blades(rotor)) {
-    case_file::ComponentSpec comp;
+    solver::ComponentSpec comp;
     comp.name = blade.name;
-    comp.kind = case_file::ComponentSpec::Kind::Wing;
+    comp.kind = solver::ComponentSpec::Kind::Wing;
     comp.wing = blade.wing;
     comp.placement.attitude_deg = Eigen::Vector3d(0.0, 0.0, blade.yaw_deg);
     b.components.push_back(comp);
@@ -112,22 +111,21 @@ case_file::CaseSpec hover_case(const HoverRotor& h) {
   b.reference.chord = h.chord;
   b.reference.moment_point = Eigen::Vector3d::Zero();
   b.reference.velocity = 2.0 * std::numbers::pi * h.rev_per_s * h.radius;  // tip speed
-  b.reference.velocity_mode = case_file::ReferenceValues::VrefMode::Local;
+  b.reference.velocity_mode = solver::ReferenceValues::VrefMode::Local;
   c.bodies.push_back(b);
-  c.reference = b.reference;
   c.time.unsteady = true;
   c.time.dt = 1.0 / (h.rev_per_s * h.steps_per_rev);
   c.time.steps = static_cast<int>(std::lround(h.revolutions * h.steps_per_rev));
-  c.time.start = case_file::TimeSpec::Start::Impulsive;
-  c.wake.rollup = case_file::WakeOptions::Rollup::Free;
+  c.time.start = solver::TimeSpec::Start::Impulsive;
+  c.wake.rollup = solver::WakeOptions::Rollup::Free;
   // A smooth core of a fifth of the chord: the tip vortex of one blade passes close under the
   // next within a revolution in hover (no inflow yet), and a cutoff core lets that encounter
   // kick wake points about. The core is far smaller than the vortex spacing, so the induced
   // inflow on the disk is not changed by it.
-  c.wake.core = case_file::WakeOptions::Core::Smooth;
+  c.wake.core = solver::WakeOptions::Core::Smooth;
   c.wake.core_radius = 0.2 * h.chord;
   c.wake.own_potential_rows = std::max(4, h.steps_per_rev / 4);
-  c.output.section_loads = false;
+  c.section_loads = false;
   return c;
 }
 

@@ -103,10 +103,10 @@ TEST(GalileanInvariance, MovingBodyInStillFluidEqualsFixedBodyInStream) {
   // the kernels' differences, so 1e-16 * 5e3 * (condition of the solve ~ 1e2-1e3) ~ 1e-10..1e-9;
   // 1e-8 keeps a margin while a frame error (order 1e-3 and up) still fails clearly.
   constexpr double kTolerance = 1e-8;
-  case_file::CaseSpec moving = testing::wing_case(6.0, 1.0, false, "0012", 5.0, 12, 16, geometry::Spacing::Cosine);
+  solver::SimulationInput moving = testing::wing_case(6.0, 1.0, false, "0012", 5.0, 12, 16, geometry::Spacing::Cosine);
   moving.bodies[0].placement.position = Eigen::Vector3d(250.0, -40.0, 10.0);
   moving.bodies[0].motion.velocity = Eigen::Vector3d(-10.0, 0.0, 0.0);
-  case_file::CaseSpec fixed = moving;
+  solver::SimulationInput fixed = moving;
   fixed.bodies[0].placement.position = Eigen::Vector3d::Zero();
   fixed.bodies[0].motion.velocity = Eigen::Vector3d::Zero();
   fixed.freestream = Eigen::Vector3d(10.0, 0.0, 0.0);
@@ -140,7 +140,7 @@ struct WingResult {
 WingResult elliptic_wing(double alpha_deg, double aspect_ratio, int chordwise, int spanwise) {
   const double span = 8.0;
   const double root_chord = 4.0 * span / (std::numbers::pi * aspect_ratio);
-  case_file::CaseSpec c =
+  solver::SimulationInput c =
       testing::wing_case(span, root_chord, true, "0012", alpha_deg, chordwise, spanwise, geometry::Spacing::Cosine);
   solver::Simulation sim(c);
   Capture cap;

@@ -37,7 +37,7 @@ struct WagnerError {
 WagnerError wagner_error(int chordwise, int spanwise, double dt_c, bool print, double s_end = 16.0) {
   const double alpha = 5.0;
   const int steps = static_cast<int>(std::lround(0.5 * s_end / dt_c));
-  case_file::CaseSpec steady =
+  solver::SimulationInput steady =
       testing::wing_case(50.0, 1.0, false, "0015", alpha, chordwise, spanwise, geometry::Spacing::Cosine);
   Capture cs;
   solver::Simulation(steady).run({&cs});
@@ -86,7 +86,7 @@ TEST(Wagner, ImpulsiveStartFollowsWagnerAndConvergesWithTimeStep) {
 TEST(Kelvin, CirculationOfBodyPlusWakeIsConservedEveryStep) {
   // Bound circulation equals the circulation shed into the wake, to round-off of the sums.
   constexpr double kRoundOff = 1e-12;
-  case_file::CaseSpec c = testing::wagner_case(6.0, "0012", 8, 10, 5.0, 0.25, 12);
+  solver::SimulationInput c = testing::wagner_case(6.0, "0012", 8, 10, 5.0, 0.25, 12);
   Capture cap;
   const snapshot::RunSummary s = solver::Simulation(c).run({&cap});
   const double err = s.diagnostics.at("kelvin.max_relative_error");
@@ -101,11 +101,11 @@ TEST(SteadyLimit, LongAfterAnImpulsiveStartLoadsMatchTheSteadySolver) {
   // (the bound). Frozen wake: the steady solver's wake is flat, so the comparison
   // isolates the time stepping from the (small) effect of rollup.
   constexpr double kRelativeTolerance = 0.01;
-  case_file::CaseSpec steady = testing::wing_case(6.0, 1.0, false, "0012", 5.0, 10, 16, geometry::Spacing::Cosine);
+  solver::SimulationInput steady = testing::wing_case(6.0, 1.0, false, "0012", 5.0, 10, 16, geometry::Spacing::Cosine);
   Capture cs;
   solver::Simulation(steady).run({&cs});
-  case_file::CaseSpec c = testing::wagner_case(6.0, "0012", 10, 16, 5.0, 0.25, 80);
-  c.wake.rollup = case_file::WakeOptions::Rollup::Frozen;
+  solver::SimulationInput c = testing::wagner_case(6.0, "0012", 10, 16, 5.0, 0.25, 80);
+  c.wake.rollup = solver::WakeOptions::Rollup::Frozen;
   Capture cu;
   solver::Simulation(c).run({&cu});
   for (const char* name : {"wing.CL", "wing.CM"}) {
@@ -116,7 +116,7 @@ TEST(SteadyLimit, LongAfterAnImpulsiveStartLoadsMatchTheSteadySolver) {
   }
   // With a free wake the rolled-up wake changes the lift a little, still within 2 %.
   constexpr double kFreeWakeTolerance = 0.02;
-  c.wake.rollup = case_file::WakeOptions::Rollup::Free;
+  c.wake.rollup = solver::WakeOptions::Rollup::Free;
   Capture cf;
   solver::Simulation(c).run({&cf});
   const double err = std::abs(cf.load("wing.CL") / cs.load("wing.CL") - 1.0);
@@ -126,14 +126,14 @@ TEST(SteadyLimit, LongAfterAnImpulsiveStartLoadsMatchTheSteadySolver) {
 }
 
 /// Two wings flying as mirror images of each other about the world x-z plane.
-case_file::CaseSpec mirror_pair() {
-  case_file::CaseSpec c = testing::wagner_case(4.0, "0012", 6, 8, 4.0, 0.2, 12);
-  case_file::BodySpec a = c.bodies[0];
+solver::SimulationInput mirror_pair() {
+  solver::SimulationInput c = testing::wagner_case(4.0, "0012", 6, 8, 4.0, 0.2, 12);
+  solver::BodySpec a = c.bodies[0];
   a.name = "left";
   a.placement.position = Eigen::Vector3d(0.3, -2.6, 0.1);
   a.placement.attitude_deg = Eigen::Vector3d(3.0, 4.0, 10.0);
   a.motion.velocity = Eigen::Vector3d(-1.0, 0.15, 0.02);
-  case_file::BodySpec b = a;
+  solver::BodySpec b = a;
   b.name = "right";
   b.placement.position.y() = -a.placement.position.y();
   b.placement.attitude_deg = Eigen::Vector3d(-3.0, 4.0, -10.0);  // mirror: roll and yaw change sign
@@ -171,11 +171,11 @@ TEST(Invariance, MovingTheWholeConfigurationLeavesBodyAxisLoadsUnchanged) {
   // motion: loads in body and wind axes must not change (round-off with coordinates of
   // ~100 m on 0.1 m panels).
   constexpr double kTolerance = 1e-8;
-  const case_file::CaseSpec base = mirror_pair();
-  case_file::CaseSpec moved = base;
+  const solver::SimulationInput base = mirror_pair();
+  solver::SimulationInput moved = base;
   const Eigen::Matrix3d q = solver::rotation_from_euler_deg(Eigen::Vector3d(20.0, -35.0, 120.0));
   const Eigen::Vector3d shift(80.0, -45.0, 30.0);
-  for (case_file::BodySpec& b : moved.bodies) {
+  for (solver::BodySpec& b : moved.bodies) {
     const Eigen::Matrix3d r = q * solver::rotation_from_euler_deg(b.placement.attitude_deg);
     // Euler angles (roll, pitch, yaw) of q * R for R = Rz Ry Rx.
     const Eigen::Vector3d ypr = r.eulerAngles(2, 1, 0);
@@ -202,8 +202,8 @@ TEST(GalileanInvariance, UnsteadyMovingWingEqualsFixedWingInStream) {
   // The impulsive start seen from the fluid (wing moving at -U) and from the wing (fixed in a
   // stream +U, wake convected by the stream): same loads and wake strengths.
   constexpr double kTolerance = 1e-8;
-  case_file::CaseSpec moving = testing::wagner_case(6.0, "0012", 8, 10, 5.0, 0.25, 12);
-  case_file::CaseSpec fixed = moving;
+  solver::SimulationInput moving = testing::wagner_case(6.0, "0012", 8, 10, 5.0, 0.25, 12);
+  solver::SimulationInput fixed = moving;
   fixed.bodies[0].motion.velocity = Eigen::Vector3d::Zero();
   fixed.freestream = Eigen::Vector3d(1.0, 0.0, 0.0);
   Capture a, b;
@@ -225,11 +225,11 @@ TEST(SteadyStart, StartsFromTheSteadySolutionWithoutAStartingTransient) {
   // impulsive-start transient (which would start ~40 % low): within 1.5 % throughout.
   constexpr double kStep0Tolerance = 0.005;
   constexpr double kDriftTolerance = 0.015;
-  case_file::CaseSpec steady = testing::wing_case(6.0, 1.0, false, "0012", 5.0, 10, 16, geometry::Spacing::Cosine);
+  solver::SimulationInput steady = testing::wing_case(6.0, 1.0, false, "0012", 5.0, 10, 16, geometry::Spacing::Cosine);
   Capture cs;
   solver::Simulation(steady).run({&cs});
-  case_file::CaseSpec c = testing::wagner_case(6.0, "0012", 10, 16, 5.0, 0.25, 16);
-  c.time.start = case_file::TimeSpec::Start::Steady;
+  solver::SimulationInput c = testing::wagner_case(6.0, "0012", 10, 16, 5.0, 0.25, 16);
+  c.time.start = solver::TimeSpec::Start::Steady;
   c.time.start_rows = 20;
   Capture cu;
   solver::Simulation(c).run({&cu});
@@ -252,7 +252,7 @@ TEST(SectionLoads, StripsAddUpToTheWingLoads) {
   // on a wing of aspect ratio 6 (0.5 % allowed); the mid-span section lift of the AR-6 wing
   // must lie above the wing's CL (it carries more than the average, less than 2-D).
   constexpr double kSumTolerance = 0.005;
-  case_file::CaseSpec c = testing::wagner_case(6.0, "0012", 10, 16, 5.0, 0.25, 8);
+  solver::SimulationInput c = testing::wagner_case(6.0, "0012", 10, 16, 5.0, 0.25, 8);
   Capture cap;
   solver::Simulation(c).run({&cap});
   const std::vector<snapshot::SectionRow>& sections = cap.sections.back();
@@ -281,9 +281,9 @@ TEST(Probes, ProbeAtTheStagnationPointReadsCpOfOne) {
   // off the equator on this coarse 16 x 32 mesh, where the exact Cp is -1.23 and the panel
   // method's discretisation error about 0.02; 0.05 catches a wrong panel or a wrong sign.
   constexpr double kTolerance = 0.05;
-  case_file::CaseSpec c = testing::sphere_case(1.0, 16, 32, Eigen::Vector3d(-1.0, 0.0, 0.0));
-  c.output.probes.push_back({"nose", "sphere", Eigen::Vector3d(-1.0, 0.0, 0.0)});
-  c.output.probes.push_back({"equator", "sphere", Eigen::Vector3d(0.0, 0.0, 1.0)});
+  solver::SimulationInput c = testing::sphere_case(1.0, 16, 32, Eigen::Vector3d(-1.0, 0.0, 0.0));
+  c.probes.push_back({"nose", "sphere", Eigen::Vector3d(-1.0, 0.0, 0.0)});
+  c.probes.push_back({"equator", "sphere", Eigen::Vector3d(0.0, 0.0, 1.0)});
   Capture cap;
   solver::Simulation(c).run({&cap});
   ASSERT_EQ(cap.probes.back().size(), 2u);
@@ -298,7 +298,7 @@ TEST(Transpiration, BlowingAddsTheSourceOfAMassFlow) {
   // of strength Q = 4 pi R^2 V_n, so the surface velocity is radial V_n everywhere and
   // Cp = -V_n^2 / V_ref^2 (Bernoulli with v_ref = V_n given). 1 % on the velocity.
   constexpr double kTolerance = 0.01;
-  case_file::CaseSpec c = testing::sphere_case(1.0, 16, 32, Eigen::Vector3d::Zero());
+  solver::SimulationInput c = testing::sphere_case(1.0, 16, 32, Eigen::Vector3d::Zero());
   c.bodies[0].transpiration = 0.5;
   c.bodies[0].reference.velocity = 1.0;
   Capture cap;

@@ -45,7 +45,7 @@ Loads sphere_lift(const testing::Capture& cap) {
   return l;
 }
 
-case_file::CaseSpec wake_into_sphere() {
+solver::SimulationInput wake_into_sphere() {
   // Wing: span 4 m, chord 1 m, 8 deg, trailing edge near z = -0.14 m. Sphere: radius 0.4 m,
   // centred 1.2 m behind the trailing edge on the sheet, at y = 1 m (inboard of the tip).
   const std::string text = R"(
@@ -62,7 +62,7 @@ bodies:
 time: {dt: 0.04, steps: 30}
 output: {section_loads: false, report: false}
 )";
-  return case_file::parse_case(text, "wake_into_sphere.yaml");
+  return case_file::parse_case(text, "wake_into_sphere.yaml").input;
 }
 
 TEST(WakeIntoBody, PointsStayOutsideAndLoadsStaySmooth) {
@@ -107,8 +107,8 @@ TEST(WakeIntoBody, PointsStayOutsideAndLoadsStaySmooth) {
 
   // Negative control: the paper's potential form on the same run jumps by the sheet's mu as it
   // sweeps through the sphere's collocation points (measured |CL| up to 5, S > 1).
-  case_file::CaseSpec potential = wake_into_sphere();
-  potential.wake.body_influence = case_file::WakeOptions::BodyInfluence::Potential;
+  solver::SimulationInput potential = wake_into_sphere();
+  potential.wake.body_influence = solver::WakeOptions::BodyInfluence::Potential;
   solver::Simulation sim_p(potential);
   testing::Capture cap_p;
   sim_p.run({&cap_p});

@@ -31,7 +31,7 @@ std::string yaml(const char* text) {
   return s;
 }
 
-case_file::CaseSpec parse(const std::string& text, const std::vector<std::string>& overrides = {}) {
+case_file::CaseFile parse(const std::string& text, const std::vector<std::string>& overrides = {}) {
   return case_file::parse_case(text, "case.yaml", kFixtures, overrides);
 }
 
@@ -91,7 +91,7 @@ void expect_same(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, const std::
   EXPECT_TRUE(a == b) << what << ":\n" << a << "\nvs\n" << b;
 }
 
-void expect_same_reference(const case_file::ReferenceValues& a, const case_file::ReferenceValues& b,
+void expect_same_reference(const solver::ReferenceValues& a, const solver::ReferenceValues& b,
                            const std::string& what) {
   EXPECT_EQ(a.area, b.area) << what;
   EXPECT_EQ(a.chord, b.chord) << what;
@@ -102,7 +102,7 @@ void expect_same_reference(const case_file::ReferenceValues& a, const case_file:
   EXPECT_EQ(a.density, b.density) << what;
 }
 
-void expect_same_motion(const case_file::MotionSpec& a, const case_file::MotionSpec& b, const std::string& what) {
+void expect_same_motion(const solver::MotionSpec& a, const solver::MotionSpec& b, const std::string& what) {
   expect_same(a.velocity, b.velocity, what + ".velocity");
   EXPECT_EQ(a.path_file, b.path_file) << what;
   ASSERT_EQ(a.path.size(), b.path.size()) << what;
@@ -116,8 +116,8 @@ void expect_same_motion(const case_file::MotionSpec& a, const case_file::MotionS
   expect_same(a.rotation_point, b.rotation_point, what + ".rotation_point");
   ASSERT_EQ(a.oscillations.size(), b.oscillations.size()) << what;
   for (std::size_t k = 0; k < a.oscillations.size(); ++k) {
-    const case_file::Oscillation& x = a.oscillations[k];
-    const case_file::Oscillation& y = b.oscillations[k];
+    const solver::Oscillation& x = a.oscillations[k];
+    const solver::Oscillation& y = b.oscillations[k];
     EXPECT_EQ(x.kind, y.kind) << what << " oscillation " << k;
     expect_same(x.direction, y.direction, what + ".oscillation.direction");
     expect_same(x.point, y.point, what + ".oscillation.point");
@@ -127,35 +127,34 @@ void expect_same_motion(const case_file::MotionSpec& a, const case_file::MotionS
   }
 }
 
-void expect_same_case(const case_file::CaseSpec& a, const case_file::CaseSpec& b) {
+void expect_same_case(const case_file::CaseFile& a, const case_file::CaseFile& b) {
   EXPECT_EQ(a.name, b.name);
   EXPECT_EQ(a.description, b.description);
-  expect_same(a.freestream, b.freestream, "freestream");
-  expect_same_reference(a.reference, b.reference, "reference");
-  EXPECT_EQ(a.solver.far_field_ratio, b.solver.far_field_ratio);
-  EXPECT_EQ(a.solver.steady_wake_length, b.solver.steady_wake_length);
+  expect_same(a.input.freestream, b.input.freestream, "freestream");
+  EXPECT_EQ(a.input.solver.far_field_ratio, b.input.solver.far_field_ratio);
+  EXPECT_EQ(a.input.solver.steady_wake_length, b.input.solver.steady_wake_length);
   EXPECT_EQ(a.output.directory, b.output.directory);
   EXPECT_EQ(a.output.snapshot_every, b.output.snapshot_every);
-  EXPECT_EQ(a.output.section_loads, b.output.section_loads);
-  ASSERT_EQ(a.output.probes.size(), b.output.probes.size());
-  for (std::size_t i = 0; i < a.output.probes.size(); ++i) {
-    EXPECT_EQ(a.output.probes[i].name, b.output.probes[i].name);
-    EXPECT_EQ(a.output.probes[i].body, b.output.probes[i].body);
-    expect_same(a.output.probes[i].point, b.output.probes[i].point, "probe point");
+  EXPECT_EQ(a.input.section_loads, b.input.section_loads);
+  ASSERT_EQ(a.input.probes.size(), b.input.probes.size());
+  for (std::size_t i = 0; i < a.input.probes.size(); ++i) {
+    EXPECT_EQ(a.input.probes[i].name, b.input.probes[i].name);
+    EXPECT_EQ(a.input.probes[i].body, b.input.probes[i].body);
+    expect_same(a.input.probes[i].point, b.input.probes[i].point, "probe point");
   }
-  EXPECT_EQ(a.time.unsteady, b.time.unsteady);
-  EXPECT_EQ(a.time.dt, b.time.dt);
-  EXPECT_EQ(a.time.steps, b.time.steps);
-  EXPECT_EQ(a.time.start, b.time.start);
-  EXPECT_EQ(a.time.start_rows, b.time.start_rows);
-  EXPECT_EQ(a.wake.rollup, b.wake.rollup);
-  EXPECT_EQ(a.wake.shed_fraction, b.wake.shed_fraction);
-  EXPECT_EQ(a.wake.core, b.wake.core);
-  EXPECT_EQ(a.wake.core_radius, b.wake.core_radius);
-  ASSERT_EQ(a.bodies.size(), b.bodies.size());
-  for (std::size_t i = 0; i < a.bodies.size(); ++i) {
-    const case_file::BodySpec& x = a.bodies[i];
-    const case_file::BodySpec& y = b.bodies[i];
+  EXPECT_EQ(a.input.time.unsteady, b.input.time.unsteady);
+  EXPECT_EQ(a.input.time.dt, b.input.time.dt);
+  EXPECT_EQ(a.input.time.steps, b.input.time.steps);
+  EXPECT_EQ(a.input.time.start, b.input.time.start);
+  EXPECT_EQ(a.input.time.start_rows, b.input.time.start_rows);
+  EXPECT_EQ(a.input.wake.rollup, b.input.wake.rollup);
+  EXPECT_EQ(a.input.wake.shed_fraction, b.input.wake.shed_fraction);
+  EXPECT_EQ(a.input.wake.core, b.input.wake.core);
+  EXPECT_EQ(a.input.wake.core_radius, b.input.wake.core_radius);
+  ASSERT_EQ(a.input.bodies.size(), b.input.bodies.size());
+  for (std::size_t i = 0; i < a.input.bodies.size(); ++i) {
+    const solver::BodySpec& x = a.input.bodies[i];
+    const solver::BodySpec& y = b.input.bodies[i];
     const std::string w = "bodies[" + std::to_string(i) + "]";
     EXPECT_EQ(x.name, y.name) << w;
     EXPECT_EQ(x.parent, y.parent) << w;
@@ -165,14 +164,14 @@ void expect_same_case(const case_file::CaseSpec& a, const case_file::CaseSpec& b
     expect_same_reference(x.reference, y.reference, w + ".reference");
     ASSERT_EQ(x.components.size(), y.components.size()) << w;
     for (std::size_t j = 0; j < x.components.size(); ++j) {
-      const case_file::ComponentSpec& p = x.components[j];
-      const case_file::ComponentSpec& q = y.components[j];
+      const solver::ComponentSpec& p = x.components[j];
+      const solver::ComponentSpec& q = y.components[j];
       const std::string c = w + ".components[" + std::to_string(j) + "]";
       EXPECT_EQ(p.name, q.name) << c;
       EXPECT_EQ(p.kind, q.kind) << c;
       expect_same(p.placement.position, q.placement.position, c + ".position");
       expect_same(p.placement.attitude_deg, q.placement.attitude_deg, c + ".attitude");
-      if (p.kind == case_file::ComponentSpec::Kind::Wing) {
+      if (p.kind == solver::ComponentSpec::Kind::Wing) {
         const geometry::WingSpec& u = p.wing;
         const geometry::WingSpec& v = q.wing;
         EXPECT_EQ(u.name, v.name) << c;
@@ -221,16 +220,16 @@ void expect_same_case(const case_file::CaseSpec& a, const case_file::CaseSpec& b
 // ============================================================================ happy paths
 
 TEST(CaseParser, SphereDefaultsAndCentring) {
-  const case_file::CaseSpec spec = parse(kSphere);
+  const case_file::CaseFile spec = parse(kSphere);
   EXPECT_EQ(spec.name, "ball");
   EXPECT_EQ(spec.source_file, "");
-  EXPECT_TRUE(spec.freestream.isApprox(Eigen::Vector3d(10, 0, 0)));
-  ASSERT_EQ(spec.bodies.size(), 1u);
-  const case_file::BodySpec& b = spec.bodies[0];
+  EXPECT_TRUE(spec.input.freestream.isApprox(Eigen::Vector3d(10, 0, 0)));
+  ASSERT_EQ(spec.input.bodies.size(), 1u);
+  const solver::BodySpec& b = spec.input.bodies[0];
   ASSERT_EQ(b.components.size(), 1u);
-  const case_file::ComponentSpec& c = b.components[0];
+  const solver::ComponentSpec& c = b.components[0];
   EXPECT_EQ(c.name, "ball");  // the geometry shorthand names the component after the body
-  EXPECT_EQ(c.kind, case_file::ComponentSpec::Kind::Revolution);
+  EXPECT_EQ(c.kind, solver::ComponentSpec::Kind::Revolution);
   EXPECT_EQ(c.revolution.axial_panels, 24);
   EXPECT_EQ(c.revolution.azimuthal_panels, 32);
   EXPECT_EQ(c.revolution.axial_spacing, geometry::Spacing::Cosine);
@@ -244,31 +243,29 @@ TEST(CaseParser, SphereDefaultsAndCentring) {
   EXPECT_NEAR(b.reference.moment_point.norm(), 0.0, kFormulaTolerance);
   EXPECT_EQ(b.reference.velocity, 0.0);
   EXPECT_EQ(b.reference.density, 1.225);
-  EXPECT_EQ(spec.solver.far_field_ratio, 20.0);
-  EXPECT_EQ(spec.solver.steady_wake_length, 50.0);
+  EXPECT_EQ(spec.input.solver.far_field_ratio, 20.0);
+  EXPECT_EQ(spec.input.solver.steady_wake_length, 50.0);
   EXPECT_EQ(spec.output.directory, "");
   // A steady case: no time stepping, the unsteady options at their defaults.
-  EXPECT_FALSE(spec.time.unsteady);
-  EXPECT_EQ(b.reference.velocity_mode, case_file::ReferenceValues::VrefMode::Body);
+  EXPECT_FALSE(spec.input.time.unsteady);
+  EXPECT_EQ(b.reference.velocity_mode, solver::ReferenceValues::VrefMode::Body);
   EXPECT_EQ(spec.output.snapshot_every, 1);
-  EXPECT_TRUE(spec.output.section_loads);
-  EXPECT_TRUE(spec.output.probes.empty());
+  EXPECT_TRUE(spec.input.section_loads);
+  EXPECT_TRUE(spec.input.probes.empty());
   EXPECT_EQ(b.parent, "");
   EXPECT_TRUE(b.motion.path.empty());
   EXPECT_EQ(b.motion.rotation_rate_deg_s, 0.0);
   EXPECT_TRUE(b.motion.oscillations.empty());
-  EXPECT_NEAR(spec.wake.core_radius, 0.002, kFormulaTolerance);  // 0.001 x chord 2R
-  // The case-level reference shows the first body's values where the case gives none.
-  EXPECT_NEAR(spec.reference.area, std::numbers::pi, kFormulaTolerance);
+  EXPECT_NEAR(spec.input.wake.core_radius, 0.002, kFormulaTolerance);  // 0.001 x chord 2R
 }
 
 TEST(CaseParser, SphereNotCenteredAndRotatedCentring) {
-  const case_file::CaseSpec plain = parse(kSphere + "      centered: false\n");
-  EXPECT_TRUE(plain.bodies[0].components[0].placement.position.isZero());
-  EXPECT_TRUE(plain.bodies[0].reference.moment_point.isApprox(Eigen::Vector3d(1, 0, 0)));
+  const case_file::CaseFile plain = parse(kSphere + "      centered: false\n");
+  EXPECT_TRUE(plain.input.bodies[0].components[0].placement.position.isZero());
+  EXPECT_TRUE(plain.input.bodies[0].reference.moment_point.isApprox(Eigen::Vector3d(1, 0, 0)));
 
   // A centred component yawed by 90 deg: its x axis is the body's y axis, so the shift is along -y.
-  const case_file::CaseSpec yawed = parse(yaml(R"(
+  const case_file::CaseFile yawed = parse(yaml(R"(
 name: yawed
 freestream: [10, 0, 0]
 bodies:
@@ -278,14 +275,14 @@ bodies:
         placement: {position: [1, 2, 3], attitude_deg: [0, 0, 90]}
         geometry: {type: sphere, radius: 0.5}
 )"));
-  const case_file::ComponentSpec& c = yawed.bodies[0].components[0];
+  const solver::ComponentSpec& c = yawed.input.bodies[0].components[0];
   EXPECT_TRUE(c.placement.position.isApprox(Eigen::Vector3d(1, 1.5, 3))) << c.placement.position.transpose();
   EXPECT_TRUE(c.placement.attitude_deg.isApprox(Eigen::Vector3d(0, 0, 90)));
-  EXPECT_TRUE(yawed.bodies[0].reference.moment_point.isApprox(Eigen::Vector3d(1, 2, 3)));
+  EXPECT_TRUE(yawed.input.bodies[0].reference.moment_point.isApprox(Eigen::Vector3d(1, 2, 3)));
 }
 
 TEST(CaseParser, EllipsoidFuselageAndProfile) {
-  const case_file::CaseSpec spec = parse(yaml(R"(
+  const case_file::CaseFile spec = parse(yaml(R"(
 name: shapes
 freestream: [5, 0, 0]
 bodies:
@@ -298,8 +295,8 @@ bodies:
       type: revolution
       profile: [[0, 0], [1, 1], [2, 0]]
 )"));
-  ASSERT_EQ(spec.bodies.size(), 3u);
-  const case_file::BodySpec& egg = spec.bodies[0];
+  ASSERT_EQ(spec.input.bodies.size(), 3u);
+  const solver::BodySpec& egg = spec.input.bodies[0];
   EXPECT_EQ(egg.components[0].revolution.axial_panels, 30);
   EXPECT_EQ(egg.components[0].revolution.azimuthal_panels, 16);
   EXPECT_EQ(egg.components[0].revolution.axial_spacing, geometry::Spacing::Uniform);
@@ -308,7 +305,7 @@ bodies:
   EXPECT_NEAR(egg.reference.chord, 4.0, kFormulaTolerance);
   EXPECT_NEAR(egg.reference.span, 4.0, kFormulaTolerance);
 
-  const case_file::BodySpec& fuse = spec.bodies[1];
+  const solver::BodySpec& fuse = spec.input.bodies[1];
   EXPECT_TRUE(fuse.components[0].placement.position.isZero());  // nose at the origin
   EXPECT_NEAR(fuse.reference.area, std::numbers::pi * 0.25, kFormulaTolerance);
   EXPECT_NEAR(fuse.reference.chord, 10.0, kFormulaTolerance);
@@ -316,7 +313,7 @@ bodies:
   EXPECT_LT(fuse.reference.moment_point.x(), 10.0);
   EXPECT_GE(fuse.components[0].revolution.profile.rows(), 3);
 
-  const case_file::BodySpec& cone = spec.bodies[2];
+  const solver::BodySpec& cone = spec.input.bodies[2];
   Eigen::MatrixX2d expected(3, 2);
   expected << 0, 0, 1, 1, 2, 0;
   EXPECT_TRUE(cone.components[0].revolution.profile == expected);
@@ -326,7 +323,7 @@ bodies:
 }
 
 TEST(CaseParser, TaperedWingFromSpanAndChord) {
-  const case_file::CaseSpec spec = parse(yaml(R"(
+  const case_file::CaseFile spec = parse(yaml(R"(
 name: tapered
 freestream: {speed: 10, alpha_deg: 5}
 bodies:
@@ -346,8 +343,8 @@ bodies:
       spanwise_spacing: cosine
       close_tips: false
 )"));
-  const case_file::ComponentSpec& c = spec.bodies[0].components[0];
-  EXPECT_EQ(c.kind, case_file::ComponentSpec::Kind::Wing);
+  const solver::ComponentSpec& c = spec.input.bodies[0].components[0];
+  EXPECT_EQ(c.kind, solver::ComponentSpec::Kind::Wing);
   const geometry::WingSpec& w = c.wing;
   EXPECT_EQ(w.name, "wing");
   EXPECT_TRUE(w.mirror);
@@ -367,18 +364,18 @@ bodies:
   EXPECT_EQ(w.stations[1].twist_deg, -1.0);
   EXPECT_NEAR(w.stations[1].x_le, 3.0 * std::tan(10.0 * std::numbers::pi / 180.0), kFormulaTolerance);
   EXPECT_NEAR(w.stations[1].z_le, 3.0 * std::tan(5.0 * std::numbers::pi / 180.0), kFormulaTolerance);
-  const case_file::ReferenceValues& r = spec.bodies[0].reference;
+  const solver::ReferenceValues& r = spec.input.bodies[0].reference;
   EXPECT_NEAR(r.area, 4.5, kFormulaTolerance);
   EXPECT_NEAR(r.span, 6.0, kFormulaTolerance);
   EXPECT_NEAR(r.chord, 0.75, kFormulaTolerance);
   EXPECT_TRUE(r.moment_point.isApprox(Eigen::Vector3d(0.25, 0, 0)));
   // Freestream from speed and angles: V = U (cos a cos b, -sin b, sin a cos b).
   const double a = 5.0 * std::numbers::pi / 180.0;
-  EXPECT_TRUE(spec.freestream.isApprox(Eigen::Vector3d(10 * std::cos(a), 0, 10 * std::sin(a))));
+  EXPECT_TRUE(spec.input.freestream.isApprox(Eigen::Vector3d(10 * std::cos(a), 0, 10 * std::sin(a))));
 }
 
 TEST(CaseParser, EllipticWingBothForms) {
-  const case_file::CaseSpec spec = parse(yaml(R"(
+  const case_file::CaseFile spec = parse(yaml(R"(
 name: elliptic
 freestream: [10, 0, 0]
 bodies:
@@ -393,21 +390,21 @@ bodies:
         - {y: 2}
         - {y: 4, chord: 0}
 )"));
-  for (const case_file::BodySpec& b : spec.bodies) {
+  for (const solver::BodySpec& b : spec.input.bodies) {
     const geometry::WingSpec& w = b.components[0].wing;
     EXPECT_EQ(w.planform, geometry::Planform::Elliptic) << b.name;
     EXPECT_EQ(w.stations.back().chord, 0.0) << b.name;
     EXPECT_NEAR(b.reference.area, std::numbers::pi / 4.0 * 8.0, kFormulaTolerance) << b.name;
     EXPECT_NEAR(b.reference.span, 8.0, kFormulaTolerance) << b.name;
   }
-  EXPECT_NEAR(spec.bodies[1].components[0].wing.stations[1].chord, std::sqrt(0.75), kFormulaTolerance);
+  EXPECT_NEAR(spec.input.bodies[1].components[0].wing.stations[1].chord, std::sqrt(0.75), kFormulaTolerance);
 }
 
 TEST(CaseParser, WingStationsWithAirfoilFileRelativeToCase) {
   const std::string path = kFixtures + "/wing_stations.yaml";
-  const case_file::CaseSpec spec = case_file::load_case(path);
+  const case_file::CaseFile spec = case_file::load_case(path);
   EXPECT_EQ(spec.source_file, path);
-  const geometry::WingSpec& w = spec.bodies[0].components[0].wing;
+  const geometry::WingSpec& w = spec.input.bodies[0].components[0].wing;
   ASSERT_EQ(w.stations.size(), 3u);
   const std::string dat = (fs::path(kFixtures) / "test_section.dat").lexically_normal().string();
   EXPECT_EQ(w.stations[0].airfoil, dat);
@@ -418,14 +415,14 @@ TEST(CaseParser, WingStationsWithAirfoilFileRelativeToCase) {
   EXPECT_EQ(w.stations[1].twist_deg, -2.0);
   EXPECT_EQ(w.stations[2].z_le, 0.1);
   // Area of the piecewise-linear half wing, doubled: (1.2+0.8)/2*2 + (0.8+0.4)/2*1 = 2.6.
-  EXPECT_NEAR(spec.bodies[0].reference.area, 5.2, kFormulaTolerance);
-  EXPECT_NEAR(spec.bodies[0].reference.span, 6.0, kFormulaTolerance);
-  EXPECT_TRUE(spec.bodies[0].reference.moment_point.isApprox(Eigen::Vector3d(0.3, 0, 0)));
+  EXPECT_NEAR(spec.input.bodies[0].reference.area, 5.2, kFormulaTolerance);
+  EXPECT_NEAR(spec.input.bodies[0].reference.span, 6.0, kFormulaTolerance);
+  EXPECT_TRUE(spec.input.bodies[0].reference.moment_point.isApprox(Eigen::Vector3d(0.3, 0, 0)));
   EXPECT_NE(spec.resolved_yaml.find(dat), std::string::npos);
 }
 
 TEST(CaseParser, UnmirroredWingAndComponentPlacement) {
-  const case_file::CaseSpec spec = parse(yaml(R"(
+  const case_file::CaseFile spec = parse(yaml(R"(
 name: fin
 freestream: [10, 0, 0]
 bodies:
@@ -437,7 +434,7 @@ bodies:
       - name: fuselage
         geometry: {type: fuselage, length: 6, max_radius: 0.4, nose_fraction: 0.25, tail_fraction: 0.4}
 )"));
-  const case_file::BodySpec& b = spec.bodies[0];
+  const solver::BodySpec& b = spec.input.bodies[0];
   ASSERT_EQ(b.components.size(), 2u);
   EXPECT_EQ(b.components[0].name, "fin");
   EXPECT_EQ(b.components[1].name, "fuselage");
@@ -450,7 +447,7 @@ bodies:
 }
 
 TEST(CaseParser, ReferencePrecedenceBodyThenCaseThenDerived) {
-  const case_file::CaseSpec spec = parse(yaml(R"(
+  const case_file::CaseFile spec = parse(yaml(R"(
 name: refs
 freestream: [0, 0, 0]
 reference: {area: 2, density: 1000, velocity: 3}
@@ -464,27 +461,24 @@ bodies:
     reference: {area: 7, chord: 0.5, moment_point: [1, 2, 3], velocity: 0}
     geometry: {type: sphere, radius: 2}
 )"));
-  const case_file::ReferenceValues& a = spec.bodies[0].reference;
+  const solver::ReferenceValues& a = spec.input.bodies[0].reference;
   EXPECT_EQ(a.area, 2.0);                        // case
   EXPECT_NEAR(a.chord, 2.0, kFormulaTolerance);  // derived: 2R
   EXPECT_EQ(a.density, 1000.0);                  // case
   EXPECT_EQ(a.velocity, 3.0);                    // case
-  const case_file::ReferenceValues& b = spec.bodies[1].reference;
+  const solver::ReferenceValues& b = spec.input.bodies[1].reference;
   EXPECT_EQ(b.area, 7.0);                       // body
   EXPECT_EQ(b.chord, 0.5);                      // body
   EXPECT_NEAR(b.span, 4.0, kFormulaTolerance);  // derived
   EXPECT_TRUE(b.moment_point.isApprox(Eigen::Vector3d(1, 2, 3)));
   EXPECT_EQ(b.velocity, 0.0);  // body says kinematic
   EXPECT_EQ(b.density, 1000.0);
-  EXPECT_TRUE(spec.bodies[1].placement.position.isApprox(Eigen::Vector3d(0, 5, 0)));
-  EXPECT_TRUE(spec.bodies[1].motion.velocity.isApprox(Eigen::Vector3d(-3, 0, 0)));
-  EXPECT_EQ(spec.reference.area, 2.0);
-  EXPECT_EQ(spec.reference.velocity, 3.0);
-  EXPECT_NEAR(spec.reference.span, 2.0, kFormulaTolerance);  // first body's derived value
+  EXPECT_TRUE(spec.input.bodies[1].placement.position.isApprox(Eigen::Vector3d(0, 5, 0)));
+  EXPECT_TRUE(spec.input.bodies[1].motion.velocity.isApprox(Eigen::Vector3d(-3, 0, 0)));
 }
 
 TEST(CaseParser, FreestreamWithSideslip) {
-  const case_file::CaseSpec spec = parse(yaml(R"(
+  const case_file::CaseFile spec = parse(yaml(R"(
 name: slip
 freestream: {speed: 20, alpha_deg: 4, beta_deg: 3}
 bodies:
@@ -494,24 +488,24 @@ bodies:
   const double a = 4.0 * std::numbers::pi / 180.0, b = 3.0 * std::numbers::pi / 180.0;
   const Eigen::Vector3d expected =
       20.0 * Eigen::Vector3d(std::cos(a) * std::cos(b), -std::sin(b), std::sin(a) * std::cos(b));
-  EXPECT_TRUE(spec.freestream.isApprox(expected)) << spec.freestream.transpose();
-  EXPECT_NEAR(spec.freestream.norm(), 20.0, 1e-12);
+  EXPECT_TRUE(spec.input.freestream.isApprox(expected)) << spec.input.freestream.transpose();
+  EXPECT_NEAR(spec.input.freestream.norm(), 20.0, 1e-12);
 }
 
 TEST(CaseParser, OverridesReplaceAndCreateValues) {
-  const case_file::CaseSpec spec =
+  const case_file::CaseFile spec =
       parse(kSphere, {"bodies.0.motion.velocity=[-10,0,0]", "freestream=[0, 0, 0]", "solver.far_field_ratio=5",
                       "reference.area=7", "bodies[0].geometry.radius=2", "description=set from the command line",
                       "output.directory=runs/x"});
-  EXPECT_TRUE(spec.bodies[0].motion.velocity.isApprox(Eigen::Vector3d(-10, 0, 0)));
-  EXPECT_TRUE(spec.freestream.isZero());
-  EXPECT_EQ(spec.solver.far_field_ratio, 5.0);
-  EXPECT_EQ(spec.bodies[0].reference.area, 7.0);  // 'reference' did not exist in the file
-  EXPECT_NEAR(spec.bodies[0].reference.span, 4.0, kFormulaTolerance);
+  EXPECT_TRUE(spec.input.bodies[0].motion.velocity.isApprox(Eigen::Vector3d(-10, 0, 0)));
+  EXPECT_TRUE(spec.input.freestream.isZero());
+  EXPECT_EQ(spec.input.solver.far_field_ratio, 5.0);
+  EXPECT_EQ(spec.input.bodies[0].reference.area, 7.0);  // 'reference' did not exist in the file
+  EXPECT_NEAR(spec.input.bodies[0].reference.span, 4.0, kFormulaTolerance);
   EXPECT_EQ(spec.description, "set from the command line");
   EXPECT_EQ(spec.output.directory, "runs/x");
   // The override shows in the resolved YAML.
-  const case_file::CaseSpec again = parse(spec.resolved_yaml);
+  const case_file::CaseFile again = parse(spec.resolved_yaml);
   expect_same_case(spec, again);
 }
 
@@ -557,9 +551,9 @@ bodies:
 solver: {far_field_ratio: 7.5, steady_wake_length: 33}
 output: {directory: runs/everything}
 )");
-  const case_file::CaseSpec first = parse(text);
+  const case_file::CaseFile first = parse(text);
   ASSERT_FALSE(first.resolved_yaml.empty());
-  const case_file::CaseSpec second = parse(first.resolved_yaml);
+  const case_file::CaseFile second = parse(first.resolved_yaml);
   expect_same_case(first, second);
   // Canonical form: a second pass prints the same text.
   EXPECT_EQ(first.resolved_yaml, second.resolved_yaml);
@@ -587,30 +581,30 @@ std::string doc_example(const std::string& marker) {
 
 TEST(CaseParser, FullExampleInDocsParses) {
   // The full example of docs/case-format.md must stay a valid case.
-  const case_file::CaseSpec spec = parse(doc_example("<!-- full-example -->"));
-  EXPECT_GE(spec.bodies.size(), 2u);
-  EXPECT_FALSE(spec.time.unsteady);
+  const case_file::CaseFile spec = parse(doc_example("<!-- full-example -->"));
+  EXPECT_GE(spec.input.bodies.size(), 2u);
+  EXPECT_FALSE(spec.input.time.unsteady);
   expect_same_case(spec, parse(spec.resolved_yaml));
 }
 
 TEST(CaseParser, UnsteadyExampleInDocsParses) {
-  const case_file::CaseSpec spec = parse(doc_example("<!-- full-example-unsteady -->"));
-  ASSERT_EQ(spec.bodies.size(), 4u);
-  EXPECT_TRUE(spec.time.unsteady);
-  EXPECT_EQ(spec.time.dt, 0.005);
-  EXPECT_EQ(spec.time.steps, 200);
-  const case_file::BodySpec& rotor = spec.bodies[0];
+  const case_file::CaseFile spec = parse(doc_example("<!-- full-example-unsteady -->"));
+  ASSERT_EQ(spec.input.bodies.size(), 4u);
+  EXPECT_TRUE(spec.input.time.unsteady);
+  EXPECT_EQ(spec.input.time.dt, 0.005);
+  EXPECT_EQ(spec.input.time.steps, 200);
+  const solver::BodySpec& rotor = spec.input.bodies[0];
   EXPECT_EQ(rotor.parent, "helicopter");
   EXPECT_EQ(rotor.motion.rotation_rate_deg_s, 1800.0);
-  EXPECT_EQ(rotor.reference.velocity_mode, case_file::ReferenceValues::VrefMode::Local);
+  EXPECT_EQ(rotor.reference.velocity_mode, solver::ReferenceValues::VrefMode::Local);
   ASSERT_EQ(rotor.components.size(), 2u);  // the YAML alias repeats the blade
   EXPECT_EQ(rotor.components[1].wing.stations[0].y, 0.3);
-  EXPECT_EQ(spec.bodies[2].motion.oscillations.size(), 2u);
-  EXPECT_EQ(spec.bodies[3].motion.path.size(), 2u);
-  EXPECT_EQ(spec.output.probes.size(), 2u);
+  EXPECT_EQ(spec.input.bodies[2].motion.oscillations.size(), 2u);
+  EXPECT_EQ(spec.input.bodies[3].motion.path.size(), 2u);
+  EXPECT_EQ(spec.input.probes.size(), 2u);
   EXPECT_EQ(spec.output.snapshot_every, 5);
-  EXPECT_NEAR(spec.wake.core_radius, 0.001 * rotor.reference.chord, kFormulaTolerance);
-  const case_file::CaseSpec again = parse(spec.resolved_yaml);
+  EXPECT_NEAR(spec.input.wake.core_radius, 0.001 * rotor.reference.chord, kFormulaTolerance);
+  const case_file::CaseFile again = parse(spec.resolved_yaml);
   expect_same_case(spec, again);
   EXPECT_EQ(spec.resolved_yaml, again.resolved_yaml);
 }
@@ -619,7 +613,7 @@ TEST(CaseParser, UnsteadyExampleInDocsParses) {
 
 TEST(CaseParser, ParentRotationAndUnsteadyDefaults) {
   // The rotor comes before its parent: parents may be anywhere in the list.
-  const case_file::CaseSpec spec = parse(yaml(R"(
+  const case_file::CaseFile spec = parse(yaml(R"(
 name: heli
 bodies:
   - name: rotor
@@ -633,31 +627,31 @@ bodies:
     geometry: {type: fuselage, length: 4, max_radius: 0.3, nose_fraction: 0.2, tail_fraction: 0.4}
 time: {dt: 0.01, steps: 50}
 )"));
-  ASSERT_EQ(spec.bodies.size(), 2u);
-  const case_file::BodySpec& rotor = spec.bodies[0];
+  ASSERT_EQ(spec.input.bodies.size(), 2u);
+  const solver::BodySpec& rotor = spec.input.bodies[0];
   EXPECT_EQ(rotor.parent, "fuselage");
-  EXPECT_EQ(spec.bodies[1].parent, "");
+  EXPECT_EQ(spec.input.bodies[1].parent, "");
   EXPECT_EQ(rotor.motion.rotation_rate_deg_s, 720.0);                   // 120 rpm = 2 rev/s
   EXPECT_TRUE(rotor.motion.rotation_axis == Eigen::Vector3d(0, 0, 1));  // normalised
   EXPECT_TRUE(rotor.motion.rotation_point == Eigen::Vector3d(0.1, 0, 0));
   EXPECT_TRUE(rotor.motion.velocity.isZero());
   EXPECT_TRUE(rotor.placement.position == Eigen::Vector3d(1, 0, 1));
   // time: defaults
-  EXPECT_TRUE(spec.time.unsteady);
-  EXPECT_EQ(spec.time.dt, 0.01);
-  EXPECT_EQ(spec.time.steps, 50);
-  EXPECT_EQ(spec.time.start, case_file::TimeSpec::Start::Impulsive);
-  EXPECT_EQ(spec.time.start_rows, 20);
+  EXPECT_TRUE(spec.input.time.unsteady);
+  EXPECT_EQ(spec.input.time.dt, 0.01);
+  EXPECT_EQ(spec.input.time.steps, 50);
+  EXPECT_EQ(spec.input.time.start, solver::TimeSpec::Start::Impulsive);
+  EXPECT_EQ(spec.input.time.start_rows, 20);
   // wake: defaults; the core radius is 0.001 x the first body's reference chord (0.2).
-  EXPECT_EQ(spec.wake.rollup, case_file::WakeOptions::Rollup::Free);
-  EXPECT_EQ(spec.wake.shed_fraction, 0.25);
-  EXPECT_EQ(spec.wake.core, case_file::WakeOptions::Core::Cutoff);
-  EXPECT_NEAR(spec.wake.core_radius, 2e-4, kFormulaTolerance);
+  EXPECT_EQ(spec.input.wake.rollup, solver::WakeOptions::Rollup::Free);
+  EXPECT_EQ(spec.input.wake.shed_fraction, 0.25);
+  EXPECT_EQ(spec.input.wake.core, solver::WakeOptions::Core::Cutoff);
+  EXPECT_NEAR(spec.input.wake.core_radius, 2e-4, kFormulaTolerance);
   EXPECT_EQ(spec.output.snapshot_every, 1);
-  EXPECT_TRUE(spec.output.section_loads);
+  EXPECT_TRUE(spec.input.section_loads);
   // The rotor's origin is carried by its parent, so its default reference velocity is defined.
   EXPECT_EQ(rotor.reference.velocity, 0.0);
-  EXPECT_EQ(rotor.reference.velocity_mode, case_file::ReferenceValues::VrefMode::Body);
+  EXPECT_EQ(rotor.reference.velocity_mode, solver::ReferenceValues::VrefMode::Body);
   for (const char* key : {"parent: fuselage", "rate_deg_s: 720", "axis: [0, 0, 1]", "oscillations: []",
                           "time:", "steps: 50", "start: impulsive", "start_rows: 20", "rollup: free", "core_radius: ",
                           "probes: []", "snapshot_every: 1", "section_loads: true", "velocity_mode: body"})
@@ -666,7 +660,7 @@ time: {dt: 0.01, steps: 50}
 }
 
 TEST(CaseParser, RotationRateAndDirectionsKeptWhenAlreadyUnit) {
-  const case_file::CaseSpec spec = parse(yaml(R"(
+  const case_file::CaseFile spec = parse(yaml(R"(
 name: spin
 freestream: [5, 0, 0]
 bodies:
@@ -676,19 +670,19 @@ bodies:
     geometry: {type: sphere, radius: 1}
 time: {dt: 0.1, steps: 1}
 )"));
-  const case_file::MotionSpec& m = spec.bodies[0].motion;
+  const solver::MotionSpec& m = spec.input.bodies[0].motion;
   EXPECT_EQ(m.rotation_rate_deg_s, -90.0);
   EXPECT_TRUE(m.rotation_axis == Eigen::Vector3d(0.6, 0, 0.8));  // of unit length to round-off: as written
   EXPECT_TRUE(m.rotation_point.isZero());
   // A direction that needs scaling is scaled once; the printed value reads back unchanged.
-  const case_file::CaseSpec skew = parse(spec.resolved_yaml, {"bodies.0.motion.rotation.axis=[1, 1, 1]"});
-  EXPECT_NEAR(skew.bodies[0].motion.rotation_axis.norm(), 1.0, 1e-15);
-  EXPECT_NEAR(skew.bodies[0].motion.rotation_axis.x(), 1.0 / std::sqrt(3.0), 1e-15);
+  const case_file::CaseFile skew = parse(spec.resolved_yaml, {"bodies.0.motion.rotation.axis=[1, 1, 1]"});
+  EXPECT_NEAR(skew.input.bodies[0].motion.rotation_axis.norm(), 1.0, 1e-15);
+  EXPECT_NEAR(skew.input.bodies[0].motion.rotation_axis.x(), 1.0 / std::sqrt(3.0), 1e-15);
   expect_same_case(skew, parse(skew.resolved_yaml));
 }
 
 TEST(CaseParser, HeaveAndPitchOscillations) {
-  const case_file::CaseSpec spec = parse(yaml(R"(
+  const case_file::CaseFile spec = parse(yaml(R"(
 name: flap
 freestream: [10, 0, 0]
 bodies:
@@ -702,29 +696,29 @@ bodies:
     geometry: {type: wing, span: 4, chord: 1}
 time: {dt: 0.01, end_time: 0.5}
 )"));
-  const std::vector<case_file::Oscillation>& o = spec.bodies[0].motion.oscillations;
+  const std::vector<solver::Oscillation>& o = spec.input.bodies[0].motion.oscillations;
   ASSERT_EQ(o.size(), 4u);
-  EXPECT_EQ(o[0].kind, case_file::Oscillation::Kind::Pitch);
+  EXPECT_EQ(o[0].kind, solver::Oscillation::Kind::Pitch);
   EXPECT_TRUE(o[0].direction == Eigen::Vector3d(0, 1, 0));  // default pitch axis: body y (nose up)
   EXPECT_TRUE(o[0].point == Eigen::Vector3d(0.25, 0, 0));
   EXPECT_EQ(o[0].amplitude, 5.0);
   EXPECT_EQ(o[0].frequency_hz, 2.0);
   EXPECT_EQ(o[0].phase_deg, 0.0);
-  EXPECT_EQ(o[1].kind, case_file::Oscillation::Kind::Heave);
+  EXPECT_EQ(o[1].kind, solver::Oscillation::Kind::Heave);
   EXPECT_TRUE(o[1].direction == Eigen::Vector3d(0, 0, 1));  // default heave direction: up
   EXPECT_EQ(o[1].amplitude, 0.1);
   EXPECT_EQ(o[1].phase_deg, 90.0);
   EXPECT_TRUE(o[2].direction.isApprox(Eigen::Vector3d(0.6, 0, 0.8)));
   EXPECT_TRUE(o[3].direction == Eigen::Vector3d(1, 0, 0));
   EXPECT_EQ(o[3].phase_deg, -30.0);
-  EXPECT_EQ(spec.time.steps, 50);  // end_time / dt
+  EXPECT_EQ(spec.input.time.steps, 50);  // end_time / dt
   for (const char* key : {"kind: pitch", "amplitude_deg: 5", "kind: heave", "amplitude: 0.1", "direction: [0, 0, 1]"})
     EXPECT_NE(spec.resolved_yaml.find(key), std::string::npos) << key << " in\n" << spec.resolved_yaml;
   expect_same_case(spec, parse(spec.resolved_yaml));
 }
 
 TEST(CaseParser, InlinePathSetsTheInitialPlacement) {
-  const case_file::CaseSpec spec = parse(yaml(R"(
+  const case_file::CaseFile spec = parse(yaml(R"(
 name: flyby
 bodies:
   - name: ball
@@ -736,7 +730,7 @@ bodies:
     geometry: {type: sphere, radius: 1}
 time: {dt: 0.1, steps: 30}
 )"));
-  const case_file::BodySpec& b = spec.bodies[0];
+  const solver::BodySpec& b = spec.input.bodies[0];
   ASSERT_EQ(b.motion.path.size(), 3u);
   EXPECT_EQ(b.motion.path[0].time, -1.0);
   EXPECT_TRUE(b.motion.path[0].attitude_deg == Eigen::Vector3d(0, 10, 0));
@@ -751,7 +745,7 @@ time: {dt: 0.1, steps: 30}
   // The resolved case gives the path, without placement or velocity.
   EXPECT_NE(spec.resolved_yaml.find("path:"), std::string::npos) << spec.resolved_yaml;
   EXPECT_EQ(spec.resolved_yaml.find("placement: {position: [0, 1, 0]"), std::string::npos) << spec.resolved_yaml;
-  const case_file::CaseSpec again = parse(spec.resolved_yaml);
+  const case_file::CaseFile again = parse(spec.resolved_yaml);
   expect_same_case(spec, again);
   EXPECT_EQ(spec.resolved_yaml, again.resolved_yaml);
 }
@@ -769,18 +763,18 @@ bodies:
     geometry: {type: sphere, radius: 1}
 time: {dt: 0.1, steps: 30}
 )");
-  const case_file::CaseSpec spec = parse(text);
+  const case_file::CaseFile spec = parse(text);
   const std::string csv = (fs::path(kFixtures) / "path_flyby.csv").lexically_normal().string();
-  const case_file::MotionSpec& m = spec.bodies[0].motion;
+  const solver::MotionSpec& m = spec.input.bodies[0].motion;
   EXPECT_EQ(m.path_file, csv);
   ASSERT_EQ(m.path.size(), 3u);  // comments and blank lines skipped
   EXPECT_EQ(m.path[1].time, 1.5);
   EXPECT_TRUE(m.path[1].position == Eigen::Vector3d(5, 5, 0.5));
   EXPECT_TRUE(m.path[1].attitude_deg == Eigen::Vector3d(1, 2.5, -1));
-  EXPECT_TRUE(spec.bodies[0].placement.position == Eigen::Vector3d(20, 5, 0));
-  EXPECT_TRUE(spec.bodies[0].placement.attitude_deg == Eigen::Vector3d(0, 2, 0));
+  EXPECT_TRUE(spec.input.bodies[0].placement.position == Eigen::Vector3d(20, 5, 0));
+  EXPECT_TRUE(spec.input.bodies[0].placement.attitude_deg == Eigen::Vector3d(0, 2, 0));
   // Columns in any order; the angles are optional.
-  const case_file::MotionSpec& o = spec.bodies[1].motion;
+  const solver::MotionSpec& o = spec.input.bodies[1].motion;
   ASSERT_EQ(o.path.size(), 2u);
   EXPECT_EQ(o.path[1].time, 2.0);
   EXPECT_TRUE(o.path[1].position == Eigen::Vector3d(3, 4, 0.5));
@@ -798,14 +792,14 @@ time: {dt: 0.1, steps: 30}
     f << "name: disk\nbodies:\n  - name: b\n    motion: {path_file: track.csv}\n"
          "    geometry: {type: sphere, radius: 1}\ntime: {dt: 0.1, steps: 2}\n";
   }
-  const case_file::CaseSpec disk = case_file::load_case((dir / "case.yaml").string());
-  EXPECT_EQ(fs::path(disk.bodies[0].motion.path_file), fs::absolute(dir / "track.csv").lexically_normal());
-  EXPECT_EQ(disk.bodies[0].motion.path.size(), 3u);
+  const case_file::CaseFile disk = case_file::load_case((dir / "case.yaml").string());
+  EXPECT_EQ(fs::path(disk.input.bodies[0].motion.path_file), fs::absolute(dir / "track.csv").lexically_normal());
+  EXPECT_EQ(disk.input.bodies[0].motion.path.size(), 3u);
   fs::remove_all(dir);
 }
 
 TEST(CaseParser, TimeWakeAndOutputOptions) {
-  const case_file::CaseSpec spec = parse(kSphere + yaml(R"(
+  const case_file::CaseFile spec = parse(kSphere + yaml(R"(
     reference: {velocity_mode: local}
 time: {dt: 0.1, end_time: 1, start: steady, start_rows: 7}
 wake: {rollup: frozen, shed_fraction: 1, core: smooth, core_radius: 0.05}
@@ -817,35 +811,35 @@ output:
     - {name: nose, body: ball, point: [-1, 0, 0]}
     - {name: top, body: ball, point: [0, 0, 1]}
 )"));
-  EXPECT_EQ(spec.time.steps, 10);  // 1 / 0.1 is 9.999999999999998: a whole number to round-off
-  EXPECT_EQ(spec.time.start, case_file::TimeSpec::Start::Steady);
-  EXPECT_EQ(spec.time.start_rows, 7);
-  EXPECT_EQ(spec.wake.rollup, case_file::WakeOptions::Rollup::Frozen);
-  EXPECT_EQ(spec.wake.shed_fraction, 1.0);
-  EXPECT_EQ(spec.wake.core, case_file::WakeOptions::Core::Smooth);
-  EXPECT_EQ(spec.wake.core_radius, 0.05);
+  EXPECT_EQ(spec.input.time.steps, 10);  // 1 / 0.1 is 9.999999999999998: a whole number to round-off
+  EXPECT_EQ(spec.input.time.start, solver::TimeSpec::Start::Steady);
+  EXPECT_EQ(spec.input.time.start_rows, 7);
+  EXPECT_EQ(spec.input.wake.rollup, solver::WakeOptions::Rollup::Frozen);
+  EXPECT_EQ(spec.input.wake.shed_fraction, 1.0);
+  EXPECT_EQ(spec.input.wake.core, solver::WakeOptions::Core::Smooth);
+  EXPECT_EQ(spec.input.wake.core_radius, 0.05);
   EXPECT_EQ(spec.output.snapshot_every, 10);
-  EXPECT_FALSE(spec.output.section_loads);
-  ASSERT_EQ(spec.output.probes.size(), 2u);
-  EXPECT_EQ(spec.output.probes[1].name, "top");
-  EXPECT_EQ(spec.output.probes[1].body, "ball");
-  EXPECT_TRUE(spec.output.probes[1].point == Eigen::Vector3d(0, 0, 1));
-  EXPECT_EQ(spec.bodies[0].reference.velocity_mode, case_file::ReferenceValues::VrefMode::Local);
-  const case_file::CaseSpec again = parse(spec.resolved_yaml);
+  EXPECT_FALSE(spec.input.section_loads);
+  ASSERT_EQ(spec.input.probes.size(), 2u);
+  EXPECT_EQ(spec.input.probes[1].name, "top");
+  EXPECT_EQ(spec.input.probes[1].body, "ball");
+  EXPECT_TRUE(spec.input.probes[1].point == Eigen::Vector3d(0, 0, 1));
+  EXPECT_EQ(spec.input.bodies[0].reference.velocity_mode, solver::ReferenceValues::VrefMode::Local);
+  const case_file::CaseFile again = parse(spec.resolved_yaml);
   expect_same_case(spec, again);
   EXPECT_EQ(spec.resolved_yaml, again.resolved_yaml);
 }
 
 TEST(CaseParser, WakeInASteadyCaseIsAllowed) {
-  const case_file::CaseSpec spec = parse(kSphere + "wake: {rollup: frozen}\n");
-  EXPECT_FALSE(spec.time.unsteady);
-  EXPECT_EQ(spec.wake.rollup, case_file::WakeOptions::Rollup::Frozen);
+  const case_file::CaseFile spec = parse(kSphere + "wake: {rollup: frozen}\n");
+  EXPECT_FALSE(spec.input.time.unsteady);
+  EXPECT_EQ(spec.input.wake.rollup, solver::WakeOptions::Rollup::Frozen);
   EXPECT_EQ(spec.resolved_yaml.find("time:"), std::string::npos);
   expect_same_case(spec, parse(spec.resolved_yaml));
 }
 
 TEST(CaseParser, VelocityModePrecedence) {
-  const case_file::CaseSpec spec = parse(yaml(R"(
+  const case_file::CaseFile spec = parse(yaml(R"(
 name: modes
 freestream: [10, 0, 0]
 reference: {velocity_mode: local}
@@ -857,9 +851,8 @@ bodies:
     reference: {velocity_mode: body}
     geometry: {type: sphere, radius: 1}
 )"));
-  EXPECT_EQ(spec.reference.velocity_mode, case_file::ReferenceValues::VrefMode::Local);
-  EXPECT_EQ(spec.bodies[0].reference.velocity_mode, case_file::ReferenceValues::VrefMode::Local);
-  EXPECT_EQ(spec.bodies[1].reference.velocity_mode, case_file::ReferenceValues::VrefMode::Body);
+  EXPECT_EQ(spec.input.bodies[0].reference.velocity_mode, solver::ReferenceValues::VrefMode::Local);
+  EXPECT_EQ(spec.input.bodies[1].reference.velocity_mode, solver::ReferenceValues::VrefMode::Body);
   expect_same_case(spec, parse(spec.resolved_yaml));
 }
 
@@ -905,22 +898,22 @@ bodies:
     geometry: {type: wing, span: 4, chord: 0.2}
 time: {dt: 0.01, steps: 10}
 )");
-  const case_file::CaseSpec spec =
+  const case_file::CaseFile spec =
       parse(text, {"time.dt=0.05", "bodies.1.motion.rotation.rpm=600", "wake.shed_fraction=0.5",
                    "output.probes=[{name: tip, body: rotor, point: [0, 2, 0]}]",
                    "bodies[1].reference.velocity_mode=local", "time.start=steady"});
-  EXPECT_EQ(spec.time.dt, 0.05);
-  EXPECT_EQ(spec.time.start, case_file::TimeSpec::Start::Steady);
-  EXPECT_EQ(spec.bodies[1].motion.rotation_rate_deg_s, 3600.0);
-  EXPECT_EQ(spec.wake.shed_fraction, 0.5);
-  ASSERT_EQ(spec.output.probes.size(), 1u);
-  EXPECT_EQ(spec.output.probes[0].body, "rotor");
-  EXPECT_EQ(spec.bodies[1].reference.velocity_mode, case_file::ReferenceValues::VrefMode::Local);
+  EXPECT_EQ(spec.input.time.dt, 0.05);
+  EXPECT_EQ(spec.input.time.start, solver::TimeSpec::Start::Steady);
+  EXPECT_EQ(spec.input.bodies[1].motion.rotation_rate_deg_s, 3600.0);
+  EXPECT_EQ(spec.input.wake.shed_fraction, 0.5);
+  ASSERT_EQ(spec.input.probes.size(), 1u);
+  EXPECT_EQ(spec.input.probes[0].body, "rotor");
+  EXPECT_EQ(spec.input.bodies[1].reference.velocity_mode, solver::ReferenceValues::VrefMode::Local);
   expect_same_case(spec, parse(spec.resolved_yaml));
   // --set can make a steady case unsteady.
-  const case_file::CaseSpec unsteady = parse(kSphere, {"time={dt: 0.02, steps: 3}"});
-  EXPECT_TRUE(unsteady.time.unsteady);
-  EXPECT_EQ(unsteady.time.steps, 3);
+  const case_file::CaseFile unsteady = parse(kSphere, {"time={dt: 0.02, steps: 3}"});
+  EXPECT_TRUE(unsteady.input.time.unsteady);
+  EXPECT_EQ(unsteady.input.time.steps, 3);
   // ... and its problems point at --set.
   const std::vector<InputProblem> p = problems_of(text, {"time.dt=0", "bodies.1.motion.rotation.rate_deg_s=10"});
   expect_at(find_problem(p, "time.dt", "got 0, expected > 0 [s]"), 0, 0, "--set");
@@ -1639,9 +1632,9 @@ TEST(CaseParserErrors, OwnWakeAndMergeOptions) {
                "got 12, expected 0 or more than wake.own_potential_rows (12): rows are merged only after they act in "
                "velocity form");
   EXPECT_EQ(q.size(), 1u) << dump(q);
-  const case_file::CaseSpec ok = parse(kSphere + "wake: {own_potential_rows: 12, merge_after: 24}\n");
-  EXPECT_EQ(ok.wake.merge_after, 24);
-  EXPECT_EQ(parse(ok.resolved_yaml).wake.merge_after, 24);
+  const case_file::CaseFile ok = parse(kSphere + "wake: {own_potential_rows: 12, merge_after: 24}\n");
+  EXPECT_EQ(ok.input.wake.merge_after, 24);
+  EXPECT_EQ(parse(ok.resolved_yaml).input.wake.merge_after, 24);
 }
 
 TEST(CaseParserErrors, OutputProblems) {
@@ -1667,7 +1660,7 @@ output:
 }
 
 TEST(CaseParser, TrimDefaultsAndResolvedRoundTrip) {
-  const case_file::CaseSpec spec = parse(yaml(R"(
+  const case_file::CaseFile spec = parse(yaml(R"(
 name: trimmed
 bodies:
   - name: wing
@@ -1685,32 +1678,32 @@ bodies:
     placement: {position: [0, 40, 0]}
     geometry: {type: wing, span: 6, chord: 1}
 )"));
-  ASSERT_EQ(spec.bodies.size(), 3u);
-  const case_file::TrimSpec& t0 = spec.bodies[0].trim;
+  ASSERT_EQ(spec.input.bodies.size(), 3u);
+  const solver::TrimSpec& t0 = spec.input.bodies[0].trim;
   EXPECT_TRUE(t0.enabled);
   EXPECT_EQ(t0.target_cl, 0.38);
   EXPECT_EQ(t0.tolerance, 1e-4);
   EXPECT_EQ(t0.max_solves, 10);
-  const case_file::TrimSpec& t1 = spec.bodies[1].trim;
+  const solver::TrimSpec& t1 = spec.input.bodies[1].trim;
   EXPECT_TRUE(t1.enabled);
   EXPECT_EQ(t1.target_cl, -0.2);
   EXPECT_EQ(t1.tolerance, 1e-5);
   EXPECT_EQ(t1.max_solves, 6);
-  EXPECT_FALSE(spec.bodies[2].trim.enabled);
+  EXPECT_FALSE(spec.input.bodies[2].trim.enabled);
   // The resolved case keeps every trim key and reads back to the same values.
-  const case_file::CaseSpec again = parse(spec.resolved_yaml);
+  const case_file::CaseFile again = parse(spec.resolved_yaml);
   for (std::size_t b = 0; b < 3; ++b) {
-    EXPECT_EQ(again.bodies[b].trim.enabled, spec.bodies[b].trim.enabled) << b;
-    EXPECT_EQ(again.bodies[b].trim.target_cl, spec.bodies[b].trim.target_cl) << b;
-    EXPECT_EQ(again.bodies[b].trim.tolerance, spec.bodies[b].trim.tolerance) << b;
-    EXPECT_EQ(again.bodies[b].trim.max_solves, spec.bodies[b].trim.max_solves) << b;
+    EXPECT_EQ(again.input.bodies[b].trim.enabled, spec.input.bodies[b].trim.enabled) << b;
+    EXPECT_EQ(again.input.bodies[b].trim.target_cl, spec.input.bodies[b].trim.target_cl) << b;
+    EXPECT_EQ(again.input.bodies[b].trim.tolerance, spec.input.bodies[b].trim.tolerance) << b;
+    EXPECT_EQ(again.input.bodies[b].trim.max_solves, spec.input.bodies[b].trim.max_solves) << b;
   }
   EXPECT_EQ(spec.resolved_yaml.find("trim", spec.resolved_yaml.find("name: free")), std::string::npos)
       << "an untrimmed body writes no trim map:\n"
       << spec.resolved_yaml;
   // --set reaches the trim keys like any other.
-  const case_file::CaseSpec set = parse(spec.resolved_yaml, {"bodies.0.trim.target_cl=0.5"});
-  EXPECT_EQ(set.bodies[0].trim.target_cl, 0.5);
+  const case_file::CaseFile set = parse(spec.resolved_yaml, {"bodies.0.trim.target_cl=0.5"});
+  EXPECT_EQ(set.input.bodies[0].trim.target_cl, 0.5);
 }
 
 TEST(CaseParserErrors, TrimProblems) {
@@ -1774,7 +1767,7 @@ namespace {
 
 TEST(CaseParserValidation, ReferenceCurvesAreReadResolvedAndChecked) {
   const std::string base = std::string(UPANEL_SOURCE_DIR) + "/cases/03_wagner";
-  const case_file::CaseSpec spec = case_file::load_case(base + "/case.yaml");
+  const case_file::CaseFile spec = case_file::load_case(base + "/case.yaml");
   ASSERT_EQ(spec.validation.size(), 1u);
   const case_file::ValidationSpec& v = spec.validation.front();
   EXPECT_EQ(v.against, "wing.CL");
@@ -1783,7 +1776,7 @@ TEST(CaseParserValidation, ReferenceCurvesAreReadResolvedAndChecked) {
   EXPECT_DOUBLE_EQ(v.tolerance, 0.03);
   EXPECT_EQ(v.reference, (std::filesystem::path(base) / "wagner.csv").lexically_normal().string());
   // The resolved case reads back to the same curve.
-  const case_file::CaseSpec again = case_file::parse_case(spec.resolved_yaml, "resolved.yaml");
+  const case_file::CaseFile again = case_file::parse_case(spec.resolved_yaml, "resolved.yaml");
   ASSERT_EQ(again.validation.size(), 1u);
   EXPECT_EQ(again.validation.front().reference, v.reference);
   EXPECT_DOUBLE_EQ(again.validation.front().x_max, v.x_max);
@@ -1855,15 +1848,15 @@ time: {dt: 0.005, steps: 4}
 )");
 
 TEST(CaseParserRotor, BladesTwistCollectiveAzimuthAndReference) {
-  const case_file::CaseSpec spec = parse(kHoverRotor);
-  ASSERT_EQ(spec.bodies.size(), 1u);
-  const case_file::BodySpec& body = spec.bodies[0];
+  const case_file::CaseFile spec = parse(kHoverRotor);
+  ASSERT_EQ(spec.input.bodies.size(), 1u);
+  const solver::BodySpec& body = spec.input.bodies[0];
   ASSERT_EQ(body.components.size(), 4u);
   const double radius = 2.0, root = 0.4, chord = 0.15;
   for (int k = 0; k < 4; ++k) {
-    const case_file::ComponentSpec& b = body.components[static_cast<std::size_t>(k)];
+    const solver::ComponentSpec& b = body.components[static_cast<std::size_t>(k)];
     EXPECT_EQ(b.name, "blade" + std::to_string(k + 1));
-    EXPECT_EQ(b.kind, case_file::ComponentSpec::Kind::Wing);
+    EXPECT_EQ(b.kind, solver::ComponentSpec::Kind::Wing);
     EXPECT_FALSE(b.wing.mirror);
     ASSERT_EQ(b.wing.stations.size(), 2u);
     const geometry::WingStation& r0 = b.wing.stations.front();
@@ -1890,15 +1883,15 @@ TEST(CaseParserRotor, BladesTwistCollectiveAzimuthAndReference) {
   expect_same(body.reference.moment_point, Eigen::Vector3d::Zero(), "moment point at the hub");
   // The resolved case keeps the rotor form and parses back to the same blades.
   EXPECT_NE(spec.resolved_yaml.find("type: rotor"), std::string::npos) << spec.resolved_yaml;
-  const case_file::CaseSpec again = parse(spec.resolved_yaml);
+  const case_file::CaseFile again = parse(spec.resolved_yaml);
   expect_same_case(spec, again);
   EXPECT_EQ(spec.resolved_yaml, again.resolved_yaml);
 }
 
 /// Leading edge minus trailing edge of blade `b`'s mid-span section, and the kinematic velocity
 /// of its mid-chord point, both in the body frame: a blade must move leading edge first.
-std::pair<Eigen::Vector3d, Eigen::Vector3d> le_direction_and_velocity(const case_file::BodySpec& body, std::size_t b) {
-  const case_file::ComponentSpec& c = body.components[b];
+std::pair<Eigen::Vector3d, Eigen::Vector3d> le_direction_and_velocity(const solver::BodySpec& body, std::size_t b) {
+  const solver::ComponentSpec& c = body.components[b];
   geometry::WingSpec w = c.wing;
   w.chordwise_panels = 4;
   w.spanwise_panels = 2;
@@ -1916,8 +1909,8 @@ TEST(CaseParserRotor, BothSensesMoveLeadingEdgeFirstWithThrustUp) {
     const std::vector<std::string> sets =
         cw ? std::vector<std::string>{"bodies.0.geometry.direction=cw", "bodies.0.motion.rotation.rpm=-600"}
            : std::vector<std::string>{};
-    const case_file::CaseSpec spec = parse(kHoverRotor, sets);
-    const case_file::BodySpec& body = spec.bodies[0];
+    const case_file::CaseFile spec = parse(kHoverRotor, sets);
+    const solver::BodySpec& body = spec.input.bodies[0];
     for (std::size_t b = 0; b < body.components.size(); ++b) {
       const auto [le, v] = le_direction_and_velocity(body, b);
       EXPECT_GT(le.normalized().dot(v.normalized()), 0.9) << (cw ? "cw " : "ccw ") << body.components[b].name;
@@ -1925,12 +1918,12 @@ TEST(CaseParserRotor, BothSensesMoveLeadingEdgeFirstWithThrustUp) {
       EXPECT_GT(le.z(), 0.0) << (cw ? "cw " : "ccw ") << body.components[b].name;
     }
     // Blade 1 lies along +y at azimuth 0 in both senses.
-    const case_file::ComponentSpec& b1 = body.components[0];
+    const solver::ComponentSpec& b1 = body.components[0];
     const Eigen::Vector3d tip = attitude_matrix(b1.placement.attitude_deg) *
                                 Eigen::Vector3d(0.0, cw ? b1.wing.stations.front().y : b1.wing.stations.back().y, 0.0);
     EXPECT_NEAR(tip.y(), 2.0, kRotationTolerance) << (cw ? "cw" : "ccw");
     // Blade 2 is a quarter turn further in the sense of rotation: -x for ccw, +x for cw.
-    const case_file::ComponentSpec& b2 = body.components[1];
+    const solver::ComponentSpec& b2 = body.components[1];
     const Eigen::Vector3d axis2 =
         attitude_matrix(b2.placement.attitude_deg) * Eigen::Vector3d(0.0, cw ? -1.0 : 1.0, 0.0);
     EXPECT_NEAR(axis2.x(), cw ? 1.0 : -1.0, kRotationTolerance) << (cw ? "cw" : "ccw");
@@ -1938,7 +1931,7 @@ TEST(CaseParserRotor, BothSensesMoveLeadingEdgeFirstWithThrustUp) {
 }
 
 TEST(CaseParserRotor, TiltedHubOnAComponentListAndChordStations) {
-  const case_file::CaseSpec spec = parse(yaml(R"(
+  const case_file::CaseFile spec = parse(yaml(R"(
 name: tilted
 bodies:
   - name: rotor
@@ -1964,12 +1957,12 @@ bodies:
         geometry: {type: sphere, radius: 0.2}
 time: {dt: 0.01, steps: 2}
 )"));
-  const case_file::BodySpec& body = spec.bodies[0];
+  const solver::BodySpec& body = spec.input.bodies[0];
   ASSERT_EQ(body.components.size(), 4u);
   EXPECT_EQ(body.components[3].name, "hub");
   const Eigen::Matrix3d hub = attitude_matrix(Eigen::Vector3d(0.0, 5.0, 0.0));
   for (int k = 0; k < 3; ++k) {
-    const case_file::ComponentSpec& b = body.components[static_cast<std::size_t>(k)];
+    const solver::ComponentSpec& b = body.components[static_cast<std::size_t>(k)];
     EXPECT_EQ(b.name, "blade" + std::to_string(k + 1));
     expect_same(b.placement.position, Eigen::Vector3d(0.5, 0.0, 1.0), b.name + " at the hub");
     const Eigen::Matrix3d expected =
@@ -1997,9 +1990,9 @@ time: {dt: 0.01, steps: 2}
 
 TEST(CaseParserRotor, RotorExampleInDocsParses) {
   // The rotor-on-a-fuselage example of docs/case-format.md must stay a valid case.
-  const case_file::CaseSpec spec = parse(doc_example("<!-- rotor-example -->"));
-  ASSERT_EQ(spec.bodies.size(), 2u);
-  const case_file::BodySpec& rotor = spec.bodies[1];
+  const case_file::CaseFile spec = parse(doc_example("<!-- rotor-example -->"));
+  ASSERT_EQ(spec.input.bodies.size(), 2u);
+  const solver::BodySpec& rotor = spec.input.bodies[1];
   EXPECT_EQ(rotor.parent, "fuselage");
   ASSERT_EQ(rotor.components.size(), 4u);
   EXPECT_EQ(rotor.components[3].name, "blade4");
@@ -2075,7 +2068,7 @@ bodies:
 // ============================================================================ mesh files (issue 6)
 
 TEST(CaseParserMesh, MeshFileScaledWithRemeshAndReference) {
-  const case_file::CaseSpec spec = parse(yaml(R"(
+  const case_file::CaseFile spec = parse(yaml(R"(
 name: meshes
 freestream: [5, 0, 0]
 bodies:
@@ -2089,8 +2082,8 @@ bodies:
     placement: {position: [0, 5, 0]}
     geometry: {type: fuselage, length: 4, max_radius: 0.4, nose_fraction: 0.2, tail_fraction: 0.4, remesh: {edge: 0.2}}
 )"));
-  const case_file::ComponentSpec& box = spec.bodies[0].components[0];
-  EXPECT_EQ(box.kind, case_file::ComponentSpec::Kind::Mesh);
+  const solver::ComponentSpec& box = spec.input.bodies[0].components[0];
+  EXPECT_EQ(box.kind, solver::ComponentSpec::Kind::Mesh);
   EXPECT_EQ(box.mesh_file, (fs::path(kFixtures) / "../meshes/cube.obj").lexically_normal().string());
   EXPECT_EQ(box.mesh_scale, 2.0);
   EXPECT_EQ(box.surface.num_faces(), 12);  // 6 quads, triangulated on import
@@ -2103,15 +2096,15 @@ bodies:
   EXPECT_EQ(box.remesh_options.refine[0].factor, 2.0);
   expect_same(box.remesh_options.refine[0].hi, Eigen::Vector3d(1, 1, 1), "refine box");
   // Reference of a mesh body: length 2 along x, frontal area pi (2/2)^2, volume centroid x = 1.
-  const case_file::ReferenceValues& r = spec.bodies[0].reference;
+  const solver::ReferenceValues& r = spec.input.bodies[0].reference;
   EXPECT_NEAR(r.chord, 2.0, kFormulaTolerance);
   EXPECT_NEAR(r.area, std::numbers::pi, kFormulaTolerance);
   EXPECT_NEAR(r.moment_point.x(), 1.0, kFormulaTolerance);
-  const case_file::ComponentSpec& pod = spec.bodies[1].components[0];
-  EXPECT_EQ(pod.kind, case_file::ComponentSpec::Kind::Revolution);
+  const solver::ComponentSpec& pod = spec.input.bodies[1].components[0];
+  EXPECT_EQ(pod.kind, solver::ComponentSpec::Kind::Revolution);
   EXPECT_TRUE(pod.remesh);
   EXPECT_EQ(pod.remesh_options.target_edge, 0.2);
-  const case_file::CaseSpec again = parse(spec.resolved_yaml);
+  const case_file::CaseFile again = parse(spec.resolved_yaml);
   expect_same_case(spec, again);
   EXPECT_EQ(spec.resolved_yaml, again.resolved_yaml);
 }
@@ -2181,9 +2174,9 @@ bodies:
 )";
 
 TEST(CaseParser, DownwashFromRotorAndExplicitDiskRoundTrip) {
-  const case_file::CaseSpec spec = parse(yaml(kDownwashCase));
-  ASSERT_EQ(spec.bodies.size(), 3u);
-  const case_file::DownwashSpec& a = spec.bodies[0].downwash;
+  const case_file::CaseFile spec = parse(yaml(kDownwashCase));
+  ASSERT_EQ(spec.input.bodies.size(), 3u);
+  const solver::DownwashSpec& a = spec.input.bodies[0].downwash;
   EXPECT_TRUE(a.enabled);
   EXPECT_EQ(a.rotor, "rotor");
   EXPECT_EQ(a.thrust_coefficient, 0.0086);
@@ -2195,8 +2188,8 @@ TEST(CaseParser, DownwashFromRotorAndExplicitDiskRoundTrip) {
   EXPECT_NEAR((a.axis - Eigen::Vector3d(std::sin(t), 0.0, std::cos(t))).norm(), 0.0, kFormulaTolerance);
   EXPECT_NEAR(a.radius, 0.45, kFormulaTolerance);
   EXPECT_NEAR(a.tip_speed, 2100.0 / 60.0 * 2.0 * std::numbers::pi * 0.45, 1e-9);
-  EXPECT_FALSE(spec.bodies[1].downwash.enabled);
-  const case_file::DownwashSpec& c = spec.bodies[2].downwash;
+  EXPECT_FALSE(spec.input.bodies[1].downwash.enabled);
+  const solver::DownwashSpec& c = spec.input.bodies[2].downwash;
   EXPECT_TRUE(c.enabled);
   EXPECT_TRUE(c.rotor.empty());
   EXPECT_EQ(c.hub, Eigen::Vector3d(1, 0, 0.3));
@@ -2206,10 +2199,10 @@ TEST(CaseParser, DownwashFromRotorAndExplicitDiskRoundTrip) {
   EXPECT_EQ(c.thrust_coefficient, 0.006);
   EXPECT_EQ(c.factor, 2.0);
   // The resolved case reads back to the same disks; --set reaches the keys.
-  const case_file::CaseSpec again = parse(spec.resolved_yaml);
+  const case_file::CaseFile again = parse(spec.resolved_yaml);
   for (std::size_t b = 0; b < 3; ++b) {
-    const case_file::DownwashSpec& x = spec.bodies[b].downwash;
-    const case_file::DownwashSpec& y = again.bodies[b].downwash;
+    const solver::DownwashSpec& x = spec.input.bodies[b].downwash;
+    const solver::DownwashSpec& y = again.input.bodies[b].downwash;
     EXPECT_EQ(x.enabled, y.enabled) << b;
     EXPECT_EQ(x.rotor, y.rotor) << b;
     EXPECT_NEAR((x.hub - y.hub).norm(), 0.0, kFormulaTolerance) << b;
@@ -2219,9 +2212,10 @@ TEST(CaseParser, DownwashFromRotorAndExplicitDiskRoundTrip) {
     EXPECT_EQ(x.thrust_coefficient, y.thrust_coefficient) << b;
     EXPECT_EQ(x.factor, y.factor) << b;
   }
-  EXPECT_EQ(
-      parse(spec.resolved_yaml, {"bodies.0.downwash.thrust_coefficient=0.01"}).bodies[0].downwash.thrust_coefficient,
-      0.01);
+  EXPECT_EQ(parse(spec.resolved_yaml, {"bodies.0.downwash.thrust_coefficient=0.01"})
+                .input.bodies[0]
+                .downwash.thrust_coefficient,
+            0.01);
 }
 
 TEST(CaseParserErrors, DownwashProblems) {

@@ -42,9 +42,9 @@ TEST(Kinematics, ComposeAndInverse) {
 }
 
 TEST(Kinematics, ConstantVelocityMotion) {
-  case_file::Placement pl;
+  solver::Placement pl;
   pl.position = Eigen::Vector3d(1, 2, 3);
-  case_file::MotionSpec m;
+  solver::MotionSpec m;
   m.velocity = Eigen::Vector3d(-10, 0, 1);
   const solver::FrameState s = solver::relative_state(pl, m, 2.0);
   EXPECT_LE((s.pose.translation - Eigen::Vector3d(-19, 2, 5)).norm(), kRoundOff);
@@ -56,13 +56,13 @@ TEST(Kinematics, ConstantVelocityMotion) {
 TEST(Kinematics, TreeVelocitiesMatchFiniteDifferences) {
   // h = 1e-5 s: the central-difference error ~ h^2 |d3x/dt3| ~ 1e-10 * 1e3 for these rates.
   constexpr double kTolerance = 1e-6;
-  std::vector<case_file::BodySpec> bodies(3);
+  std::vector<solver::BodySpec> bodies(3);
   bodies[0].name = "fuselage";
   bodies[0].placement.position = Eigen::Vector3d(3, -1, 2);
   bodies[0].placement.attitude_deg = Eigen::Vector3d(2, -12, 30);
   bodies[0].motion.velocity = Eigen::Vector3d(-20, 1, 0.5);
-  case_file::Oscillation heave;
-  heave.kind = case_file::Oscillation::Kind::Heave;
+  solver::Oscillation heave;
+  heave.kind = solver::Oscillation::Kind::Heave;
   heave.direction = Eigen::Vector3d(0, 0, 1);
   heave.amplitude = 0.3;
   heave.frequency_hz = 1.5;
@@ -77,8 +77,8 @@ TEST(Kinematics, TreeVelocitiesMatchFiniteDifferences) {
   bodies[1].motion.rotation_point = Eigen::Vector3d(0.1, 0, 0);
   bodies[2].name = "blade_flap";
   bodies[2].parent = "rotor";
-  case_file::Oscillation pitch;
-  pitch.kind = case_file::Oscillation::Kind::Pitch;
+  solver::Oscillation pitch;
+  pitch.kind = solver::Oscillation::Kind::Pitch;
   pitch.direction = Eigen::Vector3d(0, 1, 0);
   pitch.point = Eigen::Vector3d(0.25, 2, 0);
   pitch.amplitude = 8;
@@ -103,8 +103,8 @@ TEST(Kinematics, TreeVelocitiesMatchFiniteDifferences) {
 }
 
 TEST(Kinematics, SpinAboutOffsetPointKeepsThatPointFixed) {
-  case_file::Placement pl;
-  case_file::MotionSpec m;
+  solver::Placement pl;
+  solver::MotionSpec m;
   m.rotation_rate_deg_s = 90;
   m.rotation_axis = Eigen::Vector3d(0, 0, 1);
   m.rotation_point = Eigen::Vector3d(1, 0, 0);
@@ -115,10 +115,10 @@ TEST(Kinematics, SpinAboutOffsetPointKeepsThatPointFixed) {
 }
 
 TEST(Kinematics, PathHoldsEndRowsAndInterpolates) {
-  case_file::MotionSpec m;
+  solver::MotionSpec m;
   m.path = {{1.0, Eigen::Vector3d(0, 0, 0), Eigen::Vector3d::Zero()},
             {3.0, Eigen::Vector3d(4, 0, 0), Eigen::Vector3d::Zero()}};
-  const case_file::Placement pl;
+  const solver::Placement pl;
   EXPECT_LE((solver::relative_state(pl, m, 0.0).pose.translation).norm(), kRoundOff);
   EXPECT_LE((solver::relative_state(pl, m, 2.0).pose.translation - Eigen::Vector3d(2, 0, 0)).norm(), kRoundOff);
   EXPECT_LE((solver::relative_state(pl, m, 2.0).velocity - Eigen::Vector3d(2, 0, 0)).norm(), kRoundOff);
@@ -127,7 +127,7 @@ TEST(Kinematics, PathHoldsEndRowsAndInterpolates) {
 }
 
 TEST(Kinematics, CyclesAndUnknownParentsAreInputErrors) {
-  std::vector<case_file::BodySpec> bodies(2);
+  std::vector<solver::BodySpec> bodies(2);
   bodies[0].name = "a";
   bodies[0].parent = "b";
   bodies[1].name = "b";

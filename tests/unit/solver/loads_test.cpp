@@ -57,7 +57,7 @@ TEST(Loads, WindAxesAndCoefficientSigns) {
   EXPECT_LE((axes.drag - Eigen::Vector3d(1, 0, 0)).norm(), kRoundOff);
   EXPECT_LE((axes.lift - Eigen::Vector3d(0, 0, 1)).norm(), kRoundOff);
   EXPECT_LE((axes.side - Eigen::Vector3d(0, 1, 0)).norm(), kRoundOff);
-  case_file::ReferenceValues ref;
+  solver::ReferenceValues ref;
   ref.area = 2.0;
   ref.chord = 0.5;
   ref.span = 4.0;

@@ -8,6 +8,7 @@
 #include "solver/common/errors.hpp"
 #include "solver/kernels/panels.hpp"
 #include "solver/overlap.hpp"
+#include "solver/simulation.hpp"
 
 namespace upanel {
 namespace {
@@ -78,6 +79,12 @@ TEST(Overlap, TouchingAndSeparateBodiesPass) {
       {cube("big", Eigen::Vector3d(-2, -2, -2), 5), cube("small", Eigen::Vector3d::Zero())}, none));
 }
 
+/// Bodies as a run builds them: parsed, then meshed by the simulation.
+void check_overlap(const std::string& yaml, const solver::OverlapOptions& options = {}) {
+  const solver::Simulation sim(case_file::parse_case(yaml, "two.yaml").input);
+  solver::require_no_overlap_at_start(sim.input(), sim.body_meshes(), options);
+}
+
 std::string two_spheres(double x2, const std::string& parent = "") {
   std::string s =
       "name: two\nfreestream: [10, 0, 0]\nbodies:\n"
@@ -90,9 +97,8 @@ std::string two_spheres(double x2, const std::string& parent = "") {
 }
 
 TEST(Overlap, CaseWithOverlappingBodiesIsBadInput) {
-  const case_file::CaseSpec spec = case_file::parse_case(two_spheres(1.2), "two.yaml");
   try {
-    solver::require_no_overlap_at_start(spec);
+    check_overlap(two_spheres(1.2));
     FAIL() << "expected an InputError";
   } catch (const InputError& e) {
     ASSERT_EQ(e.problems().size(), 1u);
@@ -103,16 +109,15 @@ TEST(Overlap, CaseWithOverlappingBodiesIsBadInput) {
     EXPECT_NE(m.find("of 'first' at ("), std::string::npos) << m;
     EXPECT_NE(m.find("is inside 'second'"), std::string::npos) << m;
   }
-  EXPECT_NO_THROW(solver::require_no_overlap_at_start(case_file::parse_case(two_spheres(1.6), "two.yaml")));
+  EXPECT_NO_THROW(check_overlap(two_spheres(1.6)));
 }
 
 TEST(Overlap, AttachedBodiesAreNotCheckedUnlessAsked) {
   // 'second' moves with 'first' (a hub on a fuselage): overlapping by design.
-  const case_file::CaseSpec spec = case_file::parse_case(two_spheres(1.2, "first"), "two.yaml");
-  EXPECT_NO_THROW(solver::require_no_overlap_at_start(spec));
+  EXPECT_NO_THROW(check_overlap(two_spheres(1.2, "first")));
   solver::OverlapOptions all;
   all.check_attached = true;
-  EXPECT_THROW(solver::require_no_overlap_at_start(spec, all), InputError);
+  EXPECT_THROW(check_overlap(two_spheres(1.2, "first"), all), InputError);
 }
 
 }  // namespace

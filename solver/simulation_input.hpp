@@ -1,4 +1,6 @@
-// The resolved contents of a case file: plain data, every default filled in.
+// What the solver is given: bodies, their motion and reference values, the freestream and the
+// numerical options, every default filled in. Plain data; the case module builds it from a case
+// file, tests build it in code (tests/support/test_cases.hpp).
 #pragma once
 
 #include <Eigen/Core>
@@ -11,7 +13,7 @@
 #include "solver/geometry/wing.hpp"
 #include "solver/surface/surface.hpp"
 
-namespace upanel::case_file {
+namespace upanel::solver {
 
 /// Reference quantities for coefficients. Defaults are filled by the parser (see
 /// docs/case-format.md): velocity 0 means "the body's kinematic speed relative to the fluid".
@@ -241,73 +243,20 @@ struct ProbeSpec {
   Eigen::Vector3d point{0.0, 0.0, 0.0};  ///< [m] body frame; the nearest panel centroid is used
 };
 
-/// One view of `output.render.views`: its own frames/NAME/ and animation_NAME.mp4.
-struct RenderViewSpec {
-  std::string name;            ///< directory and file name part; defaults to the camera
-  std::string camera = "iso";  ///< iso, top, side, front
-  std::string field;           ///< cp, mu, sigma, velocity; "" = the render's field
-};
-
-/// Frames and an animation rendered at the end of `upanel run` (the same as running
-/// `upanel render` with these options; docs/rendering.md).
-struct RenderRequest {
-  bool enabled = false;        ///< render at the end of the run
-  std::string camera = "iso";  ///< iso, top, side, front (the single view when `views` is empty)
-  /// Several views, each into frames/NAME/ and animation_NAME.mp4; empty: one view `camera`
-  /// into frames/ and animation.mp4.
-  std::vector<RenderViewSpec> views;
-  std::string field = "cp";  ///< cp, mu, sigma, velocity
-  int width = 1280;          ///< [pixels]
-  int height = 720;          ///< [pixels]
-  int every = 1;             ///< render every k-th snapshot (and the last)
-  bool video = true;         ///< also encode animation.mp4 (unsteady runs)
-  double fps = 25.0;         ///< video frame rate [1/s], (0, 240]
-  /// Framing keeps the wake within this many body-box diagonals (< 0: the whole wake);
-  /// absent: the renderer's default (2 for animations).
-  std::optional<double> wake_extent;
-};
-
-/// What the run writes.
-struct OutputOptions {
-  std::string directory;          ///< run directory; "" = runs/<case name> under the working directory
-  int snapshot_every = 1;         ///< write a .vtp every k steps (the first and last always), >= 1
-  bool section_loads = true;      ///< write sections.csv (Cl, Cd, Cm per spanwise strip) for wings
-  std::vector<ProbeSpec> probes;  ///< Cp histories written to probes.csv
-  RenderRequest render;           ///< frames/animation at the end of the run
-  bool report = true;             ///< write report.html at the end of the run
-};
-
-/// A reference curve the run is compared with (written to validation.json for the report):
-/// the measured curve is x = x_scale t + x_offset, y = y_scale value + y_offset of the loads
-/// column `against`, optionally divided by that column's value in a steady solve of the case.
-struct ValidationSpec {
-  std::string name;       ///< plot title
-  std::string reference;  ///< absolute path of the reference CSV (header row, # comments)
-  std::string x_column, y_column;
-  std::string against;  ///< loads.csv column, e.g. "wing.CL"
-  double x_scale = 1.0, x_offset = 0.0, y_scale = 1.0, y_offset = 0.0;
-  bool normalise_by_steady = false;      ///< divide by `against` of a steady solve (C_L(inf))
-  double x_min = -1e300, x_max = 1e300;  ///< range compared and shown
-  double tolerance = 0.0;                ///< > 0: a check that max |y/y_ref - 1| over the range <= tolerance
-  std::string x_label = "x", y_label = "y", reference_label = "reference", source;
-};
-
-struct CaseSpec {
-  std::string name;  ///< identifier: [A-Za-z0-9_-]+
-  std::string description;
-  std::string source_file;  ///< path of the case file as given ("" when parsed from a string)
+/// Everything a Simulation (and trim) takes: nothing of what the run writes, renders or
+/// compares with (the case file's output and validation stay with the app).
+struct SimulationInput {
+  std::string source_file;  ///< case file the input came from, for messages ("" when built in code)
   /// Velocity of the undisturbed fluid in the world frame [m/s]. The solver works in the
   /// frame where this fluid is at rest; a body fixed in a stream U is the same flow as a body
   /// moving at -U.
   Eigen::Vector3d freestream{0.0, 0.0, 0.0};
-  ReferenceValues reference;  ///< case-level defaults
   std::vector<BodySpec> bodies;
   SolverOptions solver;
   TimeSpec time;
   WakeOptions wake;
-  OutputOptions output;
-  std::vector<ValidationSpec> validation;  ///< reference curves (validation.json)
-  std::string resolved_yaml;               ///< the case with every default filled in, as YAML text
+  std::vector<ProbeSpec> probes;  ///< surface points whose Cp every step reports
+  bool section_loads = true;      ///< report Cl, Cd, Cm per spanwise strip of the wings
 };
 
-}  // namespace upanel::case_file
+}  // namespace upanel::solver
