@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "solver/common/errors.hpp"
+#include "solver/geometry/attitude.hpp"
 
 namespace upanel::solver {
 
@@ -23,18 +24,9 @@ Pose Pose::inverse() const {
   return p;
 }
 
-Eigen::Matrix3d rotation_from_euler_deg(const Eigen::Vector3d& roll_pitch_yaw_deg) {
-  const double k = std::numbers::pi / 180.0;
-  const Eigen::AngleAxisd rx(roll_pitch_yaw_deg.x() * k, Eigen::Vector3d::UnitX());
-  const Eigen::AngleAxisd ry(roll_pitch_yaw_deg.y() * k, Eigen::Vector3d::UnitY());
-  const Eigen::AngleAxisd rz(roll_pitch_yaw_deg.z() * k, Eigen::Vector3d::UnitZ());
-  const Eigen::Matrix3d r = (rz * ry * rx).toRotationMatrix();
-  return r;
-}
-
 Pose pose_from_placement(const Placement& placement) {
   Pose p;
-  p.rotation = rotation_from_euler_deg(placement.attitude_deg);
+  p.rotation = geometry::rotation_from_euler_deg(placement.attitude_deg);
   p.translation = placement.position;
   return p;
 }

@@ -21,9 +21,6 @@ struct Pose {
   [[nodiscard]] Pose inverse() const;
 };
 
-/// Rotation from (roll, pitch, yaw) in degrees: R = Rz(yaw) Ry(pitch) Rx(roll), child -> parent.
-[[nodiscard]] Eigen::Matrix3d rotation_from_euler_deg(const Eigen::Vector3d& roll_pitch_yaw_deg);
-
 /// Pose of a placement spec.
 [[nodiscard]] Pose pose_from_placement(const Placement& placement);
 

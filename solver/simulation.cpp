@@ -139,11 +139,16 @@ Simulation::Simulation(SimulationInput spec) : spec_(std::move(spec)), state_(st
   st.tree = std::make_unique<KinematicTree>(spec_.bodies);
   std::vector<InputProblem> problems;
   int component_offset = 0;
-  for (const BodySpec& b : spec_.bodies) {
+  // The bodies are built here (a mesh body reads its file now); what a body was left to derive
+  // from its surface is written back into spec_, so everything downstream sees one value.
+  for (BodySpec& b : spec_.bodies) {
     BodyRuntime rt;
-    rt.spec = b;
     try {
-      rt.mesh = build_body_mesh(b);
+      BuiltBody built = build_body(b);
+      rt.mesh = std::move(built.mesh);
+      b.reference = built.reference;
+      b.reference_from_surface = BodySpec::FromSurface{};
+      rt.spec = b;
     } catch (const InputError& e) {
       for (const InputProblem& p : e.problems()) problems.push_back(p);
       continue;

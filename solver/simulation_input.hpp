@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "solver/common/errors.hpp"
 #include "solver/geometry/mesh.hpp"
 #include "solver/geometry/revolution.hpp"
 #include "solver/geometry/wing.hpp"
@@ -89,11 +90,13 @@ struct ComponentSpec {
   Kind kind = Kind::Wing;
   geometry::WingSpec wing;              ///< used when kind == Wing
   geometry::RevolutionSpec revolution;  ///< used when kind == Revolution (sphere, ellipsoid, fuselage, profile)
-  /// kind == Mesh: the surface read from `mesh_file` (import_surface), scaled to metres,
-  /// component frame; closed and outward, triangles, no trailing edges.
-  geometry::PanelMesh surface;
-  std::string mesh_file;    ///< kind == Mesh: absolute path of the file `surface` was read from
+  /// kind == Mesh: absolute path of the surface file (STL, OBJ, OFF, PLY), imported with
+  /// surface::import_surface when the body is built, scaled by mesh_scale to metres.
+  std::string mesh_file;
   double mesh_scale = 1.0;  ///< kind == Mesh: factor applied to the file's coordinates [-]
+  /// kind == Mesh: where `mesh_file` was given (message empty), so a file that cannot be
+  /// imported is reported at its key in the case file.
+  InputProblem mesh_file_at;
   /// Revolution and Mesh: pass the surface through remesh_surface (CGAL isotropic remeshing)
   /// with remesh_options when the body mesh is built.
   bool remesh = false;
@@ -141,6 +144,13 @@ struct BodySpec {
   Placement placement;                    ///< initial placement in the parent frame (world if no parent)
   MotionSpec motion;
   ReferenceValues reference;  ///< case reference unless overridden per body
+  /// Reference values the case neither gave nor could derive from the specification: those of a
+  /// body whose first component is a mesh file, derived from its surface when the body is built
+  /// (geometry/reference.hpp, mesh_stats; the file is read then, not when the case is parsed).
+  struct FromSurface {
+    bool area = false, chord = false, span = false, moment_point = false;
+    [[nodiscard]] bool any() const { return area || chord || span || moment_point; }
+  } reference_from_surface;
   /// Uniform transpiration velocity V_norm [m/s] through the surface, positive out of the
   /// body into the fluid (paper eq. 12: sigma = W.n + V_norm; jets, boundary-layer
   /// displacement). 0 = solid wall.

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "solver/body_build.hpp"
 #include "solver/common/text.hpp"
 #include "solver/simulation.hpp"
 
@@ -72,7 +73,9 @@ TrimResult trim_body(const SimulationInput& spec, std::size_t b) {
   r.body_index = static_cast<int>(b);
   r.target_cl = t.target_cl;
   const SimulationInput one = single_body_steady(spec, b);
-  const double ar = body.reference.span * body.reference.span / body.reference.area;
+  // A mesh body's reference values may wait for its surface: the built body has them.
+  const ReferenceValues ref = body.reference_from_surface.any() ? build_body(body).reference : body.reference;
+  const double ar = ref.span * ref.span / ref.area;
   const double slope0 = 2.0 * std::numbers::pi * ar / (ar + 2.0) * std::numbers::pi / 180.0;  // [1/deg]
 
   double a0 = body.placement.attitude_deg.y();

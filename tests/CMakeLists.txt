@@ -27,7 +27,9 @@ upanel_gtest(treecode_test unit 60 upanel::kernels unit/kernels/treecode_test.cp
 upanel_gtest(geometry_test unit 60 upanel::geometry unit/geometry/geometry_test.cpp)
 upanel_gtest(remesh_test unit 120 upanel::surface unit/surface/remesh_test.cpp)
 upanel_gtest(snapshot_test unit 60 upanel::snapshot unit/snapshot/snapshot_test.cpp)
+# The parser and, for mesh-file bodies (imported when built), the body build of the solver.
 upanel_gtest(case_parser_test unit 60 upanel::case_file unit/case_file/case_parser_test.cpp)
+target_link_libraries(case_parser_test PRIVATE upanel::solver)
 upanel_gtest(solver_unit_test unit 60 upanel::solver unit/solver/surface_velocity_test.cpp
              unit/solver/kinematics_test.cpp unit/solver/loads_test.cpp)
 # Bodies overlapping at t = 0 (solver/overlap.hpp).

@@ -119,6 +119,7 @@ CsvTable parse_csv(std::string_view text, std::string source, const CsvOptions& 
     split_line(line, table.source, options, row);
     if (want_header) {
       table.header = std::move(row.cells);
+      table.header_columns = std::move(row.columns);
       table.header_line = line_no;
       want_header = false;
       continue;

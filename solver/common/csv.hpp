@@ -36,6 +36,7 @@ struct CsvTable {
   std::string source;               ///< file name for messages
   int header_line = 0;              ///< 0 when there is no header
   std::vector<std::string> header;  ///< column names
+  std::vector<int> header_columns;  ///< 1-based character column where each name begins
   std::vector<CsvRow> rows;
 
   /// Index of the header column `name`, or -1.

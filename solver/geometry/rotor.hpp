@@ -77,8 +77,4 @@ struct RotorBlade {
 /// RotorSpec member) when the spec is invalid, e.g. blades overlapping at the root.
 [[nodiscard]] std::vector<RotorBlade> make_rotor_blades(const RotorSpec& spec, const std::string& name_prefix = "");
 
-/// [roll, pitch, yaw] [deg] of a rotation matrix (child to parent), inverse of
-/// R = Rz(yaw) Ry(pitch) Rx(roll) (docs/case-format.md conventions); pitch in [-90, 90].
-[[nodiscard]] Eigen::Vector3d attitude_from_rotation(const Eigen::Matrix3d& rotation);
-
 }  // namespace upanel::geometry

@@ -79,7 +79,7 @@ set(third_party CGAL yaml nlohmann pugixml opencv gl mustache cli)
 set(include_CGAL "[<\"]CGAL/")
 set(files_CGAL "^solver/surface/remesh_cgal\\.cpp$")
 set(include_yaml "[<\"]yaml-cpp/")
-set(files_yaml "^solver/case_file/[a-z_]+\\.cpp$")
+set(files_yaml "^solver/case_file/([a-z_]+\\.cpp|yaml_reader\\.hpp|case_input\\.hpp)$")  # the module's internal headers
 set(include_nlohmann "[<\"]nlohmann/")
 set(files_nlohmann "^(solver/snapshot|report|app)/[a-z_0-9]+\\.cpp$")
 set(include_pugixml "[<\"]pugixml")

@@ -9,6 +9,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "solver/geometry/attitude.hpp"
 #include "solver/kinematics.hpp"
 #include "solver/simulation.hpp"
 #include "support/capture.hpp"
@@ -173,10 +174,10 @@ TEST(Invariance, MovingTheWholeConfigurationLeavesBodyAxisLoadsUnchanged) {
   constexpr double kTolerance = 1e-8;
   const solver::SimulationInput base = mirror_pair();
   solver::SimulationInput moved = base;
-  const Eigen::Matrix3d q = solver::rotation_from_euler_deg(Eigen::Vector3d(20.0, -35.0, 120.0));
+  const Eigen::Matrix3d q = geometry::rotation_from_euler_deg(Eigen::Vector3d(20.0, -35.0, 120.0));
   const Eigen::Vector3d shift(80.0, -45.0, 30.0);
   for (solver::BodySpec& b : moved.bodies) {
-    const Eigen::Matrix3d r = q * solver::rotation_from_euler_deg(b.placement.attitude_deg);
+    const Eigen::Matrix3d r = q * geometry::rotation_from_euler_deg(b.placement.attitude_deg);
     // Euler angles (roll, pitch, yaw) of q * R for R = Rz Ry Rx.
     const Eigen::Vector3d ypr = r.eulerAngles(2, 1, 0);
     b.placement.attitude_deg = Eigen::Vector3d(ypr(2), ypr(1), ypr(0)) * 180.0 / std::numbers::pi;

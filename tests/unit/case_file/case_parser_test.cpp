@@ -9,10 +9,13 @@
 #include <numbers>
 #include <sstream>
 
+#include "solver/body_build.hpp"
 #include "solver/case_file/case_parser.hpp"
+#include "solver/case_file/enum_names.hpp"
 #include "solver/common/errors.hpp"
 #include "solver/geometry/rotor.hpp"
 #include "solver/geometry/wing.hpp"
+#include "solver/simulation.hpp"
 
 namespace upanel {
 namespace {
@@ -194,7 +197,6 @@ void expect_same_case(const case_file::CaseFile& a, const case_file::CaseFile& b
       } else {
         EXPECT_EQ(p.mesh_file, q.mesh_file) << c;
         EXPECT_EQ(p.mesh_scale, q.mesh_scale) << c;
-        expect_same(p.surface.vertices, q.surface.vertices, c + ".surface");
         EXPECT_EQ(p.remesh, q.remesh) << c;
         EXPECT_EQ(p.remesh_options.target_panels, q.remesh_options.target_panels) << c;
         EXPECT_EQ(p.remesh_options.target_edge, q.remesh_options.target_edge) << c;
@@ -256,7 +258,11 @@ TEST(CaseParser, SphereDefaultsAndCentring) {
   EXPECT_TRUE(b.motion.path.empty());
   EXPECT_EQ(b.motion.rotation_rate_deg_s, 0.0);
   EXPECT_TRUE(b.motion.oscillations.empty());
-  EXPECT_NEAR(spec.input.wake.core_radius, 0.002, kFormulaTolerance);  // 0.001 x chord 2R
+  // 0 = the default, 0.001 x the first body's reference chord, which the solver takes once the
+  // bodies are built (a mesh body's chord comes from its surface): 0.002 here.
+  EXPECT_EQ(spec.input.wake.core_radius, 0.0);
+  solver::Simulation sim(spec.input);
+  EXPECT_NEAR(sim.run({}).diagnostics.at("wake.core_radius"), 0.002, kFormulaTolerance);
 }
 
 TEST(CaseParser, SphereNotCenteredAndRotatedCentring) {
@@ -579,6 +585,37 @@ std::string doc_example(const std::string& marker) {
   return text.substr(start + 8, end - start - 8);
 }
 
+/// Every word of `words` appears in backticks in docs/case-format.md.
+template <class E, std::size_t N>
+void expect_documented(const case_file::Words<E, N>& words, const std::string& doc, const char* table) {
+  for (const case_file::Word<E>& w : words)
+    EXPECT_NE(doc.find("`" + std::string(w.word) + "`"), std::string::npos)
+        << table << ": '" << w.word << "' is read and echoed but not in docs/case-format.md";
+}
+
+TEST(CaseParser, EveryWordOfEveryEnumTableIsDocumented) {
+  // The parser reads and echoes enum words through one table each (enum_names.hpp); a word
+  // added there must be documented too.
+  std::ifstream in(std::string(UPANEL_SOURCE_DIR) + "/docs/case-format.md");
+  ASSERT_TRUE(in.good());
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string doc = ss.str();
+  expect_documented(case_file::kGeometryTypes, doc, "kGeometryTypes");
+  expect_documented(case_file::kSpacings, doc, "kSpacings");
+  expect_documented(case_file::kPlanforms, doc, "kPlanforms");
+  expect_documented(case_file::kRotorDirections, doc, "kRotorDirections");
+  expect_documented(case_file::kVelocityModes, doc, "kVelocityModes");
+  expect_documented(case_file::kOscillationKinds, doc, "kOscillationKinds");
+  expect_documented(case_file::kTimeStarts, doc, "kTimeStarts");
+  expect_documented(case_file::kRollups, doc, "kRollups");
+  expect_documented(case_file::kCores, doc, "kCores");
+  expect_documented(case_file::kBodyInfluences, doc, "kBodyInfluences");
+  expect_documented(case_file::kSummations, doc, "kSummations");
+  expect_documented(case_file::kLinearSolvers, doc, "kLinearSolvers");
+  expect_documented(case_file::kNormalise, doc, "kNormalise");
+}
+
 TEST(CaseParser, FullExampleInDocsParses) {
   // The full example of docs/case-format.md must stay a valid case.
   const case_file::CaseFile spec = parse(doc_example("<!-- full-example -->"));
@@ -603,7 +640,7 @@ TEST(CaseParser, UnsteadyExampleInDocsParses) {
   EXPECT_EQ(spec.input.bodies[3].motion.path.size(), 2u);
   EXPECT_EQ(spec.input.probes.size(), 2u);
   EXPECT_EQ(spec.output.snapshot_every, 5);
-  EXPECT_NEAR(spec.input.wake.core_radius, 0.001 * rotor.reference.chord, kFormulaTolerance);
+  EXPECT_EQ(spec.input.wake.core_radius, 0.0);  // the solver's default: 0.001 x the first body's chord
   const case_file::CaseFile again = parse(spec.resolved_yaml);
   expect_same_case(spec, again);
   EXPECT_EQ(spec.resolved_yaml, again.resolved_yaml);
@@ -642,17 +679,18 @@ time: {dt: 0.01, steps: 50}
   EXPECT_EQ(spec.input.time.steps, 50);
   EXPECT_EQ(spec.input.time.start, solver::TimeSpec::Start::Impulsive);
   EXPECT_EQ(spec.input.time.start_rows, 20);
-  // wake: defaults; the core radius is 0.001 x the first body's reference chord (0.2).
+  // wake: defaults; the core radius 0 is 0.001 x the first body's reference chord (the solver's).
   EXPECT_EQ(spec.input.wake.rollup, solver::WakeOptions::Rollup::Free);
   EXPECT_EQ(spec.input.wake.shed_fraction, 0.25);
   EXPECT_EQ(spec.input.wake.core, solver::WakeOptions::Core::Cutoff);
-  EXPECT_NEAR(spec.input.wake.core_radius, 2e-4, kFormulaTolerance);
+  EXPECT_EQ(spec.input.wake.core_radius, 0.0);
   EXPECT_EQ(spec.output.snapshot_every, 1);
   EXPECT_TRUE(spec.input.section_loads);
   // The rotor's origin is carried by its parent, so its default reference velocity is defined.
   EXPECT_EQ(rotor.reference.velocity, 0.0);
   EXPECT_EQ(rotor.reference.velocity_mode, solver::ReferenceValues::VrefMode::Body);
-  for (const char* key : {"parent: fuselage", "rate_deg_s: 720", "axis: [0, 0, 1]", "oscillations: []",
+  // The echo keeps the keys as written (rpm) with every default filled in (point, normalised axis).
+  for (const char* key : {"parent: fuselage", "rotation: {rpm: 120, axis: [0, 0, 1], point: [0.1, 0, 0]}",
                           "time:", "steps: 50", "start: impulsive", "start_rows: 20", "rollup: free", "core_radius: ",
                           "probes: []", "snapshot_every: 1", "section_loads: true", "velocity_mode: body"})
     EXPECT_NE(spec.resolved_yaml.find(key), std::string::npos) << key << " in\n" << spec.resolved_yaml;
@@ -2086,8 +2124,6 @@ bodies:
   EXPECT_EQ(box.kind, solver::ComponentSpec::Kind::Mesh);
   EXPECT_EQ(box.mesh_file, (fs::path(kFixtures) / "../meshes/cube.obj").lexically_normal().string());
   EXPECT_EQ(box.mesh_scale, 2.0);
-  EXPECT_EQ(box.surface.num_faces(), 12);  // 6 quads, triangulated on import
-  EXPECT_EQ(box.surface.vertices.maxCoeff(), 2.0);
   EXPECT_TRUE(box.remesh);
   EXPECT_EQ(box.remesh_options.target_panels, 200);
   EXPECT_EQ(box.remesh_options.target_edge, 0.0);
@@ -2095,8 +2131,18 @@ bodies:
   ASSERT_EQ(box.remesh_options.refine.size(), 1u);
   EXPECT_EQ(box.remesh_options.refine[0].factor, 2.0);
   expect_same(box.remesh_options.refine[0].hi, Eigen::Vector3d(1, 1, 1), "refine box");
-  // Reference of a mesh body: length 2 along x, frontal area pi (2/2)^2, volume centroid x = 1.
-  const solver::ReferenceValues& r = spec.input.bodies[0].reference;
+  // The file is read when the body is built: 6 quads, triangulated on import, scaled by 2.
+  solver::ComponentSpec raw = box;
+  raw.remesh = false;
+  const geometry::PanelMesh imported = solver::make_component_mesh(raw);
+  EXPECT_EQ(imported.num_faces(), 12);
+  EXPECT_EQ(imported.vertices.maxCoeff(), 2.0);
+  // Reference of a mesh body, from its surface when built: length 2 along x, frontal area
+  // pi (2/2)^2, volume centroid x = 1.
+  const solver::BodySpec::FromSurface& from = spec.input.bodies[0].reference_from_surface;
+  EXPECT_TRUE(from.area && from.chord && from.span && from.moment_point);
+  EXPECT_FALSE(spec.input.bodies[1].reference_from_surface.any());
+  const solver::ReferenceValues r = solver::build_body(spec.input.bodies[0]).reference;
   EXPECT_NEAR(r.chord, 2.0, kFormulaTolerance);
   EXPECT_NEAR(r.area, std::numbers::pi, kFormulaTolerance);
   EXPECT_NEAR(r.moment_point.x(), 1.0, kFormulaTolerance);
@@ -2134,12 +2180,30 @@ bodies:
   const InputProblem missing = find_problem(p, "bodies[0].geometry.file", "not found (got 'missing.stl'");
   expect_at(missing, 5, 34);
   find_problem(p, "bodies[1].geometry.scale", "got 0, expected > 0");
-  // The import's own message (an open surface), located at the file key of the case.
-  expect_at(find_problem(p, "bodies[2].geometry.file", "open_cube.obj': "), 11, 13);
   find_problem(p, "bodies[3].geometry.remesh.edge", "give either 'target_panels' or 'edge'");
   find_problem(p, "bodies[3].geometry.remesh.refine[0].box", "expected 6 numbers");
   find_problem(p, "bodies[3].geometry.remesh.refine[1].box", "expected the min corner first");
   find_problem(p, "bodies[3].geometry.remesh.refine[1]", "missing required key 'factor'");
+}
+
+TEST(CaseParserMeshErrors, AFileThatCannotBeImportedIsReportedAtItsKeyWhenTheBodyIsBuilt) {
+  // The parser checks that the file exists; the import's own message (an open surface) comes
+  // when the body is built, located at the file key of the case.
+  const case_file::CaseFile spec = parse(yaml(R"(
+name: meshes
+freestream: [5, 0, 0]
+bodies:
+  - name: c
+    geometry:
+      type: mesh
+      file: ../meshes/open_cube.obj
+)"));
+  try {
+    (void)solver::build_body(spec.input.bodies[0]);
+    FAIL() << "an open surface is bad input";
+  } catch (const InputError& e) {
+    expect_at(find_problem(e.problems(), "bodies[0].geometry.file", "open_cube.obj': "), 7, 13);
+  }
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "solver/common/errors.hpp"
+#include "solver/geometry/attitude.hpp"
 #include "solver/kinematics.hpp"
 
 namespace upanel {
@@ -14,7 +15,7 @@ constexpr double kRoundOff = 1e-12;  // exact operations on unit-size numbers
 
 TEST(Kinematics, PositivePitchRaisesTheNose) {
   // Body axes x aft, z up: the nose is at -x; +5 deg pitch must move it up.
-  const Eigen::Matrix3d r = solver::rotation_from_euler_deg(Eigen::Vector3d(0.0, 5.0, 0.0));
+  const Eigen::Matrix3d r = geometry::rotation_from_euler_deg(Eigen::Vector3d(0.0, 5.0, 0.0));
   const Eigen::Vector3d nose = r * Eigen::Vector3d(-1.0, 0.0, 0.0);
   EXPECT_GT(nose.z(), 0.0);
   EXPECT_NEAR(nose.z(), std::sin(5.0 * std::numbers::pi / 180.0), kRoundOff);
@@ -27,14 +28,14 @@ TEST(Kinematics, EulerOrderIsYawPitchRoll) {
       (Eigen::AngleAxisd(30 * k, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(20 * k, Eigen::Vector3d::UnitY()) *
        Eigen::AngleAxisd(10 * k, Eigen::Vector3d::UnitX()))
           .toRotationMatrix();
-  EXPECT_LE((solver::rotation_from_euler_deg(angles) - expected).norm(), kRoundOff);
+  EXPECT_LE((geometry::rotation_from_euler_deg(angles) - expected).norm(), kRoundOff);
 }
 
 TEST(Kinematics, ComposeAndInverse) {
   solver::Pose a, b;
-  a.rotation = solver::rotation_from_euler_deg(Eigen::Vector3d(3, -7, 40));
+  a.rotation = geometry::rotation_from_euler_deg(Eigen::Vector3d(3, -7, 40));
   a.translation = Eigen::Vector3d(1, 2, 3);
-  b.rotation = solver::rotation_from_euler_deg(Eigen::Vector3d(-20, 5, 11));
+  b.rotation = geometry::rotation_from_euler_deg(Eigen::Vector3d(-20, 5, 11));
   b.translation = Eigen::Vector3d(-4, 0.5, 2);
   const Eigen::Vector3d p(0.3, -0.2, 0.9);
   EXPECT_LE((a.compose(b).apply(p) - a.apply(b.apply(p))).norm(), kRoundOff);

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <numbers>
 
+#include "solver/geometry/attitude.hpp"
 #include "solver/kinematics.hpp"
 #include "solver/loads.hpp"
 
@@ -52,7 +53,7 @@ TEST(Trefftz, EllipticLoadGivesMinimumInducedDrag) {
 TEST(Loads, WindAxesAndCoefficientSigns) {
   constexpr double kRoundOff = 1e-12;
   // Wing pitched 5 deg nose up, relative wind along +x (from the nose at -x).
-  const Eigen::Matrix3d r = solver::rotation_from_euler_deg(Eigen::Vector3d(0.0, 5.0, 0.0));
+  const Eigen::Matrix3d r = geometry::rotation_from_euler_deg(Eigen::Vector3d(0.0, 5.0, 0.0));
   const solver::WindAxes axes = solver::wind_axes(r, Eigen::Vector3d(10.0, 0.0, 0.0));
   EXPECT_LE((axes.drag - Eigen::Vector3d(1, 0, 0)).norm(), kRoundOff);
   EXPECT_LE((axes.lift - Eigen::Vector3d(0, 0, 1)).norm(), kRoundOff);
