@@ -7,15 +7,20 @@ add_subdirectory(surface)
 add_subdirectory(snapshot)
 add_subdirectory(case_file)
 
-# upanel::solver: kinematics, body meshes, overlap check, assembly, solve, wake, surface velocity,
-# loads, the time-stepping driver and trim.
+# upanel::solver: kinematics, bodies (body_build, body_set), overlap check, rotor downwash, the
+# wakes (wake, wake_influence), the body system (linear_system), surface velocity, loads, the
+# time-stepping driver (simulation) and trim.
 add_library(upanel_solver STATIC
   kinematics.cpp
   body_build.cpp
+  body_set.cpp
   overlap.cpp
   surface_velocity.cpp
-  loads.cpp
+  rotor_downwash.cpp
   wake.cpp
+  wake_influence.cpp
+  linear_system.cpp
+  loads.cpp
   simulation.cpp
   trim.cpp
 )

@@ -1,6 +1,8 @@
 // Pressure integration, wind axes, coefficient normalisation and Trefftz-plane induced drag.
 #include "solver/loads.hpp"
 
+#include "solver/snapshot/diagnostics.hpp"
+
 #include <Eigen/Geometry>
 #include <cmath>
 #include <deque>
@@ -197,6 +199,170 @@ double trefftz_induced_drag(const std::vector<WakeTrace>& traces, const Eigen::V
     }
   }
   return drag;
+}
+
+StepLoads compute_loads(const LoadsInput& in, std::map<std::string, double>& diagnostics) {
+  StepLoads out;
+  const double dt = in.dt;
+  const int n = in.bodies.panels.size();
+  Eigen::MatrixX3d relative(n, 3);
+  Eigen::VectorXd cp(n), q_ref(n);
+  for (std::size_t b = 0; b < in.bodies.bodies.size(); ++b) {
+    const BodyRuntime& rt = in.bodies.bodies[b];
+    const FrameState& fs = in.bodies.states[b];
+    const int nb = rt.mesh.num_faces();
+    const Eigen::MatrixX3d grad =
+        surface_gradient(rt.stencil, in.bodies.panels, rt.offset, in.mu.segment(rt.offset, nb));
+    const Eigen::Vector3d w_origin = fs.velocity - in.freestream;
+    double max_local = 0.0;
+    for (int f = 0; f < nb; ++f) max_local = std::max(max_local, in.bodies.kinematic.row(rt.offset + f).norm());
+    // Coefficient velocity: the given one, else the body's speed through the fluid, else
+    // (a hovering rotor) its fastest panel.
+    const double v_body = rt.spec.reference.velocity > 0.0                     ? rt.spec.reference.velocity
+                          : w_origin.norm() > 1e-12 * std::max(1.0, max_local) ? w_origin.norm()
+                                                                               : max_local;
+    const double q_body = 0.5 * rt.spec.reference.density * v_body * v_body;
+    for (int f = 0; f < nb; ++f) {
+      const int i = rt.offset + f;
+      const Eigen::Vector3d w = in.bodies.kinematic.row(i).transpose();
+      // Perturbation velocity: tangential from the doublet gradient, normal from the source
+      // (Katz & Plotkin §12.2); relative to the moving surface it is v - W.
+      // Frozen wake rows in velocity form add their induced velocity (the part of the onset flow
+      // that mu does not carry); sigma already holds its normal component.
+      const Eigen::Vector3d v = grad.row(f).transpose() +
+                                in.bodies.sigma(i) * in.bodies.panels.normal.row(i).transpose() +
+                                in.frozen_velocity.row(i).transpose();
+      const Eigen::Vector3d rel = v - w;
+      relative.row(i) = rel.transpose();
+      double v_ref = v_body;
+      if (rt.spec.reference.velocity_mode == ReferenceValues::VrefMode::Local && w.norm() > 0.0) v_ref = w.norm();
+      // Unsteady Bernoulli (paper eq. 15) with dPhi/dt taken following the panel (body frame):
+      //   Cp = (|W|^2 - |v - W|^2) / v_ref^2 - 2 (dmu/dt) / v_ref^2,
+      // which is eq. 15 when v_ref is the local kinematic speed (eq. 16).
+      // The perturbation potential on the surface is mu plus, in velocity form, the frozen rows'
+      // potential, whose rate frozen_wake_on_body() computed.
+      const double dmu_dt = (in.mu_prev != nullptr && dt > 0.0 ? (in.mu(i) - (*in.mu_prev)(i)) / dt
+                             : dt > 0.0                        ? in.mu(i) / dt
+                                                               : 0.0) +
+                            (dt > 0.0 ? in.frozen_rate(i) + in.drop_rate(i) : 0.0);
+      cp(i) = v_ref > 0.0 ? (w.squaredNorm() - rel.squaredNorm() - 2.0 * dmu_dt) / (v_ref * v_ref) : 0.0;
+      q_ref(i) = 0.5 * rt.spec.reference.density * v_ref * v_ref;
+    }
+    const Eigen::Vector3d mp = fs.pose.apply(rt.spec.reference.moment_point);
+    const WindAxes axes = w_origin.norm() > 0.0
+                              ? wind_axes(fs.pose.rotation, -w_origin)
+                              : WindAxes{fs.pose.rotation.col(0), fs.pose.rotation.col(1), fs.pose.rotation.col(2)};
+    auto resultant_of = [&](const std::vector<int>& sel, const Eigen::Vector3d& about) {
+      const Eigen::Index k = static_cast<Eigen::Index>(sel.size());
+      Eigen::VectorXd cps(k), qs(k), as(k);
+      Eigen::MatrixX3d ns(k, 3), cs(k, 3);
+      for (Eigen::Index j = 0; j < k; ++j) {
+        const int i = sel[static_cast<std::size_t>(j)];
+        cps(j) = cp(i);
+        qs(j) = q_ref(i);
+        as(j) = in.bodies.panels.area(i);
+        ns.row(j) = in.bodies.panels.normal.row(i);
+        cs.row(j) = in.bodies.panels.centroid.row(i);
+      }
+      return integrate_pressure(cps, qs, as, ns, cs, about);
+    };
+    auto select = [&](int component) {
+      std::vector<int> sel;
+      for (int f = 0; f < nb; ++f)
+        if (component < 0 || rt.mesh.component(f) == component) sel.push_back(rt.offset + f);
+      return sel;
+    };
+    const Resultant total = resultant_of(select(-1), mp);
+    const std::vector<double> c = load_coefficients(total, fs.pose.rotation, axes, q_body, rt.spec.reference);
+    out.loads.insert(out.loads.end(), c.begin(), c.end());
+    if (rt.spec.motion.rotation_rate_deg_s != 0.0) {
+      // Rotor coefficients (paper nomenclature): C_T = T / (rho pi Omega^2 R^4), C_Q likewise
+      // with R^5, thrust along the spin axis, torque the moment opposing the spin about the hub.
+      const double omega = std::abs(rt.spec.motion.rotation_rate_deg_s) * std::numbers::pi / 180.0;
+      const double radius = 0.5 * rt.spec.reference.span;
+      const Eigen::Vector3d axis = fs.pose.rotation * rt.spec.motion.rotation_axis.normalized();
+      const Resultant hub = resultant_of(select(-1), fs.pose.apply(rt.spec.motion.rotation_point));
+      const double sense = rt.spec.motion.rotation_rate_deg_s > 0.0 ? 1.0 : -1.0;
+      const double rho = rt.spec.reference.density;
+      const double denom = rho * std::numbers::pi * omega * omega * std::pow(radius, 4);
+      out.loads.push_back(total.force.dot(axis) / denom);
+      out.loads.push_back(-sense * hub.moment.dot(axis) / (denom * radius));
+    }
+    if (rt.mesh.component_names.size() > 1)
+      for (int comp = 0; comp < static_cast<int>(rt.mesh.component_names.size()); ++comp) {
+        const std::vector<double> part =
+            load_coefficients(resultant_of(select(comp), mp), fs.pose.rotation, axes, q_body, rt.spec.reference);
+        out.loads.insert(out.loads.end(), part.begin(), part.end());
+      }
+
+    // Section loads per spanwise strip.
+    if (in.section_loads)
+      for (std::size_t s = 0; s < rt.strips.size(); ++s) {
+        const Strip& strip = rt.strips[s];
+        if (strip.segment < 0 || strip.panels.empty()) continue;
+        const geometry::TrailingEdgeSegment& te = rt.mesh.trailing_edges[static_cast<std::size_t>(strip.segment)];
+        const Eigen::Vector3d te0 = rt.mesh.vertices.row(te.v0).transpose(),
+                              te1 = rt.mesh.vertices.row(te.v1).transpose();
+        const Eigen::Vector3d te_mid = 0.5 * (te0 + te1);
+        const Eigen::Vector3d edge = te1 - te0;
+        const double width = edge.norm();
+        if (width <= 0.0) continue;
+        const Eigen::Vector3d along = edge / width;
+        // The leading edge is the strip's point farthest from the trailing edge in the plane
+        // normal to it, so the chord is measured across the strip, not along a diagonal.
+        Eigen::Vector3d to_le = Eigen::Vector3d::Zero();
+        for (int f : strip.panels)
+          for (int k = 0; k < 4; ++k) {
+            const int v = rt.mesh.faces(f, k);
+            if (v < 0) continue;
+            Eigen::Vector3d d = rt.mesh.vertices.row(v).transpose() - te_mid;
+            d -= d.dot(along) * along;
+            if (d.norm() > to_le.norm()) to_le = d;
+          }
+        const Eigen::Vector3d le = te_mid + to_le;
+        const Eigen::Vector3d chord_vec = -to_le;
+        const double chord = chord_vec.norm();
+        if (chord <= 0.0) continue;
+        std::vector<int> sel;
+        for (int f : strip.panels) sel.push_back(rt.offset + f);
+        const Eigen::Vector3d quarter = fs.pose.apply(le + 0.25 * chord_vec);
+        const Resultant r = resultant_of(sel, quarter);
+        const double qc = q_body * chord * width;
+        snapshot::SectionRow sl;
+        sl.body = rt.spec.name;
+        sl.strip = static_cast<int>(s);
+        sl.y = te_mid.y();
+        sl.chord = chord;
+        sl.cl = r.force.dot(axes.lift) / qc;
+        sl.cd = r.force.dot(axes.drag) / qc;
+        sl.cm = r.moment.dot(fs.pose.rotation.col(1)) / (qc * chord);
+        out.sections.push_back(sl);
+      }
+
+    // Trefftz-plane induced drag of the body's wake, as if it trailed straight behind the
+    // trailing edge (exact for the steady solve; a quasi-steady estimate when unsteady).
+    if (q_body > 0.0)
+      for (const WakeSheet& w : in.wakes) {
+        if (w.body != static_cast<int>(b) || w.mu.empty()) continue;
+        std::vector<WakeTrace> traces;
+        for (int s = 0; s < w.num_segments(); ++s) {
+          WakeTrace tr;
+          tr.a = w.rows[0].row(w.segment_nodes[static_cast<std::size_t>(s)][0]).transpose();
+          tr.b = w.rows[0].row(w.segment_nodes[static_cast<std::size_t>(s)][1]).transpose();
+          const Eigen::Vector3d side = in.bodies.panels.normal.row(w.upper[static_cast<std::size_t>(s)]).transpose() -
+                                       in.bodies.panels.normal.row(w.lower[static_cast<std::size_t>(s)]).transpose();
+          tr.normal = side.normalized();
+          tr.mu = w.mu[0](s);
+          traces.push_back(tr);
+        }
+        diagnostics[snapshot::diagnostics::trefftz_key(rt.spec.name)] =
+            trefftz_induced_drag(traces, axes.drag, rt.spec.reference.density) / (q_body * rt.spec.reference.area);
+      }
+  }
+  for (int p : in.probe_panels) out.probes.push_back(cp(p));
+  out.cp = std::move(cp);
+  out.velocity = std::move(relative);
+  return out;
 }
 
 }  // namespace upanel::solver

@@ -2,11 +2,15 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <map>
 #include <string>
 #include <vector>
 
+#include "solver/body_set.hpp"
 #include "solver/kinematics.hpp"
 #include "solver/simulation_input.hpp"
+#include "solver/snapshot/tables.hpp"
+#include "solver/wake.hpp"
 
 namespace upanel::solver {
 
@@ -64,5 +68,35 @@ struct WakeTrace {
 /// onto the plane normal to `drag_direction`.
 [[nodiscard]] double trefftz_induced_drag(const std::vector<WakeTrace>& traces, const Eigen::Vector3d& drag_direction,
                                           double density);
+
+/// What the pressures and loads of a step are computed from.
+struct LoadsInput {
+  const BodySet& bodies;                    ///< placed, with W and sigma of this step
+  const std::vector<WakeSheet>& wakes;      ///< for the Trefftz-plane drag
+  const Eigen::VectorXd& mu;                ///< body doublet strengths of this step
+  const Eigen::VectorXd* mu_prev;           ///< of the previous step; nullptr when there is none
+  const Eigen::MatrixX3d& frozen_velocity;  ///< FrozenWake::velocity, #N×3
+  const Eigen::VectorXd& frozen_rate;       ///< FrozenWake::rate, #N
+  const Eigen::VectorXd& drop_rate;         ///< WakeSet::drop_rate, #N
+  const Eigen::Vector3d& freestream;
+  double dt = 0.0;  ///< [s]; 0 for a steady solution (no dPhi/dt)
+  bool section_loads = true;
+  const std::vector<int>& probe_panels;  ///< global panel of each probe
+};
+
+/// Pressure, surface velocity and loads of one step.
+struct StepLoads {
+  std::vector<double> loads;                   ///< per body: coefficients, CT/CQ of spinning bodies, per component
+  std::vector<snapshot::SectionRow> sections;  ///< per strip of each wing (step and time left 0)
+  std::vector<double> probes;                  ///< Cp at each probe panel
+  Eigen::VectorXd cp;                          ///< #N
+  Eigen::MatrixX3d velocity;                   ///< #N×3, fluid velocity relative to the surface [m/s]
+};
+
+/// Cp of every body panel by the unsteady Bernoulli equation (paper eq. 15, dPhi/dt following
+/// the panel), loads by pressure integration (eq. 17) in the order of Simulation::load_names(),
+/// section loads and probes; the Trefftz-plane induced drag of each body with a wake goes into
+/// `diagnostics` (BODY.CDi_trefftz).
+[[nodiscard]] StepLoads compute_loads(const LoadsInput& in, std::map<std::string, double>& diagnostics);
 
 }  // namespace upanel::solver

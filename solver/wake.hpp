@@ -1,11 +1,18 @@
-// Free wakes: rows of doublet panels shed from trailing edges, their geometry and strengths.
+// Free wakes: rows of doublet panels shed from trailing edges, their geometry and strengths, and
+// the set of a simulation's wakes with the operations of a time step on them.
 #pragma once
 
 #include <Eigen/Core>
 #include <array>
+#include <limits>
 #include <vector>
 
+#include "solver/body_set.hpp"
 #include "solver/geometry/mesh.hpp"
+#include "solver/kernels/influence.hpp"
+#include "solver/kernels/panels.hpp"
+#include "solver/simulation_input.hpp"
+#include "solver/snapshot/snapshot.hpp"
 
 namespace upanel::solver {
 
@@ -41,5 +48,65 @@ struct WakeSheet {
 void append_wake_panels(const WakeSheet& sheet, int first_row, int last_row, std::vector<Eigen::Vector3d>& vertices,
                         std::vector<Eigen::Vector4i>& faces, std::vector<double>& strengths,
                         std::vector<int>* segment_of);
+
+/// A PanelSet of panels given as point and corner lists (as append_wake_panels builds them).
+[[nodiscard]] kernels::PanelSet panel_set_of(const std::vector<Eigen::Vector3d>& points,
+                                             const std::vector<Eigen::Vector4i>& corners);
+
+/// Wake panels flattened from several sheets (append_wake_panels, sheet by sheet).
+struct WakePanels {
+  std::vector<Eigen::Vector3d> vertices;  ///< [m], world frame
+  std::vector<Eigen::Vector4i> faces;     ///< into vertices
+  std::vector<double> mu;                 ///< [m^2/s]
+  std::vector<int> segment;               ///< trailing-edge segment of each panel, within its sheet
+  std::vector<int> sheet;                 ///< sheet index of each panel
+  [[nodiscard]] bool empty() const { return faces.empty(); }
+  [[nodiscard]] kernels::PanelSet panel_set() const { return panel_set_of(vertices, faces); }
+};
+
+/// Every wake of a simulation and what a time step needs of them beyond their geometry and
+/// strengths: the velocities of their free points from the last rollup, the potential rate that
+/// coarsening puts back, and how many rows were folded into the last solve.
+class WakeSet {
+ public:
+  std::vector<WakeSheet> sheets;
+  /// Velocity [m/s] of every free point (rows >= 1) at the end of the last step, per sheet:
+  /// #((rows - 1) nodes)×3, row by row.
+  std::vector<Eigen::MatrixX3d> velocity;
+  /// Potential rate [m^2/s^2] per body panel that puts back the potential of rows dropped by
+  /// wake.max_rows or merged by wake.merge_after this step where it was carried by mu (neither
+  /// is a physical change of the flow).
+  Eigen::VectorXd drop_rate;
+  /// Rows folded into the system at the previous step (INT_MAX after a steady solve): rows that
+  /// were folded then and are frozen now enter the potential rate as new rings.
+  int prev_fold_rows = std::numeric_limits<int>::max();
+
+  /// Sheds a new row at every trailing edge: row 0 follows the body, the new row 1 lies along
+  /// the trailing-edge bisector, `shed_fraction` of the edge's travel in `dt` away (paper).
+  void shed(const BodySet& bodies, double dt, double shed_fraction, const Eigen::Vector3d& freestream);
+  /// The wake of a steady solution: straight along the relative wind, solver.steady_wake_length
+  /// spans long; `unsteady_start` (the steady start of an unsteady run): a newest row along the
+  /// bisector, then time.start_rows rows one step's travel apart, then one long row.
+  void build_steady(const BodySet& bodies, const SimulationInput& input, bool unsteady_start);
+  /// Moves every free point by dt times its velocity from the last rollup (paper eq. 14).
+  void convect(double dt);
+  /// Far-wake truncation (wake.max_rows) and merging (wake.merge_after) at step k, and the
+  /// potential rate (drop_rate) that keeps mu's jump out of dPhi/dt; returns the merges left
+  /// out next to a body.
+  long long coarsen(int k, double dt, const BodySet& bodies, const WakeOptions& options,
+                    const kernels::KernelOptions& kernel);
+  /// Puts wake points that the rollup carried into a body back just outside it; returns how
+  /// many were moved.
+  long long keep_outside(const BodySet& bodies);
+  /// Kutta condition: the newest fold_rows rows of every sheet take mu_upper - mu_lower.
+  void apply_kutta(const Eigen::VectorXd& mu, int fold_rows);
+  /// Largest relative violation of Kelvin's theorem over the strips (bound against shed).
+  [[nodiscard]] double kelvin_error(const Eigen::VectorXd& mu) const;
+  /// The panels of rows [first_row, last_row) of every sheet (last_row clamped to each).
+  [[nodiscard]] WakePanels panels(int first_row, int last_row) const;
+  /// The rows and strengths of every sheet from a snapshot this case wrote, whose first
+  /// body_panels panels are the bodies'; throws InputError ("resume") when it does not fit.
+  void restore(const snapshot::Snapshot& last, int body_panels);
+};
 
 }  // namespace upanel::solver

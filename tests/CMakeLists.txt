@@ -31,7 +31,7 @@ upanel_gtest(snapshot_test unit 60 upanel::snapshot unit/snapshot/snapshot_test.
 upanel_gtest(case_parser_test unit 60 upanel::case_file unit/case_file/case_parser_test.cpp)
 target_link_libraries(case_parser_test PRIVATE upanel::solver)
 upanel_gtest(solver_unit_test unit 60 upanel::solver unit/solver/surface_velocity_test.cpp
-             unit/solver/kinematics_test.cpp unit/solver/loads_test.cpp)
+             unit/solver/kinematics_test.cpp unit/solver/loads_test.cpp unit/solver/simulation_parts_test.cpp)
 # Bodies overlapping at t = 0 (solver/overlap.hpp).
 upanel_gtest(overlap_test unit 60 upanel::solver unit/solver/overlap_test.cpp)
 upanel_gtest(steady_validation_test validation 300 upanel::solver validation/steady_validation_test.cpp)

@@ -1,0 +1,151 @@
+// The body system (linear_system.hpp).
+#include "solver/linear_system.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <unsupported/Eigen/IterativeSolvers>
+
+#include "solver/block_preconditioner.hpp"
+
+namespace upanel::solver {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+/// Relative-configuration key: body poses relative to body 0 and, when given, points in
+/// body 0's frame. Equal keys mean equal influence matrices.
+std::vector<double> configuration_key(const BodySet& st, const std::vector<Eigen::Vector3d>* points) {
+  std::vector<double> key;
+  const Pose inv0 = st.states.front().pose.inverse();
+  for (const FrameState& s : st.states) {
+    const Pose rel = inv0.compose(s.pose);
+    for (int i = 0; i < 9; ++i) key.push_back(rel.rotation(i));
+    for (int i = 0; i < 3; ++i) key.push_back(rel.translation(i));
+  }
+  if (points)
+    for (const Eigen::Vector3d& p : *points) {
+      const Eigen::Vector3d q = inv0.apply(p);
+      key.insert(key.end(), {q.x(), q.y(), q.z()});
+    }
+  return key;
+}
+
+bool same_key(const std::vector<double>& a, const std::vector<double>& b, double tolerance) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (std::abs(a[i] - b[i]) > tolerance) return false;
+  return true;
+}
+
+}  // namespace
+
+void BodySystem::update(const BodySet& bodies, const WakeSet& wakes, int fold_rows,
+                        std::map<std::string, double>& phase_seconds) {
+  Clock::time_point t0 = Clock::now();
+  // Tolerance of the rigid-configuration test: round-off of coordinates far from the origin.
+  double scale = 1.0;
+  for (const BodyRuntime& rt : bodies.bodies) scale = std::max(scale, rt.spec.reference.span);
+  const double key_tolerance = 1e-11 * scale;
+
+  // Body-on-body influence (eq. 13: C_k, B_k), unchanged while the bodies move rigidly together.
+  const std::vector<double> body_key = configuration_key(bodies, nullptr);
+  const bool rebuild = options_.linear_solver == SolverOptions::Linear::Rebuild;
+  if (rebuild || !have_body_ || !same_key(body_key, body_key_, key_tolerance)) {
+    kernels::potential_influence(bodies.panels, bodies.panels.centroid, true, body_kernel_, c_body_, &b_body_);
+    body_key_ = body_key;
+    have_body_ = true;
+    have_lu_ = false;
+  }
+  // Wake rows tied to the Kutta condition are folded into the trailing-edge columns.
+  const WakePanels folded = wakes.panels(0, fold_rows);
+  const std::vector<double> fold_key = configuration_key(bodies, &folded.vertices);
+  if (!have_lu_ || !same_key(fold_key, fold_key_, key_tolerance)) {
+    Eigen::MatrixXd a = c_body_;
+    if (!folded.empty()) {
+      const kernels::PanelSet fold = folded.panel_set();
+      Eigen::MatrixXd cw;
+      kernels::potential_influence(fold, bodies.panels.centroid, false, wake_kernel_, cw, nullptr);
+      for (std::size_t f = 0; f < folded.faces.size(); ++f) {
+        const WakeSheet& w = wakes.sheets[static_cast<std::size_t>(folded.sheet[f])];
+        a.col(w.upper[static_cast<std::size_t>(folded.segment[f])]) += cw.col(static_cast<Eigen::Index>(f));
+        a.col(w.lower[static_cast<std::size_t>(folded.segment[f])]) -= cw.col(static_cast<Eigen::Index>(f));
+      }
+    }
+    phase_seconds["assembly"] += seconds_since(t0);
+    t0 = Clock::now();
+    // The first factorisation (and every one with linear_solver: dense) is a dense LU; later
+    // matrices are solved by GMRES on the old body blocks (see SolverOptions::Linear).
+    const bool iterative = factorisations_ > 0 && options_.linear_solver == SolverOptions::Linear::Auto;
+    if (!iterative) {
+      lu_.compute(a);
+      ++factorisations_;
+    }
+    lu_current_ = !iterative;
+    a_ = std::move(a);
+    if (!iterative) factorise_blocks(bodies);
+    fold_key_ = fold_key;
+    have_lu_ = true;
+    phase_seconds["factorisation"] += seconds_since(t0);
+    t0 = Clock::now();
+  }
+  phase_seconds["assembly"] += seconds_since(t0);
+}
+
+LinearSolveSummary BodySystem::solve(const BodySet& bodies, const Eigen::VectorXd& rhs, const Eigen::VectorXd& guess,
+                                     Eigen::VectorXd& mu, std::map<std::string, double>& phase_seconds) {
+  LinearSolveSummary summary;
+  summary.iterative = !lu_current_;
+  mu = lu_current_ ? Eigen::VectorXd(lu_.solve(rhs)) : iterative_solve(bodies, rhs, guess, summary, phase_seconds);
+  // Relative residual of the solve (round-off, ~1e-15; larger means an ill-posed system).
+  summary.residual = (a_ * mu - rhs).norm() / std::max(rhs.norm(), 1e-300);
+  return summary;
+}
+
+void BodySystem::factorise_blocks(const BodySet& bodies) {
+  block_lu_.clear();
+  // One body: its block is the whole matrix, whose LU is already current.
+  if (bodies.bodies.size() == 1 && lu_current_) {
+    block_lu_.push_back(lu_);
+    return;
+  }
+  for (const BodyRuntime& rt : bodies.bodies) {
+    const int nb = rt.mesh.num_faces();
+    block_lu_.emplace_back(a_.block(rt.offset, rt.offset, nb, nb));
+  }
+}
+
+Eigen::VectorXd BodySystem::iterative_solve(const BodySet& bodies, const Eigen::VectorXd& rhs,
+                                            const Eigen::VectorXd& mu, LinearSolveSummary& summary,
+                                            std::map<std::string, double>& phase_seconds) {
+  std::vector<int> offsets;
+  for (const BodyRuntime& rt : bodies.bodies) offsets.push_back(rt.offset);
+  offsets.push_back(bodies.panels.size());
+  const Eigen::VectorXd guess = mu.size() == rhs.size() ? mu : Eigen::VectorXd::Zero(rhs.size());
+  Eigen::VectorXd x;
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    Eigen::GMRES<Eigen::MatrixXd, BodyBlockPreconditioner> gmres;
+    gmres.preconditioner().set(&offsets, &block_lu_);
+    gmres.setTolerance(kGmresTolerance);
+    gmres.set_restart(kGmresRefreshIterations * 2);
+    gmres.setMaxIterations(kGmresRefreshIterations * 4);
+    gmres.compute(a_);
+    x = gmres.solveWithGuess(rhs, guess);
+    const int iterations = static_cast<int>(gmres.iterations());
+    summary.iterations += iterations;
+    summary.max_iterations = std::max(summary.max_iterations, iterations);
+    if (gmres.info() == Eigen::Success && iterations <= kGmresRefreshIterations) break;
+    // Slow or failed: the blocks have drifted from the matrix; refactorise and try again.
+    const Clock::time_point t0 = Clock::now();
+    factorise_blocks(bodies);
+    ++factorisations_;
+    summary.refactorised = true;
+    phase_seconds["factorisation"] += seconds_since(t0);
+    if (gmres.info() == Eigen::Success) break;
+  }
+  return x;
+}
+
+}  // namespace upanel::solver

@@ -1,0 +1,78 @@
+// The body system: influence of the bodies on themselves, the Kutta-folded newest wake rows,
+// its factorisation, and the solve for the doublet strengths (paper eq. 13).
+#pragma once
+
+#include <Eigen/Dense>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "solver/body_set.hpp"
+#include "solver/kernels/influence.hpp"
+#include "solver/simulation_input.hpp"
+#include "solver/wake.hpp"
+
+namespace upanel::solver {
+
+/// GMRES stops at this relative (preconditioned) residual: far below the discretisation error
+/// and below the true-residual check kMaxRelativeResidual, so results match the dense LU.
+inline constexpr double kGmresTolerance = 1e-12;
+/// More iterations than this and the body blocks are refactorised from the current matrix.
+inline constexpr int kGmresRefreshIterations = 30;
+/// A dense LU solve leaves a relative residual of ~1e-15 on a well-posed system; above this
+/// the system is (nearly) singular, e.g. overlapping or inside-out panels, and the run stops.
+inline constexpr double kMaxRelativeResidual = 1e-8;
+
+/// How one solve went.
+struct LinearSolveSummary {
+  double residual = 0.0;      ///< |A mu - rhs| / |rhs|
+  bool iterative = false;     ///< GMRES on the body blocks (else the dense LU of this matrix)
+  int iterations = 0;         ///< GMRES iterations over its attempts (0 for the dense LU)
+  int max_iterations = 0;     ///< most GMRES iterations in one attempt
+  bool refactorised = false;  ///< the body blocks were refactorised because GMRES slowed down
+};
+
+/// The system A mu = rhs of the body doublet strengths and what it reuses between steps: the
+/// body-on-body influence C, B while the bodies move rigidly together, the LU of A while A
+/// stays the same, the LU of each body's block as the GMRES preconditioner otherwise
+/// (SolverOptions::Linear).
+class BodySystem {
+ public:
+  BodySystem(const SolverOptions& options, const kernels::KernelOptions& body_kernel,
+             const kernels::KernelOptions& wake_kernel)
+      : options_(options), body_kernel_(body_kernel), wake_kernel_(wake_kernel) {}
+
+  /// Makes A current for the bodies' placement and the newest fold_rows wake rows, which the
+  /// Kutta condition folds into the trailing-edge columns; assembles and factorises only what
+  /// changed. Adds the times to phase_seconds ("assembly", "factorisation").
+  void update(const BodySet& bodies, const WakeSet& wakes, int fold_rows, std::map<std::string, double>& phase_seconds);
+  /// Source influence B (#N×#N) of the current placement: the right-hand side is -B sigma.
+  [[nodiscard]] const Eigen::MatrixXd& source_influence() const { return b_body_; }
+  /// Solves A mu = rhs: the dense LU when it is current for A, else GMRES on the body blocks
+  /// from `guess` (the last step's strengths, when of the right size). Refactorisation time is
+  /// added to phase_seconds["factorisation"].
+  LinearSolveSummary solve(const BodySet& bodies, const Eigen::VectorXd& rhs, const Eigen::VectorXd& guess,
+                           Eigen::VectorXd& mu, std::map<std::string, double>& phase_seconds);
+  /// Dense LU factorisations so far (the full matrix and, when refactorised, the body blocks).
+  [[nodiscard]] int factorisations() const { return factorisations_; }
+
+ private:
+  void factorise_blocks(const BodySet& bodies);
+  Eigen::VectorXd iterative_solve(const BodySet& bodies, const Eigen::VectorXd& rhs, const Eigen::VectorXd& guess,
+                                  LinearSolveSummary& summary, std::map<std::string, double>& phase_seconds);
+
+  SolverOptions options_;
+  kernels::KernelOptions body_kernel_, wake_kernel_;
+  std::vector<double> body_key_, fold_key_;
+  Eigen::MatrixXd c_body_, b_body_;
+  Eigen::MatrixXd a_;  ///< the system matrix (kept for the residual check and GMRES)
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
+  bool have_body_ = false, have_lu_ = false;
+  bool lu_current_ = false;  ///< lu_ factorises a_ itself (else only the body blocks are current)
+  /// LU factors of each body's own block of a_ (its panels, its Kutta-folded rows) at the last
+  /// factorisation: the GMRES preconditioner while the bodies move relative to each other.
+  std::vector<Eigen::PartialPivLU<Eigen::MatrixXd>> block_lu_;
+  int factorisations_ = 0;
+};
+
+}  // namespace upanel::solver
