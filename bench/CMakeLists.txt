@@ -3,7 +3,7 @@ find_package(benchmark REQUIRED)
 add_executable(bench_influence bench_influence.cpp)
 target_link_libraries(bench_influence PRIVATE upanel::kernels benchmark::benchmark upanel::warnings)
 
-# Rendering: a 1280x720 frame of a 3000-panel body with a 20 000-panel wake (issue 4 target: < 0.5 s).
+# Rendering: a 1280x720 frame of a 3000-panel body with a 20 000-panel wake (target: < 0.5 s).
 add_executable(bench_render bench_render.cpp ${PROJECT_SOURCE_DIR}/tests/golden/fixtures.cpp)
 target_include_directories(bench_render PRIVATE ${PROJECT_SOURCE_DIR}/tests/golden)
 target_link_libraries(bench_render PRIVATE upanel::render benchmark::benchmark upanel::warnings)
@@ -12,11 +12,11 @@ add_executable(bench_wagner bench_wagner.cpp)
 target_link_libraries(bench_wagner PRIVATE upanel::solver benchmark::benchmark upanel::warnings)
 target_compile_definitions(bench_wagner PRIVATE UPANEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-# Issue 8: treecode vs direct summation for wake panels (velocity at wake nodes, potential at body points).
+# Treecode vs direct summation for wake panels (velocity at wake nodes, potential at body points).
 add_executable(bench_treecode bench_treecode.cpp)
 target_link_libraries(bench_treecode PRIVATE upanel::kernels benchmark::benchmark upanel::warnings)
 
-# Issue 8, item 7: time per step against body panels and wake panels (plot: bench/solver_scaling.py).
+# Time per step against body panels and wake panels (plot: bench/solver_scaling.py).
 add_executable(bench_solver_scaling bench_solver_scaling.cpp)
 target_link_libraries(bench_solver_scaling PRIVATE upanel::solver upanel::warnings)
 target_compile_definitions(bench_solver_scaling PRIVATE UPANEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,5 +1,5 @@
 // Time per step of the unsteady solver against body panels and against wake panels, for the
-// default (fast) path and the plain direct method (issue 8, item 7). Writes one CSV row per
+// default (fast) path and the plain direct method. Writes one CSV row per
 // measured step; bench/solver_scaling.py plots it.
 //
 //   body sweep: impulsively started AR-8 wings of 500 ... 6000 panels, 8 steps each; the time per

@@ -1,6 +1,6 @@
 // The paper's Wagner case end to end (3000 panels, 100 steps, free wake): time per phase, for
 // the plain direct method and for the default (fast) path, run in one process on the same
-// machine, with the largest load difference between the two (issue 8, item 6).
+// machine, with the largest load difference between the two.
 //
 //   direct: solver.linear_solver = rebuild (every influence matrix rebuilt and a dense LU every
 //           step) and wake.summation = direct (every panel pair of the rollup and the wake-on-body

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Scaling of the wake treecode against direct summation (issue 8, item 7).
+"""Scaling of the wake treecode against direct summation.
 
 Runs bench_treecode (Google Benchmark, JSON output) or reads a JSON file it wrote, keeps the
 minimum over repetitions (the machine is shared), fits the exponents, and writes

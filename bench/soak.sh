@@ -1,5 +1,5 @@
 #!/bin/bash
-# Long-run soak (issue 9, item 7): a free-wake run of 500, 1000 and 2000 steps with the far wake
+# Long-run soak: a free-wake run of 500, 1000 and 2000 steps with the far wake
 # truncated (wake.max_rows), recording peak memory (max RSS) and wall time of each, so memory
 # growth with run length can be read off. usage: bench/soak.sh [UPANEL_BINARY] [OUT_DIR]
 set -euo pipefail

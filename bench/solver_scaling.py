@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Time per step of the unsteady solver against body panels and wake panels (issue 8, item 7).
+"""Time per step of the unsteady solver against body panels and wake panels.
 
 Runs bench_solver_scaling (or reads the CSV it wrote), fits power laws, prints the figures that
 bench/RESULTS.md quotes and writes two plots (SVG, no dependencies; bench/scaling.py's writer):

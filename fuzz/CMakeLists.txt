@@ -1,4 +1,4 @@
-# libFuzzer targets (issue 9 item 4): the readers of user-supplied files. Built only with
+# libFuzzer targets: the readers of user-supplied files. Built only with
 # -DUPANEL_FUZZ=ON and clang (preset `fuzz`); the top-level CMakeLists instruments the whole
 # build with -fsanitize=fuzzer-no-link,address,undefined in that case.
 #
@@ -50,7 +50,7 @@ endfunction()
 upanel_fuzz_target(case_parser upanel::case_file fuzz_case_parser.cpp)
 upanel_fuzz_target(airfoil upanel::geometry fuzz_airfoil.cpp)
 upanel_fuzz_target(vtp upanel::snapshot fuzz_vtp.cpp)
-# The CGAL mesh importer (solver/surface/surface.hpp, issue 6): STL, OBJ, OFF, PLY.
+# The CGAL mesh importer (solver/surface/surface.hpp): STL, OBJ, OFF, PLY.
 if(TARGET upanel::surface)
   upanel_fuzz_target(mesh upanel::surface fuzz_mesh.cpp)
   # CGAL 5.5's OFF and PLY readers trust declared counts, indices and types;

@@ -18,7 +18,7 @@ packages=(
   python3 python3-vtk9
   libcgal-dev libgmp-dev libmpfr-dev
 )
-# Test mode only: clang with libFuzzer and its OpenMP runtime for the fuzz build (issue 9).
+# Test mode only: clang with libFuzzer and its OpenMP runtime for the fuzz build.
 if [ "$mode" = test ]; then packages+=(clang libclang-rt-14-dev libomp-dev); fi
 missing=()
 for p in "${packages[@]}"; do
@@ -48,7 +48,7 @@ if [ "$mode" = test ]; then
   ctest --preset release
   echo "== release tests: $((SECONDS - phase_start)) s"
 
-  # Sanitizers (issue 9): GCC AddressSanitizer + UndefinedBehaviorSanitizer build, under which
+  # Sanitizers: GCC AddressSanitizer + UndefinedBehaviorSanitizer build, under which
   # the unit and validation labels must pass (any report fails the test).
   phase_start=$SECONDS
   echo "== sanitizers: preset asan (address + undefined), labels unit and validation"
@@ -57,7 +57,7 @@ if [ "$mode" = test ]; then
   ctest --preset asan
   echo "== asan build and tests: $((SECONDS - phase_start)) s"
 
-  # Fuzzing (issue 9): clang libFuzzer targets for the readers of user files, each a bounded
+  # Fuzzing: clang libFuzzer targets for the readers of user files, each a bounded
   # run plus a replay of every input that once failed (fuzz/regressions/).
   phase_start=$SECONDS
   echo "== fuzzing: preset fuzz (clang, libFuzzer + address + undefined), label fuzz"

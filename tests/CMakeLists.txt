@@ -36,15 +36,15 @@ upanel_gtest(solver_unit_test unit 60 upanel::solver unit/solver/surface_velocit
 upanel_gtest(overlap_test unit 60 upanel::solver unit/solver/overlap_test.cpp)
 upanel_gtest(steady_validation_test validation 300 upanel::solver validation/steady_validation_test.cpp)
 upanel_gtest(unsteady_validation_test validation 300 upanel::solver validation/unsteady_validation_test.cpp)
-# Issue 7 (flyby): trim to a target CL, and a wing crossing another wing's tip vortex.
+# Flyby: trim to a target CL, and a wing crossing another wing's tip vortex.
 upanel_gtest(flyby_trim_test validation 120 upanel::solver validation/flyby_trim_test.cpp)
 upanel_gtest(flyby_wake_crossing_test validation 120 upanel::solver validation/flyby_wake_crossing_test.cpp)
 # Antisymmetric loading (the flyby's rolling moments): roll damping against lifting line.
 upanel_gtest(roll_damping_test validation 120 upanel::solver validation/roll_damping_test.cpp)
 upanel_gtest(fast_methods_test validation 300 upanel::solver validation/fast_methods_test.cpp)
-# Issue 6: a wake aimed straight at a body stays outside it (keep-out rule, velocity form).
+# A wake aimed straight at a body stays outside it (keep-out rule, velocity form).
 upanel_gtest(wake_into_body_test validation 120 upanel::solver validation/wake_into_body_test.cpp)
-# Issue 6 (rotor): a hovering type-rotor rotor against blade-element/momentum theory; the
+# Rotor: a hovering type-rotor rotor against blade-element/momentum theory; the
 # finer four-bladed variant only under 'slow'.
 upanel_gtest(rotor_hover_test validation 600 upanel::solver validation/rotor_hover_test.cpp)
 upanel_gtest(rotor_fuselage_test validation 180 upanel::solver validation/rotor_fuselage_test.cpp)

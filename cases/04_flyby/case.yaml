@@ -65,7 +65,7 @@ output:
   snapshot_every: 5
   section_loads: false
   report: true
-  render:                                   # the encounter, both wakes in view (issue 7)
+  render:                                   # the encounter, both wakes in view
     views: [{camera: top}, {camera: iso}]   # frames/top/, frames/iso/, animation_top.mp4, animation_iso.mp4
     field: cp
     size: [1280, 720]

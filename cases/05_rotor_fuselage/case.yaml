@@ -52,7 +52,7 @@ wake:
 output:
   snapshot_every: 4
   section_loads: true
-  render:                              # two revolutions, 12 frames each (issue 6)
+  render:                              # two revolutions, 12 frames each
     views: [{camera: iso}, {camera: side}]   # frames/iso/, frames/side/, animation_iso.mp4, animation_side.mp4
     field: cp
     size: [1280, 720]

@@ -158,7 +158,7 @@ expect 0 "resume of a complete run" -- "$upanel" run --resume "$work/resume_1"
 contains "resume of a complete run" "already complete"
 
 
-# ---- Issue 9 (robustness): more of the bad-input catalogue (docs/errors.md) ----
+# ---- Robustness: more of the bad-input catalogue (docs/errors.md) ----
 
 # A stream yaml-cpp 0.7's LoadAll loops on for ever (found by fuzzing): bad input, promptly.
 printf ',\n' > "$work/comma.yaml"

@@ -1,4 +1,4 @@
-// The fast paths of issue 8 give the direct method's answers: the treecode sums of the rollup
+// The fast paths give the direct method's answers: the treecode sums of the rollup
 // and of the wake-on-body potential against direct summation, and reuse of the rigid-body
 // factorisation against rebuilding every matrix and a dense LU at every step.
 #include <gtest/gtest.h>
@@ -22,7 +22,7 @@ constexpr double kMaxRebuildRelativeDifference = 1e-10;
 /// the direct sums (bench/RESULTS.md); through 40 steps of free rollup the loads may drift a
 /// little more (the largest, 3e-4, is the rolling moment of this symmetric wing, 3e-6 in absolute
 /// terms against the direct method's exact 0: the tree's clusters are not symmetric), but well
-/// inside the 0.1 % that issue 8 allows.
+/// inside the allowed 0.1 %.
 constexpr double kMaxTreecodeRelativeDifference = 5e-4;
 
 /// Merged far wake (wake.merge_after) vs the full wake: the merged rows keep their strips'

@@ -1,4 +1,4 @@
-// A wing flying across another wing's tip vortex (issue 7, item 5): the rolling-moment history
+// A wing flying across another wing's tip vortex: the rolling-moment history
 // must be smooth and the run must end without a numerical failure.
 #include <gtest/gtest.h>
 

@@ -48,7 +48,7 @@ namespace {
 using testing::Capture;
 
 /// |CT / CT_BEMT - 1| allowed: an unconverged (one-revolution) wake and coarse panels against
-/// a steady strip theory; the brief of issue 6 sets 15 %.
+/// a steady strip theory; the budget is 15 %.
 constexpr double kBemtTolerance = 0.15;
 /// Blades of a hovering rotor see the same flow: their lift may differ by this fraction of the
 /// mean only (round-off and the slightly different wake age seen by each blade).

@@ -58,7 +58,7 @@ SphereError sphere_cp_error(int axial, int azimuthal, const Eigen::Vector3d& vel
 }
 
 TEST(SphereValidation, CpMatchesExactPotentialFlowAt2000Panels) {
-  // Issue 2 acceptance: max |Cp - exact| <= 0.02 at about 2000 panels.
+  // Acceptance: max |Cp - exact| <= 0.02 at about 2000 panels.
   constexpr double kMaxCpError = 0.02;
   Capture cap;
   const SphereError e = sphere_cp_error(32, 64, Eigen::Vector3d(-1.0, 0.0, 0.0), Eigen::Vector3d::Zero(), &cap);

@@ -69,7 +69,7 @@ WagnerError wagner_error(int chordwise, int spanwise, double dt_c, bool print, d
 
 TEST(Wagner, ImpulsiveStartFollowsWagnerAndConvergesWithTimeStep) {
   // Paper Fig. 2 at a reduced mesh (15 panels per surface x 20 spanwise, cosine; the paper
-  // used 15 x 100): the issue's bound is 3 % for s >= 2 at U dt/c = 0.2. At this mesh we
+  // used 15 x 100): the bound is 3 % for s >= 2 at U dt/c = 0.2. At this mesh we
   // measure 2.7 %, the largest error at s = 2 where the discrete shedding lags most; the
   // remaining ~1.5 % at large s is the AR-50 wing settling faster than the 2-D function
   // (cases/03_wagner/README.md). Halving dt must reduce the maximum error.
@@ -99,7 +99,7 @@ TEST(Kelvin, CirculationOfBodyPlusWakeIsConservedEveryStep) {
 TEST(SteadyLimit, LongAfterAnImpulsiveStartLoadsMatchTheSteadySolver) {
   // An AR-6 wing reaches its steady state within a few chords (Jones' finite-wing indicial
   // response); after 20 chords of travel CL and CM must be within 1 % of the steady solve
-  // (the issue's bound). Frozen wake: the steady solver's wake is flat, so the comparison
+  // (the bound). Frozen wake: the steady solver's wake is flat, so the comparison
   // isolates the time stepping from the (small) effect of rollup.
   constexpr double kRelativeTolerance = 0.01;
   solver::SimulationInput steady = testing::wing_case(6.0, 1.0, false, "0012", 5.0, 10, 16, geometry::Spacing::Cosine);
@@ -316,7 +316,7 @@ TEST(Transpiration, BlowingAddsTheSourceOfAMassFlow) {
 
 TEST(WagnerPaper, ThreeTimeStepsOnThePaperMesh) {
   // Paper Fig. 2 as published: 15 panels per surface (30 around) x 100 spanwise = 3000
-  // panels, U dt/c = 0.2, 0.1, 0.05, over 2 <= s <= 20. Issue bound: 3 % at dt 0.2 (measured
+  // panels, U dt/c = 0.2, 0.1, 0.05, over 2 <= s <= 20. Bound: 3 % at dt 0.2 (measured
   // 2.5 %), and the error must fall as dt falls (measured 2.5 %, 1.7 %, 1.6 %: the remaining
   // 1.5 % is the AR-50 wing's own faster approach to its steady lift).
   constexpr double kMaxErrorAtDt02 = 0.03;

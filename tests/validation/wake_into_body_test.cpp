@@ -1,4 +1,4 @@
-// A wake aimed straight at a body (issue 6, item 4): a wing's wake convects into a sphere that
+// A wake aimed straight at a body: a wing's wake convects into a sphere that
 // flies with it. Wake points must never end up inside the sphere, the run must finish, and the
 // sphere's loads must stay smooth while the sheet wraps around it.
 #include <gtest/gtest.h>

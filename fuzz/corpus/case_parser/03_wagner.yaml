@@ -33,7 +33,7 @@ validation:                                # shown in the report: the paper's Fi
     normalise: steady                      # CL(t) / CL(inf), CL(inf) from a steady solve
     x_min: 2                               # the first half-chord is the added-mass spike
     x_max: 20
-    tolerance: 0.03                        # issue 3: 3 % at U dt/c = 0.2
+    tolerance: 0.03                        # 3 % at U dt/c = 0.2
     x_label: "s = 2 U t / c [half-chords]"
     y_label: "CL(t) / CL(inf)"
     reference_label: "Wagner phi(s), exact 2-D"

@@ -1849,7 +1849,7 @@ validation:
 }  // namespace
 }  // namespace upanel
 
-// ============================================================================ rotors (issue 6)
+// ============================================================================ rotors
 
 namespace upanel {
 namespace {
@@ -2103,7 +2103,7 @@ bodies:
   find_problem(p, "bodies[1].components", "component name 'blade2' is also the name of a blade of rotor 'r'");
 }
 
-// ============================================================================ mesh files (issue 6)
+// ============================================================================ mesh files
 
 TEST(CaseParserMesh, MeshFileScaledWithRemeshAndReference) {
   const case_file::CaseFile spec = parse(yaml(R"(

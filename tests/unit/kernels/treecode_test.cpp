@@ -24,7 +24,7 @@ constexpr double kPi = std::numbers::pi;
 // ---------------------------------------------------------------------------------------------
 // Tolerances (each with its reason).
 
-/// Issue 8 item 4: relative error (to max |v| or max |phi| of the direct sum) of the treecode at
+/// Relative error (to max |v| or max |phi| of the direct sum) of the treecode at
 /// its default options.
 constexpr double kTreecodeRelTol = 1e-4;
 /// theta = 0 opens every cluster: only the summation order differs from the direct sum.

@@ -1,4 +1,4 @@
-// Bodies overlapping at t = 0 (issue 9): the solid-angle winding number of the doublet kernel
+// Bodies overlapping at t = 0: the solid-angle winding number of the doublet kernel
 // (-1 inside, 0 outside a closed outward surface) and the case-level check built on it.
 #include <gtest/gtest.h>
 

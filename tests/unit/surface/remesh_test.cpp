@@ -25,7 +25,7 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 
 /// Remeshed vertices are projected onto the input surface, so the new surface is a chord
-/// surface of the input: area and volume shrink by O(h^2 / R^2); 1 % is the budget.
+/// surface of the input: area and volume shrink by O(h^2 / R^2); the budget is 1 %.
 constexpr double kRemeshRelTol = 0.01;
 /// A target triangle count is met to within 5 % (RemeshOptions::panel_tolerance default) plus a
 /// little slack for the last remeshing pass not being re-checked.
