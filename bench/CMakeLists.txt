@@ -9,7 +9,7 @@ target_include_directories(bench_render PRIVATE ${PROJECT_SOURCE_DIR}/tests/gold
 target_link_libraries(bench_render PRIVATE upanel::render benchmark::benchmark upanel::warnings)
 
 add_executable(bench_wagner bench_wagner.cpp)
-target_link_libraries(bench_wagner PRIVATE upanel::solver benchmark::benchmark upanel::warnings)
+target_link_libraries(bench_wagner PRIVATE upanel::case_file benchmark::benchmark upanel::warnings)
 target_compile_definitions(bench_wagner PRIVATE UPANEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Treecode vs direct summation for wake panels (velocity at wake nodes, potential at body points).
@@ -18,7 +18,7 @@ target_link_libraries(bench_treecode PRIVATE upanel::kernels benchmark::benchmar
 
 # Time per step against body panels and wake panels (plot: bench/solver_scaling.py).
 add_executable(bench_solver_scaling bench_solver_scaling.cpp)
-target_link_libraries(bench_solver_scaling PRIVATE upanel::solver upanel::warnings)
+target_link_libraries(bench_solver_scaling PRIVATE upanel::case_file upanel::warnings)
 target_compile_definitions(bench_solver_scaling PRIVATE UPANEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Surface import: the OFF/PLY structure walk before CGAL reads a file, against the whole import.

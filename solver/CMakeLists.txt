@@ -26,5 +26,5 @@ add_library(upanel_solver STATIC
 )
 add_library(upanel::solver ALIAS upanel_solver)
 target_link_libraries(upanel_solver
-  PUBLIC upanel::geometry upanel::kernels upanel::surface upanel::snapshot upanel::case_file OpenMP::OpenMP_CXX
+  PUBLIC upanel::geometry upanel::kernels upanel::surface upanel::snapshot OpenMP::OpenMP_CXX
   PRIVATE upanel::warnings)

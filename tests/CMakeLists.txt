@@ -27,27 +27,26 @@ upanel_gtest(treecode_test unit 60 upanel::kernels unit/kernels/treecode_test.cp
 upanel_gtest(geometry_test unit 60 upanel::geometry unit/geometry/geometry_test.cpp)
 upanel_gtest(remesh_test unit 120 upanel::surface unit/surface/remesh_test.cpp)
 upanel_gtest(snapshot_test unit 60 upanel::snapshot unit/snapshot/snapshot_test.cpp)
-# The parser and, for mesh-file bodies (imported when built), the body build of the solver.
+# The parser (and, for mesh-file bodies, imported when built, the solver's body build).
 upanel_gtest(case_parser_test unit 60 upanel::case_file unit/case_file/case_parser_test.cpp)
-target_link_libraries(case_parser_test PRIVATE upanel::solver)
 upanel_gtest(solver_unit_test unit 60 upanel::solver unit/solver/surface_velocity_test.cpp
              unit/solver/kinematics_test.cpp unit/solver/loads_test.cpp unit/solver/simulation_parts_test.cpp)
 # Bodies overlapping at t = 0 (solver/overlap.hpp).
-upanel_gtest(overlap_test unit 60 upanel::solver unit/solver/overlap_test.cpp)
+upanel_gtest(overlap_test unit 60 upanel::case_file unit/solver/overlap_test.cpp)
 upanel_gtest(steady_validation_test validation 300 upanel::solver validation/steady_validation_test.cpp)
 upanel_gtest(unsteady_validation_test validation 300 upanel::solver validation/unsteady_validation_test.cpp)
 # Flyby: trim to a target CL, and a wing crossing another wing's tip vortex.
-upanel_gtest(flyby_trim_test validation 120 upanel::solver validation/flyby_trim_test.cpp)
-upanel_gtest(flyby_wake_crossing_test validation 120 upanel::solver validation/flyby_wake_crossing_test.cpp)
+upanel_gtest(flyby_trim_test validation 120 upanel::case_file validation/flyby_trim_test.cpp)
+upanel_gtest(flyby_wake_crossing_test validation 120 upanel::case_file validation/flyby_wake_crossing_test.cpp)
 # Antisymmetric loading (the flyby's rolling moments): roll damping against lifting line.
-upanel_gtest(roll_damping_test validation 120 upanel::solver validation/roll_damping_test.cpp)
-upanel_gtest(fast_methods_test validation 300 upanel::solver validation/fast_methods_test.cpp)
+upanel_gtest(roll_damping_test validation 120 upanel::case_file validation/roll_damping_test.cpp)
+upanel_gtest(fast_methods_test validation 300 upanel::case_file validation/fast_methods_test.cpp)
 # A wake aimed straight at a body stays outside it (keep-out rule, velocity form).
-upanel_gtest(wake_into_body_test validation 120 upanel::solver validation/wake_into_body_test.cpp)
+upanel_gtest(wake_into_body_test validation 120 upanel::case_file validation/wake_into_body_test.cpp)
 # Rotor: a hovering type-rotor rotor against blade-element/momentum theory; the
 # finer four-bladed variant only under 'slow'.
 upanel_gtest(rotor_hover_test validation 600 upanel::solver validation/rotor_hover_test.cpp)
-upanel_gtest(rotor_fuselage_test validation 180 upanel::solver validation/rotor_fuselage_test.cpp)
+upanel_gtest(rotor_fuselage_test validation 180 upanel::case_file validation/rotor_fuselage_test.cpp)
 upanel_gtest(rotor_hover_slow_test slow 3600 upanel::solver validation/rotor_hover_test.cpp)
 target_compile_definitions(rotor_hover_slow_test PRIVATE UPANEL_SLOW_TESTS)
 # The same file's full-size variants (the paper's meshes), only under the 'slow' label.

@@ -1,4 +1,4 @@
-# upanel::case_file: case files (YAML) -> CaseFile (the simulation input, output and validation
+# upanel::case_file, the layer above the solver: case files (YAML) -> CaseFile (the simulation input, output and validation
 # settings) and the resolved echo; --set overrides. yaml-cpp stays inside this module.
 add_library(upanel_case_file STATIC
   yaml_reader.cpp
@@ -9,4 +9,4 @@ add_library(upanel_case_file STATIC
   case_parser.cpp
 )
 add_library(upanel::case_file ALIAS upanel_case_file)
-target_link_libraries(upanel_case_file PUBLIC upanel::geometry upanel::surface PRIVATE yaml-cpp upanel::warnings)
+target_link_libraries(upanel_case_file PUBLIC upanel::solver PRIVATE yaml-cpp upanel::warnings)

@@ -31,6 +31,6 @@ else()
 endif()
 set(UPANEL_CHROMIUM ${_upanel_chromium_default} CACHE FILEPATH "Chromium for the report browser test (Debian: chromium)")
 upanel_gtest(report_browser_test golden 300 upanel::report report_browser_test.cpp browser.cpp)
-target_link_libraries(report_browser_test PRIVATE upanel_report_fixtures upanel::solver upanel::render
+target_link_libraries(report_browser_test PRIVATE upanel_report_fixtures upanel::case_file upanel::render
                                                   nlohmann_json::nlohmann_json)
 target_compile_definitions(report_browser_test PRIVATE ${_report_test_definitions} UPANEL_CHROMIUM="${UPANEL_CHROMIUM}")
