@@ -58,7 +58,7 @@ add_subdirectory(golden)
 # Reports: golden HTML text and a headless-Chromium check (tests/report/CMakeLists.txt).
 add_subdirectory(report)
 
-# Layering rules R1-R4 (architecture.md §3), checked by scanning #include lines.
+# Layering rules R1-R4 and the "uses" column of architecture.md §2, checked by scanning #include lines.
 add_test(NAME layering
          COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/support/check_layering.cmake)
 set_tests_properties(layering PROPERTIES LABELS unit)

@@ -21,7 +21,7 @@ set(allowed_kernels common)
 set(allowed_geometry common)
 set(allowed_surface common geometry)
 set(allowed_snapshot common)
-set(allowed_case_file common geometry surface solver)
+set(allowed_case_file common geometry solver)
 set(allowed_solver common kernels geometry surface snapshot)
 # R2/R3: render and report see the run directory only, and not each other.
 set(allowed_render common snapshot)
