@@ -20,6 +20,7 @@
 #include "app/sweep_commands.hpp"
 #include "solver/case_file/case_parser.hpp"
 #include "solver/common/errors.hpp"
+#include "solver/common/text.hpp"
 #include "solver/snapshot/run_dir.hpp"
 
 namespace upanel::app {
@@ -249,17 +250,12 @@ ExitCode cmd_sweep(const SweepCliOptions& options) {
   }
   std::vector<std::vector<std::string>> rows;
   for (std::size_t k = 0; k < members.size(); ++k) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%.1f", members[k].seconds);
     std::vector<std::string> row{std::to_string(members[k].index), members[k].label, describe_exit(members[k].status),
-                                 buf};
+                                 format_fixed(members[k].seconds, 1)};
     for (const std::string& b : body_names) {
-      std::snprintf(buf, sizeof buf, "%.5f", last_value(loads[k], b + ".CL"));
-      row.push_back(buf);
-      for (const std::string& c : kSummaryCoefficients) {
-        std::snprintf(buf, sizeof buf, "%.5f", peak_to_peak(loads[k], b + "." + c));
-        row.push_back(buf);
-      }
+      row.push_back(format_fixed(last_value(loads[k], b + ".CL"), 5));
+      for (const std::string& c : kSummaryCoefficients)
+        row.push_back(format_fixed(peak_to_peak(loads[k], b + "." + c), 5));
     }
     rows.push_back(row);
   }

@@ -71,10 +71,8 @@ snapshot::RunInfo make_run_info(const case_file::CaseFile& c, const solver::Simu
     row.emplace_back("volume", format_sig(b.volume));
     if (i < sim.input().bodies.size() && sim.input().bodies[i].trim.enabled) {
       // The pitch the trim found is the placement's (solver/trim.hpp applied it before the run).
-      char alpha[32];
-      std::snprintf(alpha, sizeof alpha, "%.6f", sim.input().bodies[i].placement.attitude_deg.y());
       row.emplace_back("trim_target_cl", format_sig(sim.input().bodies[i].trim.target_cl));
-      row.emplace_back("trim_alpha_deg", alpha);
+      row.emplace_back("trim_alpha_deg", format_fixed(sim.input().bodies[i].placement.attitude_deg.y(), 6));
     }
     info.bodies.push_back(row);
   }

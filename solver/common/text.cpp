@@ -25,6 +25,14 @@ std::string format_sig(double value, int digits) {
   return fmt::format("{:.{}g}", value, digits < 1 ? 1 : digits);
 }
 
+std::string format_fixed(double value, int decimals) {
+  if (std::isnan(value)) return "nan";
+  const int d = decimals < 0 ? 0 : decimals;
+  std::string out = fmt::format("{:.{}f}", value, d);
+  if (out.front() == '-' && out.find_first_not_of("-0.") == std::string::npos) out.erase(0, 1);
+  return out;
+}
+
 std::string format_vector(const Eigen::Vector3d& v) {
   return "[" + format_number(v.x()) + ", " + format_number(v.y()) + ", " + format_number(v.z()) + "]";
 }

@@ -19,6 +19,10 @@ namespace upanel {
 /// For messages and labels, where a round-trip is not the point.
 [[nodiscard]] std::string format_sig(double value, int digits = 6);
 
+/// `decimals` digits after the point, as printf's %f ("12.50000"); a value that rounds to
+/// zero prints without a sign. For fixed-width columns (the sweep summary, trim angles).
+[[nodiscard]] std::string format_fixed(double value, int decimals);
+
 /// "[x, y, z]" with format_number.
 [[nodiscard]] std::string format_vector(const Eigen::Vector3d& v);
 

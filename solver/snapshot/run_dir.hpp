@@ -33,8 +33,8 @@ struct RunInfo {
 /// Writes a run directory as the run proceeds. Layout (architecture.md §4, docs/file-formats.md):
 ///   manifest.json, loads.csv, snapshots/step_NNNNNN.vtp, snapshots.pvd
 /// Every file except loads.csv is written to a temporary name and renamed. loads.csv gets its
-/// header that way and then one appended row per step (one write(2) each): rewriting it whole
-/// took ~49 s of I/O over 10k steps × 50 columns, appending 0.07 s. A row cut short by a kill
+/// header that way and then one appended row per step (one write(2) each), since rewriting it whole
+/// every step costs I/O quadratic in the steps (bench/RESULTS.md, "Run directory"). A row cut short by a kill
 /// is the file's last line, lacks its newline and is dropped by read_loads_csv; and
 /// manifest.json (rewritten after every row, status "interrupted" until finish) records how
 /// many rows were complete, which read_run_directory trusts for an interrupted run.

@@ -45,6 +45,14 @@ TEST(Text, SignificantDigitsAsPrintf) {
   EXPECT_EQ(utc_now().size(), std::string("2026-12-21T17:32:44Z").size());
 }
 
+TEST(Text, FixedDecimalsAsPrintfWithoutNegativeZero) {
+  EXPECT_EQ(format_fixed(12.5, 5), "12.50000");
+  EXPECT_EQ(format_fixed(-2.25, 1), "-2.2");  // round half to even, as printf
+  EXPECT_EQ(format_fixed(-0.0000001, 6), "0.000000");
+  EXPECT_EQ(format_fixed(-0.0, 1), "0.0");
+  EXPECT_EQ(format_fixed(3.7, 0), "4");
+}
+
 TEST(Csv, SplitsQuotedFieldsAndRecordsLinesAndColumns) {
   const CsvTable t = parse_csv("# provenance\nname,\"t [s], x\"\n\na,\"b, c\",\"d \"\"e\"\"\"\r\n 1 , 2\n", "f.csv");
   EXPECT_EQ(t.header, (std::vector<std::string>{"name", "t [s], x"}));
