@@ -10,6 +10,7 @@ add_custom_target(upanel_git_revision
 add_executable(upanel
   ${UPANEL_GIT_REVISION_SOURCE}
   main.cpp
+  arguments.cpp
   messages.cpp
   cmd_run.cpp
   cmd_check.cpp

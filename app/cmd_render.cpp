@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <string>
 
+#include "app/arguments.hpp"
 #include "app/render_commands.hpp"
 #include "render/errors.hpp"
 #include "render/image_diff.hpp"
@@ -225,7 +226,7 @@ void register_render_commands(CLI::App& cli, RenderCliOptions& r, DiffCliOptions
   rc->footer("Colour ranges and framing are fixed over all frames. See docs/rendering.md.");
   rc->add_option("run_dir", r.run_dir, "Run directory written by `upanel run`")
       ->required()
-      ->check(CLI::ExistingDirectory);
+      ->check(run_directory_argument("upanel render"));
   rc->add_option("--field", r.field, "Body colouring: cp, mu, sigma, velocity")->capture_default_str();
   rc->add_option("--camera", r.cameras,
                  "View: iso (default), top, side, front; repeat for several views, each into frames/CAMERA/ and "

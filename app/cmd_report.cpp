@@ -6,6 +6,7 @@
 #include <exception>
 #include <string>
 
+#include "app/arguments.hpp"
 #include "app/commands.hpp"
 #include "app/messages.hpp"
 #include "app/report_commands.hpp"
@@ -64,11 +65,11 @@ void register_report_commands(CLI::App& cli, ReportCliOptions& o, CLI::App** cmd
       "are inside it. See docs/report.md.");
   rc->add_option("run_dirs", o.run_dirs, "Run directories written by `upanel run`")
       ->required()
-      ->check(CLI::ExistingDirectory);
+      ->check(run_directory_argument("upanel report"));
   rc->add_option("--out,-o", o.out, "Report file (default: RUN_DIR/report.html; comparison.html for several runs)");
   rc->add_option("--templates", o.templates,
                  "Directory with report.mustache, partials, report.css, report.js, viewer.js")
-      ->check(CLI::ExistingDirectory);
+      ->check(directory_argument());
   rc->add_option("--js-dir", o.javascript_dir, "Where Debian's JavaScript packages are")->capture_default_str();
   rc->add_option("--max-video-mb", o.max_video_mb, "Embed animations up to this size in total [MB]; link larger ones")
       ->capture_default_str()

@@ -17,6 +17,7 @@
 #include <thread>
 #include <vector>
 
+#include "app/arguments.hpp"
 #include "app/sweep_commands.hpp"
 #include "solver/case_file/case_parser.hpp"
 #include "solver/common/errors.hpp"
@@ -315,7 +316,7 @@ ExitCode cmd_sweep(const SweepCliOptions& options) {
 void register_sweep_commands(CLI::App& cli, SweepCliOptions& options, CLI::App** cmd) {
   CLI::App* s =
       cli.add_subcommand("sweep", "Run a case once per value of a parameter (parallel runs) and compare them");
-  s->add_option("case", options.case_file, "Case file (YAML)")->required()->check(CLI::ExistingFile);
+  s->add_option("case", options.case_file, "Case file (YAML)")->required()->check(case_file_argument());
   s->add_option("--set", options.overrides,
                 "PATH=v1,v2,... runs one member per value (repeatable; single values apply to every member, "
                 "several swept paths are zipped)")

@@ -3,7 +3,10 @@
 #include <cstdio>
 #include <exception>
 #include <string>
+#include <utility>
+#include <vector>
 
+#include "app/arguments.hpp"
 #include "app/commands.hpp"
 #include "app/messages.hpp"
 #include "app/render_commands.hpp"
@@ -30,14 +33,13 @@ int main(int argc, char** argv) {
 
   RunOptions run;
   CLI::App* run_cmd = cli.add_subcommand("run", "Solve a case and write its run directory");
-  CLI::Option* case_opt =
-      run_cmd->add_option("case", run.case_file, "Case file (YAML), see docs/case-format.md")->check(CLI::ExistingFile);
+  CLI::Option* case_opt = run_cmd->add_option("case", run.case_file, "Case file (YAML), see docs/case-format.md")
+                              ->check(case_file_argument());
   CLI::Option* resume_opt =
       run_cmd
           ->add_option("--resume", run.resume_dir,
                        "Continue an interrupted run in RUN_DIR from its last complete snapshot (no case file)")
-          ->type_name("RUN_DIR")
-          ->check(CLI::ExistingDirectory);
+          ->check(run_directory_argument("upanel run --resume"));
   case_opt->excludes(resume_opt);
   run_cmd->callback([&] {
     if (run.case_file.empty() && run.resume_dir.empty()) throw CLI::RequiredError("a case file (or --resume RUN_DIR)");
@@ -50,7 +52,7 @@ int main(int argc, char** argv) {
 
   CheckOptions check;
   CLI::App* check_cmd = cli.add_subcommand("check", "Validate a case and print its bodies, panels and references");
-  check_cmd->add_option("case", check.case_file, "Case file (YAML)")->required()->check(CLI::ExistingFile);
+  check_cmd->add_option("case", check.case_file, "Case file (YAML)")->required()->check(case_file_argument());
   check_cmd->add_option("--set", check.overrides, "Override a case value: path.to.key=value (repeatable)")
       ->type_name("PATH=VALUE");
 
@@ -90,11 +92,18 @@ int main(int argc, char** argv) {
   CLI::App* report_cmd = nullptr;
   register_report_commands(cli, report, &report_cmd);
 
+  std::vector<std::string> commands;
+  for (const CLI::App* sub : cli.get_subcommands({})) commands.push_back(sub->get_name());
+  if (std::vector<upanel::InputProblem> problems = unknown_command(argc, argv, commands); !problems.empty())
+    return static_cast<int>(report_error(upanel::InputError(std::move(problems))));
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int code = cli.exit(e);
-    return static_cast<int>(code == 0 ? ExitCode::Ok : ExitCode::BadInput);
+    if (e.get_exit_code() == 0) {  // --help, --version
+      cli.exit(e);
+      return static_cast<int>(ExitCode::Ok);
+    }
+    return static_cast<int>(report_error(upanel::InputError(parse_problems(cli, e))));
   }
 
   // The only catch ladder: every failure is an upanel::Error carrying its exit code.

@@ -35,8 +35,6 @@ inline constexpr double kDeg = std::numbers::pi / 180.0;
 [[nodiscard]] std::string quote_list(const std::vector<std::string>& names);
 [[nodiscard]] std::string lower(std::string s);
 [[nodiscard]] std::string trim(const std::string& s);
-/// The closest candidate within a length-dependent number of edits ("raduis" -> "radius"), or "".
-[[nodiscard]] std::string closest(const std::string& word, const std::vector<std::string>& candidates);
 /// Letters, digits, '_' and '-' (names end up in file names).
 [[nodiscard]] bool is_valid_name(const std::string& s);
 

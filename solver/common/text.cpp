@@ -4,11 +4,40 @@
 #include <fmt/chrono.h>
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <chrono>
 #include <cmath>
 
 namespace upanel {
+
+namespace {
+
+std::string lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+/// Optimal-string-alignment distance (Levenshtein plus adjacent transpositions), case-insensitive:
+/// "raduis" is one edit from "radius".
+std::size_t edit_distance(const std::string& a_in, const std::string& b_in) {
+  const std::string a = lower(a_in), b = lower(b_in);
+  const std::size_t n = a.size(), m = b.size();
+  std::vector<std::vector<std::size_t>> d(n + 1, std::vector<std::size_t>(m + 1, 0));
+  for (std::size_t i = 0; i <= n; ++i) d[i][0] = i;
+  for (std::size_t j = 0; j <= m; ++j) d[0][j] = j;
+  for (std::size_t i = 1; i <= n; ++i)
+    for (std::size_t j = 1; j <= m; ++j) {
+      const std::size_t cost = a[i - 1] == b[j - 1] ? 0 : 1;
+      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
+        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+    }
+  return d[n][m];
+}
+
+}  // namespace
 
 std::string format_exact(double value) {
   if (std::isnan(value)) return "nan";  // not "-nan": one spelling for every reader
@@ -35,6 +64,25 @@ std::string format_fixed(double value, int decimals) {
 
 std::string format_vector(const Eigen::Vector3d& v) {
   return "[" + format_number(v.x()) + ", " + format_number(v.y()) + ", " + format_number(v.z()) + "]";
+}
+
+/// The closest candidate within a length-dependent number of edits, or "".
+std::string closest(const std::string& word, const std::vector<std::string>& candidates) {
+  const std::size_t allowed = word.size() <= 3 ? 1 : word.size() <= 6 ? 2 : word.size() / 3;
+  std::string best;
+  std::size_t best_d = allowed + 1;
+  for (const std::string& c : candidates) {
+    std::size_t dist = edit_distance(word, c);
+    // A clipped or extended key ("far_field" for "far_field_ratio") is a near miss too.
+    const std::string& shorter = word.size() < c.size() ? word : c;
+    const std::string& longer = word.size() < c.size() ? c : word;
+    if (shorter.size() >= 4 && lower(longer).rfind(lower(shorter), 0) == 0) dist = std::min<std::size_t>(dist, 1);
+    if (dist < best_d) {
+      best_d = dist;
+      best = c;
+    }
+  }
+  return best;
 }
 
 std::string utc_now() {

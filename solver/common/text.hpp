@@ -3,6 +3,7 @@
 
 #include <Eigen/Core>
 #include <string>
+#include <vector>
 
 namespace upanel {
 
@@ -25,6 +26,11 @@ namespace upanel {
 
 /// "[x, y, z]" with format_number.
 [[nodiscard]] std::string format_vector(const Eigen::Vector3d& v);
+
+/// The candidate closest to a mistyped `word` ("raduis" -> "radius", "--sett" -> "--set"),
+/// case-insensitive, within a length-dependent number of edits (a clipped or extended word
+/// counts as one), or "" when none is close: the "did you mean" of every message.
+[[nodiscard]] std::string closest(const std::string& word, const std::vector<std::string>& candidates);
 
 /// The current UTC time as ISO 8601, "2026-12-21T17:32:44Z" (manifests, reports).
 [[nodiscard]] std::string utc_now();

@@ -93,6 +93,36 @@ expect 1 "diff of different images" -- "$upanel" diff "$frame" "$work/01_sphere/
 if [ -s "$work/diff.png" ]; then ok "diff writes the difference image"; else bad "diff: no difference image"; fi
 expect 2 "render with a bad camera" -- "$upanel" render "$work/02_wing_steady" --camera sideways
 
+# Command-line mistakes: "did you mean", what a command expects and what to run instead, in
+# the one "upanel: error:" form, exit 2, nothing written.
+expect 2 "synonym command" -- "$upanel" solve "$sphere"
+contains "synonym command" "upanel: error:"
+contains "synonym command" "unknown command 'solve' (did you mean 'run'?)"
+expect 2 "misspelt command" -- "$upanel" runn "$sphere"
+contains "misspelt command" "did you mean 'run'?"
+expect 2 "misspelt option" -- "$upanel" run "$sphere" --out "$bad_dir" --sett x=1
+contains "misspelt option" "unknown option '--sett' (did you mean '--set'?)"
+contains "misspelt option" "see \`upanel run --help\`"
+expect 2 "misspelt option before a missing one" -- "$upanel" sweep "$sphere" --out "$bad_dir" --stt a=1,2
+contains "misspelt option before a missing one" "unknown option '--stt' (did you mean '--set'?)"
+expect 2 "stray argument" -- "$upanel" check "$sphere" extra
+contains "stray argument" "unexpected argument 'extra'"
+expect 2 "no such case file" -- "$upanel" check "$work/nope.yaml"
+contains "no such case file" "upanel: error:"
+contains "no such case file" "nope.yaml': no such file; expected a case file (YAML)"
+expect 2 "run directory given as a case" -- "$upanel" check "$work/01_sphere"
+contains "run directory given as a case" "is a run directory, not a case file"
+expect 2 "render given a case file" -- "$upanel" render "$sphere"
+contains "render given a case file" "expects the run directory that \`upanel run\` writes"
+contains "render given a case file" "run \`upanel run $sphere\` first"
+expect 2 "report given a case file" -- "$upanel" report "$sphere"
+contains "report given a case file" "expects the run directory that \`upanel run\` writes"
+expect 2 "render given a plain directory" -- "$upanel" render "$work"
+contains "render given a plain directory" "has no manifest.json"
+expect 2 "resume given a case file" -- "$upanel" run --resume "$sphere"
+contains "resume given a case file" "is a case file"
+if [ ! -e "$bad_dir" ]; then ok "command-line mistakes write nothing"; else bad "$bad_dir was written"; fi
+
 # Crash safety: a run killed with SIGKILL mid-way resumes from its last complete snapshot
 # and ends with the same loads as an uninterrupted run (tolerance: round-off of the
 # re-factorised system, 1e-9 on coefficients of order 0.1-1).

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include "solver/common/csv.hpp"
 #include "solver/common/errors.hpp"
@@ -108,3 +109,15 @@ TEST(Errors, EveryCategoryCarriesItsExitCode) {
 
 }  // namespace
 }  // namespace upanel
+
+TEST(Text, ClosestSuggestsNearMissesOnly) {
+  const std::vector<std::string> keys{"radius", "far_field_ratio", "--set", "--out", "run", "render"};
+  EXPECT_EQ(upanel::closest("raduis", keys), "radius");              // one transposition
+  EXPECT_EQ(upanel::closest("RADIUS", keys), "radius");              // case-insensitive
+  EXPECT_EQ(upanel::closest("far_field", keys), "far_field_ratio");  // clipped word
+  EXPECT_EQ(upanel::closest("--sett", keys), "--set");               // extended option
+  EXPECT_EQ(upanel::closest("runn", keys), "run");
+  EXPECT_EQ(upanel::closest("rendr", keys), "render");
+  EXPECT_EQ(upanel::closest("velocity", keys), "");  // nothing close: no guess
+  EXPECT_EQ(upanel::closest("x", {}), "");
+}
