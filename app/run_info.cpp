@@ -59,8 +59,8 @@ snapshot::RunInfo make_run_info(const case_file::CaseFile& c, const solver::Simu
     row.emplace_back("panels", std::to_string(b.panels));
     row.emplace_back("trailing_edge_segments", std::to_string(b.trailing_edge_segments));
     std::string comps;
-    for (std::size_t c = 0; c < b.components.size(); ++c)
-      comps += (c ? ", " : "") + b.components[c] + " (" + std::to_string(b.component_panels[c]) + ")";
+    for (std::size_t k = 0; k < b.components.size(); ++k)
+      comps += (k ? ", " : "") + b.components[k] + " (" + std::to_string(b.component_panels[k]) + ")";
     row.emplace_back("components", comps);
     row.emplace_back("reference_area", format_sig(b.reference.area));
     row.emplace_back("reference_chord", format_sig(b.reference.chord));

@@ -9,7 +9,6 @@
 #include <limits>
 #include <sstream>
 
-#include "solver/common/csv.hpp"
 #include "solver/common/errors.hpp"
 #include "solver/simulation.hpp"
 #include "solver/snapshot/run_dir.hpp"
@@ -20,24 +19,6 @@ namespace upanel::app {
 namespace {
 
 namespace fs = std::filesystem;
-
-/// Columns x and y of the reference CSV (header row, '#' comment lines); InputError naming the
-/// file, line and column of a bad cell.
-std::pair<std::vector<double>, std::vector<double>> read_reference(const case_file::ValidationSpec& v) {
-  const CsvTable table = read_csv(v.reference);
-  const std::string field = "validation '" + v.name + "'";
-  const int xi = table.column(v.x_column), yi = table.column(v.y_column);
-  if (xi < 0 || yi < 0)
-    throw InputError(InputProblem{v.reference, table.header_line, 0, field,
-                                  "the header has no column '" + (xi < 0 ? v.x_column : v.y_column) + "'"});
-  std::vector<double> x, y;
-  for (const CsvRow& row : table.rows) {
-    x.push_back(table.number(row, xi));
-    y.push_back(table.number(row, yi));
-  }
-  if (x.size() < 2) throw InputError(InputProblem{v.reference, 0, 0, field, "fewer than 2 rows"});
-  return {x, y};
-}
 
 /// The loads column `name` of the last step of a steady solve of `spec`.
 double steady_value(solver::SimulationInput input, const std::string& name) {
@@ -62,7 +43,8 @@ int write_validation(const std::string& run_dir, const case_file::CaseFile& spec
   snapshot::Validation doc;
   int failed = 0;
   for (const case_file::ValidationSpec& v : spec.validation) {
-    const auto [rx, ry] = read_reference(v);
+    const std::vector<double>& rx = v.reference_x;
+    const std::vector<double>& ry = v.reference_y;
     double y_scale = v.y_scale;
     if (v.normalise_by_steady) {
       const double steady = steady_value(spec.input, v.against);

@@ -363,8 +363,15 @@ void resolve_reference(BodyInput& body, const ReferenceInput& case_level) {
 
 void check_case(Diagnostics& d, CaseInput& in) {
   CaseFile& spec = in.spec;
+  d.begin_cross_checks();
   std::vector<bool> sound;
   const std::vector<int> parent = resolve_parents(d, in.bodies, sound);
+  // A check across fields runs only when the fields it reads were read without a problem.
+  auto chain_read = [&](std::size_t i) {
+    for (int j = static_cast<int>(i); j >= 0; j = parent[static_cast<std::size_t>(j)])
+      if (d.failed(join_index("bodies", static_cast<std::size_t>(j)))) return false;
+    return !d.failed("freestream") && !d.failed("reference");
+  };
   std::vector<ChainMotion> chain(in.bodies.size());
   for (std::size_t i = 0; i < in.bodies.size(); ++i) {
     BodyInput& body = in.bodies[i];
@@ -377,9 +384,10 @@ void check_case(Diagnostics& d, CaseInput& in) {
       else
         body.spec.components.push_back(c.spec);
     }
-    if (complete) check_rotor_motion(d, body);
-    if (!spec.input.time.unsteady) check_steady_motion(d, body);
-    if (complete && sound[i]) {
+    const std::string motion = join_key(join_index("bodies", i), "motion");
+    if (complete && !d.failed(motion)) check_rotor_motion(d, body);
+    if (!spec.input.time.unsteady && !d.failed("time") && !d.failed(motion)) check_steady_motion(d, body);
+    if (complete && sound[i] && chain_read(i)) {
       chain_motion(in.bodies, parent, chain, i);
       check_reference_velocity(d, body, i, chain[i], spec.input.freestream);
     }

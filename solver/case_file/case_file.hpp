@@ -62,6 +62,9 @@ struct ValidationSpec {
   double x_min = -1e300, x_max = 1e300;  ///< range compared and shown
   double tolerance = 0.0;                ///< > 0: a check that max |y/y_ref - 1| over the range <= tolerance
   std::string x_label = "x", y_label = "y", reference_label = "reference", source;
+  /// The reference curve, read from columns x_column and y_column when the case is parsed (so
+  /// a bad cell is bad input before any solving): x strictly increasing, every value finite.
+  std::vector<double> reference_x, reference_y;
 };
 
 /// The whole case file; sections.csv and probes.csv are asked for in input (section_loads,

@@ -16,9 +16,12 @@
 #include <filesystem>
 #include <limits>
 #include <sstream>
+#include <system_error>
+#include <tuple>
 #include <utility>
 
 #include "solver/case_file/case_input.hpp"
+#include "solver/common/csv.hpp"
 #include "solver/common/errors.hpp"
 #include "solver/common/file_io.hpp"
 #include "solver/common/text.hpp"
@@ -344,6 +347,49 @@ void read_output(Diagnostics& d, const Item& it, CaseInput& in, YAML::Node echo)
   m.echo("probes", probes);
 }
 
+/// Columns x_column and y_column of v.reference into v.reference_x/_y; problems at the file's
+/// line and column (the header line for a missing column of `entry`), or at `at` (the
+/// reference key) when it cannot be read.
+void read_reference_curve(Diagnostics& d, const Item& entry, const Item& at, ValidationSpec& v) {
+  try {
+    const CsvTable table = read_csv(v.reference);
+    const int xi = table.column(v.x_column), yi = table.column(v.y_column);
+    for (const auto& [index, name, key] :
+         {std::tuple(xi, v.x_column, "x_column"), std::tuple(yi, v.y_column, "y_column")})
+      if (index < 0)
+        d.report_in(v.reference, table.header_line, 0, join_key(entry.field, key),
+                    "got '" + name + "', expected a column of the header: " + quote_list(table.header));
+    if (xi < 0 || yi < 0) return;
+    for (const CsvRow& row : table.rows) {
+      const double x = table.number(row, xi), y = table.number(row, yi);
+      const InputProblem where = table.problem_at(row, std::isfinite(x) ? yi : xi, "");
+      if (!std::isfinite(x) || !std::isfinite(y)) {
+        d.report_in(where.file, where.line, where.column, at.field, "expected a finite number");
+        return;
+      }
+      if (!v.reference_x.empty() && x <= v.reference_x.back()) {
+        const InputProblem wx = table.problem_at(row, xi, "");
+        d.report_in(wx.file, wx.line, wx.column, at.field,
+                    "column '" + v.x_column + "': got " + format_number(x) + ", expected > " +
+                        format_number(v.reference_x.back()) + " (x increases down the file)");
+        return;
+      }
+      v.reference_x.push_back(x);
+      v.reference_y.push_back(y);
+    }
+    if (v.reference_x.size() < 2)
+      d.report_in(v.reference, 0, 0, at.field,
+                  "got " + std::to_string(v.reference_x.size()) + " data row(s), expected at least 2");
+  } catch (const CsvError& e) {
+    for (InputProblem p : e.problems()) {
+      p.field = at.field + (p.field.empty() ? "" : ": " + p.field);
+      d.add(std::move(p));
+    }
+  } catch (const IoError& e) {
+    d.report(at.mark, at.field, e.what());
+  }
+}
+
 void read_validation(Diagnostics& d, const Item& it, const fs::path& base_dir, std::vector<ValidationSpec>& out,
                      YAML::Node echo) {
   if (!it.node.IsSequence()) {
@@ -391,6 +437,10 @@ void read_validation(Diagnostics& d, const Item& it, const fs::path& base_dir, s
     v.y_label = m.text_or("y_label", v.y_label);
     v.reference_label = m.text_or("reference_label", v.reference_label);
     v.source = m.text_or("source", v.source);
+    std::error_code ec;
+    if (const std::optional<Item> r = m.get("reference");
+        r && !v.reference.empty() && !v.x_column.empty() && !v.y_column.empty() && fs::is_regular_file(v.reference, ec))
+      read_reference_curve(d, vi, *r, v);
     out.push_back(v);
     echo.push_back(entry);
   }

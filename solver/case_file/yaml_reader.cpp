@@ -268,14 +268,23 @@ InputProblem Diagnostics::locate(const YAML::Mark& mark, const std::string& fiel
 
 std::vector<InputProblem> Diagnostics::take() {
   auto rank = [this](const InputProblem& p) { return p.file == "--set" ? 2 : p.file == file_ ? 0 : 1; };
-  std::stable_sort(problems_.begin(), problems_.end(), [&](const InputProblem& x, const InputProblem& y) {
+  auto in_order = [&](const InputProblem& x, const InputProblem& y) {
     const int rx = rank(x), ry = rank(y);
     if (rx != ry) return rx < ry;
     if (rx == 2) return false;
     if (rx == 1 && x.file != y.file) return x.file < y.file;
     return std::pair(x.line, x.column) < std::pair(y.line, y.column);
-  });
+  };
+  const auto cross = problems_.begin() + static_cast<std::ptrdiff_t>(std::min(first_cross_check_, problems_.size()));
+  std::stable_sort(problems_.begin(), cross, in_order);
+  std::stable_sort(cross, problems_.end(), in_order);
+  first_cross_check_ = static_cast<std::size_t>(-1);
   return std::move(problems_);
+}
+
+bool Diagnostics::failed(const std::string& field) const {
+  return std::any_of(problems_.begin(), problems_.end(),
+                     [&](const InputProblem& p) { return is_path_prefix(field, p.field); });
 }
 
 bool Diagnostics::from_override(const std::string& field, bool under) const {

@@ -61,9 +61,17 @@ class Diagnostics {
   void add(InputProblem p) { problems_.push_back(std::move(p)); }
   void add_override(AppliedOverride o) { overrides_.push_back(std::move(o)); }
   [[nodiscard]] bool empty() const { return problems_.empty(); }
+  /// True when a problem was reported at `field` or below it ("freestream" for
+  /// "freestream.speed"): checks that depend on that field are then left out, so a user reads
+  /// the cause and not its consequences.
+  [[nodiscard]] bool failed(const std::string& field) const;
+  /// Problems reported from here on are checks across fields, listed after every problem of a
+  /// single field whatever their lines: the cause comes before the consequence.
+  void begin_cross_checks() { first_cross_check_ = problems_.size(); }
   [[nodiscard]] std::size_t count() const { return problems_.size(); }
-  /// The problems of the case file in file order (line, column), then those of files it refers
-  /// to (by file, then line), then those of --set overrides in their order.
+  /// The problems of single fields: those of the case file in file order (line, column), then
+  /// those of files it refers to (by file, then line), then those of --set overrides in their
+  /// order; then the checks across fields in the same order.
   [[nodiscard]] std::vector<InputProblem> take();
 
   /// Keys a MapView read but did not echo (a bug of the reader: the echo would not give back
@@ -78,6 +86,7 @@ class Diagnostics {
   std::string file_;
   std::vector<AppliedOverride> overrides_;
   std::vector<InputProblem> problems_;
+  std::size_t first_cross_check_ = static_cast<std::size_t>(-1);
   std::vector<std::string> unechoed_;
 };
 

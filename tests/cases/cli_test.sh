@@ -93,6 +93,20 @@ expect 1 "diff of different images" -- "$upanel" diff "$frame" "$work/01_sphere/
 if [ -s "$work/diff.png" ]; then ok "diff writes the difference image"; else bad "diff: no difference image"; fi
 expect 2 "render with a bad camera" -- "$upanel" render "$work/02_wing_steady" --camera sideways
 
+# A reference table with a bad cell is bad input at `check`, before any solving.
+mkdir -p "$work/badref"
+cp "$src/cases/03_wagner/case.yaml" "$work/badref/"
+sed '0,/^0,/s/^0,.*/0,abc/' "$src/cases/03_wagner/wagner.csv" > "$work/badref/wagner.csv"
+bad_line="$(grep -n '^0,abc' "$work/badref/wagner.csv" | cut -d: -f1)"
+expect 2 "reference table with a bad cell (check)" -- "$upanel" check "$work/badref/case.yaml"
+contains "reference table with a bad cell (check)" "badref/wagner.csv:$bad_line:3: validation[0].reference: column 'phi': 'abc' is not a number"
+expect 2 "reference table with a bad cell (run)" -- "$upanel" run "$work/badref/case.yaml" --out "$bad_dir"
+
+# A negative speed is reported as the cause, without the still body it would make.
+expect 2 "cause, not its consequence" -- "$upanel" check "$src/cases/02_wing_steady/case.yaml" --set freestream.speed=-3
+contains "cause, not its consequence" "freestream.speed: got -3, expected >= 0"
+if grep -q "does not move" <<<"$out"; then bad "the consequence of a bad speed is reported"; else ok "no consequence of a bad speed"; fi
+
 # Command-line mistakes: "did you mean", what a command expects and what to run instead, in
 # the one "upanel: error:" form, exit 2, nothing written.
 expect 2 "synonym command" -- "$upanel" solve "$sphere"

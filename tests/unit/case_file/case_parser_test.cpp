@@ -1370,6 +1370,42 @@ bodies:
   EXPECT_EQ(p.size(), 1u) << dump(p);
 }
 
+TEST(CaseParserErrors, CauseWithoutItsConsequence) {
+  // A negative speed leaves the wing still in the fluid: only the cause is reported.
+  const std::string wing = yaml(R"(
+name: w
+freestream: {speed: 30, alpha_deg: 5}
+bodies:
+  - name: wing
+    geometry: {type: wing, span: 4, chord: 1, airfoil: NACA 0012}
+)");
+  std::vector<InputProblem> p = problems_of(wing, {"freestream.speed=-3"});
+  ASSERT_EQ(p.size(), 1u) << dump(p);
+  EXPECT_EQ(p[0].field, "freestream.speed");
+  EXPECT_NE(p[0].message.find("got -3, expected >= 0"), std::string::npos) << p[0].message;
+
+  // A motion that failed to read is not also checked against the freestream.
+  p = problems_of(wing, {"freestream.speed=0", "bodies.0.motion.velocity=[a,0,0]"});
+  ASSERT_EQ(p.size(), 1u) << dump(p);
+  EXPECT_EQ(p[0].field, "bodies[0].motion.velocity[0]");
+}
+
+TEST(CaseParserErrors, FieldProblemsComeBeforeChecksAcrossFields) {
+  // The still body (line 3) is a check across fields; the bad snapshot interval (line 6) is a
+  // field of its own: it is listed first, and both are reported (one does not cause the other).
+  const std::vector<InputProblem> p = problems_of(yaml(R"(
+name: still
+bodies:
+  - name: ball
+    geometry: {type: sphere, radius: 1}
+output: {snapshot_every: -1}
+)"));
+  ASSERT_EQ(p.size(), 2u) << dump(p);
+  EXPECT_EQ(p[0].field, "output.snapshot_every");
+  EXPECT_EQ(p[1].field, "bodies[0]");
+  EXPECT_LT(p[1].line, p[0].line);
+}
+
 TEST(CaseParserErrors, ChildStillInTheFluid) {
   // The parent flies at -10 m/s yawed by 180 deg; the child moves at -10 m/s along the
   // parent's x axis, which is the world's -x: +10 m/s in the world, so it stands still.
@@ -1818,6 +1854,65 @@ TEST(CaseParserValidation, ReferenceCurvesAreReadResolvedAndChecked) {
   ASSERT_EQ(again.validation.size(), 1u);
   EXPECT_EQ(again.validation.front().reference, v.reference);
   EXPECT_DOUBLE_EQ(again.validation.front().x_max, v.x_max);
+}
+
+TEST(CaseParserValidation, ReferenceTableIsReadWhenTheCaseIs) {
+  // The shipped Wagner table: every row read, x increasing (its first row is phi(0)).
+  const case_file::CaseFile wagner =
+      case_file::load_case(std::string(UPANEL_SOURCE_DIR) + "/cases/03_wagner/case.yaml");
+  const case_file::ValidationSpec& w = wagner.validation.front();
+  ASSERT_GE(w.reference_x.size(), 10u);
+  EXPECT_EQ(w.reference_x.size(), w.reference_y.size());
+  EXPECT_EQ(w.reference_x.front(), 0.0);
+  EXPECT_EQ(w.reference_y.front(), 0.5);  // phi(0) = 1/2
+
+  // Bad tables are bad input at parse time, at the file's line and column.
+  const fs::path dir = fs::temp_directory_path() / "upanel_case_parser_reference_test";
+  fs::create_directories(dir);
+  auto problems_with_table = [&](const std::string& table) {
+    std::ofstream(dir / "ref.csv") << table;
+    return problems_of(R"(name: v
+bodies:
+  - name: s
+    motion: {velocity: [-1, 0, 0]}
+    geometry: {type: sphere, radius: 1}
+validation:
+  - name: c
+    reference: )" + (dir / "ref.csv").string() +
+                       R"(
+    x_column: s
+    y_column: phi
+    against: s.CL
+)");
+  };
+  const std::string ref = (dir / "ref.csv").string();
+  std::vector<InputProblem> p = problems_with_table("# comment\ns,phi\n0,0.5\n1,abc\n");
+  ASSERT_EQ(p.size(), 1u) << dump(p);
+  EXPECT_EQ(p[0].file, ref);
+  EXPECT_EQ(p[0].line, 4);
+  EXPECT_EQ(p[0].column, 3);
+  EXPECT_NE(p[0].message.find("'abc' is not a number"), std::string::npos) << p[0].message;
+
+  p = problems_with_table("s,psi\n0,0.5\n1,0.6\n");
+  ASSERT_EQ(p.size(), 1u) << dump(p);
+  EXPECT_EQ(p[0].line, 1);
+  EXPECT_EQ(p[0].field, "validation[0].y_column");
+  EXPECT_NE(p[0].message.find("got 'phi', expected a column of the header: s, psi"), std::string::npos) << p[0].message;
+
+  p = problems_with_table("s,phi\n0,0.5\n2,0.6\n1,0.7\n");
+  ASSERT_EQ(p.size(), 1u) << dump(p);
+  EXPECT_EQ(p[0].line, 4);
+  EXPECT_NE(p[0].message.find("got 1, expected > 2"), std::string::npos) << p[0].message;
+
+  p = problems_with_table("s,phi\n0,0.5\n1,inf\n");
+  ASSERT_EQ(p.size(), 1u) << dump(p);
+  EXPECT_EQ(p[0].line, 3);
+  EXPECT_NE(p[0].message.find("expected a finite number"), std::string::npos) << p[0].message;
+
+  p = problems_with_table("s,phi\n0,0.5\n");
+  ASSERT_EQ(p.size(), 1u) << dump(p);
+  EXPECT_NE(p[0].message.find("got 1 data row(s), expected at least 2"), std::string::npos) << p[0].message;
+  fs::remove_all(dir);
 }
 
 TEST(CaseParserValidation, MissingReferenceAndBadNormaliseAreReported) {
