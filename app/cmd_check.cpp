@@ -1,39 +1,174 @@
-// `upanel check`: validate a case and print what it describes, without solving.
+// `upanel check`: validate a case and print the whole set-up it describes (bodies, motion, time,
+// wake, probes, outputs) and what the run will cost, without solving.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <string>
+#include <vector>
 
 #include "app/commands.hpp"
 #include "app/render_commands.hpp"
 #include "app/run_info.hpp"
 #include "solver/case_file/case_parser.hpp"
+#include "solver/case_file/enum_names.hpp"
+#include "solver/common/text.hpp"
 #include "solver/overlap.hpp"
+#include "solver/run_estimate.hpp"
 #include "solver/simulation.hpp"
 
 namespace upanel::app {
+
+namespace {
+
+std::string vec(const Eigen::Vector3d& v, int digits = 6) {
+  return fmt::format("({}, {}, {})", format_sig(v.x(), digits), format_sig(v.y(), digits), format_sig(v.z(), digits));
+}
+
+/// "1.2 GB", "340 MB", "12 kB".
+std::string bytes(double b) {
+  if (b >= 1e9) return format_sig(b / 1e9, 3) + " GB";
+  if (b >= 1e6) return format_sig(b / 1e6, 3) + " MB";
+  return format_sig(b / 1e3, 3) + " kB";
+}
+
+/// "45 s", "3.2 min", "1.5 h".
+std::string duration(double s) {
+  if (s >= 5400.0) return format_sig(s / 3600.0, 2) + " h";
+  if (s >= 90.0) return format_sig(s / 60.0, 2) + " min";
+  return format_sig(s, 2) + " s";
+}
+
+void print_motion(const solver::MotionSpec& m, const std::string& parent) {
+  const std::string frame = parent.empty() ? "" : " (in the frame of '" + parent + "')";
+  if (!m.path.empty()) {
+    fmt::print("    motion: path of {} rows from t = {} to {} s{}{}\n", m.path.size(), format_sig(m.path.front().time),
+               format_sig(m.path.back().time), m.path_file.empty() ? "" : ", " + m.path_file, frame);
+  } else {
+    fmt::print("    motion: velocity {} m/s{}\n", vec(m.velocity), frame);
+  }
+  if (m.rotation_rate_deg_s != 0.0)
+    fmt::print("            rotation {} deg/s ({} rpm) about {} through {} m (body frame)\n",
+               format_sig(m.rotation_rate_deg_s), format_sig(m.rotation_rate_deg_s / 6.0), vec(m.rotation_axis),
+               vec(m.rotation_point));
+  for (const solver::Oscillation& o : m.oscillations) {
+    if (o.kind == solver::Oscillation::Kind::Heave)
+      fmt::print("            heave {} m along {}, {} Hz, phase {} deg\n", format_sig(o.amplitude), vec(o.direction),
+                 format_sig(o.frequency_hz), format_sig(o.phase_deg));
+    else
+      fmt::print("            pitch {} deg about {} through {} m, {} Hz, phase {} deg\n", format_sig(o.amplitude),
+                 vec(o.direction), vec(o.point), format_sig(o.frequency_hz), format_sig(o.phase_deg));
+  }
+}
+
+void print_time(const solver::TimeSpec& t) {
+  if (!t.unsteady) {
+    fmt::print("  time: steady (one solve with a fixed flat wake)\n");
+    return;
+  }
+  fmt::print("  time: dt {} s, {} steps, end time {} s, {} start", format_sig(t.dt), t.steps,
+             format_sig(t.dt * t.steps), case_file::word_of(case_file::kTimeStarts, t.start));
+  if (t.start == solver::TimeSpec::Start::Steady) fmt::print(" ({} wake rows)", t.start_rows);
+  fmt::print("\n");
+}
+
+void print_wake(const solver::SimulationInput& in, int trailing_edges, double core_radius) {
+  if (trailing_edges == 0) {
+    fmt::print("  wake: none (no body has a trailing edge)\n");
+    return;
+  }
+  if (!in.time.unsteady) {
+    fmt::print("  wake: fixed and flat, {} reference spans long (a steady solve)\n",
+               format_sig(in.solver.steady_wake_length));
+    return;
+  }
+  const solver::WakeOptions& w = in.wake;
+  fmt::print("  wake: {} rollup, {} core of radius {} m{}, shed fraction {}\n",
+             case_file::word_of(case_file::kRollups, w.rollup), case_file::word_of(case_file::kCores, w.core),
+             format_sig(core_radius),
+             w.core_radius > 0.0 ? "" : " (0.001 x the chord of '" + in.bodies.front().name + "')",
+             format_sig(w.shed_fraction));
+  std::string rows = w.max_rows > 0 ? fmt::format("at most {} rows per sheet", w.max_rows) : "every row kept";
+  if (w.merge_after > 0) rows += fmt::format(", rows older than {} merged in pairs", w.merge_after);
+  fmt::print("        body influence {}, summation {}, {}\n",
+             case_file::word_of(case_file::kBodyInfluences, w.body_influence),
+             case_file::word_of(case_file::kSummations, w.summation), rows);
+}
+
+void print_estimate(const solver::RunEstimate& e, const solver::RunShape& s) {
+  fmt::print("  estimate: {} body panels, {} wake panels at the end\n", e.body_panels, e.wake_panels);
+  fmt::print("    memory: about {} ({} dense {} x {} matrices of {} each)\n", bytes(e.memory_bytes), e.matrices,
+             e.body_panels, e.body_panels, bytes(e.matrix_bytes));
+  fmt::print("    disk: about {} in {} snapshots\n", bytes(e.snapshot_bytes), e.snapshots);
+  fmt::print("    time: about {} of solving ({} assembly and factorisation, {} stepping{})\n",
+             duration(e.setup_seconds + e.step_seconds), duration(e.setup_seconds), duration(e.step_seconds),
+             s.relative_motion ? ", bodies moving relative to each other" : "");
+  fmt::print(
+      "          a rough guide: costs measured on the shipped cases, scaled by a timed sample of\n"
+      "          the influence kernels ({} ns per panel pair here); the report and frames come after\n",
+      format_sig(s.seconds_per_pair * 1e9, 2));
+}
+
+}  // namespace
 
 ExitCode cmd_check(const CheckOptions& options) {
   const case_file::CaseFile spec = case_file::load_case(options.case_file, options.overrides);
   const solver::Simulation sim(spec.input);
   solver::require_no_overlap_at_start(sim.input(), sim.body_meshes());
   if (spec.output.render.enabled) (void)case_render_views(spec.output.render, spec.output.render.video);
-  std::printf("case %s: OK\n", spec.name.c_str());
-  if (!spec.description.empty()) std::printf("  %s\n", spec.description.c_str());
-  std::printf("  freestream: (%g, %g, %g) m/s\n", spec.input.freestream.x(), spec.input.freestream.y(),
-              spec.input.freestream.z());
+  const solver::SimulationInput& in = spec.input;
+  fmt::print("case {}: OK\n", spec.name);
+  if (!spec.description.empty()) fmt::print("  {}\n", spec.description);
+  const Eigen::Vector3d& u = in.freestream;
+  fmt::print("  freestream: {} m/s", vec(u));
+  if (u.norm() > 0.0)
+    fmt::print(" (speed {} m/s, alpha {} deg, beta {} deg)", format_sig(u.norm()),
+               format_sig(std::atan2(u.z(), u.x()) * 180.0 / M_PI),
+               format_sig(std::asin(std::clamp(-u.y() / u.norm(), -1.0, 1.0)) * 180.0 / M_PI));
+  fmt::print("\n");
+  print_time(in.time);
   for (std::size_t b = 0; b < sim.bodies().size(); ++b) {
     const solver::BodyInfo& info = sim.bodies()[b];
-    const solver::BodySpec& body = spec.input.bodies[b];
-    std::printf("  body %s: %d panels, %d trailing-edge segments, area %.6g m^2, volume %.6g m^3\n", info.name.c_str(),
-                info.panels, info.trailing_edge_segments, info.surface_area, info.volume);
+    const solver::BodySpec& body = in.bodies[b];
+    fmt::print("  body {}: {} panels, {} trailing-edge segments, area {} m^2, volume {} m^3\n", info.name, info.panels,
+               info.trailing_edge_segments, format_sig(info.surface_area), format_sig(info.volume));
     for (std::size_t c = 0; c < info.components.size(); ++c)
-      std::printf("    component %s: %d panels\n", info.components[c].c_str(), info.component_panels[c]);
-    std::printf("    velocity (%g, %g, %g) m/s, position (%g, %g, %g) m, attitude (%g, %g, %g) deg\n",
-                body.motion.velocity.x(), body.motion.velocity.y(), body.motion.velocity.z(),
-                body.placement.position.x(), body.placement.position.y(), body.placement.position.z(),
-                body.placement.attitude_deg.x(), body.placement.attitude_deg.y(), body.placement.attitude_deg.z());
-    std::printf("    reference: %s\n", describe_reference(info.reference).c_str());
+      fmt::print("    component {}: {} panels\n", info.components[c], info.component_panels[c]);
+    fmt::print("    placement: position {} m, attitude {} deg{}\n", vec(body.placement.position),
+               vec(body.placement.attitude_deg), body.parent.empty() ? "" : " relative to '" + body.parent + "'");
+    print_motion(body.motion, body.parent);
+    fmt::print("    reference: {}\n", describe_reference(info.reference));
   }
-  std::printf("  total: %d panels\n", sim.total_panels());
-  for (const std::string& w : sim.warnings()) std::printf("  warning: %s\n", w.c_str());
+  fmt::print("  total: {} panels\n", sim.total_panels());
+  fmt::print("  solver: linear solver {}, far-field ratio {}\n",
+             case_file::word_of(case_file::kLinearSolvers, in.solver.linear_solver),
+             format_sig(in.solver.far_field_ratio));
+  int trailing_edges = 0;
+  for (const solver::BodyInfo& info : sim.bodies()) trailing_edges += info.trailing_edge_segments;
+  print_wake(in, trailing_edges, sim.core_radius());
+  for (std::size_t p = 0; p < in.probes.size(); ++p) {
+    const solver::ProbePlacement& placed = sim.probe_placements()[p];
+    fmt::print("  probe {} on {}: asked at {} m, panel {} (centre {} m, {} m away)\n", in.probes[p].name,
+               in.probes[p].body, vec(in.probes[p].point), placed.panel, vec(placed.centre, 4),
+               format_sig(placed.distance, 3));
+  }
+  const std::string dir = spec.output.directory.empty() ? "runs/" + spec.name : spec.output.directory;
+  const std::string snapshots =
+      in.time.unsteady ? fmt::format("a snapshot every {} steps", spec.output.snapshot_every) : "one snapshot";
+  fmt::print("  output: {}, {}, section loads {}, report {}, render {}\n", dir, snapshots,
+             in.section_loads ? "on" : "off", spec.output.report ? "on" : "off",
+             spec.output.render.enabled ? (spec.output.render.video && in.time.unsteady ? "frames and video" : "frames")
+                                        : "off");
+  for (const case_file::ValidationSpec& v : spec.validation)
+    fmt::print("  validation: '{}': {} against {} ({} rows){}\n", v.name, v.against, v.reference, v.reference_x.size(),
+               v.normalise_by_steady ? ", normalised by a steady solve" : "");
+  bool steady_normalisation = false;
+  for (const case_file::ValidationSpec& v : spec.validation) steady_normalisation |= v.normalise_by_steady;
+  const solver::RunShape shape = sim.run_shape(spec.output.snapshot_every, steady_normalisation);
+  print_estimate(solver::estimate_run(shape), shape);
+  for (const std::string& w : sim.warnings()) fmt::print("  warning: {}\n", w);
+  std::fflush(stdout);
   return ExitCode::Ok;
 }
 

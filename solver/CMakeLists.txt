@@ -21,6 +21,7 @@ add_library(upanel_solver STATIC
   wake_influence.cpp
   linear_system.cpp
   loads.cpp
+  run_estimate.cpp
   simulation.cpp
   trim.cpp
 )

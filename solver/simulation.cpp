@@ -166,7 +166,79 @@ Simulation::Simulation(SimulationInput spec) : spec_(std::move(spec)), state_(st
       }
     }
     st.probe_panel.push_back(st.bodies.bodies[static_cast<std::size_t>(body)].offset + best);
+    ProbePlacement placed;
+    placed.body = body;
+    placed.panel = best;
+    placed.distance = best_d;
+    Eigen::Vector3d c = Eigen::Vector3d::Zero();
+    int nc = 0;
+    for (int k = 0; k < 4; ++k)
+      if (m.faces(best, k) >= 0) {
+        c += m.vertices.row(m.faces(best, k)).transpose();
+        ++nc;
+      }
+    placed.centre = c / nc;
+    probes_.push_back(placed);
   }
+}
+
+double Simulation::core_radius() const { return state_->kernels.core; }
+
+RunShape Simulation::run_shape(int snapshot_every, bool steady_normalisation) const {
+  const State& st = *state_;
+  RunShape s;
+  for (const BodyRuntime& rt : st.bodies.bodies) {
+    s.body_panels.push_back(rt.mesh.num_faces());
+    s.trailing_edge_segments += static_cast<int>(rt.mesh.trailing_edges.size());
+  }
+  s.unsteady = spec_.time.unsteady;
+  s.steps = spec_.time.unsteady ? spec_.time.steps : 0;
+  s.start_rows = spec_.time.unsteady && spec_.time.start == TimeSpec::Start::Steady ? spec_.time.start_rows : 0;
+  s.max_rows = spec_.wake.max_rows;
+  s.merge_after = spec_.wake.merge_after;
+  s.free_rollup = spec_.wake.rollup == WakeOptions::Rollup::Free;
+  s.snapshot_every = snapshot_every;
+  s.steady_normalisation = steady_normalisation;
+  // Bodies move relative to each other when their relative poses differ between the start and
+  // halfway through the run.
+  if (s.unsteady && st.bodies.bodies.size() > 1) {
+    const std::vector<FrameState> a = st.tree->states(0.0), b = st.tree->states(0.5 * s.steps * spec_.time.dt);
+    const Pose a0 = a[0].pose.inverse(), b0 = b[0].pose.inverse();
+    for (std::size_t i = 1; i < a.size(); ++i) {
+      const Pose ra = a0.compose(a[i].pose), rb = b0.compose(b[i].pose);
+      const double scale = 1.0 + ra.translation.norm();
+      if ((ra.rotation - rb.rotation).norm() > 1e-9 || (ra.translation - rb.translation).norm() > 1e-9 * scale)
+        s.relative_motion = true;
+    }
+  }
+  // The timed samples: the assembly's kernels on up to 96 collocation points, of all panels
+  // (the one-time assembly) and, where bodies move relative to each other, of each body on
+  // another's points (the blocks assembled again every step; far apart they cost less).
+  BodySet placed = st.bodies;
+  placed.place(0.0, *st.tree, spec_.freestream);
+  auto seconds_per_pair = [&](const kernels::PanelSet& panels, const Eigen::MatrixX3d& points) {
+    Eigen::MatrixXd c, b;
+    const auto t0 = std::chrono::steady_clock::now();
+    kernels::potential_influence(panels, points, false, st.kernels.body, c, &b);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return seconds / (static_cast<double>(points.rows()) * panels.size());
+  };
+  constexpr Eigen::Index kSamplePoints = 96;
+  const Eigen::Index n = placed.panels.size();
+  s.seconds_per_pair = seconds_per_pair(placed.panels, placed.panels.centroid.topRows(std::min(kSamplePoints, n)));
+  if (s.relative_motion) {
+    for (const BodyRuntime& to : placed.bodies)
+      for (const BodyRuntime& from : placed.bodies) {
+        if (&to == &from) continue;
+        const int nf = from.mesh.num_faces(), nt = to.mesh.num_faces();
+        const kernels::PanelSet panels =
+            kernels::make_panel_set(placed.vertices, placed.faces.middleRows(from.offset, nf));
+        const Eigen::MatrixX3d points =
+            placed.panels.centroid.middleRows(to.offset, std::min<Eigen::Index>(kSamplePoints, nt));
+        s.between_bodies_seconds += seconds_per_pair(panels, points) * nf * nt;
+      }
+  }
+  return s;
 }
 
 Simulation::~Simulation() = default;
@@ -418,8 +490,16 @@ snapshot::RunSummary Simulation::run(const std::vector<StepObserver*>& observers
     state_->resume.reset();
   }
   const int last = spec_.time.unsteady ? spec_.time.steps : 0;
+  const std::string n = std::to_string(total_panels_);
+  for (StepObserver* o : observers)
+    o->on_phase(first == 0 && spec_.time.unsteady
+                    ? "the steady start: assembling, factorising and solving (" + n + " panels)"
+                    : "assembling and factorising the body system (" + n + " panels)");
   for (int k = first; k <= last; ++k) {
+    const double assembly0 = summary.phase_seconds["assembly"], factorisation0 = summary.phase_seconds["factorisation"];
     StepResult result = stepper.step(k);
+    result.one_time_seconds = summary.phase_seconds["factorisation"] - factorisation0 +
+                              (k == first ? summary.phase_seconds["assembly"] - assembly0 : 0.0);
     if (stepper.failed() && result.loads.empty()) {
       summary.message = "step " + std::to_string(k) + ": " + summary.message;
       break;

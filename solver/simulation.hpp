@@ -7,6 +7,7 @@
 
 #include "solver/geometry/mesh.hpp"
 #include "solver/kinematics.hpp"
+#include "solver/run_estimate.hpp"
 #include "solver/simulation_input.hpp"
 #include "solver/snapshot/snapshot.hpp"
 #include "solver/snapshot/tables.hpp"
@@ -19,6 +20,9 @@ struct StepResult {
   std::vector<double> loads;                   ///< in load_names() order
   std::vector<snapshot::SectionRow> sections;  ///< when input.section_loads, in the body's wind axes
   std::vector<double> probes;                  ///< Cp at each input.probes entry
+  /// Seconds of this step spent on work a run does once, not every step: the first assembly
+  /// and every factorisation (a progress display leaves them out of its rate).
+  double one_time_seconds = 0.0;
 };
 
 /// Receives plain values as the run proceeds; the app wires run-directory writers and
@@ -31,6 +35,9 @@ class StepObserver {
     (void)load_names;
     (void)total_steps;
   }
+  /// Called when a part of the run that is not a step begins, `what` saying what it does
+  /// ("assembling and factorising the body system (3030 panels)").
+  virtual void on_phase(const std::string& what) { (void)what; }
   /// Called after every solved step.
   virtual void on_step(const StepResult& result) = 0;
 };
@@ -45,6 +52,14 @@ struct BodyInfo {
   ReferenceValues reference;
   double surface_area = 0.0;  ///< [m^2]
   double volume = 0.0;        ///< [m^3]
+};
+
+/// Where a probe landed: the panel whose centre (mean of its corners) is nearest the requested point.
+struct ProbePlacement {
+  int body = 0;                           ///< index in input().bodies
+  int panel = 0;                          ///< panel index within that body
+  double distance = 0.0;                  ///< [m] from the requested point to the centre
+  Eigen::Vector3d centre{0.0, 0.0, 0.0};  ///< [m] body frame
 };
 
 class Simulation {
@@ -66,6 +81,13 @@ class Simulation {
   /// Advice about the case that is not an error (e.g. a time step far too large or too small
   /// for the panel size), one sentence each with the numbers and the reason.
   [[nodiscard]] const std::vector<std::string>& warnings() const { return warnings_; }
+  /// Where each input().probes entry landed, in that order.
+  [[nodiscard]] const std::vector<ProbePlacement>& probe_placements() const { return probes_; }
+  /// The vortex-core radius the wakes use [m] (WakeOptions::core_radius, its default resolved).
+  [[nodiscard]] double core_radius() const;
+  /// The sizes this run's cost follows, with one dense assembly pair timed on this machine
+  /// (about 0.05 s of work); for estimate_run.
+  [[nodiscard]] RunShape run_shape(int snapshot_every, bool steady_normalisation) const;
   /// Steps the run will report (1 for a steady solve; steps or steps + 1 with a steady start).
   [[nodiscard]] int total_steps() const;
 
@@ -87,6 +109,7 @@ class Simulation {
   std::vector<geometry::PanelMesh> meshes_;
   std::vector<std::string> load_names_;
   std::vector<std::string> warnings_;
+  std::vector<ProbePlacement> probes_;
   int total_panels_ = 0;
   std::unique_ptr<State> state_;
 };

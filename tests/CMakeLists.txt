@@ -30,7 +30,8 @@ upanel_gtest(snapshot_test unit 60 upanel::snapshot unit/snapshot/snapshot_test.
 # The parser (and, for mesh-file bodies, imported when built, the solver's body build).
 upanel_gtest(case_parser_test unit 60 upanel::case_file unit/case_file/case_parser_test.cpp)
 upanel_gtest(solver_unit_test unit 60 upanel::solver unit/solver/surface_velocity_test.cpp
-             unit/solver/kinematics_test.cpp unit/solver/loads_test.cpp unit/solver/simulation_parts_test.cpp)
+             unit/solver/kinematics_test.cpp unit/solver/loads_test.cpp unit/solver/simulation_parts_test.cpp
+             unit/solver/run_estimate_test.cpp)
 # Bodies overlapping at t = 0 (solver/overlap.hpp).
 upanel_gtest(overlap_test unit 60 upanel::case_file unit/solver/overlap_test.cpp)
 upanel_gtest(steady_validation_test validation 300 upanel::solver validation/steady_validation_test.cpp)

@@ -93,6 +93,22 @@ expect 1 "diff of different images" -- "$upanel" diff "$frame" "$work/01_sphere/
 if [ -s "$work/diff.png" ]; then ok "diff writes the difference image"; else bad "diff: no difference image"; fi
 expect 2 "render with a bad camera" -- "$upanel" render "$work/02_wing_steady" --camera sideways
 
+# `check` shows the whole set-up: time, motion (an oscillation too), wake, where each probe
+# landed, and what the run will cost.
+wagner_case="$src/cases/03_wagner/case.yaml"
+expect 0 "check shows the set-up" -- "$upanel" check "$wagner_case" --set time.steps=3 \
+  --set 'bodies.0.motion.oscillations=[{kind: heave, amplitude: 0.1, frequency_hz: 2, phase_deg: 90}]' \
+  --set 'output.probes=[{name: upper, body: wing, point: [0.3, 0, 0.06]}]'
+contains "check shows the set-up" "time: dt 0.2 s, 3 steps, end time 0.6 s, impulsive start"
+contains "check shows the set-up" "motion: velocity (-1, 0, 0) m/s"
+contains "check shows the set-up" "heave 0.1 m along (0, 0, 1), 2 Hz, phase 90 deg"
+contains "check shows the set-up" "wake: free rollup, cutoff core of radius 0.001 m (0.001 x the chord of 'wing')"
+contains "check shows the set-up" "probe upper on wing: asked at (0.3, 0, 0.06) m, panel "
+contains "check shows the set-up" "estimate: 3030 body panels, 300 wake panels at the end"
+contains "check shows the set-up" "(10 dense 3030 x 3030 matrices of 73.4 MB each)"
+contains "check shows the set-up" "disk: about"
+contains "check shows the set-up" "of solving ("
+
 # A reference table with a bad cell is bad input at `check`, before any solving.
 mkdir -p "$work/badref"
 cp "$src/cases/03_wagner/case.yaml" "$work/badref/"

@@ -1,0 +1,85 @@
+// The cost model of a run. Its constants were measured on the shipped cases (full runs, 2
+// threads; bench/RESULTS.md "Run estimate") and are kept relative to the time of one dense
+// assembly pair, which estimate_run's caller times on the machine at hand.
+#include "solver/run_estimate.hpp"
+
+#include <algorithm>
+#include <numeric>
+
+namespace upanel::solver {
+
+namespace {
+
+/// Resident memory of the program before any matrix (libraries, meshes, buffers) [bytes].
+constexpr double kBaseBytes = 115e6;
+/// Dense #N×#N arrays at the peak: the influence matrices C and B, the system matrix, its LU
+/// factors and the preconditioner's body blocks (fitted: 01_sphere, 02_wing_steady, 04_flyby,
+/// 05_rotor_fuselage peak within 10 % of kBaseBytes + 5 matrices).
+constexpr int kMatrices = 5;
+/// One snapshot's bytes per body or wake panel (base64 VTK XML with its point and cell data).
+constexpr double kSnapshotBytesPerPanel = 170.0;
+
+// Costs in units of one assembly pair (about 40 ns on the reference machine):
+/// One floating-point operation of the dense LU (2/3 N^3 of them).
+constexpr double kLuFlop = 1.2e-3;
+/// One matrix entry of a solve per step: a rigid configuration back-substitutes the LU; bodies
+/// moving relative to each other run GMRES (about 10 matrix-vector products).
+constexpr double kSolveEntryRigid = 0.026;
+constexpr double kSolveEntryGmres = 0.26;
+/// One wake panel on one body collocation point (velocity form and its potential rate).
+constexpr double kWakeOnBodyPair = 0.075;
+/// One source panel on one wake point of the free rollup (bodies and wakes on the wake).
+constexpr double kRollupPair = 0.05;
+
+}  // namespace
+
+long long wake_panels_after(const RunShape& s, int step) {
+  if (!s.unsteady || s.trailing_edge_segments == 0) return s.trailing_edge_segments;  // the fixed steady wake
+  long long rows = s.start_rows + step;
+  // One pair merged on every even step from step 2 merge_after on (WakeSet::coarsen; pairs near
+  // a body are left as shed, so this is the fewest panels the run can have).
+  if (s.merge_after > 0 && step >= 2 * s.merge_after) rows -= (step - 2 * s.merge_after) / 2 + 1;
+  if (s.max_rows > 0) rows = std::min<long long>(rows, s.max_rows);
+  return rows * s.trailing_edge_segments;
+}
+
+std::vector<double> step_seconds(const RunShape& s) {
+  const int steps = s.unsteady ? s.steps : 0;
+  const auto n = static_cast<double>(std::accumulate(s.body_panels.begin(), s.body_panels.end(), 0LL));
+  std::vector<double> out(static_cast<std::size_t>(steps) + 1, 0.0);
+  for (int k = 1; k <= steps; ++k) {
+    const auto w = static_cast<double>(wake_panels_after(s, k));
+    double cost = (s.relative_motion ? kSolveEntryGmres : kSolveEntryRigid) * n * n + kWakeOnBodyPair * n * w;
+    if (s.free_rollup) cost += kRollupPair * (w + s.trailing_edge_segments) * (n + w);
+    out[static_cast<std::size_t>(k)] = s.seconds_per_pair * cost + (s.relative_motion ? s.between_bodies_seconds : 0.0);
+  }
+  return out;
+}
+
+RunEstimate estimate_run(const RunShape& s) {
+  RunEstimate e;
+  e.body_panels = std::accumulate(s.body_panels.begin(), s.body_panels.end(), 0LL);
+  const auto n = static_cast<double>(e.body_panels);
+  const int steps = s.unsteady ? s.steps : 0;
+  e.wake_panels = wake_panels_after(s, steps);
+
+  e.matrix_bytes = 8.0 * n * n;
+  e.matrices = kMatrices * (s.steady_normalisation ? 2 : 1);  // the steady solve runs while the run's matrices are held
+  e.memory_bytes = kBaseBytes + e.matrices * e.matrix_bytes;
+
+  const double pair = s.seconds_per_pair;
+  const double setup = pair * (n * n + kLuFlop * (2.0 / 3.0) * n * n * n);
+  e.setup_seconds = setup * (s.steady_normalisation ? 2.0 : 1.0);
+
+  for (int k = 0; k <= steps; ++k) {
+    if (k == 0 || k == steps || k % std::max(1, s.snapshot_every) == 0) {
+      e.snapshot_bytes += kSnapshotBytesPerPanel * (n + static_cast<double>(wake_panels_after(s, k)));
+      ++e.snapshots;
+    }
+  }
+  const std::vector<double> per_step = step_seconds(s);
+  e.step_seconds = std::accumulate(per_step.begin(), per_step.end(), 0.0);
+  return e;
+}
+
+}  // namespace upanel::solver
