@@ -17,6 +17,7 @@
 #include "solver/common/text.hpp"
 #include "solver/loads.hpp"
 #include "solver/overlap.hpp"
+#include "solver/run_estimate.hpp"
 #include "solver/simulation.hpp"
 #include "solver/snapshot/run_dir.hpp"
 #include "solver/snapshot/tables.hpp"
@@ -73,10 +74,12 @@ void print_loads(const solver::Simulation& sim, const std::vector<double>& loads
     if (name.size() < 3 || name.compare(name.size() - 3, 3, ".CL") != 0) continue;
     const std::string label = name.substr(0, name.size() - 3);
     std::printf("%-24s", label.c_str());
-    for (const std::string& c : shown) std::printf(" %10.5f", value[label + "." + c]);
+    for (const std::string& c : shown) std::printf(" %10s", format_fixed(value[label + "." + c], 5).c_str());
     const auto it = summary.diagnostics.find(label + ".CDi_trefftz");
-    if (it != summary.diagnostics.end()) std::printf(" %12.6f", it->second);
-    if (value.count(label + ".CT")) std::printf("   CT %.6f  CQ %.6f", value[label + ".CT"], value[label + ".CQ"]);
+    if (it != summary.diagnostics.end()) std::printf(" %12s", format_fixed(it->second, 6).c_str());
+    if (value.count(label + ".CT"))
+      std::printf("   CT %s  CQ %s", format_fixed(value[label + ".CT"], 6).c_str(),
+                  format_fixed(value[label + ".CQ"], 6).c_str());
     std::printf("\n");
   }
 }
@@ -145,12 +148,18 @@ bool trim_bodies(case_file::CaseFile& spec, bool quiet) {
 }  // namespace
 
 ExitCode cmd_run(const RunOptions& options) {
+  const bool quiet = options.quiet;
+  if (!quiet) {
+    std::printf("%s\n", version_string().c_str());
+    std::fflush(stdout);
+  }
   case_file::CaseFile spec;
   std::unique_ptr<solver::Simulation> owned_sim;
   std::unique_ptr<snapshot::RunDirectoryWriter> owned_writer;
   std::string dir = options.out_dir;
   if (!options.resume_dir.empty()) {
     dir = options.resume_dir;
+    announce_phase("upanel", "reading the run directory " + dir + " to resume it", quiet);
     Resumed r = open_resumed(dir, options.overrides);
     if (r.complete) {
       std::printf("run in %s is already complete; nothing to resume\n", dir.c_str());
@@ -160,8 +169,14 @@ ExitCode cmd_run(const RunOptions& options) {
     owned_sim = std::move(r.sim);
     owned_writer = std::move(r.writer);
   } else {
+    announce_phase("upanel", "reading the case " + options.case_file, quiet);
     spec = case_file::load_case(options.case_file, options.overrides);
-    if (!trim_bodies(spec, options.quiet)) return ExitCode::RunFailed;
+    if (std::any_of(spec.input.bodies.begin(), spec.input.bodies.end(),
+                    [](const solver::BodySpec& b) { return b.trim.enabled; }))
+      announce_phase(spec.name, "trimming (steady solves of each trimmed body)", quiet);
+    if (!trim_bodies(spec, quiet)) return ExitCode::RunFailed;
+    announce_phase(spec.name, "building " + std::to_string(spec.input.bodies.size()) + " bodies (meshes and checks)",
+                   quiet);
     owned_sim = std::make_unique<solver::Simulation>(spec.input);
     if (dir.empty()) dir = spec.output.directory.empty() ? "runs/" + spec.name : spec.output.directory;
   }
@@ -172,16 +187,28 @@ ExitCode cmd_run(const RunOptions& options) {
   if (spec.output.render.enabled) views = case_render_views(spec.output.render, spec.output.render.video);
   for (const std::string& w : sim.warnings()) std::fprintf(stderr, "upanel: warning: %s\n", w.c_str());
 
-  if (!options.quiet) {
-    std::printf("%s\ncase %s: %zu bodies, %d panels%s\n", version_string().c_str(), spec.name.c_str(),
-                spec.input.bodies.size(), sim.total_panels(), options.resume_dir.empty() ? "" : " (resumed)");
+  // The cost model times a sample of the kernels; its per-step shape drives the ETA.
+  bool steady_normalisation = false;
+  for (const case_file::ValidationSpec& v : spec.validation) steady_normalisation |= v.normalise_by_steady;
+  const solver::RunShape shape = sim.run_shape(spec.output.snapshot_every, steady_normalisation);
+  if (!quiet) {
+    const solver::RunEstimate e = solver::estimate_run(shape);
+    std::printf("case %s: %zu bodies, %d panels%s; estimate: about %s s of solving, %s MB of memory\n",
+                spec.name.c_str(), spec.input.bodies.size(), sim.total_panels(),
+                options.resume_dir.empty() ? "" : " (resumed)", format_sig(e.setup_seconds + e.step_seconds, 2).c_str(),
+                format_sig(e.memory_bytes / 1e6, 3).c_str());
     std::fflush(stdout);
   }
   if (!owned_writer)
     owned_writer = std::make_unique<snapshot::RunDirectoryWriter>(dir, make_run_info(spec, sim), sim.load_names());
   snapshot::RunDirectoryWriter& writer = *owned_writer;
   RunDirectoryObserver to_disk(writer, spec);
-  ProgressObserver progress(spec.name);
+  std::vector<double> wake_panels;
+  for (int k = 0; k <= shape.steps; ++k)
+    wake_panels.push_back(static_cast<double>(solver::wake_panels_after(shape, k)));
+  ProgressObserver progress(spec.name, spec.input.time.unsteady ? spec.input.time.steps : 0,
+                            EtaEstimator(solver::step_seconds(shape), std::move(wake_panels), sim.total_panels(),
+                                         shape.trailing_edge_segments));
   std::vector<solver::StepObserver*> observers{&to_disk};
   if (!options.quiet) observers.push_back(&progress);
   const snapshot::RunSummary summary = sim.run(observers);
@@ -200,8 +227,15 @@ ExitCode cmd_run(const RunOptions& options) {
   ExitCode product_status = ExitCode::Ok;
   if (spec.output.render.enabled && summary.steps_completed > 0) {
     // One frame makes no video.
-    if (summary.steps_completed <= 1)
+    if (summary.steps_completed <= 1 &&
+        std::any_of(views.begin(), views.end(), [](const render::RenderView& v) { return v.options.video; })) {
+      std::fprintf(stderr,
+                   "upanel: note: output.render.video: a %s has one frame, and one frame makes no video: "
+                   "writing the frame only\n",
+                   spec.input.time.unsteady ? "run of one step" : "steady solve");
       for (render::RenderView& v : views) v.options.video = false;
+    }
+    announce_phase(spec.name, "rendering " + std::to_string(views.size()) + " view(s)", quiet);
     try {
       render_case_views(dir, views, options.quiet);
     } catch (const upanel::Error& e) {
@@ -209,8 +243,17 @@ ExitCode cmd_run(const RunOptions& options) {
       product_status = e.exit_code();
     }
   }
-  if (!spec.validation.empty() && summary.steps_completed > 0) write_validation(dir, spec, options.quiet);
-  if (spec.output.report && summary.steps_completed > 0) write_report_for_run(dir, options.quiet);
+  if (!spec.validation.empty() && summary.steps_completed > 0) {
+    announce_phase(spec.name,
+                   "validation: comparing with " + std::to_string(spec.validation.size()) + " reference curve(s)" +
+                       (steady_normalisation ? ", after a steady solve" : ""),
+                   quiet);
+    write_validation(dir, spec, options.quiet);
+  }
+  if (spec.output.report && summary.steps_completed > 0) {
+    announce_phase(spec.name, "writing the report", quiet);
+    write_report_for_run(dir, options.quiet);
+  }
   std::printf("run directory: %s\n", std::filesystem::absolute(dir).lexically_normal().c_str());
   if (summary.status != snapshot::RunStatus::Completed) return ExitCode::RunFailed;
   return product_status;

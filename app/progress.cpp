@@ -1,41 +1,118 @@
-// Progress bar with ETA (terminals) or one line every few steps (logs, CI).
+// Phase lines, and the stepping's progress with an ETA: a bar redrawn on a terminal, plain lines
+// every 5 % (and at least every 30 s) otherwise.
 #include "app/progress.hpp"
 
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <numeric>
+
+#include "solver/common/text.hpp"
 
 namespace upanel::app {
 
-ProgressObserver::ProgressObserver(std::string label) : label_(std::move(label)), tty_(isatty(STDERR_FILENO) != 0) {}
+namespace {
 
-void ProgressObserver::on_start(const std::vector<std::string>& /*load_names*/, int total_steps) {
-  total_ = std::max(1, total_steps);
-  done_ = 0;
-  // About twenty lines over a run when the output is a log file.
-  every_ = std::max(1, total_ / 20);
-  start_ = std::chrono::steady_clock::now();
+/// Taken when the program starts (static initialisation), so the first line's time counts
+/// everything the user waited for.
+const std::chrono::steady_clock::time_point kProgramStart = std::chrono::steady_clock::now();
+
+/// A plain line at least this often while stepping, in logs too [s].
+constexpr double kMaxSilenceSeconds = 30.0;
+/// A terminal's bar is redrawn at most this often [s].
+constexpr double kRedrawSeconds = 0.1;
+
+double seconds_between(std::chrono::steady_clock::time_point a, std::chrono::steady_clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
 }
 
-void ProgressObserver::on_step(const solver::StepResult& result) {
-  const snapshot::Snapshot& snapshot = result.snapshot;
-  ++done_;
-  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-  const double eta = done_ > 0 ? elapsed / done_ * (total_ - done_) : 0.0;
-  const double fraction = static_cast<double>(done_) / total_;
-  if (tty_) {
-    constexpr int kWidth = 30;
-    const int filled = static_cast<int>(fraction * kWidth);
-    std::string bar(static_cast<std::size_t>(filled), '#');
-    bar.resize(kWidth, '.');
-    std::fprintf(stderr, "\r%s [%s] %3.0f%%  step %d/%d  t=%.4g s  elapsed %.1f s  ETA %.1f s ", label_.c_str(),
-                 bar.c_str(), 100.0 * fraction, done_, total_, snapshot.time, elapsed, eta);
-    if (done_ == total_) std::fputc('\n', stderr);
-  } else if (done_ % every_ == 0 || done_ == total_) {
-    std::fprintf(stderr, "%s: step %d/%d (%.0f%%) t=%.4g s elapsed %.1f s ETA %.1f s\n", label_.c_str(), done_, total_,
-                 100.0 * fraction, snapshot.time, elapsed, eta);
+}  // namespace
+
+double seconds_since_start() { return seconds_between(kProgramStart, std::chrono::steady_clock::now()); }
+
+void announce_phase(const std::string& label, const std::string& what, bool quiet) {
+  if (quiet) return;
+  std::fprintf(stderr, "%s: [%6.1f s] %s\n", label.c_str(), seconds_since_start(), what.c_str());
+  std::fflush(stderr);
+}
+
+EtaEstimator::EtaEstimator(std::vector<double> model_seconds, std::vector<double> wake_panels, double body_panels,
+                           double trailing_edges)
+    : model_(std::move(model_seconds)),
+      wake_(std::move(wake_panels)),
+      body_panels_(body_panels),
+      trailing_edges_(trailing_edges) {}
+
+double EtaEstimator::wake(int step) const {
+  if (wake_.empty()) return 0.0;
+  return wake_[std::min(static_cast<std::size_t>(std::max(step, 0)), wake_.size() - 1)];
+}
+
+double EtaEstimator::wake_cost(int step) const {
+  const double w = wake(step);
+  return (body_panels_ + w + trailing_edges_) * std::log2(w + 2.0);
+}
+
+void EtaEstimator::step_done(int step, double seconds, double one_time, double wake_sums) {
+  steps_ += 1.0;
+  fixed_seconds_ += std::max(0.0, seconds - one_time - wake_sums);
+  wake_seconds_ += wake_sums;
+  wake_cost_ += wake_cost(step);
+}
+
+double EtaEstimator::remaining(int step, int last_step) const {
+  if (step >= last_step) return 0.0;
+  double ahead_model = 0.0, ahead_cost = 0.0;
+  for (int j = step + 1; j <= last_step; ++j) {
+    if (static_cast<std::size_t>(j) < model_.size()) ahead_model += model_[static_cast<std::size_t>(j)];
+    ahead_cost += wake_cost(j);
   }
+  if (steps_ == 0.0) return ahead_model;
+  const double per_cost = wake_cost_ > 0.0 ? wake_seconds_ / wake_cost_ : 0.0;
+  return fixed_seconds_ / steps_ * (last_step - step) + per_cost * ahead_cost;
+}
+
+ProgressObserver::ProgressObserver(std::string label, int last_step, EtaEstimator eta)
+    : label_(std::move(label)), tty_(isatty(STDERR_FILENO) != 0), eta_(std::move(eta)), last_step_(last_step) {}
+
+void ProgressObserver::on_start(const std::vector<std::string>& /*load_names*/, int /*total_steps*/) {
+  done_ = 0;
+  next_percent_ = 5;
+  start_ = last_step_end_ = last_line_ = Clock::now();
+}
+
+void ProgressObserver::on_phase(const std::string& what) { announce_phase(label_, what); }
+
+void ProgressObserver::on_step(const solver::StepResult& result) {
+  const Clock::time_point now = Clock::now();
+  const int step = result.snapshot.step;
+  eta_.step_done(step, seconds_between(last_step_end_, now), result.one_time_seconds, result.wake_seconds);
+  last_step_end_ = now;
+  ++done_;
+  const double elapsed = seconds_between(start_, now);
+  const double eta = eta_.remaining(step, last_step_);
+  // Of the whole run: a resumed run starts where it was stopped.
+  const double fraction = last_step_ > 0 ? static_cast<double>(step) / last_step_ : 1.0;
+  const int percent = static_cast<int>(100.0 * fraction);
+  const bool end = step >= last_step_;
+  if (tty_) {
+    if (!end && seconds_between(last_line_, now) < kRedrawSeconds) return;
+    constexpr int kWidth = 30;
+    std::string bar(static_cast<std::size_t>(fraction * kWidth), '#');
+    bar.resize(kWidth, '.');
+    std::fprintf(stderr, "\r%s [%s] %3d%%  step %d/%d  t=%s s  elapsed %.1f s  ETA %.1f s ", label_.c_str(),
+                 bar.c_str(), percent, step, last_step_, format_sig(result.snapshot.time, 4).c_str(), elapsed, eta);
+    if (end) std::fputc('\n', stderr);
+  } else {
+    // The first step (it carries the one-time work), every 5 %, at least every 30 s, the last.
+    if (done_ != 1 && percent < next_percent_ && seconds_between(last_line_, now) < kMaxSilenceSeconds && !end) return;
+    while (next_percent_ <= percent) next_percent_ += 5;
+    std::fprintf(stderr, "%s: step %d/%d (%d%%) t=%s s elapsed %.1f s ETA %.1f s\n", label_.c_str(), step, last_step_,
+                 percent, format_sig(result.snapshot.time, 4).c_str(), elapsed, eta);
+  }
+  last_line_ = now;
   std::fflush(stderr);
 }
 

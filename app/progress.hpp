@@ -1,4 +1,5 @@
-// Progress display on stderr: a bar with ETA on a terminal, plain lines otherwise.
+// What a run is doing, on stderr: a line as each phase begins, and the stepping's progress
+// with an ETA (a redrawn bar on a terminal, plain lines in logs and pipes).
 #pragma once
 
 #include <chrono>
@@ -9,20 +10,63 @@
 
 namespace upanel::app {
 
+/// Seconds since the program started.
+[[nodiscard]] double seconds_since_start();
+
+/// "LABEL: [  1.2 s] WHAT" on stderr, at once (nothing when `quiet`): the line a user sees as
+/// each phase of a run begins (reading, meshing, assembly, stepping, validation, report, frames).
+void announce_phase(const std::string& label, const std::string& what, bool quiet = false);
+
+/// The remaining time of a run's steps from the seconds its finished steps took. A step is a
+/// part that does not grow with the wake (solve, pressures, output), taken as its mean over the
+/// steps done, and the wake's sums, whose cost follows the treecode's (N + w) log2 w for N body
+/// and w wake panels, scaled by the ratio of their measured seconds to that shape over the steps
+/// done. One-time work (the first assembly, factorisations) is left out. Measured on the shipped
+/// unsteady cases (bench/RESULTS.md, "Progress and ETA"): within 30 % from 10 % of the run on,
+/// where a mean rate was 39 % short on the rotor. Before a step is timed, the cost model's
+/// estimate of each step stands.
+class EtaEstimator {
+ public:
+  /// `model_seconds` and `wake_panels` hold the estimate of steps 0..steps (solver::step_seconds,
+  /// solver::wake_panels_after); `body_panels` and `trailing_edges` size the wake's sums.
+  EtaEstimator(std::vector<double> model_seconds, std::vector<double> wake_panels, double body_panels,
+               double trailing_edges);
+  /// Step `step` is done: it took `seconds`, of which `one_time` were one-time work and `wake`
+  /// the wake's sums.
+  void step_done(int step, double seconds, double one_time, double wake);
+  /// Seconds still to go after `step`, for a run whose last step is `last_step`.
+  [[nodiscard]] double remaining(int step, int last_step) const;
+
+ private:
+  [[nodiscard]] double wake(int step) const;
+  /// The cost shape of the wake's sums at step `step`.
+  [[nodiscard]] double wake_cost(int step) const;
+  std::vector<double> model_, wake_;
+  double body_panels_ = 0.0, trailing_edges_ = 0.0;
+  double steps_ = 0.0;          ///< steps done
+  double fixed_seconds_ = 0.0;  ///< their seconds that do not grow with the wake
+  double wake_seconds_ = 0.0;   ///< their seconds of the wake's sums
+  double wake_cost_ = 0.0;      ///< their wake_cost, summed
+};
+
 class ProgressObserver : public solver::StepObserver {
  public:
-  /// `label` is printed before the bar (e.g. the case name).
-  explicit ProgressObserver(std::string label);
+  /// `label` starts every line (the case name); `last_step` is the run's last step index (its
+  /// time.steps, 0 for a steady solve); `eta` foresees the steps ahead.
+  ProgressObserver(std::string label, int last_step, EtaEstimator eta);
   void on_start(const std::vector<std::string>& load_names, int total_steps) override;
+  void on_phase(const std::string& what) override;
   void on_step(const solver::StepResult& result) override;
 
  private:
+  using Clock = std::chrono::steady_clock;
   std::string label_;
   bool tty_ = false;
-  int total_ = 1;
+  EtaEstimator eta_;
+  int last_step_ = 0;
   int done_ = 0;
-  int every_ = 1;
-  std::chrono::steady_clock::time_point start_;
+  int next_percent_ = 0;  ///< plain lines: the next multiple of 5 % that prints a line
+  Clock::time_point start_, last_step_end_, last_line_;
 };
 
 }  // namespace upanel::app

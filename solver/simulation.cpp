@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <map>
 
 #include "solver/body_set.hpp"
 #include "solver/common/errors.hpp"
@@ -496,10 +497,13 @@ snapshot::RunSummary Simulation::run(const std::vector<StepObserver*>& observers
                     ? "the steady start: assembling, factorising and solving (" + n + " panels)"
                     : "assembling and factorising the body system (" + n + " panels)");
   for (int k = first; k <= last; ++k) {
-    const double assembly0 = summary.phase_seconds["assembly"], factorisation0 = summary.phase_seconds["factorisation"];
+    std::map<std::string, double>& phase = summary.phase_seconds;
+    const double assembly0 = phase["assembly"], factorisation0 = phase["factorisation"];
+    const double wake0 = phase["rollup"] + phase["wake_influence"];
     StepResult result = stepper.step(k);
-    result.one_time_seconds = summary.phase_seconds["factorisation"] - factorisation0 +
-                              (k == first ? summary.phase_seconds["assembly"] - assembly0 : 0.0);
+    result.one_time_seconds =
+        phase["factorisation"] - factorisation0 + (k == first ? phase["assembly"] - assembly0 : 0.0);
+    result.wake_seconds = phase["rollup"] + phase["wake_influence"] - wake0;
     if (stepper.failed() && result.loads.empty()) {
       summary.message = "step " + std::to_string(k) + ": " + summary.message;
       break;

@@ -23,6 +23,9 @@ struct StepResult {
   /// Seconds of this step spent on work a run does once, not every step: the first assembly
   /// and every factorisation (a progress display leaves them out of its rate).
   double one_time_seconds = 0.0;
+  /// Seconds of this step spent on the wake's sums (its influence on the bodies, its rollup):
+  /// the part of a step that grows with the wake.
+  double wake_seconds = 0.0;
 };
 
 /// Receives plain values as the run proceeds; the app wires run-directory writers and

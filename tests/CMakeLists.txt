@@ -76,6 +76,10 @@ add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cases/cli_test.sh $<T
 set_tests_properties(cli PROPERTIES LABELS cases TIMEOUT 300)
 add_test(NAME mesh_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cases/mesh_cli_test.sh $<TARGET_FILE:upanel> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/mesh_cli_runs)
 set_tests_properties(mesh_cli PROPERTIES LABELS cases TIMEOUT 120)
+# Phase lines and the ETA on a real run; alone, since it measures time (RUN_SERIAL).
+add_test(NAME progress COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cases/progress_test.sh $<TARGET_FILE:upanel>
+                               ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/progress_runs)
+set_tests_properties(progress PROPERTIES LABELS cases TIMEOUT 180 RUN_SERIAL TRUE)
 
 # VTK's own reader (Debian python3-vtk9, for Debian's /usr/bin/python3) must read our .vtp/.pvd
 # files with the values we wrote, and read_vtp must read files VTK wrote. The script runs the

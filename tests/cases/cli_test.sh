@@ -153,6 +153,18 @@ expect 2 "resume given a case file" -- "$upanel" run --resume "$sphere"
 contains "resume given a case file" "is a case file"
 if [ ! -e "$bad_dir" ]; then ok "command-line mistakes write nothing"; else bad "$bad_dir was written"; fi
 
+# A steady run asked for a video: its one frame, no video, and a note saying why.
+expect 0 "steady run with a video" -- "$upanel" run "$src/cases/02_wing_steady/case.yaml" --out "$work/steady_video" \
+  --set 'output.render={video: true, size: [320, 240]}'
+contains "steady run with a video" "one frame makes no video: writing the frame only"
+if [ -s "$work/steady_video/frames/step_000000.png" ] && [ -z "$(find "$work/steady_video" -name '*.mp4')" ]; then
+  ok "steady run with a video writes its frame and no MP4"
+else
+  bad "steady run with a video: $(find "$work/steady_video" -name '*.png' -o -name '*.mp4' | tr '\n' ' ')"
+fi
+# Numbers people read: no negative zero (the wing's CY is -1e-17 or so).
+if grep -qE -- '-0\.0+( |$)' <<<"$out"; then bad "negative zero printed: $(grep -E -- '-0\.0+( |$)' <<<"$out" | head -2)"; else ok "no negative zero in the run's output"; fi
+
 # Crash safety: a run killed with SIGKILL mid-way resumes from its last complete snapshot
 # and ends with the same loads as an uninterrupted run (tolerance: round-off of the
 # re-factorised system, 1e-9 on coefficients of order 0.1-1).
