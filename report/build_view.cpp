@@ -277,6 +277,9 @@ struct Series {
   double width = 1.5;
   bool dashed = false;
   bool visible = true;
+  /// Its column in the plot's CSV download: the name of the data, as in the run directory
+  /// ("wing.CL", "upper.Cp"); empty: the label.
+  std::string column;
 };
 
 /// Collects plot specs and downloads for data_json.
@@ -315,7 +318,11 @@ class PlotBook {
       if (series[k].visible) magnitude = std::max(magnitude, max_abs(series[k].y));
     }
     std::string csv = csv_field(x_label);
-    for (const Series& s : series) csv += "," + csv_field(s.label);
+    Json labels = Json::array({x_label});
+    for (const Series& s : series) {
+      csv += "," + csv_field(s.column.empty() ? s.label : s.column);
+      labels.push_back(s.label);
+    }
     csv += "\n";
     for (std::size_t i = 0; i < xs.size(); ++i) {
       csv += format_number(xs[i]);
@@ -324,6 +331,7 @@ class PlotBook {
     }
     Json spec;
     spec["csv"] = csv;
+    spec["labels"] = labels;  // the legend's names (the CSV names the data)
     spec["x_label"] = x_label;
     spec["y_label"] = y_label;
     Json colours = Json::array(), visibility = Json::array(), widths = Json::array(), dashed = Json::array(),
@@ -652,6 +660,7 @@ class Builder {
             Series s;
             s.x = r.run.loads.time;
             s.y = column_values(r.run.loads, c.index);
+            s.column = (single() ? "" : r.label + ": ") + r.run.loads.names[c.index];
             if (single()) {
               s.label = c.component.empty() ? body + " (total)" : c.component;
               s.colour = c.component.empty() ? palette(0) : palette(++component_index);
@@ -683,7 +692,7 @@ class Builder {
         }
         const std::string meaning = coefficient_meaning(coef);
         Plot p = time_axis(book_.add(
-            coef + (meaning.empty() ? "" : " \u2014 " + meaning), "t [s]", coef + " [\u2013]", series,
+            coef + (meaning.empty() ? "" : " \u2014 " + meaning), "time [s]", coef + " [\u2013]", series,
             (single() ? runs_[0].label + "_" : std::string("comparison_")) + body + "_" + coef, "loads", range, note));
         (range ? g.minor_plots : g.plots).push_back(std::move(p));
       }
@@ -818,6 +827,8 @@ class Builder {
           cl.label = single() ? (steps.size() > 1 ? "t = " + time_text(rows.front()->time) : "Cl") : r.label;
           cl.colour = single() ? (steps.size() > 1 ? time_ramp(ci, chosen.size()) : palette(0)) : palette(ri);
           cl.width = ci + 1 == chosen.size() ? 2.0 : 1.25;
+          cl.column = (single() ? "" : r.label + ": ") + body + ".Cl" +
+                      (single() && steps.size() > 1 ? " at t = " + time_text(rows.front()->time) : "");
           for (const snapshot::SectionRow* s : rows) {
             cl.x.push_back(s->y);
             cl.y.push_back(s->cl);
@@ -825,10 +836,14 @@ class Builder {
           cl_series.push_back(std::move(cl));
           if (ci + 1 != chosen.size()) continue;
           const std::string prefix = single() ? "" : r.label + " ";
-          Series load{single() ? "c\u00b7Cl/c_ref" : r.label, {}, {}, palette(single() ? 0 : ri), 2.0, false, true};
-          Series cd{prefix + "Cd", {}, {}, palette(single() ? 1 : ri), 1.25, true, single()};
-          Series cm{prefix + "Cm", {}, {}, palette(single() ? 2 : ri), 1.25, true, single()};
-          Series chord{prefix + "chord [m]", {}, {}, palette(single() ? 3 : ri), 1.0, true, false};
+          Series load{single() ? "c\u00b7Cl/c_ref" : r.label, {}, {}, palette(single() ? 0 : ri), 2.0, false, true, ""};
+          Series cd{prefix + "Cd", {}, {}, palette(single() ? 1 : ri), 1.25, true, single(), ""};
+          Series cm{prefix + "Cm", {}, {}, palette(single() ? 2 : ri), 1.25, true, single(), ""};
+          Series chord{prefix + "chord [m]", {}, {}, palette(single() ? 3 : ri), 1.0, true, false, ""};
+          load.column = prefix + body + ".c*Cl/c_ref";
+          cd.column = prefix + body + ".Cd";
+          cm.column = prefix + body + ".Cm";
+          chord.column = prefix + body + ".chord [m]";
           for (const snapshot::SectionRow* s : rows) {
             for (Series* x : {&load, &cd, &cm, &chord}) x->x.push_back(s->y);
             load.y.push_back(s->chord * s->cl / c_ref);
@@ -893,10 +908,10 @@ class Builder {
       const snapshot::LoadsTable& p = *runs_[0].probes;
       for (std::size_t i = 0; i < p.names.size(); ++i) {
         const std::string& n = p.names[i];
-        series.push_back({probe_label(n), p.time, column_values(p, i), palette(i), 1.5, false, true});
+        series.push_back({probe_label(n), p.time, column_values(p, i), palette(i), 1.5, false, true, n});
       }
-      v_.probe_plots.push_back(time_axis(book_.add("Pressure coefficient at the probes", "t [s]", "Cp [\u2013]", series,
-                                                   runs_[0].label + "_probes", "probes")));
+      v_.probe_plots.push_back(time_axis(book_.add("Pressure coefficient at the probes", "time [s]", "Cp [\u2013]",
+                                                   series, runs_[0].label + "_probes", "probes")));
     } else {
       for (const std::string& n : names) {
         std::vector<Series> series;
@@ -905,10 +920,11 @@ class Builder {
           if (!r.probes) continue;
           for (std::size_t i = 0; i < r.probes->names.size(); ++i)
             if (r.probes->names[i] == n)
-              series.push_back({r.label, r.probes->time, column_values(*r.probes, i), palette(ri), 1.5, false, true});
+              series.push_back({r.label, r.probes->time, column_values(*r.probes, i), palette(ri), 1.5, false, true,
+                                r.label + ": " + n});
         }
-        v_.probe_plots.push_back(time_axis(
-            book_.add("Probe " + probe_label(n), "t [s]", "Cp [\u2013]", series, "comparison_probe_" + n, "probes")));
+        v_.probe_plots.push_back(time_axis(book_.add("Probe " + probe_label(n), "time [s]", "Cp [\u2013]", series,
+                                                     "comparison_probe_" + n, "probes")));
       }
     }
     toc("probes", "Probes");

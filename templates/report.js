@@ -93,7 +93,7 @@
     var spec = data.plots[id];
     if (!spec) return;
     var parsed = parseCsv(spec.csv);
-    var labels = parsed.labels;
+    var labels = spec.labels || parsed.labels;
     var series = {};
     for (var i = 1; i < labels.length; i++) {
       series[labels[i]] = {

@@ -2,6 +2,7 @@
 // labels, templates (errors, escaping, self-containedness), the 3-D view data, write_report.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -340,12 +341,50 @@ TEST(ReportPage, ComparisonHasOneLegendEntryPerRun) {
   bool found = false;
   for (const auto& [id, plot] : data["plots"].items()) {
     const std::string csv = plot["csv"].get<std::string>();
-    if (csv.rfind("t [s],", 0) != 0 || plot["y_label"] != "CL [\u2013]") continue;
-    EXPECT_EQ(csv.substr(0, csv.find('\n')), "t [s],a,b")
-        << "one series per run, labelled by directory (same case name)";
+    if (csv.rfind("time [s],", 0) != 0 || plot["y_label"] != "CL [\u2013]") continue;
+    // One series per run, labelled by directory (same case name) in the legend; the CSV
+    // download names the run and the loads.csv column.
+    EXPECT_EQ(plot["labels"], nlohmann::json::array({"time [s]", "a", "b"}));
+    const std::string header = csv.substr(0, csv.find('\n'));
+    EXPECT_TRUE(header.rfind("time [s],a: ", 0) == 0 && header.find(".CL,b: ") != std::string::npos &&
+                header.size() > 3 && header.compare(header.size() - 3, 3, ".CL") == 0)
+        << header;
     found = true;
   }
   EXPECT_TRUE(found);
+}
+
+TEST(ReportPage, CsvDownloadsNameTheirDataAsTheRunDirectoryDoes) {
+  const std::string d = scratch("downloads") + "/run";
+  testing::SyntheticRunOptions o;
+  o.steps = 4;
+  o.frames = o.validation = false;
+  testing::write_unsteady_fixture(d, o);
+  const RenderedReport r = render_report({d}, d + "/report.html", pinned());
+  const std::string open = "id=\"upanel-data\">";
+  const std::size_t at = r.html.find(open);
+  ASSERT_NE(at, std::string::npos);
+  const nlohmann::json data =
+      nlohmann::json::parse(r.html.substr(at + open.size(), r.html.find("</script>", at) - at - open.size()));
+  const snapshot::LoadsTable loads = snapshot::read_loads_csv(d + "/loads.csv");
+  int time_plots = 0;
+  for (const auto& [id, plot] : data["plots"].items()) {
+    const std::string csv = plot["csv"].get<std::string>();
+    const std::string header = csv.substr(0, csv.find('\n'));
+    if (header.rfind("time [s],", 0) != 0) continue;
+    ++time_plots;
+    // Every data column of a time plot is a loads.csv (or probes.csv) column, by its name.
+    std::size_t from = std::string("time [s],").size();
+    while (from <= header.size()) {
+      const std::size_t comma = std::min(header.find(',', from), header.size());
+      const std::string name = header.substr(from, comma - from);
+      const bool known = std::find(loads.names.begin(), loads.names.end(), name) != loads.names.end() ||
+                         (name.size() > 3 && name.compare(name.size() - 3, 3, ".Cp") == 0);
+      EXPECT_TRUE(known) << "column '" << name << "' of " << header;
+      from = comma + 1;
+    }
+  }
+  EXPECT_GT(time_plots, 3);
 }
 
 TEST(ReportPage, WriteReportRecordsItselfInTheManifest) {
