@@ -42,6 +42,13 @@
     return { labels: labels, rows: rows };
   }
 
+  /** Text for a place where the plotting library writes innerHTML (axis labels, series names):
+   *  user strings (case names, validation labels) must stay text there. */
+  function escapeHtml(text) {
+    return String(text).replace(/&/g, '&amp;').replace(/</g, '&lt;').replace(/>/g, '&gt;')
+      .replace(/"/g, '&quot;').replace(/'/g, '&#39;');
+  }
+
   /** CSV downloads: plots and tables name their data by id. */
   function setUpDownloads() {
     var links = document.querySelectorAll('a[data-download]');
@@ -94,9 +101,10 @@
     if (!spec) return;
     var parsed = parseCsv(spec.csv);
     var labels = spec.labels || parsed.labels;
+    var graphLabels = labels.map(escapeHtml);
     var series = {};
     for (var i = 1; i < labels.length; i++) {
-      series[labels[i]] = {
+      series[graphLabels[i]] = {
         strokeWidth: spec.widths[i - 1],
         strokePattern: spec.dashed[i - 1] ? [6, 3] : null,
         drawPoints: spec.markers[i - 1] > 0,
@@ -109,9 +117,9 @@
     var legend = null;
     element.innerHTML = '';
     var options = {
-      labels: labels,
-      xlabel: spec.x_label,
-      ylabel: spec.y_label,
+      labels: graphLabels,
+      xlabel: escapeHtml(spec.x_label),
+      ylabel: escapeHtml(spec.y_label),
       colors: spec.colours,
       visibility: spec.visibility,
       series: series,

@@ -65,5 +65,6 @@
     if (/^(https?:)?\/\//i.test(value)) out.external.push(e.tagName.toLowerCase() + ': ' + value.slice(0, 80));
   }
   out.height = document.documentElement.scrollHeight;
+  out.title = document.title;
   return out;
 })()

@@ -340,6 +340,36 @@ TEST(ReportBrowser, SyntheticTwoBodiesWithComponentsAndFailingCheck) {
   expect_renders_in_browser(r.file, "synthetic", {true, 0, true});
 }
 
+TEST(ReportBrowser, UserStringsStayTextInPlots) {
+  // Validation labels, curve names and the case name are the user's strings: markup in them
+  // must show as text, never run (an image whose error handler sets the title, a closing
+  // script tag in the page's data).
+  const std::string root = test_root() + "/hostile";
+  testing::write_unsteady_fixture(root, testing::SyntheticRunOptions{});
+  const std::string payload = "<img src=x onerror=\"document.title='XSS'\">";
+  Json v = Json::parse(read_text(root + "/validation.json"));
+  for (Json& c : v["curves"]) {
+    c["x_label"] = "s " + payload;
+    c["y_label"] = "CL " + payload;
+    c["name"] = "</script><script>document.title='XSS2'</script>";
+    c["reference_label"] = payload;
+  }
+  std::ofstream(root + "/validation.json") << v.dump(2);
+  const report::ReportResult r = report::write_report({root}, "", options());
+  expect_renders_in_browser(r.file, "hostile_labels", {true, 0, true});
+  testing::BrowserOptions o;
+  o.chromium = UPANEL_CHROMIUM;
+  o.work_dir = kOut + "/browser_profiles/hostile_title";
+  fs::create_directories(o.work_dir);
+  const testing::BrowserResult b =
+      testing::open_in_chromium("file://" + fs::absolute(r.file).lexically_normal().string(),
+                                read_text(kSource + "/probe_init.js"), read_text(kSource + "/probe_check.js"), o);
+  ASSERT_TRUE(b.probe.is_object()) << b.log;
+  const std::string title = b.probe.value("title", "");
+  std::printf("title after load: '%s'\n", title.c_str());
+  EXPECT_EQ(title.find("XSS"), std::string::npos) << "a label ran as script: " << title;
+}
+
 TEST(ReportBrowser, HarnessReportsErrorsBrokenResourcesAndExternalRequests) {
   // Negative control: the checks above are only worth something if they can fail.
   ASSERT_TRUE(fs::exists(UPANEL_CHROMIUM)) << UPANEL_CHROMIUM << " not found: install the Debian package chromium";
