@@ -515,6 +515,20 @@ TEST(CaseParser, OverridesReplaceAndCreateValues) {
   expect_same_case(spec, again);
 }
 
+TEST(CaseParser, ResolvedYamlKeepsTheFreestreamAsWritten) {
+  // Speed and angles stay speed and angles (not a vector with alpha lost), and a vector stays a vector.
+  auto with_freestream = [](const std::string& f) {
+    std::string text = kSphere;
+    return text.replace(text.find("freestream: [10, 0, 0]"), 22, "freestream: " + f);
+  };
+  const case_file::CaseFile polar = parse(with_freestream("{speed: 30, alpha_deg: 5}"));
+  EXPECT_NE(polar.resolved_yaml.find("freestream: {speed: 30, alpha_deg: 5, beta_deg: 0}"), std::string::npos)
+      << polar.resolved_yaml;
+  const case_file::CaseFile vector = parse(with_freestream("[-0.0, 0, 3]"));
+  EXPECT_NE(vector.resolved_yaml.find("freestream: [0, 0, 3]"), std::string::npos) << "no -0:\n"
+                                                                                   << vector.resolved_yaml;
+}
+
 TEST(CaseParser, ResolvedYamlRoundTripsEveryGeometry) {
   const std::string text = yaml(R"(
 name: everything
