@@ -4,8 +4,11 @@
 
 #include <kainjow/mustache.hpp>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <map>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -336,6 +339,30 @@ Assets load_assets(const std::string& templates_dir, const std::string& javascri
   for (const std::string& u : used)
     if (a.partials.count(u) == 0)
       throw TemplateError((dir / (u + ".mustache")).string() + ": partial {{> " + u + "}} is used but does not exist");
+  // A partial that includes itself, directly or through others, expands for ever (kainjow
+  // recurses until the stack overflows): refused, naming the cycle. The report's data is not
+  // recursive, so no template needs one.
+  std::map<std::string, std::set<std::string>> includes;
+  for (const auto& [name, text] : a.partials) includes[name] = partials_used(text);
+  std::map<std::string, int> state;  // 0 unvisited, 1 on the current path, 2 done
+  std::vector<std::string> path;
+  std::function<void(const std::string&)> visit = [&](const std::string& name) {
+    state[name] = 1;
+    path.push_back(name);
+    for (const std::string& next : includes[name]) {
+      if (state[next] == 1) {
+        std::string cycle;
+        for (auto it = std::find(path.begin(), path.end(), next); it != path.end(); ++it) cycle += *it + " -> ";
+        throw TemplateError((dir / (name + ".mustache")).string() + ": partial {{> " + next + "}} includes itself (" +
+                            cycle + next + "); a partial may not include itself");
+      }
+      if (state[next] == 0) visit(next);
+    }
+    path.pop_back();
+    state[name] = 2;
+  };
+  for (const auto& [name, text] : a.partials)
+    if (state[name] == 0) visit(name);
   a.css = read_template(dir / "report.css");
   try {
     a.report_js = checked_inline_script(read_template(dir / "report.js"), (dir / "report.js").string());

@@ -270,6 +270,30 @@ TEST(ReportTemplates, MissingPartialSyntaxErrorAndBadNamesAreTemplateErrors) {
   EXPECT_THROW((void)load_assets(kOut + "/no/such/dir", "/usr/share/javascript", false, warnings), TemplateError);
 }
 
+TEST(ReportTemplates, PartialsThatIncludeThemselvesAreTemplateErrors) {
+  // kainjow expands partials recursively: a cycle overflowed the stack (SIGSEGV) before.
+  std::vector<std::string> warnings;
+  struct Cycle {
+    const char* name;
+    std::vector<std::pair<std::string, std::string>> files;
+    const char* expected;
+  };
+  for (const Cycle& c : {Cycle{"self", {{"data-table", "{{> data-table}}"}}, "(data-table -> data-table)"},
+                         Cycle{"pair",
+                               {{"data-table", "<table>{{> loop-back}}</table>"}, {"loop-back", "{{> data-table}}"}},
+                               "(data-table -> loop-back -> data-table)"}}) {
+    const std::string d = copy_templates(std::string("tpl_cycle_") + c.name);
+    for (const auto& [file, text] : c.files) write_text(d + "/" + file + ".mustache", text);
+    try {
+      (void)load_assets(d, "/usr/share/javascript", false, warnings);
+      ADD_FAILURE() << c.name << ": expected TemplateError";
+    } catch (const TemplateError& e) {
+      EXPECT_NE(std::string(e.what()).find(c.expected), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("includes itself"), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(ReportTemplates, UserTemplatesReplaceTheDefaults) {
   const std::string d = copy_templates("tpl_user");
   write_text(d + "/page-header.mustache", "<header><h1 class=\"custom\">{{title}}!</h1></header>");
