@@ -3,7 +3,10 @@
 #include "app/arguments.hpp"
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
+#include <cctype>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <string_view>
 #include <system_error>
@@ -102,6 +105,32 @@ CLI::Validator directory_argument() {
         return in_quotes(value) + (fs::exists(value, ec) ? " is a file; expected a directory" : ": no such directory");
       },
       "DIR");
+}
+
+void check_output_path(const std::string& option, const std::string& out, const std::string& extension,
+                       const std::vector<std::string>& inputs, const std::string& own_marker) {
+  const fs::path p(out);
+  std::error_code ec;
+  auto fail = [&](const std::string& why) {
+    InputProblem problem;
+    problem.field = option;
+    problem.message = in_quotes(out) + " " + why;
+    throw InputError(problem);
+  };
+  if (fs::is_directory(p, ec)) fail("is a directory; expected a file name ending in " + extension);
+  std::string ext = p.extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (ext != extension) fail("does not end in " + extension + "; expected the " + extension + " file to write");
+  if (!fs::exists(p, ec)) return;
+  for (const std::string& in : inputs)
+    if (fs::equivalent(p, in, ec)) fail("is one of the inputs; expected another file, so the input is kept");
+  if (own_marker.empty()) return;
+  std::ifstream f(p, std::ios::binary);
+  std::string head(64 * 1024, '\0');
+  f.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<std::size_t>(f.gcount()));
+  if (head.find(own_marker) == std::string::npos)
+    fail("exists and upanel did not write it; expected a new file or one upanel wrote (remove it to replace it)");
 }
 
 std::vector<InputProblem> unknown_command(int argc, char** argv, const std::vector<std::string>& commands) {

@@ -26,6 +26,14 @@ CLI::Validator run_directory_argument(const std::string& command);
 /// An existing directory.
 CLI::Validator directory_argument();
 
+/// Refuses `out` as the output of `option` when it does not end in `extension`, is a
+/// directory, is one of `inputs` (the same file), or exists without `own_marker` in its first
+/// 64 kB (a file that command did not write: a run's tables, someone's page); an empty marker
+/// allows replacing any file but the inputs. Throws InputError naming the option, the path and
+/// what is expected.
+void check_output_path(const std::string& option, const std::string& out, const std::string& extension,
+                       const std::vector<std::string>& inputs, const std::string& own_marker);
+
 /// The problem of argv[1] when it names no command of `commands` ("did you mean", including
 /// common synonyms such as solve -> run); empty when it is a command, an option or absent.
 std::vector<InputProblem> unknown_command(int argc, char** argv, const std::vector<std::string>& commands);

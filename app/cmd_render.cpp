@@ -201,6 +201,7 @@ ExitCode cmd_render(const RenderCliOptions& options) {
 }
 
 ExitCode cmd_diff(const DiffCliOptions& options) {
+  if (!options.out.empty()) check_output_path("--out", options.out, ".png", {options.a, options.b}, "");
   render::DiffTolerance tolerance;
   tolerance.threshold = options.threshold;
   tolerance.max_rms = options.max_rms;

@@ -40,6 +40,8 @@ void run_report(const std::vector<std::string>& run_dirs, const ReportCliOptions
 }  // namespace
 
 ExitCode cmd_report(const ReportCliOptions& options) {
+  if (!options.out.empty())
+    check_output_path("--out", options.out, ".html", {}, "<meta name=\"generator\" content=\"upanel ");
   run_report(options.run_dirs, options);
   return ExitCode::Ok;
 }

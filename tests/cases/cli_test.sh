@@ -90,6 +90,20 @@ if [ -s "$frame" ]; then ok "render writes $frame"; else bad "render: no frame";
 expect 0 "render 01_sphere" -- "$upanel" render "$work/01_sphere" --size 320x240 -q
 expect 0 "diff of identical images" -- "$upanel" diff "$frame" "$frame"
 expect 1 "diff of different images" -- "$upanel" diff "$frame" "$work/01_sphere/frames/step_000000.png" --out "$work/diff.png"
+# Output commands keep their inputs and the run's files.
+other_frame="$work/01_sphere/frames/step_000000.png"
+frame_sum="$(md5sum < "$other_frame")"
+expect 2 "diff --out onto its input" -- "$upanel" diff "$frame" "$other_frame" --out "$other_frame"
+contains "diff --out onto its input" "is one of the inputs"
+if [ "$(md5sum < "$other_frame")" = "$frame_sum" ]; then ok "diff kept its input"; else bad "diff replaced its input"; fi
+loads_sum="$(md5sum < "$work/01_sphere/loads.csv")"
+expect 2 "report --out onto loads.csv" -- "$upanel" report "$work/01_sphere" --out "$work/01_sphere/loads.csv"
+contains "report --out onto loads.csv" "does not end in .html"
+if [ "$(md5sum < "$work/01_sphere/loads.csv")" = "$loads_sum" ]; then ok "report kept loads.csv"; else bad "report replaced loads.csv"; fi
+echo "<html><body>somebody's page</body></html>" > "$work/foreign.html"
+expect 2 "report --out onto a page upanel did not write" -- "$upanel" report "$work/01_sphere" --out "$work/foreign.html"
+contains "report --out onto a page upanel did not write" "exists and upanel did not write it"
+expect 0 "report --out onto its own report" -- "$upanel" report "$work/01_sphere" --out "$work/01_sphere/report.html" -q
 if [ -s "$work/diff.png" ]; then ok "diff writes the difference image"; else bad "diff: no difference image"; fi
 expect 2 "render with a bad camera" -- "$upanel" render "$work/02_wing_steady" --camera sideways
 
