@@ -50,8 +50,10 @@ int write_validation(const std::string& run_dir, const case_file::CaseFile& spec
       const double steady = steady_value(spec.input, v.against);
       y_scale /= steady;
     }
-    // Copy the reference next to the run, so the run directory stays complete.
-    const std::string copy = fs::path(v.reference).filename().string();
+    // Copy the reference next to the run, so the run directory stays complete, under a name of
+    // upanel's: the file's own name comes from a case file, which may be anyone's, and must not
+    // choose what is replaced (a reference named .bashrc in a run directory set to $HOME).
+    const std::string copy = "reference_" + std::to_string(doc.curves.size() + 1) + ".csv";
     std::error_code ec;
     fs::copy_file(v.reference, fs::path(run_dir) / copy, fs::copy_options::overwrite_existing, ec);
     if (ec) throw IoError("cannot copy " + v.reference + " into " + run_dir + ": " + ec.message());
