@@ -56,10 +56,19 @@ double EtaEstimator::wake_cost(int step) const {
 }
 
 void EtaEstimator::step_done(int step, double seconds, double one_time, double wake_sums) {
-  steps_ += 1.0;
-  fixed_seconds_ += std::max(0.0, seconds - one_time - wake_sums);
-  wake_seconds_ += wake_sums;
-  wake_cost_ += wake_cost(step);
+  const double c = wake_cost(step);
+  const double fixed = std::max(0.0, seconds - one_time - wake_sums);
+  // The first step timed is not a typical one (no warm start, the first solve of a factorised
+  // system): its fixed part stands only until a second step is timed.
+  if (n_ == 0.0)
+    first_fixed_seconds_ = fixed;
+  else
+    fixed_seconds_ += fixed;
+  n_ += 1.0;
+  ss_ += c;
+  sss_ += c * c;
+  st_ += wake_sums;
+  sts_ += wake_sums * c;
 }
 
 double EtaEstimator::remaining(int step, int last_step) const {
@@ -69,9 +78,25 @@ double EtaEstimator::remaining(int step, int last_step) const {
     if (static_cast<std::size_t>(j) < model_.size()) ahead_model += model_[static_cast<std::size_t>(j)];
     ahead_cost += wake_cost(j);
   }
-  if (steps_ == 0.0) return ahead_model;
-  const double per_cost = wake_cost_ > 0.0 ? wake_seconds_ / wake_cost_ : 0.0;
-  return fixed_seconds_ / steps_ * (last_step - step) + per_cost * ahead_cost;
+  if (n_ == 0.0) return ahead_model;
+  const double steps_ahead = last_step - step;
+  // t = a + b s; one step (or one cost) gives the ratio alone; a bound that binds leaves the
+  // other coefficient fitted alone.
+  double a = 0.0, b = ss_ > 0.0 ? st_ / ss_ : 0.0;
+  const double det = n_ * sss_ - ss_ * ss_;
+  if (n_ >= 2.0 && det > 1e-9 * n_ * sss_) {
+    a = (st_ * sss_ - ss_ * sts_) / det;
+    b = (n_ * sts_ - ss_ * st_) / det;
+    if (b < 0.0) {
+      a = st_ / n_;
+      b = 0.0;
+    } else if (a < 0.0) {
+      a = 0.0;
+      b = sts_ / sss_;
+    }
+  }
+  const double fixed = n_ >= 2.0 ? fixed_seconds_ / (n_ - 1.0) : first_fixed_seconds_;
+  return (fixed + a) * steps_ahead + b * ahead_cost;
 }
 
 ProgressObserver::ProgressObserver(std::string label, int last_step, EtaEstimator eta)

@@ -19,12 +19,12 @@ void announce_phase(const std::string& label, const std::string& what, bool quie
 
 /// The remaining time of a run's steps from the seconds its finished steps took. A step is a
 /// part that does not grow with the wake (solve, pressures, output), taken as its mean over the
-/// steps done, and the wake's sums, whose cost follows the treecode's (N + w) log2 w for N body
-/// and w wake panels, scaled by the ratio of their measured seconds to that shape over the steps
-/// done. One-time work (the first assembly, factorisations) is left out. Measured on the shipped
-/// unsteady cases (bench/RESULTS.md, "Progress and ETA"): within 30 % from 10 % of the run on,
-/// where a mean rate was 39 % short on the rotor. Before a step is timed, the cost model's
-/// estimate of each step stands.
+/// steps done after the first (which is not typical: no warm start, the first solve), and the wake's sums, whose cost
+/// follows the treecode's s = (N + w) log2 w for N body and w wake panels: their measured seconds are fitted as a + b s
+/// over the steps done (least squares, a, b >= 0; a takes what a busy machine adds to every step's parallel sums).
+/// One-time work (the first assembly, factorisations) is left out. Measured on the shipped unsteady cases
+/// (bench/RESULTS.md, "Progress and ETA"): within 30 % from 10 % of the run on, where a mean rate was 39 % short on the
+/// rotor. Before a step is timed, the cost model's estimate of each step stands.
 class EtaEstimator {
  public:
   /// `model_seconds` and `wake_panels` hold the estimate of steps 0..steps (solver::step_seconds,
@@ -43,10 +43,11 @@ class EtaEstimator {
   [[nodiscard]] double wake_cost(int step) const;
   std::vector<double> model_, wake_;
   double body_panels_ = 0.0, trailing_edges_ = 0.0;
-  double steps_ = 0.0;          ///< steps done
-  double fixed_seconds_ = 0.0;  ///< their seconds that do not grow with the wake
-  double wake_seconds_ = 0.0;   ///< their seconds of the wake's sums
-  double wake_cost_ = 0.0;      ///< their wake_cost, summed
+  double first_fixed_seconds_ = 0.0;  ///< of the first step timed, which is not a typical one
+  double fixed_seconds_ = 0.0;        ///< of the later steps: their seconds that do not grow with the wake
+  // Sums over the steps done for the fit of the wake's seconds t on their cost shape s:
+  // n, s, s^2, t, t s.
+  double n_ = 0.0, ss_ = 0.0, sss_ = 0.0, st_ = 0.0, sts_ = 0.0;
 };
 
 class ProgressObserver : public solver::StepObserver {
