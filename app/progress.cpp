@@ -122,19 +122,21 @@ void ProgressObserver::on_step(const solver::StepResult& result) {
   const double fraction = last_step_ > 0 ? static_cast<double>(step) / last_step_ : 1.0;
   const int percent = static_cast<int>(100.0 * fraction);
   const bool end = step >= last_step_;
+  // A steady solve is step 0 of 0: shown as the one step it is.
+  const int shown = last_step_ > 0 ? step : 1, shown_last = std::max(last_step_, 1);
   if (tty_) {
     if (!end && seconds_between(last_line_, now) < kRedrawSeconds) return;
     constexpr int kWidth = 30;
     std::string bar(static_cast<std::size_t>(fraction * kWidth), '#');
     bar.resize(kWidth, '.');
     std::fprintf(stderr, "\r%s [%s] %3d%%  step %d/%d  t=%s s  elapsed %.1f s  ETA %.1f s ", label_.c_str(),
-                 bar.c_str(), percent, step, last_step_, format_sig(result.snapshot.time, 4).c_str(), elapsed, eta);
+                 bar.c_str(), percent, shown, shown_last, format_sig(result.snapshot.time, 4).c_str(), elapsed, eta);
     if (end) std::fputc('\n', stderr);
   } else {
     // The first step (it carries the one-time work), every 5 %, at least every 30 s, the last.
     if (done_ != 1 && percent < next_percent_ && seconds_between(last_line_, now) < kMaxSilenceSeconds && !end) return;
     while (next_percent_ <= percent) next_percent_ += 5;
-    std::fprintf(stderr, "%s: step %d/%d (%d%%) t=%s s elapsed %.1f s ETA %.1f s\n", label_.c_str(), step, last_step_,
+    std::fprintf(stderr, "%s: step %d/%d (%d%%) t=%s s elapsed %.1f s ETA %.1f s\n", label_.c_str(), shown, shown_last,
                  percent, format_sig(result.snapshot.time, 4).c_str(), elapsed, eta);
   }
   last_line_ = now;
