@@ -5,12 +5,14 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <string_view>
 #include <system_error>
 
+#include "solver/common/csv.hpp"
 #include "solver/common/text.hpp"
 
 namespace upanel::app {
@@ -131,6 +133,19 @@ void check_output_path(const std::string& option, const std::string& out, const 
   head.resize(static_cast<std::size_t>(f.gcount()));
   if (head.find(own_marker) == std::string::npos)
     fail("exists and upanel did not write it; expected a new file or one upanel wrote (remove it to replace it)");
+}
+
+CLI::Validator finite_number(double lo, double hi, bool lo_open) {
+  const std::string range = std::string(lo_open ? "(" : "[") + format_sig(lo) + ", " + format_sig(hi) + "]";
+  return CLI::Validator(
+      [lo, hi, lo_open, range](std::string& value) -> std::string {
+        double v = 0.0;
+        if (!parse_number(value, v)) return "got '" + value + "', expected a number in " + range;
+        if (!std::isfinite(v) || v < lo || v > hi || (lo_open && v == lo))
+          return "got " + value + ", expected a finite number in " + range;
+        return "";
+      },
+      "NUMBER in " + range);
 }
 
 std::vector<InputProblem> unknown_command(int argc, char** argv, const std::vector<std::string>& commands) {

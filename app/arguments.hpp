@@ -26,6 +26,10 @@ CLI::Validator run_directory_argument(const std::string& command);
 /// An existing directory.
 CLI::Validator directory_argument();
 
+/// A finite number in [lo, hi] (or (lo, hi] when `lo_open`): nan and inf are refused, which
+/// CLI11's Range and NonNegativeNumber let through (a nan compares false with both bounds).
+CLI::Validator finite_number(double lo, double hi, bool lo_open = false);
+
 /// Refuses `out` as the output of `option` when it does not end in `extension`, is a
 /// directory, is one of `inputs` (the same file), or exists without `own_marker` in its first
 /// 64 kB (a file that command did not write: a run's tables, someone's page); an empty marker

@@ -238,7 +238,9 @@ void register_render_commands(CLI::App& cli, RenderCliOptions& r, DiffCliOptions
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   rc->add_flag("--video", r.video, "Also encode animation.mp4 (H.264; MJPEG .avi where H.264 is missing)");
-  rc->add_option("--fps", r.fps, "Video frame rate [1/s]")->capture_default_str();
+  rc->add_option("--fps", r.fps, "Video frame rate [1/s]")
+      ->capture_default_str()
+      ->check(finite_number(0.0, 240.0, true));
   rc->add_option("--colormap", r.colour_map, "Body colour map: coolwarm, viridis, turbo, grey (default: per field)");
   rc->add_option("--wake-colormap", r.wake_colour_map, "Wake colour map")->capture_default_str();
   rc->add_option("--range", r.range, "Fixed body colour range LO:HI (default: over the whole run)")->type_name("LO:HI");
@@ -277,10 +279,11 @@ void register_render_commands(CLI::App& cli, RenderCliOptions& r, DiffCliOptions
   dc->add_option("--threshold", d.threshold, "Per-pixel channel difference that counts [levels]")
       ->capture_default_str()
       ->check(CLI::Range(0, 255));
-  dc->add_option("--max-rms", d.max_rms, "Largest RMS difference allowed [levels] (default: not checked)");
+  dc->add_option("--max-rms", d.max_rms, "Largest RMS difference allowed [levels] (default: not checked)")
+      ->check(finite_number(0.0, 255.0));
   dc->add_option("--max-fraction", d.max_fraction, "Fraction of pixels allowed over the threshold")
       ->capture_default_str()
-      ->check(CLI::Range(0.0, 1.0));
+      ->check(finite_number(0.0, 1.0));
   dc->add_flag("--quiet,-q", d.quiet, "Print nothing; only the exit code tells");
   *render_cmd = rc;
   *diff_cmd = dc;

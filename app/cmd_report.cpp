@@ -75,7 +75,7 @@ void register_report_commands(CLI::App& cli, ReportCliOptions& o, CLI::App** cmd
   rc->add_option("--js-dir", o.javascript_dir, "Where Debian's JavaScript packages are")->capture_default_str();
   rc->add_option("--max-video-mb", o.max_video_mb, "Embed animations up to this size in total [MB]; link larger ones")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(finite_number(0.0, 1e6));
   rc->add_option("--strip", o.strip, "Frames in the frame strip")->capture_default_str()->check(CLI::Range(0, 100));
   rc->add_flag("--no-3d", o.no_3d, "Leave out the interactive 3-D view of the last snapshot");
   rc->add_flag("--quiet,-q", o.quiet, "Print only errors and warnings");

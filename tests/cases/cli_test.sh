@@ -90,6 +90,16 @@ if [ -s "$frame" ]; then ok "render writes $frame"; else bad "render: no frame";
 expect 0 "render 01_sphere" -- "$upanel" render "$work/01_sphere" --size 320x240 -q
 expect 0 "diff of identical images" -- "$upanel" diff "$frame" "$frame"
 expect 1 "diff of different images" -- "$upanel" diff "$frame" "$work/01_sphere/frames/step_000000.png" --out "$work/diff.png"
+# Numbers on the command line are finite and in range: nan, inf or a negative tolerance would
+# switch a gate off (a nan compares false with every bound).
+for bad_value in nan inf -1; do
+  expect 2 "diff --max-rms $bad_value" -- "$upanel" diff "$frame" "$frame" --max-rms "$bad_value"
+  contains "diff --max-rms $bad_value" "expected a finite number in [0, 255]"
+done
+expect 2 "diff --max-fraction nan" -- "$upanel" diff "$frame" "$frame" --max-fraction nan
+contains "diff --max-fraction nan" "expected a finite number in [0, 1]"
+expect 2 "render --fps 0" -- "$upanel" render "$work/02_wing_steady" --fps 0
+contains "render --fps 0" "expected a finite number in (0, 240]"
 # Output commands keep their inputs and the run's files.
 other_frame="$work/01_sphere/frames/step_000000.png"
 frame_sum="$(md5sum < "$other_frame")"
