@@ -166,6 +166,14 @@ std::optional<std::string> read_name(Diagnostics& d, const Item& it) {
              "got '" + shorten(*s) + "', expected a name of letters, digits, '_' and '-' (it is used in file names)");
     return std::nullopt;
   }
+  if (s->size() > kMaxNameLength) {
+    d.report(it.mark, it.field,
+             "got '" + shorten(*s) + "' (" + std::to_string(s->size()) + " characters), expected at most " +
+                 std::to_string(kMaxNameLength) +
+                 " (names make file names, runs/NAME and the report's NAME_BODY_COEF.csv, which file systems "
+                 "limit to 255 bytes)");
+    return std::nullopt;
+  }
   return s;
 }
 

@@ -35,6 +35,10 @@ inline constexpr double kDeg = std::numbers::pi / 180.0;
 [[nodiscard]] std::string quote_list(const std::vector<std::string>& names);
 [[nodiscard]] std::string lower(std::string s);
 [[nodiscard]] std::string trim(const std::string& s);
+/// The longest case, body, component or probe name: names are joined into file names (a
+/// sweep's runs/NAME_sweep/member_K, the report's RUN_BODY_COEF.csv), which must stay under the
+/// usual 255-byte limit of a file name.
+inline constexpr std::size_t kMaxNameLength = 64;
 /// Letters, digits, '_' and '-' (names end up in file names).
 [[nodiscard]] bool is_valid_name(const std::string& s);
 

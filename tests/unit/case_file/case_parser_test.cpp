@@ -1147,6 +1147,17 @@ bodies:
   EXPECT_EQ(p.size(), 3u) << dump(p);
 }
 
+TEST(CaseParserErrors, NamesAreShortEnoughForFileNames) {
+  // 300 characters passed `check` and failed `run` (runs/NAME is longer than a file name may be).
+  const std::string long_name(300, 'a'), longest(64, 'b');  // 64: docs/case-format.md's limit
+  const std::string text = "name: " + long_name + "\nfreestream: [1, 0, 0]\nbodies:\n  - name: " + longest +
+                           "\n    geometry: {type: sphere, radius: 1}\n";
+  const std::vector<InputProblem> p = problems_of(text);
+  ASSERT_EQ(p.size(), 1u) << dump(p);  // the 64-character body name is fine
+  EXPECT_EQ(p[0].field, "name");
+  EXPECT_NE(p[0].message.find("(300 characters), expected at most 64"), std::string::npos) << p[0].message;
+}
+
 TEST(CaseParserErrors, BadNameCharacters) {
   const std::vector<InputProblem> p = problems_of(yaml(R"(
 name: my case
