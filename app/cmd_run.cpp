@@ -1,6 +1,10 @@
 // `upanel run`: solve a case, write its run directory, print the loads.
+#include <unistd.h>
+
 #include <algorithm>
+#include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -27,6 +31,33 @@
 namespace upanel::app {
 
 namespace {
+
+/// What SIGINT or SIGTERM prints before the run ends by the signal: written by the handler with
+/// write(2), the one output call safe there, so it is prepared before the run starts. Every file
+/// of the run directory is complete at any instant (temporary files renamed, whole rows
+/// appended), so ending at once loses at most the step in progress.
+char g_interrupt_hint[4096] = {};
+std::size_t g_interrupt_hint_length = 0;
+
+extern "C" void on_interrupt(int sig) {
+  if (g_interrupt_hint_length > 0) {
+    const ssize_t ignored = write(STDERR_FILENO, g_interrupt_hint, g_interrupt_hint_length);
+    (void)ignored;
+  }
+  std::signal(sig, SIG_DFL);
+  std::raise(sig);
+}
+
+/// From here on, Ctrl-C (or a kill) prints `hint` ("upanel: interrupted; ..." and what to run).
+void on_interrupt_say(const std::string& hint) {
+  g_interrupt_hint_length = std::min(hint.size(), sizeof g_interrupt_hint);
+  std::memcpy(g_interrupt_hint, hint.data(), g_interrupt_hint_length);
+  struct sigaction action = {};
+  action.sa_handler = on_interrupt;
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
+}
 
 /// The output policy of the run directory: a .vtp for every snapshot_every-th step, the first
 /// and the last step always (and the single step of a steady solve).
@@ -202,6 +233,11 @@ ExitCode cmd_run(const RunOptions& options) {
   if (!owned_writer)
     owned_writer = std::make_unique<snapshot::RunDirectoryWriter>(dir, make_run_info(spec, sim), sim.load_names());
   snapshot::RunDirectoryWriter& writer = *owned_writer;
+  const std::string where = std::filesystem::absolute(dir).lexically_normal().string();
+  on_interrupt_say(
+      "\nupanel: interrupted; the run directory keeps every complete step: continue with\n"
+      "  upanel run --resume " +
+      where + "\n");
   RunDirectoryObserver to_disk(writer, spec);
   std::vector<double> wake_panels;
   for (int k = 0; k <= shape.steps; ++k)
@@ -213,6 +249,9 @@ ExitCode cmd_run(const RunOptions& options) {
   if (!options.quiet) observers.push_back(&progress);
   const snapshot::RunSummary summary = sim.run(observers);
   writer.finish(summary);
+  on_interrupt_say("\nupanel: interrupted after the run was solved (" + where +
+                   " is complete); what was left of the frames and the report: upanel render " + where +
+                   ", upanel report " + where + "\n");
 
   if (!options.quiet) {
     print_loads(sim, to_disk.last_loads(), summary);

@@ -242,6 +242,24 @@ sys.exit(0 if worst <= 1e-9 else 1)
 PY
   then ok "resume $attempt gives the uninterrupted loads"; else bad "resume $attempt differs"; fi
 done
+# Ctrl-C (SIGINT) or SIGTERM: the run ends by the signal (exit 128 + n) and says how to go on.
+for sig in INT TERM; do
+  rdir="$work/resume_sig$sig"
+  "$upanel" run "$wagner" --out "$rdir" "${small[@]}" >/dev/null 2>"$work/sig$sig.err" &
+  pid=$!
+  for _ in $(seq 600); do
+    rows=$( (wc -l < "$rdir/loads.csv") 2>/dev/null || echo 0)
+    [ "$rows" -ge 18 ] && break
+    sleep 0.1
+  done
+  kill -"$sig" "$pid" 2>/dev/null; wait "$pid"; rc=$?
+  want=$((128 + $(kill -l "$sig")))
+  if [ "$rc" -eq "$want" ]; then ok "SIG$sig ends the run with exit $rc"; else bad "SIG$sig: exit $rc, expected $want"; fi
+  out="$(cat "$work/sig$sig.err")"
+  contains "SIG$sig hint" "upanel: interrupted; the run directory keeps every complete step"
+  contains "SIG$sig hint" "upanel run --resume $(cd "$rdir" && pwd)"
+  expect 0 "resume after SIG$sig" -- "$upanel" run --resume "$rdir" -q
+done
 # The same with far-wake merging (wake.merge_after: rows merged on even steps, no per-row state).
 merged=("${small[@]}" --set wake.merge_after=6 --set output.snapshot_every=3)
 expect 0 "merged-wake reference run" -- "$upanel" run "$wagner" --out "$work/merge_ref" -q "${merged[@]}"
