@@ -11,6 +11,7 @@
 #include "app/commands.hpp"
 #include "app/render_commands.hpp"
 #include "app/run_info.hpp"
+#include "app/validation.hpp"
 #include "solver/case_file/case_parser.hpp"
 #include "solver/case_file/enum_names.hpp"
 #include "solver/common/text.hpp"
@@ -163,8 +164,7 @@ ExitCode cmd_check(const CheckOptions& options) {
   for (const case_file::ValidationSpec& v : spec.validation)
     fmt::print("  validation: '{}': {} against {} ({} rows){}\n", v.name, v.against, v.reference, v.reference_x.size(),
                v.normalise_by_steady ? ", normalised by a steady solve" : "");
-  bool steady_normalisation = false;
-  for (const case_file::ValidationSpec& v : spec.validation) steady_normalisation |= v.normalise_by_steady;
+  const bool steady_normalisation = normalises_by_steady_solve(spec);
   const solver::RunShape shape = sim.run_shape(spec.output.snapshot_every, steady_normalisation);
   print_estimate(solver::estimate_run(shape), shape);
   for (const std::string& w : sim.warnings()) fmt::print("  warning: {}\n", w);

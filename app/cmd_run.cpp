@@ -219,8 +219,7 @@ ExitCode cmd_run(const RunOptions& options) {
   for (const std::string& w : sim.warnings()) std::fprintf(stderr, "upanel: warning: %s\n", w.c_str());
 
   // The cost model times a sample of the kernels; its per-step shape drives the ETA.
-  bool steady_normalisation = false;
-  for (const case_file::ValidationSpec& v : spec.validation) steady_normalisation |= v.normalise_by_steady;
+  const bool steady_normalisation = normalises_by_steady_solve(spec);
   const solver::RunShape shape = sim.run_shape(spec.output.snapshot_every, steady_normalisation);
   if (!quiet) {
     const solver::RunEstimate e = solver::estimate_run(shape);

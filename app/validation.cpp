@@ -37,6 +37,11 @@ double steady_value(solver::SimulationInput input, const std::string& name) {
 
 }  // namespace
 
+bool normalises_by_steady_solve(const case_file::CaseFile& spec) {
+  return std::any_of(spec.validation.begin(), spec.validation.end(),
+                     [](const case_file::ValidationSpec& v) { return v.normalise_by_steady; });
+}
+
 int write_validation(const std::string& run_dir, const case_file::CaseFile& spec, bool quiet) {
   if (spec.validation.empty()) return 0;
   const snapshot::LoadsTable loads = snapshot::read_loads_csv((fs::path(run_dir) / "loads.csv").string());

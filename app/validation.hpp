@@ -14,4 +14,8 @@ namespace upanel::app {
 /// failed checks; throws IoError / InputError for unreadable or malformed references.
 int write_validation(const std::string& run_dir, const case_file::CaseFile& spec, bool quiet);
 
+/// True when a reference curve of `spec` is normalised by a steady solve, which write_validation
+/// runs after the run (its cost counts in the run's estimate).
+[[nodiscard]] bool normalises_by_steady_solve(const case_file::CaseFile& spec);
+
 }  // namespace upanel::app

@@ -152,6 +152,7 @@ Simulation::Simulation(SimulationInput spec) : spec_(std::move(spec)), state_(st
     const geometry::PanelMesh& m = st.bodies.bodies[static_cast<std::size_t>(body)].mesh;
     int best = 0;
     double best_d = std::numeric_limits<double>::infinity();
+    Eigen::Vector3d best_centre = Eigen::Vector3d::Zero();
     for (int f = 0; f < m.num_faces(); ++f) {
       Eigen::Vector3d c = Eigen::Vector3d::Zero();
       int nc = 0;
@@ -160,10 +161,12 @@ Simulation::Simulation(SimulationInput spec) : spec_(std::move(spec)), state_(st
           c += m.vertices.row(m.faces(f, k)).transpose();
           ++nc;
         }
-      const double d = (c / nc - probe.point).norm();
+      c /= nc;
+      const double d = (c - probe.point).norm();
       if (d < best_d) {
         best_d = d;
         best = f;
+        best_centre = c;
       }
     }
     st.probe_panel.push_back(st.bodies.bodies[static_cast<std::size_t>(body)].offset + best);
@@ -171,14 +174,7 @@ Simulation::Simulation(SimulationInput spec) : spec_(std::move(spec)), state_(st
     placed.body = body;
     placed.panel = best;
     placed.distance = best_d;
-    Eigen::Vector3d c = Eigen::Vector3d::Zero();
-    int nc = 0;
-    for (int k = 0; k < 4; ++k)
-      if (m.faces(best, k) >= 0) {
-        c += m.vertices.row(m.faces(best, k)).transpose();
-        ++nc;
-      }
-    placed.centre = c / nc;
+    placed.centre = best_centre;
     probes_.push_back(placed);
   }
 }

@@ -5,9 +5,7 @@
 set -u
 upanel="$1"; src="$2"; work="$3"
 rm -rf "$work"; mkdir -p "$work"
-pass=0; fail=0
-ok()   { pass=$((pass + 1)); echo "PASS: $*"; }
-bad()  { fail=$((fail + 1)); echo "FAIL: $*"; }
+source "$(dirname "${BASH_SOURCE[0]}")/test_lib.sh"
 
 # expect CODE NAME -- command...: runs it, checks the exit code, keeps output in $out.
 expect() {

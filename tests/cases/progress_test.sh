@@ -10,9 +10,7 @@
 set -u
 upanel="$1"; src="$2"; work="$3"
 rm -rf "$work"; mkdir -p "$work"
-pass=0; fail=0
-ok()  { pass=$((pass + 1)); echo "PASS: $*"; }
-bad() { fail=$((fail + 1)); echo "FAIL: $*"; }
+source "$(dirname "${BASH_SOURCE[0]}")/test_lib.sh"
 readonly kEtaTolerance=0.50 kFirstLineSeconds=1.0
 
 # Every line of stdout and stderr with the seconds since the start.
