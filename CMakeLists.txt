@@ -39,6 +39,7 @@ if(UPANEL_FUZZ)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+add_subdirectory(common)
 add_subdirectory(solver)
 add_subdirectory(render)
 add_subdirectory(report)

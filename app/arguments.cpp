@@ -12,8 +12,8 @@
 #include <string_view>
 #include <system_error>
 
-#include "solver/common/csv.hpp"
-#include "solver/common/text.hpp"
+#include "common/csv.hpp"
+#include "common/text.hpp"
 
 namespace upanel::app {
 

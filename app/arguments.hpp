@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "solver/common/errors.hpp"
+#include "common/errors.hpp"
 
 namespace CLI {
 class App;

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "app/commands.hpp"
-#include "solver/common/errors.hpp"
+#include "common/errors.hpp"
 #include "solver/surface/surface.hpp"
 
 namespace upanel::app {

@@ -10,9 +10,9 @@
 #include "app/commands.hpp"
 #include "app/messages.hpp"
 #include "app/report_commands.hpp"
+#include "common/errors.hpp"
 #include "report/errors.hpp"
 #include "report/report.hpp"
-#include "solver/common/errors.hpp"
 
 namespace upanel::app {
 namespace {

@@ -19,9 +19,9 @@
 
 #include "app/arguments.hpp"
 #include "app/sweep_commands.hpp"
+#include "common/errors.hpp"
+#include "common/text.hpp"
 #include "solver/case_file/case_parser.hpp"
-#include "solver/common/errors.hpp"
-#include "solver/common/text.hpp"
 #include "solver/snapshot/run_dir.hpp"
 
 namespace upanel::app {

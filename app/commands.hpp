@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "solver/common/errors.hpp"
+#include "common/errors.hpp"
 
 namespace upanel::app {
 

@@ -12,7 +12,7 @@
 #include "app/render_commands.hpp"
 #include "app/report_commands.hpp"
 #include "app/sweep_commands.hpp"
-#include "solver/common/errors.hpp"
+#include "common/errors.hpp"
 
 namespace {
 

@@ -3,7 +3,7 @@
 
 #include <string_view>
 
-#include "solver/common/errors.hpp"
+#include "common/errors.hpp"
 
 namespace upanel::app {
 

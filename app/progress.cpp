@@ -9,7 +9,7 @@
 #include <cstdio>
 #include <numeric>
 
-#include "solver/common/text.hpp"
+#include "common/text.hpp"
 
 namespace upanel::app {
 

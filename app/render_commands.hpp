@@ -4,8 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "common/errors.hpp"
 #include "render/run_render.hpp"
-#include "solver/common/errors.hpp"
 
 namespace CLI {
 class App;

@@ -10,7 +10,7 @@
 #include <thread>
 
 #include "app/commands.hpp"
-#include "solver/common/text.hpp"
+#include "common/text.hpp"
 
 namespace upanel::app {
 

@@ -9,7 +9,7 @@
 #include <limits>
 #include <sstream>
 
-#include "solver/common/errors.hpp"
+#include "common/errors.hpp"
 #include "solver/simulation.hpp"
 #include "solver/snapshot/run_dir.hpp"
 #include "solver/snapshot/validation_file.hpp"

@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "solver/common/file_io.hpp"
+#include "common/file_io.hpp"
 #include "solver/surface/mesh_file_check.hpp"
 #include "solver/surface/surface.hpp"
 

@@ -3,8 +3,8 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "common/errors.hpp"
 #include "fuzz/fuzz_common.hpp"
-#include "solver/common/errors.hpp"
 #include "solver/geometry/airfoil.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -5,8 +5,8 @@
 #include <cstdint>
 #include <string>
 
+#include "common/errors.hpp"
 #include "solver/case_file/case_parser.hpp"
-#include "solver/common/errors.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);

@@ -6,8 +6,8 @@
 #include <cmath>
 #include <cstdlib>
 
+#include "common/colour_tables.hpp"
 #include "render/errors.hpp"
-#include "solver/common/colour_tables.hpp"
 
 namespace upanel::render {
 namespace {

@@ -1,6 +1,6 @@
 // Run data -> ReportView: what a report shows, in which order, and every number as text (R5).
 #include "report/build_view.hpp"
-#include "solver/common/text.hpp"
+#include "common/text.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -13,10 +13,10 @@
 #include <string>
 #include <vector>
 
+#include "common/csv.hpp"
 #include "report/encode.hpp"
 #include "report/errors.hpp"
 #include "report/format.hpp"
-#include "solver/common/csv.hpp"
 #include "solver/snapshot/diagnostics.hpp"
 #include "solver/snapshot/vtp.hpp"
 

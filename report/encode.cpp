@@ -7,9 +7,9 @@
 #include <fstream>
 #include <sstream>
 
+#include "common/base64.hpp"
+#include "common/file_io.hpp"
 #include "report/errors.hpp"
-#include "solver/common/base64.hpp"
-#include "solver/common/file_io.hpp"
 
 namespace upanel::report {
 

@@ -5,7 +5,7 @@
 #include <string>
 #include <string_view>
 
-#include "solver/common/base64.hpp"
+#include "common/base64.hpp"
 
 namespace upanel::report {
 

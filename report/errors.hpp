@@ -1,9 +1,9 @@
-// Errors of the report module, in the one hierarchy of solver/common/errors.hpp.
+// Errors of the report module, in the one hierarchy of common/errors.hpp.
 #pragma once
 
 #include <string>
 
-#include "solver/common/errors.hpp"
+#include "common/errors.hpp"
 
 namespace upanel::report {
 

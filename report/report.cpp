@@ -6,11 +6,11 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "common/text.hpp"
 #include "report/build_view.hpp"
 #include "report/errors.hpp"
 #include "report/html.hpp"
 #include "report/run_data.hpp"
-#include "solver/common/text.hpp"
 #include "solver/snapshot/run_dir.hpp"
 
 #ifndef UPANEL_TEMPLATES_DIR

@@ -10,10 +10,10 @@
 #include <string>
 #include <vector>
 
+#include "common/base64.hpp"
+#include "common/colour_tables.hpp"
 #include "report/encode.hpp"
 #include "report/format.hpp"
-#include "solver/common/base64.hpp"
-#include "solver/common/colour_tables.hpp"
 
 namespace upanel::report {
 namespace {

@@ -15,7 +15,7 @@ files() {
   if git rev-parse --is-inside-work-tree >/dev/null 2>&1; then
     git ls-files --cached --others --exclude-standard -- '*.cpp' '*.hpp'
   else
-    find app solver render report tests bench fuzz -name '*.cpp' -o -name '*.hpp'
+    find app common solver render report tests bench fuzz -name '*.cpp' -o -name '*.hpp'
   fi
 }
 
@@ -35,7 +35,7 @@ case "${1:-}" in
     ;;
   --tidy)
     build="${2:?usage: $0 --tidy BUILD_DIR}"
-    files | grep -E '^(app|solver|render|report)/.*\.cpp$' |
+    files | grep -E '^(app|common|solver|render|report)/.*\.cpp$' |
       xargs -P "$(nproc)" -n 4 clang-tidy --quiet -p "$build"
     ;;
   *) echo "usage: $0 [--check | --tidy BUILD_DIR]" >&2; exit 2 ;;

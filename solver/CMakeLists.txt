@@ -1,6 +1,5 @@
 # solver/: one folder per module library, so a test links (and a change rebuilds) only what it
 # needs; docs/architecture.md draws the layers. This folder's top level is the solver proper.
-add_subdirectory(common)
 add_subdirectory(kernels)
 add_subdirectory(geometry)
 add_subdirectory(surface)

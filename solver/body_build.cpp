@@ -3,7 +3,7 @@
 
 #include <numbers>
 
-#include "solver/common/errors.hpp"
+#include "common/errors.hpp"
 #include "solver/geometry/attitude.hpp"
 #include "solver/geometry/reference.hpp"
 #include "solver/geometry/revolution.hpp"

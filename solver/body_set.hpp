@@ -6,7 +6,7 @@
 #include <memory>
 #include <vector>
 
-#include "solver/common/errors.hpp"
+#include "common/errors.hpp"
 #include "solver/geometry/mesh.hpp"
 #include "solver/kernels/panels.hpp"
 #include "solver/kinematics.hpp"

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "solver/common/errors.hpp"
+#include "common/errors.hpp"
 #include "solver/geometry/attitude.hpp"
 
 namespace upanel::solver {

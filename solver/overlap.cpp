@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <cstdio>
 
-#include "solver/common/errors.hpp"
+#include "common/errors.hpp"
 #include "solver/kernels/influence.hpp"
 #include "solver/kinematics.hpp"
 

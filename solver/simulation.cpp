@@ -12,8 +12,8 @@
 #include <limits>
 #include <map>
 
+#include "common/errors.hpp"
 #include "solver/body_set.hpp"
-#include "solver/common/errors.hpp"
 #include "solver/linear_system.hpp"
 #include "solver/loads.hpp"
 #include "solver/snapshot/diagnostics.hpp"

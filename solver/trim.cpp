@@ -6,8 +6,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "common/text.hpp"
 #include "solver/body_build.hpp"
-#include "solver/common/text.hpp"
 #include "solver/simulation.hpp"
 
 namespace upanel::solver {

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <map>
 
-#include "solver/common/errors.hpp"
+#include "common/errors.hpp"
 #include "solver/kernels/influence.hpp"
 
 namespace upanel::solver {

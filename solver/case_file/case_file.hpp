@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "solver/common/errors.hpp"
+#include "common/errors.hpp"
 #include "solver/simulation_input.hpp"
 
 namespace upanel::case_file {

@@ -20,11 +20,11 @@
 #include <tuple>
 #include <utility>
 
+#include "common/csv.hpp"
+#include "common/errors.hpp"
+#include "common/file_io.hpp"
+#include "common/text.hpp"
 #include "solver/case_file/case_input.hpp"
-#include "solver/common/csv.hpp"
-#include "solver/common/errors.hpp"
-#include "solver/common/file_io.hpp"
-#include "solver/common/text.hpp"
 
 namespace upanel::case_file {
 namespace {

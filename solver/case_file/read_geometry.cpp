@@ -5,8 +5,8 @@
 #include <cmath>
 #include <utility>
 
+#include "common/text.hpp"
 #include "solver/case_file/case_input.hpp"
-#include "solver/common/text.hpp"
 #include "solver/geometry/attitude.hpp"
 
 namespace upanel::case_file {

@@ -6,10 +6,10 @@
 #include <cmath>
 #include <system_error>
 
+#include "common/csv.hpp"
+#include "common/file_io.hpp"
+#include "common/text.hpp"
 #include "solver/case_file/case_input.hpp"
-#include "solver/common/csv.hpp"
-#include "solver/common/file_io.hpp"
-#include "solver/common/text.hpp"
 
 namespace upanel::case_file {
 namespace {

@@ -5,7 +5,7 @@
 #include <cctype>
 #include <cmath>
 
-#include "solver/common/text.hpp"
+#include "common/text.hpp"
 
 namespace upanel::case_file {
 

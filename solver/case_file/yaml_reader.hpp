@@ -14,8 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "common/errors.hpp"
 #include "solver/case_file/enum_names.hpp"
-#include "solver/common/errors.hpp"
 
 namespace upanel::case_file {
 

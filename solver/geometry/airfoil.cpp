@@ -12,7 +12,7 @@
 #include <optional>
 #include <vector>
 
-#include "solver/common/errors.hpp"
+#include "common/errors.hpp"
 
 namespace upanel::geometry {
 

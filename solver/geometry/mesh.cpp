@@ -12,8 +12,8 @@
 #include <tuple>
 #include <unordered_map>
 
-#include "solver/common/errors.hpp"
-#include "solver/common/text.hpp"
+#include "common/errors.hpp"
+#include "common/text.hpp"
 
 namespace upanel::geometry {
 

@@ -6,8 +6,8 @@
 #include <cstdio>
 #include <vector>
 
-#include "solver/common/errors.hpp"
-#include "solver/common/text.hpp"
+#include "common/errors.hpp"
+#include "common/text.hpp"
 
 namespace upanel::geometry {
 

@@ -6,8 +6,8 @@
 #include <cstdio>
 #include <numbers>
 
-#include "solver/common/errors.hpp"
-#include "solver/common/text.hpp"
+#include "common/errors.hpp"
+#include "common/text.hpp"
 
 namespace upanel::geometry {
 namespace {

@@ -7,8 +7,8 @@
 #include <cstdio>
 #include <map>
 
-#include "solver/common/errors.hpp"
-#include "solver/common/text.hpp"
+#include "common/errors.hpp"
+#include "common/text.hpp"
 
 namespace upanel::geometry {
 

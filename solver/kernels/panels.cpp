@@ -7,7 +7,7 @@
 #include <cmath>
 #include <string>
 
-#include "solver/common/errors.hpp"
+#include "common/errors.hpp"
 
 namespace upanel::kernels {
 namespace {

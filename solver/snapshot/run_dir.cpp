@@ -19,10 +19,10 @@
 #include <string_view>
 #include <system_error>
 
-#include "solver/common/csv.hpp"
-#include "solver/common/errors.hpp"
-#include "solver/common/file_io.hpp"
-#include "solver/common/text.hpp"
+#include "common/csv.hpp"
+#include "common/errors.hpp"
+#include "common/file_io.hpp"
+#include "common/text.hpp"
 #include "solver/snapshot/vtp.hpp"
 
 namespace upanel::snapshot {

@@ -1,10 +1,10 @@
 // sections.csv and probes.csv: their columns written once, for the writer and the reader.
 #include "solver/snapshot/tables.hpp"
 
-#include "solver/common/csv.hpp"
-#include "solver/common/errors.hpp"
-#include "solver/common/file_io.hpp"
-#include "solver/common/text.hpp"
+#include "common/csv.hpp"
+#include "common/errors.hpp"
+#include "common/file_io.hpp"
+#include "common/text.hpp"
 
 namespace upanel::snapshot {
 

@@ -6,9 +6,9 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 
-#include "solver/common/csv.hpp"
-#include "solver/common/errors.hpp"
-#include "solver/common/file_io.hpp"
+#include "common/csv.hpp"
+#include "common/errors.hpp"
+#include "common/file_io.hpp"
 #include "solver/snapshot/run_dir.hpp"
 
 namespace upanel::snapshot {

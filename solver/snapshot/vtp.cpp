@@ -22,10 +22,10 @@
 #include <system_error>
 #include <type_traits>
 
-#include "solver/common/base64.hpp"
-#include "solver/common/errors.hpp"
-#include "solver/common/file_io.hpp"
-#include "solver/common/text.hpp"
+#include "common/base64.hpp"
+#include "common/errors.hpp"
+#include "common/file_io.hpp"
+#include "common/text.hpp"
 #include "solver/snapshot/run_dir.hpp"
 
 namespace upanel::snapshot {

@@ -4,7 +4,7 @@
 // fail cleanly on its own the check stops and lets it, where CGAL would trust a value it
 // cannot, the check names the value.
 #include "solver/surface/mesh_file_check.hpp"
-#include "solver/common/text.hpp"
+#include "common/text.hpp"
 
 #include <algorithm>
 #include <cctype>

@@ -30,8 +30,8 @@
 #include <stdexcept>
 #include <utility>
 
-#include "solver/common/errors.hpp"
-#include "solver/common/file_io.hpp"
+#include "common/errors.hpp"
+#include "common/file_io.hpp"
 #include "solver/surface/mesh_file_check.hpp"
 
 namespace upanel::surface {

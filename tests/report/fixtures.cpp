@@ -1,6 +1,6 @@
 // Synthetic run directories for the report tests (see fixtures.hpp).
 #include "fixtures.hpp"
-#include "solver/common/text.hpp"
+#include "common/text.hpp"
 
 #include <cmath>
 #include <cstdint>

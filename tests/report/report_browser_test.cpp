@@ -12,10 +12,10 @@
 #include <vector>
 
 #include "browser.hpp"
+#include "common/text.hpp"
 #include "fixtures.hpp"
 #include "render/run_render.hpp"
 #include "report/report.hpp"
-#include "solver/common/text.hpp"
 #include "solver/simulation.hpp"
 #include "solver/snapshot/run_dir.hpp"
 #include "solver/snapshot/tables.hpp"

@@ -7,7 +7,7 @@ set(violations "")
 # Every module folder and the project folders its files may include besides their own. A folder
 # absent from a list is a layer above (or beside) it: including it is a back edge or a cycle.
 set(modules common kernels geometry surface snapshot solver case_file render report)
-set(dir_common solver/common)
+set(dir_common common)
 set(dir_kernels solver/kernels)
 set(dir_geometry solver/geometry)
 set(dir_surface solver/surface)
@@ -92,7 +92,7 @@ set(include_mustache "[<\"](kainjow/|mustache)")
 set(files_mustache "^report/html\\.cpp$")
 set(include_cli "[<\"]CLI/")
 set(files_cli "^app/[a-z_]+\\.cpp$")
-file(GLOB_RECURSE all_sources "${SOURCE_DIR}/solver/*.[ch]pp" "${SOURCE_DIR}/render/*.[ch]pp"
+file(GLOB_RECURSE all_sources "${SOURCE_DIR}/common/*.[ch]pp" "${SOURCE_DIR}/solver/*.[ch]pp" "${SOURCE_DIR}/render/*.[ch]pp"
      "${SOURCE_DIR}/report/*.[ch]pp" "${SOURCE_DIR}/app/*.[ch]pp")
 foreach(f IN LISTS all_sources)
   file(RELATIVE_PATH rel "${SOURCE_DIR}" "${f}")

@@ -9,10 +9,10 @@
 #include <numbers>
 #include <sstream>
 
+#include "common/errors.hpp"
 #include "solver/body_build.hpp"
 #include "solver/case_file/case_parser.hpp"
 #include "solver/case_file/enum_names.hpp"
-#include "solver/common/errors.hpp"
 #include "solver/geometry/rotor.hpp"
 #include "solver/geometry/wing.hpp"
 #include "solver/simulation.hpp"

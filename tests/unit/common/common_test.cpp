@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
-#include "solver/common/csv.hpp"
-#include "solver/common/errors.hpp"
-#include "solver/common/text.hpp"
+#include "common/csv.hpp"
+#include "common/errors.hpp"
+#include "common/text.hpp"
 
 namespace upanel {
 namespace {

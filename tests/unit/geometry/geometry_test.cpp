@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "solver/common/errors.hpp"
+#include "common/errors.hpp"
 #include "solver/geometry/airfoil.hpp"
 #include "solver/geometry/mesh.hpp"
 #include "solver/geometry/revolution.hpp"

@@ -11,7 +11,7 @@
 #include <set>
 #include <string>
 
-#include "solver/common/errors.hpp"
+#include "common/errors.hpp"
 #include "solver/snapshot/run_dir.hpp"
 #include "solver/snapshot/snapshot.hpp"
 #include "solver/snapshot/tables.hpp"

@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <numbers>
 
-#include "solver/common/errors.hpp"
+#include "common/errors.hpp"
 #include "solver/geometry/attitude.hpp"
 #include "solver/kinematics.hpp"
 

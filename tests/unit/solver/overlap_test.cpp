@@ -4,8 +4,8 @@
 
 #include <string>
 
+#include "common/errors.hpp"
 #include "solver/case_file/case_parser.hpp"
-#include "solver/common/errors.hpp"
 #include "solver/kernels/panels.hpp"
 #include "solver/overlap.hpp"
 #include "solver/simulation.hpp"

@@ -14,7 +14,7 @@
 #include <utility>
 #include <vector>
 
-#include "solver/common/errors.hpp"
+#include "common/errors.hpp"
 #include "solver/geometry/mesh.hpp"
 #include "solver/geometry/revolution.hpp"
 #include "solver/surface/surface.hpp"

@@ -1,4 +1,4 @@
-#include "solver/common/file_io.hpp"
+#include "common/file_io.hpp"
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -7,7 +7,7 @@
 #include <cerrno>
 #include <system_error>
 
-#include "solver/common/errors.hpp"
+#include "common/errors.hpp"
 
 namespace upanel {
 

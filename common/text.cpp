@@ -1,5 +1,5 @@
 // Numbers and times as text: std::to_chars for round-trips, fmt for everything else.
-#include "solver/common/text.hpp"
+#include "common/text.hpp"
 
 #include <fmt/chrono.h>
 #include <fmt/format.h>

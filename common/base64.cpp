@@ -1,5 +1,5 @@
 // Base64 (RFC 4648), one codec for the whole program.
-#include "solver/common/base64.hpp"
+#include "common/base64.hpp"
 
 #include <cstdint>
 

@@ -1,10 +1,10 @@
 // The one CSV reader of the project.
-#include "solver/common/csv.hpp"
+#include "common/csv.hpp"
 
 #include <charconv>
 #include <cmath>
 
-#include "solver/common/file_io.hpp"
+#include "common/file_io.hpp"
 
 namespace upanel {
 

@@ -1,5 +1,5 @@
 // The error hierarchy: formatting of input problems into one human-readable message.
-#include "solver/common/errors.hpp"
+#include "common/errors.hpp"
 
 namespace upanel {
 

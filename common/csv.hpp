@@ -5,7 +5,7 @@
 #include <string_view>
 #include <vector>
 
-#include "solver/common/errors.hpp"
+#include "common/errors.hpp"
 
 namespace upanel {
 
