@@ -13,6 +13,7 @@
 #include <system_error>
 
 #include "common/csv.hpp"
+#include "common/file_io.hpp"
 #include "common/text.hpp"
 
 namespace upanel::app {
@@ -76,6 +77,7 @@ CLI::Validator case_file_argument() {
         if (fs::is_directory(p, ec)) return in_quotes(value) + " is a directory; expected a case file (YAML)";
         if (!fs::exists(p, ec))
           return in_quotes(value) + ": no such file; expected a case file (YAML), e.g. cases/01_sphere/case.yaml";
+        if (const std::string why = input_file_problem(value); !why.empty()) return in_quotes(value) + " " + why;
         return "";
       },
       "CASE.yaml");

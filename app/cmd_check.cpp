@@ -12,12 +12,14 @@
 #include "app/render_commands.hpp"
 #include "app/run_info.hpp"
 #include "app/validation.hpp"
+#include "common/errors.hpp"
 #include "common/text.hpp"
 #include "solver/case_file/case_parser.hpp"
 #include "solver/case_file/enum_names.hpp"
 #include "solver/overlap.hpp"
 #include "solver/run_estimate.hpp"
 #include "solver/simulation.hpp"
+#include "solver/snapshot/ownership.hpp"
 
 namespace upanel::app {
 
@@ -111,12 +113,38 @@ void print_estimate(const solver::RunEstimate& e, const solver::RunShape& s) {
       format_sig(s.seconds_per_pair * 1e9, 2));
 }
 
+/// What `upanel run` will do with its run directory.
+std::string describe_owner(const snapshot::DirectoryOwner& owner, const std::string& case_name) {
+  using State = snapshot::DirectoryOwner::State;
+  switch (owner.state) {
+    case State::Absent: return "a new directory";
+    case State::Empty: return "an empty directory";
+    case State::Owned:
+      return owner.case_name == case_name
+                 ? "replaces the earlier run of this case"
+                 : "the run directory of case '" + owner.case_name + "': `upanel run` replaces it only with --force";
+    default: return "refused";
+  }
+}
+
 }  // namespace
 
 ExitCode cmd_check(const CheckOptions& options) {
   const case_file::CaseFile spec = case_file::load_case(options.case_file, options.overrides);
+  const std::string dir = spec.output.directory.empty() ? "runs/" + spec.name : spec.output.directory;
+  // A directory `upanel run` would refuse even with --force fails the check, as the run would.
+  const snapshot::DirectoryOwner owner = snapshot::inspect_directory(dir);
+  if (const std::string why = snapshot::claim_refusal(dir, owner, snapshot::DirectoryKind::Run, spec.name, true);
+      !why.empty())
+    throw InputError(InputProblem{
+        options.case_file, 0, 0,
+        spec.output.directory.empty() ? "output.directory (default " + dir + ")" : "output.directory", why});
   const solver::Simulation sim(spec.input);
   solver::require_no_overlap_at_start(sim.input(), sim.body_meshes());
+  const bool steady_normalisation = normalises_by_steady_solve(spec);
+  const solver::RunShape shape = sim.run_shape(spec.output.snapshot_every, steady_normalisation);
+  const solver::RunEstimate estimate = solver::estimate_run(shape);
+  solver::require_within_budget(estimate, options.case_file);
   if (spec.output.render.enabled) (void)case_render_views(spec.output.render, spec.output.render.video);
   const solver::SimulationInput& in = spec.input;
   fmt::print("case {}: OK\n", spec.name);
@@ -154,19 +182,16 @@ ExitCode cmd_check(const CheckOptions& options) {
                in.probes[p].body, vec(in.probes[p].point), placed.panel, vec(placed.centre, 4),
                format_sig(placed.distance, 3));
   }
-  const std::string dir = spec.output.directory.empty() ? "runs/" + spec.name : spec.output.directory;
   const std::string snapshots =
       in.time.unsteady ? fmt::format("a snapshot every {} steps", spec.output.snapshot_every) : "one snapshot";
-  fmt::print("  output: {}, {}, section loads {}, report {}, render {}\n", dir, snapshots,
-             in.section_loads ? "on" : "off", spec.output.report ? "on" : "off",
+  fmt::print("  output: {} ({}), {}, section loads {}, report {}, render {}\n", dir, describe_owner(owner, spec.name),
+             snapshots, in.section_loads ? "on" : "off", spec.output.report ? "on" : "off",
              spec.output.render.enabled ? (spec.output.render.video && in.time.unsteady ? "frames and video" : "frames")
                                         : "off");
   for (const case_file::ValidationSpec& v : spec.validation)
     fmt::print("  validation: '{}': {} against {} ({} rows){}\n", v.name, v.against, v.reference, v.reference_x.size(),
                v.normalise_by_steady ? ", normalised by a steady solve" : "");
-  const bool steady_normalisation = normalises_by_steady_solve(spec);
-  const solver::RunShape shape = sim.run_shape(spec.output.snapshot_every, steady_normalisation);
-  print_estimate(solver::estimate_run(shape), shape);
+  print_estimate(estimate, shape);
   for (const std::string& w : sim.warnings()) fmt::print("  warning: {}\n", w);
   std::fflush(stdout);
   return ExitCode::Ok;

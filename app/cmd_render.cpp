@@ -17,6 +17,7 @@
 #include "render/image_io.hpp"
 #include "render/run_render.hpp"
 #include "solver/case_file/case_file.hpp"
+#include "solver/snapshot/ownership.hpp"
 
 namespace upanel::app {
 namespace {
@@ -196,6 +197,7 @@ void render_case_views(const std::string& run_dir, const std::vector<render::Ren
 }
 
 ExitCode cmd_render(const RenderCliOptions& options) {
+  const snapshot::DirectoryLock lock(options.run_dir, snapshot::command_line());
   render_and_report(options.run_dir, render_views(options), options.quiet);
   return ExitCode::Ok;
 }

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 #include <exception>
+#include <filesystem>
+#include <set>
 #include <string>
 
 #include "app/arguments.hpp"
@@ -13,6 +15,7 @@
 #include "common/errors.hpp"
 #include "report/errors.hpp"
 #include "report/report.hpp"
+#include "solver/snapshot/ownership.hpp"
 
 namespace upanel::app {
 namespace {
@@ -42,6 +45,17 @@ void run_report(const std::vector<std::string>& run_dirs, const ReportCliOptions
 ExitCode cmd_report(const ReportCliOptions& options) {
   if (!options.out.empty())
     check_output_path("--out", options.out, ".html", {}, "<meta name=\"generator\" content=\"upanel ");
+  // Each run directory locked once (one may be named twice), so no run writes while it is read.
+  std::vector<snapshot::DirectoryLock> locks;
+  std::set<std::string> locked;
+  locks.reserve(options.run_dirs.size());
+  for (const std::string& dir : options.run_dirs) {
+    std::error_code ec;
+    const std::string key = std::filesystem::weakly_canonical(dir, ec).string();
+    if (!locked.insert(ec ? dir : key).second) continue;
+    const bool writes_into = options.out.empty() && options.run_dirs.size() == 1;
+    locks.emplace_back(dir, snapshot::command_line(), writes_into);
+  }
   run_report(options.run_dirs, options);
   return ExitCode::Ok;
 }

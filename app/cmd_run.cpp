@@ -8,6 +8,8 @@
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <new>
+#include <optional>
 
 #include "app/commands.hpp"
 #include "app/messages.hpp"
@@ -17,12 +19,14 @@
 #include "app/run_info.hpp"
 #include "app/validation.hpp"
 #include "common/errors.hpp"
+#include "common/limits.hpp"
 #include "common/text.hpp"
 #include "solver/case_file/case_parser.hpp"
 #include "solver/loads.hpp"
 #include "solver/overlap.hpp"
 #include "solver/run_estimate.hpp"
 #include "solver/simulation.hpp"
+#include "solver/snapshot/ownership.hpp"
 #include "solver/snapshot/run_dir.hpp"
 #include "solver/snapshot/tables.hpp"
 #include "solver/snapshot/vtp.hpp"
@@ -176,6 +180,13 @@ bool trim_bodies(case_file::CaseFile& spec, bool quiet) {
   return true;
 }
 
+/// The option or key that chose the run directory, for messages that refuse it.
+std::string output_field(const RunOptions& options, const case_file::CaseFile& spec) {
+  if (!options.out_dir.empty()) return "--out";
+  if (!spec.output.directory.empty()) return options.case_file + ": output.directory";
+  return "output.directory (default runs/" + spec.name + ")";
+}
+
 }  // namespace
 
 ExitCode cmd_run(const RunOptions& options) {
@@ -188,8 +199,13 @@ ExitCode cmd_run(const RunOptions& options) {
   std::unique_ptr<solver::Simulation> owned_sim;
   std::unique_ptr<snapshot::RunDirectoryWriter> owned_writer;
   std::string dir = options.out_dir;
+  std::optional<snapshot::DirectoryLock> lock;
   if (!options.resume_dir.empty()) {
     dir = options.resume_dir;
+    // Resume rewrites the directory's tables, so it needs to be upanel's and held by no one.
+    snapshot::require_claimable(dir, snapshot::DirectoryKind::Run, snapshot::inspect_directory(dir).case_name, false,
+                                "--resume");
+    lock.emplace(dir, snapshot::command_line());
     announce_phase("upanel", "reading the run directory " + dir + " to resume it", quiet);
     Resumed r = open_resumed(dir, options.overrides);
     if (r.complete) {
@@ -202,6 +218,11 @@ ExitCode cmd_run(const RunOptions& options) {
   } else {
     announce_phase("upanel", "reading the case " + options.case_file, quiet);
     spec = case_file::load_case(options.case_file, options.overrides);
+    if (dir.empty()) dir = spec.output.directory.empty() ? "runs/" + spec.name : spec.output.directory;
+    // Where the run will write is checked before any work: a case file may name any directory.
+    snapshot::require_claimable(dir, snapshot::DirectoryKind::Run, spec.name, options.force,
+                                output_field(options, spec));
+    snapshot::require_unlocked(dir);
     if (std::any_of(spec.input.bodies.begin(), spec.input.bodies.end(),
                     [](const solver::BodySpec& b) { return b.trim.enabled; }))
       announce_phase(spec.name, "trimming (steady solves of each trimmed body)", quiet);
@@ -209,7 +230,6 @@ ExitCode cmd_run(const RunOptions& options) {
     announce_phase(spec.name, "building " + std::to_string(spec.input.bodies.size()) + " bodies (meshes and checks)",
                    quiet);
     owned_sim = std::make_unique<solver::Simulation>(spec.input);
-    if (dir.empty()) dir = spec.output.directory.empty() ? "runs/" + spec.name : spec.output.directory;
   }
   solver::Simulation& sim = *owned_sim;
   // Bad input is found before anything is written: overlapping bodies, render words.
@@ -221,16 +241,21 @@ ExitCode cmd_run(const RunOptions& options) {
   // The cost model times a sample of the kernels; its per-step shape drives the ETA.
   const bool steady_normalisation = normalises_by_steady_solve(spec);
   const solver::RunShape shape = sim.run_shape(spec.output.snapshot_every, steady_normalisation);
+  const solver::RunEstimate estimate = solver::estimate_run(shape);
+  if (options.resume_dir.empty()) solver::require_within_budget(estimate, options.case_file);
   if (!quiet) {
-    const solver::RunEstimate e = solver::estimate_run(shape);
+    const solver::RunEstimate& e = estimate;
     std::printf("case %s: %zu bodies, %d panels%s; estimate: about %s s of solving, %s MB of memory\n",
                 spec.name.c_str(), spec.input.bodies.size(), sim.total_panels(),
                 options.resume_dir.empty() ? "" : " (resumed)", format_sig(e.setup_seconds + e.step_seconds, 2).c_str(),
                 format_sig(e.memory_bytes / 1e6, 3).c_str());
     std::fflush(stdout);
   }
-  if (!owned_writer)
+  if (!owned_writer) {
+    lock.emplace(snapshot::claim_directory(dir, snapshot::DirectoryKind::Run, spec.name, options.force,
+                                           output_field(options, spec), snapshot::command_line()));
     owned_writer = std::make_unique<snapshot::RunDirectoryWriter>(dir, make_run_info(spec, sim), sim.load_names());
+  }
   snapshot::RunDirectoryWriter& writer = *owned_writer;
   const std::string where = std::filesystem::absolute(dir).lexically_normal().string();
   on_interrupt_say(
@@ -246,7 +271,21 @@ ExitCode cmd_run(const RunOptions& options) {
                                          shape.trailing_edge_segments));
   std::vector<solver::StepObserver*> observers{&to_disk};
   if (!options.quiet) observers.push_back(&progress);
-  const snapshot::RunSummary summary = sim.run(observers);
+  snapshot::RunSummary summary;
+  try {
+    summary = sim.run(observers);
+  } catch (const std::bad_alloc&) {
+    // The estimate fitted the budget, yet an allocation failed (other processes, the wake's
+    // growth): the run ends with a status, and what was written stays readable.
+    writer.abandon(snapshot::RunStatus::OutOfMemory,
+                   "out of memory during the run (estimated peak " + describe_bytes(estimate.memory_bytes) +
+                       ", limit " + describe_bytes(memory_budget_bytes()) +
+                       "); every complete step is kept: reduce the panels, or free memory and resume");
+    throw RunError("out of memory: " + where +
+                   " keeps every complete step (manifest status out_of_memory); reduce the panel count, or free "
+                   "memory and continue with `upanel run --resume " +
+                   where + "`");
+  }
   writer.finish(summary);
   on_interrupt_say("\nupanel: interrupted after the run was solved (" + where +
                    " is complete); what was left of the frames and the report: upanel render " + where +

@@ -22,6 +22,7 @@
 #include "common/errors.hpp"
 #include "common/text.hpp"
 #include "solver/case_file/case_parser.hpp"
+#include "solver/snapshot/ownership.hpp"
 #include "solver/snapshot/run_dir.hpp"
 
 namespace upanel::app {
@@ -179,9 +180,9 @@ ExitCode cmd_sweep(const SweepCliOptions& options) {
     case_name = case_file::load_case(options.case_file, m.sets).name;
   }
   const std::string out = options.out_dir.empty() ? "runs/" + case_name + "_sweep" : options.out_dir;
-  std::error_code ec;
-  fs::create_directories(out, ec);
-  if (ec) throw IoError("cannot create sweep directory '" + out + "': " + ec.message());
+  const snapshot::DirectoryLock lock = snapshot::claim_directory(
+      out, snapshot::DirectoryKind::Sweep, case_name, false,
+      options.out_dir.empty() ? "sweep directory (default " + out + ")" : "--out", snapshot::command_line());
 
   const int cores = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   const int jobs = std::clamp(options.jobs > 0 ? options.jobs : cores, 1, static_cast<int>(members.size()));

@@ -13,6 +13,7 @@ struct RunOptions {
   std::string out_dir;                 ///< "" = case output.directory or runs/<name>
   std::vector<std::string> overrides;  ///< --set path=value
   std::string resume_dir;              ///< --resume: continue this run directory
+  bool force = false;                  ///< --force: replace the run directory of another case
   bool quiet = false;
 };
 

@@ -13,6 +13,7 @@
 #include "app/report_commands.hpp"
 #include "app/sweep_commands.hpp"
 #include "common/errors.hpp"
+#include "solver/snapshot/ownership.hpp"
 
 namespace {
 
@@ -25,6 +26,7 @@ constexpr const char* kExitCodesHelp =
 
 int main(int argc, char** argv) {
   using namespace upanel::app;
+  upanel::snapshot::set_command_line(argc, argv);
   using upanel::ExitCode;
   CLI::App cli{"upanel: unsteady multi-body 3-D potential-flow panel method", "upanel"};
   cli.footer(kExitCodesHelp);
@@ -48,6 +50,8 @@ int main(int argc, char** argv) {
                       "Run directory (default: output.directory of the case, else runs/<name>)");
   run_cmd->add_option("--set", run.overrides, "Override a case value: path.to.key=value (repeatable)")
       ->type_name("PATH=VALUE");
+  run_cmd->add_flag("--force", run.force,
+                    "Replace the run directory of another case (upanel never replaces a directory it did not write)");
   run_cmd->add_flag("--quiet,-q", run.quiet, "Print only errors and the run directory");
 
   CheckOptions check;

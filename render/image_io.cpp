@@ -2,13 +2,18 @@
 #include "render/image_io.hpp"
 
 #include <cerrno>
+#include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "common/file_io.hpp"
+#include "common/limits.hpp"
 #include "render/errors.hpp"
 
 namespace upanel::render {
@@ -26,7 +31,32 @@ double font_scale(double cap_height, int thickness) {
 }  // namespace
 
 Image read_image(const std::string& path) {
-  if (!std::filesystem::exists(path)) throw ImageIoError("cannot read image '" + path + "': no such file");
+  if (const std::string why = input_file_problem(path); !why.empty())
+    throw ImageIoError("cannot read image '" + path + "': " + why);
+  // The size is checked before decoding: a 1 MB PNG can hold 20000 x 20000 pixels, 1.2 GB
+  // decoded and more in the copies. A PNG's IHDR gives it in its first 24 bytes; for other
+  // formats OpenCV's own pixel limit is set to ours before its first decode.
+  const std::int64_t limit = max_image_pixels();
+  {
+    std::ifstream in(path, std::ios::binary);
+    unsigned char head[24] = {};
+    static constexpr unsigned char kPng[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+    if (in.read(reinterpret_cast<char*>(head), sizeof head) && std::memcmp(head, kPng, 8) == 0) {
+      const auto be32 = [&](int at) {
+        return (std::int64_t{head[at]} << 24) | (std::int64_t{head[at + 1]} << 16) | (std::int64_t{head[at + 2]} << 8) |
+               std::int64_t{head[at + 3]};
+      };
+      const std::int64_t width = be32(16), height = be32(20);
+      if (width * height > limit)
+        throw ImageIoError("cannot read image '" + path + "': " + std::to_string(width) + " x " +
+                           std::to_string(height) + " pixels, above the limit of " + std::to_string(limit) +
+                           " pixels (raise it with the environment variable UPANEL_MAX_IMAGE_PIXELS)");
+    }
+  }
+  static const bool opencv_limit_set = [&] {
+    return ::setenv("OPENCV_IO_MAX_IMAGE_PIXELS", std::to_string(limit).c_str(), 0) == 0;
+  }();
+  (void)opencv_limit_set;
   cv::Mat m;
   try {
     m = cv::imread(path, cv::IMREAD_UNCHANGED);

@@ -18,5 +18,9 @@ target_link_libraries(upanel_report
   PUBLIC upanel::snapshot
   PRIVATE nlohmann_json::nlohmann_json upanel::warnings)
 target_include_directories(upanel_report SYSTEM PRIVATE ${KAINJOW_MUSTACHE_INCLUDE_DIR})
+# nettle (Debian nettle-dev) hashes the inlined scripts for the page's Content-Security-Policy.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(NETTLE REQUIRED IMPORTED_TARGET nettle)
+target_link_libraries(upanel_report PRIVATE PkgConfig::NETTLE)
 # Templates are read at report time, so `--templates DIR` can replace them; this is the default.
 target_compile_definitions(upanel_report PRIVATE UPANEL_TEMPLATES_DIR="${PROJECT_SOURCE_DIR}/templates")

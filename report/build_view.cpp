@@ -176,6 +176,7 @@ std::string status_text(snapshot::RunStatus s) {
     case snapshot::RunStatus::Completed: return "completed";
     case snapshot::RunStatus::NumericalFailure: return "numerical failure";
     case snapshot::RunStatus::Interrupted: return "interrupted";
+    case snapshot::RunStatus::OutOfMemory: return "out of memory";
   }
   return "unknown";
 }
@@ -185,6 +186,7 @@ std::string status_css(snapshot::RunStatus s) {
     case snapshot::RunStatus::Completed: return "ok";
     case snapshot::RunStatus::NumericalFailure: return "fail";
     case snapshot::RunStatus::Interrupted: return "warn";
+    case snapshot::RunStatus::OutOfMemory: return "fail";
   }
   return "warn";
 }

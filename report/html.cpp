@@ -4,7 +4,10 @@
 
 #include <kainjow/mustache.hpp>
 
+#include <nettle/sha2.h>
+
 #include <algorithm>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -14,6 +17,7 @@
 #include <sstream>
 #include <utility>
 
+#include "common/base64.hpp"
 #include "report/encode.hpp"
 #include "report/errors.hpp"
 
@@ -307,11 +311,33 @@ mus::data view_data(const ReportView& v, const Assets& a) {
   put(d, "inline_three_js", a.three_js);
   put(d, "inline_orbit_controls_js", a.orbit_controls_js);
   put(d, "inline_viewer_js", a.viewer_js);
+  put(d, "content_security_policy",
+      content_security_policy(
+          {a.dygraphs_js, a.synchronizer_js, a.report_js, a.three_js, a.orbit_controls_js, a.viewer_js}));
   for (const auto& [name, text] : a.partials) d.set(name, mus::partial([t = text]() { return t; }));
   return d;
 }
 
 }  // namespace
+
+std::string content_security_policy(const std::vector<std::string>& scripts) {
+  // A report is a page people mail on: whatever a string in it holds, only upanel's own
+  // scripts run (each allowed by its hash, so inline event handlers and injected <script>s do
+  // not), and nothing is fetched from the network.
+  std::string sources;
+  for (const std::string& script : scripts) {
+    if (script.empty()) continue;
+    sha256_ctx ctx;
+    sha256_init(&ctx);
+    sha256_update(&ctx, script.size(), reinterpret_cast<const std::uint8_t*>(script.data()));
+    std::string digest(SHA256_DIGEST_SIZE, '\0');
+    sha256_digest(&ctx, SHA256_DIGEST_SIZE, reinterpret_cast<std::uint8_t*>(digest.data()));
+    sources += " 'sha256-" + base64(digest) + "'";
+  }
+  return "default-src 'none'; script-src" + (sources.empty() ? std::string(" 'none'") : sources) +
+         "; style-src 'unsafe-inline'; img-src data: blob:; media-src 'self' data: blob:; font-src data:; "
+         "base-uri 'none'; form-action 'none'";
+}
 
 Assets load_assets(const std::string& templates_dir, const std::string& javascript_dir, bool need_three,
                    std::vector<std::string>& warnings) {

@@ -31,6 +31,11 @@ struct Assets {
 [[nodiscard]] Assets load_assets(const std::string& templates_dir, const std::string& javascript_dir, bool need_three,
                                  std::vector<std::string>& warnings);
 
+/// The page's Content-Security-Policy: only `scripts` (the exact texts inlined, allowed by
+/// their SHA-256) run, no inline event handler, no network; styles and data: URIs for images
+/// and videos are allowed. Empty scripts are left out.
+[[nodiscard]] std::string content_security_policy(const std::vector<std::string>& scripts);
+
 /// Renders the page. Throws TemplateError when rendering fails.
 [[nodiscard]] std::string render_html(const ReportView& view, const Assets& assets);
 

@@ -51,7 +51,7 @@ RunData read_run_data(const std::string& directory) {
     if (it != files.end()) return (dir / it->second).lexically_normal().string();
     if (fallback.empty()) return "";
     const fs::path p = dir / fallback;
-    return fs::exists(p) ? p.string() : "";
+    return fs::exists(p) && snapshot::outside_run_directory(d.directory, fallback).empty() ? p.string() : "";
   };
 
   if (const std::string sections = product("sections", ""); !sections.empty() && fs::exists(sections))
@@ -75,7 +75,9 @@ RunData read_run_data(const std::string& directory) {
     std::vector<Frame> out;
     std::vector<std::string> names;
     for (const fs::directory_entry& e : fs::directory_iterator(frames))
-      if (e.is_regular_file() && e.path().extension() == ".png") names.push_back(e.path().filename().string());
+      if (e.is_regular_file() && e.path().extension() == ".png" &&
+          snapshot::outside_run_directory(d.directory, fs::relative(e.path(), dir).string()).empty())
+        names.push_back(e.path().filename().string());
     std::sort(names.begin(), names.end());
     for (const std::string& n : names) {
       Frame f;

@@ -14,7 +14,7 @@ packages=(
   libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libfmt-dev libpugixml-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libosmesa6-dev libopencv-dev
-  libkainjow-mustache-dev libjs-dygraphs libjs-three chromium
+  libkainjow-mustache-dev nettle-dev libjs-dygraphs libjs-three chromium
   python3 python3-vtk9
   libcgal-dev libgmp-dev libmpfr-dev
 )

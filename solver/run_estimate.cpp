@@ -3,8 +3,14 @@
 // assembly pair, which estimate_run's caller times on the machine at hand.
 #include "solver/run_estimate.hpp"
 
+#include "common/errors.hpp"
+#include "common/limits.hpp"
+#include "common/text.hpp"
+
 #include <algorithm>
+#include <cstdlib>
 #include <numeric>
+#include <string>
 
 namespace upanel::solver {
 
@@ -80,6 +86,21 @@ RunEstimate estimate_run(const RunShape& s) {
   const std::vector<double> per_step = step_seconds(s);
   e.step_seconds = std::accumulate(per_step.begin(), per_step.end(), 0.0);
   return e;
+}
+
+void require_within_budget(const RunEstimate& e, const std::string& source_file) {
+  std::vector<InputProblem> problems;
+  const double budget = memory_budget_bytes();
+  if (e.memory_bytes > budget)
+    problems.push_back(InputProblem{
+        source_file, 0, 0, "bodies",
+        "the run needs about " + describe_bytes(e.memory_bytes) + " of memory (" + std::to_string(e.matrices) +
+            " dense " + std::to_string(e.body_panels) + " x " + std::to_string(e.body_panels) + " matrices of " +
+            describe_bytes(e.matrix_bytes) + " each), above the limit of " + describe_bytes(budget) +
+            (std::getenv("UPANEL_MAX_MEMORY_MB") != nullptr ? " (set by UPANEL_MAX_MEMORY_MB)"
+                                                            : " (this machine's memory)") +
+            "; expected fewer panels (raise the limit with the environment variable UPANEL_MAX_MEMORY_MB)"});
+  if (!problems.empty()) throw InputError(problems);
 }
 
 }  // namespace upanel::solver

@@ -1,6 +1,7 @@
 // What a run will cost before it starts: memory, disk and time, for `upanel check`.
 #pragma once
 
+#include <string>
 #include <vector>
 
 namespace upanel::solver {
@@ -42,6 +43,12 @@ struct RunEstimate {
 };
 
 [[nodiscard]] RunEstimate estimate_run(const RunShape& shape);
+
+/// Throws InputError (field "bodies") when the estimate's peak memory exceeds
+/// memory_budget_bytes() (common/limits.hpp), saying how much the run needs, how much there is
+/// and how to raise the limit: the run is refused before it allocates, where it would
+/// otherwise fail part-way (or be killed by the kernel's out-of-memory killer).
+void require_within_budget(const RunEstimate& estimate, const std::string& source_file);
 
 /// The estimated seconds of each step k = 0..steps of the stepping, without the one-time
 /// assembly and factorisation (step 0, the steady start or the steady solve, is 0 for an

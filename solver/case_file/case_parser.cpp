@@ -415,9 +415,10 @@ void read_validation(Diagnostics& d, const Item& it, const fs::path& base_dir, s
         if (p.is_relative()) p = base_dir / p;
         p = p.lexically_normal();
         std::error_code ec;
-        if (!fs::is_regular_file(p, ec))
+        if (std::string why = input_file_problem(p.string()); !why.empty())
           d.report(r->mark, r->field,
-                   "reference file '" + p.string() + "' not found (relative to the case file's directory)");
+                   "reference file '" + p.string() + "' " + (why == "no such file" ? "not found" : why) +
+                       " (relative to the case file's directory)");
         v.reference = p.string();
         m.echo("reference", echo_text(v.reference));
       }
@@ -590,9 +591,8 @@ CaseFile parse_case(const std::string& yaml_text, const std::string& source_name
 
 CaseFile load_case(const std::string& path, const std::vector<std::string>& overrides) {
   std::error_code ec;
-  if (fs::is_directory(path, ec) || (!fs::exists(path, ec)))
-    throw IoError("cannot read case file '" + path +
-                  "': " + (fs::exists(path, ec) ? "not a readable file" : "no such file"));
+  if (const std::string why = input_file_problem(path); !why.empty())
+    throw IoError("cannot read case file '" + path + "': " + why);
   std::string text;
   try {
     text = read_file(path);

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <utility>
 
+#include "common/file_io.hpp"
+#include "common/limits.hpp"
 #include "common/text.hpp"
 #include "solver/case_file/case_input.hpp"
 #include "solver/geometry/attitude.hpp"
@@ -73,10 +75,10 @@ std::optional<std::string> read_airfoil(Diagnostics& d, const Item& it, const fs
   if (p.is_relative()) p = base_dir / p;
   p = p.lexically_normal();
   std::error_code ec;
-  if (!fs::is_regular_file(p, ec)) {
+  if (const std::string why = input_file_problem(p.string()); !why.empty()) {
     d.report(
         it.mark, it.field,
-        "airfoil file '" + p.string() + "' not found (got '" + shorten(*ref) +
+        "airfoil file '" + p.string() + "' " + (why == "no such file" ? "not found" : why) + " (got '" + shorten(*ref) +
             "'; expected a NACA designation like '0012' or an airfoil file, relative to the case file's directory)");
     return std::nullopt;
   }
@@ -119,6 +121,16 @@ double elliptic_chord(double c_root, double y, double y_tip) {
   return c_root * std::sqrt(std::max(0.0, 1.0 - t * t));
 }
 
+/// Reports `key` when the panels it asks for (`panels`, from the counts read) exceed
+/// max_panels(): a mesh is allocated when it is generated, before any estimate of the run.
+void check_panel_count(MapView& g, const std::string& key, double panels) {
+  if (panels <= static_cast<double>(max_panels())) return;
+  g.diagnostics().report(g.get(key) ? g.get(key)->mark : g.self().mark, g.path(key),
+                         "these panel counts make about " + format_sig(panels, 3) + " panels, above the limit of " +
+                             std::to_string(max_panels()) +
+                             "; expected fewer (raise the limit with the environment variable UPANEL_MAX_PANELS)");
+}
+
 bool read_wing(MapView& g, const fs::path& base_dir, ComponentInput& out) {
   Diagnostics& d = g.diagnostics();
   const std::size_t before = d.count();
@@ -133,6 +145,8 @@ bool read_wing(MapView& g, const fs::path& base_dir, ComponentInput& out) {
   w.chordwise_spacing = g.choice_or("chordwise_spacing", kSpacings, w.chordwise_spacing);
   w.spanwise_panels = g.int_or("spanwise_panels", w.spanwise_panels, 1);
   w.spanwise_spacing = g.choice_or("spanwise_spacing", kSpacings, w.spanwise_spacing);
+  check_panel_count(g, "spanwise_panels",
+                    2.0 * w.chordwise_panels * static_cast<double>(w.spanwise_panels) * (w.mirror ? 2.0 : 1.0));
   w.planform = g.choice_or("planform", kPlanforms, geometry::Planform::Stations);
   const bool elliptic = w.planform == geometry::Planform::Elliptic;
 
@@ -341,9 +355,10 @@ bool read_mesh(MapView& g, const fs::path& base_dir, ComponentInput& out) {
       c.mesh_file_at = d.locate(f->mark, f->field);
       g.echo("file", echo_text(c.mesh_file));
       std::error_code ec;
-      if (!fs::is_regular_file(path, ec))
+      if (const std::string why = input_file_problem(path.string()); !why.empty())
         d.report(f->mark, f->field,
-                 "mesh file '" + path.string() + "' not found (got '" + shorten(*file) +
+                 "mesh file '" + path.string() + "' " + (why == "no such file" ? "not found" : why) + " (got '" +
+                     shorten(*file) +
                      "'; expected a .stl, .obj, .off or .ply file, relative to the case file's directory)");
     }
   }
@@ -434,6 +449,7 @@ bool read_revolution(MapView& g, ComponentInput& out) {
   r.axial_panels = g.int_or("axial_panels", r.axial_panels, 2);
   r.axial_spacing = g.choice_or("axial_spacing", kSpacings, r.axial_spacing);
   r.azimuthal_panels = g.int_or("azimuthal_panels", r.azimuthal_panels, 3);
+  check_panel_count(g, "azimuthal_panels", static_cast<double>(r.axial_panels) * r.azimuthal_panels);
   if (const std::optional<Item> rm = g.get("remesh"))
     out.spec.remesh = read_remesh(d, *rm, out.spec.remesh_options, g.echo_child("remesh"));
   if (d.count() != before) return false;
@@ -549,6 +565,7 @@ bool read_rotor(MapView& g, const fs::path& base_dir, ComponentInput& out) {
   r.chordwise_spacing = g.choice_or("chordwise_spacing", kSpacings, r.chordwise_spacing);
   r.spanwise_panels = g.int_or("spanwise_panels", r.spanwise_panels, 1);
   r.spanwise_spacing = g.choice_or("spanwise_spacing", kSpacings, r.spanwise_spacing);
+  check_panel_count(g, "spanwise_panels", 2.0 * r.chordwise_panels * static_cast<double>(r.spanwise_panels) * r.blades);
   if (d.count() != before) return false;
   try {
     for (geometry::RotorBlade& b : geometry::make_rotor_blades(r)) {

@@ -237,18 +237,19 @@ std::optional<std::vector<PathPoint>> read_path_file(MapView& m, const fs::path&
   m.echo("path_file", echo_text(resolved));
   std::error_code ec;
   std::string text;
-  bool readable = !ref->empty() && fs::is_regular_file(p, ec);
-  if (readable) {
+  std::string why = ref->empty() ? "not found" : input_file_problem(resolved);
+  if (why.empty()) {
     try {
       text = read_file(resolved);
     } catch (const IoError&) {
-      readable = false;
+      why = "is not a readable file";
     }
   }
-  if (!readable) {
+  if (!why.empty()) {
+    if (why == "no such file") why = "not found";
     d.report(it.mark, it.field,
-             "path file '" + p.string() + "' " + (fs::exists(p, ec) ? "is not a readable file" : "not found") +
-                 " (got '" + shorten(*ref) + "'; expected a CSV file, relative to the case file's directory)");
+             "path file '" + p.string() + "' " + why + " (got '" + shorten(*ref) +
+                 "'; expected a CSV file, relative to the case file's directory)");
     return std::nullopt;
   }
   return read_path_table(d, resolved, it.field, std::move(text));

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "common/errors.hpp"
+#include "common/file_io.hpp"
 
 namespace upanel::geometry {
 
@@ -442,6 +443,8 @@ Airfoil naca_airfoil(const std::string& designation, int points_per_side) {
 }
 
 Airfoil read_airfoil_file(const std::string& path) {
+  if (const std::string why = input_file_problem(path); !why.empty() && why != "no such file")
+    throw InputError(file_problem(path, 0, "cannot open airfoil file: it " + why));
   std::ifstream in(path);
   if (!in) {
     throw InputError(file_problem(path, 0, "cannot open airfoil file (missing or unreadable)"));
@@ -642,11 +645,14 @@ Airfoil read_airfoil_file(const std::string& path) {
 Airfoil load_airfoil(const std::string& ref) {
   if (is_naca_designation(ref)) return naca_airfoil(ref);
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(ref, ec)) {
+  if (const std::string why = input_file_problem(ref); !why.empty()) {
     InputProblem p;
     p.file = ref;
     p.field = "airfoil";
-    p.message = "'" + ref + "' is neither a NACA designation (e.g. 'NACA 0012', '23012') nor an existing airfoil file";
+    p.message =
+        why == "no such file"
+            ? "'" + ref + "' is neither a NACA designation (e.g. 'NACA 0012', '23012') nor an existing airfoil file"
+            : "'" + ref + "' " + why;
     throw InputError(p);
   }
   return read_airfoil_file(ref);

@@ -510,6 +510,17 @@ void RunDirectoryWriter::append_table(const std::string& file, const std::vector
 
 void RunDirectoryWriter::finish(const RunSummary& summary) { write_manifest(summary); }
 
+void RunDirectoryWriter::abandon(RunStatus status, const std::string& message) {
+  RunSummary summary;
+  summary.status = status;
+  summary.steps_completed = static_cast<int>(loads_.time.size());
+  summary.message = message;
+  summary.body_panels = body_panels_;
+  summary.wake_panels = wake_panels_;
+  summary.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
+  write_manifest(summary);
+}
+
 void RunDirectoryWriter::write_progress_manifest() {
   RunSummary summary;
   summary.status = RunStatus::Interrupted;
@@ -616,6 +627,8 @@ RunDirectory read_run_directory(const std::string& directory) {
   if (!files.is_object()) m.fail("files", "expected an object");
   for (const auto& [key, value] : files.items()) {
     if (!value.is_string()) m.fail("files." + key, "expected a path string, got " + value.dump());
+    if (const std::string why = outside_run_directory(directory, value.get<std::string>()); !why.empty())
+      m.fail("files." + key, why);
     if (key != "loads" && key != "snapshots") run.info.products.emplace_back(key, value.get<std::string>());
   }
   const std::string loads_file = m.string(files, "files", "loads");
@@ -636,9 +649,29 @@ RunDirectory read_run_directory(const std::string& directory) {
   }
 
   const fs::path pvd_dir = fs::path(pvd_file).parent_path();
-  for (const auto& [time, file] : read_pvd((fs::path(directory) / pvd_file).string()))
-    run.snapshots.emplace_back(time, (pvd_dir / file).lexically_normal().generic_string());
+  for (const auto& [time, file] : read_pvd((fs::path(directory) / pvd_file).string())) {
+    const std::string relative = (pvd_dir / file).lexically_normal().generic_string();
+    if (const std::string why = outside_run_directory(directory, relative); !why.empty())
+      throw IoError((fs::path(directory) / pvd_file).string() + ": snapshot '" + file + "': " + why);
+    run.snapshots.emplace_back(time, relative);
+  }
   return run;
+}
+
+std::string outside_run_directory(const std::string& directory, const std::string& relative) {
+  const fs::path rel = fs::path(relative).lexically_normal();
+  if (rel.is_absolute() || (!rel.empty() && *rel.begin() == ".."))
+    return "'" + relative + "' leads outside the run directory; expected a path inside it";
+  std::error_code ec;
+  const fs::path root = fs::weakly_canonical(fs::absolute(directory), ec);
+  if (ec) return "";  // the directory itself cannot be resolved: reading it reports why
+  const fs::path target = fs::weakly_canonical(root / rel, ec);
+  if (ec) return "";
+  const auto mismatch = std::mismatch(root.begin(), root.end(), target.begin(), target.end());
+  if (mismatch.first != root.end())
+    return "'" + relative + "' is a symbolic link to " + target.string() +
+           ", outside the run directory; expected a file inside it (upanel embeds no file from elsewhere)";
+  return "";
 }
 
 void record_products(const std::string& directory, const std::vector<std::pair<std::string, std::string>>& products) {

@@ -82,6 +82,9 @@ class RunDirectoryWriter {
   /// Writes manifest.json with the summary; call at the end (and it is also written, with
   /// status "interrupted", after each step so a killed run has a manifest).
   void finish(const RunSummary& summary);
+  /// Writes manifest.json for a run that cannot go on (out of memory): `status`, `message` and
+  /// the counts of what was written, which stays as it is.
+  void abandon(RunStatus status, const std::string& message);
 
   [[nodiscard]] const std::string& directory() const { return directory_; }
 
@@ -115,6 +118,12 @@ struct RunDirectory {
 /// last manifest, possibly torn) are dropped. Throws IoError naming the file and the key or
 /// line that is wrong, also for a schema_version newer than kManifestSchemaVersion.
 [[nodiscard]] RunDirectory read_run_directory(const std::string& directory);
+
+/// Why `relative` (a path from manifest.json or snapshots.pvd) is not a file inside the run
+/// directory `directory`, or "" when it is: absolute paths, ".." out of it and symbolic links
+/// (of the file or of a folder on the way) that resolve outside it are refused, since a run
+/// directory is something people mail on, and its report embeds what it names.
+[[nodiscard]] std::string outside_run_directory(const std::string& directory, const std::string& relative);
 
 /// Reads loads.csv: header "time,NAME1,..." (RFC 4180 quoting allowed), one row per step.
 /// Accepts CRLF line ends and trailing blank lines. A malformed last line without a final

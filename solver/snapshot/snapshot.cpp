@@ -10,6 +10,7 @@ std::string to_string(RunStatus status) {
     case RunStatus::Completed: return "completed";
     case RunStatus::NumericalFailure: return "numerical_failure";
     case RunStatus::Interrupted: return "interrupted";
+    case RunStatus::OutOfMemory: return "out_of_memory";
   }
   throw std::invalid_argument("to_string: RunStatus value " + std::to_string(static_cast<int>(status)) +
                               " is not an enumerator");
@@ -19,8 +20,9 @@ RunStatus run_status_from_string(const std::string& text) {
   if (text == "completed") return RunStatus::Completed;
   if (text == "numerical_failure") return RunStatus::NumericalFailure;
   if (text == "interrupted") return RunStatus::Interrupted;
+  if (text == "out_of_memory") return RunStatus::OutOfMemory;
   throw std::invalid_argument("unknown run status '" + text +
-                              "' (expected completed, numerical_failure or interrupted)");
+                              "' (expected completed, numerical_failure, interrupted or out_of_memory)");
 }
 
 }  // namespace upanel::snapshot

@@ -32,9 +32,10 @@ struct Snapshot {
 };
 
 /// How a run ended.
-enum class RunStatus { Completed, NumericalFailure, Interrupted };
+enum class RunStatus { Completed, NumericalFailure, Interrupted, OutOfMemory };
 
-/// Text form used in manifest.json: "completed", "numerical_failure", "interrupted".
+/// Text form used in manifest.json: "completed", "numerical_failure", "interrupted",
+/// "out_of_memory".
 [[nodiscard]] std::string to_string(RunStatus status);
 /// Inverse of to_string; throws std::invalid_argument for unknown text.
 [[nodiscard]] RunStatus run_status_from_string(const std::string& text);

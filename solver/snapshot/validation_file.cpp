@@ -126,8 +126,8 @@ ReferenceCurve read_curve(const JsonReader& r, const Json& j, const std::string&
     if (x != nullptr || y != nullptr) r.fail(key, "give either \"csv\" or \"x\" and \"y\", not both");
     const std::string x_column = r.string(j, key, "x_column", true);
     const std::string y_column = r.string(j, key, "y_column", true);
-    fs::path path(csv);
-    if (path.is_relative()) path = fs::path(run_directory) / path;
+    if (const std::string why = outside_run_directory(run_directory, csv); !why.empty()) r.fail(key + ".csv", why);
+    const fs::path path = fs::path(run_directory) / csv;
     c.csv = csv;
     c.x_column = x_column;
     c.y_column = y_column;

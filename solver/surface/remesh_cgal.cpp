@@ -32,6 +32,8 @@
 
 #include "common/errors.hpp"
 #include "common/file_io.hpp"
+#include "common/limits.hpp"
+#include "common/text.hpp"
 #include "solver/surface/mesh_file_check.hpp"
 
 namespace upanel::surface {
@@ -263,8 +265,8 @@ geometry::PanelMesh import_surface(const std::string& path, const SurfaceImportO
     fail(path, "unknown surface format '" + ext + "': expected one of .stl, .obj, .off, .ply");
 
   std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw IoError("cannot read surface '" + path + "': no such file");
-  if (std::filesystem::is_directory(path, ec)) throw IoError("cannot read surface '" + path + "': is a directory");
+  if (const std::string why = input_file_problem(path); !why.empty())
+    throw IoError("cannot read surface '" + path + "': " + why);
   {
     std::ifstream probe(path, std::ios::binary);
     if (!probe) throw IoError("cannot read surface '" + path + "': cannot open the file (permissions?)");
@@ -506,13 +508,30 @@ geometry::PanelMesh remesh_surface(const geometry::PanelMesh& mesh, const Remesh
       restore_volume(out, soup_volume(merged.vertices, tri_faces, bbox_centre(merged.vertices)));
     return out;
   };
+  double area = 0.0;
+  for (const auto& t : tris)
+    area += triangle_area(row(merged.vertices, t[0]), row(merged.vertices, t[1]), row(merged.vertices, t[2]));
+  // The triangle count the target asks for, before any memory is spent on it: equilateral
+  // triangles of the target edge covering the area, every refine box's factor squared where it
+  // applies (counted over the whole area: an upper bound).
+  {
+    double finest = 1.0;
+    for (const RefineBox& box : options.refine) finest = std::max(finest, box.factor);
+    const double count = by_edge ? 4.0 * area / (std::sqrt(3.0) * options.target_edge * options.target_edge)
+                                 : static_cast<double>(options.target_panels);
+    const double bound = count * (by_edge ? finest * finest : 1.0);
+    if (!(bound <= static_cast<double>(max_panels())))
+      fail("", "remeshing to " +
+                   (by_edge ? "edge " + format_sig(options.target_edge, 3) + " m" : std::string("that count")) +
+                   " would make about " + format_sig(bound, 3) + " triangles (surface area " + format_sig(area, 4) +
+                   " m^2), above the limit of " + std::to_string(max_panels()) +
+                   " panels; expected a coarser target (raise the limit with the environment variable "
+                   "UPANEL_MAX_PANELS)");
+  }
   if (by_edge) return finish(remesh_once(input, options.target_edge, options));
 
   // Target count: first guess from equilateral triangles covering the area, then scale the edge
   // by sqrt(count / target) (count ~ 1 / edge^2) until within tolerance; keep the best.
-  double area = 0.0;
-  for (const auto& t : tris)
-    area += triangle_area(row(merged.vertices, t[0]), row(merged.vertices, t[1]), row(merged.vertices, t[2]));
   double edge = std::sqrt(4.0 * area / (std::sqrt(3.0) * options.target_panels));
   SurfaceMesh best;
   double best_err = std::numeric_limits<double>::infinity();

@@ -140,20 +140,28 @@ expect 2 "reference table with a bad cell (check)" -- "$upanel" check "$work/bad
 contains "reference table with a bad cell (check)" "badref/wagner.csv:$bad_line:3: validation[0].reference: column 'phi': 'abc' is not a number"
 expect 2 "reference table with a bad cell (run)" -- "$upanel" run "$work/badref/case.yaml" --out "$bad_dir"
 
-# A reference file's own name does not choose what the run replaces: it is copied in as
-# reference_1.csv, and a file of that directory with the reference's name is kept.
+# A reference file's own name does not choose what the run writes: it is copied in as
+# reference_1.csv. And a directory upanel did not write is not made a run directory at all.
 mkdir -p "$work/victim" "$work/evilcase"
 echo "precious" > "$work/victim/precious.csv"
 cp "$src/cases/03_wagner/case.yaml" "$work/evilcase/case.yaml"
 cp "$src/cases/03_wagner/wagner.csv" "$work/evilcase/precious.csv"
-expect 0 "reference copied under upanel's name" -- "$upanel" run "$work/evilcase/case.yaml" --out "$work/victim" -q \
+expect 2 "run into a directory upanel did not write" -- "$upanel" run "$work/evilcase/case.yaml" --out "$work/victim" -q \
   --set time.steps=3 --set validation.0.reference=precious.csv --set output.report=false
-if [ "$(cat "$work/victim/precious.csv")" = "precious" ] && [ -s "$work/victim/reference_1.csv" ]; then
-  ok "the directory's precious.csv is kept; the reference is reference_1.csv"
+contains "run into a directory upanel did not write" "--out: '$work/victim' is not empty (it holds precious.csv) and upanel did not write it"
+if [ "$(cat "$work/victim/precious.csv")" = "precious" ] && [ "$(ls -A "$work/victim")" = "precious.csv" ]; then
+  ok "the foreign directory is untouched"
 else
-  bad "reference copy: $(ls "$work/victim" | tr '\n' ' ')"
+  bad "foreign directory changed: $(ls -A "$work/victim" | tr '\n' ' ')"
 fi
-if grep -q '"csv": *"reference_1.csv"' "$work/victim/validation.json"; then ok "validation.json names reference_1.csv"; else bad "validation.json: $(grep csv "$work/victim/validation.json")"; fi
+expect 0 "reference copied under upanel's name" -- "$upanel" run "$work/evilcase/case.yaml" --out "$work/evilrun" -q \
+  --set time.steps=3 --set validation.0.reference=precious.csv --set output.report=false
+if [ ! -e "$work/evilrun/precious.csv" ] && [ -s "$work/evilrun/reference_1.csv" ]; then
+  ok "the reference is reference_1.csv, whatever its own name"
+else
+  bad "reference copy: $(ls "$work/evilrun" | tr '\n' ' ')"
+fi
+if grep -q '"csv": *"reference_1.csv"' "$work/evilrun/validation.json"; then ok "validation.json names reference_1.csv"; else bad "validation.json: $(grep csv "$work/evilrun/validation.json")"; fi
 
 # A negative speed is reported as the cause, without the still body it would make.
 expect 2 "cause, not its consequence" -- "$upanel" check "$src/cases/02_wing_steady/case.yaml" --set freestream.speed=-3

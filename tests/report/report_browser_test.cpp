@@ -150,12 +150,14 @@ void write_wagner_validation(const std::string& dir, double cl_inf) {
                {"reference_label", "Wagner \u03c6(s), exact (2-D)"},
                {"measured_label", "upanel, AR 6"},
                {"source", "Garrick, NACA Report 629 (1938)"},
-               {"csv", testing::wagner_csv().string()},
+               {"csv", "wagner.csv"},
                {"x_column", "s"},
                {"y_column", "phi"},
                {"against", "wing.CL"},
                {"x_scale", 2.0},
                {"y_scale", 1.0 / cl_inf}}}}};
+  // A validation names tables inside its run directory, as upanel's own copies them.
+  fs::copy_file(testing::wagner_csv(), fs::path(dir) / "wagner.csv", fs::copy_options::overwrite_existing);
   std::ofstream(fs::path(dir) / "validation.json") << v.dump(2);
 }
 
@@ -368,6 +370,42 @@ TEST(ReportBrowser, UserStringsStayTextInPlots) {
   const std::string title = b.probe.value("title", "");
   std::printf("title after load: '%s'\n", title.c_str());
   EXPECT_EQ(title.find("XSS"), std::string::npos) << "a label ran as script: " << title;
+}
+
+TEST(ReportBrowser, ContentSecurityPolicyStopsMarkupThatEscapingMissed) {
+  // Defence in depth: were a user string ever to reach the page unescaped, the page's policy
+  // still runs none of it. The payloads are put into a real report's body by hand, as an
+  // escaping bug would; upanel's own scripts must still run (plots drawn, no violation of theirs).
+  const std::string root = test_root() + "/csp";
+  testing::write_unsteady_fixture(root, testing::SyntheticRunOptions{});
+  const report::ReportResult r = report::write_report({root}, "", options());
+  std::string html = read_text(r.file);
+  const std::size_t body = html.find("<body");
+  ASSERT_NE(body, std::string::npos);
+  const std::size_t open_end = html.find('>', body) + 1;
+  html.insert(open_end,
+              "<img src=x onerror=\"document.title='CSP1'\">"
+              "<script>document.title='CSP2'</script>"
+              "<a id=csp3 href=\"javascript:document.title='CSP3'\">x</a>");
+  const std::string page = root + "/injected.html";
+  std::ofstream(page, std::ios::binary) << html;
+  testing::BrowserOptions o;
+  o.chromium = UPANEL_CHROMIUM;
+  o.work_dir = kOut + "/browser_profiles/csp";
+  fs::create_directories(o.work_dir);
+  const testing::BrowserResult b =
+      testing::open_in_chromium("file://" + fs::absolute(page).lexically_normal().string(),
+                                read_text(kSource + "/probe_init.js"), read_text(kSource + "/probe_check.js"), o);
+  ASSERT_TRUE(b.probe.is_object()) << b.log;
+  const std::string title = b.probe.value("title", "");
+  std::string violations;
+  for (const std::string& e : b.errors)
+    if (e.find("Content Security Policy") != std::string::npos) violations += e.substr(0, 160) + "\n";
+  std::printf("title after load: '%s'; policy violations reported:\n%s", title.c_str(), violations.c_str());
+  EXPECT_EQ(title.find("CSP"), std::string::npos) << "injected markup ran: " << title;
+  EXPECT_NE(violations.find("inline"), std::string::npos) << "the browser reported no blocked inline script";
+  EXPECT_GE(b.probe["plots"].size(), 1u) << "upanel's own scripts did not run under the policy";
+  for (const Json& plot : b.probe["plots"]) EXPECT_GE(plot["canvases"].get<int>(), 1) << plot.dump();
 }
 
 TEST(ReportBrowser, HarnessReportsErrorsBrokenResourcesAndExternalRequests) {

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <random>
 #include <set>
 #include <sstream>
 #include <string>
@@ -314,6 +315,70 @@ TEST(ReportTemplates, TextFromTheRunIsEscaped) {
   const RenderedReport r = render_report({d}, "", pinned());
   EXPECT_EQ(r.html.find("<script>alert('x')</script>"), std::string::npos);
   EXPECT_NE(r.html.find("&lt;script&gt;alert(&apos;x&apos;)&lt;/script&gt; &amp; co"), std::string::npos);
+}
+
+TEST(ReportTemplates, EscapingHoldsForRandomHostileStrings) {
+  // Property: whatever a user string holds, in HTML text and in an attribute it reads back as
+  // itself after entity decoding and opens no element or attribute; as script data it cannot
+  // close its <script> element and parses back as itself. 3000 strings drawn (fixed seed) from
+  // the characters and fragments that break pages.
+  const std::vector<std::string> atoms = {"<",        ">",     "&",   "\"",   "'",           "/",  "`", "=",  " ",
+                                          "script",   "<!--",  "-->", "</",   "onerror=",    "\\", "a", "\n", "\u2028",
+                                          "\xce\xb1", "&amp;", "]]>", "<img", "javascript:", "{{", "}}"};
+  Assets assets;
+  assets.main_template =
+      "<p title=\"{{title}}\">[{{title}}]</p><script type=\"application/json\" id=\"d\">{{{data_json}}}</script>";
+  std::mt19937 random(20261224);
+  const auto decode = [](std::string t) {
+    const std::vector<std::pair<std::string, std::string>> entities = {
+        {"&lt;", "<"},  {"&gt;", ">"},   {"&quot;", "\""}, {"&apos;", "'"},
+        {"&#39;", "'"}, {"&#x27;", "'"}, {"&amp;", "&"}};
+    std::string out;
+    for (std::size_t i = 0; i < t.size();) {
+      bool matched = false;
+      for (const auto& [e, c] : entities)
+        if (t.compare(i, e.size(), e) == 0) {
+          out += c;
+          i += e.size();
+          matched = true;
+          break;
+        }
+      if (!matched) out += t[i++];
+    }
+    return out;
+  };
+  for (int n = 0; n < 3000; ++n) {
+    std::string s;
+    const int parts = 1 + static_cast<int>(random() % 12);
+    for (int k = 0; k < parts; ++k) s += atoms[random() % atoms.size()];
+    ReportView v;
+    v.title = s;
+    v.data_json = inline_json(nlohmann::json(s).dump());
+    const std::string html = render_html(v, assets);
+    const std::string attribute_start = "<p title=\"";
+    ASSERT_EQ(html.rfind(attribute_start, 0), 0u) << html;
+    const std::size_t attribute_end = html.find('"', attribute_start.size());
+    ASSERT_NE(attribute_end, std::string::npos) << html;
+    const std::string attribute = html.substr(attribute_start.size(), attribute_end - attribute_start.size());
+    ASSERT_EQ(html.compare(attribute_end, 3, "\">["), 0) << "the attribute ended early: " << html;
+    const std::size_t text_end = html.find("]</p>", attribute_end);
+    ASSERT_NE(text_end, std::string::npos) << html;
+    const std::string text = html.substr(attribute_end + 3, text_end - attribute_end - 3);
+    const std::string script_start = "<script type=\"application/json\" id=\"d\">";
+    const std::size_t data_at = html.find(script_start, text_end);
+    ASSERT_NE(data_at, std::string::npos) << html;
+    const std::size_t data_begin = data_at + script_start.size();
+    const std::size_t data_end = html.rfind("</script>");
+    const std::string data = html.substr(data_begin, data_end - data_begin);
+    EXPECT_EQ(attribute.find_first_of("<>\"'"), std::string::npos) << "attribute of " << s << ": " << attribute;
+    EXPECT_EQ(text.find_first_of("<>"), std::string::npos) << "text of " << s << ": " << text;
+    EXPECT_EQ(decode(attribute), s);
+    EXPECT_EQ(decode(text), s);
+    EXPECT_EQ(data.find("</"), std::string::npos) << data;
+    EXPECT_EQ(data.find("<!--"), std::string::npos) << data;
+    EXPECT_EQ(nlohmann::json::parse(data).get<std::string>(), s);
+    if (::testing::Test::HasFailure()) break;
+  }
 }
 
 TEST(ReportTemplates, MissingLibrariesAreWarningsAndThePageSaysSo) {
