@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <map>
 #include <unsupported/Eigen/IterativeSolvers>
 
 #include "solver/block_preconditioner.hpp"
@@ -42,7 +43,28 @@ bool same_key(const std::vector<double>& a, const std::vector<double>& b, double
 
 }  // namespace
 
-void BodySystem::update(const BodySet& bodies, const WakeSet& wakes, int fold_rows,
+void BodySystem::body_influence(const BodySet& bodies, Eigen::MatrixXd& c, Eigen::MatrixXd& b) const {
+  kernels::potential_influence(bodies.panels, bodies.panels.centroid, true, body_kernel_, c, &b);
+}
+
+Eigen::MatrixXd BodySystem::system_matrix(const Eigen::MatrixXd& c, const BodySet& bodies, const WakeSet& wakes,
+                                          int fold_rows) const {
+  Eigen::MatrixXd a = c;
+  const WakePanels folded = wakes.panels(0, fold_rows);
+  if (!folded.empty()) {
+    const kernels::PanelSet fold = folded.panel_set();
+    Eigen::MatrixXd cw;
+    kernels::potential_influence(fold, bodies.panels.centroid, false, wake_kernel_, cw, nullptr);
+    for (std::size_t f = 0; f < folded.faces.size(); ++f) {
+      const WakeSheet& w = wakes.sheets[static_cast<std::size_t>(folded.sheet[f])];
+      a.col(w.upper[static_cast<std::size_t>(folded.segment[f])]) += cw.col(static_cast<Eigen::Index>(f));
+      a.col(w.lower[static_cast<std::size_t>(folded.segment[f])]) -= cw.col(static_cast<Eigen::Index>(f));
+    }
+  }
+  return a;
+}
+
+void BodySystem::update(const BodySet& bodies, const WakeSet& wakes, int fold_rows, int step,
                         std::map<std::string, double>& phase_seconds) {
   Clock::time_point t0 = Clock::now();
   // Tolerance of the rigid-configuration test: round-off of coordinates far from the origin.
@@ -54,8 +76,9 @@ void BodySystem::update(const BodySet& bodies, const WakeSet& wakes, int fold_ro
   const std::vector<double> body_key = configuration_key(bodies, nullptr);
   const bool rebuild = options_.linear_solver == SolverOptions::Linear::Rebuild;
   if (rebuild || !have_body_ || !same_key(body_key, body_key_, key_tolerance)) {
-    kernels::potential_influence(bodies.panels, bodies.panels.centroid, true, body_kernel_, c_body_, &b_body_);
+    body_influence(bodies, c_body_, b_body_);
     body_key_ = body_key;
+    body_step_ = step;
     have_body_ = true;
     have_lu_ = false;
   }
@@ -63,17 +86,7 @@ void BodySystem::update(const BodySet& bodies, const WakeSet& wakes, int fold_ro
   const WakePanels folded = wakes.panels(0, fold_rows);
   const std::vector<double> fold_key = configuration_key(bodies, &folded.vertices);
   if (!have_lu_ || !same_key(fold_key, fold_key_, key_tolerance)) {
-    Eigen::MatrixXd a = c_body_;
-    if (!folded.empty()) {
-      const kernels::PanelSet fold = folded.panel_set();
-      Eigen::MatrixXd cw;
-      kernels::potential_influence(fold, bodies.panels.centroid, false, wake_kernel_, cw, nullptr);
-      for (std::size_t f = 0; f < folded.faces.size(); ++f) {
-        const WakeSheet& w = wakes.sheets[static_cast<std::size_t>(folded.sheet[f])];
-        a.col(w.upper[static_cast<std::size_t>(folded.segment[f])]) += cw.col(static_cast<Eigen::Index>(f));
-        a.col(w.lower[static_cast<std::size_t>(folded.segment[f])]) -= cw.col(static_cast<Eigen::Index>(f));
-      }
-    }
+    Eigen::MatrixXd a = system_matrix(c_body_, bodies, wakes, fold_rows);
     phase_seconds["assembly"] += seconds_since(t0);
     t0 = Clock::now();
     // The first factorisation (and every one with linear_solver: dense) is a dense LU; later
@@ -85,6 +98,7 @@ void BodySystem::update(const BodySet& bodies, const WakeSet& wakes, int fold_ro
     }
     lu_current_ = !iterative;
     a_ = std::move(a);
+    system_step_ = step;
     if (!iterative) factorise_blocks(bodies);
     fold_key_ = fold_key;
     have_lu_ = true;
@@ -92,6 +106,62 @@ void BodySystem::update(const BodySet& bodies, const WakeSet& wakes, int fold_ro
     t0 = Clock::now();
   }
   phase_seconds["assembly"] += seconds_since(t0);
+}
+
+snapshot::BodySystemSteps BodySystem::steps() const {
+  snapshot::BodySystemSteps s;
+  s.body_influence = body_step_;
+  s.system = system_step_;
+  s.preconditioner_body_influence = block_body_step_;
+  s.preconditioner_system = block_system_step_;
+  s.lu_current = lu_current_ ? 1 : 0;
+  s.factorisations = factorisations_;
+  return s;
+}
+
+void BodySystem::restore(const snapshot::BodySystemSteps& steps, const std::function<Placement(int)>& placement_at) {
+  if (!steps.recorded()) return;
+  // A body-on-body influence assembled in world coordinates depends on the placement at its
+  // step (round-off), so every part is rebuilt from the very placement it was built from.
+  std::map<int, Placement> placed;
+  auto at = [&](int step) -> const Placement& {
+    auto it = placed.find(step);
+    if (it == placed.end()) it = placed.emplace(step, placement_at(step)).first;
+    return it->second;
+  };
+  const Placement& body = at(steps.body_influence);
+  body_influence(body.bodies, c_body_, b_body_);
+  body_key_ = configuration_key(body.bodies, nullptr);
+  const Placement& system = at(steps.system);
+  a_ = system_matrix(c_body_, system.bodies, system.wakes, system.fold_rows);
+  const WakePanels folded = system.wakes.panels(0, system.fold_rows);
+  fold_key_ = configuration_key(system.bodies, &folded.vertices);
+  lu_current_ = steps.lu_current != 0;
+  if (lu_current_) lu_.compute(a_);
+  have_body_ = have_lu_ = true;
+  body_step_ = steps.body_influence;
+  system_step_ = steps.system;
+  if (steps.preconditioner_body_influence >= 0 && steps.preconditioner_system >= 0) {
+    if (steps.preconditioner_body_influence == steps.body_influence && steps.preconditioner_system == steps.system) {
+      factorise_blocks(system.bodies);
+    } else {
+      // The matrix of an earlier factorisation: factorise_blocks works on a_, so it stands in
+      // for a_ meanwhile.
+      Eigen::MatrixXd c, b;
+      body_influence(at(steps.preconditioner_body_influence).bodies, c, b);
+      const Placement& then = at(steps.preconditioner_system);
+      Eigen::MatrixXd current = std::move(a_);
+      a_ = system_matrix(c, then.bodies, then.wakes, then.fold_rows);
+      const bool lu_current = lu_current_;
+      lu_current_ = false;
+      factorise_blocks(then.bodies);
+      lu_current_ = lu_current;
+      a_ = std::move(current);
+    }
+    block_body_step_ = steps.preconditioner_body_influence;
+    block_system_step_ = steps.preconditioner_system;
+  }
+  factorisations_ = steps.factorisations;
 }
 
 LinearSolveSummary BodySystem::solve(const BodySet& bodies, const Eigen::VectorXd& rhs, const Eigen::VectorXd& guess,
@@ -105,6 +175,8 @@ LinearSolveSummary BodySystem::solve(const BodySet& bodies, const Eigen::VectorX
 }
 
 void BodySystem::factorise_blocks(const BodySet& bodies) {
+  block_body_step_ = body_step_;
+  block_system_step_ = system_step_;
   block_lu_.clear();
   // One body: its block is the whole matrix, whose LU is already current.
   if (bodies.bodies.size() == 1 && lu_current_) {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -10,6 +11,7 @@
 #include "solver/body_set.hpp"
 #include "solver/kernels/influence.hpp"
 #include "solver/simulation_input.hpp"
+#include "solver/snapshot/snapshot.hpp"
 #include "solver/wake.hpp"
 
 namespace upanel::solver {
@@ -44,8 +46,23 @@ class BodySystem {
 
   /// Makes A current for the bodies' placement and the newest fold_rows wake rows, which the
   /// Kutta condition folds into the trailing-edge columns; assembles and factorises only what
-  /// changed. Adds the times to phase_seconds ("assembly", "factorisation").
-  void update(const BodySet& bodies, const WakeSet& wakes, int fold_rows, std::map<std::string, double>& phase_seconds);
+  /// changed. `step` is the time step of this placement (recorded for steps()). Adds the times
+  /// to phase_seconds ("assembly", "factorisation").
+  void update(const BodySet& bodies, const WakeSet& wakes, int fold_rows, int step,
+              std::map<std::string, double>& phase_seconds);
+
+  /// The bodies placed at a step and the wake rows that step folded into A (as update got them).
+  struct Placement {
+    BodySet bodies;
+    WakeSet wakes;
+    int fold_rows = 1;
+  };
+  /// The steps whose placements what this system holds was built at, for a snapshot.
+  [[nodiscard]] snapshot::BodySystemSteps steps() const;
+  /// Rebuilds what steps() described (a resumed run), from `placement_at(step)` for each step
+  /// it names: what A and the preconditioner reuse is then what the interrupted run held, so
+  /// the next solve repeats it exactly. Does nothing when `steps` is not recorded.
+  void restore(const snapshot::BodySystemSteps& steps, const std::function<Placement(int)>& placement_at);
   /// Source influence B (#N×#N) of the current placement: the right-hand side is -B sigma.
   [[nodiscard]] const Eigen::MatrixXd& source_influence() const { return b_body_; }
   /// Solves A mu = rhs: the dense LU when it is current for A, else GMRES on the body blocks
@@ -58,6 +75,11 @@ class BodySystem {
 
  private:
   void factorise_blocks(const BodySet& bodies);
+  /// C and B of the bodies as placed.
+  void body_influence(const BodySet& bodies, Eigen::MatrixXd& c, Eigen::MatrixXd& b) const;
+  /// A: `c` plus the influence of the newest fold_rows wake rows in the trailing-edge columns.
+  [[nodiscard]] Eigen::MatrixXd system_matrix(const Eigen::MatrixXd& c, const BodySet& bodies, const WakeSet& wakes,
+                                              int fold_rows) const;
   Eigen::VectorXd iterative_solve(const BodySet& bodies, const Eigen::VectorXd& rhs, const Eigen::VectorXd& guess,
                                   LinearSolveSummary& summary, std::map<std::string, double>& phase_seconds);
 
@@ -73,6 +95,8 @@ class BodySystem {
   /// factorisation: the GMRES preconditioner while the bodies move relative to each other.
   std::vector<Eigen::PartialPivLU<Eigen::MatrixXd>> block_lu_;
   int factorisations_ = 0;
+  /// Steps of the placements of c_body_, of a_ and of the matrix block_lu_ factorises.
+  int body_step_ = -1, system_step_ = -1, block_body_step_ = -1, block_system_step_ = -1;
 };
 
 }  // namespace upanel::solver

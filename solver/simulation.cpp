@@ -260,7 +260,10 @@ class Stepper {
   [[nodiscard]] bool failed() const { return failed_; }
 
  private:
-  void solve(int fold_rows);
+  void solve(int fold_rows, int k);
+  /// The bodies placed at step k and the wake rows folded into the system then: the newest
+  /// rows depend on the placement alone (shed, or the steady start's wake at step 0).
+  [[nodiscard]] BodySystem::Placement placement_at(int k) const;
   void rollup();
   [[nodiscard]] snapshot::Snapshot make_snapshot(int k, double t) const;
   void fail(const std::string& message);
@@ -279,9 +282,9 @@ void Stepper::fail(const std::string& message) {
   summary_.message = message;
 }
 
-void Stepper::solve(int fold_rows) {
+void Stepper::solve(int fold_rows, int k) {
   BodySet& bodies = st_.bodies;
-  st_.system->update(bodies, st_.wakes, fold_rows, summary_.phase_seconds);
+  st_.system->update(bodies, st_.wakes, fold_rows, k, summary_.phase_seconds);
 
   // Older wake rows with frozen strengths (eq. 13: C_l mu_l) go to the right-hand side: in
   // velocity form (default) as part of the onset flow, in the paper's potential form as C_l mu_l.
@@ -371,6 +374,7 @@ snapshot::Snapshot Stepper::make_snapshot(int k, double t) const {
   }
   snap.mu.head(n) = st_.mu;
   snap.sigma.head(n) = bodies.sigma;
+  snap.body_system = st_.system->steps();
   for (int w = 0; w < nw; ++w) {
     const auto i = static_cast<std::size_t>(w);
     const WakeSheet& sheet = st_.wakes.sheets[static_cast<std::size_t>(wake.sheet[i])];
@@ -410,7 +414,7 @@ StepResult Stepper::step(int k) {
     summary_.diagnostics[std::string(diagnostics::kMergesSkippedNearBodies)] += static_cast<double>(skipped);
 
   // 3. The doublet strengths (eq. 13) with the Kutta condition on the newest rows.
-  solve(fold_rows);
+  solve(fold_rows, k);
   st_.wakes.prev_fold_rows = fold_rows;
 
   StepResult out;
@@ -454,10 +458,43 @@ StepResult Stepper::step(int k) {
   return out;
 }
 
+BodySystem::Placement Stepper::placement_at(int k) const {
+  const bool unsteady = spec_.time.unsteady;
+  const double dt = unsteady ? spec_.time.dt : 0.0;
+  BodySystem::Placement p{st_.bodies, WakeSet{}, 1};
+  p.bodies.place(unsteady ? k * dt : 0.0, *st_.tree, spec_.freestream);
+  for (const WakeSheet& sheet : st_.wakes.sheets) {
+    WakeSheet w = sheet;
+    w.rows.clear();
+    w.mu.clear();
+    p.wakes.sheets.push_back(std::move(w));
+  }
+  if (!unsteady || k == 0) {
+    p.wakes.build_steady(p.bodies, spec_, unsteady);
+    p.fold_rows = std::numeric_limits<int>::max();
+  } else {
+    p.wakes.shed(p.bodies, dt, spec_.wake.shed_fraction, spec_.freestream);
+  }
+  // The corner order chosen at the first row, not one chosen again from this placement.
+  for (std::size_t s = 0; s < p.wakes.sheets.size(); ++s) p.wakes.sheets[s].flip = st_.wakes.sheets[s].flip;
+  // Coarsening never reaches the newest rows, but truncates a steady start's wake.
+  (void)p.wakes.coarsen(k, dt, p.bodies, spec_.wake, st_.kernels.wake);
+  return p;
+}
+
 void Stepper::restore(const snapshot::Snapshot& last) {
   const int body_panels = st_.bodies.total_panels;
   st_.wakes.restore(last, body_panels);
+  // Every step's placement, as the run went through them: speed_scale (the rollup's runaway
+  // limit) is the largest kinematic speed so far.
+  const int first = spec_.time.start == TimeSpec::Start::Steady ? 0 : 1;
+  for (int k = first; k < last.step; ++k) st_.bodies.place(k * spec_.time.dt, *st_.tree, spec_.freestream);
   st_.bodies.place(last.time, *st_.tree, spec_.freestream);
+  st_.system->restore(last.body_system, [this](int k) { return placement_at(k); });
+  // The sources as solved: place() gives the kinematic part only, and the solve added the
+  // normal velocity of the other bodies' frozen wake rows, which the rollup's body velocities
+  // carry.
+  st_.bodies.sigma = last.sigma.head(body_panels);
   st_.mu = last.mu.head(body_panels);
   st_.mu_prev = st_.mu;
   st_.have_prev = true;

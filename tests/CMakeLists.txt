@@ -80,6 +80,11 @@ set_tests_properties(cli PROPERTIES LABELS cases TIMEOUT 300)
 add_test(NAME hostile COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hostile/hostile_test.sh $<TARGET_FILE:upanel>
                               ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/hostile_runs)
 set_tests_properties(hostile PROPERTIES LABELS cases TIMEOUT 240)
+# Bodies in relative motion killed with SIGKILL and resumed: loads.csv byte for byte.
+add_test(NAME resume_relative COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cases/resume_relative_test.sh
+                                      $<TARGET_FILE:upanel> ${PROJECT_SOURCE_DIR}
+                                      ${CMAKE_CURRENT_BINARY_DIR}/resume_relative_runs)
+set_tests_properties(resume_relative PROPERTIES LABELS cases TIMEOUT 120)
 add_test(NAME mesh_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cases/mesh_cli_test.sh $<TARGET_FILE:upanel> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/mesh_cli_runs)
 set_tests_properties(mesh_cli PROPERTIES LABELS cases TIMEOUT 120)
 # Phase lines and the ETA on a real run; alone, since it measures time (RUN_SERIAL).

@@ -11,6 +11,22 @@ namespace upanel::snapshot {
 /// Kind of a panel in a snapshot.
 enum class PanelKind : int { Body = 0, Wake = 1 };
 
+/// The steps at whose placement the parts of the body system that a run reuses from step to
+/// step were built (solver/linear_system.hpp): a resumed run rebuilds them from the same
+/// placements, so that its solves repeat the uninterrupted run's bit for bit. -1: not recorded
+/// (a snapshot written before this was stored, or of no solve); such a run rebuilds them at
+/// its first resumed step.
+struct BodySystemSteps {
+  int body_influence = -1;                 ///< the body-on-body influence C, B
+  int system = -1;                         ///< the system matrix A: that C plus the wake rows folded at this step
+  int preconditioner_body_influence = -1;  ///< the matrix the GMRES preconditioner factorises:
+  int preconditioner_system = -1;          ///< built the same way from these two steps
+  int lu_current = 0;                      ///< 1 when the dense LU of A is current (else GMRES)
+  int factorisations = 0;                  ///< dense factorisations so far
+
+  [[nodiscard]] bool recorded() const { return body_influence >= 0 && system >= 0; }
+};
+
 /// The state of the whole flow at one time step, world frame. Body and wake panels share one
 /// vertex and face list (as in the .vtp file); per-panel arrays have one row per face.
 struct Snapshot {
@@ -27,6 +43,7 @@ struct Snapshot {
   Eigen::MatrixX3d velocity;     ///< #F×3 [m/s] fluid velocity relative to the panel, world frame (0 on wakes)
   std::vector<std::string> body_names;
   std::vector<std::string> component_names;  ///< "body.component"
+  BodySystemSteps body_system;               ///< for a resumed run
 
   [[nodiscard]] int num_faces() const { return static_cast<int>(faces.rows()); }
 };

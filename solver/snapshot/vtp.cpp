@@ -168,6 +168,9 @@ class BinaryArray {
   std::vector<unsigned char> bytes_;
 };
 
+/// FieldData array of Snapshot::body_system (docs/file-formats.md).
+constexpr const char* kBodySystemArray = "body_system";
+
 struct ArrayTag {
   const char* element = "DataArray";  ///< "Array" for string arrays (vtkAbstractArray)
   const char* type = "Float64";
@@ -556,6 +559,14 @@ void write_vtp(const std::string& path, const Snapshot& s) {
     append_array(out, "      ",
                  {"Array", "String", "component_names", 1, static_cast<long long>(s.component_names.size())},
                  components);
+    if (s.body_system.recorded()) {
+      const BodySystemSteps& b = s.body_system;
+      BinaryArray reuse;
+      for (const int value : {b.body_influence, b.system, b.preconditioner_body_influence, b.preconditioner_system,
+                              b.lu_current, b.factorisations})
+        reuse.put<std::int32_t>(value);
+      append_array(out, "      ", {"DataArray", "Int32", kBodySystemArray, 1, 6}, reuse);
+    }
   }
   out += "    </FieldData>\n";
 
@@ -722,6 +733,13 @@ Snapshot read_vtp(const std::string& path) {
   s.time = r.numbers<double>(time, 1)[0];
   s.body_names = r.strings(named_array(r, fields, "body_names", "Array"));
   s.component_names = r.strings(named_array(r, fields, "component_names", "Array"));
+  // Optional: files of other writers, and of versions before it, lack it.
+  for (const XmlElement& c : fields.children) {
+    const std::string* n = c.attribute("Name");
+    if (c.name != "DataArray" || !n || *n != kBodySystemArray) continue;
+    const Eigen::VectorXi v = int_column<Eigen::VectorXi>(r, c, 6);
+    s.body_system = BodySystemSteps{v(0), v(1), v(2), v(3), v(4), v(5)};
+  }
   return s;
 }
 

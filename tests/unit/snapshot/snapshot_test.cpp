@@ -160,6 +160,25 @@ TEST(Vtp, MixedMeshRoundTripsExactly) {
   EXPECT_EQ(listing(dir), std::set<std::string>{"mixed.vtp"}) << "a temporary file was left behind";
 }
 
+TEST(Vtp, BodySystemStepsRoundTripAndAreOptional) {
+  const fs::path dir = scratch_dir("vtp_body_system");
+  snapshot::Snapshot s = mixed_snapshot();
+  snapshot::write_vtp((dir / "none.vtp").string(), s);
+  EXPECT_EQ(slurp(dir / "none.vtp").find("body_system"), std::string::npos) << "written though not recorded";
+  EXPECT_FALSE(snapshot::read_vtp((dir / "none.vtp").string()).body_system.recorded());
+  s.body_system = snapshot::BodySystemSteps{7, 9, 0, 3, 1, 4};
+  snapshot::write_vtp((dir / "steps.vtp").string(), s);
+  EXPECT_NE(slurp(dir / "steps.vtp").find("<DataArray type=\"Int32\" Name=\"body_system\" NumberOfTuples=\"6\""),
+            std::string::npos);
+  const snapshot::BodySystemSteps r = snapshot::read_vtp((dir / "steps.vtp").string()).body_system;
+  EXPECT_EQ(r.body_influence, 7);
+  EXPECT_EQ(r.system, 9);
+  EXPECT_EQ(r.preconditioner_body_influence, 0);
+  EXPECT_EQ(r.preconditioner_system, 3);
+  EXPECT_EQ(r.lu_current, 1);
+  EXPECT_EQ(r.factorisations, 4);
+}
+
 TEST(Vtp, FileHasTheLayoutVtkExpects) {
   const fs::path dir = scratch_dir("vtp_layout");
   snapshot::write_vtp((dir / "s.vtp").string(), mixed_snapshot());

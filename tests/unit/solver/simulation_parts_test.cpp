@@ -159,7 +159,7 @@ TEST(BodySystem, DenseLuForARigidConfigurationGmresWhenBodiesMoveApart) {
   const solver::WakeSet no_wakes;
   solver::BodySystem system(in.solver, kernels::KernelOptions{}, kernels::KernelOptions{});
   std::map<std::string, double> phases;
-  system.update(bodies, no_wakes, 1, phases);
+  system.update(bodies, no_wakes, 1, 0, phases);
   Eigen::VectorXd rhs = -(system.source_influence() * bodies.sigma);
   Eigen::VectorXd mu;
   const solver::LinearSolveSummary first = system.solve(bodies, rhs, mu, mu, phases);
@@ -168,7 +168,7 @@ TEST(BodySystem, DenseLuForARigidConfigurationGmresWhenBodiesMoveApart) {
   EXPECT_EQ(system.factorisations(), 1);
 
   bodies.place(0.5, solver::KinematicTree(in.bodies), in.freestream);
-  system.update(bodies, no_wakes, 1, phases);
+  system.update(bodies, no_wakes, 1, 1, phases);
   rhs = -(system.source_influence() * bodies.sigma);
   const Eigen::VectorXd guess = mu;
   const solver::LinearSolveSummary moved = system.solve(bodies, rhs, guess, mu, phases);
@@ -184,6 +184,55 @@ TEST(BodySystem, DenseLuForARigidConfigurationGmresWhenBodiesMoveApart) {
               moved.iterations, moved.residual, diff, kGmresAgreement);
   EXPECT_LE(diff, kGmresAgreement);
   EXPECT_EQ(system.factorisations(), 1) << "the blocks did not need refactorising";
+}
+
+TEST(BodySystem, RestoredFromItsStepsSolvesBitForBitAsTheUninterruptedOne) {
+  // Two wings passing each other: every step assembles A again (with the newest wake rows
+  // folded in) and GMRES runs on the block factors of the first step. A system rebuilt from
+  // steps() at step kRestoreAt must then solve the later steps exactly as the one that went
+  // through every step (a GMRES refactorisation only moves the preconditioner's steps).
+  solver::SimulationInput in = testing::wing_case(4.0, 1.0, false, "0012", 4.0, 6, 6, geometry::Spacing::Cosine);
+  in.bodies.push_back(in.bodies.front());
+  in.bodies[1].name = "other";
+  in.bodies[1].placement.position = Eigen::Vector3d(0.0, 1.0, 0.6);
+  in.bodies[1].motion.velocity = Eigen::Vector3d(-1.0, -0.5, 0.0);
+  const double dt = 0.1;
+  auto placement_at = [&](int k) {
+    solver::BodySystem::Placement p{placed(in, k * dt), wakes_of(placed(in, k * dt)), 1};
+    p.wakes.shed(p.bodies, dt, 0.25, in.freestream);
+    return p;
+  };
+  std::map<std::string, double> phases;
+  auto step = [&](solver::BodySystem& system, int k, const Eigen::VectorXd& guess) {
+    const solver::BodySystem::Placement p = placement_at(k);
+    system.update(p.bodies, p.wakes, p.fold_rows, k, phases);
+    const Eigen::VectorXd rhs = -(system.source_influence() * p.bodies.sigma);
+    Eigen::VectorXd mu;
+    const solver::LinearSolveSummary s = system.solve(p.bodies, rhs, guess, mu, phases);
+    EXPECT_LE(s.residual, solver::kMaxRelativeResidual) << "step " << k;
+    return mu;
+  };
+  constexpr int kRestoreAt = 3, kLast = 5;
+  solver::BodySystem through(in.solver, kernels::KernelOptions{}, kernels::KernelOptions{});
+  Eigen::VectorXd mu;
+  for (int k = 0; k <= kRestoreAt; ++k) mu = step(through, k, mu);
+  const snapshot::BodySystemSteps saved = through.steps();
+  std::printf("steps at %d: C %d, A %d, preconditioner %d/%d, LU current %d, %d factorisations\n", kRestoreAt,
+              saved.body_influence, saved.system, saved.preconditioner_body_influence, saved.preconditioner_system,
+              saved.lu_current, saved.factorisations);
+  EXPECT_EQ(saved.system, kRestoreAt);
+  EXPECT_LT(saved.preconditioner_system, saved.system) << "the case no longer reuses older factors";
+
+  solver::BodySystem resumed(in.solver, kernels::KernelOptions{}, kernels::KernelOptions{});
+  resumed.restore(saved, placement_at);
+  EXPECT_EQ(resumed.steps().preconditioner_system, saved.preconditioner_system);
+  Eigen::VectorXd mu_through = mu, mu_resumed = mu;
+  for (int k = kRestoreAt + 1; k <= kLast; ++k) {
+    mu_through = step(through, k, mu_through);
+    mu_resumed = step(resumed, k, mu_resumed);
+    EXPECT_EQ((mu_through - mu_resumed).cwiseAbs().maxCoeff(), 0.0) << "step " << k;
+  }
+  EXPECT_EQ(resumed.factorisations(), through.factorisations());
 }
 
 TEST(RotorDownwash, HoverInflowIsMomentumTheoryAndOnlyUnderTheDisk) {
