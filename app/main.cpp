@@ -18,7 +18,7 @@
 namespace {
 
 constexpr const char* kExitCodesHelp =
-    "Exit codes: 0 ok, 1 run ended abnormally (numerical failure; outputs so far kept),\n"
+    "Exit codes: 0 ok, 1 run ended abnormally (numerical failure, bodies colliding; outputs so far kept),\n"
     "            2 bad input (case file, mesh, airfoil file, arguments; nothing written),\n"
     "            3 I/O error, 4 internal error.";
 

@@ -177,6 +177,7 @@ std::string status_text(snapshot::RunStatus s) {
     case snapshot::RunStatus::NumericalFailure: return "numerical failure";
     case snapshot::RunStatus::Interrupted: return "interrupted";
     case snapshot::RunStatus::OutOfMemory: return "out of memory";
+    case snapshot::RunStatus::Collision: return "collision";
   }
   return "unknown";
 }
@@ -187,6 +188,7 @@ std::string status_css(snapshot::RunStatus s) {
     case snapshot::RunStatus::NumericalFailure: return "fail";
     case snapshot::RunStatus::Interrupted: return "warn";
     case snapshot::RunStatus::OutOfMemory: return "fail";
+    case snapshot::RunStatus::Collision: return "fail";
   }
   return "warn";
 }

@@ -123,7 +123,7 @@ struct ReportView {
   std::string generator;  ///< "upanel report (upanel 0.1.0, git abc1234)"
   std::string generated;  ///< "2026-12-14 18:39 UTC"
   bool comparison = false;
-  std::string status_text;         ///< single run: "completed", "numerical failure", "interrupted"
+  std::string status_text;         ///< single run: "completed", "numerical failure", "interrupted", "collision"
   std::string status_css;          ///< "ok", "fail", "warn"
   std::string status_message;      ///< what happened when not completed
   std::vector<Fact> facts;         ///< header grid

@@ -1,4 +1,5 @@
-// Bodies overlapping at the start of a run: a vertex of one body inside another's closed surface.
+// Bodies overlapping, at the start of a run and at every time step: a vertex of one body
+// inside another's closed surface.
 #pragma once
 
 #include <Eigen/Core>
@@ -6,7 +7,9 @@
 #include <string>
 #include <vector>
 
+#include "solver/body_set.hpp"
 #include "solver/kernels/panels.hpp"
+#include "solver/kinematics.hpp"
 #include "solver/simulation_input.hpp"
 
 namespace upanel::solver {
@@ -66,5 +69,55 @@ struct Overlap {
 /// `meshes` as for bodies_at_start, so the bodies are not built (nor remeshed) a second time.
 void require_no_overlap_at_start(const SimulationInput& input, const std::vector<geometry::PanelMesh>& meshes,
                                  const OverlapOptions& options = {});
+
+/// The run's account of an overlap found at a time step, naming both bodies, the time and
+/// the step: "bodies 'small' and 'big' overlap at t = 0.42 s (step 21): vertex 12 of 'small'
+/// at (x, y, z) m is inside 'big' (...)". `names` in case order.
+[[nodiscard]] std::string describe_overlap(const Overlap& overlap, const std::vector<std::string>& names, double t,
+                                           int step);
+
+/// Checks the bodies of a run for overlap at every time step, at a cost far below a step's:
+/// - pairs related as ancestor and descendant are skipped (as at t = 0, unless
+///   options.check_attached);
+/// - a pair whose relative pose has not changed since it was last found clear is clear
+///   (bodies that do not move relative to each other are tested once);
+/// - a pair whose world bounding boxes (the body-frame boxes, rotated) do not intersect is
+///   clear;
+/// - only the remaining pairs get find_overlap's winding-number test.
+class OverlapWatch {
+ public:
+  /// `bodies` as built (body-frame meshes), `parents` of the kinematic tree (KinematicTree::parents).
+  OverlapWatch(const BodySet& bodies, const std::vector<int>& parents, const OverlapOptions& options = {});
+
+  /// The first overlap of the bodies as placed (BodySet::place: states and world vertices),
+  /// or none. Pairs in case order, the lower index first.
+  [[nodiscard]] std::optional<Overlap> check(const BodySet& placed);
+
+  /// What the checks so far did with the pairs they looked at.
+  struct Counts {
+    long long unmoved = 0;         ///< pairs clear since their last test: same relative pose
+    long long boxes_disjoint = 0;  ///< pairs clear by their bounding boxes
+    long long tested = 0;          ///< pairs given the winding-number test
+  };
+  [[nodiscard]] const Counts& counts() const { return counts_; }
+
+ private:
+  struct Body {
+    Eigen::Vector3d centre, half;  ///< body-frame bounding box of the mesh [m]
+    double reach = 0.0;            ///< largest distance of a box corner from the body origin [m]
+    double size = 0.0;             ///< box diagonal [m]
+  };
+  /// A pair's relative pose (the second body in the first's frame) when last found clear.
+  struct Clear {
+    bool known = false;
+    Pose relative;
+  };
+
+  OverlapOptions options_;
+  std::vector<Body> body_;
+  std::vector<std::vector<bool>> skip_;
+  std::vector<std::vector<Clear>> clear_;  ///< [a][b], a < b
+  Counts counts_;
+};
 
 }  // namespace upanel::solver

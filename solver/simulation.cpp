@@ -16,6 +16,7 @@
 #include "solver/body_set.hpp"
 #include "solver/linear_system.hpp"
 #include "solver/loads.hpp"
+#include "solver/overlap.hpp"
 #include "solver/snapshot/diagnostics.hpp"
 #include "solver/wake.hpp"
 #include "solver/wake_influence.hpp"
@@ -251,7 +252,11 @@ namespace {
 class Stepper {
  public:
   Stepper(const SimulationInput& spec, Simulation::State& st, snapshot::RunSummary& summary)
-      : spec_(spec), st_(st), summary_(summary), sums_(spec.wake, st.kernels.wake, summary.diagnostics) {
+      : spec_(spec),
+        st_(st),
+        summary_(summary),
+        sums_(spec.wake, st.kernels.wake, summary.diagnostics),
+        overlap_(st.bodies, st.tree->parents()) {
     summary_.diagnostics[std::string(diagnostics::kCoreRadius)] = st.kernels.core;
     st_.bodies.speed_scale = 0.0;
   }
@@ -266,19 +271,20 @@ class Stepper {
   [[nodiscard]] BodySystem::Placement placement_at(int k) const;
   void rollup();
   [[nodiscard]] snapshot::Snapshot make_snapshot(int k, double t) const;
-  void fail(const std::string& message);
+  void fail(const std::string& message, snapshot::RunStatus status = snapshot::RunStatus::NumericalFailure);
 
   const SimulationInput& spec_;
   Simulation::State& st_;
   snapshot::RunSummary& summary_;
   WakeSums sums_;
+  OverlapWatch overlap_;
   bool failed_ = false;
 };
 
-void Stepper::fail(const std::string& message) {
+void Stepper::fail(const std::string& message, snapshot::RunStatus status) {
   if (failed_) return;
   failed_ = true;
-  summary_.status = snapshot::RunStatus::NumericalFailure;
+  summary_.status = status;
   summary_.message = message;
 }
 
@@ -396,6 +402,16 @@ StepResult Stepper::step(int k) {
   // 1. The wake moves with last step's velocities (eq. 14), the bodies to their new placement.
   if (!steady_solution && k > 1 - (spec_.time.start == TimeSpec::Start::Steady ? 1 : 0)) st_.wakes.convect(dt);
   st_.bodies.place(t, *st_.tree, spec_.freestream);
+  // Bodies the prescribed motions drive into each other: the step would be solved for bodies
+  // inside each other, which means nothing (and fails the linear solve or the rollup some steps
+  // on), so the run ends here, before anything of this step is written.
+  if (const std::optional<Overlap> o = overlap_.check(st_.bodies)) {
+    std::vector<std::string> names;
+    for (const BodyRuntime& rt : st_.bodies.bodies) names.push_back(rt.spec.name);
+    fail(describe_overlap(*o, names, t, k), snapshot::RunStatus::Collision);
+    summary_.phase_seconds["geometry"] += seconds_since(t0);
+    return {};
+  }
   if (!steady_solution)
     summary_.diagnostics[std::string(diagnostics::kPointsKeptOutside)] +=
         static_cast<double>(st_.wakes.keep_outside(st_.bodies));
@@ -537,8 +553,13 @@ snapshot::RunSummary Simulation::run(const std::vector<StepObserver*>& observers
     result.one_time_seconds =
         phase["factorisation"] - factorisation0 + (k == first ? phase["assembly"] - assembly0 : 0.0);
     result.wake_seconds = phase["rollup"] + phase["wake_influence"] - wake0;
+    // A collision's message names its step and time itself; the numerical ones get the step.
+    const auto say_step = [&] {
+      if (summary.status == snapshot::RunStatus::NumericalFailure)
+        summary.message = "step " + std::to_string(k) + ": " + summary.message;
+    };
     if (stepper.failed() && result.loads.empty()) {
-      summary.message = "step " + std::to_string(k) + ": " + summary.message;
+      say_step();
       break;
     }
     const Clock::time_point t0 = Clock::now();
@@ -547,7 +568,7 @@ snapshot::RunSummary Simulation::run(const std::vector<StepObserver*>& observers
     ++summary.steps_completed;
     summary.wake_panels = result.snapshot.num_faces() - total_panels_;
     if (stepper.failed()) {
-      summary.message = "step " + std::to_string(k) + ": " + summary.message;
+      say_step();
       break;
     }
   }

@@ -94,8 +94,9 @@ class Simulation {
   /// Steps the run will report (1 for a steady solve; steps or steps + 1 with a steady start).
   [[nodiscard]] int total_steps() const;
 
-  /// Runs the case and reports every step to the observers. Numerical trouble ends the run
-  /// with a status in the summary; steps reported before it stay valid.
+  /// Runs the case and reports every step to the observers. Numerical trouble, or bodies
+  /// overlapping at a step (OverlapWatch: status Collision, that step not reported), ends the
+  /// run with a status in the summary; steps reported before it stay valid.
   snapshot::RunSummary run(const std::vector<StepObserver*>& observers);
 
   /// Makes the next run() continue after `last`, a complete snapshot this case wrote (upanel

@@ -34,7 +34,7 @@ upanel_gtest(solver_unit_test unit 60 upanel::solver unit/solver/surface_velocit
              unit/solver/run_estimate_test.cpp)
 # The ETA of `upanel run` (app/progress.cpp, compiled in: app/ is no library) on recorded runs.
 upanel_gtest(progress_eta_test unit 60 upanel::solver unit/app/progress_eta_test.cpp ${PROJECT_SOURCE_DIR}/app/progress.cpp)
-# Bodies overlapping at t = 0 (solver/overlap.hpp).
+# Bodies overlapping at t = 0 and at every step (solver/overlap.hpp).
 upanel_gtest(overlap_test unit 60 upanel::case_file unit/solver/overlap_test.cpp)
 upanel_gtest(steady_validation_test validation 300 upanel::solver validation/steady_validation_test.cpp)
 upanel_gtest(unsteady_validation_test validation 300 upanel::solver validation/unsteady_validation_test.cpp)
@@ -87,6 +87,10 @@ add_test(NAME resume_relative COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cases/res
 set_tests_properties(resume_relative PROPERTIES LABELS cases TIMEOUT 120)
 add_test(NAME mesh_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cases/mesh_cli_test.sh $<TARGET_FILE:upanel> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/mesh_cli_runs)
 set_tests_properties(mesh_cli PROPERTIES LABELS cases TIMEOUT 120)
+# Bodies driven into each other part-way through a run: status collision, the steps before kept.
+add_test(NAME overlap_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hostile/overlap_test.sh $<TARGET_FILE:upanel>
+                                  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/overlap_cli_runs)
+set_tests_properties(overlap_cli PROPERTIES LABELS cases TIMEOUT 120)
 # Phase lines and the ETA on a real run; alone, since it measures time (RUN_SERIAL).
 add_test(NAME progress COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cases/progress_test.sh $<TARGET_FILE:upanel>
                                ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/progress_runs)

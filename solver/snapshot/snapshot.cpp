@@ -11,6 +11,7 @@ std::string to_string(RunStatus status) {
     case RunStatus::NumericalFailure: return "numerical_failure";
     case RunStatus::Interrupted: return "interrupted";
     case RunStatus::OutOfMemory: return "out_of_memory";
+    case RunStatus::Collision: return "collision";
   }
   throw std::invalid_argument("to_string: RunStatus value " + std::to_string(static_cast<int>(status)) +
                               " is not an enumerator");
@@ -21,8 +22,9 @@ RunStatus run_status_from_string(const std::string& text) {
   if (text == "numerical_failure") return RunStatus::NumericalFailure;
   if (text == "interrupted") return RunStatus::Interrupted;
   if (text == "out_of_memory") return RunStatus::OutOfMemory;
+  if (text == "collision") return RunStatus::Collision;
   throw std::invalid_argument("unknown run status '" + text +
-                              "' (expected completed, numerical_failure, interrupted or out_of_memory)");
+                              "' (expected completed, numerical_failure, interrupted, out_of_memory or collision)");
 }
 
 }  // namespace upanel::snapshot

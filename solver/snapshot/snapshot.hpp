@@ -48,11 +48,14 @@ struct Snapshot {
   [[nodiscard]] int num_faces() const { return static_cast<int>(faces.rows()); }
 };
 
-/// How a run ended.
-enum class RunStatus { Completed, NumericalFailure, Interrupted, OutOfMemory };
+/// How a run ended. Collision: two bodies overlap at a time step (their prescribed motions
+/// bring them together), a fault of the case rather than of the numerics; the steps before it
+/// are written, the overlapping one is not. OutOfMemory: an allocation failed part-way; the
+/// steps before it are written.
+enum class RunStatus { Completed, NumericalFailure, Interrupted, Collision, OutOfMemory };
 
 /// Text form used in manifest.json: "completed", "numerical_failure", "interrupted",
-/// "out_of_memory".
+/// "collision", "out_of_memory".
 [[nodiscard]] std::string to_string(RunStatus status);
 /// Inverse of to_string; throws std::invalid_argument for unknown text.
 [[nodiscard]] RunStatus run_status_from_string(const std::string& text);

@@ -144,10 +144,11 @@ void expect_io_error(F&& f, std::initializer_list<std::string> parts) {
 // ------------------------------------------------------------------------------------------
 
 TEST(RunStatusText, RoundTripsAndRejectsUnknown) {
-  for (snapshot::RunStatus s :
-       {snapshot::RunStatus::Completed, snapshot::RunStatus::NumericalFailure, snapshot::RunStatus::Interrupted})
+  for (snapshot::RunStatus s : {snapshot::RunStatus::Completed, snapshot::RunStatus::NumericalFailure,
+                                snapshot::RunStatus::Interrupted, snapshot::RunStatus::Collision})
     EXPECT_EQ(snapshot::run_status_from_string(to_string(s)), s);
   EXPECT_EQ(to_string(snapshot::RunStatus::NumericalFailure), "numerical_failure");
+  EXPECT_EQ(to_string(snapshot::RunStatus::Collision), "collision");
   EXPECT_THROW((void)snapshot::run_status_from_string("done"), std::invalid_argument);
 }
 

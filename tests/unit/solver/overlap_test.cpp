@@ -1,7 +1,9 @@
-// Bodies overlapping at t = 0: the solid-angle winding number of the doublet kernel
-// (-1 inside, 0 outside a closed outward surface) and the case-level check built on it.
+// Bodies overlapping: the solid-angle winding number of the doublet kernel (-1 inside, 0
+// outside a closed outward surface), the case-level check at t = 0 built on it, and the check
+// at every time step of a run (OverlapWatch, run status Collision).
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <string>
 
 #include "common/errors.hpp"
@@ -9,6 +11,7 @@
 #include "solver/kernels/panels.hpp"
 #include "solver/overlap.hpp"
 #include "solver/simulation.hpp"
+#include "solver/snapshot/snapshot.hpp"
 
 namespace upanel {
 namespace {
@@ -118,6 +121,162 @@ TEST(Overlap, AttachedBodiesAreNotCheckedUnlessAsked) {
   solver::OverlapOptions all;
   all.check_attached = true;
   EXPECT_THROW(check_overlap(two_spheres(1.2, "first"), all), InputError);
+}
+
+// ---------------------------------------------------------------------------------------
+// Every time step (OverlapWatch)
+
+/// A small sphere flying along x through a large one at rest in a 5 m/s stream: the first
+/// overlap comes some steps after the start.
+const char* const kFlyThrough =
+    "name: fly_through\nfreestream: [5, 0, 0]\nbodies:\n"
+    "  - name: small\n    placement: {position: [-2.5, 0, 0]}\n    motion: {velocity: [8, 0, 0]}\n"
+    "    geometry: {type: sphere, radius: 0.3, axial_panels: 8, azimuthal_panels: 12}\n"
+    "  - name: big\n"
+    "    geometry: {type: sphere, radius: 1.0, axial_panels: 12, azimuthal_panels: 16}\n"
+    "time: {dt: 0.02, steps: 40}\n";
+
+/// The bodies of a case, built and ready to be placed.
+struct Placed {
+  std::vector<solver::BodySpec> specs;
+  solver::BodySet bodies;
+  std::unique_ptr<solver::KinematicTree> tree;
+  Eigen::Vector3d freestream;
+
+  explicit Placed(const std::string& yaml) {
+    const solver::SimulationInput input = case_file::parse_case(yaml, "watch.yaml").input;
+    specs = input.bodies;
+    freestream = input.freestream;
+    std::vector<InputProblem> problems;
+    bodies = solver::BodySet::build(specs, problems);
+    EXPECT_TRUE(problems.empty());
+    tree = std::make_unique<solver::KinematicTree>(specs);
+  }
+  void place(double t) { bodies.place(t, *tree, freestream); }
+  /// Every body in the world frame as placed, for find_overlap.
+  [[nodiscard]] std::vector<solver::BodySurface> surfaces() const {
+    std::vector<solver::BodySurface> out;
+    for (const solver::BodyRuntime& rt : bodies.bodies)
+      out.push_back(
+          {rt.spec.name, bodies.vertices.middleRows(rt.vertex_offset, rt.mesh.num_vertices()), rt.mesh.faces});
+    return out;
+  }
+};
+
+TEST(OverlapWatch, FindsTheFirstOverlappingStepAsTheFullTestDoes) {
+  Placed p(kFlyThrough);
+  solver::OverlapWatch watch(p.bodies, p.tree->parents());
+  const std::vector<std::vector<bool>> none(2, std::vector<bool>(2, false));
+  int first_full = -1, first_watch = -1;
+  std::optional<solver::Overlap> full, seen;
+  for (int k = 0; k <= 40 && (first_full < 0 || first_watch < 0); ++k) {
+    p.place(0.02 * k);
+    if (first_full < 0 && (full = solver::find_overlap(p.surfaces(), none))) first_full = k;
+    if (first_watch < 0 && (seen = watch.check(p.bodies))) first_watch = k;
+  }
+  ASSERT_GT(first_full, 1);  // clear at the start, overlapping before the end
+  EXPECT_EQ(first_watch, first_full);
+  ASSERT_TRUE(seen.has_value());
+  EXPECT_EQ(seen->inner, full->inner);
+  EXPECT_EQ(seen->outer, full->outer);
+  EXPECT_EQ(seen->vertex, full->vertex);
+  // Far apart first (boxes), then tested each step while the boxes meet: the pair moves.
+  EXPECT_GT(watch.counts().boxes_disjoint, 0);
+  EXPECT_GT(watch.counts().tested, 0);
+  EXPECT_EQ(watch.counts().unmoved, 0);
+}
+
+TEST(OverlapWatch, BodiesThatDoNotMoveRelativeToEachOtherAreTestedOnce) {
+  // Side by side (their boxes overlap, the spheres do not), flying together through still air.
+  Placed p(
+      "name: formation\nfreestream: [0, 0, 0]\nbodies:\n"
+      "  - name: first\n    motion: {velocity: [-10, 0, 0], rotation: {rate_deg_s: 30}}\n"
+      "    geometry: {type: sphere, radius: 1.0, axial_panels: 12, azimuthal_panels: 16}\n"
+      "  - name: second\n    placement: {position: [1.2, 1.2, 0]}\n    motion: {velocity: [-10, 0, 0]}\n"
+      "    geometry: {type: sphere, radius: 0.5, axial_panels: 8, azimuthal_panels: 12}\n"
+      "time: {dt: 0.02, steps: 30}\n");
+  solver::OverlapWatch watch(p.bodies, p.tree->parents());
+  for (int k = 0; k <= 30; ++k) {
+    p.place(0.02 * k);
+    EXPECT_FALSE(watch.check(p.bodies)) << "step " << k;
+  }
+  // 'first' spins about its own centre: the pair's relative pose changes every step.
+  EXPECT_EQ(watch.counts().tested, 31);
+  EXPECT_EQ(watch.counts().unmoved, 0);
+
+  Placed still(
+      "name: formation\nfreestream: [0, 0, 0]\nbodies:\n"
+      "  - name: first\n    motion: {velocity: [-10, 0, 0]}\n"
+      "    geometry: {type: sphere, radius: 1.0, axial_panels: 12, azimuthal_panels: 16}\n"
+      "  - name: second\n    placement: {position: [1.2, 1.2, 0]}\n    motion: {velocity: [-10, 0, 0]}\n"
+      "    geometry: {type: sphere, radius: 0.5, axial_panels: 8, azimuthal_panels: 12}\n"
+      "time: {dt: 0.02, steps: 30}\n");
+  solver::OverlapWatch once(still.bodies, still.tree->parents());
+  for (int k = 0; k <= 30; ++k) {
+    still.place(0.02 * k);
+    EXPECT_FALSE(once.check(still.bodies)) << "step " << k;
+  }
+  EXPECT_EQ(once.counts().tested, 1);
+  EXPECT_EQ(once.counts().unmoved, 30);
+  EXPECT_EQ(once.counts().boxes_disjoint, 0);
+}
+
+TEST(OverlapWatch, AttachedBodiesAreNotChecked) {
+  // 'second' spins inside 'first' (its parent), overlapping by design.
+  Placed p(
+      "name: attached\nfreestream: [10, 0, 0]\nbodies:\n"
+      "  - name: first\n    geometry: {type: sphere, radius: 1.0, axial_panels: 12, azimuthal_panels: 16}\n"
+      "  - name: second\n    parent: first\n    placement: {position: [0.9, 0, 0]}\n"
+      "    motion: {rotation: {rate_deg_s: 90}}\n"
+      "    geometry: {type: sphere, radius: 0.5, axial_panels: 8, azimuthal_panels: 12}\n"
+      "time: {dt: 0.02, steps: 5}\n");
+  solver::OverlapWatch watch(p.bodies, p.tree->parents());
+  for (int k = 0; k <= 5; ++k) {
+    p.place(0.02 * k);
+    EXPECT_FALSE(watch.check(p.bodies));
+  }
+  EXPECT_EQ(watch.counts().tested + watch.counts().unmoved + watch.counts().boxes_disjoint, 0);
+  solver::OverlapOptions all;
+  all.check_attached = true;
+  solver::OverlapWatch strict(p.bodies, p.tree->parents(), all);
+  EXPECT_TRUE(strict.check(p.bodies));
+}
+
+/// Records the step and time of every step a run reports.
+struct StepLog : solver::StepObserver {
+  std::vector<int> steps;
+  std::vector<double> times;
+  void on_step(const solver::StepResult& r) override {
+    steps.push_back(r.snapshot.step);
+    times.push_back(r.snapshot.time);
+  }
+};
+
+TEST(OverlapWatch, RunEndsWithCollisionBeforeTheOverlappingStep) {
+  // The first overlapping step, from the full test.
+  Placed p(kFlyThrough);
+  const std::vector<std::vector<bool>> none(2, std::vector<bool>(2, false));
+  int first = -1;
+  for (int k = 1; k <= 40 && first < 0; ++k) {
+    p.place(0.02 * k);
+    if (solver::find_overlap(p.surfaces(), none)) first = k;
+  }
+  ASSERT_GT(first, 1);
+
+  solver::Simulation sim(case_file::parse_case(kFlyThrough, "fly_through.yaml").input);
+  StepLog log;
+  const snapshot::RunSummary summary = sim.run({&log});
+  EXPECT_EQ(summary.status, snapshot::RunStatus::Collision);
+  EXPECT_EQ(to_string(summary.status), "collision");
+  // Impulsive start: steps 1 .. first - 1 are reported, the overlapping one is not.
+  EXPECT_EQ(summary.steps_completed, first - 1);
+  ASSERT_EQ(static_cast<int>(log.steps.size()), first - 1);
+  EXPECT_EQ(log.steps.back(), first - 1);
+  char at[96];
+  std::snprintf(at, sizeof at, "bodies 'small' and 'big' overlap at t = %g s (step %d): vertex ", 0.02 * first, first);
+  EXPECT_EQ(summary.message.rfind(at, 0), 0u) << summary.message;
+  EXPECT_NE(summary.message.find("of 'small' at ("), std::string::npos) << summary.message;
+  EXPECT_NE(summary.message.find(") m is inside 'big'"), std::string::npos) << summary.message;
 }
 
 }  // namespace
