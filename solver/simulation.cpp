@@ -141,6 +141,20 @@ Simulation::Simulation(SimulationInput spec) : spec_(std::move(spec)), state_(st
     }
   }
 
+  // Chordwise resolution: lift converges from above and slowly at first. The default wing
+  // (02_wing_steady: NACA 0012, AR 6, 5 deg) against 32 panels per surface: 2 gives +1128 %,
+  // 4 +134 %, 8 +12 %, 12 +2.2 %, 16 +0.5 % (docs/case-format.md, "Ranges").
+  constexpr int kMinChordwisePanels = 10;
+  for (const BodySpec& body : spec_.bodies)
+    for (const ComponentSpec& c : body.components)
+      if (c.kind == ComponentSpec::Kind::Wing && c.wing.chordwise_panels < kMinChordwisePanels) {
+        warnings_.push_back("body '" + body.name + "', component '" + c.name + "': chordwise_panels " +
+                            std::to_string(c.wing.chordwise_panels) +
+                            " per surface is too coarse for loads (on a NACA 0012 wing of aspect ratio 6, 8 "
+                            "panels give a lift 12 % high and 4 give 134 %; 12 are within about 2 %)");
+        break;
+      }
+
   // Probes: the panel whose centroid (body frame) is nearest the probe point.
   for (std::size_t p = 0; p < spec_.probes.size(); ++p) {
     const ProbeSpec& probe = spec_.probes[p];

@@ -8,6 +8,7 @@
 // read_motion.cpp, case_checks.cpp and overrides.cpp.
 #include "solver/case_file/case_parser.hpp"
 
+#include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
@@ -50,13 +51,13 @@ Eigen::Vector3d read_freestream(Diagnostics& d, const Item& it, YAML::Node echo)
     MapView m(d, it, echo);
     m.flow();
     m.check_keys({"speed", "alpha_deg", "beta_deg"});
-    const double speed = m.required_number("speed", {0.0, kInf, false, false, "m/s"}).value_or(0.0);
+    const double speed = m.required_number("speed", kSpeed).value_or(0.0);
     const double a = m.number_or("alpha_deg", 0.0, {-180.0, 180.0, false, false, "deg"}) * kDeg;
     const double b = m.number_or("beta_deg", 0.0, {-90.0, 90.0, false, false, "deg"}) * kDeg;
     return speed * Eigen::Vector3d(std::cos(a) * std::cos(b), -std::sin(b), std::sin(a) * std::cos(b));
   }
   if (it.node.IsSequence()) {
-    const Eigen::Vector3d v = read_vec3(d, it, {-kInf, kInf, false, false, "m/s"}).value_or(Eigen::Vector3d::Zero());
+    const Eigen::Vector3d v = read_vec3(d, it, kVelocityComponent).value_or(Eigen::Vector3d::Zero());
     echo = echo_vec3(v);
     return v;
   }
@@ -116,7 +117,7 @@ BodyInput read_body(Diagnostics& d, const Item& it, const fs::path& base_dir, YA
     echo.remove("placement");
     if (!body.spec.motion.path.empty()) body.spec.placement = path_pose(body.spec.motion.path, 0.0);
   }
-  body.spec.transpiration = m.number_or("transpiration", 0.0, {-kInf, kInf, false, false, "m/s"});
+  body.spec.transpiration = m.number_or("transpiration", 0.0, kVelocityComponent);
   if ((body.trim = m.get("trim"))) read_trim(d, body, m.echo_child("trim"));
   if ((body.downwash = m.get("downwash"))) read_downwash(d, body, m.echo_child("downwash"));
   // The body's reference keys as given; the values it runs with are echoed by resolve_reference.
@@ -151,7 +152,7 @@ void read_time(Diagnostics& d, const Item& it, TimeSpec& t, YAML::Node echo) {
   MapView m(d, it, echo);
   m.check_keys({"dt", "steps", "end_time", "start", "start_rows"});
   if (!m.valid()) return;
-  const std::optional<double> dt = m.required_number("dt", {0.0, kInf, true, false, "s"});
+  const std::optional<double> dt = m.required_number("dt", {0.0, kMaxTime, true, false, "s", kTimeWhy});
   t.dt = dt.value_or(0.0);
   const std::optional<Item> steps = m.get("steps");
   const std::optional<Item> end = m.get("end_time");
@@ -162,7 +163,7 @@ void read_time(Diagnostics& d, const Item& it, TimeSpec& t, YAML::Node echo) {
   } else if (steps) {
     t.steps = m.int_or("steps", 0, 1);
   } else if (end) {
-    const std::optional<double> e = m.number("end_time", {0.0, kInf, true, false, "s"});
+    const std::optional<double> e = m.number("end_time", {0.0, kMaxTime, true, false, "s", kTimeWhy});
     if (e && dt) {
       const double n = std::round(*e / *dt);
       if (n < 1.0 || std::abs(n * *dt - *e) > kWholeStepsTolerance * *e) {
@@ -199,7 +200,7 @@ void read_wake(Diagnostics& d, const Item& it, WakeOptions& w, YAML::Node echo) 
   w.rollup = m.choice_or("rollup", kRollups, w.rollup);
   w.shed_fraction = m.number_or("shed_fraction", w.shed_fraction, {0.0, 1.0, true, false, ""});
   w.core = m.choice_or("core", kCores, w.core);
-  w.core_radius = m.number_or("core_radius", w.core_radius, {0.0, kInf, false, false, "m"});
+  w.core_radius = m.number_or("core_radius", w.core_radius, {0.0, kMaxLength, false, false, "m", kLengthWhy});
   w.body_influence = m.choice_or("body_influence", kBodyInfluences, w.body_influence);
   w.near_core_factor = m.number_or("near_core_factor", w.near_core_factor, {0.0, 2.0, false, false, ""});
   w.max_rows = m.int_or("max_rows", w.max_rows, 0);
@@ -558,6 +559,24 @@ CaseFile parse_case(const std::string& yaml_text, const std::string& source_name
       p.column = e.mark.column + 1;
     }
     p.message = "malformed YAML: " + e.msg;
+    if (dynamic_cast<const YAML::DeepRecursion*>(&e) != nullptr) {
+      p.message = "malformed YAML: nested deeper than " +
+                  std::to_string(dynamic_cast<const YAML::DeepRecursion&>(e).depth()) +
+                  " levels, the most the YAML reader follows; expected a case file (a few levels of maps and lists)";
+    } else if (p.line > 0) {
+      // A tab in a line's indentation is the usual cause of block-structure errors there.
+      std::size_t at = 0;
+      for (int l = 1; l < p.line && at != std::string::npos; ++l) {
+        at = yaml_text.find('\n', at);
+        if (at != std::string::npos) ++at;
+      }
+      std::size_t end = at == std::string::npos ? at : yaml_text.find('\n', at);
+      const std::string line =
+          at == std::string::npos ? "" : yaml_text.substr(at, end == std::string::npos ? end : end - at);
+      const std::size_t indent_end = line.find_first_not_of(" \t");
+      if (line.substr(0, indent_end).find('\t') != std::string::npos)
+        p.message += " (this line is indented with a tab: YAML indents with spaces only)";
+    }
     d.add(std::move(p));
     YAML::Node scratch;
     apply_overrides(d, scratch, overrides);  // so their syntax problems come in the same report

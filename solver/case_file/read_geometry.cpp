@@ -175,7 +175,7 @@ bool read_wing(MapView& g, const fs::path& base_dir, ComponentInput& out) {
       geometry::WingStation ws;
       ws.y = s.required_number("y", kCoordinate).value_or(static_cast<double>(i));
       const bool last = i + 1 == st->node.size();
-      const Limits chord_limits{0.0, kInf, !last, false, "m"};  // only the tip may be pointed
+      const Limits chord_limits{0.0, kMaxLength, !last, false, "m", kLengthWhy};  // only the tip may be pointed
       if (elliptic && i > 0) {
         ws.chord = s.number("chord", chord_limits).value_or(-1.0);  // -1: from the ellipse below
         given_chords.resize(i + 1);
@@ -226,7 +226,7 @@ bool read_wing(MapView& g, const fs::path& base_dir, ComponentInput& out) {
       }
       tip_chord = 0.0;
     } else {
-      tip_chord = g.number_or("tip_chord", tip_chord, {0.0, kInf, false, false, "m"});
+      tip_chord = g.number_or("tip_chord", tip_chord, {0.0, kMaxLength, false, false, "m", kLengthWhy});
     }
     const double sweep = g.number_or("sweep_deg", 0.0, kHalfTurn);
     const double dihedral = g.number_or("dihedral_deg", 0.0, kHalfTurn);
@@ -384,7 +384,8 @@ std::optional<Eigen::MatrixX2d> read_profile(Diagnostics& d, const Item& it, YAM
       continue;
     }
     const std::optional<double> x = read_number(d, element(row, row.node[0], 0), kCoordinate);
-    const std::optional<double> r = read_number(d, element(row, row.node[1], 1), {0.0, kInf, false, false, "m"});
+    const std::optional<double> r =
+        read_number(d, element(row, row.node[1], 1), {0.0, kMaxLength, false, false, "m", kLengthWhy});
     if (!x || !r) {
       ok = false;
       continue;
@@ -616,7 +617,7 @@ ReferenceInput read_reference(Diagnostics& d, const std::optional<Item>& it, YAM
   r.chord = m.number("chord", kLength);
   r.span = m.number("span", kLength);
   r.moment_point = m.vec3("moment_point", kCoordinate);
-  r.velocity = m.number("velocity", {0.0, kInf, false, false, "m/s"});
+  r.velocity = m.number("velocity", kSpeed);
   r.velocity_mode = m.choice("velocity_mode", kVelocityModes);
   r.density = m.number("density", {0.0, kInf, true, false, "kg/m^3"});
   return r;

@@ -30,8 +30,8 @@ constexpr int kMaxTableProblems = 10;
 /// normalised value printed in the resolved case reads back bit for bit); others are scaled.
 constexpr double kUnitLengthTolerance = 1e-14;
 
-constexpr Limits kVelocity{-kInf, kInf, false, false, "m/s"};
-constexpr Limits kTime{-kInf, kInf, false, false, "s"};
+constexpr Limits kVelocity = kVelocityComponent;
+constexpr Limits kTime{-kMaxTime, kMaxTime, false, false, "s", kTimeWhy};
 
 /// A direction: a non-zero vector, scaled to unit length; echoed as the unit vector.
 std::optional<Eigen::Vector3d> read_direction(MapView& m, const std::string& key) {
@@ -300,7 +300,7 @@ std::vector<Oscillation> read_oscillations(Diagnostics& d, const Item& it, YAML:
       m.check_keys(kHeaveKeys, "for kind 'heave'");
       o.direction = read_direction(m, "direction").value_or(o.direction);
       m.echo("direction", echo_vec3(o.direction));
-      o.amplitude = m.required_number("amplitude", {0.0, kInf, false, false, "m"}).value_or(0.0);
+      o.amplitude = m.required_number("amplitude", {0.0, kMaxLength, false, false, "m", kLengthWhy}).value_or(0.0);
     } else {
       m.check_keys(kPitchKeys, "for kind 'pitch'");
       o.direction = Eigen::Vector3d::UnitY();  // body y: spanwise, positive = nose up
@@ -309,7 +309,8 @@ std::vector<Oscillation> read_oscillations(Diagnostics& d, const Item& it, YAML:
       o.point = m.vec3_or("point", o.point, kCoordinate);
       o.amplitude = m.required_number("amplitude_deg", {0.0, 180.0, false, false, "deg"}).value_or(0.0);
     }
-    o.frequency_hz = m.required_number("frequency_hz", {0.0, kInf, true, false, "Hz"}).value_or(1.0);
+    o.frequency_hz = m.required_number("frequency_hz", {0.0, 1e6, true, false, "Hz", "beyond 1 MHz is a unit mistake"})
+                         .value_or(1.0);
     o.phase_deg = m.number_or("phase_deg", 0.0, kAngle);
     out.push_back(o);
     echo.push_back(entry);
@@ -434,8 +435,8 @@ void read_downwash(Diagnostics& d, BodyInput& body, YAML::Node echo) {
       w.axis = axis.normalized();
       m.echo("axis", echo_vec3(w.axis));
     }
-    const std::optional<double> radius = m.required_number("radius", {0.0, kInf, true, false, "m"});
-    const std::optional<double> tip = m.required_number("tip_speed", {0.0, kInf, true, false, "m/s"});
+    const std::optional<double> radius = m.required_number("radius", kLength);
+    const std::optional<double> tip = m.required_number("tip_speed", {0.0, kMaxSpeed, true, false, "m/s", kSpeedWhy});
     if (!radius || !tip) return;
     w.radius = *radius;
     w.tip_speed = *tip;

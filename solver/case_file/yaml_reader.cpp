@@ -101,6 +101,7 @@ std::string describe_limits(const Limits& l) {
     s = "a finite number";
   }
   if (*l.unit) s += std::string(" [") + l.unit + "]";
+  if (*l.why) s += std::string(" (") + l.why + ")";
   return s;
 }
 
@@ -115,7 +116,21 @@ std::optional<double> read_number(Diagnostics& d, const Item& it, const Limits& 
     return std::nullopt;
   }
   if (!limits.contains(v)) {
-    d.report(it.mark, it.field, "got " + it.node.Scalar() + ", expected " + describe_limits(limits));
+    // As written when short; a number written with hundreds of digits is shown in short form.
+    const std::string got = it.node.Scalar().size() <= 24 ? it.node.Scalar() : format_sig(v, 6);
+    // A physical bound (one with a reason) is named only when it is the side exceeded: "got -1,
+    // expected > 0 [m]" reads better than the whole interval with a reason that does not apply.
+    Limits shown = limits;
+    if (*limits.why) {
+      const bool below = limits.lo_open ? !(v > limits.lo) : !(v >= limits.lo);
+      if (below) {
+        shown.hi = kInf;
+        shown.why = "";
+      } else {
+        shown.lo = -kInf;
+      }
+    }
+    d.report(it.mark, it.field, "got " + got + ", expected " + describe_limits(shown));
     return std::nullopt;
   }
   return v;

@@ -113,12 +113,28 @@ struct Limits {
   bool lo_open = false;
   bool hi_open = false;
   const char* unit = "";
+  const char* why = "";  ///< the reason for a finite bound, shown when a value is outside it
 
   [[nodiscard]] bool contains(double v) const { return (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi); }
 };
 
-inline constexpr Limits kLength{0.0, kInf, true, false, "m"};  // > 0
-inline constexpr Limits kCoordinate{-kInf, kInf, false, false, "m"};
+// The finite bounds of physical inputs (docs/case-format.md, "Ranges"). Lengths are metres:
+// 1e6 m (1000 km) is beyond any body a panel method models, and the squares and cubes the
+// geometry and the kernels form (areas, r^2, volumes) stay far from overflow. Speeds are m/s:
+// the method is incompressible potential flow, and 1e4 m/s (Mach 30) bounds unit mistakes.
+// Times are seconds: 1e6 s (11.6 days) bounds a step or a path far beyond any run.
+inline constexpr double kMaxLength = 1e6;
+inline constexpr double kMaxSpeed = 1e4;
+inline constexpr double kMaxTime = 1e6;
+inline constexpr const char* kLengthWhy =
+    "lengths are metres: beyond 1000 km is a unit mistake, and areas and volumes must stay finite";
+inline constexpr const char* kSpeedWhy =
+    "speeds are m/s: beyond 10 km/s is a unit mistake for incompressible potential flow";
+inline constexpr const char* kTimeWhy = "times are seconds: beyond 1e6 s, 11.6 days, is a unit mistake";
+inline constexpr Limits kLength{0.0, kMaxLength, true, false, "m", kLengthWhy};  // > 0
+inline constexpr Limits kCoordinate{-kMaxLength, kMaxLength, false, false, "m", kLengthWhy};
+inline constexpr Limits kSpeed{0.0, kMaxSpeed, false, false, "m/s", kSpeedWhy};  // >= 0
+inline constexpr Limits kVelocityComponent{-kMaxSpeed, kMaxSpeed, false, false, "m/s", kSpeedWhy};
 inline constexpr Limits kAngle{-kInf, kInf, false, false, "deg"};
 inline constexpr Limits kHalfTurn{-90.0, 90.0, true, true, "deg"};  // sweep, dihedral, twist
 inline constexpr Limits kAnyNumber{-kInf, kInf, false, false, ""};

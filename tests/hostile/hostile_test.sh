@@ -142,5 +142,30 @@ expect 3 "report of a path out of the run directory" -- "$upanel" report "$work/
 contains "report of a path out of the run directory" "files.animation: '../../../etc/passwd' leads outside the run directory"
 if ! grep -rqs "root:x:0" "$work/tampered"; then ok "no system file's text reached the run directory"; else bad "/etc/passwd leaked into the run directory"; fi
 
+# --- Numbers: every physical input has a finite range with its reason; nonsense resolution warns.
+wing="$src/cases/02_wing_steady/case.yaml"
+expect 2 "chord of 1e200" -- "$upanel" check "$wing" --set bodies.0.geometry.chord=1e200
+contains "chord of 1e200" "bodies[0].geometry.chord: got 1e200, expected <= 1e+06 [m] (lengths are metres: beyond 1000 km is a unit mistake"
+expect 2 "span of 1e200" -- "$upanel" check "$wing" --set bodies.0.geometry.span=1e200
+contains "span of 1e200" "bodies[0].geometry.span: got 1e200, expected <= 1e+06 [m]"
+expect 2 "speed of 1e308" -- "$upanel" check "$wing" --set freestream.speed=1e308
+contains "speed of 1e308" "freestream.speed: got 1e308, expected <= 10000 [m/s] (speeds are m/s"
+expect 2 "dt of 1e308" -- "$upanel" check "$wagner" --set time.dt=1e308
+contains "dt of 1e308" "time.dt: got 1e308, expected <= 1e+06 [s] (times are seconds"
+expect 2 "core radius of 1e308" -- "$upanel" check "$wagner" --set wake.core_radius=1e308
+contains "core radius of 1e308" "wake.core_radius: got 1e308, expected <= 1e+06 [m]"
+expect 2 "a 309-digit speed" -- "$upanel" check "$wing" --set "freestream.speed=1$(printf '0%.0s' $(seq 308))"
+contains "a 309-digit speed" "freestream.speed: got 1e+308, expected <= 10000"
+expect 0 "two chordwise panels" -- "$upanel" check "$wing" --set bodies.0.geometry.chordwise_panels=2
+contains "two chordwise panels" "warning: body 'wing', component 'wing': chordwise_panels 2 per surface is too coarse for loads"
+
+# --- YAML that yaml-cpp refuses, with the reason a user can act on.
+python3 -c "print('name: deep\nbodies: ' + '[' * 5000 + ']' * 5000)" > "$work/deep.yaml"
+expect 2 "YAML nested 5000 deep" -- "$upanel" check "$work/deep.yaml"
+contains "YAML nested 5000 deep" "malformed YAML: nested deeper than"
+printf 'name: tabs\nbodies:\n\t- name: a\n' > "$work/tabs.yaml"
+expect 2 "YAML indented with a tab" -- "$upanel" check "$work/tabs.yaml"
+contains "YAML indented with a tab" "tabs.yaml:3:2: malformed YAML: illegal block entry (this line is indented with a tab: YAML indents with spaces only)"
+
 echo "hostile input: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]
