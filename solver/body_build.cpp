@@ -63,8 +63,13 @@ geometry::PanelMesh finish_component_mesh(const ComponentSpec& component, geomet
     try {
       mesh = surface::remesh_surface(mesh, component.remesh_options);
     } catch (const InputError& e) {
-      std::vector<InputProblem> problems = e.problems();
-      for (InputProblem& p : problems) p.message = "remeshing component '" + component.name + "': " + p.message;
+      std::vector<InputProblem> problems;
+      for (const InputProblem& p : e.problems()) {
+        InputProblem q = component.remesh_at;  // at the case file's `remesh` key, when it came from one
+        if (q.field.empty()) q = p;
+        q.message = "remeshing component '" + component.name + "': " + p.message;
+        problems.push_back(std::move(q));
+      }
       throw InputError(problems);
     }
     mesh.component_names = {component.name};

@@ -101,6 +101,8 @@ struct ComponentSpec {
   /// with remesh_options when the body mesh is built.
   bool remesh = false;
   surface::RemeshOptions remesh_options;
+  /// Where `remesh` was given (message empty), so a refused remeshing is reported at its key.
+  InputProblem remesh_at;
   Placement placement;  ///< relative to the body frame
 };
 

@@ -187,9 +187,12 @@ void read_time(Diagnostics& d, const Item& it, TimeSpec& t, YAML::Node echo) {
 void read_solver(Diagnostics& d, const Item& it, SolverOptions& s, YAML::Node echo) {
   MapView m(d, it, echo);
   m.check_keys({"far_field_ratio", "steady_wake_length", "linear_solver"});
-  s.far_field_ratio = m.number_or("far_field_ratio", s.far_field_ratio, {1.0, kInf, false, false, ""});
+  s.far_field_ratio = m.number_or("far_field_ratio", s.far_field_ratio,
+                                  {1.0, 1e6, false, false, "", "beyond 1e6 every panel pair is exact already"});
   s.steady_wake_length =
-      m.number_or("steady_wake_length", s.steady_wake_length, {0.0, kInf, true, false, "reference spans"});
+      m.number_or("steady_wake_length", s.steady_wake_length,
+                  {0.0, 1e4, true, false, "reference spans",
+                   "beyond 10 000 spans the wake's far end changes no load (its influence falls as 1/distance^2)"});
   s.linear_solver = m.choice_or("linear_solver", kLinearSolvers, s.linear_solver);
 }
 

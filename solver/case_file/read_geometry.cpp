@@ -326,7 +326,8 @@ bool read_remesh(Diagnostics& d, const Item& it, surface::RemeshOptions& o, YAML
               }
           }
         }
-        box.factor = rm.required_number("factor", {0.0, kInf, true, false, ""}).value_or(1.0);
+        box.factor = rm.required_number("factor", {0.0, 1e3, true, false, "", "a refinement beyond 1000x is a mistake"})
+                         .value_or(1.0);
         o.refine.push_back(box);
         refine_echo.push_back(box_echo);
       }
@@ -362,9 +363,11 @@ bool read_mesh(MapView& g, const fs::path& base_dir, ComponentInput& out) {
                      "'; expected a .stl, .obj, .off or .ply file, relative to the case file's directory)");
     }
   }
-  c.mesh_scale = g.number_or("scale", 1.0, {0.0, kInf, true, false, ""});
-  if (const std::optional<Item> r = g.get("remesh"))
+  c.mesh_scale = g.number_or("scale", 1.0, {0.0, 1e6, true, false, "", "a factor to metres beyond 1e6 is a mistake"});
+  if (const std::optional<Item> r = g.get("remesh")) {
     c.remesh = read_remesh(d, *r, c.remesh_options, g.echo_child("remesh"));
+    c.remesh_at = d.locate(r->mark, r->field);
+  }
   return d.count() == before;
 }
 
@@ -451,8 +454,10 @@ bool read_revolution(MapView& g, ComponentInput& out) {
   r.axial_spacing = g.choice_or("axial_spacing", kSpacings, r.axial_spacing);
   r.azimuthal_panels = g.int_or("azimuthal_panels", r.azimuthal_panels, 3);
   check_panel_count(g, "azimuthal_panels", static_cast<double>(r.axial_panels) * r.azimuthal_panels);
-  if (const std::optional<Item> rm = g.get("remesh"))
+  if (const std::optional<Item> rm = g.get("remesh")) {
     out.spec.remesh = read_remesh(d, *rm, out.spec.remesh_options, g.echo_child("remesh"));
+    out.spec.remesh_at = d.locate(rm->mark, rm->field);
+  }
   if (d.count() != before) return false;
   try {
     if (type == GeometryType::Sphere) r.profile = geometry::sphere_profile(out.radius);

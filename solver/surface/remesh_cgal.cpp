@@ -289,6 +289,11 @@ geometry::PanelMesh import_surface(const std::string& path, const SurfaceImportO
   if (polys.empty())
     fail(path, "no faces found (" + std::to_string(pts.size()) +
                    " vertices; truncated or garbled file?): expected a closed surface of triangles");
+  if (static_cast<double>(polys.size()) > static_cast<double>(max_panels()))
+    fail(path,
+         std::to_string(polys.size()) + " faces, above the limit of " + std::to_string(max_panels()) +
+             " panels; expected a coarser surface (raise the limit with the environment variable UPANEL_MAX_PANELS, "
+             "e.g. for `upanel mesh --target-panels N` to make a coarser copy)");
 
   // Vertices, scaled, checked for finiteness; polygons fan-triangulated.
   const int nv = static_cast<int>(pts.size());

@@ -101,7 +101,13 @@ contains "mesh --edge 1e-9" "would make about 1.39e+19 triangles (surface area 6
 expect 2 "mesh --target-panels 1e8" -- "$upanel" mesh "$cube" "$work/o.obj" --target-panels 100000000
 contains "mesh --target-panels 1e8" "above the limit of 2000000 panels"
 expect 2 "case remesh edge 1e-9 (check)" -- "$upanel" check "$inputs/tiny_edge.yaml"
-contains "case remesh edge 1e-9 (check)" "UPANEL_MAX_PANELS"
+contains "case remesh edge 1e-9 (check)" "tiny_edge.yaml:11:15: bodies[0].geometry.remesh: remeshing component 'ball': remeshing to edge 1e-09 m would make about 6.89e+18 triangles"
+expect 2 "imported mesh above the panel limit" -- env UPANEL_MAX_PANELS=10 "$upanel" mesh "$src/tests/data/meshes/cube.off" "$work/o.obj"
+contains "imported mesh above the panel limit" "cube.off: 12 faces, above the limit of 10 panels"
+expect 2 "mesh scale of 1e300" -- "$upanel" check "$inputs/mesh_body.yaml" --set bodies.0.geometry.scale=1e300
+contains "mesh scale of 1e300" "bodies[0].geometry.scale: got 1e300, expected <= 1e+06 (a factor to metres beyond 1e6 is a mistake)"
+expect 2 "refine factor of 1e300" -- "$upanel" check "$inputs/mesh_body.yaml" --set "bodies.0.geometry.remesh={edge: 0.5, refine: [{box: [0,0,0,1,1,1], factor: 1e300}]}"
+contains "refine factor of 1e300" "factor: got 1e300, expected <= 1000 (a refinement beyond 1000x is a mistake)"
 expect 2 "wing of 2e10 panels" -- "$upanel" check "$inputs/huge_wing.yaml" --set bodies.0.geometry.spanwise_panels=100000000
 contains "wing of 2e10 panels" "bodies[0].geometry.spanwise_panels: these panel counts make about 2e+10 panels, above the limit of 2000000"
 expect 2 "40 000 panels over the memory budget (check)" -- env UPANEL_MAX_MEMORY_MB=2000 "$upanel" check "$inputs/huge_wing.yaml"
