@@ -131,7 +131,7 @@ std::string describe_owner(const snapshot::DirectoryOwner& owner, const std::str
 
 ExitCode cmd_check(const CheckOptions& options) {
   const case_file::CaseFile spec = case_file::load_case(options.case_file, options.overrides);
-  const std::string dir = spec.output.directory.empty() ? "runs/" + spec.name : spec.output.directory;
+  const std::string dir = default_run_directory(spec);
   // A directory `upanel run` would refuse even with --force fails the check, as the run would.
   const snapshot::DirectoryOwner owner = snapshot::inspect_directory(dir);
   if (const std::string why = snapshot::claim_refusal(dir, owner, snapshot::DirectoryKind::Run, spec.name, true);

@@ -49,11 +49,11 @@ ExitCode cmd_report(const ReportCliOptions& options) {
   std::vector<snapshot::DirectoryLock> locks;
   std::set<std::string> locked;
   locks.reserve(options.run_dirs.size());
+  const bool writes_into = options.out.empty() && options.run_dirs.size() == 1;  // RUN_DIR/report.html
   for (const std::string& dir : options.run_dirs) {
     std::error_code ec;
     const std::string key = std::filesystem::weakly_canonical(dir, ec).string();
     if (!locked.insert(ec ? dir : key).second) continue;
-    const bool writes_into = options.out.empty() && options.run_dirs.size() == 1;
     locks.emplace_back(dir, snapshot::command_line(), writes_into);
   }
   run_report(options.run_dirs, options);

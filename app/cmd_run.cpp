@@ -184,7 +184,7 @@ bool trim_bodies(case_file::CaseFile& spec, bool quiet) {
 std::string output_field(const RunOptions& options, const case_file::CaseFile& spec) {
   if (!options.out_dir.empty()) return "--out";
   if (!spec.output.directory.empty()) return options.case_file + ": output.directory";
-  return "output.directory (default runs/" + spec.name + ")";
+  return "output.directory (default " + default_run_directory(spec) + ")";
 }
 
 }  // namespace
@@ -203,8 +203,11 @@ ExitCode cmd_run(const RunOptions& options) {
   if (!options.resume_dir.empty()) {
     dir = options.resume_dir;
     // Resume rewrites the directory's tables, so it needs to be upanel's and held by no one.
-    snapshot::require_claimable(dir, snapshot::DirectoryKind::Run, snapshot::inspect_directory(dir).case_name, false,
-                                "--resume");
+    const snapshot::DirectoryOwner owner = snapshot::inspect_directory(dir);
+    if (const std::string why =
+            snapshot::claim_refusal(dir, owner, snapshot::DirectoryKind::Run, owner.case_name, false);
+        !why.empty())
+      throw InputError(InputProblem{"", 0, 0, "--resume", why});
     lock.emplace(dir, snapshot::command_line());
     announce_phase("upanel", "reading the run directory " + dir + " to resume it", quiet);
     Resumed r = open_resumed(dir, options.overrides);
@@ -218,7 +221,7 @@ ExitCode cmd_run(const RunOptions& options) {
   } else {
     announce_phase("upanel", "reading the case " + options.case_file, quiet);
     spec = case_file::load_case(options.case_file, options.overrides);
-    if (dir.empty()) dir = spec.output.directory.empty() ? "runs/" + spec.name : spec.output.directory;
+    if (dir.empty()) dir = default_run_directory(spec);
     // Where the run will write is checked before any work: a case file may name any directory.
     snapshot::require_claimable(dir, snapshot::DirectoryKind::Run, spec.name, options.force,
                                 output_field(options, spec));

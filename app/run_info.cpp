@@ -79,4 +79,8 @@ snapshot::RunInfo make_run_info(const case_file::CaseFile& c, const solver::Simu
   return info;
 }
 
+std::string default_run_directory(const case_file::CaseFile& c) {
+  return c.output.directory.empty() ? "runs/" + c.name : c.output.directory;
+}
+
 }  // namespace upanel::app

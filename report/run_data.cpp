@@ -75,8 +75,10 @@ RunData read_run_data(const std::string& directory) {
     std::vector<Frame> out;
     std::vector<std::string> names;
     for (const fs::directory_entry& e : fs::directory_iterator(frames))
+      // The frames folder itself is checked (product()): only a symlink in it can lead out.
       if (e.is_regular_file() && e.path().extension() == ".png" &&
-          snapshot::outside_run_directory(d.directory, fs::relative(e.path(), dir).string()).empty())
+          (!e.is_symlink() ||
+           snapshot::outside_run_directory(d.directory, fs::relative(e.path(), dir).string()).empty()))
         names.push_back(e.path().filename().string());
     std::sort(names.begin(), names.end());
     for (const std::string& n : names) {

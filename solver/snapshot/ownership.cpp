@@ -16,6 +16,9 @@
 
 #include "common/errors.hpp"
 #include "common/file_io.hpp"
+#include "solver/snapshot/run_dir.hpp"
+#include "solver/snapshot/tables.hpp"
+#include "solver/snapshot/validation_file.hpp"
 
 namespace upanel::snapshot {
 
@@ -63,6 +66,23 @@ bool read_legacy_manifest(const fs::path& file, std::string& case_name) {
 
 std::string quoted(const std::string& s) { return "'" + s + "'"; }
 
+/// Closes `fd`, the lock file of `dir` that another process holds, and throws the IoError
+/// naming that holder (the pid and command it wrote into the file).
+[[noreturn]] void throw_in_use(const std::string& dir, int fd) {
+  std::string holder;
+  char buffer[4096];
+  const ssize_t n = ::pread(fd, buffer, sizeof buffer - 1, 0);
+  if (n > 0) holder.assign(buffer, static_cast<std::size_t>(n));
+  ::close(fd);
+  std::istringstream lines(holder);
+  std::string pid, cmd;
+  std::getline(lines, pid);
+  std::getline(lines, cmd);
+  throw IoError(dir + " is in use by another upanel (" + (pid.empty() ? std::string("pid unknown") : pid) +
+                (cmd.empty() ? "" : ": " + cmd) +
+                "); wait for it to finish, or write elsewhere (two writers would mix their files)");
+}
+
 }  // namespace
 
 void set_command_line(int argc, const char* const* argv) {
@@ -87,7 +107,7 @@ DirectoryOwner inspect_directory(const std::string& dir) {
     o.state = DirectoryOwner::State::Owned;
     return o;
   }
-  if (read_legacy_manifest(path / "manifest.json", o.case_name)) {
+  if (read_legacy_manifest(path / kManifestFile, o.case_name)) {
     o.state = DirectoryOwner::State::Owned;
     o.kind = DirectoryKind::Run;
     return o;
@@ -151,20 +171,11 @@ DirectoryLock::DirectoryLock(const std::string& dir, const std::string& command,
   if (fd_ < 0) throw IoError("cannot open the lock file " + path + ": " + std::strerror(errno));
   if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
     const int error = errno;
-    std::string holder;
-    char buffer[4096];
-    const ssize_t n = ::pread(fd_, buffer, sizeof buffer - 1, 0);
-    if (n > 0) holder.assign(buffer, static_cast<std::size_t>(n));
-    ::close(fd_);
+    const int fd = fd_;
     fd_ = -1;
-    if (error != EWOULDBLOCK) throw IoError("cannot lock " + path + ": " + std::strerror(error));
-    std::istringstream lines(holder);
-    std::string pid, cmd;
-    std::getline(lines, pid);
-    std::getline(lines, cmd);
-    throw IoError(dir + " is in use by another upanel (" + (pid.empty() ? std::string("pid unknown") : pid) +
-                  (cmd.empty() ? "" : ": " + cmd) +
-                  "); wait for it to finish, or write elsewhere (two writers would mix their files)");
+    if (error == EWOULDBLOCK) throw_in_use(dir, fd);
+    ::close(fd);
+    throw IoError("cannot lock " + path + ": " + std::strerror(error));
   }
   const std::string text = "pid " + std::to_string(::getpid()) + "\n" + command + "\n";
   if (::ftruncate(fd_, 0) != 0 || ::pwrite(fd_, text.data(), text.size(), 0) != static_cast<ssize_t>(text.size())) {
@@ -179,9 +190,8 @@ void require_unlocked(const std::string& dir) {
   const std::string path = (fs::path(dir) / kLockFile).string();
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW);
   if (fd < 0) return;  // no lock file: nobody has claimed it yet
-  const bool held = ::flock(fd, LOCK_EX | LOCK_NB) != 0 && errno == EWOULDBLOCK;
-  ::close(fd);
-  if (held) DirectoryLock probe(dir, command_line());  // throws, naming the holder
+  if (::flock(fd, LOCK_EX | LOCK_NB) != 0 && errno == EWOULDBLOCK) throw_in_use(dir, fd);
+  ::close(fd);  // releases the probe's lock at once
 }
 
 DirectoryLock::DirectoryLock(DirectoryLock&& other) noexcept : fd_(other.fd_) { other.fd_ = -1; }
@@ -220,11 +230,11 @@ void remove_earlier_run(const std::string& dir) {
   std::set<fs::path> files;
   std::set<fs::path> folders;
   for (const char* name :
-       {"manifest.json", "loads.csv", "snapshots.pvd", "sections.csv", "probes.csv", "validation.json", "report.html"})
+       {kManifestFile, kLoadsFile, kPvdFile, kSectionsFile, kProbesFile, kValidationFile, kReportFile})
     files.insert(root / name);
   // The manifest's products (frames folders, animations), when it can be read.
   try {
-    const nlohmann::json j = nlohmann::json::parse(read_file((root / "manifest.json").string()));
+    const nlohmann::json j = nlohmann::json::parse(read_file((root / kManifestFile).string()));
     if (j.contains("files") && j["files"].is_object())
       for (const auto& [key, value] : j["files"].items()) {
         if (!value.is_string()) continue;
@@ -235,7 +245,7 @@ void remove_earlier_run(const std::string& dir) {
       }
   } catch (const std::exception&) {
   }
-  folders.insert(root / "snapshots");
+  folders.insert(root / kSnapshotDir);
   folders.insert(root / "frames");
   std::error_code ec;
   for (fs::directory_iterator it(root, ec), end; !ec && it != end; it.increment(ec)) {

@@ -32,10 +32,20 @@ using Json = nlohmann::ordered_json;  // keeps keys in the order written (bodies
 
 namespace {
 
-constexpr const char* kManifestFile = "manifest.json";
-constexpr const char* kLoadsFile = "loads.csv";
-constexpr const char* kPvdFile = "snapshots.pvd";
-constexpr const char* kSnapshotDir = "snapshots";
+/// outside_run_directory for a run directory already resolved to `root` (weakly_canonical).
+std::string outside_root(const fs::path& root, const std::string& relative) {
+  const fs::path rel = fs::path(relative).lexically_normal();
+  if (rel.is_absolute() || (!rel.empty() && *rel.begin() == ".."))
+    return "'" + relative + "' leads outside the run directory; expected a path inside it";
+  std::error_code ec;
+  const fs::path target = fs::weakly_canonical(root / rel, ec);
+  if (ec) return "";
+  const auto mismatch = std::mismatch(root.begin(), root.end(), target.begin(), target.end());
+  if (mismatch.first != root.end())
+    return "'" + relative + "' is a symbolic link to " + target.string() +
+           ", outside the run directory; expected a file inside it (upanel embeds no file from elsewhere)";
+  return "";
+}
 
 std::string os_reason(int error) { return std::error_code(error, std::generic_category()).message(); }
 
@@ -625,10 +635,15 @@ RunDirectory read_run_directory(const std::string& directory) {
 
   const Json& files = m.member(j, "", "files");
   if (!files.is_object()) m.fail("files", "expected an object");
+  std::error_code root_ec;
+  const fs::path root = fs::weakly_canonical(fs::absolute(directory), root_ec);
+  // Where the directory cannot be resolved, reading its files reports why.
+  const auto outside = [&](const std::string& relative) {
+    return root_ec ? std::string() : outside_root(root, relative);
+  };
   for (const auto& [key, value] : files.items()) {
     if (!value.is_string()) m.fail("files." + key, "expected a path string, got " + value.dump());
-    if (const std::string why = outside_run_directory(directory, value.get<std::string>()); !why.empty())
-      m.fail("files." + key, why);
+    if (const std::string why = outside(value.get<std::string>()); !why.empty()) m.fail("files." + key, why);
     if (key != "loads" && key != "snapshots") run.info.products.emplace_back(key, value.get<std::string>());
   }
   const std::string loads_file = m.string(files, "files", "loads");
@@ -651,7 +666,7 @@ RunDirectory read_run_directory(const std::string& directory) {
   const fs::path pvd_dir = fs::path(pvd_file).parent_path();
   for (const auto& [time, file] : read_pvd((fs::path(directory) / pvd_file).string())) {
     const std::string relative = (pvd_dir / file).lexically_normal().generic_string();
-    if (const std::string why = outside_run_directory(directory, relative); !why.empty())
+    if (const std::string why = outside(relative); !why.empty())
       throw IoError((fs::path(directory) / pvd_file).string() + ": snapshot '" + file + "': " + why);
     run.snapshots.emplace_back(time, relative);
   }
@@ -659,19 +674,10 @@ RunDirectory read_run_directory(const std::string& directory) {
 }
 
 std::string outside_run_directory(const std::string& directory, const std::string& relative) {
-  const fs::path rel = fs::path(relative).lexically_normal();
-  if (rel.is_absolute() || (!rel.empty() && *rel.begin() == ".."))
-    return "'" + relative + "' leads outside the run directory; expected a path inside it";
   std::error_code ec;
   const fs::path root = fs::weakly_canonical(fs::absolute(directory), ec);
   if (ec) return "";  // the directory itself cannot be resolved: reading it reports why
-  const fs::path target = fs::weakly_canonical(root / rel, ec);
-  if (ec) return "";
-  const auto mismatch = std::mismatch(root.begin(), root.end(), target.begin(), target.end());
-  if (mismatch.first != root.end())
-    return "'" + relative + "' is a symbolic link to " + target.string() +
-           ", outside the run directory; expected a file inside it (upanel embeds no file from elsewhere)";
-  return "";
+  return outside_root(root, relative);
 }
 
 void record_products(const std::string& directory, const std::vector<std::pair<std::string, std::string>>& products) {

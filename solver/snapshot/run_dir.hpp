@@ -10,6 +10,13 @@
 
 namespace upanel::snapshot {
 
+/// The fixed names of a run directory (docs/file-formats.md).
+inline constexpr const char* kManifestFile = "manifest.json";
+inline constexpr const char* kLoadsFile = "loads.csv";
+inline constexpr const char* kPvdFile = "snapshots.pvd";
+inline constexpr const char* kSnapshotDir = "snapshots";
+inline constexpr const char* kReportFile = "report.html";
+
 /// Current manifest.json schema version; readers reject newer major versions.
 inline constexpr int kManifestSchemaVersion = 1;
 

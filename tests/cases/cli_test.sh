@@ -7,17 +7,6 @@ upanel="$1"; src="$2"; work="$3"
 rm -rf "$work"; mkdir -p "$work"
 source "$(dirname "${BASH_SOURCE[0]}")/test_lib.sh"
 
-# expect CODE NAME -- command...: runs it, checks the exit code, keeps output in $out.
-expect() {
-  local code="$1" name="$2"; shift 3
-  out="$("$@" 2>&1)"; local rc=$?
-  if [ "$rc" -eq "$code" ]; then ok "$name (exit $rc)"; else bad "$name: exit $rc, expected $code"; echo "$out" | head -20; fi
-}
-# contains NAME TEXT: the last output contains TEXT.
-contains() {
-  if grep -qF -- "$2" <<<"$out"; then ok "$1: message has '$2'"; else bad "$1: message lacks '$2'"; echo "$out" | head -20; fi
-}
-
 expect 0 "version" -- "$upanel" --version
 contains "version" "upanel "
 expect 0 "help" -- "$upanel" --help

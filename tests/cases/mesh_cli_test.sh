@@ -6,17 +6,7 @@ set -u
 upanel="$1"; src="$2"; work="$3"
 data="$src/tests/data/meshes"
 rm -rf "$work"; mkdir -p "$work"
-pass=0; fail=0
-ok()   { pass=$((pass + 1)); echo "PASS: $*"; }
-bad()  { fail=$((fail + 1)); echo "FAIL: $*"; }
-expect() {
-  local code="$1" name="$2"; shift 3
-  out="$("$@" 2>&1)"; local rc=$?
-  if [ "$rc" -eq "$code" ]; then ok "$name (exit $rc)"; else bad "$name: exit $rc, expected $code"; echo "$out" | head -20; fi
-}
-contains() {
-  if grep -qF -- "$2" <<<"$out"; then ok "$1: message has '$2'"; else bad "$1: message lacks '$2'"; echo "$out" | head -20; fi
-}
+source "$(dirname "${BASH_SOURCE[0]}")/test_lib.sh"
 
 # Good: every format converts; remeshing prints before/after statistics and writes the file.
 for f in cube_ascii.stl cube_binary.stl cube.obj cube.off cube.ply; do

@@ -13,16 +13,8 @@ sphere="$src/cases/01_sphere/case.yaml"
 wagner="$src/cases/03_wagner/case.yaml"
 fast=(--set time.steps=3 --set output.report=false)
 
-# expect CODE NAME -- command...: runs it (60 s guard: nothing here may hang), checks the exit
-# code, keeps stdout and stderr in $out.
-expect() {
-  local code="$1" name="$2"; shift 3
-  out="$(timeout 60 "$@" 2>&1)"; local rc=$?
-  if [ "$rc" -eq "$code" ]; then ok "$name (exit $rc)"; else bad "$name: exit $rc, expected $code"; echo "$out" | head -20; fi
-}
-contains() {
-  if grep -qF -- "$2" <<<"$out"; then ok "$1: message has '$2'"; else bad "$1: message lacks '$2'"; echo "$out" | head -20; fi
-}
+# Nothing here may hang: every command has 60 s.
+expect_timeout=60
 
 # --- Ownership: a case file cannot make a directory upanel did not write a run directory.
 home="$work/home"; mkdir -p "$home"; echo "export PATH" > "$home/.bashrc"; echo notes > "$home/notes.txt"
