@@ -43,6 +43,7 @@ add_subdirectory(common)
 add_subdirectory(solver)
 add_subdirectory(render)
 add_subdirectory(report)
+add_subdirectory(sweep)
 add_subdirectory(app)
 
 if(UPANEL_BUILD_TESTS)

@@ -24,5 +24,5 @@ add_executable(upanel
 )
 add_dependencies(upanel upanel_git_revision)
 target_compile_definitions(upanel PRIVATE UPANEL_VERSION="${PROJECT_VERSION}")
-target_link_libraries(upanel PRIVATE upanel::case_file upanel::solver upanel::render upanel::report CLI11::CLI11 nlohmann_json::nlohmann_json
+target_link_libraries(upanel PRIVATE upanel::case_file upanel::solver upanel::render upanel::report upanel::sweep CLI11::CLI11 nlohmann_json::nlohmann_json
                                      upanel::warnings)

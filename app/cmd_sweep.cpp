@@ -1,17 +1,9 @@
-// `upanel sweep`: one member run per parameter value, as child `upanel run` processes.
-#include <fcntl.h>
-#include <sys/wait.h>
-#include <unistd.h>
+// `upanel sweep`: members defined by a sweep file or --set lists, run here or on Slurm.
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
-#include <chrono>
-#include <cmath>
 #include <cstdio>
-#include <cstdlib>
-#include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <string>
 #include <thread>
@@ -19,11 +11,20 @@
 
 #include "app/arguments.hpp"
 #include "app/sweep_commands.hpp"
+#include "app/validation.hpp"
+#include "common/csv.hpp"
 #include "common/errors.hpp"
 #include "common/text.hpp"
 #include "solver/case_file/case_parser.hpp"
+#include "solver/case_file/sweep_file.hpp"
+#include "solver/run_estimate.hpp"
+#include "solver/simulation.hpp"
 #include "solver/snapshot/ownership.hpp"
 #include "solver/snapshot/run_dir.hpp"
+#include "sweep/engines.hpp"
+#include "sweep/members.hpp"
+#include "sweep/plan.hpp"
+#include "sweep/process.hpp"
 
 namespace upanel::app {
 
@@ -31,304 +32,391 @@ namespace fs = std::filesystem;
 
 namespace {
 
-/// Load coefficients whose peak-to-peak over the run the summary shows for every body.
-const std::vector<std::string> kSummaryCoefficients = {"CL", "CM", "Croll"};
-
-/// An override as given, split into its path and its values.
-struct Swept {
-  std::string text;
-  std::string path;
-  std::vector<std::string> values;
-};
-
-/// Splits "v1,v2,..." at commas outside brackets, braces and quotes ("[1,2,3],[4,5,6]" is two).
-std::vector<std::string> split_values(const std::string& s) {
-  std::vector<std::string> out;
-  std::string cur;
-  int depth = 0;
-  char quote = 0;
-  for (const char c : s) {
-    if (quote) {
-      if (c == quote) quote = 0;
-    } else if (c == '"' || c == '\'') {
-      quote = c;
-    } else if (c == '[' || c == '{') {
-      ++depth;
-    } else if (c == ']' || c == '}') {
-      --depth;
-    } else if (c == ',' && depth == 0) {
-      out.push_back(cur);
-      cur.clear();
-      continue;
-    }
-    cur += c;
-  }
-  out.push_back(cur);
-  return out;
+std::string absolute(const std::string& p) {
+  std::error_code ec;
+  std::string a = fs::absolute(p, ec).lexically_normal().string();
+  while (a.size() > 1 && a.back() == '/') a.pop_back();
+  return a;
 }
 
-Swept parse_override(const std::string& text) {
-  const auto eq = text.find('=');
-  if (eq == std::string::npos || eq == 0)
-    throw InputError(
-        InputProblem{"--set", 0, 0, text, "expected PATH=v1,v2,... e.g. bodies.1.placement.position.2=1.13,2,3.5"});
-  Swept s{text, text.substr(0, eq), split_values(text.substr(eq + 1))};
-  for (const std::string& v : s.values)
-    if (v.empty()) throw InputError(InputProblem{"--set", 0, 0, text, "an empty value in the list"});
+/// The sweep as the file and the command line define it (the command line wins).
+case_file::SweepFile definition(const SweepCliOptions& o) {
+  case_file::SweepFile s;
+  if (case_file::is_sweep_file(o.file)) {
+    s = case_file::read_sweep_file(o.file);
+  } else {
+    s.case_file = absolute(o.file);
+  }
+  for (const std::string& text : o.overrides) {
+    case_file::SweepAxis axis = case_file::sweep_axis_from_override(text);
+    if (axis.values.size() > 1 || (text.find('{') != std::string::npos && axis.values.size() == 1 &&
+                                   text.substr(text.find('=') + 1).find("from") != std::string::npos))
+      s.axes.push_back(std::move(axis));
+    else
+      s.fixed.push_back(text);
+  }
+  if (o.zip) s.combine = case_file::SweepCombine::Zip;
+  if (s.axes.empty())
+    throw InputError(InputProblem{
+        s.source.empty() ? "--set" : s.source, 0, 0, s.source.empty() ? "--set" : "sweep.parameters",
+        "a sweep needs a swept key: --set PATH=v1,v2,... (at least 2 values) or PATH={from: 0, to: 8, count: 5}, "
+        "or a sweep file (docs/sweeps.md)"});
+  if (!o.out_dir.empty()) s.out_dir = o.out_dir;
+  if (!o.engine.empty()) s.engine = o.engine;
+  if (o.jobs >= 0) s.jobs = o.jobs;
+  if (!o.partition.empty()) s.slurm.partition = o.partition;
+  if (!o.time_limit.empty()) s.slurm.time = o.time_limit;
+  if (o.cpus_per_task > 0) s.slurm.cpus_per_task = o.cpus_per_task;
+  if (!o.memory.empty()) s.slurm.memory = o.memory;
+  for (const std::string& opt : o.sbatch_options) s.slurm.options.push_back(opt);
   return s;
 }
 
-/// Value of one column at the last row (NaN when missing).
-double last_value(const snapshot::LoadsTable& t, const std::string& name) {
-  const auto it = std::find(t.names.begin(), t.names.end(), name);
-  if (it == t.names.end() || t.rows.empty()) return NAN;
-  return t.rows.back()[static_cast<std::size_t>(it - t.names.begin())];
-}
-
-/// Peak-to-peak of one column over all rows (NaN when the column is missing or empty).
-double peak_to_peak(const snapshot::LoadsTable& t, const std::string& name) {
-  const auto it = std::find(t.names.begin(), t.names.end(), name);
-  if (it == t.names.end() || t.rows.empty()) return NAN;
-  const std::size_t c = static_cast<std::size_t>(it - t.names.begin());
-  double lo = INFINITY, hi = -INFINITY;
-  for (const std::vector<double>& r : t.rows) {
-    lo = std::min(lo, r[c]);
-    hi = std::max(hi, r[c]);
-  }
-  return hi - lo;
-}
-
-std::string describe_exit(int status) {
-  if (WIFEXITED(status)) {
-    switch (static_cast<ExitCode>(WEXITSTATUS(status))) {
-      case ExitCode::Ok: return "completed";
-      case ExitCode::RunFailed: return "run failed";
-      case ExitCode::BadInput: return "bad input";
-      case ExitCode::IoError: return "I/O error";
-      case ExitCode::Internal: break;
-    }
-    return "exit " + std::to_string(WEXITSTATUS(status));
-  }
-  if (WIFSIGNALED(status)) return std::string("killed by signal ") + std::to_string(WTERMSIG(status));
-  return "unknown";
-}
-
-/// fork + exec of this program with `args`, stdout and stderr to `log`; returns the pid.
-pid_t spawn(const std::vector<std::string>& args, const std::string& log, int omp_threads) {
-  std::vector<char*> argv;
-  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  const pid_t pid = fork();
-  if (pid < 0) throw IoError(std::string("cannot start a sweep member: fork failed: ") + std::strerror(errno));
-  if (pid == 0) {
-    const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (fd >= 0) {
-      dup2(fd, STDOUT_FILENO);
-      dup2(fd, STDERR_FILENO);
-      close(fd);
-    }
-    // Members share the cores: each gets its share of OpenMP threads unless the user chose.
-    if (omp_threads > 0 && std::getenv("OMP_NUM_THREADS") == nullptr)
-      setenv("OMP_NUM_THREADS", std::to_string(omp_threads).c_str(), 1);
-    execv("/proc/self/exe", argv.data());
-    std::fprintf(stderr, "upanel sweep: cannot exec /proc/self/exe: %s\n", std::strerror(errno));
-    _exit(static_cast<int>(ExitCode::Internal));
-  }
-  return pid;
-}
-
-struct Member {
-  int index = 0;
-  std::vector<std::string> sets;  ///< every --set of this member
-  std::string label;              ///< the swept values, for the table
-  std::string dir;
-  pid_t pid = -1;
-  int status = 0;
-  double seconds = 0.0;
-  std::chrono::steady_clock::time_point started;
+/// What one member will cost, as `upanel check` estimates it.
+struct Cost {
+  int panels = 0;
+  double seconds = 0.0, bytes = 0.0;
 };
+
+Cost estimate(const case_file::CaseFile& spec) {
+  const solver::Simulation sim(spec.input);
+  const solver::RunShape shape = sim.run_shape(spec.output.snapshot_every, normalises_by_steady_solve(spec));
+  const solver::RunEstimate e = solver::estimate_run(shape);
+  return Cost{sim.total_panels(), e.setup_seconds + e.step_seconds, e.memory_bytes};
+}
+
+std::string duration(double s) {
+  if (s < 60.0) return format_sig(s, 2) + " s";
+  const long t = static_cast<long>(s + 0.5);
+  char buf[32];
+  if (t >= 3600)
+    std::snprintf(buf, sizeof buf, "%ldh%02ldm", t / 3600, t / 60 % 60);
+  else
+    std::snprintf(buf, sizeof buf, "%ldm%02lds", t / 60, t % 60);
+  return buf;
+}
+
+/// Removes what an earlier sweep in `dir` wrote (its members' run files, cases, logs, tables,
+/// scripts); files others put there stay.
+void remove_earlier_sweep(const std::string& dir) {
+  std::error_code ec;
+  if (fs::exists(fs::path(dir) / sweep::kPlanFile, ec)) {
+    const sweep::Plan old = sweep::read_plan(dir);
+    for (const sweep::Member& m : old.members) {
+      const std::string run = old.run_dir(m);
+      const snapshot::DirectoryOwner owner = snapshot::inspect_directory(run);
+      if (owner.state == snapshot::DirectoryOwner::State::Owned && owner.kind == snapshot::DirectoryKind::Run) {
+        snapshot::require_unlocked(run);
+        snapshot::remove_earlier_run(run);
+        fs::remove(fs::path(run) / snapshot::kMarkerFile, ec);
+        fs::remove(fs::path(run) / snapshot::kLockFile, ec);
+        fs::remove(run, ec);  // only when empty: files the user added keep it
+      }
+      fs::remove(old.case_path(m), ec);
+      fs::remove(old.log_path(m), ec);
+    }
+  }
+  for (const char* f : {sweep::kPlanFile, sweep::kTableFile, sweep::kComparisonFile, sweep::kStatesFile, "report.log"})
+    fs::remove(fs::path(dir) / f, ec);
+  for (const char* f : {"array.sbatch", "gather.sbatch", "jobs.json"}) fs::remove(fs::path(dir) / "slurm" / f, ec);
+  if (fs::is_directory(fs::path(dir) / "slurm", ec))
+    for (const fs::directory_entry& e : fs::directory_iterator(fs::path(dir) / "slurm", ec)) {
+      const std::string n = e.path().filename().string();
+      if ((n.rfind("task_", 0) == 0 || n.rfind("gather_", 0) == 0) && e.path().extension() == ".out")
+        fs::remove(e.path(), ec);
+    }
+  fs::remove(fs::path(dir) / "slurm", ec);
+}
+
+/// sweep.csv, the comparison report and the summary printed; the exit code by the members.
+ExitCode finish(const sweep::Plan& plan, const std::map<std::string, sweep::EngineState>& states, bool no_report,
+                bool quiet) {
+  const int completed = sweep::write_table(plan, states);
+  const std::string html = (fs::path(plan.directory) / sweep::kComparisonFile).string();
+  if (!no_report && completed > 0) {
+    std::vector<std::string> args{sweep::self_executable(), "report"};
+    for (const sweep::Member& m : plan.members)
+      if (sweep::inspect_member(plan, m).state == sweep::MemberStatus::State::Completed)
+        args.push_back(plan.run_dir(m));
+    args.insert(args.end(), {"--out", html});
+    const std::string log = (fs::path(plan.directory) / "report.log").string();
+    std::error_code ec;
+    fs::remove(log, ec);
+    const int status = sweep::wait_for(sweep::spawn(args, log, {}, true));
+    if (sweep::describe_exit(status) != "completed")
+      std::fprintf(stderr, "upanel: warning: the comparison report (upanel report) failed (%s); see %s\n",
+                   sweep::describe_exit(status).c_str(), log.c_str());
+    else if (!quiet)
+      std::printf("comparison report: %s\n", html.c_str());
+  }
+  // The summary: state, wall time and the lift of every body at the end, from sweep.csv.
+  const CsvTable t = read_csv((fs::path(plan.directory) / sweep::kTableFile).string());
+  std::vector<int> shown{t.column("member"), t.column("state"), t.column("wall_s")};
+  for (std::size_t c = 0; c < t.header.size() && shown.size() < 8; ++c) {
+    const std::string& h = t.header[c];
+    if (h.size() > 7 && h.compare(h.size() - 7, 7, ".CL_end") == 0 && std::count(h.begin(), h.end(), '.') == 1)
+      shown.push_back(static_cast<int>(c));
+  }
+  auto cell = [&](const CsvRow& r, std::size_t c) {
+    std::string v = r.cells[c];
+    double x = 0.0;
+    if (c >= 3 && t.header[c] != "wall_s" && parse_number(v, x)) v = format_fixed(x, 5);
+    return v;
+  };
+  std::vector<std::size_t> width(shown.size());
+  for (std::size_t i = 0; i < shown.size(); ++i) {
+    width[i] = t.header[static_cast<std::size_t>(shown[i])].size();
+    for (const CsvRow& r : t.rows) width[i] = std::max(width[i], cell(r, static_cast<std::size_t>(shown[i])).size());
+  }
+  std::printf("\nsweep summary (%d of %zu completed; every load in sweep.csv)\n", completed, plan.members.size());
+  auto print_row = [&](auto text) {
+    for (std::size_t i = 0; i < shown.size(); ++i)
+      std::printf("  %-*s", i + 1 < shown.size() ? static_cast<int>(width[i]) : 0,
+                  text(static_cast<std::size_t>(shown[i])).c_str());
+    std::printf("\n");
+  };
+  print_row([&](std::size_t c) { return t.header[c]; });
+  for (const CsvRow& r : t.rows) {
+    print_row([&](std::size_t c) { return cell(r, c); });
+    const std::string& error = r.cells[static_cast<std::size_t>(t.column("error"))];
+    if (!error.empty()) std::printf("      %s\n", error.c_str());
+  }
+  std::printf("sweep directory: %s (sweep.csv, one run directory and log per member)\n", plan.directory.c_str());
+  std::fflush(stdout);
+  return completed == static_cast<int>(plan.members.size()) ? ExitCode::Ok : ExitCode::RunFailed;
+}
+
+std::vector<int> all_members(const sweep::Plan& plan) {
+  std::vector<int> v;
+  for (const sweep::Member& m : plan.members) v.push_back(m.index);
+  return v;
+}
+
+/// Runs or submits the members `which`; the sweep directory is locked by the caller.
+ExitCode launch(sweep::Plan& plan, const std::vector<int>& which, const SweepCliOptions& o) {
+  std::map<std::string, sweep::EngineState> states = sweep::read_states(plan.directory);
+  for (int k : which) states.erase(plan.members[static_cast<std::size_t>(k)].name);
+  if (plan.engine == "local") {
+    for (auto& [name, s] : sweep::run_local(plan, which, plan.jobs, o.quiet)) states[name] = s;
+    sweep::write_states(plan.directory, states);
+    return finish(plan, states, o.no_report, o.quiet);
+  }
+  sweep::write_states(plan.directory, states);
+  const sweep::SlurmJobs jobs = sweep::submit_slurm(plan, which, sweep::self_executable());
+  std::printf("submitted %s: job array %s (%zu member(s)) and gather job %s (after the array)\n",
+              plan.case_name.c_str(), jobs.array.c_str(), which.size(), jobs.gather.c_str());
+  std::printf("  follow with `squeue -j %s,%s`; sweep.csv and comparison.html appear in %s when the gather job ends\n",
+              jobs.array.c_str(), jobs.gather.c_str(), plan.directory.c_str());
+  std::fflush(stdout);
+  if (!o.wait) return ExitCode::Ok;
+  if (!sweep::wait_slurm(plan, jobs, o.quiet)) throw IoError("cannot run squeue to follow the sweep's jobs");
+  std::error_code ec;
+  if (!fs::exists(fs::path(plan.directory) / sweep::kTableFile, ec))
+    throw RunError("the gather job " + jobs.gather + " ended without writing sweep.csv; see " + plan.directory +
+                   "/slurm/gather_" + jobs.gather + ".out");
+  const CsvTable t = read_csv((fs::path(plan.directory) / sweep::kTableFile).string());
+  std::size_t completed = 0;
+  for (const CsvRow& r : t.rows) completed += r.cells[static_cast<std::size_t>(t.column("state"))] == "completed";
+  std::printf("sweep %s: %zu of %zu members completed; sweep.csv and comparison.html in %s\n", plan.case_name.c_str(),
+              completed, t.rows.size(), plan.directory.c_str());
+  return completed == t.rows.size() ? ExitCode::Ok : ExitCode::RunFailed;
+}
+
+ExitCode resume(const SweepCliOptions& o) {
+  const snapshot::DirectoryOwner owner = snapshot::inspect_directory(o.resume);
+  if (owner.state != snapshot::DirectoryOwner::State::Owned || owner.kind != snapshot::DirectoryKind::Sweep)
+    throw InputError(InputProblem{"--resume", 0, 0, o.resume,
+                                  "expected a sweep directory that `upanel sweep` wrote (it holds sweep.json)"});
+  const snapshot::DirectoryLock lock(o.resume, snapshot::command_line());
+  sweep::Plan plan = sweep::read_plan(o.resume);
+  if (!o.engine.empty()) plan.engine = o.engine;
+  if (o.jobs >= 0) plan.jobs = o.jobs;
+  if (!o.partition.empty()) plan.slurm.partition = o.partition;
+  if (!o.time_limit.empty()) plan.slurm.time = o.time_limit;
+  if (o.cpus_per_task > 0) plan.slurm.cpus_per_task = o.cpus_per_task;
+  if (!o.memory.empty()) plan.slurm.memory = o.memory;
+  for (const std::string& opt : o.sbatch_options) plan.slurm.options.push_back(opt);
+  std::vector<int> which;
+  std::string list;
+  for (const sweep::Member& m : plan.members) {
+    const sweep::MemberStatus st = sweep::inspect_member(plan, m);
+    if (!sweep::needs_run(st)) continue;
+    which.push_back(m.index);
+    list += "\n  " + m.name + " (" + st.word + (st.resumable ? ", continues from its last snapshot" : "") + ")";
+  }
+  if (which.empty()) {
+    std::printf("every member of the sweep in %s has completed (or is running); nothing to resume\n",
+                plan.directory.c_str());
+    return finish(plan, sweep::read_states(plan.directory), o.no_report, o.quiet);
+  }
+  std::printf("resuming the sweep in %s: %zu of %zu member(s) to run:%s\n", plan.directory.c_str(), which.size(),
+              plan.members.size(), list.c_str());
+  std::fflush(stdout);
+  if (o.dry_run) {
+    if (plan.engine == "slurm")
+      std::printf("\n%s", sweep::slurm_array_script(plan, which, sweep::self_executable()).c_str());
+    return ExitCode::Ok;
+  }
+  sweep::write_plan(plan);
+  return launch(plan, which, o);
+}
+
+ExitCode gather(const SweepCliOptions& o) {
+  const snapshot::DirectoryLock lock(o.gather, snapshot::command_line());
+  const sweep::Plan plan = sweep::read_plan(o.gather);
+  std::map<std::string, sweep::EngineState> states = sweep::read_states(plan.directory);
+  if (!o.slurm_job.empty())
+    for (const auto& [k, word] : sweep::slurm_task_states(o.slurm_job))
+      if (k >= 0 && k < static_cast<int>(plan.members.size()))
+        states[plan.members[static_cast<std::size_t>(k)].name] =
+            sweep::EngineState{"slurm", word, o.slurm_job + "_" + std::to_string(k)};
+  sweep::write_states(plan.directory, states);
+  return finish(plan, states, o.no_report, o.quiet);
+}
 
 }  // namespace
 
-ExitCode cmd_sweep(const SweepCliOptions& options) {
-  std::vector<Swept> swept, fixed;
-  for (const std::string& o : options.overrides) {
-    Swept s = parse_override(o);
-    (s.values.size() > 1 ? swept : fixed).push_back(std::move(s));
+ExitCode cmd_sweep(const SweepCliOptions& o) {
+  if (o.run_member >= 0) {
+    const sweep::Plan plan = sweep::read_plan(o.member_dir);
+    return static_cast<ExitCode>(sweep::run_member(plan, o.run_member, sweep::self_executable()));
   }
-  if (swept.empty())
-    throw InputError(
-        InputProblem{"--set", 0, 0, "--set", "a sweep needs one --set PATH=v1,v2,... with at least 2 values"});
-  for (const Swept& s : swept)
-    if (s.values.size() != swept.front().values.size())
-      throw InputError(InputProblem{
-          "--set", 0, 0, s.text,
-          "swept overrides are zipped and must list equally many values: " + std::to_string(s.values.size()) +
-              " here, " + std::to_string(swept.front().values.size()) + " in " + swept.front().text});
+  if (!o.gather.empty()) return gather(o);
+  if (!o.resume.empty()) return resume(o);
+  if (o.file.empty())
+    throw InputError(InputProblem{"", 0, 0, "sweep",
+                                  "expected a case file with --set PATH=v1,v2,..., a sweep file, or --resume "
+                                  "SWEEP_DIR; see `upanel sweep --help`"});
 
-  // Every member's case is validated before anything runs, so a bad value writes nothing.
-  std::vector<Member> members(swept.front().values.size());
-  std::string case_name;
-  for (std::size_t k = 0; k < members.size(); ++k) {
-    Member& m = members[k];
-    m.index = static_cast<int>(k);
-    for (const Swept& f : fixed) m.sets.push_back(f.text);
-    for (const Swept& s : swept) {
-      m.sets.push_back(s.path + "=" + s.values[k]);
-      m.label += (m.label.empty() ? "" : " ") + s.values[k];
-    }
-    case_name = case_file::load_case(options.case_file, m.sets).name;
-  }
-  const std::string out = options.out_dir.empty() ? "runs/" + case_name + "_sweep" : options.out_dir;
-  const snapshot::DirectoryLock lock = snapshot::claim_directory(
-      out, snapshot::DirectoryKind::Sweep, case_name, false,
-      options.out_dir.empty() ? "sweep directory (default " + out + ")" : "--out", snapshot::command_line());
+  const case_file::SweepFile def = definition(o);
+  sweep::Plan plan;
+  plan.source = def.source;
+  plan.case_file = def.case_file;
+  plan.combine = def.combine;
+  plan.fixed = def.fixed;
+  plan.engine = def.engine;
+  plan.jobs = def.jobs;
+  plan.slurm = def.slurm;
+  for (const case_file::SweepAxis& a : def.axes) plan.keys.push_back(a.path);
+  plan.members = sweep::make_members(def.axes, def.combine);
 
-  const int cores = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-  const int jobs = std::clamp(options.jobs > 0 ? options.jobs : cores, 1, static_cast<int>(members.size()));
-  const int omp_threads = std::max(1, cores / jobs);
-  if (!options.quiet) {
-    std::printf("sweep of %s: %zu members, %d at a time, %d OpenMP thread(s) each, in %s\n", case_name.c_str(),
-                members.size(), jobs, omp_threads, out.c_str());
-    std::fflush(stdout);
-  }
-
-  std::size_t next = 0, running = 0, done = 0;
-  std::map<pid_t, std::size_t> by_pid;
-  while (done < members.size()) {
-    while (running < static_cast<std::size_t>(jobs) && next < members.size()) {
-      Member& m = members[next];
-      m.dir = (fs::path(out) / ("member_" + std::to_string(m.index))).string();
-      std::vector<std::string> args{"upanel", "run", options.case_file, "--out", m.dir, "--quiet"};
-      for (const std::string& s : m.sets) {
-        args.push_back("--set");
-        args.push_back(s);
-      }
-      m.started = std::chrono::steady_clock::now();
-      m.pid = spawn(args, m.dir + ".log", omp_threads);
-      by_pid[m.pid] = next;
-      ++next;
-      ++running;
-      if (!options.quiet) std::printf("  started member %d (%s)\n", m.index, m.label.c_str());
-      std::fflush(stdout);
-    }
-    int status = 0;
-    const pid_t pid = waitpid(-1, &status, 0);
-    if (pid < 0) {
-      if (errno == EINTR) continue;
-      throw IoError(std::string("waiting for sweep members failed: ") + std::strerror(errno));
-    }
-    const auto it = by_pid.find(pid);
-    if (it == by_pid.end()) continue;
-    Member& m = members[it->second];
-    m.status = status;
-    m.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - m.started).count();
-    --running;
-    ++done;
-    if (!options.quiet)
-      std::printf("  member %d (%s): %s, %.1f s\n", m.index, m.label.c_str(), describe_exit(status).c_str(), m.seconds);
-    std::fflush(stdout);
-  }
-
-  // Summary: peak-to-peak of the main coefficients of every body, over each member's run.
-  std::vector<std::string> body_names;
-  std::vector<snapshot::LoadsTable> loads(members.size());
-  for (std::size_t k = 0; k < members.size(); ++k) {
+  // Every member's case is read before anything runs, so a bad value writes nothing.
+  std::vector<case_file::CaseFile> specs;
+  for (sweep::Member& m : plan.members) {
     try {
-      loads[k] = snapshot::read_loads_csv((fs::path(members[k].dir) / "loads.csv").string());
-    } catch (const IoError&) {
-      continue;  // a member that failed early; its status says so
+      specs.push_back(case_file::load_case(plan.case_file, plan.overrides(m)));
+    } catch (const InputError&) {
+      std::fprintf(stderr, "upanel: in sweep member %s:\n", m.name.c_str());
+      throw;
     }
-    for (const std::string& n : loads[k].names)
-      if (n.size() > 3 && n.compare(n.size() - 3, 3, ".CL") == 0 && std::count(n.begin(), n.end(), '.') == 1) {
-        const std::string b = n.substr(0, n.size() - 3);
-        if (std::find(body_names.begin(), body_names.end(), b) == body_names.end()) body_names.push_back(b);
-      }
+    const case_file::CaseFile& spec = specs.back();
+    if (plan.case_name.empty()) plan.case_name = spec.name;
+    m.steps = spec.input.time.unsteady ? spec.input.time.steps : 0;
   }
-  std::vector<std::string> header{"member", "value", "status", "wall_s"};
-  for (const std::string& b : body_names) {
-    header.push_back(b + ".CL_end");
-    for (const std::string& c : kSummaryCoefficients) header.push_back(b + "." + c + "_ptp");
+  const std::string out = def.out_dir.empty() ? "runs/" + plan.case_name + "_sweep" : def.out_dir;
+  plan.directory = absolute(out);
+  const std::string field = !o.out_dir.empty()     ? "--out"
+                            : !def.out_dir.empty() ? "sweep.output"
+                                                   : "sweep directory (default " + out + ")";
+  const snapshot::DirectoryOwner owner = snapshot::inspect_directory(plan.directory);
+  const bool earlier = owner.state == snapshot::DirectoryOwner::State::Owned &&
+                       owner.kind == snapshot::DirectoryKind::Sweep &&
+                       fs::exists(fs::path(plan.directory) / sweep::kPlanFile);
+  if (earlier && !o.force)
+    throw InputError(
+        InputProblem{field == "sweep.output" ? def.source : "", 0, 0, field,
+                     "'" + out + "' holds an earlier sweep of case '" + owner.case_name +
+                         "': continue it with `upanel sweep --resume " + out +
+                         "` (runs only the members that are missing or failed), or pass --force to replace it"});
+  if (!o.dry_run)
+    snapshot::require_claimable(plan.directory, snapshot::DirectoryKind::Sweep, plan.case_name, o.force, field);
+
+  if (!o.quiet || o.dry_run) {
+    std::string shape;
+    for (std::size_t a = 0; a < def.axes.size(); ++a)
+      shape += (a ? (def.combine == case_file::SweepCombine::Zip ? " zipped with " : " x ") : "") + def.axes[a].path +
+               " (" + std::to_string(def.axes[a].values.size()) + ")";
+    std::printf("sweep of %s: %zu members, %s, engine %s, into %s%s\n", plan.case_name.c_str(), plan.members.size(),
+                shape.c_str(), plan.engine.c_str(), out.c_str(),
+                earlier                                                  ? " (replacing the earlier sweep)"
+                : owner.state == snapshot::DirectoryOwner::State::Absent ? " (a new directory)"
+                                                                         : "");
   }
-  std::vector<std::vector<std::string>> rows;
-  for (std::size_t k = 0; k < members.size(); ++k) {
-    std::vector<std::string> row{std::to_string(members[k].index), members[k].label, describe_exit(members[k].status),
-                                 format_fixed(members[k].seconds, 1)};
-    for (const std::string& b : body_names) {
-      row.push_back(format_fixed(last_value(loads[k], b + ".CL"), 5));
-      for (const std::string& c : kSummaryCoefficients)
-        row.push_back(format_fixed(peak_to_peak(loads[k], b + "." + c), 5));
+  if (o.dry_run) {
+    std::printf("  %-32s %8s %7s %12s %10s\n", "member", "panels", "steps", "time (est.)", "memory");
+    double total = 0.0, peak = 0.0;
+    for (std::size_t k = 0; k < plan.members.size(); ++k) {
+      const Cost c = estimate(specs[k]);
+      total += c.seconds;
+      peak = std::max(peak, c.bytes);
+      std::printf("  %-32s %8d %7d %12s %10s\n", plan.members[k].name.c_str(), c.panels, plan.members[k].steps,
+                  duration(c.seconds).c_str(), (format_sig(c.bytes / 1e6, 3) + " MB").c_str());
     }
-    rows.push_back(row);
-  }
-  std::vector<std::size_t> width(header.size());
-  for (std::size_t c = 0; c < header.size(); ++c) {
-    width[c] = header[c].size();
-    for (const auto& r : rows) width[c] = std::max(width[c], r[c].size());
-  }
-  std::printf("\nsweep summary (CL at the last step; peak-to-peak over each run)\n");
-  auto print_row = [&](const std::vector<std::string>& r) {
-    for (std::size_t c = 0; c < r.size(); ++c)
-      std::printf("%s%-*s", c ? "  " : "", c + 1 < r.size() ? static_cast<int>(width[c]) : 0, r[c].c_str());
-    std::printf("\n");
-  };
-  print_row(header);
-  for (const auto& r : rows) print_row(r);
-  std::fflush(stdout);
-  {
-    std::ofstream csv(fs::path(out) / "sweep.csv");
-    for (std::size_t c = 0; c < header.size(); ++c) csv << (c ? "," : "") << header[c];
-    csv << "\n";
-    for (const auto& r : rows) {
-      for (std::size_t c = 0; c < r.size(); ++c) csv << (c ? "," : "") << '"' << r[c] << '"';
-      csv << "\n";
+    const int cores = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+    std::printf(
+        "  total: about %s of solving one after another (the estimate of `upanel check`, this machine);\n"
+        "         the largest member needs about %s MB\n",
+        duration(total).c_str(), format_sig(peak / 1e6, 3).c_str());
+    if (plan.engine == "local") {
+      const int jobs = std::clamp(plan.jobs > 0 ? plan.jobs : cores, 1, static_cast<int>(plan.members.size()));
+      std::printf("  local engine: %d member(s) at a time, %d thread(s) each: about %s\n", jobs,
+                  std::max(1, cores / jobs), duration(total / jobs).c_str());
+    } else {
+      const std::string upanel = sweep::self_executable();
+      std::printf("\n# %s/slurm/array.sbatch\n%s", plan.directory.c_str(),
+                  sweep::slurm_array_script(plan, all_members(plan), upanel).c_str());
+      std::printf("\n# %s/slurm/gather.sbatch (submitted with --dependency=afterany:ARRAY_JOB_ID)\n%s",
+                  plan.directory.c_str(), sweep::slurm_gather_script(plan, upanel, "ARRAY_JOB_ID").c_str());
     }
-    if (!csv) throw IoError("cannot write " + (fs::path(out) / "sweep.csv").string());
+    std::printf("dry run: nothing written, nothing run\n");
+    return ExitCode::Ok;
   }
 
-  bool all_ok = true;
-  for (const Member& m : members)
-    all_ok = all_ok && WIFEXITED(m.status) && WEXITSTATUS(m.status) == static_cast<int>(ExitCode::Ok);
-
-  // The comparison report overlaying every member: `upanel report DIR1 DIR2 ...` in a child, so
-  // the sweep does not depend on the report module's code.
-  if (!options.no_report) {
-    std::vector<std::string> args{"upanel", "report"};
-    for (const Member& m : members)
-      if (WIFEXITED(m.status) && WEXITSTATUS(m.status) == static_cast<int>(ExitCode::Ok)) args.push_back(m.dir);
-    const std::string html = (fs::path(out) / "comparison.html").string();
-    args.insert(args.end(), {"--out", html});
-    if (args.size() > 4) {
-      const pid_t pid = spawn(args, (fs::path(out) / "report.log").string(), 0);
-      int status = 0;
-      while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-      }
-      if (WIFEXITED(status) && WEXITSTATUS(status) == static_cast<int>(ExitCode::Ok))
-        std::printf("comparison report: %s\n", fs::absolute(html).lexically_normal().c_str());
-      else
-        std::fprintf(stderr, "upanel: warning: the comparison report (upanel report) failed (%s); see %s\n",
-                     describe_exit(status).c_str(), (fs::path(out) / "report.log").c_str());
-    }
-  }
-  std::printf("sweep directory: %s (summary in sweep.csv)\n", fs::absolute(out).lexically_normal().c_str());
-  return all_ok ? ExitCode::Ok : ExitCode::RunFailed;
+  const snapshot::DirectoryLock lock = snapshot::claim_directory(
+      plan.directory, snapshot::DirectoryKind::Sweep, plan.case_name, o.force, field, snapshot::command_line());
+  if (earlier) remove_earlier_sweep(plan.directory);
+  for (std::size_t k = 0; k < plan.members.size(); ++k)
+    snapshot::write_file_atomic(plan.case_path(plan.members[k]), specs[k].resolved_yaml);
+  sweep::write_plan(plan);
+  return launch(plan, all_members(plan), o);
 }
 
 void register_sweep_commands(CLI::App& cli, SweepCliOptions& options, CLI::App** cmd) {
-  CLI::App* s =
-      cli.add_subcommand("sweep", "Run a case once per value of a parameter (parallel runs) and compare them");
-  s->add_option("case", options.case_file, "Case file (YAML)")->required()->check(case_file_argument());
+  CLI::App* s = cli.add_subcommand(
+      "sweep", "Run a family of cases (values of case keys, as a grid or zipped) here or on Slurm, and compare them");
+  s->add_option("file", options.file, "Case file with --set PATH=v1,v2,..., or a sweep file (docs/sweeps.md)")
+      ->check(case_file_argument());
   s->add_option("--set", options.overrides,
-                "PATH=v1,v2,... runs one member per value (repeatable; single values apply to every member, "
-                "several swept paths are zipped)")
-      ->type_name("PATH=VALUES")
-      ->required();
-  s->add_option("--out,-o", options.out_dir,
-                "Sweep directory, one run directory member_K per value (default runs/<case>_sweep)");
-  s->add_option("--jobs,-j", options.jobs, "Members run at once (default: the core count)")
+                "PATH=v1,v2,... or PATH={from: 0, to: 8, count: 5} sweeps a key (repeatable: a grid of all keys, or "
+                "--zip); PATH=VALUE applies to every member")
+      ->type_name("PATH=VALUES");
+  s->add_flag("--zip", options.zip, "Zip the swept keys (member k takes the k-th value of each) instead of the grid");
+  s->add_option("--out,-o", options.out_dir, "Sweep directory (default runs/<case>_sweep)");
+  s->add_option("--engine", options.engine, "Where members run: local (this machine) or slurm (a job array)")
+      ->check(CLI::IsMember({"local", "slurm"}));
+  s->add_option("--jobs,-j", options.jobs, "Local engine: members run at once (default: the core count)")
       ->check(CLI::NonNegativeNumber);
+  s->add_flag("--dry-run", options.dry_run,
+              "List the members and their estimated cost (and the Slurm scripts); write and run nothing");
+  s->add_flag("--force", options.force, "Replace an earlier sweep in the sweep directory");
+  s->add_option("--resume", options.resume, "Run only the members of SWEEP_DIR that are missing or failed")
+      ->type_name("SWEEP_DIR")
+      ->check(directory_argument());
+  s->add_flag("--wait", options.wait, "Slurm: wait until the sweep has ended, showing its progress");
+  s->add_option("--partition", options.partition, "Slurm partition");
+  s->add_option("--time", options.time_limit, "Slurm time limit per member (sbatch --time, e.g. 00:30:00)");
+  s->add_option("--cpus-per-task", options.cpus_per_task, "Slurm CPUs (and OpenMP threads) per member")
+      ->check(CLI::PositiveNumber);
+  s->add_option("--mem", options.memory, "Slurm memory per member (sbatch --mem, e.g. 4G)");
+  s->add_option("--sbatch-option", options.sbatch_options, "A further sbatch option for every job (repeatable)")
+      ->type_name("OPTION");
   s->add_flag("--no-report", options.no_report, "Do not write the comparison report");
   s->add_flag("--quiet,-q", options.quiet, "Print only the summary");
+  // The steps the Slurm scripts run; not for people.
+  s->add_option("--run-member", options.run_member, "")->group("");
+  s->add_option("--member-of", options.member_dir, "")->group("");
+  s->add_option("--gather", options.gather, "")->group("");
+  s->add_option("--slurm-job", options.slurm_job, "")->group("");
   *cmd = s;
 }
 

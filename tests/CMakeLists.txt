@@ -91,6 +91,10 @@ set_tests_properties(mesh_cli PROPERTIES LABELS cases TIMEOUT 120)
 add_test(NAME overlap_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hostile/overlap_test.sh $<TARGET_FILE:upanel>
                                   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/overlap_cli_runs)
 set_tests_properties(overlap_cli PROPERTIES LABELS cases TIMEOUT 120)
+# Sweeps on this machine: grids, zips, ranges, sweep.csv, a failing member, --resume after a kill.
+add_test(NAME sweep_local COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep/sweep_local_test.sh $<TARGET_FILE:upanel>
+                                  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/sweep_local_runs)
+set_tests_properties(sweep_local PROPERTIES LABELS cases TIMEOUT 240)
 # Phase lines and the ETA on a real run; alone, since it measures time (RUN_SERIAL).
 add_test(NAME progress COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cases/progress_test.sh $<TARGET_FILE:upanel>
                                ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/progress_runs)

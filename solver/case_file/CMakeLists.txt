@@ -7,6 +7,7 @@ add_library(upanel_case_file STATIC
   case_checks.cpp
   overrides.cpp
   case_parser.cpp
+  sweep_file.cpp
 )
 add_library(upanel::case_file ALIAS upanel_case_file)
 target_link_libraries(upanel_case_file PUBLIC upanel::solver PRIVATE yaml-cpp upanel::warnings)

@@ -6,7 +6,7 @@ set(violations "")
 
 # Every module folder and the project folders its files may include besides their own. A folder
 # absent from a list is a layer above (or beside) it: including it is a back edge or a cycle.
-set(modules common kernels geometry surface snapshot solver case_file render report)
+set(modules common kernels geometry surface snapshot solver case_file render report sweep)
 set(dir_common common)
 set(dir_kernels solver/kernels)
 set(dir_geometry solver/geometry)
@@ -16,6 +16,7 @@ set(dir_case_file solver/case_file)
 set(dir_solver solver)  # its top level: the solver proper
 set(dir_render render)
 set(dir_report report)
+set(dir_sweep sweep)
 set(allowed_common "")
 set(allowed_kernels common)
 set(allowed_geometry common)
@@ -26,6 +27,8 @@ set(allowed_solver common kernels geometry surface snapshot)
 # R2/R3: render and report see the run directory only, and not each other.
 set(allowed_render common snapshot)
 set(allowed_report common snapshot)
+# Sweeps read case files (to validate members) and run directories; they run the app as a child.
+set(allowed_sweep common snapshot case_file)
 
 # The include prefix of a module ("solver/kernels/", "render/"); the solver proper is matched by
 # file name (solver/NAME.hpp, no folder).
@@ -81,7 +84,7 @@ set(files_CGAL "^solver/surface/remesh_cgal\\.cpp$")
 set(include_yaml "[<\"]yaml-cpp/")
 set(files_yaml "^solver/case_file/([a-z_]+\\.cpp|yaml_reader\\.hpp|case_input\\.hpp)$")  # the module's internal headers
 set(include_nlohmann "[<\"]nlohmann/")
-set(files_nlohmann "^(solver/snapshot|report|app)/[a-z_0-9]+\\.cpp$")
+set(files_nlohmann "^(solver/snapshot|report|sweep|app)/[a-z_0-9]+\\.cpp$")
 set(include_pugixml "[<\"]pugixml")
 set(files_pugixml "^solver/snapshot/vtp\\.cpp$")
 set(include_opencv "[<\"]opencv2?/")
@@ -93,7 +96,8 @@ set(files_mustache "^report/html\\.cpp$")
 set(include_cli "[<\"]CLI/")
 set(files_cli "^app/[a-z_]+\\.cpp$")
 file(GLOB_RECURSE all_sources "${SOURCE_DIR}/common/*.[ch]pp" "${SOURCE_DIR}/solver/*.[ch]pp" "${SOURCE_DIR}/render/*.[ch]pp"
-     "${SOURCE_DIR}/report/*.[ch]pp" "${SOURCE_DIR}/app/*.[ch]pp")
+     "${SOURCE_DIR}/report/*.[ch]pp" "${SOURCE_DIR}/sweep/*.[ch]pp"
+     "${SOURCE_DIR}/app/*.[ch]pp")
 foreach(f IN LISTS all_sources)
   file(RELATIVE_PATH rel "${SOURCE_DIR}" "${f}")
   file(STRINGS "${f}" lines REGEX "^[ \t]*#[ \t]*include")
