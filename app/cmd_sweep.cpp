@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -135,9 +136,15 @@ ExitCode finish(const sweep::Plan& plan, const std::map<std::string, sweep::Engi
   const std::string html = (fs::path(plan.directory) / sweep::kComparisonFile).string();
   if (!no_report && completed > 0) {
     std::vector<std::string> args{sweep::self_executable(), "report"};
-    for (const sweep::Member& m : plan.members)
-      if (sweep::inspect_member(plan, m).state == sweep::MemberStatus::State::Completed)
+    // Every member with a run directory, so the report shows the failed and cancelled ones
+    // with their status beside the completed ones.
+    for (const sweep::Member& m : plan.members) {
+      const sweep::MemberStatus st = sweep::inspect_member(plan, m);
+      std::error_code ec;
+      if (st.state != sweep::MemberStatus::State::NotRun && st.state != sweep::MemberStatus::State::Running &&
+          fs::exists(fs::path(plan.run_dir(m)) / snapshot::kLoadsFile, ec))
         args.push_back(plan.run_dir(m));
+    }
     args.insert(args.end(), {"--out", html});
     const std::string log = (fs::path(plan.directory) / "report.log").string();
     std::error_code ec;
@@ -192,8 +199,10 @@ std::vector<int> all_members(const sweep::Plan& plan) {
   return v;
 }
 
-/// Runs or submits the members `which`; the sweep directory is locked by the caller.
-ExitCode launch(sweep::Plan& plan, const std::vector<int>& which, const SweepCliOptions& o) {
+/// Runs or submits the members `which`. `lock` holds the sweep directory: for Slurm it is let
+/// go once the jobs are submitted, since the gather job takes it.
+ExitCode launch(sweep::Plan& plan, const std::vector<int>& which, const SweepCliOptions& o,
+                std::optional<snapshot::DirectoryLock>& lock) {
   std::map<std::string, sweep::EngineState> states = sweep::read_states(plan.directory);
   for (int k : which) states.erase(plan.members[static_cast<std::size_t>(k)].name);
   if (plan.engine == "local") {
@@ -203,6 +212,7 @@ ExitCode launch(sweep::Plan& plan, const std::vector<int>& which, const SweepCli
   }
   sweep::write_states(plan.directory, states);
   const sweep::SlurmJobs jobs = sweep::submit_slurm(plan, which, sweep::self_executable());
+  lock.reset();
   std::printf("submitted %s: job array %s (%zu member(s)) and gather job %s (after the array)\n",
               plan.case_name.c_str(), jobs.array.c_str(), which.size(), jobs.gather.c_str());
   std::printf("  follow with `squeue -j %s,%s`; sweep.csv and comparison.html appear in %s when the gather job ends\n",
@@ -227,7 +237,8 @@ ExitCode resume(const SweepCliOptions& o) {
   if (owner.state != snapshot::DirectoryOwner::State::Owned || owner.kind != snapshot::DirectoryKind::Sweep)
     throw InputError(InputProblem{"--resume", 0, 0, o.resume,
                                   "expected a sweep directory that `upanel sweep` wrote (it holds sweep.json)"});
-  const snapshot::DirectoryLock lock(o.resume, snapshot::command_line());
+  std::optional<snapshot::DirectoryLock> lock;
+  lock.emplace(o.resume, snapshot::command_line());
   sweep::Plan plan = sweep::read_plan(o.resume);
   if (!o.engine.empty()) plan.engine = o.engine;
   if (o.jobs >= 0) plan.jobs = o.jobs;
@@ -258,7 +269,7 @@ ExitCode resume(const SweepCliOptions& o) {
     return ExitCode::Ok;
   }
   sweep::write_plan(plan);
-  return launch(plan, which, o);
+  return launch(plan, which, o, lock);
 }
 
 ExitCode gather(const SweepCliOptions& o) {
@@ -332,10 +343,22 @@ ExitCode cmd_sweep(const SweepCliOptions& o) {
     snapshot::require_claimable(plan.directory, snapshot::DirectoryKind::Sweep, plan.case_name, o.force, field);
 
   if (!o.quiet || o.dry_run) {
+    // "a (4) x crossing_deg (2: velocity, attitude_deg zipped)"; zip: "a (3) zipped with b (3)".
     std::string shape;
-    for (std::size_t a = 0; a < def.axes.size(); ++a)
-      shape += (a ? (def.combine == case_file::SweepCombine::Zip ? " zipped with " : " x ") : "") + def.axes[a].path +
-               " (" + std::to_string(def.axes[a].values.size()) + ")";
+    for (std::size_t a = 0; a < def.axes.size(); ++a) {
+      const case_file::SweepAxis& axis = def.axes[a];
+      if (def.combine == case_file::SweepCombine::Zip) {
+        shape += (a ? " zipped with " : "") + axis.path + " (" + std::to_string(axis.values.size()) + ")";
+      } else if (axis.group.empty()) {
+        shape += (shape.empty() ? "" : " x ") + axis.path + " (" + std::to_string(axis.values.size()) + ")";
+      } else if (a == 0 || def.axes[a - 1].group != axis.group) {
+        std::string keys;
+        for (std::size_t b = a; b < def.axes.size() && def.axes[b].group == axis.group; ++b)
+          keys += (b > a ? ", " : "") + def.axes[b].path;
+        shape += (shape.empty() ? "" : " x ") + axis.group + " (" + std::to_string(axis.values.size()) + ": " + keys +
+                 " together)";
+      }
+    }
     std::printf("sweep of %s: %zu members, %s, engine %s, into %s%s\n", plan.case_name.c_str(), plan.members.size(),
                 shape.c_str(), plan.engine.c_str(), out.c_str(),
                 earlier                                                  ? " (replacing the earlier sweep)"
@@ -372,13 +395,14 @@ ExitCode cmd_sweep(const SweepCliOptions& o) {
     return ExitCode::Ok;
   }
 
-  const snapshot::DirectoryLock lock = snapshot::claim_directory(
-      plan.directory, snapshot::DirectoryKind::Sweep, plan.case_name, o.force, field, snapshot::command_line());
+  std::optional<snapshot::DirectoryLock> lock;
+  lock.emplace(snapshot::claim_directory(plan.directory, snapshot::DirectoryKind::Sweep, plan.case_name, o.force, field,
+                                         snapshot::command_line()));
   if (earlier) remove_earlier_sweep(plan.directory);
   for (std::size_t k = 0; k < plan.members.size(); ++k)
     snapshot::write_file_atomic(plan.case_path(plan.members[k]), specs[k].resolved_yaml);
   sweep::write_plan(plan);
-  return launch(plan, all_members(plan), o);
+  return launch(plan, all_members(plan), o, lock);
 }
 
 void register_sweep_commands(CLI::App& cli, SweepCliOptions& options, CLI::App** cmd) {

@@ -18,8 +18,9 @@ packages=(
   python3 python3-vtk9
   libcgal-dev libgmp-dev libmpfr-dev
 )
-# Test mode only: clang with libFuzzer and its OpenMP runtime for the fuzz build.
-if [ "$mode" = test ]; then packages+=(clang libclang-rt-14-dev libomp-dev); fi
+# Test mode only: clang with libFuzzer and its OpenMP runtime for the fuzz build; Slurm and munge
+# for the test that runs sweeps through a real single-node cluster on localhost.
+if [ "$mode" = test ]; then packages+=(clang libclang-rt-14-dev libomp-dev slurm-wlm munge); fi
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

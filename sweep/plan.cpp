@@ -69,49 +69,63 @@ std::vector<std::string> Plan::overrides(const Member& m) const {
 std::vector<Member> make_members(const std::vector<case_file::SweepAxis>& axes, case_file::SweepCombine combine) {
   std::vector<Member> members;
   if (axes.empty()) return members;
-  if (combine == case_file::SweepCombine::Zip) {
-    for (const case_file::SweepAxis& a : axes)
-      if (a.values.size() != axes.front().values.size())
-        throw InputError(InputProblem{"--set", 0, 0, a.path,
-                                      "zipped keys take the k-th value of each, so they must list equally many: " +
-                                          std::to_string(a.values.size()) + " here, " +
-                                          std::to_string(axes.front().values.size()) + " for " + axes.front().path});
-    for (std::size_t k = 0; k < axes.front().values.size(); ++k) {
-      Member m;
-      for (const case_file::SweepAxis& a : axes) m.values.push_back(a.values[k]);
-      members.push_back(std::move(m));
-    }
-  } else {
-    double count = 1.0;
-    for (const case_file::SweepAxis& a : axes) count *= static_cast<double>(a.values.size());
-    if (count > static_cast<double>(case_file::kMaxSweepMembers))
-      throw InputError(InputProblem{"--set", 0, 0, axes.front().path,
-                                    "the grid of the swept keys has " + std::to_string(static_cast<long long>(count)) +
-                                        " members; at most " + std::to_string(case_file::kMaxSweepMembers) +
-                                        " in one sweep"});
-    std::vector<std::size_t> at(axes.size(), 0);
-    for (std::size_t k = 0; k < static_cast<std::size_t>(count); ++k) {
-      Member m;
-      for (std::size_t a = 0; a < axes.size(); ++a) m.values.push_back(axes[a].values[at[a]]);
-      members.push_back(std::move(m));
-      for (std::size_t a = axes.size(); a-- > 0;) {
-        if (++at[a] < axes[a].values.size()) break;
-        at[a] = 0;
-      }
-    }
+  // The grid's dimensions: groups of zipped axes (all axes one group when combine is zip).
+  std::vector<std::vector<std::size_t>> groups;
+  for (std::size_t a = 0; a < axes.size(); ++a) {
+    const std::string& g = combine == case_file::SweepCombine::Zip ? std::string("zip") : axes[a].group;
+    auto same = std::find_if(groups.begin(), groups.end(), [&](const std::vector<std::size_t>& grp) {
+      const std::string& h = combine == case_file::SweepCombine::Zip ? std::string("zip") : axes[grp.front()].group;
+      return !g.empty() && g == h;
+    });
+    if (same == groups.end())
+      groups.push_back({a});
+    else
+      same->push_back(a);
   }
+  double count = 1.0;
+  for (const std::vector<std::size_t>& grp : groups) {
+    const case_file::SweepAxis& lead = axes[grp.front()];
+    for (std::size_t a : grp)
+      if (axes[a].values.size() != lead.values.size())
+        throw InputError(InputProblem{"--set", 0, 0, axes[a].path,
+                                      "zipped keys take the k-th value of each, so they must list equally many: " +
+                                          std::to_string(axes[a].values.size()) + " here, " +
+                                          std::to_string(lead.values.size()) + " for " + lead.path});
+    count *= static_cast<double>(lead.values.size());
+  }
+  if (count > static_cast<double>(case_file::kMaxSweepMembers))
+    throw InputError(InputProblem{"--set", 0, 0, axes.front().path,
+                                  "the grid of the swept keys has " + std::to_string(static_cast<long long>(count)) +
+                                      " members; at most " + std::to_string(case_file::kMaxSweepMembers) +
+                                      " in one sweep"});
   std::vector<std::string> labels;
   for (const case_file::SweepAxis& a : axes) labels.push_back(short_key(a.path));
   for (std::size_t a = 0; a < labels.size(); ++a)
     if (std::count(labels.begin(), labels.end(), labels[a]) > 1) labels[a] = axes[a].path;
+  std::vector<std::size_t> at(groups.size(), 0);
   std::set<std::string> taken;
-  for (std::size_t k = 0; k < members.size(); ++k) {
-    Member& m = members[k];
+  for (std::size_t k = 0; k < static_cast<std::size_t>(count); ++k) {
+    Member m;
     m.index = static_cast<int>(k);
-    for (std::size_t a = 0; a < axes.size(); ++a) m.name += (a ? "," : "") + labels[a] + "=" + file_safe(m.values[a]);
+    m.values.resize(axes.size());
+    for (std::size_t g = 0; g < groups.size(); ++g) {
+      const case_file::SweepAxis& lead = axes[groups[g].front()];
+      for (std::size_t a : groups[g]) m.values[a] = axes[a].values[at[g]];
+      if (!lead.labels.empty() && !lead.group.empty()) {
+        m.name += (m.name.empty() ? "" : ",") + lead.group + "=" + file_safe(lead.labels[at[g]]);
+      } else {
+        for (std::size_t a : groups[g])
+          m.name += (m.name.empty() ? "" : ",") + labels[a] + "=" + file_safe(axes[a].values[at[g]]);
+      }
+    }
     // Names that cannot be one file name, or would repeat ("[1,2]" and "[1, 2]"), fall back.
     if (m.name.size() > 200 || m.name.front() == '.' || taken.count(m.name)) m.name = "member_" + std::to_string(k);
     taken.insert(m.name);
+    members.push_back(std::move(m));
+    for (std::size_t g = groups.size(); g-- > 0;) {
+      if (++at[g] < axes[groups[g].front()].values.size()) break;
+      at[g] = 0;
+    }
   }
   return members;
 }

@@ -95,6 +95,11 @@ set_tests_properties(overlap_cli PROPERTIES LABELS cases TIMEOUT 120)
 add_test(NAME sweep_local COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep/sweep_local_test.sh $<TARGET_FILE:upanel>
                                   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/sweep_local_runs)
 set_tests_properties(sweep_local PROPERTIES LABELS cases TIMEOUT 240)
+# Sweeps through a real Slurm: a single-node cluster on localhost started and stopped by the test
+# (tests/sweep/slurm_cluster.sh); the same sweep.csv as the local engine, scancel and --resume.
+add_test(NAME sweep_slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep/sweep_slurm_test.sh $<TARGET_FILE:upanel>
+                                  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/sweep_slurm_runs)
+set_tests_properties(sweep_slurm PROPERTIES LABELS cases TIMEOUT 400 SKIP_RETURN_CODE 77)
 # Phase lines and the ETA on a real run; alone, since it measures time (RUN_SERIAL).
 add_test(NAME progress COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cases/progress_test.sh $<TARGET_FILE:upanel>
                                ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/progress_runs)

@@ -110,6 +110,45 @@ std::vector<std::string> read_axis_values(Diagnostics& d, const Item& it) {
   return values;
 }
 
+/// A group `NAME: {zip: {PATH: values, ...}, labels: [...]}`: its keys zipped, one axis of the grid.
+void read_group(Diagnostics& d, const Item& it, const std::string& name, std::vector<SweepAxis>& axes) {
+  MapView g(d, it, YAML::Node());
+  g.check_keys({"zip", "labels"}, "for a group of keys swept together");
+  const std::optional<Item> zip = g.get("zip");
+  g.consume("zip");
+  if (!zip || !zip->node.IsMap() || zip->node.size() == 0) {
+    d.report(it.mark, join_key(it.field, "zip"), "expected a map of case paths to their values, zipped");
+    return;
+  }
+  std::vector<std::string> labels;
+  if (const std::optional<Item> l = g.get("labels")) {
+    g.consume("labels");
+    if (!l->node.IsSequence()) {
+      d.report(l->mark, l->field, "got " + describe(l->node) + ", expected a list of labels, one per member");
+    } else {
+      for (std::size_t i = 0; i < l->node.size(); ++i)
+        if (const std::optional<std::string> t = read_string(d, element(*l, l->node[i], i), "a label"))
+          labels.push_back(*t);
+    }
+  }
+  const std::size_t first = axes.size();
+  for (auto kv = zip->node.begin(); kv != zip->node.end(); ++kv) {
+    if (!kv->first.IsScalar()) continue;
+    const Item value{kv->second, kv->second.Mark().is_null() ? kv->first.Mark() : kv->second.Mark(),
+                     join_key(zip->field, kv->first.Scalar())};
+    axes.push_back(SweepAxis{kv->first.Scalar(), read_axis_values(d, value), name, labels});
+    if (axes.back().values.size() != axes[first].values.size())
+      d.report(value.mark, value.field,
+               std::to_string(axes.back().values.size()) + " values; the keys of group '" + name +
+                   "' are zipped, so each lists as many as the first (" + std::to_string(axes[first].values.size()) +
+                   ")");
+  }
+  if (!labels.empty() && labels.size() != axes[first].values.size())
+    d.report(it.mark, join_key(it.field, "labels"),
+             std::to_string(labels.size()) + " labels for " + std::to_string(axes[first].values.size()) +
+                 " members of group '" + name + "'; expected one label per member");
+}
+
 SweepFile read_sweep(Diagnostics& d, const Item& root, const fs::path& base) {
   SweepFile s;
   MapView top(d, root, YAML::Node());
@@ -142,10 +181,14 @@ SweepFile read_sweep(Diagnostics& d, const Item& root, const fs::path& base) {
         const std::string path = kv->first.Scalar();
         const Item value{kv->second, kv->second.Mark().is_null() ? kv->first.Mark() : kv->second.Mark(),
                          join_key(params->field, path)};
-        SweepAxis axis{path, read_axis_values(d, value)};
         for (const SweepAxis& a : s.axes)
-          if (a.path == path) d.report(kv->first.Mark(), value.field, "duplicate swept key '" + path + "'");
-        s.axes.push_back(std::move(axis));
+          if (a.path == path || (!a.group.empty() && a.group == path))
+            d.report(kv->first.Mark(), value.field, "duplicate swept key '" + path + "'");
+        if (value.node.IsMap() && value.node["zip"]) {
+          read_group(d, value, path, s.axes);
+          continue;
+        }
+        s.axes.push_back(SweepAxis{path, read_axis_values(d, value), "", {}});
       }
     }
   }
@@ -274,7 +317,7 @@ SweepAxis sweep_axis_from_override(const std::string& text) {
     throw InputError(InputProblem{"--set", 0, 0, text,
                                   "expected PATH=v1,v2,... or PATH={from: 0, to: 8, count: 5}, e.g. "
                                   "freestream.alpha_deg=0,4,8"});
-  SweepAxis axis{trim(text.substr(0, eq)), {}};
+  SweepAxis axis{trim(text.substr(0, eq)), {}, "", {}};
   const std::string rhs = trim(text.substr(eq + 1));
   if (!rhs.empty() && rhs.front() == '{') {
     YAML::Node n;

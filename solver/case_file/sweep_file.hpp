@@ -12,6 +12,11 @@ namespace upanel::case_file {
 struct SweepAxis {
   std::string path;
   std::vector<std::string> values;
+  /// Axes of one group are zipped, and the groups form the grid: a sweep file's `NAME: {zip:
+  /// {PATH: [...], ...}, labels: [...]}` (the crossing angle as a velocity and a heading that
+  /// change together). "" = a group of its own.
+  std::string group;
+  std::vector<std::string> labels;  ///< the group's member labels ("90", "45"); empty = the values
 };
 
 /// How members are formed from several axes.

@@ -79,9 +79,9 @@ contains "sweep into an earlier sweep" "holds an earlier sweep of case 'pass': c
 
 # 6. Killed mid-run, then resumed: the long member (300 steps) is interrupted after some of its
 #    steps; --resume runs only it (and no completed member), from its last snapshot. Slowly
-#    (0.5 m/s, about 8 s for 300 steps), so the kill comes while it runs.
-slow="bodies.0.motion.velocity=[0.5,0,0]"
-setsid "$upanel" sweep "$case_file" --set "$offset=3,2" --set "time.steps=8,300" --zip --set output.snapshot_every=5 --set "$slow" \
+#    (1056 panels, about 5 s for 300 steps), so the kill comes while it runs.
+slow=(--set "bodies.0.motion.velocity=[0.5,0,0]" --set bodies.1.geometry.axial_panels=24 --set bodies.1.geometry.azimuthal_panels=40)
+setsid "$upanel" sweep "$case_file" --set "$offset=3,2" --set "time.steps=8,300" --zip --set output.snapshot_every=5 "${slow[@]}" \
   --out killed -j 2 >killed.out 2>&1 &
 sweep_pid=$!
 for _ in $(seq 1 300); do
@@ -97,7 +97,7 @@ contains "resume" "position.1=2,steps=300 (interrupted, continues from its last 
 contains "resume" "2 of 2 completed"
 if grep -q "resuming from its last snapshot" "killed/position.1=2,steps=300.log"; then ok "the member's log says it resumed"; else bad "member log lacks the resume"; fi
 if [ "$(grep -c '== upanel sweep: member 0' "killed/position.1=3,steps=8.log")" -eq 1 ]; then ok "the completed member did not run again"; else bad "completed member ran again"; fi
-"$upanel" run "$case_file" --set "$offset=2" --set time.steps=300 --set output.snapshot_every=5 --set "$slow" --out straight -q >/dev/null 2>&1
+"$upanel" run "$case_file" --set "$offset=2" --set time.steps=300 --set output.snapshot_every=5 "${slow[@]}" --out straight -q >/dev/null 2>&1
 if cmp -s straight/loads.csv "killed/position.1=2,steps=300/loads.csv"; then ok "the resumed member's loads.csv equals an uninterrupted run's"; else bad "resumed loads differ"; fi
 expect 0 "resume of a complete sweep" -- "$upanel" sweep --resume killed -q
 contains "resume of a complete sweep" "nothing to resume"
