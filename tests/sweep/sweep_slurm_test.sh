@@ -6,7 +6,8 @@
 #     Slurm as on this machine (timing columns aside), the failure reported with its error;
 #   - a member cancelled with scancel mid-run is reported as cancelled, and --resume submits
 #     only that member, which continues from its last snapshot to the loads of an
-#     uninterrupted run, byte for byte.
+#     uninterrupted run, byte for byte;
+#   - a running task that Slurm requeues (preemption) continues from its last snapshot.
 # Usage: sweep_slurm_test.sh UPANEL SOURCE_DIR WORK_DIR
 set -u
 upanel="$(realpath "$1")"; src="$(realpath "$2")"; work="$3"
@@ -96,7 +97,21 @@ done
 if cmp -s straight/loads.csv "$long/loads.csv"; then ok "the resumed member's loads.csv equals an uninterrupted run's"; else bad "the resumed member's loads differ"; fi
 if [ "$(column cancel/sweep.csv state)" = "completed completed completed completed" ]; then ok "after the resume every member completed"; else bad "states after resume: $(column cancel/sweep.csv state)"; fi
 
-# 5. The fixture stops every daemon it started.
+# 5. Preempted: Slurm requeues a running task (scontrol requeue, as preemption with
+#    PreemptMode=REQUEUE does); when it starts again it continues from its last snapshot, and
+#    the gather job waits for it.
+expect 0 "Slurm sweep to preempt" -- "$upanel" sweep "$case_file" --set "$offset=3,1.5" --set time.steps=8,300 --zip \
+  --set output.snapshot_every=5 "${slow[@]}" --out preempt --engine slurm --cpus-per-task 1
+array="$(sed -n 's/.*job array \([0-9]*\) .*/\1/p' <<<"$out")"
+long="preempt/position.1=1.5,steps=300"
+if wait_until 120 started; then ok "the long member is running ($(rows) steps)"; else bad "the long member did not start"; fi
+if scontrol requeue "${array}_1"; then ok "task ${array}_1 requeued after $(rows) steps"; else bad "scontrol requeue failed"; fi
+if wait_until 180 test -f preempt/sweep.csv; then ok "the gather job ran after the requeued task"; else bad "no sweep.csv after the requeue"; fi
+if [ "$(column preempt/sweep.csv state)" = "completed completed" ]; then ok "the preempted member completed"; else bad "states after requeue: $(column preempt/sweep.csv state)"; fi
+if grep -q "resuming from its last snapshot" "$long.log"; then ok "the requeued task resumed from its last snapshot"; else bad "the requeued task did not resume"; tail -5 "$long.log"; fi
+if cmp -s straight/loads.csv "$long/loads.csv"; then ok "the preempted member's loads.csv equals an uninterrupted run's"; else bad "the preempted member's loads differ"; fi
+
+# 6. The fixture stops every daemon it started.
 slurm_stop; trap - EXIT
 if pgrep -f -- "$work/cluster" >/dev/null; then bad "processes of the test cluster are left"; pgrep -af -- "$work/cluster"; else ok "no process of the test cluster is left"; fi
 
