@@ -28,6 +28,7 @@ report::ReportOptions report_options(const ReportCliOptions& o) {
   r.max_inline_video_bytes = static_cast<std::uintmax_t>(std::llround(o.max_video_mb * 1e6));
   r.strip_frames = o.strip;
   r.three_d_view = !o.no_3d;
+  r.sweep_table = o.sweep_table;
   return r;
 }
 
@@ -90,6 +91,9 @@ void register_report_commands(CLI::App& cli, ReportCliOptions& o, CLI::App** cmd
   rc->add_option("--max-video-mb", o.max_video_mb, "Embed animations up to this size in total [MB]; link larger ones")
       ->capture_default_str()
       ->check(finite_number(0.0, 1e6));
+  rc->add_option("--sweep-table", o.sweep_table,
+                 "The sweep.csv of `upanel sweep` when the runs are its members: a sweep section with its polars")
+      ->check(CLI::ExistingFile);
   rc->add_option("--strip", o.strip, "Frames in the frame strip")->capture_default_str()->check(CLI::Range(0, 100));
   rc->add_flag("--no-3d", o.no_3d, "Leave out the interactive 3-D view of the last snapshot");
   rc->add_flag("--quiet,-q", o.quiet, "Print only errors and warnings");

@@ -48,13 +48,25 @@ case_file::SweepFile definition(const SweepCliOptions& o) {
   } else {
     s.case_file = absolute(o.file);
   }
+  // A --set of a key the sweep file sweeps replaces its values (swept) or pins it (one value).
   for (const std::string& text : o.overrides) {
     case_file::SweepAxis axis = case_file::sweep_axis_from_override(text);
-    if (axis.values.size() > 1 || (text.find('{') != std::string::npos && axis.values.size() == 1 &&
-                                   text.substr(text.find('=') + 1).find("from") != std::string::npos))
+    const bool swept = axis.values.size() > 1 || (text.find('{') != std::string::npos && axis.values.size() == 1 &&
+                                                  text.substr(text.find('=') + 1).find("from") != std::string::npos);
+    const auto same =
+        std::find_if(s.axes.begin(), s.axes.end(), [&](const case_file::SweepAxis& a) { return a.path == axis.path; });
+    if (same != s.axes.end() && !same->group.empty())
+      throw InputError(InputProblem{"--set", 0, 0, text,
+                                    "'" + axis.path + "' is swept in group '" + same->group + "' of " + s.source +
+                                        ", whose keys change together; change the group in the sweep file"});
+    if (swept && same != s.axes.end())
+      same->values = std::move(axis.values);
+    else if (swept)
       s.axes.push_back(std::move(axis));
-    else
+    else {
+      if (same != s.axes.end()) s.axes.erase(same);
       s.fixed.push_back(text);
+    }
   }
   if (o.zip) s.combine = case_file::SweepCombine::Zip;
   if (s.axes.empty())
@@ -145,7 +157,7 @@ ExitCode finish(const sweep::Plan& plan, const std::map<std::string, sweep::Engi
           fs::exists(fs::path(plan.run_dir(m)) / snapshot::kLoadsFile, ec))
         args.push_back(plan.run_dir(m));
     }
-    args.insert(args.end(), {"--out", html});
+    args.insert(args.end(), {"--out", html, "--sweep-table", (fs::path(plan.directory) / sweep::kTableFile).string()});
     const std::string log = (fs::path(plan.directory) / "report.log").string();
     std::error_code ec;
     fs::remove(log, ec);

@@ -22,6 +22,7 @@ struct ReportCliOptions {
   double max_video_mb = 20.0;                            ///< embed animations up to this size [MB], else link them
   int strip = 6;                                         ///< frames in the frame strip
   bool no_3d = false;                                    ///< leave out the interactive 3-D view
+  std::string sweep_table;  ///< sweep.csv when the runs are a sweep's members (upanel sweep passes it)
   bool quiet = false;
 };
 

@@ -90,4 +90,23 @@ std::string utc_now() {
   return fmt::format("{:%Y-%m-%dT%H:%M:%SZ}", fmt::gmtime(std::chrono::system_clock::to_time_t(now)));
 }
 
+std::string short_key(const std::string& path) {
+  std::vector<std::string> parts;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t dot = path.find('.', start);
+    parts.push_back(path.substr(start, dot == std::string::npos ? std::string::npos : dot - start));
+    if (dot == std::string::npos) break;
+    start = dot + 1;
+  }
+  const auto is_index = [](const std::string& s) {
+    return !s.empty() && s.find_first_not_of("0123456789") == std::string::npos;
+  };
+  std::size_t first = parts.size() - 1;
+  while (first > 0 && is_index(parts[first])) --first;
+  std::string out;
+  for (std::size_t i = first; i < parts.size(); ++i) out += (i > first ? "." : "") + parts[i];
+  return out;
+}
+
 }  // namespace upanel

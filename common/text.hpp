@@ -27,6 +27,11 @@ namespace upanel {
 /// "[x, y, z]" with format_number.
 [[nodiscard]] std::string format_vector(const Eigen::Vector3d& v);
 
+/// A case path's short name for labels and file names: the shortest end of a dotted path that
+/// does not start with a list index ("bodies.1.placement.position.2" -> "position.2",
+/// "freestream.alpha_deg" -> "alpha_deg").
+[[nodiscard]] std::string short_key(const std::string& path);
+
 /// The candidate closest to a mistyped `word` ("raduis" -> "radius", "--sett" -> "--set"),
 /// case-insensitive, within a length-dependent number of edits (a clipped or extended word
 /// counts as one), or "" when none is close: the "did you mean" of every message.

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "common/csv.hpp"
+#include "common/file_io.hpp"
 #include "report/encode.hpp"
 #include "report/errors.hpp"
 #include "report/format.hpp"
@@ -408,6 +409,7 @@ class Builder {
     v_.generated = readable_utc(o_.generated_utc);
     v_.steady = std::all_of(runs_.begin(), runs_.end(), [](const RunData& r) { return r.run.loads.time.size() <= 1; });
     header();
+    sweep();
     key_results();
     geometry();
     loads();
@@ -934,6 +936,164 @@ class Builder {
     toc("probes", "Probes");
   }
 
+  // --- sweep -------------------------------------------------------------------------------
+
+  /// The sweep's members (sweep.csv) and their loads against the first numeric swept key, one
+  /// line per value of the other keys: polars of steady sweeps (CL, CD, CM against alpha; CL
+  /// against the induced drag), extremes over the run for unsteady ones.
+  void sweep() {
+    if (o_.sweep_table.empty()) return;
+    CsvTable t;
+    try {
+      t = read_csv(o_.sweep_table);
+    } catch (const Error& e) {
+      warnings_.push_back("the sweep's table could not be read: " + std::string(e.what()));
+      return;
+    }
+    const int state = t.column("state"), member = t.column("member");
+    if (state < 1 || member != 0) {
+      warnings_.push_back(o_.sweep_table + " is not a sweep table of upanel sweep (member, keys..., state, ...)");
+      return;
+    }
+    std::vector<std::string> keys(t.header.begin() + 1, t.header.begin() + state);
+    const auto cell = [&](const CsvRow& r, const std::string& name) {
+      const int c = t.column(name);
+      return c < 0 || static_cast<std::size_t>(c) >= r.cells.size() ? std::string()
+                                                                    : r.cells[static_cast<std::size_t>(c)];
+    };
+    const auto number = [&](const CsvRow& r, const std::string& name) {
+      double v = kNaN;
+      const std::string text = cell(r, name);
+      if (!text.empty() && !parse_number(text, v)) v = kNaN;
+      return v;
+    };
+    std::vector<std::string> bodies;
+    for (const std::string& h : t.header)
+      if (h.size() > 7 && h.compare(h.size() - 7, 7, ".CL_end") == 0 && std::count(h.begin(), h.end(), '.') == 1)
+        bodies.push_back(h.substr(0, h.size() - 7));
+    const bool unsteady = std::any_of(t.header.begin(), t.header.end(), [](const std::string& h) {
+      return h.size() > 7 && h.compare(h.size() - 7, 7, ".CL_min") == 0;
+    });
+
+    Table& tab = v_.sweep_table;
+    tab.header.push_back(text_cell("Member"));
+    for (const std::string& k : keys) tab.header.push_back(text_cell(short_key(k)));
+    tab.header.push_back(text_cell("State"));
+    std::vector<std::pair<std::string, std::string>> shown;  // column, heading
+    for (const std::string& b : bodies) {
+      const std::string prefix = bodies.size() > 1 ? b + " " : "";
+      if (unsteady) {
+        shown.push_back({b + ".CL_min", prefix + "CL min"});
+        shown.push_back({b + ".CL_max", prefix + "CL max"});
+        shown.push_back({b + ".Croll_min", prefix + "Croll min"});
+        shown.push_back({b + ".Croll_max", prefix + "Croll max"});
+      } else {
+        shown.push_back({b + ".CL_end", prefix + "CL"});
+        if (t.column(b + ".CDi_trefftz") >= 0) shown.push_back({b + ".CDi_trefftz", prefix + "CDi (Trefftz)"});
+        shown.push_back({b + ".CD_end", prefix + "CD (pressure)"});
+        shown.push_back({b + ".CM_end", prefix + "CM"});
+      }
+    }
+    for (const auto& [column, heading] : shown) tab.header.push_back(num_cell(heading));
+    std::size_t completed = 0;
+    for (const CsvRow& r : t.rows) {
+      const bool ok = cell(r, "state") == "completed";
+      completed += ok;
+      std::vector<Cell> row{text_cell(r.cells[0], "key")};
+      for (const std::string& k : keys) row.push_back(text_cell(cell(r, k)));
+      const std::string error = cell(r, "error");
+      row.push_back(text_cell(error.empty() ? cell(r, "state") : cell(r, "state") + ": " + error,
+                              ok ? "status-ok" : "status-fail"));
+      for (const auto& [column, heading] : shown) {
+        const double v = number(r, column);
+        row.push_back(num_cell(std::isfinite(v) ? format_fixed(v, 5) : "\u2013"));
+      }
+      tab.rows.push_back(std::move(row));
+    }
+    tab.caption = std::to_string(completed) + " of " + std::to_string(t.rows.size()) +
+                  " members completed. Every load of every member, at full precision, is in sweep.csv.";
+    tab.download_id = book_.add_download("sweep.csv", read_file(o_.sweep_table));
+    tab.download_file = "sweep.csv";
+    toc("sweep", "Sweep");
+
+    // x: the first swept key whose completed members all have a number; the other keys'
+    // values label the lines.
+    std::string x_key;
+    for (const std::string& k : keys) {
+      bool numeric = true;
+      for (const CsvRow& r : t.rows)
+        if (cell(r, "state") == "completed" && !std::isfinite(number(r, k))) numeric = false;
+      if (numeric) {
+        x_key = k;
+        break;
+      }
+    }
+    if (x_key.empty() || completed < 2) {
+      v_.sweep_note =
+          "No plots against the swept values: " +
+          std::string(completed < 2 ? "fewer than two members completed." : "no swept key has numbers as values.");
+      return;
+    }
+    std::vector<std::string> lines;  // the other keys' values of each line, in member order
+    std::vector<std::vector<const CsvRow*>> members_of;
+    for (const CsvRow& r : t.rows) {
+      if (cell(r, "state") != "completed") continue;
+      std::string label;
+      for (const std::string& k : keys)
+        if (k != x_key) label += (label.empty() ? "" : ", ") + short_key(k) + " = " + cell(r, k);
+      const auto at = std::find(lines.begin(), lines.end(), label);
+      if (at == lines.end()) {
+        lines.push_back(label);
+        members_of.push_back({&r});
+      } else {
+        members_of[static_cast<std::size_t>(at - lines.begin())].push_back(&r);
+      }
+    }
+    const std::string x_name = short_key(x_key);
+    const auto plot = [&](const std::string& title, const std::string& y_label,
+                          const std::vector<std::pair<std::string, std::string>>& ys, const std::string& x_column,
+                          const std::string& stem, const std::string& x_label = "") {
+      std::vector<Series> series;
+      for (std::size_t l = 0; l < lines.size(); ++l)
+        for (std::size_t q = 0; q < ys.size(); ++q) {
+          Series sr;
+          sr.label =
+              (lines[l].empty() ? "" : lines[l] + (ys.size() > 1 ? ": " : "")) + (ys.size() > 1 ? ys[q].second : "");
+          if (sr.label.empty()) sr.label = ys[q].second;
+          sr.column = (lines[l].empty() ? "" : lines[l] + ": ") + ys[q].first;
+          sr.colour = palette(l);
+          sr.dashed = q > 0;
+          for (const CsvRow* r : members_of[l]) {
+            sr.x.push_back(number(*r, x_column));
+            sr.y.push_back(number(*r, ys[q].first));
+          }
+          if (std::any_of(sr.y.begin(), sr.y.end(), [](double v) { return std::isfinite(v); }))
+            series.push_back(std::move(sr));
+        }
+      if (!series.empty())
+        v_.sweep_plots.push_back(book_.add(title, x_label.empty() ? x_name : x_label, y_label, series, stem, "sweep"));
+    };
+    for (const std::string& b : bodies) {
+      if (unsteady) {
+        for (const char* c : {"CL", "CM", "Croll"})
+          plot(b + ": " + c + " extremes against " + x_name, std::string(c) + " [\u2013]",
+               {{b + "." + c + "_min", std::string("min ") + c}, {b + "." + c + "_max", std::string("max ") + c}},
+               x_key, "sweep_" + b + "_" + c);
+      } else {
+        plot(b + ": CL against " + x_name, "CL [\u2013]", {{b + ".CL_end", "CL"}}, x_key, "sweep_" + b + "_CL");
+        plot(b + ": CD against " + x_name, "CD [\u2013]",
+             {{b + ".CDi_trefftz", "CDi (Trefftz plane)"}, {b + ".CD_end", "CD (pressure integral)"}}, x_key,
+             "sweep_" + b + "_CD");
+        plot(b + ": CM against " + x_name, "CM [\u2013]", {{b + ".CM_end", "CM"}}, x_key, "sweep_" + b + "_CM");
+        if (t.column(b + ".CDi_trefftz") >= 0)
+          plot(b + ": drag polar (CL against the Trefftz-plane induced drag)", "CL [\u2013]", {{b + ".CL_end", "CL"}},
+               b + ".CDi_trefftz", "sweep_" + b + "_polar", "CDi (Trefftz plane) [\u2013]");
+      }
+    }
+    v_.sweep_note = "Against " + x_key + (lines.size() > 1 ? ", one line per value of the other swept keys" : "") +
+                    (unsteady ? "; minimum and maximum over each run after its start transient (sweep.csv)." : ".");
+  }
+
   // --- validation --------------------------------------------------------------------------
 
   /// Values of column `name` of loads.csv or probes.csv, or nullopt.
@@ -1171,6 +1331,11 @@ class Builder {
       s.render_command += cameras;
       v_.runs.push_back(std::move(s));
     }
+    // A comparison where no run has frames (a sweep's members) says so once, not per run.
+    if (!single() && std::all_of(v_.runs.begin(), v_.runs.end(), [](const RunSection& r) { return r.needs_frames; }))
+      v_.frames_hint = "No frames rendered for any of the " + std::to_string(runs_.size()) +
+                       " runs. To include pictures of the geometry and the wake, and the animations, render a run "
+                       "with `upanel render RUN_DIR --video` and write this report again.";
     if (any_animation) toc("animation", "Animation");
   }
 

@@ -20,6 +20,9 @@ struct BuildOptions {
   int strip_frames = 6;                                ///< thumbnails between the first and the last frame
   bool three_d_view = true;                            ///< single-run reports: interactive view of the last snapshot
   View3DOptions view3d;
+  /// sweep.csv of the sweep whose members are the runs (docs/sweeps.md), or "": adds the sweep's
+  /// table and its loads against the swept values.
+  std::string sweep_table;
 };
 
 /// Builds the report of `runs` (one: a case report; several: a comparison with loads

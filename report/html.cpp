@@ -251,6 +251,11 @@ mus::data view_data(const ReportView& v, const Assets& a) {
   d.set("probe_table", table_data(v.probe_table));
   d.set("has_probe_table", !v.probe_table.empty());
   d.set("has_probes", !v.probe_plots.empty() || !v.probe_table.empty());
+  d.set("sweep_table", table_data(v.sweep_table));
+  d.set("sweep_plots", plots_data(v.sweep_plots));
+  put(d, "sweep_note", v.sweep_note);
+  put(d, "frames_hint", v.frames_hint);
+  d.set("has_sweep", !v.sweep_table.empty());
 
   d.set("has_validation", v.has_validation);
   put(d, "validation_summary", v.validation_summary);

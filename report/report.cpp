@@ -48,6 +48,7 @@ RenderedReport render_report(const std::vector<std::string>& run_dirs, const std
   b.strip_frames = options.strip_frames;
   b.three_d_view = options.three_d_view;
   b.view3d = options.view3d;
+  b.sweep_table = options.sweep_table;
   const ReportView view = build_view(runs, b, out.warnings);
   const Assets assets = load_assets(options.templates_dir.empty() ? default_templates_dir() : options.templates_dir,
                                     options.javascript_dir, view.view3d.has_value(), out.warnings);

@@ -31,6 +31,8 @@ struct ReportOptions {
   /// Single-run reports: an interactive WebGL view of the last snapshot (needs libjs-three).
   bool three_d_view = true;
   View3DOptions view3d;
+  /// A comparison of a sweep's members: its sweep.csv (BuildOptions::sweep_table), or "".
+  std::string sweep_table;
 };
 
 /// The rendered page and the remarks for the user (missing libraries, unreadable snapshots).

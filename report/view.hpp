@@ -142,6 +142,12 @@ struct ReportView {
   std::string sections_note;
   std::vector<Plot> probe_plots;
   Table probe_table;  ///< steady runs: Cp per probe
+  /// A sweep's comparison (BuildOptions::sweep_table): the members with their values and end
+  /// loads, and loads against the first numeric swept key (polars; extremes of unsteady runs).
+  Table sweep_table;
+  std::vector<Plot> sweep_plots;
+  std::string sweep_note;
+  std::string frames_hint;  ///< a comparison where no run has frames: said once instead of per run
 
   bool has_validation = false;
   std::string validation_summary;  ///< "3 of 3 checks pass"

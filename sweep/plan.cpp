@@ -9,6 +9,7 @@
 
 #include "common/errors.hpp"
 #include "common/file_io.hpp"
+#include "common/text.hpp"
 #include "solver/snapshot/run_dir.hpp"
 
 namespace upanel::sweep {
@@ -17,28 +18,6 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
-
-bool is_index(const std::string& s) {
-  return !s.empty() &&
-         std::all_of(s.begin(), s.end(), [](char c) { return std::isdigit(static_cast<unsigned char>(c)); });
-}
-
-/// "bodies.1.placement.position.2" -> "position.2"; "freestream.alpha_deg" -> "alpha_deg".
-std::string short_key(const std::string& path) {
-  std::vector<std::string> parts;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t dot = path.find('.', start);
-    parts.push_back(path.substr(start, dot == std::string::npos ? std::string::npos : dot - start));
-    if (dot == std::string::npos) break;
-    start = dot + 1;
-  }
-  std::size_t first = parts.size() - 1;
-  while (first > 0 && is_index(parts[first])) --first;
-  std::string out;
-  for (std::size_t i = first; i < parts.size(); ++i) out += (i > first ? "." : "") + parts[i];
-  return out;
-}
 
 /// A value as part of a file name: letters, digits and ".+-" kept, runs of anything else
 /// ("[0, 0, 1.5]") one '_'.

@@ -46,6 +46,26 @@ if grep -q "^name: pass" "four/position.1=2.5.yaml" && grep -q "position: \[-2.5
 if cmp -s alone/loads.csv "four/position.1=2.5/loads.csv"; then ok "a member's loads.csv equals the case run alone"; else bad "member loads differ from the case run alone"; fi
 if [ -s four/comparison.html ]; then ok "comparison report written"; else bad "no comparison.html"; fi
 
+if grep -q 'id="sweep"' four/comparison.html && grep -q "small: CL extremes against position.1" four/comparison.html; then
+  ok "the comparison report has the sweep section with the extremes against the offset"; else bad "no sweep section in comparison.html"; fi
+
+# 2b. A steady sweep over alpha gives the polar: CL linear in alpha (thin-airfoil slope on a
+#     finite wing: CL(4)/CL(8) = 1/2 within 2 %), the report's CL-alpha and drag-polar plots.
+expect 0 "alpha sweep" -- "$upanel" sweep "$src/cases/02_wing_steady/case.yaml" --set "freestream.alpha_deg={from: 0, to: 8, step: 4}" \
+  --set output.render=false --out alpha -j 2
+python3 - alpha/sweep.csv <<'PY' && ok "CL linear in alpha" || bad "CL not linear in alpha"
+import csv, sys
+rows = {r["freestream.alpha_deg"]: r for r in csv.DictReader(open(sys.argv[1]))}
+cl0, cl4, cl8 = (float(rows[a]["wing.CL_end"]) for a in ("0", "4", "8"))
+cdi4, cdi8 = (float(rows[a]["wing.CDi_trefftz"]) for a in ("4", "8"))
+ratio = cl4 / cl8
+print(f"CL(0) = {cl0:.2e}, CL(4) = {cl4:.5f}, CL(8) = {cl8:.5f}, CL(4)/CL(8) = {ratio:.4f} (tolerance 2 %); CDi(8)/CDi(4) = {cdi8 / cdi4:.3f} (CL^2: 4)")
+sys.exit(0 if abs(cl0) < 1e-6 and abs(ratio - 0.5) < 0.01 and abs(cdi8 / cdi4 - 4) < 0.2 else 1)
+PY
+if grep -q "wing: CL against alpha_deg" alpha/comparison.html && grep -q "wing: drag polar" alpha/comparison.html; then
+  ok "the comparison report plots CL against alpha and the drag polar"; else bad "no polar plots in alpha/comparison.html"; fi
+if [ "$(grep -c 'No frames rendered' alpha/comparison.html)" = 1 ]; then ok "'No frames rendered' said once for the sweep"; else bad "'No frames rendered' repeated"; fi
+
 # 3. A member that fails by itself (offset 0 flies through the big sphere) is reported with its
 #    error; the other completes; the exit code says a member failed.
 expect 1 "a failing member" -- "$upanel" sweep "$case_file" --set "$offset=2,0" --out failing
