@@ -20,7 +20,7 @@ function(upanel_gtest name label timeout library)
 endfunction()
 
 # Unit tests mirror the module folders (tests/unit/<module>/).
-upanel_gtest(common_test unit 60 upanel::common unit/common/common_test.cpp)
+upanel_gtest(common_test unit 60 upanel::common unit/common/common_test.cpp unit/common/colour_range_test.cpp)
 upanel_gtest(influence_test unit 60 upanel::kernels unit/kernels/influence_test.cpp)
 # Treecode (wake velocities, wake-on-body potential) against direct summation.
 upanel_gtest(treecode_test unit 60 upanel::kernels unit/kernels/treecode_test.cpp)

@@ -3,6 +3,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -12,6 +13,7 @@
 #include <string>
 
 #include "common/errors.hpp"
+#include "solver/snapshot/panel_samples.hpp"
 #include "solver/snapshot/run_dir.hpp"
 #include "solver/snapshot/snapshot.hpp"
 #include "solver/snapshot/tables.hpp"
@@ -150,6 +152,37 @@ TEST(RunStatusText, RoundTripsAndRejectsUnknown) {
   EXPECT_EQ(to_string(snapshot::RunStatus::NumericalFailure), "numerical_failure");
   EXPECT_EQ(to_string(snapshot::RunStatus::Collision), "collision");
   EXPECT_THROW((void)snapshot::run_status_from_string("done"), std::invalid_argument);
+}
+
+TEST(PanelSamples, AreasOfQuadsTrianglesAndWarpedQuads) {
+  snapshot::Snapshot s;
+  s.vertices.resize(7, 3);
+  s.vertices << 0, 0, 0, 2, 0, 0, 2, 3, 0, 0, 3, 0,  // a 2 x 3 rectangle
+      1, 1, 1,                                       // the apex of a warped quad
+      5, 5, 5, 9, 9, 9;                              //
+  s.faces.resize(4, 4);
+  s.faces << 0, 1, 2, 3,  //
+      0, 1, 2, -1,        //
+      0, 1, 4, 3,         // warped: its vector area is half the diagonals' cross product
+      0, 1, 99, -1;       // a vertex out of range
+  s.kind.resize(4);
+  s.kind << 0, 0, 1, 0;
+  s.cp.resize(4);
+  s.cp << -1.0, 0.5, 0.0, std::nan("");
+  const Eigen::VectorXd a = snapshot::panel_areas(s);
+  EXPECT_DOUBLE_EQ(a(0), 6.0);
+  EXPECT_DOUBLE_EQ(a(1), 3.0);
+  const Eigen::Vector3d d1(1, 1, 1), d2(-2, 3, 0);  // vertex 4 - vertex 0, vertex 3 - vertex 1
+  EXPECT_DOUBLE_EQ(a(2), 0.5 * d1.cross(d2).norm());
+  EXPECT_EQ(a(3), 0.0);
+  // Body panels only, the NaN left out, each weighted by its area.
+  const std::vector<WeightedValue> samples = snapshot::area_weighted(s, s.cp, snapshot::PanelKind::Body);
+  ASSERT_EQ(samples.size(), 2u);
+  EXPECT_EQ(samples[0].value, -1.0);
+  EXPECT_EQ(samples[0].weight, 6.0);
+  EXPECT_EQ(samples[1].weight, 3.0);
+  EXPECT_THROW((void)snapshot::area_weighted(s, Eigen::VectorXd::Zero(2), snapshot::PanelKind::Body),
+               std::invalid_argument);
 }
 
 TEST(Vtp, MixedMeshRoundTripsExactly) {
