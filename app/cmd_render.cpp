@@ -12,6 +12,7 @@
 
 #include "app/arguments.hpp"
 #include "app/render_commands.hpp"
+#include "common/text.hpp"
 #include "render/errors.hpp"
 #include "render/image_diff.hpp"
 #include "render/image_io.hpp"
@@ -162,9 +163,18 @@ void render_and_report(const std::string& run_dir, const std::vector<render::Ren
                 animation.style.height, render::to_string(animation.style.field).c_str(),
                 render::to_string(animation.camera.preset).c_str(), result.gl_version.c_str(),
                 result.gl_renderer.c_str());
-    std::printf("colour range %s [%g, %g]", render::field_name(animation.style.field).c_str(), result.body_range.min,
-                result.body_range.max);
-    if (!result.wake_range.empty()) std::printf(", wake mu [%g, %g]", result.wake_range.min, result.wake_range.max);
+    // The values beyond a range, so a reader knows what the pointed ends of the bars hide.
+    const auto beyond = [](const render::FieldRange& range, const render::FieldRange& values) {
+      std::string text;
+      if (values.min < range.min) text += "min " + format_sig(values.min, 3);
+      if (values.max > range.max) text += (text.empty() ? "" : ", ") + ("max " + format_sig(values.max, 3));
+      return text.empty() ? text : " (clipped: " + text + ")";
+    };
+    std::printf("colour range %s [%g, %g]%s", render::field_name(animation.style.field).c_str(), result.body_range.min,
+                result.body_range.max, beyond(result.body_range, result.body_values).c_str());
+    if (!result.wake_range.empty())
+      std::printf(", wake mu [%g, %g]%s", result.wake_range.min, result.wake_range.max,
+                  beyond(result.wake_range, result.wake_values).c_str());
     std::printf("\ntime: %.3f s per frame rendering, %.3f s per frame writing\n",
                 result.render_seconds / std::max(1, result.frames), result.write_seconds / std::max(1, result.frames));
     const std::string frames_dir = results[i].name.empty() ? "frames" : "frames/" + results[i].name;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "common/text.hpp"
 #include "render/image_io.hpp"
 
 namespace upanel::render {
@@ -128,6 +129,8 @@ std::string format_tick(double value, const FieldRange& range) {
   return s;
 }
 
+std::string format_extreme(const std::string& word, double value) { return word + " " + format_sig(value, 3); }
+
 int colour_bar_strip_width(int width, int height) {
   return std::min(width / 3, static_cast<int>(std::lround(kStripWidth * scale_of(height))));
 }
@@ -194,7 +197,12 @@ void draw_overlay(Image& image, const std::vector<ColourBar>& bars, const FrameA
     const double min_gap = (2.0 * text_cap + 2.0) / (0.8 * bar_h) * (range.max - range.min);
     for (double v : nice_ticks(range))
       if (v - range.min > min_gap && range.max - v > min_gap) ticks.push_back({v, format_tick(v, range)});
-    int labels_w = 0;
+    // A pointed end carries the extreme beyond it at its tip.
+    const bool write_low = bar.extends_low && std::isfinite(bar.lowest);
+    const bool write_high = bar.extends_high && std::isfinite(bar.highest);
+    const std::string low_text = write_low ? format_extreme("min", bar.lowest) : "";
+    const std::string high_text = write_high ? format_extreme("max", bar.highest) : "";
+    int labels_w = std::max(label_width(low_text, text_cap, 1), label_width(high_text, text_cap, 1));
     for (const Tick& t : ticks) labels_w = std::max(labels_w, label_width(t.text, text_cap, 1));
     const int header_w = std::max(label_width(bar.name, title_cap, bold), label_width(bar.unit, text_cap, 1));
     const int block_w = std::max(header_w, bar_w + tick_len + pad + labels_w);
@@ -251,6 +259,10 @@ void draw_overlay(Image& image, const std::vector<ColourBar>& bars, const FrameA
       draw_label(image, t.text, left + bar_w + tick_len + pad, yy + static_cast<int>(std::lround(text_cap / 2)),
                  text_cap, ink, 1);
     }
+    const int text_x = left + bar_w + tick_len + pad;
+    const int half_cap = static_cast<int>(std::lround(text_cap / 2));
+    if (write_high) draw_label(image, high_text, text_x, bar_top + half_cap, text_cap, ink, 1);
+    if (write_low) draw_label(image, low_text, text_x, bar_top + bar_h + half_cap, text_cap, ink, 1);
     top = bar_top + bar_h + static_cast<int>(text_cap) + 2 * margin;
   }
 }

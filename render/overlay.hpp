@@ -20,6 +20,10 @@ struct ColourBar {
   double centre = std::numeric_limits<double>::quiet_NaN();  ///< see colour_position
   bool extends_low = false;                                  ///< values below range.min exist (drawn as a pointed end)
   bool extends_high = false;                                 ///< values above range.max exist
+  /// The lowest and highest value shown, written at the tip of a pointed end ("min -40.2") so
+  /// a reader sees how far the clipped values go; NaN: not written.
+  double lowest = std::numeric_limits<double>::quiet_NaN();
+  double highest = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// Text drawn in the top-left corner: a title line (e.g. the case name), then smaller lines
@@ -35,6 +39,10 @@ struct FrameAnnotation {
 /// Label text for `value` on a bar spanning `range`: enough decimals to tell the ticks apart,
 /// exponent form for very large or small magnitudes, never "-0".
 [[nodiscard]] std::string format_tick(double value, const FieldRange& range);
+
+/// Text of a clipped end's extreme: "min -40.2", "max 0.985" (three significant digits, never
+/// "-0").
+[[nodiscard]] std::string format_extreme(const std::string& word, double value);
 
 /// Width of the strip on the right of a width×height image that the colour bars occupy
 /// [pixels]; the 3-D view is framed in the rest.

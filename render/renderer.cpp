@@ -58,8 +58,11 @@ void validate_style(const RenderStyle& style) {
     throw RenderOptionError("msaa: " + std::to_string(style.samples) + " samples is outside 0..8");
   if (!(style.crease_angle_deg >= 0.0 && style.crease_angle_deg <= 180.0))
     throw RenderOptionError("crease angle: " + std::to_string(style.crease_angle_deg) + " deg is outside [0, 180]");
-  if (!(style.range_clip >= 0.0 && style.range_clip < 0.25))
-    throw RenderOptionError("range clip: " + std::to_string(style.range_clip) + " is outside [0, 0.25)");
+  if (!(style.range_rule.area_fraction >= 0.0 && style.range_rule.area_fraction < 0.25))
+    throw RenderOptionError("range area fraction: " + std::to_string(style.range_rule.area_fraction) +
+                            " is outside [0, 0.25)");
+  if (!(style.range_rule.fence >= 0.0))
+    throw RenderOptionError("range fence: " + std::to_string(style.range_rule.fence) + " must be >= 0");
   if (!(style.line_width >= 0.0 && style.line_width <= 20.0))
     throw RenderOptionError("line width: " + std::to_string(style.line_width) + " px is outside [0, 20]");
 }
@@ -119,9 +122,10 @@ Image Renderer::render(const snapshot::Snapshot& snapshot, const Camera& camera,
   if (has_kind(snapshot, snapshot::PanelKind::Body)) {
     MeshStyle ms;
     ms.values = field_values(snapshot, style.field);
-    ms.range = (ranges.body.empty() ? field_range(snapshot, style.field, snapshot::PanelKind::Body, style.range_clip)
-                                    : ranges.body)
-                   .widened();
+    ms.range =
+        (ranges.body.empty() ? automatic_range(snapshot, style.field, snapshot::PanelKind::Body, style.range_rule)
+                             : ranges.body)
+            .widened();
     ms.colour_map = style.colour_map ? *style.colour_map : default_colour_map(style.field);
     if (style.centre_at_zero && is_diverging(ms.colour_map)) ms.centre = 0.0;
     ms.smooth_values = style.smooth_field;
@@ -137,12 +141,12 @@ Image Renderer::render(const snapshot::Snapshot& snapshot, const Camera& camera,
     frame.batches.push_back(batch);
     const FieldRange all = field_range(snapshot, style.field, snapshot::PanelKind::Body);
     bars.push_back(ColourBar{field_name(style.field), field_unit(style.field), ms.range, ms.colour_map, ms.centre,
-                             all.min<ms.range.min, all.max> ms.range.max});
+                             (all.min < ms.range.min), (all.max > ms.range.max), all.min, all.max});
   }
   if (style.wake != WakeStyle::Hidden && has_kind(snapshot, snapshot::PanelKind::Wake)) {
     MeshStyle ms;
     ms.values = field_values(snapshot, Field::Mu);
-    ms.range = (ranges.wake.empty() ? field_range(snapshot, Field::Mu, snapshot::PanelKind::Wake, style.range_clip)
+    ms.range = (ranges.wake.empty() ? automatic_range(snapshot, Field::Mu, snapshot::PanelKind::Wake, style.range_rule)
                                     : ranges.wake)
                    .widened();
     ms.colour_map = style.wake_colour_map;
@@ -169,8 +173,8 @@ Image Renderer::render(const snapshot::Snapshot& snapshot, const Camera& camera,
     if (!sheet) batch.edge_tint_amount *= 0.4f;
     frame.batches.push_back(batch);
     const FieldRange all = field_range(snapshot, Field::Mu, snapshot::PanelKind::Wake);
-    bars.push_back(
-        ColourBar{"wake mu", "m^2/s", ms.range, ms.colour_map, ms.centre, all.min<ms.range.min, all.max> ms.range.max});
+    bars.push_back(ColourBar{"wake mu", "m^2/s", ms.range, ms.colour_map, ms.centre, (all.min < ms.range.min),
+                             (all.max > ms.range.max), all.min, all.max});
   }
 
   Image image = impl_->gl.draw(frame);

@@ -38,9 +38,10 @@ struct RenderStyle {
   bool body_edges = true;      ///< panel edges on bodies (thin, darkened)
   bool wake_edges = true;      ///< panel edges on wake sheets (Surface style)
   bool smooth_field = false;   ///< interpolate the field across panels instead of flat panel colours
-  /// Fraction of panels left out at each end of an automatic colour range, [0, 0.25): 0.5 %
-  /// ignores the handful of singular corner panels a panel method produces. 0: min to max.
-  double range_clip = 0.005;
+  /// How an automatic colour range leaves out the handful of singular panels a panel method
+  /// produces (area_fraction in [0, 0.25); fence >= 0, 0 or infinity: none). The same rule
+  /// colours the report's 3-D view.
+  ColourRangeRule range_rule;
   /// With a diverging map (coolwarm) and a range spanning 0, put its neutral middle at 0
   /// (two-slope scale): suction blue, pressure red, whatever the range's lopsidedness.
   bool centre_at_zero = true;

@@ -94,20 +94,15 @@ AnimationResult render_sequence(const SnapshotSequence& sequence, const std::str
     if (indices.back() != sequence.count - 1) indices.push_back(sequence.count - 1);
   }
 
-  // Pass 1: framing box (in the followed body's frame) and colour ranges over every frame.
+  // Pass 1: framing box (in the followed body's frame) and the samples of the colour ranges.
   const bool wake_shown = o.style.wake != WakeStyle::Hidden;
   Bounds body_box;
   Bounds wake_box;
-  FieldRange body_range;
-  FieldRange wake_range;
+  ColourRangeSamples body_samples;
+  ColourRangeSamples wake_samples;
   int follow_id = -1;
   std::vector<Eigen::Vector3d> offsets;
   snapshot::Snapshot last;
-  // Per-frame ranges; the snapshots of steps 0 and 1 (an impulsive start's first-step suction,
-  // several times the later Cp) are left out when later steps are rendered.
-  FieldRange start_body_range;
-  FieldRange start_wake_range;
-  bool any_later = false;
   for (std::size_t k = 0; k < indices.size(); ++k) {
     snapshot::Snapshot s = sequence.load(indices[k]);
     validate_snapshot(s);
@@ -116,19 +111,10 @@ AnimationResult render_sequence(const SnapshotSequence& sequence, const std::str
     offsets.push_back(offset);
     body_box.include(panel_bounds(s, snapshot::PanelKind::Body).shifted(offset));
     if (wake_shown) wake_box.include(panel_bounds(s, snapshot::PanelKind::Wake).shifted(offset));
-    const bool start = s.step <= 1;
-    any_later = any_later || !start;
-    (start ? start_body_range : body_range)
-        .include(field_range(s, o.style.field, snapshot::PanelKind::Body, o.style.range_clip));
-    (start ? start_wake_range : wake_range)
-        .include(field_range(s, Field::Mu, snapshot::PanelKind::Wake, o.style.range_clip));
+    body_samples.add(s.step, field_samples(s, o.style.field, snapshot::PanelKind::Body));
+    wake_samples.add(s.step, field_samples(s, Field::Mu, snapshot::PanelKind::Wake));
     if (turntable) last = std::move(s);
   }
-  if (!any_later) {
-    body_range = start_body_range;
-    wake_range = start_wake_range;
-  }
-  if (wake_range.empty()) wake_range = start_wake_range;
   const double extent =
       o.wake_frame_extent ? *o.wake_frame_extent : (sequence.count == 1 ? kSteadyWakeExtent : kAnimationWakeExtent);
   Bounds framed = body_box;
@@ -138,14 +124,23 @@ AnimationResult render_sequence(const SnapshotSequence& sequence, const std::str
     else
       framed.include(wake_box.intersected(body_box.expanded(extent * body_box.diagonal())));
   }
+  const auto fixed = [](const std::optional<FieldRange>& r) {
+    return r ? std::optional<std::pair<double, double>>({r->min, r->max}) : std::nullopt;
+  };
+  const ColourRange body_range = body_samples.range(o.style.range_rule, fixed(o.body_range));
+  const ColourRange wake_range = wake_samples.range(o.style.range_rule, fixed(o.wake_range));
   FrameRanges ranges;
-  ranges.body = o.body_range ? *o.body_range : body_range;
-  ranges.wake = o.wake_range ? *o.wake_range : wake_range;
+  ranges.body = to_field_range(body_range);
+  ranges.wake = to_field_range(wake_range);
 
   // Pass 2: frames.
   AnimationResult result;
   result.body_range = ranges.body;
   result.wake_range = ranges.wake;
+  result.body_values.include(body_range.data_min);
+  result.body_values.include(body_range.data_max);
+  result.wake_values.include(wake_range.data_min);
+  result.wake_values.include(wake_range.data_max);
   const fs::path out(output_dir);
   const fs::path frames_dir = out / o.frames_dir;
   std::error_code ec;

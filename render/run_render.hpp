@@ -33,10 +33,11 @@ struct AnimationOptions {
   int turntable_frames = 0;
   bool video = false;  ///< also encode animation.mp4 from the frames
   double fps = 25.0;   ///< video frame rate [1/s], (0, 240]
-  /// Fixed body colour range; absent: over all rendered frames except those of steps 0 and 1
-  /// (the impulsive start) when later ones are rendered, 0.5 % extreme panels left out per frame.
+  /// Fixed body colour range, kept as it is; absent: style.range_rule over the panels of all
+  /// rendered frames together, except those of steps 0 and 1 (the impulsive start) when later
+  /// ones are rendered (ColourRangeSamples).
   std::optional<FieldRange> body_range;
-  std::optional<FieldRange> wake_range;  ///< fixed wake mu range; absent: over all frames
+  std::optional<FieldRange> wake_range;  ///< fixed wake mu range; absent: as the body's, over wake panels
   bool annotate = true;                  ///< case name, time, step and loads in the corner
   /// loads.csv columns written in the annotation, e.g. "wing.CL". Empty: every BODY.CL column.
   std::vector<std::string> loads;
@@ -64,6 +65,8 @@ struct AnimationResult {
   std::vector<std::string> warnings;     ///< for the app to print (e.g. the MJPEG fallback)
   FieldRange body_range;                 ///< colour ranges used
   FieldRange wake_range;
+  FieldRange body_values;  ///< lowest and highest value over the frames the ranges were chosen from
+  FieldRange wake_values;
   std::string gl_version;
   std::string gl_renderer;
   double render_seconds = 0.0;  ///< GL and overlay

@@ -7,6 +7,7 @@
 #include <numeric>
 
 #include "render/errors.hpp"
+#include "solver/snapshot/panel_samples.hpp"
 
 namespace upanel::render {
 namespace {
@@ -109,30 +110,35 @@ Eigen::VectorXd field_values(const snapshot::Snapshot& s, Field field) {
   return Eigen::VectorXd::Zero(nf);
 }
 
-FieldRange field_range(const snapshot::Snapshot& s, Field field, snapshot::PanelKind kind, double clip) {
+FieldRange field_range(const snapshot::Snapshot& s, Field field, snapshot::PanelKind kind) {
   FieldRange r;
   const int k = static_cast<int>(kind);
   bool any = false;
   for (int f = 0; f < s.num_faces() && !any; ++f) any = s.kind(f) == k;
   if (!any) return r;
   const Eigen::VectorXd v = field_values(s, field);
-  std::vector<double> values;
-  values.reserve(static_cast<std::size_t>(s.num_faces()));
   for (int f = 0; f < s.num_faces(); ++f)
-    if (s.kind(f) == k && std::isfinite(v(f))) values.push_back(v(f));
-  if (values.empty()) return r;
-  if (!(clip > 0.0)) {
-    const auto [lo, hi] = std::minmax_element(values.begin(), values.end());
-    return FieldRange{*lo, *hi};
-  }
-  clip = std::min(clip, 0.2499);
-  const auto n = values.size();
-  const auto lo_index = static_cast<std::size_t>(std::floor(clip * static_cast<double>(n - 1)));
-  const auto hi_index = static_cast<std::size_t>(std::ceil((1.0 - clip) * static_cast<double>(n - 1)));
-  std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(lo_index), values.end());
-  r.include(values[lo_index]);
-  std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(hi_index), values.end());
-  r.include(values[hi_index]);
+    if (s.kind(f) == k) r.include(v(f));
+  return r;
+}
+
+std::vector<WeightedValue> field_samples(const snapshot::Snapshot& s, Field field, snapshot::PanelKind kind) {
+  const int k = static_cast<int>(kind);
+  bool any = false;
+  for (int f = 0; f < s.num_faces() && !any; ++f) any = s.kind(f) == k;
+  if (!any) return {};
+  return snapshot::area_weighted(s, field_values(s, field), kind);
+}
+
+FieldRange automatic_range(const snapshot::Snapshot& s, Field field, snapshot::PanelKind kind,
+                           const ColourRangeRule& rule) {
+  return to_field_range(automatic_colour_range(field_samples(s, field, kind), rule));
+}
+
+FieldRange to_field_range(const ColourRange& range) {
+  FieldRange r;
+  r.include(range.min);
+  r.include(range.max);
   return r;
 }
 

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "common/colour_range.hpp"
 #include "render/camera.hpp"
 #include "render/colour_map.hpp"
 #include "solver/snapshot/snapshot.hpp"
@@ -33,12 +34,19 @@ void validate_snapshot(const snapshot::Snapshot& snapshot);
 
 /// Per-face values of `field` (#F); |velocity| row norms for VelocityMagnitude.
 [[nodiscard]] Eigen::VectorXd field_values(const snapshot::Snapshot& snapshot, Field field);
-/// Range of `field` over the faces of `kind` (empty when there are none). `clip` in [0, 0.25)
-/// drops that fraction of the values at each end (quantiles): a few singular panels (trailing-
-/// edge corners, wing tips) would otherwise stretch the colour range so far that every other
-/// panel gets the same colour.
-[[nodiscard]] FieldRange field_range(const snapshot::Snapshot& snapshot, Field field, snapshot::PanelKind kind,
-                                     double clip = 0.0);
+/// Range of `field` over the faces of `kind`, min to max (empty when there are none).
+[[nodiscard]] FieldRange field_range(const snapshot::Snapshot& snapshot, Field field, snapshot::PanelKind kind);
+/// Values of `field` on the faces of `kind`, each weighted by its area [m^2]; non-finite values
+/// left out. What ColourRangeSamples collects over the frames of a run.
+[[nodiscard]] std::vector<WeightedValue> field_samples(const snapshot::Snapshot& snapshot, Field field,
+                                                       snapshot::PanelKind kind);
+/// The automatic colour range of `field` over the faces of `kind` of this snapshot alone
+/// (common/colour_range.hpp: area-weighted, singular panels left out; empty when there are
+/// no faces of `kind`).
+[[nodiscard]] FieldRange automatic_range(const snapshot::Snapshot& snapshot, Field field, snapshot::PanelKind kind,
+                                         const ColourRangeRule& rule = {});
+/// The colour range of a ColourRange (min, max), dropping the data extremes.
+[[nodiscard]] FieldRange to_field_range(const ColourRange& range);
 /// Box of the vertices of the faces of `kind` [m], world frame.
 [[nodiscard]] Bounds panel_bounds(const snapshot::Snapshot& snapshot, snapshot::PanelKind kind);
 /// Box of every vertex used by a face [m].

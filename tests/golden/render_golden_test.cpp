@@ -184,6 +184,23 @@ TEST(RenderGoldenFrozen, WingRollupFromVtp) {
                                        FrameAnnotation{"wing_rollup.vtp", {"t = 1.200 s   step 12"}}));
 }
 
+TEST(RenderGoldenFrozen, WingSteadySuctionPeakShows) {
+  // The default case's solution: 22 singular trailing-edge tip panels (Cp down to -40.2) are
+  // left out of the range, so the leading-edge suction (-1.63 at mid-span) is the blue end of
+  // the map and the bar's pointed ends name the extremes beyond it.
+  const snapshot::Snapshot s = frozen("wing_steady.vtp");
+  RenderStyle style = golden_style();
+  style.wake = WakeStyle::Hidden;
+  // Close to the root from ahead, port and above: the mid-span leading edge fills the view.
+  CameraOptions camera;
+  camera.eye = Eigen::Vector3d(-1.6, -2.2, 1.6);
+  camera.target = Eigen::Vector3d(0.45, 0.4, 0.0);
+  camera.fov_deg = 40.0;
+  const Camera cam = frame_camera(camera, panel_bounds(s, snapshot::PanelKind::Body), framing_aspect(style));
+  expect_matches_golden("frozen_wing_steady",
+                        renderer().render(s, cam, style, {}, FrameAnnotation{"wing_steady", {"t = 0.000 s   step 0"}}));
+}
+
 TEST(RenderGoldenFrozen, TwoBodiesFollowAndFixedRange) {
   const snapshot::Snapshot s = frozen("sphere_and_wing.vtp");
   ASSERT_EQ(s.body_names.size(), 2u);

@@ -3,6 +3,8 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <cstring>
+#include <utility>
 
 #include "fixtures.hpp"
 #include "render/camera.hpp"
@@ -156,6 +158,24 @@ TEST(Scene, FieldsBoundsAndValidation) {
   EXPECT_THROW((void)field_from_string("cq"), RenderOptionError);
 }
 
+TEST(Scene, AutomaticRangeLeavesOutSingularPanels) {
+  // The sphere's analytic Cp over its area, then two neighbouring panels made singular.
+  snapshot::Snapshot s = fixtures::sphere(16, 24);
+  const FieldRange clean = automatic_range(s, Field::Cp, snapshot::PanelKind::Body);
+  const FieldRange all = field_range(s, Field::Cp, snapshot::PanelKind::Body);
+  EXPECT_DOUBLE_EQ(clean.min, all.min) << "nothing singular: the whole range";
+  EXPECT_DOUBLE_EQ(clean.max, all.max);
+  double area = 0.0;
+  for (const WeightedValue& v : field_samples(s, Field::Cp, snapshot::PanelKind::Body)) area += v.weight;
+  // Flat panels inscribed in the unit sphere: a little less than 4 pi.
+  EXPECT_NEAR(area, 4.0 * 3.14159265358979, 0.03 * 4.0 * 3.14159265358979) << "the samples weigh the panels' areas";
+  s.cp(40) = s.cp(41) = -40.2;
+  const FieldRange robust = automatic_range(s, Field::Cp, snapshot::PanelKind::Body);
+  EXPECT_GT(robust.min, -1.3) << "[" << robust.min << ", " << robust.max << "]";
+  EXPECT_DOUBLE_EQ(automatic_range(s, Field::Cp, snapshot::PanelKind::Body, ColourRangeRule{0.0, 0.0}).min, -40.2);
+  EXPECT_TRUE(automatic_range(s, Field::Mu, snapshot::PanelKind::Wake).empty());
+}
+
 TEST(Scene, MeshSplitsQuadsAndSortsFarToNear) {
   fixtures::WingFixture wf;
   wf.chordwise_panels = 4;
@@ -203,6 +223,51 @@ TEST(Overlay, TicksAndLabels) {
   EXPECT_EQ(format_tick(-1e-17, FieldRange{-1.73, 0.98}), "0.0") << "no negative zero";
   EXPECT_EQ(format_tick(0.1234, FieldRange{0.1, 0.2}), "0.123");
   EXPECT_EQ(format_tick(2.5e-5, FieldRange{0.0, 5e-5}), "2.5e-05");
+}
+
+/// Bounding rows [first, last] of the pixels where a and b differ; {-1, -1} when none do.
+std::pair<int, int> differing_rows(const Image& a, const Image& b) {
+  std::pair<int, int> rows{-1, -1};
+  for (int y = 0; y < a.height; ++y)
+    for (int x = 0; x < a.width; ++x)
+      if (std::memcmp(a.pixels.data() + (static_cast<std::size_t>(y) * a.width + x) * 3,
+                      b.pixels.data() + (static_cast<std::size_t>(y) * b.width + x) * 3, 3) != 0) {
+        if (rows.first < 0) rows.first = y;
+        rows.second = y;
+      }
+  return rows;
+}
+
+TEST(Overlay, ClippedEndsWriteTheExtremeAtTheirTips) {
+  EXPECT_EQ(format_extreme("min", -40.16872524914412), "min -40.2");
+  EXPECT_EQ(format_extreme("max", 0.98476993), "max 0.985");
+  EXPECT_EQ(format_extreme("min", -0.0), "min 0");
+  // One Cp bar, 320 x 240 (the golden size): the pointed end alone, then with its extreme. The
+  // long title sets the block's width, so the text does not move the bar.
+  ColourBar bar{"Cp on the body panels", "", FieldRange{-1.62, 0.915}, ColourMap::Coolwarm, 0.0, true, false};
+  const auto draw = [](const ColourBar& b) {
+    Image image(320, 240, 255, 255, 255);
+    draw_overlay(image, {b}, {}, false);
+    return image;
+  };
+  const Image pointed = draw(bar);
+  bar.lowest = -40.2;
+  const Image low = draw(bar);
+  const std::pair<int, int> low_rows = differing_rows(pointed, low);
+  ASSERT_GE(low_rows.first, 0) << "'min -40.2' is written";
+  bar.lowest = std::nan("");
+  bar.extends_low = false;
+  bar.extends_high = true;
+  const Image pointed_high = draw(bar);
+  bar.highest = 0.985;
+  const std::pair<int, int> high_rows = differing_rows(pointed_high, draw(bar));
+  ASSERT_GE(high_rows.first, 0) << "'max 0.985' is written";
+  EXPECT_GT(low_rows.first, high_rows.second) << "the low end's text below the high end's";
+  // A bar without pointed ends writes no extreme, whatever it is given.
+  bar.extends_high = false;
+  const Image plain = draw(bar);
+  bar.lowest = -40.2;
+  EXPECT_TRUE(plain == draw(bar));
 }
 
 TEST(ImageDiff, ThresholdFractionRmsAndSize) {
