@@ -1345,7 +1345,19 @@ class Builder {
     if (r.last_snapshot.empty()) return;
     try {
       const snapshot::Snapshot snapshot = snapshot::read_vtp(r.last_snapshot);
-      v_.view3d = make_view3d(snapshot, o_.view3d);
+      // Coloured over the whole run, as the frames are: the view and the frame strip agree.
+      ColourRangeSamples cp;
+      const bool shown = snapshot.num_faces() <= o_.view3d.max_panels;
+      for (const std::string& file : r.snapshots) {
+        if (!shown || file == r.last_snapshot) continue;
+        try {
+          add_cp_samples(cp, snapshot::read_vtp(file));
+        } catch (const std::exception& e) {
+          warnings_.push_back("3-D view colour range without " + file + ": " + e.what());
+        }
+      }
+      add_cp_samples(cp, snapshot);
+      v_.view3d = make_view3d(snapshot, o_.view3d, cp.range());
       if (!v_.view3d)
         warnings_.push_back(r.last_snapshot + ": " + std::to_string(snapshot.num_faces()) +
                             " panels, more than the 3-D view takes (" + std::to_string(o_.view3d.max_panels) +

@@ -281,6 +281,7 @@ mus::data view_data(const ReportView& v, const Assets& a) {
     put(x, "caption", v.view3d->caption);
     put(x, "field_label", v.view3d->field_label);
     put(x, "gradient", v.view3d->gradient);
+    put(x, "clip_note", v.view3d->clip_note);
     put(x, "data_json", v.view3d->data_json);
     mus::data ticks{mus::data::type::list};
     for (const Tick& t : v.view3d->ticks) {

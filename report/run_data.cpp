@@ -67,7 +67,8 @@ RunData read_run_data(const std::string& directory) {
   // Step -> time from the snapshot list (frames are named after the snapshot's step).
   std::map<int, double> step_time;
   for (const auto& [time, file] : d.run.snapshots) step_time[step_of(fs::path(file).filename().string())] = time;
-  if (!d.run.snapshots.empty()) d.last_snapshot = (dir / d.run.snapshots.back().second).lexically_normal().string();
+  for (const auto& [time, file] : d.run.snapshots) d.snapshots.push_back((dir / file).lexically_normal().string());
+  if (!d.snapshots.empty()) d.last_snapshot = d.snapshots.back();
 
   // Views: files.frames (the single-view layout) and files."frames.NAME", in manifest order;
   // an empty path is a product a later render replaced.

@@ -41,7 +41,8 @@ struct RunData {
   std::vector<Frame> frames;  ///< the first view's frames, sorted by file name
   std::string video;          ///< the first view's animation (absolute path), "" when not rendered
   std::uintmax_t video_bytes = 0;
-  std::string last_snapshot;  ///< absolute path of the last .vtp, "" when none
+  std::string last_snapshot;           ///< absolute path of the last .vtp, "" when none
+  std::vector<std::string> snapshots;  ///< absolute paths of every .vtp, in time order (the last is last_snapshot)
 };
 
 /// Reads one run directory: read_run_directory, then sections.csv, probes.csv, validation.json,

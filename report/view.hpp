@@ -106,7 +106,10 @@ struct View3D {
   std::string caption;
   std::string field_label;  ///< colour bar title, e.g. "Cp"
   std::string gradient;     ///< CSS linear-gradient of the colour bar
-  std::vector<Tick> ticks;
+  std::vector<Tick> ticks;  ///< low end first; a clipped end's label starts with "≤" or "≥"
+  /// "" when every panel lies within the range; else how many panels lie beyond it and how far
+  /// ("Beyond the colour range, drawn in its end colours: 22 panels below -1.62 (lowest -40.2).")
+  std::string clip_note;
   std::string data_json;  ///< geometry as base64 Float32/Uint8 arrays (report/view3d.cpp)
 };
 

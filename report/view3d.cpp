@@ -14,14 +14,10 @@
 #include "common/colour_tables.hpp"
 #include "report/encode.hpp"
 #include "report/format.hpp"
+#include "solver/snapshot/panel_samples.hpp"
 
 namespace upanel::report {
 namespace {
-
-/// Fraction of body panels left out at each end of the colour range (as `upanel render`):
-/// a handful of singular corner panels (Cp ~ -40 at trailing-edge tips) would otherwise
-/// squeeze every other panel into one colour.
-constexpr double kRangeTrim = 0.005;
 
 using Rgb = std::array<double, 3>;
 
@@ -67,19 +63,33 @@ std::string hex(const Rgb& c) {
 
 }  // namespace
 
-std::optional<View3D> make_view3d(const snapshot::Snapshot& s, const View3DOptions& options) {
+std::optional<View3D> make_view3d(const snapshot::Snapshot& s, const View3DOptions& options,
+                                  const ColourRange& cp_range) {
   const int faces = s.num_faces();
   if (faces == 0 || faces > options.max_panels) return std::nullopt;
-  std::vector<double> cps;
-  for (int f = 0; f < faces; ++f)
-    if (s.kind(f) == static_cast<int>(snapshot::PanelKind::Body) && std::isfinite(s.cp(f))) cps.push_back(s.cp(f));
-  if (cps.empty()) return std::nullopt;
-  std::sort(cps.begin(), cps.end());
-  const auto trim = static_cast<std::size_t>(std::floor(kRangeTrim * static_cast<double>(cps.size())));
-  ColourScale scale{cps[trim], cps[cps.size() - 1 - trim]};
+  ColourRange range = cp_range;
+  if (range.empty()) {
+    ColourRangeSamples own;
+    add_cp_samples(own, s);
+    range = own.range();
+  }
+  if (range.empty()) return std::nullopt;
+  ColourScale scale{range.min, range.max};
   if (!(scale.hi > scale.lo)) {
     scale.lo -= 0.5;
     scale.hi += 0.5;
+  }
+  // What the end colours stand for in this snapshot (its own panels, not the run's).
+  int below = 0;
+  int above = 0;
+  double lowest = range.min;
+  double highest = range.max;
+  for (int f = 0; f < faces; ++f) {
+    if (s.kind(f) != static_cast<int>(snapshot::PanelKind::Body) || !std::isfinite(s.cp(f))) continue;
+    if (s.cp(f) < range.min) ++below;
+    if (s.cp(f) > range.max) ++above;
+    lowest = std::min(lowest, s.cp(f));
+    highest = std::max(highest, s.cp(f));
   }
 
   std::vector<float> body, edges, wake;
@@ -135,12 +145,28 @@ std::optional<View3D> make_view3d(const snapshot::Snapshot& s, const View3DOptio
     tick_values = {scale.lo, 0.5 * (scale.lo + scale.hi), scale.hi};
   }
   for (const double t : tick_values) v.ticks.push_back({format_significant(t, 3), format_css_percent(scale(t))});
+  if (below > 0 || above > 0) {
+    const auto part = [](int count, const char* side, double end, const char* extreme, double value) {
+      return std::to_string(count) + (count == 1 ? " panel " : " panels ") + side + " " + format_significant(end, 3) +
+             " (" + extreme + " " + format_significant(value, 3) + ")";
+    };
+    std::string note;
+    if (below > 0) note = part(below, "below", range.min, "lowest", lowest);
+    if (above > 0) note += (note.empty() ? "" : " and ") + part(above, "above", range.max, "highest", highest);
+    v.clip_note = "Beyond the colour range, drawn in its end colours: " + note + ".";
+    if (below > 0) v.ticks.front().label = "\u2264 " + v.ticks.front().label;
+    if (above > 0) v.ticks.back().label = "\u2265 " + v.ticks.back().label;
+  }
   int body_panels = 0;
   for (int f = 0; f < faces; ++f) body_panels += s.kind(f) == static_cast<int>(snapshot::PanelKind::Body) ? 1 : 0;
   v.caption = "t = " + format_significant(s.time, 6) + " s (step " + std::to_string(s.step) +
               "): " + std::to_string(body_panels) + " body panels coloured by Cp, " +
               std::to_string(faces - body_panels) + " wake panels. Drag to rotate, right-drag to pan, scroll to zoom.";
   return v;
+}
+
+void add_cp_samples(ColourRangeSamples& samples, const snapshot::Snapshot& s) {
+  samples.add(s.step, snapshot::area_weighted(s, s.cp, snapshot::PanelKind::Body));
 }
 
 }  // namespace upanel::report

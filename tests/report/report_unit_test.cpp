@@ -557,6 +557,60 @@ TEST(ReportView3D, TrianglesColoursAndEdgesMatchTheSnapshot) {
   EXPECT_FALSE(make_view3d(s, small).has_value());
 }
 
+/// A flat n x n grid of unit body quads with a smooth Cp in [-1.2, 0.9] at `step`.
+snapshot::Snapshot cp_grid(int n, int step) {
+  snapshot::Snapshot s;
+  s.step = step;
+  s.vertices.resize((n + 1) * (n + 1), 3);
+  for (int i = 0; i <= n; ++i)
+    for (int j = 0; j <= n; ++j) s.vertices.row(i * (n + 1) + j) << i, j, 0.0;
+  s.faces.resize(n * n, 4);
+  s.kind = Eigen::VectorXi::Zero(n * n);
+  s.cp.resize(n * n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const int f = i * n + j;
+      s.faces.row(f) << i * (n + 1) + j, (i + 1) * (n + 1) + j, (i + 1) * (n + 1) + j + 1, i * (n + 1) + j + 1;
+      s.cp(f) = 0.9 - 2.1 * (i + 0.5) / n * (j + 0.5) / n;
+    }
+  return s;
+}
+
+TEST(ReportView3D, ColouredByTheRunsRangeSayingWhatLiesBeyond) {
+  // Two singular corner panels (a mirror pair at Cp -40.2) on 100 panels: left out of the
+  // range, drawn in the end colour, and named under the colour bar.
+  snapshot::Snapshot s = cp_grid(10, 8);
+  s.cp(0) = s.cp(9) = -40.2;
+  double low = std::numeric_limits<double>::infinity();
+  double high = -low;
+  for (int f = 0; f < 100; ++f)
+    if (f != 0 && f != 9) {
+      low = std::min(low, s.cp(f));
+      high = std::max(high, s.cp(f));
+    }
+  const std::optional<View3D> own = make_view3d(s, View3DOptions{});
+  ASSERT_TRUE(own.has_value());
+  EXPECT_EQ(own->ticks.front().label, "\u2264 " + format_significant(low, 3));
+  EXPECT_EQ(own->ticks.back().label, format_significant(high, 3)) << "nothing above the range: no sign";
+  EXPECT_NE(own->clip_note.find("2 panels below " + format_significant(low, 3) + " (lowest -40.2)"), std::string::npos)
+      << own->clip_note;
+  // Over a run: the range of every snapshot's panels (step 1 left out), as the frames have it.
+  ColourRangeSamples run;
+  snapshot::Snapshot wider = cp_grid(10, 4);
+  wider.cp *= 1.5;
+  snapshot::Snapshot start = cp_grid(10, 1);
+  start.cp *= 10.0;
+  for (const snapshot::Snapshot* x : {&start, &wider, &s}) add_cp_samples(run, *x);
+  const ColourRange range = run.range();
+  EXPECT_DOUBLE_EQ(range.min, wider.cp.minCoeff());
+  const std::optional<View3D> v = make_view3d(s, View3DOptions{}, range);
+  ASSERT_TRUE(v.has_value());
+  EXPECT_EQ(v->ticks.front().label, "\u2264 " + format_significant(range.min, 3));
+  EXPECT_NE(v->clip_note.find("2 panels below"), std::string::npos) << v->clip_note;
+  // Every panel within: no note.
+  EXPECT_EQ(make_view3d(cp_grid(10, 8), View3DOptions{})->clip_note, "");
+}
+
 // --- layering ----------------------------------------------------------------------------------
 
 TEST(ReportLayering, MustacheInOneFileAndNoPrinting) {
