@@ -61,6 +61,10 @@ add_subdirectory(golden)
 # Reports: golden HTML text and a headless-Chromium check (tests/report/CMakeLists.txt).
 add_subdirectory(report)
 
+# The default case's automatic Cp range against its mid-span flow, in the frames and the report.
+upanel_gtest(colour_range_case_test cases 120 upanel::case_file cases/colour_range_case_test.cpp)
+target_link_libraries(colour_range_case_test PRIVATE upanel::render upanel::report)
+
 # Layering rules R1-R4 and the "uses" column of architecture.md §2, checked by scanning #include lines.
 add_test(NAME layering
          COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/support/check_layering.cmake)
