@@ -48,6 +48,7 @@ function(upanel_fuzz_target name library)
 endfunction()
 
 upanel_fuzz_target(case_parser upanel::case_file fuzz_case_parser.cpp)
+upanel_fuzz_target(sweep_file upanel::case_file fuzz_sweep_file.cpp)
 upanel_fuzz_target(airfoil upanel::geometry fuzz_airfoil.cpp)
 upanel_fuzz_target(vtp upanel::snapshot fuzz_vtp.cpp)
 # The CGAL mesh importer (solver/surface/surface.hpp): STL, OBJ, OFF, PLY.

@@ -288,14 +288,18 @@ bool is_sweep_file(const std::string& path) {
 SweepFile read_sweep_file(const std::string& path) {
   if (const std::string why = input_file_problem(path); !why.empty())
     throw IoError("cannot read sweep file '" + path + "': " + why);
-  const std::string text = read_file(path);
-  Diagnostics d(path);
+  std::error_code ec;
+  return parse_sweep(read_file(path), path, fs::absolute(fs::path(path), ec).parent_path().string());
+}
+
+SweepFile parse_sweep(const std::string& yaml_text, const std::string& source_name, const std::string& base_dir) {
+  Diagnostics d(source_name);
   YAML::Node root;
   try {
-    root = YAML::Load(text);
+    root = YAML::Load(yaml_text);
   } catch (const YAML::Exception& e) {
     InputProblem p;
-    p.file = path;
+    p.file = source_name;
     if (!e.mark.is_null()) {
       p.line = e.mark.line + 1;
       p.column = e.mark.column + 1;
@@ -303,11 +307,14 @@ SweepFile read_sweep_file(const std::string& path) {
     p.message = "malformed YAML: " + e.msg;
     throw InputError(std::vector<InputProblem>{p});
   }
-  std::error_code ec;
-  const fs::path base = fs::absolute(fs::path(path), ec).parent_path();
-  SweepFile s = read_sweep(d, Item{root, root.Mark(), ""}, base);
+  SweepFile s;
+  try {
+    s = read_sweep(d, Item{root, root.Mark(), ""}, fs::path(base_dir));
+  } catch (const YAML::Exception& e) {
+    d.report(e.mark, "", std::string("could not read the sweep: ") + e.msg);
+  }
   if (!d.empty()) throw InputError(d.take());
-  s.source = path;
+  s.source = source_name;
   return s;
 }
 

@@ -56,6 +56,10 @@ struct SweepFile {
 /// what was expected; IoError when the file cannot be read.
 [[nodiscard]] SweepFile read_sweep_file(const std::string& path);
 
+/// Same, from YAML text; `source_name` is used in messages, `base_dir` for relative paths.
+[[nodiscard]] SweepFile parse_sweep(const std::string& yaml_text, const std::string& source_name,
+                                    const std::string& base_dir);
+
 /// The member values of one `--set PATH=TEXT` of the command line: TEXT split at commas outside
 /// brackets, braces and quotes ("1,2,3" is three values, "[1,2,3]" one), or a range written as
 /// a YAML map ("{from: 0, to: 8, count: 5}" or "{from: 0, to: 8, step: 2}"). Throws InputError
