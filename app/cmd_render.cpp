@@ -12,6 +12,7 @@
 
 #include "app/arguments.hpp"
 #include "app/render_commands.hpp"
+#include "app/report_commands.hpp"
 #include "common/text.hpp"
 #include "render/errors.hpp"
 #include "render/image_diff.hpp"
@@ -19,6 +20,7 @@
 #include "render/run_render.hpp"
 #include "solver/case_file/case_file.hpp"
 #include "solver/snapshot/ownership.hpp"
+#include "solver/snapshot/run_dir.hpp"
 
 namespace upanel::app {
 namespace {
@@ -180,8 +182,10 @@ void render_and_report(const std::string& run_dir, const std::vector<render::Ren
     const std::string frames_dir = results[i].name.empty() ? "frames" : "frames/" + results[i].name;
     std::printf("frames: %s\n", (dir / frames_dir).c_str());
     if (!result.video_file.empty())
-      std::printf("video: %s (%s)\n", (dir / result.video_file).c_str(),
-                  result.video_codec == "h264" ? "H.264" : "MJPEG");
+      std::printf("video: %s (%s, %d frames at %s fps: %s s%s)\n", (dir / result.video_file).c_str(),
+                  result.video_codec == "h264" ? "H.264" : "MJPEG", result.frames, format_sig(result.video_fps).c_str(),
+                  format_sig(result.frames / result.video_fps, 3).c_str(),
+                  animation.fps > 0.0 ? "" : "; the rate is chosen for about 5 s at least: --fps sets it");
   }
 }
 
@@ -209,6 +213,11 @@ void render_case_views(const std::string& run_dir, const std::vector<render::Ren
 ExitCode cmd_render(const RenderCliOptions& options) {
   const snapshot::DirectoryLock lock(options.run_dir, snapshot::command_line());
   render_and_report(options.run_dir, render_views(options), options.quiet);
+  // The run's report embeds its frames and animations: the one the run wrote is written again
+  // (it said "No frames rendered"); a report that fails is a warning, the frames stand.
+  std::error_code ec;
+  if (std::filesystem::exists(std::filesystem::path(options.run_dir) / snapshot::kReportFile, ec))
+    (void)write_report_for_run(options.run_dir, options.quiet);
   return ExitCode::Ok;
 }
 
@@ -250,8 +259,9 @@ void register_render_commands(CLI::App& cli, RenderCliOptions& r, DiffCliOptions
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   rc->add_flag("--video", r.video, "Also encode animation.mp4 (H.264; MJPEG .avi where H.264 is missing)");
-  rc->add_option("--fps", r.fps, "Video frame rate [1/s]")
-      ->capture_default_str()
+  rc->add_option("--fps", r.fps,
+                 "Video frame rate [1/s] (default: the frames over 5 s, 1 to 25 per second, so a short run's "
+                 "video still lasts about 5 s)")
       ->check(finite_number(0.0, 240.0, true));
   rc->add_option("--colormap", r.colour_map, "Body colour map: coolwarm, viridis, turbo, grey (default: per field)");
   rc->add_option("--wake-colormap", r.wake_colour_map, "Wake colour map")->capture_default_str();

@@ -27,8 +27,8 @@ struct RenderCliOptions {
   std::string size = "1280x720";  ///< WIDTHxHEIGHT [pixels]
   int every = 1;                  ///< every k-th snapshot (and the last)
   bool video = false;             ///< also write animation.mp4
-  double fps = 25.0;
-  std::string colour_map;  ///< "" = per-field default
+  double fps = 0.0;               ///< 0 = automatic (render::video_fps)
+  std::string colour_map;         ///< "" = per-field default
   std::string wake_colour_map = "viridis";
   std::string range;                 ///< "LO:HI" body colour range; "" = over the run
   std::string wake_range;            ///< "LO:HI" wake mu range; "" = over the run

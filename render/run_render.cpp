@@ -59,13 +59,15 @@ int body_index(const snapshot::Snapshot& s, const std::string& name) {
 
 }  // namespace
 
+double video_fps(int frames) { return std::clamp(std::floor(frames / 5.0), 1.0, 25.0); }
+
 void validate_animation_options(const AnimationOptions& o) {
   validate_style(o.style);
   if (o.every < 1) throw RenderOptionError("every: " + std::to_string(o.every) + " must be >= 1");
   if (o.turntable_frames < 0 || o.turntable_frames > kMaxTurntableFrames)
     throw RenderOptionError("turntable: " + std::to_string(o.turntable_frames) + " frames is outside 0..100000");
-  if (!(o.fps > 0.0 && o.fps <= 240.0))
-    throw RenderOptionError("fps: " + std::to_string(o.fps) + " is outside (0, 240]");
+  if (!(o.fps >= 0.0 && o.fps <= 240.0))
+    throw RenderOptionError("fps: " + std::to_string(o.fps) + " is outside (0, 240] (0: automatic)");
   if (o.video && (o.style.width % 2 != 0 || o.style.height % 2 != 0))
     throw RenderOptionError("size: " + std::to_string(o.style.width) + "x" + std::to_string(o.style.height) +
                             " must be even in both directions for --video (H.264 yuv420p)");
@@ -152,10 +154,13 @@ AnimationResult render_sequence(const SnapshotSequence& sequence, const std::str
   result.gl_version = renderer.gl_version();
   result.gl_renderer = renderer.gl_renderer();
   std::unique_ptr<VideoWriter> video;
-  if (o.video)
-    video = std::make_unique<VideoWriter>((out / o.video_name).string(), o.style.width, o.style.height, o.fps);
-
   const int total = turntable ? o.turntable_frames : static_cast<int>(indices.size());
+  if (o.video) {
+    result.video_fps = o.fps > 0.0 ? o.fps : video_fps(total);
+    video =
+        std::make_unique<VideoWriter>((out / o.video_name).string(), o.style.width, o.style.height, result.video_fps);
+  }
+
   const double aspect = framing_aspect(o.style);
   CameraOptions camera = o.camera;
   if (turntable) camera.orbit_deg = 360.0;

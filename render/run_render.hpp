@@ -32,7 +32,9 @@ struct AnimationOptions {
   /// camera orbiting 360° (a turntable for steady runs).
   int turntable_frames = 0;
   bool video = false;  ///< also encode animation.mp4 from the frames
-  double fps = 25.0;   ///< video frame rate [1/s], (0, 240]
+  /// Video frame rate [1/s], (0, 240]; 0 = automatic (video_fps): a short run's few frames
+  /// would otherwise flash by in a fraction of a second.
+  double fps = 0.0;
   /// Fixed body colour range, kept as it is; absent: style.range_rule over the panels of all
   /// rendered frames together, except those of steps 0 and 1 (the impulsive start) when later
   /// ones are rendered (ColourRangeSamples).
@@ -46,6 +48,11 @@ struct AnimationOptions {
 };
 
 /// Checks every option (and the style); throws RenderOptionError naming the offending one.
+/// The automatic frame rate of a video of `frames` frames: the frames over 5 s, rounded down,
+/// between 1 and 25 per second, so a default animation lasts at least about 5 s (11 frames
+/// of an impulsive start: 2 fps, 5.5 s) and a long one plays at 25 fps.
+[[nodiscard]] double video_fps(int frames);
+
 void validate_animation_options(const AnimationOptions& options);
 
 /// Where the frames of an animation come from.
@@ -62,6 +69,7 @@ struct AnimationResult {
   std::vector<std::string> frame_files;  ///< relative to the output directory, in order
   std::string video_file;                ///< relative to the output directory; "" when none
   std::string video_codec;               ///< "h264" or "mjpeg"
+  double video_fps = 0.0;                ///< the frame rate it was encoded at [1/s]
   std::vector<std::string> warnings;     ///< for the app to print (e.g. the MJPEG fallback)
   FieldRange body_range;                 ///< colour ranges used
   FieldRange wake_range;

@@ -35,7 +35,7 @@ struct RenderRequest {
   int height = 720;                  ///< [pixels]
   int every = 1;                     ///< render every k-th snapshot (and the last)
   bool video = true;                 ///< also encode animation.mp4 (unsteady runs)
-  double fps = 25.0;                 ///< video frame rate [1/s], (0, 240]
+  double fps = 0.0;                  ///< video frame rate [1/s], (0, 240]; 0 = automatic
   /// Framing keeps the wake within this many body-box diagonals (< 0: the whole wake);
   /// absent: the renderer's default (2 for animations).
   std::optional<double> wake_extent;

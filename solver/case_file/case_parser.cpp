@@ -300,7 +300,7 @@ void read_render(Diagnostics& d, const Item& it, RenderRequest& rr, YAML::Node e
   rm.echo("size", size);
   rr.every = rm.int_or("every", rr.every, 1);
   rr.video = rm.bool_or("video", rr.video);
-  rr.fps = rm.number_or("fps", rr.fps, {0.0, 240.0, true, false, "1/s"});
+  rr.fps = rm.number_or("fps", rr.fps, {0.0, 240.0, false, false, "1/s"});  // 0: automatic
   rr.wake_extent = rm.number("wake_extent", {-kInf, kInf, true, true, "body sizes"});
 }
 

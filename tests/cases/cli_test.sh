@@ -187,6 +187,19 @@ expect 2 "resume given a case file" -- "$upanel" run --resume "$sphere"
 contains "resume given a case file" "is a case file"
 if [ ! -e "$bad_dir" ]; then ok "command-line mistakes write nothing"; else bad "$bad_dir was written"; fi
 
+# Rendering after the run: the video's rate is chosen so a short run still plays for about 5 s
+# (10 frames: 2 fps), and the run's report is written again with the frames and the video.
+expect 0 "a short run without frames" -- "$upanel" run "$src/cases/03_wagner/case.yaml" --out "$work/later" \
+  --set time.steps=10 --set output.snapshot_every=1 --set output.render=false -q
+if grep -q "No frames rendered" "$work/later/report.html"; then ok "its report says no frames were rendered"; else bad "report before render"; fi
+expect 0 "render --video afterwards" -- "$upanel" render "$work/later" --video --size 320x240
+contains "render --video afterwards" "10 frames at 2 fps: 5 s;"
+contains "render --video afterwards" "report: "
+if ! grep -q "No frames rendered" "$work/later/report.html" && grep -q "<video" "$work/later/report.html"; then
+  ok "the report now shows the frames and the video"; else bad "the report was not written again"; fi
+expect 0 "render --video --fps 25" -- "$upanel" render "$work/later" --video --size 320x240 --fps 25
+contains "render --video --fps 25" "10 frames at 25 fps: 0.4 s)"
+
 # A steady run asked for a video: its one frame, no video, and a note saying why.
 expect 0 "steady run with a video" -- "$upanel" run "$src/cases/02_wing_steady/case.yaml" --out "$work/steady_video" \
   --set 'output.render={video: true, size: [320, 240]}'
