@@ -74,6 +74,9 @@ CLI::Validator case_file_argument() {
           return in_quotes(value) +
                  " is a run directory, not a case file: continue an interrupted run with `upanel run --resume " +
                  value + "`, or show it with `upanel report " + value + "`";
+        if (fs::is_regular_file(p / "sweep.json", ec))
+          return in_quotes(value) + " is a sweep directory, not a case file: run its missing or failed members with " +
+                 "`upanel sweep --resume " + value + "`, or compare its members with `upanel report` on them";
         if (fs::is_directory(p, ec)) return in_quotes(value) + " is a directory; expected a case file (YAML)";
         if (!fs::exists(p, ec))
           return in_quotes(value) + ": no such file; expected a case file (YAML), e.g. cases/01_sphere/case.yaml";

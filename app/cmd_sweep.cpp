@@ -353,6 +353,12 @@ ExitCode cmd_sweep(const SweepCliOptions& o) {
                          "` (runs only the members that are missing or failed), or pass --force to replace it"});
   if (!o.dry_run)
     snapshot::require_claimable(plan.directory, snapshot::DirectoryKind::Sweep, plan.case_name, o.force, field);
+  // Slurm's commands are needed before anything is written: a sweep directory with a plan and
+  // no jobs would have to be resumed by hand.
+  if (!o.dry_run && plan.engine == "slurm" && !sweep::run_capture({"sbatch", "--version"}).ok())
+    throw IoError(
+        "--engine slurm: sbatch cannot be run (not found on PATH, or it fails): submit from a Slurm login "
+        "node, or run the members here with --engine local");
 
   if (!o.quiet || o.dry_run) {
     // "a (4) x crossing_deg (2: velocity, attitude_deg zipped)"; zip: "a (3) zipped with b (3)".

@@ -97,6 +97,13 @@ if [ -e "$work/runs" ]; then bad "a refused sweep wrote runs/"; else ok "refused
 expect 2 "sweep into an earlier sweep" -- "$upanel" sweep "$case_file" --set "$offset=2,3" --out failing
 contains "sweep into an earlier sweep" "holds an earlier sweep of case 'pass': continue it with \`upanel sweep --resume failing\`"
 
+# 5b. A sweep directory given as a case, and Slurm asked for where it cannot be reached.
+expect 2 "a sweep directory as the case" -- "$upanel" sweep failing
+contains "a sweep directory as the case" "is a sweep directory, not a case file: run its missing or failed members with \`upanel sweep --resume failing\`"
+expect 3 "Slurm without sbatch" -- env PATH=/nonexistent "$upanel" sweep "$case_file" --set "$offset=2,3" --engine slurm --out no_slurm
+contains "Slurm without sbatch" "--engine slurm: sbatch cannot be run"
+if [ -e no_slurm ]; then bad "a sweep that cannot be submitted wrote no_slurm/"; else ok "a sweep that cannot be submitted writes nothing"; fi
+
 # 6. Killed mid-run, then resumed: the long member (300 steps) is interrupted after some of its
 #    steps; --resume runs only it (and no completed member), from its last snapshot. Slowly
 #    (1056 panels, about 5 s for 300 steps), so the kill comes while it runs.
