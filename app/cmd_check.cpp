@@ -36,13 +36,6 @@ std::string bytes(double b) {
   return format_sig(b / 1e3, 3) + " kB";
 }
 
-/// "45 s", "3.2 min", "1.5 h".
-std::string duration(double s) {
-  if (s >= 5400.0) return format_sig(s / 3600.0, 2) + " h";
-  if (s >= 90.0) return format_sig(s / 60.0, 2) + " min";
-  return format_sig(s, 2) + " s";
-}
-
 void print_motion(const solver::MotionSpec& m, const std::string& parent) {
   const std::string frame = parent.empty() ? "" : " (in the frame of '" + parent + "')";
   if (!m.path.empty()) {
@@ -105,8 +98,8 @@ void print_estimate(const solver::RunEstimate& e, const solver::RunShape& s) {
              e.body_panels, e.body_panels, bytes(e.matrix_bytes));
   fmt::print("    disk: about {} in {} snapshots\n", bytes(e.snapshot_bytes), e.snapshots);
   fmt::print("    time: about {} of solving ({} assembly and factorisation, {} stepping{})\n",
-             duration(e.setup_seconds + e.step_seconds), duration(e.setup_seconds), duration(e.step_seconds),
-             s.relative_motion ? ", bodies moving relative to each other" : "");
+             describe_duration(e.setup_seconds + e.step_seconds), describe_duration(e.setup_seconds),
+             describe_duration(e.step_seconds), s.relative_motion ? ", bodies moving relative to each other" : "");
   fmt::print(
       "          a rough guide: costs measured on the shipped cases, scaled by a timed sample of\n"
       "          the influence kernels ({} ns per panel pair here); the report and frames come after\n",

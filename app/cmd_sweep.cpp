@@ -15,6 +15,7 @@
 #include "app/validation.hpp"
 #include "common/csv.hpp"
 #include "common/errors.hpp"
+#include "common/limits.hpp"
 #include "common/text.hpp"
 #include "solver/case_file/case_parser.hpp"
 #include "solver/case_file/sweep_file.hpp"
@@ -40,6 +41,17 @@ std::string absolute(const std::string& p) {
   return a;
 }
 
+/// The command line's engine settings over those of a sweep file or a plan being resumed.
+void apply_engine_options(const SweepCliOptions& o, std::string& engine, int& jobs, case_file::SlurmOptions& slurm) {
+  if (!o.engine.empty()) engine = o.engine;
+  if (o.jobs >= 0) jobs = o.jobs;
+  if (!o.partition.empty()) slurm.partition = o.partition;
+  if (!o.time_limit.empty()) slurm.time = o.time_limit;
+  if (o.cpus_per_task > 0) slurm.cpus_per_task = o.cpus_per_task;
+  if (!o.memory.empty()) slurm.memory = o.memory;
+  for (const std::string& opt : o.sbatch_options) slurm.options.push_back(opt);
+}
+
 /// The sweep as the file and the command line define it (the command line wins).
 case_file::SweepFile definition(const SweepCliOptions& o) {
   case_file::SweepFile s;
@@ -50,9 +62,9 @@ case_file::SweepFile definition(const SweepCliOptions& o) {
   }
   // A --set of a key the sweep file sweeps replaces its values (swept) or pins it (one value).
   for (const std::string& text : o.overrides) {
-    case_file::SweepAxis axis = case_file::sweep_axis_from_override(text);
-    const bool swept = axis.values.size() > 1 || (text.find('{') != std::string::npos && axis.values.size() == 1 &&
-                                                  text.substr(text.find('=') + 1).find("from") != std::string::npos);
+    bool range = false;
+    case_file::SweepAxis axis = case_file::sweep_axis_from_override(text, &range);
+    const bool swept = range || axis.values.size() > 1;
     const auto same =
         std::find_if(s.axes.begin(), s.axes.end(), [&](const case_file::SweepAxis& a) { return a.path == axis.path; });
     if (same != s.axes.end() && !same->group.empty())
@@ -75,13 +87,7 @@ case_file::SweepFile definition(const SweepCliOptions& o) {
         "a sweep needs a swept key: --set PATH=v1,v2,... (at least 2 values) or PATH={from: 0, to: 8, count: 5}, "
         "or a sweep file (docs/sweeps.md)"});
   if (!o.out_dir.empty()) s.out_dir = o.out_dir;
-  if (!o.engine.empty()) s.engine = o.engine;
-  if (o.jobs >= 0) s.jobs = o.jobs;
-  if (!o.partition.empty()) s.slurm.partition = o.partition;
-  if (!o.time_limit.empty()) s.slurm.time = o.time_limit;
-  if (o.cpus_per_task > 0) s.slurm.cpus_per_task = o.cpus_per_task;
-  if (!o.memory.empty()) s.slurm.memory = o.memory;
-  for (const std::string& opt : o.sbatch_options) s.slurm.options.push_back(opt);
+  apply_engine_options(o, s.engine, s.jobs, s.slurm);
   return s;
 }
 
@@ -96,17 +102,6 @@ Cost estimate(const case_file::CaseFile& spec) {
   const solver::RunShape shape = sim.run_shape(spec.output.snapshot_every, normalises_by_steady_solve(spec));
   const solver::RunEstimate e = solver::estimate_run(shape);
   return Cost{sim.total_panels(), e.setup_seconds + e.step_seconds, e.memory_bytes};
-}
-
-std::string duration(double s) {
-  if (s < 60.0) return format_sig(s, 2) + " s";
-  const long t = static_cast<long>(s + 0.5);
-  char buf[32];
-  if (t >= 3600)
-    std::snprintf(buf, sizeof buf, "%ldh%02ldm", t / 3600, t / 60 % 60);
-  else
-    std::snprintf(buf, sizeof buf, "%ldm%02lds", t / 60, t % 60);
-  return buf;
 }
 
 /// Removes what an earlier sweep in `dir` wrote (its members' run files, cases, logs, tables,
@@ -144,19 +139,18 @@ void remove_earlier_sweep(const std::string& dir) {
 /// sweep.csv, the comparison report and the summary printed; the exit code by the members.
 ExitCode finish(const sweep::Plan& plan, const std::map<std::string, sweep::EngineState>& states, bool no_report,
                 bool quiet) {
-  const int completed = sweep::write_table(plan, states);
+  const std::vector<sweep::MemberStatus> statuses = sweep::write_table(plan, states);
+  const int completed =
+      static_cast<int>(std::count_if(statuses.begin(), statuses.end(), [](const sweep::MemberStatus& st) {
+        return st.state == sweep::MemberStatus::State::Completed;
+      }));
   const std::string html = (fs::path(plan.directory) / sweep::kComparisonFile).string();
   if (!no_report && completed > 0) {
     std::vector<std::string> args{sweep::self_executable(), "report"};
     // Every member with a run directory, so the report shows the failed and cancelled ones
     // with their status beside the completed ones.
-    for (const sweep::Member& m : plan.members) {
-      const sweep::MemberStatus st = sweep::inspect_member(plan, m);
-      std::error_code ec;
-      if (st.state != sweep::MemberStatus::State::NotRun && st.state != sweep::MemberStatus::State::Running &&
-          fs::exists(fs::path(plan.run_dir(m)) / snapshot::kLoadsFile, ec))
-        args.push_back(plan.run_dir(m));
-    }
+    for (std::size_t k = 0; k < plan.members.size(); ++k)
+      if (statuses[k].has_run) args.push_back(plan.run_dir(plan.members[k]));
     args.insert(args.end(), {"--out", html, "--sweep-table", (fs::path(plan.directory) / sweep::kTableFile).string()});
     const std::string log = (fs::path(plan.directory) / "report.log").string();
     std::error_code ec;
@@ -252,13 +246,7 @@ ExitCode resume(const SweepCliOptions& o) {
   std::optional<snapshot::DirectoryLock> lock;
   lock.emplace(o.resume, snapshot::command_line());
   sweep::Plan plan = sweep::read_plan(o.resume);
-  if (!o.engine.empty()) plan.engine = o.engine;
-  if (o.jobs >= 0) plan.jobs = o.jobs;
-  if (!o.partition.empty()) plan.slurm.partition = o.partition;
-  if (!o.time_limit.empty()) plan.slurm.time = o.time_limit;
-  if (o.cpus_per_task > 0) plan.slurm.cpus_per_task = o.cpus_per_task;
-  if (!o.memory.empty()) plan.slurm.memory = o.memory;
-  for (const std::string& opt : o.sbatch_options) plan.slurm.options.push_back(opt);
+  apply_engine_options(o, plan.engine, plan.jobs, plan.slurm);
   std::vector<int> which;
   std::string list;
   for (const sweep::Member& m : plan.members) {
@@ -391,17 +379,17 @@ ExitCode cmd_sweep(const SweepCliOptions& o) {
       total += c.seconds;
       peak = std::max(peak, c.bytes);
       std::printf("  %-32s %8d %7d %12s %10s\n", plan.members[k].name.c_str(), c.panels, plan.members[k].steps,
-                  duration(c.seconds).c_str(), (format_sig(c.bytes / 1e6, 3) + " MB").c_str());
+                  describe_duration(c.seconds).c_str(), describe_bytes(c.bytes).c_str());
     }
     const int cores = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
     std::printf(
         "  total: about %s of solving one after another (the estimate of `upanel check`, this machine);\n"
-        "         the largest member needs about %s MB\n",
-        duration(total).c_str(), format_sig(peak / 1e6, 3).c_str());
+        "         the largest member needs about %s\n",
+        describe_duration(total).c_str(), describe_bytes(peak).c_str());
     if (plan.engine == "local") {
       const int jobs = std::clamp(plan.jobs > 0 ? plan.jobs : cores, 1, static_cast<int>(plan.members.size()));
       std::printf("  local engine: %d member(s) at a time, %d thread(s) each: about %s\n", jobs,
-                  std::max(1, cores / jobs), duration(total / jobs).c_str());
+                  std::max(1, cores / jobs), describe_duration(total / jobs).c_str());
     } else {
       const std::string upanel = sweep::self_executable();
       std::printf("\n# %s/slurm/array.sbatch\n%s", plan.directory.c_str(),

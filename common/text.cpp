@@ -90,6 +90,12 @@ std::string utc_now() {
   return fmt::format("{:%Y-%m-%dT%H:%M:%SZ}", fmt::gmtime(std::chrono::system_clock::to_time_t(now)));
 }
 
+std::string describe_duration(double s) {
+  if (s >= 5400.0) return format_sig(s / 3600.0, 2) + " h";
+  if (s >= 90.0) return format_sig(s / 60.0, 2) + " min";
+  return format_sig(s, 2) + " s";
+}
+
 std::string short_key(const std::string& path) {
   std::vector<std::string> parts;
   std::size_t start = 0;

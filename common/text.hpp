@@ -27,6 +27,9 @@ namespace upanel {
 /// "[x, y, z]" with format_number.
 [[nodiscard]] std::string format_vector(const Eigen::Vector3d& v);
 
+/// A rough duration for estimates people read: "45 s", "3.2 min", "1.5 h" (2 digits).
+[[nodiscard]] std::string describe_duration(double seconds);
+
 /// A case path's short name for labels and file names: the shortest end of a dotted path that
 /// does not start with a list index ("bodies.1.placement.position.2" -> "position.2",
 /// "freestream.alpha_deg" -> "alpha_deg").

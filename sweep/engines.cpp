@@ -44,8 +44,8 @@ std::string minutes_seconds(double s) {
   return buf;
 }
 
-/// Rows of a running member's loads.csv (its completed steps), read from the file's size cheaply
-/// enough to do every few seconds.
+/// Rows of a running member's loads.csv (its completed steps): a line count, done for the
+/// status line only (every status_every seconds), never per step.
 int rows_written(const std::string& run_dir) {
   std::ifstream in(fs::path(run_dir) / snapshot::kLoadsFile);
   if (!in) return 0;

@@ -12,6 +12,7 @@
 #include "common/errors.hpp"
 #include "common/file_io.hpp"
 #include "common/text.hpp"
+#include "solver/snapshot/diagnostics.hpp"
 #include "solver/snapshot/ownership.hpp"
 #include "solver/snapshot/run_dir.hpp"
 
@@ -19,6 +20,7 @@ namespace upanel::sweep {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+namespace diagnostics = snapshot::diagnostics;
 
 namespace {
 
@@ -64,7 +66,7 @@ bool is_locked(const std::string& dir) {
 
 }  // namespace
 
-MemberStatus inspect_member(const Plan& plan, const Member& m) {
+MemberStatus inspect_member(const Plan& plan, const Member& m, snapshot::RunDirectory* run_out) {
   MemberStatus st;
   const std::string dir = plan.run_dir(m);
   const std::string log_error = error_in_log(plan.log_path(m));
@@ -87,9 +89,14 @@ MemberStatus inspect_member(const Plan& plan, const Member& m) {
     return st;
   }
   try {
-    const snapshot::RunDirectory run = snapshot::read_run_directory(dir);
+    snapshot::RunDirectory run = snapshot::read_run_directory(dir);
+    st.has_run = true;
     st.wall_seconds = run.summary.wall_seconds;
-    switch (run.summary.status) {
+    const snapshot::RunStatus status = run.summary.status;
+    const std::string message = run.summary.message;
+    const bool snapshots = !run.snapshots.empty();
+    if (run_out) *run_out = std::move(run);
+    switch (status) {
       case snapshot::RunStatus::Completed:
         st.state = MemberStatus::State::Completed;
         st.word = "completed";
@@ -97,13 +104,13 @@ MemberStatus inspect_member(const Plan& plan, const Member& m) {
       case snapshot::RunStatus::Interrupted:
         st.state = MemberStatus::State::Interrupted;
         st.word = "interrupted";
-        st.resumable = !run.snapshots.empty();
+        st.resumable = snapshots;
         st.error = log_error;
         return st;
       default:
         st.state = MemberStatus::State::Failed;
-        st.word = snapshot::to_string(run.summary.status);
-        st.error = run.summary.message.empty() ? log_error : run.summary.message;
+        st.word = snapshot::to_string(status);
+        st.error = message.empty() ? log_error : message;
         return st;
     }
   } catch (const Error& e) {
@@ -150,7 +157,7 @@ bool needs_run(const MemberStatus& status) {
   return status.state != MemberStatus::State::Completed && status.state != MemberStatus::State::Running;
 }
 
-int write_table(const Plan& plan, const std::map<std::string, EngineState>& states) {
+std::vector<MemberStatus> write_table(const Plan& plan, const std::map<std::string, EngineState>& states) {
   struct Row {
     std::vector<std::string> fixed;
     std::map<std::string, double> loads;
@@ -161,12 +168,13 @@ int write_table(const Plan& plan, const std::map<std::string, EngineState>& stat
     if (seen_columns.insert(c).second) load_columns.push_back(c);
   };
   std::vector<Row> rows;
-  int completed = 0;
+  std::vector<MemberStatus> statuses;
   for (const Member& m : plan.members) {
-    const MemberStatus st = inspect_member(plan, m);
+    snapshot::RunDirectory run;
+    const MemberStatus st = inspect_member(plan, m, &run);
+    statuses.push_back(st);
     const auto it = states.find(m.name);
     const std::string state = reported_state(st, it == states.end() ? nullptr : &it->second);
-    if (state == "completed") ++completed;
     Row row;
     row.fixed.push_back(m.name);
     for (const std::string& v : m.values) row.fixed.push_back(v);
@@ -174,40 +182,35 @@ int write_table(const Plan& plan, const std::map<std::string, EngineState>& stat
     row.fixed.push_back(st.error);
     row.fixed.push_back(fs::path(plan.log_path(m)).filename().string());
     row.fixed.push_back(st.state == MemberStatus::State::NotRun ? "" : format_sig(st.wall_seconds, 4));
-    if (st.state != MemberStatus::State::NotRun && st.state != MemberStatus::State::Running) {
-      try {
-        const snapshot::RunDirectory run = snapshot::read_run_directory(plan.run_dir(m));
-        const snapshot::LoadsTable& t = run.loads;
-        if (!t.rows.empty()) {
-          // The start transient (the impulsive start's spike) is left out of the statistics:
-          // the first 5 % of the rows, at least one, when there are more than two.
-          const std::size_t first = t.rows.size() > 2 ? std::max<std::size_t>(1, t.rows.size() / 20) : 0;
-          for (std::size_t c = 0; c < t.names.size(); ++c) {
-            const std::string& n = t.names[c];
-            row.loads[n + "_end"] = t.rows.back()[c];
-            add_column(n + "_end");
-            if (m.steps > 0 && t.rows.size() > 1) {
-              double lo = INFINITY, hi = -INFINITY, sum = 0.0;
-              for (std::size_t r = first; r < t.rows.size(); ++r) {
-                lo = std::min(lo, t.rows[r][c]);
-                hi = std::max(hi, t.rows[r][c]);
-                sum += t.rows[r][c];
-              }
-              row.loads[n + "_min"] = lo;
-              row.loads[n + "_max"] = hi;
-              row.loads[n + "_mean"] = sum / static_cast<double>(t.rows.size() - first);
-              for (const char* s : {"_min", "_max", "_mean"}) add_column(n + s);
+    if (st.has_run) {
+      const snapshot::LoadsTable& t = run.loads;
+      if (!t.rows.empty()) {
+        // The start transient (the impulsive start's spike) is left out of the statistics:
+        // the first 5 % of the rows, at least one, when there are more than two.
+        const std::size_t first = t.rows.size() > 2 ? std::max<std::size_t>(1, t.rows.size() / 20) : 0;
+        for (std::size_t c = 0; c < t.names.size(); ++c) {
+          const std::string& n = t.names[c];
+          row.loads[n + "_end"] = t.rows.back()[c];
+          add_column(n + "_end");
+          if (m.steps > 0 && t.rows.size() > 1) {
+            double lo = INFINITY, hi = -INFINITY, sum = 0.0;
+            for (std::size_t r = first; r < t.rows.size(); ++r) {
+              lo = std::min(lo, t.rows[r][c]);
+              hi = std::max(hi, t.rows[r][c]);
+              sum += t.rows[r][c];
             }
+            row.loads[n + "_min"] = lo;
+            row.loads[n + "_max"] = hi;
+            row.loads[n + "_mean"] = sum / static_cast<double>(t.rows.size() - first);
+            for (const char* s : {"_min", "_max", "_mean"}) add_column(n + s);
           }
         }
-        for (const auto& [key, value] : run.summary.diagnostics)
-          if (key.find("CDi") != std::string::npos) {
-            row.loads[key] = value;
-            add_column(key);
-          }
-      } catch (const Error&) {
-        // A member whose directory cannot be read has its state and error; no loads.
       }
+      for (const auto& [key, value] : run.summary.diagnostics)
+        if (key.size() > diagnostics::kTrefftzSuffix.size() && key.ends_with(diagnostics::kTrefftzSuffix)) {
+          row.loads[key] = value;
+          add_column(key);
+        }
     }
     rows.push_back(std::move(row));
   }
@@ -226,7 +229,7 @@ int write_table(const Plan& plan, const std::map<std::string, EngineState>& stat
     text += "\n";
   }
   snapshot::write_file_atomic((fs::path(plan.directory) / kTableFile).string(), text);
-  return completed;
+  return statuses;
 }
 
 }  // namespace upanel::sweep

@@ -5,6 +5,7 @@
 #include <map>
 #include <string>
 
+#include "solver/snapshot/run_dir.hpp"
 #include "sweep/plan.hpp"
 
 namespace upanel::sweep {
@@ -25,12 +26,14 @@ struct MemberStatus {
   std::string word;           ///< "completed", "interrupted", "numerical_failure", "bad input", ...
   std::string error;          ///< the log's error line, or the manifest's message ("" when none)
   bool resumable = false;     ///< interrupted with at least one complete snapshot
+  bool has_run = false;       ///< its run directory was read (manifest and loads)
   double wall_seconds = 0.0;  ///< of its run (the manifest's)
 };
 
-/// Reads member m's run directory and log. Never throws for a member's own trouble (an
-/// unreadable manifest is a Failed member with the reason).
-[[nodiscard]] MemberStatus inspect_member(const Plan& plan, const Member& m);
+/// Reads member m's run directory and log; the run directory read goes to *run when asked
+/// for (has_run says whether it was). Never throws for a member's own trouble (an unreadable
+/// manifest is a Failed member with the reason).
+[[nodiscard]] MemberStatus inspect_member(const Plan& plan, const Member& m, snapshot::RunDirectory* run = nullptr);
 
 /// What an engine saw of a member: "completed", "failed", "cancelled", "timeout", "preempted",
 /// "node_fail", "out_of_memory", "killed (signal 9)", ... and the job ("1234_2") when any.
@@ -56,7 +59,7 @@ void write_states(const std::string& directory, const std::map<std::string, Engi
 /// named by its path), state, error, log, wall_s, and every load of every body and component
 /// of its loads.csv (NAME_end; for unsteady runs also NAME_min, NAME_max, NAME_mean over the
 /// run after its start transient) and the Trefftz-plane induced drag, all at full precision.
-/// Returns the number of members that completed. Throws IoError.
-int write_table(const Plan& plan, const std::map<std::string, EngineState>& states);
+/// Returns each member's status, in the plan's order. Throws IoError.
+std::vector<MemberStatus> write_table(const Plan& plan, const std::map<std::string, EngineState>& states);
 
 }  // namespace upanel::sweep

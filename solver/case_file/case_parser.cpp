@@ -8,7 +8,6 @@
 // read_motion.cpp, case_checks.cpp and overrides.cpp.
 #include "solver/case_file/case_parser.hpp"
 
-#include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
@@ -555,31 +554,7 @@ CaseFile parse_case(const std::string& yaml_text, const std::string& source_name
                "the file holds " + std::to_string(docs) + " YAML documents (separated by ---); expected one");
     root = YAML::Load(yaml_text);
   } catch (const YAML::Exception& e) {
-    InputProblem p;
-    p.file = source_name;
-    if (!e.mark.is_null()) {
-      p.line = e.mark.line + 1;
-      p.column = e.mark.column + 1;
-    }
-    p.message = "malformed YAML: " + e.msg;
-    if (dynamic_cast<const YAML::DeepRecursion*>(&e) != nullptr) {
-      p.message = "malformed YAML: nested deeper than " +
-                  std::to_string(dynamic_cast<const YAML::DeepRecursion&>(e).depth()) +
-                  " levels, the most the YAML reader follows; expected a case file (a few levels of maps and lists)";
-    } else if (p.line > 0) {
-      // A tab in a line's indentation is the usual cause of block-structure errors there.
-      std::size_t at = 0;
-      for (int l = 1; l < p.line && at != std::string::npos; ++l) {
-        at = yaml_text.find('\n', at);
-        if (at != std::string::npos) ++at;
-      }
-      std::size_t end = at == std::string::npos ? at : yaml_text.find('\n', at);
-      const std::string line =
-          at == std::string::npos ? "" : yaml_text.substr(at, end == std::string::npos ? end : end - at);
-      const std::size_t indent_end = line.find_first_not_of(" \t");
-      if (line.substr(0, indent_end).find('\t') != std::string::npos)
-        p.message += " (this line is indented with a tab: YAML indents with spaces only)";
-    }
+    InputProblem p = malformed_yaml(e, source_name, yaml_text, "a case file");
     d.add(std::move(p));
     YAML::Node scratch;
     apply_overrides(d, scratch, overrides);  // so their syntax problems come in the same report

@@ -110,6 +110,24 @@ std::vector<std::string> read_axis_values(Diagnostics& d, const Item& it) {
   return values;
 }
 
+/// The list of texts under `key` of `m` (none when absent); `what` names one element in
+/// messages, `count` says how many are expected ("one per member", or "").
+std::vector<std::string> read_text_list(Diagnostics& d, MapView& m, const std::string& key, const std::string& what,
+                                        const std::string& count) {
+  std::vector<std::string> out;
+  const std::optional<Item> list = m.get(key);
+  if (!list) return out;
+  m.consume(key);
+  if (!list->node.IsSequence()) {
+    d.report(list->mark, list->field,
+             "got " + describe(list->node) + ", expected a list of " + key + (count.empty() ? "" : ", " + count));
+    return out;
+  }
+  for (std::size_t i = 0; i < list->node.size(); ++i)
+    if (const std::optional<std::string> t = read_string(d, element(*list, list->node[i], i), what)) out.push_back(*t);
+  return out;
+}
+
 /// A group `NAME: {zip: {PATH: values, ...}, labels: [...]}`: its keys zipped, one axis of the grid.
 void read_group(Diagnostics& d, const Item& it, const std::string& name, std::vector<SweepAxis>& axes) {
   MapView g(d, it, YAML::Node());
@@ -120,17 +138,7 @@ void read_group(Diagnostics& d, const Item& it, const std::string& name, std::ve
     d.report(it.mark, join_key(it.field, "zip"), "expected a map of case paths to their values, zipped");
     return;
   }
-  std::vector<std::string> labels;
-  if (const std::optional<Item> l = g.get("labels")) {
-    g.consume("labels");
-    if (!l->node.IsSequence()) {
-      d.report(l->mark, l->field, "got " + describe(l->node) + ", expected a list of labels, one per member");
-    } else {
-      for (std::size_t i = 0; i < l->node.size(); ++i)
-        if (const std::optional<std::string> t = read_string(d, element(*l, l->node[i], i), "a label"))
-          labels.push_back(*t);
-    }
-  }
+  const std::vector<std::string> labels = read_text_list(d, g, "labels", "a label", "one per member");
   const std::size_t first = axes.size();
   for (auto kv = zip->node.begin(); kv != zip->node.end(); ++kv) {
     if (!kv->first.IsScalar()) continue;
@@ -219,17 +227,7 @@ SweepFile read_sweep(Diagnostics& d, const Item& root, const fs::path& base) {
     s.slurm.time = q.text_or("time", "", "a time limit as sbatch takes it, e.g. \"00:30:00\" or \"2-00:00:00\"");
     s.slurm.cpus_per_task = q.int_or("cpus_per_task", 0, 1);
     s.slurm.memory = q.text_or("memory", "", "a memory size as sbatch --mem takes it, e.g. \"4G\"");
-    if (const std::optional<Item> opts = q.get("options")) {
-      q.consume("options");
-      if (!opts->node.IsSequence()) {
-        d.report(opts->mark, opts->field, "got " + describe(opts->node) + ", expected a list of sbatch options");
-      } else {
-        for (std::size_t i = 0; i < opts->node.size(); ++i)
-          if (const std::optional<std::string> o =
-                  read_string(d, element(*opts, opts->node[i], i), "an sbatch option such as \"--account=proj\""))
-            s.slurm.options.push_back(*o);
-      }
-    }
+    s.slurm.options = read_text_list(d, q, "options", "an sbatch option such as \"--account=proj\"", "");
   }
   if (s.combine == SweepCombine::Zip)
     for (const SweepAxis& a : s.axes)
@@ -298,14 +296,7 @@ SweepFile parse_sweep(const std::string& yaml_text, const std::string& source_na
   try {
     root = YAML::Load(yaml_text);
   } catch (const YAML::Exception& e) {
-    InputProblem p;
-    p.file = source_name;
-    if (!e.mark.is_null()) {
-      p.line = e.mark.line + 1;
-      p.column = e.mark.column + 1;
-    }
-    p.message = "malformed YAML: " + e.msg;
-    throw InputError(std::vector<InputProblem>{p});
+    throw InputError(malformed_yaml(e, source_name, yaml_text, "a sweep file"));
   }
   SweepFile s;
   try {
@@ -318,7 +309,8 @@ SweepFile parse_sweep(const std::string& yaml_text, const std::string& source_na
   return s;
 }
 
-SweepAxis sweep_axis_from_override(const std::string& text) {
+SweepAxis sweep_axis_from_override(const std::string& text, bool* is_range) {
+  if (is_range) *is_range = false;
   const auto eq = text.find('=');
   if (eq == std::string::npos || eq == 0)
     throw InputError(InputProblem{"--set", 0, 0, text,
@@ -334,6 +326,7 @@ SweepAxis sweep_axis_from_override(const std::string& text) {
       throw InputError(InputProblem{"--set", 0, 0, text, "the value is not valid YAML: " + e.msg});
     }
     if (looks_like_range(n)) {
+      if (is_range) *is_range = true;
       Diagnostics d("--set");
       axis.values = read_range(d, Item{n, YAML::Mark::null_mark(), axis.path});
       if (!d.empty()) {

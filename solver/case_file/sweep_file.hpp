@@ -64,7 +64,9 @@ struct SweepFile {
 /// brackets, braces and quotes ("1,2,3" is three values, "[1,2,3]" one), or a range written as
 /// a YAML map ("{from: 0, to: 8, count: 5}" or "{from: 0, to: 8, step: 2}"). Throws InputError
 /// (file "--set") naming the override.
-[[nodiscard]] SweepAxis sweep_axis_from_override(const std::string& text);
+/// *is_range (when given) says whether TEXT was a range: a range is swept even when it gives
+/// one value.
+[[nodiscard]] SweepAxis sweep_axis_from_override(const std::string& text, bool* is_range = nullptr);
 
 /// The values of a range: `count` equally spaced values from `from` to `to` inclusive, or from
 /// `from` in steps of `step` up to `to` (inclusive within a relative 1e-9 of a step), each the

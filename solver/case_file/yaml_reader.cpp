@@ -1,6 +1,8 @@
 // Reading mechanics of the case module (yaml_reader.hpp).
 #include "solver/case_file/yaml_reader.hpp"
 
+#include <yaml-cpp/depthguard.h>
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -204,6 +206,35 @@ std::optional<std::string> read_choice(Diagnostics& d, const Item& it, const std
   if (!guess.empty()) msg += " (did you mean '" + guess + "'?)";
   d.report(it.mark, it.field, msg);
   return std::nullopt;
+}
+
+InputProblem malformed_yaml(const YAML::Exception& e, const std::string& source, const std::string& text,
+                            const std::string& what) {
+  InputProblem p;
+  p.file = source;
+  if (!e.mark.is_null()) {
+    p.line = e.mark.line + 1;
+    p.column = e.mark.column + 1;
+  }
+  p.message = "malformed YAML: " + e.msg;
+  if (dynamic_cast<const YAML::DeepRecursion*>(&e) != nullptr) {
+    p.message = "malformed YAML: nested deeper than " +
+                std::to_string(dynamic_cast<const YAML::DeepRecursion&>(e).depth()) +
+                " levels, the most the YAML reader follows; expected " + what + " (a few levels of maps and lists)";
+  } else if (p.line > 0) {
+    // A tab in a line's indentation is the usual cause of block-structure errors there.
+    std::size_t at = 0;
+    for (int l = 1; l < p.line && at != std::string::npos; ++l) {
+      at = text.find('\n', at);
+      if (at != std::string::npos) ++at;
+    }
+    const std::size_t end = at == std::string::npos ? at : text.find('\n', at);
+    const std::string line = at == std::string::npos ? "" : text.substr(at, end == std::string::npos ? end : end - at);
+    const std::size_t indent_end = line.find_first_not_of(" \t");
+    if (line.substr(0, indent_end).find('\t') != std::string::npos)
+      p.message += " (this line is indented with a tab: YAML indents with spaces only)";
+  }
+  return p;
 }
 
 Item element(const Item& list, const YAML::Node& e, std::size_t i) {

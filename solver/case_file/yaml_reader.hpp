@@ -42,6 +42,12 @@ inline constexpr std::size_t kMaxNameLength = 64;
 /// Letters, digits, '_' and '-' (names end up in file names).
 [[nodiscard]] bool is_valid_name(const std::string& s);
 
+/// The problem of YAML text that does not parse, at the parser's line:column: its message,
+/// with the usual cause named (a tab in the line's indentation), and nesting beyond the
+/// parser's depth limit said as such; `what` ("a case file") is what the text should be.
+[[nodiscard]] InputProblem malformed_yaml(const YAML::Exception& e, const std::string& source, const std::string& text,
+                                          const std::string& what);
+
 // ---- where problems are
 
 /// One --set override, once applied: which field of the tree it replaced.
