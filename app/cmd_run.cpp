@@ -84,6 +84,19 @@ class RunDirectoryObserver : public solver::StepObserver {
     writer_.write_loads(r.snapshot.time, r.loads);
     snapshot::append_sections(writer_, r.sections);
     snapshot::append_probes(writer_, r.snapshot.time, probe_names_, r.probes);
+    snapshot::StepRow cost;
+    cost.step = r.snapshot.step;
+    cost.time = r.snapshot.time;
+    cost.wake_panels = r.cost.wake_panels;
+    cost.solver = r.cost.iterative ? "gmres" : "lu";
+    cost.iterations = r.cost.iterations;
+    cost.residual = r.cost.residual;
+    cost.seconds = r.cost.seconds;
+    for (const std::string& p : snapshot::step_phases()) {
+      const auto it = r.cost.phase_seconds.find(p);
+      cost.phase_seconds.push_back(it == r.cost.phase_seconds.end() ? 0.0 : it->second);
+    }
+    snapshot::append_step(writer_, cost);
     if (wants_snapshot(case_.output, case_.input.time, r.snapshot.step)) writer_.write_snapshot(r.snapshot);
     last_loads_ = r.loads;
   }

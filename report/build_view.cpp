@@ -515,45 +515,96 @@ class Builder {
   /// Body totals at the last step: the handful of numbers a reader looks for first.
   void key_results() {
     std::set<std::string, decltype(&coefficient_less)> coefs(&coefficient_less);
-    bool trefftz = false;
+    bool trefftz = false, dimensional = false;
     for (const RunData& r : runs_) {
       for (const LoadColumn& c : load_columns(r))
         if (c.component.empty() &&
             (c.coef == "CL" || c.coef == "CD" || c.coef == "CM" || c.coef == "CT" || c.coef == "CQ"))
           coefs.insert(c.coef);
-      for (const std::string& b : body_names(r)) trefftz = trefftz || diagnostic(r, b + ".CDi_trefftz").has_value();
+      for (const std::string& b : body_names(r)) {
+        trefftz = trefftz || diagnostic(r, b + ".CDi_trefftz").has_value();
+        dimensional = dimensional || dynamic_pressure(r, b) > 0.0;
+      }
     }
     if (coefs.empty()) return;
+    // The drag to quote leads: the Trefftz-plane induced drag, right after CL; the
+    // pressure-integrated CD follows under its own name.
+    std::vector<std::string> columns;
+    for (const std::string& c : coefs) {
+      if (c == "CD" && trefftz) columns.push_back("CDi");
+      columns.push_back(c);
+    }
+    if (trefftz && std::find(columns.begin(), columns.end(), "CDi") == columns.end()) columns.push_back("CDi");
+    const auto heading = [&](const std::string& c) {
+      if (c == "CDi") return std::string("CDi (Trefftz)");
+      if (c == "CD" && trefftz) return std::string("CD (pressure)");
+      return c;
+    };
     Table& t = v_.key_results;
     if (!single()) t.header.push_back(text_cell("Run"));
     t.header.push_back(text_cell("Body"));
-    for (const std::string& c : coefs) t.header.push_back(num_cell(c));
-    if (trefftz) t.header.push_back(num_cell("CDi (Trefftz)"));
+    for (const std::string& c : columns) t.header.push_back(num_cell(heading(c)));
+    // Dimensional loads: lift, induced drag and pitching moment in newtons, from q S and q S c.
+    const bool lift = coefs.count("CL") > 0, moment = coefs.count("CM") > 0;
+    if (dimensional) {
+      if (lift) t.header.push_back(num_cell("L [N]"));
+      if (trefftz) t.header.push_back(num_cell("Di [N]"));
+      if (moment) t.header.push_back(num_cell("M [N\u00b7m]"));
+    }
     for (std::size_t ri = 0; ri < runs_.size(); ++ri) {
       const RunData& r = runs_[ri];
       const std::vector<LoadColumn> cols = load_columns(r);
       for (const std::string& b : body_names(r)) {
+        const auto value = [&](const std::string& c) -> std::optional<double> {
+          if (c == "CDi") return diagnostic(r, b + ".CDi_trefftz");
+          for (const LoadColumn& lc : cols)
+            if (lc.body == b && lc.component.empty() && lc.coef == c && !r.run.loads.rows.empty())
+              return r.run.loads.rows.back()[lc.index];
+          return std::nullopt;
+        };
         std::vector<Cell> row;
         if (!single()) row.push_back(run_cell(r.label, ri));
         row.push_back(text_cell(b, "key"));
-        for (const std::string& c : coefs) {
-          std::string text = "\u2013";
-          for (const LoadColumn& lc : cols)
-            if (lc.body == b && lc.component.empty() && lc.coef == c && !r.run.loads.rows.empty())
-              text = format_fixed(r.run.loads.rows.back()[lc.index], kCoefficientDecimals);
-          row.push_back(num_cell(text));
+        for (const std::string& c : columns) {
+          const std::optional<double> v = value(c);
+          row.push_back(num_cell(v ? format_fixed(*v, kCoefficientDecimals + (c == "CDi" ? 1 : 0)) : "\u2013"));
         }
-        if (trefftz) {
-          const std::optional<double> d = diagnostic(r, b + ".CDi_trefftz");
-          row.push_back(num_cell(d ? format_fixed(*d, kCoefficientDecimals + 1) : "\u2013"));
+        if (dimensional) {
+          const double q = dynamic_pressure(r, b);
+          const double area = to_double(body_value(r, b, "reference_area"));
+          const double chord = to_double(body_value(r, b, "reference_chord"));
+          const auto force = [&](const std::string& c, double length) {
+            const std::optional<double> v = value(c);
+            return v && q > 0.0 && std::isfinite(area) && std::isfinite(length)
+                       ? format_significant(*v * q * area * length, 4)
+                       : std::string("\u2013");
+          };
+          if (lift) row.push_back(num_cell(force("CL", 1.0)));
+          if (trefftz) row.push_back(num_cell(force("CDi", 1.0)));
+          if (moment) row.push_back(num_cell(force("CM", chord)));
         }
         t.rows.push_back(std::move(row));
       }
     }
     t.caption = single() ? "Body totals, " + last_step_text(runs_[0]) + "." : "Body totals at each run's last step.";
-    t.note = trefftz ? "CDi (Trefftz): induced drag from the circulation of the wake in the Trefftz plane, a "
-                       "cross-check of the pressure-integrated CD."
-                     : "";
+    std::string note;
+    if (trefftz)
+      note =
+          "Quote CDi (Trefftz): the induced drag from the circulation of the wake in the Trefftz plane, converged "
+          "with few panels. CD (pressure) integrates the surface pressure; on coarse chordwise panelling it is "
+          "inaccurate and can even be negative.";
+    if (dimensional)
+      note += std::string(note.empty() ? "" : " ") +
+              "Dimensional loads use q = \u00bd\u03c1V\u00b2 with the body's density and reference velocity, S and "
+              "c (Geometry table).";
+    t.note = note;
+  }
+
+  /// q = rho V^2 / 2 of a body's reference values, 0 when the run does not give both.
+  double dynamic_pressure(const RunData& r, const std::string& body) const {
+    const double rho = to_double(body_value(r, body, "density"));
+    const double v = to_double(body_value(r, body, "reference_velocity"));
+    return std::isfinite(rho) && std::isfinite(v) && rho > 0.0 && v > 0.0 ? 0.5 * rho * v * v : 0.0;
   }
 
   void geometry() {
@@ -799,7 +850,22 @@ class Builder {
         if (std::find(bodies.begin(), bodies.end(), s.body) == bodies.end()) bodies.push_back(s.body);
     if (bodies.empty()) return;
     for (const std::string& body : bodies) {
-      // Cl(y) at a few steps (single run) or at the last step of each run.
+      // One line per component (a wing and its tail, each blade of a rotor), against the
+      // station in the component's own frame: r/R for a rotor's blades, the span [m] otherwise.
+      std::vector<std::string> components;
+      bool rotor = false;
+      for (const RunData& r : runs_) {
+        for (const snapshot::SectionRow& s : r.sections)
+          if (s.body == body && std::find(components.begin(), components.end(), s.component) == components.end())
+            components.push_back(s.component);
+        for (const LoadColumn& c : load_columns(r))
+          if (c.body == body && c.component.empty() && c.coef == "CT") rotor = true;
+      }
+      const bool several = components.size() > 1;
+      auto station = [rotor](const snapshot::SectionRow& s) { return rotor ? s.eta : s.span; };
+      auto name_of = [](const std::string& component) { return component.empty() ? std::string("Cl") : component; };
+      // Cl along the span at a few steps (single run, one component) or at the last step of
+      // each run and component.
       std::vector<Series> cl_series, load_series;
       for (std::size_t ri = 0; ri < runs_.size(); ++ri) {
         const RunData& r = runs_[ri];
@@ -810,7 +876,8 @@ class Builder {
         steps.erase(std::unique(steps.begin(), steps.end()), steps.end());
         if (steps.empty()) continue;
         std::vector<int> chosen{steps.back()};
-        if (single() && steps.size() > 1) {
+        const bool history = single() && !several && steps.size() > 1;
+        if (history) {
           chosen.clear();
           const int n = std::min<int>(kSectionTimes, static_cast<int>(steps.size()));
           for (int i = 0; i < n; ++i) {
@@ -823,59 +890,83 @@ class Builder {
           const double c = to_double(body_value(r, body, "reference_chord"));
           return std::isfinite(c) && c > 0 ? c : 1.0;
         }();
-        for (std::size_t ci = 0; ci < chosen.size(); ++ci) {
-          std::vector<const snapshot::SectionRow*> rows;
-          for (const snapshot::SectionRow& s : r.sections)
-            if (s.body == body && s.step == chosen[ci]) rows.push_back(&s);
-          std::sort(rows.begin(), rows.end(),
-                    [](const snapshot::SectionRow* a, const snapshot::SectionRow* b) { return a->y < b->y; });
-          Series cl;
-          cl.label = single() ? (steps.size() > 1 ? "t = " + time_text(rows.front()->time) : "Cl") : r.label;
-          cl.colour = single() ? (steps.size() > 1 ? time_ramp(ci, chosen.size()) : palette(0)) : palette(ri);
-          cl.width = ci + 1 == chosen.size() ? 2.0 : 1.25;
-          cl.column = (single() ? "" : r.label + ": ") + body + ".Cl" +
-                      (single() && steps.size() > 1 ? " at t = " + time_text(rows.front()->time) : "");
-          for (const snapshot::SectionRow* s : rows) {
-            cl.x.push_back(s->y);
-            cl.y.push_back(s->cl);
+        for (std::size_t ki = 0; ki < components.size(); ++ki) {
+          const std::string& component = components[ki];
+          // Colour: by time (one component's history), by component (single run) or by run.
+          const std::size_t colour_index = single() ? ki : ri;
+          const std::string run_prefix = single() ? "" : r.label + ": ";
+          const std::string part = several ? component + " " : "";
+          for (std::size_t ci = 0; ci < chosen.size(); ++ci) {
+            std::vector<const snapshot::SectionRow*> rows;
+            for (const snapshot::SectionRow& s : r.sections)
+              if (s.body == body && s.component == component && s.step == chosen[ci]) rows.push_back(&s);
+            if (rows.empty()) continue;
+            std::sort(rows.begin(), rows.end(), [&](const snapshot::SectionRow* a, const snapshot::SectionRow* b) {
+              return station(*a) < station(*b);
+            });
+            const std::string at = history ? " at t = " + time_text(rows.front()->time) : "";
+            Series cl;
+            cl.label = history    ? "t = " + time_text(rows.front()->time)
+                       : single() ? name_of(component)
+                                  : r.label + (several ? " " + component : "");
+            cl.colour = history ? time_ramp(ci, chosen.size()) : palette(colour_index);
+            cl.width = ci + 1 == chosen.size() ? 2.0 : 1.25;
+            cl.dashed = !single() && several && ki > 0;
+            cl.column = run_prefix + body + (component.empty() ? "" : "." + component) + ".Cl" + at;
+            for (const snapshot::SectionRow* s : rows) {
+              cl.x.push_back(station(*s));
+              cl.y.push_back(s->cl);
+            }
+            cl_series.push_back(std::move(cl));
+            if (ci + 1 != chosen.size()) continue;
+            const std::string prefix = (single() ? "" : r.label + " ") + part;
+            const std::string column = run_prefix + body + (component.empty() ? "" : "." + component);
+            Series load{single() ? part + "c\u00b7Cl/c_ref" : r.label + (several ? " " + component : ""),
+                        {},
+                        {},
+                        palette(several && single() ? 4 * ki : colour_index),
+                        2.0,
+                        !single() && several && ki > 0,
+                        true,
+                        ""};
+            Series cd{prefix + "Cd", {}, {}, palette(single() ? 4 * ki + 1 : ri), 1.25, true, single() && !several, ""};
+            Series cm{prefix + "Cm", {}, {}, palette(single() ? 4 * ki + 2 : ri), 1.25, true, single() && !several, ""};
+            Series chord{prefix + "chord [m]", {}, {}, palette(single() ? 4 * ki + 3 : ri), 1.0, true, false, ""};
+            load.column = column + ".c*Cl/c_ref";
+            cd.column = column + ".Cd";
+            cm.column = column + ".Cm";
+            chord.column = column + ".chord [m]";
+            for (const snapshot::SectionRow* s : rows) {
+              for (Series* x : {&load, &cd, &cm, &chord}) x->x.push_back(station(*s));
+              load.y.push_back(s->chord * s->cl / c_ref);
+              cd.y.push_back(s->cd);
+              cm.y.push_back(s->cm);
+              chord.y.push_back(s->chord);
+            }
+            load_series.push_back(std::move(load));
+            if (single())  // comparisons overlay the spanwise load only; every column is in the runs' sections.csv
+              for (Series* x : {&cd, &cm, &chord}) load_series.push_back(std::move(*x));
           }
-          cl_series.push_back(std::move(cl));
-          if (ci + 1 != chosen.size()) continue;
-          const std::string prefix = single() ? "" : r.label + " ";
-          Series load{single() ? "c\u00b7Cl/c_ref" : r.label, {}, {}, palette(single() ? 0 : ri), 2.0, false, true, ""};
-          Series cd{prefix + "Cd", {}, {}, palette(single() ? 1 : ri), 1.25, true, single(), ""};
-          Series cm{prefix + "Cm", {}, {}, palette(single() ? 2 : ri), 1.25, true, single(), ""};
-          Series chord{prefix + "chord [m]", {}, {}, palette(single() ? 3 : ri), 1.0, true, false, ""};
-          load.column = prefix + body + ".c*Cl/c_ref";
-          cd.column = prefix + body + ".Cd";
-          cm.column = prefix + body + ".Cm";
-          chord.column = prefix + body + ".chord [m]";
-          for (const snapshot::SectionRow* s : rows) {
-            for (Series* x : {&load, &cd, &cm, &chord}) x->x.push_back(s->y);
-            load.y.push_back(s->chord * s->cl / c_ref);
-            cd.y.push_back(s->cd);
-            cm.y.push_back(s->cm);
-            chord.y.push_back(s->chord);
-          }
-          load_series.push_back(std::move(load));
-          if (single())  // comparisons overlay the spanwise load only; every column is in the runs' sections.csv
-            for (Series* x : {&cd, &cm, &chord}) load_series.push_back(std::move(*x));
         }
       }
       const std::string stem = (single() ? runs_[0].label : std::string("comparison")) + "_" + body;
       const std::string when = single() ? last_step_text(runs_[0]) : "each run's last step";
-      std::string cl_title = body + ": section lift coefficient Cl along the span";
-      v_.section_plots.push_back(
-          book_.add(cl_title, "y [m]", "Cl [\u2013]", cl_series, stem + "_section_Cl", "sections-" + slug(body),
-                    std::nullopt, single() && cl_series.size() > 1 ? "Earlier times light, the last step dark." : ""));
-      v_.section_plots.push_back(book_.add(body + ": spanwise loading, " + when, "y [m]",
+      const std::string x_label = rotor ? "r/R [\u2013]" : "span station [m]";
+      const std::string per = several ? (rotor ? ", one line per blade" : ", one line per component") : "";
+      std::string cl_note =
+          single() && cl_series.size() > 1 && !several ? "Earlier times light, the last step dark." : "";
+      v_.section_plots.push_back(book_.add(body + ": section lift coefficient Cl along the span" + per, x_label,
+                                           "Cl [\u2013]", cl_series, stem + "_section_Cl", "sections-" + slug(body),
+                                           std::nullopt, cl_note));
+      v_.section_plots.push_back(book_.add(body + ": spanwise loading, " + when + per, x_label,
                                            single() ? "[\u2013]" : "c\u00b7Cl/c_ref [\u2013]", load_series,
                                            stem + "_section_loads", "sections-" + slug(body), std::nullopt,
                                            single() ? "Tick Cd, Cm or the chord to show them." : ""));
     }
     v_.sections_note =
-        "Strip loads along the span (y in the body frame), each on its local chord; c\u00b7Cl/c_ref is the spanwise "
-        "lift distribution (elliptic loading is the induced-drag optimum).";
+        "Strip loads along the span, each on its local chord, against the station in each component's own frame "
+        "(a wing's y from its plane of symmetry, a rotor blade's r/R), one line per component; c\u00b7Cl/c_ref is "
+        "the spanwise lift distribution (elliptic loading is the induced-drag optimum).";
     toc("sections", "Section loads");
   }
 
@@ -1506,8 +1597,82 @@ class Builder {
           "wall time", [](const RunData& r) { return r.run.summary.wall_seconds; }, "total");
     }
     p.caption = "Where the wall time went (manifest.json \u201cphase_seconds\u201d).";
+    cost_plots();
     toc("diagnostics", "Solver diagnostics");
     toc("case", single() ? "Resolved case" : "Resolved cases");
+  }
+
+  /// Per step (steps.csv): the linear solve's iterations and residual, the wake's size and the
+  /// time by phase, so a slow or struggling stretch of a run shows where it is.
+  void cost_plots() {
+    const bool any = std::any_of(runs_.begin(), runs_.end(), [](const RunData& r) { return r.steps.size() > 1; });
+    if (!any) return;
+    const std::string stem = single() ? runs_[0].label : std::string("comparison");
+    std::vector<Series> iterations, residual, wake, seconds;
+    for (std::size_t ri = 0; ri < runs_.size(); ++ri) {
+      const RunData& r = runs_[ri];
+      if (r.steps.size() <= 1) continue;
+      const std::string prefix = single() ? "" : r.label + ": ";
+      Series it{single() ? "GMRES iterations" : r.label, {}, {}, palette(ri), 1.5, false, true, prefix + "iterations"};
+      Series res{single() ? "residual" : r.label, {}, {}, palette(ri), 1.5, false, true, prefix + "log10(residual)"};
+      Series w{single() ? "wake panels" : r.label, {}, {}, palette(ri), 1.5, false, true, prefix + "wake_panels"};
+      for (const snapshot::StepRow& s : r.steps) {
+        it.x.push_back(s.time);
+        it.y.push_back(s.iterations);
+        res.x.push_back(s.time);
+        res.y.push_back(s.residual > 0.0 ? std::log10(s.residual) : kNaN);
+        w.x.push_back(s.time);
+        w.y.push_back(s.wake_panels);
+      }
+      iterations.push_back(std::move(it));
+      residual.push_back(std::move(res));
+      wake.push_back(std::move(w));
+      if (single()) {
+        Series total{"step total", {}, {}, "#000000", 2.0, false, true, "seconds"};
+        for (const snapshot::StepRow& s : r.steps) {
+          total.x.push_back(s.time);
+          total.y.push_back(s.seconds);
+        }
+        seconds.push_back(std::move(total));
+        const std::vector<std::string>& phases = snapshot::step_phases();
+        for (std::size_t k = 0; k < phases.size(); ++k) {
+          double most = 0.0;
+          for (const snapshot::StepRow& s : r.steps)
+            if (k < s.phase_seconds.size()) most = std::max(most, s.phase_seconds[k]);
+          if (most <= 0.0) continue;  // a phase this run never entered
+          Series ph{phases[k], {}, {}, kPalette[k % (kPalette.size() - 1)], 1.25, false, true, "seconds." + phases[k]};
+          for (const snapshot::StepRow& s : r.steps) {
+            ph.x.push_back(s.time);
+            ph.y.push_back(k < s.phase_seconds.size() ? s.phase_seconds[k] : kNaN);
+          }
+          seconds.push_back(std::move(ph));
+        }
+      } else {
+        Series total{r.label, {}, {}, palette(ri), 1.5, false, true, prefix + "seconds"};
+        for (const snapshot::StepRow& s : r.steps) {
+          total.x.push_back(s.time);
+          total.y.push_back(s.seconds);
+        }
+        seconds.push_back(std::move(total));
+      }
+    }
+    const bool gmres = std::any_of(runs_.begin(), runs_.end(), [](const RunData& r) {
+      return std::any_of(r.steps.begin(), r.steps.end(), [](const snapshot::StepRow& s) { return s.iterations > 0; });
+    });
+    if (gmres)
+      v_.cost_plots.push_back(book_.add("Linear-solver iterations per step (GMRES)", "time [s]", "iterations",
+                                        iterations, stem + "_gmres_iterations", "cost"));
+    v_.cost_plots.push_back(book_.add("Linear-solve residual per step", "time [s]",
+                                      "log\u2081\u2080 |A\u03bc \u2212 b| / |b|", residual, stem + "_residual", "cost",
+                                      std::nullopt,
+                                      gmres ? "GMRES stops at its tolerance; a dense LU solve is exact to round-off."
+                                            : "Dense LU solves: exact to round-off."));
+    v_.cost_plots.push_back(
+        book_.add("Wake panels after each step", "time [s]", "panels", wake, stem + "_wake_panels", "cost"));
+    v_.cost_plots.push_back(book_.add(single() ? "Time per step by phase" : "Time per step", "time [s]", "seconds",
+                                      seconds, stem + "_step_seconds", "cost", std::nullopt,
+                                      "Wall time of each step (writing its output excluded), from steps.csv; the "
+                                      "first step carries the one-time assembly and factorisation."));
   }
 
   const std::vector<RunData>& runs_;

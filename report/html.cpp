@@ -297,6 +297,8 @@ mus::data view_data(const ReportView& v, const Assets& a) {
   d.set("diagnostics", table_data(v.diagnostics));
   d.set("phases", table_data(v.phases));
   d.set("has_phases", !v.phases.empty());
+  d.set("cost_plots", plots_data(v.cost_plots));
+  d.set("has_cost_plots", !v.cost_plots.empty());
 
   mus::data toc{mus::data::type::list};
   for (const TocEntry& t : v.toc) {

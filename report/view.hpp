@@ -164,6 +164,7 @@ struct ReportView {
 
   Table diagnostics;
   Table phases;
+  std::vector<Plot> cost_plots;  ///< per step: linear solve, wake size, time by phase (steps.csv)
 
   std::vector<TocEntry> toc;
   std::string data_json;  ///< {"plots": {id: spec}, "downloads": {id: {file, csv}}}

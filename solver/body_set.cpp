@@ -2,11 +2,60 @@
 #include "solver/body_set.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "solver/body_build.hpp"
+#include "solver/kinematics.hpp"
 #include "solver/rotor_downwash.hpp"
 
 namespace upanel::solver {
+
+namespace {
+
+/// Each strip's component and spanwise station in the component's own frame, where a wing's
+/// span and a blade's radius are measured, so a wing and its tail, or blades lying along x and
+/// along y, are plotted against the same coordinate.
+void place_strips(BodyRuntime& rt) {
+  const std::size_t nc = rt.mesh.component_names.size();
+  std::vector<Pose> frame(nc);
+  for (std::size_t c = 0; c < nc && c < rt.spec.components.size(); ++c)
+    frame[c] = pose_from_placement(rt.spec.components[c].placement);
+  auto local_y = [&](int c, const Eigen::Vector3d& p) {
+    const Pose& f = frame[static_cast<std::size_t>(c)];
+    return (f.rotation.transpose() * (p - f.translation)).y();
+  };
+  std::vector<double> lo(nc, 0.0), hi(nc, 0.0);
+  for (int f = 0; f < rt.mesh.num_faces(); ++f) {
+    const auto c = static_cast<std::size_t>(rt.mesh.component(f));
+    for (int k = 0; k < 4; ++k) {
+      const int v = rt.mesh.faces(f, k);
+      if (v < 0) continue;
+      const double y = local_y(static_cast<int>(c), rt.mesh.vertices.row(v).transpose());
+      lo[c] = std::min(lo[c], y);
+      hi[c] = std::max(hi[c], y);
+    }
+  }
+  // A component wholly on the negative side (a clockwise rotor's blade, a port half-wing) is
+  // measured from its root outwards, so r/R of a blade is positive whichever way it turns.
+  std::vector<double> tip(nc), sense(nc);
+  for (std::size_t c = 0; c < nc; ++c) {
+    const bool negative = hi[c] <= 1e-9 * (hi[c] - lo[c]);
+    sense[c] = negative ? -1.0 : 1.0;
+    tip[c] = std::max(hi[c], -lo[c]);
+  }
+  for (Strip& s : rt.strips) {
+    if (s.segment < 0 || s.panels.empty()) continue;
+    const geometry::TrailingEdgeSegment& te = rt.mesh.trailing_edges[static_cast<std::size_t>(s.segment)];
+    const Eigen::Vector3d mid =
+        0.5 * (rt.mesh.vertices.row(te.v0).transpose() + rt.mesh.vertices.row(te.v1).transpose());
+    s.component = rt.mesh.component(s.panels.front());
+    s.span = sense[static_cast<std::size_t>(s.component)] * local_y(s.component, mid);
+    const double t = tip[static_cast<std::size_t>(s.component)];
+    s.eta = t > 0.0 ? s.span / t : 0.0;
+  }
+}
+
+}  // namespace
 
 BodySet BodySet::build(std::vector<BodySpec>& specs, std::vector<InputProblem>& problems) {
   BodySet set;
@@ -50,6 +99,7 @@ BodySet BodySet::build(std::vector<BodySpec>& specs, std::vector<InputProblem>& 
       const int strip = rt.mesh.strip(rt.mesh.trailing_edges[s].upper_panel);
       if (strip >= 0) rt.strips[static_cast<std::size_t>(strip)].segment = static_cast<int>(s);
     }
+    place_strips(rt);
     set.bodies.push_back(std::move(rt));
   }
   set.panel_group.resize(set.total_panels);

@@ -20,6 +20,12 @@ namespace upanel::solver {
 struct Strip {
   std::vector<int> panels;  ///< local panel indices
   int segment = -1;         ///< its trailing-edge segment
+  int component = 0;        ///< the body's component it belongs to
+  /// Spanwise station of the trailing-edge segment's midpoint in the component's own frame
+  /// (its y: from the root of a blade, from the plane of symmetry of a wing) [m].
+  double span = 0.0;
+  /// span over the component's largest |y| (its tip): 2y/b of a wing, r/R of a rotor blade.
+  double eta = 0.0;
 };
 
 /// A body as the simulation holds it: its spec (reference values resolved), its mesh in the body

@@ -87,11 +87,11 @@ double trefftz_induced_drag(const std::vector<WakeTrace>& traces, const Eigen::V
   auto perp = [](const Eigen::Vector2d& v) { return Eigen::Vector2d(-v.y(), v.x()); };
 
   // Strips as 2-D segments with a circulation signed for the orientation n = perp(t).
-  struct Strip {
+  struct Trace {
     Eigen::Vector2d a, b;
     double gamma;  // potential jump towards perp(b - a)
   };
-  std::vector<Strip> strips;
+  std::vector<Trace> strips;
   for (const WakeTrace& t : traces) {
     const Eigen::Vector2d a = to2(t.a), b = to2(t.b);
     const Eigen::Vector2d nu = to2(t.normal);
@@ -109,7 +109,7 @@ double trefftz_induced_drag(const std::vector<WakeTrace>& traces, const Eigen::V
   // converges quickly (0.25 % at 40 cosine-spaced strips on an elliptic load).
   const double scale = [&] {
     double m = 0.0;
-    for (const Strip& s : strips) m = std::max(m, (s.b - s.a).norm());
+    for (const Trace& s : strips) m = std::max(m, (s.b - s.a).norm());
     return m;
   }();
   std::vector<SheetPiece> pieces;
@@ -130,16 +130,16 @@ double trefftz_induced_drag(const std::vector<WakeTrace>& traces, const Eigen::V
   // traces do not matter; flipping a strip flips the sign of its oriented circulation).
   const double join_tolerance = 1e-9 * scale;
   std::vector<char> used(strips.size(), 0);
-  auto flipped = [](const Strip& st) { return Strip{st.b, st.a, -st.gamma}; };
+  auto flipped = [](const Trace& st) { return Trace{st.b, st.a, -st.gamma}; };
   for (std::size_t first = 0; first < strips.size(); ++first) {
     if (used[first]) continue;
     used[first] = 1;
-    std::deque<Strip> chain{strips[first]};
+    std::deque<Trace> chain{strips[first]};
     for (bool grew = true; grew;) {
       grew = false;
       for (std::size_t j = 0; j < strips.size(); ++j) {
         if (used[j]) continue;
-        const Strip& c = strips[j];
+        const Trace& c = strips[j];
         if ((c.a - chain.back().b).norm() <= join_tolerance)
           chain.push_back(c);
         else if ((c.b - chain.back().b).norm() <= join_tolerance)
@@ -159,7 +159,7 @@ double trefftz_induced_drag(const std::vector<WakeTrace>& traces, const Eigen::V
     std::vector<Eigen::Vector2d> pts{chain.front().a};
     std::vector<double> g{0.0};
     std::vector<char> is_knot{1};
-    for (const Strip& st : chain) {
+    for (const Trace& st : chain) {
       pts.push_back(0.5 * (st.a + st.b));
       g.push_back(st.gamma);
       is_knot.push_back(1);
@@ -330,7 +330,10 @@ StepLoads compute_loads(const LoadsInput& in, std::map<std::string, double>& dia
         const double qc = q_body * chord * width;
         snapshot::SectionRow sl;
         sl.body = rt.spec.name;
+        sl.component = rt.mesh.component_names[static_cast<std::size_t>(strip.component)];
         sl.strip = static_cast<int>(s);
+        sl.span = strip.span;
+        sl.eta = strip.eta;
         sl.y = te_mid.y();
         sl.chord = chord;
         sl.cl = r.force.dot(axes.lift) / qc;

@@ -277,6 +277,8 @@ class Stepper {
   StepResult step(int k);
   void restore(const snapshot::Snapshot& last);
   [[nodiscard]] bool failed() const { return failed_; }
+  /// The linear solve of the last step.
+  [[nodiscard]] const LinearSolveSummary& last_solve() const { return last_solve_; }
 
  private:
   void solve(int fold_rows, int k);
@@ -292,6 +294,7 @@ class Stepper {
   snapshot::RunSummary& summary_;
   WakeSums sums_;
   OverlapWatch overlap_;
+  LinearSolveSummary last_solve_;
   bool failed_ = false;
 };
 
@@ -326,6 +329,7 @@ void Stepper::solve(int fold_rows, int k) {
 
   t0 = Clock::now();
   const LinearSolveSummary s = st_.system->solve(bodies, rhs, st_.mu, st_.mu, summary_.phase_seconds);
+  last_solve_ = s;
   if (s.iterative) {
     summary_.diagnostics[std::string(diagnostics::kGmresIterations)] += s.iterations;
     double& most = summary_.diagnostics[std::string(diagnostics::kGmresMaxIterations)];
@@ -561,9 +565,21 @@ snapshot::RunSummary Simulation::run(const std::vector<StepObserver*>& observers
                     : "assembling and factorising the body system (" + n + " panels)");
   for (int k = first; k <= last; ++k) {
     std::map<std::string, double>& phase = summary.phase_seconds;
+    const std::map<std::string, double> phase0 = phase;
     const double assembly0 = phase["assembly"], factorisation0 = phase["factorisation"];
     const double wake0 = phase["rollup"] + phase["wake_influence"];
+    const Clock::time_point step0 = Clock::now();
     StepResult result = stepper.step(k);
+    result.cost.seconds = seconds_since(step0);
+    for (const auto& [name, seconds] : phase) {
+      const auto before = phase0.find(name);
+      result.cost.phase_seconds[name] = seconds - (before == phase0.end() ? 0.0 : before->second);
+    }
+    const LinearSolveSummary& solved = stepper.last_solve();
+    result.cost.iterative = solved.iterative;
+    result.cost.iterations = solved.iterations;
+    result.cost.residual = solved.residual;
+    result.cost.wake_panels = result.snapshot.num_faces() - total_panels_;
     result.one_time_seconds =
         phase["factorisation"] - factorisation0 + (k == first ? phase["assembly"] - assembly0 : 0.0);
     result.wake_seconds = phase["rollup"] + phase["wake_influence"] - wake0;

@@ -1,6 +1,7 @@
 // The simulation driver: builds bodies from a case, steps in time, feeds observers.
 #pragma once
 
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -15,6 +16,16 @@
 namespace upanel::solver {
 
 /// Everything one solved time step produced.
+/// What one step cost and how its linear solve went (steps.csv).
+struct StepCost {
+  double seconds = 0.0;                         ///< wall time of the step, output excluded
+  std::map<std::string, double> phase_seconds;  ///< the step's share of RunSummary::phase_seconds
+  bool iterative = false;                       ///< GMRES (else the dense LU)
+  int iterations = 0;                           ///< GMRES iterations (0 for the LU)
+  double residual = 0.0;                        ///< |A mu - b| / |b|
+  int wake_panels = 0;                          ///< after the step
+};
+
 struct StepResult {
   snapshot::Snapshot snapshot;                 ///< bodies and wakes, world frame
   std::vector<double> loads;                   ///< in load_names() order
@@ -26,6 +37,7 @@ struct StepResult {
   /// Seconds of this step spent on the wake's sums (its influence on the bodies, its rollup):
   /// the part of a step that grows with the wake.
   double wake_seconds = 0.0;
+  StepCost cost;
 };
 
 /// Receives plain values as the run proceeds; the app wires run-directory writers and

@@ -1,6 +1,8 @@
 // sections.csv and probes.csv: their columns written once, for the writer and the reader.
 #include "solver/snapshot/tables.hpp"
 
+#include <limits>
+
 #include "common/csv.hpp"
 #include "common/errors.hpp"
 #include "common/file_io.hpp"
@@ -8,8 +10,13 @@
 
 namespace upanel::snapshot {
 
+namespace {
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+}  // namespace
+
 const std::vector<std::string>& section_columns() {
-  static const std::vector<std::string> columns{"step", "time", "body", "strip", "y", "chord", "Cl", "Cd", "Cm"};
+  static const std::vector<std::string> columns{"step", "time", "body",  "component", "strip", "span",
+                                                "eta",  "y",    "chord", "Cl",        "Cd",    "Cm"};
   return columns;
 }
 
@@ -18,8 +25,9 @@ void append_sections(RunDirectoryWriter& writer, const std::vector<SectionRow>& 
   std::vector<std::vector<std::string>> cells;
   cells.reserve(rows.size());
   for (const SectionRow& s : rows)
-    cells.push_back({std::to_string(s.step), format_exact(s.time), s.body, std::to_string(s.strip), format_exact(s.y),
-                     format_exact(s.chord), format_exact(s.cl), format_exact(s.cd), format_exact(s.cm)});
+    cells.push_back({std::to_string(s.step), format_exact(s.time), s.body, s.component, std::to_string(s.strip),
+                     format_exact(s.span), format_exact(s.eta), format_exact(s.y), format_exact(s.chord),
+                     format_exact(s.cl), format_exact(s.cd), format_exact(s.cm)});
   writer.append_table(kSectionsFile, section_columns(), cells);
 }
 
@@ -31,13 +39,19 @@ std::vector<SectionRow> read_sections(const std::string& path) {
     throw IoError(e.what());
   }
   if (csv.header_line == 0) throw IoError(path + ": empty file, expected a header");
+  // Columns a table from before component, span and eta were added lacks.
+  auto optional_column = [](const std::string& c) { return c == "component" || c == "span" || c == "eta"; };
   const std::vector<std::string>& wanted = section_columns();
   std::vector<int> at;
   for (const std::string& w : wanted) {
     const int c = csv.column(w);
-    if (c < 0) throw IoError(path + ":" + std::to_string(csv.header_line) + ": no column \"" + w + "\" in the header");
+    if (c < 0 && !optional_column(w))
+      throw IoError(path + ":" + std::to_string(csv.header_line) + ": no column \"" + w + "\" in the header");
     at.push_back(c);
   }
+  const auto text = [&](const CsvRow& f, std::size_t k) {
+    return at[k] < 0 ? std::string() : f.cells[static_cast<std::size_t>(at[k])];
+  };
   std::vector<SectionRow> rows;
   for (std::size_t i = 0; i < csv.rows.size(); ++i) {
     const CsvRow& f = csv.rows[i];
@@ -47,23 +61,93 @@ std::vector<SectionRow> read_sections(const std::string& path) {
       throw IoError(path + ":" + std::to_string(f.line) + ": " + std::to_string(f.cells.size()) + " values, expected " +
                     std::to_string(csv.header.size()) + " (as in the header)");
     }
-    double v[9] = {};
+    std::vector<double> v(wanted.size(), kNaN);
     try {
       for (std::size_t k = 0; k < wanted.size(); ++k)
-        if (k != 2) v[k] = csv.number(f, at[k]);
+        if (wanted[k] != "body" && wanted[k] != "component" && at[k] >= 0) v[k] = csv.number(f, at[k]);
     } catch (const CsvError& e) {
       throw IoError(e.what());
     }
     SectionRow r;
     r.step = static_cast<int>(v[0]);
     r.time = v[1];
-    r.body = f.cells[static_cast<std::size_t>(at[2])];
-    r.strip = static_cast<int>(v[3]);
-    r.y = v[4];
-    r.chord = v[5];
-    r.cl = v[6];
-    r.cd = v[7];
-    r.cm = v[8];
+    r.body = text(f, 2);
+    r.component = text(f, 3);
+    r.strip = static_cast<int>(v[4]);
+    r.y = v[7];
+    r.span = at[5] >= 0 ? v[5] : r.y;
+    r.eta = at[6] >= 0 ? v[6] : 0.0;
+    r.chord = v[8];
+    r.cl = v[9];
+    r.cd = v[10];
+    r.cm = v[11];
+    rows.push_back(std::move(r));
+  }
+  return rows;
+}
+
+const std::vector<std::string>& step_phases() {
+  static const std::vector<std::string> phases{"geometry", "assembly", "factorisation", "wake_influence",
+                                               "solve",    "rollup",   "pressure",      "snapshot"};
+  return phases;
+}
+
+namespace {
+std::vector<std::string> step_columns() {
+  std::vector<std::string> c{"step", "time", "wake_panels", "solver", "iterations", "residual", "seconds"};
+  for (const std::string& p : step_phases()) c.push_back("seconds." + p);
+  return c;
+}
+}  // namespace
+
+void append_step(RunDirectoryWriter& writer, const StepRow& r) {
+  std::vector<std::string> cells{
+      std::to_string(r.step),       format_exact(r.time),     std::to_string(r.wake_panels), r.solver,
+      std::to_string(r.iterations), format_exact(r.residual), format_exact(r.seconds)};
+  for (std::size_t i = 0; i < step_phases().size(); ++i)
+    cells.push_back(format_exact(i < r.phase_seconds.size() ? r.phase_seconds[i] : 0.0));
+  writer.append_table(kStepsFile, step_columns(), {cells});
+}
+
+std::vector<StepRow> read_steps(const std::string& path) {
+  CsvTable csv;
+  try {
+    csv = read_csv(path);
+  } catch (const CsvError& e) {
+    throw IoError(e.what());
+  }
+  if (csv.header_line == 0) throw IoError(path + ": empty file, expected a header");
+  const std::vector<std::string> wanted = step_columns();
+  constexpr std::size_t kFixed = 7;  // the columns before the phases, all required
+  std::vector<int> at;
+  for (std::size_t k = 0; k < wanted.size(); ++k) {
+    const int c = csv.column(wanted[k]);
+    if (c < 0 && k < kFixed)
+      throw IoError(path + ":" + std::to_string(csv.header_line) + ": no column \"" + wanted[k] + "\" in the header");
+    at.push_back(c);
+  }
+  std::vector<StepRow> rows;
+  for (std::size_t i = 0; i < csv.rows.size(); ++i) {
+    const CsvRow& f = csv.rows[i];
+    if (f.cells.size() != csv.header.size()) {
+      if (i + 1 == csv.rows.size()) break;  // cut short by a kill
+      throw IoError(path + ":" + std::to_string(f.line) + ": " + std::to_string(f.cells.size()) + " values, expected " +
+                    std::to_string(csv.header.size()) + " (as in the header)");
+    }
+    StepRow r;
+    try {
+      r.step = static_cast<int>(csv.number(f, at[0]));
+      r.time = csv.number(f, at[1]);
+      r.wake_panels = static_cast<int>(csv.number(f, at[2]));
+      r.solver = f.cells[static_cast<std::size_t>(at[3])];
+      r.iterations = static_cast<int>(csv.number(f, at[4]));
+      r.residual = csv.number(f, at[5]);
+      r.seconds = csv.number(f, at[6]);
+      for (std::size_t k = kFixed; k < wanted.size(); ++k)
+        r.phase_seconds.push_back(at[k] < 0 ? 0.0 : csv.number(f, at[k]));
+    } catch (const CsvError& e) {
+      throw IoError(e.what());
+    }
     rows.push_back(std::move(r));
   }
   return rows;

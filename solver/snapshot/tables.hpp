@@ -11,13 +11,39 @@ namespace upanel::snapshot {
 
 inline constexpr const char* kSectionsFile = "sections.csv";
 inline constexpr const char* kProbesFile = "probes.csv";
+inline constexpr const char* kStepsFile = "steps.csv";
+
+/// The phases of a step timed in steps.csv (columns "seconds.PHASE"), in the order of a step.
+[[nodiscard]] const std::vector<std::string>& step_phases();
+
+/// One row of steps.csv: what one step cost and how its linear solve went.
+struct StepRow {
+  int step = 0;
+  double time = 0.0;                  ///< [s]
+  int wake_panels = 0;                ///< after the step
+  std::string solver;                 ///< "lu" or "gmres"
+  int iterations = 0;                 ///< GMRES iterations (0 for the LU)
+  double residual = 0.0;              ///< |A mu - b| / |b|
+  double seconds = 0.0;               ///< wall time of the step, writing its output excluded
+  std::vector<double> phase_seconds;  ///< per step_phases() entry [s]
+};
+
+/// Appends one step's row to the run's steps.csv.
+void append_step(RunDirectoryWriter& writer, const StepRow& row);
+
+/// Reads steps.csv (columns by name; a phase column missing reads as 0). A last row cut short
+/// by a kill is dropped. Throws IoError "PATH:LINE:COLUMN: ..." for malformed content.
+[[nodiscard]] std::vector<StepRow> read_steps(const std::string& path);
 
 /// One row of sections.csv: the loads of one spanwise strip of a wing at one step.
 struct SectionRow {
   int step = 0;
   double time = 0.0;  ///< [s]
   std::string body;
+  std::string component;  ///< the body's component (a rotor's blade: "blade1", ...)
   int strip = 0;
+  double span = 0.0;   ///< [m] spanwise station in the component's frame (a blade: radius r)
+  double eta = 0.0;    ///< span over the component's tip station: 2y/b of a wing, r/R of a blade
   double y = 0.0;      ///< [m] spanwise station, body frame
   double chord = 0.0;  ///< [m] local chord
   double cl = 0.0;     ///< section lift coefficient (local chord)
@@ -32,7 +58,9 @@ struct SectionRow {
 /// call). Numbers round-trip exactly.
 void append_sections(RunDirectoryWriter& writer, const std::vector<SectionRow>& rows);
 
-/// Reads sections.csv (columns by name, any order, extra columns ignored). A last row cut short
+/// Reads sections.csv (columns by name, any order, extra columns ignored; a table without
+/// component, span and eta, as written before they were added, reads as one unnamed component
+/// with span = y and eta = 0). A last row cut short
 /// by a kill is dropped. Throws IoError "PATH:LINE:COLUMN: ..." for malformed content.
 [[nodiscard]] std::vector<SectionRow> read_sections(const std::string& path);
 

@@ -11,6 +11,7 @@
 
 #include "png.hpp"
 #include "solver/snapshot/run_dir.hpp"
+#include "solver/snapshot/tables.hpp"
 #include "support/reference_table.hpp"
 
 namespace upanel::testing {
@@ -228,14 +229,38 @@ void write_unsteady_fixture(const std::string& directory, const SyntheticRunOpti
     }
     const std::string time = format_exact(t), step = std::to_string(k);
     if (o.sections) {
+      // The wing (8 strips, span 6 m) and the tail (4 strips, span 2 m) of one body, the
+      // layout of sections.csv since it names components; the steady fixture keeps the older one.
       std::vector<std::vector<std::string>> strips;
-      for (int i = 0; i < 8; ++i) {
-        const double y = -3.0 + 0.75 * (i + 0.5), eta = y / 3.0;
-        const double shape = std::sqrt(1.0 - eta * eta) * 1.2732395447351628;  // 4/pi
-        strips.push_back({step, time, "aircraft", std::to_string(i), format_exact(y), "1",
-                          format_exact(wing_cl * shape), format_exact(wing_cd * shape), format_exact(wing_cm * shape)});
+      for (int i = 0; i < 12; ++i) {
+        const bool tail = i >= 8;
+        const double half = tail ? 1.0 : 3.0;
+        const double y = -half + (tail ? 0.5 * (i - 8 + 0.5) : 0.75 * (i + 0.5)), eta = y / half;
+        const double shape = std::sqrt(1.0 - eta * eta) * 1.2732395447351628 * (tail ? 0.25 : 1.0);  // 4/pi
+        strips.push_back({step, time, "aircraft", tail ? "tail" : "wing", std::to_string(i), format_exact(y),
+                          format_exact(eta), format_exact(y), tail ? "0.5" : "1", format_exact(wing_cl * shape),
+                          format_exact(wing_cd * shape), format_exact(wing_cm * shape)});
       }
-      writer.append_table("sections.csv", {"step", "time", "body", "strip", "y", "chord", "Cl", "Cd", "Cm"}, strips);
+      writer.append_table("sections.csv",
+                          {"step", "time", "body", "component", "strip", "span", "eta", "y", "chord", "Cl", "Cd", "Cm"},
+                          strips);
+    }
+    {
+      // What each step cost: GMRES (the bodies move relative to each other), a wake growing by
+      // 12 panels a step, and a rollup that grows with it.
+      snapshot::StepRow cost;
+      cost.step = k;
+      cost.time = t;
+      cost.wake_panels = 12 * k;
+      cost.solver = "gmres";
+      cost.iterations = 4 + k % 3;
+      cost.residual = 1e-9 / (1.0 + k);
+      cost.phase_seconds.assign(snapshot::step_phases().size(), 0.0);
+      cost.phase_seconds[3] = 0.001 * k;  // wake_influence
+      cost.phase_seconds[4] = 0.004;      // solve
+      cost.phase_seconds[5] = 0.002 * k;  // rollup
+      cost.seconds = 0.005 + 0.003 * k;
+      snapshot::append_step(writer, cost);
     }
     if (o.probes)
       writer.append_table("probes.csv", {"time", "wing_root_upper.Cp", "balloon_top.Cp"},

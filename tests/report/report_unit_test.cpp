@@ -207,7 +207,7 @@ TEST(ReportValidation, ErrorsNameTheKey) {
 
 TEST(ReportRunData, FindsOptionalFilesAndFramesThroughTheManifest) {
   const RunData r = read_run_data(fixture("flyby"));
-  EXPECT_EQ(r.sections.size(), 8u * 8u);
+  EXPECT_EQ(r.sections.size(), 12u * 8u);  // wing 8 + tail 4 strips, 8 steps
   ASSERT_TRUE(r.probes.has_value());
   EXPECT_EQ(r.probes->names, (std::vector<std::string>{"wing_root_upper.Cp", "balloon_top.Cp"}));
   ASSERT_TRUE(r.validation.has_value());
@@ -443,6 +443,58 @@ TEST(ReportPage, ComparisonHasOneLegendEntryPerRun) {
   EXPECT_TRUE(found);
 }
 
+TEST(ReportPage, SectionLoadsHaveOneLinePerComponent) {
+  // The wing and the tail of one body are two lines against each one's own span station, not
+  // one line zig-zagging through both (the tail's stations lie within the wing's).
+  const RenderedReport r = render_report({fixture("flyby")}, "", pinned());
+  const std::string open = "id=\"upanel-data\">";
+  const std::size_t at = r.html.find(open);
+  ASSERT_NE(at, std::string::npos);
+  const nlohmann::json data =
+      nlohmann::json::parse(r.html.substr(at + open.size(), r.html.find("</script>", at) - at - open.size()));
+  int found = 0;
+  for (const auto& [id, plot] : data["plots"].items()) {
+    if (plot["group"] != "sections-aircraft") continue;
+    const std::string csv = plot["csv"].get<std::string>();
+    const std::string header = csv.substr(0, csv.find('\n'));
+    if (plot["y_label"] == "Cl [\u2013]") {
+      EXPECT_EQ(plot["labels"], nlohmann::json::array({"span station [m]", "wing", "tail"}));
+      EXPECT_EQ(header, "span station [m],aircraft.wing.Cl,aircraft.tail.Cl");
+      ++found;
+    } else {
+      EXPECT_NE(header.find("aircraft.wing.c*Cl/c_ref"), std::string::npos) << header;
+      EXPECT_NE(header.find("aircraft.tail.c*Cl/c_ref"), std::string::npos) << header;
+      ++found;
+    }
+  }
+  EXPECT_EQ(found, 2);
+}
+
+TEST(ReportPage, CostPlotsFollowStepsCsv) {
+  // steps.csv: the GMRES iterations, the residual (as log10), the wake size and the time by
+  // phase per step; phases a run never entered are left out.
+  const RenderedReport r = render_report({fixture("flyby")}, "", pinned());
+  EXPECT_NE(r.html.find("Convergence and cost per step"), std::string::npos);
+  const std::string open = "id=\"upanel-data\">";
+  const std::size_t at = r.html.find(open);
+  ASSERT_NE(at, std::string::npos);
+  const nlohmann::json data =
+      nlohmann::json::parse(r.html.substr(at + open.size(), r.html.find("</script>", at) - at - open.size()));
+  std::set<std::string> headers;
+  for (const auto& [id, plot] : data["plots"].items())
+    if (plot["group"] == "cost") {
+      const std::string csv = plot["csv"].get<std::string>();
+      headers.insert(csv.substr(0, csv.find('\n')));
+      if (plot["y_label"] == "panels") {
+        // The last row: step 8 of the fixture, 12 panels shed a step.
+        const std::string last = csv.substr(csv.rfind('\n', csv.size() - 2) + 1);
+        EXPECT_EQ(last, "0.8,96\n");
+      }
+    }
+  EXPECT_EQ(headers, (std::set<std::string>{"time [s],iterations", "time [s],log10(residual)", "time [s],wake_panels",
+                                            "time [s],seconds,seconds.wake_influence,seconds.solve,seconds.rollup"}));
+}
+
 TEST(ReportPage, CsvDownloadsNameTheirDataAsTheRunDirectoryDoes) {
   const std::string d = scratch("downloads") + "/run";
   testing::SyntheticRunOptions o;
@@ -462,13 +514,15 @@ TEST(ReportPage, CsvDownloadsNameTheirDataAsTheRunDirectoryDoes) {
     const std::string header = csv.substr(0, csv.find('\n'));
     if (header.rfind("time [s],", 0) != 0) continue;
     ++time_plots;
-    // Every data column of a time plot is a loads.csv (or probes.csv) column, by its name.
+    // Every data column of a time plot is a loads.csv (or probes.csv, steps.csv) column, by its name.
     std::size_t from = std::string("time [s],").size();
     while (from <= header.size()) {
       const std::size_t comma = std::min(header.find(',', from), header.size());
       const std::string name = header.substr(from, comma - from);
       const bool known = std::find(loads.names.begin(), loads.names.end(), name) != loads.names.end() ||
-                         (name.size() > 3 && name.compare(name.size() - 3, 3, ".Cp") == 0);
+                         (name.size() > 3 && name.compare(name.size() - 3, 3, ".Cp") == 0) || name == "iterations" ||
+                         name == "log10(residual)" || name == "wake_panels" ||
+                         name.rfind("seconds", 0) == 0;  // steps.csv
       EXPECT_TRUE(known) << "column '" << name << "' of " << header;
       from = comma + 1;
     }

@@ -91,11 +91,12 @@ geometry::RotorSpec rotor_spec(const HoverRotor& h) {
 
 /// The hover case as the parser would make it from `type: rotor` (blades blade1..N at their
 /// azimuths, hub at the origin, shaft +z, ccw spin), in still air with a free wake.
-solver::SimulationInput hover_case(const HoverRotor& h) {
+solver::SimulationInput hover_case(const HoverRotor& h, geometry::RotorSpec::Direction direction) {
   solver::SimulationInput c;
   solver::BodySpec b;
   b.name = "rotor";
-  const geometry::RotorSpec rotor = rotor_spec(h);
+  geometry::RotorSpec rotor = rotor_spec(h);
+  rotor.direction = direction;
   for (const geometry::RotorBlade& blade : geometry::make_rotor_blades(rotor)) {
     solver::ComponentSpec comp;
     comp.name = blade.name;
@@ -104,7 +105,7 @@ solver::SimulationInput hover_case(const HoverRotor& h) {
     comp.placement.attitude_deg = Eigen::Vector3d(0.0, 0.0, blade.yaw_deg);
     b.components.push_back(comp);
   }
-  b.motion.rotation_rate_deg_s = 360.0 * h.rev_per_s;
+  b.motion.rotation_rate_deg_s = (direction == geometry::RotorSpec::Direction::Ccw ? 360.0 : -360.0) * h.rev_per_s;
   b.motion.rotation_axis = Eigen::Vector3d::UnitZ();
   b.reference.area = std::numbers::pi * h.radius * h.radius;
   b.reference.span = 2.0 * h.radius;  // C_T takes R = span / 2
@@ -128,6 +129,8 @@ solver::SimulationInput hover_case(const HoverRotor& h) {
   c.section_loads = false;
   return c;
 }
+
+solver::SimulationInput hover_case(const HoverRotor& h) { return hover_case(h, geometry::RotorSpec::Direction::Ccw); }
 
 /// Hover CT from BEMT with Prandtl tip loss (see the file header).
 double bemt_ct(const HoverRotor& h) {
@@ -237,6 +240,57 @@ void check_hover(const HoverRotor& h, const char* label) {
     EXPECT_LE(std::abs(e), kBladeSymmetryTolerance) << "blade" << k + 1;
   }
 }
+
+#ifndef UPANEL_SLOW_TESTS
+TEST(RotorSections, EveryBladeHasItsStripsAtItsOwnRadius) {
+  // sections.csv of a 4-blade rotor: every row names its blade, and its span station is the
+  // radius in the blade's own frame, so blades lying along +-x (body-frame y = 0 for all their
+  // strips) and along +-y read alike, whichever way the rotor turns. In hover the blades see
+  // the same flow, so strip by strip (same radius) their Cl agree.
+  constexpr double kStationTolerance = 1e-9;  // [m]: geometry, round-off only
+  HoverRotor h;
+  h.blades = 4;
+  h.revolutions = 0.1;  // 6 steps: the impulsive start, the same on every blade
+  for (const auto direction : {geometry::RotorSpec::Direction::Ccw, geometry::RotorSpec::Direction::Cw}) {
+    const char* sense = direction == geometry::RotorSpec::Direction::Ccw ? "ccw" : "cw";
+    solver::SimulationInput c = hover_case(h, direction);
+    c.section_loads = true;
+    c.wake.rollup = solver::WakeOptions::Rollup::Frozen;
+    Capture cap;
+    solver::Simulation(c).run({&cap});
+    const std::vector<snapshot::SectionRow>& rows = cap.sections.back();
+    ASSERT_EQ(rows.size(), static_cast<std::size_t>(h.blades * h.spanwise)) << sense;
+    std::vector<std::vector<const snapshot::SectionRow*>> blade(static_cast<std::size_t>(h.blades));
+    double body_y_blade2 = 0.0;
+    for (const snapshot::SectionRow& r : rows) {
+      const int k = r.component.rfind("blade", 0) == 0 ? std::atoi(r.component.c_str() + 5) : 0;
+      ASSERT_TRUE(k >= 1 && k <= h.blades) << sense << ": component '" << r.component << "'";
+      blade[static_cast<std::size_t>(k - 1)].push_back(&r);
+      EXPECT_GT(r.span, h.root_cutout * h.radius) << sense << " " << r.component;
+      EXPECT_LT(r.span, h.radius) << sense << " " << r.component;
+      EXPECT_NEAR(r.eta, r.span / h.radius, kStationTolerance) << "eta is r/R";
+      if (k == 2) body_y_blade2 = std::max(body_y_blade2, std::abs(r.y));
+    }
+    double worst_station = 0.0, worst_cl = 0.0;
+    for (auto& b : blade) {
+      ASSERT_EQ(b.size(), static_cast<std::size_t>(h.spanwise)) << sense;
+      std::sort(b.begin(), b.end(), [](auto* p, auto* q) { return p->span < q->span; });
+    }
+    for (std::size_t k = 1; k < blade.size(); ++k)
+      for (std::size_t j = 0; j < blade[k].size(); ++j) {
+        worst_station = std::max(worst_station, std::abs(blade[k][j]->span - blade[0][j]->span));
+        worst_cl = std::max(worst_cl, std::abs(blade[k][j]->cl / blade[0][j]->cl - 1.0));
+      }
+    std::printf(
+        "%s rotor sections: blade2 body-frame |y| <= %.2e m, its r = %.3f..%.3f m; stations blade to "
+        "blade within %.2e m (tolerance %.0e), Cl within %.2e (tolerance %.2f)\n",
+        sense, body_y_blade2, blade[1].front()->span, blade[1].back()->span, worst_station, kStationTolerance, worst_cl,
+        kBladeSymmetryTolerance);
+    EXPECT_LE(worst_station, kStationTolerance);
+    EXPECT_LE(worst_cl, kBladeSymmetryTolerance);
+  }
+}
+#endif
 
 // Only in the default executable: the slow one compiles this file too, and a test of the same
 // name there would replace this one in ctest (and drop it from the default run).

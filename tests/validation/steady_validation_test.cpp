@@ -2,9 +2,11 @@
 // Galilean invariance.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <tuple>
 
 #include "solver/loads.hpp"
 #include "solver/simulation.hpp"
@@ -189,6 +191,48 @@ TEST(EllipticWing, InducedDragAndLiftSlopeMatchLiftingLine) {
   EXPECT_NEAR(e, 1.0, kEfficiencyTolerance);
   EXPECT_NEAR(slope / slope_ll, 1.0, kLiftingLineTolerance);
   EXPECT_NEAR(slope / slope_helmbold, 1.0, kHelmboldTolerance);
+}
+
+TEST(ComponentSections, WingAndTailStripsAddUpToEachComponentsLift) {
+  // A wing and a tail on one body: sections.csv names each strip's component and measures its
+  // station in that component's frame, so each component's strips alone integrate to that
+  // component's CL (its load column). The strips' widths follow from their midpoints, which
+  // tile the span from tip to tip. The strips hold the tip caps' panels too, so the sums agree
+  // to round-off; 1 % allows for a cap left out of its strip.
+  constexpr double kSumTolerance = 0.01;
+  solver::SimulationInput c = testing::wing_case(6.0, 1.0, false, "0012", 4.0, 10, 12, geometry::Spacing::Cosine);
+  solver::ComponentSpec tail = c.bodies[0].components[0];
+  tail.name = "tail";
+  tail.wing.stations[0].chord = tail.wing.stations[1].chord = 0.5;
+  tail.wing.stations[1].y = 1.0;
+  tail.wing.spanwise_panels = 8;
+  tail.placement.position = Eigen::Vector3d(4.0, 0.0, 0.3);
+  c.bodies[0].components.push_back(tail);
+  Capture cap;
+  solver::Simulation(c).run({&cap});
+  const std::vector<snapshot::SectionRow>& rows = cap.sections.back();
+  ASSERT_EQ(rows.size(), 20u);
+  for (const auto& [component, strips, tip] : {std::tuple{"wing", 12, 3.0}, std::tuple{"tail", 8, 1.0}}) {
+    std::vector<const snapshot::SectionRow*> mine;
+    for (const snapshot::SectionRow& r : rows)
+      if (r.component == component) mine.push_back(&r);
+    ASSERT_EQ(mine.size(), static_cast<std::size_t>(strips)) << component;
+    std::sort(mine.begin(), mine.end(), [](auto* a, auto* b) { return a->span < b->span; });
+    double edge = -tip, sum = 0.0;
+    for (const snapshot::SectionRow* r : mine) {
+      const double width = 2.0 * (r->span - edge);
+      edge += width;
+      sum += r->cl * r->chord * width;
+      EXPECT_NEAR(r->eta, r->span / tip, 1e-12) << component;
+    }
+    EXPECT_NEAR(edge, tip, 1e-9) << component << ": the strips tile the span";
+    const double from_strips = sum / c.bodies[0].reference.area;
+    const double cl = cap.load(std::string("wing.") + component + ".CL");
+    const double err = std::abs(from_strips / cl - 1.0);
+    std::printf("%s: sum Cl c ds / S_ref = %.5f, component CL %.5f (error %.3f %%, tolerance %.1f %%)\n", component,
+                from_strips, cl, 100 * err, 100 * kSumTolerance);
+    EXPECT_LE(err, kSumTolerance) << component;
+  }
 }
 
 }  // namespace

@@ -248,6 +248,37 @@ TEST(SteadyStart, StartsFromTheSteadySolutionWithoutAStartingTransient) {
   EXPECT_LE(drift, kDriftTolerance);
 }
 
+TEST(StepCost, EveryStepSaysWhatItCostAndHowItsSolveWent) {
+  // steps.csv's source: a rigid wing shedding one row of 16 panels a step (no merging), solved
+  // by the one dense LU, each step's phases adding up to no more than its wall time.
+  constexpr double kLuResidual = 1e-10;  // a dense LU solve is exact to round-off
+  struct Costs : solver::StepObserver {
+    std::vector<solver::StepCost> steps;
+    void on_step(const solver::StepResult& r) override { steps.push_back(r.cost); }
+  } costs;
+  solver::SimulationInput c = testing::wagner_case(6.0, "0012", 8, 16, 5.0, 0.25, 6);
+  solver::Simulation(c).run({&costs});
+  ASSERT_EQ(costs.steps.size(), 6u);
+  double worst = 0.0;
+  for (std::size_t k = 0; k < costs.steps.size(); ++k) {
+    const solver::StepCost& s = costs.steps[k];
+    EXPECT_FALSE(s.iterative);
+    EXPECT_EQ(s.iterations, 0);
+    EXPECT_LE(s.residual, kLuResidual);
+    EXPECT_EQ(s.wake_panels, 16 * static_cast<int>(k + 1)) << "one row of 16 per step";
+    double phases = 0.0;
+    for (const auto& [name, seconds] : s.phase_seconds) {
+      EXPECT_GE(seconds, 0.0) << name;
+      phases += seconds;
+    }
+    EXPECT_LE(phases, s.seconds * (1.0 + 1e-9) + 1e-6) << "step " << k + 1;
+    worst = std::max(worst, s.residual);
+  }
+  EXPECT_GT(costs.steps.front().phase_seconds.at("factorisation"), 0.0) << "the first step factorises";
+  std::printf("step costs: wake 16..%d panels, residual <= %.2e (tolerance %.0e), first step %.3f s\n",
+              costs.steps.back().wake_panels, worst, kLuResidual, costs.steps.front().seconds);
+}
+
 TEST(SectionLoads, StripsAddUpToTheWingLoads) {
   // Sum over strips of Cl c dy equals CL S but for the tip caps, which carry almost no lift
   // on a wing of aspect ratio 6 (0.5 % allowed); the mid-span section lift of the AR-6 wing

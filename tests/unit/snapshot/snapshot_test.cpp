@@ -688,20 +688,58 @@ TEST(AtomicWrite, ReplacesWholeAndLeavesNoTemporary) {
 
 // --- side tables and validation.json ------------------------------------------------------------
 
+TEST(Steps, WrittenRowsReadBackWithEveryPhase) {
+  const fs::path dir = scratch_dir("steps");
+  snapshot::RunInfo info;
+  info.case_name = "s";
+  snapshot::RunDirectoryWriter w(dir.string(), info, {"wing.CL"});
+  snapshot::StepRow a;
+  a.step = 1;
+  a.time = 0.25;
+  a.wake_panels = 16;
+  a.solver = "gmres";
+  a.iterations = 7;
+  a.residual = 3.1e-9;
+  a.seconds = 1.0 / 3.0;
+  a.phase_seconds.assign(snapshot::step_phases().size(), 0.0);
+  a.phase_seconds[1] = 0.125;
+  snapshot::append_step(w, a);
+  const std::vector<snapshot::StepRow> back = snapshot::read_steps((dir / "steps.csv").string());
+  ASSERT_EQ(back.size(), 1u);
+  EXPECT_EQ(back[0].solver, "gmres");
+  EXPECT_EQ(back[0].iterations, 7);
+  EXPECT_EQ(back[0].wake_panels, 16);
+  EXPECT_EQ(back[0].seconds, 1.0 / 3.0) << "numbers round-trip exactly";
+  EXPECT_EQ(back[0].phase_seconds, a.phase_seconds);
+  spit(dir / "short.csv", "step,time,wake_panels,solver,iterations,residual\n");
+  EXPECT_THROW((void)snapshot::read_steps((dir / "short.csv").string()), IoError) << "no seconds column";
+}
+
 TEST(Sections, WrittenRowsReadBackAndATornLastRowIsDropped) {
   const fs::path dir = scratch_dir("sections");
   snapshot::RunInfo info;
   info.case_name = "s";
   snapshot::RunDirectoryWriter w(dir.string(), info, {"wing.CL"});
-  const std::vector<snapshot::SectionRow> rows{{1, 0.1, "wing", 0, -2.9, 1.0, 0.7, 0.19, -0.19},
-                                               {1, 0.1, "wing", 1, 1.0 / 3.0, 0.5, -0.0, 1e-300, 2.0}};
+  const std::vector<snapshot::SectionRow> rows{
+      {1, 0.1, "wing", "main", 0, -2.9, -0.97, -2.9, 1.0, 0.7, 0.19, -0.19},
+      {1, 0.1, "wing", "tail", 1, 0.25, 0.5, 1.0 / 3.0, 0.5, -0.0, 1e-300, 2.0}};
   snapshot::append_sections(w, rows);
   const std::vector<snapshot::SectionRow> back = snapshot::read_sections((dir / "sections.csv").string());
   ASSERT_EQ(back.size(), 2u);
   EXPECT_EQ(back[1].body, "wing");
+  EXPECT_EQ(back[1].component, "tail");
   EXPECT_EQ(back[1].y, 1.0 / 3.0) << "numbers round-trip exactly";
+  EXPECT_EQ(back[1].span, 0.25);
+  EXPECT_EQ(back[1].eta, 0.5);
   EXPECT_TRUE(std::signbit(back[1].cl));
-  EXPECT_EQ(slurp(dir / "sections.csv").substr(0, 38), "step,time,body,strip,y,chord,Cl,Cd,Cm\n");
+  EXPECT_EQ(slurp(dir / "sections.csv").substr(0, 57), "step,time,body,component,strip,span,eta,y,chord,Cl,Cd,Cm\n");
+
+  // A table written before component, span and eta were added still reads.
+  spit(dir / "old.csv", "step,time,body,strip,y,chord,Cl,Cd,Cm\n1,0.1,wing,0,-2.9,1,0.7,0.19,-0.19\n");
+  const std::vector<snapshot::SectionRow> old = snapshot::read_sections((dir / "old.csv").string());
+  ASSERT_EQ(old.size(), 1u);
+  EXPECT_EQ(old[0].component, "");
+  EXPECT_EQ(old[0].span, -2.9);
 
   spit(dir / "torn.csv", "step,time,body,strip,y,chord,Cl,Cd,Cm\n1,0.1,wing,0,-2.9,1,0.7,0.19,-0.19\n1,0.1,wi");
   EXPECT_EQ(snapshot::read_sections((dir / "torn.csv").string()).size(), 1u);
