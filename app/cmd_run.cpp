@@ -84,6 +84,7 @@ class RunDirectoryObserver : public solver::StepObserver {
     writer_.write_loads(r.snapshot.time, r.loads);
     snapshot::append_sections(writer_, r.sections);
     snapshot::append_probes(writer_, r.snapshot.time, probe_names_, r.probes);
+    snapshot::append_chordwise(writer_, r.chordwise);
     snapshot::StepRow cost;
     cost.step = r.snapshot.step;
     cost.time = r.snapshot.time;

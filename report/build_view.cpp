@@ -42,6 +42,9 @@ constexpr double kStartFraction = 0.1;
 constexpr std::size_t kMarkerPoints = 40;
 /// Spanwise stations plotted per body in a single-run report (evenly spaced in steps, last included).
 constexpr int kSectionTimes = 5;
+/// Chordwise Cp plots a report shows at most (body x component x step); the rest stay in
+/// chordwise.csv.
+constexpr std::size_t kChordwisePlots = 12;
 /// Decimals of load coefficients in tables, as `upanel run` prints them.
 constexpr int kCoefficientDecimals = 5;
 /// Significant digits of general quantities (diagnostics, reference values).
@@ -414,6 +417,7 @@ class Builder {
     geometry();
     loads();
     sections();
+    chordwise();
     probes();
     validation();
     run_sections();
@@ -968,6 +972,94 @@ class Builder {
         "(a wing's y from its plane of symmetry, a rotor blade's r/R), one line per component; c\u00b7Cl/c_ref is "
         "the spanwise lift distribution (elliptic loading is the induced-drag optimum).";
     toc("sections", "Section loads");
+  }
+
+  /// Cp(x/c) of the strips at the chosen span stations (chordwise.csv): one plot per body,
+  /// component and step written (a single run), upper surface solid and lower dashed, -Cp up
+  /// (suction up, as aerodynamicists plot it); a comparison overlays each run's last step.
+  void chordwise() {
+    struct Key {
+      std::string body, component;
+      int step;
+      double time;
+    };
+    std::vector<Key> keys;
+    for (const RunData& r : runs_) {
+      int last = -1;
+      for (const snapshot::ChordwiseRow& c : r.chordwise) last = std::max(last, c.step);
+      for (const snapshot::ChordwiseRow& c : r.chordwise) {
+        if (!single() && c.step != last) continue;
+        const int step = single() ? c.step : -1;
+        if (std::none_of(keys.begin(), keys.end(), [&](const Key& k) {
+              return k.body == c.body && k.component == c.component && k.step == step;
+            }))
+          keys.push_back({c.body, c.component, step, c.time});
+      }
+    }
+    if (keys.empty()) return;
+    std::stable_sort(keys.begin(), keys.end(), [](const Key& a, const Key& b) { return a.step < b.step; });
+    std::stable_sort(keys.begin(), keys.end(), [](const Key& a, const Key& b) { return a.body < b.body; });
+    const std::size_t shown = std::min(keys.size(), kChordwisePlots);
+    for (std::size_t ki = 0; ki < shown; ++ki) {
+      const Key& key = keys[ki];
+      std::vector<Series> series;
+      for (std::size_t ri = 0; ri < runs_.size(); ++ri) {
+        const RunData& r = runs_[ri];
+        int last = -1;
+        for (const snapshot::ChordwiseRow& c : r.chordwise) last = std::max(last, c.step);
+        const int step = single() ? key.step : last;
+        std::vector<double> stations;
+        for (const snapshot::ChordwiseRow& c : r.chordwise)
+          if (c.body == key.body && c.component == key.component && c.step == step &&
+              std::find(stations.begin(), stations.end(), c.station) == stations.end())
+            stations.push_back(c.station);
+        for (std::size_t si = 0; si < stations.size(); ++si)
+          for (const char* side : {"upper", "lower"}) {
+            std::vector<const snapshot::ChordwiseRow*> rows;
+            double eta = 0.0;
+            for (const snapshot::ChordwiseRow& c : r.chordwise)
+              if (c.body == key.body && c.component == key.component && c.step == step && c.station == stations[si] &&
+                  c.side == side) {
+                rows.push_back(&c);
+                eta = c.eta;
+              }
+            if (rows.empty()) continue;
+            std::sort(rows.begin(), rows.end(), [](auto* a, auto* b) { return a->x_c < b->x_c; });
+            const bool upper = std::string(side) == "upper";
+            Series s;
+            s.label = (single() ? "" : r.label + " ") + "\u03b7 = " + format_significant(std::abs(eta), 3) + " " + side;
+            s.colour = palette(single() ? si : ri);
+            s.dashed = !upper;
+            s.width = upper ? 1.75 : 1.25;
+            s.column = (single() ? "" : r.label + ": ") + key.body + "." + key.component +
+                       ".eta=" + format_significant(eta, 6) + "." + side + ".-Cp";
+            for (const snapshot::ChordwiseRow* c : rows) {
+              s.x.push_back(c->x_c);
+              s.y.push_back(-c->cp);
+            }
+            series.push_back(std::move(s));
+          }
+      }
+      const std::string when = !single()                             ? "each run's last step"
+                               : runs_[0].run.loads.time.size() <= 1 ? "steady solve"
+                                                                     : "t = " + time_text(key.time);
+      const std::string name =
+          key.body + (key.component.empty() || key.component == key.body ? "" : " " + key.component);
+      v_.chordwise_plots.push_back(
+          book_.add(name + ": chordwise pressure, " + when, "x/c [\u2013]", "\u2212Cp [\u2013]", series,
+                    (single() ? runs_[0].label : std::string("comparison")) + "_" + key.body + "_" + key.component +
+                        "_chordwise_" + std::to_string(std::max(0, key.step)),
+                    "chordwise"));
+    }
+    v_.chordwise_note =
+        "Pressure along the chord of the strip nearest each span station \u03b7 (the case's output.chordwise: "
+        "stations and times; by default root, mid and 3/4 span at the last step), suction up: upper surface solid, "
+        "lower dashed. \u03b7 is the strip's own station (2y/b, r/R for a blade).";
+    if (keys.size() > shown)
+      v_.chordwise_note += " " + std::to_string(keys.size() - shown) + " more plots are in chordwise.csv (the report " +
+                           "shows the first " + std::to_string(shown) + ").";
+    if (!std::any_of(runs_.begin(), runs_.end(), [](const RunData& r) { return !r.sections.empty(); }))
+      toc("sections", "Section loads");
   }
 
   /// "root_upper.Cp" -> "root_upper".

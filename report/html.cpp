@@ -244,8 +244,11 @@ mus::data view_data(const ReportView& v, const Assets& a) {
   d.set("has_loads", !v.loads_table.empty() || !v.load_groups.empty() || !v.loads_note.empty());
 
   d.set("section_plots", plots_data(v.section_plots));
-  d.set("has_sections", !v.section_plots.empty());
+  d.set("has_sections", !v.section_plots.empty() || !v.chordwise_plots.empty());
   put(d, "sections_note", v.sections_note);
+  d.set("chordwise_plots", plots_data(v.chordwise_plots));
+  d.set("has_chordwise", !v.chordwise_plots.empty());
+  put(d, "chordwise_note", v.chordwise_note);
   d.set("probe_plots", plots_data(v.probe_plots));
   d.set("has_probe_plots", !v.probe_plots.empty());
   d.set("probe_table", table_data(v.probe_table));

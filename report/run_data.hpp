@@ -35,7 +35,9 @@ struct RunData {
   std::string label;                           ///< legend entry / heading, unique within a report
   std::vector<snapshot::SectionRow> sections;  ///< sections.csv rows, empty when absent
   std::optional<snapshot::LoadsTable> probes;  ///< probes.csv ("time,NAME.Cp,..."), absent when not written
-  std::vector<snapshot::StepRow> steps;        ///< steps.csv rows (cost and convergence), empty when absent
+  std::vector<snapshot::StepRow> steps;
+  std::vector<snapshot::ChordwiseRow> chordwise;  ///< chordwise.csv rows, empty when absent        ///< steps.csv rows
+                                                  ///< (cost and convergence), empty when absent
   std::optional<snapshot::Validation> validation;
   /// Rendered views in the manifest's order (views without frames are left out).
   std::vector<RenderedView> views;

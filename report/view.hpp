@@ -143,6 +143,8 @@ struct ReportView {
 
   std::vector<Plot> section_plots;
   std::string sections_note;
+  std::vector<Plot> chordwise_plots;  ///< Cp(x/c) at the chosen span stations (chordwise.csv)
+  std::string chordwise_note;
   std::vector<Plot> probe_plots;
   Table probe_table;  ///< steady runs: Cp per probe
   /// A sweep's comparison (BuildOptions::sweep_table): the members with their values and end

@@ -52,6 +52,10 @@ std::vector<double> load_coefficients(const Resultant& r, const Eigen::Matrix3d&
 
 namespace {
 
+/// |n . span direction| above which a strip's panel is a tip or root cap (normal within 45 deg
+/// of the span), on neither side of a chordwise Cp plot.
+constexpr double kCapNormal = 0.7;
+
 /// A straight piece of the Trefftz-plane trace carrying a linear circulation Gamma (from g0 at
 /// p0 to g1 at p1) and so a constant trailing-vortex sheet of strength -dGamma/ds.
 struct SheetPiece {
@@ -295,8 +299,25 @@ StepLoads compute_loads(const LoadsInput& in, std::map<std::string, double>& dia
         out.loads.insert(out.loads.end(), part.begin(), part.end());
       }
 
+    // The strips whose chordwise Cp is asked for: per component, the one nearest each station.
+    std::vector<std::pair<int, double>> chordwise_strips;  // strip, station
+    if (in.chordwise_stations != nullptr)
+      for (int comp = 0; comp < static_cast<int>(rt.mesh.component_names.size()); ++comp)
+        for (double station : *in.chordwise_stations) {
+          int best = -1;
+          for (std::size_t s = 0; s < rt.strips.size(); ++s) {
+            const Strip& st = rt.strips[s];
+            if (st.segment < 0 || st.panels.empty() || st.component != comp) continue;
+            // Ties (a mirrored wing's two sides) go to the positive side, the later strip.
+            if (best < 0 || std::abs(std::abs(st.eta) - station) <=
+                                std::abs(std::abs(rt.strips[static_cast<std::size_t>(best)].eta) - station) + 1e-12)
+              best = static_cast<int>(s);
+          }
+          if (best >= 0) chordwise_strips.emplace_back(best, station);
+        }
+
     // Section loads per spanwise strip.
-    if (in.section_loads)
+    if (in.section_loads || !chordwise_strips.empty())
       for (std::size_t s = 0; s < rt.strips.size(); ++s) {
         const Strip& strip = rt.strips[s];
         if (strip.segment < 0 || strip.panels.empty()) continue;
@@ -323,6 +344,35 @@ StepLoads compute_loads(const LoadsInput& in, std::map<std::string, double>& dia
         const Eigen::Vector3d chord_vec = -to_le;
         const double chord = chord_vec.norm();
         if (chord <= 0.0) continue;
+        for (const auto& [chosen, station] : chordwise_strips) {
+          if (chosen != static_cast<int>(s)) continue;
+          // Upper is the side of the upper trailing-edge panel, perpendicular to the chord;
+          // cap panels (facing along the span) belong to neither side.
+          const Eigen::Vector3d n_upper =
+              fs.pose.rotation.transpose() * in.bodies.panels.normal.row(rt.offset + te.upper_panel).transpose();
+          Eigen::Vector3d up = n_upper - n_upper.dot(along) * along;
+          up -= up.dot(chord_vec) / (chord * chord) * chord_vec;
+          if (up.norm() <= 0.0) continue;
+          up.normalize();
+          for (int f : strip.panels) {
+            const Eigen::Vector3d normal =
+                fs.pose.rotation.transpose() * in.bodies.panels.normal.row(rt.offset + f).transpose();
+            if (std::abs(normal.dot(along)) > kCapNormal) continue;
+            const Eigen::Vector3d centre =
+                fs.pose.inverse().apply(in.bodies.panels.centroid.row(rt.offset + f).transpose());
+            snapshot::ChordwiseRow row;
+            row.body = rt.spec.name;
+            row.component = rt.mesh.component_names[static_cast<std::size_t>(strip.component)];
+            row.strip = static_cast<int>(s);
+            row.station = station;
+            row.eta = strip.eta;
+            row.side = normal.dot(up) >= 0.0 ? "upper" : "lower";
+            row.x_c = (centre - le).dot(chord_vec) / (chord * chord);
+            row.cp = cp(rt.offset + f);
+            out.chordwise.push_back(std::move(row));
+          }
+        }
+        if (!in.section_loads) continue;
         std::vector<int> sel;
         for (int f : strip.panels) sel.push_back(rt.offset + f);
         const Eigen::Vector3d quarter = fs.pose.apply(le + 0.25 * chord_vec);

@@ -82,15 +82,18 @@ struct LoadsInput {
   double dt = 0.0;  ///< [s]; 0 for a steady solution (no dPhi/dt)
   bool section_loads = true;
   const std::vector<int>& probe_panels;  ///< global panel of each probe
+  /// Stations |eta| whose nearest strips get chordwise Cp rows this step; empty: none.
+  const std::vector<double>* chordwise_stations = nullptr;
 };
 
 /// Pressure, surface velocity and loads of one step.
 struct StepLoads {
-  std::vector<double> loads;                   ///< per body: coefficients, CT/CQ of spinning bodies, per component
-  std::vector<snapshot::SectionRow> sections;  ///< per strip of each wing (step and time left 0)
-  std::vector<double> probes;                  ///< Cp at each probe panel
-  Eigen::VectorXd cp;                          ///< #N
-  Eigen::MatrixX3d velocity;                   ///< #N×3, fluid velocity relative to the surface [m/s]
+  std::vector<double> loads;                      ///< per body: coefficients, CT/CQ of spinning bodies, per component
+  std::vector<snapshot::SectionRow> sections;     ///< per strip of each wing (step and time left 0)
+  std::vector<double> probes;                     ///< Cp at each probe panel
+  std::vector<snapshot::ChordwiseRow> chordwise;  ///< when asked (step and time left 0)
+  Eigen::VectorXd cp;                             ///< #N
+  Eigen::MatrixX3d velocity;                      ///< #N×3, fluid velocity relative to the surface [m/s]
 };
 
 /// Cp of every body panel by the unsteady Bernoulli equation (paper eq. 15, dPhi/dt following

@@ -279,6 +279,15 @@ class Stepper {
   [[nodiscard]] bool failed() const { return failed_; }
   /// The linear solve of the last step.
   [[nodiscard]] const LinearSolveSummary& last_solve() const { return last_solve_; }
+  /// Whether step k writes chordwise Cp: the last step, and the steps nearest the times asked.
+  [[nodiscard]] bool chordwise_step(int k) const {
+    if (spec_.chordwise.stations.empty()) return false;
+    if (!spec_.time.unsteady) return true;
+    if (k == spec_.time.steps) return true;
+    for (double t : spec_.chordwise.times)
+      if (std::clamp(static_cast<int>(std::lround(t / spec_.time.dt)), 0, spec_.time.steps) == k) return true;
+    return false;
+  }
 
  private:
   void solve(int fold_rows, int k);
@@ -466,13 +475,19 @@ StepResult Stepper::step(int k) {
                         spec_.freestream,
                         steady_solution ? 0.0 : dt,
                         spec_.section_loads,
-                        st_.probe_panel};
+                        st_.probe_panel,
+                        chordwise_step(k) ? &spec_.chordwise.stations : nullptr};
     loads = compute_loads(in, summary_.diagnostics);
     summary_.phase_seconds["pressure"] += seconds_since(t0);
     out.loads = std::move(loads.loads);
     out.sections = std::move(loads.sections);
     out.probes = std::move(loads.probes);
+    out.chordwise = std::move(loads.chordwise);
     for (snapshot::SectionRow& row : out.sections) {
+      row.step = k;
+      row.time = t;
+    }
+    for (snapshot::ChordwiseRow& row : out.chordwise) {
       row.step = k;
       row.time = t;
     }

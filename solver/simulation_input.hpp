@@ -269,6 +269,12 @@ struct SimulationInput {
   WakeOptions wake;
   std::vector<ProbeSpec> probes;  ///< surface points whose Cp every step reports
   bool section_loads = true;      ///< report Cl, Cd, Cm per spanwise strip of the wings
+  /// Chordwise Cp (chordwise.csv): of the strip nearest each station |eta| (0 root, 1 tip) of
+  /// every component with strips, at the steps nearest these times and at the last step.
+  struct Chordwise {
+    std::vector<double> stations{0.0, 0.5, 0.75};
+    std::vector<double> times;  ///< [s]
+  } chordwise;
 };
 
 }  // namespace upanel::solver

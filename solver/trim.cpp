@@ -49,6 +49,7 @@ SimulationInput single_body_steady(const SimulationInput& spec, std::size_t body
   one.bodies.front().trim.enabled = false;
   one.time = TimeSpec{};
   one.section_loads = false;
+  one.chordwise.stations.clear();
   one.probes.clear();
   return one;
 }

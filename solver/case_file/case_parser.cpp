@@ -331,13 +331,63 @@ void read_probes(Diagnostics& d, const Item& it, CaseInput& in, YAML::Node& echo
   }
 }
 
+/// A list of numbers within `limits`, ascending when `ascending`; problems at each element.
+std::vector<double> read_number_list(Diagnostics& d, const Item& it, const Limits& limits, bool ascending,
+                                     YAML::Node& echo) {
+  std::vector<double> out;
+  echo = echo_empty_list();
+  if (!it.node.IsSequence()) {
+    d.report(it.mark, it.field, "got " + describe(it.node) + ", expected a list of numbers, e.g. [0, 0.5, 0.75]");
+    return out;
+  }
+  for (std::size_t i = 0; i < it.node.size(); ++i) {
+    const Item e = element(it, it.node[i], i);
+    const std::optional<double> v = read_number(d, e, limits);
+    if (!v) continue;
+    if (ascending && !out.empty() && *v <= out.back()) {
+      d.report(e.mark, e.field,
+               "got " + format_number(*v) + ", expected > " + format_number(out.back()) + " (the list ascends)");
+      continue;
+    }
+    out.push_back(*v);
+    echo.push_back(format_number(*v));
+  }
+  return out;
+}
+
+YAML::Node echo_numbers(const std::vector<double>& values) {
+  YAML::Node n = echo_empty_list();
+  for (double v : values) n.push_back(format_number(v));
+  return n;
+}
+
+void read_chordwise(Diagnostics& d, const Item& it, solver::SimulationInput::Chordwise& out, YAML::Node echo) {
+  MapView m(d, it, echo);
+  m.check_keys({"stations", "times"});
+  if (!m.valid()) return;
+  YAML::Node list;
+  if (const std::optional<Item> s = m.get("stations"))
+    out.stations = read_number_list(d, *s, {0.0, 1.0, false, false, "", "|eta|: 0 root, 1 tip"}, true, list);
+  m.echo("stations", echo_numbers(out.stations));
+  if (const std::optional<Item> t = m.get("times"))
+    out.times = read_number_list(d, *t, {0.0, kInf, false, false, "s"}, true, list);
+  m.echo("times", echo_numbers(out.times));
+}
+
 void read_output(Diagnostics& d, const Item& it, CaseInput& in, YAML::Node echo) {
   OutputOptions& out = in.spec.output;
   MapView m(d, it, echo);
-  m.check_keys({"directory", "snapshot_every", "section_loads", "probes", "render", "report"});
+  m.check_keys({"directory", "snapshot_every", "section_loads", "chordwise", "probes", "render", "report"});
   out.directory = m.text_or("directory", out.directory, "a directory path");
   out.snapshot_every = m.int_or("snapshot_every", out.snapshot_every, 1);
   in.spec.input.section_loads = m.bool_or("section_loads", in.spec.input.section_loads);
+  if (const std::optional<Item> c = m.get("chordwise")) {
+    read_chordwise(d, *c, in.spec.input.chordwise, m.echo_child("chordwise"));
+  } else {
+    YAML::Node e = m.echo_child("chordwise");
+    e["stations"] = echo_numbers(in.spec.input.chordwise.stations);
+    e["times"] = echo_numbers(in.spec.input.chordwise.times);
+  }
   out.report = m.bool_or("report", out.report);
   if (const std::optional<Item> r = m.get("render"); r && !r->node.IsScalar()) {
     read_render(d, *r, out.render, m.echo_child("render"));

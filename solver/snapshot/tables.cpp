@@ -153,6 +153,70 @@ std::vector<StepRow> read_steps(const std::string& path) {
   return rows;
 }
 
+namespace {
+const std::vector<std::string>& chordwise_columns() {
+  static const std::vector<std::string> c{"step",    "time", "body", "component", "strip",
+                                          "station", "eta",  "side", "x_c",       "Cp"};
+  return c;
+}
+}  // namespace
+
+void append_chordwise(RunDirectoryWriter& writer, const std::vector<ChordwiseRow>& rows) {
+  if (rows.empty()) return;
+  std::vector<std::vector<std::string>> cells;
+  cells.reserve(rows.size());
+  for (const ChordwiseRow& r : rows)
+    cells.push_back({std::to_string(r.step), format_exact(r.time), r.body, r.component, std::to_string(r.strip),
+                     format_exact(r.station), format_exact(r.eta), r.side, format_exact(r.x_c), format_exact(r.cp)});
+  writer.append_table(kChordwiseFile, chordwise_columns(), cells);
+}
+
+std::vector<ChordwiseRow> read_chordwise(const std::string& path) {
+  CsvTable csv;
+  try {
+    csv = read_csv(path);
+  } catch (const CsvError& e) {
+    throw IoError(e.what());
+  }
+  if (csv.header_line == 0) throw IoError(path + ": empty file, expected a header");
+  std::vector<int> at;
+  for (const std::string& w : chordwise_columns()) {
+    const int c = csv.column(w);
+    if (c < 0) throw IoError(path + ":" + std::to_string(csv.header_line) + ": no column \"" + w + "\" in the header");
+    at.push_back(c);
+  }
+  std::vector<ChordwiseRow> rows;
+  for (std::size_t i = 0; i < csv.rows.size(); ++i) {
+    const CsvRow& f = csv.rows[i];
+    if (f.cells.size() != csv.header.size()) {
+      if (i + 1 == csv.rows.size()) break;  // cut short by a kill
+      throw IoError(path + ":" + std::to_string(f.line) + ": " + std::to_string(f.cells.size()) + " values, expected " +
+                    std::to_string(csv.header.size()) + " (as in the header)");
+    }
+    const auto text = [&](int k) { return f.cells[static_cast<std::size_t>(at[static_cast<std::size_t>(k)])]; };
+    ChordwiseRow r;
+    try {
+      r.step = static_cast<int>(csv.number(f, at[0]));
+      r.time = csv.number(f, at[1]);
+      r.body = text(2);
+      r.component = text(3);
+      r.strip = static_cast<int>(csv.number(f, at[4]));
+      r.station = csv.number(f, at[5]);
+      r.eta = csv.number(f, at[6]);
+      r.side = text(7);
+      r.x_c = csv.number(f, at[8]);
+      r.cp = csv.number(f, at[9]);
+    } catch (const CsvError& e) {
+      throw IoError(e.what());
+    }
+    if (r.side != "upper" && r.side != "lower")
+      throw IoError(path + ":" + std::to_string(f.line) + ": column 'side': '" + r.side +
+                    "', expected \"upper\" or \"lower\"");
+    rows.push_back(std::move(r));
+  }
+  return rows;
+}
+
 void append_probes(RunDirectoryWriter& writer, double time, const std::vector<std::string>& names,
                    const std::vector<double>& cp) {
   if (cp.empty()) return;

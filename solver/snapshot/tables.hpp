@@ -12,6 +12,28 @@ namespace upanel::snapshot {
 inline constexpr const char* kSectionsFile = "sections.csv";
 inline constexpr const char* kProbesFile = "probes.csv";
 inline constexpr const char* kStepsFile = "steps.csv";
+inline constexpr const char* kChordwiseFile = "chordwise.csv";
+
+/// One row of chordwise.csv: Cp at one panel of a strip chosen for its span station.
+struct ChordwiseRow {
+  int step = 0;
+  double time = 0.0;  ///< [s]
+  std::string body;
+  std::string component;
+  int strip = 0;
+  double station = 0.0;  ///< the station asked for (|eta|)
+  double eta = 0.0;      ///< the strip's own eta (SectionRow::eta)
+  std::string side;      ///< "upper" or "lower"
+  double x_c = 0.0;      ///< panel centroid's chordwise position from the leading edge, per chord
+  double cp = 0.0;
+};
+
+/// Appends rows to the run's chordwise.csv.
+void append_chordwise(RunDirectoryWriter& writer, const std::vector<ChordwiseRow>& rows);
+
+/// Reads chordwise.csv (columns by name). A last row cut short by a kill is dropped. Throws
+/// IoError "PATH:LINE:COLUMN: ..." for malformed content.
+[[nodiscard]] std::vector<ChordwiseRow> read_chordwise(const std::string& path);
 
 /// The phases of a step timed in steps.csv (columns "seconds.PHASE"), in the order of a step.
 [[nodiscard]] const std::vector<std::string>& step_phases();

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "png.hpp"
@@ -244,6 +245,20 @@ void write_unsteady_fixture(const std::string& directory, const SyntheticRunOpti
       writer.append_table("sections.csv",
                           {"step", "time", "body", "component", "strip", "span", "eta", "y", "chord", "Cl", "Cd", "Cm"},
                           strips);
+    }
+    if (k == o.steps) {
+      // Chordwise Cp of the wing's root and mid-span strips at the last step: a flat-plate-like
+      // suction peak at the leading edge, 4 panels a side.
+      std::vector<snapshot::ChordwiseRow> chord;
+      for (const auto& [strip, station, eta] : {std::tuple{4, 0.0, 0.125}, std::tuple{6, 0.5, 0.625}})
+        for (const char* side : {"upper", "lower"})
+          for (int i = 0; i < 4; ++i) {
+            const double x = 0.125 + 0.25 * i;
+            const double load = wing_cl * (1.0 - eta * eta) * (1.0 - x) / (0.25 + x);
+            chord.push_back({k, t, "aircraft", "wing", strip, station, eta, side, x,
+                             std::string(side) == "upper" ? -0.5 * load : 0.25 * load});
+          }
+      snapshot::append_chordwise(writer, chord);
     }
     {
       // What each step cost: GMRES (the bodies move relative to each other), a wake growing by

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <set>
 #include <tuple>
 
 #include "solver/loads.hpp"
@@ -232,6 +233,66 @@ TEST(ComponentSections, WingAndTailStripsAddUpToEachComponentsLift) {
     std::printf("%s: sum Cl c ds / S_ref = %.5f, component CL %.5f (error %.3f %%, tolerance %.1f %%)\n", component,
                 from_strips, cl, 100 * err, 100 * kSumTolerance);
     EXPECT_LE(err, kSumTolerance) << component;
+  }
+}
+
+TEST(ChordwiseCp, IntegratesToTheSectionsNormalForce) {
+  // chordwise.csv's rows of a strip (panel Cp at x/c, upper or lower) integrate to the strip's
+  // normal-force coefficient, c_n = integral of (Cp_lower - Cp_upper) d(x/c), which at small
+  // incidence is the section Cl of sections.csv (c_l = c_n cos(alpha) + c_t sin(alpha); the
+  // chordwise force's share is below 0.5 % at 4 deg). The trapezoid rule over 16 panels a side
+  // and the panel centroids' offset from the surface leave about 2 %: 4 % allowed. The upper
+  // surface's suction peak lies in the first 10 % of the chord.
+  constexpr double kIntegralTolerance = 0.04;
+  constexpr double kPeakWithin = 0.10;
+  solver::SimulationInput c = testing::wing_case(6.0, 1.0, false, "0012", 4.0, 16, 12, geometry::Spacing::Cosine);
+  struct Rows : solver::StepObserver {
+    std::vector<snapshot::ChordwiseRow> chordwise;
+    std::vector<snapshot::SectionRow> sections;
+    void on_step(const solver::StepResult& r) override {
+      chordwise = r.chordwise;
+      sections = r.sections;
+    }
+  } rows;
+  solver::Simulation(c).run({&rows});
+  ASSERT_FALSE(rows.chordwise.empty());
+  std::set<int> strips;
+  for (const snapshot::ChordwiseRow& r : rows.chordwise) strips.insert(r.strip);
+  EXPECT_EQ(strips.size(), 3u) << "root, mid and 3/4 span by default";
+  for (int strip : strips) {
+    std::vector<std::pair<double, double>> upper, lower;
+    double station = 0.0;
+    for (const snapshot::ChordwiseRow& r : rows.chordwise)
+      if (r.strip == strip) {
+        (r.side == "upper" ? upper : lower).emplace_back(r.x_c, r.cp);
+        station = r.station;
+        EXPECT_GE(r.x_c, 0.0);
+        EXPECT_LE(r.x_c, 1.0);
+      }
+    ASSERT_EQ(upper.size(), 16u);
+    ASSERT_EQ(lower.size(), 16u);
+    std::sort(upper.begin(), upper.end());
+    std::sort(lower.begin(), lower.end());
+    const auto integral = [](const std::vector<std::pair<double, double>>& v) {
+      double sum = 0.0;
+      for (std::size_t i = 1; i < v.size(); ++i)
+        sum += 0.5 * (v[i].second + v[i - 1].second) * (v[i].first - v[i - 1].first);
+      // Out to the leading and trailing edges with the end values.
+      return sum + v.front().second * v.front().first + v.back().second * (1.0 - v.back().first);
+    };
+    const double cn = integral(lower) - integral(upper);
+    double cl = 0.0;
+    for (const snapshot::SectionRow& r : rows.sections)
+      if (r.strip == strip) cl = r.cl;
+    const auto peak =
+        std::min_element(upper.begin(), upper.end(), [](auto& a, auto& b) { return a.second < b.second; });
+    const double err = std::abs(cn / cl - 1.0);
+    std::printf(
+        "station %.2f (strip %d): integral of Cp over x/c %.4f, section Cl %.4f (error %.2f %%, tolerance "
+        "%.0f %%); suction peak Cp %.3f at x/c %.3f\n",
+        station, strip, cn, cl, 100 * err, 100 * kIntegralTolerance, peak->second, peak->first);
+    EXPECT_LE(err, kIntegralTolerance);
+    EXPECT_LE(peak->first, kPeakWithin);
   }
 }
 

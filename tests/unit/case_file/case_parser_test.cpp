@@ -139,6 +139,8 @@ void expect_same_case(const case_file::CaseFile& a, const case_file::CaseFile& b
   EXPECT_EQ(a.output.directory, b.output.directory);
   EXPECT_EQ(a.output.snapshot_every, b.output.snapshot_every);
   EXPECT_EQ(a.input.section_loads, b.input.section_loads);
+  EXPECT_EQ(a.input.chordwise.stations, b.input.chordwise.stations);
+  EXPECT_EQ(a.input.chordwise.times, b.input.chordwise.times);
   ASSERT_EQ(a.input.probes.size(), b.input.probes.size());
   for (std::size_t i = 0; i < a.input.probes.size(); ++i) {
     EXPECT_EQ(a.input.probes[i].name, b.input.probes[i].name);
@@ -859,6 +861,7 @@ output:
   directory: runs/x
   snapshot_every: 10
   section_loads: false
+  chordwise: {stations: [0.25, 0.9], times: [0.5]}
   probes:
     - {name: nose, body: ball, point: [-1, 0, 0]}
     - {name: top, body: ball, point: [0, 0, 1]}
@@ -872,6 +875,8 @@ output:
   EXPECT_EQ(spec.input.wake.core_radius, 0.05);
   EXPECT_EQ(spec.output.snapshot_every, 10);
   EXPECT_FALSE(spec.input.section_loads);
+  EXPECT_EQ(spec.input.chordwise.stations, (std::vector<double>{0.25, 0.9}));
+  EXPECT_EQ(spec.input.chordwise.times, (std::vector<double>{0.5}));
   ASSERT_EQ(spec.input.probes.size(), 2u);
   EXPECT_EQ(spec.input.probes[1].name, "top");
   EXPECT_EQ(spec.input.probes[1].body, "ball");
@@ -986,6 +991,22 @@ other: 3
   EXPECT_EQ(p[0].file, "case.yaml");
   EXPECT_EQ(p[0].line, 3);
   EXPECT_GT(p[0].column, 0);
+}
+
+TEST(CaseParserErrors, ChordwiseStationsAndTimes) {
+  // A station beyond the tip, a list that does not ascend and a negative time, each at its
+  // element.
+  const std::vector<InputProblem> p = problems_of(kSphere + yaml(R"(
+output:
+  chordwise: {stations: [0.5, 1.5, 0.2], times: [-1]}
+)"));
+  ASSERT_EQ(p.size(), 3u);
+  EXPECT_EQ(p[0].field, "output.chordwise.stations[1]");
+  EXPECT_NE(p[0].message.find("1.5"), std::string::npos) << p[0].message;
+  EXPECT_EQ(p[1].field, "output.chordwise.stations[2]");
+  EXPECT_NE(p[1].message.find("expected > 0.5 (the list ascends)"), std::string::npos) << p[1].message;
+  EXPECT_EQ(p[2].field, "output.chordwise.times[0]");
+  for (const InputProblem& q : p) EXPECT_GT(q.line, 0) << q.field;
 }
 
 TEST(CaseParserErrors, WrongType) {
