@@ -5,6 +5,7 @@
 #include <sys/utsname.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <ctime>
 #include <thread>
@@ -73,6 +74,11 @@ snapshot::RunInfo make_run_info(const case_file::CaseFile& c, const solver::Simu
       // The pitch the trim found is the placement's (solver/trim.hpp applied it before the run).
       row.emplace_back("trim_target_cl", format_sig(sim.input().bodies[i].trim.target_cl));
       row.emplace_back("trim_alpha_deg", format_fixed(sim.input().bodies[i].placement.attitude_deg.y(), 6));
+    }
+    if (i < sim.input().bodies.size() && sim.input().bodies[i].motion.rotation_rate_deg_s != 0.0) {
+      // What a report needs for the harmonics of a rotor's probes: the turn rate and the blades.
+      row.emplace_back("rotation_hz", format_exact(std::abs(sim.input().bodies[i].motion.rotation_rate_deg_s) / 360.0));
+      row.emplace_back("blades", std::to_string(b.components.size()));
     }
     info.bodies.push_back(row);
   }

@@ -9,6 +9,7 @@ add_library(upanel_report STATIC
   encode.cpp
   run_data.cpp
   view3d.cpp
+  spectrum.cpp
   build_view.cpp
   html.cpp
   report.cpp

@@ -18,6 +18,7 @@
 #include "report/encode.hpp"
 #include "report/errors.hpp"
 #include "report/format.hpp"
+#include "report/spectrum.hpp"
 #include "solver/snapshot/diagnostics.hpp"
 #include "solver/snapshot/vtp.hpp"
 
@@ -45,6 +46,8 @@ constexpr int kSectionTimes = 5;
 /// Chordwise Cp plots a report shows at most (body x component x step); the rest stay in
 /// chordwise.csv.
 constexpr std::size_t kChordwisePlots = 12;
+/// Harmonics of the rotation shown for probes (at least three blade-passing ones).
+constexpr int kProbeHarmonics = 12;
 /// Decimals of load coefficients in tables, as `upanel run` prints them.
 constexpr int kCoefficientDecimals = 5;
 /// Significant digits of general quantities (diagnostics, reference values).
@@ -1101,6 +1104,7 @@ class Builder {
       }
       v_.probe_plots.push_back(time_axis(book_.add("Pressure coefficient at the probes", "time [s]", "Cp [\u2013]",
                                                    series, runs_[0].label + "_probes", "probes")));
+      probe_harmonics(runs_[0]);
     } else {
       for (const std::string& n : names) {
         std::vector<Series> series;
@@ -1117,6 +1121,75 @@ class Builder {
       }
     }
     toc("probes", "Probes");
+  }
+
+  /// Harmonics of every probe's Cp over the last revolution of the run's first spinning body,
+  /// the blade-passing harmonics (blades per rev) marked: a rotor's pressure transducers.
+  void probe_harmonics(const RunData& r) {
+    double hz = 0.0;
+    int blades = 0;
+    std::string rotor;
+    for (const std::string& b : body_names(r)) {
+      const double f = to_double(body_value(r, b, "rotation_hz"));
+      if (std::isfinite(f) && f > 0.0) {
+        hz = f;
+        blades = static_cast<int>(std::lround(to_double(body_value(r, b, "blades"))));
+        rotor = b;
+        break;
+      }
+    }
+    if (hz <= 0.0 || !r.probes) return;
+    const snapshot::LoadsTable& p = *r.probes;
+    const int top = std::max(kProbeHarmonics, 3 * blades);
+    std::vector<Series> series;
+    Table t;
+    std::vector<int> listed{0, 1};
+    for (int k = 1; k <= 3 && blades > 1; ++k) listed.push_back(k * blades);
+    t.header = {text_cell("Probe")};
+    for (int n : listed)
+      t.header.push_back(
+          num_cell(n == 0 ? "mean" : std::to_string(n) + "/rev" + (blades > 1 && n % blades == 0 ? " \u2605" : "")));
+    t.header.push_back(num_cell("largest"));
+    std::string window;
+    for (std::size_t i = 0; i < p.names.size(); ++i) {
+      const Harmonics h = last_period_harmonics(p.time, column_values(p, i), hz, top);
+      if (!h.problem.empty()) {
+        v_.harmonics_note = "No probe harmonics: " + h.problem + ".";
+        return;
+      }
+      window = "t = " + time_text(h.window_start) + " to " + time_text(h.window_end) + ", " +
+               std::to_string(h.samples) + " samples";
+      Series s{probe_label(p.names[i]), {}, {}, palette(i), 1.0, false, true, p.names[i] + " amplitude"};
+      for (std::size_t n = 1; n < h.amplitude.size(); ++n) {
+        s.x.push_back(static_cast<double>(n));
+        s.y.push_back(h.amplitude[n]);
+      }
+      series.push_back(std::move(s));
+      std::vector<Cell> row{text_cell(probe_label(p.names[i]), "key")};
+      for (int n : listed)
+        row.push_back(num_cell(static_cast<std::size_t>(n) < h.amplitude.size()
+                                   ? format_significant(h.amplitude[static_cast<std::size_t>(n)], 3)
+                                   : "\u2013"));
+      std::size_t big = 1;
+      for (std::size_t n = 1; n < h.amplitude.size(); ++n)
+        if (h.amplitude[n] > h.amplitude[big]) big = n;
+      row.push_back(num_cell(big < h.amplitude.size() ? std::to_string(big) + "/rev" : "\u2013"));
+      t.rows.push_back(std::move(row));
+    }
+    v_.probe_plots.push_back(book_.add("Probe harmonics over the last revolution of " + rotor,
+                                       "harmonic of the rotation [per rev]", "amplitude of Cp [\u2013]", series,
+                                       r.label + "_probe_harmonics", "harmonics"));
+    t.caption = "Amplitude of Cp at each harmonic n\u00b7\u03a9 of " + rotor + "'s rotation (" +
+                format_significant(hz, 4) + " rev/s) over its last revolution (" + window + ").";
+    t.note = blades > 1
+                 ? "\u2605 the blade-passing harmonics (" + std::to_string(blades) +
+                       " blades): a rotor's pressure field repeats " + std::to_string(blades) + " times a revolution."
+                 : "";
+    v_.harmonics_table = std::move(t);
+    v_.harmonics_note =
+        "Harmonics of the rotation from an FFT of the last revolution's samples (a whole number of steps per "
+        "revolution, so each harmonic falls on one bin): the amplitude a\u2099 of a\u2099 cos(n\u03a9t + "
+        "\u03c6\u2099).";
   }
 
   // --- sweep -------------------------------------------------------------------------------

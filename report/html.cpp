@@ -254,6 +254,8 @@ mus::data view_data(const ReportView& v, const Assets& a) {
   d.set("probe_table", table_data(v.probe_table));
   d.set("has_probe_table", !v.probe_table.empty());
   d.set("has_probes", !v.probe_plots.empty() || !v.probe_table.empty());
+  d.set("harmonics_table", table_data(v.harmonics_table));
+  put(d, "harmonics_note", v.harmonics_note);
   d.set("sweep_table", table_data(v.sweep_table));
   d.set("sweep_plots", plots_data(v.sweep_plots));
   put(d, "sweep_note", v.sweep_note);

@@ -146,7 +146,9 @@ struct ReportView {
   std::vector<Plot> chordwise_plots;  ///< Cp(x/c) at the chosen span stations (chordwise.csv)
   std::string chordwise_note;
   std::vector<Plot> probe_plots;
-  Table probe_table;  ///< steady runs: Cp per probe
+  Table probe_table;      ///< steady runs: Cp per probe
+  Table harmonics_table;  ///< a rotor's probes: amplitudes of the harmonics of the rotation
+  std::string harmonics_note;
   /// A sweep's comparison (BuildOptions::sweep_table): the members with their values and end
   /// loads, and loads against the first numeric swept key (polars; extremes of unsteady runs).
   Table sweep_table;

@@ -23,6 +23,7 @@
 #include "report/html.hpp"
 #include "report/report.hpp"
 #include "report/run_data.hpp"
+#include "report/spectrum.hpp"
 #include "report/view3d.hpp"
 #include "solver/snapshot/run_dir.hpp"
 
@@ -112,6 +113,40 @@ TEST(ReportFormat, DurationsBytesPercentages) {
 }
 
 // --- encoding ---------------------------------------------------------------------------------
+
+TEST(ReportSpectrum, HarmonicsOfAKnownSignalOverItsLastPeriod) {
+  // Cp = 0.2 + 0.1 sin(W t) + 0.3 cos(4 W t + 0.7) sampled 48 times a revolution over 2.5
+  // revolutions: the last revolution gives the mean, 0.1 at 1/rev (phase -pi/2), 0.3 at 4/rev
+  // (phase 0.7) and nothing elsewhere, to round-off.
+  constexpr double kRoundOff = 1e-12;
+  const double hz = 35.0, dt = 1.0 / (48 * hz);
+  std::vector<double> t, v;
+  for (int k = 0; k <= 120; ++k) {
+    t.push_back(k * dt);
+    const double w = 2.0 * M_PI * hz * t.back();
+    v.push_back(0.2 + 0.1 * std::sin(w) + 0.3 * std::cos(4.0 * w + 0.7));
+  }
+  const Harmonics h = last_period_harmonics(t, v, hz, 12);
+  ASSERT_TRUE(h.problem.empty()) << h.problem;
+  EXPECT_EQ(h.samples, 48);
+  ASSERT_EQ(h.amplitude.size(), 13u);
+  double worst = 0.0;
+  for (std::size_t n = 0; n < h.amplitude.size(); ++n) {
+    const double expected = n == 0 ? 0.2 : n == 1 ? 0.1 : n == 4 ? 0.3 : 0.0;
+    worst = std::max(worst, std::abs(h.amplitude[n] - expected));
+  }
+  EXPECT_LE(worst, kRoundOff);
+  EXPECT_NEAR(std::remainder(h.phase[1] + M_PI / 2, 2 * M_PI), 0.0, 1e-9);
+  EXPECT_NEAR(std::remainder(h.phase[4] - 0.7, 2 * M_PI), 0.0, 1e-9);
+  std::printf("harmonics of a known signal: largest amplitude error %.2e (tolerance %.0e)\n", worst, kRoundOff);
+
+  // A step that does not divide the period, and a run shorter than one period, say so.
+  EXPECT_FALSE(last_period_harmonics(t, v, hz * 1.01, 12).problem.empty());
+  EXPECT_NE(last_period_harmonics(std::vector<double>(t.begin(), t.begin() + 20),
+                                  std::vector<double>(v.begin(), v.begin() + 20), hz, 12)
+                .problem.find("shorter than one period"),
+            std::string::npos);
+}
 
 TEST(ReportEncode, Base64MatchesRfc4648Vectors) {
   EXPECT_EQ(base64(""), "");
