@@ -9,6 +9,7 @@
 #include <opencv2/videoio.hpp>
 
 #include "render/errors.hpp"
+#include "render/mp4_faststart.hpp"
 
 namespace upanel::render {
 namespace {
@@ -31,6 +32,7 @@ struct VideoWriter::Impl {
   std::string temporary;
   int width = 0;
   int height = 0;
+  bool faststart = true;
   bool closed = false;
   VideoInfo info;
 };
@@ -38,7 +40,7 @@ struct VideoWriter::Impl {
 VideoWriter::VideoWriter(const std::string& path, int width, int height, double fps)
     : VideoWriter(path, width, height, fps, true) {}
 
-VideoWriter::VideoWriter(const std::string& path, int width, int height, double fps, bool allow_h264)
+VideoWriter::VideoWriter(const std::string& path, int width, int height, double fps, bool allow_h264, bool faststart)
     : impl_(std::make_unique<Impl>()) {
   if (!ends_with(path, ".mp4")) throw RenderOptionError("video: path '" + path + "' must end in .mp4");
   if (width < kMinSize || height < kMinSize || width % 2 != 0 || height % 2 != 0)
@@ -49,6 +51,7 @@ VideoWriter::VideoWriter(const std::string& path, int width, int height, double 
   Impl& im = *impl_;
   im.width = width;
   im.height = height;
+  im.faststart = faststart;
   const std::string stem = stem_of(path);
   if (allow_h264) {
     im.temporary = stem + ".partial.mp4";
@@ -108,6 +111,9 @@ VideoInfo VideoWriter::close() {
     std::filesystem::remove(im.temporary, ec);
     throw ImageIoError("video: cannot rename '" + im.temporary + "' to '" + im.info.path + "': " + ec.message());
   }
+  // OpenCV 4.6 passes no muxer options to FFmpeg, so its MP4 ends with the index; a second
+  // pass copies the packets behind a leading index.
+  if (im.faststart && im.info.codec == "h264") move_mp4_index_to_front(im.info.path);
   return im.info;
 }
 
@@ -121,6 +127,7 @@ DecodedVideo read_video(const std::string& path) {
   const int code = static_cast<int>(capture.get(cv::CAP_PROP_FOURCC));
   for (int i = 0; i < 4; ++i) video.fourcc += static_cast<char>((code >> (8 * i)) & 0xff);
   video.fps = capture.get(cv::CAP_PROP_FPS);
+  video.declared_frames = capture.get(cv::CAP_PROP_FRAME_COUNT);
   cv::Mat bgr;
   while (capture.read(bgr)) {
     cv::Mat rgb;

@@ -14,6 +14,7 @@
 #include "render/errors.hpp"
 #include "render/image_diff.hpp"
 #include "render/image_io.hpp"
+#include "render/mp4_faststart.hpp"
 #include "render/renderer.hpp"
 #include "render/run_render.hpp"
 #include "render/video_writer.hpp"
@@ -270,8 +271,10 @@ TEST(RenderAnimation, Mp4IsH264WithEveryFrame) {
   ASSERT_EQ(r.video_codec, "h264") << "Debian's OpenCV/FFmpeg has libx264; a fallback here is a packaging problem";
   EXPECT_TRUE(r.warnings.empty());
   EXPECT_FALSE(fs::exists(out / "animation.partial.mp4"));
+  EXPECT_TRUE(mp4_index_in_front((out / r.video_file).string())) << "moov before mdat: a browser streams it";
   const DecodedVideo video = read_video((out / r.video_file).string());
   EXPECT_EQ(video.fourcc, "avc1");
+  EXPECT_DOUBLE_EQ(video.declared_frames, 12.0);
   ASSERT_EQ(video.frames.size(), 12u);
   for (const Image& f : video.frames) {
     EXPECT_EQ(f.width, kGoldenWidth);
@@ -400,6 +403,7 @@ TEST(RenderRunDirectory, TwoViewsGiveTwoDecodableVideosAndManifestEntries) {
     EXPECT_EQ(v.result.frames, 4);
     EXPECT_EQ(v.result.frame_files.front(), "frames/" + v.name + "/step_000000.png");
     EXPECT_EQ(v.result.video_file, "animation_" + v.name + ".mp4");
+    EXPECT_TRUE(mp4_index_in_front((dir / v.result.video_file).string())) << v.name;
     const DecodedVideo video = read_video((dir / v.result.video_file).string());
     EXPECT_EQ(video.fourcc, "avc1");
     ASSERT_EQ(video.frames.size(), 4u) << v.name;

@@ -78,7 +78,7 @@ endforeach()
 
 # R1/R4: each third-party library in the files named here only (a regex over the repository
 # path), and never in a public header, so public headers show std, Eigen and project types.
-set(third_party CGAL yaml nlohmann pugixml opencv gl mustache cli)
+set(third_party CGAL yaml nlohmann pugixml opencv ffmpeg gl mustache cli)
 set(include_CGAL "[<\"]CGAL/")
 set(files_CGAL "^solver/surface/remesh_cgal\\.cpp$")
 set(include_yaml "[<\"]yaml-cpp/")
@@ -89,6 +89,8 @@ set(include_pugixml "[<\"]pugixml")
 set(files_pugixml "^solver/snapshot/vtp\\.cpp$")
 set(include_opencv "[<\"]opencv2?/")
 set(files_opencv "^render/(image_io|video_writer)\\.cpp$")
+set(include_ffmpeg "[<\"]lib(avformat|avcodec|avutil|swscale|swresample)/")
+set(files_ffmpeg "^render/mp4_faststart\\.cpp$")
 set(include_gl "[<\"](GL/|osmesa)")
 set(files_gl "^render/gl_osmesa\\.cpp$")
 set(include_mustache "[<\"](kainjow/|mustache)")
