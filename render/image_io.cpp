@@ -1,4 +1,4 @@
-// OpenCV behind the Image type: PNG decoding/encoding and anti-aliased text.
+// OpenCV behind the Image type: PNG decoding/encoding, and text in DejaVu Sans through FreeType.
 #include "render/image_io.hpp"
 
 #include <cerrno>
@@ -8,9 +8,14 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <memory>
+#include <mutex>
 #include <opencv2/core.hpp>
+#include <opencv2/freetype.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <tuple>
 
 #include "common/file_io.hpp"
 #include "common/limits.hpp"
@@ -19,13 +24,57 @@
 namespace upanel::render {
 namespace {
 
-constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
+// DejaVu Sans's capital height per em (OS/2 sCapHeight 1493 of 2048 units), to turn a
+// requested capital height into the font's pixel size.
+constexpr double kCapHeightPerEm = 1493.0 / 2048.0;
+constexpr const char* kFontPackage = "fonts-dejavu-core";
 
 /// A cv::Mat header over the image's RGB bytes (no copy).
 cv::Mat wrap(Image& image) { return cv::Mat(image.height, image.width, CV_8UC3, image.pixels.data()); }
 
-double font_scale(double cap_height, int thickness) {
-  return cv::getFontScaleFromHeight(kFont, std::max(1, static_cast<int>(std::lround(cap_height))), thickness);
+cv::Ptr<cv::freetype::FreeType2> load_font(const std::string& path) {
+  const auto failure = [&](const std::string& why) {
+    return RenderError("frame text: cannot load the font '" + path + "': " + why + "; install the Debian package " +
+                       kFontPackage + " (DejaVu Sans)");
+  };
+  if (const std::string why = input_file_problem(path); !why.empty()) throw failure(why);
+  try {
+    cv::Ptr<cv::freetype::FreeType2> font = cv::freetype::createFreeType2();
+    font->loadFontData(path, 0);
+    return font;
+  } catch (const cv::Exception&) {
+    // OpenCV reports only the failed assertion, which says nothing a user could act on.
+    throw failure("FreeType reads no font in it");
+  }
+}
+
+/// The two faces of frame text, loaded on first use and kept for the process. A FreeType face
+/// is not safe to share between threads, so every use holds the lock.
+struct Fonts {
+  cv::Ptr<cv::freetype::FreeType2> regular = load_font(font_file(FontWeight::Regular));
+  cv::Ptr<cv::freetype::FreeType2> bold = load_font(font_file(FontWeight::Bold));
+  std::mutex lock;
+  /// Extents by (weight, pixel size, text): measuring shapes and hints every glyph three
+  /// times, and a frame measures the same labels as the frame before.
+  std::map<std::tuple<FontWeight, int, std::string>, TextExtent> extents;
+};
+// Enough for every label of a long animation; a bound, as labels may change every frame.
+constexpr std::size_t kMaxCachedExtents = 4096;
+
+Fonts& fonts() {
+  // A throwing initialiser leaves the static uninitialised: the next call tries again.
+  static Fonts loaded;
+  return loaded;
+}
+
+cv::freetype::FreeType2& face(Fonts& f, FontWeight weight) { return weight == FontWeight::Bold ? *f.bold : *f.regular; }
+
+int pixel_size(double cap_height) { return std::max(1, static_cast<int>(std::lround(cap_height / kCapHeightPerEm))); }
+
+/// Width of the ink box of `text` [pixels] (FreeType2::getTextSize).
+int ink_width(cv::freetype::FreeType2& f, const std::string& text, int size) {
+  int baseline = 0;
+  return f.getTextSize(text, size, -1, &baseline).width;
 }
 
 }  // namespace
@@ -108,18 +157,42 @@ void write_png(const std::string& path, const Image& image, int compression) {
   }
 }
 
-TextExtent text_extent(const std::string& text, double cap_height, int thickness) {
-  int baseline = 0;
-  const cv::Size size = cv::getTextSize(text, kFont, font_scale(cap_height, thickness), thickness, &baseline);
-  return TextExtent{size.width, size.height, baseline};
+std::string font_file(FontWeight weight) {
+  return (std::filesystem::path(UPANEL_FONT_DIR) /
+          (weight == FontWeight::Bold ? "DejaVuSans-Bold.ttf" : "DejaVuSans.ttf"))
+      .string();
+}
+
+void require_font(const std::string& path) { (void)load_font(path); }
+
+TextExtent text_extent(const std::string& text, double cap_height, FontWeight weight) {
+  if (text.empty()) return {};
+  Fonts& f = fonts();
+  const std::lock_guard<std::mutex> held(f.lock);
+  const int size = pixel_size(cap_height);
+  auto key = std::make_tuple(weight, size, text);
+  if (const auto it = f.extents.find(key); it != f.extents.end()) return it->second;
+  cv::freetype::FreeType2& ft = face(f, weight);
+  // getTextSize measures ink, not the pen's advance; between two capitals the difference of
+  // the two ink boxes is exactly the advance, as pens move in whole pixels.
+  const int advance = ink_width(ft, "H" + text + "H", size) - ink_width(ft, "HH", size);
+  int descent = 0;
+  const cv::Size box = ft.getTextSize(text, size, -1, &descent);
+  const TextExtent extent{advance, box.height - 1, descent};
+  if (f.extents.size() >= kMaxCachedExtents) f.extents.clear();
+  f.extents.emplace(std::move(key), extent);
+  return extent;
 }
 
 void draw_text(Image& image, const std::string& text, int x, int baseline_y, double cap_height, const Rgb& colour,
-               int thickness) {
+               FontWeight weight) {
   if (image.empty() || text.empty()) return;
+  Fonts& f = fonts();
+  const std::lock_guard<std::mutex> held(f.lock);
   cv::Mat m = wrap(image);
-  cv::putText(m, text, cv::Point(x, baseline_y), kFont, font_scale(cap_height, thickness),
-              cv::Scalar(colour[0], colour[1], colour[2]), thickness, cv::LINE_AA);
+  // Filled (thickness -1), anti-aliased glyph bitmaps; the origin is the baseline's start.
+  face(f, weight).putText(m, text, cv::Point(x, baseline_y), pixel_size(cap_height),
+                          cv::Scalar(colour[0], colour[1], colour[2]), -1, cv::LINE_AA, true);
 }
 
 }  // namespace upanel::render

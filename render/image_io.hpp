@@ -1,4 +1,5 @@
-// Image files and text drawing (implemented with OpenCV; the rest of render/ never sees it).
+// Image files and text drawing (implemented with OpenCV and its FreeType module; the rest of
+// render/ never sees them).
 #pragma once
 
 #include <array>
@@ -23,20 +24,36 @@ void write_png(const std::string& path, const Image& image, int compression = 3)
 /// An 8-bit RGB colour.
 using Rgb = std::array<std::uint8_t, 3>;
 
-/// Size of a text line drawn by draw_text [pixels]: width, height above the baseline (ascent)
-/// and below it (descent).
+/// Weight of frame text.
+enum class FontWeight { Regular, Bold };
+
+/// The TrueType file frame text of this weight is set in: DejaVu Sans (DejaVuSans.ttf,
+/// DejaVuSans-Bold.ttf) from the Debian package fonts-dejavu-core, in the directory found
+/// at build time (CMake's UPANEL_FONT_DIR).
+[[nodiscard]] std::string font_file(FontWeight weight);
+
+/// Loads the TrueType font at `path` as frame text does. Throws RenderError naming the path
+/// and the Debian package to install when the file is missing or no font FreeType reads.
+void require_font(const std::string& path);
+
+/// Size of a text line drawn by draw_text [pixels]: width (the pen's advance, so runs of text
+/// drawn one after the other at x + width join up), height above the baseline (ascent) and
+/// below it (descent).
 struct TextExtent {
   int width = 0;
   int ascent = 0;
   int descent = 0;
 };
 
-/// Extent of `text` drawn with capital letters `cap_height` pixels tall.
-[[nodiscard]] TextExtent text_extent(const std::string& text, double cap_height, int thickness = 1);
+/// Extent of `text` drawn with capital letters `cap_height` pixels tall. Throws as draw_text.
+[[nodiscard]] TextExtent text_extent(const std::string& text, double cap_height,
+                                     FontWeight weight = FontWeight::Regular);
 
-/// Draws `text` (ASCII; a sans-serif vector font) anti-aliased with its baseline starting at
-/// (x, baseline_y), capital letters `cap_height` pixels tall.
+/// Draws `text` (UTF-8) anti-aliased in DejaVu Sans with its baseline starting at
+/// (x, baseline_y), capital letters `cap_height` pixels tall (rounded to a whole pixel size
+/// of the font, so text stays hinted and crisp). The fonts are loaded once per process, on
+/// first use; throws RenderError (require_font) when they cannot be.
 void draw_text(Image& image, const std::string& text, int x, int baseline_y, double cap_height, const Rgb& colour,
-               int thickness = 1);
+               FontWeight weight = FontWeight::Regular);
 
 }  // namespace upanel::render

@@ -1,4 +1,4 @@
-// Colour-bar and annotation layout; glyphs themselves are drawn by image_io.
+// Colour-bar and annotation layout; glyphs themselves are drawn by image_io (DejaVu Sans).
 #include "render/overlay.hpp"
 
 #include <algorithm>
@@ -12,7 +12,7 @@ namespace upanel::render {
 namespace {
 
 // Overlay sizes at 720 px image height [pixels]; smaller images scale down, but not below
-// kMinScale, under which the vector font stops being legible.
+// kMinScale: labels of 7 px capitals (DejaVu Sans at 10 px) are the smallest that stay legible.
 constexpr double kMinScale = 0.6;
 constexpr double kTitleCap = 16.0;
 constexpr double kTextCap = 12.0;
@@ -75,21 +75,30 @@ std::vector<Run> runs_of(const std::string& text) {
   return runs;
 }
 
-int label_width(const std::string& text, double cap, int thickness) {
+int label_width(const std::string& text, double cap, FontWeight weight) {
   int w = 0;
   for (const Run& r : runs_of(text))
-    if (!r.text.empty()) w += text_extent(r.text, r.raised ? cap * kSuperscriptSize : cap, thickness).width;
+    if (!r.text.empty()) w += text_extent(r.text, r.raised ? cap * kSuperscriptSize : cap, weight).width;
   return w;
 }
 
-void draw_label(Image& img, const std::string& text, int x, int baseline, double cap, const Rgb& ink, int thickness) {
+void draw_label(Image& img, const std::string& text, int x, int baseline, double cap, const Rgb& ink,
+                FontWeight weight) {
   for (const Run& r : runs_of(text)) {
     if (r.text.empty()) continue;
     const double c = r.raised ? cap * kSuperscriptSize : cap;
     const int y = r.raised ? baseline - static_cast<int>(std::lround(kSuperscriptLift * cap)) : baseline;
-    draw_text(img, r.text, x, y, c, ink, thickness);
-    x += text_extent(r.text, c, thickness).width;
+    draw_text(img, r.text, x, y, c, ink, weight);
+    x += text_extent(r.text, c, weight).width;
   }
+}
+
+/// A number's hyphens as minus signs (U+2212), as set in print: the hyphen of a real typeface
+/// is a short dash that reads as a stray mark beside a digit.
+std::string with_minus_signs(const std::string& number) {
+  std::string out;
+  for (char c : number) out += c == '-' ? std::string("\u2212") : std::string(1, c);
+  return out;
 }
 
 double nice_step(double rough) {
@@ -144,7 +153,8 @@ void draw_overlay(Image& image, const std::vector<ColourBar>& bars, const FrameA
   const int margin = static_cast<int>(std::lround(kMargin * s));
   const double title_cap = kTitleCap * s;
   const double text_cap = kTextCap * s;
-  const int bold = s >= 0.9 ? 2 : 1;
+  constexpr FontWeight bold = FontWeight::Bold;
+  constexpr FontWeight regular = FontWeight::Regular;
   const int pad = std::max(2, static_cast<int>(std::lround(6 * s)));
   const int title_step = static_cast<int>(std::lround(title_cap * 1.75));
   const int line_step = static_cast<int>(std::lround(text_cap * 1.8));
@@ -158,7 +168,7 @@ void draw_overlay(Image& image, const std::vector<ColourBar>& bars, const FrameA
       height += title_step;
     }
     for (const std::string& line : annotation.lines) {
-      width = std::max(width, label_width(line, text_cap, 1));
+      width = std::max(width, label_width(line, text_cap, regular));
       height += line_step;
     }
     blend_rect(image, margin - pad, margin - pad, margin + width + pad, margin + height - line_step / 3, paper,
@@ -169,7 +179,7 @@ void draw_overlay(Image& image, const std::vector<ColourBar>& bars, const FrameA
       y += title_step;
     }
     for (const std::string& line : annotation.lines) {
-      draw_label(image, line, margin, y + static_cast<int>(std::lround(text_cap)), text_cap, ink, 1);
+      draw_label(image, line, margin, y + static_cast<int>(std::lround(text_cap)), text_cap, ink, regular);
       y += line_step;
     }
   }
@@ -192,19 +202,21 @@ void draw_overlay(Image& image, const std::vector<ColourBar>& bars, const FrameA
       double value;
       std::string text;
     };
-    std::vector<Tick> ticks = {{range.min, format_tick(range.min, range)}, {range.max, format_tick(range.max, range)}};
+    std::vector<Tick> ticks = {{range.min, with_minus_signs(format_tick(range.min, range))},
+                               {range.max, with_minus_signs(format_tick(range.max, range))}};
     // Round values between the ends, unless a label would touch an end label.
     const double min_gap = (2.0 * text_cap + 2.0) / (0.8 * bar_h) * (range.max - range.min);
     for (double v : nice_ticks(range))
-      if (v - range.min > min_gap && range.max - v > min_gap) ticks.push_back({v, format_tick(v, range)});
+      if (v - range.min > min_gap && range.max - v > min_gap)
+        ticks.push_back({v, with_minus_signs(format_tick(v, range))});
     // A pointed end carries the extreme beyond it at its tip.
     const bool write_low = bar.extends_low && std::isfinite(bar.lowest);
     const bool write_high = bar.extends_high && std::isfinite(bar.highest);
-    const std::string low_text = write_low ? format_extreme("min", bar.lowest) : "";
-    const std::string high_text = write_high ? format_extreme("max", bar.highest) : "";
-    int labels_w = std::max(label_width(low_text, text_cap, 1), label_width(high_text, text_cap, 1));
-    for (const Tick& t : ticks) labels_w = std::max(labels_w, label_width(t.text, text_cap, 1));
-    const int header_w = std::max(label_width(bar.name, title_cap, bold), label_width(bar.unit, text_cap, 1));
+    const std::string low_text = write_low ? with_minus_signs(format_extreme("min", bar.lowest)) : "";
+    const std::string high_text = write_high ? with_minus_signs(format_extreme("max", bar.highest)) : "";
+    int labels_w = std::max(label_width(low_text, text_cap, regular), label_width(high_text, text_cap, regular));
+    for (const Tick& t : ticks) labels_w = std::max(labels_w, label_width(t.text, text_cap, regular));
+    const int header_w = std::max(label_width(bar.name, title_cap, bold), label_width(bar.unit, text_cap, regular));
     const int block_w = std::max(header_w, bar_w + tick_len + pad + labels_w);
     const int right = image.width - margin;
     const int left = right - block_w;
@@ -218,7 +230,8 @@ void draw_overlay(Image& image, const std::vector<ColourBar>& bars, const FrameA
     draw_label(image, bar.name, left, y + static_cast<int>(std::lround(title_cap)), title_cap, ink, bold);
     y += title_step;
     if (!bar.unit.empty())
-      draw_label(image, "[" + bar.unit + "]", left, y + static_cast<int>(std::lround(text_cap)), text_cap, ink, 1);
+      draw_label(image, "[" + bar.unit + "]", left, y + static_cast<int>(std::lround(text_cap)), text_cap, ink,
+                 regular);
     // Gradient between the end caps; a clipped end is a triangle in the end colour.
     const int cap_h = std::min(bar_h / 6, bar_w);
     const int g_top = bar_top + (bar.extends_high ? cap_h : 0);
@@ -257,12 +270,12 @@ void draw_overlay(Image& image, const std::vector<ColourBar>& bars, const FrameA
       fill_rect(image, left + bar_w, std::max(g_top - 1, yy - 1), left + bar_w + tick_len,
                 std::min(g_bottom + 1, yy + 1), ink);
       draw_label(image, t.text, left + bar_w + tick_len + pad, yy + static_cast<int>(std::lround(text_cap / 2)),
-                 text_cap, ink, 1);
+                 text_cap, ink, regular);
     }
     const int text_x = left + bar_w + tick_len + pad;
     const int half_cap = static_cast<int>(std::lround(text_cap / 2));
-    if (write_high) draw_label(image, high_text, text_x, bar_top + half_cap, text_cap, ink, 1);
-    if (write_low) draw_label(image, low_text, text_x, bar_top + bar_h + half_cap, text_cap, ink, 1);
+    if (write_high) draw_label(image, high_text, text_x, bar_top + half_cap, text_cap, ink, regular);
+    if (write_low) draw_label(image, low_text, text_x, bar_top + bar_h + half_cap, text_cap, ink, regular);
     top = bar_top + bar_h + static_cast<int>(text_cap) + 2 * margin;
   }
 }

@@ -13,7 +13,7 @@ packages=(
   build-essential cmake pkg-config git ca-certificates clang-format
   libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libfmt-dev libpugixml-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  libosmesa6-dev libopencv-dev libavformat-dev libavcodec-dev libavutil-dev
+  libosmesa6-dev libopencv-dev libopencv-contrib-dev fonts-dejavu-core libavformat-dev libavcodec-dev libavutil-dev
   libkainjow-mustache-dev nettle-dev libjs-dygraphs libjs-three chromium
   python3 python3-vtk9
   libcgal-dev libgmp-dev libmpfr-dev

@@ -8,7 +8,8 @@ target_include_directories(upanel_render_fixtures PUBLIC ${CMAKE_CURRENT_SOURCE_
 target_link_libraries(upanel_render_fixtures PUBLIC upanel::snapshot PRIVATE upanel::warnings)
 
 upanel_gtest(render_unit_test unit 60 upanel::render ${PROJECT_SOURCE_DIR}/tests/unit/render/render_unit_test.cpp
-             ${PROJECT_SOURCE_DIR}/tests/unit/render/video_test.cpp)
+             ${PROJECT_SOURCE_DIR}/tests/unit/render/video_test.cpp
+             ${PROJECT_SOURCE_DIR}/tests/unit/render/text_test.cpp)
 target_link_libraries(render_unit_test PRIVATE upanel_render_fixtures)
 
 upanel_gtest(render_golden_test golden 120 upanel::render render_golden_test.cpp)
