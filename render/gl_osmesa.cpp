@@ -260,6 +260,7 @@ Image GlContext::draw(const GlFrame& frame) {
 
   glBindFramebuffer(GL_FRAMEBUFFER, samples > 1 ? st.ms_fbo : st.fbo);
   glViewport(0, 0, frame.width, frame.height);
+  glDisable(GL_SCISSOR_TEST);  // a frame that threw midway may have left it on
   glClearColor(frame.background.x(), frame.background.y(), frame.background.z(), 1.0f);
   glClearDepth(1.0);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
@@ -267,6 +268,12 @@ Image GlContext::draw(const GlFrame& frame) {
   glDepthFunc(GL_LEQUAL);
   glDisable(GL_CULL_FACE);
   if (samples > 1) glEnable(GL_MULTISAMPLE);
+  // After the clear: the strip right of the scene is background, whatever the frustum holds.
+  const bool scissored = frame.scene_width > 0 && frame.scene_width < frame.width;
+  if (scissored) {
+    glEnable(GL_SCISSOR_TEST);
+    glScissor(0, 0, frame.scene_width, frame.height);
+  }
 
   glUseProgram(st.program);
   glUniformMatrix4fv(st.u_view, 1, GL_FALSE, frame.view.data());
@@ -310,6 +317,8 @@ Image GlContext::draw(const GlFrame& frame) {
     check_gl("draw");
   }
   glDisable(GL_BLEND);
+  // The resolve blit is scissored too: it must copy the whole frame.
+  if (scissored) glDisable(GL_SCISSOR_TEST);
 
   if (samples > 1) {
     glBindFramebuffer(GL_READ_FRAMEBUFFER, st.ms_fbo);

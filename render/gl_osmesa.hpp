@@ -34,6 +34,9 @@ struct GlFrame {
   int height = 240;
   int samples = 4;  ///< MSAA samples; <= 1 disables multisampling; clamped to the driver's maximum
   Eigen::Vector3f background{1.0f, 1.0f, 1.0f};
+  /// The batches draw only in the columns [0, scene_width) [pixels]; the rest keeps the
+  /// background (the colour bars' strip). 0 or ≥ width: every column.
+  int scene_width = 0;
   Eigen::Matrix4f view = Eigen::Matrix4f::Identity();        ///< (origin-shifted) world → view
   Eigen::Matrix4f projection = Eigen::Matrix4f::Identity();  ///< view → clip
   std::vector<GlBatch> batches;                              ///< drawn in order

@@ -144,20 +144,126 @@ int colour_bar_strip_width(int width, int height) {
   return std::min(width / 3, static_cast<int>(std::lround(kStripWidth * scale_of(height))));
 }
 
+namespace {
+
+/// Sizes of the overlay on an image `height` pixels tall [pixels].
+struct Metrics {
+  explicit Metrics(int height)
+      : s(scale_of(height)),
+        margin(static_cast<int>(std::lround(kMargin * s))),
+        title_cap(kTitleCap * s),
+        text_cap(kTextCap * s),
+        pad(std::max(2, static_cast<int>(std::lround(6 * s)))),
+        title_step(static_cast<int>(std::lround(title_cap * 1.75))),
+        line_step(static_cast<int>(std::lround(text_cap * 1.8))),
+        bar_w(std::max(6, static_cast<int>(std::lround(kBarWidth * s)))),
+        tick_len(std::max(3, static_cast<int>(std::lround(6 * s)))) {}
+  double s;
+  int margin;
+  double title_cap;
+  double text_cap;
+  int pad;
+  int title_step;
+  int line_step;
+  int bar_w;
+  int tick_len;
+};
+
+struct Tick {
+  double value;
+  std::string text;
+};
+
+/// Where one bar goes and what it says.
+struct BarLayout {
+  FieldRange range;  ///< widened
+  std::vector<Tick> ticks;
+  std::string low_text;   ///< the extreme at a pointed low end, or ""
+  std::string high_text;  ///< the extreme at a pointed high end, or ""
+  int left = 0;           ///< of the title, the bar and the labels
+  int top = 0;            ///< of the title
+  int bar_top = 0;
+  int bar_h = 0;
+  PixelBox box;  ///< the backdrop: everything of this bar lies inside
+};
+
+/// The bars stacked down the right edge of a width×height image, each block right-aligned:
+/// name, unit, then the bar with its labels.
+std::vector<BarLayout> layout_bars(int width, int height, const std::vector<ColourBar>& bars) {
+  std::vector<BarLayout> layout;
+  if (bars.empty()) return layout;
+  const Metrics m(height);
+  const int n = static_cast<int>(bars.size());
+  int header_total = 0;
+  for (const ColourBar& bar : bars)
+    header_total +=
+        m.title_step + (bar.unit.empty() ? 0 : m.line_step) + static_cast<int>(std::lround(0.6 * m.text_cap));
+  // Room below each bar for half a label, and a margin between blocks.
+  const int fixed = 2 * m.margin + header_total + n * static_cast<int>(m.text_cap) + (n - 1) * 2 * m.margin;
+  const int bar_h = std::max(20, std::min(static_cast<int>(0.45 * height), (height - fixed) / n));
+  int top = m.margin;
+  for (const ColourBar& bar : bars) {
+    BarLayout b;
+    b.range = bar.range.widened();
+    const FieldRange& range = b.range;
+    b.ticks = {{range.min, with_minus_signs(format_tick(range.min, range))},
+               {range.max, with_minus_signs(format_tick(range.max, range))}};
+    // Round values between the ends, unless a label would touch an end label.
+    const double min_gap = (2.0 * m.text_cap + 2.0) / (0.8 * bar_h) * (range.max - range.min);
+    for (double v : nice_ticks(range))
+      if (v - range.min > min_gap && range.max - v > min_gap)
+        b.ticks.push_back({v, with_minus_signs(format_tick(v, range))});
+    // A pointed end carries the extreme beyond it at its tip.
+    if (bar.extends_low && std::isfinite(bar.lowest)) b.low_text = with_minus_signs(format_extreme("min", bar.lowest));
+    if (bar.extends_high && std::isfinite(bar.highest))
+      b.high_text = with_minus_signs(format_extreme("max", bar.highest));
+    int labels_w = std::max(label_width(b.low_text, m.text_cap, FontWeight::Regular),
+                            label_width(b.high_text, m.text_cap, FontWeight::Regular));
+    for (const Tick& t : b.ticks) labels_w = std::max(labels_w, label_width(t.text, m.text_cap, FontWeight::Regular));
+    const int unit_w = bar.unit.empty() ? 0 : label_width("[" + bar.unit + "]", m.text_cap, FontWeight::Regular);
+    const int header_w = std::max(label_width(bar.name, m.title_cap, FontWeight::Bold), unit_w);
+    const int block_w = std::max(header_w, m.bar_w + m.tick_len + m.pad + labels_w);
+    const int right = width - m.margin;
+    b.left = right - block_w;
+    b.top = top;
+    // Half a label of room above the bar: the top end label is centred on its edge.
+    b.bar_top =
+        top + m.title_step + (bar.unit.empty() ? 0 : m.line_step) + static_cast<int>(std::lround(0.6 * m.text_cap));
+    b.bar_h = bar_h;
+    b.box = PixelBox{b.left - m.pad, top - m.pad, right + m.pad, b.bar_top + bar_h + static_cast<int>(m.text_cap)};
+    layout.push_back(std::move(b));
+    top = layout.back().bar_top + bar_h + static_cast<int>(m.text_cap) + 2 * m.margin;
+  }
+  return layout;
+}
+
+}  // namespace
+
+std::vector<PixelBox> colour_bar_boxes(int width, int height, const std::vector<ColourBar>& bars) {
+  std::vector<PixelBox> boxes;
+  for (const BarLayout& b : layout_bars(width, height, bars)) boxes.push_back(b.box);
+  return boxes;
+}
+
+int scene_width(int width, int height, const std::vector<ColourBar>& bars) {
+  if (bars.empty()) return width;
+  int x = width - colour_bar_strip_width(width, height);
+  for (const PixelBox& box : colour_bar_boxes(width, height, bars)) x = std::min(x, box.x0);
+  return std::max(0, x);
+}
+
 void draw_overlay(Image& image, const std::vector<ColourBar>& bars, const FrameAnnotation& annotation,
                   bool dark_background) {
   if (image.empty()) return;
-  const double s = scale_of(image.height);
+  const Metrics m(image.height);
   const Rgb ink = dark_background ? Rgb{232, 232, 236} : Rgb{28, 28, 32};
   const Rgb paper = dark_background ? Rgb{24, 26, 31} : Rgb{255, 255, 255};
-  const int margin = static_cast<int>(std::lround(kMargin * s));
-  const double title_cap = kTitleCap * s;
-  const double text_cap = kTextCap * s;
   constexpr FontWeight bold = FontWeight::Bold;
   constexpr FontWeight regular = FontWeight::Regular;
-  const int pad = std::max(2, static_cast<int>(std::lround(6 * s)));
-  const int title_step = static_cast<int>(std::lround(title_cap * 1.75));
-  const int line_step = static_cast<int>(std::lround(text_cap * 1.8));
+  const double title_cap = m.title_cap;
+  const double text_cap = m.text_cap;
+  const int margin = m.margin;
+  const int pad = m.pad;
 
   // Annotation, top left.
   if (!annotation.title.empty() || !annotation.lines.empty()) {
@@ -165,70 +271,39 @@ void draw_overlay(Image& image, const std::vector<ColourBar>& bars, const FrameA
     int height = 0;
     if (!annotation.title.empty()) {
       width = label_width(annotation.title, title_cap, bold);
-      height += title_step;
+      height += m.title_step;
     }
     for (const std::string& line : annotation.lines) {
       width = std::max(width, label_width(line, text_cap, regular));
-      height += line_step;
+      height += m.line_step;
     }
-    blend_rect(image, margin - pad, margin - pad, margin + width + pad, margin + height - line_step / 3, paper,
+    blend_rect(image, margin - pad, margin - pad, margin + width + pad, margin + height - m.line_step / 3, paper,
                kBackdropOpacity);
     int y = margin;
     if (!annotation.title.empty()) {
       draw_label(image, annotation.title, margin, y + static_cast<int>(std::lround(title_cap)), title_cap, ink, bold);
-      y += title_step;
+      y += m.title_step;
     }
     for (const std::string& line : annotation.lines) {
       draw_label(image, line, margin, y + static_cast<int>(std::lround(text_cap)), text_cap, ink, regular);
-      y += line_step;
+      y += m.line_step;
     }
   }
 
-  // Colour bars, stacked down the right edge. Each block: name, unit, bar with labels.
-  if (bars.empty()) return;
-  const int n = static_cast<int>(bars.size());
-  const int bar_w = std::max(6, static_cast<int>(std::lround(kBarWidth * s)));
-  const int tick_len = std::max(3, static_cast<int>(std::lround(6 * s)));
-  int header_total = 0;
-  for (const ColourBar& bar : bars)
-    header_total += title_step + (bar.unit.empty() ? 0 : line_step) + static_cast<int>(std::lround(0.6 * text_cap));
-  // Room below each bar for half a label, and a margin between blocks.
-  const int fixed = 2 * margin + header_total + n * static_cast<int>(text_cap) + (n - 1) * 2 * margin;
-  const int bar_h = std::max(20, std::min(static_cast<int>(0.45 * image.height), (image.height - fixed) / n));
-  int top = margin;
-  for (const ColourBar& bar : bars) {
-    const FieldRange range = bar.range.widened();
-    struct Tick {
-      double value;
-      std::string text;
-    };
-    std::vector<Tick> ticks = {{range.min, with_minus_signs(format_tick(range.min, range))},
-                               {range.max, with_minus_signs(format_tick(range.max, range))}};
-    // Round values between the ends, unless a label would touch an end label.
-    const double min_gap = (2.0 * text_cap + 2.0) / (0.8 * bar_h) * (range.max - range.min);
-    for (double v : nice_ticks(range))
-      if (v - range.min > min_gap && range.max - v > min_gap)
-        ticks.push_back({v, with_minus_signs(format_tick(v, range))});
-    // A pointed end carries the extreme beyond it at its tip.
-    const bool write_low = bar.extends_low && std::isfinite(bar.lowest);
-    const bool write_high = bar.extends_high && std::isfinite(bar.highest);
-    const std::string low_text = write_low ? with_minus_signs(format_extreme("min", bar.lowest)) : "";
-    const std::string high_text = write_high ? with_minus_signs(format_extreme("max", bar.highest)) : "";
-    int labels_w = std::max(label_width(low_text, text_cap, regular), label_width(high_text, text_cap, regular));
-    for (const Tick& t : ticks) labels_w = std::max(labels_w, label_width(t.text, text_cap, regular));
-    const int header_w = std::max(label_width(bar.name, title_cap, bold), label_width(bar.unit, text_cap, regular));
-    const int block_w = std::max(header_w, bar_w + tick_len + pad + labels_w);
-    const int right = image.width - margin;
-    const int left = right - block_w;
-    int y = top;
-    // Half a label of room above the bar: the top end label is centred on its edge.
-    const int header_h =
-        title_step + (bar.unit.empty() ? 0 : line_step) + static_cast<int>(std::lround(0.6 * text_cap));
-    const int bar_top = top + header_h;
-    blend_rect(image, left - pad, top - pad, right + pad, bar_top + bar_h + static_cast<int>(text_cap), paper,
-               kBackdropOpacity);
+  // Colour bars, stacked down the right edge.
+  const std::vector<BarLayout> layout = layout_bars(image.width, image.height, bars);
+  for (std::size_t k = 0; k < layout.size(); ++k) {
+    const ColourBar& bar = bars[k];
+    const BarLayout& b = layout[k];
+    const FieldRange& range = b.range;
+    const int left = b.left;
+    const int bar_top = b.bar_top;
+    const int bar_h = b.bar_h;
+    const int bar_w = m.bar_w;
+    blend_rect(image, b.box.x0, b.box.y0, b.box.x1, b.box.y1, paper, kBackdropOpacity);
+    int y = b.top;
     draw_label(image, bar.name, left, y + static_cast<int>(std::lround(title_cap)), title_cap, ink, bold);
-    y += title_step;
+    y += m.title_step;
     if (!bar.unit.empty())
       draw_label(image, "[" + bar.unit + "]", left, y + static_cast<int>(std::lround(text_cap)), text_cap, ink,
                  regular);
@@ -265,18 +340,17 @@ void draw_overlay(Image& image, const std::vector<ColourBar>& bars, const FrameA
     if (!bar.extends_low) fill_rect(image, left - 1, g_bottom, left + bar_w + 1, g_bottom + 1, ink);
     fill_rect(image, left - 1, g_top - 1, left, g_bottom + 1, ink);
     fill_rect(image, left + bar_w, g_top - 1, left + bar_w + 1, g_bottom + 1, ink);
-    for (const Tick& t : ticks) {
+    for (const Tick& t : b.ticks) {
       const int yy = g_bottom - static_cast<int>(std::lround(g_h * range.normalise(t.value)));
-      fill_rect(image, left + bar_w, std::max(g_top - 1, yy - 1), left + bar_w + tick_len,
+      fill_rect(image, left + bar_w, std::max(g_top - 1, yy - 1), left + bar_w + m.tick_len,
                 std::min(g_bottom + 1, yy + 1), ink);
-      draw_label(image, t.text, left + bar_w + tick_len + pad, yy + static_cast<int>(std::lround(text_cap / 2)),
+      draw_label(image, t.text, left + bar_w + m.tick_len + pad, yy + static_cast<int>(std::lround(text_cap / 2)),
                  text_cap, ink, regular);
     }
-    const int text_x = left + bar_w + tick_len + pad;
+    const int text_x = left + bar_w + m.tick_len + pad;
     const int half_cap = static_cast<int>(std::lround(text_cap / 2));
-    if (write_high) draw_label(image, high_text, text_x, bar_top + half_cap, text_cap, ink, regular);
-    if (write_low) draw_label(image, low_text, text_x, bar_top + bar_h + half_cap, text_cap, ink, regular);
-    top = bar_top + bar_h + static_cast<int>(text_cap) + 2 * margin;
+    if (!b.high_text.empty()) draw_label(image, b.high_text, text_x, bar_top + half_cap, text_cap, ink, regular);
+    if (!b.low_text.empty()) draw_label(image, b.low_text, text_x, bar_top + bar_h + half_cap, text_cap, ink, regular);
   }
 }
 

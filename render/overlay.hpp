@@ -48,6 +48,23 @@ struct FrameAnnotation {
 /// [pixels]; the 3-D view is framed in the rest.
 [[nodiscard]] int colour_bar_strip_width(int width, int height);
 
+/// A rectangle of pixels: columns [x0, x1), rows [y0, y1).
+struct PixelBox {
+  int x0 = 0;
+  int y0 = 0;
+  int x1 = 0;
+  int y1 = 0;
+};
+
+/// Where draw_overlay puts each of `bars` on a width×height image: the box of its backdrop,
+/// which holds its title, unit, gradient and labels. In the order of `bars`, top to bottom.
+[[nodiscard]] std::vector<PixelBox> colour_bar_boxes(int width, int height, const std::vector<ColourBar>& bars);
+
+/// The columns [0, scene_width) of a width×height image that the 3-D scene may draw in
+/// [pixels]: left of the colour-bar strip, and of every bar's box should labels make one
+/// wider than the strip, so no geometry ever runs behind a bar. `width` without bars.
+[[nodiscard]] int scene_width(int width, int height, const std::vector<ColourBar>& bars);
+
 /// Draws the bars (stacked down the right edge) and the annotation (top left) over `image`,
 /// with text in a dark colour on a light background and vice versa. Sizes scale with the
 /// image height (720 px = 1).

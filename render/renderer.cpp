@@ -177,8 +177,12 @@ Image Renderer::render(const snapshot::Snapshot& snapshot, const Camera& camera,
                              (all.max > ms.range.max), all.min, all.max});
   }
 
+  if (!style.colour_bars) bars.clear();
+  // The scene stops at the bars' strip: a long wake ends at its edge instead of running on
+  // behind the bars, as a plot ends at its axes beside a legend.
+  frame.scene_width = scene_width(style.width, style.height, bars);
   Image image = impl_->gl.draw(frame);
-  draw_overlay(image, style.colour_bars ? bars : std::vector<ColourBar>{}, annotation, style.dark_background);
+  draw_overlay(image, bars, annotation, style.dark_background);
   return image;
 }
 

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -214,6 +215,46 @@ TEST(RenderGoldenFrozen, TwoBodiesFollowAndFixedRange) {
   const Eigen::Vector3d offset = body_reference_point(s, 0);
   const Camera cam = frame_camera(camera, scene_bounds(s).shifted(offset), framing_aspect(style), 30.0, offset);
   expect_matches_golden("frozen_two_bodies", renderer().render(s, cam, style, ranges));
+}
+
+TEST(RenderLayout, SteadyWakeNeverRunsBehindTheColourBars) {
+  // The default case's steady solution seen from the side, as `upanel render --camera side`
+  // frames it: its wake runs tens of spans downstream, far out of the framed box and across
+  // the image to the right edge, where the bars are.
+  const snapshot::Snapshot s = frozen("wing_steady.vtp");
+  ASSERT_GT(panel_bounds(s, snapshot::PanelKind::Wake).diagonal(),
+            5 * panel_bounds(s, snapshot::PanelKind::Body).diagonal());
+  for (const auto& [width, height] : {std::pair{320, 240}, std::pair{1280, 720}}) {
+    SnapshotSequence one;
+    one.count = 1;
+    one.load = [&](int) { return s; };
+    AnimationOptions options;
+    options.style.width = width;
+    options.style.height = height;
+    options.camera.preset = CameraPreset::Side;
+    const fs::path out = scratch_dir("layout_" + std::to_string(width));
+    const AnimationResult r = render_sequence(one, out.string(), options);
+    const Image frame = read_image((out / r.frame_files.front()).string());
+
+    // The same bars over nothing: the camera looks away from every panel.
+    CameraOptions away;
+    away.eye = Eigen::Vector3d(0.0, -100.0, 0.0);
+    away.target = Eigen::Vector3d(0.0, -200.0, 0.0);
+    const Camera cam = frame_camera(away, scene_bounds(s), framing_aspect(options.style));
+    const Image bars_only = renderer().render(s, cam, options.style, FrameRanges{r.body_range, r.wake_range});
+
+    const int strip_left = width - colour_bar_strip_width(width, height);
+    int differing = 0;
+    for (int y = 0; y < height; ++y)
+      for (int x = strip_left; x < width; ++x) differing += std::memcmp(frame.at(x, y), bars_only.at(x, y), 3) != 0;
+    EXPECT_EQ(differing, 0) << width << "x" << height << ": pixels of the bars' strip (x >= " << strip_left
+                            << ") hold something besides bars, backdrops, labels and background";
+    // And the wake does reach the strip: the column left of it is not background.
+    int wake_rows = 0;
+    for (int y = 0; y < height; ++y)
+      wake_rows += std::memcmp(frame.at(strip_left - 1, y), bars_only.at(strip_left - 1, y), 3) != 0;
+    EXPECT_GT(wake_rows, height / 40) << width << "x" << height << ": the wake runs up to the strip";
+  }
 }
 
 TEST(RenderDeterminism, SameInputSamePixels) {

@@ -270,6 +270,45 @@ TEST(Overlay, ClippedEndsWriteTheExtremeAtTheirTips) {
   EXPECT_TRUE(plain == draw(bar));
 }
 
+TEST(Overlay, BarsStayInTheirStripAndTheSceneStopsAtIt) {
+  const std::vector<ColourBar> bars = {
+      ColourBar{"Cp", "", FieldRange{-1.62, 0.915}, ColourMap::Coolwarm, 0.0, true, true, -40.2, 0.985},
+      ColourBar{"wake mu", "m^2/s", FieldRange{1.13, 6.9}, ColourMap::Viridis}};
+  for (const auto& [width, height] :
+       {std::pair{320, 240}, std::pair{640, 360}, std::pair{1280, 720}, std::pair{1920, 1080}}) {
+    const int strip_left = width - colour_bar_strip_width(width, height);
+    const std::vector<PixelBox> boxes = colour_bar_boxes(width, height, bars);
+    ASSERT_EQ(boxes.size(), bars.size());
+    for (std::size_t i = 0; i < boxes.size(); ++i) {
+      EXPECT_GE(boxes[i].x0, strip_left) << width << "x" << height << " bar " << i << " fits in the strip";
+      EXPECT_LE(boxes[i].x1, width);
+      EXPECT_GE(boxes[i].y0, 0);
+      EXPECT_LE(boxes[i].y1, height);
+      if (i > 0) {
+        EXPECT_GT(boxes[i].y0, boxes[i - 1].y1) << "blocks do not overlap";
+      }
+    }
+    EXPECT_EQ(scene_width(width, height, bars), strip_left) << width << "x" << height;
+    // What draw_overlay changes lies inside the boxes.
+    Image blank(width, height, 40, 90, 140);
+    Image drawn = blank;
+    draw_overlay(drawn, bars, {}, false);
+    for (int y = 0; y < height; ++y)
+      for (int x = 0; x < width; ++x) {
+        if (std::memcmp(blank.at(x, y), drawn.at(x, y), 3) == 0) continue;
+        bool inside = false;
+        for (const PixelBox& b : boxes) inside |= x >= b.x0 && x < b.x1 && y >= b.y0 && y < b.y1;
+        ASSERT_TRUE(inside) << width << "x" << height << ": pixel (" << x << ", " << y << ") outside every box";
+      }
+  }
+  EXPECT_EQ(scene_width(1280, 720, {}), 1280) << "no bars, no strip";
+  // A bar wider than the strip (a long title) pushes the scene's edge left of its box.
+  const std::vector<ColourBar> wide = {ColourBar{"Cp on the body panels of both wings", "", FieldRange{-1.0, 1.0}}};
+  const PixelBox box = colour_bar_boxes(320, 240, wide).front();
+  EXPECT_LT(box.x0, 320 - colour_bar_strip_width(320, 240));
+  EXPECT_EQ(scene_width(320, 240, wide), box.x0);
+}
+
 TEST(ImageDiff, ThresholdFractionRmsAndSize) {
   Image a(40, 30, 200, 100, 50);
   Image b = a;
