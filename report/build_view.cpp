@@ -52,6 +52,9 @@ constexpr int kProbeHarmonics = 12;
 constexpr int kCoefficientDecimals = 5;
 /// Significant digits of general quantities (diagnostics, reference values).
 constexpr int kDigits = 4;
+/// Significant digits of a plot's hover read-outs: y values and x values (times to 6, as captions).
+constexpr int kReadoutDigits = 4;
+constexpr int kReadoutXDigits = 6;
 
 // Okabe & Ito's colour-blind-safe palette (without yellow, unreadable on white).
 const std::vector<std::string> kPalette{"#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#000000"};
@@ -315,7 +318,6 @@ class PlotBook {
     std::vector<std::vector<double>> columns(series.size(), std::vector<double>(xs.size(), kNaN));
     std::vector<std::vector<bool>> present(series.size(), std::vector<bool>(xs.size(), false));
     std::vector<std::size_t> points_of(series.size(), 0);
-    double magnitude = 0.0;
     for (std::size_t k = 0; k < series.size(); ++k) {
       std::size_t points = 0;
       for (std::size_t i = 0; i < series[k].x.size() && i < series[k].y.size(); ++i) {
@@ -326,7 +328,6 @@ class PlotBook {
         ++points;
       }
       points_of[k] = points;
-      if (series[k].visible) magnitude = std::max(magnitude, max_abs(series[k].y));
     }
     std::string csv = csv_field(x_label);
     Json labels = Json::array({x_label});
@@ -360,7 +361,8 @@ class PlotBook {
     spec["widths"] = widths;
     spec["dashed"] = dashed;
     spec["markers"] = markers;
-    spec["digits"] = decimals_for_magnitude(magnitude);
+    spec["readout_digits"] = kReadoutDigits;
+    spec["readout_x_digits"] = kReadoutXDigits;
     spec["range"] = value_range ? Json::array({value_range->first, value_range->second}) : Json(nullptr);
     spec["group"] = group;
     plots_[p.id] = std::move(spec);

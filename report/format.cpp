@@ -6,6 +6,7 @@
 #include <charconv>
 #include <cmath>
 #include <string>
+#include <vector>
 
 namespace upanel::report {
 namespace {
@@ -114,10 +115,78 @@ std::string format_css_percent(double fraction) {
   return format_fixed(100.0 * std::clamp(fraction, 0.0, 1.0), 1) + "%";
 }
 
-int decimals_for_magnitude(double magnitude) {
-  if (!std::isfinite(magnitude) || magnitude <= 0.0) return 4;
-  const int exponent = static_cast<int>(std::floor(std::log10(magnitude)));
-  return std::clamp(3 - exponent, 2, 8);
+namespace {
+
+/// 10^k for 0 <= k <= 22, exact in double (report.js holds the same table, so both sides
+/// scale by the same exact factor).
+double pow10(int k) {
+  static constexpr std::array<double, 23> kPowers{1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
+                                                  1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
+                                                  1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+  return k >= 0 && k <= 22 ? kPowers[static_cast<std::size_t>(k)] : std::pow(10.0, k);
+}
+
+/// v / 10^e, multiplying by the exact 10^-e when e < 0.
+double scaled(double v, int e) { return e < 0 ? v * pow10(-e) : v / pow10(e); }
+
+/// The e with 1 <= a / 10^e < 10 for a > 0 (log10 alone can be one off at powers of ten).
+int exponent_of(double a) {
+  int e = static_cast<int>(std::floor(std::log10(a)));
+  const double m = scaled(a, e);
+  if (m >= 10.0) ++e;
+  if (m < 1.0) --e;
+  return e;
+}
+
+/// The fewest decimals d (at most 15) with step * 10^d an integer to kTickTolerance.
+int decimals_for_step(double step) {
+  for (int d = 0; d < 15; ++d) {
+    const double x = step * pow10(d);
+    if (std::abs(x - std::round(x)) <= kTickTolerance * x) return d;
+  }
+  return 15;
+}
+
+/// Fixed text without trailing zeros and never "-0".
+std::string clean_fixed(double value, int decimals) {
+  std::string text = strip_trailing_zeros(to_chars_text(value, std::chars_format::fixed, decimals));
+  if (text == "-0") text = "0";
+  return text;
+}
+
+}  // namespace
+
+std::vector<std::string> format_ticks(const std::vector<double>& ticks) {
+  double step = 0.0, largest = 0.0;
+  for (std::size_t i = 0; i < ticks.size(); ++i) {
+    if (!std::isfinite(ticks[i])) continue;
+    largest = std::max(largest, std::abs(ticks[i]));
+    if (i == 0 || !std::isfinite(ticks[i - 1])) continue;
+    const double d = std::abs(ticks[i] - ticks[i - 1]);
+    if (d > 0.0 && (step == 0.0 || d < step)) step = d;
+  }
+  if (step == 0.0) step = largest;
+  const bool plain = largest >= 1e-3 && largest < 1e6;
+  std::vector<std::string> out;
+  out.reserve(ticks.size());
+  for (const double v : ticks) {
+    if (!std::isfinite(v)) {
+      out.push_back(non_finite(v));
+    } else if (std::abs(v) <= kTickTolerance * step) {
+      out.emplace_back("0");
+    } else if (plain) {
+      out.push_back(clean_fixed(v, decimals_for_step(step)));
+    } else {
+      int e = exponent_of(std::abs(v));
+      std::string mantissa = clean_fixed(scaled(v, e), decimals_for_step(scaled(step, e)));
+      if (mantissa == "10" || mantissa == "-10") {  // 9.99... rounded up
+        ++e;
+        mantissa = clean_fixed(scaled(v, e), decimals_for_step(scaled(step, e)));
+      }
+      out.push_back(mantissa + (e < 0 ? "e-" : "e+") + std::to_string(std::abs(e)));
+    }
+  }
+  return out;
 }
 
 }  // namespace upanel::report

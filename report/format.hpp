@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace upanel::report {
 
@@ -28,8 +29,17 @@ namespace upanel::report {
 /// A CSS width for a bar of `fraction` of the full width, clamped to [0, 1]: "42.1%".
 [[nodiscard]] std::string format_css_percent(double fraction);
 
-/// Decimals that show `magnitude` (the largest |value| in a series) with about 4 significant
-/// digits, clamped to [2, 8]: 0.4 -> 4, 0.0073 -> 6, 12.5 -> 2. For hover read-outs in plots.
-[[nodiscard]] int decimals_for_magnitude(double magnitude);
+/// The labels of one plot axis's ticks (evenly spaced, as a plotting library chooses them), in
+/// format_significant's notation with only the digits the tick step needs: plain when the
+/// largest |tick| lies in [1e-3, 1e6), else mantissa and short exponent, one choice for the whole
+/// axis. {0, 0.05, 0.1} -> "0", "0.05", "0.1"; {-5e-9, 0, 5e-9} -> "-5e-9", "0", "5e-9";
+/// {2e-6, 4e-6} -> "2e-6", "4e-6"; {2e6, 4e6} -> "2e+6", "4e+6". A tick within
+/// kTickTolerance of a step from zero is "0". templates/report.js carries the same rule for the
+/// ticks dygraphs chooses in the browser (ReportBrowser checks that the two agree).
+[[nodiscard]] std::vector<std::string> format_ticks(const std::vector<double>& ticks);
+
+/// Relative tolerance of the tick arithmetic: a step s needs d decimals when s * 10^d is an
+/// integer to this fraction (ticks are sums of steps: 0.1 + 0.2 is 0.30000000000000004).
+inline constexpr double kTickTolerance = 1e-6;
 
 }  // namespace upanel::report

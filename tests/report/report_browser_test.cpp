@@ -15,6 +15,7 @@
 #include "common/text.hpp"
 #include "fixtures.hpp"
 #include "render/run_render.hpp"
+#include "report/format.hpp"
 #include "report/report.hpp"
 #include "solver/simulation.hpp"
 #include "solver/snapshot/run_dir.hpp"
@@ -340,6 +341,101 @@ TEST(ReportBrowser, SyntheticTwoBodiesWithComponentsAndFailingCheck) {
   const report::ReportResult r = report::write_report({root + "/flyby"}, "", options());
   for (const std::string& w : r.warnings) ADD_FAILURE() << "warning: " << w;
   expect_renders_in_browser(r.file, "synthetic", {true, 0, true});
+}
+
+/// Two boxes {l, t, r, b} [CSS px] overlap by more than this in both directions (anti-aliased
+/// glyph edges may touch).
+constexpr double kOverlapTolerancePx = 0.5;
+/// A tick label's box is one line of 11 px text; a wrapped label ("5.0000000" over "9") is two.
+constexpr double kMaxTickHeightPx = 18.0;
+/// Longest tick label (as ReportFormat.TickLabelsShortInOneNotationPerAxis): "-2.5e-9".
+constexpr std::size_t kMaxTickChars = 7;
+/// The page's widths a report must read well at: a laptop and a narrow window (one plot per row).
+constexpr int kWideWindow = 1400;
+constexpr int kNarrowWindow = 800;
+
+bool overlap(const Json& a, const Json& b) {
+  const double w =
+      std::min(a["r"].get<double>(), b["r"].get<double>()) - std::max(a["l"].get<double>(), b["l"].get<double>());
+  const double h =
+      std::min(a["b"].get<double>(), b["b"].get<double>()) - std::max(a["t"].get<double>(), b["t"].get<double>());
+  return w > kOverlapTolerancePx && h > kOverlapTolerancePx;
+}
+
+/// Tick sets the page's tick rule (report.js) must label as report/format.cpp does.
+std::vector<std::vector<double>> tick_table() {
+  std::vector<std::vector<double>> table{{-5e-9, 0.0, 5e-9},
+                                         {0.0, 1e-6, 2e-6, 3e-6, 4e-6},
+                                         {0.0, 0.05, 0.1, 0.15},
+                                         {0.1 + 0.2, 0.4, 0.5},
+                                         {-0.0015, -0.001, -0.0005, 0.0},
+                                         {0.00123, 0.00124},
+                                         {2e6, 4e6, 6e6},
+                                         {1.2e7, 1.4e7},
+                                         {-1e-8, -5e-9, 1e-25, 5e-9}};
+  for (const double scale : {7e-9, 4e-6, 2e-3, 0.15, 6.5, 1.1e4})
+    for (const double step : {1.0, 2.0, 5.0}) {
+      const double unit = step * std::pow(10.0, std::floor(std::log10(scale)) - 1.0);
+      std::vector<double> ticks;
+      for (int i = -4; i <= 7; ++i) ticks.push_back(i * unit);
+      table.push_back(ticks);
+    }
+  return table;
+}
+
+TEST(ReportBrowser, PlotsReadableAtTwoWidths) {
+  // An impulsive start of a wing: coefficients from 1e-17 (CY) to 0.9 (CL at step 1).
+  const std::string root = test_root();
+  const std::string dir = root + "/wagner";
+  solve_into(wagner_spec(0.25, 24), dir);
+  const report::ReportResult r = report::write_report({dir}, "", options());
+  for (const std::string& w : r.warnings) ADD_FAILURE() << "warning: " << w;
+  ASSERT_TRUE(fs::exists(UPANEL_CHROMIUM)) << UPANEL_CHROMIUM << " not found: install the Debian package chromium";
+  const std::vector<std::vector<double>> table = tick_table();
+  const std::string probe =
+      "window.__upanelTickTable = " + Json(table).dump() + ";\n" + read_text(kSource + "/probe_plots.js");
+  for (const int width : {kWideWindow, kNarrowWindow}) {
+    SCOPED_TRACE("window " + std::to_string(width) + " px wide");
+    testing::BrowserOptions o;
+    o.chromium = UPANEL_CHROMIUM;
+    o.width = width;
+    o.work_dir = kOut + "/browser_profiles/plots_" + std::to_string(width);
+    fs::create_directories(o.work_dir);
+    o.screenshot = kOut + "/screenshots/plots_" + std::to_string(width) + ".png";
+    const testing::BrowserResult b = testing::open_in_chromium(
+        "file://" + fs::absolute(r.file).lexically_normal().string(), read_text(kSource + "/probe_init.js"), probe, o);
+    for (const std::string& e : b.errors) ADD_FAILURE() << e;
+    const Json& p = b.probe;
+    ASSERT_TRUE(p.is_object()) << "no probe result\n" << b.log;
+    for (const Json& e : p["errors"]) ADD_FAILURE() << e.get<std::string>();
+    EXPECT_EQ(p["width"].get<int>(), width);
+
+    // Titles never over tick labels; tick labels short and on one line.
+    ASSERT_GE(p["plots"].size(), 9u);
+    for (const Json& plot : p["plots"]) {
+      const std::string name = plot["title"].get<std::string>();
+      ASSERT_FALSE(plot["y_ticks"].empty()) << name;
+      for (const char* axis : {"y", "x"}) {
+        const Json& title = plot[std::string(axis) + "_title"];
+        ASSERT_TRUE(title.is_object()) << name << ": no " << axis << " title";
+        for (const Json& tick : plot[std::string(axis) + "_ticks"]) {
+          const std::string text = tick["text"].get<std::string>();
+          EXPECT_FALSE(overlap(title, tick["box"])) << name << ": the " << axis << " title " << title.dump()
+                                                    << " overlaps tick '" << text << "' " << tick["box"].dump();
+          EXPECT_LE(text.size(), kMaxTickChars) << name << ": tick '" << text << "'";
+          EXPECT_LE(tick["box"]["b"].get<double>() - tick["box"]["t"].get<double>(), kMaxTickHeightPx)
+              << name << ": tick '" << text << "' wraps";
+        }
+      }
+    }
+
+    // The page labels ticks as report/format.cpp does.
+    ASSERT_EQ(p["ticks"].size(), table.size());
+    for (std::size_t i = 0; i < table.size(); ++i)
+      EXPECT_EQ(p["ticks"][i].get<std::vector<std::string>>(), report::format_ticks(table[i])) << Json(table[i]).dump();
+
+    std::printf("window %d px: %zu plots\n  screenshot %s\n", width, p["plots"].size(), o.screenshot.c_str());
+  }
 }
 
 TEST(ReportBrowser, UserStringsStayTextInPlots) {

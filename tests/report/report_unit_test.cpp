@@ -107,9 +107,45 @@ TEST(ReportFormat, DurationsBytesPercentages) {
   EXPECT_EQ(format_bytes(3'226'256), "3.23 MB");
   EXPECT_EQ(format_percent(0.0271, 2), "2.71\u202f%");
   EXPECT_EQ(format_css_percent(1.7), "100.0%");
-  EXPECT_EQ(decimals_for_magnitude(0.4), 4);
-  EXPECT_EQ(decimals_for_magnitude(0.0073), 6);
-  EXPECT_EQ(decimals_for_magnitude(12.5), 2);
+}
+
+/// Longest tick label a plot axis gets from ticks as dygraphs chooses them (1, 2, 5 times a
+/// power of ten apart) over any range: "-0.0015", "-2.5e-9", "1.2e+7".
+constexpr std::size_t kMaxTickChars = 7;
+
+TEST(ReportFormat, TickLabelsShortInOneNotationPerAxis) {
+  using V = std::vector<std::string>;
+  // The Wagner report's CY axis (|CY| ~ 7e-9) was labelled "5.0000000" over "9".
+  EXPECT_EQ(format_ticks({-5e-9, 0.0, 5e-9}), (V{"-5e-9", "0", "5e-9"}));
+  EXPECT_EQ(format_ticks({-5e-9, -2.5e-9, 0.0, 2.5e-9, 5e-9}), (V{"-5e-9", "-2.5e-9", "0", "2.5e-9", "5e-9"}));
+  // Croll: "0.000002" beside its title; now 2e-6.
+  EXPECT_EQ(format_ticks({0.0, 1e-6, 2e-6, 3e-6, 4e-6}), (V{"0", "1e-6", "2e-6", "3e-6", "4e-6"}));
+  EXPECT_EQ(format_ticks({2e-8, 4e-8, 6e-8, 8e-8, 1e-7}), (V{"2e-8", "4e-8", "6e-8", "8e-8", "1e-7"}));
+  // Plain within [1e-3, 1e6), with the decimals the step needs and no trailing zeros.
+  EXPECT_EQ(format_ticks({0.0, 0.05, 0.1, 0.15, 0.2}), (V{"0", "0.05", "0.1", "0.15", "0.2"}));
+  EXPECT_EQ(format_ticks({0.1 + 0.2, 0.4, 0.5}), (V{"0.3", "0.4", "0.5"})) << "sums of steps are not exact";
+  EXPECT_EQ(format_ticks({-0.0015, -0.001, -0.0005, 0.0}), (V{"-0.0015", "-0.001", "-0.0005", "0"}));
+  EXPECT_EQ(format_ticks({0.00123, 0.00124}), (V{"0.00123", "0.00124"})) << "a zoomed axis keeps its digits";
+  EXPECT_EQ(format_ticks({10000.0, 20000.0, 30000.0}), (V{"10000", "20000", "30000"}));
+  EXPECT_EQ(format_ticks({2e6, 4e6, 6e6}), (V{"2e+6", "4e+6", "6e+6"}));
+  EXPECT_EQ(format_ticks({1.2e7, 1.4e7}), (V{"1.2e+7", "1.4e+7"}));
+  // One notation per axis: 0.0005 written like its neighbour 0.001, not as 5e-4.
+  EXPECT_EQ(format_ticks({0.0005, 0.001}), (V{"0.0005", "0.001"}));
+  // Zero from tick arithmetic (-5e-9 + 5e-9 in steps) is "0", never "-0" or "1e-25".
+  EXPECT_EQ(format_ticks({-1e-8, -5e-9, -5e-9 + 5e-9 + 1e-25, 5e-9}), (V{"-1e-8", "-5e-9", "0", "5e-9"}));
+  EXPECT_EQ(format_ticks({-0.1, -0.0, 0.1}), (V{"-0.1", "0", "0.1"}));
+  EXPECT_EQ(format_ticks({0.0, 0.0}), (V{"0", "0"}));
+  EXPECT_EQ(format_ticks({}), V{});
+  // Every axis dygraphs can choose for a coefficient above round-off is short; round-off ones
+  // (below 1e-8) are drawn on a fixed axis, and would add an exponent digit ("-2.5e-12").
+  for (const double scale : {1e-8, 4e-6, 2e-3, 0.15, 0.9, 6.5, 48.0, 1.1e4, 3e7})
+    for (const double step : {1.0, 2.0, 5.0}) {
+      const double unit = step * std::pow(10.0, std::floor(std::log10(scale)) - 1.0);
+      std::vector<double> ticks;
+      for (int i = -6; i <= 6; ++i) ticks.push_back(i * unit);
+      for (const std::string& t : format_ticks(ticks))
+        EXPECT_LE(t.size(), kMaxTickChars) << "'" << t << "' at scale " << scale << ", step " << unit;
+    }
 }
 
 // --- encoding ---------------------------------------------------------------------------------

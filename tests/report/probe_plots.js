@@ -1,0 +1,51 @@
+// Evaluated after the load event (report_browser_test, PlotsReadable...): where every plot's
+// titles and tick labels are drawn, the legends, and the page's tick rule on the test's table.
+(async function () {
+  const wait = (ms) => new Promise((resolve) => setTimeout(resolve, ms));
+  await wait(500);  // tick-label boxes are fitted after the first draw
+  const box = (r) => ({ l: r.left, t: r.top, r: r.right, b: r.bottom });
+  const textBox = (element) => {
+    const range = document.createRange();
+    range.selectNodeContents(element);
+    return box(range.getBoundingClientRect());
+  };
+  const labels = (div, axis) =>
+    Array.from(div.querySelectorAll('.dygraph-axis-label-' + axis)).map((e) => ({ text: e.textContent, box: textBox(e) }));
+  const out = { errors: window.__upanelProbe ? window.__upanelProbe.errors.slice() : ['probe_init.js did not run'],
+                plots: [], ticks: [], width: window.innerWidth };
+  const report = window.upanelReport;
+  if (!report || !report.plots) {
+    out.errors.push('window.upanelReport.plots missing');
+    return out;
+  }
+  for (const p of report.plots) {
+    const g = p.graph;
+    const div = g.graphDiv;
+    const figure = document.getElementById(p.id + '-figure');
+    const yTitle = div.querySelector('.dygraph-ylabel');
+    const xTitle = div.querySelector('.dygraph-xlabel');
+    let lo = Infinity, hi = -Infinity;
+    for (let row = 0; row < g.numRows(); row++)
+      for (let col = 1; col < g.numColumns(); col++) {
+        const v = g.getValue(row, col);
+        if (v !== null && isFinite(v)) { lo = Math.min(lo, v); hi = Math.max(hi, v); }
+      }
+    const entry = {
+      id: p.id,
+      title: figure ? figure.querySelector('.plot-title').textContent : '',
+      y_title: yTitle ? textBox(yTitle) : null,
+      x_title: xTitle ? textBox(xTitle) : null,
+      y_ticks: labels(div, 'y'),
+      x_ticks: labels(div, 'x'),
+      legend: document.getElementById(p.id + '-legend').textContent,
+      data_range: [lo, hi],
+      y_range: g.yAxisRange(),
+      x_range: g.xAxisRange()
+    };
+    out.plots.push(entry);
+  }
+  // The page's tick rule on the test's table (the test compares with report/format.cpp).
+  out.ticks = (window.__upanelTickTable || []).map((values) => report.formatTicks(values));
+
+  return out;
+})()
