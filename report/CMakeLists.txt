@@ -6,6 +6,7 @@ find_path(KAINJOW_MUSTACHE_INCLUDE_DIR kainjow/mustache.hpp REQUIRED
 
 add_library(upanel_report STATIC
   format.cpp
+  plot_range.cpp
   encode.cpp
   run_data.cpp
   view3d.cpp

@@ -18,6 +18,7 @@
 #include "report/encode.hpp"
 #include "report/errors.hpp"
 #include "report/format.hpp"
+#include "report/plot_range.hpp"
 #include "report/spectrum.hpp"
 #include "solver/snapshot/diagnostics.hpp"
 #include "solver/snapshot/vtp.hpp"
@@ -30,11 +31,6 @@ namespace {
 using Json = nlohmann::ordered_json;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-/// A coefficient whose largest |value| over a plot is below this fraction of the body's largest
-/// coefficient (or below kZeroAbsolute) is zero to round-off (CY of a symmetric wing is ~1e-17):
-/// autoscaling would blow that noise up to the full plot height, so the axis is fixed instead.
-constexpr double kZeroRelative = 1e-9;
-constexpr double kZeroAbsolute = 1e-12;
 /// Time steps within this relative spread count as one uniform dt.
 constexpr double kUniformDtTolerance = 1e-6;
 /// A run whose first loads row is within this fraction of its duration started at t = 0.
@@ -299,10 +295,13 @@ struct Series {
 /// Collects plot specs and downloads for data_json.
 class PlotBook {
  public:
-  /// Makes a plot of `series` against x (merged over all series, gaps left empty).
+  /// Makes a plot of `series` against x (merged over all series, gaps left empty). `zero`: per
+  /// series, "" or the text of a series zero to round-off (plot_range.hpp), drawn as zero with
+  /// that text in its legend (the CSV download keeps the values).
   Plot add(const std::string& title, const std::string& x_label, const std::string& y_label,
            const std::vector<Series>& series, const std::string& file_stem, const std::string& group,
-           std::optional<std::pair<double, double>> value_range = std::nullopt, const std::string& note = "") {
+           std::optional<std::pair<double, double>> value_range = std::nullopt, const std::string& note = "",
+           const std::vector<std::string>& zero = {}) {
     Plot p;
     p.id = "plot-" + std::to_string(++count_);
     p.title = title;
@@ -347,7 +346,7 @@ class PlotBook {
     spec["x_label"] = x_label;
     spec["y_label"] = y_label;
     Json colours = Json::array(), visibility = Json::array(), widths = Json::array(), dashed = Json::array(),
-         markers = Json::array();
+         markers = Json::array(), zero_texts = Json::array();
     for (std::size_t k = 0; k < series.size(); ++k) {
       colours.push_back(series[k].colour);
       visibility.push_back(series[k].visible);
@@ -355,12 +354,14 @@ class PlotBook {
       dashed.push_back(series[k].dashed);
       // Marker radius [px]: a lone point (a steady run among unsteady ones) must stand out.
       markers.push_back(points_of[k] <= 1 ? 4 : (points_of[k] <= kMarkerPoints ? 2 : 0));
+      zero_texts.push_back(k < zero.size() ? zero[k] : "");
     }
     spec["colours"] = colours;
     spec["visibility"] = visibility;
     spec["widths"] = widths;
     spec["dashed"] = dashed;
     spec["markers"] = markers;
+    spec["zero"] = zero_texts;
     spec["readout_digits"] = kReadoutDigits;
     spec["readout_x_digits"] = kReadoutXDigits;
     spec["range"] = value_range ? Json::array({value_range->first, value_range->second}) : Json(nullptr);
@@ -747,19 +748,28 @@ class Builder {
             series.push_back(std::move(s));
           }
         }
+        const double zero_below = roundoff_threshold(body_scale);
         double m = 0.0;
-        for (const Series& s : series) m = std::max(m, max_abs(s.y));
+        bool all_zero = !series.empty();
+        std::vector<std::string> zero;
+        for (const Series& s : series) {
+          m = std::max(m, max_abs(s.y));
+          zero.push_back(is_roundoff(s.y, zero_below) ? roundoff_text(coef, zero_below) : "");
+          all_zero = all_zero && !zero.back().empty();
+        }
         std::optional<std::pair<double, double>> range;
         std::string note;
-        if (m < kZeroAbsolute || m < kZeroRelative * body_scale) {
+        if (all_zero) {
+          // Autoscaling would blow the noise up to the full height: a fixed axis instead.
           const double half = std::max(1e-3, 0.01 * body_scale);
           range = std::make_pair(-half, half);
-          note = "|" + coef + "| \u2264 " + format_significant(m, 2);
+          note = "Largest |" + coef + "| over the run: " + format_significant(m, 2) + ".";
         }
         const std::string meaning = coefficient_meaning(coef);
-        Plot p = time_axis(book_.add(
-            coef + (meaning.empty() ? "" : " \u2014 " + meaning), "time [s]", coef + " [\u2013]", series,
-            (single() ? runs_[0].label + "_" : std::string("comparison_")) + body + "_" + coef, "loads", range, note));
+        Plot p = time_axis(book_.add(coef + (meaning.empty() ? "" : " \u2014 " + meaning), "time [s]",
+                                     coef + " [\u2013]", series,
+                                     (single() ? runs_[0].label + "_" : std::string("comparison_")) + body + "_" + coef,
+                                     "loads", range, note, zero));
         (range ? g.minor_plots : g.plots).push_back(std::move(p));
       }
       if (components && single())

@@ -165,6 +165,13 @@
       label.appendChild(box);
       label.appendChild(swatch);
       label.appendChild(name);
+      var zeroText = spec.zero && spec.zero[i - 1];
+      if (zeroText) {
+        var note = document.createElement('span');
+        note.className = 'zero-note';
+        note.textContent = zeroText;
+        label.appendChild(note);
+      }
       label.appendChild(readout);
       element.appendChild(label);
       readouts.push(readout);
@@ -225,6 +232,12 @@
     var parsed = parseCsv(spec.csv);
     var labels = spec.labels || parsed.labels;
     var graphLabels = labels.map(escapeHtml);
+    var zero = spec.zero || [];
+    // Series at round-off level are drawn as the zero they are (the CSV keeps their values).
+    parsed.rows.forEach(function (row) {
+      for (var k = 0; k < zero.length; k++)
+        if (zero[k] && row[k + 1] !== null) row[k + 1] = 0;
+    });
     var series = {};
     for (var i = 1; i < labels.length; i++) {
       series[graphLabels[i]] = {
@@ -268,7 +281,7 @@
         legend.x.textContent = d.x === undefined || d.x === null ? '' : spec.x_label + ' = ' + d.xHTML;
         for (var k = 0; k < legend.series.length; k++) {
           var s = d.series[k];
-          legend.series[k].innerHTML = s && s.isVisible && s.yHTML !== undefined && d.x !== undefined ? '= ' + s.yHTML : '';
+          legend.series[k].innerHTML = !zero[k] && s && s.isVisible && s.yHTML !== undefined && d.x !== undefined ? '= ' + s.yHTML : '';
         }
         return '';
       },

@@ -1,5 +1,6 @@
 // Evaluated after the load event (report_browser_test, PlotsReadable...): where every plot's
-// titles and tick labels are drawn, the legends, and the page's tick rule on the test's table.
+// titles and tick labels are drawn, the round-off labels, and the page's tick rule on the test's
+// table.
 (async function () {
   const wait = (ms) => new Promise((resolve) => setTimeout(resolve, ms));
   await wait(500);  // tick-label boxes are fitted after the first draw

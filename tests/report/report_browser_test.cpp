@@ -384,7 +384,7 @@ std::vector<std::vector<double>> tick_table() {
 }
 
 TEST(ReportBrowser, PlotsReadableAtTwoWidths) {
-  // An impulsive start of a wing: coefficients from 1e-17 (CY) to 0.9 (CL at step 1).
+  // An impulsive start: CY zero to round-off.
   const std::string root = test_root();
   const std::string dir = root + "/wagner";
   solve_into(wagner_spec(0.25, 24), dir);
@@ -411,6 +411,7 @@ TEST(ReportBrowser, PlotsReadableAtTwoWidths) {
     EXPECT_EQ(p["width"].get<int>(), width);
 
     // Titles never over tick labels; tick labels short and on one line.
+    int zero_labels = 0;
     ASSERT_GE(p["plots"].size(), 9u);
     for (const Json& plot : p["plots"]) {
       const std::string name = plot["title"].get<std::string>();
@@ -427,14 +428,24 @@ TEST(ReportBrowser, PlotsReadableAtTwoWidths) {
               << name << ": tick '" << text << "' wraps";
         }
       }
+      // Round-off: drawn as zero and said so; the Wagner wing's side force is one.
+      const std::string legend = plot["legend"].get<std::string>();
+      if (name.rfind("CY ", 0) == 0) {
+        EXPECT_NE(legend.find("0 (|CY| < 1e-8)"), std::string::npos) << name << ": " << legend;
+        EXPECT_EQ(plot["data_range"][0].get<double>(), 0.0) << "drawn as zero";
+        EXPECT_EQ(plot["data_range"][1].get<double>(), 0.0) << "drawn as zero";
+      }
+      zero_labels += legend.find(" < 1e-8)") != std::string::npos ? 1 : 0;
     }
+    EXPECT_GE(zero_labels, 2) << "CY and CFy are zero to round-off";
 
     // The page labels ticks as report/format.cpp does.
     ASSERT_EQ(p["ticks"].size(), table.size());
     for (std::size_t i = 0; i < table.size(); ++i)
       EXPECT_EQ(p["ticks"][i].get<std::vector<std::string>>(), report::format_ticks(table[i])) << Json(table[i]).dump();
 
-    std::printf("window %d px: %zu plots\n  screenshot %s\n", width, p["plots"].size(), o.screenshot.c_str());
+    std::printf("window %d px: %zu plots, %d round-off labels\n  screenshot %s\n", width, p["plots"].size(),
+                zero_labels, o.screenshot.c_str());
   }
 }
 

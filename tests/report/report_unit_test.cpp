@@ -21,6 +21,7 @@
 #include "report/errors.hpp"
 #include "report/format.hpp"
 #include "report/html.hpp"
+#include "report/plot_range.hpp"
 #include "report/report.hpp"
 #include "report/run_data.hpp"
 #include "report/spectrum.hpp"
@@ -36,6 +37,7 @@ const std::string kOut = UPANEL_REPORT_TEST_OUTPUT;
 constexpr double kExact = 0.0;
 /// Relative error computed by the reader: (measured - expected) / |expected| in double.
 constexpr double kComputedErrorTolerance = 1e-15;
+constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
 
 void write_text(const std::string& path, const std::string& text) {
   fs::create_directories(fs::path(path).parent_path());
@@ -136,9 +138,9 @@ TEST(ReportFormat, TickLabelsShortInOneNotationPerAxis) {
   EXPECT_EQ(format_ticks({-0.1, -0.0, 0.1}), (V{"-0.1", "0", "0.1"}));
   EXPECT_EQ(format_ticks({0.0, 0.0}), (V{"0", "0"}));
   EXPECT_EQ(format_ticks({}), V{});
-  // Every axis dygraphs can choose for a coefficient above round-off is short; round-off ones
-  // (below 1e-8) are drawn on a fixed axis, and would add an exponent digit ("-2.5e-12").
-  for (const double scale : {1e-8, 4e-6, 2e-3, 0.15, 0.9, 6.5, 48.0, 1.1e4, 3e7})
+  // Every axis dygraphs can choose for a series that is not zero to round-off (plot_range.hpp:
+  // those are drawn on a fixed axis) is short; smaller ones add an exponent digit ("-2.5e-12").
+  for (const double scale : {kRoundOffCoefficient, 4e-6, 2e-3, 0.15, 0.9, 6.5, 48.0, 1.1e4, 3e7})
     for (const double step : {1.0, 2.0, 5.0}) {
       const double unit = step * std::pow(10.0, std::floor(std::log10(scale)) - 1.0);
       std::vector<double> ticks;
@@ -146,6 +148,24 @@ TEST(ReportFormat, TickLabelsShortInOneNotationPerAxis) {
       for (const std::string& t : format_ticks(ticks))
         EXPECT_LE(t.size(), kMaxTickChars) << "'" << t << "' at scale " << scale << ", step " << unit;
     }
+}
+
+// --- plot ranges ------------------------------------------------------------------------------
+
+TEST(ReportPlotRange, RoundOffSeriesAreZeroAndSaySo) {
+  // cases/03_wagner: CY and CFy reach 6.6e-9, Cn 8.8e-8, Croll 3.7e-6 against CL 0.89.
+  const double threshold = roundoff_threshold(0.89);
+  EXPECT_EQ(threshold, kRoundOffCoefficient);
+  EXPECT_TRUE(is_roundoff({2.2e-18, -5.6e-13, 6.58e-9, -3e-9}, threshold));
+  EXPECT_FALSE(is_roundoff({0.0, 8.8e-8}, threshold)) << "Cn of the Wagner case is a (small) value";
+  EXPECT_FALSE(is_roundoff({}, threshold)) << "no data is no statement";
+  EXPECT_TRUE(is_roundoff({kNan, 1e-12}, threshold)) << "gaps are ignored";
+  EXPECT_FALSE(is_roundoff({1e-12, std::numeric_limits<double>::infinity()}, threshold));
+  EXPECT_EQ(roundoff_text("CY", threshold), "0 (|CY| < 1e-8)");
+  // A body with large coefficients: the relative bound takes over.
+  EXPECT_DOUBLE_EQ(roundoff_threshold(5.0), kRoundOffCoefficient);
+  EXPECT_DOUBLE_EQ(roundoff_threshold(5e2 * 1e2), 5e4 * kRoundOffRelative);
+  EXPECT_EQ(roundoff_text("CT", roundoff_threshold(5e4)), "0 (|CT| < 5e-5)");
 }
 
 // --- encoding ---------------------------------------------------------------------------------
