@@ -367,7 +367,40 @@ class PlotBook {
     spec["range"] = value_range ? Json::array({value_range->first, value_range->second}) : Json(nullptr);
     spec["group"] = group;
     plots_[p.id] = std::move(spec);
+    series_[p.id] = {series, zero};
     return p;
+  }
+
+  /// Leaves the start transient of plot `p` out of its default y range when it is a spike
+  /// (range_after_start: leading points up to x_max), the page's "Show the start" button bringing
+  /// it back; `x_name` and `x_unit` say where it ends ("t", " s"). Not for plots on a fixed axis.
+  void exclude_start(Plot& p, double x_max, const std::string& x_name, const std::string& x_unit) {
+    Json& spec = plots_[p.id];
+    if (!spec["range"].is_null() || !std::isfinite(x_max)) return;
+    const auto& [series, zero] = series_[p.id];
+    std::vector<std::vector<double>> zeros;
+    zeros.reserve(series.size());
+    std::vector<CurveData> curves;
+    for (std::size_t k = 0; k < series.size(); ++k) {
+      const Series& s = series[k];
+      if (!s.visible) continue;
+      const bool is_zero = k < zero.size() && !zero[k].empty();
+      zeros.emplace_back(is_zero ? std::vector<double>(s.y.size(), 0.0) : std::vector<double>{});
+      curves.push_back({&s.x, is_zero ? &zeros.back() : &s.y});
+    }
+    const std::optional<StartRange> range = range_after_start(curves, x_max, kRoundOffCoefficient);
+    if (!range) return;
+    std::size_t steps = 0;
+    for (const CurveData& c : curves)
+      steps = std::max<std::size_t>(
+          steps, std::count_if(c.x->begin(), c.x->end(), [&](double x) { return x <= range->x_end; }));
+    p.start_toggle = "Show the start";
+    p.start_title = "The y axis leaves out the start: " + x_name + " \u2264 " + format_significant(range->x_end, 4) +
+                    x_unit + (steps == 1 ? " (the first step)" : " (the first " + std::to_string(steps) + " steps)") +
+                    ", where its spike reaches " + format_significant(range->extreme, 3) +
+                    "; the x axis covers the whole run.";
+    spec["start"] = {
+        {"view", Json::array({range->lo, range->hi})}, {"show", p.start_toggle}, {"hide", "Hide the start"}};
   }
 
   /// Fixes the x axis of plot `id` to [lo, hi] (time histories start at t = 0).
@@ -392,6 +425,7 @@ class PlotBook {
   int downloads_count_ = 0;
   Json plots_ = Json::object();
   Json downloads_ = Json::object();
+  std::map<std::string, std::pair<std::vector<Series>, std::vector<std::string>>> series_;  // for exclude_start
 };
 
 /// CSV text of a table (header and cell texts; numeric cells hold their full-precision value
@@ -793,6 +827,11 @@ class Builder {
         t1 = std::max(t1, r.run.loads.time.back());
       }
     if (std::isfinite(t0) && t1 > 0.0 && t0 >= 0.0 && t0 <= kStartFraction * t1) book_.set_x_range(p.id, 0.0, t1);
+    double start_end = -INFINITY;  // the longest start transient of the runs
+    for (const RunData& r : runs_)
+      if (const std::size_t k = start_transient_rows(r.run.loads.time.size()); k > 0)
+        start_end = std::max(start_end, r.run.loads.time[k - 1]);
+    book_.exclude_start(p, start_end, "t", " s");
     return p;
   }
 
@@ -1446,6 +1485,7 @@ class Builder {
       std::vector<Series> series;
       const snapshot::ReferenceCurve* first = nullptr;
       double x_lo = INFINITY, x_hi = -INFINITY;
+      double start_end = -INFINITY;  // the measured curves' start transient
       std::vector<std::string> sources;
       for (std::size_t ri = 0; ri < runs_.size(); ++ri) {
         const RunData& r = runs_[ri];
@@ -1465,6 +1505,9 @@ class Builder {
           Series s;
           s.label = c.measured_label.empty() ? (single() ? "upanel " + c.against : r.label)
                                              : (single() ? c.measured_label : r.label + ": " + c.measured_label);
+          if (const std::size_t k = start_transient_rows(m->first.size()); k > 0 && c.x_scale > 0.0) {
+            start_end = std::max(start_end, c.x_scale * m->first[k - 1] + c.x_offset);
+          }
           s.colour = palette(ri);
           s.width = 1.5;
           for (std::size_t i = 0; i < m->first.size(); ++i) {
@@ -1495,6 +1538,7 @@ class Builder {
       Plot p = book_.add(name, first->x_label, first->y_label, series,
                          (single() ? runs_[0].label : std::string("comparison")) + "_validation_" + name, "validation",
                          std::nullopt, note);
+      book_.exclude_start(p, start_end, first->x_label.substr(0, first->x_label.find(' ')), "");
       p.wide = true;
       v_.validation_plots.push_back(std::move(p));
     }

@@ -123,6 +123,8 @@ mus::data plot_data(const Plot& p) {
   put(d, "note", p.note);
   put(d, "file", p.file);
   d.set("wide", p.wide);
+  put(d, "start_toggle", p.start_toggle);
+  put(d, "start_title", p.start_title);
   return d;
 }
 

@@ -42,6 +42,10 @@ struct Plot {
   std::string note;   ///< one line under the plot ("" = none)
   std::string file;   ///< CSV download file name
   bool wide = false;  ///< spans the full width of the grid
+  /// The default y range leaves out the start transient: the button that shows it ("" = none)
+  /// and its tooltip (what is left out and how far the spike reaches).
+  std::string start_toggle;
+  std::string start_title;
 };
 
 /// Plots shown together (one body's coefficients); zoom is synchronised within a group.

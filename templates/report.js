@@ -1,5 +1,5 @@
 // upanel report: plot set-up from the page's data (CSV text and options made by the report
-// code), CSV downloads, legends with series toggles, print sizing.
+// code), CSV downloads, legends with series toggles, the start-transient toggle, print sizing.
 // Numbers are formatted by the report code (tables, captions, legends); the ticks and hover
 // read-outs dygraphs chooses at run time get report/format.cpp's rules, ported below.
 (function () {
@@ -251,7 +251,11 @@
     hidden.style.display = 'none';
     element.parentNode.appendChild(hidden);
     var legend = null;
-    var state = { fitting: 0 };
+    var state = { showStart: false, fitting: 0 };
+    var defaultRange = function () {
+      if (spec.range) return spec.range;
+      return spec.start && !state.showStart ? spec.start.view : null;
+    };
     element.innerHTML = '';
     var readoutDigits = spec.readout_digits || 4, readoutXDigits = spec.readout_x_digits || 6;
     var options = {
@@ -261,7 +265,7 @@
       colors: spec.colours,
       visibility: spec.visibility,
       series: series,
-      valueRange: spec.range,
+      valueRange: defaultRange(),
       dateWindow: spec.x_range || null,
       connectSeparatedPoints: true,
       highlightCircleSize: 3,
@@ -297,10 +301,29 @@
         ctx.rect(area.x, area.y, area.w, area.h);
         ctx.clip();
       },
+      // Double-click restores the plot's own ranges (the whole run in x; the run after its
+      // start, or the full range, as the toggle has it), not dygraphs' bare autoscale.
+      interactionModel: Object.assign({}, Dygraph.defaultInteractionModel, {
+        dblclick: function (event, graph, context) {
+          if (context.cancelNextDblclick) { context.cancelNextDblclick = false; return; }
+          if (event.altKey || event.shiftKey) return;
+          graph.updateOptions({ dateWindow: spec.x_range || null, valueRange: defaultRange() });
+        }
+      }),
       animatedZooms: false
     };
     var graph = new Dygraph(element, parsed.rows, options);
     legend = buildLegend(document.getElementById(id + '-legend'), labels, spec, graph);
+    var toggle = document.querySelector('button[data-range-toggle="' + id + '"]');
+    if (toggle && spec.start) {
+      toggle.hidden = false;
+      toggle.addEventListener('click', function () {
+        state.showStart = !state.showStart;
+        toggle.textContent = state.showStart ? spec.start.hide : spec.start.show;
+        toggle.setAttribute('aria-pressed', state.showStart ? 'true' : 'false');
+        graph.updateOptions({ valueRange: defaultRange() });
+      });
+    }
     graphs.push({ graph: graph, group: spec.group, id: id });
   }
 

@@ -1,6 +1,6 @@
 // Evaluated after the load event (report_browser_test, PlotsReadable...): where every plot's
-// titles and tick labels are drawn, the round-off labels, and the page's tick rule on the test's
-// table.
+// titles and tick labels are drawn, the round-off labels, what the start toggle and a double-click
+// do to the y range, and the page's tick rule on the test's table.
 (async function () {
   const wait = (ms) => new Promise((resolve) => setTimeout(resolve, ms));
   await wait(500);  // tick-label boxes are fitted after the first draw
@@ -43,6 +43,23 @@
       y_range: g.yAxisRange(),
       x_range: g.xAxisRange()
     };
+    const toggle = figure ? figure.querySelector('button[data-range-toggle]') : null;
+    if (toggle) {
+      entry.toggle = { shown: !toggle.hidden && toggle.offsetWidth > 0, text: toggle.textContent };
+      toggle.click();
+      await wait(30);
+      entry.toggle.full_range = g.yAxisRange();
+      entry.toggle.pressed_text = toggle.textContent;
+      // A zoom, then a double-click: back to the whole run with the range the toggle chose.
+      g.updateOptions({ dateWindow: [entry.x_range[0], 0.5 * (entry.x_range[0] + entry.x_range[1])], valueRange: [lo, lo + 1e-3 * (hi - lo)] });
+      for (const canvas of div.querySelectorAll('canvas'))
+        canvas.dispatchEvent(new MouseEvent('dblclick', { bubbles: true, cancelable: true, clientX: 5, clientY: 5 }));
+      await wait(30);
+      entry.toggle.after_dblclick = { y: g.yAxisRange(), x: g.xAxisRange() };
+      toggle.click();
+      await wait(30);
+      entry.toggle.restored_range = g.yAxisRange();
+    }
     out.plots.push(entry);
   }
   // The page's tick rule on the test's table (the test compares with report/format.cpp).

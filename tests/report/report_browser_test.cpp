@@ -384,7 +384,7 @@ std::vector<std::vector<double>> tick_table() {
 }
 
 TEST(ReportBrowser, PlotsReadableAtTwoWidths) {
-  // An impulsive start: CY zero to round-off.
+  // An impulsive start: a lift spike at step 1, CY zero to round-off.
   const std::string root = test_root();
   const std::string dir = root + "/wagner";
   solve_into(wagner_spec(0.25, 24), dir);
@@ -411,7 +411,7 @@ TEST(ReportBrowser, PlotsReadableAtTwoWidths) {
     EXPECT_EQ(p["width"].get<int>(), width);
 
     // Titles never over tick labels; tick labels short and on one line.
-    int zero_labels = 0;
+    int toggles = 0, zero_labels = 0;
     ASSERT_GE(p["plots"].size(), 9u);
     for (const Json& plot : p["plots"]) {
       const std::string name = plot["title"].get<std::string>();
@@ -436,7 +436,25 @@ TEST(ReportBrowser, PlotsReadableAtTwoWidths) {
         EXPECT_EQ(plot["data_range"][1].get<double>(), 0.0) << "drawn as zero";
       }
       zero_labels += legend.find(" < 1e-8)") != std::string::npos ? 1 : 0;
+      // The start transient: out of the default range, one click brings it back, another hides it.
+      if (!plot.contains("toggle")) continue;
+      ++toggles;
+      const Json& t = plot["toggle"];
+      EXPECT_TRUE(t["shown"].get<bool>()) << name << ": toggle hidden";
+      EXPECT_EQ(t["text"], "Show the start");
+      EXPECT_EQ(t["pressed_text"], "Hide the start");
+      const double data_lo = plot["data_range"][0].get<double>(), data_hi = plot["data_range"][1].get<double>();
+      const auto covers = [&](const Json& range) {
+        return range[0].get<double>() <= data_lo && range[1].get<double>() >= data_hi;
+      };
+      EXPECT_FALSE(covers(plot["y_range"])) << name << ": the default range " << plot["y_range"].dump()
+                                            << " shows the spike of " << plot["data_range"].dump();
+      EXPECT_TRUE(covers(t["full_range"])) << name << ": 'Show the start' gives " << t["full_range"].dump();
+      EXPECT_TRUE(covers(t["after_dblclick"]["y"])) << name << ": a double-click keeps the full range";
+      EXPECT_EQ(t["after_dblclick"]["x"], plot["x_range"]) << name << ": a double-click restores the whole run";
+      EXPECT_EQ(t["restored_range"], plot["y_range"]) << name << ": 'Hide the start' restores the default";
     }
+    EXPECT_GE(toggles, 3) << "CL, CFz and the validation curve start with a spike at least";
     EXPECT_GE(zero_labels, 2) << "CY and CFy are zero to round-off";
 
     // The page labels ticks as report/format.cpp does.
@@ -444,8 +462,8 @@ TEST(ReportBrowser, PlotsReadableAtTwoWidths) {
     for (std::size_t i = 0; i < table.size(); ++i)
       EXPECT_EQ(p["ticks"][i].get<std::vector<std::string>>(), report::format_ticks(table[i])) << Json(table[i]).dump();
 
-    std::printf("window %d px: %zu plots, %d round-off labels\n  screenshot %s\n", width, p["plots"].size(),
-                zero_labels, o.screenshot.c_str());
+    std::printf("window %d px: %zu plots, %d with a start toggle, %d round-off labels\n  screenshot %s\n", width,
+                p["plots"].size(), toggles, zero_labels, o.screenshot.c_str());
   }
 }
 

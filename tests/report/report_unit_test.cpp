@@ -168,6 +168,77 @@ TEST(ReportPlotRange, RoundOffSeriesAreZeroAndSaySo) {
   EXPECT_EQ(roundoff_text("CT", roundoff_threshold(5e4)), "0 (|CT| < 5e-5)");
 }
 
+TEST(ReportPlotRange, StartTransientIsTheFirstFivePercentOfTheSteps) {
+  EXPECT_EQ(start_transient_rows(1), 0u) << "a steady run";
+  EXPECT_EQ(start_transient_rows(2), 0u);
+  EXPECT_EQ(start_transient_rows(3), 1u);
+  EXPECT_EQ(start_transient_rows(24), 1u);
+  EXPECT_EQ(start_transient_rows(50), 2u) << "the Wagner case: steps 1 and 2, as sweep.csv leaves out";
+  EXPECT_EQ(start_transient_rows(144), 7u);
+}
+
+/// Relative tolerance of a computed range bound against the figures worked out by hand.
+constexpr double kRangeTolerance = 1e-12;
+
+TEST(ReportPlotRange, DefaultRangeLeavesOutTheImpulsiveStartsSpike) {
+  // The Wagner case's CD: 0.225 at step 1, then 0.0121 falling to 0.0015. The transient window
+  // (x_max) holds two steps; only the first is a spike.
+  const std::vector<double> t{0.2, 0.4, 0.6, 0.8, 1.0, 1.2};
+  const std::vector<double> cd{0.225, 0.0121, 0.0105, 0.0060, 0.0030, 0.0015};
+  const auto range = range_after_start({{&t, &cd}}, 0.4, kRoundOffCoefficient);
+  ASSERT_TRUE(range.has_value());
+  EXPECT_EQ(range->x_end, 0.2) << "step 2 belongs to the run";
+  const double height = (0.0121 - 0.0015) * (1.0 + 2.0 * kRangePad);
+  const double centre = 0.5 * (0.0121 + 0.0015);
+  EXPECT_NEAR(range->lo, centre - 0.5 * height, kRangeTolerance);
+  EXPECT_NEAR(range->hi, centre + 0.5 * height, kRangeTolerance);
+  EXPECT_EQ(range->extreme, 0.225);
+
+  // Wagner's CL: 0.89 at step 1, 0.31 at step 2 (Wagner's half of the final lift), rising to
+  // 0.54: the dip at step 2 is the run's, only the spike is left out.
+  const std::vector<double> cl{0.892, 0.314, 0.335, 0.41, 0.48, 0.536};
+  const auto lift = range_after_start({{&t, &cl}}, 0.4, kRoundOffCoefficient);
+  ASSERT_TRUE(lift.has_value());
+  EXPECT_EQ(lift->x_end, 0.2);
+  EXPECT_LT(lift->lo, 0.314);
+
+  // A start within kSpikeRatio of the rest is shown: nothing to leave out.
+  const std::vector<double> gentle{0.013, 0.0121, 0.0105, 0.0060, 0.0030, 0.0015};
+  EXPECT_FALSE(range_after_start({{&t, &gentle}}, 0.4, kRoundOffCoefficient).has_value());
+  // Everything at round-off: no default range of its own (a fixed axis).
+  const std::vector<double> noise{3e-15, -1e-16, 2e-16, 0.0, 1e-16, -2e-16};
+  EXPECT_FALSE(range_after_start({{&t, &noise}}, 0.4, kRoundOffCoefficient).has_value());
+  // Peeling stops before the last point: something must remain.
+  const std::vector<double> t2{0.2, 0.4};
+  const std::vector<double> two{0.9, 0.1};
+  EXPECT_EQ(range_after_start({{&t2, &two}}, 0.4, kRoundOffCoefficient)->x_end, 0.2);
+
+  // A sphere's drag: a spike of 6.55, then round-off; drawn flat on a band around zero.
+  const std::vector<double> sphere{6.55, -2e-16, 1.6e-16, 1e-17, -3e-17, 2e-16};
+  const auto flat = range_after_start({{&t, &sphere}}, 0.4, kRoundOffCoefficient);
+  ASSERT_TRUE(flat.has_value());
+  EXPECT_EQ(flat->x_end, 0.2);
+  EXPECT_NEAR(flat->hi, 0.5 * kMinRangeFraction * 6.55, kRangeTolerance);
+  EXPECT_NEAR(flat->lo, -flat->hi, kRangeTolerance);
+
+  // Constant after the start: a band of kMinRangeFraction of the level.
+  const std::vector<double> level{0.9, 0.5, 0.5, 0.5, 0.5, 0.5};
+  const auto band = range_after_start({{&t, &level}}, 0.4, kRoundOffCoefficient);
+  ASSERT_TRUE(band.has_value());
+  EXPECT_NEAR(band->hi - band->lo, kMinRangeFraction * 0.5, kRangeTolerance);
+
+  // Two runs (two time steps), each judged against itself within the longer of their windows
+  // (one step each: t <= 0.2): the finer run's spike at t = 0.1 goes; gaps are skipped.
+  const std::vector<double> t3{0.1, 0.2, 0.3, 0.4, 0.5, 0.6};
+  const std::vector<double> cd3{0.45, kNan, 0.0130, 0.0100, 0.0080, 0.0060};
+  const auto both = range_after_start({{&t, &cd}, {&t3, &cd3}}, 0.2, kRoundOffCoefficient);
+  ASSERT_TRUE(both.has_value());
+  EXPECT_EQ(both->x_end, 0.2);
+  EXPECT_GT(both->hi, 0.0130);
+  EXPECT_LT(both->hi, 0.0140);
+  EXPECT_EQ(both->extreme, 0.45);
+}
+
 // --- encoding ---------------------------------------------------------------------------------
 
 TEST(ReportSpectrum, HarmonicsOfAKnownSignalOverItsLastPeriod) {
