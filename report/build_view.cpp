@@ -21,7 +21,6 @@
 #include "report/plot_range.hpp"
 #include "report/spectrum.hpp"
 #include "solver/snapshot/diagnostics.hpp"
-#include "solver/snapshot/vtp.hpp"
 
 namespace upanel::report {
 namespace fs = std::filesystem;
@@ -1653,30 +1652,7 @@ class Builder {
 
   void view3d() {
     if (!single() || !o_.three_d_view) return;
-    const RunData& r = runs_[0];
-    if (r.last_snapshot.empty()) return;
-    try {
-      const snapshot::Snapshot snapshot = snapshot::read_vtp(r.last_snapshot);
-      // Coloured over the whole run, as the frames are: the view and the frame strip agree.
-      ColourRangeSamples cp;
-      const bool shown = snapshot.num_faces() <= o_.view3d.max_panels;
-      for (const std::string& file : r.snapshots) {
-        if (!shown || file == r.last_snapshot) continue;
-        try {
-          add_cp_samples(cp, snapshot::read_vtp(file));
-        } catch (const std::exception& e) {
-          warnings_.push_back("3-D view colour range without " + file + ": " + e.what());
-        }
-      }
-      add_cp_samples(cp, snapshot);
-      v_.view3d = make_view3d(snapshot, o_.view3d, cp.range());
-      if (!v_.view3d)
-        warnings_.push_back(r.last_snapshot + ": " + std::to_string(snapshot.num_faces()) +
-                            " panels, more than the 3-D view takes (" + std::to_string(o_.view3d.max_panels) +
-                            "); no 3-D view");
-    } catch (const std::exception& e) {
-      warnings_.push_back(std::string("no 3-D view: ") + e.what());
-    }
+    v_.view3d = make_run_view3d(runs_[0].snapshots, o_.view3d, warnings_);
     if (v_.view3d) toc("view3d", "3-D view");
   }
 

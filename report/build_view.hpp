@@ -18,7 +18,7 @@ struct BuildOptions {
   std::string generated_utc;                           ///< ISO 8601 time the report is generated
   std::uintmax_t max_inline_video_bytes = 20'000'000;  ///< per report, over all runs
   int strip_frames = 6;                                ///< thumbnails between the first and the last frame
-  bool three_d_view = true;                            ///< single-run reports: interactive view of the last snapshot
+  bool three_d_view = true;                            ///< single-run reports: interactive view of the snapshots
   View3DOptions view3d;
   /// sweep.csv of the sweep whose members are the runs (docs/sweeps.md), or "": adds the sweep's
   /// table and its loads against the swept values.

@@ -290,6 +290,10 @@ mus::data view_data(const ReportView& v, const Assets& a) {
     put(x, "gradient", v.view3d->gradient);
     put(x, "clip_note", v.view3d->clip_note);
     put(x, "data_json", v.view3d->data_json);
+    x.set("has_steps", v.view3d->snapshots > 1);
+    x.set("last_index", std::to_string(std::max(0, v.view3d->snapshots - 1)));
+    put(x, "step_label", v.view3d->step_label);
+    put(x, "steps_note", v.view3d->steps_note);
     mus::data ticks{mus::data::type::list};
     for (const Tick& t : v.view3d->ticks) {
       mus::data y;

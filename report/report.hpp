@@ -28,7 +28,7 @@ struct ReportOptions {
   std::uintmax_t max_inline_video_bytes = 20'000'000;
   /// Frames in the frame strip between the first and the last (full PNGs, ~200 kB each at 1280x720).
   int strip_frames = 6;
-  /// Single-run reports: an interactive WebGL view of the last snapshot (needs libjs-three).
+  /// Single-run reports: an interactive WebGL view of the snapshots (needs libjs-three).
   bool three_d_view = true;
   View3DOptions view3d;
   /// A comparison of a sweep's members: its sweep.csv (BuildOptions::sweep_table), or "".

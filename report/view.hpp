@@ -105,16 +105,20 @@ struct Tick {
   std::string position;  ///< CSS left offset ("25.0%")
 };
 
-/// The interactive 3-D view of the final snapshot (three.js).
+/// The interactive 3-D view of a run's snapshots (three.js); it opens at the last.
 struct View3D {
-  std::string caption;
+  std::string caption;      ///< of the last snapshot; the page shows each snapshot's own as it steps
   std::string field_label;  ///< colour bar title, e.g. "Cp"
   std::string gradient;     ///< CSS linear-gradient of the colour bar
   std::vector<Tick> ticks;  ///< low end first; a clipped end's label starts with "≤" or "≥"
   /// "" when every panel lies within the range; else how many panels lie beyond it and how far
   /// ("Beyond the colour range, drawn in its end colours: 22 panels below -1.62 (lowest -40.2).")
-  std::string clip_note;
-  std::string data_json;  ///< geometry as base64 Float32/Uint8 arrays (report/view3d.cpp)
+  std::string clip_note;   ///< of the last snapshot, as caption
+  std::string data_json;   ///< geometry as base64 Float32/Int32/Uint8 arrays (report/view3d.cpp)
+  int snapshots = 1;       ///< snapshots the view steps through
+  std::string step_label;  ///< "t = 10 s (step 50)": the last snapshot's, as the view opens
+  /// "" when every snapshot of the run is embedded; else which ones are ("11 of the 51 snapshots, ...").
+  std::string steps_note;
 };
 
 /// An entry of the table of contents.

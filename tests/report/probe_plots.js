@@ -1,6 +1,6 @@
 // Evaluated after the load event (report_browser_test, PlotsReadable...): where every plot's
 // titles and tick labels are drawn, the round-off labels, what the start toggle and a double-click
-// do to the y range, and the page's tick rule on the test's table.
+// do to the y range, the page's tick rule on the test's table, and the 3-D view stepping.
 (async function () {
   const wait = (ms) => new Promise((resolve) => setTimeout(resolve, ms));
   await wait(500);  // tick-label boxes are fitted after the first draw
@@ -13,7 +13,7 @@
   const labels = (div, axis) =>
     Array.from(div.querySelectorAll('.dygraph-axis-label-' + axis)).map((e) => ({ text: e.textContent, box: textBox(e) }));
   const out = { errors: window.__upanelProbe ? window.__upanelProbe.errors.slice() : ['probe_init.js did not run'],
-                plots: [], ticks: [], width: window.innerWidth };
+                plots: [], ticks: [], view: null, width: window.innerWidth };
   const report = window.upanelReport;
   if (!report || !report.plots) {
     out.errors.push('window.upanelReport.plots missing');
@@ -65,5 +65,44 @@
   // The page's tick rule on the test's table (the test compares with report/format.cpp).
   out.ticks = (window.__upanelTickTable || []).map((values) => report.formatTicks(values));
 
+  // 3-D view: to the first snapshot, one step on, and back to the last.
+  const view = window.upanelView3d;
+  const slider = document.getElementById('view3d-step');
+  if (view && slider) {
+    const canvas = document.querySelector('#view3d-canvas canvas');
+    const picture = () => {
+      const copy = document.createElement('canvas');
+      copy.width = canvas.width;
+      copy.height = canvas.height;
+      const ctx = copy.getContext('2d');
+      ctx.drawImage(canvas, 0, 0);
+      const pixels = ctx.getImageData(0, 0, copy.width, copy.height).data;
+      let sum = 0, coloured = 0;
+      for (let i = 0; i < pixels.length; i += 4) {
+        sum = (sum * 31 + pixels[i] * 7 + pixels[i + 1] * 3 + pixels[i + 2]) % 1000000007;
+        if (pixels[i] < 235 || pixels[i + 1] < 235 || pixels[i + 2] < 235) coloured++;
+      }
+      return { hash: sum, coloured: coloured / (pixels.length / 4) };
+    };
+    const state = () => Object.assign({
+      index: view.current(),
+      slider: slider.value,
+      time: document.getElementById('view3d-time').textContent,
+      caption: document.getElementById('view3d-caption').textContent
+    }, picture());
+    const note = document.querySelector('.view3d-steps-note');
+    out.view = { count: view.count, slider_max: slider.max, steps_note: note ? note.textContent : '', last: state() };
+    slider.value = '0';
+    slider.dispatchEvent(new Event('input', { bubbles: true }));
+    await wait(100);
+    out.view.first = state();
+    document.querySelector('.view3d-steps button[data-step="1"]').click();
+    await wait(100);
+    out.view.next = state();
+    slider.value = String(view.count - 1);
+    slider.dispatchEvent(new Event('input', { bubbles: true }));
+    await wait(100);
+    out.view.back = state();
+  }
   return out;
 })()

@@ -37,6 +37,9 @@ constexpr int kMinSeriesPixels = 60;
 /// The 3-D view covers at least this fraction of its canvas with non-white pixels (the bodies
 /// framed to fill most of the view cover ~20 %).
 constexpr double kMinViewCoverage = 0.02;
+/// A snapshot's bodies alone, without the wake, cover at least this fraction (the AR-6 wing at
+/// its first step covers ~1.4 % of a 1100 px wide view framed for every snapshot).
+constexpr double kMinBodyCoverage = 0.005;
 /// HAVE_CURRENT_DATA: the browser decoded at least the first frame.
 constexpr int kVideoDecoded = 2;
 
@@ -383,12 +386,15 @@ std::vector<std::vector<double>> tick_table() {
   return table;
 }
 
-TEST(ReportBrowser, PlotsReadableAtTwoWidths) {
-  // An impulsive start: a lift spike at step 1, CY zero to round-off.
+TEST(ReportBrowser, PlotsReadableAtTwoWidthsAnd3DViewSteps) {
+  // An impulsive start (a lift spike at step 1; CY zero to round-off) written every step: 24
+  // snapshots, of which the view embeds 10.
   const std::string root = test_root();
   const std::string dir = root + "/wagner";
   solve_into(wagner_spec(0.25, 24), dir);
-  const report::ReportResult r = report::write_report({dir}, "", options());
+  report::ReportOptions ro = options();
+  ro.view3d.max_snapshots = 10;
+  const report::ReportResult r = report::write_report({dir}, "", ro);
   for (const std::string& w : r.warnings) ADD_FAILURE() << "warning: " << w;
   ASSERT_TRUE(fs::exists(UPANEL_CHROMIUM)) << UPANEL_CHROMIUM << " not found: install the Debian package chromium";
   const std::vector<std::vector<double>> table = tick_table();
@@ -462,8 +468,27 @@ TEST(ReportBrowser, PlotsReadableAtTwoWidths) {
     for (std::size_t i = 0; i < table.size(); ++i)
       EXPECT_EQ(p["ticks"][i].get<std::vector<std::string>>(), report::format_ticks(table[i])) << Json(table[i]).dump();
 
-    std::printf("window %d px: %zu plots, %d with a start toggle, %d round-off labels\n  screenshot %s\n", width,
-                p["plots"].size(), toggles, zero_labels, o.screenshot.c_str());
+    // The 3-D view steps through 10 of the 24 snapshots, from the last.
+    const Json& v = p["view"];
+    ASSERT_TRUE(v.is_object()) << "no 3-D view stepping";
+    EXPECT_EQ(v["count"], 10);
+    EXPECT_EQ(v["slider_max"], "9");
+    EXPECT_EQ(v["steps_note"].get<std::string>().rfind("10 of the run's 24 snapshots", 0), 0u) << v["steps_note"];
+    EXPECT_EQ(v["last"]["index"], 9);
+    EXPECT_EQ(v["last"]["time"], "t = 6 s (step 24)");
+    EXPECT_EQ(v["first"]["index"], 0);
+    EXPECT_EQ(v["first"]["time"], "t = 0.25 s (step 1)");
+    EXPECT_EQ(v["first"]["caption"].get<std::string>().rfind("t = 0.25 s (step 1): ", 0), 0u) << v["first"]["caption"];
+    EXPECT_NE(v["first"]["hash"], v["last"]["hash"]) << "the first snapshot looks the same as the last";
+    EXPECT_GE(v["first"]["coloured"].get<double>(), kMinBodyCoverage);
+    EXPECT_EQ(v["next"]["index"], 1);
+    EXPECT_NE(v["next"]["time"], v["first"]["time"]);
+    EXPECT_EQ(v["back"]["time"], v["last"]["time"]);
+    EXPECT_EQ(v["back"]["hash"], v["last"]["hash"]) << "back at the last snapshot, the same picture";
+    std::printf(
+        "window %d px: %zu plots, %d with a start toggle, %d round-off labels; 3-D view %d snapshots\n  screenshot "
+        "%s\n",
+        width, p["plots"].size(), toggles, zero_labels, v["count"].get<int>(), o.screenshot.c_str());
   }
 }
 

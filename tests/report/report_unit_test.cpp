@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -14,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "common/base64.hpp"
 #include "fixtures.hpp"
 #include "png.hpp"
 #include "report/build_view.hpp"
@@ -743,27 +746,55 @@ TEST(ReportPage, RunKilledBeforeItsFirstStepStillGetsAReport) {
 
 // --- 3-D view ---------------------------------------------------------------------------------------
 
-TEST(ReportView3D, TrianglesColoursAndEdgesMatchTheSnapshot) {
+/// A base64 field of the view's data as values of type T.
+template <typename T>
+std::vector<T> decoded(const nlohmann::json& field) {
+  std::vector<unsigned char> bytes;
+  EXPECT_TRUE(decode_base64(field.get<std::string>(), bytes));
+  std::vector<T> out(bytes.size() / sizeof(T));
+  if (!out.empty()) std::memcpy(out.data(), bytes.data(), out.size() * sizeof(T));
+  return out;
+}
+
+TEST(ReportView3D, PanelsColoursAndWakeMatchTheSnapshot) {
   snapshot::Snapshot s;
-  s.vertices.resize(5, 3);
-  s.vertices << 0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0, 2, 0, 0;
+  s.vertices.resize(6, 3);
+  s.vertices << 0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0, 2, 0, 0, 3, 0, 0;
   s.faces.resize(3, 4);
-  s.faces << 0, 1, 2, 3,  // body quad
-      1, 4, 2, -1,        // body triangle
-      0, 1, 2, 3;         // wake quad
+  s.faces << 1, 4, 2, -1,  // wake triangle first: the view's meshes are its own, indexed from 0
+      0, 1, 2, 3,          // body quad
+      1, 4, 2, -1;         // body triangle
   s.kind.resize(3);
-  s.kind << 0, 0, 1;
+  s.kind << 1, 0, 0;
   s.cp.resize(3);
-  s.cp << -1.0, 0.5, 0.0;
+  s.cp << 0.0, -1.0, 0.5;
   s.time = 1.5;
   s.step = 3;
   const std::optional<View3D> v = make_view3d(s, View3DOptions{});
   ASSERT_TRUE(v.has_value());
   const nlohmann::json j = nlohmann::json::parse(v->data_json);
-  EXPECT_EQ(j["body"]["vertices"], 9);  // 2 + 1 triangles
-  EXPECT_EQ(j["wake"]["vertices"], 6);
-  EXPECT_EQ(j["edges"]["vertices"], 14);  // (4 + 3) edges, 2 vertices each
-  EXPECT_EQ(j["body"]["colours"].get<std::string>().size(), base64(std::string(27, 'x')).size());
+  ASSERT_EQ(j["snapshots"].size(), 1u);
+  const nlohmann::json& snap = j["snapshots"][0];
+  // Body: vertices 0, 1, 2, 3, 4 in order of first use; the quad and the triangle.
+  EXPECT_EQ(snap["body"]["vertices"], 5);
+  EXPECT_EQ(decoded<float>(snap["body"]["positions"]),
+            (std::vector<float>{0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0, 2, 0, 0}));
+  EXPECT_EQ(decoded<std::int32_t>(j["meshes"][snap["body"]["mesh"].get<int>()]["faces"]),
+            (std::vector<std::int32_t>{0, 1, 2, 3, 1, 4, 2, -1}));
+  // Cp -1 is the low end of the range (palette entry 0, coolwarm's blue), 0.5 the high end.
+  EXPECT_EQ(decoded<unsigned char>(snap["body"]["colours"]), (std::vector<unsigned char>{0, 255}));
+  const std::vector<unsigned char> palette = decoded<unsigned char>(j["palette"]);
+  ASSERT_EQ(palette.size(), 256u * 3u);
+  EXPECT_EQ((std::vector<int>{palette[0], palette[1], palette[2]}), (std::vector<int>{59, 76, 192}));
+  EXPECT_EQ((std::vector<int>{palette[765], palette[766], palette[767]}), (std::vector<int>{180, 4, 38}));
+  // Wake: its own vertices 1, 4, 2.
+  EXPECT_EQ(snap["wake"]["panels"], 1);
+  EXPECT_EQ(decoded<float>(snap["wake"]["positions"]), (std::vector<float>{1, 0, 0, 2, 0, 0, 1, 1, 0}));
+  EXPECT_EQ(decoded<std::int32_t>(snap["wake"]["faces"]), (std::vector<std::int32_t>{0, 1, 2, -1}));
+  EXPECT_TRUE(j["edges"].get<bool>());
+  EXPECT_EQ(snap["label"], "t = 1.5 s (step 3)");
+  EXPECT_EQ(v->step_label, "t = 1.5 s (step 3)");
+  EXPECT_EQ(v->snapshots, 1);
   EXPECT_EQ(v->ticks.front().label, "-1");
   EXPECT_EQ(v->ticks.front().position, "0.0%");
   EXPECT_EQ(v->ticks[2].label, "0");
@@ -771,6 +802,18 @@ TEST(ReportView3D, TrianglesColoursAndEdgesMatchTheSnapshot) {
   View3DOptions small;
   small.max_panels = 2;
   EXPECT_FALSE(make_view3d(s, small).has_value());
+  small = View3DOptions{};
+  small.max_edge_panels = 1;
+  EXPECT_FALSE(nlohmann::json::parse(make_view3d(s, small)->data_json)["edges"].get<bool>());
+}
+
+TEST(ReportView3D, ChoosesSnapshotsEvenlyWithFirstAndLast) {
+  using V = std::vector<std::size_t>;
+  EXPECT_EQ(choose_snapshots(3, 24), (V{0, 1, 2}));
+  EXPECT_EQ(choose_snapshots(11, 5), (V{0, 3, 5, 8, 10}));
+  EXPECT_EQ(choose_snapshots(101, 3), (V{0, 50, 100}));
+  EXPECT_EQ(choose_snapshots(7, 1), (V{6})) << "one snapshot: the last";
+  EXPECT_EQ(choose_snapshots(0, 4), V{});
 }
 
 /// A flat n x n grid of unit body quads with a smooth Cp in [-1.2, 0.9] at `step`.
@@ -825,6 +868,54 @@ TEST(ReportView3D, ColouredByTheRunsRangeSayingWhatLiesBeyond) {
   EXPECT_NE(v->clip_note.find("2 panels below"), std::string::npos) << v->clip_note;
   // Every panel within: no note.
   EXPECT_EQ(make_view3d(cp_grid(10, 8), View3DOptions{})->clip_note, "");
+}
+
+TEST(ReportView3D, StepsThroughTheRunsSnapshotsOnOneColourRange) {
+  // 20 steps with a snapshot every 2 (and at step 1): 11 snapshots, the wake growing.
+  const std::string d = scratch("stepping") + "/run";
+  testing::SyntheticRunOptions o;
+  o.steps = 20;
+  o.snapshot_every = 2;
+  o.frames = false;
+  testing::write_unsteady_fixture(d, o);
+  const RunData run = read_run_data(d);
+  ASSERT_EQ(run.snapshots.size(), 11u);
+  std::vector<std::string> warnings;
+  const std::optional<View3D> all = make_run_view3d(run.snapshots, View3DOptions{}, warnings);
+  EXPECT_TRUE(warnings.empty()) << warnings.front();
+  ASSERT_TRUE(all.has_value());
+  EXPECT_EQ(all->snapshots, 11);
+  EXPECT_EQ(all->steps_note, "") << "every snapshot embedded";
+  EXPECT_EQ(all->step_label, "t = 2 s (step 20)") << "the view opens at the last";
+  const nlohmann::json j = nlohmann::json::parse(all->data_json);
+  ASSERT_EQ(j["snapshots"].size(), 11u);
+  EXPECT_EQ(j["meshes"].size(), 1u) << "the body mesh is the same at every step: embedded once";
+  EXPECT_EQ(j["snapshots"][0]["step"], 1);
+  EXPECT_EQ(j["snapshots"][0]["wake"]["panels"], 8);
+  EXPECT_EQ(j["snapshots"][10]["wake"]["panels"], 160);
+  EXPECT_NE(j["snapshots"][0]["body"]["colours"], j["snapshots"][10]["body"]["colours"]) << "Cp changes over the run";
+
+  View3DOptions few;
+  few.max_snapshots = 4;
+  const std::optional<View3D> four = make_run_view3d(run.snapshots, few, warnings);
+  ASSERT_TRUE(four.has_value());
+  EXPECT_EQ(four->snapshots, 4);
+  const nlohmann::json k = nlohmann::json::parse(four->data_json);
+  std::vector<int> steps;
+  for (const nlohmann::json& e : k["snapshots"]) steps.push_back(e["step"].get<int>());
+  EXPECT_EQ(steps, (std::vector<int>{1, 6, 14, 20})) << "evenly spaced over the 11, first and last";
+  EXPECT_EQ(four->steps_note.rfind("4 of the run's 11 snapshots, evenly spaced", 0), 0u) << four->steps_note;
+  EXPECT_EQ(four->ticks.front().label, all->ticks.front().label) << "one colour range: the run's, not the subsample's";
+
+  // The byte budget takes fewer snapshots still: about as many as it holds of the largest.
+  View3DOptions tight;
+  tight.max_bytes = 60'000;
+  const std::optional<View3D> budget = make_run_view3d(run.snapshots, tight, warnings);
+  ASSERT_TRUE(budget.has_value());
+  EXPECT_GE(budget->snapshots, 2);
+  EXPECT_LT(budget->snapshots, 11);
+  EXPECT_LE(budget->data_json.size(), tight.max_bytes) << "the budget holds (its estimate: the largest snapshot)";
+  EXPECT_NE(budget->steps_note.find("at most 24 snapshots and 60 kB"), std::string::npos) << budget->steps_note;
 }
 
 // --- layering ----------------------------------------------------------------------------------
