@@ -669,13 +669,19 @@ class Builder {
     };
     std::vector<std::string> keys;
     for (const Property& p : known) keys.push_back(p.key);
+    // Runs of one geometry (a sweep over a flow parameter) share one set of columns.
+    const bool shared = !single() && std::all_of(runs_.begin(), runs_.end(), [&](const RunData& r) {
+      return r.run.info.bodies == runs_[0].run.info.bodies;
+    });
     std::vector<std::pair<const RunData*, std::size_t>> columns;
-    for (const RunData& r : runs_)
+    for (const RunData& r : runs_) {
+      if (shared && &r != &runs_[0]) break;
       for (std::size_t b = 0; b < r.run.info.bodies.size(); ++b) {
         columns.emplace_back(&r, b);
         for (const auto& [k, value] : r.run.info.bodies[b])
           if (k != "name" && std::find(keys.begin(), keys.end(), k) == keys.end()) keys.push_back(k);
       }
+    }
     if (columns.empty()) return;
     Table& t = v_.geometry;
     t.header.push_back(text_cell(""));
@@ -683,8 +689,8 @@ class Builder {
       std::string name;
       for (const auto& [k, value] : r->run.info.bodies[b])
         if (k == "name") name = value;
-      Cell c = num_cell(single() ? name : r->label + ": " + name);
-      if (!single()) c.swatch = palette(static_cast<std::size_t>(r - runs_.data()));
+      Cell c = num_cell(single() || shared ? name : r->label + ": " + name);
+      if (!single() && !shared) c.swatch = palette(static_cast<std::size_t>(r - runs_.data()));
       t.header.push_back(std::move(c));
     }
     for (const std::string& key : keys) {
@@ -704,7 +710,8 @@ class Builder {
       }
       if (any) t.rows.push_back(std::move(row));
     }
-    t.caption = "Bodies, their panelling and the reference values the coefficients are made dimensionless with.";
+    t.caption = "Bodies, their panelling and the reference values the coefficients are made dimensionless with" +
+                std::string(shared ? ", the same in every run." : ".");
     toc("geometry", "Geometry");
   }
 

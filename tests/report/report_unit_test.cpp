@@ -660,6 +660,24 @@ TEST(ReportPage, CostPlotsFollowStepsCsv) {
                                             "time [s],seconds,seconds.wake_influence,seconds.solve,seconds.rollup"}));
 }
 
+TEST(ReportPage, GeometrySharedByEveryRunIsShownOnce) {
+  // Members of a sweep over a flow parameter have one geometry: one set of columns. Runs of
+  // different geometry keep theirs, one per run and body.
+  const std::string d = scratch("shared_geometry");
+  testing::SyntheticRunOptions a, b;
+  a.steps = b.steps = 4;
+  a.frames = b.frames = a.validation = b.validation = false;
+  b.lift_scale = 1.2;
+  testing::write_unsteady_fixture(d + "/a", a);
+  testing::write_unsteady_fixture(d + "/b", b);
+  const std::string same = render_report({d + "/a", d + "/b"}, "", pinned()).html;
+  EXPECT_NE(same.find("dimensionless with, the same in every run."), std::string::npos);
+  EXPECT_EQ(same.find(">a: aircraft<"), std::string::npos);
+  const std::string different = render_report({d + "/a", fixture("steady")}, "", pinned()).html;
+  EXPECT_EQ(different.find("the same in every run"), std::string::npos);
+  EXPECT_NE(different.find(": aircraft</th>"), std::string::npos) << "a column per run, named by it";
+}
+
 TEST(ReportPage, CsvDownloadsNameTheirDataAsTheRunDirectoryDoes) {
   const std::string d = scratch("downloads") + "/run";
   testing::SyntheticRunOptions o;
