@@ -52,6 +52,7 @@ wake:
 output:
   snapshot_every: 4
   section_loads: true
+  chordwise: {stations: [0.7]}        # Fig. 11: at the last step blade1 is at psi = 90 deg, blade3 at 270 deg
   render:                              # two revolutions, 12 frames each
     views: [{camera: iso}, {camera: side}]   # frames/iso/, frames/side/, animation_iso.mp4, animation_side.mp4
     field: cp
