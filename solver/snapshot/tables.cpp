@@ -1,4 +1,5 @@
-// sections.csv and probes.csv: their columns written once, for the writer and the reader.
+// sections.csv, steps.csv, chordwise.csv and probes.csv: their columns written once, for the
+// writer and the reader.
 #include "solver/snapshot/tables.hpp"
 
 #include <limits>
@@ -12,6 +13,47 @@ namespace upanel::snapshot {
 
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+/// The rows of a side table, each made by parse(csv, row, at) from the columns `wanted` located
+/// by name in `at` (-1 for a column optional(k) lets be missing; any other missing column is
+/// an error at the header). The tables are appended step by step, like loads.csv, so a last
+/// row cut short by a kill is dropped; CSV errors become IoErrors "PATH:LINE:COLUMN: ...".
+template <class Row, class Optional, class Parse>
+std::vector<Row> read_table(const std::string& path, const std::vector<std::string>& wanted, Optional optional,
+                            Parse parse) {
+  CsvTable csv;
+  try {
+    csv = read_csv(path);
+  } catch (const CsvError& e) {
+    throw IoError(e.what());
+  }
+  if (csv.header_line == 0) throw IoError(path + ": empty file, expected a header");
+  std::vector<int> at;
+  for (std::size_t k = 0; k < wanted.size(); ++k) {
+    const int c = csv.column(wanted[k]);
+    if (c < 0 && !optional(k))
+      throw IoError(path + ":" + std::to_string(csv.header_line) + ": no column \"" + wanted[k] + "\" in the header");
+    at.push_back(c);
+  }
+  std::vector<Row> rows;
+  for (std::size_t i = 0; i < csv.rows.size(); ++i) {
+    const CsvRow& f = csv.rows[i];
+    if (f.cells.size() != csv.header.size()) {
+      if (i + 1 == csv.rows.size()) break;
+      throw IoError(path + ":" + std::to_string(f.line) + ": " + std::to_string(f.cells.size()) + " values, expected " +
+                    std::to_string(csv.header.size()) + " (as in the header)");
+    }
+    try {
+      rows.push_back(parse(csv, f, at));
+    } catch (const CsvError& e) {
+      throw IoError(e.what());
+    }
+  }
+  return rows;
+}
+
+/// No column of the table may be missing.
+constexpr auto kAllRequired = [](std::size_t) { return false; };
 }  // namespace
 
 const std::vector<std::string>& section_columns() {
@@ -32,58 +74,35 @@ void append_sections(RunDirectoryWriter& writer, const std::vector<SectionRow>& 
 }
 
 std::vector<SectionRow> read_sections(const std::string& path) {
-  CsvTable csv;
-  try {
-    csv = read_csv(path);
-  } catch (const CsvError& e) {
-    throw IoError(e.what());
-  }
-  if (csv.header_line == 0) throw IoError(path + ": empty file, expected a header");
-  // Columns a table from before component, span and eta were added lacks.
-  auto optional_column = [](const std::string& c) { return c == "component" || c == "span" || c == "eta"; };
   const std::vector<std::string>& wanted = section_columns();
-  std::vector<int> at;
-  for (const std::string& w : wanted) {
-    const int c = csv.column(w);
-    if (c < 0 && !optional_column(w))
-      throw IoError(path + ":" + std::to_string(csv.header_line) + ": no column \"" + w + "\" in the header");
-    at.push_back(c);
-  }
-  const auto text = [&](const CsvRow& f, std::size_t k) {
-    return at[k] < 0 ? std::string() : f.cells[static_cast<std::size_t>(at[k])];
+  // Columns a table from before component, span and eta were added lacks.
+  const auto optional = [&](std::size_t k) {
+    return wanted[k] == "component" || wanted[k] == "span" || wanted[k] == "eta";
   };
-  std::vector<SectionRow> rows;
-  for (std::size_t i = 0; i < csv.rows.size(); ++i) {
-    const CsvRow& f = csv.rows[i];
-    if (f.cells.size() != csv.header.size()) {
-      // A row cut short by a kill is the last line (the table is appended, like loads.csv).
-      if (i + 1 == csv.rows.size()) break;
-      throw IoError(path + ":" + std::to_string(f.line) + ": " + std::to_string(f.cells.size()) + " values, expected " +
-                    std::to_string(csv.header.size()) + " (as in the header)");
-    }
-    std::vector<double> v(wanted.size(), kNaN);
-    try {
-      for (std::size_t k = 0; k < wanted.size(); ++k)
-        if (wanted[k] != "body" && wanted[k] != "component" && at[k] >= 0) v[k] = csv.number(f, at[k]);
-    } catch (const CsvError& e) {
-      throw IoError(e.what());
-    }
-    SectionRow r;
-    r.step = static_cast<int>(v[0]);
-    r.time = v[1];
-    r.body = text(f, 2);
-    r.component = text(f, 3);
-    r.strip = static_cast<int>(v[4]);
-    r.y = v[7];
-    r.span = at[5] >= 0 ? v[5] : r.y;
-    r.eta = at[6] >= 0 ? v[6] : 0.0;
-    r.chord = v[8];
-    r.cl = v[9];
-    r.cd = v[10];
-    r.cm = v[11];
-    rows.push_back(std::move(r));
-  }
-  return rows;
+  return read_table<SectionRow>(path, wanted, optional,
+                                [&](const CsvTable& csv, const CsvRow& f, const std::vector<int>& at) {
+                                  const auto text = [&](std::size_t k) {
+                                    return at[k] < 0 ? std::string() : f.cells[static_cast<std::size_t>(at[k])];
+                                  };
+                                  std::vector<double> v(wanted.size(), kNaN);
+                                  for (std::size_t k = 0; k < wanted.size(); ++k)
+                                    if (wanted[k] != "body" && wanted[k] != "component" && at[k] >= 0)
+                                      v[k] = csv.number(f, at[k]);
+                                  SectionRow r;
+                                  r.step = static_cast<int>(v[0]);
+                                  r.time = v[1];
+                                  r.body = text(2);
+                                  r.component = text(3);
+                                  r.strip = static_cast<int>(v[4]);
+                                  r.y = v[7];
+                                  r.span = at[5] >= 0 ? v[5] : r.y;
+                                  r.eta = at[6] >= 0 ? v[6] : 0.0;
+                                  r.chord = v[8];
+                                  r.cl = v[9];
+                                  r.cd = v[10];
+                                  r.cm = v[11];
+                                  return r;
+                                });
 }
 
 const std::vector<std::string>& step_phases() {
@@ -110,47 +129,23 @@ void append_step(RunDirectoryWriter& writer, const StepRow& r) {
 }
 
 std::vector<StepRow> read_steps(const std::string& path) {
-  CsvTable csv;
-  try {
-    csv = read_csv(path);
-  } catch (const CsvError& e) {
-    throw IoError(e.what());
-  }
-  if (csv.header_line == 0) throw IoError(path + ": empty file, expected a header");
   const std::vector<std::string> wanted = step_columns();
   constexpr std::size_t kFixed = 7;  // the columns before the phases, all required
-  std::vector<int> at;
-  for (std::size_t k = 0; k < wanted.size(); ++k) {
-    const int c = csv.column(wanted[k]);
-    if (c < 0 && k < kFixed)
-      throw IoError(path + ":" + std::to_string(csv.header_line) + ": no column \"" + wanted[k] + "\" in the header");
-    at.push_back(c);
-  }
-  std::vector<StepRow> rows;
-  for (std::size_t i = 0; i < csv.rows.size(); ++i) {
-    const CsvRow& f = csv.rows[i];
-    if (f.cells.size() != csv.header.size()) {
-      if (i + 1 == csv.rows.size()) break;  // cut short by a kill
-      throw IoError(path + ":" + std::to_string(f.line) + ": " + std::to_string(f.cells.size()) + " values, expected " +
-                    std::to_string(csv.header.size()) + " (as in the header)");
-    }
-    StepRow r;
-    try {
-      r.step = static_cast<int>(csv.number(f, at[0]));
-      r.time = csv.number(f, at[1]);
-      r.wake_panels = static_cast<int>(csv.number(f, at[2]));
-      r.solver = f.cells[static_cast<std::size_t>(at[3])];
-      r.iterations = static_cast<int>(csv.number(f, at[4]));
-      r.residual = csv.number(f, at[5]);
-      r.seconds = csv.number(f, at[6]);
-      for (std::size_t k = kFixed; k < wanted.size(); ++k)
-        r.phase_seconds.push_back(at[k] < 0 ? 0.0 : csv.number(f, at[k]));
-    } catch (const CsvError& e) {
-      throw IoError(e.what());
-    }
-    rows.push_back(std::move(r));
-  }
-  return rows;
+  const auto optional = [](std::size_t k) { return k >= kFixed; };
+  return read_table<StepRow>(path, wanted, optional,
+                             [&](const CsvTable& csv, const CsvRow& f, const std::vector<int>& at) {
+                               StepRow r;
+                               r.step = static_cast<int>(csv.number(f, at[0]));
+                               r.time = csv.number(f, at[1]);
+                               r.wake_panels = static_cast<int>(csv.number(f, at[2]));
+                               r.solver = f.cells[static_cast<std::size_t>(at[3])];
+                               r.iterations = static_cast<int>(csv.number(f, at[4]));
+                               r.residual = csv.number(f, at[5]);
+                               r.seconds = csv.number(f, at[6]);
+                               for (std::size_t k = kFixed; k < wanted.size(); ++k)
+                                 r.phase_seconds.push_back(at[k] < 0 ? 0.0 : csv.number(f, at[k]));
+                               return r;
+                             });
 }
 
 namespace {
@@ -172,49 +167,25 @@ void append_chordwise(RunDirectoryWriter& writer, const std::vector<ChordwiseRow
 }
 
 std::vector<ChordwiseRow> read_chordwise(const std::string& path) {
-  CsvTable csv;
-  try {
-    csv = read_csv(path);
-  } catch (const CsvError& e) {
-    throw IoError(e.what());
-  }
-  if (csv.header_line == 0) throw IoError(path + ": empty file, expected a header");
-  std::vector<int> at;
-  for (const std::string& w : chordwise_columns()) {
-    const int c = csv.column(w);
-    if (c < 0) throw IoError(path + ":" + std::to_string(csv.header_line) + ": no column \"" + w + "\" in the header");
-    at.push_back(c);
-  }
-  std::vector<ChordwiseRow> rows;
-  for (std::size_t i = 0; i < csv.rows.size(); ++i) {
-    const CsvRow& f = csv.rows[i];
-    if (f.cells.size() != csv.header.size()) {
-      if (i + 1 == csv.rows.size()) break;  // cut short by a kill
-      throw IoError(path + ":" + std::to_string(f.line) + ": " + std::to_string(f.cells.size()) + " values, expected " +
-                    std::to_string(csv.header.size()) + " (as in the header)");
-    }
-    const auto text = [&](int k) { return f.cells[static_cast<std::size_t>(at[static_cast<std::size_t>(k)])]; };
-    ChordwiseRow r;
-    try {
-      r.step = static_cast<int>(csv.number(f, at[0]));
-      r.time = csv.number(f, at[1]);
-      r.body = text(2);
-      r.component = text(3);
-      r.strip = static_cast<int>(csv.number(f, at[4]));
-      r.station = csv.number(f, at[5]);
-      r.eta = csv.number(f, at[6]);
-      r.side = text(7);
-      r.x_c = csv.number(f, at[8]);
-      r.cp = csv.number(f, at[9]);
-    } catch (const CsvError& e) {
-      throw IoError(e.what());
-    }
-    if (r.side != "upper" && r.side != "lower")
-      throw IoError(path + ":" + std::to_string(f.line) + ": column 'side': '" + r.side +
-                    "', expected \"upper\" or \"lower\"");
-    rows.push_back(std::move(r));
-  }
-  return rows;
+  return read_table<ChordwiseRow>(
+      path, chordwise_columns(), kAllRequired, [&](const CsvTable& csv, const CsvRow& f, const std::vector<int>& at) {
+        const auto text = [&](std::size_t k) { return f.cells[static_cast<std::size_t>(at[k])]; };
+        ChordwiseRow r;
+        r.step = static_cast<int>(csv.number(f, at[0]));
+        r.time = csv.number(f, at[1]);
+        r.body = text(2);
+        r.component = text(3);
+        r.strip = static_cast<int>(csv.number(f, at[4]));
+        r.station = csv.number(f, at[5]);
+        r.eta = csv.number(f, at[6]);
+        r.side = text(7);
+        r.x_c = csv.number(f, at[8]);
+        r.cp = csv.number(f, at[9]);
+        if (r.side != "upper" && r.side != "lower")
+          throw IoError(path + ":" + std::to_string(f.line) + ": column 'side': '" + r.side +
+                        "', expected \"upper\" or \"lower\"");
+        return r;
+      });
 }
 
 void append_probes(RunDirectoryWriter& writer, double time, const std::vector<std::string>& names,

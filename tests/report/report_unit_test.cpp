@@ -47,6 +47,14 @@ void write_text(const std::string& path, const std::string& text) {
   std::ofstream(path, std::ios::binary) << text;
 }
 
+/// The page's plot and download data (its upanel-data script), null when it has none.
+nlohmann::json page_data(const std::string& html) {
+  const std::string open = "id=\"upanel-data\">";
+  const std::size_t at = html.find(open);
+  if (at == std::string::npos) return nullptr;
+  return nlohmann::json::parse(html.substr(at + open.size(), html.find("</script>", at) - at - open.size()));
+}
+
 /// A fresh directory under the build tree for one test.
 std::string scratch(const std::string& name) {
   const std::string d = kOut + "/unit/" + ::testing::UnitTest::GetInstance()->current_test_info()->name() + "/" + name;
@@ -587,11 +595,8 @@ TEST(ReportPage, ComparisonHasOneLegendEntryPerRun) {
   testing::write_unsteady_fixture(d + "/b", b);
   const RenderedReport r = render_report({d + "/a", d + "/b"}, d + "/comparison.html", pinned());
   EXPECT_TRUE(r.comparison);
-  const std::string open = "id=\"upanel-data\">";
-  const std::size_t at = r.html.find(open);
-  ASSERT_NE(at, std::string::npos);
-  const nlohmann::json data =
-      nlohmann::json::parse(r.html.substr(at + open.size(), r.html.find("</script>", at) - at - open.size()));
+  const nlohmann::json data = page_data(r.html);
+  ASSERT_FALSE(data.is_null());
   bool found = false;
   for (const auto& [id, plot] : data["plots"].items()) {
     const std::string csv = plot["csv"].get<std::string>();
@@ -612,11 +617,8 @@ TEST(ReportPage, SectionLoadsHaveOneLinePerComponent) {
   // The wing and the tail of one body are two lines against each one's own span station, not
   // one line zig-zagging through both (the tail's stations lie within the wing's).
   const RenderedReport r = render_report({fixture("flyby")}, "", pinned());
-  const std::string open = "id=\"upanel-data\">";
-  const std::size_t at = r.html.find(open);
-  ASSERT_NE(at, std::string::npos);
-  const nlohmann::json data =
-      nlohmann::json::parse(r.html.substr(at + open.size(), r.html.find("</script>", at) - at - open.size()));
+  const nlohmann::json data = page_data(r.html);
+  ASSERT_FALSE(data.is_null());
   int found = 0;
   for (const auto& [id, plot] : data["plots"].items()) {
     if (plot["group"] != "sections-aircraft") continue;
@@ -640,11 +642,8 @@ TEST(ReportPage, CostPlotsFollowStepsCsv) {
   // phase per step; phases a run never entered are left out.
   const RenderedReport r = render_report({fixture("flyby")}, "", pinned());
   EXPECT_NE(r.html.find("Convergence and cost per step"), std::string::npos);
-  const std::string open = "id=\"upanel-data\">";
-  const std::size_t at = r.html.find(open);
-  ASSERT_NE(at, std::string::npos);
-  const nlohmann::json data =
-      nlohmann::json::parse(r.html.substr(at + open.size(), r.html.find("</script>", at) - at - open.size()));
+  const nlohmann::json data = page_data(r.html);
+  ASSERT_FALSE(data.is_null());
   std::set<std::string> headers;
   for (const auto& [id, plot] : data["plots"].items())
     if (plot["group"] == "cost") {
@@ -685,11 +684,8 @@ TEST(ReportPage, CsvDownloadsNameTheirDataAsTheRunDirectoryDoes) {
   o.frames = o.validation = false;
   testing::write_unsteady_fixture(d, o);
   const RenderedReport r = render_report({d}, d + "/report.html", pinned());
-  const std::string open = "id=\"upanel-data\">";
-  const std::size_t at = r.html.find(open);
-  ASSERT_NE(at, std::string::npos);
-  const nlohmann::json data =
-      nlohmann::json::parse(r.html.substr(at + open.size(), r.html.find("</script>", at) - at - open.size()));
+  const nlohmann::json data = page_data(r.html);
+  ASSERT_FALSE(data.is_null());
   const snapshot::LoadsTable loads = snapshot::read_loads_csv(d + "/loads.csv");
   int time_plots = 0;
   for (const auto& [id, plot] : data["plots"].items()) {
