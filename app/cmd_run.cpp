@@ -85,6 +85,7 @@ class RunDirectoryObserver : public solver::StepObserver {
     snapshot::append_sections(writer_, r.sections);
     snapshot::append_probes(writer_, r.snapshot.time, probe_names_, r.probes);
     snapshot::append_chordwise(writer_, r.chordwise);
+    snapshot::append_cuts(writer_, r.cuts);
     snapshot::StepRow cost;
     cost.step = r.snapshot.step;
     cost.time = r.snapshot.time;

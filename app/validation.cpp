@@ -7,11 +7,13 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <optional>
 #include <sstream>
 
 #include "common/errors.hpp"
 #include "solver/simulation.hpp"
 #include "solver/snapshot/run_dir.hpp"
+#include "solver/snapshot/tables.hpp"
 #include "solver/snapshot/validation_file.hpp"
 
 namespace upanel::app {
@@ -44,7 +46,16 @@ bool normalises_by_steady_solve(const case_file::CaseFile& spec) {
 
 int write_validation(const std::string& run_dir, const case_file::CaseFile& spec, bool quiet) {
   if (spec.validation.empty()) return 0;
-  const snapshot::LoadsTable loads = snapshot::read_loads_csv((fs::path(run_dir) / "loads.csv").string());
+  const fs::path dir(run_dir);
+  const snapshot::LoadsTable loads = snapshot::read_loads_csv((dir / "loads.csv").string());
+  std::optional<snapshot::LoadsTable> probes;
+  if (fs::exists(dir / snapshot::kProbesFile)) probes = snapshot::read_probes((dir / snapshot::kProbesFile).string());
+  const std::vector<snapshot::CutRow> cuts = fs::exists(dir / snapshot::kCutsFile)
+                                                 ? snapshot::read_cuts((dir / snapshot::kCutsFile).string())
+                                                 : std::vector<snapshot::CutRow>{};
+  const std::vector<snapshot::ChordwiseRow> chordwise =
+      fs::exists(dir / snapshot::kChordwiseFile) ? snapshot::read_chordwise((dir / snapshot::kChordwiseFile).string())
+                                                 : std::vector<snapshot::ChordwiseRow>{};
   snapshot::Validation doc;
   int failed = 0;
   for (const case_file::ValidationSpec& v : spec.validation) {
@@ -82,40 +93,44 @@ int write_validation(const std::string& run_dir, const case_file::CaseFile& spec
     doc.curves.push_back(c);
 
     if (v.tolerance <= 0.0) continue;
-    // Largest relative error of the measured curve over the compared range (reference
-    // interpolated linearly between its rows).
-    const auto col = std::find(loads.names.begin(), loads.names.end(), v.against);
+    // Largest error of the measured curve over the compared range (reference interpolated
+    // linearly between its rows), relative or absolute.
+    const bool relative = v.error_kind == case_file::ValidationSpec::Error::Relative;
+    const std::optional<snapshot::MeasuredCurve> m =
+        snapshot::measured_curve(v.against, loads, probes ? &*probes : nullptr, cuts, chordwise);
     double worst = std::numeric_limits<double>::quiet_NaN();
-    if (col != loads.names.end()) {
-      const std::size_t j = static_cast<std::size_t>(col - loads.names.begin());
+    if (m) {
       int compared = 0;
-      for (std::size_t k = 0; k < loads.time.size(); ++k) {
-        const double x = v.x_scale * loads.time[k] + v.x_offset;
+      for (std::size_t k = 0; k < m->x.size(); ++k) {
+        const double x = v.x_scale * m->x[k] + v.x_offset;
         if (x < v.x_min - 1e-9 || x > v.x_max + 1e-9 || x < rx.front() || x > rx.back()) continue;
         const std::size_t i = std::clamp<std::size_t>(
             static_cast<std::size_t>(std::upper_bound(rx.begin(), rx.end(), x) - rx.begin()), 1, rx.size() - 1);
         const double ref = ry[i - 1] + (x - rx[i - 1]) / (rx[i] - rx[i - 1]) * (ry[i] - ry[i - 1]);
-        const double y = y_scale * loads.rows[k][j] + v.y_offset;
-        const double err = std::abs(y / ref - 1.0);
+        const double y = y_scale * m->y[k] + v.y_offset;
+        const double err = relative ? std::abs(y / ref - 1.0) : std::abs(y - ref);
         worst = compared++ == 0 || std::isnan(err) ? err : std::max(worst, err);
       }
       // No measured point in the compared range (a short run): NaN, which never passes.
     }
     snapshot::ValidationCheck check;
     check.name = v.name;
-    check.quantity = "max |y / y_ref - 1| of " + v.against;
+    check.quantity = (relative ? "max |y / y_ref - 1| of " : "max |y - y_ref| of ") + v.against;
     check.expected = 0.0;
     check.measured = worst;
     check.error = worst;
-    check.error_kind = "relative";
+    check.error_kind = relative ? "relative" : "absolute";
     check.tolerance = v.tolerance;
     check.pass = std::isfinite(worst) && worst <= v.tolerance;
     check.source = v.source;
     doc.checks.push_back(check);
     if (!check.pass) ++failed;
-    if (!quiet)
+    if (!quiet && relative)
       std::printf("validation: %s: max relative error %.2f %% (tolerance %.2f %%): %s\n", v.name.c_str(), 100.0 * worst,
                   100.0 * v.tolerance, check.pass ? "pass" : "FAIL");
+    else if (!quiet)
+      std::printf("validation: %s: max error %.3g (tolerance %.3g): %s\n", v.name.c_str(), worst, v.tolerance,
+                  check.pass ? "pass" : "FAIL");
   }
   snapshot::write_validation(run_dir, doc);
   return failed;

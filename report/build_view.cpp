@@ -457,6 +457,7 @@ class Builder {
     loads();
     sections();
     chordwise();
+    cuts();
     probes();
     validation();
     run_sections();
@@ -1122,6 +1123,73 @@ class Builder {
       toc("sections", "Section loads");
   }
 
+  /// Cp along each plane cut (cuts.csv): one plot per cut, a line per step written, -Cp up as
+  /// in the chordwise plots; a comparison overlays every run's lines (the rotor on at one
+  /// azimuth and off, the paper's Fig. 9).
+  void cuts() {
+    std::vector<std::string> names;
+    for (const RunData& r : runs_)
+      for (const snapshot::CutRow& c : r.cuts)
+        if (std::find(names.begin(), names.end(), c.cut) == names.end()) names.push_back(c.cut);
+    if (names.empty()) return;
+    for (const std::string& name : names) {
+      std::vector<Series> series;
+      std::string body;
+      for (std::size_t ri = 0; ri < runs_.size(); ++ri) {
+        const RunData& r = runs_[ri];
+        std::vector<int> steps;
+        for (const snapshot::CutRow& c : r.cuts)
+          if (c.cut == name && std::find(steps.begin(), steps.end(), c.step) == steps.end()) steps.push_back(c.step);
+        for (std::size_t si = 0; si < steps.size(); ++si) {
+          Series line;
+          double time = 0.0;
+          for (const snapshot::CutRow& c : r.cuts)
+            if (c.cut == name && c.step == steps[si]) {
+              line.x.push_back(c.s);
+              line.y.push_back(-c.cp);
+              time = c.time;
+              body = c.body;
+            }
+          const bool steady = r.run.loads.time.size() <= 1;
+          const std::string when = steady ? "steady" : "t = " + time_text(time);
+          line.label = single() ? when : r.label + (steady ? "" : ", " + when);
+          line.colour = palette(single() ? si : ri);
+          line.dashed = !single() && si > 0;
+          line.width = 1.75;
+          line.column = (single() ? "" : r.label + ": ") + name + ".step=" + std::to_string(steps[si]) + ".-Cp";
+          // A whole section (no side chosen) is a loop around the body, written from its
+          // largest s: its two halves meet at the smallest s and are drawn as two lines.
+          const auto turn = std::min_element(line.x.begin(), line.x.end()) - line.x.begin();
+          if (!std::is_sorted(line.x.begin(), line.x.end()) && turn > 0) {
+            Series back = line;
+            line.x.resize(static_cast<std::size_t>(turn) + 1);
+            line.y.resize(static_cast<std::size_t>(turn) + 1);
+            back.x.erase(back.x.begin(), back.x.begin() + turn);
+            back.y.erase(back.y.begin(), back.y.begin() + turn);
+            back.dashed = true;
+            back.label += " (second half)";
+            back.column += ".second_half";
+            line.label += " (first half)";
+            series.push_back(std::move(line));
+            series.push_back(std::move(back));
+            continue;
+          }
+          series.push_back(std::move(line));
+        }
+      }
+      v_.cut_plots.push_back(book_.add(name + " (" + body + "): pressure along the cut", "s [m]", "\u2212Cp [\u2013]",
+                                       series, (single() ? runs_[0].label : std::string("comparison")) + "_cut_" + name,
+                                       "cuts"));
+    }
+    v_.cuts_note =
+        "Pressure on the panels each plane cut of the case's output.cuts crosses, suction up, against s, the "
+        "distance along the cut from its point (body frame); one line per step written (output.cuts[].times; by "
+        "default the last step)" +
+        std::string(single() ? "." : ", every run overlaid.") +
+        " A panel's Cp is constant over it: the points sit at the middle of the plane's crossing of each panel.";
+    toc("cuts", "Surface cuts");
+  }
+
   /// "root_upper.Cp" -> "root_upper".
   static std::string probe_label(const std::string& n) {
     return n.size() > 3 && n.compare(n.size() - 3, 3, ".Cp") == 0 ? n.substr(0, n.size() - 3) : n;
@@ -1409,15 +1477,9 @@ class Builder {
 
   // --- validation --------------------------------------------------------------------------
 
-  /// Values of column `name` of loads.csv or probes.csv, or nullopt.
-  static std::optional<std::pair<std::vector<double>, std::vector<double>>> measured(const RunData& r,
-                                                                                     const std::string& name) {
-    for (std::size_t i = 0; i < r.run.loads.names.size(); ++i)
-      if (r.run.loads.names[i] == name) return std::make_pair(r.run.loads.time, column_values(r.run.loads, i));
-    if (r.probes)
-      for (std::size_t i = 0; i < r.probes->names.size(); ++i)
-        if (r.probes->names[i] == name) return std::make_pair(r.probes->time, column_values(*r.probes, i));
-    return std::nullopt;
+  /// The run's curve a reference names (snapshot::measured_curve), or nullopt.
+  static std::optional<snapshot::MeasuredCurve> measured(const RunData& r, const std::string& name) {
+    return snapshot::measured_curve(name, r.run.loads, r.probes ? &*r.probes : nullptr, r.cuts, r.chordwise);
   }
 
   std::string error_text(const snapshot::ValidationCheck& c, double e) const {
@@ -1475,7 +1537,9 @@ class Builder {
       v_.validation_summary =
           std::to_string(passed) + " of " + std::to_string(checks) + " check" + (checks == 1 ? "" : "s") + " pass";
       v_.validation_css = passed == checks ? "pass" : "fail";
-      t.caption = "Measured against expected values; relative errors in percent. Hover a check's name for its source.";
+      t.caption =
+          "Measured against expected values; relative errors in percent, absolute ones in the quantity's unit. Hover a "
+          "check's name for its source.";
       t.download_file = (single() ? file_slug(runs_[0].label) : std::string("comparison")) + "_validation.csv";
       t.download_id = book_.add_download(t.download_file, table_csv(csv_header, csv_rows));
     }
@@ -1493,33 +1557,45 @@ class Builder {
       double x_lo = INFINITY, x_hi = -INFINITY;
       double start_end = -INFINITY;  // the measured curves' start transient
       std::vector<std::string> sources;
+      std::vector<const snapshot::ReferenceCurve*> references;
+      std::vector<std::pair<std::size_t, std::string>> drawn;  // run, against
       for (std::size_t ri = 0; ri < runs_.size(); ++ri) {
         const RunData& r = runs_[ri];
         if (!r.validation) continue;
         for (const snapshot::ReferenceCurve& c : r.validation->curves) {
           if (c.name != name) continue;
           if (first == nullptr) first = &c;
+          // Entries of one name share a plot: several references (a limit above and below) over
+          // one measured curve per run and `against`.
+          if (std::none_of(references.begin(), references.end(), [&](const snapshot::ReferenceCurve* q) {
+                return q->reference_label == c.reference_label && q->x == c.x && q->y == c.y;
+              }))
+            references.push_back(&c);
           if (!c.source.empty() && std::find(sources.begin(), sources.end(), c.source) == sources.end())
             sources.push_back(c.source);
           if (c.against.empty()) continue;
+          if (std::find(drawn.begin(), drawn.end(), std::make_pair(ri, c.against)) != drawn.end()) continue;
+          drawn.emplace_back(ri, c.against);
           const auto m = measured(r, c.against);
           if (!m) {
-            warnings_.push_back(r.validation->file + ": curve \"" + c.name + "\": no column \"" + c.against +
-                                "\" in loads.csv or probes.csv; the measured curve is left out");
+            warnings_.push_back(
+                r.validation->file + ": curve \"" + c.name + "\": no curve \"" + c.against +
+                "\" in loads.csv, probes.csv, cuts.csv or chordwise.csv; the measured curve is left out");
             continue;
           }
           Series s;
           s.label = c.measured_label.empty() ? (single() ? "upanel " + c.against : r.label)
                                              : (single() ? c.measured_label : r.label + ": " + c.measured_label);
-          if (const std::size_t k = start_transient_rows(m->first.size()); k > 0 && c.x_scale > 0.0) {
-            start_end = std::max(start_end, c.x_scale * m->first[k - 1] + c.x_offset);
+          if (const std::size_t k = m->x_name == "time" ? start_transient_rows(m->x.size()) : 0;
+              k > 0 && c.x_scale > 0.0) {
+            start_end = std::max(start_end, c.x_scale * m->x[k - 1] + c.x_offset);
           }
           s.colour = palette(ri);
           s.width = 1.5;
-          for (std::size_t i = 0; i < m->first.size(); ++i) {
-            const double x = c.x_scale * m->first[i] + c.x_offset;
+          for (std::size_t i = 0; i < m->x.size(); ++i) {
+            const double x = c.x_scale * m->x[i] + c.x_offset;
             s.x.push_back(x);
-            s.y.push_back(c.y_scale * m->second[i] + c.y_offset);
+            s.y.push_back(c.y_scale * m->y[i] + c.y_offset);
             x_lo = std::min(x_lo, x);
             x_hi = std::max(x_hi, x);
           }
@@ -1529,16 +1605,36 @@ class Builder {
       if (first == nullptr) continue;
       const double lo = first->x_min.value_or(std::isfinite(x_lo) ? x_lo : -INFINITY);
       const double hi = first->x_max.value_or(std::isfinite(x_hi) ? x_hi : INFINITY);
-      Series ref;
-      ref.label = first->reference_label;
-      ref.colour = kReferenceColour;
-      ref.width = 2.5;
-      for (std::size_t i = 0; i < first->x.size(); ++i)
-        if (first->x[i] >= lo && first->x[i] <= hi) {
-          ref.x.push_back(first->x[i]);
-          ref.y.push_back(first->y[i]);
+      for (std::size_t k = references.size(); k-- > 0;) {
+        const snapshot::ReferenceCurve& c = *references[k];
+        Series ref;
+        ref.label = c.reference_label;
+        ref.colour = kReferenceColour;
+        ref.width = 2.5;
+        ref.dashed = k > 0;
+        // The reference within [lo, hi], with its value interpolated at either end it spans: a
+        // level given at two points beyond the run (a measured thrust) is still drawn.
+        const auto at = [&](double x) {
+          const std::size_t i = std::clamp<std::size_t>(
+              static_cast<std::size_t>(std::upper_bound(c.x.begin(), c.x.end(), x) - c.x.begin()), 1, c.x.size() - 1);
+          return c.y[i - 1] + (x - c.x[i - 1]) / (c.x[i] - c.x[i - 1]) * (c.y[i] - c.y[i - 1]);
+        };
+        const bool spans = c.x.size() >= 2 && std::isfinite(lo) && std::isfinite(hi);
+        if (spans && c.x.front() < lo && c.x.back() > lo) {
+          ref.x.push_back(lo);
+          ref.y.push_back(at(lo));
         }
-      series.insert(series.begin(), std::move(ref));
+        for (std::size_t i = 0; i < c.x.size(); ++i)
+          if (c.x[i] >= lo && c.x[i] <= hi) {
+            ref.x.push_back(c.x[i]);
+            ref.y.push_back(c.y[i]);
+          }
+        if (spans && c.x.back() > hi && c.x.front() < hi) {
+          ref.x.push_back(hi);
+          ref.y.push_back(at(hi));
+        }
+        series.insert(series.begin(), std::move(ref));
+      }
       std::string note;
       for (const std::string& s : sources) note += (note.empty() ? "Reference: " : "; ") + s;
       Plot p = book_.add(name, first->x_label, first->y_label, series,

@@ -251,6 +251,9 @@ mus::data view_data(const ReportView& v, const Assets& a) {
   d.set("chordwise_plots", plots_data(v.chordwise_plots));
   d.set("has_chordwise", !v.chordwise_plots.empty());
   put(d, "chordwise_note", v.chordwise_note);
+  d.set("cut_plots", plots_data(v.cut_plots));
+  d.set("has_cuts", !v.cut_plots.empty());
+  put(d, "cuts_note", v.cuts_note);
   d.set("probe_plots", plots_data(v.probe_plots));
   d.set("has_probe_plots", !v.probe_plots.empty());
   d.set("probe_table", table_data(v.probe_table));

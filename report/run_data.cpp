@@ -58,6 +58,8 @@ RunData read_run_data(const std::string& directory) {
     d.sections = snapshot::read_sections(sections);
   if (const std::string chordwise = product("chordwise", ""); !chordwise.empty() && fs::exists(chordwise))
     d.chordwise = snapshot::read_chordwise(chordwise);
+  if (const std::string cuts = product("cuts", ""); !cuts.empty() && fs::exists(cuts))
+    d.cuts = snapshot::read_cuts(cuts);
   if (const std::string steps = product("steps", ""); !steps.empty() && fs::exists(steps))
     d.steps = snapshot::read_steps(steps);
   if (const std::string probes = product("probes", ""); !probes.empty() && fs::exists(probes)) {

@@ -36,6 +36,7 @@ struct RunData {
   std::vector<snapshot::SectionRow> sections;  ///< sections.csv rows, empty when absent
   std::optional<snapshot::LoadsTable> probes;  ///< probes.csv ("time,NAME.Cp,..."), absent when not written
   std::vector<snapshot::StepRow> steps;
+  std::vector<snapshot::CutRow> cuts;             ///< cuts.csv rows, empty when absent
   std::vector<snapshot::ChordwiseRow> chordwise;  ///< chordwise.csv rows, empty when absent        ///< steps.csv rows
                                                   ///< (cost and convergence), empty when absent
   std::optional<snapshot::Validation> validation;

@@ -153,6 +153,8 @@ struct ReportView {
   std::string sections_note;
   std::vector<Plot> chordwise_plots;  ///< Cp(x/c) at the chosen span stations (chordwise.csv)
   std::string chordwise_note;
+  std::vector<Plot> cut_plots;  ///< Cp along the plane cuts (cuts.csv)
+  std::string cuts_note;
   std::vector<Plot> probe_plots;
   Table probe_table;      ///< steady runs: Cp per probe
   Table harmonics_table;  ///< a rotor's probes: amplitudes of the harmonics of the rotation

@@ -13,7 +13,9 @@
 #include <map>
 
 #include "common/errors.hpp"
+#include "common/text.hpp"
 #include "solver/body_set.hpp"
+#include "solver/geometry/plane_cut.hpp"
 #include "solver/linear_system.hpp"
 #include "solver/loads.hpp"
 #include "solver/overlap.hpp"
@@ -57,7 +59,8 @@ struct Simulation::State {
   BodySet bodies;
   std::unique_ptr<KinematicTree> tree;
   WakeSet wakes;
-  std::vector<int> probe_panel;  ///< global panel index per probe
+  std::vector<int> probe_panel;                       ///< global panel index per probe
+  std::vector<std::vector<geometry::CutPoint>> cuts;  ///< per input.cuts entry: the panels it crosses
   Kernels kernels;
   std::unique_ptr<BodySystem> system;
 
@@ -192,6 +195,30 @@ Simulation::Simulation(SimulationInput spec) : spec_(std::move(spec)), state_(st
     placed.centre = best_centre;
     probes_.push_back(placed);
   }
+
+  // Cuts: the body-frame mesh is the body's for the whole run, so the panels are found once.
+  for (std::size_t c = 0; c < spec_.cuts.size(); ++c) {
+    const CutSpec& cut = spec_.cuts[c];
+    const std::string at = "output.cuts[" + std::to_string(c) + "]";
+    const auto body = std::find_if(st.bodies.bodies.begin(), st.bodies.bodies.end(),
+                                   [&](const BodyRuntime& b) { return b.spec.name == cut.body; });
+    if (body == st.bodies.bodies.end())
+      throw InputError(
+          InputProblem{spec_.source_file, 0, 0, at + ".body", "got '" + cut.body + "', expected the name of a body"});
+    std::vector<geometry::CutPoint> points =
+        geometry::plane_cut(body->mesh, cut.point, cut.normal, cut.side, cut.along);
+    if (points.empty())
+      throw InputError(
+          InputProblem{spec_.source_file, 0, 0, at,
+                       "the plane through (" + format_number(cut.point.x()) + ", " + format_number(cut.point.y()) +
+                           ", " + format_number(cut.point.z()) + ") m misses body '" + cut.body + "'" +
+                           (cut.side.squaredNorm() > 0.0 ? " on the side asked for" : "") +
+                           ", expected a plane that crosses its surface (body frame: the box " +
+                           format_number(body->box_lo.x()) + ".." + format_number(body->box_hi.x()) + " x " +
+                           format_number(body->box_lo.y()) + ".." + format_number(body->box_hi.y()) + " x " +
+                           format_number(body->box_lo.z()) + ".." + format_number(body->box_hi.z()) + " m)"});
+    st.cuts.push_back(std::move(points));
+  }
 }
 
 double Simulation::core_radius() const { return state_->kernels.core; }
@@ -279,14 +306,17 @@ class Stepper {
   [[nodiscard]] bool failed() const { return failed_; }
   /// The linear solve of the last step.
   [[nodiscard]] const LinearSolveSummary& last_solve() const { return last_solve_; }
-  /// Whether step k writes chordwise Cp: the last step, and the steps nearest the times asked.
-  [[nodiscard]] bool chordwise_step(int k) const {
-    if (spec_.chordwise.stations.empty()) return false;
+  /// Whether step k is one of `times` (the step nearest each): a steady solve's one step, and
+  /// with no times the last step.
+  [[nodiscard]] bool output_step(const std::vector<double>& times, int k) const {
     if (!spec_.time.unsteady) return true;
-    if (k == spec_.time.steps) return true;
-    for (double t : spec_.chordwise.times)
+    if (times.empty()) return k == spec_.time.steps;
+    for (double t : times)
       if (std::clamp(static_cast<int>(std::lround(t / spec_.time.dt)), 0, spec_.time.steps) == k) return true;
     return false;
+  }
+  [[nodiscard]] bool chordwise_step(int k) const {
+    return !spec_.chordwise.stations.empty() && output_step(spec_.chordwise.times, k);
   }
 
  private:
@@ -490,6 +520,26 @@ StepResult Stepper::step(int k) {
     for (snapshot::ChordwiseRow& row : out.chordwise) {
       row.step = k;
       row.time = t;
+    }
+    for (std::size_t c = 0; c < spec_.cuts.size(); ++c) {
+      const CutSpec& cut = spec_.cuts[c];
+      if (!output_step(cut.times, k)) continue;
+      const auto body = std::find_if(st_.bodies.bodies.begin(), st_.bodies.bodies.end(),
+                                     [&](const BodyRuntime& b) { return b.spec.name == cut.body; });
+      for (const geometry::CutPoint& p : st_.cuts[c]) {
+        snapshot::CutRow row;
+        row.step = k;
+        row.time = t;
+        row.cut = cut.name;
+        row.body = cut.body;
+        row.panel = p.panel;
+        row.s = p.s;
+        row.x = p.midpoint.x();
+        row.y = p.midpoint.y();
+        row.z = p.midpoint.z();
+        row.cp = loads.cp(body->offset + p.panel);
+        out.cuts.push_back(std::move(row));
+      }
     }
     double& kelvin = summary_.diagnostics[std::string(diagnostics::kKelvinError)];
     kelvin = std::max(kelvin, st_.wakes.kelvin_error(st_.mu));

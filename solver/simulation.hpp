@@ -32,6 +32,7 @@ struct StepResult {
   std::vector<snapshot::SectionRow> sections;     ///< when input.section_loads, in the body's wind axes
   std::vector<double> probes;                     ///< Cp at each input.probes entry
   std::vector<snapshot::ChordwiseRow> chordwise;  ///< at the steps input.chordwise asks for
+  std::vector<snapshot::CutRow> cuts;             ///< at the steps each input.cuts entry asks for
   /// Seconds of this step spent on work a run does once, not every step: the first assembly
   /// and every factorisation (a progress display leaves them out of its rate).
   double one_time_seconds = 0.0;

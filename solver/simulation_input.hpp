@@ -255,6 +255,21 @@ struct ProbeSpec {
   Eigen::Vector3d point{0.0, 0.0, 0.0};  ///< [m] body frame; the nearest panel centroid is used
 };
 
+/// A plane cut of a body's surface whose Cp is written to cuts.csv (a surface line, like a row
+/// of pressure taps along a fuselage's top): every panel the plane crosses, ordered along it.
+struct CutSpec {
+  std::string name;
+  std::string body;
+  Eigen::Vector3d point{0.0, 0.0, 0.0};   ///< [m] body frame: a point of the plane, the origin of s
+  Eigen::Vector3d normal{0.0, 1.0, 0.0};  ///< body frame, the plane's normal (any length)
+  /// Body frame: only panels whose outward normal points this way (n . side > 0) are kept, as
+  /// the upper half of a centreline cut; zero keeps the whole cut (a closed loop).
+  Eigen::Vector3d side{0.0, 0.0, 0.0};
+  /// Body frame: the direction of s, the coordinate along the cut (projected onto the plane).
+  Eigen::Vector3d along{1.0, 0.0, 0.0};
+  std::vector<double> times;  ///< [s] the steps nearest these; none: the last step
+};
+
 /// Everything a Simulation (and trim) takes: nothing of what the run writes, renders or
 /// compares with (the case file's output and validation stay with the app).
 struct SimulationInput {
@@ -270,11 +285,12 @@ struct SimulationInput {
   std::vector<ProbeSpec> probes;  ///< surface points whose Cp every step reports
   bool section_loads = true;      ///< report Cl, Cd, Cm per spanwise strip of the wings
   /// Chordwise Cp (chordwise.csv): of the strip nearest each station |eta| (0 root, 1 tip) of
-  /// every component with strips, at the steps nearest these times and at the last step.
+  /// every component with strips, at the steps nearest these times (none: the last step).
   struct Chordwise {
     std::vector<double> stations{0.0, 0.5, 0.75};
     std::vector<double> times;  ///< [s]
   } chordwise;
+  std::vector<CutSpec> cuts;  ///< plane cuts whose Cp is written at their times
 };
 
 }  // namespace upanel::solver

@@ -10,3 +10,18 @@ bodies:
       radius: 1.0               # m
       axial_panels: 32          # pole to pole
       azimuthal_panels: 64      # around the x axis -> 2048 panels
+output:
+  cuts:                         # Cp along the meridian y > 0 of the plane z = 0, against x
+    - {name: meridian, body: sphere, normal: [0, 0, 1], side: [0, 1, 0], along: [1, 0, 0]}
+validation:                     # the cut against the exact solution, in the report
+  - name: "Cp along a meridian"
+    reference: sphere_cp_exact.csv
+    x_column: x
+    y_column: Cp
+    against: "cut:meridian"     # s along the cut = x, from the centre
+    error: absolute             # Cp crosses zero: |Cp - Cp_exact|, not a ratio
+    tolerance: 0.01             # 2048 panels: about 0.006
+    x_label: "x [m]"
+    y_label: "Cp"
+    reference_label: "exact, 1 - 9/4 sin^2(theta)"
+    source: "potential flow past a sphere (Katz & Plotkin, Low-Speed Aerodynamics)"

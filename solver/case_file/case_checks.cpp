@@ -398,6 +398,11 @@ void check_case(Diagnostics& d, CaseInput& in) {
     if (pb && body_index(in.bodies, spec.input.probes[i].body) < 0)
       d.report(pb->mark, pb->field, unknown_body_message(in.bodies, spec.input.probes[i].body));
   }
+  for (std::size_t i = 0; i < in.cut_bodies.size(); ++i) {
+    const std::optional<Item>& cb = in.cut_bodies[i];
+    if (cb && body_index(in.bodies, spec.input.cuts[i].body) < 0)
+      d.report(cb->mark, cb->field, unknown_body_message(in.bodies, spec.input.cuts[i].body));
+  }
   for (BodyInput& body : in.bodies) spec.input.bodies.push_back(body.spec);
 }
 

@@ -56,11 +56,12 @@ struct ValidationSpec {
   std::string name;       ///< plot title
   std::string reference;  ///< absolute path of the reference CSV (header row, # comments)
   std::string x_column, y_column;
-  std::string against;  ///< loads.csv column, e.g. "wing.CL"
+  std::string against;  ///< snapshot::measured_curve's name: "wing.CL", "cut:NAME", "chordwise:..."
   double x_scale = 1.0, x_offset = 0.0, y_scale = 1.0, y_offset = 0.0;
   bool normalise_by_steady = false;      ///< divide by `against` of a steady solve (C_L(inf))
   double x_min = -1e300, x_max = 1e300;  ///< range compared and shown
-  double tolerance = 0.0;                ///< > 0: a check that max |y/y_ref - 1| over the range <= tolerance
+  double tolerance = 0.0;                ///< > 0: a check that the largest error over the range <= tolerance
+  enum class Error { Relative, Absolute } error_kind = Error::Relative;  ///< |y/y_ref - 1| or |y - y_ref|
   std::string x_label = "x", y_label = "y", reference_label = "reference", source;
   /// The reference curve, read from columns x_column and y_column when the case is parsed (so
   /// a bad cell is bad input before any solving): x strictly increasing, every value finite.

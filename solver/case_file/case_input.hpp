@@ -68,6 +68,7 @@ struct CaseInput {
   ReferenceInput reference;  ///< case-level keys as given
   std::vector<BodyInput> bodies;
   std::vector<std::optional<Item>> probe_bodies;  ///< output.probes[i].body, checked against the bodies
+  std::vector<std::optional<Item>> cut_bodies;    ///< output.cuts[i].body, likewise
 };
 
 // ---- read_geometry.cpp

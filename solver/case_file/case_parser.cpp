@@ -10,6 +10,7 @@
 
 #include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
+#include <Eigen/Geometry>
 
 #include <algorithm>
 #include <cmath>
@@ -374,10 +375,61 @@ void read_chordwise(Diagnostics& d, const Item& it, solver::SimulationInput::Cho
   m.echo("times", echo_numbers(out.times));
 }
 
+void read_cuts(Diagnostics& d, const Item& it, CaseInput& in, YAML::Node& echo) {
+  echo = echo_empty_list();
+  if (!it.node.IsSequence()) {
+    d.report(it.mark, it.field, "got " + describe(it.node) + ", expected a list of cuts {name, body, normal, ...}");
+    return;
+  }
+  NameRegistry names("cut");
+  for (std::size_t i = 0; i < it.node.size(); ++i) {
+    const Item ci = element(it, it.node[i], i);
+    YAML::Node entry(YAML::NodeType::Map);
+    MapView m(d, ci, entry);
+    m.flow();
+    m.check_keys({"name", "body", "point", "normal", "side", "along", "times"});
+    if (!m.valid()) continue;
+    solver::CutSpec c;
+    if (const std::optional<std::string> name = m.name("name", true)) {
+      names.add(d, *name, *m.get("name"));
+      c.name = *name;
+    }
+    const std::optional<Item> body = m.get("body");
+    c.body = m.name("body", true).value_or("");
+    in.cut_bodies.push_back(c.body.empty() ? std::nullopt : body);
+    c.point = m.vec3_or("point", c.point, kCoordinate);
+    const auto direction = [&](const char* key, const Eigen::Vector3d& fallback, bool zero_allowed,
+                               const char* what) -> Eigen::Vector3d {
+      const std::optional<Item> at = m.get(key);
+      const Eigen::Vector3d v = m.vec3_or(key, fallback, kAnyNumber);
+      if (at && !zero_allowed && v.squaredNorm() == 0.0 && !d.failed(at->field))
+        d.report(at->mark, at->field, "got [0, 0, 0], expected a non-zero vector (" + std::string(what) + ")");
+      return v;
+    };
+    c.normal = direction("normal", c.normal, false, "the plane's normal, body frame");
+    c.side = direction("side", c.side, true, "");
+    c.along = direction("along", c.along, false, "the direction of s along the cut, body frame");
+    if (c.normal.squaredNorm() > 0.0 && c.along.squaredNorm() > 0.0 &&
+        c.along.normalized().cross(c.normal.normalized()).norm() < 1e-6) {
+      const std::optional<Item> at = m.get("along");
+      const Item& where = at ? *at : ci;
+      d.report(where.mark, at ? at->field : join_key(ci.field, "along"),
+               "got " + format_vector(c.along) + " along the normal " + format_vector(c.normal) +
+                   ", expected a direction in the plane (s is measured along it; default [1, 0, 0])");
+    }
+    YAML::Node list;
+    if (const std::optional<Item> t = m.get("times"))
+      c.times = read_number_list(d, *t, {0.0, kInf, false, false, "s"}, true, list);
+    m.echo("times", echo_numbers(c.times));
+    in.spec.input.cuts.push_back(c);
+    echo.push_back(entry);
+  }
+}
+
 void read_output(Diagnostics& d, const Item& it, CaseInput& in, YAML::Node echo) {
   OutputOptions& out = in.spec.output;
   MapView m(d, it, echo);
-  m.check_keys({"directory", "snapshot_every", "section_loads", "chordwise", "probes", "render", "report"});
+  m.check_keys({"directory", "snapshot_every", "section_loads", "chordwise", "cuts", "probes", "render", "report"});
   out.directory = m.text_or("directory", out.directory, "a directory path");
   out.snapshot_every = m.int_or("snapshot_every", out.snapshot_every, 1);
   in.spec.input.section_loads = m.bool_or("section_loads", in.spec.input.section_loads);
@@ -398,6 +450,9 @@ void read_output(Diagnostics& d, const Item& it, CaseInput& in, YAML::Node echo)
   YAML::Node probes = echo_empty_list();
   if (const std::optional<Item> p = m.get("probes")) read_probes(d, *p, in, probes);
   m.echo("probes", probes);
+  YAML::Node cuts = echo_empty_list();
+  if (const std::optional<Item> c = m.get("cuts")) read_cuts(d, *c, in, cuts);
+  m.echo("cuts", cuts);
 }
 
 /// Columns x_column and y_column of v.reference into v.reference_x/_y; problems at the file's
@@ -443,8 +498,49 @@ void read_reference_curve(Diagnostics& d, const Item& entry, const Item& at, Val
   }
 }
 
-void read_validation(Diagnostics& d, const Item& it, const fs::path& base_dir, std::vector<ValidationSpec>& out,
-                     YAML::Node echo) {
+constexpr Words<ValidationSpec::Error, 2> kErrorKinds{
+    {{"relative", ValidationSpec::Error::Relative}, {"absolute", ValidationSpec::Error::Absolute}}};
+
+/// Problems of a validation `against` that names a cut or a chordwise curve the case does not
+/// write (a loads column is checked when the run's columns are known).
+void check_against(Diagnostics& d, const Item& at, const std::string& against, const solver::SimulationInput& input) {
+  if (against.rfind("cut:", 0) == 0) {
+    std::vector<std::string> names;
+    for (const solver::CutSpec& c : input.cuts) names.push_back(c.name);
+    if (std::find(names.begin(), names.end(), against.substr(4)) == names.end())
+      d.report(at.mark, at.field,
+               "got '" + against + "', expected cut:NAME with NAME one of output.cuts" +
+                   (names.empty() ? " (the case has none)" : ": " + quote_list(names)));
+  } else if (against.rfind("chordwise:", 0) == 0) {
+    const std::string spec = against.substr(10);
+    const std::size_t a = spec.find('@'), colon = spec.rfind(':');
+    const std::string side = colon == std::string::npos ? "" : spec.substr(colon + 1);
+    double station = -1.0;
+    if (a != std::string::npos && colon != std::string::npos && colon > a + 1) {
+      char* end = nullptr;
+      const std::string number = spec.substr(a + 1, colon - a - 1);
+      station = std::strtod(number.c_str(), &end);
+      if (end != number.c_str() + number.size()) station = -1.0;
+    }
+    const bool listed = std::any_of(input.chordwise.stations.begin(), input.chordwise.stations.end(),
+                                    [&](double s) { return std::abs(s - station) <= 1e-9; });
+    if (a == 0 || a == std::string::npos || (side != "upper" && side != "lower") || !listed)
+      d.report(
+          at.mark, at.field,
+          "got '" + against +
+              "', expected chordwise:BODY.COMPONENT@ETA:upper (or :lower) with ETA one of output.chordwise.stations " +
+              "[" +
+              [&] {
+                std::string l;
+                for (double s : input.chordwise.stations) l += (l.empty() ? "" : ", ") + format_number(s);
+                return l;
+              }() +
+              "]");
+  }
+}
+
+void read_validation(Diagnostics& d, const Item& it, const fs::path& base_dir, const solver::SimulationInput& input,
+                     std::vector<ValidationSpec>& out, YAML::Node echo) {
   if (!it.node.IsSequence()) {
     d.report(it.mark, it.field, "got " + describe(it.node) + ", expected a list of reference curves");
     return;
@@ -454,7 +550,8 @@ void read_validation(Diagnostics& d, const Item& it, const fs::path& base_dir, s
     YAML::Node entry(YAML::NodeType::Map);
     MapView m(d, vi, entry);
     m.check_keys({"name", "reference", "x_column", "y_column", "against", "x_scale", "x_offset", "y_scale", "y_offset",
-                  "normalise", "x_min", "x_max", "tolerance", "x_label", "y_label", "reference_label", "source"});
+                  "normalise", "x_min", "x_max", "tolerance", "error", "x_label", "y_label", "reference_label",
+                  "source"});
     if (!m.valid()) continue;
     ValidationSpec v;
     auto required = [&](const char* key, std::string& target) {
@@ -479,6 +576,7 @@ void read_validation(Diagnostics& d, const Item& it, const fs::path& base_dir, s
     required("x_column", v.x_column);
     required("y_column", v.y_column);
     required("against", v.against);
+    if (const std::optional<Item> a = m.get("against"); a && !v.against.empty()) check_against(d, *a, v.against, input);
     v.x_scale = m.number_or("x_scale", v.x_scale, kAnyNumber);
     v.x_offset = m.number_or("x_offset", v.x_offset, kAnyNumber);
     v.y_scale = m.number_or("y_scale", v.y_scale, kAnyNumber);
@@ -487,6 +585,7 @@ void read_validation(Diagnostics& d, const Item& it, const fs::path& base_dir, s
     v.x_min = m.number("x_min", kAnyNumber).value_or(v.x_min);
     v.x_max = m.number("x_max", kAnyNumber).value_or(v.x_max);
     v.tolerance = m.number_or("tolerance", v.tolerance, {0.0, kInf, false, false, ""});
+    v.error_kind = m.choice_or("error", kErrorKinds, v.error_kind);
     v.x_label = m.text_or("x_label", v.x_label);
     v.y_label = m.text_or("y_label", v.y_label);
     v.reference_label = m.text_or("reference_label", v.reference_label);
@@ -543,7 +642,7 @@ CaseInput read_case(Diagnostics& d, const Item& root, const fs::path& base_dir, 
   const std::optional<Item> o = m.get("output");
   read_output(d, o ? *o : absent(root, "output"), in, m.echo_child("output"));
   if (const std::optional<Item> v = m.get("validation"))
-    read_validation(d, *v, base_dir, spec.validation, m.echo_child("validation"));
+    read_validation(d, *v, base_dir, spec.input, spec.validation, m.echo_child("validation"));
   check_case(d, in);
   return in;
 }

@@ -1,8 +1,11 @@
-// sections.csv, steps.csv, chordwise.csv and probes.csv: their columns written once, for the
+// sections.csv, steps.csv, chordwise.csv, cuts.csv and probes.csv: their columns written once, for the
 // writer and the reader.
 #include "solver/snapshot/tables.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include "common/csv.hpp"
 #include "common/errors.hpp"
@@ -186,6 +189,104 @@ std::vector<ChordwiseRow> read_chordwise(const std::string& path) {
                         "', expected \"upper\" or \"lower\"");
         return r;
       });
+}
+
+namespace {
+const std::vector<std::string>& cut_columns() {
+  static const std::vector<std::string> c{"step", "time", "cut", "body", "panel", "s", "x", "y", "z", "Cp"};
+  return c;
+}
+}  // namespace
+
+void append_cuts(RunDirectoryWriter& writer, const std::vector<CutRow>& rows) {
+  if (rows.empty()) return;
+  std::vector<std::vector<std::string>> cells;
+  cells.reserve(rows.size());
+  for (const CutRow& r : rows)
+    cells.push_back({std::to_string(r.step), format_exact(r.time), r.cut, r.body, std::to_string(r.panel),
+                     format_exact(r.s), format_exact(r.x), format_exact(r.y), format_exact(r.z), format_exact(r.cp)});
+  writer.append_table(kCutsFile, cut_columns(), cells);
+}
+
+std::vector<CutRow> read_cuts(const std::string& path) {
+  return read_table<CutRow>(path, cut_columns(), kAllRequired,
+                            [&](const CsvTable& csv, const CsvRow& f, const std::vector<int>& at) {
+                              CutRow r;
+                              r.step = static_cast<int>(csv.number(f, at[0]));
+                              r.time = csv.number(f, at[1]);
+                              r.cut = f.cells[static_cast<std::size_t>(at[2])];
+                              r.body = f.cells[static_cast<std::size_t>(at[3])];
+                              r.panel = static_cast<int>(csv.number(f, at[4]));
+                              r.s = csv.number(f, at[5]);
+                              r.x = csv.number(f, at[6]);
+                              r.y = csv.number(f, at[7]);
+                              r.z = csv.number(f, at[8]);
+                              r.cp = csv.number(f, at[9]);
+                              return r;
+                            });
+}
+
+std::optional<MeasuredCurve> measured_curve(const std::string& against, const LoadsTable& loads,
+                                            const LoadsTable* probes, const std::vector<CutRow>& cuts,
+                                            const std::vector<ChordwiseRow>& chordwise) {
+  MeasuredCurve m;
+  const auto column = [&](const LoadsTable& t) -> bool {
+    for (std::size_t i = 0; i < t.names.size(); ++i)
+      if (t.names[i] == against) {
+        m.x = t.time;
+        for (const std::vector<double>& row : t.rows) m.y.push_back(row[i]);
+        m.x_name = "time";
+        return true;
+      }
+    return false;
+  };
+  if (column(loads) || (probes != nullptr && column(*probes))) return m;
+  if (against.rfind("cut:", 0) == 0) {
+    const std::string name = against.substr(4);
+    int last = -1;
+    for (const CutRow& r : cuts)
+      if (r.cut == name) last = std::max(last, r.step);
+    for (const CutRow& r : cuts)
+      if (r.cut == name && r.step == last) {
+        m.x.push_back(r.s);
+        m.y.push_back(r.cp);
+      }
+    m.x_name = "s";
+    return m.x.empty() ? std::nullopt : std::optional(m);
+  }
+  if (against.rfind("chordwise:", 0) == 0) {
+    const std::string spec = against.substr(10);
+    const std::size_t at = spec.find('@'), colon = spec.rfind(':');
+    if (at == std::string::npos || colon == std::string::npos || colon < at) return std::nullopt;
+    const std::string who = spec.substr(0, at), side = spec.substr(colon + 1);
+    double station = 0.0;
+    try {
+      std::size_t used = 0;
+      station = std::stod(spec.substr(at + 1, colon - at - 1), &used);
+      if (used != colon - at - 1) return std::nullopt;
+    } catch (const std::exception&) {
+      return std::nullopt;
+    }
+    const auto matches = [&](const ChordwiseRow& r) {
+      const bool named =
+          who == r.body + "." + r.component || (who == r.body && (r.component == r.body || r.component.empty()));
+      return named && r.side == side && std::abs(r.station - station) <= 1e-9;
+    };
+    int last = -1;
+    for (const ChordwiseRow& r : chordwise)
+      if (matches(r)) last = std::max(last, r.step);
+    std::vector<std::pair<double, double>> points;
+    for (const ChordwiseRow& r : chordwise)
+      if (matches(r) && r.step == last) points.emplace_back(r.x_c, r.cp);
+    std::sort(points.begin(), points.end());
+    for (const auto& [x, y] : points) {
+      m.x.push_back(x);
+      m.y.push_back(y);
+    }
+    m.x_name = "x_c";
+    return m.x.empty() ? std::nullopt : std::optional(m);
+  }
+  return std::nullopt;
 }
 
 void append_probes(RunDirectoryWriter& writer, double time, const std::vector<std::string>& names,

@@ -2,6 +2,7 @@
 // histories at named surface points), written and read here only (docs/file-formats.md).
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -13,6 +14,7 @@ inline constexpr const char* kSectionsFile = "sections.csv";
 inline constexpr const char* kProbesFile = "probes.csv";
 inline constexpr const char* kStepsFile = "steps.csv";
 inline constexpr const char* kChordwiseFile = "chordwise.csv";
+inline constexpr const char* kCutsFile = "cuts.csv";
 
 /// One row of chordwise.csv: Cp at one panel of a strip chosen for its span station.
 struct ChordwiseRow {
@@ -34,6 +36,42 @@ void append_chordwise(RunDirectoryWriter& writer, const std::vector<ChordwiseRow
 /// Reads chordwise.csv (columns by name). A last row cut short by a kill is dropped. Throws
 /// IoError "PATH:LINE:COLUMN: ..." for malformed content.
 [[nodiscard]] std::vector<ChordwiseRow> read_chordwise(const std::string& path);
+
+/// One row of cuts.csv: Cp at one panel a plane cut crosses (output.cuts).
+struct CutRow {
+  int step = 0;
+  double time = 0.0;  ///< [s]
+  std::string cut;    ///< the cut's name
+  std::string body;
+  int panel = 0;                     ///< the body's own panel index
+  double s = 0.0;                    ///< [m] along the cut from its point: (midpoint - point) . along
+  double x = 0.0, y = 0.0, z = 0.0;  ///< [m] body frame: midpoint of the plane's crossing of the panel
+  double cp = 0.0;
+};
+
+/// Appends rows to the run's cuts.csv.
+void append_cuts(RunDirectoryWriter& writer, const std::vector<CutRow>& rows);
+
+/// Reads cuts.csv (columns by name). A last row cut short by a kill is dropped. Throws IoError
+/// "PATH:LINE:COLUMN: ..." for malformed content.
+[[nodiscard]] std::vector<CutRow> read_cuts(const std::string& path);
+
+/// A run's curve that a reference is compared with (validation `against`):
+///   "COLUMN"                           loads.csv or probes.csv column against time;
+///   "cut:NAME"                         Cp along cut NAME (cuts.csv) against s, at its last step;
+///   "chordwise:BODY.COMPONENT@ETA:SIDE" Cp of the strip written for station ETA of the
+///                                      component (chordwise.csv) against x/c, SIDE "upper" or
+///                                      "lower", at its last step ("BODY@..." for a body whose
+///                                      one component has the body's name).
+struct MeasuredCurve {
+  std::vector<double> x, y;
+  std::string x_name;  ///< "time", "s" or "x_c"
+};
+
+/// The curve `against` names, or nullopt when the run has none of that name.
+[[nodiscard]] std::optional<MeasuredCurve> measured_curve(const std::string& against, const LoadsTable& loads,
+                                                          const LoadsTable* probes, const std::vector<CutRow>& cuts,
+                                                          const std::vector<ChordwiseRow>& chordwise);
 
 /// The phases of a step timed in steps.csv (columns "seconds.PHASE"), in the order of a step.
 [[nodiscard]] const std::vector<std::string>& step_phases();

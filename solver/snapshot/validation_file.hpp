@@ -36,7 +36,8 @@ struct ReferenceCurve {
   std::string source;
   std::vector<double> x;  ///< reference abscissae (from x[] or the CSV)
   std::vector<double> y;  ///< reference ordinates
-  std::string against;    ///< loads.csv or probes.csv column, "" = reference only
+  std::string
+      against;  ///< the run's curve (measured_curve: a column, "cut:NAME", "chordwise:..."), "" = reference only
   /// Where x and y were read from: a CSV file (path as written in validation.json, relative to
   /// the run directory) and its columns; "" when they are given inline as arrays.
   std::string csv, x_column, y_column;

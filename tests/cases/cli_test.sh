@@ -24,6 +24,8 @@ for case_file in "$src"/cases/*/case.yaml; do
   if grep -q '^time:' "$case_file"; then short=(--set time.steps=3); fi
   expect 0 "run $name" -- "$upanel" run "$case_file" --out "$dir" "${short[@]}"
   contains "run $name" "run directory: "
+  # The sphere's Cp along its cut against the exact solution (the case's validation entry).
+  if [ "$name" = 01_sphere ]; then contains "run $name" "validation: Cp along a meridian: max error 0.00"; contains "run $name" ": pass"; fi
   for f in manifest.json loads.csv snapshots.pvd; do
     if [ -s "$dir/$f" ]; then ok "$name writes $f"; else bad "$name: $f missing or empty"; fi
   done

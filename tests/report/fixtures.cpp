@@ -259,6 +259,14 @@ void write_unsteady_fixture(const std::string& directory, const SyntheticRunOpti
                              std::string(side) == "upper" ? -0.5 * load : 0.25 * load});
           }
       snapshot::append_chordwise(writer, chord);
+      // A cut along the top of the body at the last step: -Cp = 0.5 lift_scale (1 - s^2).
+      std::vector<snapshot::CutRow> cut;
+      for (int i = 0; i < 9; ++i) {
+        const double along = -1.0 + 0.25 * i;
+        cut.push_back({k, t, "top", "aircraft", 10 + i, along, along + 1.0, 0.0, 0.1,
+                       -0.5 * o.lift_scale * (1.0 - along * along)});
+      }
+      snapshot::append_cuts(writer, cut);
     }
     {
       // What each step cost: GMRES (the bodies move relative to each other), a wake growing by

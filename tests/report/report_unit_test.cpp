@@ -338,6 +338,36 @@ TEST(ReportValidation, ComputesErrorAndPassWhenNotGiven) {
   EXPECT_EQ(v.curves[0].reference_label, "reference");
 }
 
+TEST(ReportValidation, CurvesOfOneNameShareAPlotAndLevelsSpanTheRun) {
+  // Two references of one name (limits above and below) over one measured curve; each given at
+  // two times beyond the run, so each is drawn from the run's first to its last time.
+  const std::string d = scratch("validation_levels");
+  testing::SyntheticRunOptions o;
+  o.steps = 4;
+  o.frames = o.validation = false;
+  testing::write_unsteady_fixture(d, o);
+  write_text(d + "/validation.json", R"({"schema_version": 1, "checks": [],
+    "curves": [{"name": "limits", "x_label": "time [s]", "y_label": "CL", "reference_label": "upper",
+                "x": [-1, 10], "y": [0.5, 0.5], "against": "aircraft.wing.CL"},
+               {"name": "limits", "x_label": "time [s]", "y_label": "CL", "reference_label": "lower",
+                "x": [-1, 10], "y": [-0.5, -0.5], "against": "aircraft.wing.CL"}]})");
+  const RenderedReport r = render_report({d}, "", pinned());
+  const nlohmann::json data = page_data(r.html);
+  ASSERT_FALSE(data.is_null());
+  int found = 0;
+  for (const auto& [id, plot] : data["plots"].items()) {
+    if (plot["group"] != "validation") continue;
+    ++found;
+    EXPECT_EQ(plot["labels"], nlohmann::json::array({"time [s]", "upper", "lower", "upanel aircraft.wing.CL"}));
+    const std::string csv = plot["csv"].get<std::string>();
+    const std::string first = csv.substr(csv.find('\n') + 1, csv.find('\n', csv.find('\n') + 1) - csv.find('\n') - 1);
+    const std::string last = csv.substr(csv.rfind('\n', csv.size() - 2) + 1);
+    EXPECT_EQ(first.substr(first.find(','), 10), ",0.5,-0.5,") << "the levels start with the run: " << first;
+    EXPECT_EQ(last.substr(last.find(','), 10), ",0.5,-0.5,") << "and end with it: " << last;
+  }
+  EXPECT_EQ(found, 1) << "one plot for the two curves of one name";
+}
+
 TEST(ReportValidation, ErrorsNameTheKey) {
   const std::string d = scratch("validation_errors");
   const auto message = [&](const std::string& json) {
@@ -635,6 +665,33 @@ TEST(ReportPage, SectionLoadsHaveOneLinePerComponent) {
     }
   }
   EXPECT_EQ(found, 2);
+}
+
+TEST(ReportPage, ComparisonOverlaysEveryRunsCut) {
+  // The paper's Fig. 9 in form: one plot per cut with a line per run (rotor on at one time,
+  // rotor off), -Cp up, against s; the CSV download names run, cut and step.
+  const std::string d = scratch("cuts");
+  testing::SyntheticRunOptions a, b;
+  a.steps = b.steps = 4;
+  a.frames = b.frames = a.validation = b.validation = false;
+  b.lift_scale = 1.2;
+  testing::write_unsteady_fixture(d + "/a", a);
+  testing::write_unsteady_fixture(d + "/b", b);
+  const RenderedReport r = render_report({d + "/a", d + "/b"}, d + "/comparison.html", pinned());
+  EXPECT_NE(r.html.find("Surface cuts"), std::string::npos);
+  const nlohmann::json data = page_data(r.html);
+  ASSERT_FALSE(data.is_null());
+  int found = 0;
+  for (const auto& [id, plot] : data["plots"].items()) {
+    if (plot["group"] != "cuts") continue;
+    ++found;
+    EXPECT_EQ(plot["labels"], nlohmann::json::array({"s [m]", "a, t = 0.4 s", "b, t = 0.4 s"}));
+    const std::string csv = plot["csv"].get<std::string>();
+    EXPECT_EQ(csv.substr(0, csv.find('\n')), "s [m],a: top.step=4.-Cp,b: top.step=4.-Cp");
+    // s = 0: -Cp = 0.5 lift_scale.
+    EXPECT_NE(csv.find("\n0,0.5,0.6\n"), std::string::npos) << csv;
+  }
+  EXPECT_EQ(found, 1);
 }
 
 TEST(ReportPage, CostPlotsFollowStepsCsv) {

@@ -20,6 +20,7 @@ struct Capture : solver::StepObserver {
   std::vector<std::vector<double>> history;  ///< loads of every step
   std::vector<std::vector<snapshot::SectionRow>> sections;
   std::vector<std::vector<double>> probes;
+  std::vector<snapshot::CutRow> cuts;  ///< every step's
   bool keep_snapshots = false;
   std::vector<snapshot::Snapshot> snapshots;  ///< every step, when keep_snapshots
 
@@ -31,6 +32,7 @@ struct Capture : solver::StepObserver {
     history.push_back(r.loads);
     sections.push_back(r.sections);
     probes.push_back(r.probes);
+    cuts.insert(cuts.end(), r.cuts.begin(), r.cuts.end());
     if (keep_snapshots) snapshots.push_back(r.snapshot);
   }
   [[nodiscard]] int column(const std::string& name) const {

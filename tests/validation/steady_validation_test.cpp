@@ -77,6 +77,57 @@ TEST(SphereValidation, CpMatchesExactPotentialFlowAt2000Panels) {
   EXPECT_LE(std::abs(cap.load("sphere.CL")), kMaxForceCoefficient);
 }
 
+TEST(SphereValidation, PlaneCutAlongAMeridianMatchesExactCp) {
+  // The cut z = 0, y > 0 (body frame) crosses one panel per axial row; its Cp at the crossing's
+  // x against 1 - 9/4 (1 - x^2). The panel's Cp belongs to its centroid, half a panel off the
+  // plane, which on a sphere changes nothing in x: the error is the solver's, about 0.006.
+  constexpr double kMaxCutCpError = 0.01;
+  constexpr int kAxial = 32;
+  solver::SimulationInput in = testing::sphere_case(1.0, kAxial, 64, Eigen::Vector3d(-1.0, 0.0, 0.0));
+  solver::CutSpec cut;
+  cut.name = "meridian";
+  cut.body = "sphere";
+  cut.point = Eigen::Vector3d(0.3, 0.0, 0.0);  // s is measured from here
+  cut.normal = Eigen::Vector3d(0.0, 0.0, 2.0);
+  cut.side = Eigen::Vector3d(0.0, 1.0, 0.0);
+  cut.along = Eigen::Vector3d(1.0, 0.0, 0.5);  // projected onto the plane: +x
+  in.cuts.push_back(cut);
+  solver::Simulation sim(in);
+  Capture cap;
+  ASSERT_EQ(sim.run({&cap}).status, snapshot::RunStatus::Completed);
+  ASSERT_EQ(cap.cuts.size(), static_cast<std::size_t>(kAxial)) << "one panel per axial row";
+  double worst = 0.0;
+  for (std::size_t i = 0; i < cap.cuts.size(); ++i) {
+    const snapshot::CutRow& r = cap.cuts[i];
+    EXPECT_NEAR(r.s, r.x - 0.3, 1e-12) << "s = (midpoint - point) . x";
+    EXPECT_NEAR(r.z, 0.0, 1e-12) << "the crossing lies in the plane";
+    EXPECT_GT(r.y, 0.0) << "only the side asked for";
+    if (i > 0) {
+      EXPECT_GT(r.s, cap.cuts[i - 1].s) << "ordered along the cut";
+    }
+    const double exact = 1.0 - 2.25 * (1.0 - r.x * r.x);
+    worst = std::max(worst, std::abs(r.cp - exact));
+  }
+  std::printf("sphere cut z = 0, y > 0: %zu points, max |Cp - exact| = %.5f (tolerance %.3f)\n", cap.cuts.size(), worst,
+              kMaxCutCpError);
+  EXPECT_LE(worst, kMaxCutCpError);
+
+  // The whole section (no side): both halves, a closed loop starting at the largest s.
+  in.cuts[0].side = Eigen::Vector3d::Zero();
+  solver::Simulation loop(in);
+  Capture all;
+  ASSERT_EQ(loop.run({&all}).status, snapshot::RunStatus::Completed);
+  ASSERT_EQ(all.cuts.size(), static_cast<std::size_t>(2 * kAxial));
+  const auto first =
+      std::max_element(all.cuts.begin(), all.cuts.end(), [](const auto& a, const auto& b) { return a.s < b.s; });
+  EXPECT_EQ(first, all.cuts.begin()) << "the loop starts at the largest s";
+  for (std::size_t i = 1; i < all.cuts.size(); ++i) {
+    const Eigen::Vector3d a(all.cuts[i - 1].x, all.cuts[i - 1].y, all.cuts[i - 1].z);
+    const Eigen::Vector3d b(all.cuts[i].x, all.cuts[i].y, all.cuts[i].z);
+    EXPECT_LT((b - a).norm(), 0.2) << "neighbours along the loop at " << i;
+  }
+}
+
 TEST(SphereValidation, CpErrorFallsWithRefinementAtExpectedOrder) {
   // Three meshes, each with 1.5x the resolution in both directions. The constant-strength
   // flat-panel method with a least-squares surface gradient is second order in the panel size

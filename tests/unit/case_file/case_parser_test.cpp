@@ -1009,6 +1009,58 @@ output:
   for (const InputProblem& q : p) EXPECT_GT(q.line, 0) << q.field;
 }
 
+TEST(CaseParser, CutsAndTheirDefaults) {
+  const case_file::CaseFile spec = parse(kSphere + yaml(R"(
+output:
+  cuts:
+    - {name: top, body: ball, point: [0.5, 0, 0], normal: [0, 1, 0], side: [0, 0, 1], times: [0.1, 0.2]}
+    - {name: ring, body: ball, normal: [1, 0, 0], along: [0, 1, 0]}
+)"));
+  ASSERT_EQ(spec.input.cuts.size(), 2u);
+  const solver::CutSpec& top = spec.input.cuts[0];
+  EXPECT_EQ(top.name, "top");
+  EXPECT_EQ(top.body, "ball");
+  EXPECT_EQ(top.point, Eigen::Vector3d(0.5, 0, 0));
+  EXPECT_EQ(top.side, Eigen::Vector3d(0, 0, 1));
+  EXPECT_EQ(top.along, Eigen::Vector3d(1, 0, 0)) << "default along";
+  EXPECT_EQ(top.times, (std::vector<double>{0.1, 0.2}));
+  const solver::CutSpec& ring = spec.input.cuts[1];
+  EXPECT_EQ(ring.point, Eigen::Vector3d::Zero()) << "default point";
+  EXPECT_EQ(ring.side, Eigen::Vector3d::Zero()) << "default: the whole section";
+  EXPECT_TRUE(ring.times.empty()) << "default: the last step";
+  EXPECT_NE(spec.resolved_yaml.find("ring"), std::string::npos) << "cuts are echoed";
+}
+
+TEST(CaseParserErrors, CutsNameTheirFieldAndWhatIsExpected) {
+  const std::vector<InputProblem> p = problems_of(kSphere + yaml(R"(
+output:
+  cuts:
+    - {name: a, body: ball, normal: [0, 0, 0]}
+    - {name: b, body: ball, normal: [0, 2, 0], along: [0, -1, 0]}
+    - {name: a, body: ball, normal: [0, 1, 0]}
+    - {name: c, body: bal, normal: [0, 1, 0]}
+    - {name: d, body: ball, normal: [0, 1, 0], times: [0.2, 0.1]}
+    - {name: e, body: ball, normal: [0, 1, 0], colour: red}
+validation:
+  - {name: v, reference: missing.csv, x_column: x, y_column: Cp, against: "cut:nope"}
+  - {name: w, reference: missing.csv, x_column: x, y_column: Cp, against: "chordwise:ball@0.3:top"}
+  - {name: e, reference: missing.csv, x_column: x, y_column: Cp, against: "cut:a", error: squared}
+)"));
+  find_problem(p, "output.cuts[0].normal", "got [0, 0, 0], expected a non-zero vector");
+  find_problem(p, "output.cuts[1].along", "along the normal [0, 2, 0], expected a direction in the plane");
+  find_problem(p, "output.cuts[2].name", "duplicate cut name 'a' (first at line 10)");
+  find_problem(p, "output.cuts[3].body", "got 'bal', expected the name of a body: ball (did you mean 'ball'?)");
+  find_problem(p, "output.cuts[4].times[1]", "expected > 0.2 (the list ascends)");
+  find_problem(p, "output.cuts[5].colour", "unknown key 'colour'");
+  find_problem(p, "validation[0].against",
+               "got 'cut:nope', expected cut:NAME with NAME one of output.cuts: a, b, a, c, d, e");
+  find_problem(p, "validation[1].against",
+               "expected chordwise:BODY.COMPONENT@ETA:upper (or :lower) with ETA one of "
+               "output.chordwise.stations [0, 0.5, 0.75]");
+  find_problem(p, "validation[2].error", "squared");
+  for (const InputProblem& q : p) EXPECT_GT(q.line, 0) << q.field << ": " << q.message;
+}
+
 TEST(CaseParserErrors, WrongType) {
   const std::vector<InputProblem> p = problems_of(yaml(R"(
 name: s

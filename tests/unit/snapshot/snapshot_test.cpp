@@ -715,6 +715,46 @@ TEST(Steps, WrittenRowsReadBackWithEveryPhase) {
   EXPECT_THROW((void)snapshot::read_steps((dir / "short.csv").string()), IoError) << "no seconds column";
 }
 
+TEST(Cuts, RowsRoundTripAndMeasuredCurvesFindEveryKind) {
+  const fs::path dir = scratch_dir("cuts");
+  snapshot::RunInfo info;
+  info.case_name = "s";
+  snapshot::RunDirectoryWriter w(dir.string(), info, {"wing.CL"});
+  // Two steps of a cut: the measured curve is the last one's.
+  snapshot::append_cuts(w, {{3, 0.3, "top", "body", 7, -0.5, 0.1, 0.0, 0.2, 0.25},
+                            {3, 0.3, "top", "body", 8, 0.5, 1.1, 0.0, 0.2, 1.0 / 3.0}});
+  snapshot::append_cuts(w, {{5, 0.5, "top", "body", 7, -0.5, 0.1, 0.0, 0.2, -0.75}});
+  const std::vector<snapshot::CutRow> cuts = snapshot::read_cuts((dir / "cuts.csv").string());
+  ASSERT_EQ(cuts.size(), 3u);
+  EXPECT_EQ(cuts[1].cp, 1.0 / 3.0) << "numbers round-trip exactly";
+  EXPECT_EQ(cuts[1].panel, 8);
+  EXPECT_EQ(slurp(dir / "cuts.csv").substr(0, 35), "step,time,cut,body,panel,s,x,y,z,Cp");
+
+  snapshot::LoadsTable loads;
+  loads.names = {"wing.CL"};
+  loads.time = {0.0, 0.1};
+  loads.rows = {{0.5}, {0.6}};
+  const std::vector<snapshot::ChordwiseRow> chord{{5, 0.5, "wing", "main", 2, 0.5, 0.48, "upper", 0.75, -0.2},
+                                                  {5, 0.5, "wing", "main", 2, 0.5, 0.48, "upper", 0.25, -0.9},
+                                                  {5, 0.5, "wing", "main", 2, 0.5, 0.48, "lower", 0.25, 0.1}};
+  const auto column = snapshot::measured_curve("wing.CL", loads, nullptr, cuts, chord);
+  ASSERT_TRUE(column);
+  EXPECT_EQ(column->x_name, "time");
+  EXPECT_EQ(column->y, (std::vector<double>{0.5, 0.6}));
+  const auto cut = snapshot::measured_curve("cut:top", loads, nullptr, cuts, chord);
+  ASSERT_TRUE(cut);
+  EXPECT_EQ(cut->x_name, "s");
+  EXPECT_EQ(cut->x, (std::vector<double>{-0.5}));
+  EXPECT_EQ(cut->y, (std::vector<double>{-0.75})) << "the last step's rows";
+  const auto upper = snapshot::measured_curve("chordwise:wing.main@0.5:upper", loads, nullptr, cuts, chord);
+  ASSERT_TRUE(upper);
+  EXPECT_EQ(upper->x, (std::vector<double>{0.25, 0.75})) << "ordered by x/c";
+  EXPECT_EQ(upper->y, (std::vector<double>{-0.9, -0.2}));
+  for (const char* none : {"wing.CD", "cut:bottom", "chordwise:wing.main@0.7:upper", "chordwise:wing.main@0.5:side",
+                           "chordwise:wing@0.5:upper", "chordwise:wing.main@x:upper"})
+    EXPECT_FALSE(snapshot::measured_curve(none, loads, nullptr, cuts, chord)) << none;
+}
+
 TEST(Sections, WrittenRowsReadBackAndATornLastRowIsDropped) {
   const fs::path dir = scratch_dir("sections");
   snapshot::RunInfo info;
