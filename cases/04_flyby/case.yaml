@@ -71,3 +71,24 @@ output:
     size: [1280, 720]
     fps: 6                                  # one frame per 5 steps: about 2.3 s of video
     wake_extent: 0.4                        # frame the crossing, not the steady wakes' far ends
+validation:                                 # the paper's aileron limits over the small airplane's roll moment
+  - name: "Small airplane's roll moment and the aileron limits"
+    reference: aileron_limits.csv
+    x_column: Ut_c1
+    y_column: upper
+    against: small.Croll
+    x_scale: 10                             # U t / c1 = 10 t (U = 10 m/s, c1 = 1 m)
+    x_label: "U t / c1"
+    y_label: "Croll of the small airplane"
+    reference_label: "aileron limit +0.03 (paper)"
+    source: "the paper, flyby: aileron control limits estimated at C_roll = +/-0.03"
+  - name: "Small airplane's roll moment and the aileron limits"
+    reference: aileron_limits.csv
+    x_column: Ut_c1
+    y_column: lower
+    against: small.Croll
+    x_scale: 10
+    x_label: "U t / c1"
+    y_label: "Croll of the small airplane"
+    reference_label: "aileron limit -0.03 (paper)"
+    source: "the paper, flyby: aileron control limits estimated at C_roll = +/-0.03"

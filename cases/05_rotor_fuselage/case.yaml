@@ -53,6 +53,9 @@ output:
   snapshot_every: 4
   section_loads: true
   chordwise: {stations: [0.7]}        # Fig. 11: at the last step blade1 is at psi = 90 deg, blade3 at 270 deg
+  cuts:                                # Fig. 9: Cp along the upper centreline, s = x - x_hub (body frame)
+    - {name: upper_centreline, body: fuselage, point: [0.6, 0, 0], normal: [0, 1, 0], side: [0, 0, 1],
+       times: [0.0535716]}             # step 90: the blades at psi = 45 deg (mod 90), revolution 2
   render:                              # two revolutions, 12 frames each
     views: [{camera: iso}, {camera: side}]   # frames/iso/, frames/side/, animation_iso.mp4, animation_side.mp4
     field: cp
@@ -63,3 +66,14 @@ output:
     - {name: under_hub, body: fuselage, point: [0.6, 0, 0.0667]}
     - {name: ahead_of_disk, body: fuselage, point: [0.1, 0, 0.0667]}
     - {name: behind_disk, body: fuselage, point: [1.2, 0, 0.0667]}
+validation:                            # the paper's one measured load, drawn over the CT history
+  - name: "Rotor thrust against the measured C_T"
+    reference: measured_ct.csv
+    x_column: time
+    y_column: CT
+    against: rotor.CT
+    tolerance: 0                       # a value to compare with, not a check: C_T is still developing in revolution 2
+    x_label: "time [s]"
+    y_label: "C_T = T / (rho pi Omega^2 R^4)"
+    reference_label: "measured C_T = 0.0086 (Ref. 11)"
+    source: "the paper, rotor/body case: 'a measured thrust coefficient of C_T = 0.86' (100 C_T)"

@@ -24,6 +24,8 @@ bodies:
       remesh: {target_panels: 480}     # the same 490 triangles as case.yaml
 output:
   report: false
+  cuts:                                # Fig. 9, rotor off: as case.yaml's
+    - {name: upper_centreline, body: fuselage, point: [0.6, 0, 0], normal: [0, 1, 0], side: [0, 0, 1]}
   probes:
     - {name: transducer1, body: fuselage, point: [0.737, 0, 0.0667]}
     - {name: under_hub, body: fuselage, point: [0.6, 0, 0.0667]}
