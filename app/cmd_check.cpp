@@ -94,8 +94,8 @@ void print_wake(const solver::SimulationInput& in, int trailing_edges, double co
 
 void print_estimate(const solver::RunEstimate& e, const solver::RunShape& s) {
   fmt::print("  estimate: {} body panels, {} wake panels at the end\n", e.body_panels, e.wake_panels);
-  fmt::print("    memory: about {} ({} dense {} x {} matrices of {} each)\n", bytes(e.memory_bytes), e.matrices,
-             e.body_panels, e.body_panels, bytes(e.matrix_bytes));
+  fmt::print("    memory: about {} ({} dense {} x {} matrices of {} each)\n", bytes(e.memory_bytes),
+             format_sig(e.matrices, 2), e.body_panels, e.body_panels, bytes(e.matrix_bytes));
   fmt::print("    disk: about {} in {} snapshots\n", bytes(e.snapshot_bytes), e.snapshots);
   fmt::print("    time: about {} of solving ({} assembly and factorisation, {} stepping{})\n",
              describe_duration(e.setup_seconds + e.step_seconds), describe_duration(e.setup_seconds),

@@ -316,6 +316,10 @@ ExitCode cmd_run(const RunOptions& options) {
     for (const auto& [phase, s] : summary.phase_seconds) std::printf(", %s %.2f s", phase.c_str(), s);
     std::printf("\n");
   }
+  // The solver's matrices are not needed any more: the validation's steady solve, the frames
+  // and the report run without them (the steady solve would otherwise hold a second set).
+  owned_sim.reset();
+
   if (summary.status != snapshot::RunStatus::Completed)
     std::fprintf(stderr, "upanel: run ended abnormally: %s\n", summary.message.c_str());
   // Products of the run directory asked for by the case: frames and animation.

@@ -12,7 +12,7 @@ class BodyBlockPreconditioner {
  public:
   using StorageIndex = int;
   enum { ColsAtCompileTime = Eigen::Dynamic, MaxColsAtCompileTime = Eigen::Dynamic };
-  void set(const std::vector<int>* offsets, const std::vector<Eigen::PartialPivLU<Eigen::MatrixXd>>* blocks) {
+  void set(const std::vector<int>* offsets, const std::vector<const Eigen::PartialPivLU<Eigen::MatrixXd>*>* blocks) {
     offsets_ = offsets;
     blocks_ = blocks;
   }
@@ -34,7 +34,7 @@ class BodyBlockPreconditioner {
     for (std::size_t k = 0; k < blocks_->size(); ++k) {
       const Eigen::Index o = (*offsets_)[k];
       const Eigen::Index n = (*offsets_)[k + 1] - o;
-      x.segment(o, n) = (*blocks_)[k].solve(b.segment(o, n));
+      x.segment(o, n) = (*blocks_)[k]->solve(b.segment(o, n));
     }
     return x;
   }
@@ -42,6 +42,6 @@ class BodyBlockPreconditioner {
 
  private:
   const std::vector<int>* offsets_ = nullptr;
-  const std::vector<Eigen::PartialPivLU<Eigen::MatrixXd>>* blocks_ = nullptr;
+  const std::vector<const Eigen::PartialPivLU<Eigen::MatrixXd>*>* blocks_ = nullptr;
 };
 }  // namespace upanel::solver

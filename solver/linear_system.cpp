@@ -86,6 +86,7 @@ void BodySystem::update(const BodySet& bodies, const WakeSet& wakes, int fold_ro
   const WakePanels folded = wakes.panels(0, fold_rows);
   const std::vector<double> fold_key = configuration_key(bodies, &folded.vertices);
   if (!have_lu_ || !same_key(fold_key, fold_key_, key_tolerance)) {
+    a_ = Eigen::MatrixXd();  // the old matrix goes before the new one is built: one N x N less at the peak
     Eigen::MatrixXd a = system_matrix(c_body_, bodies, wakes, fold_rows);
     phase_seconds["assembly"] += seconds_since(t0);
     t0 = Clock::now();
@@ -150,6 +151,8 @@ void BodySystem::restore(const snapshot::BodySystemSteps& steps, const std::func
       Eigen::MatrixXd c, b;
       body_influence(at(steps.preconditioner_body_influence).bodies, c, b);
       const Placement& then = at(steps.preconditioner_system);
+      // lu_ is not current here (a current LU was factorised with its blocks, at one step), so
+      // a single body's blocks may take it over.
       Eigen::MatrixXd current = std::move(a_);
       a_ = system_matrix(c, then.bodies, then.wakes, then.fold_rows);
       const bool lu_current = lu_current_;
@@ -178,9 +181,11 @@ void BodySystem::factorise_blocks(const BodySet& bodies) {
   block_body_step_ = body_step_;
   block_system_step_ = system_step_;
   block_lu_.clear();
-  // One body: its block is the whole matrix, whose LU is already current.
-  if (bodies.bodies.size() == 1 && lu_current_) {
-    block_lu_.push_back(lu_);
+  // One body: its block is the whole matrix, so its factors are lu_'s (computed here when lu_
+  // is not current; the solve stays GMRES, preconditioned by them, as lu_current_ says).
+  blocks_share_lu_ = bodies.bodies.size() == 1;
+  if (blocks_share_lu_) {
+    if (!lu_current_) lu_.compute(a_);
     return;
   }
   for (const BodyRuntime& rt : bodies.bodies) {
@@ -198,8 +203,11 @@ Eigen::VectorXd BodySystem::iterative_solve(const BodySet& bodies, const Eigen::
   const Eigen::VectorXd guess = mu.size() == rhs.size() ? mu : Eigen::VectorXd::Zero(rhs.size());
   Eigen::VectorXd x;
   for (int attempt = 0; attempt < 2; ++attempt) {
+    std::vector<const Eigen::PartialPivLU<Eigen::MatrixXd>*> blocks;
+    if (blocks_share_lu_) blocks.push_back(&lu_);
+    for (const Eigen::PartialPivLU<Eigen::MatrixXd>& b : block_lu_) blocks.push_back(&b);
     Eigen::GMRES<Eigen::MatrixXd, BodyBlockPreconditioner> gmres;
-    gmres.preconditioner().set(&offsets, &block_lu_);
+    gmres.preconditioner().set(&offsets, &blocks);
     gmres.setTolerance(kGmresTolerance);
     gmres.set_restart(kGmresRefreshIterations * 2);
     gmres.setMaxIterations(kGmresRefreshIterations * 4);

@@ -18,10 +18,11 @@ namespace {
 
 /// Resident memory of the program before any matrix (libraries, meshes, buffers) [bytes].
 constexpr double kBaseBytes = 115e6;
-/// Dense #N×#N arrays at the peak: the influence matrices C and B, the system matrix, its LU
-/// factors and the preconditioner's body blocks (fitted: 01_sphere, 02_wing_steady, 04_flyby,
-/// 05_rotor_fuselage peak within 10 % of kBaseBytes + 5 matrices).
-constexpr int kMatrices = 5;
+/// Dense #N×#N arrays at the peak: the influence matrices C and B, the system matrix and its
+/// LU factors; with several bodies the preconditioner's body blocks come on top (sum of n_b^2,
+/// a fraction of N^2; a single body's block is the LU itself). Measured peaks of 01_sphere,
+/// 03_wagner, 04_flyby and 05_rotor_fuselage lie within 5 % of kBaseBytes + these.
+constexpr double kMatrices = 4.0;
 /// One snapshot's bytes per body or wake panel (base64 VTK XML with its point and cell data).
 constexpr double kSnapshotBytesPerPanel = 170.0;
 
@@ -70,7 +71,10 @@ RunEstimate estimate_run(const RunShape& s) {
   e.wake_panels = wake_panels_after(s, steps);
 
   e.matrix_bytes = 8.0 * n * n;
-  e.matrices = kMatrices * (s.steady_normalisation ? 2 : 1);  // the steady solve runs while the run's matrices are held
+  // A steady normalisation solves the case again after the run has freed its matrices.
+  e.matrices = kMatrices;
+  if (s.body_panels.size() > 1 && n > 0.0)
+    for (const long long nb : s.body_panels) e.matrices += static_cast<double>(nb) * static_cast<double>(nb) / (n * n);
   e.memory_bytes = kBaseBytes + e.matrices * e.matrix_bytes;
 
   const double pair = s.seconds_per_pair;
@@ -94,7 +98,7 @@ void require_within_budget(const RunEstimate& e, const std::string& source_file)
   if (e.memory_bytes > budget)
     problems.push_back(InputProblem{
         source_file, 0, 0, "bodies",
-        "the run needs about " + describe_bytes(e.memory_bytes) + " of memory (" + std::to_string(e.matrices) +
+        "the run needs about " + describe_bytes(e.memory_bytes) + " of memory (" + format_sig(e.matrices, 2) +
             " dense " + std::to_string(e.body_panels) + " x " + std::to_string(e.body_panels) + " matrices of " +
             describe_bytes(e.matrix_bytes) + " each), above the limit of " + describe_bytes(budget) +
             (std::getenv("UPANEL_MAX_MEMORY_MB") != nullptr ? " (set by UPANEL_MAX_MEMORY_MB)"

@@ -35,7 +35,7 @@ struct RunEstimate {
   long long wake_panels = 0;  ///< at the end of the run
   int snapshots = 0;
   double matrix_bytes = 0.0;    ///< one dense #N×#N matrix of doubles
-  int matrices = 0;             ///< dense #N×#N arrays held at the peak
+  double matrices = 0.0;        ///< dense #N×#N arrays held at the peak (body blocks as fractions)
   double memory_bytes = 0.0;    ///< peak resident memory
   double snapshot_bytes = 0.0;  ///< all snapshot files on disk
   double setup_seconds = 0.0;   ///< assembly and factorisation, once (twice with a steady normalisation)
