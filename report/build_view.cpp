@@ -1101,6 +1101,21 @@ class Builder {
             series.push_back(std::move(s));
           }
       }
+      // Reference data of a station of this plot, as a validation entry names it.
+      for (const RunData& r : runs_) {
+        if (!r.validation) continue;
+        for (const snapshot::ReferenceCurve& c : r.validation->curves) {
+          const std::optional<ChordwiseName> n = parse_chordwise_name(c.against);
+          if (!n || std::none_of(r.chordwise.begin(), r.chordwise.end(), [&](const snapshot::ChordwiseRow& row) {
+                return row.body == key.body && row.component == key.component &&
+                       n->matches(row.body, row.component, row.station);
+              }))
+            continue;
+          for (Series& ref : reference_overlays(c.against))
+            if (std::none_of(series.begin(), series.end(), [&](const Series& q) { return q.label == ref.label; }))
+              series.push_back(std::move(ref));
+        }
+      }
       const std::string when = !single()                             ? "each run's last step"
                                : runs_[0].run.loads.time.size() <= 1 ? "steady solve"
                                                                      : "t = " + time_text(key.time);
@@ -1121,6 +1136,34 @@ class Builder {
                            "shows the first " + std::to_string(shown) + ").";
     if (!std::any_of(runs_.begin(), runs_.end(), [](const RunData& r) { return !r.sections.empty(); }))
       toc("sections", "Section loads");
+  }
+
+  /// The references the runs' validation compares with the curve `against`, as series in that
+  /// curve's own x and -Cp (the inverse of the curve's scale and offset), dashed in the
+  /// reference colour: a cut's or a chordwise station's reference data on its own plot.
+  std::vector<Series> reference_overlays(const std::string& against) const {
+    std::vector<Series> out;
+    std::vector<std::string> labels;
+    for (const RunData& r : runs_) {
+      if (!r.validation) continue;
+      for (const snapshot::ReferenceCurve& c : r.validation->curves) {
+        if (c.against != against || c.x_scale == 0.0 || c.y_scale == 0.0) continue;
+        if (std::find(labels.begin(), labels.end(), c.reference_label) != labels.end()) continue;
+        labels.push_back(c.reference_label);
+        Series ref;
+        ref.label = c.reference_label;
+        ref.colour = kReferenceColour;
+        ref.width = 1.5;
+        ref.dashed = true;
+        ref.column = "reference: " + c.reference_label;
+        for (std::size_t i = 0; i < c.x.size(); ++i) {
+          ref.x.push_back((c.x[i] - c.x_offset) / c.x_scale);
+          ref.y.push_back(-(c.y[i] - c.y_offset) / c.y_scale);
+        }
+        out.push_back(std::move(ref));
+      }
+    }
+    return out;
   }
 
   /// Cp along each plane cut (cuts.csv): one plot per cut, a line per step written, -Cp up as
@@ -1177,6 +1220,7 @@ class Builder {
           series.push_back(std::move(line));
         }
       }
+      for (Series& ref : reference_overlays("cut:" + name)) series.push_back(std::move(ref));
       v_.cut_plots.push_back(book_.add(name + " (" + body + "): pressure along the cut", "s [m]", "\u2212Cp [\u2013]",
                                        series, (single() ? runs_[0].label : std::string("comparison")) + "_cut_" + name,
                                        "cuts"));

@@ -22,6 +22,7 @@
 #include <utility>
 
 #include "common/csv.hpp"
+#include "common/curve_names.hpp"
 #include "common/errors.hpp"
 #include "common/file_io.hpp"
 #include "common/text.hpp"
@@ -512,30 +513,18 @@ void check_against(Diagnostics& d, const Item& at, const std::string& against, c
                "got '" + against + "', expected cut:NAME with NAME one of output.cuts" +
                    (names.empty() ? " (the case has none)" : ": " + quote_list(names)));
   } else if (against.rfind("chordwise:", 0) == 0) {
-    const std::string spec = against.substr(10);
-    const std::size_t a = spec.find('@'), colon = spec.rfind(':');
-    const std::string side = colon == std::string::npos ? "" : spec.substr(colon + 1);
-    double station = -1.0;
-    if (a != std::string::npos && colon != std::string::npos && colon > a + 1) {
-      char* end = nullptr;
-      const std::string number = spec.substr(a + 1, colon - a - 1);
-      station = std::strtod(number.c_str(), &end);
-      if (end != number.c_str() + number.size()) station = -1.0;
+    const std::optional<ChordwiseName> n = parse_chordwise_name(against);
+    const bool listed = n && std::any_of(input.chordwise.stations.begin(), input.chordwise.stations.end(),
+                                         [&](double s) { return std::abs(s - n->station) <= 1e-9; });
+    if (!listed) {
+      std::string stations;
+      for (double s : input.chordwise.stations) stations += (stations.empty() ? "" : ", ") + format_number(s);
+      d.report(at.mark, at.field,
+               "got '" + against +
+                   "', expected chordwise:BODY.COMPONENT@ETA:upper (or :lower) with ETA one of "
+                   "output.chordwise.stations [" +
+                   stations + "]");
     }
-    const bool listed = std::any_of(input.chordwise.stations.begin(), input.chordwise.stations.end(),
-                                    [&](double s) { return std::abs(s - station) <= 1e-9; });
-    if (a == 0 || a == std::string::npos || (side != "upper" && side != "lower") || !listed)
-      d.report(
-          at.mark, at.field,
-          "got '" + against +
-              "', expected chordwise:BODY.COMPONENT@ETA:upper (or :lower) with ETA one of output.chordwise.stations " +
-              "[" +
-              [&] {
-                std::string l;
-                for (double s : input.chordwise.stations) l += (l.empty() ? "" : ", ") + format_number(s);
-                return l;
-              }() +
-              "]");
   }
 }
 

@@ -4,8 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
-#include <stdexcept>
 
 #include "common/csv.hpp"
 #include "common/errors.hpp"
@@ -254,30 +254,14 @@ std::optional<MeasuredCurve> measured_curve(const std::string& against, const Lo
     m.x_name = "s";
     return m.x.empty() ? std::nullopt : std::optional(m);
   }
-  if (against.rfind("chordwise:", 0) == 0) {
-    const std::string spec = against.substr(10);
-    const std::size_t at = spec.find('@'), colon = spec.rfind(':');
-    if (at == std::string::npos || colon == std::string::npos || colon < at) return std::nullopt;
-    const std::string who = spec.substr(0, at), side = spec.substr(colon + 1);
-    double station = 0.0;
-    try {
-      std::size_t used = 0;
-      station = std::stod(spec.substr(at + 1, colon - at - 1), &used);
-      if (used != colon - at - 1) return std::nullopt;
-    } catch (const std::exception&) {
-      return std::nullopt;
-    }
-    const auto matches = [&](const ChordwiseRow& r) {
-      const bool named =
-          who == r.body + "." + r.component || (who == r.body && (r.component == r.body || r.component.empty()));
-      return named && r.side == side && std::abs(r.station - station) <= 1e-9;
-    };
+  if (const std::optional<ChordwiseName> name = parse_chordwise_name(against)) {
     int last = -1;
     for (const ChordwiseRow& r : chordwise)
-      if (matches(r)) last = std::max(last, r.step);
+      if (name->matches(r.body, r.component, r.station) && r.side == name->side) last = std::max(last, r.step);
     std::vector<std::pair<double, double>> points;
     for (const ChordwiseRow& r : chordwise)
-      if (matches(r) && r.step == last) points.emplace_back(r.x_c, r.cp);
+      if (name->matches(r.body, r.component, r.station) && r.side == name->side && r.step == last)
+        points.emplace_back(r.x_c, r.cp);
     std::sort(points.begin(), points.end());
     for (const auto& [x, y] : points) {
       m.x.push_back(x);

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "common/curve_names.hpp"
 #include "solver/snapshot/run_dir.hpp"
 
 namespace upanel::snapshot {

@@ -694,6 +694,38 @@ TEST(ReportPage, ComparisonOverlaysEveryRunsCut) {
   EXPECT_EQ(found, 1);
 }
 
+TEST(ReportPage, ReferenceDataOfACutOrAStationIsDrawnOnItsPlot) {
+  // A validation entry against a cut or a chordwise station also draws its reference on the
+  // cut's or the station's own plot, in that plot's -Cp (the entry's scale undone).
+  const std::string d = scratch("reference_overlay");
+  testing::SyntheticRunOptions o;
+  o.steps = 4;
+  o.frames = o.validation = false;
+  testing::write_unsteady_fixture(d, o);
+  write_text(d + "/validation.json", R"({"schema_version": 1, "checks": [],
+    "curves": [{"name": "cut", "x_label": "s", "y_label": "Cp", "reference_label": "measured taps",
+                "x": [-1, 0, 1], "y": [1, -2, 1], "y_scale": 2, "against": "cut:top"},
+               {"name": "station", "x_label": "x/c", "y_label": "Cp", "reference_label": "wind tunnel",
+                "x": [0.1, 0.9], "y": [-1, 0], "against": "chordwise:aircraft.wing@0.5:upper"}]})");
+  const RenderedReport r = render_report({d}, "", pinned());
+  const nlohmann::json data = page_data(r.html);
+  ASSERT_FALSE(data.is_null());
+  int cut = 0, station = 0;
+  for (const auto& [id, plot] : data["plots"].items()) {
+    const nlohmann::json& labels = plot["labels"];
+    const std::string csv = plot["csv"].get<std::string>();
+    if (plot["group"] == "cuts") {
+      ++cut;
+      EXPECT_EQ(labels.back(), "measured taps");
+      EXPECT_NE(csv.find("\n0,0.5,1\n"), std::string::npos) << "-(-2) / 2 at s = 0: " << csv;
+    }
+    if (plot["group"] == "chordwise" && std::find(labels.begin(), labels.end(), "wind tunnel") != labels.end())
+      ++station;
+  }
+  EXPECT_EQ(cut, 1);
+  EXPECT_EQ(station, 1) << "only the plot of the wing's station 0.5 (root and mid span share one plot)";
+}
+
 TEST(ReportPage, CostPlotsFollowStepsCsv) {
   // steps.csv: the GMRES iterations, the residual (as log10), the wake size and the time by
   // phase per step; phases a run never entered are left out.
