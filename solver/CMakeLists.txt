@@ -2,6 +2,7 @@
 # needs; docs/architecture.md draws the layers. This folder's top level is the solver proper.
 add_subdirectory(kernels)
 add_subdirectory(geometry)
+add_subdirectory(flight)
 add_subdirectory(surface)
 add_subdirectory(snapshot)
 add_subdirectory(case_file)

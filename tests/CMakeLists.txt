@@ -25,6 +25,8 @@ upanel_gtest(influence_test unit 60 upanel::kernels unit/kernels/influence_test.
 # Treecode (wake velocities, wake-on-body potential) against direct summation.
 upanel_gtest(treecode_test unit 60 upanel::kernels unit/kernels/treecode_test.cpp)
 upanel_gtest(geometry_test unit 60 upanel::geometry unit/geometry/geometry_test.cpp)
+# Rigid-body flight dynamics (solver/flight/): RK4 against closed forms, conservation, order.
+upanel_gtest(flight_test unit 60 upanel::flight unit/flight/rigid_body_test.cpp)
 upanel_gtest(remesh_test unit 120 upanel::surface unit/surface/remesh_test.cpp)
 upanel_gtest(snapshot_test unit 60 upanel::snapshot unit/snapshot/snapshot_test.cpp)
 # The parser (and, for mesh-file bodies, imported when built, the solver's body build).
