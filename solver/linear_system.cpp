@@ -47,9 +47,9 @@ void BodySystem::body_influence(const BodySet& bodies, Eigen::MatrixXd& c, Eigen
   kernels::potential_influence(bodies.panels, bodies.panels.centroid, true, body_kernel_, c, &b);
 }
 
-Eigen::MatrixXd BodySystem::system_matrix(const Eigen::MatrixXd& c, const BodySet& bodies, const WakeSet& wakes,
-                                          int fold_rows) const {
-  Eigen::MatrixXd a = c;
+void BodySystem::system_matrix(const Eigen::MatrixXd& c, const BodySet& bodies, const WakeSet& wakes, int fold_rows,
+                               Eigen::MatrixXd& a) const {
+  a = c;
   const WakePanels folded = wakes.panels(0, fold_rows);
   if (!folded.empty()) {
     const kernels::PanelSet fold = folded.panel_set();
@@ -61,7 +61,6 @@ Eigen::MatrixXd BodySystem::system_matrix(const Eigen::MatrixXd& c, const BodySe
       a.col(w.lower[static_cast<std::size_t>(folded.segment[f])]) -= cw.col(static_cast<Eigen::Index>(f));
     }
   }
-  return a;
 }
 
 void BodySystem::update(const BodySet& bodies, const WakeSet& wakes, int fold_rows, int step,
@@ -86,19 +85,19 @@ void BodySystem::update(const BodySet& bodies, const WakeSet& wakes, int fold_ro
   const WakePanels folded = wakes.panels(0, fold_rows);
   const std::vector<double> fold_key = configuration_key(bodies, &folded.vertices);
   if (!have_lu_ || !same_key(fold_key, fold_key_, key_tolerance)) {
-    a_ = Eigen::MatrixXd();  // the old matrix goes before the new one is built: one N x N less at the peak
-    Eigen::MatrixXd a = system_matrix(c_body_, bodies, wakes, fold_rows);
+    // Into the old matrix's storage: no second N x N at the peak, and no fresh allocation (and
+    // its page faults, serial in the kernel) every step the bodies move relative to each other.
+    system_matrix(c_body_, bodies, wakes, fold_rows, a_);
     phase_seconds["assembly"] += seconds_since(t0);
     t0 = Clock::now();
     // The first factorisation (and every one with linear_solver: dense) is a dense LU; later
     // matrices are solved by GMRES on the old body blocks (see SolverOptions::Linear).
     const bool iterative = factorisations_ > 0 && options_.linear_solver == SolverOptions::Linear::Auto;
     if (!iterative) {
-      lu_.compute(a);
+      lu_.compute(a_);
       ++factorisations_;
     }
     lu_current_ = !iterative;
-    a_ = std::move(a);
     system_step_ = step;
     if (!iterative) factorise_blocks(bodies);
     fold_key_ = fold_key;
@@ -134,7 +133,7 @@ void BodySystem::restore(const snapshot::BodySystemSteps& steps, const std::func
   body_influence(body.bodies, c_body_, b_body_);
   body_key_ = configuration_key(body.bodies, nullptr);
   const Placement& system = at(steps.system);
-  a_ = system_matrix(c_body_, system.bodies, system.wakes, system.fold_rows);
+  system_matrix(c_body_, system.bodies, system.wakes, system.fold_rows, a_);
   const WakePanels folded = system.wakes.panels(0, system.fold_rows);
   fold_key_ = configuration_key(system.bodies, &folded.vertices);
   lu_current_ = steps.lu_current != 0;
@@ -154,7 +153,8 @@ void BodySystem::restore(const snapshot::BodySystemSteps& steps, const std::func
       // lu_ is not current here (a current LU was factorised with its blocks, at one step), so
       // a single body's blocks may take it over.
       Eigen::MatrixXd current = std::move(a_);
-      a_ = system_matrix(c, then.bodies, then.wakes, then.fold_rows);
+      a_ = Eigen::MatrixXd();
+      system_matrix(c, then.bodies, then.wakes, then.fold_rows, a_);
       const bool lu_current = lu_current_;
       lu_current_ = false;
       factorise_blocks(then.bodies);

@@ -77,9 +77,10 @@ class BodySystem {
   void factorise_blocks(const BodySet& bodies);
   /// C and B of the bodies as placed.
   void body_influence(const BodySet& bodies, Eigen::MatrixXd& c, Eigen::MatrixXd& b) const;
-  /// A: `c` plus the influence of the newest fold_rows wake rows in the trailing-edge columns.
-  [[nodiscard]] Eigen::MatrixXd system_matrix(const Eigen::MatrixXd& c, const BodySet& bodies, const WakeSet& wakes,
-                                              int fold_rows) const;
+  /// A: `c` plus the influence of the newest fold_rows wake rows in the trailing-edge columns,
+  /// written into `a` (its storage reused when it has the size already).
+  void system_matrix(const Eigen::MatrixXd& c, const BodySet& bodies, const WakeSet& wakes, int fold_rows,
+                     Eigen::MatrixXd& a) const;
   Eigen::VectorXd iterative_solve(const BodySet& bodies, const Eigen::VectorXd& rhs, const Eigen::VectorXd& guess,
                                   LinearSolveSummary& summary, std::map<std::string, double>& phase_seconds);
 
