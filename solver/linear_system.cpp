@@ -183,8 +183,7 @@ void BodySystem::factorise_blocks(const BodySet& bodies) {
   block_lu_.clear();
   // One body: its block is the whole matrix, so its factors are lu_'s (computed here when lu_
   // is not current; the solve stays GMRES, preconditioned by them, as lu_current_ says).
-  blocks_share_lu_ = bodies.bodies.size() == 1;
-  if (blocks_share_lu_) {
+  if (bodies.bodies.size() == 1) {
     if (!lu_current_) lu_.compute(a_);
     return;
   }
@@ -204,7 +203,7 @@ Eigen::VectorXd BodySystem::iterative_solve(const BodySet& bodies, const Eigen::
   Eigen::VectorXd x;
   for (int attempt = 0; attempt < 2; ++attempt) {
     std::vector<const Eigen::PartialPivLU<Eigen::MatrixXd>*> blocks;
-    if (blocks_share_lu_) blocks.push_back(&lu_);
+    if (block_lu_.empty()) blocks.push_back(&lu_);  // a single body (factorise_blocks)
     for (const Eigen::PartialPivLU<Eigen::MatrixXd>& b : block_lu_) blocks.push_back(&b);
     Eigen::GMRES<Eigen::MatrixXd, BodyBlockPreconditioner> gmres;
     gmres.preconditioner().set(&offsets, &blocks);

@@ -94,10 +94,9 @@ class BodySystem {
   bool lu_current_ = false;  ///< lu_ factorises a_ itself (else only the body blocks are current)
   /// LU factors of each body's own block of a_ (its panels, its Kutta-folded rows) at the last
   /// factorisation: the GMRES preconditioner while the bodies move relative to each other.
-  /// Empty for a single body, whose one block is the whole matrix: lu_ is its factors then
-  /// (blocks_share_lu_), so the N x N factors are held once.
+  /// Empty for a single body, whose one block is the whole matrix: lu_ is its factors then,
+  /// so the N x N factors are held once.
   std::vector<Eigen::PartialPivLU<Eigen::MatrixXd>> block_lu_;
-  bool blocks_share_lu_ = false;
   int factorisations_ = 0;
   /// Steps of the placements of c_body_, of a_ and of the matrix block_lu_ factorises.
   int body_step_ = -1, system_step_ = -1, block_body_step_ = -1, block_system_step_ = -1;

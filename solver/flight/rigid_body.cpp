@@ -5,9 +5,11 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "common/errors.hpp"
 #include "common/text.hpp"
+#include "solver/geometry/attitude.hpp"
 
 namespace upanel::flight {
 
@@ -184,20 +186,8 @@ RigidBodyState RigidBody::integrate(double t0, double dt, int steps, RigidBodySt
 }
 
 Eigen::Vector3d euler_angles_rad(const Eigen::Quaterniond& attitude) {
-  const Eigen::Matrix3d r = attitude.normalized().toRotationMatrix();
-  // R = Rz(psi) Ry(theta) Rx(phi): R(2,0) = -sin(theta), R(2,1) = cos(theta) sin(phi),
-  // R(2,2) = cos(theta) cos(phi), R(1,0) = sin(psi) cos(theta), R(0,0) = cos(psi) cos(theta).
-  const double sin_theta = std::clamp(-r(2, 0), -1.0, 1.0);
-  const double theta = std::asin(sin_theta);
-  double phi = 0.0, psi = 0.0;
-  if (std::abs(sin_theta) < 1.0 - 1e-12) {
-    phi = std::atan2(r(2, 1), r(2, 2));
-    psi = std::atan2(r(1, 0), r(0, 0));
-  } else {
-    // Gimbal lock: R(0,1) = -sin(psi -+ phi), R(1,1) = cos(psi -+ phi); all of it goes to psi.
-    psi = std::atan2(-r(0, 1), r(1, 1));
-  }
-  return {phi, theta, psi};
+  // The case file's attitude_deg convention, so a pose reads back as it was given.
+  return geometry::attitude_from_rotation(attitude.normalized().toRotationMatrix()) * (std::numbers::pi / 180.0);
 }
 
 double kinetic_energy(const MassProperties& m, const RigidBodyState& state) {

@@ -615,14 +615,19 @@ TEST(ReportPage, SteadyRunTabulatesLoadsInsteadOfPlottingOnePoint) {
   EXPECT_NE(r.html.find(">0.39633<"), std::string::npos);
 }
 
-TEST(ReportPage, ComparisonHasOneLegendEntryPerRun) {
-  const std::string d = scratch("comparison");
+/// Two short unsteady runs in d/a and d/b, b's lift 1.2 times a's, without frames or validation.
+void write_two_runs(const std::string& d) {
   testing::SyntheticRunOptions a, b;
   a.steps = b.steps = 4;
   a.frames = b.frames = a.validation = b.validation = false;
   b.lift_scale = 1.2;
   testing::write_unsteady_fixture(d + "/a", a);
   testing::write_unsteady_fixture(d + "/b", b);
+}
+
+TEST(ReportPage, ComparisonHasOneLegendEntryPerRun) {
+  const std::string d = scratch("comparison");
+  write_two_runs(d);
   const RenderedReport r = render_report({d + "/a", d + "/b"}, d + "/comparison.html", pinned());
   EXPECT_TRUE(r.comparison);
   const nlohmann::json data = page_data(r.html);
@@ -671,12 +676,7 @@ TEST(ReportPage, ComparisonOverlaysEveryRunsCut) {
   // The paper's Fig. 9 in form: one plot per cut with a line per run (rotor on at one time,
   // rotor off), -Cp up, against s; the CSV download names run, cut and step.
   const std::string d = scratch("cuts");
-  testing::SyntheticRunOptions a, b;
-  a.steps = b.steps = 4;
-  a.frames = b.frames = a.validation = b.validation = false;
-  b.lift_scale = 1.2;
-  testing::write_unsteady_fixture(d + "/a", a);
-  testing::write_unsteady_fixture(d + "/b", b);
+  write_two_runs(d);
   const RenderedReport r = render_report({d + "/a", d + "/b"}, d + "/comparison.html", pinned());
   EXPECT_NE(r.html.find("Surface cuts"), std::string::npos);
   const nlohmann::json data = page_data(r.html);
@@ -752,12 +752,7 @@ TEST(ReportPage, GeometrySharedByEveryRunIsShownOnce) {
   // Members of a sweep over a flow parameter have one geometry: one set of columns. Runs of
   // different geometry keep theirs, one per run and body.
   const std::string d = scratch("shared_geometry");
-  testing::SyntheticRunOptions a, b;
-  a.steps = b.steps = 4;
-  a.frames = b.frames = a.validation = b.validation = false;
-  b.lift_scale = 1.2;
-  testing::write_unsteady_fixture(d + "/a", a);
-  testing::write_unsteady_fixture(d + "/b", b);
+  write_two_runs(d);
   const std::string same = render_report({d + "/a", d + "/b"}, "", pinned()).html;
   EXPECT_NE(same.find("dimensionless with, the same in every run."), std::string::npos);
   EXPECT_EQ(same.find(">a: aircraft<"), std::string::npos);
