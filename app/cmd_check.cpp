@@ -36,13 +36,13 @@ std::string bytes(double b) {
   return format_sig(b / 1e3, 3) + " kB";
 }
 
-void print_motion(const solver::MotionSpec& m, const std::string& parent) {
+void print_motion(const solver::MotionSpec& m, const std::string& parent, bool free) {
   const std::string frame = parent.empty() ? "" : " (in the frame of '" + parent + "')";
   if (!m.path.empty()) {
     fmt::print("    motion: path of {} rows from t = {} to {} s{}{}\n", m.path.size(), format_sig(m.path.front().time),
                format_sig(m.path.back().time), m.path_file.empty() ? "" : ", " + m.path_file, frame);
   } else {
-    fmt::print("    motion: velocity {} m/s{}\n", vec(m.velocity), frame);
+    fmt::print("    motion: {}velocity {} m/s{}\n", free ? "initial " : "", vec(m.velocity), frame);
   }
   if (m.rotation_rate_deg_s != 0.0)
     fmt::print("            rotation {} deg/s ({} rpm) about {} through {} m (body frame)\n",
@@ -56,6 +56,26 @@ void print_motion(const solver::MotionSpec& m, const std::string& parent) {
       fmt::print("            pitch {} deg about {} through {} m, {} Hz, phase {} deg\n", format_sig(o.amplitude),
                  vec(o.direction), vec(o.point), format_sig(o.frequency_hz), format_sig(o.phase_deg));
   }
+}
+
+void print_free(const solver::FreeFlightSpec& f) {
+  if (!f.enabled) return;
+  std::string dof;
+  int count = 0;
+  const char* names[] = {"x", "y", "z", "roll", "pitch", "yaw"};
+  for (int k = 0; k < 6; ++k)
+    if (k < 3 ? f.translation[static_cast<std::size_t>(k)] : f.rotation[static_cast<std::size_t>(k - 3)]) {
+      dof += std::string(dof.empty() ? "" : ", ") + names[k];
+      ++count;
+    }
+  fmt::print("            free flight in {}: mass {} kg, CG {} m (body frame), gravity {} m/s^2\n",
+             count == 6 ? std::string("all six degrees of freedom") : dof, format_sig(f.mass), vec(f.cg),
+             format_sig(f.gravity));
+  fmt::print("            inertia about the CG (Ixx, Iyy, Izz) {} kg m^2, products (Ixy, Ixz, Iyz) {} kg m^2\n",
+             vec(f.inertia.diagonal()), vec(Eigen::Vector3d(-f.inertia(0, 1), -f.inertia(0, 2), -f.inertia(1, 2))));
+  fmt::print("            initial rates (p, q, r) {} deg/s\n", vec(f.rates * (180.0 / M_PI)));
+  if (f.thrust_force.squaredNorm() > 0.0 || f.thrust_moment.squaredNorm() > 0.0)
+    fmt::print("            thrust {} N, moment {} N m (body axes)\n", vec(f.thrust_force), vec(f.thrust_moment));
 }
 
 void print_time(const solver::TimeSpec& t) {
@@ -159,7 +179,8 @@ ExitCode cmd_check(const CheckOptions& options) {
       fmt::print("    component {}: {} panels\n", info.components[c], info.component_panels[c]);
     fmt::print("    placement: position {} m, attitude {} deg{}\n", vec(body.placement.position),
                vec(body.placement.attitude_deg), body.parent.empty() ? "" : " relative to '" + body.parent + "'");
-    print_motion(body.motion, body.parent);
+    print_motion(body.motion, body.parent, body.free.enabled);
+    print_free(body.free);
     fmt::print("    reference: {}\n", describe_reference(info.reference));
   }
   fmt::print("  total: {} panels\n", sim.total_panels());

@@ -86,6 +86,7 @@ class RunDirectoryObserver : public solver::StepObserver {
     snapshot::append_probes(writer_, r.snapshot.time, probe_names_, r.probes);
     snapshot::append_chordwise(writer_, r.chordwise);
     snapshot::append_cuts(writer_, r.cuts);
+    snapshot::append_flight(writer_, r.flight);
     snapshot::StepRow cost;
     cost.step = r.snapshot.step;
     cost.time = r.snapshot.time;
@@ -163,7 +164,16 @@ Resumed open_resumed(const std::string& dir, const std::vector<std::string>& ove
   const snapshot::Snapshot last =
       snapshot::read_vtp((std::filesystem::path(dir) / old.snapshots.back().second).string());
   r.sim = std::make_unique<solver::Simulation>(r.spec.input);
-  r.sim->restore(last);
+  std::vector<snapshot::FlightRow> flight;
+  if (r.sim->has_free_bodies()) {
+    const std::filesystem::path file = std::filesystem::path(dir) / snapshot::kFlightFile;
+    if (!std::filesystem::exists(file))
+      throw IoError("cannot resume " + dir + ": its case has free bodies and " + file.string() +
+                    " holds their state, but it is missing (start the run again)");
+    for (snapshot::FlightRow& row : snapshot::read_flight(file.string()))
+      if (row.step <= last.step) flight.push_back(std::move(row));
+  }
+  r.sim->restore(last, std::move(flight));
   r.writer =
       std::make_unique<snapshot::RunDirectoryWriter>(dir, make_run_info(r.spec, *r.sim), r.sim->load_names(),
                                                      snapshot::RunDirectoryWriter::ResumeFrom{last.step, last.time});

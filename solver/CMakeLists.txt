@@ -22,10 +22,11 @@ add_library(upanel_solver STATIC
   linear_system.cpp
   loads.cpp
   run_estimate.cpp
+  free_flight.cpp
   simulation.cpp
   trim.cpp
 )
 add_library(upanel::solver ALIAS upanel_solver)
 target_link_libraries(upanel_solver
-  PUBLIC upanel::geometry upanel::kernels upanel::surface upanel::snapshot OpenMP::OpenMP_CXX
+  PUBLIC upanel::geometry upanel::kernels upanel::flight upanel::surface upanel::snapshot OpenMP::OpenMP_CXX
   PRIVATE upanel::warnings)

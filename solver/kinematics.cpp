@@ -129,6 +129,7 @@ FrameState relative_state(const Placement& placement, const MotionSpec& motion, 
 KinematicTree::KinematicTree(const std::vector<BodySpec>& bodies) {
   const int n = static_cast<int>(bodies.size());
   parent_.assign(static_cast<std::size_t>(n), -1);
+  free_.resize(static_cast<std::size_t>(n));
   for (int b = 0; b < n; ++b) {
     placement_.push_back(bodies[static_cast<std::size_t>(b)].placement);
     motion_.push_back(bodies[static_cast<std::size_t>(b)].motion);
@@ -160,6 +161,10 @@ KinematicTree::KinematicTree(const std::vector<BodySpec>& bodies) {
 std::vector<FrameState> KinematicTree::states(double t) const {
   std::vector<FrameState> world(parent_.size());
   for (int b : order_) {
+    if (const std::optional<FrameState>& f = free_[static_cast<std::size_t>(b)]) {
+      world[static_cast<std::size_t>(b)] = *f;
+      continue;
+    }
     const FrameState rel =
         relative_state(placement_[static_cast<std::size_t>(b)], motion_[static_cast<std::size_t>(b)], t);
     const int p = parent_[static_cast<std::size_t>(b)];

@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include <optional>
 #include <vector>
 
 #include "solver/simulation_input.hpp"
@@ -60,12 +61,18 @@ class KinematicTree {
   [[nodiscard]] std::vector<FrameState> states(double t) const;
   /// Index of each body's parent, -1 for top-level bodies.
   [[nodiscard]] const std::vector<int>& parents() const { return parent_; }
+  /// Whether body b flies freely: its world state is set (set_free_state), not prescribed.
+  [[nodiscard]] bool is_free(int b) const { return free_[static_cast<std::size_t>(b)].has_value(); }
+  /// The world state of free body b from now on, whatever time states() is asked for; its
+  /// children's prescribed motion is composed on it as on a prescribed parent's.
+  void set_free_state(int b, const FrameState& world) { free_[static_cast<std::size_t>(b)] = world; }
 
  private:
   std::vector<Placement> placement_;
   std::vector<MotionSpec> motion_;
   std::vector<int> parent_;
-  std::vector<int> order_;  ///< parents before children
+  std::vector<int> order_;                       ///< parents before children
+  std::vector<std::optional<FrameState>> free_;  ///< the set state of each free body
 };
 
 }  // namespace upanel::solver

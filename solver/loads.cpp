@@ -225,7 +225,10 @@ StepLoads compute_loads(const LoadsInput& in, std::map<std::string, double>& dia
     const double v_body = rt.spec.reference.velocity > 0.0                     ? rt.spec.reference.velocity
                           : w_origin.norm() > 1e-12 * std::max(1.0, max_local) ? w_origin.norm()
                                                                                : max_local;
-    const double q_body = 0.5 * rt.spec.reference.density * v_body * v_body;
+    // Coefficients do not depend on the density (force and q_ref both carry it); a fluid of
+    // density 0 (a free body with no fluid loads) gets them as any density would give.
+    const double rho = rt.spec.reference.density > 0.0 ? rt.spec.reference.density : 1.0;
+    const double q_body = 0.5 * rho * v_body * v_body;
     for (int f = 0; f < nb; ++f) {
       const int i = rt.offset + f;
       const Eigen::Vector3d w = in.bodies.kinematic.row(i).transpose();
@@ -250,7 +253,7 @@ StepLoads compute_loads(const LoadsInput& in, std::map<std::string, double>& dia
                                                                : 0.0) +
                             (dt > 0.0 ? in.frozen_rate(i) + in.drop_rate(i) : 0.0);
       cp(i) = v_ref > 0.0 ? (w.squaredNorm() - rel.squaredNorm() - 2.0 * dmu_dt) / (v_ref * v_ref) : 0.0;
-      q_ref(i) = 0.5 * rt.spec.reference.density * v_ref * v_ref;
+      q_ref(i) = 0.5 * rho * v_ref * v_ref;
     }
     const Eigen::Vector3d mp = fs.pose.apply(rt.spec.reference.moment_point);
     const WindAxes axes = w_origin.norm() > 0.0
@@ -277,6 +280,10 @@ StepLoads compute_loads(const LoadsInput& in, std::map<std::string, double>& dia
       return sel;
     };
     const Resultant total = resultant_of(select(-1), mp);
+    Resultant dimensional = resultant_of(select(-1), fs.pose.translation);
+    dimensional.force *= rt.spec.reference.density / rho;
+    dimensional.moment *= rt.spec.reference.density / rho;
+    out.resultants.push_back(dimensional);
     const std::vector<double> c = load_coefficients(total, fs.pose.rotation, axes, q_body, rt.spec.reference);
     out.loads.insert(out.loads.end(), c.begin(), c.end());
     if (rt.spec.motion.rotation_rate_deg_s != 0.0) {
@@ -287,7 +294,6 @@ StepLoads compute_loads(const LoadsInput& in, std::map<std::string, double>& dia
       const Eigen::Vector3d axis = fs.pose.rotation * rt.spec.motion.rotation_axis.normalized();
       const Resultant hub = resultant_of(select(-1), fs.pose.apply(rt.spec.motion.rotation_point));
       const double sense = rt.spec.motion.rotation_rate_deg_s > 0.0 ? 1.0 : -1.0;
-      const double rho = rt.spec.reference.density;
       const double denom = rho * std::numbers::pi * omega * omega * std::pow(radius, 4);
       out.loads.push_back(total.force.dot(axis) / denom);
       out.loads.push_back(-sense * hub.moment.dot(axis) / (denom * radius));
@@ -409,7 +415,7 @@ StepLoads compute_loads(const LoadsInput& in, std::map<std::string, double>& dia
           traces.push_back(tr);
         }
         diagnostics[snapshot::diagnostics::trefftz_key(rt.spec.name)] =
-            trefftz_induced_drag(traces, axes.drag, rt.spec.reference.density) / (q_body * rt.spec.reference.area);
+            trefftz_induced_drag(traces, axes.drag, rho) / (q_body * rt.spec.reference.area);
       }
   }
   for (int p : in.probe_panels) out.probes.push_back(cp(p));

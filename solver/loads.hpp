@@ -94,6 +94,9 @@ struct StepLoads {
   std::vector<snapshot::ChordwiseRow> chordwise;  ///< when asked (step and time left 0)
   Eigen::VectorXd cp;                             ///< #N
   Eigen::MatrixX3d velocity;                      ///< #N×3, fluid velocity relative to the surface [m/s]
+  /// Per body: the pressure force and its moment about the body origin, world frame, in
+  /// newtons at the body's reference density (zero at density 0).
+  std::vector<Resultant> resultants;
 };
 
 /// Cp of every body panel by the unsteady Bernoulli equation (paper eq. 15, dPhi/dt following

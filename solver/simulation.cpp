@@ -15,6 +15,7 @@
 #include "common/errors.hpp"
 #include "common/text.hpp"
 #include "solver/body_set.hpp"
+#include "solver/free_flight.hpp"
 #include "solver/geometry/plane_cut.hpp"
 #include "solver/linear_system.hpp"
 #include "solver/loads.hpp"
@@ -69,13 +70,24 @@ struct Simulation::State {
   bool have_prev = false;
   FrozenWake frozen;  ///< the frozen wake rows on the bodies (velocity form) this step
 
-  std::unique_ptr<snapshot::Snapshot> resume;  ///< a snapshot to continue from (restore())
+  std::unique_ptr<FreeFlight> flight;  ///< the free bodies (none: every motion prescribed)
+
+  std::unique_ptr<snapshot::Snapshot> resume;      ///< a snapshot to continue from (restore())
+  std::vector<snapshot::FlightRow> resume_flight;  ///< its flight.csv rows
 };
 
 Simulation::Simulation(SimulationInput spec) : spec_(std::move(spec)), state_(std::make_unique<State>()) {
   if (spec_.bodies.empty()) throw InputError(InputProblem{spec_.source_file, 0, 0, "bodies", "no bodies defined"});
   State& st = *state_;
   st.tree = std::make_unique<KinematicTree>(spec_.bodies);
+  st.flight = std::make_unique<FreeFlight>(spec_.bodies);
+  st.flight->place(*st.tree);
+  for (std::size_t b = 0; b < spec_.bodies.size(); ++b)
+    if (spec_.bodies[b].free.enabled && (!spec_.time.unsteady || !spec_.bodies[b].parent.empty()))
+      throw InputError(InputProblem{spec_.source_file, 0, 0, "bodies[" + std::to_string(b) + "].motion.free",
+                                    spec_.time.unsteady
+                                        ? "a body with a parent cannot be free, expected a top-level body"
+                                        : "free flight needs an unsteady run (a 'time' map)"});
   std::vector<InputProblem> problems;
   st.bodies = BodySet::build(spec_.bodies, problems);
   if (!problems.empty()) throw InputError(problems);
@@ -240,7 +252,8 @@ RunShape Simulation::run_shape(int snapshot_every, bool steady_normalisation) co
   s.steady_normalisation = steady_normalisation;
   // Bodies move relative to each other when their relative poses differ between the start and
   // halfway through the run.
-  if (s.unsteady && st.bodies.bodies.size() > 1) {
+  if (s.unsteady && st.bodies.bodies.size() > 1 && !st.flight->empty()) s.relative_motion = true;
+  if (s.unsteady && st.bodies.bodies.size() > 1 && !s.relative_motion) {
     const std::vector<FrameState> a = st.tree->states(0.0), b = st.tree->states(0.5 * s.steps * spec_.time.dt);
     const Pose a0 = a[0].pose.inverse(), b0 = b[0].pose.inverse();
     for (std::size_t i = 1; i < a.size(); ++i) {
@@ -302,7 +315,7 @@ class Stepper {
     st_.bodies.speed_scale = 0.0;
   }
   StepResult step(int k);
-  void restore(const snapshot::Snapshot& last);
+  void restore(const snapshot::Snapshot& last, const std::vector<snapshot::FlightRow>& flight);
   [[nodiscard]] bool failed() const { return failed_; }
   /// The linear solve of the last step.
   [[nodiscard]] const LinearSolveSummary& last_solve() const { return last_solve_; }
@@ -544,6 +557,14 @@ StepResult Stepper::step(int k) {
     double& kelvin = summary_.diagnostics[std::string(diagnostics::kKelvinError)];
     kelvin = std::max(kelvin, st_.wakes.kelvin_error(st_.mu));
     if (unsteady) rollup();
+    if (!st_.flight->empty()) {
+      // The first step of an impulsive start carries the impulse that sets the flow going
+      // (dmu/dt = mu/dt from rest), not a load the body would feel in flight.
+      const bool coupled = !(spec_.time.start == TimeSpec::Start::Impulsive && k == 1);
+      out.flight = st_.flight->record(k, t, loads.resultants, st_.bodies.states, st_.tree->parents(), coupled);
+      st_.flight->advance(t, dt);
+      st_.flight->place(*st_.tree);
+    }
   }
   t0 = Clock::now();
   out.snapshot = make_snapshot(k, t);
@@ -561,6 +582,9 @@ BodySystem::Placement Stepper::placement_at(int k) const {
   const bool unsteady = spec_.time.unsteady;
   const double dt = unsteady ? spec_.time.dt : 0.0;
   BodySystem::Placement p{st_.bodies, WakeSet{}, 1};
+  if (!st_.flight->empty() && !st_.flight->place_at_step(k, *st_.tree))
+    throw InputError("cannot resume: flight.csv has no state of the free bodies at step " + std::to_string(k) +
+                     ", where the body system was built (start the run again)");
   p.bodies.place(unsteady ? k * dt : 0.0, *st_.tree, spec_.freestream);
   for (const WakeSheet& sheet : st_.wakes.sheets) {
     WakeSheet w = sheet;
@@ -581,13 +605,19 @@ BodySystem::Placement Stepper::placement_at(int k) const {
   return p;
 }
 
-void Stepper::restore(const snapshot::Snapshot& last) {
+void Stepper::restore(const snapshot::Snapshot& last, const std::vector<snapshot::FlightRow>& flight) {
   const int body_panels = st_.bodies.total_panels;
   st_.wakes.restore(last, body_panels);
+  FreeFlight& free = *st_.flight;
+  if (!free.empty()) free.restore(flight, last.step, snapshot::kFlightFile);
   // Every step's placement, as the run went through them: speed_scale (the rollup's runaway
   // limit) is the largest kinematic speed so far.
   const int first = spec_.time.start == TimeSpec::Start::Steady ? 0 : 1;
-  for (int k = first; k < last.step; ++k) st_.bodies.place(k * spec_.time.dt, *st_.tree, spec_.freestream);
+  for (int k = first; k < last.step; ++k) {
+    (void)free.place_at_step(k, *st_.tree);
+    st_.bodies.place(k * spec_.time.dt, *st_.tree, spec_.freestream);
+  }
+  (void)free.place_at_step(last.step, *st_.tree);
   st_.bodies.place(last.time, *st_.tree, spec_.freestream);
   st_.system->restore(last.body_system, [this](int k) { return placement_at(k); });
   // The sources as solved: place() gives the kinematic part only, and the solve added the
@@ -600,13 +630,20 @@ void Stepper::restore(const snapshot::Snapshot& last) {
   st_.wakes.prev_fold_rows =
       last.step == 0 && spec_.time.start == TimeSpec::Start::Steady ? std::numeric_limits<int>::max() : 1;
   if (spec_.time.unsteady) rollup();
+  if (!free.empty()) {
+    free.advance(last.time, spec_.time.dt);
+    free.place(*st_.tree);
+  }
 }
 
 }  // namespace
 
-void Simulation::restore(const snapshot::Snapshot& last) {
+void Simulation::restore(const snapshot::Snapshot& last, std::vector<snapshot::FlightRow> flight) {
   state_->resume = std::make_unique<snapshot::Snapshot>(last);
+  state_->resume_flight = std::move(flight);
 }
+
+bool Simulation::has_free_bodies() const { return !state_->flight->empty(); }
 
 snapshot::RunSummary Simulation::run(const std::vector<StepObserver*>& observers) {
   const Clock::time_point t_start = Clock::now();
@@ -616,11 +653,15 @@ snapshot::RunSummary Simulation::run(const std::vector<StepObserver*>& observers
   Stepper stepper(spec_, *state_, summary);
   int first = !spec_.time.unsteady || spec_.time.start == TimeSpec::Start::Steady ? 0 : 1;
   if (state_->resume) {
-    stepper.restore(*state_->resume);
+    stepper.restore(*state_->resume, state_->resume_flight);
     // Steps already done before the interruption count as completed.
     summary.steps_completed = state_->resume->step + 1 - first;
     first = state_->resume->step + 1;
     state_->resume.reset();
+  } else if (first > 0) {
+    // The impulsive start: no loads are known before the first step.
+    state_->flight->coast(first * spec_.time.dt);
+    state_->flight->place(*state_->tree);
   }
   const int last = spec_.time.unsteady ? spec_.time.steps : 0;
   const std::string n = std::to_string(total_panels_);

@@ -33,6 +33,7 @@ struct StepResult {
   std::vector<double> probes;                     ///< Cp at each input.probes entry
   std::vector<snapshot::ChordwiseRow> chordwise;  ///< at the steps input.chordwise asks for
   std::vector<snapshot::CutRow> cuts;             ///< at the steps each input.cuts entry asks for
+  std::vector<snapshot::FlightRow> flight;        ///< one per free body (BodySpec::free)
   /// Seconds of this step spent on work a run does once, not every step: the first assembly
   /// and every factorisation (a progress display leaves them out of its rate).
   double one_time_seconds = 0.0;
@@ -117,7 +118,12 @@ class Simulation {
   /// run --resume): body and wake strengths and the wake geometry are taken from it, so the
   /// continuation computes what an uninterrupted run would. Throws InputError when the
   /// snapshot does not fit this case (bodies, panel counts, wake layout).
-  void restore(const snapshot::Snapshot& last);
+  /// `flight`: the flight.csv rows of the run up to that snapshot's step, which carry the state
+  /// of its free bodies (and the poses the body system was built at); required when the case
+  /// has free bodies.
+  void restore(const snapshot::Snapshot& last, std::vector<snapshot::FlightRow> flight = {});
+  /// Whether a body of the case flies freely (BodySpec::free).
+  [[nodiscard]] bool has_free_bodies() const;
 
   struct State;  ///< bodies, wakes and the solution between steps (defined in simulation.cpp)
 

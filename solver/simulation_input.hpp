@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
@@ -138,6 +139,25 @@ struct DownwashSpec {
   double factor = 1.0;
 };
 
+/// Free flight: the body's own loads move it (solver/flight/rigid_body.hpp, docs/flight.md).
+/// Only a top-level body with no prescribed motion of its own can be free; its placement and
+/// MotionSpec::velocity are the initial pose and the initial velocity of the body origin, and
+/// its children (a rotor on a fuselage) move with it as prescribed relative to it.
+struct FreeFlightSpec {
+  bool enabled = false;
+  double mass = 0.0;                  ///< [kg], > 0
+  Eigen::Vector3d cg{0.0, 0.0, 0.0};  ///< centre of gravity [m], body frame
+  /// Inertia tensor about the CG, body axes [kg m^2]: diagonal I_xx = integral (y^2 + z^2) dm,
+  /// off-diagonal the products of inertia with their minus sign (-integral x y dm), H = I w.
+  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d rates{0.0, 0.0, 0.0};               ///< initial body rates p, q, r [rad/s], body axes
+  std::array<bool, 3> translation{true, true, true};  ///< free along world x, y, z
+  std::array<bool, 3> rotation{true, true, true};     ///< free about body x, y, z (roll, pitch, yaw)
+  double gravity = 9.80665;                           ///< [m/s^2] along world -z; 0 = none
+  Eigen::Vector3d thrust_force{0.0, 0.0, 0.0};        ///< constant force [N], body axes
+  Eigen::Vector3d thrust_moment{0.0, 0.0, 0.0};       ///< constant moment about the CG [N m], body axes
+};
+
 /// A rigid body: components moving together, one frame, one prescribed motion.
 struct BodySpec {
   std::string name;
@@ -158,6 +178,7 @@ struct BodySpec {
   /// displacement). 0 = solid wall.
   double transpiration = 0.0;
   TrimSpec trim;          ///< pitch trim to a target CL (disabled by default)
+  FreeFlightSpec free;    ///< free flight (disabled by default: the motion is prescribed)
   DownwashSpec downwash;  ///< rotor-disk inflow on this body (disabled by default)
 };
 

@@ -33,7 +33,7 @@ upanel_gtest(snapshot_test unit 60 upanel::snapshot unit/snapshot/snapshot_test.
 upanel_gtest(case_parser_test unit 60 upanel::case_file unit/case_file/case_parser_test.cpp)
 upanel_gtest(solver_unit_test unit 60 upanel::solver unit/solver/surface_velocity_test.cpp
              unit/solver/kinematics_test.cpp unit/solver/loads_test.cpp unit/solver/simulation_parts_test.cpp
-             unit/solver/run_estimate_test.cpp)
+             unit/solver/run_estimate_test.cpp unit/solver/free_flight_test.cpp)
 # The ETA of `upanel run` (app/progress.cpp, compiled in: app/ is no library) on recorded runs.
 upanel_gtest(progress_eta_test unit 60 upanel::solver unit/app/progress_eta_test.cpp ${PROJECT_SOURCE_DIR}/app/progress.cpp)
 # Bodies overlapping at t = 0 and at every step (solver/overlap.hpp).
@@ -45,6 +45,8 @@ upanel_gtest(flyby_trim_test validation 120 upanel::case_file validation/flyby_t
 upanel_gtest(flyby_wake_crossing_test validation 120 upanel::case_file validation/flyby_wake_crossing_test.cpp)
 # Antisymmetric loading (the flyby's rolling moments): roll damping against lifting line.
 upanel_gtest(roll_damping_test validation 120 upanel::case_file validation/roll_damping_test.cpp)
+# Free flight (motion.free): the parabola with no fluid, roll subsidence against the code's L_p.
+upanel_gtest(free_flight_test validation 300 upanel::case_file validation/free_flight_test.cpp)
 upanel_gtest(fast_methods_test validation 300 upanel::case_file validation/fast_methods_test.cpp)
 # A wake aimed straight at a body stays outside it (keep-out rule, velocity form).
 upanel_gtest(wake_into_body_test validation 120 upanel::case_file validation/wake_into_body_test.cpp)

@@ -10,4 +10,4 @@ add_library(upanel_case_file STATIC
   sweep_file.cpp
 )
 add_library(upanel::case_file ALIAS upanel_case_file)
-target_link_libraries(upanel_case_file PUBLIC upanel::solver PRIVATE yaml-cpp upanel::warnings)
+target_link_libraries(upanel_case_file PUBLIC upanel::solver PRIVATE upanel::flight yaml-cpp upanel::warnings)

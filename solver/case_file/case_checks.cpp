@@ -248,6 +248,7 @@ void check_steady_motion(Diagnostics& d, const BodyInput& body) {
     d.report(body.rotation->mark, body.rotation->field, "a rotation" + hint);
   if (body.oscillations && oscillates(m.oscillations))
     d.report(body.oscillations->mark, body.oscillations->field, "an oscillation" + hint);
+  if (body.free) d.report(body.free->mark, body.free->field, "free flight" + hint);
 }
 
 ReferenceValues merge_reference(const ReferenceInput& body, const ReferenceInput& case_level,
@@ -361,6 +362,20 @@ void resolve_reference(BodyInput& body, const ReferenceInput& case_level) {
   body.echo["reference"] = e;
 }
 
+/// A free body is top level and flies in a fluid of stated density: its loads are dimensional
+/// (newtons on kilograms), so the 1.225 kg/m^3 default is not taken silently.
+void check_free_body(Diagnostics& d, const BodyInput& body, const ReferenceInput& case_level) {
+  if (!body.free) return;
+  if (body.parent)
+    d.report(body.free->mark, body.free->field,
+             "a body with 'parent' cannot be free: its pose would be prescribed by the parent's; make it a top-level "
+             "body (no 'parent'), and give its children this body as parent to make them move with it");
+  if (!body.reference.density && !case_level.density)
+    d.report(body.free->mark, body.free->field,
+             "missing 'reference.density' (kg/m^3, at body or case level): a free body's loads are dimensional, so "
+             "the fluid density must be stated (0 for no fluid loads)");
+}
+
 void check_case(Diagnostics& d, CaseInput& in) {
   CaseFile& spec = in.spec;
   d.begin_cross_checks();
@@ -387,6 +402,7 @@ void check_case(Diagnostics& d, CaseInput& in) {
     const std::string motion = join_key(join_index("bodies", i), "motion");
     if (complete && !d.failed(motion)) check_rotor_motion(d, body);
     if (!spec.input.time.unsteady && !d.failed("time") && !d.failed(motion)) check_steady_motion(d, body);
+    check_free_body(d, body, in.reference);
     if (complete && sound[i] && chain_read(i)) {
       chain_motion(in.bodies, parent, chain, i);
       check_reference_velocity(d, body, i, chain[i], spec.input.freestream);

@@ -58,7 +58,7 @@ struct BodyInput {
   ReferenceInput reference;
   std::vector<ComponentInput> components;
   // Where the keys checked against other bodies and the time block are (when given).
-  std::optional<Item> parent, placement, path, rotation, oscillations, trim;
+  std::optional<Item> parent, placement, path, rotation, oscillations, trim, free;
   std::optional<Item> downwash, downwash_rotor;  ///< `downwash` and its `rotor` (resolved against the bodies)
   bool has_path = false;                         ///< 'path' or 'path_file' given (even if it had problems)
 };

@@ -624,7 +624,7 @@ ReferenceInput read_reference(Diagnostics& d, const std::optional<Item>& it, YAM
   r.moment_point = m.vec3("moment_point", kCoordinate);
   r.velocity = m.number("velocity", kSpeed);
   r.velocity_mode = m.choice("velocity_mode", kVelocityModes);
-  r.density = m.number("density", {0.0, kInf, true, false, "kg/m^3"});
+  r.density = m.number("density", {0.0, kInf, false, false, "kg/m^3"});
   return r;
 }
 

@@ -4,19 +4,25 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <numbers>
 #include <system_error>
 
 #include "common/csv.hpp"
 #include "common/file_io.hpp"
 #include "common/text.hpp"
 #include "solver/case_file/case_input.hpp"
+#include "solver/flight/rigid_body.hpp"
 
 namespace upanel::case_file {
 namespace {
 
 namespace fs = std::filesystem;
 
-const std::vector<std::string> kMotionKeys = {"velocity", "path", "path_file", "rotation", "oscillations"};
+const std::vector<std::string> kMotionKeys = {"velocity", "path", "path_file", "rotation", "oscillations", "free"};
+const std::vector<std::string> kFreeKeys = {"mass", "cg", "inertia", "rates_deg_s", "dof", "gravity", "thrust"};
+const std::vector<std::string> kInertiaKeys = {"Ixx", "Iyy", "Izz", "Ixy", "Ixz", "Iyz"};
+/// Degrees of freedom by name: translations along world axes, rotations about body axes.
+const std::vector<std::string> kDofNames = {"x", "y", "z", "roll", "pitch", "yaw"};
 const std::vector<std::string> kWaypointKeys = {"time", "position", "attitude_deg"};
 const std::vector<std::string> kRotationKeys = {"rate_deg_s", "rpm", "axis", "point"};
 const std::vector<std::string> kHeaveKeys = {"kind", "direction", "amplitude", "frequency_hz", "phase_deg"};
@@ -318,6 +324,97 @@ std::vector<Oscillation> read_oscillations(Diagnostics& d, const Item& it, YAML:
   return out;
 }
 
+/// `motion.free`: mass properties, initial rates, degrees of freedom, gravity and thrust.
+void read_free(Diagnostics& d, const Item& it, solver::FreeFlightSpec& f, YAML::Node echo) {
+  MapView m(d, it, echo);
+  m.check_keys(kFreeKeys);
+  if (!m.valid()) return;
+  constexpr Limits kMass{0.0, 1e9, true, false, "kg", "masses are kg: beyond 1e9 kg is a unit mistake"};
+  constexpr Limits kInertia{-1e15, 1e15,     false,
+                            false, "kg m^2", "moments of inertia are kg m^2: beyond 1e15 is a unit mistake"};
+  const std::optional<double> mass = m.required_number("mass", kMass);
+  const std::optional<Eigen::Vector3d> cg = m.vec3("cg", kCoordinate);
+  if (!m.has("cg")) d.report(it.mark, it.field, "missing required key 'cg' (the centre of gravity [m], body frame)");
+  const std::optional<Item> inertia =
+      m.require("inertia", " (the inertia tensor about the CG: {Ixx, Iyy, Izz, Ixy, Ixz, Iyz} in kg m^2)");
+  bool inertia_ok = false;
+  if (inertia) {
+    m.consume("inertia");
+    MapView im(d, *inertia, m.echo_child("inertia"));
+    im.flow();
+    im.check_keys(kInertiaKeys);
+    if (im.valid()) {
+      const std::optional<double> ixx = im.required_number("Ixx", kInertia);
+      const std::optional<double> iyy = im.required_number("Iyy", kInertia);
+      const std::optional<double> izz = im.required_number("Izz", kInertia);
+      const double ixy = im.number_or("Ixy", 0.0, kInertia);
+      const double ixz = im.number_or("Ixz", 0.0, kInertia);
+      const double iyz = im.number_or("Iyz", 0.0, kInertia);
+      if (ixx && iyy && izz) {
+        // Products of inertia as the integrals (Ixz = integral x z dm, Etkin's convention); the
+        // tensor carries them with a minus sign.
+        f.inertia << *ixx, -ixy, -ixz, -ixy, *iyy, -iyz, -ixz, -iyz, *izz;
+        inertia_ok = true;
+      }
+    }
+  }
+  f.rates = m.vec3_or("rates_deg_s", Eigen::Vector3d::Zero(), kAngle) * (std::numbers::pi / 180.0);
+  if (const std::optional<Item> dof = m.get("dof")) {
+    m.consume("dof");
+    const auto bad = [&](const std::string& got) {
+      d.report(dof->mark, dof->field,
+               "got " + got + ", expected 'all' or a list of the free degrees of freedom from: " +
+                   quote_list(kDofNames) + " (x, y, z along world axes; roll, pitch, yaw about body axes)");
+    };
+    if (dof->node.IsScalar() && dof->node.Scalar() == "all") {
+      m.echo("dof", YAML::Node(std::string("all")));
+    } else if (!dof->node.IsSequence() || dof->node.size() == 0) {
+      bad(describe(dof->node));
+    } else {
+      f.translation = {false, false, false};
+      f.rotation = {false, false, false};
+      YAML::Node list = echo_empty_list();
+      for (std::size_t i = 0; i < dof->node.size(); ++i) {
+        const YAML::Node e = dof->node[i];
+        const auto at = std::find(kDofNames.begin(), kDofNames.end(), e.IsScalar() ? e.Scalar() : std::string());
+        if (at == kDofNames.end()) {
+          bad(describe(e) + " in the list");
+          continue;
+        }
+        const auto k = static_cast<std::size_t>(at - kDofNames.begin());
+        (k < 3 ? f.translation[k] : f.rotation[k - 3]) = true;
+        list.push_back(*at);
+      }
+      m.echo("dof", list);
+    }
+  } else {
+    m.echo("dof", YAML::Node(std::string("all")));
+  }
+  f.gravity =
+      m.number_or("gravity", flight::kStandardGravity,
+                  {0.0, 1e3, false, false, "m/s^2", "gravity is m/s^2 along world -z: beyond 1000 is a unit mistake"});
+  if (const std::optional<Item> thrust = m.get("thrust")) {
+    m.consume("thrust");
+    MapView tm(d, *thrust, m.echo_child("thrust"));
+    tm.flow();
+    tm.check_keys({"force", "moment"});
+    if (tm.valid()) {
+      constexpr Limits kForce{-1e12, 1e12, false, false, "N", "forces are N: beyond 1e12 is a unit mistake"};
+      f.thrust_force = tm.vec3_or("force", Eigen::Vector3d::Zero(), kForce);
+      f.thrust_moment = tm.vec3_or("moment", Eigen::Vector3d::Zero(), {-1e15, 1e15, false, false, "N m", ""});
+    }
+  }
+  if (!mass || !cg || !inertia_ok) return;
+  f.mass = *mass;
+  f.cg = *cg;
+  const std::string why = flight::check_mass_properties(flight::MassProperties{f.mass, f.inertia});
+  if (!why.empty()) {
+    d.report(inertia->mark, inertia->field, why);
+    return;
+  }
+  f.enabled = true;
+}
+
 }  // namespace
 
 Placement path_pose(const std::vector<PathPoint>& path, double t) {
@@ -375,6 +472,21 @@ void read_motion(Diagnostics& d, const Item& it, const fs::path& base_dir, BodyI
     YAML::Node list = echo_empty_list();
     motion.oscillations = read_oscillations(d, *body.oscillations, list);
     m.echo("oscillations", list);
+  }
+  if ((body.free = m.get("free"))) {
+    m.consume("free");
+    read_free(d, *body.free, body.spec.free, m.echo_child("free"));
+    const std::string why =
+        ": a free body's motion comes from its loads (motion.free), so only its initial velocity may be given";
+    if (body.has_path) {
+      d.report(body.free->mark, body.free->field, "a body with a path cannot be free" + why);
+      body.spec.free.enabled = false;
+    } else if (body.rotation || body.oscillations) {
+      d.report(body.free->mark, body.free->field,
+               "a rotating or oscillating body cannot be free" + why +
+                   " (give a spinning part its own body with this one as parent)");
+      body.spec.free.enabled = false;
+    }
   }
 }
 

@@ -226,6 +226,55 @@ std::vector<CutRow> read_cuts(const std::string& path) {
                             });
 }
 
+namespace {
+const std::vector<std::string>& flight_columns() {
+  static const std::vector<std::string> c{
+      "step", "time",     "body",      "x",       "y",  "z",  "vx", "vy", "vz", "qw", "qx", "qy", "qz", "p",      "q",
+      "r",    "roll_deg", "pitch_deg", "yaw_deg", "nx", "ny", "nz", "Fx", "Fy", "Fz", "L",  "M",  "N",  "coupled"};
+  return c;
+}
+}  // namespace
+
+void append_flight(RunDirectoryWriter& writer, const std::vector<FlightRow>& rows) {
+  if (rows.empty()) return;
+  std::vector<std::vector<std::string>> cells;
+  for (const FlightRow& r : rows) {
+    std::vector<std::string> c{std::to_string(r.step), format_exact(r.time), r.body};
+    for (const Eigen::Vector3d* v : {&r.position, &r.velocity})
+      for (int k = 0; k < 3; ++k) c.push_back(format_exact((*v)(k)));
+    for (int k = 0; k < 4; ++k) c.push_back(format_exact(r.attitude(k)));
+    for (const Eigen::Vector3d* v : {&r.rates, &r.euler_deg, &r.load_factor, &r.force, &r.moment})
+      for (int k = 0; k < 3; ++k) c.push_back(format_exact((*v)(k)));
+    c.push_back(r.coupled ? "1" : "0");
+    cells.push_back(std::move(c));
+  }
+  writer.append_table(kFlightFile, flight_columns(), cells);
+}
+
+std::vector<FlightRow> read_flight(const std::string& path) {
+  return read_table<FlightRow>(path, flight_columns(), kAllRequired,
+                               [&](const CsvTable& csv, const CsvRow& f, const std::vector<int>& at) {
+                                 FlightRow r;
+                                 r.step = static_cast<int>(csv.number(f, at[0]));
+                                 r.time = csv.number(f, at[1]);
+                                 r.body = f.cells[static_cast<std::size_t>(at[2])];
+                                 std::size_t k = 3;
+                                 auto vec3 = [&](Eigen::Vector3d& v) {
+                                   for (int i = 0; i < 3; ++i) v(i) = csv.number(f, at[k++]);
+                                 };
+                                 vec3(r.position);
+                                 vec3(r.velocity);
+                                 for (int i = 0; i < 4; ++i) r.attitude(i) = csv.number(f, at[k++]);
+                                 vec3(r.rates);
+                                 vec3(r.euler_deg);
+                                 vec3(r.load_factor);
+                                 vec3(r.force);
+                                 vec3(r.moment);
+                                 r.coupled = csv.number(f, at[k]) != 0.0;
+                                 return r;
+                               });
+}
+
 std::optional<MeasuredCurve> measured_curve(const std::string& against, const LoadsTable& loads,
                                             const LoadsTable* probes, const std::vector<CutRow>& cuts,
                                             const std::vector<ChordwiseRow>& chordwise) {

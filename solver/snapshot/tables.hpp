@@ -16,6 +16,7 @@ inline constexpr const char* kProbesFile = "probes.csv";
 inline constexpr const char* kStepsFile = "steps.csv";
 inline constexpr const char* kChordwiseFile = "chordwise.csv";
 inline constexpr const char* kCutsFile = "cuts.csv";
+inline constexpr const char* kFlightFile = "flight.csv";
 
 /// One row of chordwise.csv: Cp at one panel of a strip chosen for its span station.
 struct ChordwiseRow {
@@ -56,6 +57,33 @@ void append_cuts(RunDirectoryWriter& writer, const std::vector<CutRow>& rows);
 /// Reads cuts.csv (columns by name). A last row cut short by a kill is dropped. Throws IoError
 /// "PATH:LINE:COLUMN: ..." for malformed content.
 [[nodiscard]] std::vector<CutRow> read_cuts(const std::string& path);
+
+/// One row of flight.csv: a free body's state and its aerodynamic loads at one step
+/// (docs/file-formats.md). The state columns are written to 17 significant digits, so a
+/// resumed run reads back the state it stopped in bit for bit.
+struct FlightRow {
+  int step = 0;
+  double time = 0.0;  ///< [s]
+  std::string body;
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();     ///< of the centre of gravity, world [m]
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();     ///< of the centre of gravity, world [m/s]
+  Eigen::Vector4d attitude{1.0, 0.0, 0.0, 0.0};           ///< unit quaternion (w, x, y, z), body to world
+  Eigen::Vector3d rates = Eigen::Vector3d::Zero();        ///< p, q, r: angular velocity, body axes [rad/s]
+  Eigen::Vector3d euler_deg = Eigen::Vector3d::Zero();    ///< roll, pitch, yaw [deg] (R = Rz Ry Rx)
+  Eigen::Vector3d load_factor = Eigen::Vector3d::Zero();  ///< (aerodynamic + thrust) / weight, body axes [-]
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();        ///< aerodynamic force, world [N]
+  Eigen::Vector3d moment = Eigen::Vector3d::Zero();       ///< aerodynamic moment about the CG, body axes [N m]
+  /// Whether these loads drive the motion (0 on the first step of an impulsive start, whose
+  /// pressures carry the impulse that sets the flow going).
+  bool coupled = true;
+};
+
+/// Appends rows to the run's flight.csv.
+void append_flight(RunDirectoryWriter& writer, const std::vector<FlightRow>& rows);
+
+/// Reads flight.csv (columns by name). A last row cut short by a kill is dropped. Throws
+/// IoError "PATH:LINE:COLUMN: ..." for malformed content.
+[[nodiscard]] std::vector<FlightRow> read_flight(const std::string& path);
 
 /// A run's curve that a reference is compared with (validation `against`):
 ///   "COLUMN"                           loads.csv or probes.csv column against time;

@@ -2,7 +2,8 @@
 # Resuming bodies in relative motion: two wings on crossing paths (every step assembles the
 # system again, and GMRES reuses the factors of an earlier step), killed with SIGKILL and resumed
 # with `upanel run --resume`, must write the uninterrupted run's loads.csv byte for byte, with
-# GMRES on the body blocks (solver.linear_solver: auto) and with the dense LU (dense).
+# GMRES on the body blocks (solver.linear_solver: auto) and with the dense LU (dense); and the
+# same with one of the wings in free flight (its state in flight.csv, byte for byte as well).
 # Usage: resume_relative_test.sh UPANEL SOURCE_DIR WORK_DIR
 set -u
 upanel="$1"; src="$2"; work="$3"
@@ -10,8 +11,16 @@ rm -rf "$work"; mkdir -p "$work"
 source "$(dirname "${BASH_SOURCE[0]}")/test_lib.sh"
 case_file="$src/tests/data/cases/resume_relative.yaml"
 
-# same_loads NAME REF_DIR DIR: loads.csv byte-identical; else prints the largest difference.
+# same_loads NAME REF_DIR DIR: loads.csv (and flight.csv, when there is one) byte-identical;
+# else prints the largest difference.
 same_loads() {
+  if [ -f "$2/flight.csv" ]; then
+    if cmp -s "$2/flight.csv" "$3/flight.csv"; then
+      ok "$1: flight.csv byte-identical to the uninterrupted run"
+    else
+      bad "$1: flight.csv differs from the uninterrupted run"
+    fi
+  fi
   if cmp -s "$2/loads.csv" "$3/loads.csv"; then
     ok "$1: loads.csv byte-identical to the uninterrupted run ($(($(wc -l < "$3/loads.csv") - 1)) rows)"
     return
@@ -89,6 +98,17 @@ sed -i 's/"status": *"completed"/"status": "interrupted"/' "$dir/manifest.json"
 if [ "$(last_snapshot "$dir")" = 16 ]; then ok "at_snapshot: last snapshot is step 16"; else bad "at_snapshot: last snapshot $(last_snapshot "$dir")"; fi
 if "$upanel" run --resume "$dir" -q >/dev/null 2>"$work/at_snapshot.err"; then ok "at_snapshot: resumed (exit 0)"; else bad "at_snapshot: resume failed"; cat "$work/at_snapshot.err"; fi
 same_loads "at_snapshot" "$ref" "$dir"
+
+# Free flight: the free wing's state comes back from flight.csv, and the placements the body
+# system was built at from its rows.
+case_file="$src/tests/data/cases/resume_free.yaml"
+ref="$work/ref_free"
+if "$upanel" run "$case_file" --out "$ref" -q >/dev/null 2>"$work/ref_free.err"; then
+  ok "free: uninterrupted run"
+  for rows in 10 27; do kill_and_resume "kill_free_$rows" "$ref" "$rows"; done
+else
+  bad "free: uninterrupted run failed"; cat "$work/ref_free.err"
+fi
 
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]

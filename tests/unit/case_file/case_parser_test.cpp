@@ -1166,7 +1166,7 @@ solver: {far_field_ratio: 0.5, steady_wake_length: 0}
   find_problem(p, "bodies[1].geometry.a", "got .nan, expected a finite number");
   find_problem(p, "bodies[1].geometry.b", "got .inf, expected a finite number");
   find_problem(p, "bodies[2].reference.area", "got 0, expected > 0 [m^2]");
-  find_problem(p, "bodies[2].reference.density", "got -1, expected > 0 [kg/m^3]");
+  find_problem(p, "bodies[2].reference.density", "got -1, expected >= 0 [kg/m^3]");
   find_problem(p, "bodies[2].geometry.span", "got 0, expected > 0 [m]");
   find_problem(p, "bodies[2].geometry.chordwise_panels", "got 1, expected an integer >= 2");
   find_problem(p, "bodies[2].geometry.sweep_deg", "got 90, expected in (-90, 90) [deg]");
@@ -1919,6 +1919,64 @@ bodies:
   find_problem(p, "bodies[3].trim", "a rotating or oscillating body cannot be trimmed");
   find_problem(p, "bodies[4].trim", "missing required key 'target_cl'");
   EXPECT_EQ(p.size(), 8u) << dump(p);
+}
+
+TEST(CaseParserErrors, FreeFlightProblems) {
+  const std::vector<InputProblem> p = problems_of(yaml(R"(
+name: f
+time: {dt: 0.1, steps: 2}
+bodies:
+  - name: a
+    motion:
+      velocity: [-10, 0, 0]
+      free: {mass: 0, cg: [0, 0, 0], inertia: {Ixx: 1, Iyy: 1, Izz: 1}, dof: [roll, bank], spin: 1}
+    geometry: {type: wing, span: 6, chord: 1}
+  - name: b
+    parent: a
+    placement: {position: [0, 10, 0]}
+    motion:
+      free: {mass: 1, cg: [0, 0, 0], inertia: {Ixx: 1, Iyy: 1, Izz: 3}}
+    geometry: {type: wing, span: 6, chord: 1}
+  - name: c
+    placement: {position: [0, 20, 0]}
+    motion:
+      rotation: {rpm: 60}
+      free: {mass: 1, inertia: {Ixx: 1, Iyy: -1, Izz: 1}}
+    geometry: {type: wing, span: 6, chord: 1}
+  - name: d
+    placement: {position: [0, 30, 0]}
+    motion:
+      free: {mass: 1, cg: [0, 0, 0], inertia: {Izz: 1}}
+    geometry: {type: wing, span: 6, chord: 1}
+)"));
+  expect_at(find_problem(p, "bodies[0].motion.free.mass", "got 0, expected > 0 [kg]"), 7, 20);
+  find_problem(p, "bodies[0].motion.free.dof", "got 'bank' in the list, expected 'all' or a list of the free degrees");
+  find_problem(p, "bodies[0].motion.free.spin", "unknown key 'spin'");
+  for (const char* body : {"bodies[0]", "bodies[1]", "bodies[2]", "bodies[3]"})
+    find_problem(p, std::string(body) + ".motion.free", "missing 'reference.density'");
+  expect_at(find_problem(p, "bodies[1].motion.free", "a body with 'parent' cannot be free"), 13, 13);
+  find_problem(p, "bodies[1].motion.free.inertia", "principal moment");
+  find_problem(p, "bodies[2].motion.free", "missing required key 'cg'");
+  find_problem(p, "bodies[2].motion.free", "a rotating or oscillating body cannot be free");
+  find_problem(p, "bodies[3].motion.free.inertia", "missing required key 'Ixx'");
+  find_problem(p, "bodies[3].motion.free.inertia", "missing required key 'Iyy'");
+  EXPECT_EQ(p.size(), 13u) << dump(p);
+
+  // Free flight needs time steps, and is accepted with a stated density.
+  const std::string steady = yaml(R"(
+name: f
+reference: {density: 1.2}
+bodies:
+  - name: a
+    motion: {velocity: [-10, 0, 0], free: {mass: 2, cg: [0.25, 0, 0], inertia: {Ixx: 2, Iyy: 2, Izz: 3, Ixz: 0.1}}}
+    geometry: {type: wing, span: 6, chord: 1}
+)");
+  find_problem(problems_of(steady), "bodies[0].motion.free", "free flight needs an unsteady run");
+  const case_file::CaseFile ok = parse(steady + "time: {dt: 0.1, steps: 2}\n");
+  const solver::FreeFlightSpec& f = ok.input.bodies[0].free;
+  EXPECT_TRUE(f.enabled);
+  EXPECT_EQ(f.inertia(0, 2), -0.1) << "the tensor carries the product of inertia with its minus sign";
+  EXPECT_EQ(f.gravity, 9.80665);
 }
 
 TEST(CaseParserErrors, BadVelocityMode) {

@@ -1,0 +1,75 @@
+// Free flight: bodies whose own loads move them (motion.free), coupled to the time stepping of
+// the panel method (docs/flight.md, "Coupling").
+//
+// Scheme. The panel solution of step k gives the aerodynamic force and moment at t_k. The body
+// then moves from t_k to t_k+1 by one classical RK4 step of the rigid-body equations
+// (solver/flight/rigid_body.hpp) in which gravity and the body-axis thrust are evaluated exactly
+// at every stage and the aerodynamic loads are extrapolated linearly in time from steps k-1 and
+// k (A(t) = A_k + (t - t_k) (A_k - A_k-1) / dt). For loads that follow the state (a damping
+// moment L = L_p p), this is the two-step Adams-Bashforth method: second order in dt, and
+// stable for the damping rate lambda = L_p / I_xx while -1 < lambda dt < 0 (a real-axis
+// interval of AB2). The loads are never solved again within a step, so the cost of a free body
+// is that of the same body on a prescribed path.
+#pragma once
+
+#include <Eigen/Core>
+#include <optional>
+#include <vector>
+
+#include "solver/flight/rigid_body.hpp"
+#include "solver/kinematics.hpp"
+#include "solver/loads.hpp"
+#include "solver/simulation_input.hpp"
+#include "solver/snapshot/tables.hpp"
+
+namespace upanel::solver {
+
+class FreeFlight {
+ public:
+  /// The free bodies of `bodies` (BodySpec::free) in their state at t = 0: the pose of their
+  /// placement, the velocity of their origin from motion.velocity, the body rates of motion.free.
+  explicit FreeFlight(const std::vector<BodySpec>& bodies);
+
+  [[nodiscard]] bool empty() const { return free_.empty(); }
+  /// Each free body's current state into the tree (KinematicTree::set_free_state).
+  void place(KinematicTree& tree) const;
+  /// Moves the free bodies from t = 0 to `t` at their constant initial velocity and rates: the
+  /// interval before the first solved step of an impulsive start, when no loads are known.
+  void coast(double t);
+  /// The rows of step k at time t (state and aerodynamic loads), from the resultants of
+  /// compute_loads (one per body, about each body origin, world frame); the loads on a free body
+  /// are those on it and on every body attached below it. `coupled`: these loads drive the
+  /// motion of the next step (false on the first step of an impulsive start).
+  [[nodiscard]] std::vector<snapshot::FlightRow> record(int k, double t, const std::vector<Resultant>& resultants,
+                                                        const std::vector<FrameState>& states,
+                                                        const std::vector<int>& parents, bool coupled);
+  /// Every free body from t to t + dt under the loads of the last record() (see the scheme
+  /// above), gravity and thrust.
+  void advance(double t, double dt);
+  /// The state at the end of step `last` of an interrupted run, from its flight.csv rows
+  /// (steps up to `last`, in order): the next advance() repeats the uninterrupted run's.
+  /// Throws InputError when the rows do not hold every free body at `last`.
+  void restore(const std::vector<snapshot::FlightRow>& rows, int last, const std::string& file);
+  /// The state of step k of the restored rows into the tree (a resumed run replays the
+  /// placements the body system was built at). False when the rows do not have step k.
+  bool place_at_step(int k, KinematicTree& tree) const;
+
+ private:
+  struct Body {
+    int index = 0;  ///< in the case's bodies
+    std::string name;
+    flight::RigidBody dynamics;
+    Eigen::Vector3d cg;                           ///< body frame [m]
+    Eigen::Vector3d thrust_force, thrust_moment;  ///< body axes [N], [N m]
+    flight::RigidBodyState state;
+    flight::Loads aero, aero_prev;  ///< of the last two recorded steps (force world, moment body)
+    bool have_aero = false, have_prev = false;
+  };
+  /// The world frame state of a body's origin from its rigid-body state.
+  [[nodiscard]] static FrameState frame_of(const Body& b, const flight::RigidBodyState& s);
+  [[nodiscard]] static flight::RigidBodyState state_of(const snapshot::FlightRow& row);
+  std::vector<Body> free_;
+  std::vector<snapshot::FlightRow> history_;  ///< the restored rows
+};
+
+}  // namespace upanel::solver

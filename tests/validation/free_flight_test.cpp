@@ -1,0 +1,188 @@
+// Free flight through the whole solver: bodies moved by their own loads (motion.free).
+//  - No fluid load (density 0): a tumbling free wing's centre of gravity follows the exact
+//    parabola, and its kinetic energy and angular momentum stay those of torque-free motion.
+//  - Roll subsidence (cases/06_roll_subsidence): a wing free only in roll, released rolling,
+//    decays as exp(-t / tau) with tau = I_xx / (-L_p), L_p the code's own roll damping from the
+//    same wing rolling steadily at the release rate (roll_damping_test validates that against
+//    lifting-line theory).
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "solver/case_file/case_parser.hpp"
+#include "solver/flight/rigid_body.hpp"
+#include "solver/simulation.hpp"
+#include "support/capture.hpp"
+
+namespace upanel {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+/// Keeps every step's flight rows.
+struct FlightCapture : testing::Capture {
+  std::vector<snapshot::FlightRow> rows;
+  void on_step(const solver::StepResult& r) override {
+    Capture::on_step(r);
+    rows.insert(rows.end(), r.flight.begin(), r.flight.end());
+  }
+};
+
+/// Relative error of tau against the prediction: the quasi-steady damping I dp/dt = L_p p
+/// leaves out the wake's memory of the faster roll before and the apparent roll inertia of the
+/// air (pi rho (c/2)^2 b^3 / 12 = 1.7 kg m^2 here, 2 % of I_xx); 5 % is the issue's bound.
+/// Measured 2026-12-24: 0.86 %.
+constexpr double kTauRelTol = 0.05;
+/// The fit starts after the first 0.5 s (8 chords of travel), when the wake shed at the release
+/// has moved away.
+constexpr double kFitStart = 0.5;
+
+TEST(FreeFlightRoll, SubsidenceTimeFromTheCodesOwnRollDamping) {
+  const std::filesystem::path file =
+      std::filesystem::path(UPANEL_SOURCE_DIR) / "cases" / "06_roll_subsidence" / "case.yaml";
+  const case_file::CaseFile free_case = case_file::load_case(file.string());
+  const solver::BodySpec& wing = free_case.input.bodies.front();
+  const double p0 = wing.free.rates.x();
+  const double ixx = wing.free.inertia(0, 0);
+
+  // L_p: the same wing and time step, rolling steadily at p0 about the same axis (prescribed).
+  solver::SimulationInput steady_roll = free_case.input;
+  solver::BodySpec& rolling = steady_roll.bodies.front();
+  rolling.free.enabled = false;
+  rolling.motion.rotation_rate_deg_s = p0 * 180.0 / kPi;
+  rolling.motion.rotation_axis = Eigen::Vector3d::UnitX();
+  rolling.motion.rotation_point = wing.free.cg;
+  steady_roll.time.steps = 60;
+  double l_p = 0.0;
+  {
+    solver::Simulation sim(steady_roll);
+    testing::Capture cap;
+    const snapshot::RunSummary s = sim.run({&cap});
+    ASSERT_EQ(s.status, snapshot::RunStatus::Completed) << s.message;
+    const solver::ReferenceValues& ref = rolling.reference;
+    const double q = 0.5 * ref.density * wing.motion.velocity.squaredNorm();
+    // Croll = -M_x / (q S b/2), positive right wing down.
+    const double moment = -cap.load("wing.Croll") * q * ref.area * ref.span / 2.0;
+    l_p = moment / p0;
+  }
+  ASSERT_LT(l_p, 0.0) << "a roll must be damped";
+  const double tau_predicted = ixx / -l_p;
+
+  solver::Simulation sim(free_case.input);
+  FlightCapture cap;
+  const snapshot::RunSummary s = sim.run({&cap});
+  ASSERT_EQ(s.status, snapshot::RunStatus::Completed) << s.message;
+  // Least-squares slope of ln p against t.
+  double st = 0.0, sl = 0.0, stt = 0.0, stl = 0.0;
+  int n = 0;
+  double held = 0.0;
+  for (const snapshot::FlightRow& r : cap.rows) {
+    held = std::max({held, std::abs(r.rates.y()), std::abs(r.rates.z()), (r.velocity - wing.motion.velocity).norm()});
+    if (r.time < kFitStart) continue;
+    ASSERT_GT(r.rates.x(), 0.0);
+    const double l = std::log(r.rates.x());
+    st += r.time;
+    sl += l;
+    stt += r.time * r.time;
+    stl += r.time * l;
+    ++n;
+  }
+  ASSERT_GT(n, 50);
+  const double slope = (n * stl - st * sl) / (n * stt - st * st);
+  const double tau = -1.0 / slope;
+  const double err = std::abs(tau - tau_predicted) / tau_predicted;
+  std::printf(
+      "[measured] roll subsidence: L_p = %.3f N m s (steady roll at %.2f deg/s), I_xx = %g kg m^2, tau predicted "
+      "%.4f s, measured %.4f s (fit of ln p over t >= %g s, %d steps), error %.2f %% (tolerance %.0f %%); held "
+      "rates and velocity moved by at most %.1e\n",
+      l_p, p0 * 180.0 / kPi, ixx, tau_predicted, tau, kFitStart, n, 100.0 * err, 100.0 * kTauRelTol, held);
+  EXPECT_LE(err, kTauRelTol);
+  EXPECT_EQ(held, 0.0) << "the degrees of freedom held must keep their rates exactly";
+}
+
+/// Position error allowed against the parabola: RK4 integrates a quadratic exactly, so what is
+/// left is round-off, a few ulp of |x| per step.
+constexpr double kParabolaTol = 1e-10;  // m, over 60 steps of ~50 m
+/// Kinetic energy and |H| of the torque-free tumble over 60 steps at |w| dt = 0.02: RK4's
+/// drift, about |w| T (|w| dt)^4 / 120 ~ 1e-8 relative.
+constexpr double kTorqueFreeRelTol = 1e-7;
+
+TEST(FreeFlightBallistic, NoFluidLoadFollowsTheParabola) {
+  // A wing thrown up and forward, tumbling about all three axes, in a fluid of density 0.
+  const std::string text = R"(
+name: ballistic
+reference: {density: 0}
+bodies:
+  - name: wing
+    placement: {position: [0, 0, 10], attitude_deg: [10, 20, 30]}
+    motion:
+      velocity: [-8, 1, 12]
+      free:
+        mass: 3
+        cg: [0.2, 0.1, 0]
+        inertia: {Ixx: 0.8, Iyy: 0.3, Izz: 1.0, Ixz: 0.05}
+        rates_deg_s: [40, -60, 25]
+    geometry: {type: wing, airfoil: "0012", span: 2, chord: 0.4, chordwise_panels: 4, spanwise_panels: 4}
+time: {dt: 0.02, steps: 60, start: steady}
+wake: {rollup: frozen}
+output: {section_loads: false}
+)";
+  const case_file::CaseFile c = case_file::parse_case(text, "ballistic.yaml");
+  solver::Simulation sim(c.input);
+  FlightCapture cap;
+  const snapshot::RunSummary s = sim.run({&cap});
+  ASSERT_EQ(s.status, snapshot::RunStatus::Completed) << s.message;
+  ASSERT_EQ(cap.rows.size(), 61U);
+  const snapshot::FlightRow& first = cap.rows.front();
+  const flight::MassProperties m{3.0, c.input.bodies[0].free.inertia};
+  auto state = [](const snapshot::FlightRow& r) {
+    flight::RigidBodyState st;
+    st.position = r.position;
+    st.velocity = r.velocity;
+    st.attitude = Eigen::Quaterniond(r.attitude(0), r.attitude(1), r.attitude(2), r.attitude(3));
+    st.rates = r.rates;
+    return st;
+  };
+  const double e0 = flight::kinetic_energy(m, state(first)) - 0.5 * m.mass * first.velocity.squaredNorm();
+  const Eigen::Vector3d h0 = flight::angular_momentum_world(m, state(first));
+  const Eigen::Vector3d g(0.0, 0.0, -9.80665);
+  double worst_x = 0.0, worst_e = 0.0, worst_h = 0.0, worst_f = 0.0;
+  for (const snapshot::FlightRow& r : cap.rows) {
+    const double t = r.time;
+    const Eigen::Vector3d exact = first.position + first.velocity * t + 0.5 * g * t * t;
+    worst_x = std::max(worst_x, (r.position - exact).norm());
+    const double e = flight::kinetic_energy(m, state(r)) - 0.5 * m.mass * r.velocity.squaredNorm();
+    worst_e = std::max(worst_e, std::abs(e - e0) / e0);
+    worst_h = std::max(worst_h, (flight::angular_momentum_world(m, state(r)) - h0).norm() / h0.norm());
+    worst_f = std::max(worst_f, r.force.norm() + r.moment.norm());
+  }
+  // The panels are where the state puts the body: a vertex of the last snapshot against the
+  // pose x_o = x_cg - R cg, R = R(q), of the last row.
+  const snapshot::FlightRow& last = cap.rows.back();
+  const Eigen::Matrix3d rot =
+      Eigen::Quaterniond(last.attitude(0), last.attitude(1), last.attitude(2), last.attitude(3)).toRotationMatrix();
+  const Eigen::Vector3d local = sim.body_meshes()[0].vertices.row(0).transpose();
+  const Eigen::Vector3d placed = rot * (local - c.input.bodies[0].free.cg) + last.position;
+  const double vertex_err = (cap.snapshot.vertices.row(0).transpose() - placed).norm();
+  EXPECT_LE(vertex_err, kParabolaTol) << "the snapshot's panels are not where the flight state puts the body";
+  std::printf(
+      "[measured] ballistic, density 0, 60 steps: CG off the parabola by at most %.2e m (tolerance %.0e); "
+      "rotational energy drift %.2e, |H| drift %.2e (tolerance %.0e); fluid loads %.1e; snapshot vertex off "
+      "the pose by %.1e m\n",
+      worst_x, kParabolaTol, worst_e, worst_h, kTorqueFreeRelTol, worst_f, vertex_err);
+  EXPECT_LE(worst_x, kParabolaTol);
+  EXPECT_LE(worst_e, kTorqueFreeRelTol);
+  EXPECT_LE(worst_h, kTorqueFreeRelTol);
+  EXPECT_EQ(worst_f, 0.0);
+  // The coefficients are those of any density (Cp does not depend on it): finite.
+  for (double v : cap.loads) EXPECT_TRUE(std::isfinite(v));
+}
+
+}  // namespace
+}  // namespace upanel
