@@ -1,8 +1,10 @@
 #include "solver/free_flight.hpp"
 
+#include <Eigen/Dense>
 #include <cmath>
 
 #include "common/errors.hpp"
+#include "common/text.hpp"
 
 namespace upanel::solver {
 
@@ -36,7 +38,7 @@ flight::RigidBodyState FreeFlight::state_of(const snapshot::FlightRow& row) {
   return s;
 }
 
-FreeFlight::FreeFlight(const std::vector<BodySpec>& bodies) {
+FreeFlight::FreeFlight(const std::vector<BodySpec>& bodies, double dt) : dt_(dt) {
   for (std::size_t i = 0; i < bodies.size(); ++i) {
     const BodySpec& spec = bodies[i];
     if (!spec.free.enabled) continue;
@@ -52,7 +54,8 @@ FreeFlight::FreeFlight(const std::vector<BodySpec>& bodies) {
         {},
         {},
         false,
-        false};
+        false,
+        std::nullopt};
     const Pose pose = pose_from_placement(spec.placement);
     b.state.attitude = Eigen::Quaterniond(pose.rotation).normalized();
     const Eigen::Vector3d arm = pose.rotation * f.cg;
@@ -61,6 +64,30 @@ FreeFlight::FreeFlight(const std::vector<BodySpec>& bodies) {
     b.state.velocity = spec.motion.velocity + (pose.rotation * f.rates).cross(arm);
     free_.push_back(std::move(b));
   }
+}
+
+std::vector<int> FreeFlight::bodies() const {
+  std::vector<int> out;
+  for (const Body& b : free_) out.push_back(b.index);
+  return out;
+}
+
+void FreeFlight::set_apparent_mass(int index, const flight::ApparentMass& apparent) {
+  for (Body& b : free_)
+    if (b.index == index)
+      b.dynamics = flight::RigidBody(b.dynamics.mass_properties(), b.dynamics.degrees_of_freedom(),
+                                     b.dynamics.gravity(), apparent);
+}
+
+flight::Loads FreeFlight::corrected(const Body& b, const flight::Loads& raw, const flight::RigidBodyState& now,
+                                    const std::optional<flight::RigidBodyState>& before) const {
+  if (!before || !(dt_ > 0.0)) return raw;
+  const flight::ApparentMass& a = b.dynamics.apparent_mass();
+  const Eigen::Matrix3d r = now.attitude.toRotationMatrix();
+  flight::Loads out = raw;
+  out.force += r * (a.translation * (r.transpose() * (now.velocity - before->velocity) / dt_));
+  out.moment += a.rotation * ((now.rates - before->rates) / dt_);
+  return out;
 }
 
 void FreeFlight::place(KinematicTree& tree) const {
@@ -93,8 +120,10 @@ std::vector<snapshot::FlightRow> FreeFlight::record(int k, double t, const std::
     const Eigen::Matrix3d r = b.state.attitude.toRotationMatrix();
     b.aero_prev = b.aero;
     b.have_prev = b.have_aero && coupled;
-    b.aero = flight::Loads{force, r.transpose() * moment};
+    const flight::Loads raw{force, r.transpose() * moment};
+    b.aero = corrected(b, raw, b.state, b.last);
     b.have_aero = coupled;
+    b.last = b.state;
 
     snapshot::FlightRow row;
     row.step = k;
@@ -107,8 +136,8 @@ std::vector<snapshot::FlightRow> FreeFlight::record(int k, double t, const std::
     row.rates = b.state.rates;
     row.euler_deg = flight::euler_angles_rad(b.state.attitude) * (180.0 / M_PI);
     row.load_factor = flight::load_factor(b.dynamics.mass_properties(), b.state, force + r * b.thrust_force);
-    row.force = b.aero.force;
-    row.moment = b.aero.moment;
+    row.force = raw.force;
+    row.moment = raw.moment;
     row.coupled = coupled;
     rows.push_back(std::move(row));
   }
@@ -130,25 +159,53 @@ void FreeFlight::advance(double t, double dt) {
   }
 }
 
+std::string FreeFlight::diverged() const {
+  // Bounds far beyond any flight: 10 km/s is the case file's bound on speeds (a unit mistake),
+  // and 10^4 rad/s is 95 000 rpm.
+  constexpr double kMaxSpeed = 1e4;
+  constexpr double kMaxRate = 1e4;
+  for (const Body& b : free_) {
+    const flight::RigidBodyState& s = b.state;
+    const bool finite =
+        s.position.allFinite() && s.velocity.allFinite() && s.rates.allFinite() && s.attitude.coeffs().allFinite();
+    if (finite && s.velocity.norm() <= kMaxSpeed && s.rates.norm() <= kMaxRate) continue;
+    return "free body '" + b.name + "': the flight state diverged (speed " + format_sig(s.velocity.norm(), 3) +
+           " m/s, rate " + format_sig(s.rates.norm(), 3) +
+           " rad/s); a body much lighter than the air it moves needs motion.free.apparent_mass on, and a fast "
+           "mode a smaller time.dt (docs/flight.md, \"Coupling\")";
+  }
+  return "";
+}
+
 void FreeFlight::restore(const std::vector<snapshot::FlightRow>& rows, int last, const std::string& file) {
   history_ = rows;
   for (Body& b : free_) {
     const snapshot::FlightRow* at = nullptr;
     const snapshot::FlightRow* before = nullptr;
+    const snapshot::FlightRow* earlier = nullptr;
     for (const snapshot::FlightRow& r : rows) {
       if (r.body != b.name) continue;
       if (r.step == last) at = &r;
       if (r.step == last - 1) before = &r;
+      if (r.step == last - 2) earlier = &r;
     }
     if (at == nullptr)
       throw InputError(InputProblem{file, 0, 0, "flight",
                                     "no row of free body '" + b.name + "' at step " + std::to_string(last) +
                                         ", expected the state of every free body at the last snapshot's step"});
+    // What record() held after step `last`: its loads and those of the step before, each
+    // corrected with the state of the step before it.
+    auto state_or_none = [](const snapshot::FlightRow* r) {
+      return r == nullptr ? std::optional<flight::RigidBodyState>() : std::optional(state_of(*r));
+    };
     b.state = state_of(*at);
-    b.aero = flight::Loads{at->force, at->moment};
+    b.last = b.state;
+    b.aero = corrected(b, flight::Loads{at->force, at->moment}, b.state, state_or_none(before));
     b.have_aero = at->coupled;
     b.have_prev = at->coupled && before != nullptr && before->coupled;
-    if (before != nullptr) b.aero_prev = flight::Loads{before->force, before->moment};
+    if (before != nullptr)
+      b.aero_prev =
+          corrected(b, flight::Loads{before->force, before->moment}, state_of(*before), state_or_none(earlier));
   }
 }
 
@@ -163,6 +220,47 @@ bool FreeFlight::place_at_step(int k, KinematicTree& tree) const {
     if (!found) return false;
   }
   return true;
+}
+
+flight::ApparentMass apparent_mass(const BodySet& placed, const std::vector<int>& parents, int index,
+                                   const Eigen::Vector3d& cg, double density, const kernels::KernelOptions& kernel) {
+  flight::ApparentMass out;
+  if (!(density > 0.0)) return out;
+  // The panels of the body and of every body attached below it.
+  std::vector<int> rows;
+  for (std::size_t j = 0; j < placed.bodies.size(); ++j) {
+    int q = static_cast<int>(j);
+    while (q >= 0 && q != index) q = parents[static_cast<std::size_t>(q)];
+    if (q != index) continue;
+    const BodyRuntime& rt = placed.bodies[j];
+    for (int f = 0; f < rt.mesh.num_faces(); ++f) rows.push_back(rt.offset + f);
+  }
+  const auto n = static_cast<Eigen::Index>(rows.size());
+  Eigen::MatrixX4i faces(n, 4);
+  for (Eigen::Index i = 0; i < n; ++i) faces.row(i) = placed.faces.row(rows[static_cast<std::size_t>(i)]);
+  const kernels::PanelSet panels = kernels::make_panel_set(placed.vertices, faces);
+  Eigen::MatrixXd c, b;
+  kernels::potential_influence(panels, panels.centroid, true, kernel, c, &b);
+  const Eigen::PartialPivLU<Eigen::MatrixXd> lu(c);
+
+  const FrameState& frame = placed.states[static_cast<std::size_t>(index)];
+  const Eigen::Matrix3d& r = frame.pose.rotation;
+  const Eigen::Vector3d x_cg = frame.pose.apply(cg);
+  // Generalised normals of the six unit motions (body axes): translation along e_j moves the
+  // surface at R e_j, rotation about e_j through the CG at (R e_j) x (x - x_cg).
+  Eigen::MatrixXd normal(n, 6);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const Eigen::Vector3d nw = panels.normal.row(i).transpose();
+    const Eigen::Vector3d arm = panels.centroid.row(i).transpose() - x_cg;
+    normal.block<1, 3>(i, 0) = (r.transpose() * nw).transpose();
+    normal.block<1, 3>(i, 3) = (r.transpose() * arm.cross(nw)).transpose();
+  }
+  const Eigen::MatrixXd mu = lu.solve(-(b * normal));  // sigma_j = W_j . n
+  const Eigen::MatrixXd a = -density * normal.transpose() * panels.area.asDiagonal() * mu;
+  const Eigen::Matrix<double, 6, 6> sym = 0.5 * (a + a.transpose());
+  out.translation = sym.topLeftCorner<3, 3>();
+  out.rotation = sym.bottomRightCorner<3, 3>();
+  return out;
 }
 
 }  // namespace upanel::solver

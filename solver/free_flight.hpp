@@ -10,13 +10,22 @@
 // stable for the damping rate lambda = L_p / I_xx while -1 < lambda dt < 0 (a real-axis
 // interval of AB2). The loads are never solved again within a step, so the cost of a free body
 // is that of the same body on a prescribed path.
+//
+// Apparent mass. The pressures of step k carry the fluid's reaction to the acceleration of the
+// step before (dmu/dt), -A a, with A the apparent-mass matrix; explicitly coupled, a body whose
+// apparent mass exceeds about half its own (a light wing in roll) diverges. So A (its
+// translation and rotation blocks, from the panel method's own non-lifting flow of unit rigid
+// motions) is added to the body's mass and inertia, and A times the acceleration the pressures
+// saw, (v_k - v_k-1) / dt, to the loads: the reaction then cancels to first order in dt.
 #pragma once
 
 #include <Eigen/Core>
 #include <optional>
 #include <vector>
 
+#include "solver/body_set.hpp"
 #include "solver/flight/rigid_body.hpp"
+#include "solver/kernels/influence.hpp"
 #include "solver/kinematics.hpp"
 #include "solver/loads.hpp"
 #include "solver/simulation_input.hpp"
@@ -28,9 +37,15 @@ class FreeFlight {
  public:
   /// The free bodies of `bodies` (BodySpec::free) in their state at t = 0: the pose of their
   /// placement, the velocity of their origin from motion.velocity, the body rates of motion.free.
-  explicit FreeFlight(const std::vector<BodySpec>& bodies);
+  /// `dt` is the run's time step [s] (the acceleration the pressures of a step saw is the change
+  /// of velocity over the step before).
+  FreeFlight(const std::vector<BodySpec>& bodies, double dt);
 
   [[nodiscard]] bool empty() const { return free_.empty(); }
+  /// Indices (in the case's bodies) of the free bodies.
+  [[nodiscard]] std::vector<int> bodies() const;
+  /// Sets the apparent mass of free body `index` (apparent_mass()).
+  void set_apparent_mass(int index, const flight::ApparentMass& apparent);
   /// Each free body's current state into the tree (KinematicTree::set_free_state).
   void place(KinematicTree& tree) const;
   /// Moves the free bodies from t = 0 to `t` at their constant initial velocity and rates: the
@@ -46,6 +61,9 @@ class FreeFlight {
   /// Every free body from t to t + dt under the loads of the last record() (see the scheme
   /// above), gravity and thrust.
   void advance(double t, double dt);
+  /// "" while every free body's state is finite and physical; else what went wrong, naming the
+  /// body and the value (the coupling diverged: the run ends with a numerical failure).
+  [[nodiscard]] std::string diverged() const;
   /// The state at the end of step `last` of an interrupted run, from its flight.csv rows
   /// (steps up to `last`, in order): the next advance() repeats the uninterrupted run's.
   /// Throws InputError when the rows do not hold every free body at `last`.
@@ -62,14 +80,31 @@ class FreeFlight {
     Eigen::Vector3d cg;                           ///< body frame [m]
     Eigen::Vector3d thrust_force, thrust_moment;  ///< body axes [N], [N m]
     flight::RigidBodyState state;
-    flight::Loads aero, aero_prev;  ///< of the last two recorded steps (force world, moment body)
+    flight::Loads aero, aero_prev;  ///< of the last two recorded steps, corrected for the apparent mass
     bool have_aero = false, have_prev = false;
+    /// The velocity and rates of the last recorded step (the apparent-mass correction's).
+    std::optional<flight::RigidBodyState> last;
   };
+  /// The aerodynamic loads of a step in state `now` (force world, moment body) plus the apparent
+  /// mass times the acceleration since `before`, when there is a step before.
+  [[nodiscard]] flight::Loads corrected(const Body& b, const flight::Loads& raw, const flight::RigidBodyState& now,
+                                        const std::optional<flight::RigidBodyState>& before) const;
   /// The world frame state of a body's origin from its rigid-body state.
   [[nodiscard]] static FrameState frame_of(const Body& b, const flight::RigidBodyState& s);
   [[nodiscard]] static flight::RigidBodyState state_of(const snapshot::FlightRow& row);
   std::vector<Body> free_;
+  double dt_ = 0.0;
   std::vector<snapshot::FlightRow> history_;  ///< the restored rows
 };
+
+/// The apparent mass of body `index` and of the bodies attached below it, about the CG `cg`
+/// (body frame of `index`), body axes, with the bodies placed as in `placed`: the non-lifting
+/// potential flow (no wake) of each unit rigid motion, mu_j from C mu = -B sigma_j, gives
+/// A_ij = -rho sum over panels of mu_j n_i dA (n_i the normal for a translation, r x n for a
+/// rotation): a sphere's is rho V / 2 in translation, a thin wing's strip by strip
+/// rho pi (c/2)^2 in heave.
+[[nodiscard]] flight::ApparentMass apparent_mass(const BodySet& placed, const std::vector<int>& parents, int index,
+                                                 const Eigen::Vector3d& cg, double density,
+                                                 const kernels::KernelOptions& kernel);
 
 }  // namespace upanel::solver

@@ -80,7 +80,7 @@ Simulation::Simulation(SimulationInput spec) : spec_(std::move(spec)), state_(st
   if (spec_.bodies.empty()) throw InputError(InputProblem{spec_.source_file, 0, 0, "bodies", "no bodies defined"});
   State& st = *state_;
   st.tree = std::make_unique<KinematicTree>(spec_.bodies);
-  st.flight = std::make_unique<FreeFlight>(spec_.bodies);
+  st.flight = std::make_unique<FreeFlight>(spec_.bodies, spec_.time.unsteady ? spec_.time.dt : 0.0);
   st.flight->place(*st.tree);
   for (std::size_t b = 0; b < spec_.bodies.size(); ++b)
     if (spec_.bodies[b].free.enabled && (!spec_.time.unsteady || !spec_.bodies[b].parent.empty()))
@@ -109,6 +109,16 @@ Simulation::Simulation(SimulationInput spec) : spec_(std::move(spec)), state_(st
   }
   st.kernels = kernels_of(spec_);
   st.system = std::make_unique<BodySystem>(spec_.solver, st.kernels.body, st.kernels.wake);
+  if (!st.flight->empty()) {
+    BodySet placed = st.bodies;
+    placed.place(0.0, *st.tree, spec_.freestream);
+    for (int b : st.flight->bodies()) {
+      const BodySpec& body = spec_.bodies[static_cast<std::size_t>(b)];
+      if (!body.free.apparent_mass) continue;
+      st.flight->set_apparent_mass(
+          b, apparent_mass(placed, st.tree->parents(), b, body.free.cg, body.reference.density, st.kernels.body));
+    }
+  }
 
   for (std::size_t b = 0; b < st.bodies.bodies.size(); ++b) {
     const BodyRuntime& rt = st.bodies.bodies[b];
@@ -564,6 +574,7 @@ StepResult Stepper::step(int k) {
       out.flight = st_.flight->record(k, t, loads.resultants, st_.bodies.states, st_.tree->parents(), coupled);
       st_.flight->advance(t, dt);
       st_.flight->place(*st_.tree);
+      if (const std::string why = st_.flight->diverged(); !why.empty()) fail(why);
     }
   }
   t0 = Clock::now();

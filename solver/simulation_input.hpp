@@ -156,6 +156,9 @@ struct FreeFlightSpec {
   double gravity = 9.80665;                           ///< [m/s^2] along world -z; 0 = none
   Eigen::Vector3d thrust_force{0.0, 0.0, 0.0};        ///< constant force [N], body axes
   Eigen::Vector3d thrust_moment{0.0, 0.0, 0.0};       ///< constant moment about the CG [N m], body axes
+  /// Correct the coupling for the apparent mass of the air (solver/free_flight.hpp); off only to
+  /// compare with the plain explicit coupling.
+  bool apparent_mass = true;
 };
 
 /// A rigid body: components moving together, one frame, one prescribed motion.

@@ -19,7 +19,8 @@ namespace {
 namespace fs = std::filesystem;
 
 const std::vector<std::string> kMotionKeys = {"velocity", "path", "path_file", "rotation", "oscillations", "free"};
-const std::vector<std::string> kFreeKeys = {"mass", "cg", "inertia", "rates_deg_s", "dof", "gravity", "thrust"};
+const std::vector<std::string> kFreeKeys = {"mass", "cg",      "inertia", "rates_deg_s",
+                                            "dof",  "gravity", "thrust",  "apparent_mass"};
 const std::vector<std::string> kInertiaKeys = {"Ixx", "Iyy", "Izz", "Ixy", "Ixz", "Iyz"};
 /// Degrees of freedom by name: translations along world axes, rotations about body axes.
 const std::vector<std::string> kDofNames = {"x", "y", "z", "roll", "pitch", "yaw"};
@@ -404,6 +405,7 @@ void read_free(Diagnostics& d, const Item& it, solver::FreeFlightSpec& f, YAML::
       f.thrust_moment = tm.vec3_or("moment", Eigen::Vector3d::Zero(), {-1e15, 1e15, false, false, "N m", ""});
     }
   }
+  f.apparent_mass = m.bool_or("apparent_mass", true);
   if (!mass || !cg || !inertia_ok) return;
   f.mass = *mass;
   f.cg = *cg;

@@ -103,25 +103,39 @@ std::string check_mass_properties(const MassProperties& m) {
   return "";
 }
 
-RigidBody::RigidBody(const MassProperties& mass, const DegreesOfFreedom& dof, const Eigen::Vector3d& gravity)
-    : mass_(mass), dof_(dof), gravity_(gravity), free_inertia_inverse_(Eigen::Matrix3d::Zero()) {
-  if (const std::string problem = check_mass_properties(mass); !problem.empty()) throw InputError(problem);
-  if (!gravity.allFinite()) throw InputError("gravity is " + format_vector(gravity) + "; expected finite components");
+namespace {
 
-  // The free rows of I dw/dt = M - w x (I w) with the constrained dw/dt = 0 are I_ff dw_f/dt =
-  // (M - w x I w)_f; I_ff is a principal submatrix of a positive definite tensor, so invertible.
-  int free_axes[3] = {0, 0, 0};
+/// The inverse of `m` restricted to the rows and columns `free` marks (zero elsewhere): the
+/// free rows of m a = f with the constrained a = 0. A principal submatrix of a symmetric
+/// positive definite matrix is itself positive definite, so invertible.
+Eigen::Matrix3d free_inverse(const Eigen::Matrix3d& m, const std::array<bool, 3>& free) {
+  int axes[3] = {0, 0, 0};
   int n = 0;
   for (int i = 0; i < 3; ++i)
-    if (dof_.rotation[static_cast<std::size_t>(i)]) free_axes[n++] = i;
-  if (n == 0) return;
+    if (free[static_cast<std::size_t>(i)]) axes[n++] = i;
+  Eigen::Matrix3d out = Eigen::Matrix3d::Zero();
+  if (n == 0) return out;
   Eigen::MatrixXd sub(n, n);
   for (int a = 0; a < n; ++a)
-    for (int b = 0; b < n; ++b)
-      sub(a, b) = 0.5 * (mass_.inertia(free_axes[a], free_axes[b]) + mass_.inertia(free_axes[b], free_axes[a]));
-  const Eigen::MatrixXd sub_inverse = sub.llt().solve(Eigen::MatrixXd::Identity(n, n));
+    for (int b = 0; b < n; ++b) sub(a, b) = 0.5 * (m(axes[a], axes[b]) + m(axes[b], axes[a]));
+  const Eigen::MatrixXd inv = sub.llt().solve(Eigen::MatrixXd::Identity(n, n));
   for (int a = 0; a < n; ++a)
-    for (int b = 0; b < n; ++b) free_inertia_inverse_(free_axes[a], free_axes[b]) = sub_inverse(a, b);
+    for (int b = 0; b < n; ++b) out(axes[a], axes[b]) = inv(a, b);
+  return out;
+}
+
+}  // namespace
+
+RigidBody::RigidBody(const MassProperties& mass, const DegreesOfFreedom& dof, const Eigen::Vector3d& gravity,
+                     const ApparentMass& apparent)
+    : mass_(mass), dof_(dof), gravity_(gravity), apparent_(apparent), free_inertia_inverse_(Eigen::Matrix3d::Zero()) {
+  if (const std::string problem = check_mass_properties(mass); !problem.empty()) throw InputError(problem);
+  if (!gravity.allFinite()) throw InputError("gravity is " + format_vector(gravity) + "; expected finite components");
+  if (!apparent.translation.allFinite() || !apparent.rotation.allFinite())
+    throw InternalError("apparent mass with non-finite entries");
+  // The free rows of I dw/dt = M - w x (I w) with the constrained dw/dt = 0: I_ff dw_f/dt =
+  // (M - w x I w)_f.
+  free_inertia_inverse_ = free_inverse(mass_.inertia + apparent.rotation, dof_.rotation);
 }
 
 RigidBody::Vector13d RigidBody::derivative(const Vector13d& y, const Loads& loads) const {
@@ -136,7 +150,14 @@ RigidBody::Vector13d RigidBody::derivative(const Vector13d& y, const Loads& load
   dy(kQuat) = -0.5 * u.dot(w);
   dy.segment<3>(kQuat + 1) = 0.5 * (s * w + u.cross(w));
 
-  const Eigen::Vector3d accel = loads.force / mass_.mass + gravity_;
+  Eigen::Vector3d accel = loads.force / mass_.mass + gravity_;
+  if (!apparent_.translation.isZero(0.0)) {
+    // (m 1 + R A Rt) dv/dt = F + m g over the free translations, R the stage's attitude.
+    const Eigen::Matrix3d r =
+        Eigen::Quaterniond(y(kQuat), y(kQuat + 1), y(kQuat + 2), y(kQuat + 3)).normalized().toRotationMatrix();
+    const Eigen::Matrix3d m = mass_.mass * Eigen::Matrix3d::Identity() + r * apparent_.translation * r.transpose();
+    accel = free_inverse(m, dof_.translation) * (loads.force + mass_.mass * gravity_);
+  }
   for (int i = 0; i < 3; ++i) dy(kVel + i) = dof_.translation[static_cast<std::size_t>(i)] ? accel(i) : 0.0;
 
   const Eigen::Vector3d h = mass_.inertia * w;

@@ -95,6 +95,17 @@ struct StateRate {
   Eigen::Vector3d rates = Eigen::Vector3d::Zero();     ///< dw/dt, body [rad/s^2]
 };
 
+/// The apparent (added) mass of the fluid a body accelerates, as a correction of the coupling
+/// to a flow solver whose loads carry the fluid's reaction to the acceleration a step late
+/// (solver/free_flight.hpp): the translation and rotation blocks of the 6 x 6 apparent-mass
+/// matrix about the CG, body axes. The caller adds A times the acceleration its loads saw to
+/// those loads; the body then moves with its mass plus A, which cancels the lagged reaction
+/// (the explicit coupling of a light body diverges without it).
+struct ApparentMass {
+  Eigen::Matrix3d translation = Eigen::Matrix3d::Zero();  ///< [kg]
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Zero();     ///< [kg m^2]
+};
+
 /// One rigid body: its mass properties, free degrees of freedom and gravity, and the RK4 steps.
 class RigidBody {
  public:
@@ -102,11 +113,12 @@ class RigidBody {
   /// check_mass_properties' message when `mass` is not a real body, or when `gravity` is not
   /// finite.
   explicit RigidBody(const MassProperties& mass, const DegreesOfFreedom& dof = DegreesOfFreedom::all(),
-                     const Eigen::Vector3d& gravity = Eigen::Vector3d::Zero());
+                     const Eigen::Vector3d& gravity = Eigen::Vector3d::Zero(), const ApparentMass& apparent = {});
 
   [[nodiscard]] const MassProperties& mass_properties() const { return mass_; }
   [[nodiscard]] const DegreesOfFreedom& degrees_of_freedom() const { return dof_; }
   [[nodiscard]] const Eigen::Vector3d& gravity() const { return gravity_; }
+  [[nodiscard]] const ApparentMass& apparent_mass() const { return apparent_; }
 
   /// The right-hand side of the equations of motion for `state` under `loads`.
   [[nodiscard]] StateRate rate(const RigidBodyState& state, const Loads& loads) const;
@@ -130,8 +142,10 @@ class RigidBody {
   MassProperties mass_;
   DegreesOfFreedom dof_;
   Eigen::Vector3d gravity_;
-  /// Maps the body-axis moment balance M - w x (I w) to dw/dt: the inverse of I restricted to the
-  /// free rotations, zero in the rows and columns of the constrained ones.
+  ApparentMass apparent_;
+  /// Maps the body-axis moment balance M - w x (I w) to dw/dt: the inverse of I (plus the
+  /// apparent inertia) restricted to the free rotations, zero in the rows and columns of the
+  /// constrained ones.
   Eigen::Matrix3d free_inertia_inverse_;
 };
 

@@ -37,7 +37,7 @@ struct FlightCapture : testing::Capture {
 /// Relative error of tau against the prediction: the quasi-steady damping I dp/dt = L_p p
 /// leaves out the wake's memory of the faster roll before and the apparent roll inertia of the
 /// air (pi rho (c/2)^2 b^3 / 12 = 1.7 kg m^2 here, 2 % of I_xx); 5 % is the issue's bound.
-/// Measured 2026-12-24: 0.86 %.
+/// Measured 2026-12-24: 0.84 %.
 constexpr double kTauRelTol = 0.05;
 /// The fit starts after the first 0.5 s (8 chords of travel), when the wake shed at the release
 /// has moved away.
@@ -182,6 +182,79 @@ output: {section_loads: false}
   EXPECT_EQ(worst_f, 0.0);
   // The coefficients are those of any density (Cp does not depend on it): finite.
   for (double v : cap.loads) EXPECT_TRUE(std::isfinite(v));
+}
+
+/// A sphere pushed by a constant force in still fluid: potential flow has no drag
+/// (d'Alembert), only the fluid's reaction to the acceleration, so a = T / (m + rho V / 2)
+/// exactly. The panel sphere's apparent mass is within a discretisation error of rho V / 2
+/// (measured 2026-12-24: see the printed figures); 2 % bounds it at 24 x 48 panels.
+constexpr double kSphereAccelRelTol = 0.02;
+
+/// Acceleration of the thrust-driven sphere over its last steps, and how the run ended.
+struct SphereRun {
+  double acceleration = 0.0;
+  snapshot::RunSummary summary;
+  solver::FreeFlightSpec spec;
+};
+
+SphereRun push_sphere(double mass, bool apparent_mass) {
+  const std::string text = R"(
+name: pushed_sphere
+reference: {density: 1.225, velocity: 1}
+bodies:
+  - name: ball
+    motion:
+      free:
+        mass: )" + std::to_string(mass) +
+                           R"(
+        cg: [0, 0, 0]
+        inertia: {Ixx: 1, Iyy: 1, Izz: 1}
+        gravity: 0
+        thrust: {force: [-1, 0, 0]}
+        apparent_mass: )" + (apparent_mass ? "true" : "false") +
+                           R"(
+    geometry: {type: sphere, radius: 0.5, axial_panels: 24, azimuthal_panels: 48}
+time: {dt: 0.02, steps: 40, start: steady}
+output: {section_loads: false}
+)";
+  const case_file::CaseFile c = case_file::parse_case(text, "pushed_sphere.yaml");
+  solver::Simulation sim(c.input);
+  FlightCapture cap;
+  SphereRun out;
+  out.summary = sim.run({&cap});
+  out.spec = c.input.bodies[0].free;
+  if (cap.rows.size() > 20) {
+    const snapshot::FlightRow& a = cap.rows[cap.rows.size() - 11];
+    const snapshot::FlightRow& b = cap.rows.back();
+    out.acceleration = -(b.velocity.x() - a.velocity.x()) / (b.time - a.time);
+  }
+  return out;
+}
+
+TEST(FreeFlightSphere, ThrustAcceleratesTheMassPlusHalfTheDisplacedFluid) {
+  const double displaced = 4.0 / 3.0 * kPi * 0.125;  // m^3, radius 0.5 m
+  const double apparent = 0.5 * 1.225 * displaced;   // kg
+  // A heavy sphere (3 x its apparent mass) and a light one (a tenth of it).
+  for (double mass : {3.0 * apparent, 0.1 * apparent}) {
+    const SphereRun run = push_sphere(mass, true);
+    ASSERT_EQ(run.summary.status, snapshot::RunStatus::Completed) << run.summary.message;
+    const double exact = 1.0 / (mass + apparent);
+    const double err = std::abs(run.acceleration - exact) / exact;
+    std::printf(
+        "[measured] sphere of %.4f kg (apparent mass rho V/2 = %.4f kg) pushed by 1 N: a = %.5f m/s^2 against "
+        "T / (m + rho V/2) = %.5f, error %.2f %% (tolerance %.0f %%)\n",
+        mass, apparent, run.acceleration, exact, 100.0 * err, 100.0 * kSphereAccelRelTol);
+    EXPECT_LE(err, kSphereAccelRelTol);
+  }
+  // Without the apparent-mass correction the light sphere's explicit coupling diverges; the run
+  // ends with a numerical failure that names the body, keeping the steps before.
+  const SphereRun plain = push_sphere(0.1 * apparent, false);
+  std::printf("[measured] light sphere without the correction: %s after %d steps: %s\n",
+              snapshot::to_string(plain.summary.status).c_str(), plain.summary.steps_completed,
+              plain.summary.message.c_str());
+  EXPECT_EQ(plain.summary.status, snapshot::RunStatus::NumericalFailure);
+  EXPECT_NE(plain.summary.message.find("free body 'ball': the flight state diverged"), std::string::npos);
+  EXPECT_GT(plain.summary.steps_completed, 1);
 }
 
 }  // namespace

@@ -32,7 +32,7 @@ BodySpec roll_body(double p0) {
 /// at each step as the panel method would give it (a load of the state at t_k).
 double roll_rate_after(double lambda, double dt, int steps) {
   const std::vector<BodySpec> bodies{roll_body(1.0)};
-  FreeFlight flight(bodies);
+  FreeFlight flight(bodies, dt);
   KinematicTree tree(bodies);
   double p = 1.0;
   for (int k = 0; k < steps; ++k) {
@@ -90,7 +90,7 @@ TEST(FreeFlightCoupling, MomentAboutTheCentreOfGravity) {
   child.parent = "wing";
   child.placement.position = Eigen::Vector3d(0.5, 2.0, 0.0);
   const std::vector<BodySpec> bodies{body, child};
-  FreeFlight flight(bodies);
+  FreeFlight flight(bodies, 0.01);
   KinematicTree tree(bodies);
   flight.place(tree);
   const std::vector<FrameState> states = tree.states(0.0);
@@ -118,7 +118,7 @@ TEST(FreeFlightCoupling, RestoreRepeatsTheNextStep) {
   b.free.inertia << 2.0, 0.0, -0.2, 0.0, 3.0, 0.0, -0.2, 0.0, 4.0;
   b.free.rates = Eigen::Vector3d(0.3, -0.1, 0.2);
   const std::vector<BodySpec> bodies{b};
-  FreeFlight a(bodies);
+  FreeFlight a(bodies, 0.01);
   KinematicTree tree(bodies);
   std::vector<snapshot::FlightRow> rows;
   const double dt = 0.01;
@@ -131,7 +131,7 @@ TEST(FreeFlightCoupling, RestoreRepeatsTheNextStep) {
     for (snapshot::FlightRow& row : a.record(k, k * dt, {r}, s, tree.parents(), k > 0)) rows.push_back(row);
     if (k < 4) a.advance(k * dt, dt);
   }
-  FreeFlight restored(bodies);
+  FreeFlight restored(bodies, 0.01);
   restored.restore(rows, 4, "flight.csv");
   a.advance(4 * dt, dt);
   restored.advance(4 * dt, dt);
