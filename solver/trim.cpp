@@ -47,6 +47,7 @@ SimulationInput single_body_steady(const SimulationInput& spec, std::size_t body
   SimulationInput one = spec;
   one.bodies = {spec.bodies[body]};
   one.bodies.front().trim.enabled = false;
+  one.bodies.front().free.enabled = false;  // a free body is trimmed at its initial state
   one.time = TimeSpec{};
   one.section_loads = false;
   one.chordwise.stations.clear();

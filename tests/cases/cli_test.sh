@@ -36,6 +36,18 @@ for case_file in "$src"/cases/*/case.yaml; do
   if [ -z "$(find "$dir" -name '*.tmp*')" ]; then ok "$name leaves no temporary files"; else bad "$name: temporary files left"; fi
 done
 
+# The flyby with the small airplane free: its state goes to flight.csv, a row per step.
+free="$src/cases/04_flyby/free_flight.yaml"
+expect 0 "check free flyby" -- "$upanel" check "$free"
+contains "check free flyby" "free flight in all six degrees of freedom: mass 5.494 kg"
+expect 0 "run free flyby" -- "$upanel" run "$free" --out "$work/free_flyby" --set time.steps=3 --set output.report=false
+if [ "$(head -1 "$work/free_flyby/flight.csv" | cut -d, -f1-4)" = "step,time,body,x" ] &&
+   [ "$(wc -l < "$work/free_flyby/flight.csv")" -eq 5 ]; then
+  ok "free flyby writes flight.csv (header and steps 0-3)"
+else
+  bad "free flyby: flight.csv missing or not 4 rows"
+fi
+
 # Bad input: exit 2, a precise message, and nothing written.
 bad_dir="$work/must_not_exist"
 sphere="$src/cases/01_sphere/case.yaml"
