@@ -1,18 +1,23 @@
 // Free flight through the whole solver: bodies moved by their own loads (motion.free).
 //  - No fluid load (density 0): a tumbling free wing's centre of gravity follows the exact
 //    parabola, and its kinetic energy and angular momentum stay those of torque-free motion.
+//  - Short period (cases/07_short_period): a wing + tail free in heave and pitch oscillates with
+//    the frequency and damping its own steady derivatives predict.
+//  - A sphere pushed by a constant force accelerates as T / (m + rho V / 2).
 //  - Roll subsidence (cases/06_roll_subsidence): a wing free only in roll, released rolling,
 //    decays as exp(-t / tau) with tau = I_xx / (-L_p), L_p the code's own roll damping from the
 //    same wing rolling steadily at the release rate (roll_damping_test validates that against
 //    lifting-line theory).
 #include <gtest/gtest.h>
 
+#include <Eigen/Dense>
 #include <Eigen/Geometry>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <numbers>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "solver/case_file/case_parser.hpp"
@@ -182,6 +187,102 @@ output: {section_loads: false}
   EXPECT_EQ(worst_f, 0.0);
   // The coefficients are those of any density (Cp does not depend on it): finite.
   for (double v : cap.loads) EXPECT_TRUE(std::isfinite(v));
+}
+
+/// Short period against the quasi-steady prediction from the code's own derivatives: the
+/// reduced frequency omega c / 2V = 0.03 keeps the wake's lag small, and the mass (400 kg,
+/// 300 x the apparent heave mass) the apparent-mass terms. Measured 2026-12-24: within 1.5 %.
+constexpr double kShortPeriodRelTol = 0.10;
+
+TEST(FreeFlightPitch, ShortPeriodFromTheCodesOwnDerivatives) {
+  const case_file::CaseFile c = case_file::load_case(
+      (std::filesystem::path(UPANEL_SOURCE_DIR) / "cases" / "07_short_period" / "case.yaml").string());
+  const solver::BodySpec& glider = c.input.bodies.front();
+  const solver::ReferenceValues& ref = glider.reference;
+  const double speed = glider.motion.velocity.norm();
+  const double qs = 0.5 * ref.density * speed * speed * ref.area;  // N
+  const double hat = ref.chord / (2.0 * speed);                    // q c / 2V per rad/s
+
+  // CL_alpha, CM_alpha (about the CG): steady solves at 0 and 2 deg.
+  auto steady = [&](double pitch_deg) {
+    solver::SimulationInput in = c.input;
+    in.time = solver::TimeSpec{};
+    in.bodies.front().free.enabled = false;
+    in.bodies.front().placement.attitude_deg.y() = pitch_deg;
+    solver::Simulation sim(in);
+    testing::Capture cap;
+    EXPECT_EQ(sim.run({&cap}).status, snapshot::RunStatus::Completed);
+    return std::pair(cap.load("glider.CL"), cap.load("glider.CM"));
+  };
+  const auto [cl0, cm0] = steady(0.0);
+  const auto [cl2, cm2] = steady(2.0);
+  const double alpha2 = 2.0 * kPi / 180.0;
+  const double cl_alpha = (cl2 - cl0) / alpha2, cm_alpha = (cm2 - cm0) / alpha2;
+
+  // CM_q: a steady pitch at 2 deg/s about the CG on the straight path; CM = a + b alpha over the
+  // settled steps (alpha = q t), a - CM_0 = CM_q q c / 2V (pitching with alpha' = q: CM_q + CM_alpha').
+  double cm_q = 0.0;
+  {
+    solver::SimulationInput in = c.input;
+    solver::BodySpec& b = in.bodies.front();
+    b.free.enabled = false;
+    b.motion.rotation_rate_deg_s = 2.0;
+    b.motion.rotation_axis = Eigen::Vector3d::UnitY();
+    b.motion.rotation_point = b.free.cg;
+    in.time.steps = 36;
+    in.wake.max_rows = 0;
+    solver::Simulation sim(in);
+    testing::Capture cap;
+    ASSERT_EQ(sim.run({&cap}).status, snapshot::RunStatus::Completed);
+    const std::vector<double> cm = cap.series("glider.CM");
+    const double rate = 2.0 * kPi / 180.0;
+    const double a1 = rate * cap.times[12], a2 = rate * cap.times[36];
+    const double slope = (cm[36] - cm[12]) / (a2 - a1);
+    cm_q = (cm[12] - slope * a1 - cm0) / (rate * hat);
+  }
+
+  // Prediction: alpha' = Z_a alpha + q, q' = M_a alpha + M_q q (forward speed held).
+  const solver::FreeFlightSpec& f = glider.free;
+  const double z_a = -qs * cl_alpha / (f.mass * speed);
+  const double m_a = qs * ref.chord * cm_alpha / f.inertia(1, 1);
+  const double m_q = qs * ref.chord * cm_q * hat / f.inertia(1, 1);
+  const double sigma_pred = 0.5 * (z_a + m_q);
+  const double omega_pred = std::sqrt((z_a * m_q - m_a) - sigma_pred * sigma_pred);
+
+  solver::Simulation sim(c.input);
+  FlightCapture cap;
+  const snapshot::RunSummary s = sim.run({&cap});
+  ASSERT_EQ(s.status, snapshot::RunStatus::Completed) << s.message;
+  // One damped mode: q_k+1 = a1 q_k + a2 q_k-1 by least squares over t >= 0.5 s, whose roots are
+  // exp((sigma +- i omega) dt) (Prony's method).
+  std::vector<double> q;
+  for (const snapshot::FlightRow& r : cap.rows)
+    if (r.time >= 0.5) q.push_back(r.rates.y());
+  Eigen::MatrixXd a(static_cast<Eigen::Index>(q.size()) - 2, 2);
+  Eigen::VectorXd rhs(a.rows());
+  for (Eigen::Index k = 0; k < a.rows(); ++k) {
+    a(k, 0) = q[static_cast<std::size_t>(k) + 1];
+    a(k, 1) = q[static_cast<std::size_t>(k)];
+    rhs(k) = q[static_cast<std::size_t>(k) + 2];
+  }
+  const Eigen::Vector2d coef = a.colPivHouseholderQr().solve(rhs);
+  const double dt = c.input.time.dt;
+  const double r2 = -coef(1);  // |z|^2
+  ASSERT_GT(r2, 0.0);
+  const double sigma = std::log(r2) / (2.0 * dt);
+  const double cosine = coef(0) / (2.0 * std::sqrt(r2));
+  ASSERT_LT(std::abs(cosine), 1.0) << "q(t) is not a damped oscillation";
+  const double omega = std::acos(cosine) / dt;
+  const double err_omega = std::abs(omega - omega_pred) / omega_pred;
+  const double err_sigma = std::abs(sigma - sigma_pred) / std::abs(sigma_pred);
+  std::printf(
+      "[measured] short period: CL_a %.3f, CM_a %.3f, CM_q %.2f /rad (steady solves, steady pitch); predicted "
+      "omega_d %.4f rad/s, sigma %.4f /s (zeta %.3f); measured omega_d %.4f, sigma %.4f: errors %.2f %%, %.2f %% "
+      "(tolerance %.0f %%)\n",
+      cl_alpha, cm_alpha, cm_q, omega_pred, sigma_pred, -sigma_pred / std::hypot(sigma_pred, omega_pred), omega, sigma,
+      100.0 * err_omega, 100.0 * err_sigma, 100.0 * kShortPeriodRelTol);
+  EXPECT_LE(err_omega, kShortPeriodRelTol);
+  EXPECT_LE(err_sigma, kShortPeriodRelTol);
 }
 
 /// A sphere pushed by a constant force in still fluid: potential flow has no drag
