@@ -3,6 +3,7 @@
 //    parabola, and its kinetic energy and angular momentum stay those of torque-free motion.
 //  - Short period (cases/07_short_period): a wing + tail free in heave and pitch oscillates with
 //    the frequency and damping its own steady derivatives predict.
+//  - Trim: the flyby's small airplane released at its steady trim holds its lift and path.
 //  - A sphere pushed by a constant force accelerates as T / (m + rho V / 2).
 //  - Roll subsidence (cases/06_roll_subsidence): a wing free only in roll, released rolling,
 //    decays as exp(-t / tau) with tau = I_xx / (-L_p), L_p the code's own roll damping from the
@@ -23,6 +24,7 @@
 #include "solver/case_file/case_parser.hpp"
 #include "solver/flight/rigid_body.hpp"
 #include "solver/simulation.hpp"
+#include "solver/trim.hpp"
 #include "support/capture.hpp"
 
 namespace upanel {
@@ -283,6 +285,49 @@ TEST(FreeFlightPitch, ShortPeriodFromTheCodesOwnDerivatives) {
       100.0 * err_omega, 100.0 * err_sigma, 100.0 * kShortPeriodRelTol);
   EXPECT_LE(err_omega, kShortPeriodRelTol);
   EXPECT_LE(err_sigma, kShortPeriodRelTol);
+}
+
+/// Trim: the steady solver's trim holds in the unsteady run to its own accuracy. At the trimmed
+/// attitude the unsteady solution (rolled-up wake) gives about 1.2 % less lift than the steady
+/// one (flat wake), so the released glider sinks slowly into a phugoid: over 20 chords
+/// (measured 2026-12-24) CL stays within 1.1 % of W / (q S) and the flight path within 0.6 deg.
+constexpr double kTrimClRelTol = 0.03;
+constexpr double kTrimPathTolDeg = 1.0;
+
+TEST(FreeFlightTrim, GliderReleasedAtItsTrimHoldsItsLiftAndPath) {
+  // The flyby's small airplane as free_flight.yaml makes it (mass from CL 0.38, CG where CM
+  // vanishes, thrust = drag), alone, trimmed by the steady solver.
+  case_file::CaseFile c = case_file::load_case(
+      (std::filesystem::path(UPANEL_SOURCE_DIR) / "cases" / "04_flyby" / "free_flight.yaml").string());
+  c.input.bodies.resize(1);
+  const solver::TrimOutcome trimmed = solver::trim_case(c.input);
+  ASSERT_TRUE(trimmed.converged());
+  solver::SimulationInput in = trimmed.input;
+  const double chord = in.bodies[0].reference.chord;
+  const double speed = in.bodies[0].motion.velocity.norm();
+  in.time.steps = static_cast<int>(std::lround(20.0 * chord / speed / in.time.dt));  // 20 chords
+  solver::Simulation sim(in);
+  FlightCapture cap;
+  const snapshot::RunSummary s = sim.run({&cap});
+  ASSERT_EQ(s.status, snapshot::RunStatus::Completed) << s.message;
+  const solver::FreeFlightSpec& f = in.bodies[0].free;
+  const solver::ReferenceValues& ref = in.bodies[0].reference;
+  const std::vector<double> cl = cap.series("small.CL");
+  double worst_cl = 0.0, worst_path = 0.0;
+  for (std::size_t k = 0; k < cap.rows.size(); ++k) {
+    const snapshot::FlightRow& r = cap.rows[k];
+    const double q = 0.5 * ref.density * r.velocity.squaredNorm();
+    const double cl_weight = f.mass * f.gravity / (q * ref.area);
+    worst_cl = std::max(worst_cl, std::abs(cl[k] - cl_weight) / cl_weight);
+    worst_path = std::max(worst_path, std::abs(std::atan2(r.velocity.z(), -r.velocity.x())) * 180.0 / kPi);
+  }
+  std::printf(
+      "[measured] glider released at its trim (pitch %.3f deg), %zu steps = 20 chords: CL within %.2f %% of W / (q S) "
+      "(tolerance %.0f %%), flight path within %.3f deg (tolerance %.1f deg); altitude change %.4f m\n",
+      in.bodies[0].placement.attitude_deg.y(), cap.rows.size() - 1, 100.0 * worst_cl, 100.0 * kTrimClRelTol, worst_path,
+      kTrimPathTolDeg, cap.rows.back().position.z() - cap.rows.front().position.z());
+  EXPECT_LE(worst_cl, kTrimClRelTol);
+  EXPECT_LE(worst_path, kTrimPathTolDeg);
 }
 
 /// A sphere pushed by a constant force in still fluid: potential flow has no drag
