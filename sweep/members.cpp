@@ -15,6 +15,7 @@
 #include "solver/snapshot/diagnostics.hpp"
 #include "solver/snapshot/ownership.hpp"
 #include "solver/snapshot/run_dir.hpp"
+#include "solver/snapshot/tables.hpp"
 
 namespace upanel::sweep {
 
@@ -203,6 +204,35 @@ std::vector<MemberStatus> write_table(const Plan& plan, const std::map<std::stri
             row.loads[n + "_max"] = hi;
             row.loads[n + "_mean"] = sum / static_cast<double>(t.rows.size() - first);
             for (const char* s : {"_min", "_max", "_mean"}) add_column(n + s);
+          }
+        }
+      }
+      // Free bodies (flight.csv): how far each was upset, the extremes over the whole run.
+      const fs::path flight = fs::path(plan.run_dir(m)) / snapshot::kFlightFile;
+      if (std::error_code ec; fs::exists(flight, ec)) {
+        std::map<std::string, std::vector<const snapshot::FlightRow*>> by_body;
+        const std::vector<snapshot::FlightRow> flight_rows = snapshot::read_flight(flight.string());
+        for (const snapshot::FlightRow& f : flight_rows) by_body[f.body].push_back(&f);
+        for (const auto& [body, body_rows] : by_body) {
+          const double z0 = body_rows.front()->position.z();
+          const std::pair<const char*, double (*)(const snapshot::FlightRow&)> quantities[] = {
+              {"roll_deg", [](const snapshot::FlightRow& f) { return f.euler_deg.x(); }},
+              {"pitch_deg", [](const snapshot::FlightRow& f) { return f.euler_deg.y(); }},
+              {"nz", [](const snapshot::FlightRow& f) { return f.load_factor.z(); }},
+              {"z", [](const snapshot::FlightRow& f) { return f.position.z(); }}};
+          for (const auto& [name, value] : quantities) {
+            const bool height = std::string(name) == "z";
+            const std::string column = body + "." + (height ? std::string("dz") : std::string(name));
+            double lo = INFINITY, hi = -INFINITY;
+            for (const snapshot::FlightRow* f : body_rows) {
+              const double v = value(*f) - (height ? z0 : 0.0);
+              lo = std::min(lo, v);
+              hi = std::max(hi, v);
+            }
+            row.loads[column + "_min"] = lo;
+            row.loads[column + "_max"] = hi;
+            row.loads[column + "_end"] = value(*body_rows.back()) - (height ? z0 : 0.0);
+            for (const char* suffix : {"_min", "_max", "_end"}) add_column(column + suffix);
           }
         }
       }

@@ -129,5 +129,24 @@ if cmp -s straight/loads.csv "killed/position.1=2,steps=300/loads.csv"; then ok 
 expect 0 "resume of a complete sweep" -- "$upanel" sweep --resume killed -q
 contains "resume of a complete sweep" "nothing to resume"
 
+# Free bodies: sweep.csv carries the extremes of each free body's flight (flight.csv). The roll
+# wing of cases/06_roll_subsidence released at half and at its full roll rate, 20 steps: the
+# slower one banks about half as far; each column is its member's flight.csv extreme.
+expect 0 "free-flight sweep" -- "$upanel" sweep "$src/cases/06_roll_subsidence/case.yaml" --out free -j 2 \
+  --set bodies.0.motion.free.rates_deg_s.0=7.425,14.85 --set time.steps=20 --set output.report=false
+if python3 - free <<'PY'
+import csv, sys
+rows = {r["member"]: r for r in csv.DictReader(open(f"{sys.argv[1]}/sweep.csv"))}
+ok = True
+for name, r in rows.items():
+    roll = [float(x["roll_deg"]) for x in csv.DictReader(open(f"{sys.argv[1]}/{name}/flight.csv"))]
+    ok &= float(r["wing.roll_deg_max"]) == max(roll) and float(r["wing.roll_deg_end"]) == roll[-1]
+    ok &= float(r["wing.dz_min"]) == 0.0 == float(r["wing.dz_max"])  # translations held
+slow, fast = (float(rows[m]["wing.roll_deg_max"]) for m in ("rates_deg_s.0=7.425", "rates_deg_s.0=14.85"))
+print(f"  peak roll {slow:.4f} deg released at 7.425 deg/s, {fast:.4f} at 14.85: ratio {fast / slow:.4f}")
+sys.exit(0 if ok and abs(fast / slow - 2.0) < 0.01 else 1)
+PY
+then ok "sweep.csv has each free body's roll, height and load-factor extremes"; else bad "sweep.csv flight columns"; fi
+
 echo "sweep_local: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]
