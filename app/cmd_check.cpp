@@ -58,7 +58,7 @@ void print_motion(const solver::MotionSpec& m, const std::string& parent, bool f
   }
 }
 
-void print_free(const solver::FreeFlightSpec& f) {
+void print_free(const solver::FreeFlightSpec& f, const std::pair<Eigen::Matrix3d, Eigen::Matrix3d>& apparent) {
   if (!f.enabled) return;
   std::string dof;
   int count = 0;
@@ -76,6 +76,11 @@ void print_free(const solver::FreeFlightSpec& f) {
   fmt::print("            initial rates (p, q, r) {} deg/s\n", vec(f.rates * (180.0 / M_PI)));
   if (f.thrust_force.squaredNorm() > 0.0 || f.thrust_moment.squaredNorm() > 0.0)
     fmt::print("            thrust {} N, moment {} N m (body axes)\n", vec(f.thrust_force), vec(f.thrust_moment));
+  if (f.apparent_mass)
+    fmt::print("            apparent mass of the air (diagonal, about the CG) {} kg, {} kg m^2 (coupling correction)\n",
+               vec(apparent.first.diagonal(), 3), vec(apparent.second.diagonal(), 3));
+  else
+    fmt::print("            apparent-mass correction off\n");
 }
 
 void print_time(const solver::TimeSpec& t) {
@@ -180,7 +185,7 @@ ExitCode cmd_check(const CheckOptions& options) {
     fmt::print("    placement: position {} m, attitude {} deg{}\n", vec(body.placement.position),
                vec(body.placement.attitude_deg), body.parent.empty() ? "" : " relative to '" + body.parent + "'");
     print_motion(body.motion, body.parent, body.free.enabled);
-    print_free(body.free);
+    print_free(body.free, sim.apparent_mass(static_cast<int>(b)));
     fmt::print("    reference: {}\n", describe_reference(info.reference));
   }
   fmt::print("  total: {} panels\n", sim.total_panels());

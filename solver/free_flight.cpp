@@ -79,6 +79,12 @@ void FreeFlight::set_apparent_mass(int index, const flight::ApparentMass& appare
                                      b.dynamics.gravity(), apparent);
 }
 
+flight::ApparentMass FreeFlight::apparent_mass(int index) const {
+  for (const Body& b : free_)
+    if (b.index == index) return b.dynamics.apparent_mass();
+  return {};
+}
+
 flight::Loads FreeFlight::corrected(const Body& b, const flight::Loads& raw, const flight::RigidBodyState& now,
                                     const std::optional<flight::RigidBodyState>& before) const {
   if (!before || !(dt_ > 0.0)) return raw;

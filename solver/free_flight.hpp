@@ -46,6 +46,8 @@ class FreeFlight {
   [[nodiscard]] std::vector<int> bodies() const;
   /// Sets the apparent mass of free body `index` (apparent_mass()).
   void set_apparent_mass(int index, const flight::ApparentMass& apparent);
+  /// The apparent mass free body `index` moves with (zero for a body that is not free).
+  [[nodiscard]] flight::ApparentMass apparent_mass(int index) const;
   /// Each free body's current state into the tree (KinematicTree::set_free_state).
   void place(KinematicTree& tree) const;
   /// Moves the free bodies from t = 0 to `t` at their constant initial velocity and rates: the

@@ -115,8 +115,8 @@ Simulation::Simulation(SimulationInput spec) : spec_(std::move(spec)), state_(st
     for (int b : st.flight->bodies()) {
       const BodySpec& body = spec_.bodies[static_cast<std::size_t>(b)];
       if (!body.free.apparent_mass) continue;
-      st.flight->set_apparent_mass(
-          b, apparent_mass(placed, st.tree->parents(), b, body.free.cg, body.reference.density, st.kernels.body));
+      st.flight->set_apparent_mass(b, solver::apparent_mass(placed, st.tree->parents(), b, body.free.cg,
+                                                            body.reference.density, st.kernels.body));
     }
   }
 
@@ -655,6 +655,11 @@ void Simulation::restore(const snapshot::Snapshot& last, std::vector<snapshot::F
 }
 
 bool Simulation::has_free_bodies() const { return !state_->flight->empty(); }
+
+std::pair<Eigen::Matrix3d, Eigen::Matrix3d> Simulation::apparent_mass(int b) const {
+  const flight::ApparentMass a = state_->flight->apparent_mass(b);
+  return {a.translation, a.rotation};
+}
 
 snapshot::RunSummary Simulation::run(const std::vector<StepObserver*>& observers) {
   const Clock::time_point t_start = Clock::now();

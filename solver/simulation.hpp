@@ -4,6 +4,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "solver/geometry/mesh.hpp"
@@ -124,6 +125,10 @@ class Simulation {
   void restore(const snapshot::Snapshot& last, std::vector<snapshot::FlightRow> flight = {});
   /// Whether a body of the case flies freely (BodySpec::free).
   [[nodiscard]] bool has_free_bodies() const;
+  /// The apparent mass of free body `b` (index in input().bodies) the coupling corrects for:
+  /// translation [kg] and rotation [kg m^2] blocks about its CG, body axes; zero when the body is
+  /// not free or the correction is off.
+  [[nodiscard]] std::pair<Eigen::Matrix3d, Eigen::Matrix3d> apparent_mass(int b) const;
 
   struct State;  ///< bodies, wakes and the solution between steps (defined in simulation.cpp)
 

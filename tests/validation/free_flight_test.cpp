@@ -341,6 +341,7 @@ struct SphereRun {
   double acceleration = 0.0;
   snapshot::RunSummary summary;
   solver::FreeFlightSpec spec;
+  std::pair<Eigen::Matrix3d, Eigen::Matrix3d> apparent;  ///< what the coupling corrects for
 };
 
 SphereRun push_sphere(double mass, bool apparent_mass) {
@@ -367,6 +368,7 @@ output: {section_loads: false}
   solver::Simulation sim(c.input);
   FlightCapture cap;
   SphereRun out;
+  out.apparent = sim.apparent_mass(0);
   out.summary = sim.run({&cap});
   out.spec = c.input.bodies[0].free;
   if (cap.rows.size() > 20) {
@@ -384,6 +386,19 @@ TEST(FreeFlightSphere, ThrustAcceleratesTheMassPlusHalfTheDisplacedFluid) {
   for (double mass : {3.0 * apparent, 0.1 * apparent}) {
     const SphereRun run = push_sphere(mass, true);
     ASSERT_EQ(run.summary.status, snapshot::RunStatus::Completed) << run.summary.message;
+    // The correction's own estimate, from the non-lifting flow of unit motions: rho V / 2 on
+    // the diagonal, nothing else (a sphere's rotation moves no fluid).
+    const Eigen::Matrix3d& at = run.apparent.first;
+    const double diag_err = (at.diagonal().array() / apparent - 1.0).abs().maxCoeff();
+    const double off = (at - Eigen::Matrix3d(at.diagonal().asDiagonal())).cwiseAbs().maxCoeff() / apparent;
+    const double rot = run.apparent.second.cwiseAbs().maxCoeff();
+    std::printf(
+        "[measured] sphere's computed apparent mass: diagonal within %.2f %% of rho V/2, off-diagonal %.1e of "
+        "it, rotation %.1e kg m^2\n",
+        100.0 * diag_err, off, rot);
+    EXPECT_LE(diag_err, kSphereAccelRelTol);
+    EXPECT_LE(off, 1e-3);
+    EXPECT_LE(rot, 1e-3 * apparent * 0.25);
     const double exact = 1.0 / (mass + apparent);
     const double err = std::abs(run.acceleration - exact) / exact;
     std::printf(
