@@ -136,6 +136,10 @@ bodies:
         inertia: {Ixx: 0.8, Iyy: 0.3, Izz: 1.0, Ixz: 0.05}
         rates_deg_s: [40, -60, 25]
     geometry: {type: wing, airfoil: "0012", span: 2, chord: 0.4, chordwise_panels: 4, spanwise_panels: 4}
+  - name: pod                             # attached below the wing: moves with it
+    parent: wing
+    placement: {position: [0.1, 0.6, -0.3], attitude_deg: [0, 0, 15]}
+    geometry: {type: sphere, radius: 0.05, axial_panels: 4, azimuthal_panels: 6}
 time: {dt: 0.02, steps: 60, start: steady}
 wake: {rollup: frozen}
 output: {section_loads: false}
@@ -178,11 +182,19 @@ output: {section_loads: false}
   const Eigen::Vector3d placed = rot * (local - c.input.bodies[0].free.cg) + last.position;
   const double vertex_err = (cap.snapshot.vertices.row(0).transpose() - placed).norm();
   EXPECT_LE(vertex_err, kParabolaTol) << "the snapshot's panels are not where the flight state puts the body";
+  // The child rides on the free body: its first vertex where the body's pose puts its placement.
+  const geometry::PanelMesh& pod = sim.body_meshes()[1];
+  const solver::Pose child = solver::pose_from_placement(c.input.bodies[1].placement);
+  const Eigen::Vector3d pod_placed =
+      rot * (child.apply(pod.vertices.row(0).transpose()) - c.input.bodies[0].free.cg) + last.position;
+  const Eigen::Index pod_first = sim.body_meshes()[0].vertices.rows();
+  const double child_err = (cap.snapshot.vertices.row(pod_first).transpose() - pod_placed).norm();
+  EXPECT_LE(child_err, kParabolaTol) << "the child does not move with its free parent";
   std::printf(
       "[measured] ballistic, density 0, 60 steps: CG off the parabola by at most %.2e m (tolerance %.0e); "
       "rotational energy drift %.2e, |H| drift %.2e (tolerance %.0e); fluid loads %.1e; snapshot vertex off "
-      "the pose by %.1e m\n",
-      worst_x, kParabolaTol, worst_e, worst_h, kTorqueFreeRelTol, worst_f, vertex_err);
+      "the pose by %.1e m, the child's by %.1e m\n",
+      worst_x, kParabolaTol, worst_e, worst_h, kTorqueFreeRelTol, worst_f, vertex_err, child_err);
   EXPECT_LE(worst_x, kParabolaTol);
   EXPECT_LE(worst_e, kTorqueFreeRelTol);
   EXPECT_LE(worst_h, kTorqueFreeRelTol);
