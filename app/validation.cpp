@@ -56,6 +56,9 @@ int write_validation(const std::string& run_dir, const case_file::CaseFile& spec
   const std::vector<snapshot::ChordwiseRow> chordwise =
       fs::exists(dir / snapshot::kChordwiseFile) ? snapshot::read_chordwise((dir / snapshot::kChordwiseFile).string())
                                                  : std::vector<snapshot::ChordwiseRow>{};
+  const std::vector<snapshot::FlightRow> flight = fs::exists(dir / snapshot::kFlightFile)
+                                                      ? snapshot::read_flight((dir / snapshot::kFlightFile).string())
+                                                      : std::vector<snapshot::FlightRow>{};
   snapshot::Validation doc;
   int failed = 0;
   for (const case_file::ValidationSpec& v : spec.validation) {
@@ -97,7 +100,7 @@ int write_validation(const std::string& run_dir, const case_file::CaseFile& spec
     // linearly between its rows), relative or absolute.
     const bool relative = v.error_kind == case_file::ValidationSpec::Error::Relative;
     const std::optional<snapshot::MeasuredCurve> m =
-        snapshot::measured_curve(v.against, loads, probes ? &*probes : nullptr, cuts, chordwise);
+        snapshot::measured_curve(v.against, loads, probes ? &*probes : nullptr, cuts, chordwise, flight);
     double worst = std::numeric_limits<double>::quiet_NaN();
     if (m) {
       int compared = 0;

@@ -21,6 +21,26 @@ std::optional<ChordwiseName> parse_chordwise_name(const std::string& against) {
   return n;
 }
 
+std::optional<FlightName> parse_flight_name(const std::string& against) {
+  if (against.rfind("flight:", 0) != 0) return std::nullopt;
+  const std::string spec = against.substr(7);
+  const std::size_t dot = spec.rfind('.');
+  if (dot == 0 || dot == std::string::npos || dot + 1 == spec.size()) return std::nullopt;
+  return FlightName{spec.substr(0, dot), spec.substr(dot + 1)};
+}
+
+const std::vector<std::string>& flight_curve_columns() {
+  static const std::vector<std::string> c{"x",        "y",         "z",              // CG position, world [m]
+                                          "vx",       "vy",        "vz",             // CG velocity, world [m/s]
+                                          "qw",       "qx",        "qy",      "qz",  // attitude quaternion
+                                          "p",        "q",         "r",              // body rates [rad/s]
+                                          "roll_deg", "pitch_deg", "yaw_deg",        // Euler angles [deg]
+                                          "nx",       "ny",        "nz",             // load factor, body axes
+                                          "Fx",       "Fy",        "Fz",             // aerodynamic force, world [N]
+                                          "L",        "M",         "N"};  // its moment about the CG, body axes [N m]
+  return c;
+}
+
 bool ChordwiseName::matches(const std::string& body, const std::string& component, double row_station) const {
   const bool named = who == body + "." + component || (who == body && (component == body || component.empty()));
   return named && std::abs(row_station - station) <= 1e-9;

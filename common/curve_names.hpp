@@ -4,6 +4,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace upanel {
 
@@ -19,5 +20,19 @@ struct ChordwiseName {
 
 /// The parts of `against`, or nullopt when it is not a well-formed chordwise name.
 [[nodiscard]] std::optional<ChordwiseName> parse_chordwise_name(const std::string& against);
+
+/// The parts of a "flight:BODY.COLUMN" name: a free body's column of flight.csv against time.
+struct FlightName {
+  std::string body, column;
+};
+
+/// The parts of `against` (split at its last '.'; body names have none), or nullopt when it does
+/// not start with "flight:" or has no BODY or no COLUMN. The column is not checked: see
+/// flight_curve_columns.
+[[nodiscard]] std::optional<FlightName> parse_flight_name(const std::string& against);
+
+/// The flight.csv columns (docs/file-formats.md) a validation curve may name: the state and the
+/// loads, in the file's order (not step, time, body or the coupled flag).
+[[nodiscard]] const std::vector<std::string>& flight_curve_columns();
 
 }  // namespace upanel

@@ -1523,7 +1523,7 @@ class Builder {
 
   /// The run's curve a reference names (snapshot::measured_curve), or nullopt.
   static std::optional<snapshot::MeasuredCurve> measured(const RunData& r, const std::string& name) {
-    return snapshot::measured_curve(name, r.run.loads, r.probes ? &*r.probes : nullptr, r.cuts, r.chordwise);
+    return snapshot::measured_curve(name, r.run.loads, r.probes ? &*r.probes : nullptr, r.cuts, r.chordwise, r.flight);
   }
 
   std::string error_text(const snapshot::ValidationCheck& c, double e) const {
@@ -1624,7 +1624,7 @@ class Builder {
           if (!m) {
             warnings_.push_back(
                 r.validation->file + ": curve \"" + c.name + "\": no curve \"" + c.against +
-                "\" in loads.csv, probes.csv, cuts.csv or chordwise.csv; the measured curve is left out");
+                "\" in loads.csv, probes.csv, cuts.csv, chordwise.csv or flight.csv; the measured curve is left out");
             continue;
           }
           Series s;

@@ -1,4 +1,4 @@
-// Reading a run directory's optional tables and products: sections.csv, probes.csv,
+// Reading a run directory's optional tables and products: sections.csv, probes.csv, flight.csv,
 // validation.json, frames and animation (found through manifest "files", architecture R3).
 #include "report/run_data.hpp"
 
@@ -60,6 +60,8 @@ RunData read_run_data(const std::string& directory) {
     d.chordwise = snapshot::read_chordwise(chordwise);
   if (const std::string cuts = product("cuts", ""); !cuts.empty() && fs::exists(cuts))
     d.cuts = snapshot::read_cuts(cuts);
+  if (const std::string flight = product("flight", ""); !flight.empty() && fs::exists(flight))
+    d.flight = snapshot::read_flight(flight);
   if (const std::string steps = product("steps", ""); !steps.empty() && fs::exists(steps))
     d.steps = snapshot::read_steps(steps);
   if (const std::string probes = product("probes", ""); !probes.empty() && fs::exists(probes)) {

@@ -30,15 +30,15 @@ struct RenderedView {
 
 /// One run directory with the optional tables and products the report shows.
 struct RunData {
-  std::string directory;                       ///< absolute, normalised
-  snapshot::RunDirectory run;                  ///< manifest, loads, snapshot list
-  std::string label;                           ///< legend entry / heading, unique within a report
-  std::vector<snapshot::SectionRow> sections;  ///< sections.csv rows, empty when absent
-  std::optional<snapshot::LoadsTable> probes;  ///< probes.csv ("time,NAME.Cp,..."), absent when not written
-  std::vector<snapshot::StepRow> steps;
+  std::string directory;                          ///< absolute, normalised
+  snapshot::RunDirectory run;                     ///< manifest, loads, snapshot list
+  std::string label;                              ///< legend entry / heading, unique within a report
+  std::vector<snapshot::SectionRow> sections;     ///< sections.csv rows, empty when absent
+  std::optional<snapshot::LoadsTable> probes;     ///< probes.csv ("time,NAME.Cp,..."), absent when not written
+  std::vector<snapshot::StepRow> steps;           ///< steps.csv rows (cost and convergence), empty when absent
   std::vector<snapshot::CutRow> cuts;             ///< cuts.csv rows, empty when absent
-  std::vector<snapshot::ChordwiseRow> chordwise;  ///< chordwise.csv rows, empty when absent        ///< steps.csv rows
-                                                  ///< (cost and convergence), empty when absent
+  std::vector<snapshot::ChordwiseRow> chordwise;  ///< chordwise.csv rows, empty when absent
+  std::vector<snapshot::FlightRow> flight;        ///< flight.csv rows (free bodies), empty when absent
   std::optional<snapshot::Validation> validation;
   /// Rendered views in the manifest's order (views without frames are left out).
   std::vector<RenderedView> views;
@@ -49,9 +49,9 @@ struct RunData {
   std::vector<std::string> snapshots;  ///< absolute paths of every .vtp, in time order (the last is last_snapshot)
 };
 
-/// Reads one run directory: read_run_directory, then sections.csv, probes.csv, validation.json,
-/// frames and animation (through manifest "files", R3). Throws upanel::IoError from the run
-/// directory reader and ReportIoError (path, line, key) for malformed optional files.
+/// Reads one run directory: read_run_directory, then sections.csv, probes.csv, flight.csv,
+/// validation.json, frames and animation (through manifest "files", R3). Throws upanel::IoError
+/// from the run directory reader and ReportIoError (path, line, key) for malformed optional files.
 [[nodiscard]] RunData read_run_data(const std::string& directory);
 
 }  // namespace upanel::report

@@ -502,10 +502,34 @@ void read_reference_curve(Diagnostics& d, const Item& entry, const Item& at, Val
 constexpr Words<ValidationSpec::Error, 2> kErrorKinds{
     {{"relative", ValidationSpec::Error::Relative}, {"absolute", ValidationSpec::Error::Absolute}}};
 
-/// Problems of a validation `against` that names a cut or a chordwise curve the case does not
-/// write (a loads column is checked when the run's columns are known).
-void check_against(Diagnostics& d, const Item& at, const std::string& against, const solver::SimulationInput& input) {
-  if (against.rfind("cut:", 0) == 0) {
+/// Problems of a validation `against` that names a cut, a chordwise curve or a free body's
+/// flight.csv column the case does not write (a loads column is checked when the run's columns
+/// are known). `free_bodies`: the bodies with `motion.free`.
+void check_against(Diagnostics& d, const Item& at, const std::string& against, const solver::SimulationInput& input,
+                   const std::vector<std::string>& free_bodies) {
+  if (against.rfind("flight:", 0) == 0) {
+    const std::string form = "expected flight:BODY.COLUMN";
+    const std::string bodies =
+        free_bodies.empty() ? " (the case has none)" : std::string(": ") + quote_list(free_bodies);
+    const std::optional<FlightName> n = parse_flight_name(against);
+    if (!n) {
+      d.report(at.mark, at.field,
+               "got '" + against + "', " + form + " with BODY a free body (motion.free)" + bodies +
+                   " and COLUMN a column of flight.csv: " + quote_list(flight_curve_columns()));
+    } else if (std::find(free_bodies.begin(), free_bodies.end(), n->body) == free_bodies.end()) {
+      std::string msg = "got '" + against + "', " + form + " with BODY a free body (motion.free)" + bodies;
+      const std::string guess = closest(n->body, free_bodies);
+      if (!guess.empty()) msg += " (did you mean '" + guess + "'?)";
+      d.report(at.mark, at.field, msg);
+    } else if (const std::vector<std::string>& columns = flight_curve_columns();
+               std::find(columns.begin(), columns.end(), n->column) == columns.end()) {
+      std::string msg =
+          "got '" + against + "', " + form + " with COLUMN a column of flight.csv: " + quote_list(columns);
+      const std::string guess = closest(n->column, columns);
+      if (!guess.empty()) msg += " (did you mean '" + guess + "'?)";
+      d.report(at.mark, at.field, msg);
+    }
+  } else if (against.rfind("cut:", 0) == 0) {
     std::vector<std::string> names;
     for (const solver::CutSpec& c : input.cuts) names.push_back(c.name);
     if (std::find(names.begin(), names.end(), against.substr(4)) == names.end())
@@ -529,7 +553,7 @@ void check_against(Diagnostics& d, const Item& at, const std::string& against, c
 }
 
 void read_validation(Diagnostics& d, const Item& it, const fs::path& base_dir, const solver::SimulationInput& input,
-                     std::vector<ValidationSpec>& out, YAML::Node echo) {
+                     const std::vector<std::string>& free_bodies, std::vector<ValidationSpec>& out, YAML::Node echo) {
   if (!it.node.IsSequence()) {
     d.report(it.mark, it.field, "got " + describe(it.node) + ", expected a list of reference curves");
     return;
@@ -565,12 +589,17 @@ void read_validation(Diagnostics& d, const Item& it, const fs::path& base_dir, c
     required("x_column", v.x_column);
     required("y_column", v.y_column);
     required("against", v.against);
-    if (const std::optional<Item> a = m.get("against"); a && !v.against.empty()) check_against(d, *a, v.against, input);
+    if (const std::optional<Item> a = m.get("against"); a && !v.against.empty())
+      check_against(d, *a, v.against, input, free_bodies);
     v.x_scale = m.number_or("x_scale", v.x_scale, kAnyNumber);
     v.x_offset = m.number_or("x_offset", v.x_offset, kAnyNumber);
     v.y_scale = m.number_or("y_scale", v.y_scale, kAnyNumber);
     v.y_offset = m.number_or("y_offset", v.y_offset, kAnyNumber);
     v.normalise_by_steady = m.choice_or("normalise", kNormalise, v.normalise_by_steady);
+    if (const std::optional<Item> n = m.get("normalise"); n && v.normalise_by_steady && parse_flight_name(v.against))
+      d.report(n->mark, n->field,
+               "got 'steady' with against '" + v.against +
+                   "': a steady solve has no free flight to divide by; scale the curve with y_scale instead");
     v.x_min = m.number("x_min", kAnyNumber).value_or(v.x_min);
     v.x_max = m.number("x_max", kAnyNumber).value_or(v.x_max);
     v.tolerance = m.number_or("tolerance", v.tolerance, {0.0, kInf, false, false, ""});
@@ -630,8 +659,12 @@ CaseInput read_case(Diagnostics& d, const Item& root, const fs::path& base_dir, 
   read_wake(d, w ? *w : absent(root, "wake"), spec.input.wake, m.echo_child("wake"));
   const std::optional<Item> o = m.get("output");
   read_output(d, o ? *o : absent(root, "output"), in, m.echo_child("output"));
-  if (const std::optional<Item> v = m.get("validation"))
-    read_validation(d, *v, base_dir, spec.input, spec.validation, m.echo_child("validation"));
+  if (const std::optional<Item> v = m.get("validation")) {
+    std::vector<std::string> free_bodies;
+    for (const BodyInput& b : in.bodies)
+      if (b.free && !b.spec.name.empty()) free_bodies.push_back(b.spec.name);
+    read_validation(d, *v, base_dir, spec.input, free_bodies, spec.validation, m.echo_child("validation"));
+  }
   check_case(d, in);
   return in;
 }

@@ -275,9 +275,25 @@ std::vector<FlightRow> read_flight(const std::string& path) {
                                });
 }
 
+std::optional<double> flight_value(const FlightRow& row, const std::string& column) {
+  const std::vector<std::string>& names = flight_curve_columns();
+  const auto it = std::find(names.begin(), names.end(), column);
+  if (it == names.end()) return std::nullopt;
+  const auto k = static_cast<int>(it - names.begin());  // the order of flight_columns() after "body"
+  if (k < 3) return row.position(k);
+  if (k < 6) return row.velocity(k - 3);
+  if (k < 10) return row.attitude(k - 6);
+  if (k < 13) return row.rates(k - 10);
+  if (k < 16) return row.euler_deg(k - 13);
+  if (k < 19) return row.load_factor(k - 16);
+  if (k < 22) return row.force(k - 19);
+  return row.moment(k - 22);
+}
+
 std::optional<MeasuredCurve> measured_curve(const std::string& against, const LoadsTable& loads,
                                             const LoadsTable* probes, const std::vector<CutRow>& cuts,
-                                            const std::vector<ChordwiseRow>& chordwise) {
+                                            const std::vector<ChordwiseRow>& chordwise,
+                                            const std::vector<FlightRow>& flight) {
   MeasuredCurve m;
   const auto column = [&](const LoadsTable& t) -> bool {
     for (std::size_t i = 0; i < t.names.size(); ++i)
@@ -317,6 +333,16 @@ std::optional<MeasuredCurve> measured_curve(const std::string& against, const Lo
       m.y.push_back(y);
     }
     m.x_name = "x_c";
+    return m.x.empty() ? std::nullopt : std::optional(m);
+  }
+  if (const std::optional<FlightName> name = parse_flight_name(against)) {
+    for (const FlightRow& r : flight)
+      if (r.body == name->body)
+        if (const std::optional<double> v = flight_value(r, name->column)) {
+          m.x.push_back(r.time);
+          m.y.push_back(*v);
+        }
+    m.x_name = "time";
     return m.x.empty() ? std::nullopt : std::optional(m);
   }
   return std::nullopt;

@@ -85,13 +85,19 @@ void append_flight(RunDirectoryWriter& writer, const std::vector<FlightRow>& row
 /// IoError "PATH:LINE:COLUMN: ..." for malformed content.
 [[nodiscard]] std::vector<FlightRow> read_flight(const std::string& path);
 
+/// The value of flight.csv column `column` (one of flight_curve_columns(), common/curve_names.hpp)
+/// in `row`, as written (p in rad/s, roll_deg in degrees); nullopt for any other name.
+[[nodiscard]] std::optional<double> flight_value(const FlightRow& row, const std::string& column);
+
 /// A run's curve that a reference is compared with (validation `against`):
 ///   "COLUMN"                           loads.csv or probes.csv column against time;
 ///   "cut:NAME"                         Cp along cut NAME (cuts.csv) against s, at its last step;
 ///   "chordwise:BODY.COMPONENT@ETA:SIDE" Cp of the strip written for station ETA of the
 ///                                      component (chordwise.csv) against x/c, SIDE "upper" or
 ///                                      "lower", at its last step ("BODY@..." for a body whose
-///                                      one component has the body's name).
+///                                      one component has the body's name);
+///   "flight:BODY.COLUMN"               column COLUMN of free body BODY's rows of flight.csv
+///                                      (flight_value) against time.
 struct MeasuredCurve {
   std::vector<double> x, y;
   std::string x_name;  ///< "time", "s" or "x_c"
@@ -100,7 +106,8 @@ struct MeasuredCurve {
 /// The curve `against` names, or nullopt when the run has none of that name.
 [[nodiscard]] std::optional<MeasuredCurve> measured_curve(const std::string& against, const LoadsTable& loads,
                                                           const LoadsTable* probes, const std::vector<CutRow>& cuts,
-                                                          const std::vector<ChordwiseRow>& chordwise);
+                                                          const std::vector<ChordwiseRow>& chordwise,
+                                                          const std::vector<FlightRow>& flight);
 
 /// The phases of a step timed in steps.csv (columns "seconds.PHASE"), in the order of a step.
 [[nodiscard]] const std::vector<std::string>& step_phases();

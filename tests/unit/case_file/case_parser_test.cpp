@@ -2012,6 +2012,54 @@ TEST(CaseParserValidation, ReferenceCurvesAreReadResolvedAndChecked) {
   EXPECT_DOUBLE_EQ(again.validation.front().x_max, v.x_max);
 }
 
+TEST(CaseParserValidation, FlightCurvesNameAFreeBodyAndAColumnOfFlightCsv) {
+  // A body that is not free, a typo, a column flight.csv does not have, no column at all, and a
+  // steady solve to normalise by: each an error at its key, saying what is expected.
+  const std::string free_wing = yaml(R"(
+name: f
+reference: {density: 1.2}
+time: {dt: 0.1, steps: 2}
+bodies:
+  - name: wing
+    motion: {velocity: [-10, 0, 0], free: {mass: 2, cg: [0.25, 0, 0], inertia: {Ixx: 2, Iyy: 2, Izz: 3}}}
+    geometry: {type: wing, span: 6, chord: 1}
+  - name: ball
+    placement: {position: [0, 20, 0]}
+    geometry: {type: sphere, radius: 1}
+validation:
+  - {name: a, reference: missing.csv, x_column: t, y_column: p, against: "flight:wng.p"}
+  - {name: b, reference: missing.csv, x_column: t, y_column: p, against: "flight:ball.p"}
+  - {name: c, reference: missing.csv, x_column: t, y_column: p, against: "flight:wing.roll_rate"}
+  - {name: d, reference: missing.csv, x_column: t, y_column: p, against: "flight:wing"}
+  - {name: e, reference: missing.csv, x_column: t, y_column: p, against: "flight:wing.p", normalise: steady}
+  - {name: f, reference: missing.csv, x_column: t, y_column: p, against: "flight:wing.roll_deg"}
+)");
+  const std::vector<InputProblem> p = problems_of(free_wing);
+  expect_at(find_problem(p, "validation[0].against",
+                         "got 'flight:wng.p', expected flight:BODY.COLUMN with BODY a free body (motion.free): wing "
+                         "(did you mean 'wing'?)"),
+            12, 74);
+  find_problem(p, "validation[1].against",
+               "got 'flight:ball.p', expected flight:BODY.COLUMN with BODY a free body (motion.free): wing");
+  find_problem(p, "validation[2].against",
+               "got 'flight:wing.roll_rate', expected flight:BODY.COLUMN with COLUMN a column of flight.csv: x, y, z, "
+               "vx, vy, vz, qw, qx, qy, qz, p, q, r, roll_deg, pitch_deg, yaw_deg, nx, ny, nz, Fx, Fy, Fz, L, M, N");
+  find_problem(p, "validation[3].against",
+               "got 'flight:wing', expected flight:BODY.COLUMN with BODY a free body (motion.free): wing and COLUMN "
+               "a column of flight.csv: x, y, z,");
+  find_problem(p, "validation[4].normalise", "a steady solve has no free flight to divide by");
+  for (const InputProblem& q : p) {
+    EXPECT_NE(q.field, "validation[4].against") << "flight:wing.p is a curve of the case: " << q.message;
+    EXPECT_NE(q.field, "validation[5].against") << "flight:wing.roll_deg is a curve of the case: " << q.message;
+  }
+  // A case without free bodies says so.
+  const std::vector<InputProblem> none = problems_of(kSphere + yaml(R"(
+validation:
+  - {name: a, reference: missing.csv, x_column: t, y_column: p, against: "flight:ball.p"}
+)"));
+  find_problem(none, "validation[0].against", "with BODY a free body (motion.free) (the case has none)");
+}
+
 TEST(CaseParserValidation, ReferenceTableIsReadWhenTheCaseIs) {
   // The shipped Wagner table: every row read, x increasing (its first row is phi(0)).
   const case_file::CaseFile wagner =

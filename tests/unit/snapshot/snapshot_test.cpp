@@ -737,22 +737,76 @@ TEST(Cuts, RowsRoundTripAndMeasuredCurvesFindEveryKind) {
   const std::vector<snapshot::ChordwiseRow> chord{{5, 0.5, "wing", "main", 2, 0.5, 0.48, "upper", 0.75, -0.2},
                                                   {5, 0.5, "wing", "main", 2, 0.5, 0.48, "upper", 0.25, -0.9},
                                                   {5, 0.5, "wing", "main", 2, 0.5, 0.48, "lower", 0.25, 0.1}};
-  const auto column = snapshot::measured_curve("wing.CL", loads, nullptr, cuts, chord);
+  const auto column = snapshot::measured_curve("wing.CL", loads, nullptr, cuts, chord, {});
   ASSERT_TRUE(column);
   EXPECT_EQ(column->x_name, "time");
   EXPECT_EQ(column->y, (std::vector<double>{0.5, 0.6}));
-  const auto cut = snapshot::measured_curve("cut:top", loads, nullptr, cuts, chord);
+  const auto cut = snapshot::measured_curve("cut:top", loads, nullptr, cuts, chord, {});
   ASSERT_TRUE(cut);
   EXPECT_EQ(cut->x_name, "s");
   EXPECT_EQ(cut->x, (std::vector<double>{-0.5}));
   EXPECT_EQ(cut->y, (std::vector<double>{-0.75})) << "the last step's rows";
-  const auto upper = snapshot::measured_curve("chordwise:wing.main@0.5:upper", loads, nullptr, cuts, chord);
+  const auto upper = snapshot::measured_curve("chordwise:wing.main@0.5:upper", loads, nullptr, cuts, chord, {});
   ASSERT_TRUE(upper);
   EXPECT_EQ(upper->x, (std::vector<double>{0.25, 0.75})) << "ordered by x/c";
   EXPECT_EQ(upper->y, (std::vector<double>{-0.9, -0.2}));
   for (const char* none : {"wing.CD", "cut:bottom", "chordwise:wing.main@0.7:upper", "chordwise:wing.main@0.5:side",
                            "chordwise:wing@0.5:upper", "chordwise:wing.main@x:upper"})
-    EXPECT_FALSE(snapshot::measured_curve(none, loads, nullptr, cuts, chord)) << none;
+    EXPECT_FALSE(snapshot::measured_curve(none, loads, nullptr, cuts, chord, {})) << none;
+}
+
+TEST(Flight, MeasuredCurvesNameAFreeBodysFlightCsvColumn) {
+  // flight:BODY.COLUMN: that body's rows of flight.csv against time, the column as written
+  // (p in rad/s); every column of flight_curve_columns() reads the field the file holds.
+  const fs::path dir = scratch_dir("flight");
+  snapshot::RunInfo info;
+  info.case_name = "f";
+  snapshot::RunDirectoryWriter w(dir.string(), info, {"wing.CL"});
+  std::vector<snapshot::FlightRow> rows;
+  for (int step = 0; step < 3; ++step)
+    for (const char* body : {"wing", "small"}) {
+      snapshot::FlightRow r;
+      r.step = step;
+      r.time = 0.5 * step;
+      r.body = body;
+      // Distinct values everywhere: column k of the state and loads holds 100 step + k (+ 0.5 for "small").
+      double v = 100.0 * step + (std::string(body) == "small" ? 0.5 : 0.0);
+      for (Eigen::Vector3d* x : {&r.position, &r.velocity}) *x = Eigen::Vector3d(v + 1, v + 2, v + 3), v += 3;
+      r.attitude = Eigen::Vector4d(v + 1, v + 2, v + 3, v + 4);
+      v += 4;
+      for (Eigen::Vector3d* x : {&r.rates, &r.euler_deg, &r.load_factor, &r.force, &r.moment})
+        *x = Eigen::Vector3d(v + 1, v + 2, v + 3), v += 3;
+      r.coupled = step > 0;
+      rows.push_back(r);
+    }
+  snapshot::append_flight(w, rows);
+  const std::vector<snapshot::FlightRow> flight = snapshot::read_flight((dir / "flight.csv").string());
+  ASSERT_EQ(flight.size(), 6u);
+
+  const snapshot::LoadsTable loads;
+  const std::vector<std::string>& columns = flight_curve_columns();
+  ASSERT_EQ(columns.size(), 25u);
+  for (std::size_t k = 0; k < columns.size(); ++k) {
+    const auto m = snapshot::measured_curve("flight:small." + columns[k], loads, nullptr, {}, {}, flight);
+    ASSERT_TRUE(m) << columns[k];
+    EXPECT_EQ(m->x_name, "time");
+    EXPECT_EQ(m->x, (std::vector<double>{0.0, 0.5, 1.0})) << "one row per step, small's only";
+    const double c = static_cast<double>(k + 1) + 0.5;
+    EXPECT_EQ(m->y, (std::vector<double>{c, 100.0 + c, 200.0 + c})) << columns[k];
+  }
+  // The header of flight.csv names the same columns, after step, time and body.
+  const std::string header = slurp(dir / "flight.csv").substr(0, slurp(dir / "flight.csv").find('\n'));
+  std::string expected = "step,time,body";
+  for (const std::string& c : columns) expected += "," + c;
+  EXPECT_EQ(header, expected + ",coupled");
+
+  const auto p = snapshot::measured_curve("flight:wing.p", loads, nullptr, {}, {}, flight);
+  ASSERT_TRUE(p);
+  EXPECT_EQ(p->y, (std::vector<double>{11.0, 111.0, 211.0}));
+  for (const char* none : {"flight:wing.coupled", "flight:wing.step", "flight:wing.body", "flight:wing.P",
+                           "flight:wing.roll", "flight:nobody.p", "flight:wing", "flight:.p", "flight:wing.", "wing.p"})
+    EXPECT_FALSE(snapshot::measured_curve(none, loads, nullptr, {}, {}, flight)) << none;
+  EXPECT_FALSE(snapshot::measured_curve("flight:wing.p", loads, nullptr, {}, {}, {})) << "no flight.csv";
 }
 
 TEST(Sections, WrittenRowsReadBackAndATornLastRowIsDropped) {
