@@ -6,6 +6,7 @@
 #include <charconv>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -14,6 +15,7 @@
 #include <vector>
 
 #include "common/csv.hpp"
+#include "common/curve_names.hpp"
 #include "common/file_io.hpp"
 #include "report/encode.hpp"
 #include "report/errors.hpp"
@@ -34,6 +36,12 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kUniformDtTolerance = 1e-6;
 /// A run whose first loads row is within this fraction of its duration started at t = 0.
 constexpr double kStartFraction = 0.1;
+/// A flight quantity whose every line stays within this fraction of max(1, |value|) of one
+/// level (a held degree of freedom, exactly constant) is named instead of plotted.
+constexpr double kFlightConstant = 1e-9;
+/// A load factor below this throughout is zero: 1e-5 m/s^2, far below what a body feels (the
+/// net lift of a symmetric wing rolling at zero incidence is ~1e-7 of its weight).
+constexpr double kLoadFactorZero = 1e-6;
 /// Draw markers on series with at most this many points (single points would be invisible).
 constexpr std::size_t kMarkerPoints = 40;
 /// Spanwise stations plotted per body in a single-run report (evenly spaced in steps, last included).
@@ -455,6 +463,7 @@ class Builder {
     key_results();
     geometry();
     loads();
+    flight();
     sections();
     chordwise();
     cuts();
@@ -826,7 +835,7 @@ class Builder {
   }
 
   /// Time axes start at t = 0 when the run does (an impulsive start's first row is at t = dt).
-  Plot time_axis(Plot p) {
+  Plot time_range(Plot p) {
     double t0 = INFINITY, t1 = -INFINITY;
     for (const RunData& r : runs_)
       if (!r.run.loads.time.empty()) {
@@ -834,6 +843,13 @@ class Builder {
         t1 = std::max(t1, r.run.loads.time.back());
       }
     if (std::isfinite(t0) && t1 > 0.0 && t0 >= 0.0 && t0 <= kStartFraction * t1) book_.set_x_range(p.id, 0.0, t1);
+    return p;
+  }
+
+  /// time_range, and a load's start transient (an impulsive start's spike) left out of the
+  /// default y range.
+  Plot time_axis(Plot p) {
+    p = time_range(std::move(p));
     double start_end = -INFINITY;  // the longest start transient of the runs
     for (const RunData& r : runs_)
       if (const std::size_t k = start_transient_rows(r.run.loads.time.size()); k > 0)
@@ -904,6 +920,318 @@ class Builder {
         "in the Geometry table.";
     t.download_file = (single() ? file_slug(runs_[0].label) : std::string("comparison")) + "_loads_last_step.csv";
     t.download_id = book_.add_download(t.download_file, table_csv(csv_header, csv_rows));
+  }
+
+  // --- free flight -------------------------------------------------------------------------
+
+  /// The rows of one free body of one run (flight.csv), in the file's order.
+  struct FlightLine {
+    std::size_t run = 0;
+    std::string body;
+    std::size_t index_in_run = 0;  ///< 0 for the run's first free body
+    std::vector<const snapshot::FlightRow*> rows;
+  };
+
+  std::vector<FlightLine> flight_lines() const {
+    std::vector<FlightLine> lines;
+    for (std::size_t ri = 0; ri < runs_.size(); ++ri) {
+      const std::size_t first = lines.size();
+      for (const snapshot::FlightRow& row : runs_[ri].flight) {
+        auto it = std::find_if(lines.begin() + static_cast<std::ptrdiff_t>(first), lines.end(),
+                               [&](const FlightLine& l) { return l.body == row.body; });
+        if (it == lines.end()) {
+          lines.push_back({ri, row.body, lines.size() - first, {}});
+          it = lines.end() - 1;
+        }
+        it->rows.push_back(&row);
+      }
+    }
+    return lines;
+  }
+
+  /// One quantity of the Flight section: a plot (one line per free body and run) and a row of
+  /// each free body's table.
+  struct FlightQuantity {
+    std::string key;          ///< CSV column suffix: "roll_deg", "p_deg_s", "z-z0"
+    std::string title;        ///< plot title with its sign convention
+    std::string y_label;      ///< with its unit
+    std::string name;         ///< in the notes of constant quantities: "pitch θ"
+    std::string unit;         ///< of those notes: "°", " m"
+    std::string symbol;       ///< of the table's "largest |φ|"
+    std::string table_name;   ///< the table's row: "roll φ [deg]"
+    int decimals = 2;         ///< of the table
+    double zero_below = 0;    ///< a line below this in magnitude throughout is zero (0 = none)
+    std::string file_column;  ///< the flight.csv column drawn (for references): factor times it,
+    double factor = 1.0;      ///< less its first row's value when relative
+    bool relative = false;
+    bool plotted = true;  ///< false: the table only
+    std::function<double(const snapshot::FlightRow&, const snapshot::FlightRow& first)> value;
+  };
+
+  static const std::vector<FlightQuantity>& flight_quantities() {
+    constexpr double kDeg = 180.0 / 3.14159265358979323846;
+    using Row = snapshot::FlightRow;
+    static const std::vector<FlightQuantity> q{
+        {"roll_deg", "Roll angle \u03c6 (positive: right wing up)", "\u03c6 [deg]", "roll \u03c6", "\u00b0", "\u03c6",
+         "roll \u03c6 [deg]", 2, 0.0, "roll_deg", 1.0, false, true,
+         [](const Row& r, const Row&) { return r.euler_deg(0); }},
+        {"pitch_deg", "Pitch angle \u03b8 (positive: nose up)", "\u03b8 [deg]", "pitch \u03b8", "\u00b0", "\u03b8",
+         "pitch \u03b8 [deg]", 2, 0.0, "pitch_deg", 1.0, false, true,
+         [](const Row& r, const Row&) { return r.euler_deg(1); }},
+        {"yaw_deg", "Yaw angle \u03c8 (positive: nose to the left)", "\u03c8 [deg]", "yaw \u03c8", "\u00b0", "\u03c8",
+         "yaw \u03c8 [deg]", 2, 0.0, "yaw_deg", 1.0, false, true,
+         [](const Row& r, const Row&) { return r.euler_deg(2); }},
+        {"z-z0", "Altitude change of the CG, z \u2212 z\u2080 (positive: climbing)", "z \u2212 z\u2080 [m]",
+         "altitude change z \u2212 z\u2080", " m", "", "altitude z of the CG [m]", 3, 0.0, "z", 1.0, true, true,
+         [](const Row& r, const Row& f) { return r.position(2) - f.position(2); }},
+        {"y-y0", "Lateral deviation of the CG, y \u2212 y\u2080 (positive: to the right)", "y \u2212 y\u2080 [m]",
+         "lateral deviation y \u2212 y\u2080", " m", "y \u2212 y\u2080", "lateral deviation y \u2212 y\u2080 [m]", 3,
+         0.0, "y", 1.0, true, true, [](const Row& r, const Row& f) { return r.position(1) - f.position(1); }},
+        {"speed", "", "", "speed |v|", " m/s", "|v|", "speed |v| of the CG [m/s]", 3, 0.0, "", 1.0, false, false,
+         [](const Row& r, const Row&) { return r.velocity.norm(); }},
+        {"p_deg_s", "Roll rate p (positive: right wing rising)", "p [deg/s]", "roll rate p", " deg/s", "p",
+         "roll rate p [deg/s]", 2, 0.0, "p", kDeg, false, true,
+         [](const Row& r, const Row&) { return kDeg * r.rates(0); }},
+        {"q_deg_s", "Pitch rate q (positive: nose rising)", "q [deg/s]", "pitch rate q", " deg/s", "q",
+         "pitch rate q [deg/s]", 2, 0.0, "q", kDeg, false, true,
+         [](const Row& r, const Row&) { return kDeg * r.rates(1); }},
+        {"r_deg_s", "Yaw rate r (positive: nose turning left)", "r [deg/s]", "yaw rate r", " deg/s", "r",
+         "yaw rate r [deg/s]", 2, 0.0, "r", kDeg, false, true,
+         [](const Row& r, const Row&) { return kDeg * r.rates(2); }},
+        {"nz", "Normal load factor nz (body z; +1 in level flight)", "n [\u2013]", "load factor nz", "", "nz",
+         "load factor nz [\u2013]", 3, kLoadFactorZero, "nz", 1.0, false, true,
+         [](const Row& r, const Row&) { return r.load_factor(2); }},
+    };
+    return q;
+  }
+
+  /// The flight.csv references of the runs' validation, drawn on the plot of `column` of free
+  /// body `body` in its units (`factor` times the column, less its first row's value when
+  /// `relative`): the inverse of the curve's scale and offset, dashed in the reference colour.
+  std::vector<Series> flight_overlays(const std::vector<FlightLine>& lines, const std::string& column, double factor,
+                                      bool relative) const {
+    std::vector<Series> out;
+    for (const RunData& r : runs_) {
+      if (!r.validation) continue;
+      for (const snapshot::ReferenceCurve& c : r.validation->curves) {
+        const std::optional<FlightName> n = parse_flight_name(c.against);
+        if (!n || n->column != column || c.x_scale == 0.0 || c.y_scale == 0.0) continue;
+        const auto line = std::find_if(lines.begin(), lines.end(), [&](const FlightLine& l) {
+          return l.body == n->body && &runs_[l.run] == &r && !l.rows.empty();
+        });
+        if (line == lines.end()) continue;
+        if (std::any_of(out.begin(), out.end(), [&](const Series& q) { return q.label == c.reference_label; }))
+          continue;
+        const double offset = relative ? flight_value(*line->rows.front(), column).value_or(0.0) : 0.0;
+        Series ref;
+        ref.label = c.reference_label;
+        ref.colour = kReferenceColour;
+        ref.width = 1.5;
+        ref.dashed = true;
+        ref.column = "reference: " + c.reference_label;
+        for (std::size_t i = 0; i < c.x.size(); ++i) {
+          ref.x.push_back((c.x[i] - c.x_offset) / c.x_scale);
+          ref.y.push_back(factor * ((c.y[i] - c.y_offset) / c.y_scale - offset));
+        }
+        out.push_back(std::move(ref));
+      }
+    }
+    return out;
+  }
+
+  /// Whether `values` stay at one level: within kFlightConstant of it (relative to max(1,
+  /// |level|)), or all below `zero_below` in magnitude (then the level is 0). Sets `level`.
+  static bool flat(const std::vector<double>& values, double zero_below, double& level) {
+    if (values.empty()) return false;
+    const auto [lo, hi] = std::minmax_element(values.begin(), values.end());
+    if (zero_below > 0.0 && std::abs(*lo) < zero_below && std::abs(*hi) < zero_below) {
+      level = 0.0;
+      return true;
+    }
+    level = *lo;
+    return *hi - *lo <= kFlightConstant * std::max({1.0, std::abs(*lo), std::abs(*hi)});
+  }
+
+  /// "pitch θ = 0°", "load factor nz = 0 (|nz| < 1e-6)" for a quantity that stays at `level`.
+  static std::string constant_text(const std::string& name, const std::string& unit, double level, double zero_below) {
+    if (zero_below > 0.0 && level == 0.0)
+      return name + " = 0 (|" + name.substr(name.rfind(' ') + 1) + "| < " + format_significant(zero_below, 2) + ")";
+    return name + " = " + format_significant(std::abs(level) < kFlightConstant ? 0.0 : level, 4) + unit;
+  }
+
+  /// The free bodies' motion (flight.csv): per run and free body a table of the state at the
+  /// first and last rows and the extremes, then attitude, position, rates and load factor
+  /// against time, one line per free body and run. A quantity that no line changes (a held
+  /// degree of freedom) is named in a note instead of plotted.
+  void flight() {
+    const std::vector<FlightLine> lines = flight_lines();
+    if (lines.empty()) return;
+    const bool one_per_run =
+        std::all_of(lines.begin(), lines.end(), [](const FlightLine& l) { return l.index_in_run == 0; });
+    const auto label = [&](const FlightLine& l) {
+      if (single()) return l.body;
+      return one_per_run ? runs_[l.run].label : runs_[l.run].label + ": " + l.body;
+    };
+    const auto colour = [&](const FlightLine& l) { return palette(single() ? l.index_in_run : l.run); };
+    const auto prefix = [&](const FlightLine& l) { return single() ? std::string() : runs_[l.run].label + ": "; };
+    const std::string stem = single() ? runs_[0].label : std::string("comparison");
+    const bool one_line = lines.size() == 1;
+
+    std::vector<std::string> constant;
+    for (const FlightQuantity& q : flight_quantities()) {
+      if (!q.plotted) continue;
+      std::vector<Series> series;
+      bool changes = false;
+      std::optional<double> level;
+      for (const FlightLine& l : lines) {
+        Series s;
+        s.label = label(l);
+        s.colour = colour(l);
+        s.width = 2.0;
+        s.dashed = !single() && l.index_in_run > 0;
+        s.column = prefix(l) + l.body + "." + q.key;
+        for (const snapshot::FlightRow* row : l.rows) {
+          s.x.push_back(row->time);
+          s.y.push_back(q.value(*row, *l.rows.front()));
+        }
+        double own = 0.0;
+        const bool line_flat = flat(s.y, q.zero_below, own);
+        if (!line_flat || (level && std::abs(*level - own) > kFlightConstant * std::max(1.0, std::abs(own))))
+          changes = true;
+        level = own;
+        series.push_back(std::move(s));
+      }
+      if (!changes) {
+        constant.push_back(constant_text(q.name, q.unit, *level, q.zero_below));
+        continue;
+      }
+      std::string note;
+      if (q.key == "nz" && single()) {
+        // nx and ny, hidden until ticked: the body-axis components of the same force.
+        for (Series& s : series) s.label = (lines.size() > 1 ? s.label + " " : std::string()) + "nz";
+        for (const auto& [k, name] : {std::pair{0, "nx"}, std::pair{1, "ny"}})
+          for (const FlightLine& l : lines) {
+            Series s{(lines.size() > 1 ? l.body + " " : std::string()) + name,
+                     {},
+                     {},
+                     palette(l.index_in_run + 1 + static_cast<std::size_t>(k)),
+                     1.25,
+                     true,
+                     false,
+                     l.body + "." + name};
+            for (const snapshot::FlightRow* row : l.rows) {
+              s.x.push_back(row->time);
+              s.y.push_back(row->load_factor(k));
+            }
+            series.push_back(std::move(s));
+          }
+        note = "Tick nx (along body x, aft) or ny (along body y, to the right) to show them.";
+      }
+      for (Series& ref : flight_overlays(lines, q.file_column, q.factor, q.relative)) series.push_back(std::move(ref));
+      Plot p =
+          book_.add(q.title, "time [s]", q.y_label, series, stem + "_flight_" + q.key, "flight", std::nullopt, note);
+      // The load factor is a load: an impulsive start's spike leaves its default range; the
+      // state is continuous.
+      v_.flight_plots.push_back(q.key == "nz" ? time_axis(std::move(p)) : time_range(std::move(p)));
+    }
+
+    for (const FlightLine& l : lines) v_.flight_tables.push_back(flight_table(l, label(l), one_line));
+    if (!constant.empty() && !one_line)
+      v_.flight_constant_note = "Constant throughout for every free body, so not plotted: " + joined(constant) + ".";
+    v_.flight_note =
+        "The free bodies (motion.free) as their loads moved them, from flight.csv: one line per free body" +
+        std::string(single() ? "" : " and run") +
+        ", against time. Axes x aft, y to the right (starboard), z up, for the world and the body; the Euler angles "
+        "\u03c6, \u03b8, \u03c8 of R = Rz(\u03c8) Ry(\u03b8) Rx(\u03c6) and the body rates p, q, r are right-handed "
+        "about them, so positive roll raises the right wing (the opposite of the usual bank angle, with x forward), "
+        "positive pitch raises the nose and positive yaw turns it to the left. Position of the CG in the world; "
+        "load factor n = (aerodynamic + thrust force) / weight in body axes, nz = +1 in level flight.";
+    toc("flight", "Flight");
+  }
+
+  /// "a", "a and b", "a, b and c".
+  static std::string joined(const std::vector<std::string>& items) {
+    std::string out;
+    for (std::size_t i = 0; i < items.size(); ++i)
+      out += (i == 0 ? "" : (i + 1 == items.size() ? " and " : ", ")) + items[i];
+    return out;
+  }
+
+  /// A free body's state at its first and last rows and its extremes, with when they occur; a
+  /// quantity that stays constant is named in the note instead (`all`: and the plots leave
+  /// it out too, said there when this is the section's only table).
+  Table flight_table(const FlightLine& l, const std::string& label, bool all) const {
+    const snapshot::FlightRow& first = *l.rows.front();
+    const snapshot::FlightRow& last = *l.rows.back();
+    Table t;
+    Cell head = text_cell(single() ? "" : label);
+    if (!single()) head.swatch = palette(l.run);
+    t.header = {head,
+                num_cell("Start, t = " + time_text(first.time)),
+                num_cell("End, t = " + time_text(last.time)),
+                text_cell("Extreme"),
+                num_cell("Value"),
+                num_cell("At t")};
+    // The rows whose loads drive the motion: an impulsive start's first row carries the
+    // impulse that starts the flow, not a load factor the body feels.
+    std::vector<const snapshot::FlightRow*> coupled;
+    for (const snapshot::FlightRow* r : l.rows)
+      if (r->coupled) coupled.push_back(r);
+    std::vector<std::string> constant;
+    const auto larger_abs = [](double a, double b) { return std::abs(a) > std::abs(b); };
+    const auto less = [](double a, double b) { return a < b; };
+    for (const FlightQuantity& q : flight_quantities()) {
+      const bool load = q.key == "nz";
+      const std::vector<const snapshot::FlightRow*>& over = load ? coupled : l.rows;
+      const auto value = [&](const snapshot::FlightRow& r) {
+        // The table gives the altitude itself and how much of it was lost.
+        return q.key == "z-z0" ? first.position(2) - r.position(2) : q.value(r, first);
+      };
+      std::vector<double> values;
+      for (const snapshot::FlightRow* r : over) values.push_back(value(*r));
+      if (values.empty()) continue;  // no coupled row: nz of an impulsive start's first step only
+      double level = 0.0;
+      if (flat(values, q.zero_below, level)) {
+        constant.push_back(constant_text(q.name, q.unit, level, q.zero_below));
+        continue;
+      }
+      const auto extreme = [&](auto&& better) {
+        const snapshot::FlightRow* at = nullptr;
+        for (const snapshot::FlightRow* r : over)
+          if (at == nullptr || better(value(*r), value(*at))) at = r;
+        return at;
+      };
+      const auto add = [&](const std::string& name, const std::string& start, const std::string& end,
+                           const std::string& what, const snapshot::FlightRow* at) {
+        t.rows.push_back({text_cell(name, "key"), num_cell(start), num_cell(end), text_cell(what),
+                          num_cell(format_fixed(value(*at), q.decimals)), num_cell(time_text(at->time))});
+      };
+      const std::string& name = q.table_name;
+      if (q.key == "z-z0") {
+        add(name, format_fixed(first.position(2), q.decimals), format_fixed(last.position(2), q.decimals),
+            "largest loss z\u2080 \u2212 z", extreme([](double a, double b) { return a > b; }));
+      } else if (load) {
+        add(name, format_fixed(value(*over.front()), q.decimals), format_fixed(value(*over.back()), q.decimals),
+            "lowest", extreme(less));
+        add("", "", "", "highest", extreme([](double a, double b) { return a > b; }));
+      } else if (q.key == "speed") {
+        add(name, format_fixed(value(first), q.decimals), format_fixed(value(last), q.decimals), "lowest",
+            extreme(less));
+      } else {
+        add(name, format_fixed(value(first), q.decimals), format_fixed(value(last), q.decimals),
+            "largest |" + q.symbol + "|", extreme(larger_abs));
+      }
+    }
+    t.caption = single() ? label + ": start, end and extremes over the run (flight.csv)."
+                         : "Start, end and extremes over the run (flight.csv).";
+    if (!constant.empty())
+      t.note = "Constant throughout, so " + std::string(all ? "neither tabulated nor plotted" : "not tabulated") +
+               ": " + joined(constant) + ".";
+    if (coupled.size() < l.rows.size())
+      t.note += std::string(t.note.empty() ? "" : " ") +
+                "nz leaves out the first step of the impulsive start (coupled = 0 in flight.csv): its pressures carry "
+                "the impulse that starts the flow.";
+    return t;
   }
 
   // --- section loads and probes ----------------------------------------------------------

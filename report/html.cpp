@@ -245,6 +245,12 @@ mus::data view_data(const ReportView& v, const Assets& a) {
   put(d, "loads_note", v.loads_note);
   d.set("has_loads", !v.loads_table.empty() || !v.load_groups.empty() || !v.loads_note.empty());
 
+  d.set("flight_tables", list_of(v.flight_tables, table_data));
+  d.set("flight_plots", plots_data(v.flight_plots));
+  d.set("has_flight", !v.flight_plots.empty() || !v.flight_tables.empty());
+  put(d, "flight_note", v.flight_note);
+  put(d, "flight_constant_note", v.flight_constant_note);
+
   d.set("section_plots", plots_data(v.section_plots));
   d.set("has_sections", !v.section_plots.empty() || !v.chordwise_plots.empty());
   put(d, "sections_note", v.sections_note);

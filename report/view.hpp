@@ -149,6 +149,13 @@ struct ReportView {
   std::vector<PlotGroup> load_groups;
   std::string loads_note;
 
+  /// Free bodies (flight.csv): a table per run and free body (start, end, extremes), then
+  /// attitude, position, rates and load factor against time, one line per free body and run.
+  std::vector<Table> flight_tables;
+  std::vector<Plot> flight_plots;
+  std::string flight_note;           ///< what is plotted and the sign conventions
+  std::string flight_constant_note;  ///< the quantities left out because they never change ("" = none)
+
   std::vector<Plot> section_plots;
   std::string sections_note;
   std::vector<Plot> chordwise_plots;  ///< Cp(x/c) at the chosen span stations (chordwise.csv)

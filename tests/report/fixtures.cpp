@@ -285,6 +285,21 @@ void write_unsteady_fixture(const std::string& directory, const SyntheticRunOpti
       cost.seconds = 0.005 + 0.003 * k;
       snapshot::append_step(writer, cost);
     }
+    if (o.flight) {
+      const double total = o.steps * o.dt;
+      snapshot::FlightRow f;
+      f.step = k;
+      f.time = t;
+      f.body = "aircraft";
+      f.position = Eigen::Vector3d(-10.0 * t, 0.0, 1.0 - 0.5 * t * t);
+      f.velocity = Eigen::Vector3d(-10.0, 0.0, -t);
+      f.rates = Eigen::Vector3d(0.1 / (1.0 + t), 0.0, 0.0);
+      f.euler_deg = Eigen::Vector3d(10.0 * t / (1.0 + t), 8.0 * t * (total - t) / (total * total), 0.0);
+      f.load_factor = Eigen::Vector3d(-0.05, 0.01 * t, k == 1 ? 50.0 : 1.0 + t / (1.0 + t));
+      f.force = 40.0 * f.load_factor;
+      f.coupled = k > 1;
+      snapshot::append_flight(writer, {f});
+    }
     if (o.probes)
       writer.append_table("probes.csv", {"time", "wing_root_upper.Cp", "balloon_top.Cp"},
                           {{time, format_exact(-1.2 * wing_cl / 0.4), format_exact(-0.5 + 0.1 * t / (1.0 + t))}});

@@ -20,12 +20,19 @@ struct SyntheticRunOptions {
   bool sections = true;     ///< sections.csv
   bool probes = true;       ///< probes.csv
   bool validation = true;   ///< validation.json (with one failing check) and wagner.csv
+  /// flight.csv: "aircraft" free, rolling, pitching up and sinking, its yaw, lateral position
+  /// and pitch and yaw rates held (write_unsteady_fixture says what each column holds).
+  bool flight = false;
   snapshot::RunStatus status = snapshot::RunStatus::Completed;
   std::string message;  ///< summary message for a status other than Completed
 };
 
 /// Writes an unsteady two-body run directory (body "aircraft" with components "wing" and
-/// "tail", body "balloon") to `directory`. Throws on I/O errors.
+/// "tail", body "balloon") to `directory`. Throws on I/O errors. With `flight`, flight.csv has
+/// a row per step for "aircraft" (T = steps dt, t = k dt): roll 10 t / (1 + t) deg, pitch
+/// 8 t (T - t) / T^2 deg (2 deg at T/2), yaw 0, CG at (-10 t, 0, 1 - t^2 / 2) m, velocity
+/// (-10, 0, -t) m/s, p = 0.1 / (1 + t) rad/s, q = r = 0, n = (-0.05, 0.01 t, 1 + t / (1 + t));
+/// the first row is an impulsive start's (coupled 0, nz = 50).
 void write_unsteady_fixture(const std::string& directory, const SyntheticRunOptions& options);
 
 /// Writes a steady (one loads row) run of a wing and a sphere, with sections.csv and

@@ -17,6 +17,7 @@
 #include "render/run_render.hpp"
 #include "report/format.hpp"
 #include "report/report.hpp"
+#include "solver/case_file/case_parser.hpp"
 #include "solver/simulation.hpp"
 #include "solver/snapshot/run_dir.hpp"
 #include "solver/snapshot/tables.hpp"
@@ -96,6 +97,7 @@ snapshot::RunSummary solve_into(const NamedCase& spec, const std::string& dir) {
       std::vector<std::string> names;
       for (const solver::ProbeSpec& p : sim.input().probes) names.push_back(p.name);
       snapshot::append_probes(w, r.snapshot.time, names, r.probes);
+      snapshot::append_flight(w, r.flight);
     }
   } to_disk(writer, sim);
   const snapshot::RunSummary summary = sim.run({&to_disk});
@@ -344,6 +346,24 @@ TEST(ReportBrowser, SyntheticTwoBodiesWithComponentsAndFailingCheck) {
   const report::ReportResult r = report::write_report({root + "/flyby"}, "", options());
   for (const std::string& w : r.warnings) ADD_FAILURE() << "warning: " << w;
   expect_renders_in_browser(r.file, "synthetic", {true, 0, true});
+}
+
+TEST(ReportBrowser, FreeFlightPlotsDrawEveryFreeBodysMotion) {
+  // A free wing with six degrees of freedom and gravity (the resume test's case): its Flight
+  // section's plots draw in the browser like every other plot.
+  const std::string root = test_root();
+  const case_file::CaseFile c =
+      case_file::load_case(std::string(UPANEL_SOURCE_DIR) + "/tests/data/cases/resume_free.yaml");
+  solve_into({c.name, c.description, c.input}, root + "/free");
+  const report::ReportResult r = report::write_report({root + "/free"}, "", options());
+  for (const std::string& w : r.warnings) ADD_FAILURE() << "warning: " << w;
+  const std::string html = read_text(r.file);
+  const std::size_t at = html.find("<section id=\"flight\">");
+  ASSERT_NE(at, std::string::npos);
+  const std::string section = html.substr(at, html.find("</section>", at) - at);
+  // Attitude (3), altitude and lateral deviation, rates (3) and load factor: all free.
+  EXPECT_EQ(count_of(section, "class=\"plot-area\""), 9u);
+  expect_renders_in_browser(r.file, "free_flight", {true, 0, true});
 }
 
 /// Two boxes {l, t, r, b} [CSS px] overlap by more than this in both directions (anti-aliased

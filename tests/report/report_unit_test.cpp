@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <set>
@@ -724,6 +725,140 @@ TEST(ReportPage, ReferenceDataOfACutOrAStationIsDrawnOnItsPlot) {
   }
   EXPECT_EQ(cut, 1);
   EXPECT_EQ(station, 1) << "only the plot of the wing's station 0.5 (root and mid span share one plot)";
+}
+
+/// The plots of `group` in the page's data by their y label.
+std::map<std::string, nlohmann::json> plots_by_y_label(const nlohmann::json& data, const std::string& group) {
+  std::map<std::string, nlohmann::json> out;
+  for (const auto& [id, plot] : data["plots"].items())
+    if (plot["group"] == group) out[plot["y_label"].get<std::string>()] = plot;
+  return out;
+}
+
+/// The CSV's row whose first cell is `x`, split at its commas ("" for an empty cell).
+std::vector<std::string> csv_row_at(const std::string& csv, const std::string& x) {
+  const std::size_t at = csv.find("\n" + x + ",");
+  if (at == std::string::npos) return {};
+  const std::string line = csv.substr(at + 1, csv.find('\n', at + 1) - at - 1);
+  std::vector<std::string> cells;
+  std::size_t from = 0;
+  for (std::size_t comma = line.find(',');; comma = line.find(',', from)) {
+    cells.push_back(line.substr(from, comma == std::string::npos ? std::string::npos : comma - from));
+    if (comma == std::string::npos) break;
+    from = comma + 1;
+  }
+  return cells;
+}
+
+TEST(ReportPage, FlightSectionPlotsTheFreeBodysMotionAndTabulatesItsExtremes) {
+  // flight.csv of the fixture (fixtures.hpp): the aircraft rolls, pitches up and back, sinks;
+  // yaw, lateral position and the rates q, r are held. Plots of what changes, against time, in
+  // the units and sign conventions they are labelled with; a note names what stays constant.
+  const std::string d = scratch("flight");
+  testing::SyntheticRunOptions o;
+  o.steps = 8;
+  o.frames = false;
+  o.validation = false;
+  o.flight = true;
+  testing::write_unsteady_fixture(d, o);
+  write_text(d + "/validation.json", R"({"schema_version": 1, "checks": [],
+    "curves": [{"name": "roll rate", "x_label": "t [s]", "y_label": "p [rad/s]", "reference_label": "predicted",
+                "x": [0, 1], "y": [0.1, 0.05], "against": "flight:aircraft.p"}]})");
+  const RenderedReport r = render_report({d}, "", pinned());
+  EXPECT_TRUE(r.warnings.empty()) << r.warnings.front();
+  EXPECT_NE(r.html.find("<section id=\"flight\">\n  <h2>Flight</h2>"), std::string::npos);
+  EXPECT_NE(r.html.find("<a href=\"#flight\">Flight</a>"), std::string::npos);
+  EXPECT_LT(r.html.find("id=\"loads\""), r.html.find("id=\"flight\"")) << "after the loads";
+  EXPECT_NE(r.html.find("positive roll raises the right wing"), std::string::npos);
+
+  const nlohmann::json data = page_data(r.html);
+  ASSERT_FALSE(data.is_null());
+  const std::map<std::string, nlohmann::json> plots = plots_by_y_label(data, "flight");
+  std::set<std::string> labels;
+  for (const auto& [y, plot] : plots) labels.insert(y);
+  EXPECT_EQ(labels,
+            (std::set<std::string>{"\u03c6 [deg]", "\u03b8 [deg]", "z \u2212 z\u2080 [m]", "p [deg/s]", "n [\u2013]"}))
+      << "yaw, y, q and r never change";
+  for (const auto& [y, plot] : plots) EXPECT_EQ(plot["x_label"], "time [s]") << y;
+  const std::string roll = plots.at("\u03c6 [deg]")["csv"];
+  EXPECT_EQ(roll.substr(0, roll.find('\n')), "time [s],aircraft.roll_deg");
+  EXPECT_EQ(plots.at("\u03c6 [deg]")["labels"], nlohmann::json::array({"time [s]", "aircraft"}));
+  // Altitude change from the first row: z = 1 - t^2 / 2, so -0.315 m at t = 0.8 s.
+  const std::vector<std::string> dz = csv_row_at(plots.at("z \u2212 z\u2080 [m]")["csv"], "0.8");
+  ASSERT_EQ(dz.size(), 2u);
+  EXPECT_NEAR(std::stod(dz[1]), -0.315, 1e-12);
+  // p in deg/s, and the reference of flight:aircraft.p drawn on its plot in deg/s too.
+  const nlohmann::json& p = plots.at("p [deg/s]");
+  EXPECT_EQ(p["labels"], nlohmann::json::array({"time [s]", "aircraft", "predicted"}));
+  const std::vector<std::string> p_end = csv_row_at(p["csv"], "0.8");
+  ASSERT_EQ(p_end.size(), 3u);
+  EXPECT_NEAR(std::stod(p_end[1]), 0.1 / 1.8 * 180.0 / M_PI, 1e-12);
+  const std::vector<std::string> ref = csv_row_at(p["csv"], "0");
+  ASSERT_EQ(ref.size(), 3u);
+  EXPECT_EQ(ref[1], "") << "no measured point at t = 0";
+  EXPECT_NEAR(std::stod(ref[2]), 0.1 * 180.0 / M_PI, 1e-12);
+  // nz with nx and ny hidden until ticked; the impulsive start's nz = 50 left out of the range.
+  const nlohmann::json& n = plots.at("n [\u2013]");
+  EXPECT_EQ(n["labels"], nlohmann::json::array({"time [s]", "nz", "nx", "ny"}));
+  EXPECT_EQ(n["visibility"], nlohmann::json::array({true, false, false}));
+  EXPECT_TRUE(n.contains("start")) << "the start spike gets its toggle";
+  // The measured curve of the validation entry comes from flight.csv too.
+  bool validation_plot = false;
+  for (const auto& [id, plot] : data["plots"].items())
+    if (plot["group"] == "validation") {
+      validation_plot = true;
+      EXPECT_EQ(plot["labels"], nlohmann::json::array({"t [s]", "predicted", "upanel flight:aircraft.p"}));
+    }
+  EXPECT_TRUE(validation_plot);
+
+  // The table: start, end, extremes and when; the constant quantities named once.
+  for (const char* text :
+       {"aircraft: start, end and extremes over the run (flight.csv).", "Start, t = 0.1 s", "End, t = 0.8 s",
+        ">largest |\u03c6|<", ">4.44<", ">largest |\u03b8|<", ">2.00<", ">0.4 s<", ">largest loss z\u2080 \u2212 z<",
+        ">0.315<", ">lowest<", ">1.167<", ">0.2 s<", ">highest<", ">1.444<",
+        "Constant throughout, so neither tabulated nor plotted: yaw \u03c8 = 0\u00b0, lateral deviation y \u2212 "
+        "y\u2080 = 0 m, pitch rate q = 0 deg/s and yaw rate r = 0 deg/s.",
+        "nz leaves out the first step of the impulsive start"})
+    EXPECT_NE(r.html.find(text), std::string::npos) << text;
+  EXPECT_EQ(r.html.find(">50.000<"), std::string::npos) << "the impulse is no extreme of nz";
+}
+
+TEST(ReportPage, FlightComparisonHasOneLinePerRunAndATablePerRun) {
+  const std::string d = scratch("flight_comparison");
+  testing::SyntheticRunOptions a, b;
+  a.steps = b.steps = 4;
+  a.frames = b.frames = a.validation = b.validation = false;
+  a.flight = b.flight = true;
+  b.lift_scale = 1.2;
+  testing::write_unsteady_fixture(d + "/a", a);
+  testing::write_unsteady_fixture(d + "/b", b);
+  testing::SyntheticRunOptions c = a;
+  c.flight = false;
+  testing::write_unsteady_fixture(d + "/c", c);
+  const RenderedReport r = render_report({d + "/a", d + "/b", d + "/c"}, "", pinned());
+  const nlohmann::json data = page_data(r.html);
+  ASSERT_FALSE(data.is_null());
+  const std::map<std::string, nlohmann::json> plots = plots_by_y_label(data, "flight");
+  ASSERT_EQ(plots.size(), 5u);
+  for (const auto& [y, plot] : plots) {
+    EXPECT_EQ(plot["labels"].size(), 3u) << y << ": the runs with flight.csv, no nx, ny";
+    EXPECT_EQ(plot["labels"][1], "a") << y;
+    EXPECT_EQ(plot["labels"][2], "b") << y;
+  }
+  const std::string roll = plots.at("\u03c6 [deg]")["csv"];
+  EXPECT_EQ(roll.substr(0, roll.find('\n')), "time [s],a: aircraft.roll_deg,b: aircraft.roll_deg");
+  std::size_t tables = 0;
+  for (std::size_t at = r.html.find("Start, end and extremes over the run"); at != std::string::npos;
+       at = r.html.find("Start, end and extremes over the run", at + 1))
+    ++tables;
+  EXPECT_EQ(tables, 2u);
+  EXPECT_NE(r.html.find("Constant throughout for every free body, so not plotted: yaw"), std::string::npos);
+}
+
+TEST(ReportPage, NoFlightSectionWithoutFlightCsv) {
+  const RenderedReport r = render_report({fixture("flyby")}, "", pinned());
+  EXPECT_EQ(r.html.find("id=\"flight\""), std::string::npos);
+  EXPECT_EQ(r.html.find("#flight"), std::string::npos);
 }
 
 TEST(ReportPage, CostPlotsFollowStepsCsv) {
