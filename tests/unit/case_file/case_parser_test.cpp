@@ -2013,6 +2013,14 @@ TEST(CaseParserValidation, ReferenceCurvesAreReadResolvedAndChecked) {
 }
 
 TEST(CaseParserValidation, FlightCurvesNameAFreeBodyAndAColumnOfFlightCsv) {
+  // The shipped roll-subsidence case compares flight.csv's p of its free wing with a prediction.
+  const std::string base = std::string(UPANEL_SOURCE_DIR) + "/cases/06_roll_subsidence";
+  const case_file::CaseFile spec = case_file::load_case(base + "/case.yaml");
+  ASSERT_EQ(spec.validation.size(), 1u);
+  EXPECT_EQ(spec.validation[0].against, "flight:wing.p");
+  EXPECT_EQ(spec.validation[0].reference_x.size(), 91u) << "t = 0, 0.05, ..., 4.5 s";
+  EXPECT_DOUBLE_EQ(spec.validation[0].x_min, 0.5);
+
   // A body that is not free, a typo, a column flight.csv does not have, no column at all, and a
   // steady solve to normalise by: each an error at its key, saying what is expected.
   const std::string free_wing = yaml(R"(
