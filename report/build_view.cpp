@@ -1066,8 +1066,10 @@ class Builder {
   void flight() {
     const std::vector<FlightLine> lines = flight_lines();
     if (lines.empty()) return;
-    const bool one_per_run =
-        std::all_of(lines.begin(), lines.end(), [](const FlightLine& l) { return l.index_in_run == 0; });
+    // A comparison of one free body (of one name) per run labels its lines by run alone.
+    const bool one_per_run = std::all_of(lines.begin(), lines.end(), [&](const FlightLine& l) {
+      return l.index_in_run == 0 && l.body == lines.front().body;
+    });
     const auto label = [&](const FlightLine& l) {
       if (single()) return l.body;
       return one_per_run ? runs_[l.run].label : runs_[l.run].label + ": " + l.body;
