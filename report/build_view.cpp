@@ -1834,6 +1834,16 @@ class Builder {
           plot(b + ": " + c + " extremes against " + x_name, std::string(c) + " [\u2013]",
                {{b + "." + c + "_min", std::string("min ") + c}, {b + "." + c + "_max", std::string("max ") + c}},
                x_key, "sweep_" + b + "_" + c);
+        // A free body (flight.csv): how far it was upset against the swept key.
+        if (t.column(b + ".roll_deg_min") >= 0) {
+          plot(b + ": roll extremes against " + x_name + " (positive: right wing up)", "\u03c6 [deg]",
+               {{b + ".roll_deg_min", "min \u03c6"}, {b + ".roll_deg_max", "max \u03c6"}}, x_key,
+               "sweep_" + b + "_roll");
+          plot(b + ": height change of the CG against " + x_name, "z \u2212 z\u2080 [m]",
+               {{b + ".dz_min", "lowest"}, {b + ".dz_end", "at the end"}}, x_key, "sweep_" + b + "_dz");
+          plot(b + ": load factor extremes against " + x_name, "nz [\u2013]",
+               {{b + ".nz_min", "min nz"}, {b + ".nz_max", "max nz"}}, x_key, "sweep_" + b + "_nz");
+        }
       } else {
         plot(b + ": CL against " + x_name, "CL [\u2013]", {{b + ".CL_end", "CL"}}, x_key, "sweep_" + b + "_CL");
         plot(b + ": CD against " + x_name, "CD [\u2013]",
