@@ -147,6 +147,9 @@ print(f"  peak roll {slow:.4f} deg released at 7.425 deg/s, {fast:.4f} at 14.85:
 sys.exit(0 if ok and abs(fast / slow - 2.0) < 0.01 else 1)
 PY
 then ok "sweep.csv has each free body's roll, height and load-factor extremes"; else bad "sweep.csv flight columns"; fi
+for plot in "wing: roll extremes against" "wing: height change of the CG against" "wing: load factor extremes against"; do
+  if grep -q "$plot" free/comparison.html; then ok "comparison.html plots '$plot'"; else bad "comparison.html lacks '$plot'"; fi
+done
 
 echo "sweep_local: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]
