@@ -32,7 +32,7 @@ validation:                               # shown in the report: p(t) against th
     y_column: p
     against: "flight:wing.p"              # flight.csv's p of the wing, rad/s
     x_min: 0.5                            # after the release transient (L/p settles within ~0.3 s)
-    tolerance: 0.03                       # measured 2.53 % at t = 4.5 s: tau 0.86 % above the prediction
+    tolerance: 0.03                       # measured 2.50 % at t = 4.5 s: tau 0.84 % above the prediction
     x_label: "t [s]"
     y_label: "roll rate p [rad/s]"
     reference_label: "p0 exp(-t / tau), tau = I_xx / (-L_p) = 1.5255 s"
