@@ -1005,6 +1005,22 @@ class Builder {
     return q;
   }
 
+  /// A validation reference drawn over a plot in the plot's own units: the inverse of the curve's
+  /// x and y scale and offset, then `factor` times (y - `offset`); thin, dashed, reference colour.
+  static Series reference_overlay(const snapshot::ReferenceCurve& c, double factor, double offset) {
+    Series ref;
+    ref.label = c.reference_label;
+    ref.colour = kReferenceColour;
+    ref.width = 1.5;
+    ref.dashed = true;
+    ref.column = "reference: " + c.reference_label;
+    for (std::size_t i = 0; i < c.x.size(); ++i) {
+      ref.x.push_back((c.x[i] - c.x_offset) / c.x_scale);
+      ref.y.push_back(factor * ((c.y[i] - c.y_offset) / c.y_scale - offset));
+    }
+    return ref;
+  }
+
   /// The flight.csv references of the runs' validation, drawn on the plot of `column` of free
   /// body `body` in its units (`factor` times the column, less its first row's value when
   /// `relative`): the inverse of the curve's scale and offset, dashed in the reference colour.
@@ -1023,16 +1039,7 @@ class Builder {
         if (std::any_of(out.begin(), out.end(), [&](const Series& q) { return q.label == c.reference_label; }))
           continue;
         const double offset = relative ? flight_value(*line->rows.front(), column).value_or(0.0) : 0.0;
-        Series ref;
-        ref.label = c.reference_label;
-        ref.colour = kReferenceColour;
-        ref.width = 1.5;
-        ref.dashed = true;
-        ref.column = "reference: " + c.reference_label;
-        for (std::size_t i = 0; i < c.x.size(); ++i) {
-          ref.x.push_back((c.x[i] - c.x_offset) / c.x_scale);
-          ref.y.push_back(factor * ((c.y[i] - c.y_offset) / c.y_scale - offset));
-        }
+        Series ref = reference_overlay(c, factor, offset);
         out.push_back(std::move(ref));
       }
     }
@@ -1480,16 +1487,7 @@ class Builder {
         if (c.against != against || c.x_scale == 0.0 || c.y_scale == 0.0) continue;
         if (std::find(labels.begin(), labels.end(), c.reference_label) != labels.end()) continue;
         labels.push_back(c.reference_label);
-        Series ref;
-        ref.label = c.reference_label;
-        ref.colour = kReferenceColour;
-        ref.width = 1.5;
-        ref.dashed = true;
-        ref.column = "reference: " + c.reference_label;
-        for (std::size_t i = 0; i < c.x.size(); ++i) {
-          ref.x.push_back((c.x[i] - c.x_offset) / c.x_scale);
-          ref.y.push_back(-(c.y[i] - c.y_offset) / c.y_scale);
-        }
+        Series ref = reference_overlay(c, -1.0, 0.0);
         out.push_back(std::move(ref));
       }
     }

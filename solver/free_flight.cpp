@@ -29,7 +29,7 @@ FrameState FreeFlight::frame_of(const Body& b, const flight::RigidBodyState& s) 
   return f;
 }
 
-flight::RigidBodyState FreeFlight::state_of(const snapshot::FlightRow& row) {
+flight::RigidBodyState flight_state(const snapshot::FlightRow& row) {
   flight::RigidBodyState s;
   s.position = row.position;
   s.velocity = row.velocity;
@@ -117,9 +117,7 @@ std::vector<snapshot::FlightRow> FreeFlight::record(int k, double t, const std::
     // to its CG: M_cg = M_o + (x_o - x_cg) x F.
     Eigen::Vector3d force = Eigen::Vector3d::Zero(), moment = Eigen::Vector3d::Zero();
     for (std::size_t j = 0; j < resultants.size(); ++j) {
-      int q = static_cast<int>(j);
-      while (q >= 0 && q != b.index) q = parents[static_cast<std::size_t>(q)];
-      if (q != b.index) continue;
+      if (static_cast<int>(j) != b.index && !is_ancestor(parents, b.index, static_cast<int>(j))) continue;
       force += resultants[j].force;
       moment += resultants[j].moment + (states[j].pose.translation - b.state.position).cross(resultants[j].force);
     }
@@ -202,16 +200,16 @@ void FreeFlight::restore(const std::vector<snapshot::FlightRow>& rows, int last,
     // What record() held after step `last`: its loads and those of the step before, each
     // corrected with the state of the step before it.
     auto state_or_none = [](const snapshot::FlightRow* r) {
-      return r == nullptr ? std::optional<flight::RigidBodyState>() : std::optional(state_of(*r));
+      return r == nullptr ? std::optional<flight::RigidBodyState>() : std::optional(flight_state(*r));
     };
-    b.state = state_of(*at);
+    b.state = flight_state(*at);
     b.last = b.state;
     b.aero = corrected(b, flight::Loads{at->force, at->moment}, b.state, state_or_none(before));
     b.have_aero = at->coupled;
     b.have_prev = at->coupled && before != nullptr && before->coupled;
     if (before != nullptr)
       b.aero_prev =
-          corrected(b, flight::Loads{before->force, before->moment}, state_of(*before), state_or_none(earlier));
+          corrected(b, flight::Loads{before->force, before->moment}, flight_state(*before), state_or_none(earlier));
   }
 }
 
@@ -220,7 +218,7 @@ bool FreeFlight::place_at_step(int k, KinematicTree& tree) const {
     bool found = false;
     for (const snapshot::FlightRow& r : history_)
       if (r.body == b.name && r.step == k) {
-        tree.set_free_state(b.index, frame_of(b, state_of(r)));
+        tree.set_free_state(b.index, frame_of(b, flight_state(r)));
         found = true;
       }
     if (!found) return false;
@@ -235,9 +233,7 @@ flight::ApparentMass apparent_mass(const BodySet& placed, const std::vector<int>
   // The panels of the body and of every body attached below it.
   std::vector<int> rows;
   for (std::size_t j = 0; j < placed.bodies.size(); ++j) {
-    int q = static_cast<int>(j);
-    while (q >= 0 && q != index) q = parents[static_cast<std::size_t>(q)];
-    if (q != index) continue;
+    if (static_cast<int>(j) != index && !is_ancestor(parents, index, static_cast<int>(j))) continue;
     const BodyRuntime& rt = placed.bodies[j];
     for (int f = 0; f < rt.mesh.num_faces(); ++f) rows.push_back(rt.offset + f);
   }

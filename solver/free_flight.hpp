@@ -93,11 +93,13 @@ class FreeFlight {
                                         const std::optional<flight::RigidBodyState>& before) const;
   /// The world frame state of a body's origin from its rigid-body state.
   [[nodiscard]] static FrameState frame_of(const Body& b, const flight::RigidBodyState& s);
-  [[nodiscard]] static flight::RigidBodyState state_of(const snapshot::FlightRow& row);
   std::vector<Body> free_;
   double dt_ = 0.0;
   std::vector<snapshot::FlightRow> history_;  ///< the restored rows
 };
+
+/// The rigid-body state a flight.csv row records (position, velocity, attitude, rates).
+[[nodiscard]] flight::RigidBodyState flight_state(const snapshot::FlightRow& row);
 
 /// The apparent mass of body `index` and of the bodies attached below it, about the CG `cg`
 /// (body frame of `index`), body axes, with the bodies placed as in `placed`: the non-lifting

@@ -126,6 +126,12 @@ FrameState relative_state(const Placement& placement, const MotionSpec& motion, 
   return s;
 }
 
+bool is_ancestor(const std::vector<int>& parent, int a, int b) {
+  for (int p = parent[static_cast<std::size_t>(b)]; p >= 0; p = parent[static_cast<std::size_t>(p)])
+    if (p == a) return true;
+  return false;
+}
+
 KinematicTree::KinematicTree(const std::vector<BodySpec>& bodies) {
   const int n = static_cast<int>(bodies.size());
   parent_.assign(static_cast<std::size_t>(n), -1);

@@ -52,6 +52,10 @@ struct FrameState {
 [[nodiscard]] Eigen::Vector3d euler_rates_to_angular_velocity(const Eigen::Vector3d& roll_pitch_yaw_rad,
                                                               const Eigen::Vector3d& rates_rad_s);
 
+/// Whether body `a` is an ancestor of body `b` (its parent, the parent's parent, ...) in a tree
+/// of parent indices (-1 for top-level bodies, KinematicTree::parents()).
+[[nodiscard]] bool is_ancestor(const std::vector<int>& parent, int a, int b);
+
 /// The kinematic tree of a case: every body's world state at any time, parents before
 /// children. Throws InputError for an unknown parent or a cycle.
 class KinematicTree {

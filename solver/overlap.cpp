@@ -22,12 +22,6 @@ constexpr Eigen::Index kBlock = 256;
 /// far above the round-off of the poses (1e-16 of the distances travelled).
 constexpr double kStillFraction = 1e-9;
 
-bool is_ancestor(const std::vector<int>& parent, int a, int b) {
-  for (int p = parent[static_cast<std::size_t>(b)]; p >= 0; p = parent[static_cast<std::size_t>(p)])
-    if (p == a) return true;
-  return false;
-}
-
 /// The pairs not checked: ancestor and descendant, unless `check_attached`.
 std::vector<std::vector<bool>> attached_pairs(const std::vector<int>& parents, bool check_attached) {
   const std::size_t n = parents.size();

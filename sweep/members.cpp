@@ -214,24 +214,19 @@ std::vector<MemberStatus> write_table(const Plan& plan, const std::map<std::stri
         const std::vector<snapshot::FlightRow> flight_rows = snapshot::read_flight(flight.string());
         for (const snapshot::FlightRow& f : flight_rows) by_body[f.body].push_back(&f);
         for (const auto& [body, body_rows] : by_body) {
-          const double z0 = body_rows.front()->position.z();
-          const std::pair<const char*, double (*)(const snapshot::FlightRow&)> quantities[] = {
-              {"roll_deg", [](const snapshot::FlightRow& f) { return f.euler_deg.x(); }},
-              {"pitch_deg", [](const snapshot::FlightRow& f) { return f.euler_deg.y(); }},
-              {"nz", [](const snapshot::FlightRow& f) { return f.load_factor.z(); }},
-              {"z", [](const snapshot::FlightRow& f) { return f.position.z(); }}};
-          for (const auto& [name, value] : quantities) {
-            const bool height = std::string(name) == "z";
-            const std::string column = body + "." + (height ? std::string("dz") : std::string(name));
+          // The height is the CG's above where it started (dz); the angles and nz as written.
+          for (const std::string name : {"roll_deg", "pitch_deg", "nz", "z"}) {
+            const double base = name == "z" ? body_rows.front()->position.z() : 0.0;
+            const auto value = [&](const snapshot::FlightRow& f) { return *snapshot::flight_value(f, name) - base; };
+            const std::string column = body + "." + (name == "z" ? std::string("dz") : name);
             double lo = INFINITY, hi = -INFINITY;
             for (const snapshot::FlightRow* f : body_rows) {
-              const double v = value(*f) - (height ? z0 : 0.0);
-              lo = std::min(lo, v);
-              hi = std::max(hi, v);
+              lo = std::min(lo, value(*f));
+              hi = std::max(hi, value(*f));
             }
             row.loads[column + "_min"] = lo;
             row.loads[column + "_max"] = hi;
-            row.loads[column + "_end"] = value(*body_rows.back()) - (height ? z0 : 0.0);
+            row.loads[column + "_end"] = value(*body_rows.back());
             for (const char* suffix : {"_min", "_max", "_end"}) add_column(column + suffix);
           }
         }

@@ -227,10 +227,15 @@ std::vector<CutRow> read_cuts(const std::string& path) {
 }
 
 namespace {
+/// step, time, body, the state and load columns (common/curve_names), coupled.
 const std::vector<std::string>& flight_columns() {
-  static const std::vector<std::string> c{
-      "step", "time",     "body",      "x",       "y",  "z",  "vx", "vy", "vz", "qw", "qx", "qy", "qz", "p",      "q",
-      "r",    "roll_deg", "pitch_deg", "yaw_deg", "nx", "ny", "nz", "Fx", "Fy", "Fz", "L",  "M",  "N",  "coupled"};
+  static const std::vector<std::string> c = [] {
+    std::vector<std::string> all{"step", "time", "body"};
+    const std::vector<std::string>& values = flight_curve_columns();
+    all.insert(all.end(), values.begin(), values.end());
+    all.emplace_back("coupled");
+    return all;
+  }();
   return c;
 }
 }  // namespace

@@ -23,6 +23,7 @@
 
 #include "solver/case_file/case_parser.hpp"
 #include "solver/flight/rigid_body.hpp"
+#include "solver/free_flight.hpp"
 #include "solver/simulation.hpp"
 #include "solver/trim.hpp"
 #include "support/capture.hpp"
@@ -152,14 +153,7 @@ output: {section_loads: false}
   ASSERT_EQ(cap.rows.size(), 61U);
   const snapshot::FlightRow& first = cap.rows.front();
   const flight::MassProperties m{3.0, c.input.bodies[0].free.inertia};
-  auto state = [](const snapshot::FlightRow& r) {
-    flight::RigidBodyState st;
-    st.position = r.position;
-    st.velocity = r.velocity;
-    st.attitude = Eigen::Quaterniond(r.attitude(0), r.attitude(1), r.attitude(2), r.attitude(3));
-    st.rates = r.rates;
-    return st;
-  };
+  const auto state = solver::flight_state;
   const double e0 = flight::kinetic_energy(m, state(first)) - 0.5 * m.mass * first.velocity.squaredNorm();
   const Eigen::Vector3d h0 = flight::angular_momentum_world(m, state(first));
   const Eigen::Vector3d g(0.0, 0.0, -9.80665);
