@@ -92,6 +92,9 @@ void print_time(const solver::TimeSpec& t) {
              format_sig(t.dt * t.steps), case_file::word_of(case_file::kTimeStarts, t.start));
   if (t.start == solver::TimeSpec::Start::Steady) fmt::print(" ({} wake rows)", t.start_rows);
   fmt::print("\n");
+  if (t.coupling.iterations > 0)
+    fmt::print("        free-flight coupling sub-iterated: at most {} more solve(s) per step, to a change of {}\n",
+               t.coupling.iterations, format_sig(t.coupling.tolerance, 3));
 }
 
 void print_wake(const solver::SimulationInput& in, int trailing_edges, double core_radius) {

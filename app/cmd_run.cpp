@@ -26,6 +26,7 @@
 #include "solver/overlap.hpp"
 #include "solver/run_estimate.hpp"
 #include "solver/simulation.hpp"
+#include "solver/snapshot/diagnostics.hpp"
 #include "solver/snapshot/ownership.hpp"
 #include "solver/snapshot/run_dir.hpp"
 #include "solver/snapshot/tables.hpp"
@@ -133,6 +134,31 @@ void print_loads(const solver::Simulation& sim, const std::vector<double>& loads
                   format_fixed(value[label + ".CQ"], 6).c_str());
     std::printf("\n");
   }
+}
+
+/// The free-flight sub-iteration (time.coupling): solves per step and how far it converged. A
+/// step left above the tolerance is a warning, even with -q.
+void print_coupling(const solver::TimeSpec& time, const snapshot::RunSummary& summary, bool quiet) {
+  const auto at = [&](std::string_view key) {
+    const auto it = summary.diagnostics.find(std::string(key));
+    return it == summary.diagnostics.end() ? 0.0 : it->second;
+  };
+  namespace diagnostics = snapshot::diagnostics;
+  const double solves = at(diagnostics::kCouplingSolves);
+  if (time.coupling.iterations <= 0 || solves <= 0.0) return;
+  const double unconverged = at(diagnostics::kCouplingUnconverged);
+  const double worst = at(diagnostics::kCouplingMaxChange);
+  if (!quiet)
+    std::printf(
+        "free-flight coupling: %.0f solves over the sub-iterated steps, largest final change %s (tolerance %s)\n",
+        solves, format_sig(worst, 3).c_str(), format_sig(time.coupling.tolerance, 3).c_str());
+  if (unconverged > 0.0)
+    std::fprintf(stderr,
+                 "upanel: warning: the free-flight coupling did not converge at %.0f step(s) within %d pass(es): "
+                 "largest final change %s against time.coupling.tolerance %s (flight.csv, column change); a "
+                 "smaller time.dt, or more time.coupling.iterations\n",
+                 unconverged, time.coupling.iterations, format_sig(worst, 3).c_str(),
+                 format_sig(time.coupling.tolerance, 3).c_str());
 }
 
 }  // namespace
@@ -326,6 +352,7 @@ ExitCode cmd_run(const RunOptions& options) {
     for (const auto& [phase, s] : summary.phase_seconds) std::printf(", %s %.2f s", phase.c_str(), s);
     std::printf("\n");
   }
+  print_coupling(spec.input.time, summary, options.quiet);
   // The solver's matrices are not needed any more: the validation's steady solve, the frames
   // and the report run without them (the steady solve would otherwise hold a second set).
   owned_sim.reset();

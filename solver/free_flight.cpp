@@ -1,6 +1,7 @@
 #include "solver/free_flight.hpp"
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 
 #include "common/errors.hpp"
@@ -38,7 +39,8 @@ flight::RigidBodyState flight_state(const snapshot::FlightRow& row) {
   return s;
 }
 
-FreeFlight::FreeFlight(const std::vector<BodySpec>& bodies, double dt) : dt_(dt) {
+FreeFlight::FreeFlight(const std::vector<BodySpec>& bodies, double dt, const Eigen::Vector3d& freestream)
+    : dt_(dt), freestream_(freestream) {
   for (std::size_t i = 0; i < bodies.size(); ++i) {
     const BodySpec& spec = bodies[i];
     if (!spec.free.enabled) continue;
@@ -55,7 +57,14 @@ FreeFlight::FreeFlight(const std::vector<BodySpec>& bodies, double dt) : dt_(dt)
         {},
         false,
         false,
-        std::nullopt};
+        std::nullopt,
+        0.5 * std::max(spec.reference.chord, spec.reference.span),
+        spec.reference.velocity,
+        {},
+        0.0,
+        false,
+        {},
+        0.0};
     const Pose pose = pose_from_placement(spec.placement);
     b.state.attitude = Eigen::Quaterniond(pose.rotation).normalized();
     const Eigen::Vector3d arm = pose.rotation * f.cg;
@@ -108,23 +117,28 @@ void FreeFlight::coast(double t) {
   }
 }
 
+flight::Loads FreeFlight::raw_loads(const Body& b, const std::vector<Resultant>& resultants,
+                                    const std::vector<FrameState>& states, const std::vector<int>& parents) const {
+  // The loads on the free body and on every body whose chain of parents reaches it, carried
+  // to its CG: M_cg = M_o + (x_o - x_cg) x F.
+  Eigen::Vector3d force = Eigen::Vector3d::Zero(), moment = Eigen::Vector3d::Zero();
+  for (std::size_t j = 0; j < resultants.size(); ++j) {
+    if (static_cast<int>(j) != b.index && !is_ancestor(parents, b.index, static_cast<int>(j))) continue;
+    force += resultants[j].force;
+    moment += resultants[j].moment + (states[j].pose.translation - b.state.position).cross(resultants[j].force);
+  }
+  return flight::Loads{force, b.state.attitude.toRotationMatrix().transpose() * moment};
+}
+
 std::vector<snapshot::FlightRow> FreeFlight::record(int k, double t, const std::vector<Resultant>& resultants,
                                                     const std::vector<FrameState>& states,
-                                                    const std::vector<int>& parents, bool coupled) {
+                                                    const std::vector<int>& parents, bool coupled, int solves) {
   std::vector<snapshot::FlightRow> rows;
   for (Body& b : free_) {
-    // The loads on the free body and on every body whose chain of parents reaches it, carried
-    // to its CG: M_cg = M_o + (x_o - x_cg) x F.
-    Eigen::Vector3d force = Eigen::Vector3d::Zero(), moment = Eigen::Vector3d::Zero();
-    for (std::size_t j = 0; j < resultants.size(); ++j) {
-      if (static_cast<int>(j) != b.index && !is_ancestor(parents, b.index, static_cast<int>(j))) continue;
-      force += resultants[j].force;
-      moment += resultants[j].moment + (states[j].pose.translation - b.state.position).cross(resultants[j].force);
-    }
+    const flight::Loads raw = raw_loads(b, resultants, states, parents);
     const Eigen::Matrix3d r = b.state.attitude.toRotationMatrix();
     b.aero_prev = b.aero;
     b.have_prev = b.have_aero && coupled;
-    const flight::Loads raw{force, r.transpose() * moment};
     b.aero = corrected(b, raw, b.state, b.last);
     b.have_aero = coupled;
     b.last = b.state;
@@ -139,28 +153,66 @@ std::vector<snapshot::FlightRow> FreeFlight::record(int k, double t, const std::
         Eigen::Vector4d(b.state.attitude.w(), b.state.attitude.x(), b.state.attitude.y(), b.state.attitude.z());
     row.rates = b.state.rates;
     row.euler_deg = flight::euler_angles_rad(b.state.attitude) * (180.0 / M_PI);
-    row.load_factor = flight::load_factor(b.dynamics.mass_properties(), b.state, force + r * b.thrust_force);
+    row.load_factor = flight::load_factor(b.dynamics.mass_properties(), b.state, raw.force + r * b.thrust_force);
     row.force = raw.force;
     row.moment = raw.moment;
     row.coupled = coupled;
+    row.solves = solves;
+    row.change = b.change;
+    b.change = 0.0;
     rows.push_back(std::move(row));
   }
   return rows;
+}
+
+flight::RigidBodyState FreeFlight::moved(const Body& b, const flight::RigidBodyState& from, double t, double dt,
+                                         const flight::Loads& base, const flight::Loads& slope) const {
+  const flight::LoadsFunction loads = [&](double ts, const flight::RigidBodyState& s) {
+    const double x = (ts - t) / dt;
+    flight::Loads l;
+    l.force = base.force + x * slope.force + s.attitude.toRotationMatrix() * b.thrust_force;
+    l.moment = base.moment + x * slope.moment + b.thrust_moment;
+    return l;
+  };
+  return b.dynamics.step(t, dt, from, loads);
 }
 
 void FreeFlight::advance(double t, double dt) {
   for (Body& b : free_) {
     const flight::Loads a = b.have_aero ? b.aero : flight::Loads{};
     const flight::Loads a0 = b.have_prev ? b.aero_prev : a;
-    const flight::LoadsFunction loads = [&](double ts, const flight::RigidBodyState& s) {
-      const double x = (ts - t) / dt;
-      flight::Loads l;
-      l.force = a.force + x * (a.force - a0.force) + s.attitude.toRotationMatrix() * b.thrust_force;
-      l.moment = a.moment + x * (a.moment - a0.moment) + b.thrust_moment;
-      return l;
-    };
-    b.state = b.dynamics.step(t, dt, b.state, loads);
+    b.start = b.state;
+    b.start_time = t;
+    b.advanced_coupled = b.have_aero;
+    b.state = moved(b, b.state, t, dt, a, flight::Loads{a.force - a0.force, a.moment - a0.moment});
   }
+}
+
+bool FreeFlight::can_correct() const {
+  if (free_.empty() || !(dt_ > 0.0)) return false;
+  for (const Body& b : free_)
+    if (!b.advanced_coupled) return false;
+  return true;
+}
+
+double FreeFlight::correct(const std::vector<Resultant>& resultants, const std::vector<FrameState>& states,
+                           const std::vector<int>& parents) {
+  double worst = 0.0;
+  for (Body& b : free_) {
+    const flight::Loads end = corrected(b, raw_loads(b, resultants, states, parents), b.state, b.last);
+    b.candidate = moved(b, b.start, b.start_time, dt_, b.aero,
+                        flight::Loads{end.force - b.aero.force, end.moment - b.aero.moment});
+    const double airspeed = std::max((b.state.velocity - freestream_).norm(), b.ref_speed);
+    const double dv = (b.candidate.velocity - b.state.velocity).norm();
+    const double dw = (b.candidate.rates - b.state.rates).norm() * b.length;
+    b.change = std::max(dv, dw) / (airspeed > 0.0 ? airspeed : 1.0);
+    worst = std::max(worst, b.change);
+  }
+  return worst;
+}
+
+void FreeFlight::accept_correction() {
+  for (Body& b : free_) b.state = b.candidate;
 }
 
 std::string FreeFlight::diverged() const {

@@ -70,6 +70,12 @@ class BodySystem {
   /// added to phase_seconds["factorisation"].
   LinearSolveSummary solve(const BodySet& bodies, const Eigen::VectorXd& rhs, const Eigen::VectorXd& guess,
                            Eigen::VectorXd& mu, std::map<std::string, double>& phase_seconds);
+  /// Factorises the preconditioner (the body blocks) again from the current matrix, as a slow
+  /// GMRES solve would.
+  void refactorise_preconditioner(const BodySet& bodies) {
+    factorise_blocks(bodies);
+    ++factorisations_;
+  }
   /// Dense LU factorisations so far (the full matrix and, when refactorised, the body blocks).
   [[nodiscard]] int factorisations() const { return factorisations_; }
 

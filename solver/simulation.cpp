@@ -80,7 +80,7 @@ Simulation::Simulation(SimulationInput spec) : spec_(std::move(spec)), state_(st
   if (spec_.bodies.empty()) throw InputError(InputProblem{spec_.source_file, 0, 0, "bodies", "no bodies defined"});
   State& st = *state_;
   st.tree = std::make_unique<KinematicTree>(spec_.bodies);
-  st.flight = std::make_unique<FreeFlight>(spec_.bodies, spec_.time.unsteady ? spec_.time.dt : 0.0);
+  st.flight = std::make_unique<FreeFlight>(spec_.bodies, spec_.time.unsteady ? spec_.time.dt : 0.0, spec_.freestream);
   st.flight->place(*st.tree);
   for (std::size_t b = 0; b < spec_.bodies.size(); ++b)
     if (spec_.bodies[b].free.enabled && (!spec_.time.unsteady || !spec_.bodies[b].parent.empty()))
@@ -344,6 +344,23 @@ class Stepper {
 
  private:
   void solve(int fold_rows, int k);
+  /// Steps 1-4 of step k from the placement on (the wake has moved): the bodies placed, the new
+  /// wake row, the solve and the loads. False when the bodies overlap (the step is not
+  /// reported); a numerical failure leaves failed() set.
+  bool solve_placed(int k, StepLoads& loads);
+  /// The state a step starts its solve from (after the wake's convection).
+  struct Unsolved {
+    WakeSet wakes;
+    Eigen::VectorXd mu;
+    double speed_scale = 0.0;
+    std::map<std::string, double> diagnostics;
+    int factorisations = 0;
+  };
+  /// The free-flight corrector on step k solved into `loads` (solver/free_flight.hpp): with
+  /// `before`, the step is solved again from it where the corrector puts the free bodies while
+  /// time.coupling asks for it. `solves`: how many times the step was solved. False as
+  /// solve_placed().
+  bool couple(int k, const Unsolved* before, StepLoads& loads, int& solves);
   /// The bodies placed at step k and the wake rows folded into the system then: the newest
   /// rows depend on the placement alone (shed, or the steady start's wake at step 0).
   [[nodiscard]] BodySystem::Placement placement_at(int k) const;
@@ -472,15 +489,12 @@ snapshot::Snapshot Stepper::make_snapshot(int k, double t) const {
   return snap;
 }
 
-StepResult Stepper::step(int k) {
+bool Stepper::solve_placed(int k, StepLoads& loads) {
   const bool unsteady = spec_.time.unsteady;
   const double dt = unsteady ? spec_.time.dt : 0.0;
   const double t = unsteady ? k * dt : 0.0;
   const bool steady_solution = !unsteady || k == 0;
   Clock::time_point t0 = Clock::now();
-
-  // 1. The wake moves with last step's velocities (eq. 14), the bodies to their new placement.
-  if (!steady_solution && k > 1 - (spec_.time.start == TimeSpec::Start::Steady ? 1 : 0)) st_.wakes.convect(dt);
   st_.bodies.place(t, *st_.tree, spec_.freestream);
   // Bodies the prescribed motions drive into each other: the step would be solved for bodies
   // inside each other, which means nothing (and fails the linear solve or the rollup some steps
@@ -490,7 +504,7 @@ StepResult Stepper::step(int k) {
     for (const BodyRuntime& rt : st_.bodies.bodies) names.push_back(rt.spec.name);
     fail(describe_overlap(*o, names, t, k), snapshot::RunStatus::Collision);
     summary_.phase_seconds["geometry"] += seconds_since(t0);
-    return {};
+    return false;
   }
   if (!steady_solution)
     summary_.diagnostics[std::string(diagnostics::kPointsKeptOutside)] +=
@@ -512,26 +526,82 @@ StepResult Stepper::step(int k) {
   // 3. The doublet strengths (eq. 13) with the Kutta condition on the newest rows.
   solve(fold_rows, k);
   st_.wakes.prev_fold_rows = fold_rows;
+  if (failed_) return true;
+
+  // 4. Pressures and loads (eqs. 15-17).
+  t0 = Clock::now();
+  const LoadsInput in{st_.bodies,
+                      st_.wakes.sheets,
+                      st_.mu,
+                      st_.have_prev ? &st_.mu_prev : nullptr,
+                      st_.frozen.velocity,
+                      st_.frozen.rate,
+                      st_.wakes.drop_rate,
+                      spec_.freestream,
+                      steady_solution ? 0.0 : dt,
+                      spec_.section_loads,
+                      st_.probe_panel,
+                      chordwise_step(k) ? &spec_.chordwise.stations : nullptr};
+  loads = compute_loads(in, summary_.diagnostics);
+  summary_.phase_seconds["pressure"] += seconds_since(t0);
+  return true;
+}
+
+bool Stepper::couple(int k, const Unsolved* before, StepLoads& loads, int& solves) {
+  solves = 1;
+  FreeFlight& free = *st_.flight;
+  if (failed_ || !free.can_correct()) return true;
+  const TimeSpec::Coupling& c = spec_.time.coupling;
+  double change = free.correct(loads.resultants, st_.bodies.states, st_.tree->parents());
+  int factorisations = st_.system->factorisations();
+  while (before != nullptr && change > c.tolerance && solves <= c.iterations) {
+    factorisations = st_.system->factorisations();
+    free.accept_correction();
+    free.place(*st_.tree);
+    st_.wakes = before->wakes;
+    st_.mu = before->mu;
+    st_.bodies.speed_scale = before->speed_scale;
+    summary_.diagnostics = before->diagnostics;
+    if (!solve_placed(k, loads)) return false;
+    ++solves;
+    if (failed_) return true;
+    change = free.correct(loads.resultants, st_.bodies.states, st_.tree->parents());
+  }
+  // A preconditioner refactorised at a placement the step then left would be one no resume can
+  // rebuild (flight.csv records the placement solved last): factorise it there.
+  if (solves > 1 && factorisations > before->factorisations && st_.system->factorisations() == factorisations)
+    st_.system->refactorise_preconditioner(st_.bodies);
+  if (c.iterations > 0) {
+    summary_.diagnostics[std::string(diagnostics::kCouplingSolves)] += solves;
+    double& worst = summary_.diagnostics[std::string(diagnostics::kCouplingMaxChange)];
+    worst = std::max(worst, change);
+    summary_.diagnostics[std::string(diagnostics::kCouplingUnconverged)] += change > c.tolerance ? 1.0 : 0.0;
+  }
+  return true;
+}
+
+StepResult Stepper::step(int k) {
+  const bool unsteady = spec_.time.unsteady;
+  const double dt = unsteady ? spec_.time.dt : 0.0;
+  const double t = unsteady ? k * dt : 0.0;
+  const bool steady_solution = !unsteady || k == 0;
+  Clock::time_point t0 = Clock::now();
+
+  // 1. The wake moves with last step's velocities (eq. 14), the bodies to their new placement.
+  if (!steady_solution && k > 1 - (spec_.time.start == TimeSpec::Start::Steady ? 1 : 0)) st_.wakes.convect(dt);
+  summary_.phase_seconds["geometry"] += seconds_since(t0);
+  // What the solve changes that depends on where the bodies are, kept to solve the step again
+  // where the free-flight corrector puts them.
+  std::optional<Unsolved> unsolved;
+  if (spec_.time.coupling.iterations > 0 && st_.flight->can_correct())
+    unsolved = Unsolved{st_.wakes, st_.mu, st_.bodies.speed_scale, summary_.diagnostics, st_.system->factorisations()};
+  StepLoads loads;
+  if (!solve_placed(k, loads)) return {};
+  int solves = 1;
+  if (!st_.flight->empty() && !couple(k, unsolved ? &*unsolved : nullptr, loads, solves)) return {};
 
   StepResult out;
-  StepLoads loads;
   if (!failed_) {
-    // 4. Pressures and loads (eqs. 15-17), Kelvin's theorem (eq. 9), the rollup velocities.
-    t0 = Clock::now();
-    const LoadsInput in{st_.bodies,
-                        st_.wakes.sheets,
-                        st_.mu,
-                        st_.have_prev ? &st_.mu_prev : nullptr,
-                        st_.frozen.velocity,
-                        st_.frozen.rate,
-                        st_.wakes.drop_rate,
-                        spec_.freestream,
-                        steady_solution ? 0.0 : dt,
-                        spec_.section_loads,
-                        st_.probe_panel,
-                        chordwise_step(k) ? &spec_.chordwise.stations : nullptr};
-    loads = compute_loads(in, summary_.diagnostics);
-    summary_.phase_seconds["pressure"] += seconds_since(t0);
     out.loads = std::move(loads.loads);
     out.sections = std::move(loads.sections);
     out.probes = std::move(loads.probes);
@@ -571,7 +641,7 @@ StepResult Stepper::step(int k) {
       // The first step of an impulsive start carries the impulse that sets the flow going
       // (dmu/dt = mu/dt from rest), not a load the body would feel in flight.
       const bool coupled = !(spec_.time.start == TimeSpec::Start::Impulsive && k == 1);
-      out.flight = st_.flight->record(k, t, loads.resultants, st_.bodies.states, st_.tree->parents(), coupled);
+      out.flight = st_.flight->record(k, t, loads.resultants, st_.bodies.states, st_.tree->parents(), coupled, solves);
       st_.flight->advance(t, dt);
       st_.flight->place(*st_.tree);
       if (const std::string why = st_.flight->diverged(); !why.empty()) fail(why);

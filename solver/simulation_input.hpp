@@ -214,6 +214,13 @@ struct TimeSpec {
   enum class Start { Impulsive, Steady };
   Start start = Start::Impulsive;
   int start_rows = 20;  ///< wake rows of the steady start (the last one extends to steady_wake_length)
+  /// Sub-iteration of the free-flight coupling (solver/free_flight.hpp): each step is solved
+  /// again where the corrector puts the free bodies, at most `iterations` times, until the
+  /// corrector's change falls to `tolerance`. 0: the explicit coupling, one solve per step.
+  struct Coupling {
+    int iterations = 0;
+    double tolerance = 1e-6;
+  } coupling;
 };
 
 /// Free-wake options (paper eqs. 8, 14 and the vortex core).

@@ -148,11 +148,12 @@ BodyInput read_body(Diagnostics& d, const Item& it, const fs::path& base_dir, YA
   return body;
 }
 
-void read_time(Diagnostics& d, const Item& it, TimeSpec& t, YAML::Node echo) {
+/// Returns where `coupling` is, when given (it needs a free body).
+std::optional<Item> read_time(Diagnostics& d, const Item& it, TimeSpec& t, YAML::Node echo) {
   t.unsteady = true;
   MapView m(d, it, echo);
-  m.check_keys({"dt", "steps", "end_time", "start", "start_rows"});
-  if (!m.valid()) return;
+  m.check_keys({"dt", "steps", "end_time", "start", "start_rows", "coupling"});
+  if (!m.valid()) return std::nullopt;
   const std::optional<double> dt = m.required_number("dt", {0.0, kMaxTime, true, false, "s", kTimeWhy});
   t.dt = dt.value_or(0.0);
   const std::optional<Item> steps = m.get("steps");
@@ -183,6 +184,30 @@ void read_time(Diagnostics& d, const Item& it, TimeSpec& t, YAML::Node echo) {
   }
   t.start = m.choice_or("start", kTimeStarts, t.start);
   t.start_rows = m.int_or("start_rows", t.start_rows, 1);
+  if (const std::optional<Item> coupling = m.get("coupling")) {
+    m.consume("coupling");
+    MapView cm(d, *coupling, m.echo_child("coupling"));
+    cm.flow();
+    cm.check_keys({"iterations", "tolerance"});
+    if (cm.valid()) {
+      // Each iteration is one more solve of the step: beyond a few, a step that has not
+      // converged needs a smaller dt, not more passes.
+      constexpr int kMaxCouplingIterations = 100;
+      t.coupling.iterations = cm.int_or("iterations", t.coupling.iterations, 0);
+      if (const std::optional<Item> n = cm.get("iterations"); n && t.coupling.iterations > kMaxCouplingIterations) {
+        d.report(n->mark, n->field,
+                 "got " + n->node.Scalar() + ", expected at most " + std::to_string(kMaxCouplingIterations) +
+                     " (each is one more solve of the step; a step that does not converge in a few needs a "
+                     "smaller dt)");
+        t.coupling.iterations = 0;
+      }
+      t.coupling.tolerance = cm.number_or(
+          "tolerance", t.coupling.tolerance,
+          {0.0, 1.0, true, true, "", "the change is relative to the airspeed: 1 or more would accept any first guess"});
+    }
+    return coupling;
+  }
+  return std::nullopt;
 }
 
 void read_solver(Diagnostics& d, const Item& it, SolverOptions& s, YAML::Node echo) {
@@ -654,7 +679,14 @@ CaseInput read_case(Diagnostics& d, const Item& root, const fs::path& base_dir, 
   if (const std::optional<Item> b = m.require("bodies")) read_bodies(d, *b, base_dir, in, m.echo_child("bodies"));
   const std::optional<Item> s = m.get("solver");
   read_solver(d, s ? *s : absent(root, "solver"), spec.input.solver, m.echo_child("solver"));
-  if (const std::optional<Item> t = m.get("time")) read_time(d, *t, spec.input.time, m.echo_child("time"));
+  if (const std::optional<Item> t = m.get("time")) {
+    const std::optional<Item> coupling = read_time(d, *t, spec.input.time, m.echo_child("time"));
+    const bool any_free = std::any_of(in.bodies.begin(), in.bodies.end(), [](const BodyInput& b) { return b.free; });
+    if (coupling && !any_free)
+      d.report(coupling->mark, coupling->field,
+               "the sub-iteration of the free-flight coupling needs a free body (motion.free); no body of this case "
+               "is free");
+  }
   const std::optional<Item> w = m.get("wake");
   read_wake(d, w ? *w : absent(root, "wake"), spec.input.wake, m.echo_child("wake"));
   const std::optional<Item> o = m.get("output");

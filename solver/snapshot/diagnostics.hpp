@@ -26,6 +26,12 @@ inline constexpr std::string_view kPointsKeptOutside = "wake.points_kept_outside
 /// Far-wake row pairs left unmerged because they were next to a body.
 inline constexpr std::string_view kMergesSkippedNearBodies = "wake.merges_skipped_near_bodies";
 
+/// The free-flight sub-iteration (time.coupling): solves over the run, the largest corrector
+/// change a step ended with, and the steps that ended above the tolerance.
+inline constexpr std::string_view kCouplingSolves = "flight.coupling_solves";
+inline constexpr std::string_view kCouplingMaxChange = "flight.coupling_max_change";
+inline constexpr std::string_view kCouplingUnconverged = "flight.coupling_unconverged_steps";
+
 /// "BODY.CDi_trefftz": the Trefftz-plane induced drag coefficient of a body's wake.
 [[nodiscard]] inline std::string trefftz_key(const std::string& body) { return body + ".CDi_trefftz"; }
 inline constexpr std::string_view kTrefftzSuffix = ".CDi_trefftz";
@@ -58,6 +64,15 @@ struct Description {
        "Wake points the rollup carried into a body, put back just outside it."},
       {kMergesSkippedNearBodies, "Far-wake merges skipped near bodies", "count",
        "Row pairs of wake.merge_after left as shed because they were within 3 panel sizes of a body."},
+      {kCouplingSolves, "Free-flight coupling: solves (total)", "count",
+       "Solves of the body system over the run with the sub-iterated free-flight coupling (time.coupling): one "
+       "per step plus one per corrector pass."},
+      {kCouplingMaxChange, "Free-flight coupling: final change (largest)", "relative",
+       "The corrector's last change of a free body's state at a step, relative to its airspeed; largest over "
+       "the run."},
+      {kCouplingUnconverged, "Free-flight coupling: steps not converged", "count",
+       "Steps whose corrector change was still above time.coupling.tolerance after time.coupling.iterations "
+       "passes."},
   };
   return list;
 }

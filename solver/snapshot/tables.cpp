@@ -227,17 +227,19 @@ std::vector<CutRow> read_cuts(const std::string& path) {
 }
 
 namespace {
-/// step, time, body, the state and load columns (common/curve_names), coupled.
+/// step, time, body, the state and load columns (common/curve_names), coupled, solves, change.
 const std::vector<std::string>& flight_columns() {
   static const std::vector<std::string> c = [] {
     std::vector<std::string> all{"step", "time", "body"};
     const std::vector<std::string>& values = flight_curve_columns();
     all.insert(all.end(), values.begin(), values.end());
-    all.emplace_back("coupled");
+    all.insert(all.end(), {"coupled", "solves", "change"});
     return all;
   }();
   return c;
 }
+/// The coupling's report (solves, change) may be missing: it is not needed to resume.
+bool flight_optional(std::size_t k) { return k + 2 >= flight_columns().size(); }
 }  // namespace
 
 void append_flight(RunDirectoryWriter& writer, const std::vector<FlightRow>& rows) {
@@ -251,13 +253,15 @@ void append_flight(RunDirectoryWriter& writer, const std::vector<FlightRow>& row
     for (const Eigen::Vector3d* v : {&r.rates, &r.euler_deg, &r.load_factor, &r.force, &r.moment})
       for (int k = 0; k < 3; ++k) c.push_back(format_exact((*v)(k)));
     c.push_back(r.coupled ? "1" : "0");
+    c.push_back(std::to_string(r.solves));
+    c.push_back(format_exact(r.change));
     cells.push_back(std::move(c));
   }
   writer.append_table(kFlightFile, flight_columns(), cells);
 }
 
 std::vector<FlightRow> read_flight(const std::string& path) {
-  return read_table<FlightRow>(path, flight_columns(), kAllRequired,
+  return read_table<FlightRow>(path, flight_columns(), flight_optional,
                                [&](const CsvTable& csv, const CsvRow& f, const std::vector<int>& at) {
                                  FlightRow r;
                                  r.step = static_cast<int>(csv.number(f, at[0]));
@@ -275,7 +279,10 @@ std::vector<FlightRow> read_flight(const std::string& path) {
                                  vec3(r.load_factor);
                                  vec3(r.force);
                                  vec3(r.moment);
-                                 r.coupled = csv.number(f, at[k]) != 0.0;
+                                 r.coupled = csv.number(f, at[k++]) != 0.0;
+                                 if (at[k] >= 0) r.solves = static_cast<int>(csv.number(f, at[k]));
+                                 ++k;
+                                 if (at[k] >= 0) r.change = csv.number(f, at[k]);
                                  return r;
                                });
 }

@@ -76,6 +76,12 @@ struct FlightRow {
   /// Whether these loads drive the motion (0 on the first step of an impulsive start, whose
   /// pressures carry the impulse that sets the flow going).
   bool coupled = true;
+  /// How many times the step was solved: 1, or more with sub-iteration (time.coupling).
+  int solves = 1;
+  /// The corrector's last change of this body's state at this step (solver/free_flight.hpp,
+  /// FreeFlight::correct), without dimension; 0 where there is no corrector (the first coupled
+  /// step). Below time.coupling.tolerance when the sub-iteration converged.
+  double change = 0.0;
 };
 
 /// Appends rows to the run's flight.csv.

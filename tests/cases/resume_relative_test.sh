@@ -109,6 +109,16 @@ if "$upanel" run "$case_file" --out "$ref" -q >/dev/null 2>"$work/ref_free.err";
 else
   bad "free: uninterrupted run failed"; cat "$work/ref_free.err"
 fi
+# Sub-iterated (time.coupling): each step is solved again where the corrector puts the body,
+# and a resumed run repeats the passes too.
+iterate=(--set time.coupling.iterations=3 --set time.coupling.tolerance=1e-9)
+ref="$work/ref_free_iterated"
+if "$upanel" run "$case_file" --out "$ref" -q "${iterate[@]}" >/dev/null 2>"$work/ref_free_iterated.err"; then
+  ok "free, sub-iterated: uninterrupted run"
+  kill_and_resume "kill_free_iterated_18" "$ref" 18 "${iterate[@]}"
+else
+  bad "free, sub-iterated: uninterrupted run failed"; cat "$work/ref_free_iterated.err"
+fi
 
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]

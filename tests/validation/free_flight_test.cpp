@@ -82,28 +82,37 @@ TEST(FreeFlightRoll, SubsidenceTimeFromTheCodesOwnRollDamping) {
   ASSERT_LT(l_p, 0.0) << "a roll must be damped";
   const double tau_predicted = ixx / -l_p;
 
+  // Least-squares slope of ln p against t, and how far the held degrees of freedom moved.
+  struct Fit {
+    double tau = 0.0, held = 0.0;
+    int n = 0;
+  };
+  const auto fit = [&](const std::vector<snapshot::FlightRow>& rows) {
+    double st = 0.0, sl = 0.0, stt = 0.0, stl = 0.0;
+    Fit f;
+    for (const snapshot::FlightRow& r : rows) {
+      f.held =
+          std::max({f.held, std::abs(r.rates.y()), std::abs(r.rates.z()), (r.velocity - wing.motion.velocity).norm()});
+      if (r.time < kFitStart) continue;
+      EXPECT_GT(r.rates.x(), 0.0);
+      const double l = std::log(r.rates.x());
+      st += r.time;
+      sl += l;
+      stt += r.time * r.time;
+      stl += r.time * l;
+      ++f.n;
+    }
+    f.tau = -(f.n * stt - st * st) / (f.n * stl - st * sl);
+    return f;
+  };
   solver::Simulation sim(free_case.input);
   FlightCapture cap;
   const snapshot::RunSummary s = sim.run({&cap});
   ASSERT_EQ(s.status, snapshot::RunStatus::Completed) << s.message;
-  // Least-squares slope of ln p against t.
-  double st = 0.0, sl = 0.0, stt = 0.0, stl = 0.0;
-  int n = 0;
-  double held = 0.0;
-  for (const snapshot::FlightRow& r : cap.rows) {
-    held = std::max({held, std::abs(r.rates.y()), std::abs(r.rates.z()), (r.velocity - wing.motion.velocity).norm()});
-    if (r.time < kFitStart) continue;
-    ASSERT_GT(r.rates.x(), 0.0);
-    const double l = std::log(r.rates.x());
-    st += r.time;
-    sl += l;
-    stt += r.time * r.time;
-    stl += r.time * l;
-    ++n;
-  }
-  ASSERT_GT(n, 50);
-  const double slope = (n * stl - st * sl) / (n * stt - st * st);
-  const double tau = -1.0 / slope;
+  const Fit f = fit(cap.rows);
+  ASSERT_GT(f.n, 50);
+  const double tau = f.tau, held = f.held;
+  const int n = f.n;
   const double err = std::abs(tau - tau_predicted) / tau_predicted;
   std::printf(
       "[measured] roll subsidence: L_p = %.3f N m s (steady roll at %.2f deg/s), I_xx = %g kg m^2, tau predicted "
@@ -111,6 +120,29 @@ TEST(FreeFlightRoll, SubsidenceTimeFromTheCodesOwnRollDamping) {
       "rates and velocity moved by at most %.1e\n",
       l_p, p0 * 180.0 / kPi, ixx, tau_predicted, tau, kFitStart, n, 100.0 * err, 100.0 * kTauRelTol, held);
   EXPECT_LE(err, kTauRelTol);
+  // The explicit coupling's own error at lambda dt = -0.02 is what the corrector's change
+  // estimates; sub-iterated to 1e-9, tau moves by less than the fit's resolution.
+  double explicit_change = 0.0;
+  for (const snapshot::FlightRow& r : cap.rows) explicit_change = std::max(explicit_change, r.change);
+  solver::SimulationInput iterated = free_case.input;
+  iterated.time.coupling.iterations = 5;
+  iterated.time.coupling.tolerance = 1e-9;
+  solver::Simulation sim_iterated(iterated);
+  FlightCapture cap_iterated;
+  const snapshot::RunSummary si = sim_iterated.run({&cap_iterated});
+  ASSERT_EQ(si.status, snapshot::RunStatus::Completed) << si.message;
+  const Fit fi = fit(cap_iterated.rows);
+  int most = 0;
+  for (const snapshot::FlightRow& r : cap_iterated.rows) most = std::max(most, r.solves);
+  std::printf(
+      "[measured] the explicit coupling's largest corrector change %.1e; sub-iterated to 1e-9: tau %.4f s "
+      "(%.2e from the explicit), %g solves for %zu steps, at most %d in one, final change at most %.1e\n",
+      explicit_change, fi.tau, std::abs(fi.tau - tau) / tau, si.diagnostics.at("flight.coupling_solves"),
+      cap_iterated.rows.size(), most, si.diagnostics.at("flight.coupling_max_change"));
+  EXPECT_LE(std::abs(fi.tau - tau) / tau, 1e-3);
+  EXPECT_LE(si.diagnostics.at("flight.coupling_max_change"), 1e-9);
+  EXPECT_EQ(si.diagnostics.at("flight.coupling_unconverged_steps"), 0.0);
+  EXPECT_LE(explicit_change, 1e-3);
   EXPECT_EQ(held, 0.0) << "the degrees of freedom held must keep their rates exactly";
 }
 
@@ -348,9 +380,11 @@ struct SphereRun {
   snapshot::RunSummary summary;
   solver::FreeFlightSpec spec;
   std::pair<Eigen::Matrix3d, Eigen::Matrix3d> apparent;  ///< what the coupling corrects for
+  std::vector<snapshot::FlightRow> rows;
 };
 
-SphereRun push_sphere(double mass, bool apparent_mass) {
+/// `coupling`: time.coupling's iterations (0: the explicit coupling).
+SphereRun push_sphere(double mass, bool apparent_mass, int coupling = 0) {
   const std::string text = R"(
 name: pushed_sphere
 reference: {density: 1.225, velocity: 1}
@@ -367,7 +401,10 @@ bodies:
         apparent_mass: )" + (apparent_mass ? "true" : "false") +
                            R"(
     geometry: {type: sphere, radius: 0.5, axial_panels: 24, azimuthal_panels: 48}
-time: {dt: 0.02, steps: 40, start: steady}
+time: {dt: 0.02, steps: 40, start: steady)" +
+                           (coupling > 0 ? ", coupling: {iterations: " + std::to_string(coupling) + ", tolerance: 1e-9}"
+                                         : std::string()) +
+                           R"(}
 output: {section_loads: false}
 )";
   const case_file::CaseFile c = case_file::parse_case(text, "pushed_sphere.yaml");
@@ -377,6 +414,7 @@ output: {section_loads: false}
   out.apparent = sim.apparent_mass(0);
   out.summary = sim.run({&cap});
   out.spec = c.input.bodies[0].free;
+  out.rows = cap.rows;
   if (cap.rows.size() > 20) {
     const snapshot::FlightRow& a = cap.rows[cap.rows.size() - 11];
     const snapshot::FlightRow& b = cap.rows.back();
@@ -422,6 +460,54 @@ TEST(FreeFlightSphere, ThrustAcceleratesTheMassPlusHalfTheDisplacedFluid) {
   EXPECT_EQ(plain.summary.status, snapshot::RunStatus::NumericalFailure);
   EXPECT_NE(plain.summary.message.find("free body 'ball': the flight state diverged"), std::string::npos);
   EXPECT_GT(plain.summary.steps_completed, 1);
+}
+
+/// Sub-iterated (time.coupling), the coupling converges to the trapezoidal rule, whose fixed
+/// point takes the fluid's reaction at the step's own acceleration: a sphere as heavy as its
+/// apparent mass (m = rho V / 2), which the plain explicit coupling cannot carry, then
+/// accelerates at T / (m + rho V / 2) without the apparent-mass correction. Each pass shrinks
+/// the change by about A / 2m = 1/2 here. With the correction on, the light sphere
+/// (m = rho V / 20) converges in a few passes.
+TEST(FreeFlightSphere, SubIterationCarriesTheFluidsReactionWithoutTheCorrection) {
+  const double displaced = 4.0 / 3.0 * kPi * 0.125;
+  const double apparent = 0.5 * 1.225 * displaced;
+  constexpr double kTolerance = 1e-9;  // time.coupling.tolerance of push_sphere
+  const SphereRun plain = push_sphere(apparent, false);
+  std::printf("[measured] sphere of m = rho V / 2 without correction, explicit: %s after %d steps\n",
+              snapshot::to_string(plain.summary.status).c_str(), plain.summary.steps_completed);
+  EXPECT_EQ(plain.summary.status, snapshot::RunStatus::NumericalFailure);
+  struct Variant {
+    double mass;
+    bool correction;
+    double most_solves;  ///< the bound on a step's solves the contraction implies
+  };
+  for (const Variant& v : {Variant{apparent, false, 40.0}, Variant{0.1 * apparent, true, 6.0}}) {
+    const SphereRun run = push_sphere(v.mass, v.correction, 60);
+    ASSERT_EQ(run.summary.status, snapshot::RunStatus::Completed) << run.summary.message;
+    const double exact = 1.0 / (v.mass + apparent);
+    const double err = std::abs(run.acceleration - exact) / exact;
+    int most = 0;
+    double worst = 0.0, solves = 0.0;
+    for (const snapshot::FlightRow& r : run.rows) {
+      if (r.step == 0) continue;  // nothing to correct: no interval before it
+      most = std::max(most, r.solves);
+      worst = std::max(worst, r.change);
+      solves += r.solves;
+    }
+    const auto& d = run.summary.diagnostics;
+    std::printf(
+        "[measured] sphere of %.4f kg, correction %s, sub-iterated: a = %.5f m/s^2 against T / (m + rho V/2) = "
+        "%.5f, error %.2f %% (tolerance %.0f %%); %.1f solves per step, at most %d, final change at most %.1e "
+        "(tolerance %.0e), %g steps not converged\n",
+        v.mass, v.correction ? "on" : "off", run.acceleration, exact, 100.0 * err, 100.0 * kSphereAccelRelTol,
+        solves / (static_cast<double>(run.rows.size()) - 1.0), most, worst, kTolerance,
+        d.count("flight.coupling_unconverged_steps") ? d.at("flight.coupling_unconverged_steps") : 0.0);
+    EXPECT_LE(err, kSphereAccelRelTol);
+    EXPECT_LE(worst, kTolerance);
+    EXPECT_LE(most, v.most_solves);
+    EXPECT_EQ(d.at("flight.coupling_unconverged_steps"), 0.0);
+    EXPECT_LE(d.at("flight.coupling_max_change"), kTolerance);
+  }
 }
 
 }  // namespace

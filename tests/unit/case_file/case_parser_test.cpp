@@ -1977,6 +1977,22 @@ bodies:
   EXPECT_TRUE(f.enabled);
   EXPECT_EQ(f.inertia(0, 2), -0.1) << "the tensor carries the product of inertia with its minus sign";
   EXPECT_EQ(f.gravity, 9.80665);
+  EXPECT_EQ(ok.input.time.coupling.iterations, 0) << "the explicit coupling unless asked";
+
+  // The sub-iteration: its two keys, their ranges, and a free body to couple.
+  const case_file::CaseFile iterated = parse(steady + "time: {dt: 0.1, steps: 2, coupling: {iterations: 4}}\n");
+  EXPECT_EQ(iterated.input.time.coupling.iterations, 4);
+  EXPECT_EQ(iterated.input.time.coupling.tolerance, 1e-6);
+  const std::vector<InputProblem> bad =
+      problems_of(steady + "time: {dt: 0.1, steps: 2, coupling: {iterations: 101, tolerance: 1, passes: 2}}\n");
+  find_problem(bad, "time.coupling.iterations", "got 101, expected at most 100");
+  find_problem(bad, "time.coupling.tolerance", "got 1, expected < 1");
+  find_problem(bad, "time.coupling.passes", "unknown key 'passes'");
+  EXPECT_EQ(bad.size(), 3u) << dump(bad);
+  const std::vector<InputProblem> none =
+      problems_of(kSphere + "time: {dt: 0.1, steps: 2, coupling: {iterations: 2}}\n");
+  find_problem(none, "time.coupling", "needs a free body (motion.free); no body of this case is free");
+  EXPECT_EQ(none.size(), 1u) << dump(none);
 }
 
 TEST(CaseParserErrors, BadVelocityMode) {

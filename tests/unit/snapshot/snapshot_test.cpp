@@ -10,6 +10,7 @@
 #include <fstream>
 #include <limits>
 #include <set>
+#include <sstream>
 #include <string>
 
 #include "common/errors.hpp"
@@ -777,11 +778,15 @@ TEST(Flight, MeasuredCurvesNameAFreeBodysFlightCsvColumn) {
       for (Eigen::Vector3d* x : {&r.rates, &r.euler_deg, &r.load_factor, &r.force, &r.moment})
         *x = Eigen::Vector3d(v + 1, v + 2, v + 3), v += 3;
       r.coupled = step > 0;
+      r.solves = step + 1;
+      r.change = step * 1e-7 / 3.0;
       rows.push_back(r);
     }
   snapshot::append_flight(w, rows);
   const std::vector<snapshot::FlightRow> flight = snapshot::read_flight((dir / "flight.csv").string());
   ASSERT_EQ(flight.size(), 6u);
+  EXPECT_EQ(flight[5].solves, 3);
+  EXPECT_EQ(flight[5].change, 2e-7 / 3.0) << "the coupling's change round-trips exactly";
 
   const snapshot::LoadsTable loads;
   const std::vector<std::string>& columns = flight_curve_columns();
@@ -798,7 +803,25 @@ TEST(Flight, MeasuredCurvesNameAFreeBodysFlightCsvColumn) {
   const std::string header = slurp(dir / "flight.csv").substr(0, slurp(dir / "flight.csv").find('\n'));
   std::string expected = "step,time,body";
   for (const std::string& c : columns) expected += "," + c;
-  EXPECT_EQ(header, expected + ",coupled");
+  EXPECT_EQ(header, expected + ",coupled,solves,change");
+  {
+    // A flight.csv without the coupling's report (solves, change) still resumes: they are not
+    // part of the state.
+    const std::string text = slurp(dir / "flight.csv");
+    std::string old;
+    std::istringstream lines(text);
+    for (std::string line; std::getline(lines, line);) {
+      for (int cut = 0; cut < 2; ++cut) line = line.substr(0, line.rfind(','));
+      old += line + "\n";
+    }
+    const fs::path file = dir / "old_flight.csv";
+    std::ofstream(file) << old;
+    const std::vector<snapshot::FlightRow> back = snapshot::read_flight(file.string());
+    ASSERT_EQ(back.size(), 6u);
+    EXPECT_EQ(back[5].solves, 1);
+    EXPECT_EQ(back[5].change, 0.0);
+    EXPECT_EQ(back[5].moment, flight[5].moment);
+  }
 
   const auto p = snapshot::measured_curve("flight:wing.p", loads, nullptr, {}, {}, flight);
   ASSERT_TRUE(p);

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <vector>
@@ -78,6 +79,122 @@ TEST(FreeFlightCoupling, StableInsideTheStatedInterval) {
               std::abs(outside));
   EXPECT_LT(std::abs(inside), 1e-3);
   EXPECT_GT(std::abs(outside), 1e3);
+}
+
+/// What a sub-iterated coupling did (time.coupling, as Stepper::couple runs it).
+struct Iterated {
+  double p = 0.0;                      ///< roll rate at the end
+  int solves = 0;                      ///< load evaluations ("solves") over the run
+  double worst_final_change = 0.0;     ///< largest change a step ended with
+  std::vector<double> second_changes;  ///< the corrector's changes at the second step, pass by pass
+};
+
+/// roll_rate_after with the corrector: each step's loads evaluated again where the corrector
+/// puts the body, at most `iterations` times, until its change is below `tolerance`. The rate
+/// is that of step `steps` as recorded, after its own correction.
+Iterated roll_rate_iterated(double lambda, double dt, int steps, int iterations, double tolerance) {
+  const std::vector<BodySpec> bodies{roll_body(1.0)};
+  FreeFlight flight(bodies, dt);
+  KinematicTree tree(bodies);
+  Iterated out;
+  std::vector<FrameState> states;
+  Resultant r;
+  const auto evaluate = [&] {
+    flight.place(tree);
+    states = tree.states(0.0);
+    const double p = states[0].pose.rotation.col(0).dot(states[0].angular_velocity);
+    r = Resultant{};
+    r.moment = states[0].pose.rotation * Eigen::Vector3d(lambda * p, 0.0, 0.0);
+    ++out.solves;
+  };
+  for (int k = 0; k <= steps; ++k) {
+    evaluate();
+    int solves = 1;
+    if (flight.can_correct()) {
+      double change = flight.correct({r}, states, tree.parents());
+      if (k == 1) out.second_changes.push_back(change);
+      while (change > tolerance && solves <= iterations) {
+        flight.accept_correction();
+        evaluate();
+        ++solves;
+        change = flight.correct({r}, states, tree.parents());
+        if (k == 1) out.second_changes.push_back(change);
+      }
+      out.worst_final_change = std::max(out.worst_final_change, change);
+    }
+    const std::vector<snapshot::FlightRow> rows = flight.record(k, k * dt, {r}, states, tree.parents(), true, solves);
+    EXPECT_EQ(rows[0].solves, solves);
+    out.p = rows[0].rates.x();
+    flight.advance(k * dt, dt);
+  }
+  return out;
+}
+
+// Sub-iterated to convergence, the coupling is the trapezoidal rule on the aerodynamic part:
+// second order, with its global error p0 e^(lambda t) (lambda dt)^2 lambda t / 12 (half the
+// explicit coupling's here, whose first step is an Euler step), and each pass shrinks the
+// change by |lambda dt / 2|, the fixed point's contraction.
+TEST(FreeFlightCoupling, SubIterationConvergesToTheTrapezoidalRule) {
+  constexpr double kLambda = -2.0;  // 1/s
+  constexpr double kTime = 1.0;     // s
+  constexpr double kOrderTol = 0.1;
+  constexpr double kTolerance = 1e-14;
+  double previous = 0.0;
+  for (int n : {20, 40, 80, 160}) {
+    const double dt = kTime / n;
+    const Iterated it = roll_rate_iterated(kLambda, dt, n, 50, kTolerance);
+    const double exact = std::exp(kLambda * kTime);
+    const double err = std::abs(it.p - exact);
+    const double explicit_err = std::abs(roll_rate_after(kLambda, dt, n) - exact);
+    // The trapezoidal rule's global error: p0 e^(lambda t) (lambda dt)^2 lambda t / 12.
+    const double predicted = std::abs(exact * std::pow(kLambda * dt, 2) * kLambda * kTime / 12.0);
+    std::printf(
+        "[measured] dt %.5f s: sub-iterated error %.3e (trapezoidal rule %.3e), explicit %.3e (ratio %.2f), "
+        "%.2f solves per step, final change at most %.1e\n",
+        dt, err, predicted, explicit_err, explicit_err / err, static_cast<double>(it.solves) / n,
+        it.worst_final_change);
+    EXPECT_NEAR(err / predicted, 1.0, 0.01);
+    EXPECT_GT(explicit_err / err, 1.5);
+    EXPECT_LE(it.worst_final_change, kTolerance);
+    if (previous > 0.0) {
+      const double order = std::log2(previous / err);
+      std::printf("[measured] observed order %.3f (expected 2 +- %.1f)\n", order, kOrderTol);
+      EXPECT_NEAR(order, 2.0, kOrderTol);
+    }
+    previous = err;
+    if (n == 20) {
+      const double contraction = std::abs(kLambda * dt / 2.0);
+      for (std::size_t i = 1; i + 1 < it.second_changes.size(); ++i) {
+        const double ratio = it.second_changes[i] / it.second_changes[i - 1];
+        if (it.second_changes[i] < 1e-13) break;
+        std::printf("[measured] pass %zu: change %.3e, ratio %.6f (|lambda dt / 2| = %.6f)\n", i, it.second_changes[i],
+                    ratio, contraction);
+        EXPECT_NEAR(ratio, contraction, 1e-3 * contraction);
+      }
+    }
+  }
+}
+
+// Beyond the explicit interval (lambda dt < -1): one corrector pass (AB2-AM2, PECE) is stable
+// to lambda dt = -2, and passes to convergence (the trapezoidal rule) are stable for every
+// lambda dt < 0 where the fixed point converges (|lambda dt / 2| < 1).
+TEST(FreeFlightCoupling, SubIterationStableBeyondTheExplicitInterval) {
+  constexpr double kLambda = -10.0;
+  // 100 steps: the unstable ones grow by 1.69 (explicit) and 1.28 (one pass) per step.
+  const double explicit_p = roll_rate_after(kLambda, 0.15, 100);                  // lambda dt = -1.5
+  const Iterated pece = roll_rate_iterated(kLambda, 0.15, 100, 1, 1e-300);        // one pass
+  const Iterated pece_out = roll_rate_iterated(kLambda, 0.205, 100, 1, 1e-300);   // -2.05
+  const Iterated converged = roll_rate_iterated(kLambda, 0.18, 100, 400, 1e-10);  // -1.8
+  std::printf(
+      "[measured] |p / p0| after 100 steps at lambda dt = -1.5: explicit %.3e, one pass %.3e; one pass at -2.05: "
+      "%.3e; converged at -1.8: %.3e (%.1f solves per step)\n",
+      std::abs(explicit_p), std::abs(pece.p), std::abs(pece_out.p), std::abs(converged.p), converged.solves / 100.0);
+  EXPECT_GT(std::abs(explicit_p), 1e3);
+  EXPECT_LT(std::abs(pece.p), 1e-3);
+  EXPECT_EQ(pece.solves, 2 * 100 + 1);  // steps 0..100, every one but the first solved twice
+  EXPECT_GT(std::abs(pece_out.p), 1e3);
+  EXPECT_LT(std::abs(converged.p), 1e-3);
+  EXPECT_LE(converged.worst_final_change, 1e-10);
 }
 
 // The loads on the body and on a child attached to it are summed and carried to the CG,
