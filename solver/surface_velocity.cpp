@@ -21,6 +21,7 @@ SurfaceStencil make_surface_stencil(const geometry::PanelMesh& mesh) {
       const int v = mesh.faces(f, c);
       if (v >= 0) vertex_faces[static_cast<std::size_t>(v)].push_back(f);
     }
+  const bool wing_strips = mesh.strip.size() == nf;
   SurfaceStencil stencil;
   stencil.neighbours.resize(static_cast<std::size_t>(nf));
   for (int f = 0; f < nf; ++f) {
@@ -28,8 +29,15 @@ SurfaceStencil make_surface_stencil(const geometry::PanelMesh& mesh) {
     for (int c = 0; c < 4; ++c) {
       const int v = mesh.faces(f, c);
       if (v < 0 || on_trailing_edge[static_cast<std::size_t>(v)]) continue;
-      for (int g : vertex_faces[static_cast<std::size_t>(v)])
-        if (g != f) nb.push_back(g);
+      for (int g : vertex_faces[static_cast<std::size_t>(v)]) {
+        if (g == f) continue;
+        // A wing's surface (its strips) meets its flat tip and root caps at a sharp edge: a fit
+        // across it mixes the potentials of faces at 90 deg, and the strip next to a cap took
+        // twice its neighbour's lift (docs/theory.md, "Surface velocity"). The caps keep their
+        // neighbours on both surfaces: the flow around the tip crosses them.
+        if (wing_strips && mesh.strip(f) >= 0 && mesh.strip(g) < 0) continue;
+        nb.push_back(g);
+      }
     }
     std::sort(nb.begin(), nb.end());
     nb.erase(std::unique(nb.begin(), nb.end()), nb.end());

@@ -38,7 +38,7 @@ upanel_gtest(solver_unit_test unit 60 upanel::solver unit/solver/surface_velocit
 upanel_gtest(progress_eta_test unit 60 upanel::solver unit/app/progress_eta_test.cpp ${PROJECT_SOURCE_DIR}/app/progress.cpp)
 # Bodies overlapping at t = 0 and at every step (solver/overlap.hpp).
 upanel_gtest(overlap_test unit 60 upanel::case_file unit/solver/overlap_test.cpp)
-upanel_gtest(steady_validation_test validation 300 upanel::solver validation/steady_validation_test.cpp)
+upanel_gtest(steady_validation_test validation 300 upanel::case_file validation/steady_validation_test.cpp)
 upanel_gtest(unsteady_validation_test validation 300 upanel::solver validation/unsteady_validation_test.cpp)
 # Flyby: trim to a target CL, and a wing crossing another wing's tip vortex.
 upanel_gtest(flyby_trim_test validation 120 upanel::case_file validation/flyby_trim_test.cpp)

@@ -45,7 +45,7 @@ struct FlightCapture : testing::Capture {
 /// Relative error of tau against the prediction: the quasi-steady damping I dp/dt = L_p p
 /// leaves out the wake's memory of the faster roll before and the apparent roll inertia of the
 /// air (pi rho (c/2)^2 b^3 / 12 = 1.7 kg m^2 here, 2 % of I_xx); 5 % is the bound.
-/// Measured 2026-12-24: 0.84 %.
+/// Measured 2026-12-25: 0.81 %.
 constexpr double kTauRelTol = 0.05;
 /// The fit starts after the first 0.5 s (8 chords of travel), when the wake shed at the release
 /// has moved away.
@@ -231,7 +231,7 @@ output: {section_loads: false}
 
 /// Short period against the quasi-steady prediction from the code's own derivatives: the
 /// reduced frequency omega c / 2V = 0.03 keeps the wake's lag small, and the mass (400 kg,
-/// 300 x the apparent heave mass) the apparent-mass terms. Measured 2026-12-24: within 1.5 %.
+/// 300 x the apparent heave mass) the apparent-mass terms. Measured 2026-12-25: within 1 %.
 constexpr double kShortPeriodRelTol = 0.10;
 
 TEST(FreeFlightPitch, ShortPeriodFromTheCodesOwnDerivatives) {
@@ -326,9 +326,9 @@ TEST(FreeFlightPitch, ShortPeriodFromTheCodesOwnDerivatives) {
 }
 
 /// Trim: the steady solver's trim holds in the unsteady run to its own accuracy. At the trimmed
-/// attitude the unsteady solution (rolled-up wake) gives about 1.2 % less lift than the steady
+/// attitude the unsteady solution (rolled-up wake) gives about 0.8 % less lift than the steady
 /// one (flat wake), so the released glider sinks slowly into a phugoid: over 20 chords
-/// (measured 2026-12-24) CL stays within 1.1 % of W / (q S) and the flight path within 0.6 deg.
+/// (measured 2026-12-25) CL stays within 0.8 % of W / (q S) and the flight path within 0.4 deg.
 constexpr double kTrimClRelTol = 0.03;
 constexpr double kTrimPathTolDeg = 1.0;
 

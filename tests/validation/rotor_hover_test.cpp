@@ -28,7 +28,9 @@
 // wake.own_potential_rows = a quarter revolution's steps puts each sheet's older rows in the
 // velocity form on its own blade too; the runs then stay smooth for 5 revolutions and CT of
 // revolution 3 is converged in the step: 0.00394 at 60 and 0.00393 at 120 steps per revolution
-// (8 or 15 rows at 60 steps: 0.00392 / 0.00394).
+// (8 or 15 rows at 60 steps: 0.00392 / 0.00394). Those figures are from before the surface
+// velocity stopped fitting across the tip and root caps, which lowered CT of revolution 3 at 60
+// steps to 0.00391.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -289,6 +291,65 @@ TEST(RotorSections, EveryBladeHasItsStripsAtItsOwnRadius) {
     EXPECT_LE(worst_station, kStationTolerance);
     EXPECT_LE(worst_cl, kBladeSymmetryTolerance);
   }
+}
+#endif
+
+#ifndef UPANEL_SLOW_TESTS
+// The blade's loading near its free ends (issue's rotor: 2 blades, NACA 0012, R/c = 6, 16 x 24
+// panels per blade). Next to the flat tip and root caps the surface velocity once took the caps'
+// potentials into its fit (WingTip test in steady_validation_test.cpp): the tip strip then
+// carried c_l 0.43-0.55 against 0.16-0.27 one strip inboard, and the root strip -0.26 against
+// a blade maximum of 0.19. Now the tip strip falls below the straight line through its two
+// inboard neighbours and the root strip stays small, at every step.
+TEST(RotorHover, BladeLoadingFallsAtTheTipAndStaysBoundedAtTheRoot) {
+  // Tip: c_l(tip strip) <= the linear extrapolation of the two strips inboard + this fraction
+  // of the blade's largest c_l. Root: |c_l(root strip)| <= this fraction of it (the inflow
+  // through the disk leaves the root strip a small negative c_l, as the strip next to it).
+  // Measured 2026-12-25 over 90 steps: tip 0.014 of the maximum below the line, root 0.24;
+  // with the fit across the caps +0.69 and 0.50.
+  constexpr double kTipSlack = 0.05;
+  constexpr double kRootFraction = 0.35;
+  HoverRotor h;
+  h.chord = 1.0 / 6.0;
+  h.chordwise = 16;
+  h.spanwise = 24;
+  h.revolutions = 1.5;
+  solver::SimulationInput c = hover_case(h);
+  c.section_loads = true;
+  Capture cap;
+  const snapshot::RunSummary s = solver::Simulation(c).run({&cap});
+  ASSERT_EQ(s.status, snapshot::RunStatus::Completed) << s.message;
+  double worst_tip = -1.0, worst_root = 0.0;
+  int tip_step = 0, root_step = 0;
+  for (std::size_t k = static_cast<std::size_t>(h.steps_per_rev / 4); k < cap.sections.size(); ++k) {
+    for (int blade = 1; blade <= h.blades; ++blade) {
+      std::vector<const snapshot::SectionRow*> strips;
+      for (const snapshot::SectionRow& r : cap.sections[k])
+        if (r.component == "blade" + std::to_string(blade)) strips.push_back(&r);
+      ASSERT_EQ(strips.size(), static_cast<std::size_t>(h.spanwise));
+      std::sort(strips.begin(), strips.end(), [](auto* a, auto* b) { return a->eta < b->eta; });
+      double most = 0.0;
+      for (const snapshot::SectionRow* r : strips) most = std::max(most, std::abs(r->cl));
+      const std::size_t n = strips.size();
+      const snapshot::SectionRow &a = *strips[n - 3], &b = *strips[n - 2], &t = *strips[n - 1];
+      const double line = b.cl + (b.cl - a.cl) * (t.eta - b.eta) / (b.eta - a.eta);
+      if ((t.cl - line) / most > worst_tip) {
+        worst_tip = (t.cl - line) / most;
+        tip_step = static_cast<int>(k);
+      }
+      if (std::abs(strips[0]->cl) / most > worst_root) {
+        worst_root = std::abs(strips[0]->cl) / most;
+        root_step = static_cast<int>(k);
+      }
+    }
+  }
+  std::printf(
+      "[measured] hover blade R/c 6, 16 x 24 panels, %zu steps: tip strip above the line through its two inboard "
+      "neighbours by at most %+.3f of the blade's largest c_l (step %d; tolerance %.2f); root strip |c_l| at most "
+      "%.3f of it (step %d; tolerance %.2f)\n",
+      cap.sections.size(), worst_tip, tip_step, kTipSlack, worst_root, root_step, kRootFraction);
+  EXPECT_LE(worst_tip, kTipSlack);
+  EXPECT_LE(worst_root, kRootFraction);
 }
 #endif
 

@@ -9,6 +9,9 @@
 #include <set>
 #include <tuple>
 
+#include <filesystem>
+
+#include "solver/case_file/case_parser.hpp"
 #include "solver/loads.hpp"
 #include "solver/simulation.hpp"
 #include "support/capture.hpp"
@@ -243,6 +246,102 @@ TEST(EllipticWing, InducedDragAndLiftSlopeMatchLiftingLine) {
   EXPECT_NEAR(e, 1.0, kEfficiencyTolerance);
   EXPECT_NEAR(slope / slope_ll, 1.0, kLiftingLineTolerance);
   EXPECT_NEAR(slope / slope_helmbold, 1.0, kHelmboldTolerance);
+}
+
+/// Spanwise lift distribution c_l(eta) of an untwisted rectangular wing by Prandtl's lifting
+/// line (Glauert series, symmetric: odd terms, collocation on the half span), lift slope a0.
+struct LiftingLine {
+  std::vector<double> a;  ///< A_1, A_3, ...
+  double ar = 0.0;
+  LiftingLine(double aspect_ratio, double a0, double alpha_rad, int terms) : ar(aspect_ratio) {
+    const double mu = a0 / (4.0 * ar);
+    Eigen::MatrixXd m(terms, terms);
+    Eigen::VectorXd rhs(terms);
+    for (int i = 0; i < terms; ++i) {
+      const double th = (i + 0.5) * 0.5 * std::numbers::pi / terms;
+      for (int j = 0; j < terms; ++j) {
+        const double n = 2.0 * j + 1.0;
+        m(i, j) = std::sin(n * th) * (mu * n + std::sin(th));
+      }
+      rhs(i) = mu * alpha_rad * std::sin(th);
+    }
+    const Eigen::VectorXd x = m.partialPivLu().solve(rhs);
+    a.assign(x.data(), x.data() + x.size());
+  }
+  /// c_l = 2 Gamma / (U c) = 4 AR sum A_n sin(n theta), eta = 2y/b = cos(theta).
+  [[nodiscard]] double cl(double eta) const {
+    const double th = std::acos(std::clamp(std::abs(eta), 0.0, 1.0));
+    double g = 0.0;
+    for (std::size_t j = 0; j < a.size(); ++j) g += a[j] * std::sin((2.0 * j + 1.0) * th);
+    return 4.0 * ar * g;
+  }
+  /// Mean c_l over [lo, hi] (midpoint rule).
+  [[nodiscard]] double mean(double lo, double hi) const {
+    constexpr int kPoints = 200;
+    double sum = 0.0;
+    for (int k = 0; k < kPoints; ++k) sum += cl(lo + (hi - lo) * (k + 0.5) / kPoints);
+    return sum / kPoints;
+  }
+};
+
+// Near a free tip the loading falls smoothly. The gradient of the surface potential (the
+// velocity, and so Cp) of the panels next to the flat tip cap must not reach across the cap's
+// sharp edge: a fit mixing panels at 90 deg whose potentials belong to the upper surface, the
+// cap and the lower surface gave the last strip c_l 0.275 against 0.141 one strip inboard
+// (Cp -4.0 and -2.1 at the tip's trailing edge), so the strip nearest the tip carried twice
+// its neighbour's lift. Lifting-line theory has the loading fall to zero at the tip; the panel
+// method's last strip keeps about its neighbour's c_l, because the flat cap (0.12 c high) carries
+// the last part of the circulation's fall. So the test compares the share of the wing's lift
+// carried by the last 5 % of the span, and asks for a loading that falls outward strip by strip.
+TEST(WingTip, LoadingFallsSmoothlyOverTheLastFivePercentOfSpan) {
+  // Share of the lift beyond 95 % of the semispan against lifting line's (both their own
+  // totals: lifting line over-predicts the lift at AR 6 by 6 %): measured 2026-12-25, 1.060 at
+  // 30 strips and 1.012 at 60; with the gradient across the cap it was 1.172 at 30.
+  constexpr double kTipShareTolerance = 0.10;
+  constexpr double kMonotoneSlack = 1e-3;  // c_l may not rise outward by more than this
+  const std::filesystem::path file =
+      std::filesystem::path(UPANEL_SOURCE_DIR) / "cases" / "02_wing_steady" / "case.yaml";
+  const case_file::CaseFile base = case_file::load_case(file.string());
+  const solver::ReferenceValues& ref = base.input.bodies[0].reference;
+  const double ar = ref.span / ref.chord;
+  const double a0 = 2.0 * std::numbers::pi * (1.0 + 0.77 * 0.12);
+  const LiftingLine ll(ar, a0, 5.0 * std::numbers::pi / 180.0, 60);
+  for (int strips : {30, 60}) {
+    solver::SimulationInput in = base.input;
+    in.bodies[0].components[0].wing.spanwise_panels = strips;
+    in.section_loads = true;
+    solver::Simulation sim(in);
+    Capture cap;
+    ASSERT_EQ(sim.run({&cap}).status, snapshot::RunStatus::Completed);
+    const std::vector<snapshot::SectionRow>& rows = cap.sections.back();
+    ASSERT_EQ(rows.size(), static_cast<std::size_t>(strips));
+    // Strip j spans eta = -cos(pi j / n) .. -cos(pi (j + 1) / n) (cosine spacing, left to right).
+    double panel_tip = 0.0, panel_all = 0.0, ll_tip = 0.0, ll_all = 0.0, worst_rise = -1.0;
+    std::string tip;
+    for (int j = 0; j < strips; ++j) {
+      const double lo = -std::cos(std::numbers::pi * j / strips), hi = -std::cos(std::numbers::pi * (j + 1) / strips);
+      const double cl = rows[static_cast<std::size_t>(j)].cl, expected = ll.mean(lo, hi);
+      ASSERT_NEAR(rows[static_cast<std::size_t>(j)].eta, 0.5 * (lo + hi), 1e-9) << "strip " << j;
+      panel_all += cl * (hi - lo);
+      ll_all += expected * (hi - lo);
+      if (lo < 0.95 - 1e-9) continue;
+      panel_tip += cl * (hi - lo);
+      ll_tip += expected * (hi - lo);
+      worst_rise = std::max(worst_rise, cl - rows[static_cast<std::size_t>(j - 1)].cl);
+      char buf[64];
+      std::snprintf(buf, sizeof buf, " %.4f: %.3f (%.3f)", rows[static_cast<std::size_t>(j)].eta, cl, expected);
+      tip += buf;
+    }
+    const double ratio = (panel_tip / panel_all) / (ll_tip / ll_all);
+    std::printf(
+        "[measured] AR %.0f rectangular wing, %d strips: c_l (lifting line) beyond 95 %% of the semispan:%s; share "
+        "of the lift there %.4f against lifting line's %.4f, ratio %.3f (tolerance 1 +- %.2f); largest outward "
+        "rise of c_l %+.4f (tolerance %.0e)\n",
+        ar, strips, tip.c_str(), panel_tip / panel_all, ll_tip / ll_all, ratio, kTipShareTolerance, worst_rise,
+        kMonotoneSlack);
+    EXPECT_NEAR(ratio, 1.0, kTipShareTolerance);
+    EXPECT_LE(worst_rise, kMonotoneSlack);
+  }
 }
 
 TEST(ComponentSections, WingAndTailStripsAddUpToEachComponentsLift) {
