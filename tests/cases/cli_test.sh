@@ -36,6 +36,13 @@ for case_file in "$src"/cases/*/case.yaml; do
   if [ -z "$(find "$dir" -name '*.tmp*')" ]; then ok "$name leaves no temporary files"; else bad "$name: temporary files left"; fi
 done
 
+# Every shipped sweep file reads and plans its members (the runs themselves: sweep tests).
+for sweep_file in "$src"/cases/*/sweep*.yaml; do
+  name="$(basename "$(dirname "$sweep_file")")/$(basename "$sweep_file")"
+  expect 0 "sweep --dry-run $name" -- "$upanel" sweep "$sweep_file" --dry-run
+  contains "sweep --dry-run $name" "dry run: nothing written, nothing run"
+done
+
 # The flyby with the small airplane free: its state goes to flight.csv, a row per step.
 free="$src/cases/04_flyby/free_flight.yaml"
 expect 0 "check free flyby" -- "$upanel" check "$free"
