@@ -14,12 +14,6 @@ namespace {
 
 namespace diagnostics = snapshot::diagnostics;
 
-/// Bounding-box diagonal of a point list [m].
-double extent_of(const Eigen::MatrixX3d& p) {
-  if (p.rows() == 0) return 0.0;
-  return (p.colwise().maxCoeff() - p.colwise().minCoeff()).norm();
-}
-
 }  // namespace
 
 std::optional<kernels::TreecodeOptions> WakeSums::treecode_for(const kernels::PanelSet& sources) const {
@@ -27,11 +21,7 @@ std::optional<kernels::TreecodeOptions> WakeSums::treecode_for(const kernels::Pa
   switch (options_.summation) {
     case WakeOptions::Summation::Direct: use = false; break;
     case WakeOptions::Summation::Treecode: use = true; break;
-    case WakeOptions::Summation::Auto: {
-      const double guard = kernels::TreecodeOptions{}.core_guard * kernel_.core_radius;
-      use = sources.size() >= kTreecodeMinPanels && guard < kTreecodeMaxGuardFraction * extent_of(sources.centroid);
-      break;
-    }
+    case WakeOptions::Summation::Auto: use = sources.size() >= kTreecodeMinPanels; break;
   }
   if (!use) return std::nullopt;
   (*diagnostics_)[std::string(diagnostics::kTreecodeSums)] += 1.0;

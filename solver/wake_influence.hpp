@@ -19,11 +19,6 @@ namespace upanel::solver {
 /// wake.summation: auto uses the treecode for a sum over at least this many source panels; below
 /// it the direct loops are as fast (bench/RESULTS.md, "Wake treecode" and "Unsteady solver").
 inline constexpr int kTreecodeMinPanels = 500;
-/// ... and only when the treecode's core guard (no expansion within core_guard x the smooth vortex
-/// core of any panel) is smaller than this fraction of the sources' extent: with a core as large
-/// as the rotor case's (0.2 chords, guard 0.87 m on a 1.8 m disk) almost every pair is near and
-/// the tree only adds its overhead (rotor case, 96 steps: rollup 27 s vs 16 s direct).
-inline constexpr double kTreecodeMaxGuardFraction = 0.2;
 /// Old wake rows are summed into the right-hand side in blocks of this many panels, so the
 /// influence matrix of a long wake is never held whole (N x 2048 doubles at a time).
 inline constexpr int kWakeBlock = 2048;

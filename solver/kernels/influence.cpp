@@ -131,6 +131,7 @@ struct PanelKernel {
   double r0[4][3];       // world edge vectors w[e+1] - w[e]
   double cut2_r0sq[4];   // cutoff^2 |r0|^2: segment dropped when |r1 x r2|^2 <= this
   double core2_r0sq[4];  // core_radius^2 |r0|^2: added to |r1 x r2|^2
+  double core2;          // core_radius^2: added to |r1|^2, |r2|^2 and R^2 of the point doublet
 };
 
 void check_options(const KernelOptions& options) {
@@ -192,6 +193,7 @@ PanelKernel make_kernel(const PanelSet& panels, int j, const KernelOptions& opti
     k.cut2_r0sq[e] = cutoff2 * r0sq;
     k.core2_r0sq[e] = core2 * r0sq;
   }
+  k.core2 = core2;
   k.two_area1 = (k.x[1] - k.x[0]) * (k.y[2] - k.y[0]) - (k.y[1] - k.y[0]) * (k.x[2] - k.x[0]);
   k.two_area2 = (k.x[2] - k.x[0]) * (k.y[3] - k.y[0]) - (k.y[2] - k.y[0]) * (k.x[3] - k.x[0]);
   k.area_4pi = panels.area(j) * kInv4Pi;
@@ -318,8 +320,11 @@ struct Vec3 {
 
 /// Biot–Savart terms of the four segments of ring k at point p: for segment e (corner e to
 /// e + 1), q = r_e x r_(e+1) (r_c = p - corner c), |q|^2, and
-/// proj = r0 . (r_e / |r_e| - r_(e+1) / |r_(e+1)|); the segment's velocity is
-/// -1/(4 pi) proj q / (|q|^2 + core^2 |r0|^2), dropped where |q|^2 <= cutoff^2 |r0|^2.
+/// proj = r0 . (r_e / |r_e|_d - r_(e+1) / |r_(e+1)|_d) with |r|_d = sqrt(|r|^2 + core2); the
+/// segment's velocity is -1/(4 pi) proj q / (|q|^2 + core2 |r0|^2), dropped where
+/// |q|^2 <= cutoff^2 |r0|^2. With core2 = delta^2 this is the Rosenhead–Moore kernel
+/// (x - y) / (|x - y|^2 + delta^2)^(3/2) integrated exactly along the segment, so a ring's far
+/// field is the regularised dipole of doublet_velocity_at and the treecode's expansion.
 struct RingSegments {
   double qx[4];
   double qy[4];
@@ -328,7 +333,8 @@ struct RingSegments {
   double proj[4];
 };
 
-[[gnu::always_inline]] inline RingSegments ring_segments(const PanelKernel& k, double px, double py, double pz) {
+[[gnu::always_inline]] inline RingSegments ring_segments(const PanelKernel& k, double px, double py, double pz,
+                                                         double core2) {
   double rx[4];
   double ry[4];
   double rz[4];
@@ -337,7 +343,7 @@ struct RingSegments {
     rx[c] = px - k.w[c][0];
     ry[c] = py - k.w[c][1];
     rz[c] = pz - k.w[c][2];
-    const double rn2 = rx[c] * rx[c] + ry[c] * ry[c] + rz[c] * rz[c];
+    const double rn2 = rx[c] * rx[c] + ry[c] * ry[c] + rz[c] * rz[c] + core2;
     inv_rn[c] = 1.0 / std::sqrt(rn2 > 0.0 ? rn2 : 1.0);  // rn2 = 0 only where the segment is dropped
   }
   RingSegments g;
@@ -358,10 +364,10 @@ struct RingSegments {
 /// crosses the panel along -n. Each segment is Biot–Savart (Katz & Plotkin §10.4.5, straight vortex
 /// segment) with the cut-off (zero when |r1 x r2|^2 <= cutoff^2 |r0|^2, i.e. within `cutoff` of
 /// the segment line; this also removes zero-length segments and points on a corner) and, for
-/// core_radius = delta > 0, |r1 x r2|^2 -> |r1 x r2|^2 + delta^2 |r0|^2 (Rosenhead–Moore style:
-/// velocity ~ h / (h^2 + delta^2) at distance h from the segment). Branch-free.
+/// core_radius = delta > 0, the Rosenhead–Moore kernel integrated along each segment (see
+/// ring_segments: velocity ~ h / (h^2 + delta^2) at distance h from the segment). Branch-free.
 [[gnu::always_inline]] inline Vec3 ring_velocity(const PanelKernel& k, double px, double py, double pz) {
-  const RingSegments g = ring_segments(k, px, py, pz);
+  const RingSegments g = ring_segments(k, px, py, pz, k.core2);
   double sx = 0.0;
   double sy = 0.0;
   double sz = 0.0;
@@ -412,11 +418,15 @@ Vec3 doublet_velocity_at(const PanelKernel& k, double px, double py, double pz) 
   const double dz = pz - k.c[2];
   const double r2 = dx * dx + dy * dy + dz * dz;
   if (r2 > k.far2) {
-    // Point doublet: grad(A z / (4 pi R^3)) = A / (4 pi) (n / R^3 - 3 z (p - c) / R^5).
-    const double inv_r2 = 1.0 / r2;
-    const double s = k.area_4pi * inv_r2 / std::sqrt(r2);
+    // Point doublet: grad(A z / (4 pi R^3)) = A / (4 pi) (n / R^3 - 3 z (p - c) / R^5), and with
+    // a core the ring's regularised far field: R^2 = r^2 + delta^2 and n (1 - 3 delta^2 / R^2)
+    // (docs/theory.md, "Vortex core").
+    const double big_r2 = r2 + k.core2;
+    const double inv_r2 = 1.0 / big_r2;
+    const double s = k.area_4pi * inv_r2 / std::sqrt(big_r2);
     const double t = 3.0 * (dx * k.n[0] + dy * k.n[1] + dz * k.n[2]) * inv_r2;
-    return {s * (k.n[0] - t * dx), s * (k.n[1] - t * dy), s * (k.n[2] - t * dz)};
+    const double cn = 1.0 - 3.0 * k.core2 * inv_r2;
+    return {s * (cn * k.n[0] - t * dx), s * (cn * k.n[1] - t * dy), s * (cn * k.n[2] - t * dz)};
   }
   return ring_velocity(k, px, py, pz);
 }
@@ -563,25 +573,51 @@ UPANEL_KERNEL_CLONES void accumulate_velocity(const PanelKernel& k, double mu_j,
   const double mu_a = k.area_4pi * mu_j;
   const double sigma_a = k.area_4pi * sigma_j;
   const double far2 = k.far2;
+  const double core2 = k.core2;
+  if (core2 == 0.0) {
 #pragma omp simd
-  for (int i = 0; i < n; ++i) {
-    const double dx = px[i] - cx;
-    const double dy = py[i] - cy;
-    const double dz = pz[i] - cz;
-    const double r2 = dx * dx + dy * dy + dz * dz;
-    const bool far = r2 > far2;
-    const double safe_r2 = far ? r2 : 1.0;
-    const double inv_r2 = 1.0 / safe_r2;
-    const double inv_r3 = inv_r2 / std::sqrt(safe_r2);
-    const double zn = dx * nx + dy * ny + dz * nz;
-    const double s_mu = far ? mu_a * inv_r3 : 0.0;
-    const double s_sigma = far ? sigma_a * inv_r3 : 0.0;
-    const double t = 3.0 * zn * inv_r2 * s_mu;
-    // Point doublet grad(A z / 4 pi R^3) and point source A (p - c) / (4 pi R^3).
-    vx[i] += s_mu * nx + (s_sigma - t) * dx;
-    vy[i] += s_mu * ny + (s_sigma - t) * dy;
-    vz[i] += s_mu * nz + (s_sigma - t) * dz;
-    dist2[i] = r2;
+    for (int i = 0; i < n; ++i) {
+      const double dx = px[i] - cx;
+      const double dy = py[i] - cy;
+      const double dz = pz[i] - cz;
+      const double r2 = dx * dx + dy * dy + dz * dz;
+      const bool far = r2 > far2;
+      const double safe_r2 = far ? r2 : 1.0;
+      const double inv_r2 = 1.0 / safe_r2;
+      const double inv_r3 = inv_r2 / std::sqrt(safe_r2);
+      const double zn = dx * nx + dy * ny + dz * nz;
+      const double s_mu = far ? mu_a * inv_r3 : 0.0;
+      const double s_sigma = far ? sigma_a * inv_r3 : 0.0;
+      const double t = 3.0 * zn * inv_r2 * s_mu;
+      // Point doublet grad(A z / 4 pi R^3) and point source A (p - c) / (4 pi R^3).
+      vx[i] += s_mu * nx + (s_sigma - t) * dx;
+      vy[i] += s_mu * ny + (s_sigma - t) * dy;
+      vz[i] += s_mu * nz + (s_sigma - t) * dz;
+      dist2[i] = r2;
+    }
+  } else {
+    // The doublet's far field regularised as doublet_velocity_at's; the source has no core.
+#pragma omp simd
+    for (int i = 0; i < n; ++i) {
+      const double dx = px[i] - cx;
+      const double dy = py[i] - cy;
+      const double dz = pz[i] - cz;
+      const double r2 = dx * dx + dy * dy + dz * dz;
+      const bool far = r2 > far2;
+      const double safe_r2 = far ? r2 : 1.0;
+      const double inv_r2 = 1.0 / safe_r2;
+      const double big_r2 = safe_r2 + core2;
+      const double inv_big_r2 = 1.0 / big_r2;
+      const double zn = dx * nx + dy * ny + dz * nz;
+      const double s_mu = far ? mu_a * inv_big_r2 / std::sqrt(big_r2) : 0.0;
+      const double s_sigma = far ? sigma_a * inv_r2 / std::sqrt(safe_r2) : 0.0;
+      const double t = 3.0 * zn * inv_big_r2 * s_mu;
+      const double cn = (1.0 - 3.0 * core2 * inv_big_r2) * s_mu;
+      vx[i] += cn * nx + (s_sigma - t) * dx;
+      vy[i] += cn * ny + (s_sigma - t) * dy;
+      vz[i] += cn * nz + (s_sigma - t) * dz;
+      dist2[i] = r2;
+    }
   }
   int num_near = 0;
   for (int i = 0; i < n; ++i) {
@@ -677,6 +713,9 @@ UPANEL_KERNEL_CLONES void accumulate_wake_on_points(const PanelKernel& k, double
   const double* const vpx = p.vpx;
   const double* const vpy = p.vpy;
   const double* const vpz = p.vpz;
+  // Each point sees the Rosenhead–Moore rings of ring_velocity with its own core (the larger of
+  // the kernel's and the point's), in the far field as in the segments.
+  const double* const pcore2 = p.core2;
   const int* const group = p.group;
 #pragma omp simd
   for (int i = 0; i < n; ++i) {
@@ -686,14 +725,15 @@ UPANEL_KERNEL_CLONES void accumulate_wake_on_points(const PanelKernel& k, double
     const double r2 = dx * dx + dy * dy + dz * dz;
     const bool other = group[i] != group_j;
     const bool far = r2 > far2 && other;
-    const double safe_r2 = far ? r2 : 1.0;
+    const double safe_r2 = far ? r2 + pcore2[i] : 1.0;
     const double inv_r2 = 1.0 / safe_r2;
-    // Point doublet of moment mu A n.
+    // Point doublet of moment mu A n, regularised as the ring is.
     const double s_mu = far ? mu_a * inv_r2 / std::sqrt(safe_r2) : 0.0;
     const double t = 3.0 * (dx * nx + dy * ny + dz * nz) * inv_r2 * s_mu;
-    const double vx = s_mu * nx - t * dx;
-    const double vy = s_mu * ny - t * dy;
-    const double vz = s_mu * nz - t * dz;
+    const double cn = (1.0 - 3.0 * pcore2[i] * inv_r2) * s_mu;
+    const double vx = cn * nx - t * dx;
+    const double vy = cn * ny - t * dy;
+    const double vz = cn * nz - t * dz;
     sx[i] += vx;
     sy[i] += vy;
     sz[i] += vz;
@@ -740,7 +780,7 @@ UPANEL_KERNEL_CLONES void accumulate_wake_on_points(const PanelKernel& k, double
     }
 #pragma omp simd
     for (int t = 0; t < nb; ++t) {
-      const RingSegments g = ring_segments(k, bx[t], by[t], bz[t]);
+      const RingSegments g = ring_segments(k, bx[t], by[t], bz[t], bc[t]);
       double vx = 0.0;
       double vy = 0.0;
       double vz = 0.0;

@@ -109,9 +109,8 @@ Tables make_tables(int order) {
 
 /// kd-tree node over items (panel centroids or points) in tree order [begin, end).
 struct Node {
-  double c[3];        // expansion / batch centre: centre of the items' bounding box
-  double radius;      // max over items of |x - c| + item radius (panel extent)
-  double panel_rmax;  // largest item radius
+  double c[3];    // expansion / batch centre: centre of the items' bounding box
+  double radius;  // max over items of |x - c| + item radius (panel extent)
   int begin;
   int end;
   int left = -1;  // children (-1 for a leaf)
@@ -139,7 +138,6 @@ void build_node(Tree& tree, const Eigen::MatrixX3d& x, const Eigen::VectorXd& it
   Node node{};
   for (int a = 0; a < 3; ++a) node.c[a] = 0.5 * (lo[a] + hi[a]);
   node.radius = 0.0;
-  node.panel_rmax = 0.0;
   for (int p = begin; p < end; ++p) {
     const int i = tree.order[static_cast<std::size_t>(p)];
     const double dx = x(i, 0) - node.c[0];
@@ -147,7 +145,6 @@ void build_node(Tree& tree, const Eigen::MatrixX3d& x, const Eigen::VectorXd& it
     const double dz = x(i, 2) - node.c[2];
     const double ri = item_radius.size() != 0 ? item_radius(i) : 0.0;
     node.radius = std::max(node.radius, std::sqrt(dx * dx + dy * dy + dz * dz) + ri);
-    node.panel_rmax = std::max(node.panel_rmax, ri);
   }
   node.begin = begin;
   node.end = end;
@@ -217,14 +214,17 @@ TriangleRule make_rule() {
 
 /// Per node: raw moments about the node centre (D_i,k = sum mu n_i s^k dS for |k| <= P, i = 0..2,
 /// then S_k = sum sigma s^k dS for |k| <= P + 1), the combined far-field coefficients Q (potential,
-/// |k| <= P + 1) and V_x, V_y, V_z (velocity, |k| <= P + 2), -1/(4 pi) included.
+/// |k| <= P + 1) and V_x, V_y, V_z (velocity, |k| <= P + 2), -1/(4 pi) included. With a vortex
+/// core, V holds the doublets' regularised far field (Taylor coefficients of
+/// (|x|^2 + delta^2)^(-1/2)) and V_src the sources' (of 1/|x|), which have no core.
 struct Expansions {
   int stride_raw = 0;
   int stride_q = 0;
   int stride_v = 0;
   std::vector<double> raw;
   std::vector<double> q;
-  std::vector<double> v;  // per node: V_x[n_grad], V_y[n_grad], V_z[n_grad]
+  std::vector<double> v;      // per node: V_x[n_grad], V_y[n_grad], V_z[n_grad]
+  std::vector<double> v_src;  // same layout; only with a core and sources
 };
 
 void leaf_moments(const PanelSet& panels, const Eigen::VectorXd& mu, const Eigen::VectorXd& sigma, const Tree& tree,
@@ -286,7 +286,7 @@ void leaf_moments(const PanelSet& panels, const Eigen::VectorXd& mu, const Eigen
 }
 
 Expansions make_expansions(const PanelSet& panels, const Eigen::VectorXd& mu, const Eigen::VectorXd& sigma,
-                           const Tree& tree, const Tables& t) {
+                           const Tree& tree, const Tables& t, bool regularised) {
   Expansions e;
   const int nd = t.n_dipole;
   const int nc = t.n_charge;
@@ -298,6 +298,8 @@ Expansions make_expansions(const PanelSet& panels, const Eigen::VectorXd& mu, co
   e.raw.assign(static_cast<std::size_t>(num_nodes) * static_cast<std::size_t>(e.stride_raw), 0.0);
   e.q.assign(static_cast<std::size_t>(num_nodes) * static_cast<std::size_t>(e.stride_q), 0.0);
   e.v.assign(static_cast<std::size_t>(num_nodes) * static_cast<std::size_t>(e.stride_v), 0.0);
+  const bool split = regularised && sigma.size() != 0;
+  if (split) e.v_src.assign(e.v.size(), 0.0);
   const TriangleRule rule = make_rule();
   // Leaves from the panels' quadrature points (each leaf by one thread: fixed order).
 #pragma omp parallel for schedule(dynamic, 16) default(none) shared(panels, mu, sigma, tree, t, rule, e, num_nodes)
@@ -335,6 +337,11 @@ Expansions make_expansions(const PanelSet& panels, const Eigen::VectorXd& mu, co
   // Far-field coefficients. Potential of the node (x = p - c, T_k = d^k(1/|x|)/k!):
   //   phi = -1/(4 pi) sum_k T_k(x) [(-1)^|k| S_k + (-1)^(|k|-1) sum_i k_i D_i,k-e_i] = sum_k Q_k T_k,
   // velocity: d phi/d x_l = sum_k Q_k (k_l + 1) T_k+e_l = sum_k' V_l,k' T_k' with V_l,k' = k'_l Q_k'-e_l.
+  // With a core the rings' velocity is not grad phi: curl of the regularised vector potential,
+  //   v = -1/(4 pi) sum_panels mu A [(n . grad) grad G - n lap G],  G = (|x|^2 + delta^2)^(-1/2),
+  // whose Laplacian term adds V_l,k' += 1/(4 pi) (-1)^|k'| sum_j k'_j (k'_j - 1) D_l,k'-2e_j
+  // (docs/theory.md, "Treecode"); for 1/|x| that sum vanishes identically (Laplace).
+  std::vector<double> q_src(static_cast<std::size_t>(nc));
   for (int id = 0; id < num_nodes; ++id) {
     const double* raw = e.raw.data() + static_cast<std::size_t>(id) * static_cast<std::size_t>(e.stride_raw);
     double* q = e.q.data() + static_cast<std::size_t>(id) * static_cast<std::size_t>(e.stride_q);
@@ -351,12 +358,33 @@ Expansions make_expansions(const PanelSet& panels, const Eigen::VectorXd& mu, co
         }
       }
       q[k] = -kInv4Pi * value;
+      q_src[static_cast<std::size_t>(k)] = -kInv4Pi * sign * raw[3 * nd + k];
     }
     for (int k = 0; k < ng; ++k) {
       const std::array<int, 3>& kk = t.k[static_cast<std::size_t>(k)];
       for (int l = 0; l < 3; ++l) {
         const int kl = kk[static_cast<std::size_t>(l)];
-        v[l * ng + k] = kl > 0 ? kl * q[t.minus1[static_cast<std::size_t>(k)][static_cast<std::size_t>(l)]] : 0.0;
+        const int below = t.minus1[static_cast<std::size_t>(k)][static_cast<std::size_t>(l)];
+        v[l * ng + k] = kl > 0 ? kl * q[below] : 0.0;
+        if (split) {
+          // The sources move to V_src: V keeps the doublets alone.
+          const double vs = kl > 0 ? kl * q_src[static_cast<std::size_t>(below)] : 0.0;
+          e.v_src[static_cast<std::size_t>(id) * static_cast<std::size_t>(e.stride_v) +
+                  static_cast<std::size_t>(l * ng + k)] = vs;
+          v[l * ng + k] -= vs;
+        }
+      }
+    }
+    if (regularised) {
+      for (int k = 0; k < ng; ++k) {
+        const std::array<int, 3>& kk = t.k[static_cast<std::size_t>(k)];
+        const double sign = t.degree[static_cast<std::size_t>(k)] % 2 == 0 ? 1.0 : -1.0;
+        for (int j = 0; j < 3; ++j) {
+          const int kj = kk[static_cast<std::size_t>(j)];
+          if (kj < 2) continue;
+          const int below = t.minus2[static_cast<std::size_t>(k)][static_cast<std::size_t>(j)];
+          for (int l = 0; l < 3; ++l) v[l * ng + k] += kInv4Pi * sign * kj * (kj - 1) * raw[l * nd + below];
+        }
       }
     }
   }
@@ -370,11 +398,12 @@ Expansions make_expansions(const PanelSet& panels, const Eigen::VectorXd& mu, co
 constexpr int kLanes = 32;
 
 /// Adds the far field of one node (coefficients `coef`: n_out rows of n_grad, n_terms Taylor
-/// coefficients used) at nb points to out[0..n_out). `taylor` is scratch of (n_grad + 1) * kLanes
-/// doubles whose last row stays zero. Branch-free over the lanes, so the loops vectorise.
-UPANEL_TREE_CLONES void far_field(const Tables& t, int n_terms, int n_out, const double* coef, const double* c, int nb,
-                                  const double* px, const double* py, const double* pz, double* const* out,
-                                  double* taylor) {
+/// coefficients used) at nb points to out[0..n_out), with the Taylor coefficients of
+/// (|x|^2 + core2)^(-1/2). `taylor` is scratch of (n_grad + 1) * kLanes doubles whose last row
+/// stays zero. Branch-free over the lanes, so the loops vectorise.
+UPANEL_TREE_CLONES void far_field(const Tables& t, int n_terms, int n_out, const double* coef, const double* c,
+                                  double core2, int nb, const double* px, const double* py, const double* pz,
+                                  double* const* out, double* taylor) {
   const double* cx = coef;
   const double* cy = coef + (n_out > 1 ? t.n_grad : 0);
   const double* cz = coef + (n_out > 2 ? 2 * t.n_grad : 0);
@@ -400,7 +429,7 @@ UPANEL_TREE_CLONES void far_field(const Tables& t, int n_terms, int n_out, const
     }
 #pragma omp simd
     for (int l = 0; l < kLanes; ++l) {
-      const double r2 = xs[l] * xs[l] + ys[l] * ys[l] + zs[l] * zs[l];
+      const double r2 = xs[l] * xs[l] + ys[l] * ys[l] + zs[l] * zs[l] + core2;
       inv_r2[l] = 1.0 / r2;
       const double t0 = 1.0 / std::sqrt(r2);
       taylor[l] = t0;
@@ -408,8 +437,8 @@ UPANEL_TREE_CLONES void far_field(const Tables& t, int n_terms, int n_out, const
       ay[l] = 0.0;
       az[l] = 0.0;
     }
-    // (Lindsay & Krasny 2001, from the Laplace recurrence of 1/r's Taylor coefficients)
-    //   n |x|^2 T_k + (2n - 1) sum_i x_i T_k-e_i + (n - 1) sum_i T_k-2e_i = 0,  n = |k|.
+    // (Lindsay & Krasny 2001, from R^2 grad f = -x f for f = 1/R, R^2 = |x|^2 + core2)
+    //   n R^2 T_k + (2n - 1) sum_i x_i T_k-e_i + (n - 1) sum_i T_k-2e_i = 0,  n = |k|.
     for (int k = 1; k < n_terms; ++k) {
       const double c1 = rc1[k];
       const double c2 = rc2[k];
@@ -458,6 +487,7 @@ struct NearRings {
   std::vector<double> mu_a;      // mu area / (4 pi)
   std::vector<double> mu;        // mu
   std::vector<double> far2;      // squared far-field switch distance
+  double core2 = 0.0;            // core^2 (ring_segments of influence.cpp)
 };
 
 NearRings make_near_rings(const PanelSet& panels, const Eigen::VectorXd& mu, const Tree& tree,
@@ -481,6 +511,7 @@ NearRings make_near_rings(const PanelSet& panels, const Eigen::VectorXd& mu, con
   r.far2.resize(n);
   const double cutoff2 = kernel.cutoff * kernel.cutoff;
   const double core2 = kernel.core_radius * kernel.core_radius;
+  r.core2 = core2;
   for (std::size_t p = 0; p < n; ++p) {
     const int j = tree.order[p];
     for (int cc = 0; cc < 4; ++cc) {
@@ -539,6 +570,7 @@ UPANEL_TREE_CLONES void near_rings(const NearRings& r, int begin, int end, int n
     const double mu_a = r.mu_a[q];
     const double far2 = r.far2[q];
     const double ring_scale = -kInv4Pi * mu;
+    const double core2 = r.core2;
 #pragma omp simd
     for (int i = 0; i < nb; ++i) {
       double rx[4];
@@ -549,7 +581,7 @@ UPANEL_TREE_CLONES void near_rings(const NearRings& r, int begin, int end, int n
         rx[cc] = px[i] - w[cc][0];
         ry[cc] = py[i] - w[cc][1];
         rz[cc] = pz[i] - w[cc][2];
-        const double rn2 = rx[cc] * rx[cc] + ry[cc] * ry[cc] + rz[cc] * rz[cc];
+        const double rn2 = rx[cc] * rx[cc] + ry[cc] * ry[cc] + rz[cc] * rz[cc] + core2;
         inv_rn[cc] = 1.0 / std::sqrt(rn2 > 0.0 ? rn2 : 1.0);
       }
       double sx = 0.0;
@@ -568,19 +600,20 @@ UPANEL_TREE_CLONES void near_rings(const NearRings& r, int begin, int end, int n
         sy += f * gy;
         sz += f * gz;
       }
-      // Point doublet grad(A z / 4 pi R^3) beyond the switch, as in influence.cpp.
+      // Point doublet beyond the switch, regularised by the core, as in influence.cpp.
       const double dx = px[i] - cx;
       const double dy = py[i] - cy;
       const double dz = pz[i] - cz;
       const double r2 = dx * dx + dy * dy + dz * dz;
       const bool far = r2 > far2;
-      const double safe_r2 = far ? r2 : 1.0;
+      const double safe_r2 = far ? r2 + core2 : 1.0;
       const double inv_r2 = 1.0 / safe_r2;
       const double s = mu_a * inv_r2 / std::sqrt(safe_r2);
       const double t = 3.0 * (dx * nx + dy * ny + dz * nz) * inv_r2 * s;
-      ux[i] += far ? s * nx - t * dx : ring_scale * sx;
-      uy[i] += far ? s * ny - t * dy : ring_scale * sy;
-      uz[i] += far ? s * nz - t * dz : ring_scale * sz;
+      const double cn = (1.0 - 3.0 * core2 * inv_r2) * s;
+      ux[i] += far ? cn * nx - t * dx : ring_scale * sx;
+      uy[i] += far ? cn * ny - t * dy : ring_scale * sy;
+      uz[i] += far ? cn * nz - t * dz : ring_scale * sz;
     }
   }
 }
@@ -612,10 +645,6 @@ void check(const PanelSet& panels, const Eigen::VectorXd& mu, const Eigen::Vecto
   if (options.batch_size < 1) {
     throw std::invalid_argument("TreecodeOptions.batch_size: got " + std::to_string(options.batch_size) +
                                 ", expected >= 1");
-  }
-  if (!(options.core_guard >= 0.0) || !std::isfinite(options.core_guard)) {
-    throw std::invalid_argument("TreecodeOptions.core_guard: got " + std::to_string(options.core_guard) +
-                                ", expected finite >= 0");
   }
   if (!(kernel.far_field_ratio > 0.0) || !(kernel.core_radius >= 0.0) || !std::isfinite(kernel.core_radius) ||
       !(kernel.cutoff >= 0.0) || !std::isfinite(kernel.cutoff)) {
@@ -666,7 +695,9 @@ Eigen::MatrixXd evaluate(const PanelSet& panels, const Eigen::VectorXd& mu, cons
 
   const Tables t = make_tables(options.order);
   const Tree src = build_tree(panels.centroid, panels.radius, options.leaf_size);
-  const Expansions expansions = make_expansions(panels, mu, sigma, src, t);
+  // Velocity with a vortex core: the doublets' far field from the regularised kernel.
+  const double core2 = velocity ? kernel.core_radius * kernel.core_radius : 0.0;
+  const Expansions expansions = make_expansions(panels, mu, sigma, src, t, core2 > 0.0);
   // Doublet-only velocities use the struct-of-arrays rings; anything with sources (or the
   // potential) goes through influence.cpp's kernels on the gathered near panels.
   const bool own_near = velocity && sigma.size() == 0;
@@ -679,18 +710,19 @@ Eigen::MatrixXd evaluate(const PanelSet& panels, const Eigen::VectorXd& mu, cons
   const int num_batches = static_cast<int>(batches.size());
   const bool with_source = sigma.size() != 0;
   const double theta = options.theta;
-  // Core guard (velocity only): the regularised rings differ from the dipole field near them.
-  const double core = velocity ? kernel.core_radius : 0.0;
+  // Cut-off (velocity only): no expansion reaches into the zone where the rings are cut off.
   const double cutoff = velocity ? kernel.cutoff : 0.0;
   const int n_terms = velocity ? t.n_grad : t.n_charge;
   const double target_bound = std::pow(theta, t.order + 1);
   const double* coef_base = velocity ? expansions.v.data() : expansions.q.data();
   const std::size_t coef_stride = static_cast<std::size_t>(velocity ? expansions.stride_v : expansions.stride_q);
+  const double* src_coef_base = expansions.v_src.empty() ? nullptr : expansions.v_src.data();
   // far_field reads n_out rows of stride n_grad (the potential: one row of n_charge).
 
-#pragma omp parallel default(none) shared(panels, mu, sigma, points, kernel, options, result, t, src, expansions, tgt, \
-                                          batches, num_batches, with_source, theta, core, cutoff, n_terms,             \
-                                          target_bound, coef_base, coef_stride, n_out, velocity, own_near, rings)
+#pragma omp parallel default(none)                                                                                 \
+    shared(panels, mu, sigma, points, kernel, options, result, t, src, expansions, tgt, batches, num_batches,      \
+           with_source, theta, core2, cutoff, n_terms, target_bound, coef_base, src_coef_base, coef_stride, n_out, \
+           velocity, own_near, rings)
   {
     const int ld = (options.batch_size + 7) / 8 * 8;
     std::vector<double> taylor(static_cast<std::size_t>(t.n_grad + 1) * static_cast<std::size_t>(kLanes), 0.0);
@@ -717,7 +749,7 @@ Eigen::MatrixXd evaluate(const PanelSet& panels, const Eigen::VectorXd& mu, cons
         py[i] = points(p, 1);
         pz[i] = points(p, 2);
       }
-      // Traversal: expansion where the opening criterion (and the core guard) allows, else
+      // Traversal: expansion where the opening criterion (and the cut-off) allows, else
       // children, else the leaf's panels go to the exact near field. Left before right.
       far.clear();
       far_order.clear();
@@ -733,8 +765,7 @@ Eigen::MatrixXd evaluate(const PanelSet& panels, const Eigen::VectorXd& mu, cons
         const double dz = node.c[2] - batch.c[2];
         const double d = std::sqrt(dx * dx + dy * dy + dz * dz);
         const double gap = d - node.radius - batch.radius;
-        const double guard = std::max(
-            cutoff, core > 0.0 ? std::min(options.core_guard * core, kernel.far_field_ratio * node.panel_rmax) : 0.0);
+        const double guard = cutoff;
         // Cheap batch test first; if it fails but the batch is not hopelessly close, the exact
         // per-point test: every point of the batch within the opening ratio (and the guard).
         bool accept = node.radius + batch.radius <= theta * d && gap > guard;
@@ -782,15 +813,19 @@ Eigen::MatrixXd evaluate(const PanelSet& panels, const Eigen::VectorXd& mu, cons
         const int id = far[f];
         const double* coef = coef_base + coef_stride * static_cast<std::size_t>(id);
         const int terms = num_terms(far_order[f] + (velocity ? 2 : 1));
-        far_field(t, terms, n_out, coef, src.nodes[static_cast<std::size_t>(id)].c, nb, px, py, pz, out, taylor.data());
+        const double* centre = src.nodes[static_cast<std::size_t>(id)].c;
+        far_field(t, terms, n_out, coef, centre, core2, nb, px, py, pz, out, taylor.data());
+        if (src_coef_base != nullptr) {
+          far_field(t, terms, n_out, src_coef_base + coef_stride * static_cast<std::size_t>(id), centre, 0.0, nb, px,
+                    py, pz, out, taylor.data());
+        }
       }
       // Leaves that failed for the batch as a whole: the expansion for the points that pass the
       // opening test on their own, the exact rings for the others (each subset gathered, so the
       // loops stay dense).
       for (const int id : near_leaves) {
         const Node& leaf = src.nodes[static_cast<std::size_t>(id)];
-        const double guard = std::max(
-            cutoff, core > 0.0 ? std::min(options.core_guard * core, kernel.far_field_ratio * leaf.panel_rmax) : 0.0);
+        const double guard = cutoff;
         const double need = theta > 0.0 ? std::max(leaf.radius / theta, leaf.radius + guard) : 0.0;
         const double need_sq = need * need;
         int num_pass = 0;
@@ -825,8 +860,12 @@ Eigen::MatrixXd evaluate(const PanelSet& panels, const Eigen::VectorXd& mu, cons
             sub_out[2][r] = 0.0;
           }
           if (part == 0) {
-            far_field(t, n_terms, n_out, coef_base + coef_stride * static_cast<std::size_t>(id), leaf.c, count, qx, qy,
-                      qz, sub_out, taylor.data());
+            far_field(t, n_terms, n_out, coef_base + coef_stride * static_cast<std::size_t>(id), leaf.c, core2, count,
+                      qx, qy, qz, sub_out, taylor.data());
+            if (src_coef_base != nullptr) {
+              far_field(t, n_terms, n_out, src_coef_base + coef_stride * static_cast<std::size_t>(id), leaf.c, 0.0,
+                        count, qx, qy, qz, sub_out, taylor.data());
+            }
           } else {
             near_rings(rings, leaf.begin, leaf.end, count, qx, qy, qz, sub_out[0], sub_out[1], sub_out[2]);
           }

@@ -3,9 +3,11 @@
 //
 // Far field: each cluster of panels carries the Cartesian moments of its exact surface dipole
 // (and source) density about its centre, so panel extent is included to the expansion order.
-// Near field: the exact kernels of influence.hpp (vortex rings with core / cut-off, exact solid
-// angle, their far-field switch), evaluated panel by panel, so close to the sheet the result is
-// the direct one. Expansion, acceptance criterion and measured error: docs/theory.md, "Treecode".
+// With a vortex core the doublets' far field is expanded in the regularised kernel
+// (|x|^2 + delta^2)^(-1/2) the rings integrate exactly, so no cluster needs keeping away from the
+// core. Near field: the exact kernels of influence.hpp (vortex rings with core / cut-off, exact
+// solid angle, their far-field switch), evaluated panel by panel, so close to the sheet the
+// result is the direct one. Expansion, acceptance criterion and measured error: docs/theory.md, "Treecode".
 #pragma once
 
 #include <Eigen/Core>
@@ -35,14 +37,6 @@ struct TreecodeOptions {
   /// one traversal, and the far-field and ring loops vectorise over its points. Default 64 (32
   /// was ~10 % slower, 16 ~40 % slower on the benchmark wakes).
   int batch_size = 64;
-  /// With kernel.core_radius = delta > 0, a cluster is only expanded for points farther than
-  /// min(core_guard * delta, kernel.far_field_ratio * r_max) from all its panels (r_max its
-  /// largest panel radius): the regularisation changes a ring's velocity by ~(delta / h)^2 at
-  /// distance h, and the direct method applies it within far_field_ratio panel radii. Range >= 0.
-  /// Default 50: (1/50)^2 = 4e-4 of a cluster's contribution at the guard; with a core of half a
-  /// panel the error stays below 1e-4 (tests/unit/treecode_test.cpp); with the cases' 0.001 chord
-  /// the guard (0.05 chord) is inside the opening-ratio near field anyway and costs nothing.
-  double core_guard = 50.0;
 };
 
 /// Velocity [m/s] at points (#P×3, world frame) induced by panels with doublet strengths mu (#N)

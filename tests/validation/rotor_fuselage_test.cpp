@@ -10,14 +10,13 @@
 // removed, is Fourier-analysed in harmonics k of Omega: the largest must be k = 4 (blade count)
 // and exceed every other harmonic by kPeakFactor.
 //
-// Measured (2026-12, this reduced case through the CLI): amplitudes of 100 Cp (Ref. 11 units)
+// Measured (2026-12-25, this reduced case): amplitudes of 100 Cp (Ref. 11 units)
 //   k:     1     2     3     4     5     6     7     8     9    10    11    12
-//        0.108 0.075 0.074 0.779 0.166 0.155 0.088 0.342 0.152 0.147 0.137 0.127
-// so A4 / max(other) = 2.28 (the next is k = 8, the second blade-passage harmonic; with 72 steps
-// 2.24, also k = 8); mean CT over the last revolution 0.0126 (the full case: 0.0095; the paper's
-// measured 0.0086). The test takes 6 s on 2 cores (GMRES linear solver; 35 s CPU with
+//        0.380 0.246 0.225 1.095 0.362 0.294 0.239 0.516 0.334 0.366 0.480 0.479
+// so A4 / max(other) = 2.09; mean CT over the last revolution 0.0124 (the full case: 0.0093; the
+// paper's measured 0.0086). The test takes 6 s on 2 cores (GMRES linear solver; 35 s CPU with
 // dense LU every step); the same amplitudes to 3 digits either way. The full case
-// (48 steps/rev, 2938 panels, /tmp run of 2026-12) gives A4 / max(other) = 1.68, the next being
+// (48 steps/rev, 2938 panels, run of 2026-12-25) gives A4 / max(other) = 1.66, the next being
 // k = 1 (the slow drift of the developing wake in revolution 2).
 //
 // Downwash test. A level fuselage, steady, with an explicit disk (no rotor panels): inside the

@@ -13,6 +13,7 @@
 #include <limits>
 #include <numbers>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "solver/kernels/panels.hpp"
@@ -683,8 +684,10 @@ TEST(FarField, DefaultBarelyMovesTheSphereSolution) {
 /// Independent Biot–Savart: Gauss quadrature of (Gamma / 4 pi) int dl x (p - q) / |p - q|^3 along
 /// the segment a -> b, Gamma = -1 (the doublet-panel equivalence of influence.hpp: circulation
 /// -mu in corner order).
+/// Biot–Savart along segment a -> b at p, with the Rosenhead–Moore kernel
+/// r / (|r|^2 + core^2)^(3/2) (core = 0: the singular kernel), by Gauss–Legendre quadrature.
 Eigen::Vector3d segment_by_quadrature(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& p,
-                                      int pieces) {
+                                      int pieces, double core = 0.0) {
   const Gauss g = gauss_legendre(16);
   Eigen::Vector3d v = Eigen::Vector3d::Zero();
   const Eigen::Vector3d dl = b - a;
@@ -692,16 +695,17 @@ Eigen::Vector3d segment_by_quadrature(const Eigen::Vector3d& a, const Eigen::Vec
     for (std::size_t q = 0; q < g.x.size(); ++q) {
       const double t = (s + g.x[q]) / pieces;
       const Eigen::Vector3d r = p - (a + t * dl);
-      v += (g.w[q] / pieces) * dl.cross(r) / std::pow(r.norm(), 3);
+      v += (g.w[q] / pieces) * dl.cross(r) / std::pow(r.squaredNorm() + core * core, 1.5);
     }
   }
   return -v / (4 * kPi);
 }
 
-Eigen::Vector3d ring_by_quadrature(const std::vector<Eigen::Vector3d>& corners, const Eigen::Vector3d& p) {
+Eigen::Vector3d ring_by_quadrature(const std::vector<Eigen::Vector3d>& corners, const Eigen::Vector3d& p,
+                                   double core = 0.0) {
   Eigen::Vector3d v = Eigen::Vector3d::Zero();
   for (std::size_t k = 0; k < corners.size(); ++k)
-    v += segment_by_quadrature(corners[k], corners[(k + 1) % corners.size()], p, 64);
+    v += segment_by_quadrature(corners[k], corners[(k + 1) % corners.size()], p, 64, core);
   return v;
 }
 
@@ -807,6 +811,60 @@ TEST(Velocity, CutoffAndCoreRadius) {
   constexpr double kCoreFarTol = 1e-3;  // (core / 0.3)^2 ~ 1e-3
   expect_near_reported("core radius far from the edges, relative change", 0.0, (v1 - v0).norm() / v0.norm(),
                        kCoreFarTol);
+}
+
+TEST(Velocity, CoredRingIsTheRosenheadMooreKernelIntegrated) {
+  // The core regularises the Biot–Savart kernel itself, r / (|r|^2 + delta^2)^(3/2), and each
+  // segment integrates it exactly: checked against quadrature on, near and far from the ring,
+  // including points at a corner and on an edge, where the singular kernel has no value.
+  const TestPanel t = test_panels()[0];
+  const kernels::PanelSet ps = single_panel(t.corners);
+  const Frame f = frame_of(ps);
+  kernels::KernelOptions core = exact_options();
+  core.core_radius = 0.05;
+  const Eigen::Vector3d mid = 0.5 * (t.corners[0] + t.corners[1]);
+  const std::vector<std::pair<const char*, Eigen::Vector3d>> points = {
+      {"at a corner", t.corners[2]},
+      {"on an edge", mid},
+      {"0.02 off an edge", mid + 0.02 * f.n},
+      {"above the centre", f.c + 0.1 * f.n},
+      {"beyond a corner, in line with an edge", t.corners[1] + 0.3 * (t.corners[1] - t.corners[0])},
+      {"far, 6 sizes", f.c + 6.0 * Eigen::Vector3d(0.3, 0.5, 0.8).normalized()}};
+  double worst = 0.0;
+  for (const auto& [label, p] : points) {
+    const Eigen::Vector3d ref = ring_by_quadrature(t.corners, p, core.core_radius);
+    const Eigen::Vector3d got = kernels::doublet_velocity(ps, 0, p, core);
+    const double e = (got - ref).norm() / ref.norm();
+    worst = std::max(worst, e);
+    EXPECT_LE(e, kRingRelTol) << label << ": expected " << ref.transpose() << ", actual " << got.transpose();
+  }
+  std::printf("[measured] cored ring vs Rosenhead–Moore quadrature: max relative error %.2e\n", worst);
+
+  // Beyond the far-field switch the regularised point doublet stands in for the cored ring, with
+  // the point doublet's own error (as for the singular ring, FarField tests) and not the core's:
+  // a panel small against its core (the ring scaled by 1/50), so the core changes the velocity
+  // at the switch by far more than the point doublet's error.
+  std::vector<Eigen::Vector3d> small;
+  for (const Eigen::Vector3d& c : t.corners) small.push_back(f.c + 0.02 * (c - f.c));
+  const kernels::PanelSet sp = single_panel(small);
+  kernels::KernelOptions switched = core;
+  switched.far_field_ratio = 20.0;
+  const double d = 21.0 * sp.radius(0);
+  double worst_far = 0.0;
+  double core_effect = 1.0;
+  for (const Eigen::Vector3d& dir : {Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(1, 1, 1)}) {
+    const Eigen::Vector3d p = f.c + d * dir.normalized();
+    const Eigen::Vector3d ring = kernels::doublet_velocity(sp, 0, p, core);
+    worst_far = std::max(worst_far, (kernels::doublet_velocity(sp, 0, p, switched) - ring).norm() / ring.norm());
+    core_effect =
+        std::min(core_effect, (kernels::doublet_velocity(sp, 0, p, exact_options()) - ring).norm() / ring.norm());
+  }
+  // The panel's quadrupole at 21 radii: (1/21)^2 ~ 2e-3, the bound the FarField tests document.
+  constexpr double kSwitchTol = 3.1e-3;
+  std::printf("[measured] cored point doublet at 21 radii vs the cored ring: %.2e (the core itself: >= %.2e)\n",
+              worst_far, core_effect);
+  EXPECT_LE(worst_far, kSwitchTol);
+  EXPECT_GT(core_effect, 10.0 * kSwitchTol) << "the core must matter at the switch for this check to see it";
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -8,9 +8,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <numbers>
 #include <random>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include "solver/kernels/influence.hpp"
@@ -175,22 +177,88 @@ TEST(Treecode, SpiralSheetVelocityAndPotentialAtDefaults) {
 TEST(Treecode, VortexCoreAndCutoffAreRespected) {
   const Sheet sheet = spiral_sheet(50, 60);
   const Eigen::MatrixX3d pts = sheet_targets(sheet, 500, 11);
-  kernels::KernelOptions kernel;
-  kernel.core_radius = 0.03;  // about half a panel: a severe case (the cases use 0.001 chord)
-  kernel.cutoff = 0.003;
+  // The core about half a panel (a severe case), the cut-off the paper's kind at a tenth of it.
+  // Exact rings on both sides: the direct method's point-doublet switch has errors of its own.
+  kernels::KernelOptions cored;
+  cored.core_radius = 0.03;
+  cored.far_field_ratio = std::numeric_limits<double>::infinity();
+  kernels::KernelOptions cut;
+  cut.cutoff = 0.003;
+  cut.far_field_ratio = std::numeric_limits<double>::infinity();
   const kernels::TreecodeOptions options;
-  const Eigen::MatrixX3d direct = kernels::induced_velocity(sheet.panels, sheet.mu, Eigen::VectorXd(), pts, kernel);
-  const Eigen::MatrixX3d tree = kernels::treecode_velocity(sheet.panels, sheet.mu, pts, kernel, options);
-  const Errors e = relative_errors(tree, direct);
-  std::printf("spiral sheet with core_radius 0.03, cutoff 0.003:\n");
-  print("velocity", e);
+  std::printf("spiral sheet, core_radius 0.03 or cutoff 0.003:\n");
+  for (const kernels::KernelOptions& kernel : {cored, cut}) {
+    const Eigen::MatrixX3d direct = kernels::induced_velocity(sheet.panels, sheet.mu, Eigen::VectorXd(), pts, kernel);
+    const Eigen::MatrixX3d tree = kernels::treecode_velocity(sheet.panels, sheet.mu, pts, kernel, options);
+    const Errors e = relative_errors(tree, direct);
+    print(kernel.core_radius > 0.0 ? "velocity, core" : "velocity, cut-off", e);
+    EXPECT_LT(e.max, kTreecodeRelTol);
+    // The kernel changes the answer by much more than the tolerance, so the test can see it.
+    const Eigen::MatrixX3d plain =
+        kernels::induced_velocity(sheet.panels, sheet.mu, Eigen::VectorXd(), pts, kernels::KernelOptions{});
+    const Errors effect = relative_errors(plain, direct);
+    print("(effect of the kernel itself)", effect);
+    EXPECT_GT(effect.max, 10.0 * kTreecodeRelTol);
+  }
+}
+
+TEST(Treecode, RegularisedFarFieldMatchesDirectWithLargeCores) {
+  // Cores from a tenth of a panel radius to four (the rotor case's is 0.2 blade chords): the far
+  // field is expanded in the regularised kernel, so no cluster is kept back near the core and
+  // the error stays the truncation error. Reference: exact rings everywhere (far_field_ratio =
+  // inf, for both), so the direct method's own point-doublet switch, reported beside, does not
+  // enter the comparison. A larger core lowers the peak velocity the errors are relative to
+  // (17.1 -> 1.06 from core 0.005 to 0.2 here) while the absolute error falls less: at four
+  // panel radii theta 0.3 keeps the budget.
+  const Sheet sheet = spiral_sheet(50, 60);
+  const Eigen::MatrixX3d pts = sheet_targets(sheet, 1000, 13);
+  std::printf("spiral sheet %d panels (mean radius %.3f), %d points, cored:\n", sheet.panels.size(),
+              sheet.panels.radius.mean(), static_cast<int>(pts.rows()));
+  for (const auto& [core, theta] : {std::pair{0.005, 0.35}, std::pair{0.05, 0.35}, std::pair{0.2, 0.3}}) {
+    kernels::KernelOptions exact;
+    exact.core_radius = core;
+    exact.far_field_ratio = std::numeric_limits<double>::infinity();
+    kernels::KernelOptions switched = exact;
+    switched.far_field_ratio = kernels::KernelOptions{}.far_field_ratio;
+    kernels::TreecodeOptions options;
+    options.theta = theta;
+    const Eigen::MatrixX3d direct = kernels::induced_velocity(sheet.panels, sheet.mu, Eigen::VectorXd(), pts, exact);
+    const Eigen::MatrixX3d tree = kernels::treecode_velocity(sheet.panels, sheet.mu, pts, exact, options);
+    char what[96];
+    std::snprintf(what, sizeof what, "core %.3f, theta %.2f: treecode vs direct", core, theta);
+    const Errors e = relative_errors(tree, direct);
+    print(what, e);
+    std::snprintf(what, sizeof what, "core %.3f: direct's point-doublet switch (ratio 20) vs exact", core);
+    print(what,
+          relative_errors(kernels::induced_velocity(sheet.panels, sheet.mu, Eigen::VectorXd(), pts, switched), direct));
+    EXPECT_LT(e.max, kTreecodeRelTol) << "core " << core;
+    EXPECT_LT(e.rms, kTreecodeRelTol) << "core " << core;
+  }
+}
+
+TEST(Treecode, RegularisedDoubletsWithSingularSources) {
+  // Body panels on wake points: cored doublets and sources, which have no core.
+  const kernels::PanelSet panels = random_panels(3000, 17);
+  std::mt19937 rng(19);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::uniform_real_distribution<double> up(-0.2, 1.2);
+  Eigen::VectorXd mu(panels.size());
+  Eigen::VectorXd sigma(panels.size());
+  for (int j = 0; j < panels.size(); ++j) {
+    mu(j) = u(rng);
+    sigma(j) = u(rng);
+  }
+  Eigen::MatrixX3d pts(3000, 3);
+  for (int i = 0; i < 3000; ++i) pts.row(i) << up(rng), up(rng), up(rng);
+  kernels::KernelOptions kernel;
+  kernel.core_radius = 0.05;
+  kernel.far_field_ratio = std::numeric_limits<double>::infinity();
+  const Errors e = relative_errors(kernels::treecode_velocity(panels, mu, sigma, pts, kernel, {}),
+                                   kernels::induced_velocity(panels, mu, sigma, pts, kernel));
+  std::printf("random cloud, %d panels, core 0.05:\n", panels.size());
+  print("velocity, cored doublets + sources", e);
   EXPECT_LT(e.max, kTreecodeRelTol);
-  // The core changes the answer by much more than the tolerance, so the test can see it.
-  const Eigen::MatrixX3d plain =
-      kernels::induced_velocity(sheet.panels, sheet.mu, Eigen::VectorXd(), pts, kernels::KernelOptions{});
-  const Errors core_effect = relative_errors(plain, direct);
-  print("(effect of the core itself)", core_effect);
-  EXPECT_GT(core_effect.max, 100.0 * kTreecodeRelTol);
+  EXPECT_LT(e.rms, kTreecodeRelTol);
 }
 
 TEST(Treecode, ErrorDecreasesWithThetaAndOrder) {
