@@ -20,6 +20,7 @@ add_library(upanel_solver STATIC
   wake.cpp
   wake_influence.cpp
   linear_system.cpp
+  system_operator.cpp
   loads.cpp
   run_estimate.cpp
   free_flight.cpp

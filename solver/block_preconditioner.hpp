@@ -28,13 +28,18 @@ class BodyBlockPreconditioner {
   BodyBlockPreconditioner& compute(const M&) {
     return *this;
   }
+  /// The blocks are independent: one thread each (same result for any thread count).
   template <typename Rhs>
   [[nodiscard]] Eigen::VectorXd solve(const Eigen::MatrixBase<Rhs>& b) const {
-    Eigen::VectorXd x(b.size());
-    for (std::size_t k = 0; k < blocks_->size(); ++k) {
-      const Eigen::Index o = (*offsets_)[k];
-      const Eigen::Index n = (*offsets_)[k + 1] - o;
-      x.segment(o, n) = (*blocks_)[k]->solve(b.segment(o, n));
+    const Eigen::VectorXd rhs = b;
+    Eigen::VectorXd x(rhs.size());
+    const int num_blocks = static_cast<int>(blocks_->size());
+#pragma omp parallel for schedule(dynamic, 1) if (num_blocks > 1) default(none) shared(rhs, x, num_blocks)
+    for (int k = 0; k < num_blocks; ++k) {
+      const auto u = static_cast<std::size_t>(k);
+      const Eigen::Index o = (*offsets_)[u];
+      const Eigen::Index n = (*offsets_)[u + 1] - o;
+      x.segment(o, n) = (*blocks_)[u]->solve(rhs.segment(o, n));
     }
     return x;
   }

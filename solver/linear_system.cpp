@@ -7,6 +7,7 @@
 #include <unsupported/Eigen/IterativeSolvers>
 
 #include "solver/block_preconditioner.hpp"
+#include "solver/system_operator.hpp"
 
 namespace upanel::solver {
 
@@ -173,7 +174,7 @@ LinearSolveSummary BodySystem::solve(const BodySet& bodies, const Eigen::VectorX
   summary.iterative = !lu_current_;
   mu = lu_current_ ? Eigen::VectorXd(lu_.solve(rhs)) : iterative_solve(bodies, rhs, guess, summary, phase_seconds);
   // Relative residual of the solve (round-off, ~1e-15; larger means an ill-posed system).
-  summary.residual = (a_ * mu - rhs).norm() / std::max(rhs.norm(), 1e-300);
+  summary.residual = (SystemOperator(a_) * mu - rhs).norm() / std::max(rhs.norm(), 1e-300);
   return summary;
 }
 
@@ -205,12 +206,13 @@ Eigen::VectorXd BodySystem::iterative_solve(const BodySet& bodies, const Eigen::
     std::vector<const Eigen::PartialPivLU<Eigen::MatrixXd>*> blocks;
     if (block_lu_.empty()) blocks.push_back(&lu_);  // a single body (factorise_blocks)
     for (const Eigen::PartialPivLU<Eigen::MatrixXd>& b : block_lu_) blocks.push_back(&b);
-    Eigen::GMRES<Eigen::MatrixXd, BodyBlockPreconditioner> gmres;
+    const SystemOperator op(a_);  // GMRES keeps a pointer to it
+    Eigen::GMRES<SystemOperator, BodyBlockPreconditioner> gmres;
     gmres.preconditioner().set(&offsets, &blocks);
     gmres.setTolerance(kGmresTolerance);
     gmres.set_restart(kGmresRefreshIterations * 2);
     gmres.setMaxIterations(kGmresRefreshIterations * 4);
-    gmres.compute(a_);
+    gmres.compute(op);
     x = gmres.solveWithGuess(rhs, guess);
     const int iterations = static_cast<int>(gmres.iterations());
     summary.iterations += iterations;

@@ -33,7 +33,7 @@ upanel_gtest(snapshot_test unit 60 upanel::snapshot unit/snapshot/snapshot_test.
 upanel_gtest(case_parser_test unit 60 upanel::case_file unit/case_file/case_parser_test.cpp)
 upanel_gtest(solver_unit_test unit 60 upanel::solver unit/solver/surface_velocity_test.cpp
              unit/solver/kinematics_test.cpp unit/solver/loads_test.cpp unit/solver/simulation_parts_test.cpp
-             unit/solver/run_estimate_test.cpp unit/solver/free_flight_test.cpp)
+             unit/solver/run_estimate_test.cpp unit/solver/free_flight_test.cpp unit/solver/system_operator_test.cpp)
 # The ETA of `upanel run` (app/progress.cpp, compiled in: app/ is no library) on recorded runs.
 upanel_gtest(progress_eta_test unit 60 upanel::solver unit/app/progress_eta_test.cpp ${PROJECT_SOURCE_DIR}/app/progress.cpp)
 # Bodies overlapping at t = 0 and at every step (solver/overlap.hpp).
