@@ -13,6 +13,7 @@
 #include "solver/case_file/case_parser.hpp"
 #include "solver/simulation.hpp"
 #include "support/capture.hpp"
+#include "support/lifting_line.hpp"
 
 namespace upanel {
 namespace {
@@ -30,23 +31,12 @@ constexpr double kSettledRelTol = 1e-4;
 /// Roll damping of a rectangular wing by lifting-line theory (Glauert series): returns
 /// C_l / (p b / 2V), rolling moment on q S b, for aspect ratio `ar` and section slope `a0`.
 double lifting_line_roll_damping(double ar, double a0, int terms) {
-  // Antisymmetric loading: Gamma = 2 b V sum A_n sin(n theta), n even; 2y/b = -cos(theta);
-  // alpha(theta) = p y / V = k (2y/b). Collocation on the half span 0 < theta < pi/2.
-  const double mu = a0 / (4.0 * ar);
-  Eigen::MatrixXd m(terms, terms);
-  Eigen::VectorXd rhs(terms);
-  for (int i = 0; i < terms; ++i) {
-    const double th = (i + 0.5) * 0.5 * kPi / terms;
-    for (int j = 0; j < terms; ++j) {
-      const double n = 2.0 * (j + 1);
-      m(i, j) = std::sin(n * th) * (mu * n + std::sin(th));
-    }
-    rhs(i) = mu * (-std::cos(th)) * std::sin(th);
-  }
-  const Eigen::VectorXd a = m.partialPivLu().solve(rhs);
+  // Antisymmetric loading (n even); alpha(theta) = p y / V = k (2y/b) = -k cos(theta), per unit k.
+  const std::vector<double> a = testing::glauert_coefficients(ar, a0, testing::Loading::Antisymmetric, terms,
+                                                              [](double th) { return -std::cos(th); });
   // C_l = -(pi AR / 4) A_2 about the forward axis with y = -(b/2) cos(theta); the damping
   // moment opposes the roll, so its magnitude per unit k is (pi AR / 4) |A_2|.
-  return kPi * ar / 4.0 * std::abs(a(0));
+  return kPi * ar / 4.0 * std::abs(a[0]);
 }
 
 TEST(RollDamping, RectangularWingMatchesLiftingLine) {

@@ -15,6 +15,7 @@
 #include "solver/loads.hpp"
 #include "solver/simulation.hpp"
 #include "support/capture.hpp"
+#include "support/lifting_line.hpp"
 #include "support/test_cases.hpp"
 
 namespace upanel {
@@ -253,21 +254,10 @@ TEST(EllipticWing, InducedDragAndLiftSlopeMatchLiftingLine) {
 struct LiftingLine {
   std::vector<double> a;  ///< A_1, A_3, ...
   double ar = 0.0;
-  LiftingLine(double aspect_ratio, double a0, double alpha_rad, int terms) : ar(aspect_ratio) {
-    const double mu = a0 / (4.0 * ar);
-    Eigen::MatrixXd m(terms, terms);
-    Eigen::VectorXd rhs(terms);
-    for (int i = 0; i < terms; ++i) {
-      const double th = (i + 0.5) * 0.5 * std::numbers::pi / terms;
-      for (int j = 0; j < terms; ++j) {
-        const double n = 2.0 * j + 1.0;
-        m(i, j) = std::sin(n * th) * (mu * n + std::sin(th));
-      }
-      rhs(i) = mu * alpha_rad * std::sin(th);
-    }
-    const Eigen::VectorXd x = m.partialPivLu().solve(rhs);
-    a.assign(x.data(), x.data() + x.size());
-  }
+  LiftingLine(double aspect_ratio, double a0, double alpha_rad, int terms)
+      : a(testing::glauert_coefficients(aspect_ratio, a0, testing::Loading::Symmetric, terms,
+                                        [alpha_rad](double) { return alpha_rad; })),
+        ar(aspect_ratio) {}
   /// c_l = 2 Gamma / (U c) = 4 AR sum A_n sin(n theta), eta = 2y/b = cos(theta).
   [[nodiscard]] double cl(double eta) const {
     const double th = std::acos(std::clamp(std::abs(eta), 0.0, 1.0));
