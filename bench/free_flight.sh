@@ -10,6 +10,8 @@ bin=${1:-build/release/app/upanel}
 out=${2:-/tmp/upanel_free_flight_bench}
 runs=${3:-3}
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+# shellcheck source=bench/run_lib.sh
+source "$here/bench/run_lib.sh"
 mkdir -p "$out"
 # The roll case with the free block replaced by a steady roll at the release rate (and without
 # its validation, which compares the free roll rate).
@@ -22,15 +24,9 @@ best() {
   local name=$1 case_file=$2; shift 2
   local min=""
   for i in $(seq "$runs"); do
-    rm -rf "${out:?}/$name"
-    if ! "$bin" run "$case_file" --out "$out/$name" -q --set output.report=false --set output.render=false "$@" \
-      >"$out/$name.log" 2>&1; then
-      echo "bench/free_flight.sh: $name failed:" >&2
-      cat "$out/$name.log" >&2
-      exit 1
-    fi
+    bench_run bench/free_flight.sh "$bin" "$case_file" "$out/$name" "$@"
     local s
-    s=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['summary']['wall_seconds'])" "$out/$name/manifest.json")
+    s=$(wall_seconds "$out/$name")
     min=$(python3 -c "import sys; a=[float(x) for x in sys.argv[1:] if x]; print(min(a))" "$s" $min)
   done
   echo "$min"

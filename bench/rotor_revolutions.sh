@@ -15,25 +15,21 @@ shift $(($# < 4 ? $# : 4))
 [[ ${1:-} == "--" ]] && shift
 extra=("$@")
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+# shellcheck source=bench/run_lib.sh
+source "$here/bench/run_lib.sh"
 mkdir -p "$out"
 # 4 revolutions at 5° per step (the case: 7.5°, dt 0.00059524 s): 288 steps of 0.00039683 s.
 args=(--set time.dt=0.00039683 --set time.steps=288 --set wake.own_potential_rows=18
-      --set output.render=false --set output.report=false --set 'output.cuts=[]' --set 'validation=[]')
+      --set 'output.cuts=[]' --set 'validation=[]')
 
 declare -A best
 declare -A phases
 run_one() {
   local name=$1 exe=$2 i=$3
   local dir="$out/$name.$i"
-  rm -rf "${dir:?}"
-  if ! "$exe" run "$here/cases/05_rotor_fuselage/case.yaml" --out "$dir" -q "${args[@]}" "${extra[@]}" \
-    >"$dir.log" 2>&1; then
-    echo "bench/rotor_revolutions.sh: $name run $i failed:" >&2
-    cat "$dir.log" >&2
-    exit 1
-  fi
+  bench_run bench/rotor_revolutions.sh "$exe" "$here/cases/05_rotor_fuselage/case.yaml" "$dir" "${args[@]}" "${extra[@]}"
   local s
-  s=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['summary']['wall_seconds'])" "$dir/manifest.json")
+  s=$(wall_seconds "$dir")
   echo "$name run $i: $s s" >&2
   if [[ -z ${best[$name]:-} ]] || python3 -c "import sys; sys.exit(0 if float(sys.argv[1]) < float(sys.argv[2]) else 1)" "$s" "${best[$name]}"; then
     best[$name]=$s

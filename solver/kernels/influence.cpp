@@ -558,66 +558,71 @@ template <bool kDoublet, bool kSource>
   }
 }
 
-/// Adds the velocity of panel k (strengths mu_j, sigma_j) at n points to (vx, vy, vz): the
-/// vectorised far-field sweep, then the exact kernels on the near points. `dist2` and `near`
-/// are scratch of n entries.
-UPANEL_KERNEL_CLONES void accumulate_velocity(const PanelKernel& k, double mu_j, double sigma_j, const double* px,
-                                              const double* py, const double* pz, int n, double* vx, double* vy,
-                                              double* vz, double* dist2, int* near) {
+/// The far-field sweep of accumulate_velocity: point doublet and point source of panel k at every
+/// point, dist2 set for the near pass. With kCore the doublet is regularised as
+/// doublet_velocity_at's (R^2 = r^2 + delta^2); the source has no core. Without it the sweep
+/// skips the core's extra division and root. Inlined into each clone of its caller.
+template <bool kCore>
+[[gnu::always_inline]] inline void far_velocity_sweep(const PanelKernel& k, double mu_a, double sigma_a,
+                                                      const double* px, const double* py, const double* pz, int n,
+                                                      double* vx, double* vy, double* vz, double* dist2) {
   const double cx = k.c[0];
   const double cy = k.c[1];
   const double cz = k.c[2];
   const double nx = k.n[0];
   const double ny = k.n[1];
   const double nz = k.n[2];
+  const double far2 = k.far2;
+  const double core2 = k.core2;
+#pragma omp simd
+  for (int i = 0; i < n; ++i) {
+    const double dx = px[i] - cx;
+    const double dy = py[i] - cy;
+    const double dz = pz[i] - cz;
+    const double r2 = dx * dx + dy * dy + dz * dz;
+    const bool far = r2 > far2;
+    const double safe_r2 = far ? r2 : 1.0;
+    const double inv_r2 = 1.0 / safe_r2;
+    const double zn = dx * nx + dy * ny + dz * nz;
+    double s_mu;
+    double s_sigma;
+    double t;
+    double cn;
+    if constexpr (kCore) {
+      const double big_r2 = safe_r2 + core2;
+      const double inv_big_r2 = 1.0 / big_r2;
+      s_mu = far ? mu_a * inv_big_r2 / std::sqrt(big_r2) : 0.0;
+      s_sigma = far ? sigma_a * inv_r2 / std::sqrt(safe_r2) : 0.0;
+      t = 3.0 * zn * inv_big_r2 * s_mu;
+      cn = (1.0 - 3.0 * core2 * inv_big_r2) * s_mu;
+    } else {
+      const double inv_r3 = inv_r2 / std::sqrt(safe_r2);
+      s_mu = far ? mu_a * inv_r3 : 0.0;
+      s_sigma = far ? sigma_a * inv_r3 : 0.0;
+      t = 3.0 * zn * inv_r2 * s_mu;
+      cn = s_mu;
+    }
+    // Point doublet grad(A z / 4 pi R^3) and point source A (p - c) / (4 pi R^3).
+    vx[i] += cn * nx + (s_sigma - t) * dx;
+    vy[i] += cn * ny + (s_sigma - t) * dy;
+    vz[i] += cn * nz + (s_sigma - t) * dz;
+    dist2[i] = r2;
+  }
+}
+
+/// Adds the velocity of panel k (strengths mu_j, sigma_j) at n points to (vx, vy, vz): the
+/// vectorised far-field sweep, then the exact kernels on the near points. `dist2` and `near`
+/// are scratch of n entries.
+UPANEL_KERNEL_CLONES void accumulate_velocity(const PanelKernel& k, double mu_j, double sigma_j, const double* px,
+                                              const double* py, const double* pz, int n, double* vx, double* vy,
+                                              double* vz, double* dist2, int* near) {
   const double mu_a = k.area_4pi * mu_j;
   const double sigma_a = k.area_4pi * sigma_j;
   const double far2 = k.far2;
-  const double core2 = k.core2;
-  if (core2 == 0.0) {
-#pragma omp simd
-    for (int i = 0; i < n; ++i) {
-      const double dx = px[i] - cx;
-      const double dy = py[i] - cy;
-      const double dz = pz[i] - cz;
-      const double r2 = dx * dx + dy * dy + dz * dz;
-      const bool far = r2 > far2;
-      const double safe_r2 = far ? r2 : 1.0;
-      const double inv_r2 = 1.0 / safe_r2;
-      const double inv_r3 = inv_r2 / std::sqrt(safe_r2);
-      const double zn = dx * nx + dy * ny + dz * nz;
-      const double s_mu = far ? mu_a * inv_r3 : 0.0;
-      const double s_sigma = far ? sigma_a * inv_r3 : 0.0;
-      const double t = 3.0 * zn * inv_r2 * s_mu;
-      // Point doublet grad(A z / 4 pi R^3) and point source A (p - c) / (4 pi R^3).
-      vx[i] += s_mu * nx + (s_sigma - t) * dx;
-      vy[i] += s_mu * ny + (s_sigma - t) * dy;
-      vz[i] += s_mu * nz + (s_sigma - t) * dz;
-      dist2[i] = r2;
-    }
+  if (k.core2 == 0.0) {
+    far_velocity_sweep<false>(k, mu_a, sigma_a, px, py, pz, n, vx, vy, vz, dist2);
   } else {
-    // The doublet's far field regularised as doublet_velocity_at's; the source has no core.
-#pragma omp simd
-    for (int i = 0; i < n; ++i) {
-      const double dx = px[i] - cx;
-      const double dy = py[i] - cy;
-      const double dz = pz[i] - cz;
-      const double r2 = dx * dx + dy * dy + dz * dz;
-      const bool far = r2 > far2;
-      const double safe_r2 = far ? r2 : 1.0;
-      const double inv_r2 = 1.0 / safe_r2;
-      const double big_r2 = safe_r2 + core2;
-      const double inv_big_r2 = 1.0 / big_r2;
-      const double zn = dx * nx + dy * ny + dz * nz;
-      const double s_mu = far ? mu_a * inv_big_r2 / std::sqrt(big_r2) : 0.0;
-      const double s_sigma = far ? sigma_a * inv_r2 / std::sqrt(safe_r2) : 0.0;
-      const double t = 3.0 * zn * inv_big_r2 * s_mu;
-      const double cn = (1.0 - 3.0 * core2 * inv_big_r2) * s_mu;
-      vx[i] += cn * nx + (s_sigma - t) * dx;
-      vy[i] += cn * ny + (s_sigma - t) * dy;
-      vz[i] += cn * nz + (s_sigma - t) * dz;
-      dist2[i] = r2;
-    }
+    far_velocity_sweep<true>(k, mu_a, sigma_a, px, py, pz, n, vx, vy, vz, dist2);
   }
   int num_near = 0;
   for (int i = 0; i < n; ++i) {

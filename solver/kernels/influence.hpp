@@ -32,8 +32,9 @@ struct KernelOptions {
   double far_field_ratio = 20.0;
   /// Vortex-core radius [m] for velocities of doublet panels (vortex rings): 0 = the paper's
   /// cut-off only (segment contributions vanish when the point is within `cutoff` of the
-  /// segment), > 0 = smooth Rosenhead–Moore style regularisation: |r1 x r2|^2 + core^2 |r0|^2 in
-  /// the Biot–Savart denominator, i.e. velocity ~ h / (h^2 + core^2) at distance h from a segment.
+  /// segment), > 0 = the Rosenhead–Moore kernel r / (|r|^2 + core^2)^(3/2) integrated exactly
+  /// along each segment (velocity ~ h / (h^2 + core^2) at distance h from it), and beyond the
+  /// far-field switch the point doublet regularised the same way (docs/theory.md).
   double core_radius = 0.0;
   /// Cut-off distance [m], >= 0: a segment's contribution is zero when the point lies closer than
   /// this to the segment line (paper: 0.001 c). Also guards the exact formulas against 0/0: an

@@ -341,7 +341,7 @@ Expansions make_expansions(const PanelSet& panels, const Eigen::VectorXd& mu, co
   //   v = -1/(4 pi) sum_panels mu A [(n . grad) grad G - n lap G],  G = (|x|^2 + delta^2)^(-1/2),
   // whose Laplacian term adds V_l,k' += 1/(4 pi) (-1)^|k'| sum_j k'_j (k'_j - 1) D_l,k'-2e_j
   // (docs/theory.md, "Treecode"); for 1/|x| that sum vanishes identically (Laplace).
-  std::vector<double> q_src(static_cast<std::size_t>(nc));
+  std::vector<double> q_src(split ? static_cast<std::size_t>(nc) : 0);  // the sources' part of q
   for (int id = 0; id < num_nodes; ++id) {
     const double* raw = e.raw.data() + static_cast<std::size_t>(id) * static_cast<std::size_t>(e.stride_raw);
     double* q = e.q.data() + static_cast<std::size_t>(id) * static_cast<std::size_t>(e.stride_q);
@@ -358,7 +358,7 @@ Expansions make_expansions(const PanelSet& panels, const Eigen::VectorXd& mu, co
         }
       }
       q[k] = -kInv4Pi * value;
-      q_src[static_cast<std::size_t>(k)] = -kInv4Pi * sign * raw[3 * nd + k];
+      if (split) q_src[static_cast<std::size_t>(k)] = -kInv4Pi * sign * raw[3 * nd + k];
     }
     for (int k = 0; k < ng; ++k) {
       const std::array<int, 3>& kk = t.k[static_cast<std::size_t>(k)];

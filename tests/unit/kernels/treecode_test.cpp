@@ -123,6 +123,30 @@ kernels::PanelSet random_panels(int n, unsigned seed) {
   return kernels::make_panel_set(v, f);
 }
 
+/// 3000 random panels (random_panels(3000, panel_seed)) with random doublet and source strengths
+/// in [-1, 1] and 3000 target points in [-0.2, 1.2]^3 (drawn from value_seed).
+struct Cloud {
+  kernels::PanelSet panels;
+  Eigen::VectorXd mu;
+  Eigen::VectorXd sigma;
+  Eigen::MatrixX3d points;
+};
+
+Cloud random_cloud(unsigned panel_seed, unsigned value_seed) {
+  Cloud c{random_panels(3000, panel_seed), {}, {}, Eigen::MatrixX3d(3000, 3)};
+  std::mt19937 rng(value_seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::uniform_real_distribution<double> up(-0.2, 1.2);
+  c.mu.resize(c.panels.size());
+  c.sigma.resize(c.panels.size());
+  for (int j = 0; j < c.panels.size(); ++j) {
+    c.mu(j) = u(rng);
+    c.sigma(j) = u(rng);
+  }
+  for (int i = 0; i < 3000; ++i) c.points.row(i) << up(rng), up(rng), up(rng);
+  return c;
+}
+
 Eigen::VectorXd direct_potential(const kernels::PanelSet& panels, const Eigen::VectorXd& mu,
                                  const Eigen::VectorXd& sigma, const Eigen::MatrixX3d& points,
                                  const kernels::KernelOptions& kernel) {
@@ -238,18 +262,11 @@ TEST(Treecode, RegularisedFarFieldMatchesDirectWithLargeCores) {
 
 TEST(Treecode, RegularisedDoubletsWithSingularSources) {
   // Body panels on wake points: cored doublets and sources, which have no core.
-  const kernels::PanelSet panels = random_panels(3000, 17);
-  std::mt19937 rng(19);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  std::uniform_real_distribution<double> up(-0.2, 1.2);
-  Eigen::VectorXd mu(panels.size());
-  Eigen::VectorXd sigma(panels.size());
-  for (int j = 0; j < panels.size(); ++j) {
-    mu(j) = u(rng);
-    sigma(j) = u(rng);
-  }
-  Eigen::MatrixX3d pts(3000, 3);
-  for (int i = 0; i < 3000; ++i) pts.row(i) << up(rng), up(rng), up(rng);
+  const Cloud cloud = random_cloud(17, 19);
+  const kernels::PanelSet& panels = cloud.panels;
+  const Eigen::VectorXd& mu = cloud.mu;
+  const Eigen::VectorXd& sigma = cloud.sigma;
+  const Eigen::MatrixX3d& pts = cloud.points;
   kernels::KernelOptions kernel;
   kernel.core_radius = 0.05;
   kernel.far_field_ratio = std::numeric_limits<double>::infinity();
@@ -294,18 +311,11 @@ TEST(Treecode, ErrorDecreasesWithThetaAndOrder) {
 }
 
 TEST(Treecode, RandomCloudWithSources) {
-  const kernels::PanelSet panels = random_panels(3000, 5);
-  std::mt19937 rng(9);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  std::uniform_real_distribution<double> up(-0.2, 1.2);
-  Eigen::VectorXd mu(panels.size());
-  Eigen::VectorXd sigma(panels.size());
-  for (int j = 0; j < panels.size(); ++j) {
-    mu(j) = u(rng);
-    sigma(j) = u(rng);
-  }
-  Eigen::MatrixX3d pts(3000, 3);
-  for (int i = 0; i < 3000; ++i) pts.row(i) << up(rng), up(rng), up(rng);
+  const Cloud cloud = random_cloud(5, 9);
+  const kernels::PanelSet& panels = cloud.panels;
+  const Eigen::VectorXd& mu = cloud.mu;
+  const Eigen::VectorXd& sigma = cloud.sigma;
+  const Eigen::MatrixX3d& pts = cloud.points;
   const kernels::KernelOptions kernel;
   const kernels::TreecodeOptions options;
   std::printf("random cloud, %d panels, %d points:\n", panels.size(), static_cast<int>(pts.rows()));
