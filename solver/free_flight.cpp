@@ -295,7 +295,7 @@ flight::ApparentMass apparent_mass(const BodySet& placed, const std::vector<int>
   const kernels::PanelSet panels = kernels::make_panel_set(placed.vertices, faces);
   Eigen::MatrixXd c, b;
   kernels::potential_influence(panels, panels.centroid, true, kernel, c, &b);
-  const Eigen::PartialPivLU<Eigen::MatrixXd> lu(c);
+  const Eigen::PartialPivLU<Eigen::Ref<Eigen::MatrixXd>> lu(c);  // in place: C is not needed again
 
   const FrameState& frame = placed.states[static_cast<std::size_t>(index)];
   const Eigen::Matrix3d& r = frame.pose.rotation;
@@ -309,7 +309,9 @@ flight::ApparentMass apparent_mass(const BodySet& placed, const std::vector<int>
     normal.block<1, 3>(i, 0) = (r.transpose() * nw).transpose();
     normal.block<1, 3>(i, 3) = (r.transpose() * arm.cross(nw)).transpose();
   }
-  const Eigen::MatrixXd mu = lu.solve(-(b * normal));  // sigma_j = W_j . n
+  const Eigen::MatrixXd rhs = -(b * normal);  // sigma_j = W_j . n
+  b = Eigen::MatrixXd();
+  const Eigen::MatrixXd mu = lu.solve(rhs);
   const Eigen::MatrixXd a = -density * normal.transpose() * panels.area.asDiagonal() * mu;
   const Eigen::Matrix<double, 6, 6> sym = 0.5 * (a + a.transpose());
   out.translation = sym.topLeftCorner<3, 3>();

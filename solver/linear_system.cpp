@@ -48,20 +48,36 @@ void BodySystem::body_influence(const BodySet& bodies, Eigen::MatrixXd& c, Eigen
   kernels::potential_influence(bodies.panels, bodies.panels.centroid, true, body_kernel_, c, &b);
 }
 
-void BodySystem::system_matrix(const Eigen::MatrixXd& c, const BodySet& bodies, const WakeSet& wakes, int fold_rows,
-                               Eigen::MatrixXd& a) const {
-  a = c;
+void BodySystem::fold_wake(const BodySet& bodies, const WakeSet& wakes, int fold_rows, Eigen::MatrixXd& a) const {
   const WakePanels folded = wakes.panels(0, fold_rows);
-  if (!folded.empty()) {
-    const kernels::PanelSet fold = folded.panel_set();
-    Eigen::MatrixXd cw;
-    kernels::potential_influence(fold, bodies.panels.centroid, false, wake_kernel_, cw, nullptr);
-    for (std::size_t f = 0; f < folded.faces.size(); ++f) {
-      const WakeSheet& w = wakes.sheets[static_cast<std::size_t>(folded.sheet[f])];
-      a.col(w.upper[static_cast<std::size_t>(folded.segment[f])]) += cw.col(static_cast<Eigen::Index>(f));
-      a.col(w.lower[static_cast<std::size_t>(folded.segment[f])]) -= cw.col(static_cast<Eigen::Index>(f));
-    }
+  if (folded.empty()) return;
+  const kernels::PanelSet fold = folded.panel_set();
+  Eigen::MatrixXd cw;
+  kernels::potential_influence(fold, bodies.panels.centroid, false, wake_kernel_, cw, nullptr);
+  for (std::size_t f = 0; f < folded.faces.size(); ++f) {
+    const WakeSheet& w = wakes.sheets[static_cast<std::size_t>(folded.sheet[f])];
+    a.col(w.upper[static_cast<std::size_t>(folded.segment[f])]) += cw.col(static_cast<Eigen::Index>(f));
+    a.col(w.lower[static_cast<std::size_t>(folded.segment[f])]) -= cw.col(static_cast<Eigen::Index>(f));
   }
+}
+
+void BodySystem::keep_folded_columns(const WakeSet& wakes) {
+  folded_columns_.clear();
+  for (const WakeSheet& w : wakes.sheets) {
+    folded_columns_.insert(folded_columns_.end(), w.upper.begin(), w.upper.end());
+    folded_columns_.insert(folded_columns_.end(), w.lower.begin(), w.lower.end());
+  }
+  std::sort(folded_columns_.begin(), folded_columns_.end());
+  folded_columns_.erase(std::unique(folded_columns_.begin(), folded_columns_.end()), folded_columns_.end());
+  c_folded_.resize(a_.rows(), static_cast<Eigen::Index>(folded_columns_.size()));
+  for (std::size_t k = 0; k < folded_columns_.size(); ++k)
+    c_folded_.col(static_cast<Eigen::Index>(k)) = a_.col(folded_columns_[k]);
+}
+
+void BodySystem::refold(const BodySet& bodies, const WakeSet& wakes, int fold_rows) {
+  for (std::size_t k = 0; k < folded_columns_.size(); ++k)
+    a_.col(folded_columns_[k]) = c_folded_.col(static_cast<Eigen::Index>(k));
+  fold_wake(bodies, wakes, fold_rows, a_);
 }
 
 void BodySystem::update(const BodySet& bodies, const WakeSet& wakes, int fold_rows, int step,
@@ -75,32 +91,57 @@ void BodySystem::update(const BodySet& bodies, const WakeSet& wakes, int fold_ro
   // Body-on-body influence (eq. 13: C_k, B_k), unchanged while the bodies move rigidly together.
   const std::vector<double> body_key = configuration_key(bodies, nullptr);
   const bool rebuild = options_.linear_solver == SolverOptions::Linear::Rebuild;
-  if (rebuild || !have_body_ || !same_key(body_key, body_key_, key_tolerance)) {
-    body_influence(bodies, c_body_, b_body_);
-    body_key_ = body_key;
-    body_step_ = step;
-    have_body_ = true;
-    have_lu_ = false;
-  }
+  const bool new_body = rebuild || !have_body_ || !same_key(body_key, body_key_, key_tolerance);
+  // The first factorisation (and every one with linear_solver: dense) is a dense LU; later
+  // matrices are solved by GMRES on the old body blocks (see SolverOptions::Linear).
+  const bool iterative = factorisations_ > 0 && options_.linear_solver == SolverOptions::Linear::Auto;
   // Wake rows tied to the Kutta condition are folded into the trailing-edge columns.
   const WakePanels folded = wakes.panels(0, fold_rows);
   const std::vector<double> fold_key = configuration_key(bodies, &folded.vertices);
-  if (!have_lu_ || !same_key(fold_key, fold_key_, key_tolerance)) {
-    // Into the old matrix's storage: no second N x N at the peak, and no fresh allocation (and
+  const bool new_system = new_body || !have_lu_ || !same_key(fold_key, fold_key_, key_tolerance);
+  // A single body's LU is its preconditioner, several bodies' are their blocks: their full LU
+  // is then only memory once GMRES takes over. It is freed before the blocks are factorised
+  // (from the matrix it factorised, still in a_) and a new matrix is filled, so the full LU and
+  // the blocks are never held together.
+  if (new_system && iterative && bodies.bodies.size() > 1) {
+    lu_ = Eigen::PartialPivLU<Eigen::MatrixXd>();
+    if (blocks_pending_) {
+      phase_seconds["assembly"] += seconds_since(t0);
+      t0 = Clock::now();
+      factorise_blocks(bodies);
+      phase_seconds["factorisation"] += seconds_since(t0);
+      t0 = Clock::now();
+    }
+  }
+  if (new_body) {
+    body_influence(bodies, a_, b_body_);
+    keep_folded_columns(wakes);
+    body_key_ = body_key;
+    body_step_ = step;
+    have_body_ = true;
+  }
+  if (new_system) {
+    // In the old matrix's storage: no second N x N at the peak, and no fresh allocation (and
     // its page faults, serial in the kernel) every step the bodies move relative to each other.
-    system_matrix(c_body_, bodies, wakes, fold_rows, a_);
+    if (new_body)
+      fold_wake(bodies, wakes, fold_rows, a_);
+    else
+      refold(bodies, wakes, fold_rows);
     phase_seconds["assembly"] += seconds_since(t0);
     t0 = Clock::now();
-    // The first factorisation (and every one with linear_solver: dense) is a dense LU; later
-    // matrices are solved by GMRES on the old body blocks (see SolverOptions::Linear).
-    const bool iterative = factorisations_ > 0 && options_.linear_solver == SolverOptions::Linear::Auto;
     if (!iterative) {
       lu_.compute(a_);
       ++factorisations_;
     }
     lu_current_ = !iterative;
     system_step_ = step;
-    if (!iterative) factorise_blocks(bodies);
+    // A single body's blocks are the LU itself; several bodies' wait until GMRES needs them.
+    if (!iterative) {
+      if (bodies.bodies.size() == 1)
+        factorise_blocks(bodies);
+      else
+        blocks_pending_ = true;
+    }
     fold_key_ = fold_key;
     have_lu_ = true;
     phase_seconds["factorisation"] += seconds_since(t0);
@@ -113,8 +154,9 @@ snapshot::BodySystemSteps BodySystem::steps() const {
   snapshot::BodySystemSteps s;
   s.body_influence = body_step_;
   s.system = system_step_;
-  s.preconditioner_body_influence = block_body_step_;
-  s.preconditioner_system = block_system_step_;
+  // Pending blocks are those of the current matrix, as they will be factorised.
+  s.preconditioner_body_influence = blocks_pending_ ? body_step_ : block_body_step_;
+  s.preconditioner_system = blocks_pending_ ? system_step_ : block_system_step_;
   s.lu_current = lu_current_ ? 1 : 0;
   s.factorisations = factorisations_;
   return s;
@@ -131,10 +173,11 @@ void BodySystem::restore(const snapshot::BodySystemSteps& steps, const std::func
     return it->second;
   };
   const Placement& body = at(steps.body_influence);
-  body_influence(body.bodies, c_body_, b_body_);
+  body_influence(body.bodies, a_, b_body_);
+  keep_folded_columns(body.wakes);
   body_key_ = configuration_key(body.bodies, nullptr);
   const Placement& system = at(steps.system);
-  system_matrix(c_body_, system.bodies, system.wakes, system.fold_rows, a_);
+  fold_wake(system.bodies, system.wakes, system.fold_rows, a_);
   const WakePanels folded = system.wakes.panels(0, system.fold_rows);
   fold_key_ = configuration_key(system.bodies, &folded.vertices);
   lu_current_ = steps.lu_current != 0;
@@ -144,23 +187,26 @@ void BodySystem::restore(const snapshot::BodySystemSteps& steps, const std::func
   system_step_ = steps.system;
   if (steps.preconditioner_body_influence >= 0 && steps.preconditioner_system >= 0) {
     if (steps.preconditioner_body_influence == steps.body_influence && steps.preconditioner_system == steps.system) {
-      factorise_blocks(system.bodies);
+      if (lu_current_ && system.bodies.bodies.size() > 1)
+        blocks_pending_ = true;  // as the interrupted run held them
+      else
+        factorise_blocks(system.bodies);
     } else {
       // The matrix of an earlier factorisation: factorise_blocks works on a_, so it stands in
       // for a_ meanwhile.
-      Eigen::MatrixXd c, b;
-      body_influence(at(steps.preconditioner_body_influence).bodies, c, b);
+      Eigen::MatrixXd then_a, then_b;
+      body_influence(at(steps.preconditioner_body_influence).bodies, then_a, then_b);
+      then_b = Eigen::MatrixXd();
       const Placement& then = at(steps.preconditioner_system);
+      fold_wake(then.bodies, then.wakes, then.fold_rows, then_a);
       // lu_ is not current here (a current LU was factorised with its blocks, at one step), so
       // a single body's blocks may take it over.
-      Eigen::MatrixXd current = std::move(a_);
-      a_ = Eigen::MatrixXd();
-      system_matrix(c, then.bodies, then.wakes, then.fold_rows, a_);
+      a_.swap(then_a);
       const bool lu_current = lu_current_;
       lu_current_ = false;
       factorise_blocks(then.bodies);
       lu_current_ = lu_current;
-      a_ = std::move(current);
+      a_.swap(then_a);
     }
     block_body_step_ = steps.preconditioner_body_influence;
     block_system_step_ = steps.preconditioner_system;
@@ -179,6 +225,7 @@ LinearSolveSummary BodySystem::solve(const BodySet& bodies, const Eigen::VectorX
 }
 
 void BodySystem::factorise_blocks(const BodySet& bodies) {
+  blocks_pending_ = false;
   block_body_step_ = body_step_;
   block_system_step_ = system_step_;
   block_lu_.clear();

@@ -81,20 +81,30 @@ class BodySystem {
 
  private:
   void factorise_blocks(const BodySet& bodies);
-  /// C and B of the bodies as placed.
+  /// C and B of the bodies as placed, into `c` and `b` (their storage reused when it has the
+  /// size already).
   void body_influence(const BodySet& bodies, Eigen::MatrixXd& c, Eigen::MatrixXd& b) const;
-  /// A: `c` plus the influence of the newest fold_rows wake rows in the trailing-edge columns,
-  /// written into `a` (its storage reused when it has the size already).
-  void system_matrix(const Eigen::MatrixXd& c, const BodySet& bodies, const WakeSet& wakes, int fold_rows,
-                     Eigen::MatrixXd& a) const;
+  /// Adds the influence of the newest fold_rows wake rows to the trailing-edge columns of `a`,
+  /// which hold C there: `a` becomes the system matrix A.
+  void fold_wake(const BodySet& bodies, const WakeSet& wakes, int fold_rows, Eigen::MatrixXd& a) const;
+  /// a_ as C with the fold of `wakes`: C's trailing-edge columns are put back from c_folded_,
+  /// then folded again.
+  void refold(const BodySet& bodies, const WakeSet& wakes, int fold_rows);
+  /// After a_ has been assembled as C: keeps C's trailing-edge columns (those the fold changes).
+  void keep_folded_columns(const WakeSet& wakes);
   Eigen::VectorXd iterative_solve(const BodySet& bodies, const Eigen::VectorXd& rhs, const Eigen::VectorXd& guess,
                                   LinearSolveSummary& summary, std::map<std::string, double>& phase_seconds);
 
   SolverOptions options_;
   kernels::KernelOptions body_kernel_, wake_kernel_;
   std::vector<double> body_key_, fold_key_;
-  Eigen::MatrixXd c_body_, b_body_;
-  Eigen::MatrixXd a_;  ///< the system matrix (kept for the residual check and GMRES)
+  Eigen::MatrixXd b_body_;
+  /// The system matrix: C, with the newest wake rows folded into its trailing-edge columns. C
+  /// itself is not kept: the fold changes only those columns, so they are kept aside
+  /// (c_folded_, the columns folded_columns_ of C) and A is refolded in place.
+  Eigen::MatrixXd a_;
+  std::vector<int> folded_columns_;
+  Eigen::MatrixXd c_folded_;
   Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
   bool have_body_ = false, have_lu_ = false;
   bool lu_current_ = false;  ///< lu_ factorises a_ itself (else only the body blocks are current)
@@ -103,8 +113,11 @@ class BodySystem {
   /// Empty for a single body, whose one block is the whole matrix: lu_ is its factors then,
   /// so the N x N factors are held once.
   std::vector<Eigen::PartialPivLU<Eigen::MatrixXd>> block_lu_;
+  /// Several bodies' blocks of the dense LU's matrix, not factorised yet (factorise_blocks
+  /// runs when GMRES first needs them, after the full LU is freed).
+  bool blocks_pending_ = false;
   int factorisations_ = 0;
-  /// Steps of the placements of c_body_, of a_ and of the matrix block_lu_ factorises.
+  /// Steps of the placements of C, of a_ and of the matrix block_lu_ factorises.
   int body_step_ = -1, system_step_ = -1, block_body_step_ = -1, block_system_step_ = -1;
 };
 

@@ -17,12 +17,13 @@ namespace upanel::solver {
 namespace {
 
 /// Resident memory of the program before any matrix (libraries, meshes, buffers) [bytes].
-constexpr double kBaseBytes = 115e6;
-/// Dense #N×#N arrays at the peak: the influence matrices C and B, the system matrix and its
-/// LU factors; with several bodies the preconditioner's body blocks come on top (sum of n_b^2,
-/// a fraction of N^2; a single body's block is the LU itself). Measured peaks of 01_sphere,
-/// 03_wagner, 04_flyby and 05_rotor_fuselage lie within 5 % of kBaseBytes + these.
-constexpr double kMatrices = 4.0;
+constexpr double kBaseBytes = 122e6;
+/// Dense #N×#N arrays at the peak: the system matrix A (C with the Kutta-folded columns; C's
+/// own trailing-edge columns come on top, 2 per trailing-edge segment), the source influence B
+/// and A's LU factors. Several bodies' preconditioner blocks replace that LU once GMRES takes
+/// over (a single body's block is the LU itself), so they never add to it. Measured peaks of
+/// 01_sphere, 03_wagner, 04_flyby and 05_rotor_fuselage lie within 5 % of kBaseBytes + these.
+constexpr double kMatrices = 3.0;
 /// One snapshot's bytes per body or wake panel (base64 VTK XML with its point and cell data).
 constexpr double kSnapshotBytesPerPanel = 170.0;
 
@@ -73,8 +74,7 @@ RunEstimate estimate_run(const RunShape& s) {
   e.matrix_bytes = 8.0 * n * n;
   // A steady normalisation solves the case again after the run has freed its matrices.
   e.matrices = kMatrices;
-  if (s.body_panels.size() > 1 && n > 0.0)
-    for (const long long nb : s.body_panels) e.matrices += static_cast<double>(nb) * static_cast<double>(nb) / (n * n);
+  if (n > 0.0) e.matrices += std::min(1.0, 2.0 * s.trailing_edge_segments / n);
   e.memory_bytes = kBaseBytes + e.matrices * e.matrix_bytes;
 
   const double pair = s.seconds_per_pair;

@@ -52,7 +52,7 @@ TEST(RunEstimate, MemoryDiskAndSnapshotsFollowTheSizes) {
   EXPECT_EQ(e.wake_panels, 200);
   EXPECT_EQ(e.snapshots, 5);  // steps 0, 5, 10, 15, 20
   EXPECT_DOUBLE_EQ(e.matrix_bytes, 8.0 * 1500 * 1500);
-  EXPECT_GT(e.memory_bytes, 4 * e.matrix_bytes);
+  EXPECT_GT(e.memory_bytes, 3 * e.matrix_bytes);
   // Each snapshot holds the bodies and the wake of its step.
   EXPECT_GT(e.snapshot_bytes, 5 * 1500 * 100.0);
   EXPECT_GT(e.step_seconds, 0.0);
@@ -63,12 +63,13 @@ TEST(RunEstimate, MemoryDiskAndSnapshotsFollowTheSizes) {
   const solver::RunEstimate twice = solver::estimate_run(s);
   EXPECT_DOUBLE_EQ(twice.matrices, e.matrices);
   EXPECT_DOUBLE_EQ(twice.setup_seconds, 2 * e.setup_seconds);
-  // C, B, A and its LU; several bodies add their preconditioner blocks (sum n_b^2 / N^2).
+  // A, B and A's LU, and C's trailing-edge columns (2 of 1500 per segment); several bodies'
+  // preconditioner blocks take the LU's place, not more.
   solver::RunShape one = s, two = s;
   one.body_panels = {1500};
   two.body_panels = {1000, 500};
-  EXPECT_DOUBLE_EQ(solver::estimate_run(one).matrices, 4.0);
-  EXPECT_DOUBLE_EQ(solver::estimate_run(two).matrices, 4.0 + (1000.0 * 1000.0 + 500.0 * 500.0) / (1500.0 * 1500.0));
+  EXPECT_DOUBLE_EQ(solver::estimate_run(one).matrices, 3.0 + 20.0 / 1500.0);
+  EXPECT_DOUBLE_EQ(solver::estimate_run(two).matrices, 3.0 + 20.0 / 1500.0);
 
   // The one-time work grows as N^3 (factorisation), the per-step work with the wake.
   solver::RunShape big = s;
