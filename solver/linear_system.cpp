@@ -15,6 +15,12 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+/// Rigid-body source strengths per body: n (3), x × n (3) and a constant transpiration (1).
+constexpr int kRigidSourceBasis = 7;
+/// A sigma farther than this (relative) from its rigid-body basis is not rigid: round-off of
+/// the basis' frame change is ~1e-15.
+constexpr double kRigidSourceTolerance = 1e-9;
+
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 /// Relative-configuration key: body poses relative to body 0 and, when given, points in
@@ -74,6 +80,64 @@ void BodySystem::keep_folded_columns(const WakeSet& wakes) {
     c_folded_.col(static_cast<Eigen::Index>(k)) = a_.col(folded_columns_[k]);
 }
 
+void BodySystem::project_sources(const BodySet& bodies) {
+  if (!rigid_sources_) return;
+  // sigma_i = n_i . (U - V_inf - Omega x o) + (x_i x n_i) . Omega + t_b on a rigid body; in a
+  // frame that moves with the configuration (body 0's) n_i and x_i stay fixed as long as B does.
+  const Pose inv0 = bodies.states.front().pose.inverse();
+  const int n = bodies.panels.size();
+  const auto k = static_cast<Eigen::Index>(kRigidSourceBasis * bodies.bodies.size());
+  b_basis_.resize(n, k);
+  basis_.clear();
+  basis_solver_.clear();
+  for (std::size_t b = 0; b < bodies.bodies.size(); ++b) {
+    const BodyRuntime& rt = bodies.bodies[b];
+    const int nb = rt.mesh.num_faces();
+    Eigen::MatrixXd phi(nb, kRigidSourceBasis);
+    for (int f = 0; f < nb; ++f) {
+      const Eigen::Vector3d x = inv0.apply(bodies.panels.centroid.row(rt.offset + f).transpose());
+      const Eigen::Vector3d nrm = inv0.rotation * bodies.panels.normal.row(rt.offset + f).transpose();
+      phi.block<1, 3>(f, 0) = nrm.transpose();
+      phi.block<1, 3>(f, 3) = x.cross(nrm).transpose();
+      phi(f, 6) = 1.0;
+    }
+    // In row blocks: one product of all of B would allocate a packing workspace of ~N^2 / 3
+    // doubles, beside B, at the peak.
+    constexpr Eigen::Index kRows = 256;
+    for (Eigen::Index r = 0; r < n; r += kRows) {
+      const Eigen::Index m = std::min<Eigen::Index>(kRows, n - r);
+      b_basis_.block(r, static_cast<Eigen::Index>(kRigidSourceBasis * b), m, kRigidSourceBasis).noalias() =
+          b_body_.block(r, rt.offset, m, nb) * phi;
+    }
+    basis_solver_.emplace_back(phi);
+    basis_.push_back(std::move(phi));
+  }
+  b_body_ = Eigen::MatrixXd();
+}
+
+Eigen::VectorXd BodySystem::source_term(const BodySet& bodies) {
+  if (holds_source_matrix()) return b_body_ * bodies.sigma;
+  Eigen::VectorXd out = Eigen::VectorXd::Zero(bodies.panels.size());
+  for (std::size_t b = 0; b < basis_.size(); ++b) {
+    const BodyRuntime& rt = bodies.bodies[b];
+    const Eigen::VectorXd sigma = bodies.sigma.segment(rt.offset, rt.mesh.num_faces());
+    const Eigen::VectorXd q = basis_solver_[b].solve(sigma);
+    const double off = (basis_[b] * q - sigma).norm();
+    if (!(off <= kRigidSourceTolerance * sigma.norm() + 1e-300)) {
+      // Not rigid after all: B of this placement (the same configuration, so the same B).
+      Eigen::MatrixXd c;
+      body_influence(bodies, c, b_body_);
+      rigid_sources_ = false;
+      basis_.clear();
+      basis_solver_.clear();
+      b_basis_ = Eigen::MatrixXd();
+      return b_body_ * bodies.sigma;
+    }
+    out.noalias() += b_basis_.middleCols(static_cast<Eigen::Index>(kRigidSourceBasis * b), kRigidSourceBasis) * q;
+  }
+  return out;
+}
+
 void BodySystem::refold(const BodySet& bodies, const WakeSet& wakes, int fold_rows) {
   for (std::size_t k = 0; k < folded_columns_.size(); ++k)
     a_.col(folded_columns_[k]) = c_folded_.col(static_cast<Eigen::Index>(k));
@@ -115,6 +179,7 @@ void BodySystem::update(const BodySet& bodies, const WakeSet& wakes, int fold_ro
   }
   if (new_body) {
     body_influence(bodies, a_, b_body_);
+    project_sources(bodies);
     keep_folded_columns(wakes);
     body_key_ = body_key;
     body_step_ = step;
@@ -174,6 +239,7 @@ void BodySystem::restore(const snapshot::BodySystemSteps& steps, const std::func
   };
   const Placement& body = at(steps.body_influence);
   body_influence(body.bodies, a_, b_body_);
+  project_sources(body.bodies);
   keep_folded_columns(body.wakes);
   body_key_ = configuration_key(body.bodies, nullptr);
   const Placement& system = at(steps.system);

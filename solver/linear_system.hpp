@@ -40,9 +40,12 @@ struct LinearSolveSummary {
 /// (SolverOptions::Linear).
 class BodySystem {
  public:
+  /// `rigid_sources`: every body's sigma is its rigid motion's normal velocity plus a constant
+  /// transpiration (no onset velocity beyond the freestream, nothing folded into sigma), so B is
+  /// needed only on a 7-dimensional basis per body (rigid_sources_possible says when).
   BodySystem(const SolverOptions& options, const kernels::KernelOptions& body_kernel,
-             const kernels::KernelOptions& wake_kernel)
-      : options_(options), body_kernel_(body_kernel), wake_kernel_(wake_kernel) {}
+             const kernels::KernelOptions& wake_kernel, bool rigid_sources = false)
+      : options_(options), body_kernel_(body_kernel), wake_kernel_(wake_kernel), rigid_sources_(rigid_sources) {}
 
   /// Makes A current for the bodies' placement and the newest fold_rows wake rows, which the
   /// Kutta condition folds into the trailing-edge columns; assembles and factorises only what
@@ -63,8 +66,12 @@ class BodySystem {
   /// it names: what A and the preconditioner reuse is then what the interrupted run held, so
   /// the next solve repeats it exactly. Does nothing when `steps` is not recorded.
   void restore(const snapshot::BodySystemSteps& steps, const std::function<Placement(int)>& placement_at);
-  /// Source influence B (#N×#N) of the current placement: the right-hand side is -B sigma.
-  [[nodiscard]] const Eigen::MatrixXd& source_influence() const { return b_body_; }
+  /// B sigma (#N) for the current placement and bodies.sigma: the right-hand side is its
+  /// negative. With rigid sources it is (B Phi) q, q the sigma's coordinates in the basis Phi; a
+  /// sigma outside that basis (a caller's promise broken) makes B again from the placement.
+  [[nodiscard]] Eigen::VectorXd source_term(const BodySet& bodies);
+  /// Whether B itself is held (else only B Phi).
+  [[nodiscard]] bool holds_source_matrix() const { return b_body_.size() > 0; }
   /// Solves A mu = rhs: the dense LU when it is current for A, else GMRES on the body blocks
   /// from `guess` (the last step's strengths, when of the right size). Refactorisation time is
   /// added to phase_seconds["factorisation"].
@@ -92,13 +99,22 @@ class BodySystem {
   void refold(const BodySet& bodies, const WakeSet& wakes, int fold_rows);
   /// After a_ has been assembled as C: keeps C's trailing-edge columns (those the fold changes).
   void keep_folded_columns(const WakeSet& wakes);
+  /// With rigid sources, after b_body_ has been assembled: B Phi and Phi's decomposition per
+  /// body, then B is freed (before any LU is allocated, so A and B are the peak).
+  void project_sources(const BodySet& bodies);
   Eigen::VectorXd iterative_solve(const BodySet& bodies, const Eigen::VectorXd& rhs, const Eigen::VectorXd& guess,
                                   LinearSolveSummary& summary, std::map<std::string, double>& phase_seconds);
 
   SolverOptions options_;
   kernels::KernelOptions body_kernel_, wake_kernel_;
   std::vector<double> body_key_, fold_key_;
-  Eigen::MatrixXd b_body_;
+  Eigen::MatrixXd b_body_;  ///< B, unless rigid_sources_ (then empty: B Phi is kept instead)
+  bool rigid_sources_ = false;
+  /// Per body: the basis Phi_b (#n_b×7) of its rigid sources in body 0's frame (n, x × n, 1),
+  /// its least-squares decomposition; and B Phi (#N×7 per body).
+  std::vector<Eigen::MatrixXd> basis_;
+  std::vector<Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd>> basis_solver_;
+  Eigen::MatrixXd b_basis_;
   /// The system matrix: C, with the newest wake rows folded into its trailing-edge columns. C
   /// itself is not kept: the fold changes only those columns, so they are kept aside
   /// (c_folded_, the columns folded_columns_ of C) and A is refolded in place.

@@ -6,6 +6,7 @@
 #include "common/errors.hpp"
 #include "common/limits.hpp"
 #include "common/text.hpp"
+#include "solver/wake_influence.hpp"
 
 #include <algorithm>
 #include <cstdlib>
@@ -20,10 +21,12 @@ namespace {
 constexpr double kBaseBytes = 122e6;
 /// Dense #N×#N arrays at the peak: the system matrix A (C with the Kutta-folded columns; C's
 /// own trailing-edge columns come on top, 2 per trailing-edge segment), the source influence B
-/// and A's LU factors. Several bodies' preconditioner blocks replace that LU once GMRES takes
-/// over (a single body's block is the LU itself), so they never add to it. Measured peaks of
-/// 01_sphere, 03_wagner, 04_flyby and 05_rotor_fuselage lie within 5 % of kBaseBytes + these.
+/// (not kept with rigid sources: B is freed before the LU is allocated) and A's LU factors.
+/// Several bodies' preconditioner blocks replace that LU once GMRES takes over (a single
+/// body's block is the LU itself), so they never add to it. Measured peaks of the shipped
+/// cases lie within 5 % of kBaseBytes + these (bench/RESULTS.md, "Peak memory").
 constexpr double kMatrices = 3.0;
+constexpr double kMatricesRigidSources = 2.0;
 /// One snapshot's bytes per body or wake panel (base64 VTK XML with its point and cell data).
 constexpr double kSnapshotBytesPerPanel = 170.0;
 
@@ -73,8 +76,14 @@ RunEstimate estimate_run(const RunShape& s) {
 
   e.matrix_bytes = 8.0 * n * n;
   // A steady normalisation solves the case again after the run has freed its matrices.
-  e.matrices = kMatrices;
-  if (n > 0.0) e.matrices += std::min(1.0, 2.0 * s.trailing_edge_segments / n);
+  e.matrices = s.rigid_sources ? kMatricesRigidSources : kMatrices;
+  if (n > 0.0) {
+    e.matrices += std::min(1.0, 2.0 * s.trailing_edge_segments / n);
+    // The wake's potential on the collocation points, summed directly below the treecode's
+    // size: one #N×#W block beside A and its LU.
+    const double direct_wake = std::min<double>(static_cast<double>(e.wake_panels), kTreecodeMinPanels);
+    e.matrices += direct_wake / n;
+  }
   e.memory_bytes = kBaseBytes + e.matrices * e.matrix_bytes;
 
   const double pair = s.seconds_per_pair;

@@ -17,6 +17,7 @@ struct RunShape {
   int merge_after = 0;  ///< WakeOptions::merge_after (0 = off)
   bool free_rollup = true;
   bool relative_motion = false;  ///< bodies move relative to each other (GMRES, re-assembly)
+  bool rigid_sources = false;    ///< sigma stays the bodies' rigid motion: B is not kept (BodySystem)
   int snapshot_every = 1;
   bool steady_normalisation = false;  ///< a validation curve divides by a steady solve after the run
   /// Seconds per panel-on-point influence (doublet and source) of the dense assembly on this

@@ -54,6 +54,18 @@ Kernels kernels_of(const SimulationInput& spec) {
   return k;
 }
 
+/// Whether every body's sigma stays its rigid motion's normal velocity plus its transpiration
+/// (BodySystem's rigid sources): no rotor-downwash onset, and no frozen wake folded into sigma,
+/// which the velocity form does on every component but the one that shed the rows.
+bool sources_stay_rigid(const SimulationInput& spec, const BodySet& bodies) {
+  for (const BodySpec& b : spec.bodies)
+    if (b.downwash.enabled) return false;
+  if (spec.wake.body_influence == WakeOptions::BodyInfluence::Potential) return true;
+  std::size_t components = 0;
+  for (const BodyRuntime& rt : bodies.bodies) components += rt.mesh.component_names.size();
+  return components == 1 && spec.wake.own_potential_rows == 0;
+}
+
 }  // namespace
 
 struct Simulation::State {
@@ -108,7 +120,8 @@ Simulation::Simulation(SimulationInput spec) : spec_(std::move(spec)), state_(st
     meshes_.push_back(rt.mesh);
   }
   st.kernels = kernels_of(spec_);
-  st.system = std::make_unique<BodySystem>(spec_.solver, st.kernels.body, st.kernels.wake);
+  st.system = std::make_unique<BodySystem>(spec_.solver, st.kernels.body, st.kernels.wake,
+                                           sources_stay_rigid(spec_, st.bodies));
   if (!st.flight->empty()) {
     BodySet placed = st.bodies;
     placed.place(0.0, *st.tree, spec_.freestream);
@@ -260,6 +273,7 @@ RunShape Simulation::run_shape(int snapshot_every, bool steady_normalisation) co
   s.free_rollup = spec_.wake.rollup == WakeOptions::Rollup::Free;
   s.snapshot_every = snapshot_every;
   s.steady_normalisation = steady_normalisation;
+  s.rigid_sources = sources_stay_rigid(spec_, st.bodies);
   // Bodies move relative to each other when their relative poses differ between the start and
   // halfway through the run.
   if (s.unsteady && st.bodies.bodies.size() > 1 && !st.flight->empty()) s.relative_motion = true;
@@ -398,7 +412,7 @@ void Stepper::solve(int fold_rows, int k) {
   } else {
     st_.frozen = FrozenWake{Eigen::MatrixX3d::Zero(n, 3), Eigen::VectorXd::Zero(n), Eigen::VectorXd()};
   }
-  Eigen::VectorXd rhs = -(st_.system->source_influence() * bodies.sigma);
+  Eigen::VectorXd rhs = -st_.system->source_term(bodies);
   if (velocity_form) rhs += st_.frozen.own;
   if (!velocity_form) {
     const WakePanels older = st_.wakes.panels(fold_rows, std::numeric_limits<int>::max());

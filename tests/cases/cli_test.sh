@@ -137,7 +137,7 @@ contains "check shows the set-up" "heave 0.1 m along (0, 0, 1), 2 Hz, phase 90 d
 contains "check shows the set-up" "wake: free rollup, cutoff core of radius 0.001 m (0.001 x the chord of 'wing')"
 contains "check shows the set-up" "probe upper on wing: asked at (0.3, 0, 0.06) m, panel "
 contains "check shows the set-up" "estimate: 3030 body panels, 300 wake panels at the end"
-contains "check shows the set-up" "(3.1 dense 3030 x 3030 matrices of 73.4 MB each)"
+contains "check shows the set-up" "(2.2 dense 3030 x 3030 matrices of 73.4 MB each)"
 contains "check shows the set-up" "disk: about"
 contains "check shows the set-up" "of solving ("
 

@@ -103,11 +103,12 @@ contains "refine factor of 1e300" "factor: got 1e300, expected <= 1000 (a refine
 expect 2 "wing of 2e10 panels" -- "$upanel" check "$inputs/huge_wing.yaml" --set bodies.0.geometry.spanwise_panels=100000000
 contains "wing of 2e10 panels" "bodies[0].geometry.spanwise_panels: these panel counts make about 2e+10 panels, above the limit of 2000000"
 expect 2 "40 000 panels over the memory budget (check)" -- env UPANEL_MAX_MEMORY_MB=2000 "$upanel" check "$inputs/huge_wing.yaml"
-contains "40 000 panels over the memory budget (check)" "of memory (3 dense 40100 x 40100 matrices of 12.9 GB each), above the limit of 2.0 GB (set by UPANEL_MAX_MEMORY_MB)"
+contains "40 000 panels over the memory budget (check)" "of memory (2 dense 40100 x 40100 matrices of 12.9 GB each), above the limit of 2.0 GB (set by UPANEL_MAX_MEMORY_MB)"
 expect 2 "40 000 panels over the memory budget (run)" -- env UPANEL_MAX_MEMORY_MB=2000 "$upanel" run "$inputs/huge_wing.yaml" --out "$work/huge" -q
 if [ ! -e "$work/huge" ]; then ok "the refused run wrote nothing"; else bad "the refused run wrote $work/huge"; fi
 # An allocation that fails anyway (less memory than the estimate said) ends the run with a status.
-expect 1 "out of memory during a run" -- bash -c "ulimit -v 700000; exec \"$upanel\" run \"$wagner\" --out \"$work/oom\" -q --set output.report=false"
+# (The Wagner wing at twice its spanwise panels: 6060 panels, two 294 MB matrices.)
+expect 1 "out of memory during a run" -- bash -c "ulimit -v 700000; exec \"$upanel\" run \"$wagner\" --out \"$work/oom\" -q --set output.report=false --set bodies.0.geometry.spanwise_panels=200"
 contains "out of memory during a run" "out of memory: $work/oom keeps every complete step (manifest status out_of_memory)"
 if grep -q '"status": *"out_of_memory"' "$work/oom/manifest.json" 2>/dev/null; then ok "manifest says out_of_memory"; else bad "manifest after out of memory: $(grep '"status"' "$work/oom/manifest.json" 2>&1)"; fi
 

@@ -63,13 +63,16 @@ TEST(RunEstimate, MemoryDiskAndSnapshotsFollowTheSizes) {
   const solver::RunEstimate twice = solver::estimate_run(s);
   EXPECT_DOUBLE_EQ(twice.matrices, e.matrices);
   EXPECT_DOUBLE_EQ(twice.setup_seconds, 2 * e.setup_seconds);
-  // A, B and A's LU, and C's trailing-edge columns (2 of 1500 per segment); several bodies'
-  // preconditioner blocks take the LU's place, not more.
+  // A, B and A's LU, C's trailing-edge columns (2 of 1500 per segment) and the direct wake
+  // sum's block (200 wake panels); several bodies' preconditioner blocks take the LU's place.
   solver::RunShape one = s, two = s;
   one.body_panels = {1500};
   two.body_panels = {1000, 500};
-  EXPECT_DOUBLE_EQ(solver::estimate_run(one).matrices, 3.0 + 20.0 / 1500.0);
-  EXPECT_DOUBLE_EQ(solver::estimate_run(two).matrices, 3.0 + 20.0 / 1500.0);
+  EXPECT_DOUBLE_EQ(solver::estimate_run(one).matrices, 3.0 + (20.0 + 200.0) / 1500.0);
+  EXPECT_DOUBLE_EQ(solver::estimate_run(two).matrices, 3.0 + (20.0 + 200.0) / 1500.0);
+  // Rigid sources: B is freed before the LU exists.
+  one.rigid_sources = true;
+  EXPECT_DOUBLE_EQ(solver::estimate_run(one).matrices, 2.0 + (20.0 + 200.0) / 1500.0);
 
   // The one-time work grows as N^3 (factorisation), the per-step work with the wake.
   solver::RunShape big = s;

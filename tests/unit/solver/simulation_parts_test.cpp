@@ -160,7 +160,7 @@ TEST(BodySystem, DenseLuForARigidConfigurationGmresWhenBodiesMoveApart) {
   solver::BodySystem system(in.solver, kernels::KernelOptions{}, kernels::KernelOptions{});
   std::map<std::string, double> phases;
   system.update(bodies, no_wakes, 1, 0, phases);
-  Eigen::VectorXd rhs = -(system.source_influence() * bodies.sigma);
+  Eigen::VectorXd rhs = -system.source_term(bodies);
   Eigen::VectorXd mu;
   const solver::LinearSolveSummary first = system.solve(bodies, rhs, mu, mu, phases);
   EXPECT_FALSE(first.iterative);
@@ -169,7 +169,7 @@ TEST(BodySystem, DenseLuForARigidConfigurationGmresWhenBodiesMoveApart) {
 
   bodies.place(0.5, solver::KinematicTree(in.bodies), in.freestream);
   system.update(bodies, no_wakes, 1, 1, phases);
-  rhs = -(system.source_influence() * bodies.sigma);
+  rhs = -system.source_term(bodies);
   const Eigen::VectorXd guess = mu;
   const solver::LinearSolveSummary moved = system.solve(bodies, rhs, guess, mu, phases);
   EXPECT_TRUE(moved.iterative);
@@ -184,6 +184,45 @@ TEST(BodySystem, DenseLuForARigidConfigurationGmresWhenBodiesMoveApart) {
               moved.iterations, moved.residual, diff, kGmresAgreement);
   EXPECT_LE(diff, kGmresAgreement);
   EXPECT_EQ(system.factorisations(), 1) << "the blocks did not need refactorising";
+}
+
+TEST(BodySystem, RigidSourcesNeedBOnlyOnTheRigidBasis) {
+  // A spinning, translating, transpiring wing: its sigma stays in the span of n, x x n and 1
+  // (body frame), so the system keeps B Phi instead of B and gives B sigma from it, at the
+  // first placement and at a later one (rotated and moved: the same configuration, the same B).
+  solver::SimulationInput in = testing::wing_case(4.0, 1.0, false, "0012", 4.0, 6, 6, geometry::Spacing::Cosine);
+  in.bodies[0].motion.rotation_rate_deg_s = 40.0;
+  in.bodies[0].motion.rotation_axis = Eigen::Vector3d(0.3, 1.0, 0.2).normalized();
+  in.bodies[0].motion.rotation_point = Eigen::Vector3d(0.25, 0.0, 0.0);
+  in.bodies[0].transpiration = 0.05;
+  const solver::SolverOptions options = in.solver;
+  solver::BodySystem rigid(options, kernels::KernelOptions{}, kernels::KernelOptions{}, true);
+  solver::BodySystem full(options, kernels::KernelOptions{}, kernels::KernelOptions{}, false);
+  std::map<std::string, double> phases;
+  for (const double t : {0.0, 0.7}) {
+    solver::BodySet bodies = placed(in, t);
+    const solver::WakeSet wakes = wakes_of(bodies);
+    rigid.update(bodies, wakes, 1, 0, phases);
+    full.update(bodies, wakes, 1, 0, phases);
+    EXPECT_FALSE(rigid.holds_source_matrix());
+    EXPECT_TRUE(full.holds_source_matrix());
+    const Eigen::VectorXd expected = full.source_term(bodies);
+    const double diff = (rigid.source_term(bodies) - expected).norm() / expected.norm();
+    std::printf("t = %.1f: B sigma from B Phi against B sigma: relative difference %.2e (tolerance %.0e)\n", t, diff,
+                kRoundOff);
+    EXPECT_LE(diff, kRoundOff);
+  }
+  // Between the two updates the key matched: the rigid system built B Phi once.
+  EXPECT_EQ(rigid.factorisations(), 1);
+
+  // A sigma outside the basis (an onset the caller did not announce) gets B back, and B sigma.
+  solver::BodySet bodies = placed(in, 0.7);
+  for (int i = 0; i < bodies.panels.size(); ++i) bodies.sigma(i) += 0.01 * std::sin(3.0 * i);
+  const Eigen::VectorXd expected = full.source_term(bodies);
+  const double diff = (rigid.source_term(bodies) - expected).norm() / expected.norm();
+  std::printf("a non-rigid sigma: relative difference %.2e (tolerance %.0e)\n", diff, kRoundOff);
+  EXPECT_LE(diff, kRoundOff);
+  EXPECT_TRUE(rigid.holds_source_matrix());
 }
 
 TEST(BodySystem, RestoredFromItsStepsSolvesBitForBitAsTheUninterruptedOne) {
@@ -206,7 +245,7 @@ TEST(BodySystem, RestoredFromItsStepsSolvesBitForBitAsTheUninterruptedOne) {
   auto step = [&](solver::BodySystem& system, int k, const Eigen::VectorXd& guess) {
     const solver::BodySystem::Placement p = placement_at(k);
     system.update(p.bodies, p.wakes, p.fold_rows, k, phases);
-    const Eigen::VectorXd rhs = -(system.source_influence() * p.bodies.sigma);
+    const Eigen::VectorXd rhs = -system.source_term(p.bodies);
     Eigen::VectorXd mu;
     const solver::LinearSolveSummary s = system.solve(p.bodies, rhs, guess, mu, phases);
     EXPECT_LE(s.residual, solver::kMaxRelativeResidual) << "step " << k;
