@@ -50,8 +50,15 @@ bool same_key(const std::vector<double>& a, const std::vector<double>& b, double
 
 }  // namespace
 
-void BodySystem::body_influence(const BodySet& bodies, Eigen::MatrixXd& c, Eigen::MatrixXd& b) const {
-  kernels::potential_influence(bodies.panels, bodies.panels.centroid, true, body_kernel_, c, &b);
+void BodySystem::body_influence(const BodySet& bodies) {
+  if (sources_ == Sources::Streamed) {
+    kernels::potential_influence(bodies.panels, bodies.panels.centroid, true, body_kernel_, &a_, bodies.sigma,
+                                 b_sigma_);
+    b_sigma_for_ = bodies.sigma;
+    return;
+  }
+  kernels::potential_influence(bodies.panels, bodies.panels.centroid, true, body_kernel_, a_, &b_body_);
+  project_sources(bodies);
 }
 
 void BodySystem::fold_wake(const BodySet& bodies, const WakeSet& wakes, int fold_rows, Eigen::MatrixXd& a) const {
@@ -81,7 +88,7 @@ void BodySystem::keep_folded_columns(const WakeSet& wakes) {
 }
 
 void BodySystem::project_sources(const BodySet& bodies) {
-  if (!rigid_sources_) return;
+  if (sources_ != Sources::RigidBasis) return;
   // sigma_i = n_i . (U - V_inf - Omega x o) + (x_i x n_i) . Omega + t_b on a rigid body; in a
   // frame that moves with the configuration (body 0's) n_i and x_i stay fixed as long as B does.
   const Pose inv0 = bodies.states.front().pose.inverse();
@@ -117,6 +124,14 @@ void BodySystem::project_sources(const BodySet& bodies) {
 
 Eigen::VectorXd BodySystem::source_term(const BodySet& bodies) {
   if (holds_source_matrix()) return b_body_ * bodies.sigma;
+  if (sources_ == Sources::Streamed) {
+    if (b_sigma_for_.size() != bodies.sigma.size() || b_sigma_for_ != bodies.sigma) {
+      kernels::potential_influence(bodies.panels, bodies.panels.centroid, true, body_kernel_, nullptr, bodies.sigma,
+                                   b_sigma_);
+      b_sigma_for_ = bodies.sigma;
+    }
+    return b_sigma_;
+  }
   Eigen::VectorXd out = Eigen::VectorXd::Zero(bodies.panels.size());
   for (std::size_t b = 0; b < basis_.size(); ++b) {
     const BodyRuntime& rt = bodies.bodies[b];
@@ -126,8 +141,8 @@ Eigen::VectorXd BodySystem::source_term(const BodySet& bodies) {
     if (!(off <= kRigidSourceTolerance * sigma.norm() + 1e-300)) {
       // Not rigid after all: B of this placement (the same configuration, so the same B).
       Eigen::MatrixXd c;
-      body_influence(bodies, c, b_body_);
-      rigid_sources_ = false;
+      kernels::potential_influence(bodies.panels, bodies.panels.centroid, true, body_kernel_, c, &b_body_);
+      sources_ = Sources::Matrix;
       basis_.clear();
       basis_solver_.clear();
       b_basis_ = Eigen::MatrixXd();
@@ -178,8 +193,7 @@ void BodySystem::update(const BodySet& bodies, const WakeSet& wakes, int fold_ro
     }
   }
   if (new_body) {
-    body_influence(bodies, a_, b_body_);
-    project_sources(bodies);
+    body_influence(bodies);
     keep_folded_columns(wakes);
     body_key_ = body_key;
     body_step_ = step;
@@ -238,8 +252,7 @@ void BodySystem::restore(const snapshot::BodySystemSteps& steps, const std::func
     return it->second;
   };
   const Placement& body = at(steps.body_influence);
-  body_influence(body.bodies, a_, b_body_);
-  project_sources(body.bodies);
+  body_influence(body.bodies);
   keep_folded_columns(body.wakes);
   body_key_ = configuration_key(body.bodies, nullptr);
   const Placement& system = at(steps.system);
@@ -260,9 +273,12 @@ void BodySystem::restore(const snapshot::BodySystemSteps& steps, const std::func
     } else {
       // The matrix of an earlier factorisation: factorise_blocks works on a_, so it stands in
       // for a_ meanwhile.
-      Eigen::MatrixXd then_a, then_b;
-      body_influence(at(steps.preconditioner_body_influence).bodies, then_a, then_b);
-      then_b = Eigen::MatrixXd();
+      // (C only: B is not needed for a preconditioner.)
+      Eigen::MatrixXd then_a;
+      const BodySet& then_body = at(steps.preconditioner_body_influence).bodies;
+      Eigen::VectorXd unused;
+      kernels::potential_influence(then_body.panels, then_body.panels.centroid, true, body_kernel_, &then_a,
+                                   Eigen::VectorXd::Zero(then_body.panels.size()), unused);
       const Placement& then = at(steps.preconditioner_system);
       fold_wake(then.bodies, then.wakes, then.fold_rows, then_a);
       // lu_ is not current here (a current LU was factorised with its blocks, at one step), so

@@ -40,12 +40,17 @@ struct LinearSolveSummary {
 /// (SolverOptions::Linear).
 class BodySystem {
  public:
-  /// `rigid_sources`: every body's sigma is its rigid motion's normal velocity plus a constant
-  /// transpiration (no onset velocity beyond the freestream, nothing folded into sigma), so B is
-  /// needed only on a 7-dimensional basis per body (rigid_sources_possible says when).
+  /// How B (the right-hand side is -B sigma) is held.
+  enum class Sources {
+    Matrix,      ///< B itself
+    RigidBasis,  ///< B Phi on each body's rigid source basis; every sigma must be its rigid motion's
+                 ///< normal velocity plus a constant transpiration (else B is made again)
+    Streamed,    ///< B sigma only, formed with A for the sigma update() sees (bodies moving relative
+                 ///< to each other: A and B are new every step, B would be used once)
+  };
   BodySystem(const SolverOptions& options, const kernels::KernelOptions& body_kernel,
-             const kernels::KernelOptions& wake_kernel, bool rigid_sources = false)
-      : options_(options), body_kernel_(body_kernel), wake_kernel_(wake_kernel), rigid_sources_(rigid_sources) {}
+             const kernels::KernelOptions& wake_kernel, Sources sources = Sources::Matrix)
+      : options_(options), body_kernel_(body_kernel), wake_kernel_(wake_kernel), sources_(sources) {}
 
   /// Makes A current for the bodies' placement and the newest fold_rows wake rows, which the
   /// Kutta condition folds into the trailing-edge columns; assembles and factorises only what
@@ -67,10 +72,11 @@ class BodySystem {
   /// the next solve repeats it exactly. Does nothing when `steps` is not recorded.
   void restore(const snapshot::BodySystemSteps& steps, const std::function<Placement(int)>& placement_at);
   /// B sigma (#N) for the current placement and bodies.sigma: the right-hand side is its
-  /// negative. With rigid sources it is (B Phi) q, q the sigma's coordinates in the basis Phi; a
-  /// sigma outside that basis (a caller's promise broken) makes B again from the placement.
+  /// negative. RigidBasis: (B Phi) q, q the sigma's coordinates in the basis Phi; a sigma outside
+  /// that basis (a caller's promise broken) makes B again from the placement. Streamed: what
+  /// update() formed, or formed again (without keeping C) when sigma has changed since.
   [[nodiscard]] Eigen::VectorXd source_term(const BodySet& bodies);
-  /// Whether B itself is held (else only B Phi).
+  /// Whether B itself is held.
   [[nodiscard]] bool holds_source_matrix() const { return b_body_.size() > 0; }
   /// Solves A mu = rhs: the dense LU when it is current for A, else GMRES on the body blocks
   /// from `guess` (the last step's strengths, when of the right size). Refactorisation time is
@@ -88,9 +94,9 @@ class BodySystem {
 
  private:
   void factorise_blocks(const BodySet& bodies);
-  /// C and B of the bodies as placed, into `c` and `b` (their storage reused when it has the
-  /// size already).
-  void body_influence(const BodySet& bodies, Eigen::MatrixXd& c, Eigen::MatrixXd& b) const;
+  /// C of the bodies as placed into a_ (its storage reused when it has the size already), and B
+  /// as sources_ holds it.
+  void body_influence(const BodySet& bodies);
   /// Adds the influence of the newest fold_rows wake rows to the trailing-edge columns of `a`,
   /// which hold C there: `a` becomes the system matrix A.
   void fold_wake(const BodySet& bodies, const WakeSet& wakes, int fold_rows, Eigen::MatrixXd& a) const;
@@ -99,7 +105,7 @@ class BodySystem {
   void refold(const BodySet& bodies, const WakeSet& wakes, int fold_rows);
   /// After a_ has been assembled as C: keeps C's trailing-edge columns (those the fold changes).
   void keep_folded_columns(const WakeSet& wakes);
-  /// With rigid sources, after b_body_ has been assembled: B Phi and Phi's decomposition per
+  /// Sources::RigidBasis, after b_body_ has been assembled: B Phi and Phi's decomposition per
   /// body, then B is freed (before any LU is allocated, so A and B are the peak).
   void project_sources(const BodySet& bodies);
   Eigen::VectorXd iterative_solve(const BodySet& bodies, const Eigen::VectorXd& rhs, const Eigen::VectorXd& guess,
@@ -108,8 +114,10 @@ class BodySystem {
   SolverOptions options_;
   kernels::KernelOptions body_kernel_, wake_kernel_;
   std::vector<double> body_key_, fold_key_;
-  Eigen::MatrixXd b_body_;  ///< B, unless rigid_sources_ (then empty: B Phi is kept instead)
-  bool rigid_sources_ = false;
+  Eigen::MatrixXd b_body_;  ///< B (Sources::Matrix)
+  Sources sources_ = Sources::Matrix;
+  /// Sources::Streamed: B sigma and the sigma it was formed for.
+  Eigen::VectorXd b_sigma_, b_sigma_for_;
   /// Per body: the basis Phi_b (#n_b×7) of its rigid sources in body 0's frame (n, x × n, 1),
   /// its least-squares decomposition; and B Phi (#N×7 per body).
   std::vector<Eigen::MatrixXd> basis_;

@@ -21,12 +21,13 @@ namespace {
 constexpr double kBaseBytes = 122e6;
 /// Dense #N×#N arrays at the peak: the system matrix A (C with the Kutta-folded columns; C's
 /// own trailing-edge columns come on top, 2 per trailing-edge segment), the source influence B
-/// (not kept with rigid sources: B is freed before the LU is allocated) and A's LU factors.
+/// (not kept with rigid sources, where B is freed before the LU is allocated, nor for bodies
+/// moving relative to each other, where only B sigma is formed) and A's LU factors.
 /// Several bodies' preconditioner blocks replace that LU once GMRES takes over (a single
 /// body's block is the LU itself), so they never add to it. Measured peaks of the shipped
 /// cases lie within 5 % of kBaseBytes + these (bench/RESULTS.md, "Peak memory").
 constexpr double kMatrices = 3.0;
-constexpr double kMatricesRigidSources = 2.0;
+constexpr double kMatricesWithoutB = 2.0;
 /// One snapshot's bytes per body or wake panel (base64 VTK XML with its point and cell data).
 constexpr double kSnapshotBytesPerPanel = 170.0;
 
@@ -76,7 +77,9 @@ RunEstimate estimate_run(const RunShape& s) {
 
   e.matrix_bytes = 8.0 * n * n;
   // A steady normalisation solves the case again after the run has freed its matrices.
-  e.matrices = s.rigid_sources ? kMatricesRigidSources : kMatrices;
+  // Bodies moving relative to each other stream B sigma with A (in blocks of 128 columns).
+  e.matrices = s.rigid_sources || s.relative_motion ? kMatricesWithoutB : kMatrices;
+  if (s.relative_motion && !s.rigid_sources && n > 0.0) e.matrices += std::min(1.0, 128.0 / n);
   if (n > 0.0) {
     e.matrices += std::min(1.0, 2.0 * s.trailing_edge_segments / n);
     // The wake's potential on the collocation points, summed directly below the treecode's

@@ -16,7 +16,7 @@ struct RunShape {
   int max_rows = 0;     ///< WakeOptions::max_rows (0 = keep all)
   int merge_after = 0;  ///< WakeOptions::merge_after (0 = off)
   bool free_rollup = true;
-  bool relative_motion = false;  ///< bodies move relative to each other (GMRES, re-assembly)
+  bool relative_motion = false;  ///< bodies move relative to each other (GMRES, re-assembly, B sigma streamed)
   bool rigid_sources = false;    ///< sigma stays the bodies' rigid motion: B is not kept (BodySystem)
   int snapshot_every = 1;
   bool steady_normalisation = false;  ///< a validation curve divides by a steady solve after the run

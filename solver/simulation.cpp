@@ -66,6 +66,23 @@ bool sources_stay_rigid(const SimulationInput& spec, const BodySet& bodies) {
   return components == 1 && spec.wake.own_potential_rows == 0;
 }
 
+/// Whether the bodies move relative to each other: free bodies do; prescribed ones when their
+/// relative poses differ between the start and halfway through the run.
+bool bodies_move_relative(const SimulationInput& spec, const KinematicTree& tree, std::size_t num_bodies,
+                          bool free_bodies) {
+  if (!spec.time.unsteady || num_bodies < 2) return false;
+  if (free_bodies) return true;
+  const std::vector<FrameState> a = tree.states(0.0), b = tree.states(0.5 * spec.time.steps * spec.time.dt);
+  const Pose a0 = a[0].pose.inverse(), b0 = b[0].pose.inverse();
+  for (std::size_t i = 1; i < a.size(); ++i) {
+    const Pose ra = a0.compose(a[i].pose), rb = b0.compose(b[i].pose);
+    const double scale = 1.0 + ra.translation.norm();
+    if ((ra.rotation - rb.rotation).norm() > 1e-9 || (ra.translation - rb.translation).norm() > 1e-9 * scale)
+      return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 struct Simulation::State {
@@ -120,8 +137,12 @@ Simulation::Simulation(SimulationInput spec) : spec_(std::move(spec)), state_(st
     meshes_.push_back(rt.mesh);
   }
   st.kernels = kernels_of(spec_);
-  st.system = std::make_unique<BodySystem>(spec_.solver, st.kernels.body, st.kernels.wake,
-                                           sources_stay_rigid(spec_, st.bodies));
+  const BodySystem::Sources sources =
+      sources_stay_rigid(spec_, st.bodies) ? BodySystem::Sources::RigidBasis
+      : bodies_move_relative(spec_, *st.tree, st.bodies.bodies.size(), !st.flight->empty())
+          ? BodySystem::Sources::Streamed
+          : BodySystem::Sources::Matrix;
+  st.system = std::make_unique<BodySystem>(spec_.solver, st.kernels.body, st.kernels.wake, sources);
   if (!st.flight->empty()) {
     BodySet placed = st.bodies;
     placed.place(0.0, *st.tree, spec_.freestream);
@@ -274,19 +295,7 @@ RunShape Simulation::run_shape(int snapshot_every, bool steady_normalisation) co
   s.snapshot_every = snapshot_every;
   s.steady_normalisation = steady_normalisation;
   s.rigid_sources = sources_stay_rigid(spec_, st.bodies);
-  // Bodies move relative to each other when their relative poses differ between the start and
-  // halfway through the run.
-  if (s.unsteady && st.bodies.bodies.size() > 1 && !st.flight->empty()) s.relative_motion = true;
-  if (s.unsteady && st.bodies.bodies.size() > 1 && !s.relative_motion) {
-    const std::vector<FrameState> a = st.tree->states(0.0), b = st.tree->states(0.5 * s.steps * spec_.time.dt);
-    const Pose a0 = a[0].pose.inverse(), b0 = b[0].pose.inverse();
-    for (std::size_t i = 1; i < a.size(); ++i) {
-      const Pose ra = a0.compose(a[i].pose), rb = b0.compose(b[i].pose);
-      const double scale = 1.0 + ra.translation.norm();
-      if ((ra.rotation - rb.rotation).norm() > 1e-9 || (ra.translation - rb.translation).norm() > 1e-9 * scale)
-        s.relative_motion = true;
-    }
-  }
+  s.relative_motion = bodies_move_relative(spec_, *st.tree, st.bodies.bodies.size(), !st.flight->empty());
   // The timed samples: the assembly's kernels on up to 96 collocation points, of all panels
   // (the one-time assembly) and, where bodies move relative to each other, of each body on
   // another's points (the blocks assembled again every step; far apart they cost less).
@@ -400,10 +409,10 @@ void Stepper::fail(const std::string& message, snapshot::RunStatus status) {
 
 void Stepper::solve(int fold_rows, int k) {
   BodySet& bodies = st_.bodies;
-  st_.system->update(bodies, st_.wakes, fold_rows, k, summary_.phase_seconds);
 
   // Older wake rows with frozen strengths (eq. 13: C_l mu_l) go to the right-hand side: in
   // velocity form (default) as part of the onset flow, in the paper's potential form as C_l mu_l.
+  // The velocity form's sigma comes first: a system that streams B sigma forms it with A.
   Clock::time_point t0 = Clock::now();
   const int n = bodies.num_panels();
   const bool velocity_form = spec_.wake.body_influence == WakeOptions::BodyInfluence::Velocity;
@@ -412,6 +421,9 @@ void Stepper::solve(int fold_rows, int k) {
   } else {
     st_.frozen = FrozenWake{Eigen::MatrixX3d::Zero(n, 3), Eigen::VectorXd::Zero(n), Eigen::VectorXd()};
   }
+  summary_.phase_seconds["wake_influence"] += seconds_since(t0);
+  st_.system->update(bodies, st_.wakes, fold_rows, k, summary_.phase_seconds);
+  t0 = Clock::now();
   Eigen::VectorXd rhs = -st_.system->source_term(bodies);
   if (velocity_form) rhs += st_.frozen.own;
   if (!velocity_form) {

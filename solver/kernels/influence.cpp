@@ -885,6 +885,59 @@ void potential_influence(const PanelSet& panels, const Eigen::MatrixX3d& points,
   }
 }
 
+void potential_influence(const PanelSet& panels, const Eigen::MatrixX3d& points, bool points_are_centroids,
+                         const KernelOptions& options, Eigen::MatrixXd* C, const Eigen::VectorXd& sigma,
+                         Eigen::VectorXd& b_sigma) {
+  check_options(options);
+  const int num_points = static_cast<int>(points.rows());
+  const int num_panels = panels.size();
+  if (points_are_centroids && num_points != num_panels) {
+    throw std::invalid_argument("potential_influence: points_are_centroids needs one point per panel, got " +
+                                std::to_string(num_points) + " points for " + std::to_string(num_panels) + " panels");
+  }
+  if (sigma.size() != num_panels) {
+    throw std::invalid_argument("potential_influence: sigma has " + std::to_string(sigma.size()) + " entries for " +
+                                std::to_string(num_panels) + " panels");
+  }
+  if (C != nullptr) C->resize(num_points, num_panels);
+  b_sigma = Eigen::VectorXd::Zero(num_points);
+  if (num_points == 0 || num_panels == 0) return;
+
+  const std::vector<PanelKernel> kernels = make_kernels(panels, options);
+  const double* px = points.col(0).data();
+  const double* py = points.col(1).data();
+  const double* pz = points.col(2).data();
+  const std::size_t ld = static_cast<std::size_t>(num_points);
+  // The source columns of one block at a time: #P x kBlock beside C instead of a second #P x #N.
+  constexpr int kBlock = 128;
+  const int width = std::min(kBlock, num_panels);
+  Eigen::MatrixXd block(num_points, width);
+  Eigen::MatrixXd c_block(num_points, C == nullptr ? width : 0);
+  double* block_data = block.data();
+  double* c_data = C != nullptr ? C->data() : nullptr;
+  double* c_block_data = c_block.data();
+
+#pragma omp parallel default(none) shared(kernels, px, py, pz, c_data, c_block_data, block_data, block, sigma, \
+                                          b_sigma, ld, num_points, num_panels, points_are_centroids)
+  {
+    std::vector<double> dist2(ld);
+    std::vector<int> near(ld);
+    for (int j0 = 0; j0 < num_panels; j0 += kBlock) {
+      const int j1 = std::min(num_panels, j0 + kBlock);
+#pragma omp for schedule(dynamic, 4)
+      for (int j = j0; j < j1; ++j) {
+        double* cj = c_data != nullptr ? c_data + ld * static_cast<std::size_t>(j)
+                                       : c_block_data + ld * static_cast<std::size_t>(j - j0);
+        double* bj = block_data + ld * static_cast<std::size_t>(j - j0);
+        fill_column(kernels[static_cast<std::size_t>(j)], j, px, py, pz, num_points, points_are_centroids, cj, bj,
+                    dist2.data(), near.data());
+      }
+#pragma omp single
+      b_sigma.noalias() += block.leftCols(j1 - j0) * sigma.segment(j0, j1 - j0);
+    }
+  }
+}
+
 Eigen::MatrixX3d induced_velocity(const PanelSet& panels, const Eigen::VectorXd& mu, const Eigen::VectorXd& sigma,
                                   const Eigen::MatrixX3d& points, const KernelOptions& options) {
   check_options(options);

@@ -74,6 +74,13 @@ struct UnitPotential {
 /// OpenMP over panels (each thread fills whole columns); entries equal panel_potential's.
 void potential_influence(const PanelSet& panels, const Eigen::MatrixX3d& points, bool points_are_centroids,
                          const KernelOptions& options, Eigen::MatrixXd& C, Eigen::MatrixXd* B);
+/// As potential_influence, but the source matrix only as its product with `sigma` (#N):
+/// b_sigma = B sigma (#P), B never held; C as there, or not kept when C = nullptr. The columns
+/// are taken in fixed blocks and each block's product added in order, so the result does not
+/// depend on the thread count.
+void potential_influence(const PanelSet& panels, const Eigen::MatrixX3d& points, bool points_are_centroids,
+                         const KernelOptions& options, Eigen::MatrixXd* C, const Eigen::VectorXd& sigma,
+                         Eigen::VectorXd& b_sigma);
 
 /// Velocity at each point induced by all panels with strengths mu (doublet, #N) and sigma
 /// (source, #N or empty for wakes): #P×3 [m/s], world frame. OpenMP over tiles of points; each

@@ -1036,6 +1036,35 @@ TEST(DenseLoops, ResultsDoNotDependOnTheThreadCount) {
   EXPECT_EQ((v1 - v3).cwiseAbs().maxCoeff(), 0.0) << "induced velocity differs between 1 and 3 threads";
 }
 
+TEST(DenseLoops, StreamedSourceProductIsBSigmaWithTheSameC) {
+  // B sigma formed block by block (B never held) against the product of the full B, with C
+  // bit for bit that of the full assembly, on 1 and 3 threads; 288 panels span three blocks.
+  const Mesh mesh = latlong_sphere(12, 24);
+  const kernels::PanelSet ps = kernels::make_panel_set(mesh.vertices, mesh.faces);
+  const Eigen::VectorXd sigma = Eigen::VectorXd::LinSpaced(ps.size(), 0.5, -0.5).array().cos();
+  Eigen::MatrixXd c, b;
+  kernels::potential_influence(ps, ps.centroid, true, kernels::KernelOptions{}, c, &b);
+  const Eigen::VectorXd expected = b * sigma;
+  const int saved = omp_get_max_threads();
+  Eigen::VectorXd first;
+  for (const int threads : {1, 3}) {
+    omp_set_num_threads(threads);
+    Eigen::MatrixXd cs;
+    Eigen::VectorXd bs, only;
+    kernels::potential_influence(ps, ps.centroid, true, kernels::KernelOptions{}, &cs, sigma, bs);
+    kernels::potential_influence(ps, ps.centroid, true, kernels::KernelOptions{}, nullptr, sigma, only);
+    const double diff = (bs - expected).norm() / expected.norm();
+    std::printf("%d threads: streamed B sigma against B * sigma: relative difference %.2e (tolerance %.0e)\n", threads,
+                diff, kSumOrderRelTol);
+    EXPECT_LE(diff, kSumOrderRelTol);
+    EXPECT_EQ((cs - c).cwiseAbs().maxCoeff(), 0.0) << "C differs from the full assembly's";
+    EXPECT_EQ((only - bs).cwiseAbs().maxCoeff(), 0.0) << "B sigma differs when C is not kept";
+    if (first.size() == 0) first = bs;
+    EXPECT_EQ((bs - first).cwiseAbs().maxCoeff(), 0.0) << "B sigma differs between 1 and 3 threads";
+  }
+  omp_set_num_threads(saved);
+}
+
 TEST(DenseLoops, ConstantDoubletOnClosedSurfaceInducesNoVelocity) {
   // Rings of a closed mesh share every edge with opposite orientation, so a uniform mu induces
   // zero velocity everywhere (the potential is the constant -mu inside, 0 outside).

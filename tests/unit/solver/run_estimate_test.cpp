@@ -70,9 +70,12 @@ TEST(RunEstimate, MemoryDiskAndSnapshotsFollowTheSizes) {
   two.body_panels = {1000, 500};
   EXPECT_DOUBLE_EQ(solver::estimate_run(one).matrices, 3.0 + (20.0 + 200.0) / 1500.0);
   EXPECT_DOUBLE_EQ(solver::estimate_run(two).matrices, 3.0 + (20.0 + 200.0) / 1500.0);
-  // Rigid sources: B is freed before the LU exists.
+  // Rigid sources: B is freed before the LU exists; bodies moving relative to each other
+  // stream B sigma (128 source columns at a time).
   one.rigid_sources = true;
   EXPECT_DOUBLE_EQ(solver::estimate_run(one).matrices, 2.0 + (20.0 + 200.0) / 1500.0);
+  two.relative_motion = true;
+  EXPECT_DOUBLE_EQ(solver::estimate_run(two).matrices, 2.0 + (128.0 + 20.0 + 200.0) / 1500.0);
 
   // The one-time work grows as N^3 (factorisation), the per-step work with the wake.
   solver::RunShape big = s;

@@ -196,8 +196,9 @@ TEST(BodySystem, RigidSourcesNeedBOnlyOnTheRigidBasis) {
   in.bodies[0].motion.rotation_point = Eigen::Vector3d(0.25, 0.0, 0.0);
   in.bodies[0].transpiration = 0.05;
   const solver::SolverOptions options = in.solver;
-  solver::BodySystem rigid(options, kernels::KernelOptions{}, kernels::KernelOptions{}, true);
-  solver::BodySystem full(options, kernels::KernelOptions{}, kernels::KernelOptions{}, false);
+  solver::BodySystem rigid(options, kernels::KernelOptions{}, kernels::KernelOptions{},
+                           solver::BodySystem::Sources::RigidBasis);
+  solver::BodySystem full(options, kernels::KernelOptions{}, kernels::KernelOptions{});
   std::map<std::string, double> phases;
   for (const double t : {0.0, 0.7}) {
     solver::BodySet bodies = placed(in, t);
@@ -223,6 +224,40 @@ TEST(BodySystem, RigidSourcesNeedBOnlyOnTheRigidBasis) {
   std::printf("a non-rigid sigma: relative difference %.2e (tolerance %.0e)\n", diff, kRoundOff);
   EXPECT_LE(diff, kRoundOff);
   EXPECT_TRUE(rigid.holds_source_matrix());
+}
+
+TEST(BodySystem, StreamedSourcesSolveAsTheHeldMatrix) {
+  // Two spheres moving apart: a system that forms only B sigma (with A, B never held) solves
+  // both steps as the one holding B, also when sigma changes after update() (formed again).
+  solver::SimulationInput in = testing::sphere_case(0.5, 8, 12, Eigen::Vector3d(-1.0, 0.0, 0.0));
+  in.bodies.push_back(in.bodies.front());
+  in.bodies[1].name = "other";
+  in.bodies[1].placement.position = Eigen::Vector3d(0.0, 2.0, 0.0);
+  in.bodies[1].motion.velocity = Eigen::Vector3d(-1.0, 0.3, 0.0);
+  const solver::WakeSet no_wakes;
+  solver::BodySystem held(in.solver, kernels::KernelOptions{}, kernels::KernelOptions{});
+  solver::BodySystem streamed(in.solver, kernels::KernelOptions{}, kernels::KernelOptions{},
+                              solver::BodySystem::Sources::Streamed);
+  std::map<std::string, double> phases;
+  Eigen::VectorXd mu_held, mu_streamed;
+  for (const int k : {0, 1}) {
+    solver::BodySet bodies = placed(in, 0.5 * k);
+    held.update(bodies, no_wakes, 1, k, phases);
+    streamed.update(bodies, no_wakes, 1, k, phases);
+    EXPECT_TRUE(held.holds_source_matrix());
+    EXPECT_FALSE(streamed.holds_source_matrix());
+    if (k == 1) bodies.sigma.array() += 0.02;  // as the velocity form's frozen wake would
+    const Eigen::VectorXd rhs_held = -held.source_term(bodies);
+    const Eigen::VectorXd rhs_streamed = -streamed.source_term(bodies);
+    const double rhs_diff = (rhs_streamed - rhs_held).norm() / rhs_held.norm();
+    (void)held.solve(bodies, rhs_held, mu_held, mu_held, phases);
+    (void)streamed.solve(bodies, rhs_streamed, mu_streamed, mu_streamed, phases);
+    const double diff = (mu_streamed - mu_held).norm() / mu_held.norm();
+    std::printf("step %d: right-hand side %.2e, mu %.2e apart (tolerance %.0e / %.0e)\n", k, rhs_diff, diff, kRoundOff,
+                kGmresAgreement);
+    EXPECT_LE(rhs_diff, kRoundOff);
+    EXPECT_LE(diff, kGmresAgreement);
+  }
 }
 
 TEST(BodySystem, RestoredFromItsStepsSolvesBitForBitAsTheUninterruptedOne) {
