@@ -560,9 +560,10 @@ template <bool kDoublet, bool kSource>
 
 /// The far-field sweep of accumulate_velocity: point doublet and point source of panel k at every
 /// point, dist2 set for the near pass. With kCore the doublet is regularised as
-/// doublet_velocity_at's (R^2 = r^2 + delta^2); the source has no core. Without it the sweep
-/// skips the core's extra division and root. Inlined into each clone of its caller.
-template <bool kCore>
+/// doublet_velocity_at's (R^2 = r^2 + delta^2); the source has no core, and without kSource (a
+/// wake ring, sigma = 0) its root and division are skipped. Without kCore the sweep skips the
+/// core's extra division and root. Inlined into each clone of its caller.
+template <bool kCore, bool kSource = true>
 [[gnu::always_inline]] inline void far_velocity_sweep(const PanelKernel& k, double mu_a, double sigma_a,
                                                       const double* px, const double* py, const double* pz, int n,
                                                       double* vx, double* vy, double* vz, double* dist2) {
@@ -592,7 +593,11 @@ template <bool kCore>
       const double big_r2 = safe_r2 + core2;
       const double inv_big_r2 = 1.0 / big_r2;
       s_mu = far ? mu_a * inv_big_r2 / std::sqrt(big_r2) : 0.0;
-      s_sigma = far ? sigma_a * inv_r2 / std::sqrt(safe_r2) : 0.0;
+      if constexpr (kSource) {
+        s_sigma = far ? sigma_a * inv_r2 / std::sqrt(safe_r2) : 0.0;
+      } else {
+        s_sigma = 0.0;
+      }
       t = 3.0 * zn * inv_big_r2 * s_mu;
       cn = (1.0 - 3.0 * core2 * inv_big_r2) * s_mu;
     } else {
@@ -621,6 +626,8 @@ UPANEL_KERNEL_CLONES void accumulate_velocity(const PanelKernel& k, double mu_j,
   const double far2 = k.far2;
   if (k.core2 == 0.0) {
     far_velocity_sweep<false>(k, mu_a, sigma_a, px, py, pz, n, vx, vy, vz, dist2);
+  } else if (sigma_j == 0.0) {
+    far_velocity_sweep<true, false>(k, mu_a, sigma_a, px, py, pz, n, vx, vy, vz, dist2);
   } else {
     far_velocity_sweep<true>(k, mu_a, sigma_a, px, py, pz, n, vx, vy, vz, dist2);
   }
