@@ -828,6 +828,14 @@ UPANEL_KERNEL_CLONES void accumulate_wake_on_points(const PanelKernel& k, double
   }
 }
 
+/// potential_influence's contract: with points_are_centroids, one point per panel.
+void check_collocation(int num_points, int num_panels, bool points_are_centroids) {
+  if (points_are_centroids && num_points != num_panels) {
+    throw std::invalid_argument("potential_influence: points_are_centroids needs one point per panel, got " +
+                                std::to_string(num_points) + " points for " + std::to_string(num_panels) + " panels");
+  }
+}
+
 }  // namespace
 
 UnitPotential panel_potential(const PanelSet& panels, int j, const Eigen::Vector3d& p, const KernelOptions& options) {
@@ -859,10 +867,7 @@ void potential_influence(const PanelSet& panels, const Eigen::MatrixX3d& points,
   check_options(options);
   const int num_points = static_cast<int>(points.rows());
   const int num_panels = panels.size();
-  if (points_are_centroids && num_points != num_panels) {
-    throw std::invalid_argument("potential_influence: points_are_centroids needs one point per panel, got " +
-                                std::to_string(num_points) + " points for " + std::to_string(num_panels) + " panels");
-  }
+  check_collocation(num_points, num_panels, points_are_centroids);
   C.resize(num_points, num_panels);
   if (B != nullptr) B->resize(num_points, num_panels);
   if (num_points == 0 || num_panels == 0) return;
@@ -898,10 +903,7 @@ void potential_influence(const PanelSet& panels, const Eigen::MatrixX3d& points,
   check_options(options);
   const int num_points = static_cast<int>(points.rows());
   const int num_panels = panels.size();
-  if (points_are_centroids && num_points != num_panels) {
-    throw std::invalid_argument("potential_influence: points_are_centroids needs one point per panel, got " +
-                                std::to_string(num_points) + " points for " + std::to_string(num_panels) + " panels");
-  }
+  check_collocation(num_points, num_panels, points_are_centroids);
   if (sigma.size() != num_panels) {
     throw std::invalid_argument("potential_influence: sigma has " + std::to_string(sigma.size()) + " entries for " +
                                 std::to_string(num_panels) + " panels");

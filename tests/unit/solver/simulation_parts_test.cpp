@@ -147,14 +147,20 @@ TEST(WakeSet, PanelsAreSheetBySheetRowByRowSegmentBySegment) {
   EXPECT_TRUE(wakes.panels(5, 7).empty());
 }
 
-TEST(BodySystem, DenseLuForARigidConfigurationGmresWhenBodiesMoveApart) {
-  // Two spheres: the first solve factorises; moving the second changes A, which GMRES on the
-  // old body blocks solves to the same answer as a dense LU of the new matrix.
+/// Two spheres, the second 2 m to the side and drifting away from the first.
+solver::SimulationInput two_spheres_moving_apart() {
   solver::SimulationInput in = testing::sphere_case(0.5, 8, 12, Eigen::Vector3d(-1.0, 0.0, 0.0));
   in.bodies.push_back(in.bodies.front());
   in.bodies[1].name = "other";
   in.bodies[1].placement.position = Eigen::Vector3d(0.0, 2.0, 0.0);
   in.bodies[1].motion.velocity = Eigen::Vector3d(-1.0, 0.3, 0.0);
+  return in;
+}
+
+TEST(BodySystem, DenseLuForARigidConfigurationGmresWhenBodiesMoveApart) {
+  // Two spheres: the first solve factorises; moving the second changes A, which GMRES on the
+  // old body blocks solves to the same answer as a dense LU of the new matrix.
+  solver::SimulationInput in = two_spheres_moving_apart();
   solver::BodySet bodies = placed(in, 0.0);
   const solver::WakeSet no_wakes;
   solver::BodySystem system(in.solver, kernels::KernelOptions{}, kernels::KernelOptions{});
@@ -229,11 +235,7 @@ TEST(BodySystem, RigidSourcesNeedBOnlyOnTheRigidBasis) {
 TEST(BodySystem, StreamedSourcesSolveAsTheHeldMatrix) {
   // Two spheres moving apart: a system that forms only B sigma (with A, B never held) solves
   // both steps as the one holding B, also when sigma changes after update() (formed again).
-  solver::SimulationInput in = testing::sphere_case(0.5, 8, 12, Eigen::Vector3d(-1.0, 0.0, 0.0));
-  in.bodies.push_back(in.bodies.front());
-  in.bodies[1].name = "other";
-  in.bodies[1].placement.position = Eigen::Vector3d(0.0, 2.0, 0.0);
-  in.bodies[1].motion.velocity = Eigen::Vector3d(-1.0, 0.3, 0.0);
+  solver::SimulationInput in = two_spheres_moving_apart();
   const solver::WakeSet no_wakes;
   solver::BodySystem held(in.solver, kernels::KernelOptions{}, kernels::KernelOptions{});
   solver::BodySystem streamed(in.solver, kernels::KernelOptions{}, kernels::KernelOptions{},
