@@ -98,7 +98,7 @@ TEST(FlybyWakeCrossing, ThroughTheTipVortexIsSmooth) { expect_smooth(fly(-0.3));
 /// In the sheet itself (z = -0.14: the sheet cuts through the follower and the tip vortex's
 /// 1 mm core sweeps over the follower's tip panels within about two steps: 0.167 m wide strips
 /// at 2.5 m/s sideways and 0.04 s per step), a real short event, so S is larger than for a
-/// resolved swing; the bound says there is no spike of the size of the range (measured S = 0.17;
+/// resolved swing; the bound says there is no spike of the size of the range (measured S = 0.26;
 /// the potential form gave S = 1.7 here).
 constexpr double kMaxInSheetSecondDifference = 0.3;
 
