@@ -20,7 +20,7 @@ validation:                     # the cut against the exact solution, in the rep
     y_column: Cp
     against: "cut:meridian"     # s along the cut = x, from the centre
     error: absolute             # Cp crosses zero: |Cp - Cp_exact|, not a ratio
-    tolerance: 0.01             # 2048 panels: about 0.006
+    tolerance: 0.01             # 2048 panels: about 0.007
     x_label: "x [m]"
     y_label: "Cp"
     reference_label: "exact, 1 - 9/4 sin^2(theta)"

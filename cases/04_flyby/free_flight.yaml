@@ -17,9 +17,9 @@ bodies:
       velocity: [-10, 0, 0]                 # m/s: U, initial
       free:
         mass: 5.494                         # kg: weight = lift at CL 0.38, 10 m/s (README)
-        cg: [0.1191, 0, 0]                  # m: where the trimmed CM vanishes, 8.7 % c ahead of the neutral point
+        cg: [0.1169, 0, 0]                  # m: where the trimmed CM vanishes, 7.9 % c ahead of the neutral point
         inertia: {Ixx: 2.8, Iyy: 1.2, Izz: 3.9}   # kg m^2: a model glider of this span (README)
-        thrust: {force: [-1.06, 0, 0]}      # N along body -x: the trimmed drag, so cruise is level
+        thrust: {force: [-1.11, 0, 0]}      # N along body -x: the trimmed drag, so cruise is level
     trim: {target_cl: 0.38}                 # cruise (paper): the initial pitch
     # reference: area, span, chord of the main wing (first wing component); the moment point
     # defaults to the main wing's root quarter chord = the body origin (paper Fig. 6).

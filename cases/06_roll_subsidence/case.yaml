@@ -27,13 +27,13 @@ output:
   section_loads: false
 validation:                               # shown in the report: p(t) against the predicted decay
   - name: "Roll rate against the predicted subsidence"
-    reference: predicted_p.csv            # p0 exp(-t / tau), tau = I_xx / (-L_p) = 1.5311 s (README.md)
+    reference: predicted_p.csv            # p0 exp(-t / tau), tau = I_xx / (-L_p) = 1.6035 s (README.md)
     x_column: t
     y_column: p
     against: "flight:wing.p"              # flight.csv's p of the wing, rad/s
     x_min: 0.5                            # after the release transient (L/p settles within ~0.3 s)
-    tolerance: 0.03                       # measured 2.40 % at t = 4.5 s: tau 0.81 % above the prediction
+    tolerance: 0.03                       # measured 2.41 % at t = 4.5 s: tau 0.85 % above the prediction
     x_label: "t [s]"
     y_label: "roll rate p [rad/s]"
-    reference_label: "p0 exp(-t / tau), tau = I_xx / (-L_p) = 1.5311 s"
-    source: "tau from the same wing's steady roll (motion.rotation at p0): L_p = -56.82 N m s; README.md"
+    reference_label: "p0 exp(-t / tau), tau = I_xx / (-L_p) = 1.6035 s"
+    source: "tau from the same wing's steady roll (motion.rotation at p0): L_p = -54.26 N m s; README.md"

@@ -14,7 +14,7 @@ bodies:
       free:
         mass: 400                         # kg: heavy, so the air's apparent mass (1.3 kg) is small
         cg: [0.15, 0, 0]                  # m: the wing's quarter chord
-        inertia: {Ixx: 200, Iyy: 160, Izz: 300}   # kg m^2: a period of 6.6 s, 110 chords
+        inertia: {Ixx: 200, Iyy: 160, Izz: 300}   # kg m^2: a period of 7.4 s, 123 chords
         rates_deg_s: [0, 5, 0]            # released pitching nose up
         dof: [z, pitch]                   # heave and pitch
         gravity: 0                        # in trim at alpha = 0 with no lift
@@ -26,7 +26,7 @@ bodies:
         geometry: {type: wing, airfoil: "0012", span: 1.368, chord: 0.38, chordwise_panels: 6, spanwise_panels: 8}
 time:
   dt: 0.05                                # s: U dt / c = 0.83
-  steps: 264                              # 13.2 s, two periods
+  steps: 264                              # 13.2 s, 1.8 periods
   start: steady
 wake:
   rollup: frozen

@@ -21,7 +21,7 @@ namespace {
 /// Measured: S = 0.02 for the 0.66-chord pass below the sheet.
 constexpr double kMaxRelativeSecondDifference = 0.1;
 /// The crossing must actually happen: the follower's rolling moment changes by at least this
-/// much (measured 0.086 for the near pass), else the test would pass on a wing far from the vortex.
+/// much (measured 0.051 for the near pass), else the test would pass on a wing far from the vortex.
 constexpr double kMinRollRange = 0.03;
 
 /// A generator wing (AR 4, 8 deg, steady start: its straight wake sheet lies at z ~ -0.14 m,
@@ -29,7 +29,8 @@ constexpr double kMinRollRange = 0.03;
 /// same forward speed and sliding sideways at 2.5 m/s from y = 4 m to y = 0 m, so the right
 /// tip vortex passes under its span from its left tip to its right tip (and the rolling moment
 /// swings through zero) at `z` below the origin.
-solver::SimulationInput crossing_case(double z) {
+/// `dt` and `steps` cover the same 1.6 s of flight.
+solver::SimulationInput crossing_case(double z, double dt = 0.04, int steps = 40) {
   const std::string text = R"(
 name: vortex_crossing
 bodies:
@@ -42,7 +43,8 @@ bodies:
                            std::to_string(z) + R"(]}
     motion: {velocity: [-10, -2.5, 0]}
     geometry: {type: wing, span: 2, chord: 0.5, chordwise_panels: 6, spanwise_panels: 12}
-time: {dt: 0.04, steps: 40, start: steady}
+time: {dt: )" + std::to_string(dt) +
+                           ", steps: " + std::to_string(steps) + R"(, start: steady}
 output: {section_loads: false, report: false}
 )";
   return case_file::parse_case(text, "vortex_crossing.yaml").input;
@@ -55,8 +57,8 @@ struct Crossing {
   int worst_step = 0;
 };
 
-Crossing fly(double z) {
-  solver::Simulation sim(crossing_case(z));
+Crossing fly(double z, double dt = 0.04, int steps = 40) {
+  solver::Simulation sim(crossing_case(z, dt, steps));
   testing::Capture cap;
   Crossing c;
   c.summary = sim.run({&cap});
@@ -92,18 +94,21 @@ TEST(FlybyWakeCrossing, NearPassUnderTheTipVortexIsSmooth) {
 // Through the tip vortex: 0.16 chord below the generator's sheet, the follower's span passes
 // through the outer part of the tip vortex. With the paper's potential form of the wake-on-body
 // influence this spiked (S = 1.5, then a rollup blow-up at step 30); the velocity form with the
-// near-panel core (wake.body_influence, docs/theory.md "Wakes near bodies") gives S = 0.05.
+// near-panel core (wake.body_influence, docs/theory.md "Wakes near bodies") gives S = 0.075.
 TEST(FlybyWakeCrossing, ThroughTheTipVortexIsSmooth) { expect_smooth(fly(-0.3)); }
 
 /// In the sheet itself (z = -0.14: the sheet cuts through the follower and the tip vortex's
 /// 1 mm core sweeps over the follower's tip panels within about two steps: 0.167 m wide strips
-/// at 2.5 m/s sideways and 0.04 s per step), a real short event, so S is larger than for a
-/// resolved swing; the bound says there is no spike of the size of the range (measured S = 0.26;
-/// the potential form gave S = 1.7 here).
+/// at 2.5 m/s sideways), a real short event, so S is larger than for a resolved swing; the
+/// bound says there is no spike of the size of the range. This pass runs at 0.03 s per step
+/// (0.04 above), so the event spans a step more: measured S = 0.20, where the potential form
+/// gives S = 1.7 on the same steps.
 constexpr double kMaxInSheetSecondDifference = 0.3;
+constexpr double kInSheetDt = 0.03;
+constexpr int kInSheetSteps = 53;
 
 TEST(FlybyWakeCrossing, InsideTheSheetHasNoSpike) {
-  const Crossing c = fly(-0.14);
+  const Crossing c = fly(-0.14, kInSheetDt, kInSheetSteps);
   EXPECT_EQ(c.summary.status, snapshot::RunStatus::Completed) << c.summary.message;
   EXPECT_GE(c.range, kMinRollRange);
   EXPECT_LE(c.smoothness, kMaxInSheetSecondDifference)
@@ -116,7 +121,7 @@ TEST(FlybyWakeCrossing, InsideTheSheetHasNoSpike) {
 /// The paper's potential form on the same pass, to show what the velocity form fixes: it must
 /// still spike (S > 1), else the test above would prove nothing about the treatment.
 TEST(FlybyWakeCrossing, PotentialFormSpikesWhereVelocityFormIsSmooth) {
-  solver::SimulationInput spec = crossing_case(-0.14);
+  solver::SimulationInput spec = crossing_case(-0.14, kInSheetDt, kInSheetSteps);
   spec.wake.body_influence = solver::WakeOptions::BodyInfluence::Potential;
   solver::Simulation sim(spec);
   testing::Capture cap;

@@ -23,7 +23,9 @@ constexpr double kPi = std::numbers::pi;
 /// Panel method against lifting line with the thin-airfoil slope 2 pi: lifting-line theory is
 /// accurate to a few per cent at aspect ratio 6.4 for roll damping, and the 12 % section's lift
 /// slope in potential flow is larger than 2 pi (~ +9 %) while the finite chord lowers the 3-D
-/// slope below lifting line's; 5 % allows either. Measured 2026-12-25: 0.44 %.
+/// slope below lifting line's; 5 % allows either. Measured 2026-12-25: 4.9 % below (0.5132),
+/// and 0.5096 and 0.5117 with 20 and 40 chordwise panels: the panel method's converged roll
+/// damping lies below lifting line's, as a lifting surface's does at this aspect ratio.
 constexpr double kLiftingLineRelTol = 0.05;
 /// The rolling moment has settled when the last 10 steps change it by less than this (relative).
 constexpr double kSettledRelTol = 1e-4;

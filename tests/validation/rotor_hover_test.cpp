@@ -28,9 +28,11 @@
 // wake.own_potential_rows = a quarter revolution's steps puts each sheet's older rows in the
 // velocity form on its own blade too; the runs then stay smooth for 5 revolutions and CT of
 // revolution 3 is converged in the step: 0.00394 at 60 and 0.00393 at 120 steps per revolution
-// (8 or 15 rows at 60 steps: 0.00392 / 0.00394). Those figures are from before the surface
-// velocity stopped fitting across the tip and root caps, which lowered CT of revolution 3 at 60
-// steps to 0.00391.
+// (8 or 15 rows at 60 steps: 0.00392 / 0.00394). Those figures are from before two changes of
+// the surface-velocity fit (no fit across the tip and root caps; neighbours unfolded about their
+// shared edge, which ends an overshoot of the leading-edge suction on these 8 chordwise panels):
+// now CT of revolution 3 at 60 steps is 0.00352 (-11.9 % of BEMT), and 0.00343 with 16
+// chordwise panels, where the blades' Kutta-Joukowski thrust is 0.00341.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -305,7 +307,7 @@ TEST(RotorHover, BladeLoadingFallsAtTheTipAndStaysBoundedAtTheRoot) {
   // Tip: c_l(tip strip) <= the linear extrapolation of the two strips inboard + this fraction
   // of the blade's largest c_l. Root: |c_l(root strip)| <= this fraction of it (the inflow
   // through the disk leaves the root strip a small negative c_l, as the strip next to it).
-  // Measured 2026-12-25 over 90 steps: tip 0.014 of the maximum below the line, root 0.24;
+  // Measured 2026-12-25 over 90 steps: tip 0.012 of the maximum below the line, root 0.24;
   // with the fit across the caps +0.69 and 0.50.
   constexpr double kTipSlack = 0.05;
   constexpr double kRootFraction = 0.35;

@@ -7,7 +7,10 @@
 #include <cstdio>
 #include <numbers>
 #include <set>
+#include <string>
 #include <tuple>
+#include <utility>
+#include <vector>
 
 #include <filesystem>
 
@@ -84,7 +87,7 @@ TEST(SphereValidation, CpMatchesExactPotentialFlowAt2000Panels) {
 TEST(SphereValidation, PlaneCutAlongAMeridianMatchesExactCp) {
   // The cut z = 0, y > 0 (body frame) crosses one panel per axial row; its Cp at the crossing's
   // x against 1 - 9/4 (1 - x^2). The panel's Cp belongs to its centroid, half a panel off the
-  // plane, which on a sphere changes nothing in x: the error is the solver's, about 0.006.
+  // plane, which on a sphere changes nothing in x: the error is the solver's, about 0.007.
   constexpr double kMaxCutCpError = 0.01;
   constexpr int kAxial = 32;
   solver::SimulationInput in = testing::sphere_case(1.0, kAxial, 64, Eigen::Vector3d(-1.0, 0.0, 0.0));
@@ -285,8 +288,8 @@ struct LiftingLine {
 // carried by the last 5 % of the span, and asks for a loading that falls outward strip by strip.
 TEST(WingTip, LoadingFallsSmoothlyOverTheLastFivePercentOfSpan) {
   // Share of the lift beyond 95 % of the semispan against lifting line's (both their own
-  // totals: lifting line over-predicts the lift at AR 6 by 6 %): measured 2026-12-25, 1.060 at
-  // 30 strips and 1.012 at 60; with the gradient across the cap it was 1.172 at 30.
+  // totals: lifting line over-predicts the lift at AR 6 by 6 %): measured 2026-12-25, 1.058 at
+  // 30 strips and 1.017 at 60; with the gradient across the cap it was 1.172 at 30.
   constexpr double kTipShareTolerance = 0.10;
   constexpr double kMonotoneSlack = 1e-3;  // c_l may not rise outward by more than this
   const std::filesystem::path file =
@@ -331,6 +334,71 @@ TEST(WingTip, LoadingFallsSmoothlyOverTheLastFivePercentOfSpan) {
         kMonotoneSlack);
     EXPECT_NEAR(ratio, 1.0, kTipShareTolerance);
     EXPECT_LE(worst_rise, kMonotoneSlack);
+  }
+}
+
+// The 2-D-like section lift of a thin and a thick wing converges with chordwise panels. The
+// surface-velocity fit unfolds each neighbour about the edge (or vertex) it shares with the
+// panel; the straight distance between centroids, used before, is half the distance along the
+// surface across a coarse leading edge, which doubled the fitted velocity on the leading-edge
+// panels: NACA 0008's mid-span c_l was +31.6 % of lifting line's at 8 panels per side, +7.0 %
+// at 12 and 0.0 % at 24 (the 12-to-24 spread the issue found, 6.5 %), NACA 0015's +3.1 %,
+// -0.8 %, -1.0 %. What is left is the solution's own convergence (docs/theory.md, "Coarse
+// leading edges and thin sections").
+TEST(ThinSection, MidSpanLiftConvergesWithChordwisePanels) {
+  // Reference: lifting line (AR 50, rectangular) with the thickness-corrected section lift
+  // slope a0 = 2 pi (1 + 0.77 t/c), at the mid-span strip's station. Measured 2026-12-25
+  // (errors at 8, 12, 16, 24, 32 panels per side): NACA 0008 +1.7, -0.0, -0.6, -0.7, -0.6 %;
+  // NACA 0015 -3.1, -2.6, -2.1, -1.4, -0.9 %. The circulation 2 Gamma / (U c) of the strip rises
+  // monotonically, from -5.8 to -1.4 % and from -7.4 to -1.2 %, at an observed order below one.
+  constexpr double kAspectRatio = 50.0;
+  constexpr double kAlphaDeg = 5.0;
+  constexpr double kCoarseTolerance = 0.05;   // 8 panels per side
+  constexpr double kTolerance = 0.035;        // 12 panels per side and more
+  constexpr double kSpreadTolerance = 0.015;  // |c_l(12) / c_l(24) - 1|
+  const std::vector<int> panels = {8, 12, 16, 24, 32};
+  for (const auto& [airfoil, thickness] : {std::pair<std::string, double>{"0008", 0.08}, {"0015", 0.15}}) {
+    const double a0 = 2.0 * std::numbers::pi * (1.0 + 0.77 * thickness);
+    const LiftingLine ll(kAspectRatio, a0, kAlphaDeg * std::numbers::pi / 180.0, 60);
+    std::vector<double> cl, gamma;
+    std::string line;
+    for (int n : panels) {
+      solver::SimulationInput in =
+          testing::wing_case(kAspectRatio, 1.0, false, airfoil, kAlphaDeg, n, 20, geometry::Spacing::Cosine);
+      in.section_loads = true;
+      Capture cap;
+      ASSERT_EQ(solver::Simulation(in).run({&cap}).status, snapshot::RunStatus::Completed);
+      const std::vector<snapshot::SectionRow>& rows = cap.sections.back();
+      const auto mid = std::min_element(rows.begin(), rows.end(),
+                                        [](const auto& a, const auto& b) { return std::abs(a.eta) < std::abs(b.eta); });
+      const double expected = ll.cl(mid->eta);
+      const double error = mid->cl / expected - 1.0;
+      cl.push_back(mid->cl);
+      // The strip's circulation: its wake panel (one steady row, strips in order) after the
+      // body's panels; c_l = 2 Gamma / (U c) with U = 1 m/s, c = 1 m.
+      const snapshot::Snapshot& snap = cap.snapshot;
+      const int first_wake = static_cast<int>(snap.mu.size()) - static_cast<int>(rows.size());
+      const double cl_gamma = 2.0 * std::abs(snap.mu(first_wake + static_cast<int>(mid - rows.begin())));
+      if (!gamma.empty()) {
+        EXPECT_GT(cl_gamma, gamma.back()) << "NACA " << airfoil << ", " << n << " panels";
+      }
+      gamma.push_back(cl_gamma);
+      char buf[128];
+      std::snprintf(buf, sizeof buf, " %d: %.4f (%+.2f %%), 2 Gamma/(U c) %.4f (%+.2f %%);", n, mid->cl, 100.0 * error,
+                    cl_gamma, 100.0 * (cl_gamma / expected - 1.0));
+      line += buf;
+      EXPECT_NEAR(error, 0.0, n < 12 ? kCoarseTolerance : kTolerance) << "NACA " << airfoil << ", " << n << " panels";
+    }
+    // Observed order of the circulation from its changes 8 -> 16 -> 32 (panel size ~ 1/n).
+    const double order = std::log((gamma[2] - gamma[0]) / (gamma[4] - gamma[2])) / std::log(2.0);
+    const double spread = cl[1] / cl[3] - 1.0;
+    std::printf(
+        "[measured] NACA %s, AR %.0f, %.0f deg: mid-span c_l from the pressure and from the circulation "
+        "(against lifting line %.4f, a0 %.3f /rad):%s observed order of the circulation %.2f; 12-to-24 spread of "
+        "the pressure c_l %+.2f %% (tolerance %.1f %%)\n",
+        airfoil.c_str(), kAspectRatio, kAlphaDeg, ll.cl(0.0), a0, line.c_str(), order, 100.0 * spread,
+        100.0 * kSpreadTolerance);
+    EXPECT_LE(std::abs(spread), kSpreadTolerance) << "NACA " << airfoil;
   }
 }
 

@@ -310,10 +310,10 @@ TEST(SectionLoads, StripsAddUpToTheWingLoads) {
 TEST(Probes, ProbeAtTheStagnationPointReadsCpOfOne) {
   // A probe on the nose of a sphere moving at -U: Cp = 1 at the stagnation point, and one on
   // the equator: Cp = -1.25. The probe reads the panel nearest to the point: half a panel
-  // off the equator on this coarse 16 x 32 mesh, where the exact Cp is -1.23 and the panel
-  // method's discretisation error about 0.02; 0.05 catches a wrong panel or a wrong sign.
+  // off the equator on this 32 x 64 mesh (x = 0.077), where the exact Cp is -1.237 and the panel
+  // method's discretisation error about 0.004; 0.05 catches a wrong panel or a wrong sign.
   constexpr double kTolerance = 0.05;
-  solver::SimulationInput c = testing::sphere_case(1.0, 16, 32, Eigen::Vector3d(-1.0, 0.0, 0.0));
+  solver::SimulationInput c = testing::sphere_case(1.0, 32, 64, Eigen::Vector3d(-1.0, 0.0, 0.0));
   c.probes.push_back({"nose", "sphere", Eigen::Vector3d(-1.0, 0.0, 0.0)});
   c.probes.push_back({"equator", "sphere", Eigen::Vector3d(0.0, 0.0, 1.0)});
   Capture cap;

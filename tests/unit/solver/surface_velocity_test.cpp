@@ -1,7 +1,10 @@
 // Least-squares surface gradient: exactness on linear/quadratic fields, trailing-edge cut.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
+#include <numbers>
+#include <vector>
 
 #include "solver/kernels/panels.hpp"
 #include "solver/surface_velocity.hpp"
@@ -60,6 +63,54 @@ TEST(SurfaceGradient, ExactForLinearAndQuadraticFieldsOnIrregularGrid) {
               kRoundOff);
   EXPECT_LE(err_lin, kRoundOff);
   EXPECT_LE(err_quad, kRoundOff);
+}
+
+/// The flat grid of flat_grid(n, 0) folded along its middle line x = n/2 by `fold_deg`: the
+/// half x < n/2 turned about that line (0: flat; 180: folded back on itself, a sharp edge).
+geometry::PanelMesh folded_grid(int n, double fold_deg) {
+  geometry::PanelMesh m = flat_grid(n, 0.0);
+  const double a = fold_deg * std::numbers::pi / 180.0;
+  for (int v = 0; v < m.vertices.rows(); ++v) {
+    const double u = m.vertices(v, 0) - 0.5 * n;  // developed distance from the fold
+    if (u < 0.0) m.vertices.row(v) << 0.5 * n + u * std::cos(a), m.vertices(v, 1), -u * std::sin(a);
+  }
+  return m;
+}
+
+TEST(SurfaceGradient, ExactAcrossASharpFoldForAFieldLinearAlongTheSurface) {
+  // A field linear in the developed (along-the-surface) coordinates, f = 2 u - 3 v + 1, has
+  // the surface gradient 2 e_u - 3 e_v on every panel, e_u the panel's own direction across the
+  // fold. Unfolding a neighbour about the edge or vertex it shares keeps that field linear in
+  // the fit's coordinates, so the fits are exact up to a fold of 170 deg. With the straight
+  // distance between centroids the largest error was 0.063 at 30 deg, 0.63 at 90, 4.7 at 150
+  // and 19 at 170 deg (a coarse leading edge), against a gradient of size 3.6.
+  constexpr double kRoundOff = 1e-9;
+  constexpr int kN = 8;
+  for (double fold : {30.0, 90.0, 150.0, 170.0}) {
+    const geometry::PanelMesh mesh = folded_grid(kN, fold);
+    const kernels::PanelSet panels = kernels::make_panel_set(mesh.vertices, mesh.faces);
+    const solver::SurfaceStencil stencil = solver::make_surface_stencil(mesh);
+    const double a = fold * std::numbers::pi / 180.0;
+    Eigen::VectorXd field(mesh.num_faces());
+    std::vector<Eigen::Vector3d> e_u(static_cast<std::size_t>(mesh.num_faces()));
+    for (int f = 0; f < mesh.num_faces(); ++f) {
+      const bool turned = (f % kN) < kN / 2;  // column i < n/2 lies in the turned half
+      const double v = panels.centroid(f, 1);
+      double u = panels.centroid(f, 0) - 0.5 * kN;
+      if (turned) u = -std::hypot(u, panels.centroid(f, 2));
+      field(f) = 2.0 * u - 3.0 * v + 1.0;
+      e_u[static_cast<std::size_t>(f)] =
+          turned ? Eigen::Vector3d(std::cos(a), 0.0, -std::sin(a)) : Eigen::Vector3d(1.0, 0.0, 0.0);
+    }
+    const Eigen::MatrixX3d g = solver::surface_gradient(stencil, panels, 0, field);
+    double err = 0.0;
+    for (int f = 0; f < mesh.num_faces(); ++f) {
+      const Eigen::Vector3d expected = 2.0 * e_u[static_cast<std::size_t>(f)] - 3.0 * Eigen::Vector3d::UnitY();
+      err = std::max(err, (g.row(f).transpose() - expected).norm());
+    }
+    std::printf("fold %.0f deg: largest gradient error %.2e (tolerance %.0e)\n", fold, err, kRoundOff);
+    EXPECT_LE(err, kRoundOff) << "fold " << fold << " deg";
+  }
 }
 
 TEST(SurfaceGradient, TrailingEdgeVerticesDoNotConnectPanels) {
