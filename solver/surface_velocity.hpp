@@ -27,11 +27,11 @@ struct SurfaceStencil {
 /// velocity, Katz & Plotkin §12.2 eq. 12.21-12.22 in least-squares form): #F×3, world frame,
 /// tangent to each panel. Each neighbour's centroid is first unfolded into the panel's plane
 /// by the rotation about the corners they share that takes its normal to the panel's (the
-/// hinge of a developed surface), so a fit across a sharp fold, such as a coarse leading
-/// edge, measures distances along the surface rather than straight across the fold. A quadratic fit in the panel's (l,
-/// m) plane is used where a panel has >= 6 neighbours (second-order on irregular stencils), else a linear fit. `offset`
-/// is the index of the mesh's first panel in `panels` (bodies share one PanelSet); `field` has one value per panel of
-/// this mesh (#F).
+/// hinge of a developed surface), so a fit across a sharp fold, such as a coarse leading edge,
+/// measures distances along the surface. A quadratic fit in the panel's (l, m) plane is used
+/// where a panel has >= 6 neighbours (second-order on irregular stencils), else a linear fit.
+/// `offset` is the index of the mesh's first panel in `panels` (bodies share one PanelSet);
+/// `field` has one value per panel of this mesh (#F).
 [[nodiscard]] Eigen::MatrixX3d surface_gradient(const SurfaceStencil& stencil, const kernels::PanelSet& panels,
                                                 int offset, const Eigen::VectorXd& field);
 

@@ -57,8 +57,8 @@ struct Crossing {
   int worst_step = 0;
 };
 
-Crossing fly(double z, double dt = 0.04, int steps = 40) {
-  solver::Simulation sim(crossing_case(z, dt, steps));
+Crossing fly(const solver::SimulationInput& spec) {
+  solver::Simulation sim(spec);
   testing::Capture cap;
   Crossing c;
   c.summary = sim.run({&cap});
@@ -88,14 +88,14 @@ void expect_smooth(const Crossing& c) {
 
 TEST(FlybyWakeCrossing, NearPassUnderTheTipVortexIsSmooth) {
   // 0.66 chord of the generator below its wake sheet.
-  expect_smooth(fly(-0.8));
+  expect_smooth(fly(crossing_case(-0.8)));
 }
 
 // Through the tip vortex: 0.16 chord below the generator's sheet, the follower's span passes
 // through the outer part of the tip vortex. With the paper's potential form of the wake-on-body
 // influence this spiked (S = 1.5, then a rollup blow-up at step 30); the velocity form with the
 // near-panel core (wake.body_influence, docs/theory.md "Wakes near bodies") gives S = 0.075.
-TEST(FlybyWakeCrossing, ThroughTheTipVortexIsSmooth) { expect_smooth(fly(-0.3)); }
+TEST(FlybyWakeCrossing, ThroughTheTipVortexIsSmooth) { expect_smooth(fly(crossing_case(-0.3))); }
 
 /// In the sheet itself (z = -0.14: the sheet cuts through the follower and the tip vortex's
 /// 1 mm core sweeps over the follower's tip panels within about two steps: 0.167 m wide strips
@@ -108,7 +108,7 @@ constexpr double kInSheetDt = 0.03;
 constexpr int kInSheetSteps = 53;
 
 TEST(FlybyWakeCrossing, InsideTheSheetHasNoSpike) {
-  const Crossing c = fly(-0.14, kInSheetDt, kInSheetSteps);
+  const Crossing c = fly(crossing_case(-0.14, kInSheetDt, kInSheetSteps));
   EXPECT_EQ(c.summary.status, snapshot::RunStatus::Completed) << c.summary.message;
   EXPECT_GE(c.range, kMinRollRange);
   EXPECT_LE(c.smoothness, kMaxInSheetSecondDifference)
